@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand lives in its own file and adds itself to the top-level app here.
+// A subcommand's callback does its work and throws cablelash::Error on failure; main()
+// turns that into the message on stderr and the exit code.
+#include <CLI/CLI.hpp>
+
+namespace cablelash::cli {
+
+void add_compensate_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_identify_command(CLI::App& app);
+
+}  // namespace cablelash::cli

@@ -1,0 +1,4 @@
+# Benchmarks (Google Benchmark) and the scripts that compare against other tools.
+# Each area keeps its own list; none of these run in CI.
+include(${CMAKE_CURRENT_SOURCE_DIR}/plant.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/identify.cmake OPTIONAL)

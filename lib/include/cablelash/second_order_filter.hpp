@@ -1,0 +1,45 @@
+#pragma once
+// The paper's smoothing filter F(s) = w^2 / (s^2 + 2 zeta w s + w^2), discretized exactly
+// for a zero-order-held input: over a step h the state x = [y, dy/dt] advances as
+// x+ = Phi(h) x + Gamma(h) u with Phi = e^{A h}, Gamma = (integral_0^h e^{A s} ds) B,
+// both taken from one matrix exponential of the augmented 3x3 matrix [[A, B], [0, 0]] h.
+// Exact for any h, so non-uniform sampling costs nothing in accuracy.
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace cablelash {
+
+class SecondOrderFilter {
+ public:
+  /// At rest (dy/dt = 0) at `initial_output`. zeta > 0 [-], omega > 0 [rad/s];
+  /// throws UsageError naming the bad one.
+  SecondOrderFilter(double zeta, double omega, double initial_output);
+
+  /// Integrates over `dt_s` > 0 with `input` held constant and returns y at the end.
+  double advance(double dt_s, double input);
+
+  [[nodiscard]] double output() const noexcept { return state_(0); }  //!< y
+  [[nodiscard]] double rate() const noexcept { return state_(1); }    //!< dy/dt [unit/s]
+
+ private:
+  void discretize(double dt_s);
+
+  double zeta_;
+  double omega_;
+  Eigen::Vector2d state_;
+  // The last step's discretization, reused while the step stays the same (to 1e-12
+  // relative): uniform logs then cost one matrix exponential in all.
+  double cached_dt_ = -1.0;
+  Eigen::Matrix2d phi_ = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d gamma_ = Eigen::Vector2d::Zero();
+};
+
+/// Filters a zero-order-held series: y_0 = u[0] (at rest there) and, for k >= 1, y_k is the
+/// output at t_k with u[k-1] held over [t_{k-1}, t_k): the output before u[k] is applied.
+/// `t` strictly increasing [s], same length as `u`.
+[[nodiscard]] std::vector<double> filter_zero_order_hold(double zeta, double omega,
+                                                         const std::vector<double>& t,
+                                                         const std::vector<double>& u);
+
+}  // namespace cablelash

@@ -1,0 +1,61 @@
+#include "cablelash/second_order_filter.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "cablelash/csv_writer.hpp"
+#include "cablelash/error.hpp"
+
+namespace cablelash {
+
+SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_output)
+    : zeta_(zeta), omega_(omega), state_(initial_output, 0.0) {
+  if (!std::isfinite(zeta) || !(zeta > 0.0))
+    throw UsageError("zeta: must be a finite number > 0, got " + std::to_string(zeta));
+  if (!std::isfinite(omega) || !(omega > 0.0))
+    throw UsageError("omega: must be a finite number > 0 [rad/s], got " + std::to_string(omega));
+  if (!std::isfinite(initial_output)) throw DataError("filter initial output is not finite");
+}
+
+void SecondOrderFilter::discretize(double dt_s) {
+  if (cached_dt_ > 0.0 && std::abs(dt_s - cached_dt_) <= 1e-12 * cached_dt_) return;
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  m(0, 1) = 1.0;
+  m(1, 0) = -omega_ * omega_;
+  m(1, 1) = -2.0 * zeta_ * omega_;
+  m(1, 2) = omega_ * omega_;
+  const Eigen::Matrix3d e = (m * dt_s).exp();
+  phi_ = e.topLeftCorner<2, 2>();
+  gamma_ = e.topRightCorner<2, 1>();
+  cached_dt_ = dt_s;
+}
+
+double SecondOrderFilter::advance(double dt_s, double input) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw DataError("filter step must be > 0 and finite, got " + std::to_string(dt_s) + " s");
+  discretize(dt_s);
+  state_ = phi_ * state_ + gamma_ * input;
+  return state_(0);
+}
+
+std::vector<double> filter_zero_order_hold(double zeta, double omega, const std::vector<double>& t,
+                                           const std::vector<double>& u) {
+  if (t.size() != u.size())
+    throw DataError("filter: " + std::to_string(t.size()) + " times but " + std::to_string(u.size()) + " values");
+  std::vector<double> y(u.size());
+  if (u.empty()) return y;
+  SecondOrderFilter f(zeta, omega, u[0]);
+  y[0] = f.output();
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    const double h = t[k] - t[k - 1];
+    if (!(h > 0.0))
+      throw DataError("time must increase: sample " + std::to_string(k + 1) + " (t = " + format_number(t[k]) +
+                      " s) is not after the one before it (t = " + format_number(t[k - 1]) + " s)");
+    y[k] = f.advance(h, u[k - 1]);
+  }
+  return y;
+}
+
+}  // namespace cablelash
