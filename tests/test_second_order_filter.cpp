@@ -70,3 +70,9 @@ TEST(SecondOrderFilter, BadSettingsAreNamed) {
   }
   EXPECT_THROW((void)filter_zero_order_hold(1.0, 1.0, {0.0, 0.0}, {1.0, 1.0}), DataError);
 }
+
+TEST(SecondOrderFilter, AHeldInputIsReproducedExactlyAtRest) {
+  // At its equilibrium the filter must not drift by round-off, however many steps.
+  SecondOrderFilter f(0.7, 50.0, 2.42);
+  for (int k = 0; k < 100000; ++k) ASSERT_EQ(f.advance(1e-3, 2.42), 2.42) << "step " << k;
+}

@@ -114,7 +114,7 @@ void add_compensate_command(CLI::App& app) {
       "trapezoid:amp,start,end[,ramp]  chirp:amp,f0,f1,duration[,phase]");
 
   auto* desired = cmd->add_option("--desired", args->desired_file, "CSV file with the desired output")
-                      ->check(CLI::ExistingFile);
+                      ;
   cmd->add_option("--time-col", args->time_col, "time column of --desired, name or 1-based index [s]")
       ->capture_default_str();
   cmd->add_option("--value-col", args->value_col, "desired-output column of --desired, name or 1-based index")
@@ -126,7 +126,7 @@ void add_compensate_command(CLI::App& app) {
   traj->excludes(desired);
 
   auto* pfile = cmd->add_option("--params", args->params_file, "backlash parameter JSON (from identify)")
-                    ->check(CLI::ExistingFile);
+                    ;
   auto* m = cmd->add_option("--m", args->m, "backlash slope [output unit / input unit]");
   auto* cr = cmd->add_option("--c-r", args->c_r, "right offset [input unit]");
   auto* cl = cmd->add_option("--c-l", args->c_l, "left offset [input unit]");

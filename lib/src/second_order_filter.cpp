@@ -21,14 +21,9 @@ SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_o
 
 void SecondOrderFilter::discretize(double dt_s) {
   if (cached_dt_ > 0.0 && std::abs(dt_s - cached_dt_) <= 1e-12 * cached_dt_) return;
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  m(0, 1) = 1.0;
-  m(1, 0) = -omega_ * omega_;
-  m(1, 1) = -2.0 * zeta_ * omega_;
-  m(1, 2) = omega_ * omega_;
-  const Eigen::Matrix3d e = (m * dt_s).exp();
-  phi_ = e.topLeftCorner<2, 2>();
-  gamma_ = e.topRightCorner<2, 1>();
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, -omega_ * omega_, -2.0 * zeta_ * omega_;
+  phi_ = (a * dt_s).exp();
   cached_dt_ = dt_s;
 }
 
@@ -36,7 +31,8 @@ double SecondOrderFilter::advance(double dt_s, double input) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s))
     throw DataError("filter step must be > 0 and finite, got " + std::to_string(dt_s) + " s");
   discretize(dt_s);
-  state_ = phi_ * state_ + gamma_ * input;
+  const Eigen::Vector2d equilibrium(input, 0.0);
+  state_ = equilibrium + phi_ * (state_ - equilibrium);
   return state_(0);
 }
 

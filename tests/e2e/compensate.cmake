@@ -39,7 +39,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/time_back.csv "t,u\n0,0\n0.1,1\n
 cablelash_e2e(compensate.time_not_increasing EXIT 65 STDERR "time_back.csv:4" NO_FILE cmd.csv
   COMMAND compensate --desired ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/time_back.csv --time-col t --value-col u
           --m 2 --c-r 1 --c-l -1 --inverse exact -o cmd.csv)
-cablelash_e2e(compensate.missing_file EXIT 2 STDERR "nope.csv" NO_FILE cmd.csv
+cablelash_e2e(compensate.missing_file EXIT 66 STDERR "nope.csv" NO_FILE cmd.csv
   COMMAND compensate --desired nope.csv --m 1 --c-r 1 --c-l 0 --inverse exact -o cmd.csv)
 
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/bad_params.json

@@ -1,9 +1,9 @@
 #pragma once
 // The paper's smoothing filter F(s) = w^2 / (s^2 + 2 zeta w s + w^2), discretized exactly
-// for a zero-order-held input: over a step h the state x = [y, dy/dt] advances as
-// x+ = Phi(h) x + Gamma(h) u with Phi = e^{A h}, Gamma = (integral_0^h e^{A s} ds) B,
-// both taken from one matrix exponential of the augmented 3x3 matrix [[A, B], [0, 0]] h.
-// Exact for any h, so non-uniform sampling costs nothing in accuracy.
+// for a zero-order-held input. With u held over a step h, the state x = [y, dy/dt] relaxes
+// towards its equilibrium [u, 0], so x+ = [u, 0] + Phi(h) (x - [u, 0]), Phi = e^{A h}.
+// Exact for any h (non-uniform sampling costs nothing in accuracy), and a held input is
+// reproduced to the last bit: no round-off creeps into the steady state.
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,7 +32,6 @@ class SecondOrderFilter {
   // relative): uniform logs then cost one matrix exponential in all.
   double cached_dt_ = -1.0;
   Eigen::Matrix2d phi_ = Eigen::Matrix2d::Identity();
-  Eigen::Vector2d gamma_ = Eigen::Vector2d::Zero();
 };
 
 /// Filters a zero-order-held series: y_0 = u[0] (at rest there) and, for k >= 1, y_k is the
