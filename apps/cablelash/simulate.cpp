@@ -1,0 +1,79 @@
+// The `simulate` subcommand: integrate the cable-conduit plant and write a device-like log.
+#include <iostream>
+#include <memory>
+
+#include "cablelash/error.hpp"
+#include "cablelash/simulate.hpp"
+#include "commands.hpp"
+
+namespace cablelash::cli {
+
+namespace {
+
+struct SimulateOptions {
+  SimulateRequest request;
+  std::string angle_units = "deg";
+  double duration = 0.0;
+  double rate = 0.0;
+  bool quiet = false;
+};
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto opt = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Integrate the cable-conduit plant (CVODE) for a motor command and write a log like a "
+      "device's: t, command, measured motor and output angles (and with --truth the true "
+      "states and cable end tensions), plus <log>.meta.json with the scenario and solver "
+      "statistics");
+  cmd->add_option("--scenario", opt->request.scenario,
+                  "Bundled scenario (laprotek, polymer) or a scenario JSON file")
+      ->capture_default_str();
+  auto* command = cmd->add_option("--command", opt->request.command_file,
+                                  "CSV with the motor command (columns --time-column, --command-column)");
+  cmd->add_option("--time-column", opt->request.time_column, "Time column of --command [s]")
+      ->capture_default_str();
+  cmd->add_option("--command-column", opt->request.command_column, "Command column of --command")
+      ->capture_default_str();
+  auto* trajectory = cmd->add_option(
+      "--trajectory", opt->request.trajectory,
+      "Motor command as a trajectory spec, e.g. sine:amp=10,freq=0.1 (default: the scenario's)");
+  command->excludes(trajectory);
+  cmd->add_option("--duration", opt->duration,
+                  "Simulated time [s] (default: the scenario's, or the end of --command)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rate", opt->rate, "Log sample rate [Hz] (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--set", opt->request.overrides,
+                  "Override a scenario key, e.g. --set plant.mu=0.2 --set solver.rtol=1e-8");
+  cmd->add_flag("--truth", opt->request.truth,
+                "Also log the true states, rates, cable end tensions and motor torque");
+  cmd->add_option("--angle-units", opt->angle_units, "Angle unit of the files and --trajectory")
+      ->check(CLI::IsMember({"deg", "rad"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", opt->request.output, "Log CSV ('-' = stdout)")->capture_default_str();
+  cmd->add_option("--meta", opt->request.metadata,
+                  "Metadata JSON (default: <output>.meta.json; none for stdout)");
+  cmd->add_flag("-q,--quiet", opt->quiet, "Only errors on stderr");
+
+  cmd->callback([opt, cmd]() {
+    SimulateRequest request = opt->request;
+    request.radians = opt->angle_units == "rad";
+    if (cmd->count("--duration") > 0) request.duration_s = opt->duration;
+    if (cmd->count("--rate") > 0) request.rate_hz = opt->rate;
+    const SimulateReport report = run_simulate(request);
+    if (!opt->quiet) {
+      const CvodeStats& s = report.log.stats;
+      std::cerr << "simulate: " << report.log.t.size() << " samples to " << request.output << " ("
+                << report.log.states << " states, " << s.steps << " steps, " << s.rhs_evals
+                << " RHS and " << s.jac_evals << " Jacobian evaluations, " << report.log.wall_time_s
+                << " s)";
+      if (!report.metadata_path.empty()) std::cerr << "; metadata " << report.metadata_path;
+      std::cerr << "\n";
+    }
+  });
+}
+
+}  // namespace cablelash::cli

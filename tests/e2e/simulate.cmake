@@ -1,0 +1,32 @@
+# End-to-end cases of `cablelash simulate` (see cablelash_e2e in ../CMakeLists.txt).
+# Short runs (a few tenths of a second simulated) so the suite stays fast.
+cablelash_e2e(simulate.laprotek_log EXIT 0
+  STDERR "samples to log.csv"
+  FILE log.csv log.csv.meta.json
+  COMMAND simulate --scenario laprotek --duration 0.5 --set plant.N=6 -o log.csv)
+cablelash_e2e(simulate.truth_radians EXIT 0
+  FILE log.csv log.csv.meta.json
+  COMMAND simulate --scenario laprotek --trajectory sine:amp=0.2,freq=1 --angle-units rad
+          --duration 0.3 --rate 100 --truth --set plant.N=4 -o log.csv)
+cablelash_e2e(simulate.polymer_to_stdout EXIT 0
+  STDOUT "^t,command,motor,output$"
+  NO_FILE -.meta.json
+  COMMAND simulate --scenario polymer --duration 0.2 --rate 50 -q)
+cablelash_e2e(simulate.step_limit_names_cvode_flag EXIT 70
+  STDERR "CV_TOO_MUCH_WORK at t = [0-9.e-]+ s \\(last step size"
+  NO_FILE log.csv log.csv.meta.json
+  COMMAND simulate --scenario laprotek --duration 1 --set solver.max_steps=10 -o log.csv)
+cablelash_e2e(simulate.unknown_scenario_key EXIT 65
+  STDERR "plant\\.muu: unknown key"
+  NO_FILE log.csv
+  COMMAND simulate --scenario laprotek --set plant.muu=0.1 -o log.csv)
+cablelash_e2e(simulate.out_of_range_value EXIT 65
+  STDERR "plant\\.mu: must be >= 0, got -0\\.1"
+  COMMAND simulate --scenario laprotek --set plant.mu=-0.1 -o log.csv)
+cablelash_e2e(simulate.missing_scenario_file EXIT 66
+  STDERR "no-such-scenario\\.json"
+  COMMAND simulate --scenario no-such-scenario.json -o log.csv)
+cablelash_e2e(simulate.bad_trajectory EXIT 2
+  COMMAND simulate --scenario laprotek --trajectory sine:amp=1,frq=2 -o log.csv)
+cablelash_e2e(simulate.command_and_trajectory_exclude EXIT 2
+  COMMAND simulate --command c.csv --trajectory sine:amp=1,freq=1)
