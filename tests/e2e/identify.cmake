@@ -1,0 +1,64 @@
+# End-to-end cases of `cablelash identify` (see cablelash_e2e in ../CMakeLists.txt).
+# Small broken logs live in tests/data/ (identify_*.csv, written by
+# tests/data/identify_make_data.py); the good runs read the measured catheter log from shared/.
+set(IDENT_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(CATHETER ${CABLELASH_SHARED_DIR}/data/tendon-catheter/data_1_1.csv)
+
+cablelash_e2e(identify.missing_file EXIT 66 STDERR "nope\\.csv: cannot open"
+  NO_FILE p.json
+  COMMAND identify nope.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.empty_file EXIT 65 STDERR "identify_empty\\.csv: the file is empty"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_empty.csv --input-col v --output-col u --time-col t -o p.json)
+
+cablelash_e2e(identify.header_only EXIT 65 STDERR "has a header but no data rows"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_header_only.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.missing_column EXIT 65
+  STDERR "column \"Angle\" not found; columns are: Time, Tendon Disp\\., Motor Curr\\., Pos x, Pos y, Pos z, Angle x, Angle y, Angle z"
+  NO_FILE p.json
+  COMMAND identify ${CATHETER} --input-col "Tendon Disp." --output-col Angle -o p.json)
+
+cablelash_e2e(identify.nan_cell EXIT 65
+  STDERR "identify_nan\\.csv:5:3: 'NaN' is not a finite number \\(column \"u\"\\)"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_nan.csv --input-col v --output-col u --time-col t -o p.json)
+
+cablelash_e2e(identify.bad_number EXIT 65
+  STDERR "identify_text\\.csv:4:2: '1\\.2\\.3' is not a number \\(column \"v\"\\)"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_text.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.time_not_increasing EXIT 65
+  STDERR "identify_time\\.csv:8:1: \"t\" is not increasing"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_time.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.too_few_rows EXIT 65 STDERR "3 data rows, at least 10 needed"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_short.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.never_moves EXIT 65
+  STDERR "m, c_r and c_l cannot be identified: the output never moves"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_still.csv --input-col v --output-col u -o p.json)
+
+cablelash_e2e(identify.bad_loss EXIT 2 STDERR "loss \"tukey:1\""
+  NO_FILE p.json
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --loss tukey:1 -o p.json)
+
+cablelash_e2e(identify.catheter_batch EXIT 0
+  STDERR "rms simulation 1\\.3[0-4]"
+  FILE p.json
+  COMMAND identify ${CATHETER} --input-col "Tendon Disp." --output-col "Angle x" --time-col Time
+          --input-unit mm -o p.json)
+
+cablelash_e2e(identify.catheter_rls_trace EXIT 0 STDERR "identify \\(rls\\)"
+  FILE p.json trace.csv
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method rls --forgetting 0.9999
+          --trace-interval 0.1 --trace trace.csv --input-unit mm -o p.json)
+
+cablelash_e2e(identify.catheter_output_error_quiet EXIT 0 FILE p.json
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method output-error -q -o p.json)
