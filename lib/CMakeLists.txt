@@ -22,6 +22,7 @@ add_library(cablelash_core
   src/cable_plant.cpp
   src/scenario.cpp
   src/simulate.cpp
+  src/closed_loop.cpp
 )
 # The bundled scenarios are compiled into the library (scenario.cpp includes them).
 foreach(_scenario laprotek polymer)

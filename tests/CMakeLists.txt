@@ -20,6 +20,7 @@ add_executable(cablelash_tests
   test_cable_plant.cpp
   test_scenario.cpp
   test_simulate.cpp
+  test_closed_loop.cpp
 )
 target_link_libraries(cablelash_tests PRIVATE cablelash::core GTest::gtest GTest::gtest_main
                       cablelash_warnings)

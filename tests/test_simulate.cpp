@@ -12,6 +12,8 @@
 
 #include "cablelash/error.hpp"
 #include "cablelash/file_io.hpp"
+#include "cablelash/identify.hpp"
+#include "cablelash/rls.hpp"
 
 namespace cablelash {
 namespace {
@@ -120,6 +122,55 @@ TEST(Simulate, ViscoelasticRelaxationShrinksTheBacklash) {
   const SimulationLog log = run(s, 12.0);
   const double early = mid_stroke_width(log, 0.9, 4.0);
   const double late = mid_stroke_width(log, 8.0, 12.0);
+  EXPECT_LT(late, 0.85 * early) << "early " << early << " late " << late;
+}
+
+/// The log as an encoder records it (0.18 deg motor, 0.025 deg output), in degrees.
+struct DegreeLog {
+  std::vector<double> t, v, u;
+};
+DegreeLog quantized_log(Scenario s, double duration) {
+  s.sensors.motor_resolution_deg = 0.18;
+  s.sensors.output_resolution_deg = 0.025;
+  const SimulationLog log = run(s, duration);
+  DegreeLog d{log.t, log.motor, log.output};
+  for (double& x : d.v) x *= kDeg;
+  for (double& x : d.u) x *= kDeg;
+  return d;
+}
+
+TEST(Simulate, IdentifiedBacklashWidthGrowsWithFrictionWrapAngleAndPretension) {
+  // Capstan friction: the force that slides a cable grows with mu * Phi * T, so the width
+  // that batch identification finds on the quantized log must grow with each of them.
+  auto width_with = [&](auto change) {
+    Scenario s = fast_scenario();
+    change(s.plant);
+    const DegreeLog d = quantized_log(s, 3.0);
+    return identify_batch(d.t, d.v, d.u).params.width();
+  };
+  const double w0 = width_with([](CablePlantParams&) {});
+  EXPECT_GT(w0, 1.0);
+  // Agrees with the mid-stroke width measured without identification on the true angles.
+  EXPECT_NEAR(w0, mid_stroke_width(run(fast_scenario(), 3.0), 0.9), 0.25 * w0);
+  EXPECT_GT(width_with([](CablePlantParams& p) { p.mu *= 1.5; }), 1.2 * w0);
+  EXPECT_GT(width_with([](CablePlantParams& p) { p.Phi *= 1.5; }), 1.2 * w0);
+  EXPECT_GT(width_with([](CablePlantParams& p) { p.T0 *= 1.5; }), 1.2 * w0);
+}
+
+TEST(Simulate, RlsWithForgettingSeesTheViscoelasticBacklashShrink) {
+  Scenario s = fast_scenario();
+  s.plant.visco_alpha = 1.0;
+  s.plant.visco_tau = 4.0;
+  const DegreeLog d = quantized_log(s, 12.0);
+  RlsOptions o;
+  o.forgetting = 0.995;  // memory ~200 moving samples, about a second at 200 Hz
+  const IdentificationResult r = identify_rls(d.t, d.v, d.u, o);
+  double early = 0.0, late = 0.0;
+  for (const TracePoint& p : r.trace) {
+    if (p.t <= 4.0) early = p.c_r - p.c_l;  // last estimate before 4 s
+    late = p.c_r - p.c_l;
+  }
+  EXPECT_GT(early, 1.0);
   EXPECT_LT(late, 0.85 * early) << "early " << early << " late " << late;
 }
 

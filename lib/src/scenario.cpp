@@ -132,6 +132,15 @@ void read_solver(const json& doc, const std::string& where, CvodeSettings& s) {
   r.number("max_step", s.max_step);
   r.integer("max_steps", s.max_steps);
   r.boolean("stability_limit_detection", s.stability_limit_detection);
+  r.number("nonlin_conv_coef", s.nonlin_conv_coef);
+  r.integer("lsetup_frequency", s.lsetup_frequency);
+  r.integer("jac_eval_frequency", s.jac_eval_frequency);
+  long iters = s.max_nonlin_iters;
+  r.integer("max_nonlin_iters", iters);
+  if (iters < 0 || iters > 1000) {
+    throw DataError(where + "solver.max_nonlin_iters: must be in 0..1000, got " + std::to_string(iters));
+  }
+  s.max_nonlin_iters = static_cast<int>(iters);
   r.finish();
 }
 
@@ -236,7 +245,11 @@ nlohmann::json scenario_to_json(const Scenario& s) {
             {"max_order", s.solver.max_order},
             {"max_step", s.solver.max_step},
             {"max_steps", s.solver.max_steps},
-            {"stability_limit_detection", s.solver.stability_limit_detection}}}};
+            {"stability_limit_detection", s.solver.stability_limit_detection},
+            {"nonlin_conv_coef", s.solver.nonlin_conv_coef},
+            {"lsetup_frequency", s.solver.lsetup_frequency},
+            {"jac_eval_frequency", s.solver.jac_eval_frequency},
+            {"max_nonlin_iters", s.solver.max_nonlin_iters}}}};
 }
 
 std::vector<std::string> bundled_scenario_names() { return {"laprotek", "polymer"}; }

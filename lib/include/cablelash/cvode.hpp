@@ -56,6 +56,12 @@ struct CvodeSettings {
   double max_step = 0.0;        //!< [s] largest step, 0: unlimited
   long max_steps = 1000000;     //!< [-] steps allowed between two output times, > 0
   bool stability_limit_detection = false;  //!< [-] CVodeSetStabLimDet (BDF order >= 3)
+  // Newton / linear-solver tuning (0: SUNDIALS' default). Measured in docs/plant.md.
+  long lsetup_frequency = 0;    //!< [-] CVodeSetLSetupFrequency: steps between setups (default 20)
+  long jac_eval_frequency = 0;  //!< [-] CVodeSetJacEvalFrequency: steps between Jacobians (default 51)
+  double nonlin_conv_coef = 0.01; //!< [-] CVodeSetNonlinConvCoef (SUNDIALS: 0.1; 0.01 cuts the
+                                  //!<     steps 1.4x at N = 20, 4x at N = 200, docs/plant.md)
+  int max_nonlin_iters = 0;     //!< [-] CVodeSetMaxNonlinIters (default 3)
 
   /// Throws DataError naming the field (prefixed with `prefix`) and the value.
   void validate(const std::string& prefix = "solver.") const;
