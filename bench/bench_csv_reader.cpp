@@ -85,6 +85,6 @@ void BM_strtod(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_read_csv)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_strtod)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_read_csv)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();  // wall time: it is parallel
+BENCHMARK(BM_strtod)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK_MAIN();

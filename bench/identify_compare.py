@@ -10,6 +10,9 @@ and prints each result as a ratio.
               peak RSS of each (separate processes), and the parameters compared
 3. RLS:       Rls3 updates/s (bench_rls, 1e8 updates) vs a plain numpy RLS loop
 
+Timings are medians of --repeat runs (default 3); the pipeline's two sides alternate. The
+reading figures are wall time (read_csv is parallel).
+
 The moving detection is pinned on both sides (window 25 samples, threshold 1.0 deg/s, runs
 trimmed by half a window) so the two pipelines classify the same samples.
 """
@@ -84,11 +87,24 @@ def peak_rss_of(cmd):
     return wall, max(after, before) / 1024.0, out
 
 
-def run_bench(binary, extra=()):
-    out = subprocess.run([binary, "--benchmark_format=json", *extra], check=True, capture_output=True, text=True,
-                         env=dict(os.environ))
-    # Names carry suffixes such as "/min_time:2.000": key by the part before the first '/'.
-    return {b["name"].split("/")[0]: b for b in json.loads(out.stdout)["benchmarks"]}
+def run_bench(binary, extra=(), repetitions=1):
+    args = [binary, "--benchmark_format=json", *extra]
+    if repetitions > 1:
+        args += [f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true"]
+    out = subprocess.run(args, check=True, capture_output=True, text=True, env=dict(os.environ))
+    # Names carry suffixes such as "/min_time:2.000": key by the part before the first '/';
+    # with repetitions, keep the medians.
+    res = {}
+    for b in json.loads(out.stdout)["benchmarks"]:
+        if repetitions > 1 and b.get("aggregate_name") != "median":
+            continue
+        res[b["name"].split("/")[0]] = b
+    return res
+
+
+def median(xs):
+    xs = sorted(xs)
+    return xs[len(xs) // 2]
 
 
 def main():
@@ -96,6 +112,7 @@ def main():
     ap.add_argument("--build", default="build-ident")
     ap.add_argument("--rows", type=int, default=10_000_000)
     ap.add_argument("--log", default="/tmp/cablelash_bench_log.csv")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each side; medians are reported")
     ap.add_argument("--peer-pipeline", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.peer_pipeline:
@@ -116,13 +133,23 @@ def main():
     cmd = [cli, "identify", a.log, "--input-col", "v", "--output-col", "u", "--time-col", "t",
            "--moving-window", str(WINDOW_SAMPLES * DT), "--moving-threshold", str(THRESHOLD), "-q",
            "-o", "/tmp/cablelash_bench_params.json"]
-    cpp_wall, cpp_rss, _ = peak_rss_of(cmd)
+    # The two sides alternate, so load from other work falls on both alike.
+    cpp_walls, py_walls, py_insides = [], [], []
+    for i in range(a.repeat):
+        w, rss, _ = peak_rss_of(cmd)
+        cpp_walls.append(w)
+        if i == 0:
+            cpp_rss = rss  # (later ones would read the Python peak: the maximum is running)
+        w, py_rss, out = peak_rss_of([sys.executable, __file__, "--peer-pipeline", a.log])
+        py_walls.append(w)
+        py = json.loads(out.stdout)
+        py_insides.append(py["time_s"])
     with open("/tmp/cablelash_bench_params.json") as f:
         cpp = json.load(f)
-    py_wall, py_rss, out = peak_rss_of([sys.executable, __file__, "--peer-pipeline", a.log])
-    py = json.loads(out.stdout)
+    cpp_wall, py_wall = median(cpp_walls), median(py_walls)
+    py["time_s"] = median(py_insides)
     worst = max(abs(cpp[k] - py[k]) / abs(py[k]) for k in ("m", "c_r", "c_l"))
-    print(f"pipeline ({a.rows} rows): cablelash {cpp_wall:.2f} s, peak {cpp_rss:.0f} MiB; "
+    print(f"pipeline ({a.rows} rows, median of {a.repeat}): cablelash {cpp_wall:.2f} s, peak {cpp_rss:.0f} MiB; "
           f"python {py_wall:.2f} s (inside: {py['time_s']:.2f} s), peak {py_rss:.0f} MiB; "
           f"speed-up {py_wall / cpp_wall:.1f}x; parameters differ by {worst:.1e} relative")
     print(f"  cablelash m={cpp['m']:.9g} c_r={cpp['c_r']:.9g} c_l={cpp['c_l']:.9g}")
@@ -130,13 +157,13 @@ def main():
 
     # 1. reading
     import pandas as pd
-    best = 1e9
-    for _ in range(3):
+    times = []
+    for _ in range(max(3, a.repeat)):
         t0 = time.perf_counter()
         pd.read_csv(a.log)
-        best = min(best, time.perf_counter() - t0)
-    pandas_mbs = mb / best
-    b = run_bench(os.path.join(bindir, "bench_csv_reader"))
+        times.append(time.perf_counter() - t0)
+    pandas_mbs = mb / median(times)
+    b = run_bench(os.path.join(bindir, "bench_csv_reader"), repetitions=a.repeat)
     ours = b["BM_read_csv"]["bytes_per_second"] / 1e6
     strtod = b["BM_strtod"]["bytes_per_second"] / 1e6
     print(f"reading: read_csv {ours:.0f} MB/s, pandas {pandas_mbs:.0f} MB/s, C strtod {strtod:.0f} MB/s; "

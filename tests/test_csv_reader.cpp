@@ -2,12 +2,16 @@
 #include "cablelash/csv_reader.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <algorithm>
+#include <cstring>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "cablelash/csv_writer.hpp"
 #include "cablelash/error.hpp"
@@ -143,6 +147,109 @@ TEST(CsvReader, EmptyHeaderOnlyAndTooFewRows) {
   o.min_rows = 3;
   EXPECT_EQ(data_error([] { (void)read_csv_text("t\n1\n2\n", "r.csv", cols({"t"}), CsvReadOptions{'\0', '#', 3}); }),
             "r.csv: 2 data rows, at least 3 needed");
+}
+
+TEST(CsvReader, PlainDecimalsAreCorrectlyRounded) {
+  // The fast path's own decimal parser (Clinger: up to 19 digits, mantissa <= 2^53, up to
+  // 22 decimals) against strtod, bit for bit, on random decimals of every length around
+  // those limits; longer ones and exponents go to from_chars. Both parsers' paths.
+  std::mt19937_64 rng(99);
+  std::string text = "x\n";
+  std::vector<std::string> fields;
+  for (int i = 0; i < 60000; ++i) {
+    const int int_digits = static_cast<int>(rng() % 12), frac_digits = static_cast<int>(rng() % 24);
+    std::string f = (rng() % 2) ? "-" : "";
+    for (int k = 0; k < int_digits; ++k) f += static_cast<char>('0' + rng() % 10);
+    if (frac_digits > 0 || int_digits == 0) {
+      if (int_digits == 0 && rng() % 2) f += '0';
+      f += '.';
+      for (int k = 0; k < std::max(frac_digits, 1); ++k) f += static_cast<char>('0' + rng() % 10);
+    }
+    if (i % 97 == 0) f += "e-" + std::to_string(rng() % 30);
+    fields.push_back(f);
+    text += f + '\n';
+  }
+  for (bool fast : {true, false}) {
+    CsvReadOptions o;
+    o.fast_path = fast;
+    o.chunk_bytes = 4096;
+    const auto t = read_csv_text(text, "d.csv", cols({"x"}), o);
+    ASSERT_EQ(t.rows(), fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const double want = std::strtod(fields[i].c_str(), nullptr);
+      ASSERT_EQ(std::memcmp(&t.columns[0][i], &want, sizeof want), 0) << fields[i] << (fast ? " (fast)" : "");
+    }
+  }
+}
+
+/// A text with everything the fast path hands back to the general parser, spread so that
+/// pieces of 64 bytes meet each of them: comments, blank lines, CRLF, blanks around fields,
+/// '+', exponents, and a quoted stretch (which sends its window to the general parser).
+std::string mixed_log(std::size_t rows) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(-50.0, 50.0);
+  std::string s = "# rig 7\ntime,note,u,v\n";
+  for (std::size_t i = 0; i < rows; ++i) {
+    char buf[160];
+    const double t = static_cast<double>(i) * 1e-3;
+    const int form = static_cast<int>(rng() % 40);
+    if (form == 0) s += "# pause\n";
+    if (form == 1) s += "\n";
+    if (form == 2)
+      std::snprintf(buf, sizeof buf, "%.3f, a , %.6e ,+%.4f\r\n", t, x(rng), std::abs(x(rng)));
+    else if (form == 3 && i > rows / 2 && i < rows / 2 + 50)
+      std::snprintf(buf, sizeof buf, "%.3f,\"say, \"\"x\"\"\n two lines\",%.4f,%.4f\n", t, x(rng), x(rng));
+    else
+      std::snprintf(buf, sizeof buf, "%.3f,n%d,%.4f,%.17g\n", t, form, x(rng), x(rng));
+    s += buf;
+  }
+  return s;
+}
+
+TEST(CsvReader, ParallelPiecesGiveTheGeneralParsersResultOnAnyThreadCount) {
+  const std::string text = mixed_log(20000);
+  CsvReadOptions general;
+  general.fast_path = false;
+  const auto ref = read_csv_text(text, "m.csv", cols({"v", "time", "u", "v"}), general);
+  ASSERT_EQ(ref.rows(), 20000u);
+  ASSERT_FALSE(ref.line_marks.empty());
+  for (int threads : {1, 2}) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    for (std::size_t chunk : {std::size_t{1}, std::size_t{64}, std::size_t{0}}) {
+      CsvReadOptions o;
+      o.chunk_bytes = chunk;
+      const auto t = read_csv_text(text, "m.csv", cols({"v", "time", "u", "v"}), o);
+      for (std::size_t c = 0; c < 4; ++c)
+        ASSERT_EQ(std::memcmp(t.columns[c].data(), ref.columns[c].data(), ref.rows() * sizeof(double)), 0)
+            << "column " << c << ", " << threads << " threads, pieces of " << chunk;
+      EXPECT_EQ(t.line_marks, ref.line_marks);
+      EXPECT_EQ(t.rows(), ref.rows());
+    }
+  }
+}
+
+TEST(CsvReader, ErrorsInParallelPiecesNameTheSameLine) {
+  // One bad line at several places of a long file: the message, line number included,
+  // is the general parser's on every path and thread count.
+  const std::string base = mixed_log(6000);
+  const char* bad_lines[] = {"1.0,x,abc,2\n", "1.0,x,2\n", "1.0,x,nan,2\n", "1.0,x,,2\n", "1.0,x,1,2,3\n", "1.0,x,1 2,2\n"};
+  std::size_t at = 0;
+  for (const char* bad : bad_lines) {
+    at = base.find('\n', (at + base.size() / 7) % base.size()) + 1;
+    const std::string text = base.substr(0, at) + bad + base.substr(at);
+    CsvReadOptions general;
+    general.fast_path = false;
+    const std::string want = data_error([&] { (void)read_csv_text(text, "e.csv", cols({"u"}), general); });
+    ASSERT_FALSE(want.empty());
+    const auto line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    EXPECT_EQ(want.rfind("e.csv:" + std::to_string(line) + ":", 0), 0u) << want;
+    for (int threads : {1, 2}) {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+      CsvReadOptions o;
+      o.chunk_bytes = 64;
+      EXPECT_EQ(data_error([&] { (void)read_csv_text(text, "e.csv", cols({"u"}), o); }), want);
+    }
+  }
 }
 
 TEST(CsvReader, RequireIncreasingNamesTheLine) {

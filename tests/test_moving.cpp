@@ -2,10 +2,12 @@
 // classification of quantized logs where the naive difference test fails.
 #include "cablelash/moving.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "cablelash/error.hpp"
 #include "log_simulation.hpp"
@@ -128,6 +130,65 @@ TEST(MovingDetection, TrimsEachRunSoThePlateauBeforeAMotionIsNotCounted) {
     }
   }
   EXPECT_GT(trimmed.up, 900u);
+}
+
+/// The classification as first written: every rate the direct local-line slope
+/// (local_slope), compared with the threshold, then each run trimmed sample by sample.
+std::vector<Motion> reference_motion(const std::vector<double>& t, const std::vector<double>& u, double window_s,
+                                     double threshold, double trim_s) {
+  const auto rate = local_slope(t, u, window_s);
+  std::vector<Motion> m(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k)
+    m[k] = rate[k] > threshold ? Motion::up : (rate[k] < -threshold ? Motion::down : Motion::still);
+  for (std::size_t k = 0; k < t.size();) {
+    std::size_t e = k + 1;
+    while (e < t.size() && m[e] == m[k]) ++e;
+    if (m[k] != Motion::still)
+      for (std::size_t j = k; j < e; ++j)
+        if (t[j] < t[k] + trim_s || t[j] > t[e - 1] - trim_s) m[j] = Motion::still;
+    k = e;
+  }
+  return m;
+}
+
+TEST(MovingDetection, FastSlopesClassifyExactlyAsTheDirectSlopeOnAnyThreadCount) {
+  // detect_moving slides the window sums (O(1) per sample) and recomputes the direct
+  // slope wherever a rate is within its rounding bound of the threshold. On a uniform
+  // 1 kHz grid with a 0.025 quantum, 25-sample windows and threshold 1.0 (the benchmark's
+  // setting) many rates are exactly 52 * 0.025 / 1.3 = 1.0 up to rounding: the ties must
+  // fall as the direct slope has them, so the motion is identical, sample for sample.
+  // (Below 2^21 samples every rate is direct anyway: the 95th percentile takes them all.
+  // Here about 400 ties would fall the other way without the recomputation.)
+  std::vector<double> t, u;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int k = 0; k < 2200000; ++k) {
+    t.push_back(k * 1e-3);
+    u.push_back(testing::quantize(0.8 * testing::multisine(t.back()) + noise(rng), 0.025));
+  }
+  auto uneven = testing::simulate_log({});  // 500 Hz +- 30 % jitter, auto window and threshold
+  const auto ref = reference_motion(t, u, 0.025, 1.0, 0.0125);
+  const auto slope = local_slope(t, u, 0.025);
+  for (int threads : {1, 2}) {
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    MovingOptions o;
+    o.window_s = 0.025;
+    o.threshold = 1.0;
+    const auto d = detect_moving(t, u, o);
+    EXPECT_TRUE(d.motion == ref) << threads << " threads";
+    double worst = 0.0;
+    for (std::size_t k = 0; k < t.size(); ++k) worst = std::max(worst, std::abs(d.rate[k] - slope[k]));
+    EXPECT_LT(worst, 1e-9);
+
+    const auto a = detect_moving(uneven.t, uneven.u);
+    const auto sa = local_slope(uneven.t, uneven.u, a.window_s);
+    std::vector<double> speed;
+    for (double r : sa) speed.push_back(std::abs(r));
+    std::nth_element(speed.begin(), speed.begin() + static_cast<std::ptrdiff_t>(0.95 * double(speed.size() - 1)),
+                     speed.end());
+    EXPECT_EQ(a.speed_p95, speed[static_cast<std::size_t>(0.95 * double(speed.size() - 1))]);  // bit for bit
+    EXPECT_TRUE(a.motion == reference_motion(uneven.t, uneven.u, a.window_s, a.threshold, a.trim_s));
+  }
 }
 
 TEST(MovingDetection, RejectsBadOptionsAndData) {

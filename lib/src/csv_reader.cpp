@@ -1,6 +1,7 @@
 #include "cablelash/csv_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -10,6 +11,15 @@
 #include <filesystem>
 #include <memory>
 #include <system_error>
+
+#include <string.h>  // memrchr (GNU)
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "cablelash/error.hpp"
 
@@ -112,6 +122,8 @@ namespace {
 
 constexpr std::size_t kBlockBytes = std::size_t{1} << 22;  // 4 MiB: large enough to amortise
                                                             // reads, small next to the columns
+constexpr std::size_t kChunkBytes = std::size_t{1} << 17;   // 128 KiB: a parallel piece
+constexpr std::size_t kWindowBytes = std::size_t{1} << 22;  // 4 MiB: pieces parsed at once
 
 bool is_blank(char c, char delimiter) noexcept {
   return c == ' ' || (c == '\t' && delimiter != '\t') || c == '\r';
@@ -189,37 +201,126 @@ char detect_delimiter(std::string_view header) {
   return counts[best] > 0 ? cands[best] : ',';
 }
 
-/// Clinger's fast path: [-]digits[.digits] with at most 15 significant digits and at most
-/// 22 decimals is mantissa / 10^k with both exact in a double, so one correctly rounded
-/// division gives exactly what from_chars gives, several times faster. Returns the end of
-/// the number, or nullptr when the text is anything else (exponent, more digits, junk),
-/// which then goes to from_chars.
-const char* parse_simple_decimal(const char* p, const char* e, double& out) noexcept {
+/// Clinger's fast path: [-]digits[.digits] with at most 19 digits whose digits, read as
+/// an integer M, satisfy M <= 2^53, and at most 22 decimals, is M / 10^k with both M and
+/// 10^k exact doubles, so the one correctly rounded division gives exactly the correctly
+/// rounded value that from_chars gives, several times faster. Returns the end of the
+/// number, or nullptr when the text is anything else (exponent, more digits, junk), which
+/// then goes to from_chars. `Bounded`: check p < e; otherwise the caller guarantees a
+/// character that is not part of a number before e (a '\n').
+template <bool Bounded>
+inline const char* parse_simple_decimal(const char* p, const char* e, double& out) noexcept {
   static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                         1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  const bool neg = p < e && *p == '-';
+  constexpr std::uint64_t kExact = std::uint64_t{1} << 53;
+  auto more = [&]() noexcept { return !Bounded || p < e; };
+  auto digit = [&]() noexcept { return static_cast<unsigned>(*p - '0') < 10u; };
+  const bool neg = more() && *p == '-';
   if (neg) ++p;
   std::uint64_t mant = 0;
-  int digits = 0, decimals = 0;
-  while (p < e && static_cast<unsigned>(*p - '0') < 10u) {
+  const char* const int_begin = p;
+  while (more() && digit()) {
     mant = mant * 10 + static_cast<unsigned>(*p - '0');
-    ++digits;
     ++p;
   }
-  if (p < e && *p == '.') {
+  std::ptrdiff_t digits = p - int_begin, decimals = 0;
+  if (more() && *p == '.') {
     ++p;
-    while (p < e && static_cast<unsigned>(*p - '0') < 10u) {
+    const char* const frac_begin = p;
+    while (more() && digit()) {
       mant = mant * 10 + static_cast<unsigned>(*p - '0');
-      ++digits;
-      ++decimals;
       ++p;
     }
+    decimals = p - frac_begin;
+    digits += decimals;
   }
-  if (digits == 0 || digits > 15 || decimals > 22) return nullptr;
-  if (p < e && (*p == 'e' || *p == 'E' || *p == '.')) return nullptr;
-  const double x = static_cast<double>(mant) / kPow10[decimals];
+  // (more than 19 digits may have wrapped mant: rejected before it is looked at)
+  if (digits == 0 || digits > 19 || decimals > 22 || mant > kExact) return nullptr;
+  if (more() && (*p == 'e' || *p == 'E' || *p == '.')) return nullptr;
+  double x = static_cast<double>(mant);
+  if (decimals) x /= kPow10[decimals];
   out = neg ? -x : x;
   return p;
+}
+
+/// Asks for transparent huge pages on the page-aligned inside of a large buffer that is
+/// about to be filled: one page fault per 2 MiB instead of per 4 KiB, which is a good part
+/// of the time of filling 10^7-row columns. Only a hint; ignored where not supported.
+void advise_huge_pages(void* data, std::size_t bytes) noexcept {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  if (bytes < 4 * kHuge) return;
+  const auto b = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto e = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+/// How the fast path lays out a plain row: per field, the chunk buffer it goes to.
+struct FastPlan {
+  char delim = ',';
+  char comment = '#';
+  std::size_t nfields = 0;
+  std::vector<int> slot;        // per field: index into the chunk's buffers, -1 = skipped
+  std::vector<std::size_t> col_slot;  // per chosen column: its buffer
+  std::size_t nslots = 0;
+};
+
+/// One piece of a window, parsed by the fast path on its own.
+struct ChunkOut {
+  std::vector<std::vector<double>> values;  // per slot
+  std::size_t rows = 0;
+  bool ok = true;  // false: the piece needs the general parser
+};
+
+/// The fast path over [p, e), whole lines (e[-1] == '\n') without quotes: every line a
+/// row of exactly nfields fields, chosen fields plain numbers with nothing around them,
+/// LF or CRLF. Anything else (blank, comment, blanks around a field, bad cell, wrong
+/// count, non-finite) returns false and the piece goes to the general parser, which then
+/// accepts it or throws its own error.
+bool parse_fast(const char* p, const char* const e, const FastPlan& plan, ChunkOut& out) {
+  out.rows = 0;
+  out.ok = true;
+  out.values.resize(plan.nslots);
+  for (auto& v : out.values) v.clear();
+  const char delim = plan.delim;
+  const char comment = plan.comment;
+  const int* const slot = plan.slot.data();
+  const std::size_t last = plan.nfields - 1;
+  std::vector<double>* const values = out.values.data();
+  std::size_t rows = 0;
+  while (p < e) {
+    const char c0 = *p;
+    if (c0 == '\n' || c0 == '\r' || c0 == ' ' || c0 == '\t' || c0 == comment) return out.ok = false;
+    for (std::size_t f = 0;; ++f) {
+      const int s = slot[f];
+      if (s >= 0) {
+        double x;
+        const char* q = parse_simple_decimal<false>(p, e, x);
+        if (!q) {
+          const auto r = std::from_chars(p, e, x);
+          if (r.ec != std::errc() || r.ptr == p || !std::isfinite(x)) return out.ok = false;
+          q = r.ptr;
+        }
+        values[s].push_back(x);
+        p = q;
+      } else {
+        while (*p != delim && *p != '\n') ++p;
+      }
+      if (f == last) break;
+      if (*p != delim) return out.ok = false;
+      ++p;
+    }
+    if (*p == '\r') ++p;
+    if (*p != '\n') return out.ok = false;
+    ++p;
+    ++rows;
+  }
+  out.rows = rows;
+  return true;
 }
 
 class Parser {
@@ -232,7 +333,8 @@ class Parser {
 
   /// Consumes complete records from [data, data+size). Returns the number of bytes used;
   /// an incomplete last record is left unless `eof`.
-  std::size_t consume(const char* data, std::size_t size, bool eof) {
+  /// `until_header`: stop after the header record.
+  std::size_t consume(const char* data, std::size_t size, bool eof, bool until_header = false) {
     const char* p = data;
     const char* const end = data + size;
     while (p < end) {
@@ -265,8 +367,67 @@ class Parser {
       if (e > p && e[-1] == '\r') --e;
       handle_record(p, e, quoted, first_line);
       p = nl ? nl + 1 : end;
+      if (until_header && have_header_) break;
     }
     return static_cast<std::size_t>(p - data);
+  }
+
+  /// Same contract as consume(), but plain text goes through the parallel fast path:
+  /// [data, data+size) is cut at line ends into pieces of chunk_bytes, parsed at once into
+  /// their own buffers, then appended in order; a piece the fast path refuses is parsed
+  /// again by consume(), which knows the exact line numbers. A window holding a quote goes
+  /// to consume() whole (a quoted field may hold newlines, so lines are not records).
+  std::size_t consume_parallel(const char* data, std::size_t size, bool eof) {
+    std::size_t used = 0;
+    if (!have_header_) used = consume(data, size, eof, true);
+    if (!have_header_ || !options_.fast_path || !fast_ok_) return used + consume(data + used, size - used, eof);
+    const char* const b = data + used;
+    const char* const end = data + size;
+    if (b == end) return used;
+    if (std::memchr(b, '"', static_cast<std::size_t>(end - b))) return used + consume(b, size - used, eof);
+    const char* last_nl = static_cast<const char*>(::memrchr(b, '\n', static_cast<std::size_t>(end - b)));
+    const char* const seg_end = last_nl ? last_nl + 1 : b;
+    // Pieces: fixed byte offsets moved to the next line start, so independent of threads.
+    const std::size_t step = options_.chunk_bytes ? options_.chunk_bytes : kChunkBytes;
+    starts_.clear();
+    starts_.push_back(b);
+    for (const char* s = b; static_cast<std::size_t>(seg_end - s) > step;) {
+      const char* nl = static_cast<const char*>(std::memchr(s + step, '\n', static_cast<std::size_t>(seg_end - s - step)));
+      if (!nl || nl + 1 >= seg_end) break;
+      s = nl + 1;
+      starts_.push_back(s);
+    }
+    starts_.push_back(seg_end);
+    const std::size_t pieces = starts_.size() - 1;
+    if (chunks_.size() < pieces) chunks_.resize(pieces);
+    auto run = [&](std::size_t i) { parse_fast(starts_[i], starts_[i + 1], plan_, chunks_[i]); };
+    if (pieces == 1) {
+      run(0);
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pieces, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) run(i);
+      });
+    }
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const ChunkOut& c = chunks_[i];
+      if (!c.ok) {
+        consume(starts_[i], static_cast<std::size_t>(starts_[i + 1] - starts_[i]), false);
+        continue;
+      }
+      if (c.rows == 0) continue;
+      // Rows of a fast piece are consecutive lines; only its first may need a line mark.
+      if (line_ + 1 != expected_line()) table_.line_marks.emplace_back(rows_, line_ + 1);
+      for (std::size_t k = 0; k < table_.columns.size(); ++k) {
+        const auto& src = c.values[plan_.col_slot[k]];
+        table_.columns[k].insert(table_.columns[k].end(), src.begin(), src.end());
+      }
+      rows_ += c.rows;
+      line_ += c.rows;
+    }
+    used = static_cast<std::size_t>(seg_end - data);
+    // The last line without a line end, at the end of the file.
+    if (eof && seg_end < end) used += consume(seg_end, static_cast<std::size_t>(end - seg_end), true);
+    return used;
   }
 
   void reserve_for(std::size_t total_bytes, std::size_t bytes_seen) {
@@ -274,14 +435,21 @@ class Parser {
     reserved_ = true;
     const double per_row = static_cast<double>(bytes_seen) / static_cast<double>(rows_);
     const auto estimate = static_cast<std::size_t>(static_cast<double>(total_bytes) / per_row * 1.02) + 16;
-    for (auto& c : table_.columns) c.reserve(estimate);
+    for (auto& c : table_.columns) {
+      c.reserve(estimate);
+      advise_huge_pages(c.data(), c.capacity() * sizeof(double));
+    }
   }
 
   CsvTable finish() {
     if (!have_header_) throw DataError(table_.source + ": the file is empty (no header row)");
     if (rows_ == 0) throw DataError(table_.source + ": has a header but no data rows");
     if (rows_ < options_.min_rows) require_rows(table_, options_.min_rows);
-    for (auto& c : table_.columns) c.shrink_to_fit();
+    // The reservation's unused tail was never written, so it holds address space, not
+    // memory; shrinking would copy the whole column (a tenth of the reading time at 10^7
+    // rows). Only a reservation more than twice too large is given back.
+    for (auto& c : table_.columns)
+      if (c.capacity() / 2 > c.size()) c.shrink_to_fit();
     return std::move(table_);
   }
 
@@ -303,13 +471,16 @@ class Parser {
       return;
     }
     // Line numbers: a mark wherever the line is not the one after the previous row's.
-    const std::size_t expected = table_.line_marks.empty()
-                                     ? rows_ + 2
-                                     : table_.line_marks.back().second + (rows_ - table_.line_marks.back().first);
-    if (line != expected) table_.line_marks.emplace_back(rows_, line);
+    if (line != expected_line()) table_.line_marks.emplace_back(rows_, line);
     if (quoted) parse_quoted_row(std::string_view(b, static_cast<std::size_t>(e - b)), line);
     else parse_plain_row(b, e, line);
     ++rows_;
+  }
+
+  /// The line the next row would have without a new mark.
+  std::size_t expected_line() const {
+    return table_.line_marks.empty() ? rows_ + 2
+                                     : table_.line_marks.back().second + (rows_ - table_.line_marks.back().first);
   }
 
   void parse_header(std::string_view rec) {
@@ -342,6 +513,20 @@ class Parser {
     order_.clear();
     for (std::size_t k = 0; k < table_.positions.size(); ++k) order_.push_back({table_.positions[k] - 1, k});
     std::sort(order_.begin(), order_.end());
+    // The fast path: each chosen field parsed once into a buffer (a column chosen twice
+    // shares it). Only delimiters that cannot be part of a number, a blank or a line end.
+    plan_ = FastPlan{};
+    plan_.delim = delim_;
+    plan_.comment = options_.comment;
+    plan_.nfields = nfields_;
+    plan_.slot.assign(nfields_, -1);
+    plan_.col_slot.assign(table_.positions.size(), 0);
+    for (const auto& [f, k] : order_) {
+      if (plan_.slot[f] < 0) plan_.slot[f] = static_cast<int>(plan_.nslots++);
+      plan_.col_slot[k] = static_cast<std::size_t>(plan_.slot[f]);
+    }
+    const unsigned char d = static_cast<unsigned char>(delim_);
+    fast_ok_ = nfields_ > 0 && d != 0 && !std::isalnum(d) && std::strchr(" .+-\r\n\"", delim_) == nullptr;
   }
 
   [[noreturn]] void bad_cell(std::string_view field, std::size_t line, std::size_t out_col,
@@ -367,7 +552,7 @@ class Parser {
     const char* num = f;
     if (num < e && *num == '+') ++num;
     double x = 0.0;
-    if (const char* fast = parse_simple_decimal(num, e, x)) {
+    if (const char* fast = parse_simple_decimal<true>(num, e, x)) {
       const char* q = fast;
       while (q < e && is_blank(*q, delim_)) ++q;
       if (q == e || *q == delim_) {
@@ -444,15 +629,20 @@ class Parser {
   std::size_t rows_ = 0;
   std::vector<std::pair<std::size_t, std::size_t>> order_;  // (0-based field, output column)
   std::vector<std::string> scratch_;
+  FastPlan plan_;
+  bool fast_ok_ = false;
+  std::vector<const char*> starts_;  // piece starts of the current window, then its end
+  std::vector<ChunkOut> chunks_;     // per piece, reused from window to window
 };
 
 struct FileCloser {
   void operator()(std::FILE* f) const noexcept { std::fclose(f); }
 };
 
-/// Feeds the file to `parser` block by block; stops early once `stop()` is true.
-template <class Stop>
-void feed_file(const std::string& path, Parser& parser, Stop stop) {
+/// Feeds the file to `step(data, size, eof) -> bytes used` block by block (for what
+/// cannot be mapped: pipes, devices); stops early once `stop()` is true.
+template <class Step, class Stop>
+void feed_file(const std::string& path, Parser& parser, Step step, Stop stop) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
@@ -470,7 +660,7 @@ void feed_file(const std::string& path, Parser& parser, Stop stop) {
       eof = true;
     }
     have += got;
-    const std::size_t used = parser.consume(buf.data(), have, eof);
+    const std::size_t used = step(buf.data(), have, eof);
     consumed_total += used;
     if (!ec) parser.reserve_for(static_cast<std::size_t>(total), consumed_total);
     std::memmove(buf.data(), buf.data() + used, have - used);
@@ -479,23 +669,79 @@ void feed_file(const std::string& path, Parser& parser, Stop stop) {
   }
 }
 
+/// Feeds [base, base+size) to parser.consume_parallel window by window: a small first
+/// window (the header, and the row estimate the columns are reserved from), then
+/// kWindowBytes at a time (doubled while one record is longer). After each window
+/// `release(upto)`: the text before base + upto is no longer needed.
+template <class Release>
+void feed_windows(Parser& parser, const char* base, std::size_t size, Release release) {
+  std::size_t pos = 0, window = 65536;
+  for (;;) {
+    const std::size_t len = std::min(window, size - pos);
+    const bool eof = pos + len == size;
+    const std::size_t used = parser.consume_parallel(base + pos, len, eof);
+    pos += used;
+    if (eof) return;
+    parser.reserve_for(size, pos);
+    window = used == 0 ? 2 * len : kWindowBytes;
+    release(pos);
+  }
+}
+
+struct Unmap {
+  std::size_t size = 0;
+  void operator()(void* p) const noexcept { ::munmap(p, size); }
+};
+
+/// Reads a regular, non-empty file through a read-only mapping, releasing the pages
+/// behind the parser as it goes. False (nothing read) if the file cannot be mapped.
+bool feed_mapped(const std::string& path, Parser& parser) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;  // the block reader says why
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size <= 0) {
+    ::close(fd);
+    return false;
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  void* const m = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  ::close(fd);  // the mapping stays valid
+  if (m == MAP_FAILED) return false;
+  const std::unique_ptr<void, Unmap> guard(m, Unmap{size});
+  auto* const base = static_cast<char*>(m);
+  ::madvise(base, size, MADV_SEQUENTIAL);
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  std::size_t released = 0;
+  feed_windows(parser, base, size, [&](std::size_t upto) {
+    const std::size_t to = upto / page * page;
+    if (to > released) {
+      ::madvise(base + released, to - released, MADV_DONTNEED);  // keeps RSS to a window
+      released = to;
+    }
+  });
+  return true;
+}
+
 }  // namespace
 
 CsvTable read_csv(const std::string& path, const std::vector<ColumnSelector>& columns,
                   const CsvReadOptions& options) {
   Parser parser(path, columns, options);
-  feed_file(path, parser, [] { return false; });
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
+  if (!feed_mapped(path, parser))
+    feed_file(
+        path, parser,
+        [&](const char* data, std::size_t size, bool eof) { return parser.consume_parallel(data, size, eof); },
+        [] { return false; });
   return parser.finish();
 }
 
 CsvTable read_csv_text(std::string_view text, const std::string& source,
                        const std::vector<ColumnSelector>& columns, const CsvReadOptions& options) {
   Parser parser(source, columns, options);
-  // Reserve from the first ~64 KiB, as the file reader does from its first block.
-  const std::size_t first = std::min<std::size_t>(text.size(), 65536);
-  std::size_t used = parser.consume(text.data(), first, first == text.size());
-  parser.reserve_for(text.size(), used);
-  parser.consume(text.data() + used, text.size() - used, true);
+  if (text.empty()) return parser.finish();
+  feed_windows(parser, text.data(), text.size(), [](std::size_t) {});
   return parser.finish();
 }
 
@@ -503,7 +749,9 @@ std::vector<std::string> read_csv_header(const std::string& path, const CsvReadO
   // A selector that matches the first column by position, only to get through the header.
   Parser parser(path, {ColumnSelector::by_index(1)}, options);
   try {
-    feed_file(path, parser, [&] { return parser.have_header(); });
+    feed_file(
+        path, parser, [&](const char* data, std::size_t size, bool eof) { return parser.consume(data, size, eof, true); },
+        [&] { return parser.have_header(); });
   } catch (const DataError&) {
     if (!parser.have_header()) throw;
   }

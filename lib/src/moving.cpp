@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -50,6 +51,125 @@ double quantile(std::vector<double>& x, double q) {
 /// not every sample, and striding keeps them O(1) in memory and deterministic.
 std::size_t stride_for(std::size_t n) { return std::max<std::size_t>(1, n >> 20); }
 
+/// The reference slope at k over the window [lo, hi): the least-squares line through
+/// those samples, with sums relative to the centre sample (small numbers, no cancellation).
+/// Every rate that decides anything is this value, bit for bit.
+inline double direct_slope(const double* t, const double* u, std::size_t k, std::size_t lo, std::size_t hi) noexcept {
+  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
+  const double tk = t[k], uk = u[k];
+  for (std::size_t j = lo; j < hi; ++j) {
+    const double tau = t[j] - tk, du = u[j] - uk;
+    s0 += 1.0;
+    s1 += tau;
+    s2 += tau * tau;
+    su += du;
+    stu += tau * du;
+  }
+  const double den = s0 * s2 - s1 * s1;
+  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+}
+
+/// The window of sample k: [first t >= t_k - h, first t > t_k + h).
+struct Span {
+  std::size_t lo, hi;
+};
+inline Span window_of(const std::vector<double>& t, std::size_t k, double h) {
+  return {static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[k] - h) - t.begin()),
+          static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[k] + h) - t.begin())};
+}
+
+/// Samples per block of the fast slope: fixed, so nothing depends on the thread count.
+constexpr std::size_t kSlopeBlock = 512;
+
+/// The fast slope: per block of kSlopeBlock samples, the window sums slide (one sample in,
+/// one out: O(1) per sample instead of O(window)) relative to the block's first sample.
+/// Sliding and the shifted origin cost accuracy, so each block also gets a bound on
+/// |fast - direct_slope| (rounding analysis below, with a factor 2 to spare): a sample whose
+/// fast rate is within that bound of a threshold is recomputed with direct_slope, so every
+/// classification is exactly that of the direct slope. `bound[b]` < 0: the block could not
+/// be bounded (extreme cancellation) and holds direct slopes already.
+/// Samples k with k % exact_stride == 0 get the direct slope as well.
+void fast_slopes(const std::vector<double>& t, const std::vector<double>& u, double h, std::size_t exact_stride,
+                 std::vector<double>& rate, std::vector<double>& bound) {
+  const std::size_t n = t.size();
+  const std::size_t blocks = (n + kSlopeBlock - 1) / kSlopeBlock;
+  rate.resize(n);
+  bound.assign(blocks, 0.0);
+  constexpr double eps = 0.5 * std::numeric_limits<double>::epsilon();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
+      const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+      Span w = window_of(t, b0, h);
+      if (exact_stride == 1) {  // every sample wanted exact (small logs): only the direct slope
+        for (std::size_t k = b0; k < b1; ++k) {
+          while (t[w.lo] < t[k] - h) ++w.lo;
+          while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
+          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+        }
+        bound[blk] = -1.0;
+        continue;
+      }
+      const std::size_t first_lo = w.lo;
+      const double ta = t[b0], ua = u[b0];
+      double s1 = 0, s2 = 0, su = 0, stu = 0;
+      auto add = [&](std::size_t j, double sign) {
+        const double x = t[j] - ta, y = u[j] - ua;
+        s1 += sign * x;
+        s2 += sign * (x * x);
+        su += sign * y;
+        stu += sign * (x * y);
+      };
+      for (std::size_t j = w.lo; j < w.hi; ++j) add(j, 1.0);
+      double den_min = std::numeric_limits<double>::infinity(), rmax = 0.0;
+      std::size_t nmax = 0;
+      std::size_t next_exact = (b0 + exact_stride - 1) / exact_stride * exact_stride;
+      for (std::size_t k = b0; k < b1; ++k) {
+        while (t[w.lo] < t[k] - h) add(w.lo++, -1.0);
+        while (w.hi < n && t[w.hi] <= t[k] + h) add(w.hi++, 1.0);
+        if (k == next_exact) {
+          next_exact += exact_stride;
+          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+          continue;
+        }
+        const std::size_t cnt = w.hi - w.lo;
+        if (cnt < 2) {  // one sample: the direct slope is exactly 0 too
+          rate[k] = 0.0;
+          continue;
+        }
+        const double c = static_cast<double>(cnt);
+        const double den = c * s2 - s1 * s1;
+        const double x = den > 0.0 ? (c * stu - s1 * su) / den : 0.0;
+        rate[k] = x;
+        den_min = std::min(den_min, den);
+        rmax = std::max(rmax, std::abs(x));
+        nmax = std::max(nmax, cnt);
+      }
+      if (nmax == 0) continue;  // every window a single sample: all exact
+      // Bound. Over the samples the block touched, |x| <= X, |y| <= Y; each sum took m
+      // additions and removals, so its error is <= (m + 2) eps N max|term|, N the largest
+      // window. Then |d num| <= (3m + 10) eps N^2 X Y, |d den| <= (3m + 10) eps N^2 X^2, and
+      // |d rate| <= (d num + |rate| d den) / den + eps |rate|. The direct slope's own error
+      // is the same with m = N, X = h, Y = 2Y. Both against the exact slope, summed.
+      double ymax = 0.0;
+      for (std::size_t j = first_lo; j < w.hi; ++j) ymax = std::max(ymax, std::abs(u[j] - ua));
+      const double X = std::max(std::abs(t[first_lo] - ta), std::abs(t[w.hi - 1] - ta));
+      const double N = static_cast<double>(nmax), m = 2.0 * static_cast<double>(w.hi - first_lo);
+      const double gf = (3.0 * m + 10.0) * eps * N * N, gd = (3.0 * N + 10.0) * eps * N * N;
+      const double dden = gf * X * X + gd * h * h;
+      if (!(den_min > 4.0 * dden) || !std::isfinite(den_min)) {
+        for (std::size_t k = b0; k < b1; ++k) {
+          const Span s = window_of(t, k, h);
+          rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+        }
+        bound[blk] = -1.0;
+        continue;
+      }
+      const double e = (gf * X * (ymax + rmax * X) + gd * h * (2.0 * ymax + rmax * h)) / (den_min - dden) + 2.0 * eps * rmax;
+      bound[blk] = 2.0 * e;
+    }
+  });
+}
+
 }  // namespace
 
 std::vector<double> local_slope(const std::vector<double>& t, const std::vector<double>& u, double window_s) {
@@ -60,24 +180,11 @@ std::vector<double> local_slope(const std::vector<double>& t, const std::vector<
   // Each block finds its first window by binary search, then slides two pointers; every
   // slope is computed from its own window alone, so blocks (threads) do not interact.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::size_t lo = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[r.begin()] - h) - t.begin());
-    std::size_t hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[r.begin()] + h) - t.begin());
+    Span w = window_of(t, r.begin(), h);
     for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      while (t[lo] < t[k] - h) ++lo;
-      while (hi < n && t[hi] <= t[k] + h) ++hi;
-      // Sums relative to the centre sample: small numbers, no cancellation.
-      double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
-      const double tk = t[k], uk = u[k];
-      for (std::size_t j = lo; j < hi; ++j) {
-        const double tau = t[j] - tk, du = u[j] - uk;
-        s0 += 1.0;
-        s1 += tau;
-        s2 += tau * tau;
-        su += du;
-        stu += tau * du;
-      }
-      const double den = s0 * s2 - s1 * s1;
-      rate[k] = den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+      while (t[w.lo] < t[k] - h) ++w.lo;
+      while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
+      rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
     }
   });
   return rate;
@@ -116,7 +223,11 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
   for (double& x : work) x = std::abs(x - med);
   d.noise_sigma = 1.4826 * quantile(work, 0.5) / std::sqrt(6.0);
 
-  d.rate = local_slope(t, u, d.window_s);
+  // du/dt: fast slopes with error bounds; the strided samples the 95th percentile is
+  // taken from get the direct slope, so the threshold is exactly the direct one's.
+  const double h = 0.5 * d.window_s;
+  std::vector<double> bound;
+  fast_slopes(t, u, h, stride, d.rate, bound);
   const double w = d.window_s;
   const double samples = std::max(3.0, w / d.median_dt + 1.0);
   const double quantum_term = 1.5 * d.quantization / w;
@@ -133,11 +244,23 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
     d.threshold = std::max(options.threshold_factor * d.still_bound, options.relative_threshold * d.speed_p95);
     d.auto_threshold = true;
   }
+  // Classify; a fast rate within its bound of +-threshold is replaced by the direct one.
   d.motion.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = d.rate[k];
-    d.motion[k] = r > d.threshold ? Motion::up : (r < -d.threshold ? Motion::down : Motion::still);
-  }
+  const double thr = d.threshold;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bound.size(), 8), [&](const tbb::blocked_range<std::size_t>& br) {
+    for (std::size_t blk = br.begin(); blk < br.end(); ++blk) {
+      const double e = bound[blk];
+      const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+      for (std::size_t k = b0; k < b1; ++k) {
+        double r = d.rate[k];
+        if (e > 0.0 && (std::abs(r - thr) <= e || std::abs(r + thr) <= e)) {
+          const Span s = window_of(t, k, h);
+          r = d.rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+        }
+        d.motion[k] = r > thr ? Motion::up : (r < -thr ? Motion::down : Motion::still);
+      }
+    }
+  });
   // Trim each run of equal motion by trim_s at both ends (see the header).
   d.trim_s = options.trim_s >= 0.0 ? options.trim_s : 0.5 * d.window_s;
   if (d.trim_s > 0.0) {
@@ -146,9 +269,10 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
       std::size_t e = k + 1;
       while (e < n && d.motion[e] == d.motion[k]) ++e;
       if (d.motion[k] != Motion::still) {
+        // t increases: the samples outside [keep_from, keep_to] are a head and a tail.
         const double keep_from = t[k] + d.trim_s, keep_to = t[e - 1] - d.trim_s;
-        for (std::size_t j = k; j < e; ++j)
-          if (t[j] < keep_from || t[j] > keep_to) d.motion[j] = Motion::still;
+        for (std::size_t j = k; j < e && t[j] < keep_from; ++j) d.motion[j] = Motion::still;
+        for (std::size_t j = e; j > k && t[j - 1] > keep_to; --j) d.motion[j - 1] = Motion::still;
       }
       k = e;
     }

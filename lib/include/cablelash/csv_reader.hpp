@@ -26,8 +26,17 @@
 //                        exist), a wrong field count, a cell that is not a finite number
 //                        ("log.csv:57:2: 'abc' is not a number (column "v")").
 //
-// Memory: the file is read in blocks, so the only large allocations are the chosen
-// columns (8 bytes per value, reserved from an estimate of the row count).
+// Speed: a regular file is mapped (mmap) and read window by window; within a window
+// without quotes the lines are split into pieces parsed in parallel (TBB) by a tight
+// scanner for plain "[-]digits[.digits]" numbers (exact: Clinger's fast path, else
+// std::from_chars). A piece that meets anything else (a comment, a blank line, spaces
+// around a field, a bad cell, a wrong field count) is parsed again by the general
+// sequential parser, so results and error messages are exactly those of that parser and
+// do not depend on the number of threads.
+//
+// Memory: the file is mapped window by window and released behind, so the only large
+// allocations are the chosen columns (8 bytes per value, reserved from an estimate of
+// the row count). A file truncated while it is being read may end the process (SIGBUS).
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -59,6 +68,12 @@ struct CsvReadOptions {
   char delimiter = '\0';    //!< field separator; '\0' = detect from the header row
   char comment = '#';       //!< a line starting with this (after blanks) is skipped; '\0' = none
   std::size_t min_rows = 1; //!< fewer data rows than this is a DataError
+  /// Plain rows are parsed in parallel, in pieces of about this many bytes split at line
+  /// ends (0 = 128 KiB). The result never depends on it or on the number of threads.
+  std::size_t chunk_bytes = 0;
+  /// false: every record goes through the general (sequential) parser; same results,
+  /// slower. For tests that compare the two paths.
+  bool fast_path = true;
 };
 
 /// The chosen columns of one CSV file, as numbers.

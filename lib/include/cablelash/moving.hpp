@@ -52,7 +52,8 @@ enum class Motion : std::int8_t { down = -1, still = 0, up = 1 };
 /// What moving detection found, per sample and overall.
 struct MovingDetection {
   std::vector<Motion> motion;  //!< per sample
-  std::vector<double> rate;    //!< [output unit/s] estimated du/dt per sample
+  std::vector<double> rate;    //!< [output unit/s] estimated du/dt per sample: local_slope's value
+                               //!< within ~1e-10, exactly it wherever it decides a classification
   double window_s = 0.0;       //!< [s] the window used
   double threshold = 0.0;      //!< [output unit/s] the threshold used
   bool auto_threshold = true;  //!< the threshold came from the data
