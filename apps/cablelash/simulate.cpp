@@ -32,10 +32,10 @@ void add_simulate_command(CLI::App& app) {
                   "Bundled scenario (laprotek, polymer) or a scenario JSON file")
       ->capture_default_str();
   auto* command = cmd->add_option("--command", opt->request.command_file,
-                                  "CSV with the motor command (columns --time-column, --command-column)");
-  cmd->add_option("--time-column", opt->request.time_column, "Time column of --command [s]")
+                                  "CSV with the motor command (columns --time-col, --command-col)");
+  cmd->add_option("--time-col", opt->request.time_column, "Time column of --command [s]")
       ->capture_default_str();
-  cmd->add_option("--command-column", opt->request.command_column, "Command column of --command")
+  cmd->add_option("--command-col", opt->request.command_column, "Command column of --command")
       ->capture_default_str();
   auto* trajectory = cmd->add_option(
       "--trajectory", opt->request.trajectory,
