@@ -11,6 +11,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "error_message.hpp"
 #include <tbb/global_control.h>
 
 #include "cablelash/csv_writer.hpp"
@@ -25,17 +27,7 @@ std::vector<ColumnSelector> cols(std::initializer_list<const char*> specs) {
   return out;
 }
 
-/// The message of the DataError `f` throws (fails the test if it throws nothing or other).
-template <class F>
-std::string data_error(F f) {
-  try {
-    f();
-  } catch (const DataError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a DataError";
-  return "";
-}
+using testing::data_error;
 
 TEST(CsvReader, ReadsCommaSeparatedColumnsByName) {
   const auto t = read_csv_text("t,v,u\n0,1.5,-2\n0.1,2.5,3e-3\n", "a.csv", cols({"u", "t"}));

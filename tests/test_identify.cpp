@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "error_message.hpp"
+
 #include "cablelash/csv_reader.hpp"
 #include "cablelash/error.hpp"
 #include "cablelash/params_io.hpp"
@@ -21,16 +23,7 @@ namespace {
 using testing::LogSpec;
 using testing::simulate_log;
 
-template <class F>
-std::string data_error(F f) {
-  try {
-    f();
-  } catch (const DataError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a DataError";
-  return "";
-}
+using testing::data_error;
 
 TEST(IdentifyBatch, RecoversKnownParametersFromAQuantizedNoisyLog) {
   // Output quantized to 0.025 deg, motor to 0.026 deg, noise 0.004 deg, 500 Hz +- 30 %.
