@@ -2,6 +2,9 @@
 // evaluations per simulated second. See docs/plant.md for the figures.
 //   bench_plant --benchmark_filter=Laprotek60s   the 60 s, N = 20 target (<= 2 s)
 //   bench_plant --benchmark_filter=PerN          cost per simulated second vs N
+//   bench_plant --benchmark_filter=LuGre         the same with data/scenarios/laprotek-lugre.json
+#include <string>
+
 #include <benchmark/benchmark.h>
 
 #include "cablelash/scenario.hpp"
@@ -11,8 +14,10 @@ namespace {
 
 using namespace cablelash;
 
-void run(benchmark::State& state, int n, double duration) {
-  const Scenario s = load_scenario("laprotek", {"plant.N=" + std::to_string(n)});
+constexpr const char* kLuGre = CABLELASH_SOURCE_DIR "/data/scenarios/laprotek-lugre.json";
+
+void run(benchmark::State& state, int n, double duration, const std::string& scenario = "laprotek") {
+  const Scenario s = load_scenario(scenario, {"plant.N=" + std::to_string(n)});
   const MotorCommand c = MotorCommand::from_trajectory(parse_trajectory(s.command));
   SimulationLog log;
   for (auto _ : state) {
@@ -30,6 +35,13 @@ BENCHMARK(Laprotek60s)->Unit(benchmark::kSecond)->Iterations(1);
 
 void PerN(benchmark::State& state) { run(state, static_cast<int>(state.range(0)), 10.0); }
 BENCHMARK(PerN)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// LuGre friction (bristle state per node) on the same runs, beside smooth Coulomb.
+void Laprotek60sLuGre(benchmark::State& state) { run(state, 20, 60.0, kLuGre); }
+BENCHMARK(Laprotek60sLuGre)->Unit(benchmark::kSecond)->Iterations(1);
+
+void PerNLuGre(benchmark::State& state) { run(state, static_cast<int>(state.range(0)), 10.0, kLuGre); }
+BENCHMARK(PerNLuGre)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

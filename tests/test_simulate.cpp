@@ -174,6 +174,122 @@ TEST(Simulate, RlsWithForgettingSeesTheViscoelasticBacklashShrink) {
   EXPECT_LT(late, 0.85 * early) << "early " << early << " late " << late;
 }
 
+/// The bundled laprotek scenario under its own motor command (10 deg, 0.1 Hz sine) with its
+/// encoders (0.18 deg motor, 0.025 deg output), truth recorded; `overrides` as on the CLI.
+SimulationLog laprotek_log(const std::string& scenario, double duration, std::vector<std::string> overrides = {}) {
+  const Scenario s = load_scenario(scenario, overrides);
+  const MotorCommand c = MotorCommand::from_trajectory(parse_trajectory(s.command));
+  return simulate(s, c, {duration, s.log_rate_hz, true});
+}
+
+IdentificationResult identify_degrees(const SimulationLog& log) {
+  std::vector<double> v = log.motor, u = log.output;
+  for (double& x : v) x *= kDeg;
+  for (double& x : u) x *= kDeg;
+  return identify_batch(log.t, v, u);
+}
+
+TEST(Simulate, IdentifyingALaprotekLogGivesACleanBacklash) {
+  const SimulationLog log = laprotek_log("laprotek", 20.0);
+  const IdentificationResult r = identify_degrees(log);
+  // r_m = r_o, and while the cable slides its stretch is constant: the output follows 1:1.
+  EXPECT_NEAR(r.params.m, 1.0, 0.01);
+  EXPECT_GT(r.params.width(), 1.0);  // a real backlash, degrees wide
+  // The plant is mirror-symmetric (two equal cables, no load): c_r = -c_l within half a
+  // motor quantum.
+  EXPECT_LT(std::abs(r.params.c_r + r.params.c_l), 0.09);
+  // The width agrees with the one read off the true angles without identification code
+  // (within a motor encoder quantum).
+  EXPECT_NEAR(r.params.width(), mid_stroke_width(log, 5.0), 0.18);
+  // B with these parameters over the whole input reproduces the output down to the encoders:
+  // the quantization floor is sqrt((0.18^2 + 0.025^2) / 12) = 0.052 deg (B sees the
+  // quantized motor angle), so twice that (4 output quanta) bounds it; a line cannot
+  // follow the hysteresis loop, whose half-width is c ~ 2 deg.
+  const double floor = std::sqrt((0.18 * 0.18 + 0.025 * 0.025) / 12.0);
+  EXPECT_LT(r.fit.rms_simulation, 2.0 * floor);
+  EXPECT_GT(r.fit.rms_linear, 10.0 * r.fit.rms_simulation);
+  EXPECT_GT(r.fit.rms_linear, 0.25 * r.params.width());
+}
+
+TEST(Simulate, RlsOnAPolymerLogSeesTheBacklashShrinkWithThePretension) {
+  // The bundled polymer scenario up to the pulse (80 s, four 20 s cycles). The pretension
+  // relaxes as the standard linear solid's closed form T(t) = T0/(1+a) + (T0 - T0/(1+a))
+  // exp(-t/tau); the capstan friction, hence the backlash width (friction over a stiffness
+  // that does not relax), scales with it.
+  const Scenario s = load_scenario("polymer");
+  const MotorCommand c = MotorCommand::from_trajectory(parse_trajectory(s.command));
+  const SimulationLog log = simulate(s, c, {80.0, 200.0, false});
+  std::vector<double> v = log.motor, u = log.output;
+  for (double& x : v) x *= kDeg;
+  for (double& x : u) x *= kDeg;
+  RlsOptions o;
+  o.forgetting = 0.999;  // memory ~1000 moving samples: 5-8 s of each 20 s cycle at 200 Hz
+  const IdentificationResult r = identify_rls(log.t, v, u, o);
+  double early = 0.0, late = 0.0;
+  for (const TracePoint& p : r.trace) {
+    if (p.t <= 20.0) early = p.c_r - p.c_l;  // end of the first cycle
+    late = p.c_r - p.c_l;                     // end of the fourth
+  }
+  const double a = s.plant.visco_alpha, tau = s.plant.visco_tau, t0 = s.plant.T0;
+  auto pretension = [&](double t) { return t0 / (1.0 + a) + (t0 - t0 / (1.0 + a)) * std::exp(-t / tau); };
+  EXPECT_GT(early, 10.0);  // the polymer backlash is tens of degrees wide
+  EXPECT_LT(late, 0.85 * early) << "early " << early << " late " << late;
+  EXPECT_NEAR(late / early, pretension(80.0) / pretension(20.0), 0.08) << "early " << early << " late " << late;
+}
+
+/// Output drift [deg] of laprotek (N = 10) after a 10 deg move over 1 s, the motor then held.
+struct HoldRun {
+  double gap = 0.0;        //!< [deg] motor - output when the command stops (t = 1 s)
+  double drift = 0.0;      //!< [deg] |output(6 s) - output(1 s)|
+  double late_drift = 0.0; //!< [deg] |output(6 s) - output(2 s)|, after the motor settled
+  double final_gap = 0.0;  //!< [deg] motor - output at 6 s
+};
+HoldRun hold_after_move(const std::vector<std::string>& overrides) {
+  std::vector<std::string> o = overrides;
+  o.emplace_back("plant.N=10");
+  const Scenario s = load_scenario(CABLELASH_SOURCE_DIR "/data/scenarios/laprotek-lugre.json", o);
+  const MotorCommand c = MotorCommand::from_trajectory(parse_trajectory("trapezoid:amp=10,start=0,end=100,ramp=1"));
+  const SimulationLog log = simulate(s, c, {6.0, 10.0, true});
+  auto at = [&](const std::vector<double>& x, double t) { return x[static_cast<std::size_t>(std::lround(t * 10.0))] * kDeg; };
+  HoldRun h;
+  h.gap = at(log.motor_true, 1.0) - at(log.output_true, 1.0);
+  h.drift = std::abs(at(log.output_true, 6.0) - at(log.output_true, 1.0));
+  h.late_drift = std::abs(at(log.output_true, 6.0) - at(log.output_true, 2.0));
+  h.final_gap = at(log.motor_true, 6.0) - at(log.output_true, 6.0);
+  return h;
+}
+
+TEST(Simulate, LuGreSticksWithoutCreeping) {
+  // Smoothed Coulomb with v_s = 1e-3 m/s, about the cable speed (10 deg/s * 10 mm = 1.7e-3
+  // m/s): below v_s the law is viscous, and the equilibrium of viscous friction is the
+  // frictionless one (output = motor, r_m = r_o, no load), so the output creeps across the
+  // whole gap. LuGre has no steady sliding below mu N (z' = v - a(v) z / z0 = 0 needs
+  // |z| = z0 |v| / a(v) > z0): once the cable has come to rest it stays.
+  const HoldRun coulomb = hold_after_move({"plant.friction=smooth_coulomb", "plant.v_s=1e-3"});
+  const HoldRun lugre = hold_after_move({});
+  EXPECT_GT(coulomb.gap, 1.0);
+  EXPECT_GT(coulomb.drift, 0.8 * coulomb.gap);
+  EXPECT_LT(std::abs(coulomb.final_gap), 0.1 * coulomb.gap);
+  EXPECT_GT(lugre.gap, 1.0);
+  EXPECT_LT(lugre.drift, 0.1 * coulomb.drift);       // only the deceleration settling
+  EXPECT_GT(lugre.final_gap, 0.8 * lugre.gap);       // the backlash gap is held
+  EXPECT_LT(lugre.late_drift, 1e-3);                 // 1/25 of an output encoder quantum
+}
+
+TEST(Simulate, LaprotekLuGreScenarioHasTheSmoothCoulombBacklash) {
+  const std::string file = CABLELASH_SOURCE_DIR "/data/scenarios/laprotek-lugre.json";
+  const Scenario lugre = load_scenario(file);
+  ASSERT_EQ(lugre.plant.friction, FrictionLaw::lugre);
+  const IdentificationResult l = identify_degrees(laprotek_log(file, 20.0));
+  const IdentificationResult c = identify_degrees(laprotek_log("laprotek", 20.0));
+  // The bristles add presliding: at most their travel from -z0 to +z0 seen at the motor
+  // pulley, 2 z0 / r_m, to each offset.
+  const double presliding = 2.0 * lugre.plant.lugre_z0 / lugre.plant.r_m * kDeg;
+  EXPECT_NEAR(l.params.m, 1.0, 0.01);
+  EXPECT_NEAR(l.params.c_r, c.params.c_r, presliding);
+  EXPECT_NEAR(l.params.c_l, c.params.c_l, presliding);
+}
+
 TEST(Simulate, EncodersQuantizeAndNoiseIsSeeded) {
   Scenario s = fast_scenario();
   s.sensors.motor_resolution_deg = 0.18;

@@ -30,3 +30,13 @@ cablelash_e2e(simulate.bad_trajectory EXIT 2
   COMMAND simulate --scenario laprotek --trajectory sine:amp=1,frq=2 -o log.csv)
 cablelash_e2e(simulate.command_and_trajectory_exclude EXIT 2
   COMMAND simulate --command c.csv --trajectory sine:amp=1,freq=1)
+# simulate -> identify: the log simulate writes is what identify reads (laprotek, 20 s).
+add_test(NAME e2e.simulate_then_identify
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/simulate_identify.sh $<TARGET_FILE:cablelash>
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/simulate_identify)
+set_tests_properties(e2e.simulate_then_identify PROPERTIES TIMEOUT 600)
+# A scenario file that is not bundled: the LuGre variant of laprotek.
+cablelash_e2e(simulate.lugre_scenario_file EXIT 0
+  STDERR "samples to log.csv"
+  FILE log.csv log.csv.meta.json
+  COMMAND simulate --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/laprotek-lugre.json --duration 0.5 -o log.csv)
