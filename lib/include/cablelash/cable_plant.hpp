@@ -55,8 +55,8 @@ struct CablePlantParams {
   double visco_alpha = 0.0;  //!< [-] Maxwell-arm stiffness / k_e, >= 0 (0: elastic)
   double visco_tau = 0.0;    //!< [s] Maxwell-arm time constant, >= 0 (0: elastic)
   FrictionLaw friction = FrictionLaw::smooth_coulomb;  //!< [-] friction law
-  double lugre_z0 = 1e-6;    //!< [m] LuGre bristle deflection at steady sliding, > 0
-  double lugre_tau = 2e-5;   //!< [s] LuGre bristle damping time (σ1 = σ0 lugre_tau), >= 0
+  double lugre_z0 = 2e-5;    //!< [m] LuGre bristle deflection at steady sliding, > 0 (calibrated: docs/plant.md)
+  double lugre_tau = 2e-4;   //!< [s] LuGre bristle damping time (σ1 = σ0 lugre_tau), >= 0 (overdamped bristles)
 
   /// Throws DataError "<prefix>mu: must be >= 0, got -0.1" for the first bad field.
   void validate(const std::string& prefix = "plant.") const;
