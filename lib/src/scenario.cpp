@@ -290,6 +290,13 @@ Scenario load_scenario(const std::string& name_or_path, const std::vector<std::s
   std::string text = bundled_scenario_text(name_or_path);
   std::string where = name_or_path;
   if (text.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(name_or_path, ec)) {
+      std::string names;
+      for (const auto& n : bundled_scenario_names()) names += (names.empty() ? "" : ", ") + n;
+      throw InputError("scenario \"" + name_or_path + "\" is neither a bundled scenario (" + names +
+                       ") nor a file");
+    }
     text = read_file(name_or_path);
   } else {
     where = "scenario " + name_or_path;

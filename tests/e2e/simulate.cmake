@@ -24,7 +24,7 @@ cablelash_e2e(simulate.out_of_range_value EXIT 65
   STDERR "plant\\.mu: must be >= 0, got -0\\.1"
   COMMAND simulate --scenario laprotek --set plant.mu=-0.1 -o log.csv)
 cablelash_e2e(simulate.missing_scenario_file EXIT 66
-  STDERR "no-such-scenario\\.json"
+  STDERR "scenario \"no-such-scenario\\.json\" is neither a bundled scenario \\(laprotek, polymer\\) nor a file"
   COMMAND simulate --scenario no-such-scenario.json -o log.csv)
 cablelash_e2e(simulate.bad_trajectory EXIT 2
   COMMAND simulate --scenario laprotek --trajectory sine:amp=1,frq=2 -o log.csv)
