@@ -14,6 +14,7 @@
 #include "cablelash/csv_writer.hpp"
 #include "cablelash/error.hpp"
 #include "cablelash/params_io.hpp"
+#include "cablelash/version.hpp"
 
 namespace cablelash {
 
@@ -702,6 +703,7 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
   doc["method"] = r.method;
   doc["options"] = s.options;
   doc["solver"] = {{"solver", r.solver.solver},
+                   {"version", r.solver.solver == "ceres" ? std::string(CERES_VERSION_STRING) : std::string(kVersion)},
                    {"termination", r.solver.termination},
                    {"message", r.solver.message},
                    {"usable", r.solver.usable},

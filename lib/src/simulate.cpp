@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 
+#include <sundials/sundials_config.h>
+
 #include "cablelash/csv_reader.hpp"
 #include "cablelash/csv_writer.hpp"
 #include "cablelash/error.hpp"
@@ -245,7 +247,7 @@ SimulateReport run_simulate(const SimulateRequest& request) {
       {"seed", scenario.sensors.seed},
       {"solver",
        {{"method", "CVODE BDF, Newton, band direct solver, analytic Jacobian"},
-        {"sundials", "6.4"},
+        {"sundials", SUNDIALS_VERSION},
         {"states", log.states},
         {"bandwidth", {{"upper", log.bandwidth.upper}, {"lower", log.bandwidth.lower}}},
         {"settings", scenario_to_json(scenario)["solver"]},
