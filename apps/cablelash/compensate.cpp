@@ -68,6 +68,19 @@ ParamsFile load_params(const CompensateArgs& a) {
   return p;
 }
 
+/// "units: t [s], u_d [deg], v [mm], ..." for the columns that are there.
+std::string units_line(const std::vector<CsvColumn>& columns, const ParamsFile& params) {
+  std::string line = "units:";
+  for (const auto& c : columns) {
+    std::string unit = params.input_unit;  // v, u_s, u_s_filtered: motor-side quantities
+    if (c.name == "t") unit = "s";
+    if (c.name == "u_d") unit = params.output_unit;
+    if (c.name == "chi_r") unit = "-";
+    line += (line.size() > 6 ? ", " : " ") + c.name + " [" + unit + "]";
+  }
+  return line;
+}
+
 void run_compensate(CompensateArgs& a, CLI::App& cmd) {
   a.options.kind = parse_inverse_kind(a.inverse);
   a.options.validate();
@@ -92,7 +105,7 @@ void run_compensate(CompensateArgs& a, CLI::App& cmd) {
           ", c_r " + format_number(params.params.c_r) + " " + params.input_unit + ", c_l " +
           format_number(params.params.c_l) + " " + params.input_unit,
       settings,
-      "units: t [s], u_d [" + params.output_unit + "], v, u_s, u_s_filtered [" + params.input_unit + "], chi_r [-]",
+      units_line(columns, params),
   };
   write_csv(a.output, columns, comments);
   if (!a.quiet && a.output != "-")

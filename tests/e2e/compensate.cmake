@@ -65,3 +65,7 @@ cablelash_e2e(compensate.unwritable_output EXIT 73 STDERR "/nonexistent-dir/cmd.
 cablelash_e2e(compensate.exact_values EXIT 0 STDOUT "^0\\.1,0\\.6279051952931337,3\\.2558103905862676,2$"
   COMMAND compensate --trajectory "sine:amp=10,freq=0.1" --duration 1 --rate 10
           --m 0.5 --c-r 2 --c-l -2 --inverse exact)
+cablelash_e2e(compensate.units_of_the_columns_there EXIT 0
+  STDOUT "^# units: t \\[s\\], u_d \\[rad\\], v \\[rad\\], chi_r \\[-\\]$"
+  COMMAND compensate --trajectory "sine:amp=0.1,freq=0.1" --duration 1 --rate 10
+          --m 1 --c-r 0.02 --c-l -0.02 --angle-units rad --inverse zhou)
