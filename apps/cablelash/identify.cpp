@@ -3,6 +3,7 @@
 // rls.hpp and csv_reader.hpp.
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -128,9 +129,16 @@ void run_identify(const IdentifyArgs& a) {
   src.options = opt;
   nlohmann::json doc = identification_to_json(result, src);
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
-  // Trace first, then the parameter file: a failure leaves no parameter file behind.
+  // The trace and the parameter file are one result: trace first, and a trace whose
+  // parameter file cannot be written is removed again.
+  require_finite_numbers(doc, a.output);
   if (!a.trace_file.empty()) write_trace_csv(a.trace_file, result.trace);
-  write_json_file(a.output, doc);
+  try {
+    write_json_file(a.output, doc);
+  } catch (...) {
+    if (!a.trace_file.empty()) std::remove(a.trace_file.c_str());
+    throw;
+  }
   if (!a.quiet) std::cerr << identification_summary(result, src);
 }
 

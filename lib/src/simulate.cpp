@@ -5,6 +5,7 @@
 #include <chrono>
 #include <memory>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -254,10 +255,20 @@ SimulateReport run_simulate(const SimulateRequest& request) {
         {"statistics", to_json(log.stats)}}},
       {"wall_time_s", log.wall_time_s}};
 
-  write_csv(request.output, columns, comments);
   report.metadata_path = request.metadata;
   if (report.metadata_path.empty() && request.output != "-") report.metadata_path = request.output + ".meta.json";
-  if (!report.metadata_path.empty()) write_json_file(report.metadata_path, meta);
+  // The log and its metadata are one result: all that can fail before writing is checked
+  // first, and a log whose metadata cannot be written is removed again.
+  if (!report.metadata_path.empty()) require_finite_numbers(meta, report.metadata_path);
+  write_csv(request.output, columns, comments);
+  if (!report.metadata_path.empty()) {
+    try {
+      write_json_file(report.metadata_path, meta);
+    } catch (...) {
+      if (request.output != "-") std::remove(request.output.c_str());
+      throw;
+    }
+  }
   return report;
 }
 

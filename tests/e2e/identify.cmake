@@ -62,3 +62,11 @@ cablelash_e2e(identify.catheter_rls_trace EXIT 0 STDERR "identify \\(rls\\)"
 
 cablelash_e2e(identify.catheter_output_error_quiet EXIT 0 FILE p.json
   COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method output-error -q -o p.json)
+# The trace and the parameter file are one result: no trace is left when the parameters
+# cannot be written.
+cablelash_e2e(identify.unwritable_params_leaves_no_trace EXIT 73
+  STDERR "/nonexistent-dir/params.json"
+  NO_FILE trace.csv
+  COMMAND identify ${CABLELASH_SHARED_DIR}/data/tendon-catheter/data_1_5.csv
+          --input-col "Tendon Disp." --output-col "Angle x" --method rls --trace trace.csv
+          -o /nonexistent-dir/params.json)

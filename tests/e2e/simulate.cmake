@@ -40,3 +40,9 @@ cablelash_e2e(simulate.lugre_scenario_file EXIT 0
   STDERR "samples to log.csv"
   FILE log.csv log.csv.meta.json
   COMMAND simulate --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/laprotek-lugre.json --duration 0.5 -o log.csv)
+# The log and its metadata are one result: no log is left when the metadata cannot be written.
+cablelash_e2e(simulate.unwritable_metadata_leaves_no_log EXIT 73
+  STDERR "/nonexistent-dir/meta.json"
+  NO_FILE log.csv
+  COMMAND simulate --scenario laprotek --duration 0.05 --set plant.N=4 -o log.csv
+          --meta /nonexistent-dir/meta.json)
