@@ -14,6 +14,7 @@
 #include "cablelash/params_io.hpp"
 #include "cablelash/rls.hpp"
 #include "commands.hpp"
+#include "validators.hpp"
 
 namespace cablelash::cli {
 namespace {
@@ -152,7 +153,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--output-col", args->output_col, "Output column: name or 1-based index")->required();
   cmd->add_option("--time-col", args->time_col, "Time column [s] (default: a column named time or t)");
   cmd->add_option("--sample-rate", args->sample_rate_hz, "Uniform sampling rate [Hz] when the log has no time column")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("-o,--output", args->output, "Parameter file to write (JSON)")->required();
   cmd->add_option("--method", args->method, "batch | output-error | rls | windowed")
       ->check(CLI::IsMember({"batch", "output-error", "rls", "windowed"}))
@@ -164,38 +165,38 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--output-unit", args->output_unit, "Unit of the output column (recorded)")->capture_default_str();
   cmd->add_option("--moving-window", args->moving.window_s,
                   "Window of the local-line du/dt estimate [s] (0 = 25 median sample intervals)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--moving-threshold", args->moving.threshold,
                   "|du/dt| above which the output moves [output unit/s] (0 = from the data)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--threshold-factor", args->moving.threshold_factor,
                   "Automatic threshold over the noise/quantization bound")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   cmd->add_option("--moving-relative", args->moving.relative_threshold,
                   "Automatic threshold floor as a fraction of the 95th-percentile |du/dt|")
-      ->check(CLI::Range(0.0, 0.999))
+      ->check(in_range(0.0, 0.999))
       ->capture_default_str();
   cmd->add_option("--max-iterations", args->max_iterations, "Ceres iterations (batch, output-error, windowed)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--forgetting", args->rls.forgetting, "RLS forgetting factor lambda in (0, 1]")
-      ->check(CLI::Range(1e-12, 1.0))
+      ->check(in_range(1e-12, 1.0))
       ->capture_default_str();
   cmd->add_option("--initial-covariance", args->rls.initial_covariance, "RLS initial covariance P0 = value * I")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   cmd->add_option("--reset-trace-floor", args->rls.reset_trace_floor,
                   "RLS: reset P to P0 when trace(P) falls below this (0 = never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--reset-period", args->rls.reset_period_s, "RLS: reset P to P0 every this many seconds (0 = never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--trace-interval", args->rls.trace_interval_s, "RLS: a trace row at most every this many seconds")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--window", args->window_s, "Windowed: window length [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   cmd->add_option("--window-step", args->window_step_s, "Windowed: window advance [s] (0 = window / 10)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd->add_option("--trace", args->trace_file, "Write t, m, c_r, c_l, covariance trace over time (rls, windowed)");
   cmd->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args] { run_identify(*args); });

@@ -5,6 +5,7 @@
 #include "cablelash/error.hpp"
 #include "cablelash/simulate.hpp"
 #include "commands.hpp"
+#include "validators.hpp"
 
 namespace cablelash::cli {
 
@@ -43,9 +44,9 @@ void add_simulate_command(CLI::App& app) {
   command->excludes(trajectory);
   cmd->add_option("--duration", opt->duration,
                   "Simulated time [s] (default: the scenario's, or the end of --command)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--rate", opt->rate, "Log sample rate [Hz] (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   cmd->add_option("--set", opt->request.overrides,
                   "Override a scenario key, e.g. --set plant.mu=0.2 --set solver.rtol=1e-8");
   cmd->add_flag("--truth", opt->request.truth,

@@ -70,3 +70,5 @@ cablelash_e2e(identify.unwritable_params_leaves_no_trace EXIT 73
   COMMAND identify ${CABLELASH_SHARED_DIR}/data/tendon-catheter/data_1_5.csv
           --input-col "Tendon Disp." --output-col "Angle x" --method rls --trace trace.csv
           -o /nonexistent-dir/params.json)
+cablelash_e2e(identify.forgetting_out_of_range EXIT 2 STDERR "--forgetting: must be a number in \\[1e-12, 1\\], got 2"
+  COMMAND identify log.csv --input-col v --output-col u -o p.json --method rls --forgetting 2)

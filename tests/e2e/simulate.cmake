@@ -46,3 +46,5 @@ cablelash_e2e(simulate.unwritable_metadata_leaves_no_log EXIT 73
   NO_FILE log.csv
   COMMAND simulate --scenario laprotek --duration 0.05 --set plant.N=4 -o log.csv
           --meta /nonexistent-dir/meta.json)
+cablelash_e2e(simulate.negative_duration EXIT 2 STDERR "--duration: must be a finite number > 0, got -1"
+  COMMAND simulate --scenario laprotek --duration -1)
