@@ -5,6 +5,7 @@ set(CABLELASH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The read-
 
 # One unit-test executable: one test file per library header, named after it.
 add_executable(cablelash_tests
+  test_error.cpp
   test_file_io.cpp
   test_csv_writer.cpp
   test_backlash.cpp

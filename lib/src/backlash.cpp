@@ -11,7 +11,7 @@ namespace cablelash {
 void BacklashParams::validate(const std::string& where) const {
   const std::string at = where.empty() ? "" : where + ": ";
   auto finite = [&](const char* name, double x) {
-    if (!std::isfinite(x)) throw DataError(at + name + ": must be finite, got " + std::to_string(x));
+    if (!std::isfinite(x)) throw DataError(at + name + ": must be finite, got " + message_number(x));
   };
   finite("m", m);
   finite("c_r", c_r);

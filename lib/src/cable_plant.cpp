@@ -11,13 +11,6 @@ namespace cablelash {
 
 namespace {
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 /// softplus(x; e) = e ln(1 + exp(x / e)), written so neither branch overflows.
 double softplus(double x, double e) noexcept {
   const double u = x / e;
@@ -59,7 +52,7 @@ std::string to_string(FrictionLaw law) {
 
 void CablePlantParams::validate(const std::string& prefix) const {
   auto fail = [&](const char* field, const char* rule, double value) {
-    throw DataError(prefix + field + ": must be " + rule + ", got " + number(value));
+    throw DataError(prefix + field + ": must be " + rule + ", got " + message_number(value));
   };
   auto positive = [&](const char* field, double v) {
     if (!(std::isfinite(v) && v > 0.0)) fail(field, "> 0", v);

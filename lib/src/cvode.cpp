@@ -18,13 +18,6 @@ namespace cablelash {
 
 namespace {
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 /// Writes Jacobian entries into a CVODE band matrix (zeroed before the call).
 class BandSink final : public JacobianSink {
  public:
@@ -276,7 +269,7 @@ void install(N_Vector v) noexcept {
 
 void CvodeSettings::validate(const std::string& prefix) const {
   auto fail = [&](const std::string& field, const std::string& rule, double value) {
-    throw DataError(prefix + field + ": must be " + rule + ", got " + number(value));
+    throw DataError(prefix + field + ": must be " + rule + ", got " + message_number(value));
   };
   if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0)) fail("rtol", "in (0, 1)", rtol);
   if (!(std::isfinite(atol) && atol > 0.0)) fail("atol", "> 0", atol);
@@ -454,7 +447,7 @@ std::span<const double> CvodeIntegrator::state() const noexcept {
 void CvodeIntegrator::advance_to(double t_out) {
   Impl& m = *impl_;
   if (!(t_out > t_)) {
-    throw SolverError("advance_to(" + number(t_out) + "): time must increase beyond " + number(t_));
+    throw SolverError("advance_to(" + message_number(t_out) + "): time must increase beyond " + message_number(t_));
   }
   sunrealtype t_reached = t_;
   const int flag = CVode(m.mem, t_out, m.y, &t_reached, CV_NORMAL);
@@ -466,8 +459,8 @@ void CvodeIntegrator::advance_to(double t_out) {
   sunrealtype h_last = 0.0;
   CVodeGetCurrentTime(m.mem, &t_cur);
   CVodeGetLastStep(m.mem, &h_last);
-  std::string message = "CVode failed with " + cvode_flag_name(flag) + " at t = " + number(t_cur) +
-                        " s (last step size " + number(h_last) + " s)";
+  std::string message = "CVode failed with " + cvode_flag_name(flag) + " at t = " + message_number(t_cur) +
+                        " s (last step size " + message_number(h_last) + " s)";
   if (m.callback_error) {
     try {
       std::rethrow_exception(m.callback_error);

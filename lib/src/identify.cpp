@@ -51,7 +51,7 @@ std::string RobustLoss::describe() const {
 
 void RobustLoss::validate() const {
   if (kind != Kind::none && !(std::isfinite(scale) && scale > 0.0))
-    throw UsageError("loss: scale must be > 0, got " + std::to_string(scale));
+    throw UsageError("loss: scale must be > 0, got " + message_number(scale));
 }
 
 void BatchOptions::validate() const {
@@ -68,9 +68,9 @@ void OutputErrorOptions::validate() const {
 void WindowedOptions::validate() const {
   batch.validate();
   if (!(std::isfinite(window_s) && window_s > 0.0))
-    throw UsageError("window_s: must be > 0, got " + std::to_string(window_s));
+    throw UsageError("window_s: must be > 0, got " + message_number(window_s));
   if (!(std::isfinite(step_s) && step_s >= 0.0))
-    throw UsageError("step_s: must be >= 0 (0 = window / 10), got " + std::to_string(step_s));
+    throw UsageError("step_s: must be >= 0 (0 = window / 10), got " + message_number(step_s));
 }
 
 namespace {

@@ -29,7 +29,7 @@ std::string to_string(InverseKind kind) {
 void InverseOptions::validate() const {
   auto positive = [](const char* name, double x, const char* unit) {
     if (!std::isfinite(x) || !(x > 0.0))
-      throw UsageError(std::string(name) + ": must be a finite number > 0" + unit + ", got " + std::to_string(x));
+      throw UsageError(std::string(name) + ": must be a finite number > 0" + unit + ", got " + message_number(x));
   };
   if (kind == InverseKind::zhou) positive("k", k, "");
   if (kind == InverseKind::smooth) {
@@ -37,7 +37,7 @@ void InverseOptions::validate() const {
     positive("omega", omega, " [rad/s]");
   }
   if (!std::isfinite(dead_band) || dead_band < 0.0)
-    throw UsageError("dead_band: must be a finite number >= 0, got " + std::to_string(dead_band));
+    throw UsageError("dead_band: must be a finite number >= 0, got " + message_number(dead_band));
 }
 
 namespace {

@@ -17,13 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 std::string prefix_of(const std::string& where) { return where.empty() ? "" : where + ": "; }
 
 /// Reads one JSON object field by field; whatever is left unread at the end is an unknown
@@ -160,7 +153,7 @@ void read_sensors(const json& doc, const std::string& where, SensorSettings& s) 
 
 void SensorSettings::validate(const std::string& prefix) const {
   auto check = [&](const char* key, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) throw DataError(prefix + key + ": must be >= 0, got " + number(v));
+    if (!(std::isfinite(v) && v >= 0.0)) throw DataError(prefix + key + ": must be >= 0, got " + message_number(v));
   };
   check("motor_resolution_deg", motor_resolution_deg);
   check("output_resolution_deg", output_resolution_deg);
@@ -173,10 +166,10 @@ void Scenario::validate(const std::string& where) const {
   solver.validate(p + "solver.");
   sensors.validate(p + "sensors.");
   if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
-    throw DataError(p + "command.duration_s: must be > 0, got " + number(duration_s));
+    throw DataError(p + "command.duration_s: must be > 0, got " + message_number(duration_s));
   }
   if (!(std::isfinite(log_rate_hz) && log_rate_hz > 0.0)) {
-    throw DataError(p + "log.rate_hz: must be > 0, got " + number(log_rate_hz));
+    throw DataError(p + "log.rate_hz: must be > 0, got " + message_number(log_rate_hz));
   }
   try {
     (void)parse_trajectory(command);

@@ -13,9 +13,9 @@ namespace cablelash {
 SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_output)
     : zeta_(zeta), omega_(omega), state_(initial_output, 0.0) {
   if (!std::isfinite(zeta) || !(zeta > 0.0))
-    throw UsageError("zeta: must be a finite number > 0, got " + std::to_string(zeta));
+    throw UsageError("zeta: must be a finite number > 0, got " + message_number(zeta));
   if (!std::isfinite(omega) || !(omega > 0.0))
-    throw UsageError("omega: must be a finite number > 0 [rad/s], got " + std::to_string(omega));
+    throw UsageError("omega: must be a finite number > 0 [rad/s], got " + message_number(omega));
   if (!std::isfinite(initial_output)) throw DataError("filter initial output is not finite");
 }
 
@@ -29,7 +29,7 @@ void SecondOrderFilter::discretize(double dt_s) {
 
 double SecondOrderFilter::advance(double dt_s, double input) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s))
-    throw DataError("filter step must be > 0 and finite, got " + std::to_string(dt_s) + " s");
+    throw DataError("filter step must be > 0 and finite, got " + message_number(dt_s) + " s");
   discretize(dt_s);
   const Eigen::Vector2d equilibrium(input, 0.0);
   state_ = equilibrium + phi_ * (state_ - equilibrium);

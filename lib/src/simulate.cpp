@@ -193,7 +193,7 @@ SimulateReport run_simulate(const SimulateRequest& request) {
   }
   if (request.duration_s) duration = *request.duration_s;
   if (!(std::isfinite(duration) && duration > 0.0)) {
-    throw UsageError("--duration: must be > 0, got " + std::to_string(duration));
+    throw UsageError("--duration: must be > 0, got " + message_number(duration));
   }
   const double rate = request.rate_hz.value_or(scenario.log_rate_hz);
   if (!(std::isfinite(rate) && rate > 0.0)) throw UsageError("--rate: must be > 0");

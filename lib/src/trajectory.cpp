@@ -162,17 +162,17 @@ void Trajectory::validate() const {
     const std::string label = "trajectory term " + std::to_string(i + 1);
     auto fail = [&](const std::string& what) { throw UsageError(label + ": " + what); };
     if (const auto* s = std::get_if<SineTerm>(&terms[i])) {
-      if (!(s->frequency_hz >= 0.0)) fail("freq: must be >= 0 [Hz], got " + std::to_string(s->frequency_hz));
+      if (!(s->frequency_hz >= 0.0)) fail("freq: must be >= 0 [Hz], got " + message_number(s->frequency_hz));
     } else if (const auto* p = std::get_if<TrapezoidTerm>(&terms[i])) {
-      if (!(p->ramp_s > 0.0)) fail("ramp: must be > 0 [s], got " + std::to_string(p->ramp_s));
+      if (!(p->ramp_s > 0.0)) fail("ramp: must be > 0 [s], got " + message_number(p->ramp_s));
       if (!(p->end_s - p->start_s >= 2.0 * p->ramp_s))
-        fail("end - start must be >= 2 ramp (" + std::to_string(2.0 * p->ramp_s) + " s), got " +
-             std::to_string(p->end_s - p->start_s) + " s");
+        fail("end - start must be >= 2 ramp (" + message_number(2.0 * p->ramp_s) + " s), got " +
+             message_number(p->end_s - p->start_s) + " s");
     } else {
       const auto& c = std::get<ChirpTerm>(terms[i]);
-      if (!(c.duration_s > 0.0)) fail("duration: must be > 0 [s], got " + std::to_string(c.duration_s));
-      if (!(c.f0_hz >= 0.0)) fail("f0: must be >= 0 [Hz], got " + std::to_string(c.f0_hz));
-      if (!(c.f1_hz >= 0.0)) fail("f1: must be >= 0 [Hz], got " + std::to_string(c.f1_hz));
+      if (!(c.duration_s > 0.0)) fail("duration: must be > 0 [s], got " + message_number(c.duration_s));
+      if (!(c.f0_hz >= 0.0)) fail("f0: must be >= 0 [Hz], got " + message_number(c.f0_hz));
+      if (!(c.f1_hz >= 0.0)) fail("f1: must be >= 0 [Hz], got " + message_number(c.f1_hz));
     }
   }
 }
@@ -191,11 +191,11 @@ Trajectory parse_trajectory(const std::string& spec) {
 
 SampledTrajectory sample_trajectory(const Trajectory& trajectory, double rate_hz, double duration_s) {
   if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
-    throw UsageError("rate: must be a finite number > 0 [Hz], got " + std::to_string(rate_hz));
+    throw UsageError("rate: must be a finite number > 0 [Hz], got " + message_number(rate_hz));
   if (!std::isfinite(duration_s) || !(duration_s > 0.0))
-    throw UsageError("duration: must be a finite number > 0 [s], got " + std::to_string(duration_s));
+    throw UsageError("duration: must be a finite number > 0 [s], got " + message_number(duration_s));
   const double count = std::floor(duration_s * rate_hz * (1.0 + 1e-12)) + 1.0;
-  if (count > 1e9) throw UsageError("duration x rate: too many samples (" + std::to_string(count) + ")");
+  if (count > 1e9) throw UsageError("duration x rate: too many samples (" + message_number(count) + ")");
   const auto n = static_cast<std::size_t>(count);
   SampledTrajectory s;
   s.t.resize(n);

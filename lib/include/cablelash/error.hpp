@@ -2,6 +2,9 @@
 // Errors of cablelash. Each kind carries the process exit code the `cablelash` command
 // returns for it (see README, "Exit codes"), so apps/ maps any failure to a status in one
 // place. Messages say where and what: "log.csv:57:2: 'abc' is not a number (column "v")".
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +19,18 @@ enum class ExitCode : int {
   internal = 70,       ///< solver or internal failure (EX_SOFTWARE)
   cannot_create = 73,  ///< output cannot be written (EX_CANTCREAT)
 };
+
+/// A number as error messages show it: a value as the user wrote it ("-0.1", "2",
+/// "1e-05": the shortest round-trip text, when that is short), a computed one to 6
+/// significant digits ("0.000259249"), and "nan", "inf", "-inf".
+inline std::string message_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::array<char, 32> buf{};
+  auto res = std::to_chars(buf.data(), buf.data() + buf.size(), x);
+  if (res.ptr - buf.data() > 12) res = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 6);
+  return std::string(buf.data(), res.ptr);
+}
 
 /// Base of every error cablelash throws on purpose.
 class Error : public std::runtime_error {
