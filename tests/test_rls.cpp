@@ -32,6 +32,22 @@ TEST(Rls, WithoutForgettingMatchesBatchOnTheSameSamples) {
   EXPECT_NEAR(r.params.c_r, b.params.c_r, 1e-5);
   EXPECT_NEAR(r.params.c_l, b.params.c_l, 1e-5);
   EXPECT_EQ(r.trace.size(), r.moving_up + r.moving_down);  // a row per update by default
+  // Its P is the least-squares covariance: the standard errors are Ceres' (batch) ones.
+  ASSERT_TRUE(r.has_errors);
+  ASSERT_TRUE(b.has_errors);
+  EXPECT_NEAR(r.errors.m, b.errors.m, 1e-3 * b.errors.m);
+  EXPECT_NEAR(r.errors.c_r, b.errors.c_r, 1e-3 * b.errors.c_r);
+  EXPECT_NEAR(r.errors.c_l, b.errors.c_l, 1e-3 * b.errors.c_l);
+}
+
+TEST(Rls, WithForgettingReportsNoStandardErrors) {
+  // P then describes a fading memory, not the uncertainty of the final estimate.
+  LogSpec spec;
+  spec.noise_deg = 0.02;
+  const auto log = simulate_log(spec);
+  RlsOptions o;
+  o.forgetting = 0.999;
+  EXPECT_FALSE(identify_rls(log.t, log.v, log.u, o).has_errors);
 }
 
 TEST(Rls, WithForgettingFollowsAShrinkingBacklash) {

@@ -446,13 +446,8 @@ double solve_regression(const std::vector<double>& v, const std::vector<double>&
   const double dof = static_cast<double>(cf.up + cf.down) - 3.0;
   if (dof <= 0.0 || !ceres_covariance(M, C)) return std::nan("");
   C *= 2.0 * cost / dof;  // Ceres' covariance is (J^T J)^-1; scale by the residual variance
-  const double m = th[0];
-  // Delta method: c = -a / m, so dc = (a / m^2) dm - (1 / m) da.
-  const Eigen::Vector3d gr(th[1] / (m * m), -1.0 / m, 0.0);
-  const Eigen::Vector3d gl(th[2] / (m * m), 0.0, -1.0 / m);
-  res.errors.m = std::sqrt(C(0, 0));
-  res.errors.c_r = std::sqrt(gr.dot(C * gr));
-  res.errors.c_l = std::sqrt(gl.dot(C * gl));
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c_row = C;
+  res.errors = param_errors_from_theta_covariance(th, c_row.data());
   res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
   return C.trace();
 }
@@ -521,6 +516,15 @@ class OutputErrorCost final : public ceres::CostFunction {
 }  // namespace
 
 // ---------------------------------------------------------------- public functions
+
+ParamErrors param_errors_from_theta_covariance(const double theta[3], const double covariance[9]) {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> C(covariance);
+  const double m = theta[0];
+  // Delta method: c = -a / m, so dc = (a / m^2) dm - (1 / m) da.
+  const Eigen::Vector3d gr(theta[1] / (m * m), -1.0 / m, 0.0);
+  const Eigen::Vector3d gl(theta[2] / (m * m), 0.0, -1.0 / m);
+  return ParamErrors{std::sqrt(C(0, 0)), std::sqrt(gr.dot(C * gr)), std::sqrt(gl.dot(C * gl))};
+}
 
 FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>& u, const std::vector<Motion>& motion,
                         const BacklashParams& params) {

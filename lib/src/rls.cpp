@@ -161,6 +161,19 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
                        " forced by lost positive definiteness; final trace(P) = " + format_number(rls.trace());
   res.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.fit = evaluate_fit(v, u, d.motion, res.params);
+  // Without forgetting and resets, P is (P0^-1 + A^T A)^-1, the least-squares covariance
+  // up to the residual variance (and the negligible prior): standard errors as batch
+  // gives them. With forgetting, P describes a fading memory, not the final estimate's
+  // uncertainty, so none are reported.
+  const double n = static_cast<double>(rls.updates());
+  if (options.forgetting == 1.0 && res.solver.covariance_resets == 0 && n > 3.0) {
+    const double variance = res.fit.rms_regression * res.fit.rms_regression * n / (n - 3.0);
+    double C[9];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) C[3 * i + j] = variance * rls.covariance(i, j);
+    res.errors = param_errors_from_theta_covariance(rls.theta(), C);
+    res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
+  }
   return res;
 }
 

@@ -125,6 +125,11 @@ struct IdentificationResult {
   std::vector<TracePoint> trace; //!< over time (rls, windowed); empty otherwise
 };
 
+/// Standard errors of m, c_r, c_l from the covariance `covariance` (row-major 3x3) of
+/// theta = [m, -m c_r, -m c_l]: sqrt of its first diagonal entry for m, and the delta
+/// method for c = -a / m (dc = (a / m^2) dm - (1 / m) da). Non-finite if C is not.
+[[nodiscard]] ParamErrors param_errors_from_theta_covariance(const double theta[3], const double covariance[9]);
+
 /// Batch least squares of eq. (7). `t` [s] strictly increasing, `v`, `u` same length.
 [[nodiscard]] IdentificationResult identify_batch(const std::vector<double>& t, const std::vector<double>& v,
                                                   const std::vector<double>& u, const BatchOptions& options = {});
