@@ -16,12 +16,17 @@ namespace {
 using testing::LogSpec;
 using testing::simulate_log;
 
+/// The simulated quantized log of the batch tests, with a little more noise.
+auto noisy_log() {
+  LogSpec spec;
+  spec.noise_deg = 0.02;
+  return simulate_log(spec);
+}
+
 TEST(Rls, WithoutForgettingMatchesBatchOnTheSameSamples) {
   // RLS from P0 = p0 I solves (A^T A + I/p0) theta = A^T u + theta0/p0: with p0 = 1e8
   // the prior is negligible and the answer is the batch least squares.
-  LogSpec spec;
-  spec.noise_deg = 0.02;
-  const auto log = simulate_log(spec);
+  const auto log = noisy_log();
   RlsOptions o;
   o.initial_covariance = 1e8;
   const auto r = identify_rls(log.t, log.v, log.u, o);
@@ -42,9 +47,7 @@ TEST(Rls, WithoutForgettingMatchesBatchOnTheSameSamples) {
 
 TEST(Rls, WithForgettingReportsNoStandardErrors) {
   // P then describes a fading memory, not the uncertainty of the final estimate.
-  LogSpec spec;
-  spec.noise_deg = 0.02;
-  const auto log = simulate_log(spec);
+  const auto log = noisy_log();
   RlsOptions o;
   o.forgetting = 0.999;
   EXPECT_FALSE(identify_rls(log.t, log.v, log.u, o).has_errors);

@@ -130,41 +130,38 @@ class RegressionChunk final : public ceres::CostFunction {
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* th = parameters[0];
     double* J = jacobians && jacobians[0] ? jacobians[0] : nullptr;
     std::size_t r = 0;
-    for (std::size_t i = begin_; i < end_; ++i) {
-      const Motion m = motion_[i];
-      if (m == Motion::still) continue;
-      const bool up = m == Motion::up;
-      double e = th[0] * v_[i] + (up ? th[1] : th[2]) - u_[i];
-      const double f = loss_.apply(e);
+    for_each_residual(parameters[0], [&](double e, const Eigen::Vector3d& j) {
       residuals[r] = e;
-      if (J) {
-        J[3 * r + 0] = f * v_[i];
-        J[3 * r + 1] = up ? f : 0.0;
-        J[3 * r + 2] = up ? 0.0 : f;
-      }
+      if (J) Eigen::Map<Eigen::Vector3d>(J + 3 * r) = j;
       ++r;
-    }
+    });
     return true;
   }
 
   /// Adds J^T J at `th` (with the loss folded in) to `M`, and the cost to `cost`.
   void accumulate(const double* th, Eigen::Matrix3d& M, double& cost) const {
+    for_each_residual(th, [&](double e, const Eigen::Vector3d& j) {
+      M.noalias() += j * j.transpose();
+      cost += 0.5 * e * e;
+    });
+  }
+
+ private:
+  /// Calls f(e, de/dtheta) for each moving sample, e (with the loss folded in) as Ceres sees it.
+  template <class F>
+  void for_each_residual(const double* th, F&& f) const {
     for (std::size_t i = begin_; i < end_; ++i) {
       const Motion m = motion_[i];
       if (m == Motion::still) continue;
       const bool up = m == Motion::up;
       double e = th[0] * v_[i] + (up ? th[1] : th[2]) - u_[i];
-      const double f = loss_.apply(e);
-      const Eigen::Vector3d j(f * v_[i], up ? f : 0.0, up ? 0.0 : f);
-      M.noalias() += j * j.transpose();
-      cost += 0.5 * e * e;
+      const double g = loss_.apply(e);
+      f(e, Eigen::Vector3d(g * v_[i], up ? g : 0.0, up ? 0.0 : g));
     }
   }
 
- private:
   const double* v_;
   const double* u_;
   const Motion* motion_;
