@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(cablelash VERSION 0.1.0
+project(cablelash VERSION 0.2.0
   DESCRIPTION "Backlash identification and compensation for cable-conduit drives"
   LANGUAGES CXX)
 
@@ -12,6 +12,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+option(BUILD_SHARED_LIBS "Build the modules as shared libraries" OFF)
 option(CABLELASH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CABLELASH_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(CABLELASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -19,13 +20,52 @@ option(CABLELASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 include(GNUInstallDirs)
 
 # --- dependencies: all from Debian's packages (scripts/setup installs them) ---
+# Only Eigen is required: each module is built when its dependencies are found (or
+# required with CABLELASH_REQUIRE_ALL=ON, the default, so a missing one is an error and
+# not a silently smaller build). See README, "Architecture".
+option(CABLELASH_REQUIRE_ALL "Fail when a dependency of any module is missing" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Ceres 2.1 REQUIRED)
-find_package(SUNDIALS 6.4 REQUIRED)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 2.1 REQUIRED)
-find_package(TBB REQUIRED)
+set(_req)
+if(CABLELASH_REQUIRE_ALL)
+  set(_req REQUIRED)
+endif()
+find_package(nlohmann_json 3.10 ${_req})
+find_package(TBB ${_req})
+find_package(Ceres 2.1 ${_req})
+# SUNDIALS: the 6.x API (realtype, CVodeSetErrHandlerFn, SUNContext_Create(NULL, ...)).
+find_package(SUNDIALS 6.4...<7 ${_req})
+find_package(CLI11 2.1 ${_req})
+find_package(OpenCV 4.6 QUIET COMPONENTS core imgproc imgcodecs freetype)
+option(CABLELASH_WITH_PLOTS "Build the plot module (OpenCV) and the report's figures" ${OpenCV_FOUND})
+if(CABLELASH_WITH_PLOTS AND NOT OpenCV_FOUND)
+  message(FATAL_ERROR "CABLELASH_WITH_PLOTS=ON needs OpenCV 4.6 (Debian: libopencv-dev)")
+endif()
+
+set(CABLELASH_MODULE_io ${nlohmann_json_FOUND})
+if(NOT TBB_FOUND)
+  set(CABLELASH_MODULE_io OFF)
+endif()
+set(CABLELASH_MODULE_identify OFF)
+set(CABLELASH_MODULE_plant OFF)
+if(CABLELASH_MODULE_io AND Ceres_FOUND)
+  set(CABLELASH_MODULE_identify ON)
+endif()
+if(CABLELASH_MODULE_io AND SUNDIALS_FOUND)
+  set(CABLELASH_MODULE_plant ON)
+endif()
+set(CABLELASH_MODULE_eval OFF)
+if(CABLELASH_MODULE_identify AND CABLELASH_MODULE_plant)
+  set(CABLELASH_MODULE_eval ON)
+endif()
+set(CABLELASH_MODULE_plot ${CABLELASH_WITH_PLOTS})
+set(CABLELASH_MODULE_report OFF)
+set(CABLELASH_APP OFF)
+if(CABLELASH_MODULE_eval AND CLI11_FOUND)
+  set(CABLELASH_APP ON)
+endif()
+message(STATUS "cablelash modules: core io=${CABLELASH_MODULE_io} identify=${CABLELASH_MODULE_identify} "
+               "plant=${CABLELASH_MODULE_plant} eval=${CABLELASH_MODULE_eval} plot=${CABLELASH_MODULE_plot} "
+               "app=${CABLELASH_APP}")
 
 # Warnings as errors on the project's own targets only (never on dependencies).
 # -Wno-restrict: GCC 12 at -O3 reports false -Wrestrict positives inside libstdc++'s
@@ -44,7 +84,9 @@ if(CABLELASH_SANITIZE)
 endif()
 
 add_subdirectory(lib)
-add_subdirectory(apps)
+if(CABLELASH_APP)
+  add_subdirectory(apps)
+endif()
 
 if(CABLELASH_BUILD_TESTS)
   enable_testing()
@@ -52,7 +94,7 @@ if(CABLELASH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(CABLELASH_BUILD_BENCH)
+if(CABLELASH_BUILD_BENCH AND CABLELASH_APP)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_subdirectory(bench)
@@ -61,20 +103,13 @@ if(CABLELASH_BUILD_BENCH)
   endif()
 endif()
 
-# --- install: library, headers, and a CMake package for find_package(cablelash) ---
+# --- install: the modules' libraries and headers (lib/CMakeLists.txt), the command, and a
+# CMake package with one component per module: find_package(cablelash COMPONENTS core identify)
 include(CMakePackageConfigHelpers)
-install(TARGETS cablelash_core
-  EXPORT cablelashTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS cablelash RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY lib/include/cablelash DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${PROJECT_BINARY_DIR}/generated/cablelash/version.hpp
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cablelash)
-install(EXPORT cablelashTargets NAMESPACE cablelash::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablelash)
+if(CABLELASH_APP)
+  install(TARGETS cablelash RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+get_property(CABLELASH_INSTALLED_MODULES GLOBAL PROPERTY CABLELASH_MODULES)
 configure_package_config_file(cmake/cablelashConfig.cmake.in
   ${PROJECT_BINARY_DIR}/cablelashConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablelash)

@@ -5,5 +5,5 @@ add_executable(cablelash
   cablelash/simulate.cpp
   cablelash/identify.cpp
 )
-target_link_libraries(cablelash PRIVATE cablelash::core CLI11::CLI11 cablelash_warnings)
+target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

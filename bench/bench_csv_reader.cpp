@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "cablelash/csv_reader.hpp"
+#include "cablelash/io/csv_reader.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "cablelash/scenario.hpp"
-#include "cablelash/simulate.hpp"
+#include "cablelash/plant/scenario.hpp"
+#include "cablelash/plant/simulate.hpp"
 
 namespace {
 

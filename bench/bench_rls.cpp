@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "cablelash/rls.hpp"
+#include "cablelash/identify/rls.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cablelash/closed_loop.hpp"
+#include "cablelash/eval/closed_loop.hpp"
 
 using namespace cablelash;
 

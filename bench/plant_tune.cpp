@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cablelash/scenario.hpp"
-#include "cablelash/simulate.hpp"
+#include "cablelash/plant/scenario.hpp"
+#include "cablelash/plant/simulate.hpp"
 
 using namespace cablelash;
 

@@ -1,51 +1,53 @@
-# cablelash_core: everything but argument parsing and plotting. One header per concept
-# in include/cablelash/, its implementation in src/.
-configure_file(include/cablelash/version.hpp.in
-  ${PROJECT_BINARY_DIR}/generated/cablelash/version.hpp @ONLY)
+# One folder per module, dependencies running one way (README, "Architecture"):
+#   core ← io ← identify ← eval;  io ← plant ← eval;  core/io ← plot, report.
+# cablelash_module(NAME SOURCES... DEPENDS targets... PRIVATE_DEPENDS targets...) makes
+# the target cablelash_NAME (alias cablelash::NAME) with its public headers in
+# NAME/include/cablelash/NAME/ and its sources (and internal headers) in NAME/src/;
+# called from NAME/CMakeLists.txt.
+function(cablelash_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  set(target cablelash_${name})
+  add_library(${target} ${M_SOURCES})
+  add_library(cablelash::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME cablelash_${name})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PUBLIC ${M_DEPENDS}
+    PRIVATE ${M_PRIVATE_DEPENDS} $<BUILD_INTERFACE:cablelash_warnings> $<BUILD_INTERFACE:cablelash_sanitizers>)
+  # Sanitizer flags must reach whoever links the library inside this build.
+  target_link_libraries(${target} INTERFACE $<BUILD_INTERFACE:cablelash_sanitizers>)
+  install(TARGETS ${target} EXPORT cablelash_${name}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/cablelash DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.hpp")
+  install(EXPORT cablelash_${name}Targets NAMESPACE cablelash::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablelash)
+  set_property(GLOBAL APPEND PROPERTY CABLELASH_MODULES ${name})
+endfunction()
 
-add_library(cablelash_core
-  # foundation: model, inverses, trajectories, files
-  src/file_io.cpp
-  src/csv_writer.cpp
-  src/backlash.cpp
-  src/params_io.cpp
-  src/second_order_filter.cpp
-  src/inverse.cpp
-  src/trajectory.cpp
-  # logs and identification
-  src/csv_reader.cpp
-  src/moving.cpp
-  src/identify.cpp
-  src/rls.cpp
-  # the cable-conduit plant on SUNDIALS CVODE
-  src/cvode.cpp
-  src/cable_plant.cpp
-  src/scenario.cpp
-  src/simulate.cpp
-  src/closed_loop.cpp
-)
-# The bundled scenarios are compiled into the library (scenario.cpp includes them).
-foreach(_scenario laprotek polymer)
-  string(TOUPPER ${_scenario} _upper)
-  set(_file ${PROJECT_SOURCE_DIR}/data/scenarios/${_scenario}.json)
-  file(READ ${_file} CABLELASH_SCENARIO_${_upper})
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_file})
+add_subdirectory(core)
+foreach(module io identify plant eval plot report)
+  if(CABLELASH_MODULE_${module})
+    add_subdirectory(${module})
+  endif()
 endforeach()
-configure_file(src/scenario_bundled.hpp.in
-  ${CMAKE_CURRENT_BINARY_DIR}/plant_generated/scenario_bundled.hpp @ONLY)
-target_include_directories(cablelash_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/plant_generated)
-add_library(cablelash::core ALIAS cablelash_core)
-set_target_properties(cablelash_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cablelash)
 
-target_include_directories(cablelash_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-
-target_link_libraries(cablelash_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres SUNDIALS::cvode_shared SUNDIALS::sunlinsolband_shared
-          SUNDIALS::sunmatrixband_shared SUNDIALS::nvecserial_shared TBB::tbb
-          $<BUILD_INTERFACE:cablelash_warnings> $<BUILD_INTERFACE:cablelash_sanitizers>)
-# Sanitizer flags must reach whoever links the library inside this build.
-target_link_libraries(cablelash_core INTERFACE $<BUILD_INTERFACE:cablelash_sanitizers>)
+# The umbrella header includes every module this build has.
+get_property(_modules GLOBAL PROPERTY CABLELASH_MODULES)
+set(CABLELASH_UMBRELLA_INCLUDES "")
+foreach(_m IN LISTS _modules)
+  file(GLOB _headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/include
+       ${CMAKE_CURRENT_SOURCE_DIR}/${_m}/include/cablelash/${_m}/*.hpp)
+  list(SORT _headers)
+  foreach(_h IN LISTS _headers)
+    string(APPEND CABLELASH_UMBRELLA_INCLUDES "#include \"${_h}\"\n")
+  endforeach()
+endforeach()
+configure_file(cablelash.hpp.in ${PROJECT_BINARY_DIR}/generated/cablelash/cablelash.hpp @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/generated/cablelash/cablelash.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cablelash)

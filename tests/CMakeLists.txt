@@ -3,32 +3,42 @@ include(GoogleTest)
 # Real data from the shared folder beside the repository (never copied into it).
 set(CABLELASH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared/ folder")
 
-# One unit-test executable: one test file per library header, named after it.
-add_executable(cablelash_tests
-  test_error.cpp
-  test_file_io.cpp
-  test_csv_writer.cpp
-  test_backlash.cpp
-  test_params_io.cpp
-  test_second_order_filter.cpp
-  test_inverse.cpp
-  test_trajectory.cpp
-  test_csv_reader.cpp
-  test_moving.cpp
-  test_identify.cpp
-  test_rls.cpp
-  test_cvode.cpp
-  test_cable_plant.cpp
-  test_scenario.cpp
-  test_simulate.cpp
-  test_closed_loop.cpp
-)
-target_link_libraries(cablelash_tests PRIVATE cablelash::core GTest::gtest GTest::gtest_main
-                      cablelash_warnings)
-target_compile_definitions(cablelash_tests PRIVATE
-  CABLELASH_SHARED_DIR="${CABLELASH_SHARED_DIR}"
-  CABLELASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(cablelash_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+# One unit-test executable per module, one test file per public header, named after it:
+# tests/<module>/test_<header>.cpp. cablelash_unit_tests(MODULE LINKS... SOURCES...)
+function(cablelash_unit_tests module)
+  cmake_parse_arguments(T "" "" "LINKS;SOURCES" ${ARGN})
+  set(exe cablelash_${module}_tests)
+  add_executable(${exe} ${T_SOURCES})
+  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE ${T_LINKS} GTest::gtest GTest::gtest_main cablelash_warnings)
+  target_compile_definitions(${exe} PRIVATE
+    CABLELASH_SHARED_DIR="${CABLELASH_SHARED_DIR}"
+    CABLELASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS ${module})
+endfunction()
+
+cablelash_unit_tests(core LINKS cablelash::core SOURCES
+  core/test_error.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
+  core/test_inverse.cpp core/test_trajectory.cpp)
+if(CABLELASH_MODULE_io)
+  cablelash_unit_tests(io LINKS cablelash::io SOURCES
+    io/test_file_io.cpp io/test_csv_writer.cpp io/test_params_io.cpp io/test_csv_reader.cpp)
+endif()
+if(CABLELASH_MODULE_identify)
+  cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
+    identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp)
+endif()
+if(CABLELASH_MODULE_plant)
+  # test_simulate also identifies its simulated logs, so it links identify too.
+  cablelash_unit_tests(plant LINKS cablelash::plant cablelash::identify SOURCES
+    plant/test_cvode.cpp plant/test_cable_plant.cpp plant/test_scenario.cpp plant/test_simulate.cpp)
+endif()
+if(CABLELASH_MODULE_eval)
+  cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp)
+endif()
+if(NOT CABLELASH_APP)
+  return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
+endif()
 
 # End-to-end tests of the executable. cablelash_e2e(NAME EXIT code [STDERR regex]
 # [STDOUT regex] [NO_FILE path] [FILE path] COMMAND args...) runs `cablelash args...` in a

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cablelash/error.hpp"
+#include "cablelash/core/error.hpp"
 
 namespace cablelash::testing {
 

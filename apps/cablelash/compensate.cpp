@@ -3,13 +3,13 @@
 #include <optional>
 #include <string>
 
-#include "cablelash/csv_reader.hpp"
-#include "cablelash/csv_writer.hpp"
-#include "cablelash/error.hpp"
-#include "cablelash/inverse.hpp"
-#include "cablelash/params_io.hpp"
-#include "cablelash/trajectory.hpp"
-#include "cablelash/version.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/csv_writer.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/inverse.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "cablelash/core/trajectory.hpp"
+#include "cablelash/core/version.hpp"
 #include "commands.hpp"
 
 namespace cablelash::cli {

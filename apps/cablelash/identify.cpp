@@ -8,11 +8,11 @@
 #include <memory>
 #include <string>
 
-#include "cablelash/csv_reader.hpp"
-#include "cablelash/error.hpp"
-#include "cablelash/identify.hpp"
-#include "cablelash/params_io.hpp"
-#include "cablelash/rls.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/identify/identify.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "cablelash/identify/rls.hpp"
 #include "commands.hpp"
 #include "validators.hpp"
 

@@ -5,8 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cablelash/error.hpp"
-#include "cablelash/version.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/version.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {

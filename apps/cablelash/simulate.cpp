@@ -2,8 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "cablelash/error.hpp"
-#include "cablelash/simulate.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/plant/simulate.hpp"
 #include "commands.hpp"
 #include "validators.hpp"
 

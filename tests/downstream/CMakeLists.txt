@@ -1,7 +1,8 @@
-# A project outside cablelash that consumes the installed package, as a user's would.
+# A project outside cablelash that consumes the installed package, as a user's would:
+# only the components it uses (core for the inverse, identify for the fit).
 cmake_minimum_required(VERSION 3.22)
 project(cablelash_downstream LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-find_package(cablelash 0.1 REQUIRED)
+find_package(cablelash 0.2 REQUIRED COMPONENTS core identify)
 add_executable(downstream main.cpp)
-target_link_libraries(downstream PRIVATE cablelash::core)
+# No CMAKE_CXX_STANDARD here: the targets carry cxx_std_20 themselves.
+target_link_libraries(downstream PRIVATE cablelash::core cablelash::identify)

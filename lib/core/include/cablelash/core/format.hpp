@@ -1,0 +1,27 @@
+#pragma once
+// Numbers as text: the one formatter for files (shortest round-trip) and the one for
+// messages (as the user wrote it, or 6 significant digits when computed).
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+namespace cablelash {
+
+/// A number as error messages show it: a value as the user wrote it ("-0.1", "2",
+/// "1e-05": the shortest round-trip text, when that is short), a computed one to 6
+/// significant digits ("0.000259249"), and "nan", "inf", "-inf".
+inline std::string message_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::array<char, 32> buf{};
+  auto res = std::to_chars(buf.data(), buf.data() + buf.size(), x);
+  if (res.ptr - buf.data() > 12) res = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 6);
+  return std::string(buf.data(), res.ptr);
+}
+
+/// Shortest text that reads back as exactly `x` ("0.1", "1e-07", "-3").
+/// Throws DataError for NaN or infinity: those never go into a file silently.
+[[nodiscard]] std::string format_number(double x);
+
+}  // namespace cablelash

@@ -1,0 +1,133 @@
+#include "cablelash/core/inverse.hpp"
+
+#include <cmath>
+
+#include "cablelash/core/format.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/second_order_filter.hpp"
+
+namespace cablelash {
+
+InverseKind parse_inverse_kind(const std::string& name) {
+  if (name == "none") return InverseKind::none;
+  if (name == "exact") return InverseKind::exact;
+  if (name == "zhou") return InverseKind::zhou;
+  if (name == "smooth") return InverseKind::smooth;
+  throw UsageError("inverse: expected none, exact, zhou or smooth, got \"" + name + "\"");
+}
+
+std::string to_string(InverseKind kind) {
+  switch (kind) {
+    case InverseKind::none: return "none";
+    case InverseKind::exact: return "exact";
+    case InverseKind::zhou: return "zhou";
+    case InverseKind::smooth: return "smooth";
+  }
+  return "?";
+}
+
+void InverseOptions::validate() const {
+  auto positive = [](const char* name, double x, const char* unit) {
+    if (!std::isfinite(x) || !(x > 0.0))
+      throw UsageError(std::string(name) + ": must be a finite number > 0" + unit + ", got " + message_number(x));
+  };
+  if (kind == InverseKind::zhou) positive("k", k, "");
+  if (kind == InverseKind::smooth) {
+    positive("zeta", zeta, "");
+    positive("omega", omega, " [rad/s]");
+  }
+  if (!std::isfinite(dead_band) || dead_band < 0.0)
+    throw UsageError("dead_band: must be a finite number >= 0, got " + message_number(dead_band));
+}
+
+namespace {
+
+void check_samples(const std::vector<double>& t, const std::vector<double>& u_d) {
+  if (t.size() != u_d.size())
+    throw DataError("inverse: " + std::to_string(t.size()) + " times but " + std::to_string(u_d.size()) +
+                    " desired values");
+  if (t.size() < 2) throw DataError("inverse: need at least 2 samples, got " + std::to_string(t.size()));
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!std::isfinite(t[k]) || !std::isfinite(u_d[k]))
+      throw DataError("inverse: sample " + std::to_string(k + 1) + " is not finite");
+    if (k > 0 && !(t[k] > t[k - 1]))
+      throw DataError("inverse: time must increase: sample " + std::to_string(k + 1) + " (t = " +
+                      format_number(t[k]) + " s) is not after the one before it");
+  }
+}
+
+/// Backward difference (forward at k = 0): the change that defines the direction.
+double difference_at(const std::vector<double>& x, std::size_t k) {
+  return k == 0 ? x[1] - x[0] : x[k] - x[k - 1];
+}
+
+double step_at(const std::vector<double>& t, std::size_t k) { return k == 0 ? t[1] - t[0] : t[k] - t[k - 1]; }
+
+std::vector<std::int8_t> directions(const std::vector<double>& u_d, double dead_band) {
+  std::vector<std::int8_t> dir(u_d.size());
+  for (std::size_t k = 0; k < u_d.size(); ++k) {
+    const double d = difference_at(u_d, k);
+    dir[k] = d > dead_band ? std::int8_t{1} : (d < -dead_band ? std::int8_t{-1} : std::int8_t{0});
+  }
+  return dir;
+}
+
+/// u_s of eq. (5): c_r up, c_l down, held when still. Before any motion it takes the
+/// offset of the first motion to come (so the command does not jump at the first move).
+std::vector<double> offset_term(const BacklashParams& p, const std::vector<std::int8_t>& dir) {
+  double held = 0.5 * (p.c_r + p.c_l);
+  for (std::int8_t d : dir)
+    if (d != 0) {
+      held = d > 0 ? p.c_r : p.c_l;
+      break;
+    }
+  std::vector<double> u_s(dir.size());
+  for (std::size_t k = 0; k < dir.size(); ++k) {
+    if (dir[k] > 0) held = p.c_r;
+    if (dir[k] < 0) held = p.c_l;
+    u_s[k] = held;
+  }
+  return u_s;
+}
+
+}  // namespace
+
+InverseResult compute_inverse(const BacklashParams& params, const std::vector<double>& t,
+                              const std::vector<double>& u_d, const InverseOptions& options) {
+  params.validate("inverse parameters");
+  options.validate();
+  check_samples(t, u_d);
+
+  InverseResult r;
+  const std::size_t n = u_d.size();
+  r.direction = directions(u_d, options.dead_band);
+  r.v.resize(n);
+  for (std::size_t k = 0; k < n; ++k) r.v[k] = u_d[k] / params.m;
+
+  switch (options.kind) {
+    case InverseKind::none:
+      break;
+    case InverseKind::exact:
+      r.u_s = offset_term(params, r.direction);
+      for (std::size_t k = 0; k < n; ++k) r.v[k] += r.u_s[k];
+      break;
+    case InverseKind::zhou:
+      r.chi_r.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double rate = difference_at(u_d, k) / step_at(t, k);
+        // e^{kr} / (e^{kr} + e^{-kr}) written as (1 + tanh(kr)) / 2: no overflow for large kr.
+        const double chi_r = 0.5 * (1.0 + std::tanh(options.k * rate));
+        r.chi_r[k] = chi_r;
+        r.v[k] += chi_r * params.c_r + (1.0 - chi_r) * params.c_l;
+      }
+      break;
+    case InverseKind::smooth:
+      r.u_s = offset_term(params, r.direction);
+      r.u_s_filtered = filter_zero_order_hold(options.zeta, options.omega, t, r.u_s);
+      for (std::size_t k = 0; k < n; ++k) r.v[k] += r.u_s_filtered[k];
+      break;
+  }
+  return r;
+}
+
+}  // namespace cablelash

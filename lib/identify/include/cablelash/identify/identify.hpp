@@ -1,0 +1,179 @@
+#pragma once
+// Identification of backlash parameters m, c_r, c_l from a logged input v(t) and output
+// u(t), following the paper's regressor form, eq. (7):
+//
+//   u = [v, X_r, X_l] . [m, -m c_r, -m c_l]      on samples where the output moves,
+//
+// with X_r = 1 moving up, X_l = 1 moving down (eq. 6; motion from moving.hpp).
+//
+// Methods (all solved with Ceres; results do not depend on the number of threads):
+//   identify_batch          least squares of eq. (7) over all moving samples, optionally
+//                           with a robust loss; standard errors from Ceres' covariance,
+//                           the delta method for c_r = -a_r/m and c_l = -a_l/m.
+//   identify_output_error   refines m, c_r, c_l so that B simulated over the whole input
+//                           matches the measured output (still samples count too),
+//                           starting from the batch result.
+//   identify_windowed       the batch problem re-solved over a sliding time window,
+//                           warm-started: time-varying parameters, robust to outliers.
+//   identify_rls (rls.hpp)  recursive least squares of eq. (7).
+//
+// Unidentifiable data (the output never moves, or only one way, or the input does not
+// vary while it moves) is a DataError that names the parameter and why, never a number.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/core/backlash.hpp"
+#include "cablelash/identify/moving.hpp"
+
+namespace cablelash {
+
+/// A robust loss on regression residuals, spelled "none", "huber:DELTA", "cauchy:DELTA".
+struct RobustLoss {
+  enum class Kind { none, huber, cauchy };
+  Kind kind = Kind::none;
+  double scale = 0.0;  //!< [output unit] residual beyond which the loss stops being quadratic
+
+  /// Parses the spelling above; UsageError names what is wrong.
+  [[nodiscard]] static RobustLoss parse(const std::string& spec);
+  [[nodiscard]] std::string describe() const;  //!< the spelling back
+  void validate() const;                       //!< UsageError unless scale > 0 for huber/cauchy
+};
+
+/// Options of the batch least squares (also the inner solve of the other methods).
+struct BatchOptions {
+  MovingOptions moving;          //!< which samples move
+  RobustLoss loss;               //!< on the regression residuals
+  int max_iterations = 100;      //!< [-] Ceres iterations, >= 1
+  bool standard_errors = true;   //!< compute the covariance (cheap: a 3x3 problem)
+  void validate() const;
+};
+
+/// Options of the output-error refinement.
+struct OutputErrorOptions {
+  BatchOptions batch;         //!< for the starting point (and the moving counts)
+  int max_iterations = 200;   //!< [-] Ceres iterations, >= 1
+  void validate() const;
+};
+
+/// Options of the windowed re-fit.
+struct WindowedOptions {
+  BatchOptions batch;          //!< moving detection, loss and iterations of each window's solve
+  double window_s = 10.0;      //!< [s] window length, > 0
+  double step_s = 0.0;         //!< [s] window advance; 0 = window_s / 10
+  void validate() const;
+};
+
+/// Standard errors (one sigma) of the parameters.
+struct ParamErrors {
+  double m = 0.0;    //!< [output unit / input unit]
+  double c_r = 0.0;  //!< [input unit]
+  double c_l = 0.0;  //!< [input unit]
+};
+
+/// How well the parameters explain the log.
+struct FitQuality {
+  double rms_regression = 0.0;  //!< [output unit] RMS residual of eq. (7) over moving samples
+  double rms_simulation = 0.0;  //!< [output unit] RMS of B(v) simulated from u_0 against u, all samples
+  double rms_linear = 0.0;      //!< [output unit] RMS of the best line u = gain v + offset, all samples
+  double linear_gain = 0.0;     //!< [output unit / input unit] that line's slope
+  double linear_offset = 0.0;   //!< [output unit] that line's intercept
+};
+
+/// The solver's outcome, as a value.
+struct SolverReport {
+  std::string solver = "ceres";    //!< "ceres" or "rls"
+  std::string termination;         //!< Ceres' termination type, or "completed"
+  std::string message;             //!< Ceres' message
+  bool usable = true;              //!< Ceres says the solution is usable
+  int iterations = 0;              //!< [-] total over all solves
+  double initial_cost = 0.0;       //!< [output unit^2] 1/2 sum of (robust) squared residuals
+  double final_cost = 0.0;         //!< [output unit^2]
+  std::size_t residuals = 0;       //!< [-] residuals in the (last) problem
+  std::size_t solves = 0;          //!< [-] problems solved (windows for windowed)
+  std::size_t covariance_resets = 0;  //!< [-] RLS covariance resets
+  double time_s = 0.0;             //!< [s] wall time of the fit (moving detection excluded)
+};
+
+/// One row of a time trace (RLS and windowed).
+struct TracePoint {
+  double t = 0.0;            //!< [s]
+  double m = 0.0;            //!< [output unit / input unit]
+  double c_r = 0.0;          //!< [input unit]
+  double c_l = 0.0;          //!< [input unit]
+  double covariance_trace = 0.0;  //!< trace of the covariance of [m, -m c_r, -m c_l]
+};
+
+/// Everything an identification produces.
+struct IdentificationResult {
+  std::string method;            //!< "batch", "output-error", "rls", "windowed"
+  BacklashParams params;         //!< the estimate (for rls/windowed: the final one)
+  bool has_errors = false;       //!< `errors` was computed
+  ParamErrors errors;            //!< standard errors
+  std::size_t samples = 0;       //!< [-] all samples
+  std::size_t moving_up = 0;     //!< [-]
+  std::size_t moving_down = 0;   //!< [-]
+  double window_s = 0.0;         //!< [s] moving-detection window used
+  double threshold = 0.0;        //!< [output unit/s] moving threshold used
+  bool auto_threshold = true;    //!< the threshold came from the data
+  double quantization = 0.0;     //!< [output unit] estimated output quantum
+  double noise_sigma = 0.0;      //!< [output unit] estimated output noise
+  FitQuality fit;
+  SolverReport solver;
+  std::vector<TracePoint> trace; //!< over time (rls, windowed); empty otherwise
+};
+
+/// Standard errors of m, c_r, c_l from the covariance `covariance` (row-major 3x3) of
+/// theta = [m, -m c_r, -m c_l]: sqrt of its first diagonal entry for m, and the delta
+/// method for c = -a / m (dc = (a / m^2) dm - (1 / m) da). Non-finite if C is not.
+[[nodiscard]] ParamErrors param_errors_from_theta_covariance(const double theta[3], const double covariance[9]);
+
+/// Batch least squares of eq. (7). `t` [s] strictly increasing, `v`, `u` same length.
+[[nodiscard]] IdentificationResult identify_batch(const std::vector<double>& t, const std::vector<double>& v,
+                                                  const std::vector<double>& u, const BatchOptions& options = {});
+
+/// Batch, then output-error refinement of m, c_r, c_l.
+[[nodiscard]] IdentificationResult identify_output_error(const std::vector<double>& t, const std::vector<double>& v,
+                                                         const std::vector<double>& u,
+                                                         const OutputErrorOptions& options = {});
+
+/// Batch re-solved over sliding windows; `trace` holds each window's estimate at its end.
+[[nodiscard]] IdentificationResult identify_windowed(const std::vector<double>& t, const std::vector<double>& v,
+                                                     const std::vector<double>& u,
+                                                     const WindowedOptions& options = {});
+
+/// The batch regression on samples already classified (no moving detection): `motion`
+/// per sample, only up/down samples used. For tests and for the other methods.
+[[nodiscard]] IdentificationResult fit_regression(const std::vector<double>& v, const std::vector<double>& u,
+                                                  const std::vector<Motion>& motion, const BatchOptions& options = {});
+
+/// rms_simulation, rms_linear (and the line) of `params` on the log; rms_regression over
+/// the samples `motion` marks moving.
+[[nodiscard]] FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>& u,
+                                      const std::vector<Motion>& motion, const BacklashParams& params);
+
+/// Where the data came from, for the result file.
+struct IdentifySource {
+  std::string file;          //!< the log's path as given
+  std::string time_column;   //!< header name ("" if sampled at a given rate)
+  std::string input_column;
+  std::string output_column;
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  nlohmann::json options = nlohmann::json::object();  //!< the method's options as given
+};
+
+/// The parameter document `compensate` reads (params_io.hpp), with standard errors,
+/// inputs, sample counts, fit, method, options and solver summary added.
+[[nodiscard]] nlohmann::json identification_to_json(const IdentificationResult& result,
+                                                    const IdentifySource& source);
+
+/// Writes the trace as CSV (t, m, c_r, c_l, covariance_trace), whole or not at all.
+void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace);
+
+/// A few lines for stderr: parameters with errors, counts, fit against the line.
+[[nodiscard]] std::string identification_summary(const IdentificationResult& result, const IdentifySource& source);
+
+}  // namespace cablelash

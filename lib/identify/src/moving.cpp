@@ -1,0 +1,294 @@
+#include "cablelash/identify/moving.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "cablelash/io/csv_writer.hpp"
+#include "cablelash/core/error.hpp"
+
+namespace cablelash {
+
+void MovingOptions::validate() const {
+  auto bad = [](const char* field, double x, const char* rule) {
+    throw UsageError(std::string("moving detection: ") + field + ": " + rule + ", got " +
+                     (std::isfinite(x) ? format_number(x) : std::string(std::isnan(x) ? "nan" : "inf")));
+  };
+  if (!std::isfinite(window_s) || window_s < 0.0) bad("window_s", window_s, "must be >= 0 (0 = auto)");
+  if (!std::isfinite(threshold) || threshold < 0.0) bad("threshold", threshold, "must be >= 0 (0 = auto)");
+  if (!std::isfinite(threshold_factor) || !(threshold_factor > 0.0))
+    bad("threshold_factor", threshold_factor, "must be > 0");
+  if (!std::isfinite(trim_s)) bad("trim_s", trim_s, "must be finite (< 0 = window / 2)");
+  if (!std::isfinite(relative_threshold) || relative_threshold < 0.0 || relative_threshold >= 1.0)
+    bad("relative_threshold", relative_threshold, "must be in [0, 1)");
+}
+
+namespace {
+
+void check_series(const std::vector<double>& t, const std::vector<double>& u) {
+  if (t.size() != u.size())
+    throw DataError("moving detection: time has " + std::to_string(t.size()) + " samples, output " +
+                    std::to_string(u.size()));
+  if (t.size() < 3) throw DataError("moving detection: " + std::to_string(t.size()) + " samples, at least 3 needed");
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1]))
+      throw DataError("moving detection: time is not increasing at sample " + std::to_string(i) + " (" +
+                      format_number(t[i]) + " after " + format_number(t[i - 1]) + ")");
+}
+
+/// Quantile q in [0,1] of `x` (which it reorders).
+double quantile(std::vector<double>& x, double q) {
+  if (x.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(x.size() - 1));
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
+  return x[k];
+}
+
+/// At most ~2^20 evenly strided indices: the statistics below need a robust estimate,
+/// not every sample, and striding keeps them O(1) in memory and deterministic.
+std::size_t stride_for(std::size_t n) { return std::max<std::size_t>(1, n >> 20); }
+
+/// The reference slope at k over the window [lo, hi): the least-squares line through
+/// those samples, with sums relative to the centre sample (small numbers, no cancellation).
+/// Every rate that decides anything is this value, bit for bit.
+inline double direct_slope(const double* t, const double* u, std::size_t k, std::size_t lo, std::size_t hi) noexcept {
+  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
+  const double tk = t[k], uk = u[k];
+  for (std::size_t j = lo; j < hi; ++j) {
+    const double tau = t[j] - tk, du = u[j] - uk;
+    s0 += 1.0;
+    s1 += tau;
+    s2 += tau * tau;
+    su += du;
+    stu += tau * du;
+  }
+  const double den = s0 * s2 - s1 * s1;
+  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+}
+
+/// The window of sample k: [first t >= t_k - h, first t > t_k + h).
+struct Span {
+  std::size_t lo, hi;
+};
+inline Span window_of(const std::vector<double>& t, std::size_t k, double h) {
+  return {static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[k] - h) - t.begin()),
+          static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[k] + h) - t.begin())};
+}
+
+/// Samples per block of the fast slope: fixed, so nothing depends on the thread count.
+constexpr std::size_t kSlopeBlock = 512;
+
+/// The fast slope: per block of kSlopeBlock samples, the window sums slide (one sample in,
+/// one out: O(1) per sample instead of O(window)) relative to the block's first sample.
+/// Sliding and the shifted origin cost accuracy, so each block also gets a bound on
+/// |fast - direct_slope| (rounding analysis below, with a factor 2 to spare): a sample whose
+/// fast rate is within that bound of a threshold is recomputed with direct_slope, so every
+/// classification is exactly that of the direct slope. `bound[b]` < 0: the block could not
+/// be bounded (extreme cancellation) and holds direct slopes already.
+/// Samples k with k % exact_stride == 0 get the direct slope as well.
+void fast_slopes(const std::vector<double>& t, const std::vector<double>& u, double h, std::size_t exact_stride,
+                 std::vector<double>& rate, std::vector<double>& bound) {
+  const std::size_t n = t.size();
+  const std::size_t blocks = (n + kSlopeBlock - 1) / kSlopeBlock;
+  rate.resize(n);
+  bound.assign(blocks, 0.0);
+  constexpr double eps = 0.5 * std::numeric_limits<double>::epsilon();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 8), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
+      const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+      Span w = window_of(t, b0, h);
+      if (exact_stride == 1) {  // every sample wanted exact (small logs): only the direct slope
+        for (std::size_t k = b0; k < b1; ++k) {
+          while (t[w.lo] < t[k] - h) ++w.lo;
+          while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
+          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+        }
+        bound[blk] = -1.0;
+        continue;
+      }
+      const std::size_t first_lo = w.lo;
+      const double ta = t[b0], ua = u[b0];
+      double s1 = 0, s2 = 0, su = 0, stu = 0;
+      auto add = [&](std::size_t j, double sign) {
+        const double x = t[j] - ta, y = u[j] - ua;
+        s1 += sign * x;
+        s2 += sign * (x * x);
+        su += sign * y;
+        stu += sign * (x * y);
+      };
+      for (std::size_t j = w.lo; j < w.hi; ++j) add(j, 1.0);
+      double den_min = std::numeric_limits<double>::infinity(), rmax = 0.0;
+      std::size_t nmax = 0;
+      std::size_t next_exact = (b0 + exact_stride - 1) / exact_stride * exact_stride;
+      for (std::size_t k = b0; k < b1; ++k) {
+        while (t[w.lo] < t[k] - h) add(w.lo++, -1.0);
+        while (w.hi < n && t[w.hi] <= t[k] + h) add(w.hi++, 1.0);
+        if (k == next_exact) {
+          next_exact += exact_stride;
+          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+          continue;
+        }
+        const std::size_t cnt = w.hi - w.lo;
+        if (cnt < 2) {  // one sample: the direct slope is exactly 0 too
+          rate[k] = 0.0;
+          continue;
+        }
+        const double c = static_cast<double>(cnt);
+        const double den = c * s2 - s1 * s1;
+        const double x = den > 0.0 ? (c * stu - s1 * su) / den : 0.0;
+        rate[k] = x;
+        den_min = std::min(den_min, den);
+        rmax = std::max(rmax, std::abs(x));
+        nmax = std::max(nmax, cnt);
+      }
+      if (nmax == 0) continue;  // every window a single sample: all exact
+      // Bound. Over the samples the block touched, |x| <= X, |y| <= Y; each sum took m
+      // additions and removals, so its error is <= (m + 2) eps N max|term|, N the largest
+      // window. Then |d num| <= (3m + 10) eps N^2 X Y, |d den| <= (3m + 10) eps N^2 X^2, and
+      // |d rate| <= (d num + |rate| d den) / den + eps |rate|. The direct slope's own error
+      // is the same with m = N, X = h, Y = 2Y. Both against the exact slope, summed.
+      double ymax = 0.0;
+      for (std::size_t j = first_lo; j < w.hi; ++j) ymax = std::max(ymax, std::abs(u[j] - ua));
+      const double X = std::max(std::abs(t[first_lo] - ta), std::abs(t[w.hi - 1] - ta));
+      const double N = static_cast<double>(nmax), m = 2.0 * static_cast<double>(w.hi - first_lo);
+      const double gf = (3.0 * m + 10.0) * eps * N * N, gd = (3.0 * N + 10.0) * eps * N * N;
+      const double dden = gf * X * X + gd * h * h;
+      if (!(den_min > 4.0 * dden) || !std::isfinite(den_min)) {
+        for (std::size_t k = b0; k < b1; ++k) {
+          const Span s = window_of(t, k, h);
+          rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+        }
+        bound[blk] = -1.0;
+        continue;
+      }
+      const double e = (gf * X * (ymax + rmax * X) + gd * h * (2.0 * ymax + rmax * h)) / (den_min - dden) + 2.0 * eps * rmax;
+      bound[blk] = 2.0 * e;
+    }
+  });
+}
+
+}  // namespace
+
+std::vector<double> local_slope(const std::vector<double>& t, const std::vector<double>& u, double window_s) {
+  check_series(t, u);
+  const std::size_t n = t.size();
+  const double h = 0.5 * window_s;
+  std::vector<double> rate(n);
+  // Each block finds its first window by binary search, then slides two pointers; every
+  // slope is computed from its own window alone, so blocks (threads) do not interact.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16384), [&](const tbb::blocked_range<std::size_t>& r) {
+    Span w = window_of(t, r.begin(), h);
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      while (t[w.lo] < t[k] - h) ++w.lo;
+      while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
+      rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+    }
+  });
+  return rate;
+}
+
+MovingDetection detect_moving(const std::vector<double>& t, const std::vector<double>& u,
+                              const MovingOptions& options) {
+  options.validate();
+  check_series(t, u);
+  const std::size_t n = t.size();
+  MovingDetection d;
+  const std::size_t stride = stride_for(n);
+
+  std::vector<double> work;
+  work.reserve(n / stride + 1);
+  for (std::size_t i = 1; i < n; i += stride) work.push_back(t[i] - t[i - 1]);
+  d.median_dt = quantile(work, 0.5);
+  d.window_s = options.window_s > 0.0 ? options.window_s : 25.0 * d.median_dt;
+  if (d.window_s < 2.0 * d.median_dt)
+    throw DataError("moving detection: window " + format_number(d.window_s) + " s holds fewer than 3 samples (median interval " +
+                    format_number(d.median_dt) + " s)");
+
+  // Quantum: the 5th percentile of the non-zero steps (on a quantized output these are
+  // multiples of q; on a noisy one it is small and the noise term dominates).
+  work.clear();
+  for (std::size_t i = 1; i < n; i += stride) {
+    const double du = std::abs(u[i] - u[i - 1]);
+    if (du > 0.0) work.push_back(du);
+  }
+  d.quantization = quantile(work, 0.05);
+  // Noise: MAD of second differences, which a smooth motion hardly touches; white noise
+  // sigma gives second differences of standard deviation sigma sqrt(6).
+  work.clear();
+  for (std::size_t i = 2; i < n; i += stride) work.push_back(u[i] - 2.0 * u[i - 1] + u[i - 2]);
+  const double med = quantile(work, 0.5);
+  for (double& x : work) x = std::abs(x - med);
+  d.noise_sigma = 1.4826 * quantile(work, 0.5) / std::sqrt(6.0);
+
+  // du/dt: fast slopes with error bounds; the strided samples the 95th percentile is
+  // taken from get the direct slope, so the threshold is exactly the direct one's.
+  const double h = 0.5 * d.window_s;
+  std::vector<double> bound;
+  fast_slopes(t, u, h, stride, d.rate, bound);
+  const double w = d.window_s;
+  const double samples = std::max(3.0, w / d.median_dt + 1.0);
+  const double quantum_term = 1.5 * d.quantization / w;
+  const double noise_term = 3.0 * d.noise_sigma * std::sqrt(12.0 / samples) / w;
+  d.still_bound = std::hypot(quantum_term, noise_term);
+  work.clear();
+  for (std::size_t i = 0; i < n; i += stride) work.push_back(std::abs(d.rate[i]));
+  d.speed_p95 = quantile(work, 0.95);
+
+  if (options.threshold > 0.0) {
+    d.threshold = options.threshold;
+    d.auto_threshold = false;
+  } else {
+    d.threshold = std::max(options.threshold_factor * d.still_bound, options.relative_threshold * d.speed_p95);
+    d.auto_threshold = true;
+  }
+  // Classify; a fast rate within its bound of +-threshold is replaced by the direct one.
+  d.motion.resize(n);
+  const double thr = d.threshold;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bound.size(), 8), [&](const tbb::blocked_range<std::size_t>& br) {
+    for (std::size_t blk = br.begin(); blk < br.end(); ++blk) {
+      const double e = bound[blk];
+      const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+      for (std::size_t k = b0; k < b1; ++k) {
+        double r = d.rate[k];
+        if (e > 0.0 && (std::abs(r - thr) <= e || std::abs(r + thr) <= e)) {
+          const Span s = window_of(t, k, h);
+          r = d.rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+        }
+        d.motion[k] = r > thr ? Motion::up : (r < -thr ? Motion::down : Motion::still);
+      }
+    }
+  });
+  // Trim each run of equal motion by trim_s at both ends (see the header).
+  d.trim_s = options.trim_s >= 0.0 ? options.trim_s : 0.5 * d.window_s;
+  if (d.trim_s > 0.0) {
+    std::size_t k = 0;
+    while (k < n) {
+      std::size_t e = k + 1;
+      while (e < n && d.motion[e] == d.motion[k]) ++e;
+      if (d.motion[k] != Motion::still) {
+        // t increases: the samples outside [keep_from, keep_to] are a head and a tail.
+        const double keep_from = t[k] + d.trim_s, keep_to = t[e - 1] - d.trim_s;
+        for (std::size_t j = k; j < e && t[j] < keep_from; ++j) d.motion[j] = Motion::still;
+        for (std::size_t j = e; j > k && t[j - 1] > keep_to; --j) d.motion[j - 1] = Motion::still;
+      }
+      k = e;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    d.up += d.motion[k] == Motion::up;
+    d.down += d.motion[k] == Motion::down;
+  }
+  return d;
+}
+
+std::vector<Motion> naive_motion(const std::vector<double>& u) {
+  std::vector<Motion> m(u.size(), Motion::still);
+  for (std::size_t k = 1; k < u.size(); ++k)
+    m[k] = u[k] > u[k - 1] ? Motion::up : (u[k] < u[k - 1] ? Motion::down : Motion::still);
+  return m;
+}
+
+}  // namespace cablelash

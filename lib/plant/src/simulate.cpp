@@ -1,0 +1,275 @@
+// Simulating a scenario (see simulate.hpp).
+#include "cablelash/plant/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include <sundials/sundials_config.h>
+
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/csv_writer.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "cablelash/core/version.hpp"
+
+namespace cablelash {
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+/// The encoder model: noise, then the nearest step of the resolution.
+double measure(double angle_rad, double resolution_deg, double noise_deg, std::mt19937_64& rng) {
+  double deg = angle_rad / kRadPerDeg;
+  if (noise_deg > 0.0) {
+    std::normal_distribution<double> noise(0.0, noise_deg);
+    deg += noise(rng);
+  }
+  if (resolution_deg > 0.0) deg = resolution_deg * std::round(deg / resolution_deg);
+  return deg * kRadPerDeg;
+}
+
+}  // namespace
+
+MotorCommand MotorCommand::from_trajectory(const Trajectory& trajectory_deg) {
+  trajectory_deg.validate();
+  MotorCommand c;
+  c.trajectory_ = trajectory_deg;
+  return c;
+}
+
+MotorCommand MotorCommand::from_samples(std::vector<double> t, std::vector<double> value_rad) {
+  if (t.size() != value_rad.size()) throw DataError("command: t and value differ in length");
+  if (t.size() < 2) throw DataError("command: needs at least 2 samples");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!std::isfinite(t[k]) || !std::isfinite(value_rad[k])) {
+      throw DataError("command: sample " + std::to_string(k) + " is not finite");
+    }
+    if (k > 0 && !(t[k] > t[k - 1])) {
+      throw DataError("command: time must increase strictly (sample " + std::to_string(k) + ")");
+    }
+  }
+  MotorCommand c;
+  c.t_ = std::move(t);
+  c.v_ = std::move(value_rad);
+  return c;
+}
+
+double MotorCommand::value(double t) const {
+  if (trajectory_) return trajectory_->value(t) * kRadPerDeg;
+  if (t <= t_.front()) return v_.front();
+  if (t >= t_.back()) return v_.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
+  const double w = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
+  return v_[k - 1] + w * (v_[k] - v_[k - 1]);
+}
+
+double MotorCommand::rate(double t) const {
+  if (trajectory_) return trajectory_->rate(t) * kRadPerDeg;
+  if (t < t_.front() || t >= t_.back()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin());
+  return (v_[k] - v_[k - 1]) / (t_[k] - t_[k - 1]);
+}
+
+MotorCommandFn MotorCommand::as_function() const {
+  auto self = std::make_shared<const MotorCommand>(*this);
+  return {[self](double t) { return self->value(t); }, [self](double t) { return self->rate(t); }};
+}
+
+std::optional<double> MotorCommand::end_time() const {
+  if (trajectory_) return std::nullopt;
+  return t_.back();
+}
+
+SimulationLog simulate(const Scenario& scenario, const MotorCommand& command,
+                       const SimulationOptions& options) {
+  scenario.validate();
+  if (!(std::isfinite(options.duration_s) && options.duration_s > 0.0)) {
+    throw DataError("duration: must be > 0");
+  }
+  if (!(std::isfinite(options.rate_hz) && options.rate_hz > 0.0)) {
+    throw DataError("sample rate: must be > 0");
+  }
+  const CablePlant plant(scenario.plant, command.as_function());
+  std::vector<double> y0 = plant.initial_state();
+  CvodeIntegrator integrator(plant, 0.0, y0, scenario.solver);
+
+  // Sample times t_k = k / rate (not accumulated, so they do not drift).
+  const auto samples =
+      static_cast<std::size_t>(std::floor(options.duration_s * options.rate_hz * (1.0 + 1e-12))) + 1;
+  SimulationLog log;
+  log.states = plant.size();
+  log.bandwidth = plant.bandwidth();
+  auto reserve = [samples](std::vector<double>& v) { v.reserve(samples); };
+  for (auto* v : {&log.t, &log.command, &log.motor, &log.output}) reserve(*v);
+  std::mt19937_64 rng(scenario.sensors.seed);
+  const SensorSettings& s = scenario.sensors;
+  const std::size_t io = plant.output_angle_index();
+
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < samples; ++k) {
+    const double t = static_cast<double>(k) / options.rate_hz;
+    if (k > 0) integrator.advance_to(t);
+    const std::span<const double> y = integrator.state();
+    log.t.push_back(t);
+    log.command.push_back(command.value(t));
+    log.motor.push_back(measure(y[CablePlant::kMotorAngle], s.motor_resolution_deg, s.noise_std_deg, rng));
+    log.output.push_back(measure(y[io], s.output_resolution_deg, s.noise_std_deg, rng));
+    if (options.truth) {
+      const PlantOutputs out = plant.outputs(t, y.data());
+      log.motor_true.push_back(y[CablePlant::kMotorAngle]);
+      log.motor_rate.push_back(y[CablePlant::kMotorRate]);
+      log.output_true.push_back(y[io]);
+      log.output_rate.push_back(y[io + 1]);
+      log.tension_A_motor.push_back(out.tension_A_motor);
+      log.tension_A_output.push_back(out.tension_A_output);
+      log.tension_B_motor.push_back(out.tension_B_motor);
+      log.tension_B_output.push_back(out.tension_B_output);
+      log.motor_torque.push_back(out.motor_torque);
+    }
+  }
+  log.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log.stats = integrator.stats();
+  return log;
+}
+
+nlohmann::json to_json(const CvodeStats& s) {
+  return {{"steps", s.steps},
+          {"rhs_evals", s.rhs_evals},
+          {"jac_evals", s.jac_evals},
+          {"lin_setups", s.lin_setups},
+          {"error_test_failures", s.error_test_failures},
+          {"nonlinear_iterations", s.nonlinear_iterations},
+          {"nonlinear_conv_failures", s.nonlinear_conv_failures},
+          {"last_order", s.last_order},
+          {"last_step_s", s.last_step}};
+}
+
+SimulateReport run_simulate(const SimulateRequest& request) {
+  Scenario scenario = load_scenario(request.scenario, request.overrides);
+  const double unit = request.radians ? 1.0 : kRadPerDeg;  // file angle unit -> rad
+  const std::string unit_name = request.radians ? "rad" : "deg";
+  if (!request.command_file.empty() && !request.trajectory.empty()) {
+    throw UsageError("--command and --trajectory exclude each other");
+  }
+
+  nlohmann::json command_info;
+  std::optional<MotorCommand> command;
+  double duration = scenario.duration_s;
+  if (!request.command_file.empty()) {
+    const CsvTable table = read_csv(request.command_file,
+                                    {ColumnSelector::parse(request.time_column),
+                                     ColumnSelector::parse(request.command_column)});
+    require_rows(table, 2, "a command needs two samples");
+    require_increasing(table, 0);
+    std::vector<double> value = table.columns[1];
+    for (double& v : value) v *= unit;
+    command = MotorCommand::from_samples(table.columns[0], std::move(value));
+    duration = *command->end_time();
+    command_info = {{"kind", "file"}, {"path", request.command_file},
+                    {"time_column", table.names[0]}, {"command_column", table.names[1]},
+                    {"unit", unit_name}};
+  } else {
+    std::string spec = request.trajectory.empty() ? scenario.command : request.trajectory;
+    Trajectory trajectory = parse_trajectory(spec);
+    if (request.radians && !request.trajectory.empty()) {
+      // A spec given in radians: scale the amplitudes and offsets to degrees.
+      for (TrajectoryTerm& term : trajectory.terms) {
+        std::visit([](auto& x) {
+          x.amplitude /= kRadPerDeg;
+          if constexpr (requires { x.offset; }) x.offset /= kRadPerDeg;
+        }, term);
+      }
+    }
+    command = MotorCommand::from_trajectory(trajectory);
+    command_info = {{"kind", "trajectory"}, {"spec", spec},
+                    {"unit", request.trajectory.empty() || !request.radians ? "deg" : "rad"}};
+  }
+  if (request.duration_s) duration = *request.duration_s;
+  if (!(std::isfinite(duration) && duration > 0.0)) {
+    throw UsageError("--duration: must be > 0, got " + message_number(duration));
+  }
+  const double rate = request.rate_hz.value_or(scenario.log_rate_hz);
+  if (!(std::isfinite(rate) && rate > 0.0)) throw UsageError("--rate: must be > 0");
+
+  SimulateReport report;
+  report.log = simulate(scenario, *command, {duration, rate, request.truth});
+  const SimulationLog& log = report.log;
+
+  auto angles = [&](const std::vector<double>& rad) {
+    std::vector<double> out(rad.size());
+    for (std::size_t k = 0; k < rad.size(); ++k) out[k] = rad[k] / unit;
+    return out;
+  };
+  std::vector<CsvColumn> columns = {{"t", log.t},
+                                    {"command", angles(log.command)},
+                                    {"motor", angles(log.motor)},
+                                    {"output", angles(log.output)}};
+  nlohmann::json units = {{"t", "s"}, {"command", unit_name}, {"motor", unit_name}, {"output", unit_name}};
+  if (request.truth) {
+    const std::string rate_unit = unit_name + "/s";
+    columns.push_back({"motor_true", angles(log.motor_true)});
+    columns.push_back({"motor_rate", angles(log.motor_rate)});
+    columns.push_back({"output_true", angles(log.output_true)});
+    columns.push_back({"output_rate", angles(log.output_rate)});
+    columns.push_back({"tension_A_motor", log.tension_A_motor});
+    columns.push_back({"tension_A_output", log.tension_A_output});
+    columns.push_back({"tension_B_motor", log.tension_B_motor});
+    columns.push_back({"tension_B_output", log.tension_B_output});
+    columns.push_back({"motor_torque", log.motor_torque});
+    units.update({{"motor_true", unit_name}, {"motor_rate", rate_unit}, {"output_true", unit_name},
+                  {"output_rate", rate_unit}, {"tension_A_motor", "N"}, {"tension_A_output", "N"},
+                  {"tension_B_motor", "N"}, {"tension_B_output", "N"}, {"motor_torque", "N m"}});
+  }
+  std::string unit_line = "units:";
+  for (const CsvColumn& c : columns) unit_line += " " + c.name + " [" + units[c.name].get<std::string>() + "]";
+  const std::vector<std::string> comments = {
+      "cablelash " + std::string(kVersion) + " simulate, scenario " +
+          (scenario.name.empty() ? request.scenario : scenario.name),
+      unit_line};
+
+  nlohmann::json meta = {
+      {"schema_version", 1},
+      {"tool", "cablelash simulate"},
+      {"version", kVersion},
+      {"scenario_source", request.scenario},
+      {"overrides", request.overrides},
+      {"scenario", scenario_to_json(scenario)},
+      {"command", command_info},
+      {"duration_s", duration},
+      {"log", {{"path", request.output}, {"rate_hz", rate}, {"samples", log.t.size()},
+               {"truth", request.truth}, {"units", units}}},
+      {"seed", scenario.sensors.seed},
+      {"solver",
+       {{"method", "CVODE BDF, Newton, band direct solver, analytic Jacobian"},
+        {"sundials", SUNDIALS_VERSION},
+        {"states", log.states},
+        {"bandwidth", {{"upper", log.bandwidth.upper}, {"lower", log.bandwidth.lower}}},
+        {"settings", scenario_to_json(scenario)["solver"]},
+        {"statistics", to_json(log.stats)}}},
+      {"wall_time_s", log.wall_time_s}};
+
+  report.metadata_path = request.metadata;
+  if (report.metadata_path.empty() && request.output != "-") report.metadata_path = request.output + ".meta.json";
+  // The log and its metadata are one result: all that can fail before writing is checked
+  // first, and a log whose metadata cannot be written is removed again.
+  if (!report.metadata_path.empty()) require_finite_numbers(meta, report.metadata_path);
+  write_csv(request.output, columns, comments);
+  if (!report.metadata_path.empty()) {
+    try {
+      write_json_file(report.metadata_path, meta);
+    } catch (...) {
+      if (request.output != "-") std::remove(request.output.c_str());
+      throw;
+    }
+  }
+  return report;
+}
+
+}  // namespace cablelash

@@ -1,0 +1,257 @@
+// Tests of identification: simulated logs with known parameters (quantized, noisy,
+// unevenly sampled), references computed another way (normal equations in Eigen), the
+// measured catheter log, and the errors for data that cannot identify a parameter.
+#include "cablelash/identify/identify.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "error_message.hpp"
+
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "log_simulation.hpp"
+
+namespace cablelash {
+namespace {
+
+using testing::LogSpec;
+using testing::simulate_log;
+
+using testing::data_error;
+
+TEST(IdentifyBatch, RecoversKnownParametersFromAQuantizedNoisyLog) {
+  // Output quantized to 0.025 deg, motor to 0.026 deg, noise 0.004 deg, 500 Hz +- 30 %.
+  const LogSpec spec;
+  const auto log = simulate_log(spec);
+  const auto r = identify_batch(log.t, log.v, log.u);
+  EXPECT_NEAR(r.params.m / spec.m - 1.0, 0.0, 0.005);
+  EXPECT_NEAR(r.params.c_r, spec.c_r, 0.05);
+  EXPECT_NEAR(r.params.c_l, spec.c_l, 0.05);
+  EXPECT_NEAR(r.quantization, 0.025, 1e-9);
+  EXPECT_GT(r.moving_up, 1000u);
+  EXPECT_GT(r.moving_down, 1000u);
+  // Simulated with these parameters, B reproduces the log to about its quantization.
+  EXPECT_LT(r.fit.rms_simulation, 0.03);
+  EXPECT_GT(r.fit.rms_linear, 10.0 * r.fit.rms_simulation);
+  ASSERT_TRUE(r.has_errors);
+  EXPECT_GT(r.errors.m, 0.0);
+}
+
+TEST(IdentifyBatch, TheNaiveDifferenceTestMissesTheOffsets) {
+  // Same log, motion taken as the sign of u_k - u_{k-1}: quantum flicker in the dead
+  // band counts as motion, and the offsets come out tenths of a degree off.
+  const LogSpec spec;
+  const auto log = simulate_log(spec);
+  const auto naive = fit_regression(log.v, log.u, naive_motion(log.u));
+  const double worst = std::max(std::abs(naive.params.c_r - spec.c_r), std::abs(naive.params.c_l - spec.c_l));
+  EXPECT_GT(worst, 0.2);
+  const auto good = identify_batch(log.t, log.v, log.u);
+  EXPECT_LT(std::max(std::abs(good.params.c_r - spec.c_r), std::abs(good.params.c_l - spec.c_l)), 0.05);
+}
+
+TEST(IdentifyBatch, CeresSolutionAndErrorsEqualTheNormalEquations) {
+  // Reference: A = [v, X_r, X_l] on the moving samples, theta = (A^T A)^-1 A^T u,
+  // cov = s^2 (A^T A)^-1 with s^2 = RSS / (n - 3); c = -a / m by the delta method.
+  LogSpec spec;
+  spec.noise_deg = 0.05;
+  const auto log = simulate_log(spec);
+  const auto d = detect_moving(log.t, log.u);
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atu = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    if (d.motion[k] == Motion::still) continue;
+    const bool up = d.motion[k] == Motion::up;
+    const Eigen::Vector3d a(log.v[k], up ? 1.0 : 0.0, up ? 0.0 : 1.0);
+    AtA += a * a.transpose();
+    Atu += a * log.u[k];
+    ++n;
+  }
+  const Eigen::Vector3d th = AtA.ldlt().solve(Atu);
+  double rss = 0.0;
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    if (d.motion[k] == Motion::still) continue;
+    const bool up = d.motion[k] == Motion::up;
+    const double e = log.u[k] - (th[0] * log.v[k] + (up ? th[1] : th[2]));
+    rss += e * e;
+  }
+  const Eigen::Matrix3d C = rss / static_cast<double>(n - 3) * AtA.inverse();
+  const Eigen::Vector3d gr(th[1] / (th[0] * th[0]), -1.0 / th[0], 0.0);
+
+  const auto r = identify_batch(log.t, log.v, log.u);
+  EXPECT_NEAR(r.params.m, th[0], 1e-9 * th[0]);
+  EXPECT_NEAR(r.params.c_r, -th[1] / th[0], 1e-8);
+  EXPECT_NEAR(r.params.c_l, -th[2] / th[0], 1e-8);
+  ASSERT_TRUE(r.has_errors);
+  EXPECT_NEAR(r.errors.m, std::sqrt(C(0, 0)), 1e-6 * std::sqrt(C(0, 0)));
+  EXPECT_NEAR(r.errors.c_r, std::sqrt(gr.dot(C * gr)), 1e-6 * std::sqrt(gr.dot(C * gr)));
+  EXPECT_EQ(r.moving_up + r.moving_down, n);
+  EXPECT_GT(r.solver.iterations, 0);  // Ceres did the solving, from the constant-gain start
+}
+
+TEST(IdentifyBatch, RobustLossResistsOutliers) {
+  LogSpec spec;
+  auto log = simulate_log(spec);
+  // One sample in 50 replaced by a wild value (a tracker dropout), 3 deg off.
+  std::mt19937_64 rng(5);
+  for (std::size_t k = 0; k < log.u.size(); k += 50) log.u[k] += (rng() % 2 ? 3.0 : -3.0);
+  BatchOptions plain;
+  plain.moving.threshold = 1.0;  // the outliers would otherwise inflate the noise estimate
+  BatchOptions robust = plain;
+  robust.loss = RobustLoss::parse("huber:0.05");
+  const auto a = identify_batch(log.t, log.v, log.u, plain);
+  const auto b = identify_batch(log.t, log.v, log.u, robust);
+  const auto err = [&](const IdentificationResult& r) {
+    return std::max(std::abs(r.params.c_r - spec.c_r), std::abs(r.params.c_l - spec.c_l));
+  };
+  EXPECT_LT(err(b), 0.05);
+  EXPECT_LT(err(b), 0.5 * err(a));
+  EXPECT_NEAR(b.params.m / spec.m, 1.0, 0.005);
+  const auto c = identify_batch(log.t, log.v, log.u, [&] {
+    auto o = plain;
+    o.loss = RobustLoss::parse("cauchy:0.05");
+    return o;
+  }());
+  EXPECT_LT(err(c), 0.05);
+}
+
+TEST(IdentifyBatch, ExactDataGivesExactParameters) {
+  // Noise-free, unquantized: the regression holds exactly on moving samples.
+  LogSpec spec;
+  spec.noise_deg = 0.0;
+  spec.output_quantum = 0.0;
+  spec.motor_quantum = 0.0;
+  const auto log = simulate_log(spec);
+  const auto r = identify_batch(log.t, log.v, log.u);
+  EXPECT_NEAR(r.params.m, spec.m, 1e-4);
+  EXPECT_NEAR(r.params.c_r, spec.c_r, 1e-3);
+  EXPECT_NEAR(r.params.c_l, spec.c_l, 1e-3);
+}
+
+TEST(IdentifyBatch, UnidentifiableDataNamesTheParameter) {
+  std::vector<double> t, v, u_still, u_up, u_neg;
+  for (int k = 0; k < 500; ++k) {
+    t.push_back(k * 0.01);
+    v.push_back(std::sin(t.back()));
+    u_still.push_back(1.0);
+    u_up.push_back(0.5 * t.back());
+    u_neg.push_back(-2.0 * v.back());
+  }
+  EXPECT_NE(data_error([&] { (void)identify_batch(t, v, u_still); })
+                .find("m, c_r and c_l cannot be identified: the output never moves"),
+            std::string::npos);
+  EXPECT_NE(data_error([&] { (void)identify_batch(t, v, u_up); }).find("c_l cannot be identified: the output never moves down"),
+            std::string::npos);
+  std::vector<double> u_down(u_up);
+  for (double& x : u_down) x = -x;
+  EXPECT_NE(data_error([&] { (void)identify_batch(t, v, u_down); }).find("c_r cannot be identified: the output never moves up"),
+            std::string::npos);
+  EXPECT_NE(data_error([&] { (void)identify_batch(t, v, u_neg); }).find("is not positive"), std::string::npos);
+  const std::vector<double> v_const(t.size(), 2.0);
+  std::vector<double> u_wave;
+  for (double x : t) u_wave.push_back(std::sin(3.0 * x));
+  EXPECT_NE(data_error([&] { (void)identify_batch(t, v_const, u_wave); }).find("m cannot be identified"),
+            std::string::npos);
+}
+
+TEST(IdentifyOutputError, ImprovesTheSimulationFitAndKeepsTheParameters) {
+  const LogSpec spec;
+  const auto log = simulate_log(spec);
+  const auto b = identify_batch(log.t, log.v, log.u);
+  const auto o = identify_output_error(log.t, log.v, log.u);
+  EXPECT_EQ(o.method, "output-error");
+  EXPECT_LE(o.fit.rms_simulation, b.fit.rms_simulation + 1e-12);
+  EXPECT_NEAR(o.params.m / spec.m, 1.0, 0.005);
+  EXPECT_NEAR(o.params.c_r, spec.c_r, 0.05);
+  EXPECT_NEAR(o.params.c_l, spec.c_l, 0.05);
+}
+
+TEST(IdentifyWindowed, FollowsAShrinkingBacklashAndResistsOutliers) {
+  // Width shrinks from 2.5 to 1.3 deg over 60 s (viscoelastic creep, as in the paper's
+  // polymer cables); tracker dropouts on top. A 6 s window lags by about 3 s of drift.
+  LogSpec spec;
+  spec.varying = [](double t, double& m, double& cr, double& cl) {
+    m = 0.8;
+    cr = 1.5 - 0.01 * t;
+    cl = -1.0 + 0.01 * t;
+  };
+  auto log = simulate_log(spec);
+  for (std::size_t k = 0; k < log.u.size(); k += 97) log.u[k] += 4.0;
+  WindowedOptions o;
+  o.window_s = 6.0;
+  o.step_s = 1.0;
+  o.batch.loss = RobustLoss::parse("huber:0.05");
+  o.batch.moving.threshold = 1.0;
+  const auto r = identify_windowed(log.t, log.v, log.u, o);
+  const double t_end = log.t.back();
+  EXPECT_NEAR(r.params.c_r, 1.5 - 0.01 * t_end, 0.06);
+  EXPECT_NEAR(r.params.c_l, -1.0 + 0.01 * t_end, 0.06);
+  EXPECT_NEAR(r.params.m, 0.8, 0.01);
+  ASSERT_GE(r.trace.size(), 50u);
+  // The first window sees the early, wide backlash.
+  EXPECT_NEAR(r.trace.front().c_r - r.trace.front().c_l, 2.5 - 0.02 * 3.0, 0.1);
+  EXPECT_GT(r.solver.solves, 50u);
+}
+
+TEST(Identify, ResultFileIsAParameterFileWithTheFit) {
+  const auto log = simulate_log(LogSpec{});
+  const auto r = identify_batch(log.t, log.v, log.u);
+  IdentifySource s{"log.csv", "t", "v", "u", "deg", "deg", {{"loss", "none"}}};
+  const auto doc = identification_to_json(r, s);
+  const auto back = params_from_json(doc, "params.json");
+  EXPECT_EQ(back.params.m, r.params.m);
+  EXPECT_EQ(back.params.c_r, r.params.c_r);
+  EXPECT_EQ(back.params.c_l, r.params.c_l);
+  for (const char* k : {"standard_errors", "inputs", "samples", "fit", "method", "options", "solver", "moving_detection"})
+    EXPECT_TRUE(doc.contains(k)) << k;
+  EXPECT_EQ(doc["samples"]["total"], log.t.size());
+  EXPECT_EQ(doc["fit"]["rms_simulation"], r.fit.rms_simulation);
+  EXPECT_EQ(doc["inputs"]["columns"]["input"], "v");
+  EXPECT_NO_THROW(require_finite_numbers(doc, "params.json"));
+}
+
+TEST(Identify, RobustLossSpelling) {
+  EXPECT_EQ(RobustLoss::parse("huber:0.5").kind, RobustLoss::Kind::huber);
+  EXPECT_EQ(RobustLoss::parse("cauchy:2").scale, 2.0);
+  EXPECT_EQ(RobustLoss::parse("none").kind, RobustLoss::Kind::none);
+  EXPECT_EQ(RobustLoss::parse("huber:0.5").describe(), "huber:0.5");
+  EXPECT_THROW((void)RobustLoss::parse("tukey:1"), UsageError);
+  EXPECT_THROW((void)RobustLoss::parse("huber"), UsageError);
+  EXPECT_THROW((void)RobustLoss::parse("huber:-1"), UsageError);
+  EXPECT_THROW((void)RobustLoss::parse("huber:x"), UsageError);
+}
+
+class Catheter : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    table_ = read_csv(path, {ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
+                             ColumnSelector::parse("Angle x")});
+  }
+  CsvTable table_;
+};
+
+TEST_F(Catheter, BatchAndOutputErrorBeatTheConstantGainLine) {
+  // Acceptance (README of the data): line 3.2 deg; backlash by the paper's regression ~1.3 deg.
+  const auto& t = table_.columns[0];
+  const auto& v = table_.columns[1];
+  const auto& u = table_.columns[2];
+  const auto b = identify_batch(t, v, u);
+  EXPECT_NEAR(b.fit.rms_linear, 3.2, 0.05);
+  EXPECT_LE(b.fit.rms_simulation, 1.35);
+  const auto o = identify_output_error(t, v, u);
+  EXPECT_LE(o.fit.rms_simulation, 1.30);
+  EXPECT_LE(o.fit.rms_simulation, b.fit.rms_simulation);
+  RecordProperty("rms_simulation_batch", std::to_string(b.fit.rms_simulation));
+  RecordProperty("rms_simulation_output_error", std::to_string(o.fit.rms_simulation));
+}
+
+}  // namespace
+}  // namespace cablelash
