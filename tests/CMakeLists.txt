@@ -79,3 +79,25 @@ add_test(NAME install.find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 600)
+
+# Parts of the library built alone: core with Eigen only, and identify without SUNDIALS,
+# OpenCV or CLI11 (README, "Architecture"). Each configures and builds a fresh tree.
+function(cablelash_module_build name)
+  cmake_parse_arguments(B "" "" "MODULES;HIDE;FORBIDDEN" ${ARGN})
+  string(REPLACE ";" "\\;" modules "${B_MODULES}")
+  string(REPLACE ";" "\\;" hide "${B_HIDE}")
+  string(REPLACE ";" "\\;" forbidden "${B_FORBIDDEN}")
+  add_test(NAME modules.${name}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/modules-${name}
+      -DMODULES=${modules} -DHIDE=${hide} -DFORBIDDEN=${forbidden} -DGENERATOR=Ninja
+      "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/run.cmake)
+  set_tests_properties(modules.${name} PROPERTIES TIMEOUT 900 LABELS modules RUN_SERIAL TRUE)
+endfunction()
+cablelash_module_build(core_alone MODULES core
+  HIDE nlohmann_json TBB Ceres SUNDIALS OpenCV CLI11
+  FORBIDDEN /usr/include/nlohmann /usr/include/tbb /usr/include/oneapi /usr/include/ceres /usr/include/glog
+            /usr/include/sundials /usr/include/cvode /usr/include/opencv4 /usr/include/CLI)
+cablelash_module_build(identify_without_sundials MODULES core io identify
+  HIDE SUNDIALS OpenCV CLI11
+  FORBIDDEN /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
