@@ -22,7 +22,7 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_inverse.cpp core/test_trajectory.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
-    io/test_file_io.cpp io/test_csv_writer.cpp io/test_params_io.cpp io/test_csv_reader.cpp)
+    io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES

@@ -4,6 +4,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/version.hpp"
 
 namespace cablelash {
@@ -61,13 +62,7 @@ ParamsFile params_from_json(const nlohmann::json& doc, const std::string& where)
 
 ParamsFile read_params_file(const std::string& path) {
   const std::string text = read_file(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw DataError(path + ": not valid JSON: " + e.what());
-  }
-  return params_from_json(doc, path);
+  return params_from_json(parse_json_strict(text, path), path);
 }
 
 void require_finite_numbers(const nlohmann::json& doc, const std::string& where) {

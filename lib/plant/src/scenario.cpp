@@ -8,6 +8,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "scenario_bundled.hpp"
 
@@ -294,8 +295,7 @@ Scenario load_scenario(const std::string& name_or_path, const std::vector<std::s
   } else {
     where = "scenario " + name_or_path;
   }
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) throw DataError(where + ": not valid JSON");
+  json doc = parse_json_strict(text, where);
   for (const std::string& o : overrides) apply_scenario_override(doc, o);
   return scenario_from_json(doc, where);
 }
