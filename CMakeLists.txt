@@ -16,6 +16,14 @@ option(BUILD_SHARED_LIBS "Build the modules as shared libraries" OFF)
 option(CABLELASH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CABLELASH_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(CABLELASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CABLELASH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies CABLELASH_SANITIZE)" OFF)
+option(CABLELASH_WERROR "Treat warnings of the project's own code as errors" ON)
+if(CABLELASH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CABLELASH_FUZZ=ON needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(CABLELASH_SANITIZE ON)
+endif()
 
 include(GNUInstallDirs)
 
@@ -72,13 +80,15 @@ message(STATUS "cablelash modules: core io=${CABLELASH_MODULE_io} identify=${CAB
 # std::string (GCC bug 105329); the warning is not about the project's code.
 add_library(cablelash_warnings INTERFACE)
 target_compile_options(cablelash_warnings INTERFACE
-  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror>
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  $<$<BOOL:${CABLELASH_WERROR}>:$<BUILD_INTERFACE:-Werror>>
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 add_library(cablelash_sanitizers INTERFACE)
 if(CABLELASH_SANITIZE)
   target_compile_options(cablelash_sanitizers INTERFACE
-    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer>)
+    $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer>
+    $<$<BOOL:${CABLELASH_FUZZ}>:$<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>>)
   target_link_options(cablelash_sanitizers INTERFACE
     $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()
@@ -86,6 +96,10 @@ endif()
 add_subdirectory(lib)
 if(CABLELASH_APP)
   add_subdirectory(apps)
+endif()
+
+if(CABLELASH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(CABLELASH_BUILD_TESTS)

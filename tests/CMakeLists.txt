@@ -18,7 +18,7 @@ function(cablelash_unit_tests module)
 endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
-  core/test_error.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
+  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
@@ -101,3 +101,12 @@ cablelash_module_build(core_alone MODULES core
 cablelash_module_build(identify_without_sundials MODULES core io identify
   HIDE SUNDIALS OpenCV CLI11
   FORBIDDEN /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
+
+# libFuzzer targets, built with clang in their own tree and run for a fixed number of
+# executions each (README, "Reliability"); any crash found becomes a corpus case.
+add_test(NAME fuzz.run
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz
+    "-DRUNS=csv_reader=200000\\;trajectory=200000\\;params=4000\\;scenario=2000"
+    "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.cmake)
+set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIP: ")

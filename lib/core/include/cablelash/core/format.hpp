@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace cablelash {
 
@@ -23,5 +25,17 @@ inline std::string message_number(double x) {
 /// Shortest text that reads back as exactly `x` ("0.1", "1e-07", "-3").
 /// Throws DataError for NaN or infinity: those never go into a file silently.
 [[nodiscard]] std::string format_number(double x);
+
+/// Text from an input as a message quotes it: control bytes and bytes that are not
+/// UTF-8 escaped ("\\r", "\\0", "\\xff"), cut after `max_chars` characters with "…",
+/// so a CR-only file, binary garbage or a NUL never makes a message unreadable.
+[[nodiscard]] std::string quote_for_message(std::string_view text, std::size_t max_chars = 80);
+
+/// Names joined for a message, each quoted as above: "t, v, u"; past `max_items`
+/// "t, v, u and 999,980 more".
+[[nodiscard]] std::string list_for_message(const std::vector<std::string>& names, std::size_t max_items = 20);
+
+/// A count with thousands separators: "999,980".
+[[nodiscard]] std::string count_for_message(std::size_t n);
 
 }  // namespace cablelash

@@ -1,0 +1,45 @@
+cmake_policy(VERSION 3.22)
+# Builds the libFuzzer targets with clang (ASan + UBSan + libFuzzer) in WORK_DIR and runs
+# each for a fixed number of executions from a fixed seed, starting from a copy of its
+# seed corpus (tests/fuzz/corpus/<target>/; new inputs go to the copy, not the repo).
+# Arguments: SOURCE_DIR, WORK_DIR, RUNS ("target=executions;..."), LAUNCHER.
+find_program(CLANGXX NAMES clang++ clang++-14)
+if(NOT CLANGXX)
+  message("SKIP: clang++ not found (Debian: clang libclang-rt-14-dev libomp-14-dev)")
+  return()  # the test's SKIP_REGULAR_EXPRESSION marks it skipped
+endif()
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    string(LENGTH "${err}" n)
+    if(n GREATER 6000)
+      math(EXPR from "${n} - 6000")
+      string(SUBSTRING "${err}" ${from} 6000 err)
+    endif()
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(step_err "${err}" PARENT_SCOPE)
+endfunction()
+step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja -DCMAKE_CXX_COMPILER=${CLANGXX}
+     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCABLELASH_FUZZ=ON -DCABLELASH_WERROR=OFF
+     -DCABLELASH_BUILD_TESTS=OFF -DCABLELASH_BUILD_BENCH=OFF "-DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER}")
+set(targets)
+foreach(entry IN LISTS RUNS)
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(APPEND targets fuzz_${name})
+endforeach()
+step(${CMAKE_COMMAND} --build ${WORK_DIR}/build -j2 --target ${targets})
+foreach(entry IN LISTS RUNS)
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 runs)
+  set(corpus ${WORK_DIR}/corpus/${name})
+  file(REMOVE_RECURSE ${corpus})
+  file(COPY ${SOURCE_DIR}/tests/fuzz/corpus/${name}/ DESTINATION ${corpus})
+  set(ENV{TMPDIR} ${WORK_DIR})
+  step(${WORK_DIR}/build/tests/fuzz/fuzz_${name} -runs=${runs} -seed=1 -max_len=4096
+       -artifact_prefix=${WORK_DIR}/crash-${name}- ${corpus})
+  string(REGEX MATCH "Done [0-9]+ runs in [0-9]+ second\\(s\\)" done "${step_err}")
+  message(STATUS "fuzz_${name}: ${done}, no crash")
+endforeach()
