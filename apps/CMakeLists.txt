@@ -7,3 +7,12 @@ add_executable(cablelash
 )
 target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# docs/scenario-keys.md from the field tables: `cmake --build build --target
+# update-scenario-keys` rewrites it; the test ScenarioKeys.DocsMatchTheFieldTables fails
+# when the committed file and the tables differ.
+add_executable(cablelash_scenario_keys tools/scenario_keys.cpp)
+target_link_libraries(cablelash_scenario_keys PRIVATE cablelash::plant cablelash_warnings)
+add_custom_target(update-scenario-keys
+  COMMAND cablelash_scenario_keys ${PROJECT_SOURCE_DIR}/docs/scenario-keys.md
+  COMMENT "Writing docs/scenario-keys.md from the field tables")

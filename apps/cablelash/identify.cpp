@@ -11,6 +11,7 @@
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/identify.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/identify/rls.hpp"
 #include "commands.hpp"
@@ -130,16 +131,11 @@ void run_identify(const IdentifyArgs& a) {
   src.options = opt;
   nlohmann::json doc = identification_to_json(result, src);
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
-  // The trace and the parameter file are one result: trace first, and a trace whose
-  // parameter file cannot be written is removed again.
-  require_finite_numbers(doc, a.output);
-  if (!a.trace_file.empty()) write_trace_csv(a.trace_file, result.trace);
-  try {
-    write_json_file(a.output, doc);
-  } catch (...) {
-    if (!a.trace_file.empty()) std::remove(a.trace_file.c_str());
-    throw;
-  }
+  // The trace and the parameter file are one result.
+  OutputSet out;
+  if (!a.trace_file.empty()) out.add(a.trace_file, format_trace_csv(result.trace), "trace");
+  out.add(a.output, format_json(doc, a.output), "parameter file");
+  out.commit();
   if (!a.quiet) std::cerr << identification_summary(result, src);
 }
 

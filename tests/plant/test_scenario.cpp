@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/file_io.hpp"
 
 namespace cablelash {
 namespace {
@@ -58,9 +59,50 @@ TEST(Scenario, OverridesSetDottedKeys) {
   EXPECT_EQ(s.solver.max_steps, 10);
   EXPECT_EQ(s.plant.friction, FrictionLaw::lugre);
   EXPECT_TRUE(s.solver.stability_limit_detection);
-  EXPECT_THROW((void)load_scenario("laprotek", {"plant.mu"}), UsageError);
+  EXPECT_THROW((void)load_scenario("laprotek", {"plant.mu"}), FieldError);
   EXPECT_THROW((void)load_scenario("laprotek", {"plant.nu=1"}), DataError);
   EXPECT_THROW((void)load_scenario("/nonexistent/scenario.json"), InputError);
+}
+
+
+// The docs table is generated from the field tables; a change to either without the other
+// fails here. Regenerate with `cmake --build build --target update-scenario-keys`.
+TEST(ScenarioKeys, DocsMatchTheFieldTables) {
+  const std::string path = std::string(CABLELASH_SOURCE_DIR) + "/docs/scenario-keys.md";
+  EXPECT_EQ(read_file(path), scenario_keys_markdown())
+      << path << " is out of date: run `cmake --build build --target update-scenario-keys`";
+}
+
+TEST(ScenarioKeys, EveryKeyCanBeSetAndReadsBack) {
+  // Each key set to its own default through --set reads back unchanged, and the list
+  // covers every key scenario_to_json writes.
+  const Scenario base = load_scenario("laprotek");
+  const nlohmann::json doc = scenario_to_json(base);
+  std::size_t written = 0;
+  for (const auto& [section, value] : doc.items()) written += value.is_object() ? value.size() : 1;
+  EXPECT_EQ(scenario_keys().size() + 1, written) << "scenario_keys() and scenario_to_json() differ (+1: schema_version)";
+  for (const std::string& key : scenario_keys()) {
+    const auto dot = key.find('.');
+    const nlohmann::json& v = dot == std::string::npos ? doc.at(key) : doc.at(key.substr(0, dot)).at(key.substr(dot + 1));
+    const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+    const Scenario s = load_scenario("laprotek", {key + "=" + text});
+    EXPECT_EQ(scenario_to_json(s), doc) << key;
+  }
+}
+
+TEST(ScenarioKeys, SetReachesTheSensorsAndTheCommand) {
+  const Scenario s = load_scenario("laprotek", {"sensors.seed=7", "command.trajectory=sine:amp=2,freq=1",
+                                                "log.rate_hz=250", "name=2"});
+  EXPECT_EQ(s.sensors.seed, 7u);
+  EXPECT_EQ(s.command, "sine:amp=2,freq=1");
+  EXPECT_EQ(s.log_rate_hz, 250.0);
+  EXPECT_EQ(s.name, "2");
+  try {
+    (void)load_scenario("laprotek", {"sensors.seed=-3"});
+    FAIL() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(std::string(e.what()), "scenario laprotek: sensors.seed: must be >= 0, got -3");
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/second_order_filter.hpp"
+#include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
@@ -41,20 +42,6 @@ void InverseOptions::validate() const {
 }
 
 namespace {
-
-void check_samples(const std::vector<double>& t, const std::vector<double>& u_d) {
-  if (t.size() != u_d.size())
-    throw DataError("inverse: " + std::to_string(t.size()) + " times but " + std::to_string(u_d.size()) +
-                    " desired values");
-  if (t.size() < 2) throw DataError("inverse: need at least 2 samples, got " + std::to_string(t.size()));
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (!std::isfinite(t[k]) || !std::isfinite(u_d[k]))
-      throw DataError("inverse: sample " + std::to_string(k + 1) + " is not finite");
-    if (k > 0 && !(t[k] > t[k - 1]))
-      throw DataError("inverse: time must increase: sample " + std::to_string(k + 1) + " (t = " +
-                      format_number(t[k]) + " s) is not after the one before it");
-  }
-}
 
 /// Backward difference (forward at k = 0): the change that defines the direction.
 double difference_at(const std::vector<double>& x, std::size_t k) {
@@ -96,7 +83,7 @@ InverseResult compute_inverse(const BacklashParams& params, const std::vector<do
                               const std::vector<double>& u_d, const InverseOptions& options) {
   params.validate("inverse parameters");
   options.validate();
-  check_samples(t, u_d);
+  require_series("inverse", t, {{"desired output", u_d}});
 
   InverseResult r;
   const std::size_t n = u_d.size();

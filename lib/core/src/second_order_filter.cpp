@@ -7,6 +7,7 @@
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
@@ -38,18 +39,13 @@ double SecondOrderFilter::advance(double dt_s, double input) {
 
 std::vector<double> filter_zero_order_hold(double zeta, double omega, const std::vector<double>& t,
                                            const std::vector<double>& u) {
-  if (t.size() != u.size())
-    throw DataError("filter: " + std::to_string(t.size()) + " times but " + std::to_string(u.size()) + " values");
   std::vector<double> y(u.size());
+  require_series("filter", t, {{"input", u}}, {.min_samples = 0, .finite = false});
   if (u.empty()) return y;
   SecondOrderFilter f(zeta, omega, u[0]);
   y[0] = f.output();
   for (std::size_t k = 1; k < u.size(); ++k) {
-    const double h = t[k] - t[k - 1];
-    if (!(h > 0.0))
-      throw DataError("time must increase: sample " + std::to_string(k + 1) + " (t = " + format_number(t[k]) +
-                      " s) is not after the one before it (t = " + format_number(t[k - 1]) + " s)");
-    y[k] = f.advance(h, u[k - 1]);
+    y[k] = f.advance(t[k] - t[k - 1], u[k - 1]);
   }
   return y;
 }

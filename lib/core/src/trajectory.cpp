@@ -8,13 +8,13 @@
 #include <set>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/units.hpp"
 
 namespace cablelash {
 
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 double chirp_phase(const ChirpTerm& c, double t) {  // [rad], without the initial phase
   if (t <= c.duration_s) return kTwoPi * (c.f0_hz * t + 0.5 * (c.f1_hz - c.f0_hz) * t * t / c.duration_s);
@@ -28,7 +28,7 @@ double chirp_frequency(const ChirpTerm& c, double t) {  // [Hz]
 
 double term_value(const TrajectoryTerm& term, double t) {
   if (const auto* s = std::get_if<SineTerm>(&term))
-    return s->offset + s->amplitude * std::sin(kTwoPi * s->frequency_hz * t + s->phase_deg * kDegToRad);
+    return s->offset + s->amplitude * std::sin(kTwoPi * s->frequency_hz * t + s->phase_deg * kRadPerDeg);
   if (const auto* p = std::get_if<TrapezoidTerm>(&term)) {
     if (t <= p->start_s || t >= p->end_s) return 0.0;
     if (t < p->start_s + p->ramp_s) return p->amplitude * (t - p->start_s) / p->ramp_s;
@@ -36,13 +36,13 @@ double term_value(const TrajectoryTerm& term, double t) {
     return p->amplitude;
   }
   const auto& c = std::get<ChirpTerm>(term);
-  return c.amplitude * std::sin(chirp_phase(c, t) + c.phase_deg * kDegToRad);
+  return c.amplitude * std::sin(chirp_phase(c, t) + c.phase_deg * kRadPerDeg);
 }
 
 double term_rate(const TrajectoryTerm& term, double t) {
   if (const auto* s = std::get_if<SineTerm>(&term))
     return s->amplitude * kTwoPi * s->frequency_hz *
-           std::cos(kTwoPi * s->frequency_hz * t + s->phase_deg * kDegToRad);
+           std::cos(kTwoPi * s->frequency_hz * t + s->phase_deg * kRadPerDeg);
   if (const auto* p = std::get_if<TrapezoidTerm>(&term)) {
     if (t <= p->start_s || t >= p->end_s) return 0.0;
     if (t < p->start_s + p->ramp_s) return p->amplitude / p->ramp_s;
@@ -50,7 +50,7 @@ double term_rate(const TrajectoryTerm& term, double t) {
     return 0.0;
   }
   const auto& c = std::get<ChirpTerm>(term);
-  return c.amplitude * kTwoPi * chirp_frequency(c, t) * std::cos(chirp_phase(c, t) + c.phase_deg * kDegToRad);
+  return c.amplitude * kTwoPi * chirp_frequency(c, t) * std::cos(chirp_phase(c, t) + c.phase_deg * kRadPerDeg);
 }
 
 std::string trim(const std::string& s) {

@@ -6,13 +6,11 @@
 #include <numbers>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/units.hpp"
 #include "cablelash/identify/identify.hpp"
 
 namespace cablelash {
 
-namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
-}  // namespace
 
 void ClosedLoopOptions::validate() const {
   auto positive = [](const char* name, double x) {
@@ -31,7 +29,7 @@ TrackingError evaluate_command(const Scenario& scenario, const std::vector<doubl
                                const ClosedLoopOptions& options) {
   options.validate();
   std::vector<double> v_rad(v_deg.size());
-  std::transform(v_deg.begin(), v_deg.end(), v_rad.begin(), [](double v) { return v / kDeg; });
+  std::transform(v_deg.begin(), v_deg.end(), v_rad.begin(), [](double v) { return deg_to_rad(v); });
   const MotorCommand command = MotorCommand::from_samples(t, std::move(v_rad));
   TrackingError r;
   r.log = simulate(scenario, command, {options.duration_s, options.log_rate_hz, true});
@@ -39,13 +37,13 @@ TrackingError evaluate_command(const Scenario& scenario, const std::vector<doubl
   std::size_t count = 0;
   r.desired.reserve(r.log.t.size());
   for (std::size_t k = 0; k < r.log.t.size(); ++k) {
-    const double desired = u_d_deg.value(r.log.t[k]) / kDeg;
+    const double desired = deg_to_rad(u_d_deg.value(r.log.t[k]));
     r.desired.push_back(desired);
     if (r.log.t[k] < options.settle_s) continue;
     const double out = options.measured_output ? r.log.output[k] : r.log.output_true[k];
-    const double e = (out - desired) * kDeg;
+    const double e = rad_to_deg(out - desired);
     r.max_deg = std::max(r.max_deg, std::abs(e));
-    r.motor_max_deg = std::max(r.motor_max_deg, std::abs(r.log.motor_true[k] - r.log.command[k]) * kDeg);
+    r.motor_max_deg = std::max(r.motor_max_deg, rad_to_deg(std::abs(r.log.motor_true[k] - r.log.command[k])));
     sum2 += e * e;
     ++count;
   }
@@ -65,8 +63,8 @@ BacklashParams identify_plant_backlash(const Scenario& scenario, const Trajector
                                        double rate_hz) {
   const SimulationLog log = simulate(scenario, MotorCommand::from_trajectory(probe_deg), {duration_s, rate_hz, false});
   std::vector<double> v(log.motor.size()), u(log.output.size());
-  std::transform(log.motor.begin(), log.motor.end(), v.begin(), [](double x) { return x * kDeg; });
-  std::transform(log.output.begin(), log.output.end(), u.begin(), [](double x) { return x * kDeg; });
+  std::transform(log.motor.begin(), log.motor.end(), v.begin(), [](double x) { return rad_to_deg(x); });
+  std::transform(log.output.begin(), log.output.end(), u.begin(), [](double x) { return rad_to_deg(x); });
   BatchOptions options;
   options.standard_errors = false;
   return identify_batch(log.t, v, u, options).params;

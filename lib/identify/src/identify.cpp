@@ -13,6 +13,8 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
+#include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/core/version.hpp"
 
@@ -82,9 +84,7 @@ double seconds_since(Clock::time_point t0) {
 }
 
 void check_lengths(const std::vector<double>& t, const std::vector<double>& v, const std::vector<double>& u) {
-  if (t.size() != v.size() || t.size() != u.size())
-    throw DataError("identification: time, input and output differ in length (" + std::to_string(t.size()) + ", " +
-                    std::to_string(v.size()) + ", " + std::to_string(u.size()) + ")");
+  require_series("identification", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
 }
 
 std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss) {
@@ -719,7 +719,7 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
   return doc;
 }
 
-void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace) {
+std::string format_trace_csv(const std::vector<TracePoint>& trace) {
   std::vector<CsvColumn> cols{{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"covariance_trace", {}}};
   for (auto& c : cols) c.values.reserve(trace.size());
   for (const auto& p : trace) {
@@ -729,7 +729,11 @@ void write_trace_csv(const std::string& path, const std::vector<TracePoint>& tra
     cols[3].values.push_back(p.c_l);
     cols[4].values.push_back(p.covariance_trace);
   }
-  write_csv(path, cols, {"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"});
+  return format_csv(cols, {"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"});
+}
+
+void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace) {
+  write_file_atomically(path, format_trace_csv(trace));
 }
 
 std::string identification_summary(const IdentificationResult& r, const IdentifySource& s) {

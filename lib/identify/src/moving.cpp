@@ -9,6 +9,7 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
@@ -29,14 +30,7 @@ void MovingOptions::validate() const {
 namespace {
 
 void check_series(const std::vector<double>& t, const std::vector<double>& u) {
-  if (t.size() != u.size())
-    throw DataError("moving detection: time has " + std::to_string(t.size()) + " samples, output " +
-                    std::to_string(u.size()));
-  if (t.size() < 3) throw DataError("moving detection: " + std::to_string(t.size()) + " samples, at least 3 needed");
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (!(t[i] > t[i - 1]))
-      throw DataError("moving detection: time is not increasing at sample " + std::to_string(i) + " (" +
-                      format_number(t[i]) + " after " + format_number(t[i - 1]) + ")");
+  require_series("moving detection", t, {{"output", u}}, {.min_samples = 3, .finite = true});
 }
 
 /// Quantile q in [0,1] of `x` (which it reorders).

@@ -5,6 +5,7 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
@@ -87,8 +88,7 @@ void Rls3::update(const double phi[3], double y) noexcept {
 IdentificationResult identify_rls(const std::vector<double>& t, const std::vector<double>& v,
                                   const std::vector<double>& u, const RlsOptions& options) {
   options.validate();
-  if (t.size() != v.size() || t.size() != u.size())
-    throw DataError("rls: time, input and output differ in length");
+  require_series("rls", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
   const MovingDetection d = detect_moving(t, u, options.moving);
   IdentificationResult res;
   res.method = "rls";

@@ -43,54 +43,68 @@ constexpr double kSign[2] = {1.0, -1.0};  // cable A moves with the motor, B aga
 FrictionLaw parse_friction_law(const std::string& name, const std::string& where) {
   if (name == "smooth_coulomb") return FrictionLaw::smooth_coulomb;
   if (name == "lugre") return FrictionLaw::lugre;
-  throw DataError(where + ": must be \"smooth_coulomb\" or \"lugre\", got \"" + name + "\"");
+  throw FieldError(Problem{where, "\"" + name + "\"", "must be \"smooth_coulomb\" or \"lugre\""});
 }
 
 std::string to_string(FrictionLaw law) {
   return law == FrictionLaw::lugre ? "lugre" : "smooth_coulomb";
 }
 
-void CablePlantParams::validate(const std::string& prefix) const {
-  auto fail = [&](const char* field, const char* rule, double value) {
-    throw DataError(prefix + field + ": must be " + rule + ", got " + message_number(value));
-  };
-  auto positive = [&](const char* field, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) fail(field, "> 0", v);
-  };
-  auto non_negative = [&](const char* field, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) fail(field, ">= 0", v);
-  };
-  positive("J_m", J_m);
-  non_negative("b_m", b_m);
-  positive("r_m", r_m);
-  positive("tau_max", tau_max);
-  non_negative("Kp", Kp);
-  non_negative("Ki", Ki);
-  non_negative("Kd", Kd);
-  positive("J_o", J_o);
-  non_negative("b_o", b_o);
-  positive("r_o", r_o);
-  non_negative("k_L", k_L);
-  positive("L", L);
-  positive("EA", EA);
-  positive("rho", rho);
-  non_negative("zeta_c", zeta_c);
-  non_negative("T0", T0);
-  if (N < 2 || N > 10000) fail("N", "in 2..10000", N);
-  non_negative("Phi", Phi);
-  non_negative("mu", mu);
-  positive("v_s", v_s);
-  positive("eps_T", eps_T);
-  non_negative("visco_alpha", visco_alpha);
-  non_negative("visco_tau", visco_tau);
-  if ((visco_alpha > 0.0) != (visco_tau > 0.0)) {
-    fail(visco_alpha > 0.0 ? "visco_tau" : "visco_alpha",
-         "> 0 when the other viscoelastic parameter is (both 0: elastic)",
-         visco_alpha > 0.0 ? visco_tau : visco_alpha);
-  }
-  positive("lugre_z0", lugre_z0);
-  non_negative("lugre_tau", lugre_tau);
+const FieldTable<CablePlantParams>& cable_plant_fields() {
+  using P = CablePlantParams;
+  const Rule pos = Rule::above(0), nonneg = Rule::at_least(0);
+  static const FieldTable<P> table{
+      "plant",
+      {
+          {"J_m", &P::J_m, "kg m^2", pos, "motor (gearhead shaft) inertia"},
+          {"b_m", &P::b_m, "N m s/rad", nonneg, "motor viscous damping"},
+          {"r_m", &P::r_m, "m", pos, "motor pulley radius"},
+          {"tau_max", &P::tau_max, "N m", pos, "motor torque limit"},
+          {"Kp", &P::Kp, "N m/rad", nonneg, "PID proportional gain"},
+          {"Ki", &P::Ki, "N m/(rad s)", nonneg, "PID integral gain"},
+          {"Kd", &P::Kd, "N m s/rad", nonneg, "PID derivative gain"},
+          {"J_o", &P::J_o, "kg m^2", pos, "output pulley inertia"},
+          {"b_o", &P::b_o, "N m s/rad", nonneg, "output viscous damping"},
+          {"r_o", &P::r_o, "m", pos, "output pulley radius"},
+          {"k_L", &P::k_L, "N m/rad", nonneg, "torsional load spring on the output"},
+          {"L", &P::L, "m", pos, "cable length"},
+          {"EA", &P::EA, "N", pos, "axial rigidity of one cable"},
+          {"rho", &P::rho, "kg/m", pos, "cable linear density"},
+          {"zeta_c", &P::zeta_c, "-", nonneg, "damping ratio of one element"},
+          {"T0", &P::T0, "N", nonneg, "pretension"},
+          {"N", &P::N, "-", Rule::integers(2, 10000), "elements per cable"},
+          {"Phi", &P::Phi, "rad", nonneg, "total wrap angle of the conduit"},
+          {"mu", &P::mu, "-", nonneg, "cable/conduit friction coefficient"},
+          {"v_s", &P::v_s, "m/s", pos, "velocity scale of the smoothed Coulomb law (and LuGre's smoothing of |v|)"},
+          {"eps_T", &P::eps_T, "N", pos, "softplus width of the tension floor"},
+          {"visco_alpha", &P::visco_alpha, "-", nonneg, "Maxwell-arm stiffness / k_e (0: elastic)"},
+          {"visco_tau", &P::visco_tau, "s", nonneg, "Maxwell-arm time constant (0: elastic)"},
+          {"friction", TextMember<P>{[](const P& p) { return to_string(p.friction); },
+                                     [](P& p, const std::string& text) -> CheckResult {
+                                       if (text == "smooth_coulomb") p.friction = FrictionLaw::smooth_coulomb;
+                                       else if (text == "lugre") p.friction = FrictionLaw::lugre;
+                                       else return Problem{"friction", "\"" + text + "\"",
+                                                           "must be \"smooth_coulomb\" or \"lugre\""};
+                                       return std::nullopt;
+                                     },
+                                     "smooth_coulomb, lugre"},
+           "-", Rule::any(), "friction law of the cable in the conduit"},
+          {"lugre_z0", &P::lugre_z0, "m", pos, "LuGre bristle deflection at steady sliding"},
+          {"lugre_tau", &P::lugre_tau, "s", nonneg, "LuGre bristle damping time (sigma1 = sigma0 lugre_tau)"},
+      }};
+  return table;
 }
+
+CheckResult CablePlantParams::check(const std::string& prefix) const {
+  if (auto p = check_fields(*this, cable_plant_fields(), prefix)) return p;
+  if ((visco_alpha > 0.0) != (visco_tau > 0.0))
+    return number_problem(prefix + (visco_alpha > 0.0 ? "visco_tau" : "visco_alpha"),
+                          visco_alpha > 0.0 ? visco_tau : visco_alpha,
+                          "must be > 0 when the other viscoelastic parameter is (both 0: elastic)");
+  return std::nullopt;
+}
+
+void CablePlantParams::validate(const std::string& prefix) const { throw_if(check(prefix)); }
 
 CablePlant::CablePlant(const CablePlantParams& params, MotorCommandFn command)
     : p_(params), command_(std::move(command)) {

@@ -267,24 +267,36 @@ void install(N_Vector v) noexcept {
 
 }  // namespace
 
-void CvodeSettings::validate(const std::string& prefix) const {
-  auto fail = [&](const std::string& field, const std::string& rule, double value) {
-    throw DataError(prefix + field + ": must be " + rule + ", got " + message_number(value));
-  };
-  if (!(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0)) fail("rtol", "in (0, 1)", rtol);
-  if (!(std::isfinite(atol) && atol > 0.0)) fail("atol", "> 0", atol);
-  if (max_order < 1 || max_order > 5) fail("max_order", "in 1..5", max_order);
-  if (!(std::isfinite(max_step) && max_step >= 0.0)) fail("max_step", ">= 0 (0: unlimited)", max_step);
-  if (max_steps < 1) fail("max_steps", ">= 1", static_cast<double>(max_steps));
-  if (lsetup_frequency < 0) fail("lsetup_frequency", ">= 0 (0: default)", static_cast<double>(lsetup_frequency));
-  if (jac_eval_frequency < 0) {
-    fail("jac_eval_frequency", ">= 0 (0: default)", static_cast<double>(jac_eval_frequency));
-  }
-  if (!(std::isfinite(nonlin_conv_coef) && nonlin_conv_coef >= 0.0)) {
-    fail("nonlin_conv_coef", ">= 0 (0: default)", nonlin_conv_coef);
-  }
-  if (max_nonlin_iters < 0) fail("max_nonlin_iters", ">= 0 (0: default)", max_nonlin_iters);
+const FieldTable<CvodeSettings>& cvode_settings_fields() {
+  using C = CvodeSettings;
+  const std::string by_default = " (0: default)";
+  static const FieldTable<C> table{
+      "solver",
+      {
+          {"rtol", &C::rtol, "-", Rule::interval(0, true, 1, true, "in (0, 1)"), "relative tolerance"},
+          {"atol", &C::atol, "-", Rule::above(0), "absolute tolerance relative to each state's scale"},
+          {"max_order", &C::max_order, "-", Rule::integers(1, 5), "maximum BDF order (2: A-stable)"},
+          {"max_step", &C::max_step, "s", Rule::at_least(0, " (0: unlimited)"), "largest step, 0: unlimited"},
+          {"max_steps", &C::max_steps, "-", Rule::at_least(1), "steps allowed between two output times"},
+          {"stability_limit_detection", &C::stability_limit_detection, "-", Rule::any(),
+           "CVodeSetStabLimDet (BDF order >= 3)"},
+          {"nonlin_conv_coef", &C::nonlin_conv_coef, "-", Rule::at_least(0, by_default),
+           "CVodeSetNonlinConvCoef (SUNDIALS' default 0.1)"},
+          {"lsetup_frequency", &C::lsetup_frequency, "-", Rule::at_least(0, by_default),
+           "CVodeSetLSetupFrequency: steps between linear-solver setups (default 20)"},
+          {"jac_eval_frequency", &C::jac_eval_frequency, "-", Rule::at_least(0, by_default),
+           "CVodeSetJacEvalFrequency: steps between Jacobians (default 51)"},
+          {"max_nonlin_iters", &C::max_nonlin_iters, "-", Rule::integers(0, 1000),
+           "CVodeSetMaxNonlinIters, 0: default (3)"},
+      }};
+  return table;
 }
+
+CheckResult CvodeSettings::check(const std::string& prefix) const {
+  return check_fields(*this, cvode_settings_fields(), prefix);
+}
+
+void CvodeSettings::validate(const std::string& prefix) const { throw_if(check(prefix)); }
 
 std::string cvode_flag_name(int flag) {
   char* name = CVodeGetReturnFlagName(flag);  // malloc'd by SUNDIALS

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/field_json.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "scenario_bundled.hpp"
@@ -17,232 +18,144 @@ namespace {
 
 using nlohmann::json;
 
-std::string prefix_of(const std::string& where) { return where.empty() ? "" : where + ": "; }
 
-/// Reads one JSON object field by field; whatever is left unread at the end is an unknown
-/// key. Keys are named "<section>.<key>" in messages.
-class ObjectReader {
- public:
-  ObjectReader(const json& doc, std::string where, std::string section)
-      : doc_(doc), where_(std::move(where)), section_(std::move(section)) {
-    if (!doc_.is_object()) throw DataError(where_ + (section_.empty() ? "the document" : section_) + ": must be an object");
-  }
-
-  void number(const char* key, double& out) {
-    if (const json* v = take(key)) {
-      if (!v->is_number()) throw DataError(where_ + name(key) + ": must be a number");
-      out = v->get<double>();
-    }
-  }
-  void integer(const char* key, long& out) {
-    if (const json* v = take(key)) {
-      if (!v->is_number_integer()) throw DataError(where_ + name(key) + ": must be an integer");
-      out = v->get<long>();
-    }
-  }
-  void boolean(const char* key, bool& out) {
-    if (const json* v = take(key)) {
-      if (!v->is_boolean()) throw DataError(where_ + name(key) + ": must be true or false");
-      out = v->get<bool>();
-    }
-  }
-  void string(const char* key, std::string& out) {
-    if (const json* v = take(key)) {
-      if (!v->is_string()) throw DataError(where_ + name(key) + ": must be a string");
-      out = v->get<std::string>();
-    }
-  }
-  const json* object(const char* key) { return take(key); }
-
-  [[nodiscard]] std::string name(const std::string& key) const {
-    return section_.empty() ? key : section_ + "." + key;
-  }
-
-  /// Throws for the first key nobody read.
-  void finish() const {
-    for (const auto& [key, value] : doc_.items()) {
-      if (!seen_.contains(key)) throw DataError(where_ + name(key) + ": unknown key");
-    }
-  }
-
- private:
-  const json* take(const char* key) {
-    seen_.insert(key);
-    const auto it = doc_.find(key);
-    return it == doc_.end() ? nullptr : &*it;
-  }
-
-  const json& doc_;
-  std::string where_;
-  std::string section_;
-  std::set<std::string> seen_;
-};
-
-void read_plant(const json& doc, const std::string& where, CablePlantParams& p) {
-  ObjectReader r(doc, where, "plant");
-  r.number("J_m", p.J_m);
-  r.number("b_m", p.b_m);
-  r.number("r_m", p.r_m);
-  r.number("tau_max", p.tau_max);
-  r.number("Kp", p.Kp);
-  r.number("Ki", p.Ki);
-  r.number("Kd", p.Kd);
-  r.number("J_o", p.J_o);
-  r.number("b_o", p.b_o);
-  r.number("r_o", p.r_o);
-  r.number("k_L", p.k_L);
-  r.number("L", p.L);
-  r.number("EA", p.EA);
-  r.number("rho", p.rho);
-  r.number("zeta_c", p.zeta_c);
-  r.number("T0", p.T0);
-  long n = p.N;
-  r.integer("N", n);
-  if (n < 2 || n > 10000) throw DataError(where + "plant.N: must be in 2..10000, got " + std::to_string(n));
-  p.N = static_cast<int>(n);
-  r.number("Phi", p.Phi);
-  r.number("mu", p.mu);
-  r.number("v_s", p.v_s);
-  r.number("eps_T", p.eps_T);
-  r.number("visco_alpha", p.visco_alpha);
-  r.number("visco_tau", p.visco_tau);
-  std::string law = to_string(p.friction);
-  r.string("friction", law);
-  p.friction = parse_friction_law(law, where + "plant.friction");
-  r.number("lugre_z0", p.lugre_z0);
-  r.number("lugre_tau", p.lugre_tau);
-  r.finish();
+/// The sections of a scenario that are not parameter structs of their own.
+const FieldTable<Scenario>& top_fields() {
+  static const FieldTable<Scenario> table{
+      "",
+      {{"name", &Scenario::name, "-", Rule::any(), "short name"},
+       {"description", &Scenario::description, "-", Rule::any(), "what it models and how it was calibrated"}}};
+  return table;
+}
+const FieldTable<Scenario>& command_fields() {
+  static const FieldTable<Scenario> table{
+      "command",
+      {{"trajectory", &Scenario::command, "deg", Rule::any(), "motor command as a trajectory spec"},
+       {"duration_s", &Scenario::duration_s, "s", Rule::above(0), "simulated time"}}};
+  return table;
+}
+const FieldTable<Scenario>& log_fields() {
+  static const FieldTable<Scenario> table{
+      "log", {{"rate_hz", &Scenario::log_rate_hz, "Hz", Rule::above(0), "log sample rate"}}};
+  return table;
 }
 
-void read_solver(const json& doc, const std::string& where, CvodeSettings& s) {
-  ObjectReader r(doc, where, "solver");
-  r.number("rtol", s.rtol);
-  r.number("atol", s.atol);
-  long order = s.max_order;
-  r.integer("max_order", order);
-  if (order < 1 || order > 5) throw DataError(where + "solver.max_order: must be in 1..5, got " + std::to_string(order));
-  s.max_order = static_cast<int>(order);
-  r.number("max_step", s.max_step);
-  r.integer("max_steps", s.max_steps);
-  r.boolean("stability_limit_detection", s.stability_limit_detection);
-  r.number("nonlin_conv_coef", s.nonlin_conv_coef);
-  r.integer("lsetup_frequency", s.lsetup_frequency);
-  r.integer("jac_eval_frequency", s.jac_eval_frequency);
-  long iters = s.max_nonlin_iters;
-  r.integer("max_nonlin_iters", iters);
-  if (iters < 0 || iters > 1000) {
-    throw DataError(where + "solver.max_nonlin_iters: must be in 0..1000, got " + std::to_string(iters));
-  }
-  s.max_nonlin_iters = static_cast<int>(iters);
-  r.finish();
-}
-
-void read_sensors(const json& doc, const std::string& where, SensorSettings& s) {
-  ObjectReader r(doc, where, "sensors");
-  r.number("motor_resolution_deg", s.motor_resolution_deg);
-  r.number("output_resolution_deg", s.output_resolution_deg);
-  r.number("noise_std_deg", s.noise_std_deg);
-  long seed = static_cast<long>(s.seed);
-  r.integer("seed", seed);
-  if (seed < 0) throw DataError(where + "sensors.seed: must be >= 0, got " + std::to_string(seed));
-  s.seed = static_cast<std::uint64_t>(seed);
-  r.finish();
+/// Reads the section `key` of `doc` (if there) through `table` into `s`.
+template <class S>
+void read_section(const json& doc, const char* key, S& s, const FieldTable<S>& table, const std::string& where) {
+  const auto it = doc.find(key);
+  if (it != doc.end()) read_fields_json(*it, s, table, where);
 }
 
 }  // namespace
 
-void SensorSettings::validate(const std::string& prefix) const {
-  auto check = [&](const char* key, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) throw DataError(prefix + key + ": must be >= 0, got " + message_number(v));
-  };
-  check("motor_resolution_deg", motor_resolution_deg);
-  check("output_resolution_deg", output_resolution_deg);
-  check("noise_std_deg", noise_std_deg);
+const FieldTable<SensorSettings>& sensor_settings_fields() {
+  using S = SensorSettings;
+  static const FieldTable<S> table{
+      "sensors",
+      {{"motor_resolution_deg", &S::motor_resolution_deg, "deg", Rule::at_least(0),
+        "motor encoder step (0: not quantized)"},
+       {"output_resolution_deg", &S::output_resolution_deg, "deg", Rule::at_least(0),
+        "output encoder step (0: not quantized)"},
+       {"noise_std_deg", &S::noise_std_deg, "deg", Rule::at_least(0), "noise standard deviation on both angles"},
+       {"seed", &S::seed, "-", Rule::at_least(0), "seed of the noise generator"}}};
+  return table;
 }
 
-void Scenario::validate(const std::string& where) const {
-  const std::string p = prefix_of(where);
-  plant.validate(p + "plant.");
-  solver.validate(p + "solver.");
-  sensors.validate(p + "sensors.");
-  if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
-    throw DataError(p + "command.duration_s: must be > 0, got " + message_number(duration_s));
-  }
-  if (!(std::isfinite(log_rate_hz) && log_rate_hz > 0.0)) {
-    throw DataError(p + "log.rate_hz: must be > 0, got " + message_number(log_rate_hz));
-  }
+CheckResult SensorSettings::check(const std::string& prefix) const {
+  return check_fields(*this, sensor_settings_fields(), prefix);
+}
+
+void SensorSettings::validate(const std::string& prefix) const { throw_if(check(prefix)); }
+
+CheckResult Scenario::check() const {
+  if (auto p = plant.check("plant.")) return p;
+  if (auto p = solver.check("solver.")) return p;
+  if (auto p = sensors.check("sensors.")) return p;
+  if (auto p = check_fields(*this, command_fields(), "command.")) return p;
+  if (auto p = check_fields(*this, log_fields(), "log.")) return p;
   try {
     (void)parse_trajectory(command);
   } catch (const Error& e) {
-    throw DataError(p + "command.trajectory: " + e.what());
+    return Problem{"command.trajectory", "", e.what()};
   }
+  return std::nullopt;
+}
+
+void Scenario::validate(const std::string& where) const {
+  if (auto p = check()) throw FieldError(*p, where);
 }
 
 Scenario scenario_from_json(const nlohmann::json& doc, const std::string& where) {
-  const std::string p = prefix_of(where);
+  if (!doc.is_object()) throw FieldError(Problem{"the document", "", "must be an object"}, where);
   Scenario s;
-  ObjectReader top(doc, p, "");
-  long schema = kScenarioSchemaVersion;
-  top.integer("schema_version", schema);
-  if (schema != kScenarioSchemaVersion) {
-    throw DataError(p + "schema_version: must be " + std::to_string(kScenarioSchemaVersion) +
-                    ", got " + std::to_string(schema));
+  for (const auto& [key, value] : doc.items()) {
+    static const std::set<std::string> sections{"schema_version", "plant", "command", "log", "sensors", "solver"};
+    if (!sections.contains(key) && !top_fields().find(key)) throw FieldError(Problem{key, "", "unknown key"}, where);
   }
-  top.string("name", s.name);
-  top.string("description", s.description);
-  if (const json* plant = top.object("plant")) read_plant(*plant, p, s.plant);
-  if (const json* command = top.object("command")) {
-    ObjectReader r(*command, p, "command");
-    r.string("trajectory", s.command);
-    r.number("duration_s", s.duration_s);
-    r.finish();
+  if (const auto it = doc.find("schema_version"); it != doc.end()) {
+    if (!it->is_number_integer()) throw FieldError(Problem{"schema_version", "", "must be an integer"}, where);
+    if (it->get<long>() != kScenarioSchemaVersion)
+      throw FieldError(Problem{"schema_version", it->dump(), "must be " + std::to_string(kScenarioSchemaVersion)},
+                       where);
   }
-  if (const json* log = top.object("log")) {
-    ObjectReader r(*log, p, "log");
-    r.number("rate_hz", s.log_rate_hz);
-    r.finish();
-  }
-  if (const json* sensors = top.object("sensors")) read_sensors(*sensors, p, s.sensors);
-  if (const json* solver = top.object("solver")) read_solver(*solver, p, s.solver);
-  top.finish();
+  json top = json::object();
+  for (const auto& f : top_fields().fields)
+    if (doc.contains(f.key)) top[f.key] = doc.at(f.key);
+  read_fields_json(top, s, top_fields(), where);
+  read_section(doc, "plant", s.plant, cable_plant_fields(), where);
+  read_section(doc, "command", s, command_fields(), where);
+  read_section(doc, "log", s, log_fields(), where);
+  read_section(doc, "sensors", s.sensors, sensor_settings_fields(), where);
+  read_section(doc, "solver", s.solver, cvode_settings_fields(), where);
   s.validate(where);
   return s;
 }
 
 nlohmann::json scenario_to_json(const Scenario& s) {
-  const CablePlantParams& q = s.plant;
-  json plant = {{"J_m", q.J_m},     {"b_m", q.b_m},         {"r_m", q.r_m},
-                {"tau_max", q.tau_max}, {"Kp", q.Kp},     {"Ki", q.Ki},
-                {"Kd", q.Kd},       {"J_o", q.J_o},         {"b_o", q.b_o},
-                {"r_o", q.r_o},     {"k_L", q.k_L},         {"L", q.L},
-                {"EA", q.EA},       {"rho", q.rho},         {"zeta_c", q.zeta_c},
-                {"T0", q.T0},       {"N", q.N},             {"Phi", q.Phi},
-                {"mu", q.mu},       {"v_s", q.v_s},         {"eps_T", q.eps_T},
-                {"visco_alpha", q.visco_alpha}, {"visco_tau", q.visco_tau},
-                {"friction", to_string(q.friction)}, {"lugre_z0", q.lugre_z0},
-                {"lugre_tau", q.lugre_tau}};
-  return {{"schema_version", kScenarioSchemaVersion},
-          {"name", s.name},
-          {"description", s.description},
-          {"plant", plant},
-          {"command", {{"trajectory", s.command}, {"duration_s", s.duration_s}}},
-          {"log", {{"rate_hz", s.log_rate_hz}}},
-          {"sensors",
-           {{"motor_resolution_deg", s.sensors.motor_resolution_deg},
-            {"output_resolution_deg", s.sensors.output_resolution_deg},
-            {"noise_std_deg", s.sensors.noise_std_deg},
-            {"seed", s.sensors.seed}}},
-          {"solver",
-           {{"rtol", s.solver.rtol},
-            {"atol", s.solver.atol},
-            {"max_order", s.solver.max_order},
-            {"max_step", s.solver.max_step},
-            {"max_steps", s.solver.max_steps},
-            {"stability_limit_detection", s.solver.stability_limit_detection},
-            {"nonlin_conv_coef", s.solver.nonlin_conv_coef},
-            {"lsetup_frequency", s.solver.lsetup_frequency},
-            {"jac_eval_frequency", s.solver.jac_eval_frequency},
-            {"max_nonlin_iters", s.solver.max_nonlin_iters}}}};
+  json doc = fields_to_json(s, top_fields());
+  doc["schema_version"] = kScenarioSchemaVersion;
+  doc["plant"] = fields_to_json(s.plant, cable_plant_fields());
+  doc["command"] = fields_to_json(s, command_fields());
+  doc["log"] = fields_to_json(s, log_fields());
+  doc["sensors"] = fields_to_json(s.sensors, sensor_settings_fields());
+  doc["solver"] = fields_to_json(s.solver, cvode_settings_fields());
+  return doc;
+}
+
+std::vector<std::string> scenario_keys() {
+  std::vector<std::string> keys;
+  auto add = [&](const auto& table) {
+    for (const auto& f : table.fields) keys.push_back(table.name(f.key));
+  };
+  add(top_fields());
+  add(cable_plant_fields());
+  add(command_fields());
+  add(log_fields());
+  add(sensor_settings_fields());
+  add(cvode_settings_fields());
+  return keys;
+}
+
+std::string scenario_keys_markdown() {
+  const Scenario defaults;
+  std::string out =
+      "# Scenario keys\n\n"
+      "Every key of a scenario file (`data/scenarios/*.json`), as `cablelash simulate --set KEY=VALUE` "
+      "addresses it. Generated from the field tables in `lib/plant/` by `cablelash_scenario_keys` "
+      "(`cmake --build build --target update-scenario-keys`); the test `ScenarioKeys.DocsMatchTheFieldTables` "
+      "fails when this file and the tables differ. Units: SI for the plant, degrees for angles in the "
+      "command and the sensors.\n";
+  auto section = [&](const char* title, const auto& table, const auto& values) {
+    out += std::string("\n## ") + title + "\n\n" + fields_markdown(table, values);
+  };
+  section("Top level", top_fields(), defaults);
+  section("plant: the cable-conduit drive", cable_plant_fields(), defaults.plant);
+  section("command: the motor command", command_fields(), defaults);
+  section("log: sampling", log_fields(), defaults);
+  section("sensors: the encoders", sensor_settings_fields(), defaults.sensors);
+  section("solver: CVODE", cvode_settings_fields(), defaults.solver);
+  return out;
 }
 
 std::vector<std::string> bundled_scenario_names() { return {"laprotek", "polymer"}; }
@@ -256,19 +169,25 @@ std::string bundled_scenario_text(const std::string& name) {
 void apply_scenario_override(nlohmann::json& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw UsageError("--set " + assignment + ": expected KEY=VALUE, e.g. plant.mu=0.2");
+    throw FieldError(Problem{"overrides", "\"" + assignment + "\"", "must be KEY=VALUE, e.g. plant.mu=0.2"});
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded() || value.is_object() || value.is_array() || value.is_null()) value = text;
+  // A text field keeps the text as written ("--set name=2" names the scenario "2").
+  for (const auto& f : top_fields().fields)
+    if (key == f.key) value = text;
+  if (key == "command.trajectory" || key == "plant.friction") value = text;
   json* node = &doc;
   std::size_t start = 0;
   while (true) {
     const auto dot = key.find('.', start);
     const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (part.empty()) throw UsageError("--set " + assignment + ": empty key component");
-    if (!node->is_object()) throw UsageError("--set " + assignment + ": " + key.substr(0, start) + " is not an object");
+    if (part.empty())
+      throw FieldError(Problem{"overrides", "\"" + assignment + "\"", "must not have an empty key component"});
+    if (!node->is_object())
+      throw FieldError(Problem{"overrides", "\"" + assignment + "\"", key.substr(0, start) + " is not an object"});
     if (dot == std::string::npos) {
       (*node)[part] = value;
       return;

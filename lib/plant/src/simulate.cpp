@@ -15,14 +15,14 @@
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
-#include "cablelash/io/params_io.hpp"
+#include "cablelash/io/output_set.hpp"
+#include "cablelash/core/series.hpp"
+#include "cablelash/core/units.hpp"
 #include "cablelash/core/version.hpp"
 
 namespace cablelash {
 
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 /// The encoder model: noise, then the nearest step of the resolution.
 double measure(double angle_rad, double resolution_deg, double noise_deg, std::mt19937_64& rng) {
@@ -45,16 +45,7 @@ MotorCommand MotorCommand::from_trajectory(const Trajectory& trajectory_deg) {
 }
 
 MotorCommand MotorCommand::from_samples(std::vector<double> t, std::vector<double> value_rad) {
-  if (t.size() != value_rad.size()) throw DataError("command: t and value differ in length");
-  if (t.size() < 2) throw DataError("command: needs at least 2 samples");
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (!std::isfinite(t[k]) || !std::isfinite(value_rad[k])) {
-      throw DataError("command: sample " + std::to_string(k) + " is not finite");
-    }
-    if (k > 0 && !(t[k] > t[k - 1])) {
-      throw DataError("command: time must increase strictly (sample " + std::to_string(k) + ")");
-    }
-  }
+  require_series("command", t, {{"command", value_rad}});
   MotorCommand c;
   c.t_ = std::move(t);
   c.v_ = std::move(value_rad);
@@ -90,12 +81,7 @@ std::optional<double> MotorCommand::end_time() const {
 SimulationLog simulate(const Scenario& scenario, const MotorCommand& command,
                        const SimulationOptions& options) {
   scenario.validate();
-  if (!(std::isfinite(options.duration_s) && options.duration_s > 0.0)) {
-    throw DataError("duration: must be > 0");
-  }
-  if (!(std::isfinite(options.rate_hz) && options.rate_hz > 0.0)) {
-    throw DataError("sample rate: must be > 0");
-  }
+  throw_if(options.check());
   const CablePlant plant(scenario.plant, command.as_function());
   std::vector<double> y0 = plant.initial_state();
   CvodeIntegrator integrator(plant, 0.0, y0, scenario.solver);
@@ -151,13 +137,26 @@ nlohmann::json to_json(const CvodeStats& s) {
           {"last_step_s", s.last_step}};
 }
 
+CheckResult SimulationOptions::check() const {
+  if (!(std::isfinite(duration_s) && duration_s > 0.0)) return number_problem("duration_s", duration_s, "must be > 0");
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) return number_problem("rate_hz", rate_hz, "must be > 0");
+  return std::nullopt;
+}
+
+CheckResult SimulateRequest::check() const {
+  if (!command_file.empty() && !trajectory.empty())
+    return Problem{"command_file", "\"" + command_file + "\"", "must be empty when a trajectory is given"};
+  if (duration_s && !(std::isfinite(*duration_s) && *duration_s > 0.0))
+    return number_problem("duration_s", *duration_s, "must be > 0");
+  if (rate_hz && !(std::isfinite(*rate_hz) && *rate_hz > 0.0)) return number_problem("rate_hz", *rate_hz, "must be > 0");
+  return std::nullopt;
+}
+
 SimulateReport run_simulate(const SimulateRequest& request) {
   Scenario scenario = load_scenario(request.scenario, request.overrides);
+  throw_if(request.check());
   const double unit = request.radians ? 1.0 : kRadPerDeg;  // file angle unit -> rad
   const std::string unit_name = request.radians ? "rad" : "deg";
-  if (!request.command_file.empty() && !request.trajectory.empty()) {
-    throw UsageError("--command and --trajectory exclude each other");
-  }
 
   nlohmann::json command_info;
   std::optional<MotorCommand> command;
@@ -192,11 +191,10 @@ SimulateReport run_simulate(const SimulateRequest& request) {
                     {"unit", request.trajectory.empty() || !request.radians ? "deg" : "rad"}};
   }
   if (request.duration_s) duration = *request.duration_s;
-  if (!(std::isfinite(duration) && duration > 0.0)) {
-    throw UsageError("--duration: must be > 0, got " + message_number(duration));
-  }
+  if (!(std::isfinite(duration) && duration > 0.0))  // only a command file's end can be
+    throw DataError(request.command_file + ": the command ends at t = " + message_number(duration) +
+                    " s: a simulation needs a duration > 0");
   const double rate = request.rate_hz.value_or(scenario.log_rate_hz);
-  if (!(std::isfinite(rate) && rate > 0.0)) throw UsageError("--rate: must be > 0");
 
   SimulateReport report;
   report.log = simulate(scenario, *command, {duration, rate, request.truth});
@@ -257,18 +255,11 @@ SimulateReport run_simulate(const SimulateRequest& request) {
 
   report.metadata_path = request.metadata;
   if (report.metadata_path.empty() && request.output != "-") report.metadata_path = request.output + ".meta.json";
-  // The log and its metadata are one result: all that can fail before writing is checked
-  // first, and a log whose metadata cannot be written is removed again.
-  if (!report.metadata_path.empty()) require_finite_numbers(meta, report.metadata_path);
-  write_csv(request.output, columns, comments);
-  if (!report.metadata_path.empty()) {
-    try {
-      write_json_file(report.metadata_path, meta);
-    } catch (...) {
-      if (request.output != "-") std::remove(request.output.c_str());
-      throw;
-    }
-  }
+  // The log and its metadata are one result.
+  OutputSet out;
+  out.add(request.output, format_csv(columns, comments), "log");
+  if (!report.metadata_path.empty()) out.add(report.metadata_path, format_json(meta, report.metadata_path), "metadata");
+  out.commit();
   return report;
 }
 

@@ -170,6 +170,9 @@ struct IdentifySource {
 [[nodiscard]] nlohmann::json identification_to_json(const IdentificationResult& result,
                                                     const IdentifySource& source);
 
+/// The trace as CSV text (t, m, c_r, c_l, covariance_trace).
+[[nodiscard]] std::string format_trace_csv(const std::vector<TracePoint>& trace);
+
 /// Writes the trace as CSV (t, m, c_r, c_l, covariance_trace), whole or not at all.
 void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace);
 

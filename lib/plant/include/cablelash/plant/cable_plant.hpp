@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/fields.hpp"
 #include "cablelash/plant/cvode.hpp"
 
 namespace cablelash {
@@ -58,12 +59,17 @@ struct CablePlantParams {
   double lugre_z0 = 2e-5;    //!< [m] LuGre bristle deflection at steady sliding, > 0 (calibrated: docs/plant.md)
   double lugre_tau = 2e-4;   //!< [s] LuGre bristle damping time (σ1 = σ0 lugre_tau), >= 0 (overdamped bristles)
 
-  /// Throws DataError "<prefix>mu: must be >= 0, got -0.1" for the first bad field.
+  /// The first bad field, named "<prefix>mu" (rules: cable_plant_fields()), or nothing.
+  [[nodiscard]] CheckResult check(const std::string& prefix = "plant.") const;
+  /// Throws check()'s problem as a FieldError: "plant.mu: must be >= 0, got -0.1".
   void validate(const std::string& prefix = "plant.") const;
 
   /// Whether the Maxwell arms are on (visco_alpha > 0 and visco_tau > 0).
   [[nodiscard]] bool viscoelastic() const noexcept { return visco_alpha > 0.0 && visco_tau > 0.0; }
 };
+
+/// The field table of CablePlantParams (section "plant"): JSON keys, units, rules, docs.
+[[nodiscard]] const FieldTable<CablePlantParams>& cable_plant_fields();
 
 /// The motor's position command θc(t) [rad] and its rate [rad/s].
 struct MotorCommandFn {

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/fields.hpp"
+
 namespace cablelash {
 
 /// Receives Jacobian entries d f_row / d y_col. Entries for the same (row, col) add up;
@@ -63,9 +65,14 @@ struct CvodeSettings {
                                   //!<     steps 1.4x at N = 20, 4x at N = 200, docs/plant.md)
   int max_nonlin_iters = 0;     //!< [-] CVodeSetMaxNonlinIters (default 3)
 
-  /// Throws DataError naming the field (prefixed with `prefix`) and the value.
+  /// The first bad field, named "<prefix>rtol" (rules: cvode_settings_fields()), or nothing.
+  [[nodiscard]] CheckResult check(const std::string& prefix = "solver.") const;
+  /// Throws check()'s problem as a FieldError naming the field and the value.
   void validate(const std::string& prefix = "solver.") const;
 };
+
+/// The field table of CvodeSettings (section "solver").
+[[nodiscard]] const FieldTable<CvodeSettings>& cvode_settings_fields();
 
 /// CVODE's counters at the end of (or during) a run.
 struct CvodeStats {

@@ -33,8 +33,12 @@ struct SensorSettings {
   double noise_std_deg = 0.0;          //!< [deg] noise standard deviation on both angles, >= 0
   std::uint64_t seed = 1;              //!< [-] seed of the noise generator
 
-  void validate(const std::string& prefix = "sensors.") const;  //!< DataError naming the key
+  [[nodiscard]] CheckResult check(const std::string& prefix = "sensors.") const;  //!< the first bad key
+  void validate(const std::string& prefix = "sensors.") const;  //!< throws check()'s problem
 };
+
+/// The field table of SensorSettings (section "sensors").
+[[nodiscard]] const FieldTable<SensorSettings>& sensor_settings_fields();
 
 struct Scenario {
   std::string name;          //!< short name ("laprotek")
@@ -46,7 +50,9 @@ struct Scenario {
   SensorSettings sensors;
   CvodeSettings solver;
 
-  /// Validates every part; messages start with `where` (a file name) and the key.
+  /// The first bad key of any part ("plant.mu", "command.duration_s"), or nothing.
+  [[nodiscard]] CheckResult check() const;
+  /// Throws check()'s problem as a FieldError; messages start with `where` (a file name).
   void validate(const std::string& where = "") const;
 };
 
@@ -56,6 +62,12 @@ struct Scenario {
 /// The complete document (every key, defaults included) that reads back as `scenario`.
 [[nodiscard]] nlohmann::json scenario_to_json(const Scenario& scenario);
 
+/// Every key of a scenario, dotted ("name", "plant.mu", "solver.rtol"), in table order.
+[[nodiscard]] std::vector<std::string> scenario_keys();
+
+/// docs/scenario-keys.md: every key's unit, default, rule and description, from the tables.
+[[nodiscard]] std::string scenario_keys_markdown();
+
 /// Names of the scenarios bundled with cablelash ("laprotek", "polymer").
 [[nodiscard]] std::vector<std::string> bundled_scenario_names();
 
@@ -63,8 +75,9 @@ struct Scenario {
 [[nodiscard]] std::string bundled_scenario_text(const std::string& name);
 
 /// Sets `key` (a dotted path such as "plant.mu") in `doc` to `value`, parsed as JSON when
-/// it is a JSON literal (number, true, false) and as a string otherwise. Throws UsageError
-/// for a malformed assignment; an unknown key is caught later by scenario_from_json.
+/// it is a JSON literal (number, true, false) and as a string otherwise (text keys always as
+/// text). Throws FieldError (field "overrides") for a malformed assignment; an unknown key
+/// or a bad value is caught later by scenario_from_json.
 void apply_scenario_override(nlohmann::json& doc, const std::string& assignment);
 
 /// A bundled scenario by name, or a scenario file by path, with `overrides` ("key=value")

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cablelash/core/problem.hpp"
 #include "cablelash/plant/cable_plant.hpp"
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
@@ -57,6 +58,8 @@ struct SimulationOptions {
   double duration_s = 10.0;     //!< [s] simulated time, > 0
   double rate_hz = 1000.0;      //!< [Hz] log sample rate, > 0
   bool truth = false;           //!< also record the true states and tensions
+
+  [[nodiscard]] CheckResult check() const;  //!< duration_s, rate_hz: finite and > 0
 };
 
 /// Integrates `scenario.plant` under `command` from rest, sampling at t_k = k / rate_hz
@@ -83,6 +86,9 @@ struct SimulateRequest {
   std::string output = "-";                //!< log CSV path, "-" = stdout
   std::string metadata;                    //!< metadata JSON path ("" = <output>.meta.json,
                                            //!< none when the log goes to stdout)
+
+  /// command_file and trajectory exclude each other; duration_s, rate_hz > 0 when given.
+  [[nodiscard]] CheckResult check() const;
 };
 
 /// What a run produced, for the command's message.
@@ -91,8 +97,9 @@ struct SimulateReport {
   std::string metadata_path;  //!< "" if none was written
 };
 
-/// Loads the scenario, builds the command, simulates, writes the log (whole or not at all)
-/// and its metadata JSON. Throws the cablelash error that fits (exit codes of error.hpp).
+/// Loads the scenario, builds the command, simulates, writes the log and its metadata JSON
+/// as one output set (all or nothing). Throws FieldError for a bad request field and the
+/// cablelash error that fits otherwise (exit codes of error.hpp).
 SimulateReport run_simulate(const SimulateRequest& request);
 
 }  // namespace cablelash
