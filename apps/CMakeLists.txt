@@ -1,6 +1,7 @@
 # The `cablelash` command: argument parsing only; every computation is a library call.
 add_executable(cablelash
   cablelash/main.cpp
+  cablelash/cli_common.cpp
   cablelash/compensate.cpp
   cablelash/simulate.cpp
   cablelash/identify.cpp

@@ -5,7 +5,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "commands.hpp"
-#include "validators.hpp"
+#include "cli_common.hpp"
 
 namespace cablelash::cli {
 
@@ -13,11 +13,14 @@ namespace {
 
 struct SimulateOptions {
   SimulateRequest request;
-  std::string angle_units = "deg";
+  AngleUnit angle_units = AngleUnit::deg;
   double duration = 0.0;
   double rate = 0.0;
   bool quiet = false;
 };
+
+const FlagNames kFlags{{"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
+                       {"rate_hz", "--rate"},          {"overrides", "--set"}};
 
 }  // namespace
 
@@ -51,17 +54,15 @@ void add_simulate_command(CLI::App& app) {
                   "Override a scenario key, e.g. --set plant.mu=0.2 --set solver.rtol=1e-8");
   cmd->add_flag("--truth", opt->request.truth,
                 "Also log the true states, rates, cable end tensions and motor torque");
-  cmd->add_option("--angle-units", opt->angle_units, "Angle unit of the files and --trajectory")
-      ->check(CLI::IsMember({"deg", "rad"}))
-      ->capture_default_str();
-  cmd->add_option("-o,--output", opt->request.output, "Log CSV ('-' = stdout)")->capture_default_str();
+  add_angle_units_option(*cmd, opt->angle_units, "Angle unit of the files and --trajectory");
+  add_output_option(*cmd, opt->request.output, "Log CSV");
   cmd->add_option("--meta", opt->request.metadata,
                   "Metadata JSON (default: <output>.meta.json; none for stdout)");
-  cmd->add_flag("-q,--quiet", opt->quiet, "Only errors on stderr");
+  add_quiet_flag(*cmd, opt->quiet);
 
-  cmd->callback([opt, cmd]() {
+  cmd->callback([opt, cmd]() { run_with_flags(kFlags, [&] {
     SimulateRequest request = opt->request;
-    request.radians = opt->angle_units == "rad";
+    request.radians = opt->angle_units == AngleUnit::rad;
     if (cmd->count("--duration") > 0) request.duration_s = opt->duration;
     if (cmd->count("--rate") > 0) request.rate_hz = opt->rate;
     const SimulateReport report = run_simulate(request);
@@ -74,7 +75,7 @@ void add_simulate_command(CLI::App& app) {
       if (!report.metadata_path.empty()) std::cerr << "; metadata " << report.metadata_path;
       std::cerr << "\n";
     }
-  });
+  }); });
 }
 
 }  // namespace cablelash::cli

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/trajectory.hpp"
 
 using namespace cablelash;
@@ -114,11 +115,11 @@ TEST(Inverse, BadInputsAreRefused) {
   InverseOptions o;
   o.kind = InverseKind::smooth;
   o.zeta = -1;
-  EXPECT_THROW((void)compute_inverse(kParams, {0, 1}, {0, 1}, o), UsageError);
+  EXPECT_THROW((void)compute_inverse(kParams, {0, 1}, {0, 1}, o), FieldError);
   o.zeta = 1;
   EXPECT_THROW((void)compute_inverse(kParams, {0}, {0}, o), DataError);
   EXPECT_THROW((void)compute_inverse(kParams, {0, 1, 1}, {0, 1, 2}, o), DataError);
   EXPECT_THROW((void)compute_inverse({-1, 0, 0}, {0, 1}, {0, 1}, o), DataError);
-  EXPECT_THROW((void)parse_inverse_kind("fancy"), UsageError);
+  EXPECT_THROW((void)parse_inverse_kind("fancy"), FieldError);
   EXPECT_EQ(parse_inverse_kind("zhou"), InverseKind::zhou);
 }

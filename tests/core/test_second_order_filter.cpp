@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 using namespace cablelash;
 
@@ -61,11 +62,11 @@ TEST(SecondOrderFilter, SeriesConventionOutputBeforeTheSampleIsApplied) {
 }
 
 TEST(SecondOrderFilter, BadSettingsAreNamed) {
-  EXPECT_THROW(SecondOrderFilter(0.0, 10.0, 0.0), UsageError);
-  EXPECT_THROW(SecondOrderFilter(1.0, -1.0, 0.0), UsageError);
+  EXPECT_THROW(SecondOrderFilter(0.0, 10.0, 0.0), FieldError);
+  EXPECT_THROW(SecondOrderFilter(1.0, -1.0, 0.0), FieldError);
   try {
     SecondOrderFilter(1.0, NAN, 0.0);
-  } catch (const UsageError& e) {
+  } catch (const FieldError& e) {
     EXPECT_NE(std::string(e.what()).find("omega"), std::string::npos);
   }
   EXPECT_THROW((void)filter_zero_order_hold(1.0, 1.0, {0.0, 0.0}, {1.0, 1.0}), DataError);

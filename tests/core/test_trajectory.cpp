@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 using namespace cablelash;
 
@@ -13,7 +14,7 @@ namespace {
 std::string error_of(const std::string& spec) {
   try {
     (void)parse_trajectory(spec);
-  } catch (const UsageError& e) {
+  } catch (const FieldError& e) {
     return e.what();
   }
   return "(no error)";
@@ -62,8 +63,8 @@ TEST(Trajectory, SamplingHitsTheEndOfTheDuration) {
   const auto s = sample_trajectory(parse_trajectory("sine:amp=1,freq=1"), 1000.0, 60.0);
   ASSERT_EQ(s.t.size(), 60001u);
   EXPECT_DOUBLE_EQ(s.t.back(), 60.0);
-  EXPECT_THROW((void)sample_trajectory(parse_trajectory("sine:amp=1,freq=1"), 0.0, 1.0), UsageError);
-  EXPECT_THROW((void)sample_trajectory(parse_trajectory("sine:amp=1,freq=1"), 10.0, -1.0), UsageError);
+  EXPECT_THROW((void)sample_trajectory(parse_trajectory("sine:amp=1,freq=1"), 0.0, 1.0), FieldError);
+  EXPECT_THROW((void)sample_trajectory(parse_trajectory("sine:amp=1,freq=1"), 10.0, -1.0), FieldError);
 }
 
 TEST(Trajectory, NumbersWithExponentsAreNotSplitAsTerms) {

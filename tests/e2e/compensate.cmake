@@ -47,11 +47,11 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/bad_params.json
 cablelash_e2e(compensate.bad_params EXIT 65 STDERR "bad_params.json: c_l: must be <= c_r" NO_FILE cmd.csv
   COMMAND compensate --trajectory "sine:amp=1,freq=1" --duration 1
           --params ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/bad_params.json --inverse exact -o cmd.csv)
-cablelash_e2e(compensate.bad_slope EXIT 65 STDERR "m: must be > 0, got -1"
+cablelash_e2e(compensate.bad_slope EXIT 2 STDERR "--m: must be > 0, got -1"
   COMMAND compensate --trajectory "sine:amp=1,freq=1" --duration 1 --m -1 --c-r 1 --c-l 0 --inverse exact)
 cablelash_e2e(compensate.bad_trajectory EXIT 2 STDERR "unknown key 'fraq'"
   COMMAND compensate --trajectory "sine:amp=1,fraq=1" --duration 1 --m 1 --c-r 1 --c-l 0)
-cablelash_e2e(compensate.bad_omega EXIT 2 STDERR "omega"
+cablelash_e2e(compensate.bad_omega EXIT 2 STDERR "--omega: must be a finite number > 0, got -5"
   COMMAND compensate --trajectory "sine:amp=1,freq=1" --duration 1 --m 1 --c-r 1 --c-l 0 --omega -5)
 cablelash_e2e(compensate.unknown_inverse EXIT 2 STDERR "inverse"
   COMMAND compensate --trajectory "sine:amp=1,freq=1" --duration 1 --m 1 --c-r 1 --c-l 0 --inverse fancy)
@@ -69,3 +69,10 @@ cablelash_e2e(compensate.units_of_the_columns_there EXIT 0
   STDOUT "^# units: t \\[s\\], u_d \\[rad\\], v \\[rad\\], chi_r \\[-\\]$"
   COMMAND compensate --trajectory "sine:amp=0.1,freq=0.1" --duration 1 --rate 10
           --m 1 --c-r 0.02 --c-l -0.02 --angle-units rad --inverse zhou)
+# One shape for a numeric flag's problem in every command (it was "error: rate: ..." here).
+cablelash_e2e(compensate.bad_rate EXIT 2 STDERR "--rate: must be a finite number > 0, got -5"
+  COMMAND compensate --trajectory "sine:amp=1,freq=1" --duration 1 --m 1 --c-r 1 --c-l 0 --rate -5)
+# A problem inside the spec names the flag it came from.
+cablelash_e2e(compensate.bad_trajectory_names_the_flag EXIT 2
+  STDERR "--trajectory: term 1 \\(sine\\): unknown key 'fraq'; keys are: amp, freq, offset, phase"
+  COMMAND compensate --trajectory "sine:amp=1,fraq=1" --duration 1 --m 1 --c-r 1 --c-l 0)

@@ -45,7 +45,7 @@ cablelash_e2e(identify.never_moves EXIT 65
   NO_FILE p.json
   COMMAND identify ${IDENT_DATA}/identify_still.csv --input-col v --output-col u -o p.json)
 
-cablelash_e2e(identify.bad_loss EXIT 2 STDERR "loss \"tukey:1\""
+cablelash_e2e(identify.bad_loss EXIT 2 STDERR "--loss: must be none, huber:DELTA or cauchy:DELTA, got \"tukey:1\""
   NO_FILE p.json
   COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --loss tukey:1 -o p.json)
 
@@ -72,3 +72,18 @@ cablelash_e2e(identify.unwritable_params_leaves_no_trace EXIT 73
           -o /nonexistent-dir/params.json)
 cablelash_e2e(identify.forgetting_out_of_range EXIT 2 STDERR "--forgetting: must be a number in \\[1e-12, 1\\], got 2"
   COMMAND identify log.csv --input-col v --output-col u -o p.json --method rls --forgetting 2)
+# -o - writes the parameter file to stdout (it wrote a file named "-").
+cablelash_e2e(identify.params_to_stdout EXIT 0 STDOUT "\"model\": \"backlash\"" NO_FILE -
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --input-units mm -q -o -)
+# The old unit spellings still work, with a note.
+cablelash_e2e(identify.deprecated_unit_flags EXIT 0 STDERR "--input-unit is deprecated, use --input-units"
+  FILE p.json
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --input-unit mm -q -o p.json)
+# The library's field problems come back under the flag that set the field.
+cablelash_e2e(identify.moving_problem_names_the_flag EXIT 2 STDERR "--trace: is written by the rls and windowed methods only"
+  NO_FILE p.json t.csv
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --trace t.csv -o p.json)
+# Two outputs of one set onto one file are refused before anything is written.
+cablelash_e2e(identify.trace_onto_params_is_refused EXIT 2 STDERR "are the same file"
+  NO_FILE p.json
+  COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method rls --trace p.json -o ./p.json)

@@ -48,3 +48,10 @@ cablelash_e2e(simulate.unwritable_metadata_leaves_no_log EXIT 73
           --meta /nonexistent-dir/meta.json)
 cablelash_e2e(simulate.negative_duration EXIT 2 STDERR "--duration: must be a finite number > 0, got -1"
   COMMAND simulate --scenario laprotek --duration -1)
+# --set reaches every key of docs/scenario-keys.md, the sensors included.
+cablelash_e2e(simulate.set_sensor_key EXIT 65 STDERR "scenario laprotek: sensors\\.noise_std_deg: must be >= 0, got -1"
+  NO_FILE log.csv
+  COMMAND simulate --scenario laprotek --duration 0.05 --set sensors.noise_std_deg=-1 -o log.csv)
+cablelash_e2e(simulate.log_onto_metadata_is_refused EXIT 2 STDERR "are the same file"
+  NO_FILE log.csv
+  COMMAND simulate --scenario laprotek --duration 0.05 --set plant.N=4 -o log.csv --meta log.csv)

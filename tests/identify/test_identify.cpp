@@ -14,6 +14,7 @@
 
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "log_simulation.hpp"
 
@@ -221,10 +222,10 @@ TEST(Identify, RobustLossSpelling) {
   EXPECT_EQ(RobustLoss::parse("cauchy:2").scale, 2.0);
   EXPECT_EQ(RobustLoss::parse("none").kind, RobustLoss::Kind::none);
   EXPECT_EQ(RobustLoss::parse("huber:0.5").describe(), "huber:0.5");
-  EXPECT_THROW((void)RobustLoss::parse("tukey:1"), UsageError);
-  EXPECT_THROW((void)RobustLoss::parse("huber"), UsageError);
-  EXPECT_THROW((void)RobustLoss::parse("huber:-1"), UsageError);
-  EXPECT_THROW((void)RobustLoss::parse("huber:x"), UsageError);
+  EXPECT_THROW((void)RobustLoss::parse("tukey:1"), FieldError);
+  EXPECT_THROW((void)RobustLoss::parse("huber"), FieldError);
+  EXPECT_THROW((void)RobustLoss::parse("huber:-1"), FieldError);
+  EXPECT_THROW((void)RobustLoss::parse("huber:x"), FieldError);
 }
 
 class Catheter : public ::testing::Test {

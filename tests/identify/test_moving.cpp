@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "log_simulation.hpp"
 
 namespace cablelash {
@@ -194,13 +195,13 @@ TEST(MovingDetection, FastSlopesClassifyExactlyAsTheDirectSlopeOnAnyThreadCount)
 TEST(MovingDetection, RejectsBadOptionsAndData) {
   MovingOptions o;
   o.threshold_factor = 0.0;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   o = {};
   o.window_s = -1.0;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   o = {};
   o.relative_threshold = 1.0;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   EXPECT_THROW((void)detect_moving({0.0, 1.0, 1.0}, {0.0, 1.0, 2.0}), DataError);  // time not increasing
   EXPECT_THROW((void)detect_moving({0.0, 1.0}, {0.0, 1.0}), DataError);            // too short
   EXPECT_THROW((void)detect_moving({0.0, 1.0, 2.0}, {0.0, 1.0}), DataError);       // lengths

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "log_simulation.hpp"
 
 namespace cablelash {
@@ -126,12 +127,12 @@ TEST(Rls, CovarianceResetsOnTraceFloorAndPeriod) {
 TEST(Rls, RejectsBadOptionsAndUnidentifiableData) {
   RlsOptions o;
   o.forgetting = 0.0;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   o.forgetting = 1.5;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   o = {};
   o.initial_covariance = -1.0;
-  EXPECT_THROW(o.validate(), UsageError);
+  EXPECT_THROW(o.validate(), FieldError);
   std::vector<double> t, v, u;
   for (int k = 0; k < 200; ++k) {
     t.push_back(k * 0.01);

@@ -5,21 +5,19 @@
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 namespace cablelash {
 
-void BacklashParams::validate(const std::string& where) const {
-  const std::string at = where.empty() ? "" : where + ": ";
-  auto finite = [&](const char* name, double x) {
-    if (!std::isfinite(x)) throw DataError(at + name + ": must be finite, got " + message_number(x));
-  };
-  finite("m", m);
-  finite("c_r", c_r);
-  finite("c_l", c_l);
-  if (!(m > 0.0)) throw DataError(at + "m: must be > 0, got " + format_number(m));
-  if (!(c_l <= c_r))
-    throw DataError(at + "c_l: must be <= c_r (" + format_number(c_r) + "), got " + format_number(c_l));
+CheckResult BacklashParams::check() const {
+  for (const auto& [name, x] : {std::pair{"m", m}, std::pair{"c_r", c_r}, std::pair{"c_l", c_l}})
+    if (!std::isfinite(x)) return number_problem(name, x, "must be finite");
+  if (!(m > 0.0)) return number_problem("m", m, "must be > 0");
+  if (!(c_l <= c_r)) return number_problem("c_l", c_l, "must be <= c_r (" + message_number(c_r) + ")");
+  return std::nullopt;
 }
+
+void BacklashParams::validate(const std::string& where) const { throw_if(check(), where); }
 
 Backlash::Backlash(const BacklashParams& params, double initial_output) : p_(params), u_(initial_output) {}
 

@@ -14,7 +14,7 @@ InverseKind parse_inverse_kind(const std::string& name) {
   if (name == "exact") return InverseKind::exact;
   if (name == "zhou") return InverseKind::zhou;
   if (name == "smooth") return InverseKind::smooth;
-  throw UsageError("inverse: expected none, exact, zhou or smooth, got \"" + name + "\"");
+  throw FieldError(Problem{"inverse", "\"" + name + "\"", "must be none, exact, zhou or smooth"});
 }
 
 std::string to_string(InverseKind kind) {
@@ -27,19 +27,23 @@ std::string to_string(InverseKind kind) {
   return "?";
 }
 
-void InverseOptions::validate() const {
-  auto positive = [](const char* name, double x, const char* unit) {
-    if (!std::isfinite(x) || !(x > 0.0))
-      throw UsageError(std::string(name) + ": must be a finite number > 0" + unit + ", got " + message_number(x));
+CheckResult InverseOptions::check() const {
+  auto positive = [](const char* name, double x, const char* unit) -> CheckResult {
+    if (!std::isfinite(x) || !(x > 0.0)) return number_problem(name, x, std::string("must be a finite number > 0") + unit);
+    return std::nullopt;
   };
-  if (kind == InverseKind::zhou) positive("k", k, "");
+  if (kind == InverseKind::zhou)
+    if (auto p = positive("k", k, "")) return p;
   if (kind == InverseKind::smooth) {
-    positive("zeta", zeta, "");
-    positive("omega", omega, " [rad/s]");
+    if (auto p = positive("zeta", zeta, "")) return p;
+    if (auto p = positive("omega", omega, " [rad/s]")) return p;
   }
   if (!std::isfinite(dead_band) || dead_band < 0.0)
-    throw UsageError("dead_band: must be a finite number >= 0, got " + message_number(dead_band));
+    return number_problem("dead_band", dead_band, "must be a finite number >= 0");
+  return std::nullopt;
 }
+
+void InverseOptions::validate() const { throw_if(check()); }
 
 namespace {
 

@@ -7,6 +7,7 @@
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash {
@@ -14,9 +15,9 @@ namespace cablelash {
 SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_output)
     : zeta_(zeta), omega_(omega), state_(initial_output, 0.0) {
   if (!std::isfinite(zeta) || !(zeta > 0.0))
-    throw UsageError("zeta: must be a finite number > 0, got " + message_number(zeta));
+    throw FieldError(number_problem("zeta", zeta, "must be a finite number > 0"));
   if (!std::isfinite(omega) || !(omega > 0.0))
-    throw UsageError("omega: must be a finite number > 0 [rad/s], got " + message_number(omega));
+    throw FieldError(number_problem("omega", omega, "must be a finite number > 0 [rad/s]"));
   if (!std::isfinite(initial_output)) throw DataError("filter initial output is not finite");
 }
 

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/units.hpp"
 
 namespace cablelash {
@@ -53,6 +54,9 @@ double term_rate(const TrajectoryTerm& term, double t) {
   return c.amplitude * kTwoPi * chirp_frequency(c, t) * std::cos(chirp_phase(c, t) + c.phase_deg * kRadPerDeg);
 }
 
+/// A problem with the spec: field "trajectory", so the caller can name its source.
+[[noreturn]] void throw_spec_problem(const std::string& what) { throw FieldError(Problem{"trajectory", "", what}); }
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
@@ -88,7 +92,7 @@ double parse_value(const std::string& text, const std::string& where) {
   if (!s.empty() && *b == '+') ++b;
   const auto res = std::from_chars(b, e, x);
   if (s.empty() || res.ec != std::errc() || res.ptr != e || !std::isfinite(x))
-    throw UsageError("trajectory " + where + ": '" + s + "' is not a finite number");
+    throw_spec_problem(where + ": '" + s + "' is not a finite number");
   return x;
 }
 
@@ -107,9 +111,9 @@ TrajectoryTerm parse_term(const std::string& text, std::size_t index) {
       if (item.empty()) continue;
       const auto eq = item.find('=');
       if (eq == std::string::npos)
-        throw UsageError("trajectory " + label + " (" + kind + "): '" + item + "' is not key=value");
+        throw_spec_problem(label + " (" + kind + "): '" + item + "' is not key=value");
       const std::string key = trim(item.substr(0, eq));
-      if (values.count(key)) throw UsageError("trajectory " + label + " (" + kind + "): key '" + key + "' given twice");
+      if (values.count(key)) throw_spec_problem(label + " (" + kind + "): key '" + key + "' given twice");
       values[key] = parse_value(item.substr(eq + 1), label + " (" + kind + ") key '" + key + "'");
     }
   }
@@ -118,10 +122,10 @@ TrajectoryTerm parse_term(const std::string& text, std::size_t index) {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw UsageError("trajectory " + label + " (" + kind + "): unknown key '" + key + "'; keys are: " + list);
+        throw_spec_problem(label + " (" + kind + "): unknown key '" + key + "'; keys are: " + list);
       }
     for (const auto& r : required)
-      if (!values.count(r)) throw UsageError("trajectory " + label + " (" + kind + "): key '" + r + "' is required");
+      if (!values.count(r)) throw_spec_problem(label + " (" + kind + "): key '" + r + "' is required");
   };
   auto get = [&](const char* key, double fallback) {
     const auto it = values.find(key);
@@ -139,7 +143,7 @@ TrajectoryTerm parse_term(const std::string& text, std::size_t index) {
     take({"amp", "f0", "f1", "duration", "phase"}, {"amp", "f0", "f1", "duration"});
     return ChirpTerm{get("amp", 0), get("f0", 0), get("f1", 0), get("duration", 0), get("phase", 0)};
   }
-  throw UsageError("trajectory " + label + ": unknown kind '" + kind + "'; kinds are: sine, trapezoid, chirp");
+  throw_spec_problem(label + ": unknown kind '" + kind + "'; kinds are: sine, trapezoid, chirp");
 }
 
 }  // namespace
@@ -157,10 +161,10 @@ double Trajectory::rate(double t_s) const {
 }
 
 void Trajectory::validate() const {
-  if (terms.empty()) throw UsageError("trajectory: has no terms");
+  if (terms.empty()) throw_spec_problem("has no terms");
   for (std::size_t i = 0; i < terms.size(); ++i) {
-    const std::string label = "trajectory term " + std::to_string(i + 1);
-    auto fail = [&](const std::string& what) { throw UsageError(label + ": " + what); };
+    const std::string label = "term " + std::to_string(i + 1);
+    auto fail = [&](const std::string& what) { throw_spec_problem(label + ": " + what); };
     if (const auto* s = std::get_if<SineTerm>(&terms[i])) {
       if (!(s->frequency_hz >= 0.0)) fail("freq: must be >= 0 [Hz], got " + message_number(s->frequency_hz));
     } else if (const auto* p = std::get_if<TrapezoidTerm>(&terms[i])) {
@@ -178,11 +182,11 @@ void Trajectory::validate() const {
 }
 
 Trajectory parse_trajectory(const std::string& spec) {
-  if (trim(spec).empty()) throw UsageError("trajectory: empty spec");
+  if (trim(spec).empty()) throw_spec_problem("empty spec");
   Trajectory trajectory;
   const auto parts = split_terms(spec);
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].empty()) throw UsageError("trajectory term " + std::to_string(i + 1) + ": empty");
+    if (parts[i].empty()) throw_spec_problem("term " + std::to_string(i + 1) + ": empty");
     trajectory.terms.push_back(parse_term(parts[i], i));
   }
   trajectory.validate();
@@ -191,11 +195,13 @@ Trajectory parse_trajectory(const std::string& spec) {
 
 SampledTrajectory sample_trajectory(const Trajectory& trajectory, double rate_hz, double duration_s) {
   if (!std::isfinite(rate_hz) || !(rate_hz > 0.0))
-    throw UsageError("rate: must be a finite number > 0 [Hz], got " + message_number(rate_hz));
+    throw FieldError(number_problem("rate", rate_hz, "must be a finite number > 0 [Hz]"));
   if (!std::isfinite(duration_s) || !(duration_s > 0.0))
-    throw UsageError("duration: must be a finite number > 0 [s], got " + message_number(duration_s));
+    throw FieldError(number_problem("duration", duration_s, "must be a finite number > 0 [s]"));
   const double count = std::floor(duration_s * rate_hz * (1.0 + 1e-12)) + 1.0;
-  if (count > 1e9) throw UsageError("duration x rate: too many samples (" + message_number(count) + ")");
+  if (count > 1e9)
+    throw FieldError(Problem{"duration", message_number(duration_s),
+                             "times rate gives too many samples (" + message_number(count) + ")"});
   const auto n = static_cast<std::size_t>(count);
   SampledTrajectory s;
   s.t.resize(n);

@@ -29,15 +29,15 @@ RobustLoss RobustLoss::parse(const std::string& spec) {
   const std::string kind = spec.substr(0, colon);
   if (kind == "huber") l.kind = Kind::huber;
   else if (kind == "cauchy") l.kind = Kind::cauchy;
-  else throw UsageError("loss \"" + spec + "\": expected none, huber:DELTA or cauchy:DELTA");
+  else throw FieldError(Problem{"loss", "\"" + spec + "\"", "must be none, huber:DELTA or cauchy:DELTA"});
   if (colon == std::string::npos)
-    throw UsageError("loss \"" + spec + "\": give the scale, e.g. " + kind + ":0.5 (in output units)");
+    throw FieldError(Problem{"loss", "\"" + spec + "\"", "needs the scale, e.g. " + kind + ":0.5 (in output units)"});
   const std::string num = spec.substr(colon + 1);
   const char* b = num.data();
   const char* e = b + num.size();
   auto r = std::from_chars(b, e, l.scale);
   if (r.ec != std::errc() || r.ptr != e)
-    throw UsageError("loss \"" + spec + "\": '" + num + "' is not a number");
+    throw FieldError(Problem{"loss", "\"" + spec + "\"", "needs a number after the colon"});
   l.validate();
   return l;
 }
@@ -51,29 +51,37 @@ std::string RobustLoss::describe() const {
   return "none";
 }
 
-void RobustLoss::validate() const {
+CheckResult RobustLoss::check() const {
   if (kind != Kind::none && !(std::isfinite(scale) && scale > 0.0))
-    throw UsageError("loss: scale must be > 0, got " + message_number(scale));
+    return number_problem("loss", scale, "scale must be > 0");
+  return std::nullopt;
 }
 
-void BatchOptions::validate() const {
-  moving.validate();
-  loss.validate();
-  if (max_iterations < 1) throw UsageError("max_iterations: must be >= 1, got " + std::to_string(max_iterations));
+CheckResult BatchOptions::check() const {
+  if (auto p = moving.check()) return p;
+  if (auto p = loss.check()) return p;
+  if (max_iterations < 1) return Problem{"max_iterations", std::to_string(max_iterations), "must be >= 1"};
+  return std::nullopt;
 }
 
-void OutputErrorOptions::validate() const {
-  batch.validate();
-  if (max_iterations < 1) throw UsageError("max_iterations: must be >= 1, got " + std::to_string(max_iterations));
+CheckResult OutputErrorOptions::check() const {
+  if (auto p = batch.check()) return p;
+  if (max_iterations < 1) return Problem{"max_iterations", std::to_string(max_iterations), "must be >= 1"};
+  return std::nullopt;
 }
 
-void WindowedOptions::validate() const {
-  batch.validate();
-  if (!(std::isfinite(window_s) && window_s > 0.0))
-    throw UsageError("window_s: must be > 0, got " + message_number(window_s));
+CheckResult WindowedOptions::check() const {
+  if (auto p = batch.check()) return p;
+  if (!(std::isfinite(window_s) && window_s > 0.0)) return number_problem("window_s", window_s, "must be > 0");
   if (!(std::isfinite(step_s) && step_s >= 0.0))
-    throw UsageError("step_s: must be >= 0 (0 = window / 10), got " + message_number(step_s));
+    return number_problem("step_s", step_s, "must be >= 0 (0 = window / 10)");
+  return std::nullopt;
 }
+
+void RobustLoss::validate() const { throw_if(check()); }
+void BatchOptions::validate() const { throw_if(check()); }
+void OutputErrorOptions::validate() const { throw_if(check()); }
+void WindowedOptions::validate() const { throw_if(check()); }
 
 namespace {
 
@@ -298,7 +306,7 @@ ClosedForm closed_form(const std::vector<double>& v, const std::vector<double>& 
   const std::string at = where.empty() ? "" : where + ": ";
   if (cf.up == 0 && cf.down == 0)
     throw DataError(at + "m, c_r and c_l cannot be identified: the output never moves (no sample's |du/dt| exceeds "
-                         "the moving threshold; lower it with --moving-threshold)");
+                         "the moving threshold; lower moving.threshold)");
   if (cf.up == 0)
     throw DataError(at + "c_r cannot be identified: the output never moves up (" + std::to_string(cf.down) +
                     " samples move down, none up)");

@@ -9,23 +9,24 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
-void MovingOptions::validate() const {
-  auto bad = [](const char* field, double x, const char* rule) {
-    throw UsageError(std::string("moving detection: ") + field + ": " + rule + ", got " +
-                     (std::isfinite(x) ? format_number(x) : std::string(std::isnan(x) ? "nan" : "inf")));
-  };
-  if (!std::isfinite(window_s) || window_s < 0.0) bad("window_s", window_s, "must be >= 0 (0 = auto)");
-  if (!std::isfinite(threshold) || threshold < 0.0) bad("threshold", threshold, "must be >= 0 (0 = auto)");
+CheckResult MovingOptions::check(const std::string& prefix) const {
+  auto bad = [&](const char* field, double x, const char* rule) { return number_problem(prefix + field, x, rule); };
+  if (!std::isfinite(window_s) || window_s < 0.0) return bad("window_s", window_s, "must be >= 0 (0 = auto)");
+  if (!std::isfinite(threshold) || threshold < 0.0) return bad("threshold", threshold, "must be >= 0 (0 = auto)");
   if (!std::isfinite(threshold_factor) || !(threshold_factor > 0.0))
-    bad("threshold_factor", threshold_factor, "must be > 0");
-  if (!std::isfinite(trim_s)) bad("trim_s", trim_s, "must be finite (< 0 = window / 2)");
+    return bad("threshold_factor", threshold_factor, "must be > 0");
+  if (!std::isfinite(trim_s)) return bad("trim_s", trim_s, "must be finite (< 0 = window / 2)");
   if (!std::isfinite(relative_threshold) || relative_threshold < 0.0 || relative_threshold >= 1.0)
-    bad("relative_threshold", relative_threshold, "must be in [0, 1)");
+    return bad("relative_threshold", relative_threshold, "must be in [0, 1)");
+  return std::nullopt;
 }
+
+void MovingOptions::validate() const { throw_if(check()); }
 
 namespace {
 

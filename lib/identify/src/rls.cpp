@@ -5,33 +5,34 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
-void RlsOptions::validate() const {
-  moving.validate();
-  auto bad = [](const char* field, double x, const char* rule) {
-    throw UsageError(std::string("rls: ") + field + ": " + rule + ", got " +
-                     (std::isfinite(x) ? format_number(x) : std::string("non-finite")));
-  };
+CheckResult RlsOptions::check() const {
+  if (auto p = moving.check()) return p;
+  auto bad = [](const char* field, double x, const char* rule) -> CheckResult { return number_problem(field, x, rule); };
   if (!(std::isfinite(forgetting) && forgetting > 0.0 && forgetting <= 1.0))
-    bad("forgetting", forgetting, "must be in (0, 1]");
+    return bad("forgetting", forgetting, "must be in (0, 1]");
   if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0))
-    bad("initial_covariance", initial_covariance, "must be > 0");
+    return bad("initial_covariance", initial_covariance, "must be > 0");
   if (!(std::isfinite(reset_trace_floor) && reset_trace_floor >= 0.0))
-    bad("reset_trace_floor", reset_trace_floor, "must be >= 0 (0 = never)");
+    return bad("reset_trace_floor", reset_trace_floor, "must be >= 0 (0 = never)");
   if (reset_trace_floor >= 3.0 * initial_covariance)
-    bad("reset_trace_floor", reset_trace_floor, "must be below trace(P0) = 3 initial_covariance");
+    return bad("reset_trace_floor", reset_trace_floor, "must be below trace(P0) = 3 initial_covariance");
   if (!(std::isfinite(reset_period_s) && reset_period_s >= 0.0))
-    bad("reset_period_s", reset_period_s, "must be >= 0 (0 = never)");
+    return bad("reset_period_s", reset_period_s, "must be >= 0 (0 = never)");
   if (!(std::isfinite(trace_ceiling) && trace_ceiling >= 0.0))
-    bad("trace_ceiling", trace_ceiling, "must be >= 0 (0 = trace(P0))");
+    return bad("trace_ceiling", trace_ceiling, "must be >= 0 (0 = trace(P0))");
   if (!(std::isfinite(trace_interval_s) && trace_interval_s >= 0.0))
-    bad("trace_interval_s", trace_interval_s, "must be >= 0");
+    return bad("trace_interval_s", trace_interval_s, "must be >= 0");
   if (!(std::isfinite(initial.m) && std::isfinite(initial.c_r) && std::isfinite(initial.c_l)))
-    throw UsageError("rls: initial: must be finite");
+    return Problem{"initial", "", "must be finite"};
+  return std::nullopt;
 }
+
+void RlsOptions::validate() const { throw_if(check()); }
 
 Rls3::Rls3(const double theta0[3], double p0, double lambda, double ceiling)
     : th_{theta0[0], theta0[1], theta0[2]}, p_{p0, 0, 0, p0, 0, p0}, p0_(p0), lambda_(lambda), ceiling_(ceiling) {}

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/problem.hpp"
+
 namespace cablelash {
 
 /// Slope and offsets of a backlash. The band is m(v - c_r) <= u <= m(v - c_l).
@@ -15,8 +17,9 @@ struct BacklashParams {
   double c_r = 0.0;  //!< [input unit] right offset (moving up: u = m (v - c_r))
   double c_l = 0.0;  //!< [input unit] left offset (moving down: u = m (v - c_l)), <= c_r
 
-  /// Throws DataError naming the field and value: all finite, m > 0, c_l <= c_r.
-  /// `where` prefixes the message (a file name, say).
+  /// The first bad field ("m", "c_r", "c_l"): all finite, m > 0, c_l <= c_r; or nothing.
+  [[nodiscard]] CheckResult check() const;
+  /// Throws check()'s problem as a FieldError; `where` prefixes the message (a file name).
   void validate(const std::string& where = "") const;
 
   /// Backlash width c_r - c_l [input unit].

@@ -21,12 +21,13 @@
 #include <vector>
 
 #include "cablelash/core/backlash.hpp"
+#include "cablelash/core/problem.hpp"
 
 namespace cablelash {
 
 enum class InverseKind { none, exact, zhou, smooth };
 
-/// "none", "exact", "zhou", "smooth" <-> InverseKind. Parsing throws UsageError.
+/// "none", "exact", "zhou", "smooth" <-> InverseKind. Parsing throws FieldError (field "inverse").
 [[nodiscard]] InverseKind parse_inverse_kind(const std::string& name);
 [[nodiscard]] std::string to_string(InverseKind kind);
 
@@ -37,7 +38,8 @@ struct InverseOptions {
   double omega = 50.0;      //!< [rad/s] smooth filter natural frequency, > 0
   double dead_band = 0.0;   //!< [unit of u_d] |Δu_d| at or below this counts as still
 
-  void validate() const;    //!< throws UsageError naming the field and value
+  [[nodiscard]] CheckResult check() const;  //!< the first bad field ("omega") or nothing
+  void validate() const;    //!< throws check()'s problem as a FieldError
 };
 
 /// The command and its parts, one value per input sample.

@@ -13,7 +13,7 @@ namespace cablelash {
 class SecondOrderFilter {
  public:
   /// At rest (dy/dt = 0) at `initial_output`. zeta > 0 [-], omega > 0 [rad/s];
-  /// throws UsageError naming the bad one.
+  /// throws FieldError naming the bad one.
   SecondOrderFilter(double zeta, double omega, double initial_output);
 
   /// Integrates over `dt_s` > 0 with `input` held constant and returns y at the end.

@@ -49,10 +49,11 @@ struct Trajectory {
 
   [[nodiscard]] double value(double t_s) const;  //!< [unit]
   [[nodiscard]] double rate(double t_s) const;   //!< [unit/s], d value / dt
-  void validate() const;                         //!< throws UsageError naming term and key
+  void validate() const;                         //!< throws FieldError "trajectory: term 2: ..."
 };
 
-/// Parses a spec (grammar above). Throws UsageError naming the term and key at fault.
+/// Parses a spec (grammar above). Throws FieldError (field "trajectory") naming the term
+/// and key at fault: "trajectory: term 1 (sine): unknown key 'fraq'; keys are: ...".
 [[nodiscard]] Trajectory parse_trajectory(const std::string& spec);
 
 /// A trajectory sampled on a time grid.
@@ -62,7 +63,7 @@ struct SampledTrajectory {
 };
 
 /// Samples t_k = k / rate_hz for t_k <= duration_s (k = 0, 1, ...).
-/// Throws UsageError unless rate_hz > 0 and duration_s > 0 are finite.
+/// Throws FieldError (fields "rate", "duration") unless rate_hz > 0 and duration_s > 0 are finite.
 [[nodiscard]] SampledTrajectory sample_trajectory(const Trajectory& trajectory, double rate_hz,
                                                   double duration_s);
 

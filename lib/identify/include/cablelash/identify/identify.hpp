@@ -36,10 +36,11 @@ struct RobustLoss {
   Kind kind = Kind::none;
   double scale = 0.0;  //!< [output unit] residual beyond which the loss stops being quadratic
 
-  /// Parses the spelling above; UsageError names what is wrong.
+  /// Parses the spelling above; FieldError (field "loss") says what is wrong.
   [[nodiscard]] static RobustLoss parse(const std::string& spec);
   [[nodiscard]] std::string describe() const;  //!< the spelling back
-  void validate() const;                       //!< UsageError unless scale > 0 for huber/cauchy
+  [[nodiscard]] CheckResult check() const;     //!< a problem unless scale > 0 for huber/cauchy
+  void validate() const;                       //!< throws check()'s problem
 };
 
 /// Options of the batch least squares (also the inner solve of the other methods).
@@ -48,13 +49,15 @@ struct BatchOptions {
   RobustLoss loss;               //!< on the regression residuals
   int max_iterations = 100;      //!< [-] Ceres iterations, >= 1
   bool standard_errors = true;   //!< compute the covariance (cheap: a 3x3 problem)
-  void validate() const;
+  [[nodiscard]] CheckResult check() const;  //!< the first bad field ("moving.window_s", "loss", ...)
+  void validate() const;                    //!< throws check()'s problem
 };
 
 /// Options of the output-error refinement.
 struct OutputErrorOptions {
   BatchOptions batch;         //!< for the starting point (and the moving counts)
   int max_iterations = 200;   //!< [-] Ceres iterations, >= 1
+  [[nodiscard]] CheckResult check() const;
   void validate() const;
 };
 
@@ -63,6 +66,7 @@ struct WindowedOptions {
   BatchOptions batch;          //!< moving detection, loss and iterations of each window's solve
   double window_s = 10.0;      //!< [s] window length, > 0
   double step_s = 0.0;         //!< [s] window advance; 0 = window_s / 10
+  [[nodiscard]] CheckResult check() const;
   void validate() const;
 };
 

@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/problem.hpp"
+
 namespace cablelash {
 
 /// How to tell moving samples from still ones.
@@ -41,8 +43,10 @@ struct MovingOptions {
   double relative_threshold = 0.05;  //!< [-] auto threshold floor as a fraction of P95(|du/dt|), in [0, 1)
   double trim_s = -1.0;           //!< [s] each moving run loses this much at both ends; < 0 = window_s / 2
 
-  /// Throws UsageError naming the field and value: all finite, window_s >= 0,
-  /// threshold >= 0, threshold_factor > 0, 0 <= relative_threshold < 1.
+  /// The first bad field, named "<prefix>window_s" etc.: all finite, window_s >= 0,
+  /// threshold >= 0, threshold_factor > 0, 0 <= relative_threshold < 1; or nothing.
+  [[nodiscard]] CheckResult check(const std::string& prefix = "moving.") const;
+  /// Throws check()'s problem as a FieldError.
   void validate() const;
 };
 

@@ -30,7 +30,8 @@ struct RlsOptions {
   double reset_period_s = 0.0;      //!< [s] reset P to P0 every this many seconds; 0 = never
   double trace_ceiling = 0.0;       //!< bound on trace(P); 0 = trace(P0)
   double trace_interval_s = 0.0;    //!< [s] a trace row at most this often; 0 = every update
-  void validate() const;            //!< UsageError naming the field and value
+  [[nodiscard]] CheckResult check() const;  //!< the first bad field ("forgetting") or nothing
+  void validate() const;            //!< throws check()'s problem as a FieldError
 };
 
 /// The 3-parameter RLS estimator itself, for use in a loop (the benchmark drives it).

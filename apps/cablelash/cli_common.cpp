@@ -1,0 +1,95 @@
+#include "cli_common.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <iostream>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/core/problem.hpp"
+
+namespace cablelash::cli {
+
+namespace {
+
+bool parse_finite(const std::string& text, double& x) {
+  const char* b = text.data();
+  const char* e = text.data() + text.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, x);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(x);
+}
+
+/// A validator whose message is "must be <rule>, got <text>".
+CLI::Validator number_rule(std::function<bool(double)> holds, const std::string& rule, const std::string& short_rule) {
+  return CLI::Validator(
+      [holds = std::move(holds), rule](std::string& s) -> std::string {
+        double x = 0.0;
+        if (!parse_finite(s, x) || !holds(x)) return "must be " + rule + ", got " + s;
+        return {};
+      },
+      short_rule);
+}
+
+}  // namespace
+
+CLI::Validator finite() {
+  return number_rule([](double) { return true; }, "a finite number", "NUMBER");
+}
+
+CLI::Validator positive() {
+  return number_rule([](double x) { return x > 0.0; }, "a finite number > 0", "> 0");
+}
+
+CLI::Validator non_negative() {
+  return number_rule([](double x) { return x >= 0.0; }, "a finite number >= 0", ">= 0");
+}
+
+CLI::Validator in_range(double lo, double hi) {
+  const std::string range = "[" + message_number(lo) + ", " + message_number(hi) + "]";
+  return number_rule([lo, hi](double x) { return x >= lo && x <= hi; }, "a number in " + range, range);
+}
+
+CLI::Option* add_input_argument(CLI::App& cmd, std::string& path, const std::string& what) {
+  return cmd.add_option("input", path, what)->required();
+}
+
+CLI::Option* add_output_option(CLI::App& cmd, std::string& path, const std::string& what) {
+  return cmd.add_option("-o,--output", path, what + " ('-' = stdout)")->capture_default_str();
+}
+
+CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet) {
+  return cmd.add_flag("-q,--quiet", quiet, "No messages but errors");
+}
+
+CLI::Option* add_angle_units_option(CLI::App& cmd, AngleUnit& unit, const std::string& what) {
+  return cmd.add_option("--angle-units", unit, what)
+      ->transform(CLI::CheckedTransformer(std::map<std::string, AngleUnit>{{"deg", AngleUnit::deg},
+                                                                          {"rad", AngleUnit::rad}}))
+      ->default_str("deg");
+}
+
+CLI::Option* add_deprecated_option(CLI::App& cmd, const std::string& old_name, const std::string& new_name,
+                                   std::string& target) {
+  const std::string command = cmd.get_name();
+  return cmd
+      .add_option(old_name, target, "Deprecated: use " + new_name)
+      ->each([command, old_name, new_name](const std::string&) {
+        std::cerr << "cablelash " << command << ": " << old_name << " is deprecated, use " << new_name
+                  << " (the old spelling goes away in the next minor version)\n";
+      })
+      ->group("Deprecated");
+}
+
+void run_with_flags(const FlagNames& flags, const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const FieldError& e) {
+    if (!e.where().empty()) throw;
+    for (const auto& [field, flag] : flags)
+      if (e.problem().field == field) throw UsageError(e.problem().renamed(flag).message());
+    throw;
+  }
+}
+
+}  // namespace cablelash::cli

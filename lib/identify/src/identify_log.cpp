@@ -1,0 +1,126 @@
+#include "cablelash/identify/identify_log.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/output_set.hpp"
+
+namespace cablelash {
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+}  // namespace
+
+CheckResult IdentifyRequest::check() const {
+  if (method != "batch" && method != "output-error" && method != "rls" && method != "windowed")
+    return Problem{"method", "\"" + method + "\"", "must be batch, output-error, rls or windowed"};
+  if (!trace_file.empty() && method != "rls" && method != "windowed")
+    return Problem{"trace_file", "", "is written by the rls and windowed methods only"};
+  if (max_iterations < 0) return Problem{"max_iterations", std::to_string(max_iterations), "must be >= 0 (0: default)"};
+  if (!(std::isfinite(sample_rate_hz) && sample_rate_hz >= 0.0))
+    return number_problem("sample_rate_hz", sample_rate_hz, "must be >= 0 (0: from the time column)");
+  return std::nullopt;
+}
+
+IdentifyReport run_identify(const IdentifyRequest& a) {
+  throw_if(a.check());
+  CsvReadOptions ro;
+  ro.delimiter = a.delimiter;
+  const RobustLoss loss = RobustLoss::parse(a.loss);
+
+  // Time: the named column, else a column called time/t, else the sample rate.
+  std::string time_col = a.time_column;
+  if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
+    for (const auto& name : read_csv_header(a.log, ro)) {
+      const std::string l = lower(name);
+      if (l == "time" || l == "t" || l == "time_s" || l == "time [s]" || l == "t [s]") {
+        time_col = name;
+        break;
+      }
+    }
+    if (time_col.empty())
+      throw FieldError(Problem{"time_column", "", "is needed: " + a.log +
+                                                  " has no column named time or t (or give the sample rate)"});
+  }
+  std::vector<ColumnSelector> sel{ColumnSelector::parse(a.input_column), ColumnSelector::parse(a.output_column)};
+  if (!time_col.empty()) sel.push_back(ColumnSelector::parse(time_col));
+  ro.min_rows = 10;
+  CsvTable table = read_csv(a.log, sel, ro);
+  std::vector<double> t;
+  if (!time_col.empty()) {
+    require_increasing(table, 2);
+    t = std::move(table.columns[2]);
+  } else {
+    t.resize(table.rows());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / a.sample_rate_hz;
+  }
+  const std::vector<double>& v = table.columns[0];
+  const std::vector<double>& u = table.columns[1];
+
+  IdentifyReport report;
+  IdentifySource& src = report.source;
+  src.file = a.log;
+  src.time_column = time_col.empty() ? "" : table.names[2];
+  src.input_column = table.names[0];
+  src.output_column = table.names[1];
+  src.input_unit = a.input_unit;
+  src.output_unit = a.output_unit;
+  nlohmann::json opt = {{"moving_window_s", a.moving.window_s},
+                        {"moving_threshold", a.moving.threshold},
+                        {"threshold_factor", a.moving.threshold_factor},
+                        {"relative_threshold", a.moving.relative_threshold},
+                        {"loss", loss.describe()}};
+  if (time_col.empty()) opt["sample_rate_hz"] = a.sample_rate_hz;
+
+  BatchOptions batch;
+  batch.moving = a.moving;
+  batch.loss = loss;
+  if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
+
+  IdentificationResult& result = report.result;
+  if (a.method == "batch") {
+    result = identify_batch(t, v, u, batch);
+  } else if (a.method == "output-error") {
+    OutputErrorOptions o;
+    o.batch = batch;
+    if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
+    opt["max_iterations"] = o.max_iterations;
+    result = identify_output_error(t, v, u, o);
+  } else if (a.method == "rls") {
+    RlsOptions o = a.rls;
+    o.moving = a.moving;
+    opt.erase("loss");
+    opt["forgetting"] = o.forgetting;
+    opt["initial_covariance"] = o.initial_covariance;
+    opt["reset_trace_floor"] = o.reset_trace_floor;
+    opt["reset_period_s"] = o.reset_period_s;
+    opt["trace_interval_s"] = o.trace_interval_s;
+    result = identify_rls(t, v, u, o);
+  } else {
+    WindowedOptions o;
+    o.batch = batch;
+    o.window_s = a.window_s;
+    o.step_s = a.window_step_s;
+    opt["window_s"] = o.window_s;
+    opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
+    result = identify_windowed(t, v, u, o);
+  }
+  src.options = opt;
+  nlohmann::json doc = identification_to_json(result, src);
+  if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
+  // The trace and the parameter file are one result.
+  OutputSet out;
+  if (!a.trace_file.empty()) out.add(a.trace_file, format_trace_csv(result.trace), "trace");
+  out.add(a.output, format_json(doc, a.output), "parameter file");
+  out.commit();
+  return report;
+}
+
+}  // namespace cablelash
