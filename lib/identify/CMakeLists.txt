@@ -1,6 +1,7 @@
 # cablelash::identify — io + Ceres: moving detection, batch regression, output error,
 # windowed re-fit, RLS.
 cablelash_module(identify
-  SOURCES src/moving.cpp src/identify.cpp src/identify_log.cpp src/rls.cpp
+  SOURCES src/moving.cpp src/identify_options.cpp src/identify_common.cpp src/regression.cpp
+          src/output_error.cpp src/windowed.cpp src/identify_json.cpp src/identify_log.cpp src/rls.cpp
   DEPENDS cablelash::io
   PRIVATE_DEPENDS Ceres::ceres TBB::tbb)

@@ -76,8 +76,8 @@ CheckResult Scenario::check() const {
   if (auto p = check_fields(*this, log_fields(), "log.")) return p;
   try {
     (void)parse_trajectory(command);
-  } catch (const Error& e) {
-    return Problem{"command.trajectory", "", e.what()};
+  } catch (const FieldError& e) {
+    return Problem{"command.trajectory", e.problem().value, e.problem().rule};
   }
   return std::nullopt;
 }

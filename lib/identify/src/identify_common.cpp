@@ -1,0 +1,65 @@
+#include "identify_common.hpp"
+
+#include "cablelash/core/series.hpp"
+
+namespace cablelash::detail {
+
+void check_lengths(const std::vector<double>& t, const std::vector<double>& v, const std::vector<double>& u) {
+  require_series("identification", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
+}
+
+ceres::Solver::Options solver_options(int max_iterations) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  o.max_num_iterations = max_iterations;
+  o.num_threads = 1;  // results identical whatever the machine
+  o.function_tolerance = 1e-14;
+  o.gradient_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-12;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  return o;
+}
+
+SolverReport report_of(const ceres::Solver::Summary& s) {
+  SolverReport rep;
+  rep.solver = "ceres";
+  rep.termination = ceres::TerminationTypeToString(s.termination_type);
+  rep.message = s.message;
+  rep.usable = rep.usable && s.IsSolutionUsable();
+  rep.iterations += static_cast<int>(s.iterations.size()) - 1;
+  if (rep.solves == 0) rep.initial_cost = s.initial_cost;
+  rep.final_cost = s.final_cost;
+  rep.residuals = static_cast<std::size_t>(s.num_residuals);
+  ++rep.solves;
+  return rep;
+}
+
+void accumulate(SolverReport& total, const SolverReport& one) {
+  total.solver = one.solver;
+  total.termination = one.termination;
+  total.message = one.message;
+  total.usable = total.usable && one.usable;
+  total.iterations += one.iterations;
+  if (total.solves == 0) total.initial_cost = one.initial_cost;
+  total.final_cost = one.final_cost;
+  total.residuals = one.residuals;
+  total.solves += one.solves;
+}
+
+bool covariance_from_information(const Eigen::Matrix3d& M, Eigen::Matrix3d& C) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(M);
+  if (llt.info() != Eigen::Success) return false;
+  C = llt.solve(Eigen::Matrix3d::Identity());
+  return C.allFinite();
+}
+
+void copy_moving(const MovingDetection& d, IdentificationResult& r) {
+  r.window_s = d.window_s;
+  r.threshold = d.threshold;
+  r.auto_threshold = d.auto_threshold;
+  r.quantization = d.quantization;
+  r.noise_sigma = d.noise_sigma;
+}
+
+}  // namespace cablelash::detail

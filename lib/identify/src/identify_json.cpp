@@ -1,0 +1,98 @@
+// Identification results as files and messages: the parameter JSON, the trace CSV, the summary.
+#include <iomanip>
+#include <sstream>
+
+#include <ceres/version.h>
+
+#include "cablelash/core/version.hpp"
+#include "cablelash/identify/identify.hpp"
+#include "cablelash/io/csv_writer.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/params_io.hpp"
+
+namespace cablelash {
+
+
+nlohmann::json identification_to_json(const IdentificationResult& r, const IdentifySource& s) {
+  ParamsFile pf{r.params, s.input_unit, s.output_unit};
+  nlohmann::json doc = params_to_json(pf);
+  if (r.has_errors)
+    doc["standard_errors"] = {{"m", r.errors.m}, {"c_r", r.errors.c_r}, {"c_l", r.errors.c_l}};
+  else
+    doc["standard_errors"] = nullptr;
+  doc["inputs"] = {{"file", s.file},
+                   {"columns", {{"time", s.time_column}, {"input", s.input_column}, {"output", s.output_column}}},
+                   {"units", {{"time", "s"}, {"input", s.input_unit}, {"output", s.output_unit}}}};
+  doc["samples"] = {{"total", r.samples},
+                    {"moving_up", r.moving_up},
+                    {"moving_down", r.moving_down},
+                    {"still", r.samples - std::min(r.samples, r.moving_up + r.moving_down)}};
+  doc["moving_detection"] = {{"window_s", r.window_s},
+                             {"threshold", r.threshold},
+                             {"threshold_unit", s.output_unit + "/s"},
+                             {"threshold_source", r.auto_threshold ? "auto" : "given"},
+                             {"quantization", r.quantization},
+                             {"noise_sigma", r.noise_sigma}};
+  doc["fit"] = {{"rms_regression", r.fit.rms_regression},
+                {"rms_simulation", r.fit.rms_simulation},
+                {"rms_linear", r.fit.rms_linear},
+                {"linear", {{"gain", r.fit.linear_gain}, {"offset", r.fit.linear_offset}}},
+                {"unit", s.output_unit}};
+  doc["method"] = r.method;
+  doc["options"] = s.options;
+  doc["solver"] = {{"solver", r.solver.solver},
+                   {"version", r.solver.solver == "ceres" ? std::string(CERES_VERSION_STRING) : std::string(kVersion)},
+                   {"termination", r.solver.termination},
+                   {"message", r.solver.message},
+                   {"usable", r.solver.usable},
+                   {"iterations", r.solver.iterations},
+                   {"initial_cost", r.solver.initial_cost},
+                   {"final_cost", r.solver.final_cost},
+                   {"residuals", r.solver.residuals},
+                   {"solves", r.solver.solves},
+                   {"covariance_resets", r.solver.covariance_resets},
+                   {"time_s", r.solver.time_s}};
+  if (!r.trace.empty()) doc["trace_points"] = r.trace.size();
+  return doc;
+}
+
+std::string format_trace_csv(const std::vector<TracePoint>& trace) {
+  std::vector<CsvColumn> cols{{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"covariance_trace", {}}};
+  for (auto& c : cols) c.values.reserve(trace.size());
+  for (const auto& p : trace) {
+    cols[0].values.push_back(p.t);
+    cols[1].values.push_back(p.m);
+    cols[2].values.push_back(p.c_r);
+    cols[3].values.push_back(p.c_l);
+    cols[4].values.push_back(p.covariance_trace);
+  }
+  return format_csv(cols, {"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"});
+}
+
+void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace) {
+  write_file_atomically(path, format_trace_csv(trace));
+}
+
+std::string identification_summary(const IdentificationResult& r, const IdentifySource& s) {
+  std::ostringstream o;
+  o.precision(6);
+  auto pm = [&](double x, double e) {
+    std::ostringstream p;
+    p.precision(6);
+    p << x;
+    if (r.has_errors) p << " +- " << std::setprecision(2) << e;
+    return p.str();
+  };
+  o << "identify (" << r.method << "): m = " << pm(r.params.m, r.errors.m) << " " << s.output_unit << "/"
+    << s.input_unit << ", c_r = " << pm(r.params.c_r, r.errors.c_r) << " " << s.input_unit
+    << ", c_l = " << pm(r.params.c_l, r.errors.c_l) << " " << s.input_unit << "\n";
+  o << "  samples: " << r.samples << " (moving up " << r.moving_up << ", down " << r.moving_down
+    << "); moving threshold " << r.threshold << " " << s.output_unit << "/s over " << r.window_s << " s\n";
+  o << "  fit: rms simulation " << r.fit.rms_simulation << " " << s.output_unit << " vs constant-gain line "
+    << r.fit.rms_linear << "; rms regression " << r.fit.rms_regression << "\n";
+  o << "  solver: " << r.solver.solver << ", " << r.solver.termination << ", " << r.solver.iterations
+    << " iterations, " << r.solver.time_s << " s\n";
+  return o.str();
+}
+
+}  // namespace cablelash

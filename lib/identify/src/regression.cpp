@@ -1,0 +1,405 @@
+// The batch regression of eq. (7): per-chunk residuals for Ceres (compressed to 3 when
+// there is no robust loss), the closed form that checks it, standard errors.
+#include "regression.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <Eigen/Dense>
+
+#include "cablelash/core/error.hpp"
+#include "identify_common.hpp"
+
+namespace cablelash {
+namespace detail {
+
+namespace {
+
+std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss) {
+  switch (loss.kind) {
+    case RobustLoss::Kind::huber: return std::make_unique<ceres::HuberLoss>(loss.scale);
+    case RobustLoss::Kind::cauchy: return std::make_unique<ceres::CauchyLoss>(loss.scale);
+    case RobustLoss::Kind::none: break;
+  }
+  return nullptr;
+}
+
+/// A robust loss applied per residual inside a chunk. Ceres applies a LossFunction to a
+/// whole residual block, so with many samples per block the loss is folded in here:
+/// the residual e becomes sign(e) sqrt(rho(e^2)), whose square is rho(e^2), and its
+/// derivative rho'(s) |e| / sqrt(rho(s)) de; the cost 1/2 sum rho(e_i^2) is then exactly
+/// Ceres' robust cost and its stationary points are the same.
+struct PerSampleLoss {
+  const ceres::LossFunction* loss = nullptr;
+  /// Transforms (e, de-scale) in place: returns the factor for the Jacobian row.
+  double apply(double& e) const {
+    if (!loss) return 1.0;
+    const double s = e * e;
+    double rho[3];
+    loss->Evaluate(s, rho);
+    if (s == 0.0 || rho[0] <= 0.0) return std::sqrt(rho[1]);
+    const double root = std::sqrt(rho[0]);
+    const double factor = rho[1] * std::abs(e) / root;
+    e = std::copysign(root, e);
+    return factor;
+  }
+};
+
+/// The regression residuals e_i = m v_i + a_{dir(i)} - u_i of the moving samples in
+/// [begin, end): one Ceres residual block per few thousand samples, because one block
+/// per sample costs far more in Ceres' bookkeeping than the arithmetic.
+class RegressionChunk final : public ceres::CostFunction {
+ public:
+  RegressionChunk(const double* v, const double* u, const Motion* motion, std::size_t begin, std::size_t end,
+                  int moving, const ceres::LossFunction* loss)
+      : v_(v), u_(u), motion_(motion), begin_(begin), end_(end), loss_{loss} {
+    set_num_residuals(moving);
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    double* J = jacobians && jacobians[0] ? jacobians[0] : nullptr;
+    std::size_t r = 0;
+    for_each_residual(parameters[0], [&](double e, const Eigen::Vector3d& j) {
+      residuals[r] = e;
+      if (J) Eigen::Map<Eigen::Vector3d>(J + 3 * r) = j;
+      ++r;
+    });
+    return true;
+  }
+
+  /// Adds J^T J at `th` (with the loss folded in) to `M`, and the cost to `cost`.
+  void accumulate(const double* th, Eigen::Matrix3d& M, double& cost) const {
+    for_each_residual(th, [&](double e, const Eigen::Vector3d& j) {
+      M.noalias() += j * j.transpose();
+      cost += 0.5 * e * e;
+    });
+  }
+
+ private:
+  /// Calls f(e, de/dtheta) for each moving sample, e (with the loss folded in) as Ceres sees it.
+  template <class F>
+  void for_each_residual(const double* th, F&& f) const {
+    for (std::size_t i = begin_; i < end_; ++i) {
+      const Motion m = motion_[i];
+      if (m == Motion::still) continue;
+      const bool up = m == Motion::up;
+      double e = th[0] * v_[i] + (up ? th[1] : th[2]) - u_[i];
+      const double g = loss_.apply(e);
+      f(e, Eigen::Vector3d(g * v_[i], up ? g : 0.0, up ? 0.0 : g));
+    }
+  }
+
+  const double* v_;
+  const double* u_;
+  const Motion* motion_;
+  std::size_t begin_, end_;
+  PerSampleLoss loss_;
+};
+
+/// Without a robust loss the regression is linear, so a chunk's sum of squares is exactly
+/// the quadratic theta^T M theta - 2 b^T theta + u^T u with M = A^T A (3x3), b = A^T u. It
+/// is handed to Ceres as 3 residuals R theta - z with R^T R = M, R^T z = b (R from the
+/// eigen-decomposition, so chunks that move one way only, with singular M, work too): the
+/// same problem, the same solution and Jacobian products, at 3 residuals per 8192 samples.
+/// The constant u^T u - z^T z is added back to the reported cost.
+class CompressedChunk final : public ceres::SizedCostFunction<3, 3> {
+ public:
+  CompressedChunk(const Eigen::Matrix3d& M, const Eigen::Vector3d& b, double uu) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
+    const Eigen::Vector3d lam = es.eigenvalues().cwiseMax(0.0);
+    const double tol = 1e-13 * std::max(lam.maxCoeff(), 1e-300);
+    Eigen::Vector3d sq, isq;
+    for (int i = 0; i < 3; ++i) {
+      sq[i] = lam[i] > tol ? std::sqrt(lam[i]) : 0.0;
+      isq[i] = lam[i] > tol ? 1.0 / sq[i] : 0.0;
+    }
+    R_ = sq.asDiagonal() * es.eigenvectors().transpose();
+    z_ = isq.asDiagonal() * (es.eigenvectors().transpose() * b);
+    constant_ = uu - z_.squaredNorm();
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    Eigen::Map<const Eigen::Vector3d> x(parameters[0]);
+    Eigen::Map<Eigen::Vector3d> r(residuals);
+    r = R_ * x - z_;
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(jacobians[0]);
+      J = R_;
+    }
+    return true;
+  }
+  [[nodiscard]] double constant() const noexcept { return constant_; }
+
+ private:
+  Eigen::Matrix3d R_;
+  Eigen::Vector3d z_;
+  double constant_ = 0.0;
+};
+
+/// The moving samples of [begin, end) and the closed-form least squares of eq. (7) on
+/// them (within-class centring: well conditioned whatever the offset of v).
+struct ClosedForm {
+  std::size_t up = 0, down = 0;
+  double theta[3] = {0.0, 0.0, 0.0};
+  double mean_v[2] = {0.0, 0.0}, mean_u[2] = {0.0, 0.0};  // per direction (up, down)
+};
+
+ClosedForm closed_form(std::span<const double> v, std::span<const double> u, std::span<const Motion> motion,
+                       std::size_t begin, std::size_t end, const std::string& where) {
+  ClosedForm cf;
+  double sv[2] = {0, 0}, su[2] = {0, 0};
+  for (std::size_t i = begin; i < end; ++i) {
+    if (motion[i] == Motion::still) continue;
+    const int c = motion[i] == Motion::up ? 0 : 1;
+    (c == 0 ? cf.up : cf.down) += 1;
+    sv[c] += v[i];
+    su[c] += u[i];
+  }
+  const std::string at = where.empty() ? "" : where + ": ";
+  if (cf.up == 0 && cf.down == 0)
+    throw DataError(at + "m, c_r and c_l cannot be identified: the output never moves (no sample's |du/dt| exceeds "
+                         "the moving threshold; lower the threshold, moving.threshold)");
+  if (cf.up == 0)
+    throw DataError(at + "c_r cannot be identified: the output never moves up (" + std::to_string(cf.down) +
+                    " samples move down, none up)");
+  if (cf.down == 0)
+    throw DataError(at + "c_l cannot be identified: the output never moves down (" + std::to_string(cf.up) +
+                    " samples move up, none down)");
+  const double nv[2] = {static_cast<double>(cf.up), static_cast<double>(cf.down)};
+  const double mv[2] = {sv[0] / nv[0], sv[1] / nv[1]};
+  const double mu[2] = {su[0] / nv[0], su[1] / nv[1]};
+  double sxx = 0, sxy = 0, scale = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (motion[i] == Motion::still) continue;
+    const int c = motion[i] == Motion::up ? 0 : 1;
+    const double dv = v[i] - mv[c];
+    sxx += dv * dv;
+    sxy += dv * (u[i] - mu[c]);
+    scale += v[i] * v[i];
+  }
+  if (!(sxx > 1e-20 * scale) || !(sxx > 0.0))
+    throw DataError(at + "m cannot be identified: the input does not vary while the output moves");
+  const double m = sxy / sxx;
+  std::copy(mv, mv + 2, cf.mean_v);
+  std::copy(mu, mu + 2, cf.mean_u);
+  cf.theta[0] = m;
+  cf.theta[1] = mu[0] - m * mv[0];
+  cf.theta[2] = mu[1] - m * mv[1];
+  return cf;
+}
+
+BacklashParams params_from_theta(const double* th, const std::string& where) {
+  const std::string at = where.empty() ? "" : where + ": ";
+  if (!(th[0] > 0.0) || !std::isfinite(th[0]))
+    throw DataError(at + "the fitted slope m = " + fmt(th[0]) +
+                    " is not positive: the output does not follow the input (check the input and output columns)");
+  BacklashParams p{th[0], -th[1] / th[0], -th[2] / th[0]};
+  if (!(p.c_l <= p.c_r))
+    throw DataError(at + "the fitted offsets have c_l = " + fmt(p.c_l) + " > c_r = " + fmt(p.c_r) +
+                    ": not a backlash (check the columns, or the moving threshold)");
+  return p;
+}
+
+}  // namespace
+
+RegressionFit solve_regression(const RegressionProblem& rp) {
+  const std::span<const double> v = rp.v, u = rp.u;
+  const std::span<const Motion> motion = rp.motion;
+  const std::size_t begin = rp.begin, end = rp.end;
+  const BatchOptions& options = rp.options;
+  const std::string& where = rp.where;
+  const double* start = rp.start ? rp.start->data() : nullptr;
+  RegressionFit res;
+
+  const ClosedForm cf = closed_form(v, u, motion, begin, end, where);
+  res.up = cf.up;
+  res.down = cf.down;
+  // Ceres starts from `start` (the previous window) or from the constant-gain line through
+  // the moving samples, not from the closed form: the closed form stays an independent
+  // check, and the robust losses need real iterations anyway.
+  double th[3];
+  if (start) {
+    std::copy(start, start + 3, th);
+  } else {
+    const double mean_v = 0.5 * (cf.mean_v[0] + cf.mean_v[1]), mean_u = 0.5 * (cf.mean_u[0] + cf.mean_u[1]);
+    th[0] = cf.theta[0];
+    th[1] = th[2] = mean_u - cf.theta[0] * mean_v;
+  }
+
+  auto loss = make_loss(options.loss);
+  constexpr std::size_t kChunk = 8192;  // moving samples per residual block
+  std::vector<RegressionChunk*> chunks;
+  Eigen::Matrix3d M_linear = Eigen::Matrix3d::Zero();
+  double constant = 0.0;
+  std::size_t residual_count = 0;
+  ceres::Problem::Options po;
+  ceres::Problem problem(po);
+  std::size_t i = begin;
+  while (i < end) {
+    std::size_t j = i;
+    int count = 0;
+    while (j < end && static_cast<std::size_t>(count) < kChunk) {
+      count += motion[j] != Motion::still;
+      ++j;
+    }
+    if (count > 0) {
+      residual_count += static_cast<std::size_t>(count);
+      if (loss) {
+        auto* c = new RegressionChunk(v.data(), u.data(), motion.data(), i, j, count, loss.get());
+        chunks.push_back(c);
+        problem.AddResidualBlock(c, nullptr, th);
+      } else {
+        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        double uu = 0.0, mvv = 0.0, mv = 0.0, mvu = 0.0;
+        double n_up = 0.0, n_dn = 0.0, v_up = 0.0, v_dn = 0.0, u_up = 0.0, u_dn = 0.0;
+        for (std::size_t k = i; k < j; ++k) {
+          if (motion[k] == Motion::still) continue;
+          const double vk = v[k], uk = u[k];
+          mvv += vk * vk;
+          mvu += vk * uk;
+          uu += uk * uk;
+          mv += vk;
+          if (motion[k] == Motion::up) {
+            n_up += 1.0;
+            v_up += vk;
+            u_up += uk;
+          } else {
+            n_dn += 1.0;
+            v_dn += vk;
+            u_dn += uk;
+          }
+        }
+        (void)mv;
+        M << mvv, v_up, v_dn, v_up, n_up, 0.0, v_dn, 0.0, n_dn;
+        b << mvu, u_up, u_dn;
+        M_linear += M;
+        auto* c = new CompressedChunk(M, b, uu);
+        constant += c->constant();
+        problem.AddResidualBlock(c, nullptr, th);
+      }
+    }
+    i = j;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(options.max_iterations), &problem, &summary);
+  if (!loss) {
+    summary.initial_cost += 0.5 * constant;
+    summary.final_cost += 0.5 * constant;
+  }
+  res.solver = report_of(summary);
+  res.solver.residuals = residual_count;
+  if (!summary.IsSolutionUsable())
+    throw SolverError((where.empty() ? "" : where + ": ") + "Ceres found no usable solution: " + summary.message);
+  res.params = params_from_theta(th, where);
+  std::copy(th, th + 3, res.theta.begin());
+
+  res.has_errors = false;
+  res.covariance_trace = std::nan("");
+  if (!options.standard_errors) return res;
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  double cost = 0.0;
+  if (loss) {
+    for (const auto* c : chunks) c->accumulate(th, M, cost);
+  } else {
+    M = M_linear;
+    cost = summary.final_cost;
+  }
+  Eigen::Matrix3d C;
+  const double dof = static_cast<double>(cf.up + cf.down) - 3.0;
+  if (dof <= 0.0 || !covariance_from_information(M, C)) return res;
+  C *= 2.0 * cost / dof;  // Ceres' covariance is (J^T J)^-1; scale by the residual variance
+  const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c_row = C;
+  res.errors = param_errors_from_theta_covariance(th, c_row.data());
+  res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
+  res.covariance_trace = C.trace();
+  return res;
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+ParamErrors param_errors_from_theta_covariance(const double theta[3], const double covariance[9]) {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> C(covariance);
+  const double m = theta[0];
+  // Delta method: c = -a / m, so dc = (a / m^2) dm - (1 / m) da.
+  const Eigen::Vector3d gr(theta[1] / (m * m), -1.0 / m, 0.0);
+  const Eigen::Vector3d gl(theta[2] / (m * m), 0.0, -1.0 / m);
+  return ParamErrors{std::sqrt(C(0, 0)), std::sqrt(gr.dot(C * gr)), std::sqrt(gl.dot(C * gl))};
+}
+
+FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>& u, const std::vector<Motion>& motion,
+                        const BacklashParams& params) {
+  FitQuality f;
+  const std::size_t n = v.size();
+  if (n == 0) return f;
+  double sim = 0.0, reg = 0.0;
+  std::size_t nreg = 0;
+  Backlash b(params, u[0]);
+  double sv = 0, su = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double e = b.step(v[k]) - u[k];
+    sim += e * e;
+    if (k < motion.size() && motion[k] != Motion::still) {
+      const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
+      const double r = params.m * (v[k] - c) - u[k];
+      reg += r * r;
+      ++nreg;
+    }
+    sv += v[k];
+    su += u[k];
+  }
+  const double mv = sv / static_cast<double>(n), mu = su / static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dv = v[k] - mv, du = u[k] - mu;
+    sxx += dv * dv;
+    sxy += dv * du;
+    syy += du * du;
+  }
+  f.linear_gain = sxx > 0.0 ? sxy / sxx : 0.0;
+  f.linear_offset = mu - f.linear_gain * mv;
+  const double lin = std::max(0.0, syy - f.linear_gain * sxy);  // residual sum of squares of the line
+  f.rms_linear = std::sqrt(lin / static_cast<double>(n));
+  f.rms_simulation = std::sqrt(sim / static_cast<double>(n));
+  f.rms_regression = nreg ? std::sqrt(reg / static_cast<double>(nreg)) : 0.0;
+  return f;
+}
+
+IdentificationResult fit_regression(const std::vector<double>& v, const std::vector<double>& u,
+                                    const std::vector<Motion>& motion, const BatchOptions& options) {
+  options.validate();
+  if (v.size() != u.size() || v.size() != motion.size())
+    throw DataError("identification: input, output and motion differ in length");
+  IdentificationResult res;
+  res.method = "batch";
+  res.samples = v.size();
+  const auto t0 = Clock::now();
+  RegressionProblem problem{v, u, motion, 0, v.size(), options, std::nullopt, ""};
+  const RegressionFit fit = solve_regression(problem);
+  res.params = fit.params;
+  res.has_errors = fit.has_errors;
+  res.errors = fit.errors;
+  res.moving_up = fit.up;
+  res.moving_down = fit.down;
+  accumulate(res.solver, fit.solver);
+  res.solver.time_s = seconds_since(t0);
+  res.fit = evaluate_fit(v, u, motion, res.params);
+  return res;
+}
+
+IdentificationResult identify_batch(const std::vector<double>& t, const std::vector<double>& v,
+                                    const std::vector<double>& u, const BatchOptions& options) {
+  options.validate();
+  check_lengths(t, v, u);
+  const MovingDetection d = detect_moving(t, u, options.moving);
+  IdentificationResult res = fit_regression(v, u, d.motion, options);
+  copy_moving(d, res);
+  return res;
+}
+
+}  // namespace cablelash

@@ -1,0 +1,66 @@
+// The windowed re-fit: the batch regression over a sliding time window, warm-started.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/identify/identify.hpp"
+#include "identify_common.hpp"
+#include "regression.hpp"
+
+namespace cablelash {
+
+using namespace detail;
+
+IdentificationResult identify_windowed(const std::vector<double>& t, const std::vector<double>& v,
+                                       const std::vector<double>& u, const WindowedOptions& options) {
+  options.validate();
+  check_lengths(t, v, u);
+  const MovingDetection d = detect_moving(t, u, options.batch.moving);
+  IdentificationResult res;
+  res.method = "windowed";
+  res.samples = t.size();
+  copy_moving(d, res);
+  const auto t0 = Clock::now();
+  const double step = options.step_s > 0.0 ? options.step_s : options.window_s / 10.0;
+  std::optional<std::array<double, 3>> theta;
+  std::size_t skipped = 0;
+  std::string last_reason;
+  RegressionFit win;
+  SolverReport solver;
+  // Window ends from t_0 + window to the last sample, then the last sample itself.
+  std::vector<double> ends;
+  for (double te = t.front() + options.window_s; te < t.back(); te += step) ends.push_back(te);
+  ends.push_back(t.back());
+  for (double te : ends) {
+    const auto b = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), te - options.window_s) - t.begin());
+    const auto e = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), te) - t.begin());
+    try {
+      win = solve_regression(RegressionProblem{v, u, d.motion, b, e, options.batch, theta, ""});
+      accumulate(solver, win.solver);
+      theta = win.theta;
+      const double tr = win.covariance_trace;
+      res.trace.push_back(TracePoint{te, win.params.m, win.params.c_r, win.params.c_l, std::isfinite(tr) ? tr : 0.0});
+    } catch (const DataError& err) {
+      ++skipped;  // a window without motion both ways: keep the previous estimate
+      last_reason = err.what();
+    }
+  }
+  if (!theta)
+    throw DataError("windowed: no window of " + format_number(options.window_s) +
+                    " s can be identified (last reason: " + last_reason + ")");
+  res.params = win.params;
+  res.errors = win.errors;
+  res.has_errors = win.has_errors;
+  res.solver = solver;
+  res.solver.message = std::to_string(res.solver.solves) + " windows solved, " + std::to_string(skipped) +
+                       " skipped (not identifiable); last: " + solver.message;
+  res.moving_up = d.up;
+  res.moving_down = d.down;
+  res.fit = evaluate_fit(v, u, d.motion, res.params);
+  res.solver.time_s = seconds_since(t0);
+  return res;
+}
+
+}  // namespace cablelash
