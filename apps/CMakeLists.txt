@@ -4,6 +4,9 @@ add_executable(cablelash
   cablelash/compensate.cpp
   cablelash/simulate.cpp
   cablelash/identify.cpp
+  cablelash/evaluate.cpp
+  cablelash/sweep.cpp
+  cablelash/merge.cpp
 )
 target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -9,5 +9,8 @@ namespace cablelash::cli {
 void add_compensate_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 
 }  // namespace cablelash::cli

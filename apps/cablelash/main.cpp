@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   cablelash::cli::add_compensate_command(app);
   cablelash::cli::add_simulate_command(app);
   cablelash::cli::add_identify_command(app);
+  cablelash::cli::add_evaluate_command(app);
+  cablelash::cli::add_sweep_command(app);
+  cablelash::cli::add_merge_command(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,118 @@
+#pragma once
+// The options `evaluate` and `sweep` share: the identified backlash, the scenario, the
+// desired output, the plant and its window; turned into an EvaluationSetup here.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/trajectory.hpp"
+#include "cablelash/eval/evaluation.hpp"
+#include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "cablelash/plant/scenario.hpp"
+#include "validators.hpp"
+
+namespace cablelash::cli {
+
+struct ClosedLoopArgs {
+  std::string params_file;
+  std::string scenario = "laprotek";
+  std::vector<std::string> overrides;
+  std::string trajectory;
+  std::string desired_file;
+  std::string time_col = "t";
+  std::string value_col = "u_d";
+  std::optional<double> duration_s;
+  double rate_hz = 1000.0;
+  double settle_s = 10.0;
+  std::string plant = "backlash";
+  std::string load = "cable";
+  std::optional<double> load_inertia, coulomb_torque;
+  int steps_per_sample = 2;
+};
+
+inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
+  a.plant = default_plant;
+  cmd->add_option("--params", a.params_file, "identified backlash JSON (from identify): the inverse's and the "
+                                             "backlash plant's B [deg]")->required();
+  cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
+                                            "for --plant cable)")->capture_default_str();
+  cmd->add_option("--set", a.overrides, "override a scenario key, e.g. --set plant.tau_max=0.4");
+  auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [deg]");
+  auto* file = cmd->add_option("--desired", a.desired_file, "CSV with the desired output");
+  traj->excludes(file);
+  file->excludes(traj);
+  cmd->add_option("--time-col", a.time_col, "time column of --desired [s]")->capture_default_str();
+  cmd->add_option("--value-col", a.value_col, "desired-output column of --desired [deg]")->capture_default_str();
+  cmd->add_option("--duration", a.duration_s, "--trajectory: run length [s] (default: the scenario's)")
+      ->check(positive());
+  cmd->add_option("--rate", a.rate_hz, "--trajectory: command sample rate [Hz]")->check(positive())
+      ->capture_default_str();
+  cmd->add_option("--settle", a.settle_s, "metrics count from this time on [s]")->check(non_negative())
+      ->capture_default_str();
+  cmd->add_option("--plant", a.plant, "backlash (actuator + identified B, fast) | cable (CVODE)")
+      ->check(CLI::IsMember({"backlash", "cable"}))->capture_default_str();
+  cmd->add_option("--load", a.load, "backlash plant: what the cable puts on the motor: cable (inertia and "
+                                    "friction torque estimated from the scenario's cable) | none")
+      ->check(CLI::IsMember({"cable", "none"}))->capture_default_str();
+  cmd->add_option("--load-inertia", a.load_inertia, "backlash plant: equivalent load inertia [kg m^2] "
+                                                    "(overrides --load's)")->check(non_negative());
+  cmd->add_option("--coulomb-torque", a.coulomb_torque, "backlash plant: cable friction torque while sliding "
+                                                        "[N m] (overrides --load's)")->check(non_negative());
+  cmd->add_option("--steps-per-sample", a.steps_per_sample, "backlash plant: RK4 steps per command sample")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+}
+
+/// The setup and how its desired output was made (for the records).
+struct ClosedLoopInputs {
+  EvaluationSetup setup;
+  nlohmann::json desired_source;
+  ParamsFile params;
+};
+
+inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
+  if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
+  ClosedLoopInputs in;
+  EvaluationSetup& s = in.setup;
+  in.params = read_params_file(a.params_file);
+  if (in.params.input_unit != "deg" || in.params.output_unit != "deg")
+    throw DataError(a.params_file + ": units: the closed loop works in degrees, the file is in " +
+                    in.params.input_unit + " / " + in.params.output_unit);
+  s.backlash = in.params.params;
+  s.scenario = load_scenario(a.scenario, a.overrides);
+  s.plant = parse_plant_kind(a.plant);
+  s.settle_s = a.settle_s;
+  s.steps_per_sample = a.steps_per_sample;
+  if (a.load == "cable") s.load = cable_load_estimate(s.scenario.plant);
+  if (a.load_inertia) s.load.inertia = *a.load_inertia;
+  if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
+  if (!a.desired_file.empty()) {
+    if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
+    const CsvTable table = read_csv(a.desired_file, {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.value_col)});
+    require_rows(table, 2, "a closed loop needs at least two samples");
+    require_increasing(table, 0);
+    s.t = table.columns[0];
+    s.u_d = table.columns[1];
+    in.desired_source = {{"file", std::filesystem::path(a.desired_file).filename().string()},
+                         {"time_column", table.names[0]}, {"value_column", table.names[1]}, {"unit", "deg"}};
+  } else {
+    const double duration = a.duration_s.value_or(s.scenario.duration_s);
+    const SampledTrajectory d = sample_trajectory(parse_trajectory(a.trajectory), a.rate_hz, duration);
+    s.t = d.t;
+    s.u_d = d.value;
+    in.desired_source = {{"trajectory", a.trajectory}, {"rate_hz", a.rate_hz}, {"duration_s", duration}, {"unit", "deg"}};
+  }
+  if (!(s.settle_s < s.t.back()))
+    throw UsageError("--settle: must be below the run's end " + message_number(s.t.back()) + " s, got " +
+                     message_number(s.settle_s));
+  return in;
+}
+
+}  // namespace cablelash::cli

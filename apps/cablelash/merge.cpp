@@ -1,0 +1,52 @@
+// `cablelash merge`: shard tables of one sweep into the whole table (and its summary).
+#include <iostream>
+
+#include "cablelash/core/version.hpp"
+#include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "commands.hpp"
+#include "sweep_options.hpp"
+
+namespace cablelash::cli {
+
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+  ObjectiveArgs objective;
+  bool quiet = false;
+};
+
+void run_merge(const MergeArgs& a) {
+  const SweepObjective objective = a.objective.objective_value();
+  const MergeReport r = merge_sweep_files(a.inputs, a.output);
+  if (!a.objective.summary.empty()) {
+    nlohmann::json doc = summarize_sweep(r.settings, r.rows, objective);
+    doc["tool"] = "cablelash merge";
+    doc["version"] = kVersion;
+    doc["table"] = a.output;
+    doc["merged_from"] = a.inputs;
+    write_json_file(a.objective.summary, doc);
+  }
+  if (!a.quiet)
+    std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.rows.size() << " runs -> " << a.output
+              << "\n";
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app) {
+  auto args = std::make_shared<MergeArgs>();
+  CLI::App* cmd = app.add_subcommand("merge", "Join the shard tables of one sweep (refuses gaps, duplicates, "
+                                              "shards of other sweeps)");
+  cmd->footer("Example:\n  cablelash merge shard-*.csv -o sweep.csv --summary sweep.json\n"
+              "The merged table is byte for byte the table the unsharded sweep writes.");
+  cmd->add_option("shards", args->inputs, "shard tables (from sweep --shard I/N)")->required();
+  cmd->add_option("-o,--output", args->output, "merged table CSV ('-' = stdout)")->required();
+  add_objective_options(cmd, args->objective);
+  cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
+  cmd->callback([args] { run_merge(*args); });
+}
+
+}  // namespace cablelash::cli

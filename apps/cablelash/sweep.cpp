@@ -1,0 +1,165 @@
+// `cablelash sweep`: the ζ/ω grid of the smooth inverse and the baselines, one row per run.
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "cablelash/core/version.hpp"
+#include "cablelash/eval/refine.hpp"
+#include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "closed_loop_options.hpp"
+#include "commands.hpp"
+#include "progress.hpp"
+#include "sweep_options.hpp"
+
+namespace cablelash::cli {
+
+namespace {
+
+struct SweepArgs {
+  ClosedLoopArgs loop;
+  std::string zeta = "0.5:2:4";
+  std::string omega = "10:200:4";
+  std::string spacing = "lin";
+  std::string zhou_k = "1";
+  bool no_none = false, no_exact = false;
+  unsigned threads = 0;
+  std::string shard;
+  std::string output;
+  bool resume = false;
+  ObjectiveArgs objective;
+  bool refine = false;
+  int refine_evals = 40;
+  bool quiet = false;
+};
+
+std::vector<double> parse_list(const std::string& text) {
+  std::vector<double> v;
+  if (text.empty() || text == "none") return v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    double x = 0.0;
+    if (!detail::parse_finite(item, x) || !(x > 0.0))
+      throw UsageError("--zhou-k: expected a comma-separated list of numbers > 0 (or none), got \"" + text + "\"");
+    v.push_back(x);
+  }
+  return v;
+}
+
+void run_sweep_command(const SweepArgs& a) {
+  ClosedLoopInputs in = load_closed_loop_inputs(a.loop);
+  SweepRequest request;
+  SweepSettings& s = request.settings;
+  s.setup = std::move(in.setup);
+  s.desired_source = in.desired_source;
+  s.spacing = parse_spacing(a.spacing);
+  s.zeta = GridAxis::parse(a.zeta, "--zeta");
+  s.omega = GridAxis::parse(a.omega, "--omega");
+  s.zhou_k = parse_list(a.zhou_k);
+  s.baseline_none = !a.no_none;
+  s.baseline_exact = !a.no_exact;
+  const SweepObjective objective = a.objective.objective_value();
+  if (!a.shard.empty()) {
+    request.shard = Shard::parse(a.shard);
+  } else if (auto slurm = Shard::from_slurm_environment([](const char* n) { return std::getenv(n); })) {
+    request.shard = *slurm;
+  }
+  request.threads = a.threads;
+  request.output = a.output;
+  request.resume = a.resume;
+  ProgressReporter progress("sweep" + (request.shard.count > 1 ? " " + request.shard.to_string() : std::string()),
+                            a.quiet);
+  std::size_t first = 0;
+  bool started = false;
+  request.progress = [&](std::size_t done, std::size_t total) {
+    if (!started) {
+      first = done;
+      started = true;
+    }
+    progress.update(done, total, first);
+  };
+  if (a.refine && request.shard.count > 1)
+    throw UsageError("--refine needs the whole grid: run it on the merged table's best, not on a shard");
+
+  const SweepReport report = run_sweep(request);
+  std::size_t failed = 0;
+  for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
+
+  if (!a.objective.summary.empty()) {
+    nlohmann::json doc = summarize_sweep(report.settings, report.rows, objective);
+    doc["tool"] = "cablelash sweep";
+    doc["version"] = kVersion;
+    doc["table"] = a.output;
+    doc["params_file"] = a.loop.params_file;
+    if (request.shard.count > 1) doc["shard"] = request.shard.to_string();
+    if (a.refine) {
+      if (doc["best"].is_null()) {
+        doc["refined"] = nullptr;
+      } else {
+        RefineRequest rr;
+        rr.zeta = doc["best"]["zeta"].get<double>();
+        rr.omega = doc["best"]["omega_rad_s"].get<double>();
+        rr.max_evaluations = a.refine_evals;
+        const RefineReport refined = refine_smooth(s, objective, rr);
+        doc["refined"] = to_json(refined);
+      }
+    }
+    char host[256] = "";
+    ::gethostname(host, sizeof host - 1);
+    doc["execution"] = {{"threads", report.threads}, {"host", host}, {"wall_time_s", report.wall_time_s},
+                        {"runs_now", report.ran}, {"runs_resumed", report.resumed},
+                        {"torn_lines_dropped", report.torn_dropped},
+                        {"runs_per_s", report.wall_time_s > 0 ? static_cast<double>(report.ran) / report.wall_time_s : 0.0}};
+    write_json_file(a.objective.summary, doc);
+  }
+  if (!a.quiet) {
+    std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
+              << " resumed), " << failed << " failed, " << message_number(report.wall_time_s) << " s on "
+              << report.threads << " threads";
+    if (a.output != "-") std::cerr << " -> " << a.output;
+    std::cerr << "\n";
+  }
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Sweep the smooth inverse's zeta and omega (and the baselines)");
+  cmd->footer(
+      "Examples:\n"
+      "  cablelash sweep --params data/params/laprotek.json --scenario laprotek --trajectory 'sine:amp=10,freq=0.1' "
+      "--zeta 0.3:2:20 --omega 5:500:30 --spacing log -o sweep.csv --summary sweep.json\n"
+      "  cablelash sweep ... --shard 2/8 -o shard-2.csv   (then: cablelash merge shard-*.csv -o sweep.csv)\n"
+      "In a Slurm array job --shard defaults to SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT. Table format: "
+      "docs/sweep.md.");
+  add_closed_loop_options(cmd, args->loop, "backlash");
+  cmd->add_option("--zeta", args->zeta, "damping ratio grid LO:HI:N [-]")->capture_default_str();
+  cmd->add_option("--omega", args->omega, "natural frequency grid LO:HI:N [rad/s]")->capture_default_str();
+  cmd->add_option("--spacing", args->spacing, "grid spacing of both axes: lin | log")
+      ->check(CLI::IsMember({"lin", "log"}))->capture_default_str();
+  cmd->add_option("--zhou-k", args->zhou_k, "zhou baselines: comma-separated gains k [s/deg], or none")
+      ->capture_default_str();
+  cmd->add_flag("--no-none", args->no_none, "leave out the uncompensated baseline");
+  cmd->add_flag("--no-exact", args->no_exact, "leave out the exact-inverse baseline");
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str();
+  cmd->add_option("--shard", args->shard, "run only shard I/N of the runs (run % N == I)");
+  cmd->add_option("-o,--output", args->output, "table CSV ('-' = stdout); while running: <output>.partial")
+      ->required();
+  cmd->add_flag("--resume", args->resume, "continue a killed sweep from <output>.partial");
+  add_objective_options(cmd, args->objective);
+  cmd->add_flag("--refine", args->refine, "refine the best grid point with NLopt COBYLA (into the summary)");
+  cmd->add_option("--refine-evals", args->refine_evals, "closed-loop runs the refinement may use")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress, no messages but errors");
+  cmd->callback([args] {
+    if (args->refine && args->objective.summary.empty()) throw UsageError("--refine writes into --summary FILE: give it");
+    run_sweep_command(*args);
+  });
+}
+
+}  // namespace cablelash::cli

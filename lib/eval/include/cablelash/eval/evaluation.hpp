@@ -1,0 +1,74 @@
+#pragma once
+// One closed-loop run: a desired output u_d (samples) → an inverse (none, exact, zhou,
+// smooth) with the identified backlash → motor command v → actuator → plant → output u,
+// and its metrics over the window t >= settle_s. Two plants behind one request:
+//   backlash  the scenario's actuator + the identified B on the motor angle (fast, RK4:
+//             backlash_plant.hpp)
+//   cable     the scenario's full cable plant on CVODE (true output angle)
+// Angles in degrees (the unit of the identified backlash), rates in deg/s, torque in N m.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cablelash/core/backlash.hpp"
+#include "cablelash/core/inverse.hpp"
+#include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/plant/cvode.hpp"
+#include "cablelash/plant/scenario.hpp"
+
+namespace cablelash {
+
+enum class PlantKind { backlash, cable };
+
+/// "backlash" / "cable" <-> PlantKind; parsing throws UsageError.
+[[nodiscard]] PlantKind parse_plant_kind(const std::string& name);
+[[nodiscard]] std::string to_string(PlantKind kind);
+
+/// What stays the same across the runs of a sweep.
+struct EvaluationSetup {
+  PlantKind plant = PlantKind::backlash;
+  Scenario scenario;                   //!< actuator (both plants) and cable (cable plant)
+  BacklashParams backlash;             //!< [deg] identified B: the inverse's and the backlash plant's
+  std::vector<double> t;               //!< [s] desired-output sample times, strictly increasing
+  std::vector<double> u_d;             //!< [deg] desired output at t
+  double settle_s = 10.0;              //!< [s] metrics count from this time on, >= 0, < t.back()
+  ActuatorLoad load;                   //!< backlash plant only: what the cable puts on the motor
+  int steps_per_sample = 2;            //!< backlash plant only: RK4 steps per sample, >= 1
+
+  void validate() const;  //!< DataError naming the field
+};
+
+/// Metrics over the window t >= settle_s (sample-wise, at the desired output's times).
+struct EvaluationMetrics {
+  double max_error_deg = 0.0;        //!< [deg] max |u_d − u|
+  double rms_error_deg = 0.0;        //!< [deg] RMS of u_d − u
+  double max_tracking_deg = 0.0;     //!< [deg] max |v − θm| (how well the actuator follows)
+  double peak_rate_deg_s = 0.0;      //!< [deg/s] max |ωm|
+  double peak_torque_Nm = 0.0;       //!< [N m] max |τ| (after the limit)
+  double saturation_fraction = 0.0;  //!< [-] share of window samples where the PID hit tau_max
+  std::size_t window_samples = 0;    //!< [-] samples in the window
+  std::optional<CvodeStats> solver;  //!< cable plant only
+};
+
+/// The whole run, sample by sample (degrees), and its metrics.
+struct EvaluationReport {
+  std::vector<double> t;           //!< [s]
+  std::vector<double> u_d;         //!< [deg] desired output
+  std::vector<double> v;           //!< [deg] motor command
+  std::vector<double> motor;       //!< [deg] θm
+  std::vector<double> motor_rate;  //!< [deg/s] ωm
+  std::vector<double> torque;      //!< [N m] τ
+  std::vector<double> u;           //!< [deg] output
+  std::vector<double> error;       //!< [deg] u_d − u
+  EvaluationMetrics metrics;
+};
+
+/// Runs `inverse` on `setup` (validated; the inverse too). Throws DataError / UsageError for
+/// bad input, SolverError when CVODE fails (naming the flag, time and step).
+[[nodiscard]] EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse);
+
+/// Same with a ready motor command `v_deg` at setup.t (no inverse).
+[[nodiscard]] EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg);
+
+}  // namespace cablelash

@@ -1,0 +1,190 @@
+#pragma once
+// The ζ/ω sweep of the smooth inverse, with the baselines none / exact / zhou(k) in the
+// same table: every run is one closed-loop evaluation (evaluation.hpp); a failing run is
+// a row with its status, never the end of the sweep.
+//
+// Runs are numbered: 0 none, 1 exact, 2.. zhou for each k, then the grid ζ-major
+// (run = baselines + i_ζ · n_ω + i_ω). A shard I/N holds the runs with run % N == I: a
+// fixed partition whatever the thread count, balanced across the grid.
+//
+// The table (docs/sweep.md): `#` lines (tool, the settings as one JSON line, their hash,
+// the run count, the shard of a shard file, the units), a header row, one row per run in
+// run order. Nothing in it depends on timing, host or threads, so an unsharded sweep and
+// the merge of its shards are the same bytes. While a sweep runs its rows go to
+// `<output>.partial` (appended whole, one write each, in completion order); `--resume`
+// continues from it (a torn last line is dropped and redone); at the end the rows are
+// written in run order to `<output>` (temp + rename) and the journal is removed.
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/core/inverse.hpp"
+#include "cablelash/eval/evaluation.hpp"
+
+namespace cablelash {
+
+enum class Spacing { lin, log };
+[[nodiscard]] Spacing parse_spacing(const std::string& name);  //!< "lin" | "log", UsageError otherwise
+[[nodiscard]] std::string to_string(Spacing spacing);
+
+/// One axis of the grid: n values from lo to hi (both included).
+struct GridAxis {
+  double lo = 1.0;
+  double hi = 1.0;
+  std::size_t n = 1;
+
+  /// "LO:HI:N" (N >= 1; N = 1 needs LO = HI). UsageError naming `name` otherwise.
+  [[nodiscard]] static GridAxis parse(const std::string& text, const std::string& name);
+  void validate(const std::string& name, Spacing spacing) const;  //!< UsageError; log needs lo > 0
+  /// lin: lo + (hi − lo) i/(n−1); log: lo (hi/lo)^(i/(n−1)); the last value is exactly hi.
+  [[nodiscard]] std::vector<double> values(Spacing spacing) const;
+};
+
+/// Which share of the runs a process does.
+struct Shard {
+  std::size_t index = 0;  //!< [-] 0-based, < count
+  std::size_t count = 1;  //!< [-] >= 1
+
+  /// "I/N" with 0 <= I < N. UsageError otherwise.
+  [[nodiscard]] static Shard parse(const std::string& text);
+  /// From SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT (index = (ID − MIN) / STEP with
+  /// SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_STEP when set); nullopt when ID or COUNT
+  /// is unset. `getenv` is injectable for tests. UsageError for values that make no shard.
+  [[nodiscard]] static std::optional<Shard> from_slurm_environment(
+      const std::function<const char*(const char*)>& getenv);
+  [[nodiscard]] bool holds(std::size_t run) const noexcept { return run % count == index; }
+  [[nodiscard]] std::string to_string() const;
+};
+
+/// What defines a sweep: everything that changes its rows (recorded, hashed).
+struct SweepSettings {
+  EvaluationSetup setup;
+  nlohmann::json desired_source;    //!< how u_d was made ({"trajectory": spec, ...} or {"file": ...})
+  GridAxis zeta{0.5, 2.0, 4};       //!< [-]
+  GridAxis omega{10.0, 200.0, 4};   //!< [rad/s]
+  Spacing spacing = Spacing::lin;
+  bool baseline_none = true;
+  bool baseline_exact = true;
+  std::vector<double> zhou_k = {1.0};  //!< [s/deg] one zhou baseline per k
+
+  void validate() const;  //!< UsageError / DataError naming the field
+};
+
+/// The settings as recorded in the table's header (sorted keys), and their hash
+/// (FNV-1a 64 of the compact JSON, 16 hex digits).
+[[nodiscard]] nlohmann::json settings_json(const SweepSettings& settings);
+[[nodiscard]] std::string settings_hash(const nlohmann::json& settings);
+
+/// One run of the sweep.
+struct SweepPoint {
+  std::size_t run = 0;
+  InverseKind kind = InverseKind::smooth;
+  double k = 0.0;              //!< [s/deg] zhou only
+  double zeta = 0.0;           //!< [-] smooth only
+  double omega = 0.0;          //!< [rad/s] smooth only
+  long zeta_index = -1;        //!< grid indices, -1 for baselines
+  long omega_index = -1;
+};
+[[nodiscard]] std::vector<SweepPoint> sweep_points(const SweepSettings& settings);
+[[nodiscard]] InverseOptions inverse_options(const SweepPoint& point);
+
+/// One row of the table.
+struct SweepRow {
+  SweepPoint point;
+  std::string status = "ok";  //!< "ok", a CVODE flag ("CV_TOO_MUCH_WORK"), "invalid" or "error"
+  std::string message;        //!< why it failed ("" when ok)
+  EvaluationMetrics metrics;  //!< meaningful only when ok
+  [[nodiscard]] bool ok() const noexcept { return status == "ok"; }
+};
+
+/// Evaluates one point; failures become the row's status, never an exception.
+[[nodiscard]] SweepRow run_point(const SweepSettings& settings, const SweepPoint& point);
+
+/// The table's text pieces (each line ends with '\n').
+[[nodiscard]] std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs,
+                                          const std::optional<Shard>& shard);
+[[nodiscard]] std::string format_sweep_row(const SweepRow& row, PlantKind plant);
+
+/// A sweep table (or journal) read back.
+struct SweepFile {
+  std::string path;
+  nlohmann::json settings;
+  std::string hash;
+  PlantKind plant = PlantKind::backlash;
+  std::size_t runs = 0;               //!< [-] runs of the whole sweep
+  std::optional<Shard> shard;         //!< nullopt: a whole sweep
+  std::vector<SweepRow> rows;         //!< in file order
+  std::size_t complete_bytes = 0;     //!< [byte] length up to the last whole line
+  bool torn_tail = false;             //!< the last line had no '\n' (dropped)
+};
+/// Reads a table. DataError naming file:line for anything but a torn last line, which is
+/// dropped (torn_tail) when `allow_torn_tail`, an error otherwise.
+[[nodiscard]] SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail);
+
+/// Progress: (rows done, rows of this shard). Called from worker threads, serialized.
+using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+struct SweepRequest {
+  SweepSettings settings;
+  Shard shard;                  //!< which runs
+  bool shard_given = false;     //!< record the shard in the header (shard files)
+  unsigned threads = 0;         //!< 0: all cores
+  std::string output;           //!< the table; "-": stdout (no journal, no resume)
+  bool resume = false;          //!< continue from <output>.partial
+  SweepProgress progress;       //!< may be empty
+};
+
+struct SweepReport {
+  nlohmann::json settings;
+  std::string hash;
+  std::vector<SweepRow> rows;   //!< this shard's rows, in run order
+  std::size_t resumed = 0;      //!< rows taken from the journal
+  std::size_t torn_dropped = 0; //!< torn last lines dropped from the journal
+  std::size_t ran = 0;          //!< rows evaluated now
+  unsigned threads = 0;         //!< threads used
+  double wall_time_s = 0.0;     //!< [s] of the runs (metadata only)
+};
+
+/// Runs the sweep (TBB, `threads`), writing the table as described at the top.
+[[nodiscard]] SweepReport run_sweep(const SweepRequest& request);
+
+/// Joins shard tables into the whole table: refuses tables of different sweeps (hash),
+/// duplicate or missing runs, a row in the wrong shard. Writes `output` whole (unless "").
+struct MergeReport {
+  nlohmann::json settings;
+  std::string hash;
+  std::vector<SweepRow> rows;   //!< every run, in run order
+  std::size_t shards = 0;
+};
+[[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output);
+
+/// The whole table's text (head without shard + rows in run order).
+[[nodiscard]] std::string format_sweep_table(const nlohmann::json& settings, const std::vector<SweepRow>& rows);
+
+/// What "best" means: the objective, and the actuator limits a run must respect.
+struct SweepObjective {
+  bool rms = false;                              //!< false: max error, true: RMS error
+  std::optional<double> max_saturation_fraction; //!< [-]
+  std::optional<double> max_rate_deg_s;          //!< [deg/s]
+  std::optional<double> max_torque_Nm;           //!< [N m]
+  [[nodiscard]] double value(const EvaluationMetrics& m) const noexcept {
+    return rms ? m.rms_error_deg : m.max_error_deg;
+  }
+  [[nodiscard]] bool feasible(const EvaluationMetrics& m) const noexcept;
+  void validate() const;  //!< UsageError naming the limit
+};
+
+[[nodiscard]] nlohmann::json to_json(const EvaluationMetrics& metrics);
+[[nodiscard]] nlohmann::json to_json(const SweepRow& row);
+
+/// The summary document: best feasible grid point, baselines beside it and the ratio
+/// baseline / best of the objective, counts. Only the table's information (reproducible);
+/// the caller adds execution details and refinement.
+[[nodiscard]] nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
+                                             const SweepObjective& objective);
+
+}  // namespace cablelash

@@ -1,0 +1,144 @@
+// One closed-loop run on either plant (see evaluation.hpp).
+#include "cablelash/eval/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/plant/cable_plant.hpp"
+#include "cablelash/plant/simulate.hpp"
+
+namespace cablelash {
+
+namespace {
+constexpr double kDeg = 180.0 / std::numbers::pi;  // [deg/rad]
+
+std::vector<double> scaled(const std::vector<double>& x, double factor) {
+  std::vector<double> y(x.size());
+  std::transform(x.begin(), x.end(), y.begin(), [factor](double a) { return a * factor; });
+  return y;
+}
+
+struct PlantSamples {
+  std::vector<double> motor_rad, rate, torque, output_rad;
+  std::vector<std::uint8_t> saturated;
+  std::optional<CvodeStats> stats;
+};
+
+PlantSamples run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  const MotorCommand command = MotorCommand::from_samples(s.t, v_rad);
+  const CablePlant plant(s.scenario.plant, command.as_function());
+  const std::vector<double> y0 = plant.initial_state();
+  CvodeIntegrator integrator(plant, s.t.front(), y0, s.scenario.solver);
+  const std::size_t n = s.t.size(), io = plant.output_angle_index();
+  PlantSamples out;
+  out.motor_rad.resize(n);
+  out.rate.resize(n);
+  out.torque.resize(n);
+  out.output_rad.resize(n);
+  out.saturated.resize(n);
+  const double tau_max = s.scenario.plant.tau_max;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) integrator.advance_to(s.t[k]);
+    const std::span<const double> y = integrator.state();
+    out.motor_rad[k] = y[CablePlant::kMotorAngle];
+    out.rate[k] = y[CablePlant::kMotorRate];
+    out.output_rad[k] = y[io];
+    out.torque[k] = plant.outputs(s.t[k], y.data()).motor_torque;
+    out.saturated[k] = std::abs(out.torque[k]) >= tau_max * (1.0 - 1e-12) ? 1 : 0;
+  }
+  out.stats = integrator.stats();
+  return out;
+}
+
+PlantSamples run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  ActuatorParams a = actuator_of(s.scenario.plant);
+  a.load_inertia = s.load.inertia;
+  a.coulomb_torque = s.load.coulomb_torque;
+  const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
+  BacklashPlantRun r = run_backlash_plant(a, b_rad, s.t, v_rad, s.steps_per_sample);
+  return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(r.output_rad),
+          std::move(r.saturated), std::nullopt};
+}
+
+}  // namespace
+
+PlantKind parse_plant_kind(const std::string& name) {
+  if (name == "backlash") return PlantKind::backlash;
+  if (name == "cable") return PlantKind::cable;
+  throw UsageError("plant: expected backlash or cable, got \"" + name + "\"");
+}
+
+std::string to_string(PlantKind kind) { return kind == PlantKind::backlash ? "backlash" : "cable"; }
+
+void EvaluationSetup::validate() const {
+  scenario.validate();
+  backlash.validate("backlash: ");
+  if (t.size() != u_d.size()) throw DataError("desired output: t and u_d differ in length");
+  if (t.size() < 2) throw DataError("desired output: needs at least 2 samples");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!std::isfinite(t[k]) || !std::isfinite(u_d[k]))
+      throw DataError("desired output: sample " + std::to_string(k + 1) + " is not finite");
+    if (k > 0 && !(t[k] > t[k - 1]))
+      throw DataError("desired output: time must increase (sample " + std::to_string(k + 1) + ")");
+  }
+  if (!(std::isfinite(settle_s) && settle_s >= 0.0 && settle_s < t.back()))
+    throw DataError("settle_s: must be in [0, " + message_number(t.back()) + ") s (the run's end), got " +
+                    message_number(settle_s));
+  if (!(std::isfinite(load.inertia) && load.inertia >= 0.0))
+    throw DataError("load_inertia: must be >= 0, got " + message_number(load.inertia));
+  if (!(std::isfinite(load.coulomb_torque) && load.coulomb_torque >= 0.0))
+    throw DataError("coulomb_torque: must be >= 0, got " + message_number(load.coulomb_torque));
+  if (steps_per_sample < 1) throw DataError("steps_per_sample: must be >= 1, got " + std::to_string(steps_per_sample));
+}
+
+EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg) {
+  setup.validate();
+  if (v_deg.size() != setup.t.size()) throw DataError("motor command: not one value per desired sample");
+  const std::vector<double> v_rad = scaled(v_deg, 1.0 / kDeg);
+  PlantSamples p = setup.plant == PlantKind::cable ? run_cable(setup, v_rad) : run_backlash(setup, v_rad);
+
+  EvaluationReport r;
+  r.t = setup.t;
+  r.u_d = setup.u_d;
+  r.v = v_deg;
+  r.motor = scaled(p.motor_rad, kDeg);
+  r.motor_rate = scaled(p.rate, kDeg);
+  r.torque = std::move(p.torque);
+  r.u = scaled(p.output_rad, kDeg);
+  r.error.resize(r.t.size());
+  EvaluationMetrics& m = r.metrics;
+  double sum2 = 0.0;
+  std::size_t saturated = 0;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    r.error[k] = r.u_d[k] - r.u[k];
+    if (r.t[k] < setup.settle_s) continue;
+    const double e = std::abs(r.error[k]);
+    m.max_error_deg = std::max(m.max_error_deg, e);
+    sum2 += e * e;
+    m.max_tracking_deg = std::max(m.max_tracking_deg, std::abs(r.v[k] - r.motor[k]));
+    m.peak_rate_deg_s = std::max(m.peak_rate_deg_s, std::abs(r.motor_rate[k]));
+    m.peak_torque_Nm = std::max(m.peak_torque_Nm, std::abs(r.torque[k]));
+    saturated += p.saturated[k];
+    ++m.window_samples;
+  }
+  if (m.window_samples > 0) {
+    m.rms_error_deg = std::sqrt(sum2 / static_cast<double>(m.window_samples));
+    m.saturation_fraction = static_cast<double>(saturated) / static_cast<double>(m.window_samples);
+  }
+  m.solver = p.stats;
+  for (const double x : {m.max_error_deg, m.rms_error_deg, m.max_tracking_deg, m.peak_rate_deg_s}) {
+    if (!std::isfinite(x)) throw SolverError("closed loop: the run diverged (a metric is not finite)");
+  }
+  return r;
+}
+
+EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {
+  setup.validate();
+  const InverseResult v = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse);
+  return evaluate_motor_command(setup, v.v);
+}
+
+}  // namespace cablelash

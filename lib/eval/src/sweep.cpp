@@ -1,0 +1,778 @@
+// The ζ/ω sweep: grid, runs, the table and its journal, shards, merge, summary (sweep.hpp).
+#include "cablelash/eval/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/core/version.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/plant/simulate.hpp"
+
+namespace cablelash {
+
+// ---------------------------------------------------------------- grid, shards, settings
+
+Spacing parse_spacing(const std::string& name) {
+  if (name == "lin") return Spacing::lin;
+  if (name == "log") return Spacing::log;
+  throw UsageError("spacing: expected lin or log, got \"" + name + "\"");
+}
+
+std::string to_string(Spacing spacing) { return spacing == Spacing::lin ? "lin" : "log"; }
+
+namespace {
+
+bool parse_double(std::string_view text, double& x) {
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  const auto r = std::from_chars(b, e, x);
+  return b != e && r.ec == std::errc() && r.ptr == e && std::isfinite(x);
+}
+
+template <class Int>
+bool parse_int(std::string_view text, Int& x) {
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), x);
+  return !text.empty() && r.ec == std::errc() && r.ptr == text.data() + text.size();
+}
+
+std::vector<std::string_view> split(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t p = text.find(sep, start);
+    parts.push_back(text.substr(start, p == std::string_view::npos ? std::string_view::npos : p - start));
+    if (p == std::string_view::npos) break;
+    start = p + 1;
+  }
+  return parts;
+}
+
+}  // namespace
+
+GridAxis GridAxis::parse(const std::string& text, const std::string& name) {
+  const auto parts = split(text, ':');
+  GridAxis a;
+  if (parts.size() != 3 || !parse_double(parts[0], a.lo) || !parse_double(parts[1], a.hi) || !parse_int(parts[2], a.n))
+    throw UsageError(name + ": expected LO:HI:N (two numbers and a count), got \"" + text + "\"");
+  return a;
+}
+
+void GridAxis::validate(const std::string& name, Spacing spacing) const {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo > 0.0))
+    throw UsageError(name + ": LO must be a finite number > 0, got " + message_number(lo));
+  if (!(hi >= lo)) throw UsageError(name + ": HI must be >= LO, got " + message_number(hi) + " < " + message_number(lo));
+  if (n < 1 || n > 100000) throw UsageError(name + ": N must be in [1, 100000], got " + std::to_string(n));
+  if (n == 1 && hi != lo) throw UsageError(name + ": N = 1 needs LO = HI");
+  (void)spacing;  // both spacings need lo > 0 here: ζ and ω are positive
+}
+
+std::vector<double> GridAxis::values(Spacing spacing) const {
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = n == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1);
+    v[i] = spacing == Spacing::lin ? lo + (hi - lo) * f : lo * std::exp(std::log(hi / lo) * f);
+  }
+  v.back() = hi;
+  v.front() = lo;
+  return v;
+}
+
+Shard Shard::parse(const std::string& text) {
+  const auto parts = split(text, '/');
+  Shard s;
+  if (parts.size() != 2 || !parse_int(parts[0], s.index) || !parse_int(parts[1], s.count) || s.count < 1 ||
+      s.index >= s.count)
+    throw UsageError("shard: expected I/N with 0 <= I < N, got \"" + text + "\"");
+  return s;
+}
+
+std::optional<Shard> Shard::from_slurm_environment(const std::function<const char*(const char*)>& getenv) {
+  const char* id = getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = getenv("SLURM_ARRAY_TASK_COUNT");
+  if (id == nullptr || count == nullptr) return std::nullopt;
+  auto number = [&](const char* name, const char* text) {
+    long x = 0;
+    if (!parse_int(std::string_view(text), x))
+      throw UsageError(std::string(name) + ": expected an integer, got \"" + text + "\"");
+    return x;
+  };
+  const long task = number("SLURM_ARRAY_TASK_ID", id);
+  const long n = number("SLURM_ARRAY_TASK_COUNT", count);
+  const char* min_text = getenv("SLURM_ARRAY_TASK_MIN");
+  const char* step_text = getenv("SLURM_ARRAY_TASK_STEP");
+  const long min = min_text != nullptr ? number("SLURM_ARRAY_TASK_MIN", min_text) : 0;
+  const long step = step_text != nullptr ? number("SLURM_ARRAY_TASK_STEP", step_text) : 1;
+  if (n < 1 || step < 1 || task < min || (task - min) % step != 0 || (task - min) / step >= n)
+    throw UsageError("SLURM_ARRAY_TASK_ID " + std::to_string(task) + " (min " + std::to_string(min) + ", step " +
+                     std::to_string(step) + ", count " + std::to_string(n) + ") is not a shard of the array");
+  return Shard{static_cast<std::size_t>((task - min) / step), static_cast<std::size_t>(n)};
+}
+
+std::string Shard::to_string() const { return std::to_string(index) + "/" + std::to_string(count); }
+
+void SweepSettings::validate() const {
+  setup.validate();
+  zeta.validate("zeta", spacing);
+  omega.validate("omega", spacing);
+  for (double k : zhou_k)
+    if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
+}
+
+nlohmann::json settings_json(const SweepSettings& s) {
+  const EvaluationSetup& e = s.setup;
+  // The desired samples enter through a hash of their bytes: a file's path may differ
+  // between machines, its numbers may not.
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const std::vector<double>& v) {
+    for (double x : v) {
+      unsigned char bytes[sizeof(double)];
+      std::memcpy(bytes, &x, sizeof x);
+      for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+    }
+  };
+  mix(e.t);
+  mix(e.u_d);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  nlohmann::json doc = {
+      {"tool", "cablelash sweep"},
+      {"version", kVersion},
+      {"plant", to_string(e.plant)},
+      {"scenario", scenario_to_json(e.scenario)},
+      {"backlash_deg", {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}}},
+      {"desired", {{"source", s.desired_source}, {"samples", e.t.size()}, {"t_first_s", e.t.front()},
+                   {"t_last_s", e.t.back()}, {"samples_hash", hex}}},
+      {"settle_s", e.settle_s},
+      {"grid", {{"zeta", {{"lo", s.zeta.lo}, {"hi", s.zeta.hi}, {"n", s.zeta.n}}},
+                {"omega_rad_s", {{"lo", s.omega.lo}, {"hi", s.omega.hi}, {"n", s.omega.n}}},
+                {"spacing", to_string(s.spacing)}}},
+      {"baselines", {{"none", s.baseline_none}, {"exact", s.baseline_exact}, {"zhou_k_s_per_deg", s.zhou_k}}}};
+  if (e.plant == PlantKind::backlash) {
+    doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
+                             {"coulomb_torque_Nm", e.load.coulomb_torque},
+                             {"rk4_steps_per_sample", e.steps_per_sample}};
+  }
+  return doc;
+}
+
+std::string settings_hash(const nlohmann::json& settings) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : settings.dump()) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
+  std::vector<SweepPoint> points;
+  auto add = [&points](SweepPoint p) {
+    p.run = points.size();
+    points.push_back(p);
+  };
+  if (s.baseline_none) add({0, InverseKind::none, 0, 0, 0, -1, -1});
+  if (s.baseline_exact) add({0, InverseKind::exact, 0, 0, 0, -1, -1});
+  for (double k : s.zhou_k) add({0, InverseKind::zhou, k, 0, 0, -1, -1});
+  const std::vector<double> zs = s.zeta.values(s.spacing), ws = s.omega.values(s.spacing);
+  for (std::size_t i = 0; i < zs.size(); ++i)
+    for (std::size_t j = 0; j < ws.size(); ++j)
+      add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j)});
+  return points;
+}
+
+InverseOptions inverse_options(const SweepPoint& p) {
+  InverseOptions o;
+  o.kind = p.kind;
+  if (p.kind == InverseKind::zhou) o.k = p.k;
+  if (p.kind == InverseKind::smooth) {
+    o.zeta = p.zeta;
+    o.omega = p.omega;
+  }
+  return o;
+}
+
+SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
+  SweepRow row;
+  row.point = point;
+  auto fail = [&row](std::string status, const std::string& message) {
+    row.status = std::move(status);
+    row.message = message;
+    std::replace(row.message.begin(), row.message.end(), '\n', ' ');
+    row.metrics = {};
+  };
+  try {
+    EvaluationReport r = evaluate(settings.setup, inverse_options(point));
+    row.metrics = std::move(r.metrics);
+  } catch (const SolverError& e) {
+    static const std::regex flag("CV_[A-Z_]+");
+    std::smatch m;
+    const std::string what = e.what();
+    fail(std::regex_search(what, m, flag) ? m.str() : "solver", what);
+  } catch (const DataError& e) {
+    fail("invalid", e.what());
+  } catch (const UsageError& e) {
+    fail("invalid", e.what());
+  } catch (const std::exception& e) {
+    fail("error", e.what());
+  }
+  return row;
+}
+
+// ---------------------------------------------------------------- the table's text
+
+namespace {
+
+const std::vector<std::string> kSolverColumns = {
+    "cvode_steps", "cvode_rhs_evals", "cvode_jac_evals", "cvode_lin_setups", "cvode_error_test_failures",
+    "cvode_nonlinear_iterations", "cvode_nonlinear_conv_failures"};
+
+std::vector<std::string> columns(PlantKind plant) {
+  std::vector<std::string> c = {"run", "inverse", "zhou_k_s_per_deg", "zeta", "omega_rad_s", "zeta_index",
+                                "omega_index", "status", "max_error_deg", "rms_error_deg", "max_tracking_deg",
+                                "peak_rate_deg_s", "peak_torque_Nm", "saturation_fraction", "window_samples"};
+  if (plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
+  c.push_back("message");
+  return c;
+}
+
+std::string header_row(PlantKind plant) {
+  std::string line;
+  for (const std::string& c : columns(plant)) line += (line.empty() ? "" : ",") + c;
+  return line + "\n";
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+/// Fields of one line: plain fields, or "quoted" ones with "" for a quote.
+bool split_fields(std::string_view line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::size_t i = 0;
+  for (;;) {
+    std::string f;
+    if (i < line.size() && line[i] == '"') {
+      ++i;
+      for (;;) {
+        if (i >= line.size()) return false;
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            f += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        f += line[i++];
+      }
+      if (i < line.size() && line[i] != ',') return false;
+    } else {
+      const std::size_t p = line.find(',', i);
+      f = std::string(line.substr(i, p == std::string_view::npos ? std::string_view::npos : p - i));
+      i = p == std::string_view::npos ? line.size() : p;
+    }
+    fields.push_back(std::move(f));
+    if (i >= line.size()) return true;
+    ++i;  // the comma
+  }
+}
+
+std::string units_line() {
+  return "# units: zhou_k_s_per_deg [s/deg], zeta [-], omega_rad_s [rad/s], *_deg [deg], peak_rate_deg_s "
+         "[deg/s], peak_torque_Nm [N m], saturation_fraction [-] (of the window's samples); metrics over t >= "
+         "settle_s; an empty cell is not applicable (or the run failed: status)\n";
+}
+
+}  // namespace
+
+std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard) {
+  std::string head = "# cablelash sweep table (docs/sweep.md)\n";
+  head += "# settings: " + settings.dump() + "\n";
+  head += "# settings_hash: " + settings_hash(settings) + "\n";
+  head += "# runs: " + std::to_string(runs) + "\n";
+  if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
+  head += units_line();
+  head += header_row(parse_plant_kind(settings.at("plant").get<std::string>()));
+  return head;
+}
+
+std::string format_sweep_row(const SweepRow& row, PlantKind plant) {
+  const SweepPoint& p = row.point;
+  std::string line = std::to_string(p.run) + "," + to_string(p.kind) + ",";
+  line += (p.kind == InverseKind::zhou ? format_number(p.k) : "") + ",";
+  line += (p.kind == InverseKind::smooth ? format_number(p.zeta) : "") + ",";
+  line += (p.kind == InverseKind::smooth ? format_number(p.omega) : "") + ",";
+  line += (p.zeta_index >= 0 ? std::to_string(p.zeta_index) : "") + ",";
+  line += (p.omega_index >= 0 ? std::to_string(p.omega_index) : "") + ",";
+  line += row.status + ",";
+  const EvaluationMetrics& m = row.metrics;
+  if (row.ok()) {
+    for (double x : {m.max_error_deg, m.rms_error_deg, m.max_tracking_deg, m.peak_rate_deg_s, m.peak_torque_Nm,
+                     m.saturation_fraction})
+      line += format_number(x) + ",";
+    line += std::to_string(m.window_samples) + ",";
+    if (plant == PlantKind::cable) {
+      const CvodeStats s = m.solver.value_or(CvodeStats{});
+      for (long x : {s.steps, s.rhs_evals, s.jac_evals, s.lin_setups, s.error_test_failures, s.nonlinear_iterations,
+                     s.nonlinear_conv_failures})
+        line += std::to_string(x) + ",";
+    }
+  } else {
+    line += std::string(7 + (plant == PlantKind::cable ? kSolverColumns.size() : 0), ',');
+  }
+  line += quoted(row.message) + "\n";
+  return line;
+}
+
+SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
+  const std::string text = read_file(path);
+  SweepFile f;
+  f.path = path;
+  std::size_t pos = 0, line_no = 0;
+  bool have_header = false, have_hash = false, have_runs = false;
+  std::vector<std::string> names, fields;
+  auto bad = [&](const std::string& what) { return DataError(path + ":" + std::to_string(line_no) + ": " + what); };
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    ++line_no;
+    if (nl == std::string::npos) {
+      if (!allow_torn_tail) throw bad("the last line is incomplete (no line end): a sweep that was killed? (--resume)");
+      f.torn_tail = true;
+      break;
+    }
+    const std::string_view line(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    f.complete_bytes = pos;  // everything up to here is whole lines
+    if (line.starts_with("#")) {
+      if (have_header) throw bad("a comment line after the header row");
+      if (line.starts_with("# settings: ")) {
+        try {
+          f.settings = nlohmann::json::parse(line.substr(12));
+        } catch (const std::exception& e) {
+          throw bad(std::string("settings: not valid JSON: ") + e.what());
+        }
+      } else if (line.starts_with("# settings_hash: ")) {
+        f.hash = std::string(line.substr(17));
+        have_hash = true;
+      } else if (line.starts_with("# runs: ")) {
+        if (!parse_int(line.substr(8), f.runs)) throw bad("runs: not a count");
+        have_runs = true;
+      } else if (line.starts_with("# shard: ")) {
+        f.shard = Shard::parse(std::string(line.substr(9)));
+      }
+      continue;
+    }
+    if (!have_header) {
+      if (f.settings.is_null() || !have_hash || !have_runs)
+        throw bad("not a cablelash sweep table (no '# settings:', '# settings_hash:' or '# runs:' line)");
+      if (settings_hash(f.settings) != f.hash)
+        throw bad("the settings do not match their hash " + f.hash + " (edited?)");
+      try {
+        f.plant = parse_plant_kind(f.settings.at("plant").get<std::string>());
+      } catch (const std::exception&) {
+        throw bad("settings: no valid \"plant\"");
+      }
+      if (std::string(line) + "\n" != header_row(f.plant)) throw bad("unexpected header row (columns)");
+      names = columns(f.plant);
+      have_header = true;
+      continue;
+    }
+    if (!split_fields(line, fields) || fields.size() != names.size())
+      throw bad("expected " + std::to_string(names.size()) + " fields, got a malformed row");
+    SweepRow row;
+    SweepPoint& p = row.point;
+    auto number = [&](std::size_t i, double& x) {
+      if (fields[i].empty()) return false;
+      if (!parse_double(fields[i], x)) throw bad("'" + fields[i] + "' is not a number (column \"" + names[i] + "\")");
+      return true;
+    };
+    auto count = [&](std::size_t i, auto& x) {
+      if (fields[i].empty()) return false;
+      if (!parse_int(fields[i], x)) throw bad("'" + fields[i] + "' is not a count (column \"" + names[i] + "\")");
+      return true;
+    };
+    if (!count(0, p.run) || p.run >= f.runs) throw bad("run: missing or not below the run count");
+    try {
+      p.kind = parse_inverse_kind(fields[1]);
+    } catch (const std::exception&) {
+      throw bad("inverse: unknown \"" + fields[1] + "\"");
+    }
+    number(2, p.k);
+    number(3, p.zeta);
+    number(4, p.omega);
+    count(5, p.zeta_index);
+    count(6, p.omega_index);
+    row.status = fields[7];
+    if (row.status.empty()) throw bad("status: empty");
+    if (row.ok()) {
+      EvaluationMetrics& m = row.metrics;
+      double* metric[] = {&m.max_error_deg, &m.rms_error_deg, &m.max_tracking_deg, &m.peak_rate_deg_s,
+                          &m.peak_torque_Nm, &m.saturation_fraction};
+      for (std::size_t i = 0; i < 6; ++i)
+        if (!number(8 + i, *metric[i])) throw bad("column \"" + names[8 + i] + "\" is empty in an ok row");
+      count(14, m.window_samples);
+      if (f.plant == PlantKind::cable) {
+        CvodeStats s;
+        long* stat[] = {&s.steps, &s.rhs_evals, &s.jac_evals, &s.lin_setups, &s.error_test_failures,
+                        &s.nonlinear_iterations, &s.nonlinear_conv_failures};
+        for (std::size_t i = 0; i < 7; ++i) count(15 + i, *stat[i]);
+        m.solver = s;
+      }
+    }
+    row.message = fields.back();
+    f.rows.push_back(std::move(row));
+  }
+  if (!have_header) {
+    if (allow_torn_tail && !f.settings.is_null()) return f;  // killed while writing the head
+    throw DataError(path + ": not a cablelash sweep table (no header row)");
+  }
+  return f;
+}
+
+std::string format_sweep_table(const nlohmann::json& settings, const std::vector<SweepRow>& rows) {
+  const PlantKind plant = parse_plant_kind(settings.at("plant").get<std::string>());
+  std::string text;
+  for (const SweepRow& r : rows) text += format_sweep_row(r, plant);
+  return text;
+}
+
+// ---------------------------------------------------------------- running
+
+namespace {
+
+/// A journal opened for appending whole lines.
+class Journal {
+ public:
+  Journal(const std::string& path, bool truncate) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (truncate ? O_TRUNC : 0), 0644);
+    if (fd_ < 0) throw OutputError(path + ": cannot write: " + std::strerror(errno));
+  }
+  ~Journal() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  /// One write per call, so a killed process leaves whole lines (or one torn last line).
+  void append(const std::string& text) {
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw OutputError(path_ + ": write failed: " + std::strerror(errno));
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+std::string whole_table(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard,
+                        const std::vector<SweepRow>& rows) {
+  return sweep_file_head(settings, runs, shard) + format_sweep_table(settings, rows);
+}
+
+}  // namespace
+
+SweepReport run_sweep(const SweepRequest& request) {
+  const SweepSettings& settings = request.settings;
+  settings.validate();
+  if (request.shard.count < 1 || request.shard.index >= request.shard.count)
+    throw UsageError("shard: " + request.shard.to_string() + " is not I/N with 0 <= I < N");
+  if (request.output.empty()) throw UsageError("sweep: an output (-o) is needed");
+  SweepReport report;
+  report.settings = settings_json(settings);
+  report.hash = settings_hash(report.settings);
+  const std::vector<SweepPoint> points = sweep_points(settings);
+  const std::optional<Shard> shard =
+      request.shard.count > 1 ? std::optional<Shard>(request.shard) : std::nullopt;
+  auto same_shard = [&](const std::optional<Shard>& s) {
+    const Shard a = s.value_or(Shard{}), b = shard.value_or(Shard{});
+    return a.index == b.index && a.count == b.count;
+  };
+
+  std::map<std::size_t, SweepRow> done;
+  const bool to_stdout = request.output == "-";
+  const std::string journal_path = request.output + ".partial";
+  std::unique_ptr<Journal> journal;
+  if (to_stdout) {
+    if (request.resume) throw UsageError("--resume needs an output file (-o FILE), not stdout");
+  } else {
+    std::error_code ec;
+    const bool have_journal = std::filesystem::exists(journal_path, ec);
+    const bool have_output = std::filesystem::exists(request.output, ec);
+    auto adopt = [&](const SweepFile& f, const std::string& what) {
+      if (f.hash != report.hash)
+        throw UsageError(what + " is of a different sweep (settings hash " + f.hash + ", this sweep " + report.hash +
+                         "): remove it or run without --resume");
+      if (!same_shard(f.shard))
+        throw UsageError(what + " is shard " + f.shard.value_or(Shard{}).to_string() + ", this run is shard " +
+                         request.shard.to_string());
+      for (const SweepRow& r : f.rows) {
+        if (!request.shard.holds(r.point.run))
+          throw DataError(what + ": run " + std::to_string(r.point.run) + " is not in shard " + request.shard.to_string());
+        done.emplace(r.point.run, r);  // a duplicate (same settings: same row) counts once
+      }
+    };
+    if (request.resume && have_journal) {
+      const SweepFile f = read_sweep_file(journal_path, true);
+      if (f.settings.is_null() || f.complete_bytes == 0) {
+        journal = std::make_unique<Journal>(journal_path, true);  // killed before its head: start over
+        journal->append(sweep_file_head(report.settings, points.size(), shard));
+      } else {
+        adopt(f, journal_path);
+        if (f.torn_tail) {
+          report.torn_dropped = 1;
+          if (::truncate(journal_path.c_str(), static_cast<off_t>(f.complete_bytes)) != 0)
+            throw OutputError(journal_path + ": cannot drop the torn last line: " + std::strerror(errno));
+        }
+        journal = std::make_unique<Journal>(journal_path, false);
+      }
+    } else if (request.resume && have_output) {
+      adopt(read_sweep_file(request.output, false), request.output);
+    }
+    if (!journal) {
+      journal = std::make_unique<Journal>(journal_path, true);
+      journal->append(sweep_file_head(report.settings, points.size(), shard));
+      // Rows of a finished table being resumed: carried into the new journal.
+      for (const auto& [run, row] : done) journal->append(format_sweep_row(row, settings.setup.plant));
+    }
+  }
+  report.resumed = done.size();
+
+  std::vector<SweepPoint> todo;
+  std::size_t mine = 0;
+  for (const SweepPoint& p : points) {
+    if (!request.shard.holds(p.run)) continue;
+    ++mine;
+    if (done.count(p.run) == 0) todo.push_back(p);
+  }
+  std::vector<SweepRow> fresh(todo.size());
+  std::mutex mutex;
+  std::size_t finished = done.size();
+  std::exception_ptr write_error;
+  const auto start = std::chrono::steady_clock::now();
+  const int threads = request.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(request.threads);
+  tbb::task_arena arena(threads);
+  report.threads = static_cast<unsigned>(arena.max_concurrency());
+  if (request.progress) request.progress(finished, mine);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, todo.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            fresh[i] = run_point(settings, todo[i]);
+            const std::string line = format_sweep_row(fresh[i], settings.setup.plant);
+            std::lock_guard<std::mutex> lock(mutex);
+            try {
+              if (journal && !write_error) journal->append(line);
+            } catch (...) {
+              write_error = std::current_exception();
+            }
+            ++finished;
+            if (request.progress) request.progress(finished, mine);
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  if (write_error) std::rethrow_exception(write_error);
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.ran = todo.size();
+  for (SweepRow& r : fresh) done.emplace(r.point.run, std::move(r));
+  report.rows.reserve(done.size());
+  for (auto& [run, row] : done) report.rows.push_back(std::move(row));
+
+  const std::string table = whole_table(report.settings, points.size(), shard, report.rows);
+  if (to_stdout) {
+    std::fwrite(table.data(), 1, table.size(), stdout);
+    std::fflush(stdout);
+  } else {
+    write_file_atomically(request.output, table);
+    journal.reset();
+    std::remove(journal_path.c_str());
+  }
+  return report;
+}
+
+// ---------------------------------------------------------------- merge
+
+MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output) {
+  if (paths.empty()) throw UsageError("merge: no shard files given");
+  std::vector<SweepFile> files;
+  files.reserve(paths.size());
+  for (const std::string& p : paths) files.push_back(read_sweep_file(p, false));
+  const SweepFile& first = files.front();
+  const std::size_t count = first.shard.value_or(Shard{}).count;
+  std::map<std::size_t, std::string> shard_file;  // shard index -> file
+  std::map<std::size_t, std::pair<SweepRow, std::string>> rows;
+  for (const SweepFile& f : files) {
+    if (f.hash != first.hash)
+      throw DataError(f.path + ": a shard of a different sweep (settings hash " + f.hash + ", " + first.path +
+                      " has " + first.hash + ")");
+    const Shard s = f.shard.value_or(Shard{});
+    if (s.count != count)
+      throw DataError(f.path + ": shard " + s.to_string() + " of " + std::to_string(s.count) + " shards, " +
+                      first.path + " is one of " + std::to_string(count));
+    if (auto [it, fresh] = shard_file.emplace(s.index, f.path); !fresh)
+      throw DataError(f.path + " and " + it->second + " are both shard " + s.to_string());
+    for (const SweepRow& r : f.rows) {
+      if (!s.holds(r.point.run))
+        throw DataError(f.path + ": run " + std::to_string(r.point.run) + " does not belong to shard " + s.to_string());
+      if (auto [it, fresh] = rows.emplace(r.point.run, std::make_pair(r, f.path)); !fresh)
+        throw DataError("run " + std::to_string(r.point.run) + " is in " + it->second.second + " and in " + f.path +
+                        " (duplicate grid point)");
+    }
+  }
+  if (rows.size() != first.runs) {
+    std::vector<std::size_t> missing;
+    for (std::size_t r = 0; r < first.runs && missing.size() < 5; ++r)
+      if (rows.count(r) == 0) missing.push_back(r);
+    std::string msg = "merge: " + std::to_string(first.runs - rows.size()) + " of " + std::to_string(first.runs) +
+                      " runs are missing (runs";
+    for (std::size_t r : missing) msg += " " + std::to_string(r);
+    msg += first.runs - rows.size() > missing.size() ? " ...)" : ")";
+    std::string absent;
+    for (std::size_t i = 0; i < count; ++i)
+      if (shard_file.count(i) == 0) absent += (absent.empty() ? "" : ", ") + Shard{i, count}.to_string();
+    msg += absent.empty() ? ": a shard file is incomplete" : "; shards not given: " + absent;
+    throw DataError(msg);
+  }
+  MergeReport report;
+  report.settings = first.settings;
+  report.hash = first.hash;
+  report.shards = files.size();
+  for (auto& [run, entry] : rows) report.rows.push_back(std::move(entry.first));
+  if (!output.empty()) {
+    const std::string table = whole_table(report.settings, first.runs, std::nullopt, report.rows);
+    if (output == "-") {
+      std::fwrite(table.data(), 1, table.size(), stdout);
+      std::fflush(stdout);
+    } else {
+      write_file_atomically(output, table);
+    }
+  }
+  return report;
+}
+
+// ---------------------------------------------------------------- summary
+
+bool SweepObjective::feasible(const EvaluationMetrics& m) const noexcept {
+  if (max_saturation_fraction && m.saturation_fraction > *max_saturation_fraction) return false;
+  if (max_rate_deg_s && m.peak_rate_deg_s > *max_rate_deg_s) return false;
+  if (max_torque_Nm && m.peak_torque_Nm > *max_torque_Nm) return false;
+  return true;
+}
+
+void SweepObjective::validate() const {
+  auto check = [](const char* name, const std::optional<double>& x) {
+    if (x && !(std::isfinite(*x) && *x >= 0.0))
+      throw UsageError(std::string(name) + ": must be a finite number >= 0, got " + message_number(*x));
+  };
+  check("--max-saturation-fraction", max_saturation_fraction);
+  check("--max-rate", max_rate_deg_s);
+  check("--max-torque", max_torque_Nm);
+}
+
+nlohmann::json to_json(const EvaluationMetrics& m) {
+  nlohmann::json j = {{"max_error_deg", m.max_error_deg},     {"rms_error_deg", m.rms_error_deg},
+                      {"max_tracking_deg", m.max_tracking_deg}, {"peak_rate_deg_s", m.peak_rate_deg_s},
+                      {"peak_torque_Nm", m.peak_torque_Nm},   {"saturation_fraction", m.saturation_fraction},
+                      {"window_samples", m.window_samples}};
+  if (m.solver) j["solver"] = to_json(*m.solver);
+  return j;
+}
+
+nlohmann::json to_json(const SweepRow& row) {
+  const SweepPoint& p = row.point;
+  nlohmann::json j = {{"run", p.run}, {"inverse", to_string(p.kind)}, {"status", row.status}};
+  if (p.kind == InverseKind::zhou) j["zhou_k_s_per_deg"] = p.k;
+  if (p.kind == InverseKind::smooth) {
+    j["zeta"] = p.zeta;
+    j["omega_rad_s"] = p.omega;
+    j["zeta_index"] = p.zeta_index;
+    j["omega_index"] = p.omega_index;
+  }
+  if (row.ok()) j["metrics"] = to_json(row.metrics);
+  else j["message"] = row.message;
+  return j;
+}
+
+nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
+                               const SweepObjective& objective) {
+  objective.validate();
+  const std::string metric = objective.rms ? "rms_error_deg" : "max_error_deg";
+  auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
+  const SweepRow* best = nullptr;
+  std::size_t ok = 0, feasible = 0;
+  std::map<std::string, std::size_t> failures;
+  for (const SweepRow& r : rows) {
+    if (!r.ok()) {
+      ++failures[r.status];
+      continue;
+    }
+    ++ok;
+    if (r.point.kind != InverseKind::smooth || !objective.feasible(r.metrics)) continue;
+    ++feasible;
+    if (best == nullptr || objective.value(r.metrics) < objective.value(best->metrics)) best = &r;
+  }
+  nlohmann::json doc = {
+      {"schema_version", 1},
+      {"settings_hash", settings_hash(settings)},
+      {"settings", settings},
+      {"objective", {{"metric", metric},
+                     {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
+                                      {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
+                                      {"max_torque_Nm", limit(objective.max_torque_Nm)}}}}},
+      {"counts", {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
+                  {"feasible_grid_points", feasible}}},
+      {"best", nullptr},
+      {"baselines", nlohmann::json::array()}};
+  if (best != nullptr) doc["best"] = to_json(*best);
+  for (const SweepRow& r : rows) {
+    if (r.point.kind == InverseKind::smooth) continue;
+    nlohmann::json b = to_json(r);
+    if (r.ok()) {
+      b["feasible"] = objective.feasible(r.metrics);
+      const double best_value = best != nullptr ? objective.value(best->metrics) : 0.0;
+      // How many times the best grid point's error fits into the baseline's.
+      b["ratio_to_best"] = best != nullptr && best_value > 0.0 ? nlohmann::json(objective.value(r.metrics) / best_value)
+                                                               : nlohmann::json(nullptr);
+    }
+    doc["baselines"].push_back(std::move(b));
+  }
+  return doc;
+}
+
+}  // namespace cablelash
