@@ -34,7 +34,8 @@ if(CABLELASH_MODULE_plant)
     plant/test_cvode.cpp plant/test_cable_plant.cpp plant/test_scenario.cpp plant/test_simulate.cpp)
 endif()
 if(CABLELASH_MODULE_eval)
-  cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp)
+  cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp)
 endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e

@@ -35,7 +35,8 @@ struct ClosedLoopArgs {
   std::string plant = "backlash";
   std::string load = "cable";
   std::optional<double> load_inertia, coulomb_torque;
-  int steps_per_sample = 2;
+  std::string integrator = "exponential";
+  int switch_steps = 32;
 };
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
@@ -66,8 +67,11 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
                                                     "(overrides --load's)")->check(non_negative());
   cmd->add_option("--coulomb-torque", a.coulomb_torque, "backlash plant: cable friction torque while sliding "
                                                         "[N m] (overrides --load's)")->check(non_negative());
-  cmd->add_option("--steps-per-sample", a.steps_per_sample, "backlash plant: RK4 steps per command sample")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--integrator", a.integrator, "backlash plant: exponential (exact between switches) | rk4")
+      ->check(CLI::IsMember({"exponential", "rk4"}))->capture_default_str();
+  cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over an interval with a switch "
+                                                    "(rk4: over every interval)")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
 }
 
 /// The setup and how its desired output was made (for the records).
@@ -89,7 +93,8 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
   s.scenario = load_scenario(a.scenario, a.overrides);
   s.plant = parse_plant_kind(a.plant);
   s.settle_s = a.settle_s;
-  s.steps_per_sample = a.steps_per_sample;
+  s.integrator.exponential = a.integrator == "exponential";
+  s.integrator.switch_steps = a.switch_steps;
   if (a.load == "cable") s.load = cable_load_estimate(s.scenario.plant);
   if (a.load_inertia) s.load.inertia = *a.load_inertia;
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;

@@ -63,7 +63,8 @@ void run_evaluate(const EvaluateArgs& a) {
   if (in.setup.plant == PlantKind::backlash)
     meta["backlash_plant"] = {{"load_inertia_kg_m2", in.setup.load.inertia},
                               {"coulomb_torque_Nm", in.setup.load.coulomb_torque},
-                              {"rk4_steps_per_sample", in.setup.steps_per_sample}};
+                              {"integrator", in.setup.integrator.exponential ? "exponential" : "rk4"},
+                              {"switch_steps", in.setup.integrator.switch_steps}};
 
   // The series and its metrics are one result: the metrics are checked before anything is
   // written, and a series whose metrics cannot be written is removed again.

@@ -20,7 +20,7 @@ SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_o
 }
 
 void SecondOrderFilter::discretize(double dt_s) {
-  if (cached_dt_ > 0.0 && std::abs(dt_s - cached_dt_) <= 1e-12 * cached_dt_) return;
+  if (cached_dt_ > 0.0 && std::abs(dt_s - cached_dt_) <= 1e-9 * cached_dt_) return;
   Eigen::Matrix2d a;
   a << 0.0, 1.0, -omega_ * omega_, -2.0 * zeta_ * omega_;
   phi_ = (a * dt_s).exp();

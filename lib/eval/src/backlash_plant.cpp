@@ -3,7 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <string>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
@@ -54,7 +58,7 @@ struct Rates {
 class ActuatorRhs {
  public:
   ActuatorRhs(const ActuatorParams& a, const BacklashParams& b)
-      : a_(a), inertia_(a.J_m + a.load_inertia), c_r_(b.c_r), c_l_(b.c_l),
+      : a_(a), inv_inertia_(1.0 / (a.J_m + a.load_inertia)), c_r_(b.c_r), c_l_(b.c_l),
         mid_(0.5 * (b.c_r + b.c_l)), stiffness_(0.0) {
     const double half_width = 0.5 * (b.c_r - b.c_l);
     if (a.coulomb_torque > 0.0) {
@@ -76,28 +80,91 @@ class ActuatorRhs {
                                  double s) const noexcept {
     const double tau = limit(pid(command, rate, theta, omega, integral));
     const double load = -stiffness_ * (theta - play(s, theta) - mid_);
-    return {omega, (tau - a_.b_m * omega + load) / inertia_, command - theta};
+    return {omega, (tau - a_.b_m * omega + load) * inv_inertia_, command - theta};
   }
 
-  [[nodiscard]] double tau_max() const noexcept { return a_.tau_max; }
+  [[nodiscard]] double stiffness() const noexcept { return stiffness_; }
 
  private:
   ActuatorParams a_;
-  double inertia_, c_r_, c_l_, mid_, stiffness_;
+  double inv_inertia_, c_r_, c_l_, mid_, stiffness_;
+};
+
+}  // namespace
+
+namespace {
+
+/// The exact step of one mode: the first three rows (θm, ωm, I) of exp(M h) over the
+/// augmented state z = [θm, ωm, I, θc, θ̇c, s, 1], cached per mode for the current h.
+class ModeSteps {
+ public:
+  using Rows = Eigen::Matrix<double, 3, 7>;
+  ModeSteps(const ActuatorParams& a, const BacklashParams& b, double stiffness)
+      : a_(a), inv_inertia_(1.0 / (a.J_m + a.load_inertia)), stiffness_(stiffness), mid_(0.5 * (b.c_r + b.c_l)) {}
+
+  /// sat: -1, 0, +1 (torque at -tau_max, PID, +tau_max); play: -1 sliding down, 0 stuck, +1 up.
+  const Rows& rows(int sat, int play, double h) {
+    if (!(std::abs(h - h_) <= 1e-9 * h)) {  // a new step length: every mode recomputed lazily
+      h_ = h;
+      ready_.fill(false);
+    }
+    const auto i = static_cast<std::size_t>(3 * (sat + 1) + (play + 1));
+    if (!ready_[i]) {
+      rows_[i] = (generator(sat, play) * h).exp().topRows<3>();
+      ready_[i] = true;
+    }
+    return rows_[i];
+  }
+
+ private:
+  [[nodiscard]] Eigen::Matrix<double, 7, 7> generator(int sat, int play) const {
+    Eigen::Matrix<double, 7, 7> m = Eigen::Matrix<double, 7, 7>::Zero();
+    const double g = inv_inertia_;
+    m(0, 1) = 1.0;
+    if (sat == 0) {
+      m(1, 3) += a_.Kp * g;
+      m(1, 0) -= a_.Kp * g;
+      m(1, 2) += a_.Ki * g;
+      m(1, 4) += a_.Kd * g;
+      m(1, 1) -= a_.Kd * g;
+    } else {
+      m(1, 6) += sat * a_.tau_max * g;
+    }
+    m(1, 1) -= a_.b_m * g;
+    if (play == 0) {
+      m(1, 0) -= stiffness_ * g;
+      m(1, 5) += stiffness_ * g;
+      m(1, 6) += stiffness_ * mid_ * g;
+    } else {
+      m(1, 6) -= play * a_.coulomb_torque * g;
+    }
+    m(2, 3) = 1.0;
+    m(2, 0) = -1.0;
+    m(3, 4) = 1.0;
+    return m;
+  }
+
+  ActuatorParams a_;
+  double inv_inertia_, stiffness_, mid_;
+  double h_ = -1.0;
+  std::array<Rows, 9> rows_;
+  std::array<bool, 9> ready_{};
 };
 
 }  // namespace
 
 BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
                                     const std::vector<double>& t, const std::vector<double>& v_rad,
-                                    int steps_per_sample) {
+                                    const BacklashPlantOptions& options) {
   actuator.validate();
   backlash_rad.validate("backlash plant: ");
   if (t.size() != v_rad.size() || t.size() < 2)
     throw DataError("backlash plant: needs at least 2 command samples, as many times as values");
-  if (steps_per_sample < 1)
-    throw DataError("backlash plant: steps_per_sample: must be >= 1, got " + std::to_string(steps_per_sample));
+  if (options.switch_steps < 1)
+    throw DataError("backlash plant: switch_steps: must be >= 1, got " + std::to_string(options.switch_steps));
   const ActuatorRhs f(actuator, backlash_rad);
+  ModeSteps modes(actuator, backlash_rad, f.stiffness());
+  const bool loaded = f.stiffness() > 0.0;
   const std::size_t n = t.size();
   BacklashPlantRun run;
   run.motor_rad.resize(n);
@@ -108,24 +175,20 @@ BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const Backla
 
   double theta = 0.0, omega = 0.0, integral = 0.0;
   double s = f.play(0.0, 0.0);
-  auto record = [&](std::size_t k, double rate) {
-    const double tau = f.pid(v_rad[k], rate, theta, omega, integral);
-    run.motor_rad[k] = theta;
-    run.motor_rate[k] = omega;
-    run.torque[k] = f.limit(tau);
-    run.saturated[k] = std::abs(tau) >= f.tau_max() ? 1 : 0;
-    run.output_rad[k] = backlash_rad.m * s;
+  const double tau_max = actuator.tau_max;
+  auto saturation = [tau_max](double pid) { return pid >= tau_max ? 1 : (pid <= -tau_max ? -1 : 0); };
+  // The play's mode: sliding when the motor sits on a band edge and moves into it.
+  const double edge_tol = 1e-12 * (1.0 + std::abs(backlash_rad.c_r) + std::abs(backlash_rad.c_l));
+  auto play_mode = [&](double th, double om, double sl) {
+    if (!loaded) return 0;
+    if (th - sl - backlash_rad.c_r >= -edge_tol && om > 0.0) return 1;
+    if (th - sl - backlash_rad.c_l <= edge_tol && om < 0.0) return -1;
+    return 0;
   };
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    const double span = t[k + 1] - t[k];
-    if (!(span > 0.0) || !std::isfinite(span) || !std::isfinite(v_rad[k]) || !std::isfinite(v_rad[k + 1]))
-      throw DataError("backlash plant: sample " + std::to_string(k + 2) + ": time must increase and values be finite");
-    const double rate = (v_rad[k + 1] - v_rad[k]) / span;
-    record(k, rate);
-    const double h = span / steps_per_sample;
-    for (int i = 0; i < steps_per_sample; ++i) {
-      const double tau0 = static_cast<double>(i) * h;
-      const double c0 = v_rad[k] + rate * tau0;
+  auto rk4 = [&](double c_start, double rate, double span) {
+    const double h = span / options.switch_steps;
+    for (int i = 0; i < options.switch_steps; ++i) {
+      const double c0 = c_start + rate * static_cast<double>(i) * h;
       const double c1 = c0 + rate * 0.5 * h;
       const double c2 = c0 + rate * h;
       const Rates k1 = f(c0, rate, theta, omega, integral, s);
@@ -139,8 +202,51 @@ BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const Backla
       integral += h / 6.0 * (k1.integral + 2.0 * (k2.integral + k3.integral) + k4.integral);
       s = f.play(s, theta);
     }
+  };
+
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool last = k + 1 == n;
+    const double span = last ? 0.0 : t[k + 1] - t[k];
+    if (!last && (!(span > 0.0) || !std::isfinite(span) || !std::isfinite(v_rad[k + 1])))
+      throw DataError("backlash plant: sample " + std::to_string(k + 2) + ": time must increase and values be finite");
+    // After the last sample the command holds (rate 0), as MotorCommand's.
+    const double rate = last ? 0.0 : (v_rad[k + 1] - v_rad[k]) / span;
+    const double pid = f.pid(v_rad[k], rate, theta, omega, integral);
+    run.motor_rad[k] = theta;
+    run.motor_rate[k] = omega;
+    run.torque[k] = f.limit(pid);
+    run.saturated[k] = std::abs(pid) >= tau_max ? 1 : 0;
+    run.output_rad[k] = backlash_rad.m * s;
+    if (last) break;
+    if (!options.exponential) {
+      rk4(v_rad[k], rate, span);
+      continue;
+    }
+    const int sat = saturation(pid);
+    const int play = play_mode(theta, omega, s);
+    const ModeSteps::Rows& e = modes.rows(sat, play, span);
+    Eigen::Matrix<double, 7, 1> z;
+    z << theta, omega, integral, v_rad[k], rate, s, 1.0;
+    const Eigen::Vector3d x = e * z;
+    // Still in the same mode at the end? Else the interval holds a switch: redo it finely.
+    const double pid_end = f.pid(v_rad[k + 1], rate, x(0), x(1), x(2));
+    bool same = saturation(pid_end) == sat;
+    double s_end = s;
+    if (loaded && same) {
+      if (play == 0) same = x(0) - s - backlash_rad.c_r <= edge_tol && x(0) - s - backlash_rad.c_l >= -edge_tol;
+      else same = play * x(1) > 0.0;
+      if (play != 0) s_end = x(0) - (play > 0 ? backlash_rad.c_r : backlash_rad.c_l);
+    }
+    if (same) {
+      theta = x(0);
+      omega = x(1);
+      integral = x(2);
+      s = f.play(s_end, theta);
+    } else {
+      ++run.switched_intervals;
+      rk4(v_rad[k], rate, span);
+    }
   }
-  record(n - 1, 0.0);  // after the last sample the command holds (rate 0), as MotorCommand's
   if (!std::isfinite(theta) || !std::isfinite(omega))
     throw SolverError("backlash plant: the state diverged (not finite at t = " + message_number(t.back()) + " s)");
   return run;

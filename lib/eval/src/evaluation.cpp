@@ -58,7 +58,7 @@ PlantSamples run_backlash(const EvaluationSetup& s, const std::vector<double>& v
   a.load_inertia = s.load.inertia;
   a.coulomb_torque = s.load.coulomb_torque;
   const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
-  BacklashPlantRun r = run_backlash_plant(a, b_rad, s.t, v_rad, s.steps_per_sample);
+  BacklashPlantRun r = run_backlash_plant(a, b_rad, s.t, v_rad, s.integrator);
   return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(r.output_rad),
           std::move(r.saturated), std::nullopt};
 }
@@ -91,36 +91,25 @@ void EvaluationSetup::validate() const {
     throw DataError("load_inertia: must be >= 0, got " + message_number(load.inertia));
   if (!(std::isfinite(load.coulomb_torque) && load.coulomb_torque >= 0.0))
     throw DataError("coulomb_torque: must be >= 0, got " + message_number(load.coulomb_torque));
-  if (steps_per_sample < 1) throw DataError("steps_per_sample: must be >= 1, got " + std::to_string(steps_per_sample));
+  if (integrator.switch_steps < 1)
+    throw DataError("switch_steps: must be >= 1, got " + std::to_string(integrator.switch_steps));
 }
 
-EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg) {
-  setup.validate();
-  if (v_deg.size() != setup.t.size()) throw DataError("motor command: not one value per desired sample");
-  const std::vector<double> v_rad = scaled(v_deg, 1.0 / kDeg);
-  PlantSamples p = setup.plant == PlantKind::cable ? run_cable(setup, v_rad) : run_backlash(setup, v_rad);
+namespace {
 
-  EvaluationReport r;
-  r.t = setup.t;
-  r.u_d = setup.u_d;
-  r.v = v_deg;
-  r.motor = scaled(p.motor_rad, kDeg);
-  r.motor_rate = scaled(p.rate, kDeg);
-  r.torque = std::move(p.torque);
-  r.u = scaled(p.output_rad, kDeg);
-  r.error.resize(r.t.size());
-  EvaluationMetrics& m = r.metrics;
+/// The metrics of a run straight from the plant's samples (radians), no copies.
+EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad, const PlantSamples& p) {
+  EvaluationMetrics m;
   double sum2 = 0.0;
   std::size_t saturated = 0;
-  for (std::size_t k = 0; k < r.t.size(); ++k) {
-    r.error[k] = r.u_d[k] - r.u[k];
-    if (r.t[k] < setup.settle_s) continue;
-    const double e = std::abs(r.error[k]);
+  for (std::size_t k = 0; k < setup.t.size(); ++k) {
+    if (setup.t[k] < setup.settle_s) continue;
+    const double e = std::abs(setup.u_d[k] - p.output_rad[k] * kDeg);
     m.max_error_deg = std::max(m.max_error_deg, e);
     sum2 += e * e;
-    m.max_tracking_deg = std::max(m.max_tracking_deg, std::abs(r.v[k] - r.motor[k]));
-    m.peak_rate_deg_s = std::max(m.peak_rate_deg_s, std::abs(r.motor_rate[k]));
-    m.peak_torque_Nm = std::max(m.peak_torque_Nm, std::abs(r.torque[k]));
+    m.max_tracking_deg = std::max(m.max_tracking_deg, std::abs(v_rad[k] - p.motor_rad[k]) * kDeg);
+    m.peak_rate_deg_s = std::max(m.peak_rate_deg_s, std::abs(p.rate[k]) * kDeg);
+    m.peak_torque_Nm = std::max(m.peak_torque_Nm, std::abs(p.torque[k]));
     saturated += p.saturated[k];
     ++m.window_samples;
   }
@@ -132,6 +121,32 @@ EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std:
   for (const double x : {m.max_error_deg, m.rms_error_deg, m.max_tracking_deg, m.peak_rate_deg_s}) {
     if (!std::isfinite(x)) throw SolverError("closed loop: the run diverged (a metric is not finite)");
   }
+  return m;
+}
+
+PlantSamples run_plant(const EvaluationSetup& setup, const std::vector<double>& v_rad) {
+  return setup.plant == PlantKind::cable ? run_cable(setup, v_rad) : run_backlash(setup, v_rad);
+}
+
+}  // namespace
+
+EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg) {
+  setup.validate();
+  if (v_deg.size() != setup.t.size()) throw DataError("motor command: not one value per desired sample");
+  std::vector<double> v_rad = v_deg;
+  for (double& x : v_rad) x /= kDeg;  // as evaluate_metrics does, to the last bit
+  const PlantSamples p = run_plant(setup, v_rad);
+  EvaluationReport r;
+  r.metrics = metrics_of(setup, v_rad, p);
+  r.t = setup.t;
+  r.u_d = setup.u_d;
+  r.v = v_deg;
+  r.motor = scaled(p.motor_rad, kDeg);
+  r.motor_rate = scaled(p.rate, kDeg);
+  r.torque = p.torque;
+  r.u = scaled(p.output_rad, kDeg);
+  r.error.resize(r.t.size());
+  for (std::size_t k = 0; k < r.t.size(); ++k) r.error[k] = r.u_d[k] - r.u[k];
   return r;
 }
 
@@ -139,6 +154,13 @@ EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& in
   setup.validate();
   const InverseResult v = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse);
   return evaluate_motor_command(setup, v.v);
+}
+
+EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse, bool validated) {
+  if (!validated) setup.validate();
+  std::vector<double> v = std::move(compute_inverse(setup.backlash, setup.t, setup.u_d, inverse).v);
+  for (double& x : v) x /= kDeg;
+  return metrics_of(setup, v, run_plant(setup, v));
 }
 
 }  // namespace cablelash

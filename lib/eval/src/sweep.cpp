@@ -171,7 +171,8 @@ nlohmann::json settings_json(const SweepSettings& s) {
   if (e.plant == PlantKind::backlash) {
     doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
                              {"coulomb_torque_Nm", e.load.coulomb_torque},
-                             {"rk4_steps_per_sample", e.steps_per_sample}};
+                             {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
+                             {"switch_steps", e.integrator.switch_steps}};
   }
   return doc;
 }
@@ -221,8 +222,7 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
     row.metrics = {};
   };
   try {
-    EvaluationReport r = evaluate(settings.setup, inverse_options(point));
-    row.metrics = std::move(r.metrics);
+    row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
   } catch (const SolverError& e) {
     static const std::regex flag("CV_[A-Z_]+");
     std::smatch m;

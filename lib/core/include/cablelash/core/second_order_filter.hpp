@@ -28,8 +28,9 @@ class SecondOrderFilter {
   double zeta_;
   double omega_;
   Eigen::Vector2d state_;
-  // The last step's discretization, reused while the step stays the same (to 1e-12
-  // relative): uniform logs then cost one matrix exponential in all.
+  // The last step's discretization, reused while the step stays the same (to 1e-9
+  // relative): uniform logs then cost one matrix exponential in all. (Steps of times
+  // t_k = k / rate differ by ~1e-11 relative at t = 60 s; 1e-12 re-discretized them.)
   double cached_dt_ = -1.0;
   Eigen::Matrix2d phi_ = Eigen::Matrix2d::Identity();
 };

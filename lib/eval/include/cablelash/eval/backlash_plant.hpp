@@ -14,11 +14,16 @@
 // reversal the stretched cable first helps the motor). With coulomb_torque = 0 the load
 // is only the inertia.
 //
-// Integration: classical RK4 with a fixed number of steps per command sample; the command
-// is the samples interpolated linearly (its rate the segment's slope), as the cable
-// plant's. The play s is evaluated at every stage from the last step's s (a Lipschitz
-// right-hand side), and committed after each step. Checked against CVODE on the same
-// equations in tests/eval/test_backlash_plant.cpp.
+// Integration, with the command as samples interpolated linearly (its rate the segment's
+// slope), as the cable plant's. Between switches the system is linear in one of nine
+// modes (PID | saturated up | saturated down) × (play stuck | sliding up | sliding down),
+// so a sample interval is one exact step: the matrix exponential of the mode's generator
+// over [θm, ωm, I, θc, θ̇c, s, 1] (cached per mode and step). When the state at the end of
+// the interval is not in the mode it started in (the torque limit or a band edge was
+// crossed, the motor reversed while sliding), the interval is redone with fixed-step RK4
+// (`switch_steps` steps, the play clamped at every stage: a Lipschitz right-hand side).
+// The pure RK4 integrator (`exponential = false`) is there to compare. Checked against
+// CVODE on the same equations in tests/eval/test_backlash_plant.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -64,14 +69,21 @@ struct BacklashPlantRun {
   std::vector<double> torque;         //!< [N m] τ after the limit
   std::vector<std::uint8_t> saturated;//!< 1 where the PID asked for more than tau_max
   std::vector<double> output_rad;     //!< [rad] u = B(θm), the backlash in radians
+  std::size_t switched_intervals = 0; //!< [-] intervals redone with RK4 (exponential only)
+};
+
+/// How run_backlash_plant integrates.
+struct BacklashPlantOptions {
+  bool exponential = true;  //!< exact steps between switches (false: RK4 everywhere)
+  int switch_steps = 32;    //!< [-] RK4 steps over an interval with a switch (or every interval), >= 1
 };
 
 /// Runs the actuator from rest (θm = ωm = I = 0, output u = 0 clamped into the band, as the
 /// cable plant starts) under the command `v_rad` at times `t` (strictly
-/// increasing), with `steps_per_sample` RK4 steps per sample interval. `backlash_rad` has
-/// its offsets in radians of motor angle. Throws DataError for bad input.
+/// increasing). `backlash_rad` has its offsets in radians of motor angle. Throws DataError
+/// for bad input, SolverError if the state diverges.
 [[nodiscard]] BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
                                                   const std::vector<double>& t, const std::vector<double>& v_rad,
-                                                  int steps_per_sample = 2);
+                                                  const BacklashPlantOptions& options = {});
 
 }  // namespace cablelash

@@ -34,7 +34,7 @@ struct EvaluationSetup {
   std::vector<double> u_d;             //!< [deg] desired output at t
   double settle_s = 10.0;              //!< [s] metrics count from this time on, >= 0, < t.back()
   ActuatorLoad load;                   //!< backlash plant only: what the cable puts on the motor
-  int steps_per_sample = 2;            //!< backlash plant only: RK4 steps per sample, >= 1
+  BacklashPlantOptions integrator;     //!< backlash plant only: how it is integrated
 
   void validate() const;  //!< DataError naming the field
 };
@@ -67,6 +67,11 @@ struct EvaluationReport {
 /// Runs `inverse` on `setup` (validated; the inverse too). Throws DataError / UsageError for
 /// bad input, SolverError when CVODE fails (naming the flag, time and step).
 [[nodiscard]] EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse);
+
+/// Only the metrics (what a sweep needs: no series kept). `validated`: the caller has
+/// validated `setup` already (a sweep does once, not per run).
+[[nodiscard]] EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse,
+                                                 bool validated = false);
 
 /// Same with a ready motor command `v_deg` at setup.t (no inverse).
 [[nodiscard]] EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg);

@@ -101,7 +101,8 @@ struct SweepRow {
   [[nodiscard]] bool ok() const noexcept { return status == "ok"; }
 };
 
-/// Evaluates one point; failures become the row's status, never an exception.
+/// Evaluates one point of validated `settings` (validate() once before); failures become
+/// the row's status, never an exception.
 [[nodiscard]] SweepRow run_point(const SweepSettings& settings, const SweepPoint& point);
 
 /// The table's text pieces (each line ends with '\n').

@@ -1,0 +1,272 @@
+// The sweep: grid and shards, the table (threads, shards + merge, resume from a torn
+// journal give the same bytes), merge's refusals, failing points, the summary, and the
+// paper's first experiment.
+#include "cablelash/eval/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "cablelash/core/trajectory.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "error_message.hpp"
+
+namespace cablelash {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder per test.
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cablelash-sweep-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+SweepSettings small_sweep(double duration = 4.0, PlantKind plant = PlantKind::backlash) {
+  SweepSettings s;
+  EvaluationSetup& e = s.setup;
+  e.plant = plant;
+  e.scenario = load_scenario("laprotek", plant == PlantKind::cable ? std::vector<std::string>{"plant.N=6"}
+                                                                     : std::vector<std::string>{});
+  e.backlash = read_params_file(std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json").params;
+  e.load = cable_load_estimate(e.scenario.plant);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=10,freq=0.25"), 1000.0, duration);
+  e.t = d.t;
+  e.u_d = d.value;
+  e.settle_s = 1.0;
+  s.desired_source = {{"trajectory", "sine:amp=10,freq=0.25"}};
+  s.zeta = {0.5, 2.0, 3};
+  s.omega = {10.0, 160.0, 3};
+  s.spacing = Spacing::log;
+  s.zhou_k = {0.5, 2.0};
+  return s;
+}
+
+SweepReport sweep_to(const SweepSettings& s, const fs::path& out, unsigned threads = 1, Shard shard = {},
+                     bool resume = false) {
+  SweepRequest r;
+  r.settings = s;
+  r.threads = threads;
+  r.shard = shard;
+  r.output = out.string();
+  r.resume = resume;
+  return run_sweep(r);
+}
+
+TEST(Sweep, GridAxesHitTheirEndsAndLogSpacingHasAConstantRatio) {
+  const GridAxis a = GridAxis::parse("5:500:5", "--omega");
+  const std::vector<double> lin = a.values(Spacing::lin), log = a.values(Spacing::log);
+  EXPECT_EQ(lin.front(), 5.0);
+  EXPECT_EQ(lin.back(), 500.0);
+  EXPECT_DOUBLE_EQ(lin[1], 5.0 + 495.0 / 4.0);
+  EXPECT_EQ(log.back(), 500.0);
+  for (std::size_t i = 1; i < log.size(); ++i) EXPECT_NEAR(log[i] / log[i - 1], std::sqrt(10.0), 1e-12);
+  EXPECT_NE(testing::error_message<UsageError>([] { (void)GridAxis::parse("1:2", "--zeta"); }).find("LO:HI:N"),
+            std::string::npos);
+  EXPECT_THROW(GridAxis::parse("0:2:3", "--zeta").validate("--zeta", Spacing::lin), UsageError);
+  EXPECT_THROW(GridAxis::parse("1:2:1", "--zeta").validate("--zeta", Spacing::lin), UsageError);
+}
+
+TEST(Sweep, ShardsComeFromTheFlagOrFromSlurmsArrayVariables) {
+  EXPECT_EQ(Shard::parse("2/4").index, 2u);
+  EXPECT_THROW((void)Shard::parse("4/4"), UsageError);
+  EXPECT_THROW((void)Shard::parse("1"), UsageError);
+  auto env = [](std::map<std::string, std::string> vars) {
+    return [vars](const char* name) -> const char* {
+      const auto it = vars.find(name);
+      return it == vars.end() ? nullptr : it->second.c_str();
+    };
+  };
+  EXPECT_FALSE(Shard::from_slurm_environment(env({})).has_value());
+  const auto zero_based = Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}));
+  ASSERT_TRUE(zero_based);
+  EXPECT_EQ(zero_based->to_string(), "3/4");
+  // --array=1-4: ids 1..4, shard = id - min.
+  const auto from_one = Shard::from_slurm_environment(
+      env({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}}));
+  EXPECT_EQ(from_one->to_string(), "0/4");
+  // --array=10-16:2: ids 10, 12, 14, 16.
+  const auto stepped = Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_ID", "14"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                                          {"SLURM_ARRAY_TASK_MIN", "10"}, {"SLURM_ARRAY_TASK_STEP", "2"}}));
+  EXPECT_EQ(stepped->to_string(), "2/4");
+  EXPECT_THROW((void)Shard::from_slurm_environment(
+                   env({{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}})),
+               UsageError);
+}
+
+TEST(Sweep, RunsAreBaselinesThenTheGridZetaMajor) {
+  const std::vector<SweepPoint> p = sweep_points(small_sweep());
+  ASSERT_EQ(p.size(), 4u + 9u);
+  EXPECT_EQ(p[0].kind, InverseKind::none);
+  EXPECT_EQ(p[1].kind, InverseKind::exact);
+  EXPECT_EQ(p[3].kind, InverseKind::zhou);
+  EXPECT_EQ(p[3].k, 2.0);
+  EXPECT_EQ(p[4 + 5].zeta_index, 1);
+  EXPECT_EQ(p[4 + 5].omega_index, 2);
+  EXPECT_EQ(p[4 + 5].omega, 160.0);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p[i].run, i);
+}
+
+TEST(Sweep, TheTableIsTheSameWhateverTheThreadsAndShards) {
+  const fs::path dir = scratch("same");
+  const SweepSettings s = small_sweep();
+  const SweepReport one = sweep_to(s, dir / "one.csv", 1);
+  (void)sweep_to(s, dir / "two.csv", 2);
+  const std::string text = read_file((dir / "one.csv").string());
+  EXPECT_EQ(text, read_file((dir / "two.csv").string()));
+  EXPECT_FALSE(fs::exists(dir / "one.csv.partial"));
+  ASSERT_EQ(one.rows.size(), 13u);
+  for (const SweepRow& r : one.rows) EXPECT_TRUE(r.ok()) << r.message;
+  // Three shards, one of them on two threads, merged: the same bytes.
+  std::vector<std::string> shards;
+  for (std::size_t i = 0; i < 3; ++i) {
+    shards.push_back((dir / ("shard-" + std::to_string(i) + ".csv")).string());
+    const SweepReport r = sweep_to(s, shards.back(), i == 1 ? 2 : 1, Shard{i, 3});
+    for (const SweepRow& row : r.rows) EXPECT_EQ(row.point.run % 3, i);
+  }
+  EXPECT_NE(read_file(shards[1]).find("# shard: 1/3\n"), std::string::npos);
+  const MergeReport m = merge_sweep_files({shards[2], shards[0], shards[1]}, (dir / "merged.csv").string());
+  EXPECT_EQ(m.rows.size(), 13u);
+  EXPECT_EQ(read_file((dir / "merged.csv").string()), text);
+  // The table reads back as it was written.
+  const SweepFile f = read_sweep_file((dir / "one.csv").string(), false);
+  ASSERT_EQ(f.rows.size(), 13u);
+  EXPECT_EQ(f.hash, one.hash);
+  for (std::size_t i = 0; i < 13; ++i) {
+    EXPECT_EQ(f.rows[i].metrics.max_error_deg, one.rows[i].metrics.max_error_deg);
+    EXPECT_EQ(f.rows[i].metrics.saturation_fraction, one.rows[i].metrics.saturation_fraction);
+  }
+}
+
+TEST(Sweep, MergeRefusesGapsDuplicatesAndShardsOfOtherSweeps) {
+  const fs::path dir = scratch("refuse");
+  const SweepSettings s = small_sweep();
+  std::vector<std::string> shards;
+  for (std::size_t i = 0; i < 3; ++i) {
+    shards.push_back((dir / ("shard-" + std::to_string(i) + ".csv")).string());
+    (void)sweep_to(s, shards.back(), 1, Shard{i, 3});
+  }
+  const std::string out = (dir / "merged.csv").string();
+  auto merge_error = [&](const std::vector<std::string>& files) {
+    return testing::data_error([&] { (void)merge_sweep_files(files, out); });
+  };
+  EXPECT_NE(merge_error({shards[0], shards[2]}).find("shards not given: 1/3"), std::string::npos);
+  EXPECT_NE(merge_error({shards[0], shards[1], shards[1], shards[2]}).find("both shard 1/3"), std::string::npos);
+  SweepSettings other = s;
+  other.setup.settle_s = 1.5;
+  const std::string foreign = (dir / "foreign.csv").string();
+  (void)sweep_to(other, foreign, 1, Shard{1, 3});
+  EXPECT_NE(merge_error({shards[0], foreign, shards[2]}).find("a shard of a different sweep"), std::string::npos);
+  // A row copied into another shard's file: a duplicate grid point / wrong shard.
+  std::string text = read_file(shards[0]);
+  const std::string rows1 = read_file(shards[1]);
+  text += rows1.substr(rows1.rfind('\n', rows1.size() - 2) + 1);
+  const std::string tampered = (dir / "tampered.csv").string();
+  write_file_atomically(tampered, text);
+  EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("does not belong to shard 0/3"), std::string::npos);
+  // Edited settings no longer match their hash.
+  std::string edited = read_file(shards[0]);
+  edited.replace(edited.find("\"settle_s\":1"), 12, "\"settle_s\":2");
+  write_file_atomically(tampered, edited);
+  EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("do not match their hash"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Sweep, ResumeDropsATornLastLineAndRedoesIt) {
+  const fs::path dir = scratch("resume");
+  const SweepSettings s = small_sweep();
+  const fs::path fresh = dir / "fresh.csv", out = dir / "sweep.csv";
+  (void)sweep_to(s, fresh);
+  // The journal of a killed run: the head, five whole rows in completion order, a torn row.
+  const std::string table = read_file(fresh.string());
+  const std::size_t body = table.find("\nrun,") + 1;
+  const std::size_t head_end = table.find('\n', body) + 1;
+  std::vector<std::string> lines;
+  for (std::size_t p = head_end; p < table.size();) {
+    const std::size_t nl = table.find('\n', p);
+    lines.push_back(table.substr(p, nl + 1 - p));
+    p = nl + 1;
+  }
+  std::string journal = table.substr(0, head_end) + lines[7] + lines[2] + lines[0] + lines[11] + lines[5];
+  journal += lines[8].substr(0, lines[8].size() / 2);
+  write_file_atomically(out.string() + ".partial", journal);
+  const SweepReport r = sweep_to(s, out, 2, {}, true);
+  EXPECT_EQ(r.resumed, 5u);
+  EXPECT_EQ(r.torn_dropped, 1u);
+  EXPECT_EQ(r.ran, 13u - 5u);
+  EXPECT_EQ(read_file(out.string()), table);
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  // Resuming a finished table runs nothing; resuming with other settings is refused.
+  EXPECT_EQ(sweep_to(s, out, 1, {}, true).ran, 0u);
+  write_file_atomically(out.string() + ".partial", journal);
+  SweepSettings other = s;
+  other.zhou_k = {1.0};
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)sweep_to(other, out, 1, {}, true); })
+                .find("of a different sweep"),
+            std::string::npos);
+  EXPECT_EQ(read_file(out.string()), table) << "a refused resume leaves the finished table alone";
+}
+
+TEST(Sweep, AFailingPointIsARowWithItsStatusNotTheEndOfTheSweep) {
+  const fs::path dir = scratch("fail");
+  SweepSettings s = small_sweep(1.5, PlantKind::cable);
+  s.setup.settle_s = 0.5;
+  s.zeta = {1.0, 1.0, 1};
+  s.omega = {50.0, 50.0, 1};
+  s.zhou_k = {};
+  s.setup.scenario.solver.max_steps = 3;  // CVODE gives up at once: CV_TOO_MUCH_WORK
+  const SweepReport r = sweep_to(s, dir / "fail.csv");
+  ASSERT_EQ(r.rows.size(), 3u);
+  for (const SweepRow& row : r.rows) {
+    EXPECT_EQ(row.status, "CV_TOO_MUCH_WORK");
+    EXPECT_NE(row.message.find("t ="), std::string::npos) << row.message;
+  }
+  const SweepFile f = read_sweep_file((dir / "fail.csv").string(), false);
+  EXPECT_EQ(f.rows[2].status, "CV_TOO_MUCH_WORK");
+  const nlohmann::json summary = summarize_sweep(r.settings, r.rows, {});
+  EXPECT_TRUE(summary["best"].is_null());
+  EXPECT_EQ(summary["counts"]["failures"]["CV_TOO_MUCH_WORK"], 3);
+}
+
+TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
+  const fs::path dir = scratch("summary");
+  const SweepReport r = sweep_to(small_sweep(), dir / "s.csv", 2);
+  auto best_of = [&](const SweepObjective& o) {
+    const SweepRow* best = nullptr;
+    for (const SweepRow& row : r.rows)
+      if (row.point.kind == InverseKind::smooth && o.feasible(row.metrics) &&
+          (best == nullptr || o.value(row.metrics) < o.value(best->metrics)))
+        best = &row;
+    return best;
+  };
+  SweepObjective o;
+  const nlohmann::json doc = summarize_sweep(r.settings, r.rows, o);
+  const SweepRow* best = best_of(o);
+  ASSERT_NE(best, nullptr);
+  EXPECT_EQ(doc["best"]["run"], best->point.run);
+  EXPECT_EQ(doc["baselines"].size(), 4u);
+  EXPECT_DOUBLE_EQ(doc["baselines"][0]["ratio_to_best"].get<double>(),
+                   r.rows[0].metrics.max_error_deg / best->metrics.max_error_deg);
+  // A peak-rate limit below the best point's excludes it.
+  o.max_rate_deg_s = best->metrics.peak_rate_deg_s * 0.999;
+  const nlohmann::json limited = summarize_sweep(r.settings, r.rows, o);
+  ASSERT_FALSE(limited["best"].is_null());
+  EXPECT_NE(limited["best"]["run"], best->point.run);
+  EXPECT_LE(limited["best"]["metrics"]["peak_rate_deg_s"].get<double>(), *o.max_rate_deg_s);
+  EXPECT_EQ(limited["best"]["run"], best_of(o)->point.run);
+  SweepObjective rms;
+  rms.rms = true;
+  EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
+}
+
+}  // namespace
+}  // namespace cablelash
