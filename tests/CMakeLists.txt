@@ -71,6 +71,9 @@ endfunction()
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)
 include(e2e/identify.cmake)
+include(e2e/evaluate.cmake)
+include(e2e/sweep.cmake)
+include(e2e/merge.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

@@ -1,6 +1,7 @@
 // `cablelash evaluate`: one closed-loop run, its time series and its metrics.
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/inverse.hpp"
@@ -70,8 +71,11 @@ void run_evaluate(const EvaluateArgs& a) {
   // written, and a series whose metrics cannot be written is removed again.
   const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
   if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
+  if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
   write_csv(a.output, columns, comments);
-  if (!metrics_path.empty()) {
+  if (metrics_path == "-") {
+    std::cout << meta.dump(2) << "\n";
+  } else if (!metrics_path.empty()) {
     try {
       write_json_file(metrics_path, meta);
     } catch (...) {
@@ -105,7 +109,7 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--zeta", args->options.zeta, "smooth: filter damping ratio [-]")->capture_default_str();
   cmd->add_option("--omega", args->options.omega, "smooth: filter natural frequency [rad/s]")->capture_default_str();
   cmd->add_option("-o,--output", args->output, "time series CSV ('-' = stdout)")->required();
-  cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json)");
+  cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json; '-' = stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
   cmd->callback([args] { run_evaluate(*args); });
 }

@@ -1,0 +1,36 @@
+# End-to-end cases of `cablelash evaluate` (see cablelash_e2e in ../CMakeLists.txt).
+set(params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+set(sine "sine:amp=10,freq=0.1")
+
+cablelash_e2e(evaluate.help EXIT 0 STDOUT "--plant" COMMAND evaluate --help)
+cablelash_e2e(evaluate.backlash_smooth EXIT 0 STDERR "backlash plant, inverse smooth.*max error 0\\.0[0-9]* deg"
+  FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 15 --settle 5 --inverse smooth
+          --zeta 1 --omega 50 -o run.csv)
+cablelash_e2e(evaluate.cable_exact EXIT 0 STDERR "cable plant, inverse exact" FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 3 --settle 1 --inverse exact
+          --plant cable --set plant.N=6 -o run.csv)
+cablelash_e2e(evaluate.to_stdout EXIT 0 STDOUT "^t,u_d,v,theta_m,u,error,motor_rate,torque$"
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --inverse none -o -)
+# No load: the uncompensated error of the strong actuator is the backlash offset, 1.92 deg.
+cablelash_e2e(evaluate.metrics_json EXIT 0 STDOUT "\"max_error_deg\": 1\\.9[0-9]*,"
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 12 --settle 3 --inverse none --load none
+          --set plant.tau_max=100 --set plant.Kp=3000 --set plant.Kd=5 -o run.csv --metrics - -q)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/wanted.csv
+  "# a desired output\ntime s,angle\n0,0\n0.25,1\n0.5,2\n0.75,3\n1,2\n1.25,1\n1.5,0\n1.75,-1\n2,-2\n")
+cablelash_e2e(evaluate.desired_file EXIT 0 FILE run.csv
+  COMMAND evaluate --params ${params} --desired ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/wanted.csv
+          --time-col "time s" --value-col angle --settle 0.5 --inverse exact -o run.csv)
+cablelash_e2e(evaluate.missing_params EXIT 66 STDERR "nope.json" NO_FILE run.csv
+  COMMAND evaluate --params nope.json --trajectory ${sine} --duration 2 --settle 1 -o run.csv)
+cablelash_e2e(evaluate.settle_after_the_end EXIT 2 STDERR "--settle: must be below the run's end 2 s" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 -o run.csv)
+cablelash_e2e(evaluate.no_desired EXIT 2 STDERR "--trajectory SPEC or --desired FILE"
+  COMMAND evaluate --params ${params} -o run.csv)
+cablelash_e2e(evaluate.unknown_plant EXIT 2 STDERR "--plant" COMMAND evaluate --params ${params} --plant rope -o x)
+cablelash_e2e(evaluate.bad_zeta EXIT 2 STDERR "zeta: must be a finite number > 0, got -1" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --zeta -1 -o run.csv)
+# The series and its metrics are one output set: no series is left when the metrics cannot be written.
+cablelash_e2e(evaluate.unwritable_metrics_leaves_no_series EXIT 73 STDERR "/nonexistent-dir/m.json" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o run.csv
+          --metrics /nonexistent-dir/m.json)

@@ -1,0 +1,32 @@
+# End-to-end cases of `cablelash sweep` (see cablelash_e2e in ../CMakeLists.txt).
+set(params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+set(sine "sine:amp=10,freq=0.1")
+
+cablelash_e2e(sweep.help EXIT 0 STDOUT "--shard" COMMAND sweep --help)
+cablelash_e2e(sweep.small EXIT 0 STDERR "cablelash sweep: 13 runs \\(13 now, 0 resumed\\), 0 failed"
+  FILE sweep.csv sweep.json NO_FILE sweep.csv.partial
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 12 --settle 4 --zeta 0.5:2:3 --omega 10:160:3
+          --spacing log --zhou-k 1,3 --summary sweep.json --refine --refine-evals 10 -o sweep.csv)
+cablelash_e2e(sweep.to_stdout EXIT 0 STDOUT "^3,smooth,,0\\.5,10,0,0,ok,"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 6 --settle 2 --zeta 0.5:2:2 --omega 10:100:2
+          -q -o -)
+cablelash_e2e(sweep.cable_failures_are_rows EXIT 0 STDOUT ",CV_TOO_MUCH_WORK,.*CVode"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --zeta 1:1:1 --omega 50:50:1
+          --plant cable --set solver.max_steps=3 -q -o -)
+cablelash_e2e(sweep.bad_grid EXIT 2 STDERR "--zeta: expected LO:HI:N"
+  COMMAND sweep --params ${params} --trajectory ${sine} --zeta 1:2 -o s.csv)
+cablelash_e2e(sweep.bad_shard EXIT 2 STDERR "shard: expected I/N with 0 <= I < N, got \"4/4\""
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --shard 4/4 -o s.csv)
+cablelash_e2e(sweep.refine_needs_summary EXIT 2 STDERR "--summary"
+  COMMAND sweep --params ${params} --trajectory ${sine} --refine -o s.csv)
+cablelash_e2e(sweep.bad_limit EXIT 2 STDERR "max-saturation-fraction"
+  COMMAND sweep --params ${params} --trajectory ${sine} --max-saturation-fraction 2 -o s.csv)
+cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume needs an output file"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --resume -o -)
+
+# SIGKILL in the middle of a sweep, --resume, and the table equals an uninterrupted one;
+# the thread count changes nothing; Slurm's array variables pick the shard.
+add_test(NAME e2e.sweep.kill_and_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_kill_resume.sh $<TARGET_FILE:cablelash> ${params}
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_kill_resume)
+set_tests_properties(e2e.sweep.kill_and_resume PROPERTIES TIMEOUT 600)
