@@ -2,3 +2,4 @@
 # Each area keeps its own list; none of these run in CI.
 include(${CMAKE_CURRENT_SOURCE_DIR}/plant.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/identify.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sweep.cmake OPTIONAL)

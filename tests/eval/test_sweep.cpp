@@ -4,6 +4,7 @@
 #include "cablelash/eval/sweep.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -266,6 +267,63 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   SweepObjective rms;
   rms.rms = true;
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
+}
+
+TEST(Sweep, ReproducesThePapersFirstExperiment) {
+  // Paper, IV.A (laprotek, 10 deg at 0.1 Hz): about 2 deg without compensation, 1 deg with
+  // the exact inverse, 0.2 deg with the smooth inverse at zeta = 1, omega = 50 rad/s. A sweep
+  // on the cable plant over a grid that does not hold (1, 50) finds a point that is no worse
+  // there and never saturates the motor. 15 s: reversals at 7.5 and 12.5 s after the settling.
+  const fs::path dir = scratch("paper");
+  SweepSettings s;
+  EvaluationSetup& e = s.setup;
+  e.plant = PlantKind::cable;
+  e.scenario = load_scenario("laprotek");
+  e.backlash = read_params_file(std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json").params;
+  e.load = cable_load_estimate(e.scenario.plant);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=10,freq=0.1"), 1000.0, 15.0);
+  e.t = d.t;
+  e.u_d = d.value;
+  e.settle_s = 5.0;
+  s.zeta = {0.7, 1.4, 3};
+  s.omega = {70.0, 280.0, 2};
+  s.spacing = Spacing::log;
+  s.zhou_k = {3.0};
+  const SweepReport r = sweep_to(s, dir / "paper.csv", 2);
+  SweepObjective limits;
+  limits.max_saturation_fraction = 0.0;
+  const nlohmann::json summary = summarize_sweep(r.settings, r.rows, limits);
+  ASSERT_FALSE(summary["best"].is_null());
+  const SweepRow& best = r.rows[summary["best"]["run"].get<std::size_t>()];
+  EXPECT_EQ(best.metrics.saturation_fraction, 0.0);
+  EXPECT_LT(best.metrics.peak_torque_Nm, e.scenario.plant.tau_max);
+
+  InverseOptions paper;
+  paper.zeta = 1.0;
+  paper.omega = 50.0;
+  const EvaluationMetrics paper_cable = evaluate_metrics(e, paper);
+  EXPECT_LE(best.metrics.max_error_deg, paper_cable.max_error_deg);
+
+  EvaluationSetup fast = e;
+  fast.plant = PlantKind::backlash;
+  auto fast_error = [&](const SweepPoint& p) { return evaluate_metrics(fast, inverse_options(p)).max_error_deg; };
+  SweepPoint paper_point;
+  paper_point.zeta = 1.0;
+  paper_point.omega = 50.0;
+  std::printf("%-26s %10s %10s %8s\n", "laprotek, 10 deg 0.1 Hz", "backlash", "cable", "paper");
+  const char* paper_figure[] = {"2", "1", "-"};
+  for (std::size_t i = 0; i < 3; ++i)
+    std::printf("%-26s %10.3f %10.3f %8s\n", (to_string(r.rows[i].point.kind) + (i == 2 ? " k 3" : "")).c_str(),
+                fast_error(r.rows[i].point), r.rows[i].metrics.max_error_deg, paper_figure[i]);
+  std::printf("%-26s %10.3f %10.3f %8s\n", "smooth 1, 50 (paper's)", fast_error(paper_point),
+              paper_cable.max_error_deg, "0.2");
+  const std::string best_name = "smooth " + message_number(best.point.zeta) + ", " + message_number(best.point.omega);
+  std::printf("%-26s %10.3f %10.3f %8s\n", best_name.c_str(), fast_error(best.point), best.metrics.max_error_deg, "-");
+  // The paper's ordering: none > exact > smooth.
+  EXPECT_NEAR(r.rows[0].metrics.max_error_deg, 2.0, 0.3);
+  EXPECT_GT(r.rows[1].metrics.max_error_deg, 0.6);
+  EXPECT_LT(r.rows[1].metrics.max_error_deg, 1.5);
+  EXPECT_LT(paper_cable.max_error_deg, 0.2);
 }
 
 }  // namespace
