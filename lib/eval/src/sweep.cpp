@@ -759,6 +759,18 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
                   {"feasible_grid_points", feasible}}},
       {"best", nullptr},
       {"baselines", nlohmann::json::array()}};
+  // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
+  try {
+    const nlohmann::json& g = settings.at("grid");
+    const Spacing spacing = parse_spacing(g.at("spacing").get<std::string>());
+    auto axis = [&](const char* key) {
+      const nlohmann::json& a = g.at(key);
+      return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
+    };
+    doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
+  } catch (const std::exception& e) {
+    throw DataError(std::string("sweep settings: grid: ") + e.what());
+  }
   if (best != nullptr) doc["best"] = to_json(*best);
   for (const SweepRow& r : rows) {
     if (r.point.kind == InverseKind::smooth) continue;
