@@ -1,4 +1,5 @@
 // `cablelash sweep`: the ζ/ω grid of the smooth inverse and the baselines, one row per run.
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -34,6 +35,12 @@ struct SweepArgs {
   int refine_evals = 40;
   bool quiet = false;
 };
+
+std::string seconds(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", s);
+  return b;
+}
 
 std::vector<double> parse_list(const std::string& text) {
   std::vector<double> v;
@@ -117,7 +124,7 @@ void run_sweep_command(const SweepArgs& a) {
   }
   if (!a.quiet) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
-              << " resumed), " << failed << " failed, " << message_number(report.wall_time_s) << " s on "
+              << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";

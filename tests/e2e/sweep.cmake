@@ -7,6 +7,10 @@ cablelash_e2e(sweep.small EXIT 0 STDERR "cablelash sweep: 13 runs \\(13 now, 0 r
   FILE sweep.csv sweep.json NO_FILE sweep.csv.partial
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 12 --settle 4 --zeta 0.5:2:3 --omega 10:160:3
           --spacing log --zhou-k 1,3 --summary sweep.json --refine --refine-evals 10 -o sweep.csv)
+# Not a terminal: progress as plain lines ("sweep: 0/7 runs (0%), ..."), no carriage returns.
+cablelash_e2e(sweep.progress_lines EXIT 0 STDERR "^sweep: 7/7 runs \\(100%\\), [0-9.]+ runs/s, ETA 0:00$"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 6 --settle 2 --zeta 0.5:2:2 --omega 10:100:2
+          -o s.csv)
 cablelash_e2e(sweep.to_stdout EXIT 0 STDOUT "^3,smooth,,0\\.5,10,0,0,ok,"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 6 --settle 2 --zeta 0.5:2:2 --omega 10:100:2
           -q -o -)
