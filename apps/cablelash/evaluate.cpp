@@ -1,5 +1,6 @@
 // `cablelash evaluate`: one closed-loop run, its time series and its metrics.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -71,6 +72,13 @@ void run_evaluate(const EvaluateArgs& a) {
   // written, and a series whose metrics cannot be written is removed again.
   const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
   if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
+  // A rename over a device or a symlink would replace it: refuse those.
+  for (const std::string& path : {a.output, metrics_path}) {
+    std::error_code ec;
+    const auto st = std::filesystem::symlink_status(path, ec);
+    if (path != "-" && !path.empty() && !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+      throw OutputError(path + ": exists and is not a regular file (use '-' for stdout)");
+  }
   if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
   write_csv(a.output, columns, comments);
   if (metrics_path == "-") {

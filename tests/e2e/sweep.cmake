@@ -25,6 +25,8 @@ cablelash_e2e(sweep.refine_needs_summary EXIT 2 STDERR "--summary"
   COMMAND sweep --params ${params} --trajectory ${sine} --refine -o s.csv)
 cablelash_e2e(sweep.bad_limit EXIT 2 STDERR "max-saturation-fraction"
   COMMAND sweep --params ${params} --trajectory ${sine} --max-saturation-fraction 2 -o s.csv)
+cablelash_e2e(sweep.device_output_refused EXIT 73 STDERR "/dev/null: exists and is not a regular file"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o /dev/null)
 cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume needs an output file"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --resume -o -)
 

@@ -499,6 +499,14 @@ class Journal {
   int fd_ = -1;
 };
 
+/// A rename over a device or a symlink would replace it (/dev/stdout once): refuse.
+void require_regular_or_absent(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::symlink_status(path, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw OutputError(path + ": exists and is not a regular file (use -o - for stdout)");
+}
+
 std::string whole_table(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard,
                         const std::vector<SweepRow>& rows) {
   return sweep_file_head(settings, runs, shard) + format_sweep_table(settings, rows);
@@ -530,6 +538,8 @@ SweepReport run_sweep(const SweepRequest& request) {
   if (to_stdout) {
     if (request.resume) throw UsageError("--resume needs an output file (-o FILE), not stdout");
   } else {
+    require_regular_or_absent(request.output);
+    require_regular_or_absent(journal_path);
     std::error_code ec;
     const bool have_journal = std::filesystem::exists(journal_path, ec);
     const bool have_output = std::filesystem::exists(request.output, ec);
@@ -675,6 +685,7 @@ MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::
   report.shards = files.size();
   for (auto& [run, entry] : rows) report.rows.push_back(std::move(entry.first));
   if (!output.empty()) {
+    if (output != "-") require_regular_or_absent(output);
     const std::string table = whole_table(report.settings, first.runs, std::nullopt, report.rows);
     if (output == "-") {
       std::fwrite(table.data(), 1, table.size(), stdout);
