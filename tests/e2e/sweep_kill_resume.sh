@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: a sweep killed with SIGKILL resumes with no row lost or duplicated.
 #   sweep_kill_resume.sh CABLELASH PARAMS SCRATCH
-# Runs a sweep of ~1700 backlash-plant runs on one thread, kills it (-9) once its journal
+# Runs a sweep of 1685 backlash-plant runs (10 s each) on one thread, kills it (-9) once its journal
 # holds 100 rows, tears the journal's last line as a crash mid-write would, resumes on two
 # threads, and compares the table with an uninterrupted run byte for byte.
 set -u
@@ -10,7 +10,7 @@ params=$2
 scratch=$3
 rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 2
 fail() { echo "sweep_kill_resume: $*" >&2; for f in *.err; do [ -f "$f" ] && { echo "--- $f:" >&2; head -c 2000 "$f" >&2; }; done; exit 1; }
-args=(sweep --params "$params" --trajectory "sine:amp=10,freq=0.1" --duration 30 --settle 10
+args=(sweep --params "$params" --trajectory "sine:amp=10,freq=0.1" --duration 10 --settle 3
       --zeta 0.3:3:41 --omega 5:500:41 --spacing log --zhou-k 1,3)
 "$cablelash" "${args[@]}" --threads 1 -o killed.csv 2>killed.err &
 pid=$!
