@@ -39,7 +39,8 @@ if(CABLELASH_MODULE_plant)
     plant/test_cvode.cpp plant/test_cable_plant.cpp plant/test_scenario.cpp plant/test_simulate.cpp)
 endif()
 if(CABLELASH_MODULE_eval)
-  cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp)
+  cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp)
 endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
@@ -75,6 +76,9 @@ endfunction()
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)
 include(e2e/identify.cmake)
+include(e2e/evaluate.cmake)
+include(e2e/sweep.cmake)
+include(e2e/merge.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package
