@@ -10,8 +10,6 @@
 
 namespace cablelash::cli {
 
-namespace {
-
 bool parse_finite(const std::string& text, double& x) {
   const char* b = text.data();
   const char* e = text.data() + text.size();
@@ -19,6 +17,8 @@ bool parse_finite(const std::string& text, double& x) {
   const auto r = std::from_chars(b, e, x);
   return r.ec == std::errc() && r.ptr == e && std::isfinite(x);
 }
+
+namespace {
 
 /// A validator whose message is "must be <rule>, got <text>".
 CLI::Validator number_rule(std::function<bool(double)> holds, const std::string& rule, const std::string& short_rule) {

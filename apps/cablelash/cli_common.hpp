@@ -28,6 +28,9 @@ namespace cablelash::cli {
 
 // ---------------------------------------------------------------- shared options
 
+/// A whole finite number, as every numeric flag takes it ("+1.5" too; no "nan", "inf").
+bool parse_finite(const std::string& text, double& x);
+
 /// The input file as the first positional argument (required).
 CLI::Option* add_input_argument(CLI::App& cmd, std::string& path, const std::string& what);
 

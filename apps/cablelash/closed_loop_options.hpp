@@ -17,7 +17,7 @@
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/scenario.hpp"
-#include "validators.hpp"
+#include "cli_common.hpp"
 
 namespace cablelash::cli {
 
@@ -38,6 +38,12 @@ struct ClosedLoopArgs {
   std::string integrator = "exponential";
   int switch_steps = 32;
 };
+
+/// The library fields these options set, for run_with_flags: a bad value names its flag.
+inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"},           {"zeta", "--zeta"},
+                                        {"omega", "--omega"},     {"dead_band", "--dead-band"},
+                                        {"duration", "--duration"}, {"duration_s", "--duration"},
+                                        {"rate", "--rate"},       {"rate_hz", "--rate"},      {"settle_s", "--settle"}};
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
   a.plant = default_plant;

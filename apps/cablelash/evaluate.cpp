@@ -119,7 +119,7 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "time series CSV ('-' = stdout)")->required();
   cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json; '-' = stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
-  cmd->callback([args] { run_evaluate(*args); });
+  cmd->callback([args] { run_with_flags(kClosedLoopFlags, [&] { run_evaluate(*args); }); });
 }
 
 }  // namespace cablelash::cli

@@ -49,7 +49,7 @@ std::vector<double> parse_list(const std::string& text) {
   std::string item;
   while (std::getline(in, item, ',')) {
     double x = 0.0;
-    if (!detail::parse_finite(item, x) || !(x > 0.0))
+    if (!parse_finite(item, x) || !(x > 0.0))
       throw UsageError("--zhou-k: expected a comma-separated list of numbers > 0 (or none), got \"" + text + "\"");
     v.push_back(x);
   }
@@ -165,7 +165,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress, no messages but errors");
   cmd->callback([args] {
     if (args->refine && args->objective.summary.empty()) throw UsageError("--refine writes into --summary FILE: give it");
-    run_sweep_command(*args);
+    run_with_flags(kClosedLoopFlags, [&] { run_sweep_command(*args); });
   });
 }
 

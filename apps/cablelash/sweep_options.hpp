@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cablelash/eval/sweep.hpp"
-#include "validators.hpp"
+#include "cli_common.hpp"
 
 namespace cablelash::cli {
 

@@ -12,7 +12,7 @@ namespace cablelash {
 
 namespace {
 
-struct Problem {
+struct RefineProblem {
   const SweepSettings* settings = nullptr;
   const SweepObjective* objective = nullptr;
   int evaluations = 0;
@@ -44,13 +44,13 @@ struct Problem {
 constexpr double kFailed = 1e6;  // [deg] objective of a failed run: worse than any error
 
 double objective_fn(const std::vector<double>& x, std::vector<double>&, void* data) {
-  auto& p = *static_cast<Problem*>(data);
+  auto& p = *static_cast<RefineProblem*>(data);
   const SweepRow& r = p.at(x);
   return r.ok() ? p.objective->value(r.metrics) : kFailed;
 }
 
 struct Constraint {
-  Problem* problem;
+  RefineProblem* problem;
   int which;  // 0 saturation, 1 rate, 2 torque
 };
 
@@ -86,7 +86,7 @@ RefineReport refine_smooth(const SweepSettings& settings, const SweepObjective& 
   objective.validate();
   if (request.max_evaluations < 1)
     throw UsageError("--refine-evals: must be >= 1, got " + std::to_string(request.max_evaluations));
-  Problem problem;
+  RefineProblem problem;
   problem.settings = &settings;
   problem.objective = &objective;
   nlopt::opt opt(nlopt::LN_COBYLA, 2);
