@@ -8,6 +8,9 @@
 #include <string>
 
 #include <benchmark/benchmark.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/sweep.hpp"
@@ -40,6 +43,10 @@ std::string table_of(unsigned threads) {
 }
 
 void run(benchmark::State& state, PlantKind plant, std::size_t n) {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // as `cablelash sweep` does (apps/cablelash/sweep.cpp)
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   SweepRequest r;
   r.settings = laprotek(plant, n);
   r.threads = static_cast<unsigned>(state.range(0));

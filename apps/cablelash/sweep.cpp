@@ -5,6 +5,9 @@
 #include <sstream>
 
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/refine.hpp"
@@ -91,6 +94,13 @@ void run_sweep_command(const SweepArgs& a) {
   if (a.refine && request.shard.count > 1)
     throw UsageError("--refine needs the whole grid: run it on the merged table's best, not on a shard");
 
+#ifdef __GLIBC__
+  // Each run allocates its series anew (a few 100 kB vectors); glibc would map and unmap
+  // them every time: 2 s of page faults in a 50 x 50 sweep of 60 s runs (5.7 s of work).
+  // Kept on the heap, the memory is reused.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   const SweepReport report = run_sweep(request);
   std::size_t failed = 0;
   for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
