@@ -12,7 +12,9 @@
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
+#include "band_lu.hpp"
 #include "cablelash/core/error.hpp"
+#include "fast_vector.hpp"
 
 namespace cablelash {
 
@@ -39,231 +41,6 @@ class BandSink final : public JacobianSink {
   Bandwidth bw_;
 };
 
-/// Band LU with partial pivoting on CVODE's own band matrix (its storage already holds the
-/// fill-in: smu = upper + lower super-diagonals). SUNDIALS' SUNLinSol_Band does the same
-/// algorithm, but the distribution's libsundials is built without optimization and its
-/// band solve was 30 % of the run time (docs/plant.md); this one is compiled with ours.
-struct BandLuContent {
-  std::vector<sunindextype> pivots;
-  sunindextype last_flag = 0;
-};
-
-BandLuContent& band_lu(SUNLinearSolver s) { return *static_cast<BandLuContent*>(s->content); }
-
-/// Factors A in place (multipliers stored negated below the diagonal). Returns 0, or k + 1
-/// when the pivot of column k is zero.
-sunindextype band_factor(SUNMatrix a, sunindextype* p) noexcept {
-  const sunindextype n = SM_COLUMNS_B(a);
-  const sunindextype ml = SM_LBAND_B(a);
-  const sunindextype smu = SM_SUBAND_B(a);
-  realtype** cols = SM_COLS_B(a);
-  for (sunindextype k = 0; k < n; ++k) {
-    realtype* dk = cols[k] + smu;  // dk[i - k] = A(i, k)
-    const sunindextype last_row = std::min(n - 1, k + ml);
-    sunindextype l = k;
-    realtype big = std::abs(dk[0]);
-    for (sunindextype i = k + 1; i <= last_row; ++i) {
-      if (std::abs(dk[i - k]) > big) {
-        big = std::abs(dk[i - k]);
-        l = i;
-      }
-    }
-    p[k] = l;
-    if (dk[l - k] == 0.0) return k + 1;
-    if (l != k) std::swap(dk[l - k], dk[0]);
-    const realtype scale = -1.0 / dk[0];
-    for (sunindextype i = k + 1; i <= last_row; ++i) dk[i - k] *= scale;
-    const sunindextype last_col = std::min(n - 1, k + smu);
-    for (sunindextype j = k + 1; j <= last_col; ++j) {
-      realtype* dj = cols[j] + smu;  // dj[i - j] = A(i, j)
-      const realtype a_lj = dj[l - j];
-      if (l != k) {
-        dj[l - j] = dj[k - j];
-        dj[k - j] = a_lj;
-      }
-      if (a_lj != 0.0) {
-        for (sunindextype i = k + 1; i <= last_row; ++i) dj[i - j] += a_lj * dk[i - k];
-      }
-    }
-  }
-  return 0;
-}
-
-void band_solve(SUNMatrix a, const sunindextype* p, realtype* b) noexcept {
-  const sunindextype n = SM_COLUMNS_B(a);
-  const sunindextype ml = SM_LBAND_B(a);
-  const sunindextype smu = SM_SUBAND_B(a);
-  realtype** cols = SM_COLS_B(a);
-  for (sunindextype k = 0; k < n - 1; ++k) {  // L y = P b
-    const sunindextype l = p[k];
-    const realtype mult = b[l];
-    if (l != k) {
-      b[l] = b[k];
-      b[k] = mult;
-    }
-    const realtype* dk = cols[k] + smu;
-    const sunindextype last_row = std::min(n - 1, k + ml);
-    for (sunindextype i = k + 1; i <= last_row; ++i) b[i] += mult * dk[i - k];
-  }
-  for (sunindextype k = n - 1; k >= 0; --k) {  // U x = y
-    const realtype* dk = cols[k] + smu;
-    b[k] /= dk[0];
-    const realtype mult = -b[k];
-    for (sunindextype i = std::max<sunindextype>(0, k - smu); i < k; ++i) b[i] += mult * dk[i - k];
-  }
-}
-
-extern "C" {
-SUNLinearSolver_Type band_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID band_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int band_lu_initialize(SUNLinearSolver s) {
-  band_lu(s).last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-int band_lu_setup(SUNLinearSolver s, SUNMatrix a) {
-  BandLuContent& c = band_lu(s);
-  c.pivots.resize(static_cast<std::size_t>(SM_COLUMNS_B(a)));
-  c.last_flag = band_factor(a, c.pivots.data());
-  return c.last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
-}
-int band_lu_solve(SUNLinearSolver s, SUNMatrix a, N_Vector x, N_Vector b, realtype) {
-  N_VScale(1.0, b, x);
-  band_solve(a, band_lu(s).pivots.data(), N_VGetArrayPointer(x));
-  band_lu(s).last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-sunindextype band_lu_last_flag(SUNLinearSolver s) { return band_lu(s).last_flag; }
-int band_lu_free(SUNLinearSolver s) {
-  if (s == nullptr) return SUNLS_SUCCESS;
-  delete static_cast<BandLuContent*>(s->content);
-  s->content = nullptr;
-  SUNLinSolFreeEmpty(s);
-  return SUNLS_SUCCESS;
-}
-}
-
-SUNLinearSolver make_band_lu(SUNContext ctx) {
-  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
-  if (s == nullptr) return nullptr;
-  s->content = new BandLuContent;
-  s->ops->gettype = band_lu_type;
-  s->ops->getid = band_lu_id;
-  s->ops->initialize = band_lu_initialize;
-  s->ops->setup = band_lu_setup;
-  s->ops->solve = band_lu_solve;
-  s->ops->lastflag = band_lu_last_flag;
-  s->ops->free = band_lu_free;
-  return s;
-}
-
-// Optimized replacements for the serial N_Vector's arithmetic (same results up to the
-// order of floating-point sums). Set on the state vector before CVodeInit; CVODE's
-// clones copy the operation table, so every work vector uses them.
-namespace fastvec {
-inline realtype* d(N_Vector v) noexcept { return NV_DATA_S(v); }
-inline sunindextype len(N_Vector v) noexcept { return NV_LENGTH_S(v); }
-
-extern "C" {
-void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
-  const realtype* xd = d(x);
-  const realtype* yd = d(y);
-  realtype* zd = d(z);
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
-}
-void constant(realtype c, N_Vector z) {
-  realtype* zd = d(z);
-  std::fill(zd, zd + len(z), c);
-}
-void prod(N_Vector x, N_Vector y, N_Vector z) {
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) d(z)[i] = d(x)[i] * d(y)[i];
-}
-void divide(N_Vector x, N_Vector y, N_Vector z) {
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) d(z)[i] = d(x)[i] / d(y)[i];
-}
-void scale(realtype c, N_Vector x, N_Vector z) {
-  const realtype* xd = d(x);
-  realtype* zd = d(z);
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
-}
-void absolute(N_Vector x, N_Vector z) {
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) d(z)[i] = std::abs(d(x)[i]);
-}
-void inverse(N_Vector x, N_Vector z) {
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) d(z)[i] = 1.0 / d(x)[i];
-}
-void add_const(N_Vector x, realtype b, N_Vector z) {
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) d(z)[i] = d(x)[i] + b;
-}
-realtype wsqrsum(N_Vector x, N_Vector w) {
-  const realtype* xd = d(x);
-  const realtype* wd = d(w);
-  const sunindextype n = len(x);
-  realtype sum = 0.0;
-  for (sunindextype i = 0; i < n; ++i) {
-    const realtype p = xd[i] * wd[i];
-    sum += p * p;
-  }
-  return sum;
-}
-realtype wrms_norm(N_Vector x, N_Vector w) {
-  return std::sqrt(wsqrsum(x, w) / static_cast<realtype>(len(x)));
-}
-realtype max_norm(N_Vector x) {
-  realtype m = 0.0;
-  const sunindextype n = len(x);
-  for (sunindextype i = 0; i < n; ++i) m = std::max(m, std::abs(d(x)[i]));
-  return m;
-}
-int linear_combination(int nv, realtype* c, N_Vector* x, N_Vector z) {
-  realtype* zd = d(z);
-  const sunindextype n = len(z);
-  // z may alias x[0] (CVODE does z = z + sum c_i x_i that way).
-  const realtype* x0 = d(x[0]);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = c[0] * x0[i];
-  for (int k = 1; k < nv; ++k) {
-    const realtype* xk = d(x[k]);
-    const realtype ck = c[k];
-    for (sunindextype i = 0; i < n; ++i) zd[i] += ck * xk[i];
-  }
-  return 0;
-}
-int scale_add_multi(int nv, realtype* a, N_Vector x, N_Vector* y, N_Vector* z) {
-  const realtype* xd = d(x);
-  const sunindextype n = len(x);
-  for (int k = 0; k < nv; ++k) {
-    const realtype* yk = d(y[k]);
-    realtype* zk = d(z[k]);
-    const realtype ak = a[k];
-    for (sunindextype i = 0; i < n; ++i) zk[i] = ak * xd[i] + yk[i];
-  }
-  return 0;
-}
-}
-
-void install(N_Vector v) noexcept {
-  N_Vector_Ops o = v->ops;
-  o->nvlinearsum = linear_sum;
-  o->nvconst = constant;
-  o->nvprod = prod;
-  o->nvdiv = divide;
-  o->nvscale = scale;
-  o->nvabs = absolute;
-  o->nvinv = inverse;
-  o->nvaddconst = add_const;
-  o->nvwsqrsumlocal = wsqrsum;
-  o->nvwrmsnorm = wrms_norm;
-  o->nvmaxnorm = max_norm;
-  o->nvlinearcombination = linear_combination;
-  o->nvscaleaddmulti = scale_add_multi;
-}
-}  // namespace fastvec
 
 }  // namespace
 
@@ -407,7 +184,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, double t0, std::span<c
 
   check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
   m.y = check_ptr(N_VNew_Serial(len, m.ctx), "N_VNew_Serial");
-  fastvec::install(m.y);
+  detail::fastvec::install(m.y);
   m.abstol = check_ptr(N_VClone(m.y), "N_VClone");
   double* y = N_VGetArrayPointer(m.y);
   double* a = N_VGetArrayPointer(m.abstol);
@@ -418,7 +195,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, double t0, std::span<c
   m.matrix = check_ptr(SUNBandMatrix(len, static_cast<sunindextype>(m.bw.upper),
                                      static_cast<sunindextype>(m.bw.lower), m.ctx),
                        "SUNBandMatrix");
-  m.solver = check_ptr(make_band_lu(m.ctx), "band LU solver");
+  m.solver = check_ptr(detail::make_band_lu(m.ctx), "band LU solver");
   m.mem = check_ptr(CVodeCreate(CV_BDF, m.ctx), "CVodeCreate");
   check(CVodeSetErrHandlerFn(m.mem, &CvodeCallbacks::error_handler, &m), "CVodeSetErrHandlerFn");
   check(CVodeInit(m.mem, &CvodeCallbacks::rhs, t0, m.y), "CVodeInit");
