@@ -1,9 +1,8 @@
 // Identification results as files and messages: the parameter JSON, the trace CSV, the summary.
-#include <iomanip>
-#include <sstream>
 
 #include <ceres/version.h>
 
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/identify/identify.hpp"
 #include "cablelash/io/csv_writer.hpp"
@@ -74,25 +73,20 @@ void write_trace_csv(const std::string& path, const std::vector<TracePoint>& tra
 }
 
 std::string identification_summary(const IdentificationResult& r, const IdentifySource& s) {
-  std::ostringstream o;
-  o.precision(6);
-  auto pm = [&](double x, double e) {
-    std::ostringstream p;
-    p.precision(6);
-    p << x;
-    if (r.has_errors) p << " +- " << std::setprecision(2) << e;
-    return p.str();
-  };
-  o << "identify (" << r.method << "): m = " << pm(r.params.m, r.errors.m) << " " << s.output_unit << "/"
-    << s.input_unit << ", c_r = " << pm(r.params.c_r, r.errors.c_r) << " " << s.input_unit
-    << ", c_l = " << pm(r.params.c_l, r.errors.c_l) << " " << s.input_unit << "\n";
-  o << "  samples: " << r.samples << " (moving up " << r.moving_up << ", down " << r.moving_down
-    << "); moving threshold " << r.threshold << " " << s.output_unit << "/s over " << r.window_s << " s\n";
-  o << "  fit: rms simulation " << r.fit.rms_simulation << " " << s.output_unit << " vs constant-gain line "
-    << r.fit.rms_linear << "; rms regression " << r.fit.rms_regression << "\n";
-  o << "  solver: " << r.solver.solver << ", " << r.solver.termination << ", " << r.solver.iterations
-    << " iterations, " << r.solver.time_s << " s\n";
-  return o.str();
+  const auto g = [](double x) { return format_significant(x, 6); };
+  auto pm = [&](double x, double e) { return g(x) + (r.has_errors ? " +- " + format_significant(e, 2) : ""); };
+  std::string o;
+  o += "identify (" + r.method + "): m = " + pm(r.params.m, r.errors.m) + " " + s.output_unit + "/" + s.input_unit +
+       ", c_r = " + pm(r.params.c_r, r.errors.c_r) + " " + s.input_unit + ", c_l = " + pm(r.params.c_l, r.errors.c_l) +
+       " " + s.input_unit + "\n";
+  o += "  samples: " + std::to_string(r.samples) + " (moving up " + std::to_string(r.moving_up) + ", down " +
+       std::to_string(r.moving_down) + "); moving threshold " + g(r.threshold) + " " + s.output_unit + "/s over " +
+       g(r.window_s) + " s\n";
+  o += "  fit: rms simulation " + g(r.fit.rms_simulation) + " " + s.output_unit + " vs constant-gain line " +
+       g(r.fit.rms_linear) + "; rms regression " + g(r.fit.rms_regression) + "\n";
+  o += "  solver: " + r.solver.solver + ", " + r.solver.termination + ", " + std::to_string(r.solver.iterations) +
+       " iterations, " + g(r.solver.time_s) + " s\n";
+  return o;
 }
 
 }  // namespace cablelash

@@ -199,8 +199,8 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
   d.median_dt = quantile(work, 0.5);
   d.window_s = options.window_s > 0.0 ? options.window_s : 25.0 * d.median_dt;
   if (d.window_s < 2.0 * d.median_dt)
-    throw DataError("moving detection: window " + format_number(d.window_s) + " s holds fewer than 3 samples (median interval " +
-                    format_number(d.median_dt) + " s)");
+    throw DataError("moving detection: window " + message_number(d.window_s) + " s holds fewer than 3 samples (median interval " +
+                    message_number(d.median_dt) + " s)");
 
   // Quantum: the 5th percentile of the non-zero steps (on a quantized output these are
   // multiples of q; on a noisy one it is small and the noise term dominates).

@@ -145,11 +145,11 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   }
   params_now(res.params.m, res.params.c_r, res.params.c_l);
   if (!(res.params.m > 0.0))
-    throw DataError("rls: the final slope m = " + format_number(res.params.m) +
+    throw DataError("rls: the final slope m = " + message_number(res.params.m) +
                     " is not positive: the output does not follow the input (check the columns)");
   if (!(res.params.c_l <= res.params.c_r))
-    throw DataError("rls: the final offsets have c_l = " + format_number(res.params.c_l) + " > c_r = " +
-                    format_number(res.params.c_r) + ": not a backlash");
+    throw DataError("rls: the final offsets have c_l = " + message_number(res.params.c_l) + " > c_r = " +
+                    message_number(res.params.c_r) + ": not a backlash");
   res.solver.solver = "rls";
   res.solver.termination = "completed";
   res.solver.usable = true;
@@ -159,7 +159,7 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   res.solver.covariance_resets = rls.resets() + scheduled_resets;
   res.solver.message = std::to_string(rls.updates()) + " updates, " + std::to_string(scheduled_resets) +
                        " scheduled covariance resets, " + std::to_string(rls.resets()) +
-                       " forced by lost positive definiteness; final trace(P) = " + format_number(rls.trace());
+                       " forced by lost positive definiteness; final trace(P) = " + message_number(rls.trace());
   res.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.fit = evaluate_fit(v, u, d.motion, res.params);
   // Without forgetting and resets, P is (P0^-1 + A^T A)^-1, the least-squares covariance

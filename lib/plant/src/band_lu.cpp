@@ -14,9 +14,7 @@ namespace cablelash::detail {
 namespace {
 
 /// Band LU with partial pivoting on CVODE's own band matrix (its storage already holds the
-/// fill-in: smu = upper + lower super-diagonals). SUNDIALS' SUNLinSol_Band does the same
-/// algorithm, but the distribution's libsundials is built without optimization and its
-/// band solve was 30 % of the run time (docs/plant.md); this one is compiled with ours.
+/// fill-in: smu = upper + lower super-diagonals); why our own: band_lu.hpp.
 struct BandLuContent {
   std::vector<sunindextype> pivots;
   sunindextype last_flag = 0;

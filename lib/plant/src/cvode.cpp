@@ -208,8 +208,7 @@ CvodeIntegrator::CvodeIntegrator(const OdeSystem& system, double t0, std::span<c
   if (settings.max_step > 0.0) check(CVodeSetMaxStep(m.mem, settings.max_step), "CVodeSetMaxStep");
   check(CVodeSetStabLimDet(m.mem, settings.stability_limit_detection ? SUNTRUE : SUNFALSE),
         "CVodeSetStabLimDet");
-  // Stick-slip transitions of the friction law make CVODE retry steps more often than its
-  // defaults (7 error-test, 10 convergence failures per step) allow; measured on laprotek.
+  // Stick-slip transitions need more retries than the defaults (docs/plant.md, "Solver tuning notes").
   check(CVodeSetMaxErrTestFails(m.mem, 30), "CVodeSetMaxErrTestFails");
   check(CVodeSetMaxConvFails(m.mem, 30), "CVodeSetMaxConvFails");
   check(CVodeSetMaxHnilWarns(m.mem, -1), "CVodeSetMaxHnilWarns");  // no stderr chatter

@@ -1,6 +1,6 @@
 #pragma once
-// Numbers as text: the one formatter for files (shortest round-trip) and the one for
-// messages (as the user wrote it, or 6 significant digits when computed).
+// Numbers as text, in one place: for files (shortest round-trip), for messages (as the
+// user wrote it, or 6 significant digits when computed), for summaries (%g-style digits).
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -17,6 +17,15 @@ inline std::string message_number(double x) {
   std::array<char, 32> buf{};
   auto res = std::to_chars(buf.data(), buf.data() + buf.size(), x);
   if (res.ptr - buf.data() > 12) res = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 6);
+  return std::string(buf.data(), res.ptr);
+}
+
+/// `x` to `digits` significant digits as printf's %g writes it ("0.994652", "1.2e-05"):
+/// for summaries meant to be read, not read back. "nan", "inf", "-inf" as message_number.
+inline std::string format_significant(double x, int digits) {
+  if (!std::isfinite(x)) return message_number(x);
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, digits);
   return std::string(buf.data(), res.ptr);
 }
 

@@ -54,15 +54,14 @@ class OdeSystem {
 struct CvodeSettings {
   double rtol = 1e-6;           //!< [-] relative tolerance
   double atol = 1e-7;           //!< [-] absolute tolerance relative to each state's scale
-  int max_order = 2;            //!< [-] maximum BDF order, 1..5 (2: A-stable, see docs/plant.md)
+  int max_order = 2;            //!< [-] maximum BDF order, 1..5 (2: A-stable)
   double max_step = 0.0;        //!< [s] largest step, 0: unlimited
   long max_steps = 1000000;     //!< [-] steps allowed between two output times, > 0
   bool stability_limit_detection = false;  //!< [-] CVodeSetStabLimDet (BDF order >= 3)
-  // Newton / linear-solver tuning (0: SUNDIALS' default). Measured in docs/plant.md.
+  // Newton / linear-solver tuning (0: SUNDIALS' default); why: docs/plant.md, "Solver tuning notes".
   long lsetup_frequency = 0;    //!< [-] CVodeSetLSetupFrequency: steps between setups (default 20)
   long jac_eval_frequency = 0;  //!< [-] CVodeSetJacEvalFrequency: steps between Jacobians (default 51)
-  double nonlin_conv_coef = 0.01; //!< [-] CVodeSetNonlinConvCoef (SUNDIALS: 0.1; 0.01 cuts the
-                                  //!<     steps 1.4x at N = 20, 4x at N = 200, docs/plant.md)
+  double nonlin_conv_coef = 0.01; //!< [-] CVodeSetNonlinConvCoef (SUNDIALS' default: 0.1)
   int max_nonlin_iters = 0;     //!< [-] CVodeSetMaxNonlinIters (default 3)
 
   /// The first bad field, named "<prefix>rtol" (rules: cvode_settings_fields()), or nothing.
