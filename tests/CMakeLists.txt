@@ -22,12 +22,12 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
-    io/test_file_io.cpp io/test_csv_writer.cpp io/test_params_io.cpp io/test_csv_reader.cpp io/test_output_set.cpp)
+    io/test_file_io.cpp io/test_csv_writer.cpp io/test_params_io.cpp io/test_csv_reader.cpp io/test_output_set.cpp io/test_compensate.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
-    identify/test_output_error_cost.cpp)
+    identify/test_output_error_cost.cpp identify/test_identify_log.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)

@@ -53,12 +53,12 @@ cablelash_e2e(identify.catheter_batch EXIT 0
   STDERR "rms simulation 1\\.3[0-4]"
   FILE p.json
   COMMAND identify ${CATHETER} --input-col "Tendon Disp." --output-col "Angle x" --time-col Time
-          --input-unit mm -o p.json)
+          --input-units mm -o p.json)
 
 cablelash_e2e(identify.catheter_rls_trace EXIT 0 STDERR "identify \\(rls\\)"
   FILE p.json trace.csv
   COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method rls --forgetting 0.9999
-          --trace-interval 0.1 --trace trace.csv --input-unit mm -o p.json)
+          --trace-interval 0.1 --trace trace.csv --input-units mm -o p.json)
 
 cablelash_e2e(identify.catheter_output_error_quiet EXIT 0 FILE p.json
   COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method output-error -q -o p.json)
