@@ -40,6 +40,16 @@ const FieldTable<Scenario>& log_fields() {
   return table;
 }
 
+/// Whether the dotted scenario key names a text field (a string or an enum's spelling).
+template <class S>
+bool table_has_text_key(const FieldTable<S>& table, const std::string& key) {
+  for (const auto& f : table.fields)
+    if (table.name(f.key) == key)
+      return std::holds_alternative<std::string S::*>(f.member) || std::holds_alternative<TextMember<S>>(f.member);
+  return false;
+}
+bool is_text_key(const std::string& key);
+
 /// Reads the section `key` of `doc` (if there) through `table` into `s`.
 template <class S>
 void read_section(const json& doc, const char* key, S& s, const FieldTable<S>& table, const std::string& where) {
@@ -68,6 +78,14 @@ CheckResult SensorSettings::check(const std::string& prefix) const {
 
 void SensorSettings::validate(const std::string& prefix) const { throw_if(check(prefix)); }
 
+namespace {
+bool is_text_key(const std::string& key) {
+  return table_has_text_key(top_fields(), key) || table_has_text_key(command_fields(), key) ||
+         table_has_text_key(log_fields(), key) || table_has_text_key(cable_plant_fields(), key) ||
+         table_has_text_key(sensor_settings_fields(), key) || table_has_text_key(cvode_settings_fields(), key);
+}
+}  // namespace
+
 CheckResult Scenario::check() const {
   if (auto p = plant.check("plant.")) return p;
   if (auto p = solver.check("solver.")) return p;
@@ -91,7 +109,10 @@ Scenario scenario_from_json(const nlohmann::json& doc, const std::string& where)
   Scenario s;
   for (const auto& [key, value] : doc.items()) {
     static const std::set<std::string> sections{"schema_version", "plant", "command", "log", "sensors", "solver"};
-    if (!sections.contains(key) && !top_fields().find(key)) throw FieldError(Problem{key, "", "unknown key"}, where);
+    if (!sections.contains(key) && !top_fields().find(key))
+      throw FieldError(Problem{key, "", "unknown key; keys are: name, description, schema_version, plant, command, "
+                                        "log, sensors, solver"},
+                       where);
   }
   if (const auto it = doc.find("schema_version"); it != doc.end()) {
     if (!it->is_number_integer()) throw FieldError(Problem{"schema_version", "", "must be an integer"}, where);
@@ -176,9 +197,7 @@ void apply_scenario_override(nlohmann::json& doc, const std::string& assignment)
   json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded() || value.is_object() || value.is_array() || value.is_null()) value = text;
   // A text field keeps the text as written ("--set name=2" names the scenario "2").
-  for (const auto& f : top_fields().fields)
-    if (key == f.key) value = text;
-  if (key == "command.trajectory" || key == "plant.friction") value = text;
+  if (is_text_key(key)) value = text;
   json* node = &doc;
   std::size_t start = 0;
   while (true) {

@@ -60,7 +60,11 @@ void read_fields_json(const nlohmann::json& doc, S& s, const FieldTable<S>& tabl
   if (!doc.is_object()) throw FieldError(Problem{table.section, "", "must be an object"}, where);
   for (const auto& [key, value] : doc.items()) {
     const Field<S>* f = table.find(key);
-    if (!f) throw FieldError(Problem{table.name(key), "", "unknown key"}, where);
+    if (!f) {
+      std::string keys;
+      for (const auto& known : table.fields) keys += (keys.empty() ? "" : ", ") + known.key;
+      throw FieldError(Problem{table.name(key), "", "unknown key; keys are: " + keys}, where);
+    }
   }
   for (const auto& f : table.fields) {
     const auto it = doc.find(f.key);
