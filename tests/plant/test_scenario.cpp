@@ -19,9 +19,13 @@ std::string error_of(const nlohmann::json& doc) {
 }
 
 TEST(Scenario, UnknownKeysAreErrorsNamingTheKey) {
-  EXPECT_EQ(error_of({{"plant", {{"muu", 0.1}}}}), "s.json: plant.muu: unknown key");
-  EXPECT_EQ(error_of({{"colour", "red"}}), "s.json: colour: unknown key");
-  EXPECT_EQ(error_of({{"solver", {{"rtol", 1e-6}, {"order", 2}}}}), "s.json: solver.order: unknown key");
+  EXPECT_EQ(error_of({{"plant", {{"muu", 0.1}}}}).rfind("s.json: plant.muu: unknown key; keys are: J_m, b_m, ", 0), 0u);
+  EXPECT_EQ(error_of({{"colour", "red"}}),
+            "s.json: colour: unknown key; keys are: name, description, schema_version, plant, command, log, sensors, "
+            "solver");
+  EXPECT_EQ(error_of({{"solver", {{"rtol", 1e-6}, {"order", 2}}}}),
+            "s.json: solver.order: unknown key; keys are: rtol, atol, max_order, max_step, max_steps, "
+            "stability_limit_detection, nonlin_conv_coef, lsetup_frequency, jac_eval_frequency, max_nonlin_iters");
 }
 
 TEST(Scenario, OutOfRangeValuesAreErrorsNamingTheKey) {
