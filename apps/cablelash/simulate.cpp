@@ -51,7 +51,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--rate", opt->rate, "Log sample rate [Hz] (default: the scenario's)")
       ->check(positive());
   cmd->add_option("--set", opt->request.overrides,
-                  "Override a scenario key, e.g. --set plant.mu=0.2 --set solver.rtol=1e-8");
+                  "Override any scenario key (docs/scenario-keys.md), e.g. --set plant.mu=0.2 --set solver.rtol=1e-8");
   cmd->add_flag("--truth", opt->request.truth,
                 "Also log the true states, rates, cable end tensions and motor torque");
   add_angle_units_option(*cmd, opt->angle_units, "Angle unit of the files and --trajectory");

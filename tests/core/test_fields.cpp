@@ -69,6 +69,9 @@ TEST(Fields, MarkdownHasOneRowPerFieldWithDefaults) {
   EXPECT_NE(md.find("| `gear.teeth` | - | 20 | in 8..200 | teeth of the pinion |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `gear.greased` | - | true | true or false | lubricated |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `gear.name` | - | \"spur\" | text | what to call it |"), std::string::npos) << md;
+  FieldTable<Gear> piped{"", {{"ratio", &Gear::ratio, "-", Rule::above(0), "|out| / |in|"}}};
+  EXPECT_NE(fields_markdown(piped, Gear{}).find("| \\|out\\| / \\|in\\| |"), std::string::npos)
+      << fields_markdown(piped, Gear{});
 }
 
 TEST(Fields, FieldErrorIsADataErrorWithItsProblem) {

@@ -166,7 +166,8 @@ std::string scenario_keys_markdown() {
       "addresses it. Generated from the field tables in `lib/plant/` by `cablelash_scenario_keys` "
       "(`cmake --build build --target update-scenario-keys`); the test `ScenarioKeys.DocsMatchTheFieldTables` "
       "fails when this file and the tables differ. Units: SI for the plant, degrees for angles in the "
-      "command and the sensors.\n";
+      "command and the sensors. A default is what a key takes when a file leaves it out; the bundled "
+      "scenarios set their own values.\n";
   auto section = [&](const char* title, const auto& table, const auto& values) {
     out += std::string("\n## ") + title + "\n\n" + fields_markdown(table, values);
   };

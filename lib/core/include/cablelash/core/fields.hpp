@@ -182,7 +182,12 @@ template <class S>
     else rule = f.rule.text;
     std::string value = field_text(defaults, f);
     if (std::holds_alternative<std::string S::*>(f.member)) value = "\"" + value + "\"";
-    out += "| `" + table.name(f.key) + "` | " + f.unit + " | " + value + " | " + rule + " | " + f.description + " |\n";
+    auto cell = [](std::string text) {  // a '|' inside a cell would end it
+      for (std::size_t i = text.find('|'); i != std::string::npos; i = text.find('|', i + 2)) text.insert(i, "\\");
+      return text;
+    };
+    out += "| `" + table.name(f.key) + "` | " + cell(f.unit) + " | " + cell(value) + " | " + cell(rule) + " | " +
+           cell(f.description) + " |\n";
   }
   return out;
 }
