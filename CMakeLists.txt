@@ -57,14 +57,31 @@ set(CABLELASH_MODULE_eval OFF)
 if(CABLELASH_MODULE_identify AND CABLELASH_MODULE_plant)
   set(CABLELASH_MODULE_eval ON)
 endif()
-set(CABLELASH_MODULE_plot ${CABLELASH_WITH_PLOTS})
+set(CABLELASH_MODULE_plot OFF)
+if(CABLELASH_WITH_PLOTS AND CABLELASH_MODULE_io)
+  set(CABLELASH_MODULE_plot ON)
+endif()
+# The report renders its Markdown to HTML with CommonMark (Debian: libcmark-dev); its
+# figures come from the plot module when that is built.
+# Through pkg-config: Debian's cmark CMake package names a `cmark` program that
+# libcmark-dev does not ship, so find_package(cmark) fails.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(CMARK QUIET IMPORTED_TARGET libcmark>=0.29)
+endif()
 set(CABLELASH_MODULE_report OFF)
+if(CABLELASH_MODULE_identify AND CMARK_FOUND)
+  set(CABLELASH_MODULE_report ON)
+elseif(CABLELASH_REQUIRE_ALL)
+  message(FATAL_ERROR "the report module needs CommonMark (Debian: libcmark-dev)")
+endif()
 set(CABLELASH_APP OFF)
 if(CABLELASH_MODULE_eval AND CLI11_FOUND)
   set(CABLELASH_APP ON)
 endif()
 message(STATUS "cablelash modules: core io=${CABLELASH_MODULE_io} identify=${CABLELASH_MODULE_identify} "
                "plant=${CABLELASH_MODULE_plant} eval=${CABLELASH_MODULE_eval} plot=${CABLELASH_MODULE_plot} "
+               "report=${CABLELASH_MODULE_report} "
                "app=${CABLELASH_APP}")
 
 # Warnings as errors on the project's own targets only (never on dependencies).

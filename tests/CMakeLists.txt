@@ -36,6 +36,10 @@ endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp)
 endif()
+if(CABLELASH_MODULE_plot)
+  cablelash_unit_tests(plot LINKS cablelash::plot SOURCES
+    plot/test_ticks.cpp plot/test_render.cpp plot/test_figures.cpp)
+endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
 endif()

@@ -1,0 +1,130 @@
+#pragma once
+// The report's figures, each built from plain values (whoever reads the files fills
+// these in): the paper's Fig. 2 (inverse characteristics), Fig. 5 (backlash loop,
+// tracking errors with a zoom), Fig. 7 (RLS estimates), and the sweep's heatmaps.
+// Every function returns a Figure (figure.hpp) ready for write_figure().
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cablelash/core/backlash.hpp"
+#include "cablelash/plot/figure.hpp"
+
+namespace cablelash::plot {
+
+/// One named curve over time (or over any x).
+struct NamedSeries {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+/// The colour and dash of an inverse by name, the same in every figure:
+/// none black solid, exact vermillion dashed, zhou sky blue dotted, smooth blue
+/// dash-dot, anything else (a best smooth, say) bluish green solid.
+void style_series_for_inverse(Series& s, const std::string& name);
+
+// --- 1. The backlash loop (paper Fig. 5(a), 7(b)) ---------------------------------
+struct LoopData {
+  std::vector<double> v;              //!< [input unit] motor side
+  std::vector<double> u;              //!< [output unit] output side
+  std::vector<std::int8_t> motion;    //!< per sample: +1 moving up, -1 down, 0 still (may be empty)
+  std::optional<BacklashParams> params;  //!< the identified B, drawn over the data
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Backlash loop";
+};
+[[nodiscard]] Figure backlash_loop_figure(const LoopData& data);
+
+// --- 2. Tracking error of several inverses, zoomed at a direction change (Fig. 5(b), (c))
+struct TrackingData {
+  std::vector<NamedSeries> errors;    //!< x = t [s], y = u_d − u [unit], label = the inverse
+  std::optional<double> zoom_centre;  //!< [s] a direction change of u_d; none: no zoom panel
+  double zoom_half_width = 1.0;       //!< [s]
+  std::string unit = "deg";
+  std::string title = "Tracking error";
+};
+[[nodiscard]] Figure tracking_error_figure(const TrackingData& data);
+
+/// Motor command and actual motor angle over time, one panel per inverse (the actuator's
+/// effort: where it saturates, the motor lags the command).
+struct MotorRun {
+  std::string label;
+  std::vector<double> t;              //!< [s]
+  std::vector<double> command;        //!< [unit] v
+  std::vector<double> motor;          //!< [unit] θm
+};
+struct MotorData {
+  std::vector<MotorRun> runs;
+  std::optional<double> t0, t1;       //!< [s] time window shown (default: all)
+  std::string unit = "deg";
+  std::string title = "Motor command and motor angle";
+};
+[[nodiscard]] Figure motor_effort_figure(const MotorData& data);
+
+// --- 3. RLS estimates with ±2σ bands and the covariance trace (Fig. 7(d)) ----------
+struct RlsTraceData {
+  std::vector<double> t, m, c_r, c_l, covariance_trace;
+  std::vector<double> sd_m, sd_c_r, sd_c_l;  //!< standard deviations per sample; empty: no bands
+  std::optional<BacklashParams> reference;   //!< a batch estimate, drawn as dashed lines
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Recursive least squares estimates";
+};
+[[nodiscard]] Figure rls_trace_figure(const RlsTraceData& data);
+
+// --- 4. Sweep heatmaps over ζ and ω --------------------------------------------------
+struct SweepPointMark {
+  double zeta = 0.0;   //!< [-]
+  double omega = 0.0;  //!< [rad/s]
+};
+struct SweepGridData {
+  std::vector<double> zeta;           //!< [-] ny increasing grid values
+  std::vector<double> omega;          //!< [rad/s] nx increasing grid values
+  std::vector<double> max_error;      //!< [unit] ny * nx, row = ζ index (NaN: failed run)
+  std::vector<double> rms_error;      //!< [unit] ny * nx
+  std::vector<std::uint8_t> saturated;//!< ny * nx, 1 where the actuator hit its limit (may be empty)
+  bool log_zeta = false, log_omega = false;
+  std::optional<SweepPointMark> best, refined, paper;
+  std::string caption;                //!< the baselines' values, say
+  std::string unit = "deg";
+  std::string title = "Smooth inverse over ζ and ω";
+};
+[[nodiscard]] Figure sweep_heatmap_figure(const SweepGridData& data);
+
+// --- 5. Desired trajectory and output, error on the right axis ----------------------
+struct TrajectoryData {
+  std::vector<double> t, desired, output;
+  std::string unit = "deg";
+  std::string title = "Desired and measured output";
+};
+[[nodiscard]] Figure trajectory_figure(const TrajectoryData& data);
+
+// --- 6. Inverse characteristics on one triangle cycle (paper Fig. 2) --------------
+struct InverseCurvesData {
+  std::vector<double> u_d;            //!< [output unit] desired output over one cycle
+  std::vector<NamedSeries> commands;  //!< x ignored (u_d is the x), y = v [input unit]
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Backlash inverses on one triangle cycle";
+};
+[[nodiscard]] Figure inverse_characteristics_figure(const InverseCurvesData& data);
+
+// --- 7. Residuals of the identification ---------------------------------------------
+struct ResidualData {
+  std::vector<double> t;              //!< [s]
+  std::vector<double> residual;       //!< [output unit] u − B(v)
+  std::string unit = "deg";
+  std::string title = "Identification residuals u − B(v)";
+};
+[[nodiscard]] Figure residuals_figure(const ResidualData& data);
+
+/// Histogram of the finite values: `bins` equal bins over [min, max] (0: Freedman–Diaconis,
+/// between 10 and 80). Returns edges (bins + 1) and counts.
+struct Histogram {
+  std::vector<double> edges, counts;
+};
+[[nodiscard]] Histogram histogram(const std::vector<double>& values, std::size_t bins = 0);
+
+}  // namespace cablelash::plot

@@ -1,0 +1,425 @@
+#include "cablelash/plot/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+
+namespace cablelash::plot {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Colour grey(std::uint8_t v) { return {v, v, v}; }
+
+/// Finite min and max of v[i] for x[i] in [x0, x1].
+std::pair<double, double> range_in(const std::vector<double>& x, const std::vector<double>& v, double x0, double x1) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < x.size() && i < v.size(); ++i)
+    if (x[i] >= x0 && x[i] <= x1 && std::isfinite(v[i])) {
+      lo = std::min(lo, v[i]);
+      hi = std::max(hi, v[i]);
+    }
+  return {lo, hi};
+}
+
+/// A y range that a start-up transient does not squash: when the whole range is more
+/// than 5 times the 1st–99th percentile span, the percentiles (padded) are shown.
+void robust_y(Axis& axis, std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  if (values.size() < 20) return;
+  std::sort(values.begin(), values.end());
+  const double p1 = values[values.size() / 100], p99 = values[values.size() - 1 - values.size() / 100];
+  const double span = p99 - p1, full = values.back() - values.front();
+  if (!(full > 5.0 * span)) return;
+  const double pad = span > 0 ? 0.15 * span : std::max(0.1 * std::fabs(p1), 1e-9);
+  axis.lo = p1 - pad;
+  axis.hi = p99 + pad;
+}
+
+std::string unit_label(const std::string& name, const std::string& unit) {
+  return unit.empty() ? name : name + " [" + unit + "]";
+}
+
+}  // namespace
+
+void style_series_for_inverse(Series& s, const std::string& name) {
+  s.width_pt = 1.4;
+  if (name == "none") {
+    s.colour = palette(0);
+    s.style = LineStyle::solid;
+  } else if (name == "exact") {
+    s.colour = palette(4);
+    s.style = LineStyle::dashed;
+  } else if (name == "zhou" || name.rfind("zhou", 0) == 0) {
+    s.colour = palette(2);
+    s.style = LineStyle::dotted;
+    s.width_pt = 1.8;
+  } else if (name == "smooth" || name == "smooth (paper)") {
+    s.colour = palette(5);
+    s.style = LineStyle::dash_dot;
+  } else {
+    s.colour = palette(3);
+    s.style = LineStyle::solid;
+  }
+}
+
+Figure backlash_loop_figure(const LoopData& d) {
+  if (d.v.size() != d.u.size()) throw DataError("backlash loop: v and u differ in length");
+  if (!d.motion.empty() && d.motion.size() != d.v.size())
+    throw DataError("backlash loop: motion has " + std::to_string(d.motion.size()) + " values for " +
+                    std::to_string(d.v.size()) + " samples");
+  Figure f;
+  f.width_px = 900;
+  f.height_px = 700;
+  Panel& p = f.panels.emplace_back();
+  p.title = d.title;
+  p.x.label = unit_label("motor side v", d.input_unit);
+  p.y.label = unit_label("output u", d.output_unit);
+  p.x.padding = 0.04;
+  Series all{.x = d.v, .y = d.u, .label = "measured", .colour = grey(170), .width_pt = 0.8};
+  p.series.push_back(all);
+  if (!d.motion.empty()) {
+    Series up{.x = {}, .y = {}, .label = "moving up", .colour = palette(4), .style = LineStyle::none,
+              .marker = MarkerShape::dot, .marker_pt = 2.2};
+    Series down = up;
+    down.label = "moving down";
+    down.colour = palette(5);
+    for (std::size_t i = 0; i < d.v.size(); ++i) {
+      if (d.motion[i] > 0) {
+        up.x.push_back(d.v[i]);
+        up.y.push_back(d.u[i]);
+      } else if (d.motion[i] < 0) {
+        down.x.push_back(d.v[i]);
+        down.y.push_back(d.u[i]);
+      }
+    }
+    p.series.push_back(std::move(up));
+    p.series.push_back(std::move(down));
+  }
+  if (d.params) {
+    const BacklashParams& b = *d.params;
+    double ulo = std::numeric_limits<double>::infinity(), uhi = -ulo;
+    for (double u : d.u)
+      if (std::isfinite(u)) {
+        ulo = std::min(ulo, u);
+        uhi = std::max(uhi, u);
+      }
+    if (ulo <= uhi) {
+      // The band edges u = m (v − c_r) and u = m (v − c_l) over the output's range.
+      Series right{.x = {ulo / b.m + b.c_r, uhi / b.m + b.c_r}, .y = {ulo, uhi},
+                   .label = "identified B: m = " + message_number(b.m) + ", c_r = " + message_number(b.c_r) +
+                            ", c_l = " + message_number(b.c_l),
+                   .colour = palette(0), .style = LineStyle::dashed, .width_pt = 1.6};
+      Series left = right;
+      left.label.clear();
+      left.x = {ulo / b.m + b.c_l, uhi / b.m + b.c_l};
+      p.series.push_back(std::move(right));
+      p.series.push_back(std::move(left));
+    }
+  }
+  p.legend = LegendPlace::upper_left;
+  return f;
+}
+
+Figure tracking_error_figure(const TrackingData& d) {
+  Figure f;
+  f.width_px = 1000;
+  f.height_px = d.zoom_centre ? 760 : 480;
+  f.title = d.title;
+  Panel& main = f.panels.emplace_back();
+  main.x.label = "time [s]";
+  main.y.label = unit_label("error u_d − u", d.unit);
+  for (const NamedSeries& e : d.errors) {
+    Series s{.x = e.x, .y = e.y, .label = e.label};
+    style_series_for_inverse(s, e.label);
+    main.series.push_back(std::move(s));
+  }
+  main.lines.push_back({.vertical = false, .value = 0.0, .colour = grey(150), .style = LineStyle::solid, .width_pt = 0.8, .label = {}});
+  if (!d.zoom_centre) return f;
+  const double t0 = *d.zoom_centre - d.zoom_half_width, t1 = *d.zoom_centre + d.zoom_half_width;
+  Panel zoom = main;
+  zoom.title = "zoom at the direction change, t = " + message_number(*d.zoom_centre) + " s";
+  zoom.x.lo = t0;
+  zoom.x.hi = t1;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const NamedSeries& e : d.errors) {
+    const auto [a, b] = range_in(e.x, e.y, t0, t1);
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+  }
+  if (lo <= hi) {
+    const double pad = std::max((hi - lo) * 0.08, 1e-9);
+    zoom.y.lo = lo - pad;
+    zoom.y.hi = hi + pad;
+    main.regions.push_back({t0, t1, lo - pad, hi + pad, grey(80)});
+  }
+  main.place = std::array<double, 4>{0.0, 0.0, 1.0, 0.5};
+  zoom.place = std::array<double, 4>{0.0, 0.5, 1.0, 0.5};
+  main.legend = LegendPlace::automatic;
+  zoom.legend = LegendPlace::none;
+  f.panels.push_back(std::move(zoom));
+  return f;
+}
+
+Figure motor_effort_figure(const MotorData& d) {
+  Figure f;
+  f.title = d.title;
+  f.width_px = 1000;
+  f.height_px = static_cast<int>(180 + 260 * std::max<std::size_t>(1, d.runs.size()));
+  for (const MotorRun& r : d.runs) {
+    if (r.t.size() != r.command.size() || r.t.size() != r.motor.size())
+      throw DataError("motor figure: run \"" + r.label + "\" has t, command, motor of different lengths");
+    Panel& p = f.panels.emplace_back();
+    p.title = r.label;
+    p.x.label = "time [s]";
+    p.y.label = unit_label("angle", d.unit);
+    p.x.lo = d.t0;
+    p.x.hi = d.t1;
+    Series cmd{.x = r.t, .y = r.command, .label = "command v", .colour = palette(0), .style = LineStyle::dashed,
+               .width_pt = 1.3};
+    Series mot{.x = r.t, .y = r.motor, .label = "motor angle θm", .colour = palette(1), .width_pt = 1.6};
+    p.series.push_back(std::move(mot));
+    p.series.push_back(std::move(cmd));
+    if (d.t0 && d.t1) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto* v : {&r.command, &r.motor}) {
+        const auto [a, b] = range_in(r.t, *v, *d.t0, *d.t1);
+        lo = std::min(lo, a);
+        hi = std::max(hi, b);
+      }
+      if (lo <= hi) {
+        const double pad = std::max((hi - lo) * 0.06, 1e-9);
+        p.y.lo = lo - pad;
+        p.y.hi = hi + pad;
+      }
+    }
+  }
+  return f;
+}
+
+Figure rls_trace_figure(const RlsTraceData& d) {
+  const std::size_t n = d.t.size();
+  if (d.m.size() != n || d.c_r.size() != n || d.c_l.size() != n || d.covariance_trace.size() != n)
+    throw DataError("RLS trace: t, m, c_r, c_l, covariance_trace differ in length");
+  const bool bands = d.sd_m.size() == n && d.sd_c_r.size() == n && d.sd_c_l.size() == n && n > 0;
+  Figure f;
+  f.title = d.title;
+  f.width_px = 1000;
+  f.height_px = 900;
+  auto band = [&](const std::vector<double>& mean, const std::vector<double>& sd, Colour c, const std::string& label) {
+    Band b{.x = d.t, .lo = mean, .hi = mean, .label = label, .colour = c, .opacity = 0.22};
+    for (std::size_t i = 0; i < n; ++i) {
+      b.lo[i] = mean[i] - 2 * sd[i];
+      b.hi[i] = mean[i] + 2 * sd[i];
+    }
+    return b;
+  };
+  Panel& pm = f.panels.emplace_back();
+  pm.title = "slope m";
+  pm.y.label = unit_label("m", d.output_unit + "/" + d.input_unit);
+  pm.x.label = "time [s]";
+  if (bands) pm.bands.push_back(band(d.m, d.sd_m, palette(5), "±2σ"));
+  pm.series.push_back({.x = d.t, .y = d.m, .label = "m (RLS)", .colour = palette(5), .width_pt = 1.6});
+  robust_y(pm.y, d.m);
+  Panel& pc = f.panels.emplace_back();
+  pc.title = "offsets c_r, c_l";
+  pc.y.label = unit_label("offset", d.input_unit);
+  pc.x.label = "time [s]";
+  if (bands) {
+    pc.bands.push_back(band(d.c_r, d.sd_c_r, palette(4), "±2σ c_r"));
+    pc.bands.push_back(band(d.c_l, d.sd_c_l, palette(3), "±2σ c_l"));
+  }
+  pc.series.push_back({.x = d.t, .y = d.c_r, .label = "c_r (RLS)", .colour = palette(4), .width_pt = 1.6});
+  pc.series.push_back({.x = d.t, .y = d.c_l, .label = "c_l (RLS)", .colour = palette(3), .style = LineStyle::dashed,
+                       .width_pt = 1.6});
+  std::vector<double> both = d.c_r;
+  both.insert(both.end(), d.c_l.begin(), d.c_l.end());
+  robust_y(pc.y, both);
+  if (d.reference) {
+    pm.lines.push_back({.vertical = false, .value = d.reference->m, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.2, .label = "batch: " + message_number(d.reference->m)});
+    pc.lines.push_back({.vertical = false, .value = d.reference->c_r, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.2, .label = "batch c_r, c_l"});
+    pc.lines.push_back({.vertical = false, .value = d.reference->c_l, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.2, .label = {}});
+  }
+  Panel& pt = f.panels.emplace_back();
+  pt.title = "trace of the covariance P";
+  pt.y.label = "trace P [-]";
+  pt.y.log = true;
+  pt.x.label = "time [s]";
+  pt.series.push_back({.x = d.t, .y = d.covariance_trace, .label = "", .colour = palette(0), .width_pt = 1.4});
+  pt.legend = LegendPlace::none;
+  return f;
+}
+
+Figure sweep_heatmap_figure(const SweepGridData& d) {
+  const std::size_t nx = d.omega.size(), ny = d.zeta.size();
+  if (d.max_error.size() != nx * ny || d.rms_error.size() != nx * ny)
+    throw DataError("sweep heatmap: " + std::to_string(nx * ny) + " cells (" + std::to_string(ny) + " ζ × " +
+                    std::to_string(nx) + " ω) but " + std::to_string(d.max_error.size()) + " maximum and " +
+                    std::to_string(d.rms_error.size()) + " RMS values");
+  if (!d.saturated.empty() && d.saturated.size() != nx * ny)
+    throw DataError("sweep heatmap: saturation flags for " + std::to_string(d.saturated.size()) + " cells, grid has " +
+                    std::to_string(nx * ny));
+  Figure f;
+  f.title = d.title;
+  f.caption = d.caption;
+  f.width_px = 1300;
+  f.height_px = 560;
+  f.columns = 2;
+  // The actuator-limit boundary: cell edges between saturated and unsaturated cells.
+  Series boundary{.x = {}, .y = {}, .label = "actuator limit", .colour = {255, 255, 255}, .style = LineStyle::solid,
+                  .width_pt = 2.2};
+  if (!d.saturated.empty()) {
+    auto edge = [](const std::vector<double>& c, std::size_t i, bool log) {  // between c[i-1] and c[i]
+      return log ? std::sqrt(c[i - 1] * c[i]) : 0.5 * (c[i - 1] + c[i]);
+    };
+    auto outer = [](const std::vector<double>& c, bool hi_side, bool log) {
+      if (c.size() == 1) return log ? c[0] * (hi_side ? 1.78 : 0.56) : c[0] + (hi_side ? 0.5 : -0.5);
+      const std::size_t a = hi_side ? c.size() - 1 : 0, b = hi_side ? c.size() - 2 : 1;
+      return log ? c[a] * std::sqrt(c[a] / c[b]) : c[a] + 0.5 * (c[a] - c[b]);
+    };
+    auto x_lo = [&](std::size_t i) { return i == 0 ? outer(d.omega, false, d.log_omega) : edge(d.omega, i, d.log_omega); };
+    auto x_hi = [&](std::size_t i) { return i + 1 == nx ? outer(d.omega, true, d.log_omega) : edge(d.omega, i + 1, d.log_omega); };
+    auto y_lo = [&](std::size_t j) { return j == 0 ? outer(d.zeta, false, d.log_zeta) : edge(d.zeta, j, d.log_zeta); };
+    auto y_hi = [&](std::size_t j) { return j + 1 == ny ? outer(d.zeta, true, d.log_zeta) : edge(d.zeta, j + 1, d.log_zeta); };
+    auto segment = [&](double x0, double y0, double x1, double y1) {
+      boundary.x.insert(boundary.x.end(), {x0, x1, kNaN});
+      boundary.y.insert(boundary.y.end(), {y0, y1, kNaN});
+    };
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const bool s = d.saturated[j * nx + i] != 0;
+        if (i + 1 < nx && s != (d.saturated[j * nx + i + 1] != 0)) segment(x_hi(i), y_lo(j), x_hi(i), y_hi(j));
+        if (j + 1 < ny && s != (d.saturated[(j + 1) * nx + i] != 0)) segment(x_lo(i), y_hi(j), x_hi(i), y_hi(j));
+      }
+  }
+  for (int which = 0; which < 2; ++which) {
+    Panel& p = f.panels.emplace_back();
+    p.title = which == 0 ? "maximum |error|" : "RMS error";
+    p.x.label = "ω [rad/s]";
+    p.y.label = "ζ [-]";
+    p.x.log = d.log_omega;
+    p.y.log = d.log_zeta;
+    Heatmap h{.x = d.omega, .y = d.zeta, .values = which == 0 ? d.max_error : d.rms_error,
+              .colour_label = unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
+              .log_colour = false, .lo = {}, .hi = {}};
+    p.heatmap = std::move(h);
+    if (!boundary.x.empty()) p.series.push_back(boundary);
+    auto mark = [&](const std::optional<SweepPointMark>& q, const std::string& label, MarkerShape shape, Colour c) {
+      if (!q) return;
+      p.markers.push_back({.x = {q->omega}, .y = {q->zeta}, .texts = {}, .label = label, .shape = shape, .colour = c,
+                           .size_pt = 9.0});
+    };
+    mark(d.best, "best on the grid", MarkerShape::circle, palette(4));
+    mark(d.refined, "refined", MarkerShape::star, palette(1));
+    mark(d.paper, "paper (ζ 1, ω 50)", MarkerShape::square, palette(6));
+    p.legend = LegendPlace::automatic;
+  }
+  return f;
+}
+
+Figure trajectory_figure(const TrajectoryData& d) {
+  const std::size_t n = d.t.size();
+  if (d.desired.size() != n || d.output.size() != n) throw DataError("trajectory figure: t, desired, output differ in length");
+  Figure f;
+  f.width_px = 1000;
+  f.height_px = 520;
+  Panel& p = f.panels.emplace_back();
+  p.title = d.title;
+  p.x.label = "time [s]";
+  p.y.label = unit_label("angle", d.unit);
+  p.y2.label = unit_label("error u_d − u", d.unit);
+  std::vector<double> err(n);
+  for (std::size_t i = 0; i < n; ++i) err[i] = d.desired[i] - d.output[i];
+  p.series.push_back({.x = d.t, .y = d.desired, .label = "desired u_d", .colour = palette(0), .style = LineStyle::dashed,
+                      .width_pt = 1.4});
+  p.series.push_back({.x = d.t, .y = d.output, .label = "output u", .colour = palette(5), .width_pt = 1.6});
+  p.series.push_back({.x = d.t, .y = err, .label = "error (right axis)", .colour = palette(4), .width_pt = 1.0,
+                      .secondary_y = true});
+  return f;
+}
+
+Figure inverse_characteristics_figure(const InverseCurvesData& d) {
+  Figure f;
+  f.width_px = 800;
+  f.height_px = 700;
+  Panel& p = f.panels.emplace_back();
+  p.title = d.title;
+  p.x.label = unit_label("desired output u_d", d.output_unit);
+  p.y.label = unit_label("motor command v", d.input_unit);
+  p.x.padding = 0.04;
+  for (const NamedSeries& c : d.commands) {
+    if (c.y.size() != d.u_d.size())
+      throw DataError("inverse figure: \"" + c.label + "\" has " + std::to_string(c.y.size()) + " values for " +
+                      std::to_string(d.u_d.size()) + " samples of u_d");
+    Series s{.x = d.u_d, .y = c.y, .label = c.label};
+    style_series_for_inverse(s, c.label);
+    s.width_pt = 1.8;
+    p.series.push_back(std::move(s));
+  }
+  p.legend = LegendPlace::upper_left;
+  return f;
+}
+
+Histogram histogram(const std::vector<double>& values, std::size_t bins) {
+  std::vector<double> v;
+  v.reserve(values.size());
+  for (double x : values)
+    if (std::isfinite(x)) v.push_back(x);
+  Histogram h;
+  if (v.empty()) return h;
+  std::sort(v.begin(), v.end());
+  double lo = v.front(), hi = v.back();
+  if (lo == hi) {
+    lo -= 0.5;
+    hi += 0.5;
+  }
+  if (bins == 0) {
+    const double iqr = v[v.size() * 3 / 4] - v[v.size() / 4];
+    const double width = 2.0 * iqr / std::cbrt(static_cast<double>(v.size()));
+    bins = width > 0 ? static_cast<std::size_t>(std::ceil((hi - lo) / width)) : 10;
+    bins = std::clamp<std::size_t>(bins, 10, 80);
+  }
+  h.edges.resize(bins + 1);
+  for (std::size_t i = 0; i <= bins; ++i) h.edges[i] = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(bins);
+  h.counts.assign(bins, 0.0);
+  for (double x : v) {
+    auto k = static_cast<std::size_t>((x - lo) / (hi - lo) * static_cast<double>(bins));
+    h.counts[std::min(k, bins - 1)] += 1.0;
+  }
+  return h;
+}
+
+Figure residuals_figure(const ResidualData& d) {
+  if (d.t.size() != d.residual.size()) throw DataError("residuals figure: t and residual differ in length");
+  Figure f;
+  f.title = d.title;
+  f.width_px = 1200;
+  f.height_px = 480;
+  Panel& pt = f.panels.emplace_back();
+  pt.title = "over time";
+  pt.x.label = "time [s]";
+  pt.y.label = unit_label("residual", d.unit);
+  pt.series.push_back({.x = d.t, .y = d.residual, .label = "", .colour = palette(5), .width_pt = 1.0});
+  pt.lines.push_back({.vertical = false, .value = 0.0, .colour = grey(120), .style = LineStyle::solid, .width_pt = 0.8, .label = {}});
+  pt.legend = LegendPlace::none;
+  pt.place = std::array<double, 4>{0.0, 0.0, 0.62, 1.0};
+  Panel& ph = f.panels.emplace_back();
+  ph.title = "distribution";
+  ph.x.label = unit_label("residual", d.unit);
+  ph.y.label = "samples [-]";
+  const Histogram h = histogram(d.residual);
+  ph.bars.push_back({.edges = h.edges, .heights = h.counts, .label = "", .colour = palette(5)});
+  ph.place = std::array<double, 4>{0.62, 0.0, 0.38, 1.0};
+  ph.legend = LegendPlace::none;
+  ph.x.padding = 0.02;
+  return f;
+}
+
+}  // namespace cablelash::plot

@@ -1,0 +1,1 @@
+# cablelash::report (being built)
