@@ -9,5 +9,11 @@ namespace cablelash::cli {
 void add_compensate_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_identify_command(CLI::App& app);
+#if CABLELASH_APP_REPORT
+void add_report_command(CLI::App& app);
+#endif
+#if CABLELASH_APP_PLOT
+void add_plot_command(CLI::App& app);
+#endif
 
 }  // namespace cablelash::cli

@@ -19,6 +19,12 @@ int main(int argc, char** argv) {
   cablelash::cli::add_compensate_command(app);
   cablelash::cli::add_simulate_command(app);
   cablelash::cli::add_identify_command(app);
+#if CABLELASH_APP_REPORT
+  cablelash::cli::add_report_command(app);
+#endif
+#if CABLELASH_APP_PLOT
+  cablelash::cli::add_plot_command(app);
+#endif
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,161 @@
+// `cablelash plot KIND FILES... -o fig.png`: one figure from the files the other commands write.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/plot/render.hpp"
+#include "cablelash/report/figures.hpp"
+#include "cablelash/report/inputs.hpp"
+#include "commands.hpp"
+#include "validators.hpp"
+
+namespace cablelash::cli {
+
+namespace {
+
+struct PlotArgs {
+  std::string kind;
+  std::vector<std::string> files;
+  std::string output;
+  std::string size;  // "WxH"
+  double dpi = 0.0;
+  std::string title;
+  report::InverseShape shape;
+  bool quiet = false;
+};
+
+bool is_json(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
+
+void need(const PlotArgs& a, std::size_t lo, std::size_t hi, const char* what) {
+  if (a.files.size() < lo || a.files.size() > hi) throw UsageError("plot " + a.kind + " takes " + what);
+}
+
+/// The params file and the other file of a (params, data) pair, in either order.
+std::pair<std::optional<std::string>, std::optional<std::string>> split_params(const std::vector<std::string>& files) {
+  std::optional<std::string> params, data;
+  for (const auto& f : files) (is_json(f) ? params : data) = f;
+  return {params, data};
+}
+
+plot::Figure make_figure(const PlotArgs& a) {
+  using namespace report;
+  if (a.kind == "loop" || a.kind == "residuals") {
+    need(a, a.kind == "loop" ? 1 : 2, 2, a.kind == "loop" ? "LOG.csv [PARAMS.json]" : "PARAMS.json LOG.csv");
+    const auto [pp, lp] = split_params(a.files);
+    if (!lp) throw UsageError("plot " + a.kind + ": give the log CSV");
+    std::optional<ParamsInput> params;
+    if (pp) params = read_params_input(*pp);
+    const LogInput log = read_log_input(*lp, params ? &*params : nullptr);
+    if (a.kind == "loop") return loop_figure(log, params ? &*params : nullptr);
+    if (!params) throw UsageError("plot residuals: give the params JSON");
+    return residuals_figure(log, *params);
+  }
+  if (a.kind == "rls") {
+    need(a, 1, 2, "TRACE.csv [PARAMS.json]");
+    const auto [pp, tp] = split_params(a.files);
+    if (!tp) throw UsageError("plot rls: give the trace CSV");
+    std::optional<ParamsInput> params;
+    if (pp) params = read_params_input(*pp);
+    return rls_figure(read_trace_input(*tp), params ? &*params : nullptr);
+  }
+  if (a.kind == "tracking" || a.kind == "motor" || a.kind == "trajectory") {
+    if (a.kind == "trajectory") need(a, 1, 1, "one RUN (evaluate's CSV or metrics JSON, or a simulate tracking log)");
+    else need(a, 1, 16, "RUN... (evaluate's CSVs or metrics JSONs, or simulate tracking logs)");
+    std::vector<EvaluationInput> runs;
+    for (const auto& f : a.files) runs.push_back(read_evaluation_input(f));
+    if (a.kind == "tracking") return tracking_figure(runs);
+    if (a.kind == "motor") return motor_figure(runs);
+    return trajectory_figure(runs.front());
+  }
+  if (a.kind == "inverses") {
+    need(a, 1, 1, "PARAMS.json");
+    return inverses_figure(read_params_input(a.files[0]), a.shape);
+  }
+  if (a.kind == "heatmap") {
+#if CABLELASH_REPORT_SWEEP
+    need(a, 1, 1, "SWEEP (sweep.csv or sweep.json)");
+    return sweep_figure(read_sweep_input(a.files[0]));
+#else
+    throw UsageError("plot heatmap: this build has no sweep module");
+#endif
+  }
+  throw UsageError("plot: unknown kind '" + a.kind +
+                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, inverses, heatmap");
+}
+
+void run_plot(const PlotArgs& a) {
+  plot::Figure f = make_figure(a);
+  if (!a.size.empty()) {
+    const auto x = a.size.find('x');
+    int w = 0, h = 0;
+    try {
+      if (x == std::string::npos) throw std::invalid_argument("no x");
+      std::size_t used = 0;
+      w = std::stoi(a.size.substr(0, x), &used);
+      if (used != x) throw std::invalid_argument("width");
+      h = std::stoi(a.size.substr(x + 1), &used);
+      if (used != a.size.size() - x - 1) throw std::invalid_argument("height");
+    } catch (const std::exception&) {
+      throw UsageError("--size: expected WIDTHxHEIGHT in pixels (1200x800), got " + a.size);
+    }
+    f.width_px = w;
+    f.height_px = h;
+  }
+  if (a.dpi > 0) {
+    // Same physical size at another resolution: pixels scale with the dpi.
+    if (a.size.empty()) {
+      f.width_px = static_cast<int>(f.width_px * a.dpi / f.dpi);
+      f.height_px = static_cast<int>(f.height_px * a.dpi / f.dpi);
+    }
+    f.dpi = a.dpi;
+  }
+  if (!a.title.empty()) f.title = a.title;
+  try {
+    f.validate();
+  } catch (const DataError& e) {
+    throw UsageError(e.what());
+  }
+  plot::write_figure(f, a.output);
+  if (!a.quiet) std::cerr << "cablelash plot " << a.kind << ": " << f.width_px << "x" << f.height_px << " px -> " << a.output << "\n";
+}
+
+}  // namespace
+
+void add_plot_command(CLI::App& app) {
+  auto args = std::make_shared<PlotArgs>();
+  CLI::App* cmd = app.add_subcommand("plot", "Draw one figure (PNG, or SVG for -o *.svg) from the files the commands write");
+  cmd->footer(
+      "Kinds and their files:\n"
+      "  loop LOG.csv [PARAMS.json]       backlash loop, moving samples coloured, identified B (Fig. 5a)\n"
+      "  residuals PARAMS.json LOG.csv    u - B(v) over time and as a histogram\n"
+      "  rls TRACE.csv [PARAMS.json]      RLS estimates (+-2 sigma when the trace has sd_*) and trace P (Fig. 7d)\n"
+      "  tracking RUN...                  tracking error of each run, zoomed at a direction change (Fig. 5b, c)\n"
+      "  motor RUN...                     motor command and motor angle (exact and smooth)\n"
+      "  trajectory RUN                   desired and measured output, error on the right axis\n"
+      "  inverses PARAMS.json             exact, Zhou-Wen, smooth inverse on one triangle cycle (Fig. 2)\n"
+      "  heatmap SWEEP                    max and RMS error over zeta, omega (sweep.csv / sweep.json)\n"
+      "RUN: `cablelash evaluate` output (CSV or its metrics JSON) or a `simulate --command` log.\n"
+      "Example:\n  cablelash plot loop data/logs/laprotek.csv data/params/laprotek.json -o loop.png");
+  cmd->add_option("kind", args->kind, "figure kind (see below)")->required();
+  cmd->add_option("files", args->files, "input files")->required();
+  cmd->add_option("-o,--output", args->output, "output image (.png or .svg)")->required();
+  cmd->add_option("--size", args->size, "image size WIDTHxHEIGHT [px] (default: the figure's)");
+  cmd->add_option("--dpi", args->dpi, "resolution [dots per inch]: scales text and lines (default 100)")
+      ->check(in_range(30, 1200));
+  cmd->add_option("--title", args->title, "figure title");
+  cmd->add_option("--amplitude", args->shape.amplitude, "inverses: triangle peak [output unit] (default: 3 widths)")
+      ->check(non_negative());
+  cmd->add_option("--period", args->shape.period_s, "inverses: triangle period [s]")->check(positive())->capture_default_str();
+  cmd->add_option("--k", args->shape.k, "inverses: zhou gain [s/unit] (default: 1 / triangle rate)")->check(non_negative());
+  cmd->add_option("--zeta", args->shape.zeta, "inverses: smooth filter damping [-]")->check(positive())->capture_default_str();
+  cmd->add_option("--omega", args->shape.omega, "inverses: smooth filter natural frequency [rad/s]")
+      ->check(positive())
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "no message on stderr");
+  cmd->callback([args] { run_plot(*args); });
+}
+
+}  // namespace cablelash::cli

@@ -1,0 +1,53 @@
+#pragma once
+// The figures of the files the commands write (inputs.hpp), as plot::Figure values:
+// what `cablelash plot KIND` draws and the report embeds. Built only with the plot
+// module (CABLELASH_WITH_PLOTS).
+#include <optional>
+#include <vector>
+
+#include "cablelash/plot/figures.hpp"
+#include "cablelash/report/inputs.hpp"
+#include "cablelash/report/sweep_input.hpp"
+
+namespace cablelash::report {
+
+/// Fig. 5(a): the log's v against u, moving samples coloured, the identified B over it.
+[[nodiscard]] plot::Figure loop_figure(const LogInput& log, const ParamsInput* params);
+
+/// The residual u − B(v) (B with the identified parameters, started at the first output)
+/// over time and as a histogram. Also returns the residual's RMS [output unit].
+[[nodiscard]] plot::Figure residuals_figure(const LogInput& log, const ParamsInput& params, double* rms = nullptr);
+
+/// Fig. 7(d): the RLS trace (bands when it has standard deviations), the batch
+/// estimate of `params` as reference.
+[[nodiscard]] plot::Figure rls_figure(const TraceInput& trace, const ParamsInput* params);
+
+/// A direction change of u_d to zoom on: the first reversal after a quarter of the run
+/// and after `settle_s`; nullopt when u_d never reverses.
+[[nodiscard]] std::optional<double> direction_change(const EvaluationInput& run, double settle_s);
+
+/// Fig. 5(b), (c): error over time of each run, with a zoomed panel at a direction change.
+[[nodiscard]] plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs);
+
+/// Command and motor angle of each run around the same direction change.
+[[nodiscard]] plot::Figure motor_figure(const std::vector<EvaluationInput>& runs);
+
+/// Desired and measured output of one run, the error on the right axis.
+[[nodiscard]] plot::Figure trajectory_figure(const EvaluationInput& run);
+
+/// Fig. 2: exact, Zhou–Wen and smooth inverses of `params` on one triangle cycle.
+struct InverseShape {
+  double amplitude = 0.0;   //!< [output unit] triangle peak; 0: three backlash widths (at least 1)
+  double period_s = 2.0;    //!< [s]
+  double rate_hz = 1000.0;  //!< [Hz] samples
+  double k = 0.0;           //!< [s / output unit] zhou's gain; 0: 1 / (peak rate), so tanh(k u̇) = 0.76
+  double zeta = 1.0;        //!< [-]
+  double omega = 50.0;      //!< [rad/s]
+};
+[[nodiscard]] plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shape = {});
+
+/// The sweep's heatmaps (maximum and RMS error over ζ, ω) with best, refined and paper
+/// points, the actuator-limit boundary, the baselines in the caption.
+[[nodiscard]] plot::Figure sweep_figure(const SweepInput& sweep);
+
+}  // namespace cablelash::report

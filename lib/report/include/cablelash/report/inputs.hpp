@@ -1,0 +1,84 @@
+#pragma once
+// The files the other commands write, read back for figures and reports. Each reader
+// names the file in its errors (InputError when it cannot be read, DataError when it is
+// not what that command writes) and returns plain values.
+//
+//   identify   params.json                       read_params_input
+//              --trace trace.csv                 read_trace_input
+//   simulate   log.csv (+ log.csv.meta.json)     read_log_input
+//   evaluate   run.csv + run.csv.metrics.json    read_evaluation_input
+//   simulate --command cmd.csv (a tracking log whose meta names compensate's cmd.csv,
+//              which holds u_d)                  read_evaluation_input
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/identify/moving.hpp"
+#include "cablelash/io/params_io.hpp"
+
+namespace cablelash::report {
+
+/// Reads a JSON file; InputError / DataError ("f.json:3:5: ...") naming it.
+[[nodiscard]] nlohmann::json read_json_input(const std::string& path);
+
+/// identify's params.json.
+struct ParamsInput {
+  std::string path;
+  nlohmann::json doc;
+  ParamsFile params;
+};
+[[nodiscard]] ParamsInput read_params_input(const std::string& path);
+
+/// A log CSV (simulate's or a rig's): time, motor side, output side.
+struct LogInput {
+  std::string path;
+  std::vector<double> t, v, u;                   //!< [s], [input unit], [output unit]
+  std::string time_col, input_col, output_col;
+  std::optional<nlohmann::json> meta;            //!< <path>.meta.json when it exists
+};
+/// Columns default to what params.json recorded (inputs.columns), else t, motor, output.
+[[nodiscard]] LogInput read_log_input(const std::string& path, const ParamsInput* params = nullptr);
+
+/// Moving detection with the settings params.json recorded (window, threshold).
+[[nodiscard]] MovingDetection moving_for(const LogInput& log, const ParamsInput* params);
+
+/// identify --trace: t, m, c_r, c_l, covariance_trace (+ sd_m, sd_c_r, sd_c_l when written).
+struct TraceInput {
+  std::string path;
+  std::vector<double> t, m, c_r, c_l, covariance_trace;
+  std::vector<double> sd_m, sd_c_r, sd_c_l;      //!< empty when the trace has none
+};
+[[nodiscard]] TraceInput read_trace_input(const std::string& path);
+
+/// One closed-loop run: desired output, command, motor, output, error over time.
+struct EvaluationInput {
+  std::string path;                              //!< the series CSV
+  std::string label;                             //!< "none", "exact", "zhou", "smooth", or as recorded
+  std::string settings;                          //!< "zeta 1, omega 50 rad/s", ...
+  std::vector<double> t, u_d, v, motor, u, error;  //!< [s], [deg] ...; error = u_d − u
+  std::optional<nlohmann::json> meta;            //!< metrics JSON (evaluate) or simulate's meta
+  std::optional<nlohmann::json> metrics;         //!< evaluate's metrics object, if any
+  std::string metrics_path;                      //!< where `meta` came from
+};
+/// `path` is evaluate's CSV, its metrics JSON (which names the CSV), or simulate's
+/// tracking log (its meta names the compensate CSV with u_d).
+[[nodiscard]] EvaluationInput read_evaluation_input(const std::string& path);
+
+/// Metrics of a run from its series over t >= settle_s: max |error|, RMS error,
+/// max |v − θm| [deg]. Used when the run has no metrics file.
+struct RunMetrics {
+  double max_error = 0.0, rms_error = 0.0, max_tracking = 0.0;
+  std::size_t samples = 0;
+};
+[[nodiscard]] RunMetrics metrics_of(const EvaluationInput& run, double settle_s);
+
+/// The command that made a file, from its metadata: identify's params.json, simulate's
+/// meta, evaluate's metrics. Reconstructed flag by flag from the recorded inputs and
+/// options; empty when the metadata does not say.
+[[nodiscard]] std::string identify_command(const nlohmann::json& params_doc);
+[[nodiscard]] std::string simulate_command(const nlohmann::json& meta);
+[[nodiscard]] std::string evaluate_command(const nlohmann::json& meta);
+
+}  // namespace cablelash::report

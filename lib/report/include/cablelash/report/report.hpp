@@ -1,0 +1,49 @@
+#pragma once
+// `cablelash report`: one Markdown document (report.md) and the same content as HTML
+// (index.html, rendered by CommonMark: html.hpp), with figures as PNG files beside them.
+// Each input adds its sections; a report of some inputs shows only those:
+//
+//   params      identified parameters with standard errors, fit, samples, solver;
+//               the inverse characteristics (Fig. 2); with the log, the backlash loop
+//               and the residuals
+//   trace       RLS estimates over time and their final values
+//   evaluation  the comparison table of the inverses; tracking error with a zoom,
+//               motor command against motor angle, desired against measured output
+//   sweep       best, refined and baseline settings; heatmaps over ζ and ω
+//
+// and, for every input, the tool version and the command that made it (from its metadata).
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cablelash::report {
+
+struct ReportRequest {
+  std::optional<std::string> params;     //!< identify's params.json
+  std::optional<std::string> trace;      //!< identify --trace CSV
+  std::optional<std::string> sweep;      //!< sweep.csv or sweep.json
+  std::vector<std::string> evaluations;  //!< evaluate's CSV (or its metrics JSON), simulate tracking logs
+  std::optional<std::string> log;        //!< the log identify read (default: the one params.json names, if it exists)
+  std::string output_dir;                //!< created if missing
+  bool embed = false;                    //!< index.html carries the figures as data URIs
+  bool figures = true;                   //!< draw figures (only when the plot module is built)
+  double settle_s = 10.0;                //!< [s] metrics of runs without a metrics file count from here
+
+  void validate() const;                 //!< UsageError: no input, no output dir
+};
+
+struct ReportResult {
+  std::string markdown_path, html_path;
+  std::vector<std::string> figure_paths;
+  std::vector<std::string> sections;     //!< the section titles written, in order
+  std::string markdown;                  //!< what report.md holds
+};
+
+/// Reads the inputs (all of them before anything is written: a bad input is an error
+/// naming the file and nothing is written), draws the figures, writes the files.
+[[nodiscard]] ReportResult run_report(const ReportRequest& request);
+
+/// Whether this build draws figures (the plot module is built).
+[[nodiscard]] bool report_has_figures() noexcept;
+
+}  // namespace cablelash::report

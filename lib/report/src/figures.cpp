@@ -1,0 +1,227 @@
+#include "cablelash/report/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "cablelash/core/backlash.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/core/inverse.hpp"
+
+namespace cablelash::report {
+
+namespace {
+
+std::string unit_of(const ParamsInput* p, bool input) {
+  if (!p) return "deg";
+  return input ? p->params.input_unit : p->params.output_unit;
+}
+
+/// A label for a run: its inverse and settings ("smooth ζ 1, ω 50 rad/s").
+std::string run_label(const EvaluationInput& r) {
+  return r.settings.empty() ? r.label : r.label + " (" + r.settings + ")";
+}
+
+/// Runs ordered none, exact, zhou, smooth, others (as the paper draws them).
+std::vector<const EvaluationInput*> ordered(const std::vector<EvaluationInput>& runs) {
+  auto rank = [](const std::string& k) {
+    if (k == "none") return 0;
+    if (k == "exact") return 1;
+    if (k == "zhou") return 2;
+    if (k == "smooth") return 3;
+    return 4;
+  };
+  std::vector<const EvaluationInput*> out;
+  for (const auto& r : runs) out.push_back(&r);
+  std::stable_sort(out.begin(), out.end(), [&](auto* a, auto* b) { return rank(a->label) < rank(b->label); });
+  return out;
+}
+
+double settle_of(const EvaluationInput& r) {
+  if (r.meta && r.meta->contains("settle_s") && (*r.meta)["settle_s"].is_number()) return (*r.meta)["settle_s"].get<double>();
+  return 0.0;
+}
+
+}  // namespace
+
+plot::Figure loop_figure(const LogInput& log, const ParamsInput* params) {
+  plot::LoopData d;
+  d.v = log.v;
+  d.u = log.u;
+  const MovingDetection moving = moving_for(log, params);
+  d.motion.resize(moving.motion.size());
+  for (std::size_t i = 0; i < moving.motion.size(); ++i) d.motion[i] = static_cast<std::int8_t>(moving.motion[i]);
+  if (params) d.params = params->params.params;
+  d.input_unit = unit_of(params, true);
+  d.output_unit = unit_of(params, false);
+  d.title = "Backlash loop of " + std::filesystem::path(log.path).filename().string();
+  return plot::backlash_loop_figure(d);
+}
+
+plot::Figure residuals_figure(const LogInput& log, const ParamsInput& params, double* rms) {
+  plot::ResidualData d;
+  d.t = log.t;
+  const std::vector<double> b = apply_backlash(params.params.params, log.v, log.u.front());
+  d.residual.resize(b.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    d.residual[i] = log.u[i] - b[i];
+    sum += d.residual[i] * d.residual[i];
+  }
+  if (rms) *rms = std::sqrt(sum / static_cast<double>(b.size()));
+  d.unit = params.params.output_unit;
+  d.title = "Residuals u − B(v): RMS " + message_number(std::sqrt(sum / static_cast<double>(b.size()))) + " " + d.unit;
+  return plot::residuals_figure(d);
+}
+
+plot::Figure rls_figure(const TraceInput& tr, const ParamsInput* params) {
+  plot::RlsTraceData d;
+  d.t = tr.t;
+  d.m = tr.m;
+  d.c_r = tr.c_r;
+  d.c_l = tr.c_l;
+  d.covariance_trace = tr.covariance_trace;
+  d.sd_m = tr.sd_m;
+  d.sd_c_r = tr.sd_c_r;
+  d.sd_c_l = tr.sd_c_l;
+  // The batch reference only when params is not the RLS result itself.
+  if (params && params->doc.value("method", std::string("batch")) != "rls") d.reference = params->params.params;
+  d.input_unit = unit_of(params, true);
+  d.output_unit = unit_of(params, false);
+  return plot::rls_trace_figure(d);
+}
+
+std::optional<double> direction_change(const EvaluationInput& run, double settle_s) {
+  const std::size_t n = run.t.size();
+  if (n < 3) return std::nullopt;
+  const double from = std::max(settle_s, run.t.front() + 0.25 * (run.t.back() - run.t.front()));
+  int last_sign = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double d = run.u_d[i] - run.u_d[i - 1];
+    const int sign = d > 0 ? 1 : (d < 0 ? -1 : 0);
+    if (sign == 0) continue;
+    if (last_sign != 0 && sign != last_sign && run.t[i] >= from) return run.t[i - 1];
+    last_sign = sign;
+  }
+  return std::nullopt;
+}
+
+plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs) {
+  if (runs.empty()) throw DataError("tracking figure: no runs");
+  plot::TrackingData d;
+  for (const auto* r : ordered(runs)) d.errors.push_back({r->label, r->t, r->error});
+  // Labels: the inverse (styles key on it); settings go in the title when unique.
+  d.zoom_centre = direction_change(runs.front(), settle_of(runs.front()));
+  const double span = runs.front().t.back() - runs.front().t.front();
+  d.zoom_half_width = std::max(0.5, 0.015 * span);
+  plot::Figure f = plot::tracking_error_figure(d);
+  for (auto& p : f.panels)
+    for (std::size_t i = 0; i < p.series.size() && i < d.errors.size(); ++i) {
+      const auto* r = ordered(runs)[i];
+      if (!r->settings.empty() && !p.series[i].label.empty()) p.series[i].label = run_label(*r);
+    }
+  return f;
+}
+
+plot::Figure motor_figure(const std::vector<EvaluationInput>& runs) {
+  if (runs.empty()) throw DataError("motor figure: no runs");
+  plot::MotorData d;
+  std::vector<const EvaluationInput*> chosen;
+  for (const auto* r : ordered(runs))
+    if (r->label == "exact" || r->label == "smooth") chosen.push_back(r);
+  if (chosen.empty())
+    for (const auto* r : ordered(runs))
+      if (chosen.size() < 3) chosen.push_back(r);
+  for (const auto* r : chosen) d.runs.push_back({run_label(*r), r->t, r->v, r->motor});
+  if (const auto c = direction_change(runs.front(), settle_of(runs.front()))) {
+    const double span = runs.front().t.back() - runs.front().t.front();
+    const double half = std::max(0.5, 0.015 * span);
+    d.t0 = *c - half;
+    d.t1 = *c + half;
+  }
+  return plot::motor_effort_figure(d);
+}
+
+plot::Figure trajectory_figure(const EvaluationInput& run) {
+  plot::TrajectoryData d;
+  d.t = run.t;
+  d.desired = run.u_d;
+  d.output = run.u;
+  d.title = "Desired and measured output: " + run_label(run);
+  return plot::trajectory_figure(d);
+}
+
+plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shape) {
+  const BacklashParams& b = params.params.params;
+  const double amp = shape.amplitude > 0 ? shape.amplitude : std::max(1.0, 3.0 * b.m * b.width());
+  const double period = shape.period_s;
+  if (!(period > 0) || !(shape.rate_hz > 0)) throw UsageError("inverse figure: period and rate must be > 0");
+  // One triangle cycle 0 → amp → −amp → 0, starting and ending at rest for a quarter period.
+  const double quarter = period / 4.0;
+  std::vector<double> t, u;
+  const std::size_t n = static_cast<std::size_t>(std::ceil(1.5 * period * shape.rate_hz)) + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ti = static_cast<double>(i) / shape.rate_hz;
+    double s = ti - quarter;  // motion from t = quarter to quarter + period
+    double ui = 0.0;
+    if (s > 0 && s < period) {
+      if (s < quarter) ui = amp * s / quarter;
+      else if (s < 3 * quarter) ui = amp * (1.0 - 2.0 * (s - quarter) / (2 * quarter));
+      else ui = -amp * (1.0 - (s - 3 * quarter) / quarter);
+    }
+    t.push_back(ti);
+    u.push_back(ui);
+  }
+  const double rate = amp / quarter;  // [output unit/s]
+  plot::InverseCurvesData d;
+  d.u_d = u;
+  d.input_unit = params.params.input_unit;
+  d.output_unit = params.params.output_unit;
+  InverseOptions o;
+  o.kind = InverseKind::exact;
+  d.commands.push_back({"exact", {}, compute_inverse(b, t, u, o).v});
+  o.kind = InverseKind::zhou;
+  o.k = shape.k > 0 ? shape.k : 1.0 / rate;
+  d.commands.push_back({"zhou", {}, compute_inverse(b, t, u, o).v});
+  o.kind = InverseKind::smooth;
+  o.zeta = shape.zeta;
+  o.omega = shape.omega;
+  d.commands.push_back({"smooth", {}, compute_inverse(b, t, u, o).v});
+  d.commands[1].label = "zhou (k " + message_number(o.k) + " s/" + d.output_unit + ")";
+  d.commands[2].label = "smooth (ζ " + message_number(o.zeta) + ", ω " + message_number(o.omega) + " rad/s)";
+  plot::Figure f = plot::inverse_characteristics_figure(d);
+  // Styles key on the kind, not the label.
+  plot::style_series_for_inverse(f.panels[0].series[0], "exact");
+  plot::style_series_for_inverse(f.panels[0].series[1], "zhou");
+  plot::style_series_for_inverse(f.panels[0].series[2], "smooth");
+  for (auto& s : f.panels[0].series) s.width_pt = 1.8;
+  f.caption = "Triangle of ±" + message_number(amp) + " " + d.output_unit + " over " + message_number(period) +
+              " s (|u̇_d| = " + message_number(rate) + " " + d.output_unit + "/s), identified m = " +
+              message_number(b.m) + ", c_r = " + message_number(b.c_r) + ", c_l = " + message_number(b.c_l) + ".";
+  return f;
+}
+
+plot::Figure sweep_figure(const SweepInput& s) {
+  plot::SweepGridData d;
+  d.zeta = s.zeta;
+  d.omega = s.omega;
+  d.max_error = s.max_error;
+  d.rms_error = s.rms_error;
+  d.log_zeta = d.log_omega = s.log_spacing;
+  d.saturated.resize(s.saturation.size());
+  for (std::size_t i = 0; i < s.saturation.size(); ++i) d.saturated[i] = s.saturation[i] > 0.0 ? 1 : 0;
+  if (s.best) d.best = plot::SweepPointMark{s.best->zeta, s.best->omega};
+  if (s.refined) d.refined = plot::SweepPointMark{s.refined->zeta, s.refined->omega};
+  std::string caption = "Baselines (max / RMS error, deg):";
+  for (const auto& b : s.baselines)
+    caption += " " + b.name + " " + message_number(b.max_error) + " / " + message_number(b.rms_error) + ";";
+  if (s.baselines.empty()) caption = "";
+  if (s.failed > 0) caption += " grey cells: " + std::to_string(s.failed) + " failed runs.";
+  caption += " White line: the actuator-limit boundary (runs beyond it hit the torque limit).";
+  d.caption = caption;
+  return plot::sweep_heatmap_figure(d);
+}
+
+}  // namespace cablelash::report

@@ -1,0 +1,324 @@
+#include "cablelash/report/inputs.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <string_view>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/file_io.hpp"
+
+namespace cablelash::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string str_at(const nlohmann::json& doc, std::initializer_list<const char*> keys, const std::string& fallback = "") {
+  const nlohmann::json* node = &doc;
+  for (const char* k : keys) {
+    if (!node->is_object() || !node->contains(k)) return fallback;
+    node = &(*node)[k];
+  }
+  return node->is_string() ? node->get<std::string>() : fallback;
+}
+
+std::optional<double> num_at(const nlohmann::json& doc, std::initializer_list<const char*> keys) {
+  const nlohmann::json* node = &doc;
+  for (const char* k : keys) {
+    if (!node->is_object() || !node->contains(k)) return std::nullopt;
+    node = &(*node)[k];
+  }
+  if (!node->is_number()) return std::nullopt;
+  return node->get<double>();
+}
+
+/// A shell word: quoted when it holds anything but plain characters.
+std::string shell_word(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("-_./:=,+@%").find(c) != std::string_view::npos;
+  });
+  if (plain) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string flag(const std::string& name, const std::string& value) { return " " + name + " " + shell_word(value); }
+
+std::string number_text(const nlohmann::json& v) {
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return format_number(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+bool has_column(const std::vector<std::string>& header, const std::string& name) {
+  return std::find(header.begin(), header.end(), name) != header.end();
+}
+
+/// A file named in metadata: as written, else beside the metadata file.
+std::string resolve_beside(const std::string& named, const std::string& beside) {
+  std::error_code ec;
+  if (fs::exists(named, ec)) return named;
+  const fs::path alt = fs::path(beside).parent_path() / fs::path(named).filename();
+  if (fs::exists(alt, ec)) return alt.string();
+  return named;
+}
+
+}  // namespace
+
+nlohmann::json read_json_input(const std::string& path) {
+  const std::string text = read_file(path);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw DataError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+ParamsInput read_params_input(const std::string& path) {
+  ParamsInput in;
+  in.path = path;
+  in.doc = read_json_input(path);
+  if (!in.doc.is_object()) throw DataError(path + ": not a parameter file (expected a JSON object)");
+  in.params = params_from_json(in.doc, path);
+  return in;
+}
+
+LogInput read_log_input(const std::string& path, const ParamsInput* params) {
+  LogInput log;
+  log.path = path;
+  log.time_col = "t";
+  log.input_col = "motor";
+  log.output_col = "output";
+  if (params) {
+    log.time_col = str_at(params->doc, {"inputs", "columns", "time"}, log.time_col);
+    log.input_col = str_at(params->doc, {"inputs", "columns", "input"}, log.input_col);
+    log.output_col = str_at(params->doc, {"inputs", "columns", "output"}, log.output_col);
+  }
+  const CsvTable table = read_csv(path, {ColumnSelector::parse(log.time_col), ColumnSelector::parse(log.input_col),
+                                         ColumnSelector::parse(log.output_col)});
+  require_rows(table, 3, "a log needs at least three samples");
+  require_increasing(table, 0);
+  log.t = table.columns[0];
+  log.v = table.columns[1];
+  log.u = table.columns[2];
+  std::error_code ec;
+  if (fs::exists(path + ".meta.json", ec)) log.meta = read_json_input(path + ".meta.json");
+  return log;
+}
+
+MovingDetection moving_for(const LogInput& log, const ParamsInput* params) {
+  MovingOptions options;
+  if (params) {
+    if (auto w = num_at(params->doc, {"moving_detection", "window_s"})) options.window_s = *w;
+    if (str_at(params->doc, {"moving_detection", "threshold_source"}) != "auto")
+      if (auto th = num_at(params->doc, {"moving_detection", "threshold"})) options.threshold = *th;
+  }
+  return detect_moving(log.t, log.u, options);
+}
+
+TraceInput read_trace_input(const std::string& path) {
+  TraceInput tr;
+  tr.path = path;
+  const std::vector<std::string> header = read_csv_header(path);
+  std::vector<ColumnSelector> cols;
+  for (const char* c : {"t", "m", "c_r", "c_l", "covariance_trace"}) cols.push_back(ColumnSelector::by_name(c));
+  const bool sd = has_column(header, "sd_m") && has_column(header, "sd_c_r") && has_column(header, "sd_c_l");
+  if (sd)
+    for (const char* c : {"sd_m", "sd_c_r", "sd_c_l"}) cols.push_back(ColumnSelector::by_name(c));
+  const CsvTable table = read_csv(path, cols);
+  require_rows(table, 2, "a trace needs at least two rows");
+  require_increasing(table, 0);
+  tr.t = table.columns[0];
+  tr.m = table.columns[1];
+  tr.c_r = table.columns[2];
+  tr.c_l = table.columns[3];
+  tr.covariance_trace = table.columns[4];
+  if (sd) {
+    tr.sd_m = table.columns[5];
+    tr.sd_c_r = table.columns[6];
+    tr.sd_c_l = table.columns[7];
+  }
+  return tr;
+}
+
+EvaluationInput read_evaluation_input(const std::string& path) {
+  EvaluationInput run;
+  std::string csv = path;
+  std::error_code ec;
+  if (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0) {
+    // evaluate's metrics JSON: it names its series.
+    run.meta = read_json_input(path);
+    run.metrics_path = path;
+    const std::string series = str_at(*run.meta, {"series"});
+    if (series.empty()) throw DataError(path + ": \"series\" missing: not a metrics file of `cablelash evaluate`");
+    csv = resolve_beside(series, path);
+  } else if (fs::exists(path + ".metrics.json", ec)) {
+    run.metrics_path = path + ".metrics.json";
+    run.meta = read_json_input(run.metrics_path);
+  } else if (fs::exists(path + ".meta.json", ec)) {
+    run.metrics_path = path + ".meta.json";
+    run.meta = read_json_input(run.metrics_path);
+  }
+  run.path = csv;
+  const std::vector<std::string> header = read_csv_header(csv);
+  if (has_column(header, "u_d") && has_column(header, "error")) {
+    // evaluate's series
+    const CsvTable table = read_csv(csv, {ColumnSelector::by_name("t"), ColumnSelector::by_name("u_d"),
+                                          ColumnSelector::by_name("v"), ColumnSelector::by_name("theta_m"),
+                                          ColumnSelector::by_name("u"), ColumnSelector::by_name("error")});
+    require_rows(table, 2, "a run needs at least two samples");
+    require_increasing(table, 0);
+    run.t = table.columns[0];
+    run.u_d = table.columns[1];
+    run.v = table.columns[2];
+    run.motor = table.columns[3];
+    run.u = table.columns[4];
+    run.error = table.columns[5];
+    if (run.meta) {
+      run.label = str_at(*run.meta, {"inverse", "kind"});
+      if (auto z = num_at(*run.meta, {"inverse", "zeta"}))
+        run.settings = "ζ " + message_number(*z) + ", ω " + message_number(num_at(*run.meta, {"inverse", "omega_rad_s"}).value_or(0)) + " rad/s";
+      if (auto k = num_at(*run.meta, {"inverse", "k_s_per_deg"})) run.settings = "k " + message_number(*k) + " s/deg";
+      if (run.meta->contains("metrics") && (*run.meta)["metrics"].is_object()) run.metrics = (*run.meta)["metrics"];
+    }
+  } else if (has_column(header, "command") && has_column(header, "motor") && has_column(header, "output")) {
+    // simulate's tracking log: u_d is in the compensate CSV its meta names.
+    if (!run.meta || str_at(*run.meta, {"command", "kind"}) != "file")
+      throw DataError(csv + ": a simulate log without its .meta.json naming the command file: the desired output "
+                            "u_d is unknown (give evaluate's output instead)");
+    const std::string cmd_path = resolve_beside(str_at(*run.meta, {"command", "path"}), run.metrics_path);
+    const CsvTable log = read_csv(csv, {ColumnSelector::by_name("t"), ColumnSelector::by_name("command"),
+                                        ColumnSelector::by_name("motor"), ColumnSelector::by_name("output")});
+    const CsvTable cmd = read_csv(cmd_path, {ColumnSelector::by_name("t"), ColumnSelector::by_name("u_d")});
+    if (cmd.rows() != log.rows())
+      throw DataError(csv + ": " + std::to_string(log.rows()) + " samples but its command file " + cmd_path + " has " +
+                      std::to_string(cmd.rows()));
+    run.t = log.columns[0];
+    run.v = log.columns[1];
+    run.motor = log.columns[2];
+    run.u = log.columns[3];
+    run.u_d = cmd.columns[1];
+    run.error.resize(run.u.size());
+    for (std::size_t i = 0; i < run.u.size(); ++i) run.error[i] = run.u_d[i] - run.u[i];
+    // compensate writes "# inverse smooth, zeta 1, omega 50 rad/s".
+    const std::string text = read_file(cmd_path);
+    const auto at = text.find("# inverse ");
+    if (at != std::string::npos) {
+      const auto end = text.find('\n', at);
+      std::string line = text.substr(at + 10, end - at - 10);
+      const auto comma = line.find(',');
+      run.label = line.substr(0, comma);
+      if (comma != std::string::npos) run.settings = line.substr(comma + 2);
+    }
+  } else {
+    throw DataError(csv + ": neither `cablelash evaluate` output (t, u_d, v, theta_m, u, error) nor a simulate log "
+                          "(t, command, motor, output); columns are: " + [&] {
+                            std::string s;
+                            for (const auto& h : header) s += (s.empty() ? "" : ", ") + h;
+                            return s;
+                          }());
+  }
+  if (run.label.empty()) run.label = fs::path(csv).stem().string();
+  return run;
+}
+
+RunMetrics metrics_of(const EvaluationInput& run, double settle_s) {
+  RunMetrics m;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    if (run.t[i] < settle_s) continue;
+    m.max_error = std::max(m.max_error, std::fabs(run.error[i]));
+    sum += run.error[i] * run.error[i];
+    m.max_tracking = std::max(m.max_tracking, std::fabs(run.v[i] - run.motor[i]));
+    ++m.samples;
+  }
+  if (m.samples > 0) m.rms_error = std::sqrt(sum / static_cast<double>(m.samples));
+  return m;
+}
+
+std::string identify_command(const nlohmann::json& d) {
+  const std::string file = str_at(d, {"inputs", "file"});
+  if (file.empty()) return "";
+  std::string c = "cablelash identify " + shell_word(file);
+  const std::string tcol = str_at(d, {"inputs", "columns", "time"});
+  if (!tcol.empty() && tcol != "t") c += flag("--time-col", tcol);
+  c += flag("--input-col", str_at(d, {"inputs", "columns", "input"}));
+  c += flag("--output-col", str_at(d, {"inputs", "columns", "output"}));
+  const std::string iu = str_at(d, {"inputs", "units", "input"}, "deg"), ou = str_at(d, {"inputs", "units", "output"}, "deg");
+  if (iu != "deg") c += flag("--input-unit", iu);
+  if (ou != "deg") c += flag("--output-unit", ou);
+  const std::string method = str_at(d, {"method"}, "batch");
+  if (method != "batch") c += flag("--method", method);
+  if (d.contains("options") && d["options"].is_object())
+    for (const auto& [key, value] : d["options"].items()) {
+      // Options at their defaults are left out; the ones recorded as set are spelled as flags.
+      if (value.is_number() && value.get<double>() == 0.0) continue;
+      if (key == "loss" && value == "none") continue;
+      if (key == "threshold_factor" && value.is_number() && value.get<double>() == 1.5) continue;
+      if (key == "relative_threshold" && value.is_number() && value.get<double>() == 0.05) continue;
+      std::string name = "--" + key;
+      std::replace(name.begin(), name.end(), '_', '-');
+      if (value.is_boolean()) {
+        if (value.get<bool>()) c += " " + name;
+        continue;
+      }
+      c += flag(name, number_text(value));
+    }
+  return c;
+}
+
+std::string simulate_command(const nlohmann::json& meta) {
+  const std::string name = str_at(meta, {"scenario", "name"});
+  if (name.empty()) return "";
+  std::string c = "cablelash simulate --scenario " + shell_word(name);
+  if (auto d = num_at(meta, {"duration_s"})) c += flag("--duration", format_number(*d));
+  if (auto r = num_at(meta, {"log", "rate_hz"})) c += flag("--rate", format_number(*r));
+  if (str_at(meta, {"command", "kind"}) == "file") {
+    c += flag("--command", str_at(meta, {"command", "path"}));
+    const std::string col = str_at(meta, {"command", "command_column"});
+    if (!col.empty()) c += flag("--command-col", col);
+  } else if (const std::string tr = str_at(meta, {"command", "trajectory"}); !tr.empty()) {
+    c += flag("--trajectory", tr);
+  }
+  if (meta.contains("overrides") && meta["overrides"].is_array())
+    for (const auto& o : meta["overrides"])
+      if (o.is_string()) c += flag("--set", o.get<std::string>());
+  if (meta.contains("log") && meta["log"].value("truth", false)) c += " --truth";
+  const std::string out = str_at(meta, {"log", "path"});
+  if (!out.empty()) c += flag("-o", out);
+  return c;
+}
+
+std::string evaluate_command(const nlohmann::json& meta) {
+  if (str_at(meta, {"tool"}) != "cablelash evaluate") return "";
+  std::string c = "cablelash evaluate";
+  const std::string params = str_at(meta, {"params_file"});
+  if (!params.empty()) c += flag("--params", params);
+  const std::string scenario = str_at(meta, {"scenario", "name"});
+  if (!scenario.empty()) c += flag("--scenario", scenario);
+  if (const std::string tr = str_at(meta, {"desired", "trajectory"}); !tr.empty()) {
+    c += flag("--trajectory", tr);
+    if (auto d = num_at(meta, {"desired", "duration_s"})) c += flag("--duration", format_number(*d));
+    if (auto r = num_at(meta, {"desired", "rate_hz"})) c += flag("--rate", format_number(*r));
+  } else if (const std::string f = str_at(meta, {"desired", "file"}); !f.empty()) {
+    c += flag("--desired", f);
+  }
+  const std::string kind = str_at(meta, {"inverse", "kind"});
+  if (!kind.empty()) c += flag("--inverse", kind);
+  if (auto k = num_at(meta, {"inverse", "k_s_per_deg"})) c += flag("--k", format_number(*k));
+  if (auto z = num_at(meta, {"inverse", "zeta"})) c += flag("--zeta", format_number(*z));
+  if (auto w = num_at(meta, {"inverse", "omega_rad_s"})) c += flag("--omega", format_number(*w));
+  const std::string plant = str_at(meta, {"plant"});
+  if (!plant.empty()) c += flag("--plant", plant);
+  const std::string series = str_at(meta, {"series"});
+  if (!series.empty()) c += flag("-o", series);
+  return c;
+}
+
+}  // namespace cablelash::report
