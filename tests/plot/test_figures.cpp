@@ -1,7 +1,161 @@
+// The figure builders: what they put in a Figure, from data whose answer is known.
 #include "cablelash/plot/figures.hpp"
+
+#include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/error.hpp"
+#include "cablelash/plot/render.hpp"
+
+using namespace cablelash;
 using namespace cablelash::plot;
 
-TEST(Figures, Placeholder) { SUCCEED(); }
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(Figures, HistogramCountsEveryFiniteValueOnce) {
+  const Histogram h = histogram({0.0, 0.1, 0.2, 0.9, 1.0, kNaN, 0.55}, 4);
+  ASSERT_EQ(h.edges.size(), 5u);
+  EXPECT_DOUBLE_EQ(h.edges.front(), 0.0);
+  EXPECT_DOUBLE_EQ(h.edges.back(), 1.0);
+  // Bins [0, .25) [.25, .5) [.5, .75) [.75, 1]: 3, 0, 1, 2.
+  EXPECT_EQ(h.counts, (std::vector<double>{3, 0, 1, 2}));
+  const Histogram automatic = histogram(std::vector<double>(1000, 2.0));
+  double total = 0;
+  for (double c : automatic.counts) total += c;
+  EXPECT_EQ(total, 1000.0);
+  EXPECT_GE(automatic.counts.size(), 10u);
+}
+
+TEST(Figures, TheLoopSplitsMovingSamplesAndDrawsTheBandEdgesOfB) {
+  // B with m = 2, c_r = 1, c_l = -1 over a triangle input: the band edges are
+  // u = 2 (v - 1) and u = 2 (v + 1).
+  LoopData d;
+  const BacklashParams b{2.0, 1.0, -1.0};
+  for (int i = 0; i < 400; ++i) d.v.push_back(i < 200 ? i * 0.05 : (400 - i) * 0.05);
+  d.u = apply_backlash(b, d.v);
+  for (std::size_t i = 0; i < d.v.size(); ++i) d.motion.push_back(i == 0 ? 0 : (d.u[i] > d.u[i - 1] ? 1 : (d.u[i] < d.u[i - 1] ? -1 : 0)));
+  d.params = b;
+  const Figure f = backlash_loop_figure(d);
+  ASSERT_EQ(f.panels.size(), 1u);
+  const Panel& p = f.panels[0];
+  ASSERT_EQ(p.series.size(), 5u);  // all, up, down, right edge, left edge
+  EXPECT_EQ(p.series[1].label, "moving up");
+  EXPECT_EQ(p.series[2].label, "moving down");
+  std::size_t up = 0, down = 0;
+  for (auto m : d.motion) (m > 0 ? up : (m < 0 ? down : up)) += m != 0 ? 1 : 0;
+  EXPECT_EQ(p.series[1].x.size(), up);
+  EXPECT_EQ(p.series[2].x.size(), down);
+  for (std::size_t k : {3u, 4u}) {
+    const Series& e = p.series[k];
+    const double offset = k == 3 ? b.c_r : b.c_l;
+    for (std::size_t i = 0; i < e.x.size(); ++i) EXPECT_NEAR(e.y[i], b.m * (e.x[i] - offset), 1e-12);
+  }
+  EXPECT_NE(p.series[3].label.find("c_r = 1"), std::string::npos);
+  d.motion.pop_back();
+  EXPECT_THROW((void)backlash_loop_figure(d), DataError);
+}
+
+TEST(Figures, TrackingErrorHasAZoomPanelFramedOnTheDirectionChange) {
+  TrackingData d;
+  std::vector<double> t, e;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(i * 0.01);
+    e.push_back(std::fabs(t.back() - 5.0) < 0.2 ? 1.0 : 0.1 * std::sin(t.back()));
+  }
+  d.errors.push_back({"exact", t, e});
+  d.errors.push_back({"smooth", t, std::vector<double>(t.size(), 0.05)});
+  d.zoom_centre = 5.0;
+  d.zoom_half_width = 0.5;
+  const Figure f = tracking_error_figure(d);
+  ASSERT_EQ(f.panels.size(), 2u);
+  const Panel& zoom = f.panels[1];
+  EXPECT_DOUBLE_EQ(*zoom.x.lo, 4.5);
+  EXPECT_DOUBLE_EQ(*zoom.x.hi, 5.5);
+  // y fits the data inside the window: 1.0 at most, sin(4.5..5.5) * 0.1 at least.
+  EXPECT_GT(*zoom.y.hi, 1.0);
+  EXPECT_LT(*zoom.y.hi, 1.2);
+  EXPECT_LT(*zoom.y.lo, 0.1 * std::sin(4.8));
+  ASSERT_EQ(f.panels[0].regions.size(), 1u);
+  EXPECT_DOUBLE_EQ(f.panels[0].regions[0].x0, 4.5);
+  // Inverses keep their styles: exact vermillion dashed, smooth blue dash-dot.
+  EXPECT_EQ(f.panels[0].series[0].colour, palette(4));
+  EXPECT_EQ(f.panels[0].series[0].style, LineStyle::dashed);
+  EXPECT_EQ(f.panels[0].series[1].style, LineStyle::dash_dot);
+  const Image img = render(f);
+  EXPECT_EQ(img.panels.size(), 2u);
+}
+
+TEST(Figures, SweepHeatmapsMarkTheActuatorLimitBetweenCells) {
+  // 2 ζ × 3 ω, log spacing, the top-right cells saturated: the boundary is the edge
+  // between ω = 20 and 40 (at sqrt(800)) for the top row, and the edge between the rows
+  // (at sqrt(0.5 * 1)) under ω = 40.
+  SweepGridData d;
+  d.zeta = {0.5, 1.0};
+  d.omega = {10, 20, 40};
+  d.max_error = {3, 2, 1, 2, 1, 0.5};
+  d.rms_error = {1, 1, 1, 1, 1, 1};
+  d.saturated = {0, 0, 0, 0, 0, 1};
+  d.log_zeta = d.log_omega = true;
+  d.best = SweepPointMark{1.0, 40};
+  d.caption = "none 2 deg";
+  const Figure f = sweep_heatmap_figure(d);
+  ASSERT_EQ(f.panels.size(), 2u);
+  EXPECT_EQ(f.caption, "none 2 deg");
+  const Panel& p = f.panels[0];
+  ASSERT_TRUE(p.heatmap.has_value());
+  EXPECT_TRUE(p.x.log);
+  ASSERT_EQ(p.series.size(), 1u);
+  const Series& b = p.series[0];
+  ASSERT_EQ(b.x.size(), 6u);  // two segments, each (a, b, NaN)
+  // Row ζ = 0.5 first: the horizontal edge under the saturated cell, from sqrt(20·40) to
+  // the outer edge 40·sqrt(2); then the vertical edge in row ζ = 1 at sqrt(20·40).
+  EXPECT_NEAR(b.x[0], std::sqrt(800.0), 1e-9);
+  EXPECT_NEAR(b.x[1], 40 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(b.y[0], std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(b.y[1], std::sqrt(0.5), 1e-9);
+  EXPECT_TRUE(std::isnan(b.x[2]));
+  EXPECT_NEAR(b.x[3], std::sqrt(800.0), 1e-9);
+  EXPECT_NEAR(b.x[4], std::sqrt(800.0), 1e-9);
+  EXPECT_NEAR(b.y[3], std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(b.y[4], std::sqrt(2.0), 1e-9);
+  ASSERT_EQ(p.markers.size(), 1u);
+  EXPECT_DOUBLE_EQ(p.markers[0].x[0], 40);
+  d.rms_error.pop_back();
+  EXPECT_THROW((void)sweep_heatmap_figure(d), DataError);
+}
+
+TEST(Figures, TrajectoryPutsTheErrorOnTheRightAxis) {
+  TrajectoryData d{{0, 1, 2}, {0, 1, 0}, {0, 0.9, 0.1}, "deg", "t"};
+  const Figure f = trajectory_figure(d);
+  const Series& e = f.panels[0].series[2];
+  EXPECT_TRUE(e.secondary_y);
+  EXPECT_NEAR(e.y[1], 0.1, 1e-12);
+  EXPECT_NEAR(e.y[2], -0.1, 1e-12);
+  const Image img = render(f);
+  EXPECT_TRUE(img.panels[0].has_y2);
+}
+
+TEST(Figures, RlsBandsAreTwoSigmaWide) {
+  RlsTraceData d;
+  d.t = {0, 1, 2};
+  d.m = {1, 1, 1};
+  d.c_r = {2, 2, 2};
+  d.c_l = {-2, -2, -2};
+  d.covariance_trace = {10, 1, 0.1};
+  d.sd_m = {0.1, 0.1, 0.1};
+  d.sd_c_r = {0.2, 0.2, 0.2};
+  d.sd_c_l = {0.3, 0.3, 0.3};
+  const Figure f = rls_trace_figure(d);
+  ASSERT_EQ(f.panels.size(), 3u);
+  ASSERT_EQ(f.panels[0].bands.size(), 1u);
+  EXPECT_DOUBLE_EQ(f.panels[0].bands[0].lo[0], 0.8);
+  EXPECT_DOUBLE_EQ(f.panels[0].bands[0].hi[0], 1.2);
+  EXPECT_DOUBLE_EQ(f.panels[1].bands[1].lo[2], -2.6);
+  EXPECT_TRUE(f.panels[2].y.log);
+  d.sd_m.clear();
+  EXPECT_TRUE(rls_trace_figure(d).panels[0].bands.empty());
+}

@@ -84,7 +84,7 @@ Figure backlash_loop_figure(const LoopData& d) {
   p.series.push_back(all);
   if (!d.motion.empty()) {
     Series up{.x = {}, .y = {}, .label = "moving up", .colour = palette(4), .style = LineStyle::none,
-              .marker = MarkerShape::dot, .marker_pt = 2.2};
+              .marker = MarkerShape::dot, .marker_pt = 1.6};
     Series down = up;
     down.label = "moving down";
     down.colour = palette(5);
@@ -113,7 +113,7 @@ Figure backlash_loop_figure(const LoopData& d) {
       Series right{.x = {ulo / b.m + b.c_r, uhi / b.m + b.c_r}, .y = {ulo, uhi},
                    .label = "identified B: m = " + message_number(b.m) + ", c_r = " + message_number(b.c_r) +
                             ", c_l = " + message_number(b.c_l),
-                   .colour = palette(0), .style = LineStyle::dashed, .width_pt = 1.6};
+                   .colour = palette(0), .style = LineStyle::dashed, .width_pt = 1.3};
       Series left = right;
       left.label.clear();
       left.x = {ulo / b.m + b.c_l, uhi / b.m + b.c_l};
@@ -133,6 +133,7 @@ Figure tracking_error_figure(const TrackingData& d) {
   Panel& main = f.panels.emplace_back();
   main.x.label = "time [s]";
   main.y.label = unit_label("error u_d − u", d.unit);
+  main.legend = LegendPlace::below;
   for (const NamedSeries& e : d.errors) {
     Series s{.x = e.x, .y = e.y, .label = e.label};
     style_series_for_inverse(s, e.label);
@@ -159,7 +160,7 @@ Figure tracking_error_figure(const TrackingData& d) {
   }
   main.place = std::array<double, 4>{0.0, 0.0, 1.0, 0.5};
   zoom.place = std::array<double, 4>{0.0, 0.5, 1.0, 0.5};
-  main.legend = LegendPlace::automatic;
+  main.legend = LegendPlace::below;
   zoom.legend = LegendPlace::none;
   f.panels.push_back(std::move(zoom));
   return f;
@@ -340,8 +341,9 @@ Figure trajectory_figure(const TrajectoryData& d) {
   p.series.push_back({.x = d.t, .y = d.desired, .label = "desired u_d", .colour = palette(0), .style = LineStyle::dashed,
                       .width_pt = 1.4});
   p.series.push_back({.x = d.t, .y = d.output, .label = "output u", .colour = palette(5), .width_pt = 1.6});
-  p.series.push_back({.x = d.t, .y = err, .label = "error (right axis)", .colour = palette(4), .width_pt = 1.0,
+  p.series.push_back({.x = d.t, .y = err, .label = "error u_d − u (right axis)", .colour = palette(4), .width_pt = 1.0,
                       .secondary_y = true});
+  p.legend = LegendPlace::below;
   return f;
 }
 

@@ -217,17 +217,19 @@ std::vector<std::vector<Pt>> pixel_paths(const std::vector<double>& xs, const st
     if (j <= i) break;
     std::vector<Pt> run;
     if (increasing && static_cast<double>(j - i) > 4.0 * columns) {
-      // Per pixel column: first, min, max, last, all on the column's vertical line.
+      // Per pixel column: the first point, the min and max on the column's centre line,
+      // the last point (first and last at their own x, so the joins between columns stay
+      // where the data has them).
       long column = std::numeric_limits<long>::min();
       Pt first{}, last{};
       double lo = 0, hi = 0;
       auto flush = [&] {
         if (column == std::numeric_limits<long>::min()) return;
-        const double cx = first.x;
+        const double cx = static_cast<double>(column) + 0.5;
         run.push_back(clamp_far(first));
         run.push_back(clamp_far({cx, lo}));
         run.push_back(clamp_far({cx, hi}));
-        run.push_back(clamp_far({cx, last.y}));
+        run.push_back(clamp_far(last));
       };
       for (std::size_t k = i; k < j; ++k) {
         const Pt p{L.px(xs[k]), L.py(ys[k], secondary)};
@@ -423,6 +425,7 @@ class Renderer {
     const double left = m_.pad + (p.y.label.empty() ? 0 : m_.label * 1.35) + yw + m_.tick_len + m_.gap;
     const double bottom = m_.tick_len + m_.gap + m_.tick * 1.25 + (p.x.label.empty() ? 0 : m_.label * 1.4) + m_.pad * 0.6;
     const double top = p.title.empty() ? m_.pad : m_.panel_title * 1.7;
+    const double legend_below = p.legend == LegendPlace::below && !legend_entries(p).empty() ? m_.legend * 2.2 : 0.0;
     double right = m_.pad * 1.5;
     if (L.has_y2) right = m_.pad + (p.y2.label.empty() ? 0 : m_.label * 1.35) + y2w + m_.tick_len + m_.gap;
     const double bar_w = 12 * m_.pt, bar_gap = 10 * m_.pt;
@@ -432,7 +435,7 @@ class Renderer {
     L.plot.x = std::floor(area.x + left) + 0.5;
     L.plot.y = std::floor(area.y + top) + 0.5;
     L.plot.w = std::max(10.0, std::round(area.w - left - right));
-    L.plot.h = std::max(10.0, std::round(area.h - top - bottom));
+    L.plot.h = std::max(10.0, std::round(area.h - top - bottom - legend_below));
     (void)est_w;
 
     if (p.inset) {
@@ -624,6 +627,18 @@ class Renderer {
                    {m_.label, kInk, false, HAlign::left, VAlign::middle, true});
   }
 
+  void draw_legend_swatch(const LegendEntry& e, double x0, double x1, double mid) {
+    if (e.kind == LegendEntry::line) {
+      const double wpx = e.width_pt * m_.pt;
+      stroke(canvas_, {{x0, mid}, {x1, mid}}, e.colour, wpx, e.style, std::max(wpx, m_.pt));
+      if (e.shape != MarkerShape::none) canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 5 * m_.pt, e.colour, m_.pt);
+    } else if (e.kind == LegendEntry::patch) {
+      canvas_.fill_rect({x0, mid - m_.legend * 0.35, x1 - x0, m_.legend * 0.7}, e.colour, std::min(1.0, e.opacity * 2));
+    } else {
+      canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 7 * m_.pt, e.colour, 1.6 * m_.pt);
+    }
+  }
+
   void draw_legend(const Panel& p, PanelLayout& L, const std::vector<Pt>& sample) {
     const auto entries = legend_entries(p);
     if (entries.empty() || p.legend == LegendPlace::none) return;
@@ -633,6 +648,21 @@ class Renderer {
     const double w = inner * 3 + swatch + text_w, h = inner * 2 + row * static_cast<double>(entries.size()) - (row - m_.legend);
     const PixelRect& R = L.plot;
     const double margin = 6 * m_.pt;
+    if (p.legend == LegendPlace::below) {
+      // One row under the x-axis label, centred on the plot.
+      double row_w = 0;
+      for (const auto& e : entries) row_w += swatch + inner + canvas_.text_width(e.label, m_.legend) + 3 * inner;
+      const double y = R.y + R.h + m_.tick_len + m_.gap + m_.tick * 1.25 + (p.x.label.empty() ? 0 : m_.label * 1.4) + m_.gap;
+      double x = R.x + std::max(0.0, (R.w - row_w) / 2);
+      L.legend = {x, y, row_w, m_.legend * 1.4};
+      for (const auto& e : entries) {
+        draw_legend_swatch(e, x, x + swatch, y + m_.legend * 0.7);
+        canvas_.text(e.label, {x + swatch + inner, y + m_.legend * 0.7},
+                     {m_.legend, kInk, false, HAlign::left, VAlign::middle, false});
+        x += swatch + inner + canvas_.text_width(e.label, m_.legend) + 3 * inner;
+      }
+      return;
+    }
     const std::array<PixelRect, 4> corners = {{{R.x + R.w - w - margin, R.y + margin, w, h},
                                                {R.x + margin, R.y + margin, w, h},
                                                {R.x + R.w - w - margin, R.y + R.h - h - margin, w, h},
@@ -666,15 +696,7 @@ class Renderer {
       const double top = box.y + inner + row * static_cast<double>(k);
       const double mid = top + m_.legend * 0.5;
       const double x0 = box.x + inner, x1 = x0 + swatch;
-      if (e.kind == LegendEntry::line) {
-        const double wpx = e.width_pt * m_.pt;
-        stroke(canvas_, {{x0, mid}, {x1, mid}}, e.colour, wpx, e.style, std::max(wpx, m_.pt));
-        if (e.shape != MarkerShape::none) canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 5 * m_.pt, e.colour, m_.pt);
-      } else if (e.kind == LegendEntry::patch) {
-        canvas_.fill_rect({x0, mid - m_.legend * 0.35, swatch, m_.legend * 0.7}, e.colour, std::min(1.0, e.opacity * 2));
-      } else {
-        canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 7 * m_.pt, e.colour, 1.6 * m_.pt);
-      }
+      draw_legend_swatch(e, x0, x1, mid);
       canvas_.text(e.label, {x1 + inner, mid}, {m_.legend, kInk, false, HAlign::left, VAlign::middle, false});
     }
   }

@@ -242,7 +242,7 @@ RunMetrics metrics_of(const EvaluationInput& run, double settle_s) {
   return m;
 }
 
-std::string identify_command(const nlohmann::json& d) {
+std::string identify_command(const nlohmann::json& d, const std::string& output) {
   const std::string file = str_at(d, {"inputs", "file"});
   if (file.empty()) return "";
   std::string c = "cablelash identify " + shell_word(file);
@@ -270,6 +270,7 @@ std::string identify_command(const nlohmann::json& d) {
       }
       c += flag(name, number_text(value));
     }
+  if (!output.empty()) c += flag("-o", output);
   return c;
 }
 

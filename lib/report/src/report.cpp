@@ -220,7 +220,7 @@ void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const Log
   (void)figs;
   (void)log;
 #endif
-  command_block(md, "The parameter file", str_at(d, {"tool", "name"}), str_at(d, {"tool", "version"}), identify_command(d));
+  command_block(md, "The parameter file", str_at(d, {"tool", "name"}), str_at(d, {"tool", "version"}), identify_command(d, p.path));
   if (log && log->meta)
     command_block(md, "The log " + code(log->path), str_at(*log->meta, {"tool"}), str_at(*log->meta, {"version"}),
                   simulate_command(*log->meta));

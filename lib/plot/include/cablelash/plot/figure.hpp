@@ -108,7 +108,9 @@ struct Axis {
   double padding = 0.04;             //!< [-] fraction of the span added each side when automatic
 };
 
-enum class LegendPlace { automatic, upper_right, upper_left, lower_right, lower_left, none };
+/// automatic: the inside corner that covers the fewest drawn points; below: a row under
+/// the x-axis label, covering nothing.
+enum class LegendPlace { automatic, upper_right, upper_left, lower_right, lower_left, below, none };
 
 /// One set of axes placed in the figure.
 struct Panel {

@@ -77,7 +77,7 @@ struct RunMetrics {
 /// The command that made a file, from its metadata: identify's params.json, simulate's
 /// meta, evaluate's metrics. Reconstructed flag by flag from the recorded inputs and
 /// options; empty when the metadata does not say.
-[[nodiscard]] std::string identify_command(const nlohmann::json& params_doc);
+[[nodiscard]] std::string identify_command(const nlohmann::json& params_doc, const std::string& output = "");
 [[nodiscard]] std::string simulate_command(const nlohmann::json& meta);
 [[nodiscard]] std::string evaluate_command(const nlohmann::json& meta);
 
