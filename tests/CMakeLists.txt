@@ -40,6 +40,10 @@ if(CABLELASH_MODULE_plot)
   cablelash_unit_tests(plot LINKS cablelash::plot SOURCES
     plot/test_ticks.cpp plot/test_render.cpp plot/test_figures.cpp)
 endif()
+if(CABLELASH_MODULE_report)
+  cablelash_unit_tests(report LINKS cablelash::report SOURCES
+    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp)
+endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
 endif()
@@ -74,6 +78,12 @@ endfunction()
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)
 include(e2e/identify.cmake)
+if(CABLELASH_MODULE_report)
+  include(e2e/report.cmake)
+endif()
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  include(e2e/plot.cmake)
+endif()
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

@@ -1,0 +1,22 @@
+# End-to-end cases of `cablelash plot` (built with CABLELASH_WITH_PLOTS).
+set(PLOT_LOG ${PROJECT_SOURCE_DIR}/data/logs/laprotek.csv)
+set(PLOT_PARAMS ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+
+cablelash_e2e(plot.loop EXIT 0 STDERR "plot loop: 900x700 px -> loop\\.png" FILE loop.png
+  COMMAND plot loop ${PLOT_LOG} ${PLOT_PARAMS} -o loop.png)
+cablelash_e2e(plot.residuals_svg EXIT 0 FILE res.svg
+  COMMAND plot residuals ${PLOT_PARAMS} ${PLOT_LOG} -o res.svg)
+cablelash_e2e(plot.inverses_size_dpi EXIT 0 STDERR "1600x1200 px" FILE inv.png
+  COMMAND plot inverses ${PLOT_PARAMS} --size 1600x1200 --dpi 200 --zeta 0.7 --omega 30 -o inv.png)
+cablelash_e2e(plot.unknown_kind EXIT 2 STDERR "unknown kind 'pie'; kinds are: loop, residuals" NO_FILE x.png
+  COMMAND plot pie ${PLOT_PARAMS} -o x.png)
+cablelash_e2e(plot.missing_file EXIT 66 STDERR "nope\\.csv: cannot open" NO_FILE x.png
+  COMMAND plot loop nope.csv -o x.png)
+cablelash_e2e(plot.bad_size EXIT 2 STDERR "--size: expected WIDTHxHEIGHT" NO_FILE x.png
+  COMMAND plot inverses ${PLOT_PARAMS} --size 12 -o x.png)
+cablelash_e2e(plot.too_small EXIT 2 STDERR "figure size must be 64\\.\\.20000 px" NO_FILE x.png
+  COMMAND plot inverses ${PLOT_PARAMS} --size 20x20 -o x.png)
+cablelash_e2e(plot.wrong_file_kind EXIT 65 STDERR "a simulate log without its \\.meta\\.json naming the command file" NO_FILE x.png
+  COMMAND plot tracking ${PLOT_LOG} -o x.png)
+cablelash_e2e(plot.unwritable EXIT 73 STDERR "nodir/x\\.png"
+  COMMAND plot inverses ${PLOT_PARAMS} -o nodir/x.png)

@@ -1,0 +1,25 @@
+# End-to-end cases of `cablelash report`.
+set(REPORT_LOG ${PROJECT_SOURCE_DIR}/data/logs/laprotek.csv)
+set(REPORT_PARAMS ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+
+cablelash_e2e(report.params_and_log EXIT 0 STDOUT "out/index\\.html" FILE out/report.md FILE out/index.html
+  COMMAND report --params ${REPORT_PARAMS} --log ${REPORT_LOG} -o out)
+cablelash_e2e(report.no_input EXIT 2 STDERR "give at least one input" NO_FILE out
+  COMMAND report -o out)
+cablelash_e2e(report.missing_input EXIT 66 STDERR "nope\\.csv: cannot open" NO_FILE out/report.md
+  COMMAND report --params ${REPORT_PARAMS} --trace nope.csv -o out)
+cablelash_e2e(report.bad_json EXIT 65 STDERR "identify_nan\\.csv" NO_FILE out/report.md
+  COMMAND report --params ${REPORT_PARAMS} --evaluation ${CMAKE_CURRENT_SOURCE_DIR}/data/identify_nan.csv -o out)
+
+# A real browser opens the report (headless Chromium through Selenium): every image
+# loaded, the tables there, a screenshot saved. Skipped (exit 77) where Chromium,
+# chromedriver or Selenium is missing or cannot start.
+find_program(CABLELASH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CABLELASH_SYSTEM_PYTHON)
+  find_program(CABLELASH_SYSTEM_PYTHON NAMES python3)
+endif()
+add_test(NAME e2e.report.browser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_browser.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/report.browser ${CABLELASH_SYSTEM_PYTHON})
+set_tests_properties(e2e.report.browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT
+  "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
