@@ -108,7 +108,9 @@ TEST(Figures, SweepHeatmapsMarkTheActuatorLimitBetweenCells) {
   const Panel& p = f.panels[0];
   ASSERT_TRUE(p.heatmap.has_value());
   EXPECT_TRUE(p.x.log);
-  ASSERT_EQ(p.series.size(), 1u);
+  ASSERT_EQ(p.series.size(), 2u);  // white under black dashes
+  EXPECT_EQ(p.series[1].label, "actuator limit (torque)");
+  EXPECT_EQ(p.series[1].x, p.series[0].x);
   const Series& b = p.series[0];
   ASSERT_EQ(b.x.size(), 6u);  // two segments, each (a, b, NaN)
   // Row ζ = 0.5 first: the horizontal edge under the saturated cell, from sqrt(20·40) to

@@ -274,8 +274,9 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
   f.height_px = 560;
   f.columns = 2;
   // The actuator-limit boundary: cell edges between saturated and unsaturated cells.
-  Series boundary{.x = {}, .y = {}, .label = "actuator limit", .colour = {255, 255, 255}, .style = LineStyle::solid,
-                  .width_pt = 2.2};
+  // White under black dashes: visible on every viridis colour and in the legend.
+  Series boundary{.x = {}, .y = {}, .label = "", .colour = {255, 255, 255}, .style = LineStyle::solid,
+                  .width_pt = 3.0};
   if (!d.saturated.empty()) {
     auto edge = [](const std::vector<double>& c, std::size_t i, bool log) {  // between c[i-1] and c[i]
       return log ? std::sqrt(c[i - 1] * c[i]) : 0.5 * (c[i - 1] + c[i]);
@@ -311,7 +312,15 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
               .colour_label = unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
               .log_colour = false, .lo = {}, .hi = {}};
     p.heatmap = std::move(h);
-    if (!boundary.x.empty()) p.series.push_back(boundary);
+    if (!boundary.x.empty()) {
+      p.series.push_back(boundary);
+      Series dashes = boundary;
+      dashes.colour = palette(0);
+      dashes.style = LineStyle::dashed;
+      dashes.width_pt = 1.4;
+      dashes.label = "actuator limit (torque)";
+      p.series.push_back(std::move(dashes));
+    }
     auto mark = [&](const std::optional<SweepPointMark>& q, const std::string& label, MarkerShape shape, Colour c) {
       if (!q) return;
       p.markers.push_back({.x = {q->omega}, .y = {q->zeta}, .texts = {}, .label = label, .shape = shape, .colour = c,

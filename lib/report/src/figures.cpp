@@ -214,12 +214,22 @@ plot::Figure sweep_figure(const SweepInput& s) {
   for (std::size_t i = 0; i < s.saturation.size(); ++i) d.saturated[i] = s.saturation[i] > 0.0 ? 1 : 0;
   if (s.best) d.best = plot::SweepPointMark{s.best->zeta, s.best->omega};
   if (s.refined) d.refined = plot::SweepPointMark{s.refined->zeta, s.refined->omega};
-  std::string caption = "Baselines (max / RMS error, deg):";
+  // The paper's setting (Section III.A: ζ 1, ω 50 rad/s) where the grid covers it.
+  if (!s.zeta.empty() && !s.omega.empty() && s.zeta.front() <= 1.0 && s.zeta.back() >= 1.0 && s.omega.front() <= 50.0 &&
+      s.omega.back() >= 50.0)
+    d.paper = plot::SweepPointMark{1.0, 50.0};
+  std::vector<std::string> parts;
   for (const auto& b : s.baselines)
-    caption += " " + b.name + " " + message_number(b.max_error) + " / " + message_number(b.rms_error) + ";";
-  if (s.baselines.empty()) caption = "";
-  if (s.failed > 0) caption += " grey cells: " + std::to_string(s.failed) + " failed runs.";
-  caption += " White line: the actuator-limit boundary (runs beyond it hit the torque limit).";
+    parts.push_back(b.name + " " + message_number(b.max_error) + " / " + message_number(b.rms_error));
+  std::string caption;
+  if (!parts.empty()) {
+    caption = "Baselines (max / RMS error, deg): ";
+    for (std::size_t i = 0; i < parts.size(); ++i) caption += (i ? ", " : "") + parts[i];
+    caption += ".";
+  }
+  if (s.failed > 0) caption += " Grey cells: " + std::to_string(s.failed) + " failed runs.";
+  if (!d.saturated.empty())
+    caption += " Dashed line: the actuator-limit boundary (the runs on its far side hit the torque limit).";
   d.caption = caption;
   return plot::sweep_heatmap_figure(d);
 }

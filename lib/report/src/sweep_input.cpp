@@ -1,0 +1,121 @@
+#include "cablelash/report/sweep_input.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/eval/sweep.hpp"
+#include "cablelash/report/inputs.hpp"
+
+namespace cablelash::report {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+GridAxis axis_of(const nlohmann::json& grid, const char* key, const std::string& where) {
+  try {
+    const auto& a = grid.at(key);
+    return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()};
+  } catch (const nlohmann::json::exception& e) {
+    throw DataError(where + ": settings.grid." + key + ": " + e.what());
+  }
+}
+
+SweepRunValue value_of(const SweepRow& r) {
+  SweepRunValue v;
+  v.name = to_string(r.point.kind);
+  if (r.point.kind == InverseKind::zhou) v.name += " k " + message_number(r.point.k) + " s/deg";
+  v.zeta = r.point.zeta;
+  v.omega = r.point.omega;
+  v.status = r.status;
+  v.max_error = r.ok() ? r.metrics.max_error_deg : kNaN;
+  v.rms_error = r.ok() ? r.metrics.rms_error_deg : kNaN;
+  v.saturation = r.ok() ? r.metrics.saturation_fraction : kNaN;
+  return v;
+}
+
+SweepRunValue value_of(const nlohmann::json& j, const std::string& name) {
+  SweepRunValue v;
+  v.name = name;
+  v.zeta = j.value("zeta", 0.0);
+  v.omega = j.value("omega_rad_s", 0.0);
+  v.status = j.value("status", std::string("ok"));
+  if (j.contains("metrics") && j["metrics"].is_object()) {
+    v.max_error = j["metrics"].value("max_error_deg", kNaN);
+    v.rms_error = j["metrics"].value("rms_error_deg", kNaN);
+    v.saturation = j["metrics"].value("saturation_fraction", kNaN);
+  }
+  return v;
+}
+
+}  // namespace
+
+SweepInput read_sweep_input(const std::string& path) {
+  SweepInput in;
+  std::error_code ec;
+  if (fs::path(path).extension() == ".json") {
+    in.summary_path = path;
+    in.summary = read_json_input(path);
+    const std::string table = in.summary->value("table", std::string());
+    if (table.empty()) throw DataError(path + ": \"table\" missing: not a summary of `cablelash sweep`");
+    in.table_path = fs::exists(table, ec) ? table : (fs::path(path).parent_path() / fs::path(table).filename()).string();
+  } else {
+    in.table_path = path;
+    const fs::path beside = fs::path(path).replace_extension(".json");
+    if (fs::exists(beside, ec)) {
+      in.summary_path = beside.string();
+      in.summary = read_json_input(in.summary_path);
+    }
+  }
+  const SweepFile file = read_sweep_file(in.table_path, false);
+  if (file.shard) throw DataError(in.table_path + ": a shard (" + file.shard->to_string() + "); merge the shards first");
+  in.settings = file.settings;
+  if (in.summary && in.summary->value("settings_hash", file.hash) != file.hash)
+    throw DataError(in.summary_path + ": its settings_hash is not the table's " + file.hash + " (" + in.table_path + ")");
+  const nlohmann::json grid = in.settings.value("grid", nlohmann::json::object());
+  const Spacing spacing = parse_spacing(grid.value("spacing", std::string("lin")));
+  in.log_spacing = spacing == Spacing::log;
+  in.zeta = axis_of(grid, "zeta", in.table_path).values(spacing);
+  in.omega = axis_of(grid, "omega_rad_s", in.table_path).values(spacing);
+  const std::size_t cells = in.zeta.size() * in.omega.size();
+  in.max_error.assign(cells, kNaN);
+  in.rms_error.assign(cells, kNaN);
+  in.saturation.assign(cells, kNaN);
+  in.status.assign(cells, "missing");
+  const SweepRow* best = nullptr;
+  for (const SweepRow& r : file.rows) {
+    if (!r.ok()) ++in.failed;
+    if (r.point.kind != InverseKind::smooth || r.point.zeta_index < 0 || r.point.omega_index < 0) {
+      in.baselines.push_back(value_of(r));
+      continue;
+    }
+    const std::size_t cell = static_cast<std::size_t>(r.point.zeta_index) * in.omega.size() +
+                             static_cast<std::size_t>(r.point.omega_index);
+    if (cell >= cells) throw DataError(in.table_path + ": run " + std::to_string(r.point.run) + " lies outside the grid");
+    in.status[cell] = r.status;
+    if (!r.ok()) continue;
+    in.max_error[cell] = r.metrics.max_error_deg;
+    in.rms_error[cell] = r.metrics.rms_error_deg;
+    in.saturation[cell] = r.metrics.saturation_fraction;
+    if (!best || r.metrics.max_error_deg < best->metrics.max_error_deg) best = &r;
+  }
+  if (in.summary) {
+    const auto objective = in.summary->value("objective", nlohmann::json::object());
+    in.metric = objective.value("metric", in.metric);
+    if (in.summary->contains("best") && (*in.summary)["best"].is_object())
+      in.best = value_of((*in.summary)["best"], "smooth");
+    if (in.summary->contains("refined") && (*in.summary)["refined"].is_object())
+      in.refined = value_of((*in.summary)["refined"], "smooth (refined)");
+  } else if (best) {
+    in.best = value_of(*best);
+  }
+  if (in.best) in.best->name = "smooth ζ " + message_number(in.best->zeta) + ", ω " + message_number(in.best->omega);
+  return in;
+}
+
+}  // namespace cablelash::report
