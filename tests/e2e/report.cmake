@@ -23,3 +23,12 @@ add_test(NAME e2e.report.browser
           ${CABLELASH_E2E_SCRATCH}/report.browser ${CABLELASH_SYSTEM_PYTHON})
 set_tests_properties(e2e.report.browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT
   "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The sweep's files through `plot heatmap` and `report --sweep` (numbers checked against
+# sweep.json). Only in builds with the plot module and the sweep.
+if(CABLELASH_MODULE_plot)
+  add_test(NAME e2e.report.sweep
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_report.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/report.sweep ${CABLELASH_SYSTEM_PYTHON})
+  set_tests_properties(e2e.report.sweep PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -342,6 +342,35 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
 }
 
 #if CABLELASH_REPORT_SWEEP
+/// `cablelash sweep` as its table's settings record it.
+std::string sweep_command(const SweepInput& s) {
+  const nlohmann::json& st = s.settings;
+  const std::string scenario = str_at(st, {"scenario", "name"});
+  if (scenario.empty()) return "";
+  std::string c = "cablelash sweep";
+  if (s.summary) {
+    const std::string params = str_at(*s.summary, {"params_file"});
+    if (!params.empty()) c += " --params " + params;
+  }
+  c += " --scenario " + scenario;
+  if (const std::string tr = str_at(st, {"desired", "source", "trajectory"}); !tr.empty()) {
+    c += " --trajectory '" + tr + "'";
+    if (const std::string d = str_at(st, {"desired", "source", "duration_s"}); !d.empty()) c += " --duration " + d;
+  } else if (const std::string f = str_at(st, {"desired", "source", "file"}); !f.empty()) {
+    c += " --desired " + f;
+  }
+  auto axis = [&](const char* key) {
+    return str_at(st, {"grid", key, "lo"}) + ":" + str_at(st, {"grid", key, "hi"}) + ":" + str_at(st, {"grid", key, "n"});
+  };
+  c += " --zeta " + axis("zeta") + " --omega " + axis("omega_rad_s");
+  if (str_at(st, {"grid", "spacing"}) == "log") c += " --spacing log";
+  if (const std::string plant = str_at(st, {"plant"}); !plant.empty() && plant != "backlash") c += " --plant " + plant;
+  c += " -o " + s.table_path;
+  if (!s.summary_path.empty()) c += " --summary " + s.summary_path;
+  if (s.refined) c += " --refine";
+  return c;
+}
+
 void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
   md.h2("Sweep of the smooth inverse over ζ and ω");
   md.para("From " + code(s.table_path) + (s.summary_path.empty() ? "" : " and " + code(s.summary_path)) + ": " +
@@ -358,6 +387,7 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
   for (const auto& b : s.baselines) add("baseline", b);
   md.table({"", "run", "ζ [-]", "ω [rad/s]", "max error [deg]", "RMS error [deg]", "saturated [%]", "status"}, rows,
            {false, false, true, true, true, true, true, false});
+  command_block(md, "The sweep", "cablelash sweep", str_at(s.settings, {"version"}), sweep_command(s));
 #if CABLELASH_REPORT_FIGURES
   figs.add(md, "fig-sweep.png", "Maximum and RMS tracking error over ζ and ω", [&] { return sweep_figure(s); });
 #else
