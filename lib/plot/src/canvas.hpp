@@ -42,6 +42,9 @@ class Canvas {
   /// One connected solid line through the points.
   virtual void polyline(const std::vector<Pt>& pts, Colour c, double width_px) = 0;
   virtual void fill_polygon(const std::vector<Pt>& pts, Colour c, double opacity) = 0;
+  /// A dashed line; `pattern` holds on/off lengths [px]. false: not native, the caller
+  /// walks the dashes itself.
+  virtual bool dashed_polyline(const std::vector<Pt>&, Colour, double, const std::vector<double>&) { return false; }
   virtual void marker(Pt p, MarkerShape shape, double size_px, Colour c, double width_px) = 0;
   /// Draws text aligned at `anchor`; returns its box.
   virtual PixelRect text(const std::string& s, Pt anchor, const TextStyle& style) = 0;
@@ -87,6 +90,7 @@ class SvgCanvas final : public Canvas {
   void stroke_rect(const PixelRect& r, Colour c, double width_px) override;
   void polyline(const std::vector<Pt>& pts, Colour c, double width_px) override;
   void fill_polygon(const std::vector<Pt>& pts, Colour c, double opacity) override;
+  bool dashed_polyline(const std::vector<Pt>& pts, Colour c, double width_px, const std::vector<double>& pattern) override;
   void marker(Pt p, MarkerShape shape, double size_px, Colour c, double width_px) override;
   PixelRect text(const std::string& s, Pt anchor, const TextStyle& style) override;
   void clip(const PixelRect& r) override;

@@ -166,6 +166,9 @@ void stroke(Canvas& canvas, const std::vector<Pt>& path, Colour c, double width_
     canvas.polyline(path, c, width_px);
     return;
   }
+  std::vector<double> scaled;
+  for (double d : pattern) scaled.push_back(d * unit);
+  if (canvas.dashed_polyline(path, c, width_px, scaled)) return;
   std::size_t k = 0;                 // current pattern element
   double left = pattern[0] * unit;   // length left in it
   std::vector<Pt> piece{path[0]};
@@ -215,8 +218,22 @@ std::vector<std::vector<Pt>> pixel_paths(const std::vector<double>& xs, const st
       ++j;
     }
     if (j <= i) break;
+    std::size_t i_visible = i, j_visible = j;
     std::vector<Pt> run;
-    if (increasing && static_cast<double>(j - i) > 4.0 * columns) {
+    if (increasing) {
+      // Only the part inside the x range (and one point beyond each end) can show.
+      const auto first = std::lower_bound(xs.begin() + static_cast<std::ptrdiff_t>(i),
+                                          xs.begin() + static_cast<std::ptrdiff_t>(j), L.x.lo);
+      const auto last = std::upper_bound(first, xs.begin() + static_cast<std::ptrdiff_t>(j), L.x.hi);
+      const auto a = static_cast<std::size_t>(first - xs.begin()), b = static_cast<std::size_t>(last - xs.begin());
+      const std::size_t from = a > i ? a - 1 : i, to = b < j ? b + 1 : j;
+      i_visible = from;
+      j_visible = to;
+    } else {
+      i_visible = i;
+      j_visible = j;
+    }
+    if (increasing && static_cast<double>(j_visible - i_visible) > 4.0 * columns) {
       // Per pixel column: the first point, the min and max on the column's centre line,
       // the last point (first and last at their own x, so the joins between columns stay
       // where the data has them).
@@ -231,7 +248,7 @@ std::vector<std::vector<Pt>> pixel_paths(const std::vector<double>& xs, const st
         run.push_back(clamp_far({cx, hi}));
         run.push_back(clamp_far(last));
       };
-      for (std::size_t k = i; k < j; ++k) {
+      for (std::size_t k = i_visible; k < j_visible; ++k) {
         const Pt p{L.px(xs[k]), L.py(ys[k], secondary)};
         const long c = static_cast<long>(std::floor(p.x));
         if (c != column) {
@@ -248,9 +265,9 @@ std::vector<std::vector<Pt>> pixel_paths(const std::vector<double>& xs, const st
       flush();
     } else {
       // Points closer than a quarter pixel to the last one kept add nothing visible.
-      for (std::size_t k = i; k < j; ++k) {
+      for (std::size_t k = i_visible; k < j_visible; ++k) {
         const Pt p = clamp_far({L.px(xs[k]), L.py(ys[k], secondary)});
-        if (!run.empty() && k + 1 < j && std::fabs(p.x - run.back().x) < 0.25 && std::fabs(p.y - run.back().y) < 0.25)
+        if (!run.empty() && k + 1 < j_visible && std::fabs(p.x - run.back().x) < 0.25 && std::fabs(p.y - run.back().y) < 0.25)
           continue;
         run.push_back(p);
       }

@@ -74,6 +74,15 @@ void SvgCanvas::polyline(const std::vector<Pt>& pts, Colour c, double width_px) 
         << "\" stroke-width=\"" << num(width_px) << "\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n";
 }
 
+bool SvgCanvas::dashed_polyline(const std::vector<Pt>& pts, Colour c, double width_px, const std::vector<double>& pattern) {
+  if (pts.size() < 2) return true;
+  std::string dashes;
+  for (double d : pattern) dashes += (dashes.empty() ? "" : ",") + num(d);
+  body_ << "<polyline points=\"" << points(pts) << "\" fill=\"none\" stroke=\"" << colour(c) << "\" stroke-width=\""
+        << num(width_px) << "\" stroke-dasharray=\"" << dashes << "\"/>\n";
+  return true;
+}
+
 void SvgCanvas::fill_polygon(const std::vector<Pt>& pts, Colour c, double opacity) {
   if (pts.size() < 3) return;
   body_ << "<polygon points=\"" << points(pts) << "\" fill=\"" << colour(c) << "\" fill-opacity=\"" << num(opacity)
