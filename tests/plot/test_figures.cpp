@@ -110,7 +110,9 @@ TEST(Figures, SweepHeatmapsMarkTheActuatorLimitBetweenCells) {
   EXPECT_TRUE(p.x.log);
   ASSERT_EQ(p.series.size(), 2u);  // white under black dashes
   EXPECT_EQ(p.series[1].label, "actuator limit (torque)");
-  EXPECT_EQ(p.series[1].x, p.series[0].x);
+  ASSERT_EQ(p.series[1].x.size(), p.series[0].x.size());
+  for (std::size_t i = 0; i < p.series[0].x.size(); ++i)  // the same path (NaN breaks included)
+    EXPECT_TRUE(p.series[1].x[i] == p.series[0].x[i] || (std::isnan(p.series[1].x[i]) && std::isnan(p.series[0].x[i])));
   const Series& b = p.series[0];
   ASSERT_EQ(b.x.size(), 6u);  // two segments, each (a, b, NaN)
   // Row ζ = 0.5 first: the horizontal edge under the saturated cell, from sqrt(20·40) to
