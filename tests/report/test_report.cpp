@@ -130,6 +130,7 @@ TEST(Report, ComparesTheRunsWithTheMetricsTheyRecorded) {
                            {"metrics", {{"max_error_deg", max_error}, {"rms_error_deg", max_error / std::sqrt(2.0)},
                                         {"max_tracking_deg", 0.5}, {"peak_torque_Nm", 0.3}, {"saturation_fraction", 0.125},
                                         {"solver", {{"steps", 1234}, {"rhs_evals", 2345}}}}}};
+    if (kind == "smooth") meta["inverse"].update({{"zeta", 1.0}, {"omega_rad_s", 50.0}});
     std::ofstream(csv.string() + ".metrics.json") << meta.dump();
     paths.push_back(csv.string());
   }
@@ -147,7 +148,8 @@ TEST(Report, ComparesTheRunsWithTheMetricsTheyRecorded) {
     expect_close(cells[6], 12.5);  // saturation 0.125 as %
   }
   EXPECT_EQ(row(md, "none").at(7), "≈ 2");  // the paper's Laprotek numbers
-  EXPECT_EQ(row(md, "smooth").at(7), "≈ 0.2");
+  EXPECT_EQ(row(md, "smooth").at(7), "≈ 0.2");  // at the paper's ζ 1, ω 50 only
+  EXPECT_EQ(row(md, "smooth").at(1), "ζ 1, ω 50 rad/s");
   EXPECT_NE(md.find("Solver statistics"), std::string::npos);
   EXPECT_EQ(md.find("Identified backlash"), std::string::npos);  // no params given: no such section
   EXPECT_NE(md.find("cablelash evaluate"), std::string::npos);

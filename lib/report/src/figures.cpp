@@ -111,7 +111,9 @@ std::optional<double> direction_change(const EvaluationInput& run, double settle
 plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs) {
   if (runs.empty()) throw DataError("tracking figure: no runs");
   plot::TrackingData d;
-  for (const auto* r : ordered(runs)) d.errors.push_back({r->label, r->t, r->error});
+  // Styles key on the name: a smooth run at another setting than the paper's gets its own.
+  for (const auto* r : ordered(runs))
+    d.errors.push_back({r->label == "smooth" && r->zeta && !is_papers_smooth(*r) ? "smooth (other)" : r->label, r->t, r->error});
   // Labels: the inverse (styles key on it); settings go in the title when unique.
   d.zoom_centre = direction_change(runs.front(), settle_of(runs.front()));
   const double span = runs.front().t.back() - runs.front().t.front();

@@ -182,6 +182,8 @@ EvaluationInput read_evaluation_input(const std::string& path) {
     run.error = table.columns[5];
     if (run.meta) {
       run.label = str_at(*run.meta, {"inverse", "kind"});
+      run.zeta = num_at(*run.meta, {"inverse", "zeta"});
+      run.omega = num_at(*run.meta, {"inverse", "omega_rad_s"});
       if (auto z = num_at(*run.meta, {"inverse", "zeta"}))
         run.settings = "ζ " + message_number(*z) + ", ω " + message_number(num_at(*run.meta, {"inverse", "omega_rad_s"}).value_or(0)) + " rad/s";
       if (auto k = num_at(*run.meta, {"inverse", "k_s_per_deg"})) run.settings = "k " + message_number(*k) + " s/deg";
@@ -215,6 +217,15 @@ EvaluationInput read_evaluation_input(const std::string& path) {
       const auto comma = line.find(',');
       run.label = line.substr(0, comma);
       if (comma != std::string::npos) run.settings = line.substr(comma + 2);
+      // "zeta 1, omega 50 rad/s"
+      const auto z = run.settings.find("zeta "), w = run.settings.find("omega ");
+      try {
+        if (z != std::string::npos) run.zeta = std::stod(run.settings.substr(z + 5));
+        if (w != std::string::npos) run.omega = std::stod(run.settings.substr(w + 6));
+      } catch (const std::exception&) {
+        run.zeta.reset();
+        run.omega.reset();
+      }
     }
   } else {
     throw DataError(csv + ": neither `cablelash evaluate` output (t, u_d, v, theta_m, u, error) nor a simulate log "
@@ -226,6 +237,10 @@ EvaluationInput read_evaluation_input(const std::string& path) {
   }
   if (run.label.empty()) run.label = fs::path(csv).stem().string();
   return run;
+}
+
+bool is_papers_smooth(const EvaluationInput& run) {
+  return run.label == "smooth" && run.zeta && run.omega && *run.zeta == 1.0 && *run.omega == 50.0;
 }
 
 RunMetrics metrics_of(const EvaluationInput& run, double settle_s) {

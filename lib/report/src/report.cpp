@@ -155,12 +155,13 @@ class Figures {
   bool on_;
 };
 
-std::string paper_max_error(const std::string& kind, const std::string& scenario) {
-  // The paper's Laprotek experiment, Section III.A (Fig. 5): about 2°, 1° and 0.2°.
+std::string paper_max_error(const EvaluationInput& run, const std::string& scenario) {
+  // The paper's Laprotek experiment, Section III.A (Fig. 5): about 2°, 1° and 0.2°
+  // (smooth at ζ 1, ω 50 rad/s).
   if (scenario != "laprotek") return "";
-  if (kind == "none") return "≈ 2";
-  if (kind == "exact") return "≈ 1";
-  if (kind == "smooth") return "≈ 0.2";
+  if (run.label == "none") return "≈ 2";
+  if (run.label == "exact") return "≈ 1";
+  if (is_papers_smooth(run)) return "≈ 0.2";
   return "";
 }
 
@@ -285,7 +286,7 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
     const std::string scenario = row.run->meta ? str_at(*row.run->meta, {"scenario", "name"}) : "";
     table.push_back({md_text(row.run->label), md_text(row.run->settings), num(row.max_error), num(row.rms_error),
                      num(row.max_tracking), opt_num(row.peak_torque), opt_num(row.saturation, 100.0),
-                     paper_max_error(row.run->label, scenario)});
+                     paper_max_error(*row.run, scenario)});
   }
   md.table({"inverse", "settings", "max error [deg]", "RMS error [deg]", "max \\|v − θm\\| [deg]", "peak torque [N m]",
             "saturated [%]", "paper max error [deg]"},

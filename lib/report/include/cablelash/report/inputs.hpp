@@ -57,6 +57,7 @@ struct EvaluationInput {
   std::string path;                              //!< the series CSV
   std::string label;                             //!< "none", "exact", "zhou", "smooth", or as recorded
   std::string settings;                          //!< "zeta 1, omega 50 rad/s", ...
+  std::optional<double> zeta, omega;             //!< [-], [rad/s] smooth's filter, when recorded
   std::vector<double> t, u_d, v, motor, u, error;  //!< [s], [deg] ...; error = u_d − u
   std::optional<nlohmann::json> meta;            //!< metrics JSON (evaluate) or simulate's meta
   std::optional<nlohmann::json> metrics;         //!< evaluate's metrics object, if any
@@ -65,6 +66,9 @@ struct EvaluationInput {
 /// `path` is evaluate's CSV, its metrics JSON (which names the CSV), or simulate's
 /// tracking log (its meta names the compensate CSV with u_d).
 [[nodiscard]] EvaluationInput read_evaluation_input(const std::string& path);
+
+/// A smooth run at the paper's Laprotek setting (ζ 1, ω 50 rad/s, Section III.A).
+[[nodiscard]] bool is_papers_smooth(const EvaluationInput& run);
 
 /// Metrics of a run from its series over t >= settle_s: max |error|, RMS error,
 /// max |v − θm| [deg]. Used when the run has no metrics file.
