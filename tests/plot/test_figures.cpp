@@ -68,6 +68,7 @@ TEST(Figures, TrackingErrorHasAZoomPanelFramedOnTheDirectionChange) {
   }
   d.errors.push_back({"exact", t, e});
   d.errors.push_back({"smooth", t, std::vector<double>(t.size(), 0.05)});
+  d.errors.push_back({"none", t, std::vector<double>(t.size(), 9.0)});  // off the zoom's scale
   d.zoom_centre = 5.0;
   d.zoom_half_width = 0.5;
   const Figure f = tracking_error_figure(d);

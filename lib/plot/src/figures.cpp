@@ -147,7 +147,11 @@ Figure tracking_error_figure(const TrackingData& d) {
   zoom.x.lo = t0;
   zoom.x.hi = t1;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  // The zoom is for the compensated errors (the paper's Fig. 5(c)): the uncompensated
+  // run's may run off its top when there are others.
+  const bool others = std::any_of(d.errors.begin(), d.errors.end(), [](const NamedSeries& e) { return e.label != "none"; });
   for (const NamedSeries& e : d.errors) {
+    if (others && e.label == "none") continue;
     const auto [a, b] = range_in(e.x, e.y, t0, t1);
     lo = std::min(lo, a);
     hi = std::max(hi, b);
