@@ -18,9 +18,13 @@ find_program(CABLELASH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PAT
 if(NOT CABLELASH_SYSTEM_PYTHON)
   find_program(CABLELASH_SYSTEM_PYTHON NAMES python3)
 endif()
+set(_report_images 0)  # a build without plots has tables only
+if(CABLELASH_MODULE_plot)
+  set(_report_images 4)
+endif()
 add_test(NAME e2e.report.browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_browser.sh $<TARGET_FILE:cablelash>
-          ${CABLELASH_E2E_SCRATCH}/report.browser ${CABLELASH_SYSTEM_PYTHON})
+          ${CABLELASH_E2E_SCRATCH}/report.browser ${CABLELASH_SYSTEM_PYTHON} ${_report_images})
 set_tests_properties(e2e.report.browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT
   "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
