@@ -1,9 +1,13 @@
 // `cablelash sweep`: the ζ/ω grid of the smooth inverse and the baselines, one row per run.
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
 
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/refine.hpp"
@@ -34,6 +38,12 @@ struct SweepArgs {
   int refine_evals = 40;
   bool quiet = false;
 };
+
+std::string seconds(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", s);
+  return b;
+}
 
 std::vector<double> parse_list(const std::string& text) {
   std::vector<double> v;
@@ -84,6 +94,13 @@ void run_sweep_command(const SweepArgs& a) {
   if (a.refine && request.shard.count > 1)
     throw UsageError("--refine needs the whole grid: run it on the merged table's best, not on a shard");
 
+#ifdef __GLIBC__
+  // Each run allocates its series anew (a few 100 kB vectors); glibc would map and unmap
+  // them every time: 2 s of page faults in a 50 x 50 sweep of 60 s runs (5.7 s of work).
+  // Kept on the heap, the memory is reused.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   const SweepReport report = run_sweep(request);
   std::size_t failed = 0;
   for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
@@ -117,7 +134,7 @@ void run_sweep_command(const SweepArgs& a) {
   }
   if (!a.quiet) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
-              << " resumed), " << failed << " failed, " << message_number(report.wall_time_s) << " s on "
+              << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";

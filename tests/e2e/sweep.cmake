@@ -7,6 +7,10 @@ cablelash_e2e(sweep.small EXIT 0 STDERR "cablelash sweep: 13 runs \\(13 now, 0 r
   FILE sweep.csv sweep.json NO_FILE sweep.csv.partial
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 12 --settle 4 --zeta 0.5:2:3 --omega 10:160:3
           --spacing log --zhou-k 1,3 --summary sweep.json --refine --refine-evals 10 -o sweep.csv)
+# Not a terminal: progress as plain lines ("sweep: 0/7 runs (0%), ..."), no carriage returns.
+cablelash_e2e(sweep.progress_lines EXIT 0 STDERR "^sweep: 7/7 runs \\(100%\\), [0-9.]+ runs/s, ETA 0:00$"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 6 --settle 2 --zeta 0.5:2:2 --omega 10:100:2
+          -o s.csv)
 cablelash_e2e(sweep.to_stdout EXIT 0 STDOUT "^3,smooth,,0\\.5,10,0,0,ok,"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 6 --settle 2 --zeta 0.5:2:2 --omega 10:100:2
           -q -o -)
@@ -21,6 +25,8 @@ cablelash_e2e(sweep.refine_needs_summary EXIT 2 STDERR "--summary"
   COMMAND sweep --params ${params} --trajectory ${sine} --refine -o s.csv)
 cablelash_e2e(sweep.bad_limit EXIT 2 STDERR "max-saturation-fraction"
   COMMAND sweep --params ${params} --trajectory ${sine} --max-saturation-fraction 2 -o s.csv)
+cablelash_e2e(sweep.device_output_refused EXIT 73 STDERR "/dev/null: exists and is not a regular file"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o /dev/null)
 cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume needs an output file"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --resume -o -)
 
