@@ -12,7 +12,7 @@ target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_w
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # report and plot: only in builds that have those modules.
 if(CABLELASH_MODULE_report)
-  target_sources(cablelash PRIVATE cablelash/report.cpp)
+  target_sources(cablelash PRIVATE cablelash/report.cpp cablelash/demo.cpp)
   target_link_libraries(cablelash PRIVATE cablelash::report)
   target_compile_definitions(cablelash PRIVATE CABLELASH_APP_REPORT=1)
 endif()

@@ -14,6 +14,7 @@ void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 #if CABLELASH_APP_REPORT
 void add_report_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 #endif
 #if CABLELASH_APP_PLOT
 void add_plot_command(CLI::App& app);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cablelash::cli::add_merge_command(app);
 #if CABLELASH_APP_REPORT
   cablelash::cli::add_report_command(app);
+  cablelash::cli::add_demo_command(app);
 #endif
 #if CABLELASH_APP_PLOT
   cablelash::cli::add_plot_command(app);

@@ -36,3 +36,8 @@ if(CABLELASH_MODULE_plot)
             ${CABLELASH_E2E_SCRATCH}/report.sweep ${CABLELASH_SYSTEM_PYTHON})
   set_tests_properties(e2e.report.sweep PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The main job end to end (simulate, identify, sweep, evaluate x 5, report).
+cablelash_e2e(demo EXIT 0 STDOUT "out/report/index\\.html" STDERR "demo \\[5/5, [0-9]+ s\\]: done"
+  FILE out/report/index.html FILE out/report/report.md FILE out/sweep.json FILE out/run-smooth-best.csv
+  COMMAND demo -o out)
