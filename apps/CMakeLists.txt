@@ -11,6 +11,17 @@ add_executable(cablelash
 )
 target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# report and plot: only in builds that have those modules.
+if(CABLELASH_MODULE_report)
+  target_sources(cablelash PRIVATE cablelash/report.cpp cablelash/demo.cpp)
+  target_link_libraries(cablelash PRIVATE cablelash::report)
+  target_compile_definitions(cablelash PRIVATE CABLELASH_APP_REPORT=1)
+endif()
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  target_sources(cablelash PRIVATE cablelash/plot.cpp)
+  target_link_libraries(cablelash PRIVATE cablelash::plot)
+  target_compile_definitions(cablelash PRIVATE CABLELASH_APP_PLOT=1)
+endif()
 
 # docs/scenario-keys.md from the field tables: `cmake --build build --target
 # update-scenario-keys` rewrites it; the test ScenarioKeys.DocsMatchTheFieldTables fails

@@ -12,5 +12,12 @@ void add_identify_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
+#if CABLELASH_APP_REPORT
+void add_report_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+#endif
+#if CABLELASH_APP_PLOT
+void add_plot_command(CLI::App& app);
+#endif
 
 }  // namespace cablelash::cli
