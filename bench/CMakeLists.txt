@@ -3,3 +3,4 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/plant.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/identify.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sweep.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/adaptive.cmake OPTIONAL)

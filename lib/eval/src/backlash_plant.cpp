@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -153,39 +154,33 @@ class ModeSteps {
 
 }  // namespace
 
-BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
-                                    const std::vector<double>& t, const std::vector<double>& v_rad,
-                                    const BacklashPlantOptions& options) {
-  actuator.validate();
-  backlash_rad.validate("backlash plant: ");
-  if (t.size() != v_rad.size() || t.size() < 2)
-    throw DataError("backlash plant: needs at least 2 command samples, as many times as values");
-  if (options.switch_steps < 1)
-    throw DataError("backlash plant: switch_steps: must be >= 1, got " + std::to_string(options.switch_steps));
-  const ActuatorRhs f(actuator, backlash_rad);
-  ModeSteps modes(actuator, backlash_rad, f.stiffness());
-  const bool loaded = f.stiffness() > 0.0;
-  const std::size_t n = t.size();
-  BacklashPlantRun run;
-  run.motor_rad.resize(n);
-  run.motor_rate.resize(n);
-  run.torque.resize(n);
-  run.saturated.resize(n);
-  run.output_rad.resize(n);
+struct BacklashPlantStepper::Impl {
+  Impl(const ActuatorParams& a, const BacklashParams& b, const BacklashPlantOptions& o)
+      : actuator(a), backlash(b), options(o), f(a, b), modes(a, b, f.stiffness()) {}
 
-  double theta = 0.0, omega = 0.0, integral = 0.0;
-  double s = f.play(0.0, 0.0);
-  const double tau_max = actuator.tau_max;
-  auto saturation = [tau_max](double pid) { return pid >= tau_max ? 1 : (pid <= -tau_max ? -1 : 0); };
+  ActuatorParams actuator;
+  BacklashParams backlash;
+  BacklashPlantOptions options;
+  ActuatorRhs f;
+  ModeSteps modes;
+  double theta = 0.0, omega = 0.0, integral = 0.0, s = 0.0;
+  std::size_t switched = 0;
+
+  [[nodiscard]] bool loaded() const noexcept { return f.stiffness() > 0.0; }
+  [[nodiscard]] int saturation(double pid) const noexcept {
+    return pid >= actuator.tau_max ? 1 : (pid <= -actuator.tau_max ? -1 : 0);
+  }
+  [[nodiscard]] double edge_tol() const noexcept {
+    return 1e-12 * (1.0 + std::abs(backlash.c_r) + std::abs(backlash.c_l));
+  }
   // The play's mode: sliding when the motor sits on a band edge and moves into it.
-  const double edge_tol = 1e-12 * (1.0 + std::abs(backlash_rad.c_r) + std::abs(backlash_rad.c_l));
-  auto play_mode = [&](double th, double om, double sl) {
-    if (!loaded) return 0;
-    if (th - sl - backlash_rad.c_r >= -edge_tol && om > 0.0) return 1;
-    if (th - sl - backlash_rad.c_l <= edge_tol && om < 0.0) return -1;
+  [[nodiscard]] int play_mode(double th, double om, double sl) const noexcept {
+    if (!loaded()) return 0;
+    if (th - sl - backlash.c_r >= -edge_tol() && om > 0.0) return 1;
+    if (th - sl - backlash.c_l <= edge_tol() && om < 0.0) return -1;
     return 0;
-  };
-  auto rk4 = [&](double c_start, double rate, double span) {
+  }
+  void rk4(double c_start, double rate, double span) {
     const double h = span / options.switch_steps;
     for (int i = 0; i < options.switch_steps; ++i) {
       const double c0 = c_start + rate * static_cast<double>(i) * h;
@@ -202,8 +197,92 @@ BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const Backla
       integral += h / 6.0 * (k1.integral + 2.0 * (k2.integral + k3.integral) + k4.integral);
       s = f.play(s, theta);
     }
-  };
+  }
+};
 
+BacklashPlantStepper::BacklashPlantStepper(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
+                                           const BacklashPlantOptions& options) {
+  actuator.validate();
+  backlash_rad.validate("backlash plant: ");
+  if (options.switch_steps < 1)
+    throw DataError("backlash plant: switch_steps: must be >= 1, got " + std::to_string(options.switch_steps));
+  impl_ = std::make_unique<Impl>(actuator, backlash_rad, options);
+  impl_->s = impl_->f.play(0.0, 0.0);
+}
+
+BacklashPlantStepper::~BacklashPlantStepper() = default;
+
+BacklashPlantSample BacklashPlantStepper::sample(double command, double rate) const {
+  const Impl& m = *impl_;
+  const double pid = m.f.pid(command, rate, m.theta, m.omega, m.integral);
+  return {m.theta, m.omega, m.f.limit(pid), m.backlash.m * m.s, std::abs(pid) >= m.actuator.tau_max};
+}
+
+void BacklashPlantStepper::set_backlash(const BacklashParams& backlash_rad) {
+  backlash_rad.validate("backlash plant: ");
+  Impl& m = *impl_;
+  ActuatorRhs f(m.actuator, backlash_rad);
+  m.modes = ModeSteps(m.actuator, backlash_rad, f.stiffness());
+  m.f = f;
+  m.backlash = backlash_rad;
+  m.s = m.f.play(m.s, m.theta);  // a narrower band drags the play (and the output) with it
+}
+
+std::size_t BacklashPlantStepper::switched_intervals() const noexcept { return impl_->switched; }
+
+void BacklashPlantStepper::advance(double command, double rate, double span) {
+  Impl& m = *impl_;
+  if (!(span > 0.0) || !std::isfinite(span) || !std::isfinite(command) || !std::isfinite(rate))
+    throw DataError("backlash plant: an interval must be > 0 and its command finite");
+  if (!m.options.exponential) {
+    m.rk4(command, rate, span);
+    return;
+  }
+  const double pid = m.f.pid(command, rate, m.theta, m.omega, m.integral);
+  const int sat = m.saturation(pid);
+  const int play = m.play_mode(m.theta, m.omega, m.s);
+  const ModeSteps::Rows& e = m.modes.rows(sat, play, span);
+  Eigen::Matrix<double, 7, 1> z;
+  z << m.theta, m.omega, m.integral, command, rate, m.s, 1.0;
+  const Eigen::Vector3d x = e * z;
+  // Still in the same mode at the end? Else the interval holds a switch: redo it finely.
+  const double pid_end = m.f.pid(command + rate * span, rate, x(0), x(1), x(2));
+  bool same = m.saturation(pid_end) == sat;
+  double s_end = m.s;
+  if (m.loaded() && same) {
+    const double tol = m.edge_tol();
+    if (play == 0) same = x(0) - m.s - m.backlash.c_r <= tol && x(0) - m.s - m.backlash.c_l >= -tol;
+    else same = play * x(1) > 0.0;
+    if (play != 0) s_end = x(0) - (play > 0 ? m.backlash.c_r : m.backlash.c_l);
+  }
+  if (same) {
+    m.theta = x(0);
+    m.omega = x(1);
+    m.integral = x(2);
+    m.s = m.f.play(s_end, m.theta);
+  } else {
+    ++m.switched;
+    m.rk4(command, rate, span);
+  }
+}
+
+bool BacklashPlantStepper::finite() const noexcept {
+  return std::isfinite(impl_->theta) && std::isfinite(impl_->omega);
+}
+
+BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
+                                    const std::vector<double>& t, const std::vector<double>& v_rad,
+                                    const BacklashPlantOptions& options) {
+  if (t.size() != v_rad.size() || t.size() < 2)
+    throw DataError("backlash plant: needs at least 2 command samples, as many times as values");
+  BacklashPlantStepper plant(actuator, backlash_rad, options);
+  const std::size_t n = t.size();
+  BacklashPlantRun run;
+  run.motor_rad.resize(n);
+  run.motor_rate.resize(n);
+  run.torque.resize(n);
+  run.saturated.resize(n);
+  run.output_rad.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const bool last = k + 1 == n;
     const double span = last ? 0.0 : t[k + 1] - t[k];
@@ -211,43 +290,16 @@ BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const Backla
       throw DataError("backlash plant: sample " + std::to_string(k + 2) + ": time must increase and values be finite");
     // After the last sample the command holds (rate 0), as MotorCommand's.
     const double rate = last ? 0.0 : (v_rad[k + 1] - v_rad[k]) / span;
-    const double pid = f.pid(v_rad[k], rate, theta, omega, integral);
-    run.motor_rad[k] = theta;
-    run.motor_rate[k] = omega;
-    run.torque[k] = f.limit(pid);
-    run.saturated[k] = std::abs(pid) >= tau_max ? 1 : 0;
-    run.output_rad[k] = backlash_rad.m * s;
-    if (last) break;
-    if (!options.exponential) {
-      rk4(v_rad[k], rate, span);
-      continue;
-    }
-    const int sat = saturation(pid);
-    const int play = play_mode(theta, omega, s);
-    const ModeSteps::Rows& e = modes.rows(sat, play, span);
-    Eigen::Matrix<double, 7, 1> z;
-    z << theta, omega, integral, v_rad[k], rate, s, 1.0;
-    const Eigen::Vector3d x = e * z;
-    // Still in the same mode at the end? Else the interval holds a switch: redo it finely.
-    const double pid_end = f.pid(v_rad[k + 1], rate, x(0), x(1), x(2));
-    bool same = saturation(pid_end) == sat;
-    double s_end = s;
-    if (loaded && same) {
-      if (play == 0) same = x(0) - s - backlash_rad.c_r <= edge_tol && x(0) - s - backlash_rad.c_l >= -edge_tol;
-      else same = play * x(1) > 0.0;
-      if (play != 0) s_end = x(0) - (play > 0 ? backlash_rad.c_r : backlash_rad.c_l);
-    }
-    if (same) {
-      theta = x(0);
-      omega = x(1);
-      integral = x(2);
-      s = f.play(s_end, theta);
-    } else {
-      ++run.switched_intervals;
-      rk4(v_rad[k], rate, span);
-    }
+    const BacklashPlantSample x = plant.sample(v_rad[k], rate);
+    run.motor_rad[k] = x.motor_rad;
+    run.motor_rate[k] = x.motor_rate;
+    run.torque[k] = x.torque;
+    run.saturated[k] = x.saturated ? 1 : 0;
+    run.output_rad[k] = x.output_rad;
+    if (!last) plant.advance(v_rad[k], rate, span);
   }
-  if (!std::isfinite(theta) || !std::isfinite(omega))
+  run.switched_intervals = plant.switched_intervals();
+  if (!plant.finite())
     throw SolverError("backlash plant: the state diverged (not finite at t = " + message_number(t.back()) + " s)");
   return run;
 }

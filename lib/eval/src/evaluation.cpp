@@ -21,19 +21,13 @@ std::vector<double> scaled(const std::vector<double>& x, double factor) {
   return y;
 }
 
-struct PlantSamples {
-  std::vector<double> motor_rad, rate, torque, output_rad;
-  std::vector<std::uint8_t> saturated;
-  std::optional<CvodeStats> stats;
-};
-
-PlantSamples run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const MotorCommand command = MotorCommand::from_samples(s.t, v_rad);
   const CablePlant plant(s.scenario.plant, command.as_function());
   const std::vector<double> y0 = plant.initial_state();
   CvodeIntegrator integrator(plant, s.t.front(), y0, s.scenario.solver);
   const std::size_t n = s.t.size(), io = plant.output_angle_index();
-  PlantSamples out;
+  PlantSeries out;
   out.motor_rad.resize(n);
   out.rate.resize(n);
   out.torque.resize(n);
@@ -53,7 +47,7 @@ PlantSamples run_cable(const EvaluationSetup& s, const std::vector<double>& v_ra
   return out;
 }
 
-PlantSamples run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   ActuatorParams a = actuator_of(s.scenario.plant);
   a.load_inertia = s.load.inertia;
   a.coulomb_torque = s.load.coulomb_torque;
@@ -97,8 +91,13 @@ void EvaluationSetup::validate() const {
 
 namespace {
 
-/// The metrics of a run straight from the plant's samples (radians), no copies.
-EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad, const PlantSamples& p) {
+PlantSeries run_plant(const EvaluationSetup& setup, const std::vector<double>& v_rad) {
+  return setup.plant == PlantKind::cable ? run_cable(setup, v_rad) : run_backlash(setup, v_rad);
+}
+
+}  // namespace
+
+EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad, const PlantSeries& p) {
   EvaluationMetrics m;
   double sum2 = 0.0;
   std::size_t saturated = 0;
@@ -124,18 +123,8 @@ EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<dou
   return m;
 }
 
-PlantSamples run_plant(const EvaluationSetup& setup, const std::vector<double>& v_rad) {
-  return setup.plant == PlantKind::cable ? run_cable(setup, v_rad) : run_backlash(setup, v_rad);
-}
-
-}  // namespace
-
-EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg) {
-  setup.validate();
-  if (v_deg.size() != setup.t.size()) throw DataError("motor command: not one value per desired sample");
-  std::vector<double> v_rad = v_deg;
-  for (double& x : v_rad) x /= kDeg;  // as evaluate_metrics does, to the last bit
-  const PlantSamples p = run_plant(setup, v_rad);
+EvaluationReport report_of(const EvaluationSetup& setup, const std::vector<double>& v_deg, const std::vector<double>& v_rad,
+                           const PlantSeries& p) {
   EvaluationReport r;
   r.metrics = metrics_of(setup, v_rad, p);
   r.t = setup.t;
@@ -148,6 +137,14 @@ EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std:
   r.error.resize(r.t.size());
   for (std::size_t k = 0; k < r.t.size(); ++k) r.error[k] = r.u_d[k] - r.u[k];
   return r;
+}
+
+EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std::vector<double>& v_deg) {
+  setup.validate();
+  if (v_deg.size() != setup.t.size()) throw DataError("motor command: not one value per desired sample");
+  std::vector<double> v_rad = v_deg;
+  for (double& x : v_rad) x /= kDeg;  // as evaluate_metrics does, to the last bit
+  return report_of(setup, v_deg, v_rad, run_plant(setup, v_rad));
 }
 
 EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {

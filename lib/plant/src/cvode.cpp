@@ -444,6 +444,14 @@ std::span<const double> CvodeIntegrator::state() const noexcept {
   return {N_VGetArrayPointer(impl_->y), static_cast<std::size_t>(N_VGetLength(impl_->y))};
 }
 
+void CvodeIntegrator::advance_exactly_to(double t_out) {
+  if (t_out > t_) {
+    const int flag = CVodeSetStopTime(impl_->mem, t_out);
+    if (flag < 0) throw SolverError("CVodeSetStopTime failed with " + cvode_flag_name(flag));
+  }
+  advance_to(t_out);
+}
+
 void CvodeIntegrator::advance_to(double t_out) {
   Impl& m = *impl_;
   if (!(t_out > t_)) {

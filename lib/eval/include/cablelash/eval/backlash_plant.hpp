@@ -26,6 +26,7 @@
 // CVODE on the same equations in tests/eval/test_backlash_plant.cpp.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "cablelash/core/backlash.hpp"
@@ -76,6 +77,40 @@ struct BacklashPlantRun {
 struct BacklashPlantOptions {
   bool exponential = true;  //!< exact steps between switches (false: RK4 everywhere)
   int switch_steps = 32;    //!< [-] RK4 steps over an interval with a switch (or every interval), >= 1
+};
+
+/// The plant's outputs at one instant (radians, SI).
+struct BacklashPlantSample {
+  double motor_rad = 0.0;   //!< [rad] θm
+  double motor_rate = 0.0;  //!< [rad/s] ωm
+  double torque = 0.0;      //!< [N m] τ after the limit
+  double output_rad = 0.0;  //!< [rad] u = m s
+  bool saturated = false;   //!< the PID asks for more than tau_max
+};
+
+/// The backlash plant one interval at a time, for loops whose next command depends on
+/// what the plant did (adaptive.hpp); run_backlash_plant is a loop over it.
+class BacklashPlantStepper {
+ public:
+  /// At rest (as run_backlash_plant). Throws DataError for bad parameters.
+  BacklashPlantStepper(const ActuatorParams& actuator, const BacklashParams& backlash_rad,
+                       const BacklashPlantOptions& options = {});
+  ~BacklashPlantStepper();
+  BacklashPlantStepper(const BacklashPlantStepper&) = delete;
+  BacklashPlantStepper& operator=(const BacklashPlantStepper&) = delete;
+
+  /// The outputs now, with the command segment (value `command`, slope `rate` [rad/s]) applied.
+  [[nodiscard]] BacklashPlantSample sample(double command, double rate) const;
+  /// Integrates over `span` [s] > 0 under the command `command` + `rate` (t − now).
+  void advance(double command, double rate, double span);
+  /// A new backlash from now on (a drifting plant); the play is clamped into the new band.
+  void set_backlash(const BacklashParams& backlash_rad);
+  [[nodiscard]] std::size_t switched_intervals() const noexcept;
+  [[nodiscard]] bool finite() const noexcept;  //!< the state is finite
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Runs the actuator from rest (θm = ωm = I = 0, output u = 0 clamped into the band, as the

@@ -7,6 +7,7 @@
 //   cable     the scenario's full cable plant on CVODE (true output angle)
 // Angles in degrees (the unit of the identified backlash), rates in deg/s, torque in N m.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,21 @@ struct EvaluationReport {
   std::vector<double> error;       //!< [deg] u_d − u
   EvaluationMetrics metrics;
 };
+
+/// A plant's samples at setup.t, in radians (what both plants produce; adaptive.hpp too).
+struct PlantSeries {
+  std::vector<double> motor_rad, rate, torque, output_rad;  //!< [rad], [rad/s], [N m], [rad]
+  std::vector<std::uint8_t> saturated;                       //!< 1 where the PID hit tau_max
+  std::optional<CvodeStats> stats;                           //!< cable plant only
+};
+
+/// The metrics of `series` under the command `v_rad` over setup's window. SolverError if
+/// a metric is not finite (the run diverged).
+[[nodiscard]] EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad,
+                                           const PlantSeries& series);
+/// The report (degrees) of a run: series, error and metrics.
+[[nodiscard]] EvaluationReport report_of(const EvaluationSetup& setup, const std::vector<double>& v_deg,
+                                         const std::vector<double>& v_rad, const PlantSeries& series);
 
 /// Runs `inverse` on `setup` (validated; the inverse too). Throws DataError / UsageError for
 /// bad input, SolverError when CVODE fails (naming the flag, time and step).

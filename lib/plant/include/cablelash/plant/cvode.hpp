@@ -98,6 +98,10 @@ class CvodeIntegrator {
   /// Integrates to `t_out` (> time()) and interpolates the state there. Throws SolverError
   /// naming the flag, the time reached and the last step size.
   void advance_to(double t_out);
+  /// Same, but CVODE stops at `t_out` instead of stepping past it and interpolating: for
+  /// a right-hand side whose input beyond t_out is not known yet (a loop that decides
+  /// its next command from this state).
+  void advance_exactly_to(double t_out);
 
   [[nodiscard]] double time() const noexcept { return t_; }
   /// The state at time().

@@ -1,0 +1,5 @@
+# Adaptive compensation: bench_adaptive (the fixed-inverse and the online-RLS loop on the
+# backlash plant, 250 s at 1 kHz) and adaptive_polymer (the paper's polymer experiment,
+# per-cycle table for docs/adaptive.md).
+add_executable(adaptive_polymer ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_polymer.cpp)
+target_link_libraries(adaptive_polymer PRIVATE cablelash::eval)

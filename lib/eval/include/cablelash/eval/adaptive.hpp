@@ -1,0 +1,156 @@
+#pragma once
+// Adaptive compensation: the closed loop of evaluation.hpp with the inverse's backlash
+// estimated online by recursive least squares, the paper's section IV.B (Fig. 7).
+//
+// Each sample t_k of the loop:
+//   1. the encoders are read (true angle + noise, quantized to the scenario's resolutions,
+//      as `simulate` logs them);
+//   2. a causal moving detector (the detection of moving.hpp on a window of past samples
+//      only, see CausalMovingDetector) labels the sample t_k − delay, and RLS (rls.hpp,
+//      eq. 7) updates on it when it moves;
+//   3. at the update rate the RLS estimate is offered to the inverse; it is accepted only
+//      when the covariance is healthy and the parameters valid and close to the last
+//      accepted ones (AdaptiveOptions), otherwise the last good estimate is held and the
+//      event counted (AdaptiveStats);
+//   4. the inverse computes the next command v_{k+1} from the planned desired output and
+//      the estimate in use, and the plant integrates over [t_k, t_{k+1}] under the
+//      command interpolated linearly from v_k to v_{k+1} (as evaluate's).
+// With adaptation off (`rls = false`) the loop is the fixed inverse of evaluate(), to the
+// last bit on the backlash plant (tests/eval/test_adaptive.cpp).
+//
+// The backlash plant can drift (BacklashDrift): the polymer cable's pretension relaxes
+// (standard linear solid, cable-plant.md), and the band's half-width scales with it.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/core/backlash.hpp"
+#include "cablelash/core/inverse.hpp"
+#include "cablelash/eval/evaluation.hpp"
+#include "cablelash/identify/moving.hpp"
+
+namespace cablelash {
+
+/// moving.hpp's detection, online. A sample is labelled by the slope of the least-squares
+/// line over the samples within ±window/2 of it, and a moving run loses `trim_s` at both
+/// ends, exactly as detect_moving with the same window, threshold and trim; the label of
+/// sample j is final once every sample up to t_j + window/2 + trim has been pushed, so
+/// labels come out `delay()` seconds late and only past samples are used.
+class CausalMovingDetector {
+ public:
+  /// window_s > 0 [s], threshold > 0 [unit/s], trim_s >= 0 [s]. UsageError otherwise.
+  CausalMovingDetector(double window_s, double threshold, double trim_s);
+
+  /// Adds sample (t, u) (t increasing). Returns how many more labels are final.
+  std::size_t push(double t, double u);
+  /// Labels final so far, sample by sample from the first.
+  [[nodiscard]] const std::vector<Motion>& labels() const noexcept { return final_; }
+  [[nodiscard]] double delay() const noexcept { return 0.5 * window_ + trim_; }  //!< [s]
+
+ private:
+  [[nodiscard]] double slope(std::size_t c) const noexcept;
+  void rebase(std::size_t c) noexcept;
+  void add(std::size_t j, double sign) noexcept;
+
+  double window_, threshold_, trim_;
+  std::vector<double> t_, u_;
+  std::vector<Motion> raw_;              // per sample, once its window is complete
+  std::vector<std::size_t> run_start_;   // first sample of each raw label's run
+  std::vector<Motion> final_;            // per sample, once its trim is decided
+  std::size_t lo_ = 0, hi_ = 0;          // the window of the last raw label
+  std::size_t end_ = 0;                  // first sample at or beyond t_j + trim
+  double t0_ = 0.0, u0_ = 0.0, s1_ = 0.0, s2_ = 0.0, su_ = 0.0, stu_ = 0.0;  // sliding sums
+  std::size_t rebased_at_ = 0;
+};
+
+/// The plant's backlash over time (backlash plant only).
+struct BacklashDrift {
+  enum class Kind { none, relaxation };
+  Kind kind = Kind::none;
+  double alpha = 0.0;        //!< [-] Maxwell-arm stiffness ratio (the scenario's visco_alpha)
+  double tau_s = 0.0;        //!< [s] relaxation time constant (visco_tau)
+  double reference_s = 0.0;  //!< [s] the time at which the plant's backlash is the given one
+  double step_s = 0.1;       //!< [s] the plant's backlash is updated this often, > 0
+
+  /// Pretension relaxation of a standard linear solid held at its stretch:
+  /// T(t) / T0 = (1 + α e^{−t/τ}) / (1 + α). The band's half-width scales with T (the
+  /// capstan friction grows with it), its centre and the slope stay:
+  /// c_{r,l}(t) = mid + (c_{r,l} − mid) T(t) / T(reference).
+  [[nodiscard]] static BacklashDrift relaxation_of(const CablePlantParams& plant, double reference_s);
+  [[nodiscard]] BacklashParams at(const BacklashParams& reference, double t) const;
+  void validate() const;  //!< DataError naming the field
+};
+
+/// How the estimate is made and guarded.
+struct AdaptiveOptions {
+  bool rls = true;                      //!< false: the initial estimate throughout (fixed inverse)
+  BacklashParams initial{1.0, 0.0, 0.0};  //!< [deg] the inverse's estimate until one is accepted
+  double forgetting = 0.9999;           //!< [-] λ in (0, 1], per RLS update (a moving sample)
+  double initial_covariance = 1e4;      //!< [-] P0 = this · I
+  double update_rate_hz = 10.0;         //!< [Hz] how often an estimate is offered to the inverse, > 0
+  double window_s = 0.0;                //!< [s] moving-detection window; 0: 25 sample intervals
+  double threshold = 0.0;               //!< [deg/s] moving threshold; 0: from the encoder (see .cpp)
+  double relative_threshold = 0.05;     //!< [-] auto threshold floor: this × P95 of |du_d/dt|
+  // Safety of the loop.
+  std::size_t min_updates = 200;        //!< [-] RLS updates each way before any estimate is used
+  double max_offset_rate_deg_s = 5.0;   //!< [deg/s] |Δc| allowed per second since the last accepted
+  double max_slope_rate_per_s = 0.2;    //!< [1/s] |Δm| / m allowed per second since the last accepted
+  double max_condition = 1e12;          //!< [-] a covariance more ill-conditioned than this is not healthy
+
+  void validate() const;  //!< UsageError naming the field and value
+};
+
+/// What happened to the estimates offered to the inverse.
+struct AdaptiveStats {
+  std::size_t rls_updates = 0;        //!< [-] RLS updates (moving samples)
+  std::size_t moving_up = 0;          //!< [-]
+  std::size_t moving_down = 0;        //!< [-]
+  std::size_t offered = 0;            //!< [-] estimates offered (update ticks)
+  std::size_t accepted = 0;           //!< [-]
+  std::size_t held_warmup = 0;        //!< [-] too few updates each way yet
+  std::size_t held_covariance = 0;    //!< [-] covariance not positive definite, not finite or ill-conditioned
+  std::size_t held_invalid = 0;       //!< [-] m <= 0, c_l > c_r or not finite
+  std::size_t held_change = 0;        //!< [-] a change faster than the allowed rates
+  std::size_t covariance_resets = 0;  //!< [-] RLS resets forced by lost definiteness
+  double threshold = 0.0;             //!< [deg/s] moving threshold used
+  double window_s = 0.0;              //!< [s] moving window used
+  double delay_s = 0.0;               //!< [s] the detector's delay
+  BacklashParams final_estimate;      //!< [deg] the estimate in use at the end
+};
+
+/// One row of the estimates' history (at each update tick).
+struct EstimateRow {
+  double t = 0.0;                       //!< [s]
+  BacklashParams used;                  //!< [deg] the inverse's estimate after this tick
+  BacklashParams rls;                   //!< [deg] the RLS estimate offered
+  double m_2sigma = 0.0, c_r_2sigma = 0.0, c_l_2sigma = 0.0;  //!< ±2σ of the RLS estimate (NaN: unknown)
+  double covariance_trace = 0.0;        //!< trace of P
+  std::string event;                    //!< accepted | warmup | covariance | invalid | change | fixed
+};
+
+struct AdaptiveReport {
+  EvaluationReport run;               //!< series and metrics as evaluate's
+  std::vector<EstimateRow> estimates;
+  AdaptiveStats stats;
+};
+
+/// The loop described at the top. `setup.backlash` is the backlash plant's B (at
+/// drift.reference_s); the inverse starts from `adaptive.initial`. Throws as evaluate().
+[[nodiscard]] AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOptions& inverse,
+                                               const AdaptiveOptions& adaptive, const BacklashDrift& drift = {});
+
+/// Maximum |error| over each cycle [k P, (k+1) P) of period `period_s` from t = 0 [deg].
+[[nodiscard]] std::vector<double> max_error_per_cycle(const std::vector<double>& t, const std::vector<double>& error,
+                                                      double period_s);
+
+[[nodiscard]] nlohmann::json to_json(const AdaptiveStats& stats);
+
+/// The estimates as CSV columns t, m, c_r, c_l (the estimate in use), their ±2σ,
+/// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0).
+void write_estimates_csv(const std::string& path, const std::vector<EstimateRow>& rows,
+                         const std::vector<std::string>& comments = {});
+
+}  // namespace cablelash

@@ -1,0 +1,613 @@
+// The adaptive closed loop: online RLS feeding the inverse (see adaptive.hpp).
+#include "cablelash/eval/adaptive.hpp"
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <optional>
+#include <span>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/core/second_order_filter.hpp"
+#include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/identify/rls.hpp"
+#include "cablelash/io/csv_writer.hpp"
+#include "cablelash/plant/cable_plant.hpp"
+#include "cablelash/plant/cvode.hpp"
+
+namespace cablelash {
+
+namespace {
+constexpr double kDeg = 180.0 / std::numbers::pi;  // [deg/rad]
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+// ---------------------------------------------------------------- causal moving detection
+
+CausalMovingDetector::CausalMovingDetector(double window_s, double threshold, double trim_s)
+    : window_(window_s), threshold_(threshold), trim_(trim_s) {
+  if (!(std::isfinite(window_s) && window_s > 0.0))
+    throw UsageError("moving detection: window_s: must be > 0, got " + message_number(window_s));
+  if (!(std::isfinite(threshold) && threshold > 0.0))
+    throw UsageError("moving detection: threshold: must be > 0, got " + message_number(threshold));
+  if (!(std::isfinite(trim_s) && trim_s >= 0.0))
+    throw UsageError("moving detection: trim_s: must be >= 0, got " + message_number(trim_s));
+}
+
+double CausalMovingDetector::slope(std::size_t c) const noexcept {
+  // moving.cpp's direct_slope: the least-squares line with sums relative to sample c.
+  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
+  const double tc = t_[c], uc = u_[c];
+  for (std::size_t j = lo_; j < hi_; ++j) {
+    const double tau = t_[j] - tc, du = u_[j] - uc;
+    s0 += 1.0;
+    s1 += tau;
+    s2 += tau * tau;
+    su += du;
+    stu += tau * du;
+  }
+  const double den = s0 * s2 - s1 * s1;
+  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+}
+
+void CausalMovingDetector::rebase(std::size_t c) noexcept {
+  t0_ = t_[c];
+  u0_ = u_[c];
+  s1_ = s2_ = su_ = stu_ = 0.0;
+  for (std::size_t j = lo_; j < hi_; ++j) add(j, 1.0);
+  rebased_at_ = c;
+}
+
+void CausalMovingDetector::add(std::size_t j, double sign) noexcept {
+  const double x = t_[j] - t0_, y = u_[j] - u0_;
+  s1_ += sign * x;
+  s2_ += sign * (x * x);
+  su_ += sign * y;
+  stu_ += sign * (x * y);
+}
+
+std::size_t CausalMovingDetector::push(double t, double u) {
+  t_.push_back(t);
+  u_.push_back(u);
+  const double h = 0.5 * window_;
+  const std::size_t n = t_.size();
+  // Raw labels: sample c's window [t_c − h, t_c + h] is complete once a sample at or
+  // beyond its end has arrived. The window's sums slide (one sample in, one out) relative
+  // to an origin moved every kRebase samples; a slope within rounding of ±threshold is
+  // recomputed as moving.cpp's direct slope, so the labels are that slope's.
+  constexpr std::size_t kRebase = 4096;
+  while (raw_.size() < n && t_[raw_.size()] + h <= t) {
+    const std::size_t c = raw_.size();
+    while (hi_ < n && t_[hi_] <= t_[c] + h) add(hi_++, 1.0);
+    while (t_[lo_] < t_[c] - h) add(lo_++, -1.0);
+    if (c == 0 || c - rebased_at_ >= kRebase) rebase(c);
+    const double cnt = static_cast<double>(hi_ - lo_);
+    const double den = cnt * s2_ - s1_ * s1_;
+    double r = den > 0.0 ? (cnt * stu_ - s1_ * su_) / den : 0.0;
+    const double tol = 1e-9 * (std::abs(r) + threshold_);
+    if (std::abs(std::abs(r) - threshold_) <= tol || !(den > 0.0)) r = slope(c);
+    const Motion m = r > threshold_ ? Motion::up : (r < -threshold_ ? Motion::down : Motion::still);
+    run_start_.push_back(c > 0 && raw_.back() == m ? run_start_.back() : c);
+    raw_.push_back(m);
+  }
+  // Final labels: a moving sample j keeps its label when t_j >= t_start + trim and
+  // t_j <= t_last − trim for its run of equal raw labels (moving.cpp's trimming).
+  const std::size_t before = final_.size();
+  while (final_.size() < raw_.size()) {
+    const std::size_t j = final_.size();
+    const Motion m = raw_[j];
+    if (m == Motion::still || trim_ <= 0.0) {
+      final_.push_back(m);
+      continue;
+    }
+    if (end_ < j) end_ = j;
+    while (end_ < raw_.size() && t_[end_] - trim_ < t_[j]) ++end_;
+    bool keep;
+    if (end_ < raw_.size()) keep = run_start_[end_] == run_start_[j];  // a run sample far enough on
+    else if (run_start_.back() != run_start_[j]) keep = false;       // the run ended too soon
+    else break;                                                      // not known yet
+    keep = keep && t_[j] >= t_[run_start_[j]] + trim_;
+    final_.push_back(keep ? m : Motion::still);
+  }
+  return final_.size() - before;
+}
+
+// ---------------------------------------------------------------- drift
+
+BacklashDrift BacklashDrift::relaxation_of(const CablePlantParams& plant, double reference_s) {
+  BacklashDrift d;
+  d.kind = plant.visco_alpha > 0.0 && plant.visco_tau > 0.0 ? Kind::relaxation : Kind::none;
+  d.alpha = plant.visco_alpha;
+  d.tau_s = plant.visco_tau;
+  d.reference_s = reference_s;
+  return d;
+}
+
+void BacklashDrift::validate() const {
+  if (kind == Kind::none) return;
+  if (!(std::isfinite(alpha) && alpha >= 0.0)) throw DataError("drift: alpha: must be >= 0, got " + message_number(alpha));
+  if (!(std::isfinite(tau_s) && tau_s > 0.0)) throw DataError("drift: tau_s: must be > 0, got " + message_number(tau_s));
+  if (!(std::isfinite(reference_s) && reference_s >= 0.0))
+    throw DataError("drift: reference_s: must be >= 0, got " + message_number(reference_s));
+  if (!(std::isfinite(step_s) && step_s > 0.0)) throw DataError("drift: step_s: must be > 0, got " + message_number(step_s));
+}
+
+BacklashParams BacklashDrift::at(const BacklashParams& reference, double t) const {
+  if (kind == Kind::none) return reference;
+  auto tension = [this](double time) { return (1.0 + alpha * std::exp(-time / tau_s)) / (1.0 + alpha); };
+  const double scale = tension(t) / tension(reference_s);
+  const double mid = 0.5 * (reference.c_r + reference.c_l);
+  return {reference.m, mid + (reference.c_r - mid) * scale, mid + (reference.c_l - mid) * scale};
+}
+
+// ---------------------------------------------------------------- options
+
+void AdaptiveOptions::validate() const {
+  auto bad = [](const char* field, double x, const char* rule) {
+    throw UsageError(std::string("adaptive: ") + field + ": " + rule + ", got " + message_number(x));
+  };
+  initial.validate("adaptive: initial estimate: ");
+  if (!(std::isfinite(forgetting) && forgetting > 0.0 && forgetting <= 1.0)) bad("forgetting", forgetting, "must be in (0, 1]");
+  if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0))
+    bad("initial_covariance", initial_covariance, "must be > 0");
+  if (!(std::isfinite(update_rate_hz) && update_rate_hz > 0.0)) bad("update_rate_hz", update_rate_hz, "must be > 0");
+  if (!(std::isfinite(window_s) && window_s >= 0.0)) bad("window_s", window_s, "must be >= 0 (0 = auto)");
+  if (!(std::isfinite(threshold) && threshold >= 0.0)) bad("threshold", threshold, "must be >= 0 (0 = auto)");
+  if (!(std::isfinite(relative_threshold) && relative_threshold >= 0.0 && relative_threshold < 1.0))
+    bad("relative_threshold", relative_threshold, "must be in [0, 1)");
+  if (!(std::isfinite(max_offset_rate_deg_s) && max_offset_rate_deg_s > 0.0))
+    bad("max_offset_rate_deg_s", max_offset_rate_deg_s, "must be > 0");
+  if (!(std::isfinite(max_slope_rate_per_s) && max_slope_rate_per_s > 0.0))
+    bad("max_slope_rate_per_s", max_slope_rate_per_s, "must be > 0");
+  if (!(std::isfinite(max_condition) && max_condition > 1.0)) bad("max_condition", max_condition, "must be > 1");
+}
+
+// ---------------------------------------------------------------- the loop's parts
+
+namespace {
+
+/// The inverse of compute_inverse, one sample at a time, with the estimate of each sample:
+/// the same conventions and arithmetic, so a constant estimate gives the same bits.
+class OnlineInverse {
+ public:
+  OnlineInverse(const InverseOptions& o, const std::vector<double>& t, const std::vector<double>& u_d)
+      : o_(o), t_(t), u_d_(u_d) {
+    for (std::size_t k = 0; k < u_d.size(); ++k)
+      if (direction(k) != 0) {
+        side_ = direction(k);
+        break;
+      }
+  }
+
+  /// The command at sample k (k = 0, 1, ... in order) with the estimate `p`.
+  double command(std::size_t k, const BacklashParams& p) {
+    const int dir = direction(k);
+    if (dir != 0) side_ = dir;
+    double v = u_d_[k] / p.m;
+    switch (o_.kind) {
+      case InverseKind::none: break;
+      case InverseKind::exact: v += offset(p); break;
+      case InverseKind::zhou: {
+        const double step = k == 0 ? t_[1] - t_[0] : t_[k] - t_[k - 1];
+        const double rate = difference(k) / step;
+        const double chi_r = 0.5 * (1.0 + std::tanh(o_.k * rate));
+        v += chi_r * p.c_r + (1.0 - chi_r) * p.c_l;
+        break;
+      }
+      case InverseKind::smooth: {
+        const double u_s = offset(p);
+        if (k == 0) filter_.emplace(o_.zeta, o_.omega, u_s);
+        const double y = k == 0 ? filter_->output() : filter_->advance(t_[k] - t_[k - 1], last_u_s_);
+        last_u_s_ = u_s;
+        v += y;
+        break;
+      }
+    }
+    return v;
+  }
+
+ private:
+  [[nodiscard]] double difference(std::size_t k) const { return k == 0 ? u_d_[1] - u_d_[0] : u_d_[k] - u_d_[k - 1]; }
+  [[nodiscard]] int direction(std::size_t k) const {
+    const double d = difference(k);
+    return d > o_.dead_band ? 1 : (d < -o_.dead_band ? -1 : 0);
+  }
+  [[nodiscard]] double offset(const BacklashParams& p) const {
+    return side_ > 0 ? p.c_r : (side_ < 0 ? p.c_l : 0.5 * (p.c_r + p.c_l));
+  }
+
+  InverseOptions o_;
+  const std::vector<double>& t_;
+  const std::vector<double>& u_d_;
+  int side_ = 0;
+  std::optional<SecondOrderFilter> filter_;
+  double last_u_s_ = 0.0;
+};
+
+/// The encoder model of simulate.cpp: noise, then the nearest step of the resolution [deg].
+class Encoders {
+ public:
+  explicit Encoders(const SensorSettings& s) : s_(s), rng_(s.seed) {}
+  double read(double angle_rad, double resolution_deg) {
+    double deg = angle_rad * kDeg;
+    if (s_.noise_std_deg > 0.0) {
+      std::normal_distribution<double> noise(0.0, s_.noise_std_deg);
+      deg += noise(rng_);
+    }
+    if (resolution_deg > 0.0) deg = resolution_deg * std::round(deg / resolution_deg);
+    return deg;
+  }
+
+ private:
+  SensorSettings s_;
+  std::mt19937_64 rng_;
+};
+
+double quantile(std::vector<double> x, double q) {
+  if (x.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(x.size() - 1));
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
+  return x[k];
+}
+
+/// The estimator and its guard.
+class Estimator {
+ public:
+  Estimator(const AdaptiveOptions& o, const EvaluationSetup& s, AdaptiveStats& stats)
+      : o_(o), stats_(stats), used_(o.initial),
+        rls_(theta_of(o.initial).data(), o.initial_covariance, o.forgetting, 3.0 * o.initial_covariance),
+        detector_(window(s), threshold(s), 0.5 * window(s)) {
+    stats_.window_s = window(s);
+    stats_.threshold = threshold(s);
+    stats_.delay_s = detector_.delay();
+  }
+
+  /// Feeds the encoder readings of one sample [deg].
+  void push(double t, double motor_deg, double output_deg) {
+    motor_.push_back(motor_deg);
+    output_.push_back(output_deg);
+    const std::size_t fresh = detector_.push(t, output_deg);
+    const std::vector<Motion>& labels = detector_.labels();
+    for (std::size_t j = labels.size() - fresh; j < labels.size(); ++j) {
+      if (labels[j] == Motion::still) continue;
+      const bool up = labels[j] == Motion::up;
+      const double phi[3] = {motor_[j], up ? 1.0 : 0.0, up ? 0.0 : 1.0};
+      const double* th = rls_.theta();
+      const double e = output_[j] - (th[0] * phi[0] + th[1] * phi[1] + th[2] * phi[2]);
+      rls_.update(phi, output_[j]);
+      // Residual variance with the same fading memory (for the ±2σ only).
+      weight_ = o_.forgetting * weight_ + (1.0 - o_.forgetting);
+      residual2_ = o_.forgetting * residual2_ + (1.0 - o_.forgetting) * e * e;
+      ++stats_.rls_updates;
+      ++(up ? stats_.moving_up : stats_.moving_down);
+    }
+  }
+
+  /// Offers the RLS estimate to the inverse at time t; returns the row.
+  EstimateRow offer(double t) {
+    ++stats_.offered;
+    EstimateRow row;
+    row.t = t;
+    const double* th = rls_.theta();
+    row.rls = {th[0], th[0] != 0.0 ? -th[1] / th[0] : kNaN, th[0] != 0.0 ? -th[2] / th[0] : kNaN};
+    row.covariance_trace = rls_.trace();
+    row.m_2sigma = row.c_r_2sigma = row.c_l_2sigma = kNaN;
+    if (weight_ > 0.0 && th[0] != 0.0) {
+      const double variance = residual2_ / weight_;
+      double C[9];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) C[3 * i + j] = variance * rls_.covariance(i, j);
+      const ParamErrors e = param_errors_from_theta_covariance(th, C);
+      row.m_2sigma = 2.0 * e.m;
+      row.c_r_2sigma = 2.0 * e.c_r;
+      row.c_l_2sigma = 2.0 * e.c_l;
+    }
+    row.event = judge(t, row.rls);
+    if (row.event == "accepted") {
+      used_ = row.rls;
+      accepted_at_ = t;
+      ++stats_.accepted;
+    }
+    resets_seen_ = rls_.resets();
+    row.used = used_;
+    return row;
+  }
+
+  [[nodiscard]] const BacklashParams& used() const noexcept { return used_; }
+  [[nodiscard]] std::size_t forced_resets() const noexcept { return rls_.resets(); }
+
+ private:
+  static std::array<double, 3> theta_of(const BacklashParams& p) { return {p.m, -p.m * p.c_r, -p.m * p.c_l}; }
+
+  /// identify's default window (25 median intervals), or longer where the encoder is
+  /// coarse against the planned speed: the threshold's quantum term 2.25 q / W is kept at
+  /// a tenth of the desired output's 95th-percentile speed (a 0.18 deg encoder on the
+  /// paper's 14 deg/s polymer sine needs 0.29 s, not 25 ms).
+  double window(const EvaluationSetup& s) const {
+    if (o_.window_s > 0.0) return o_.window_s;
+    std::vector<double> dt(s.t.size() - 1), speed(s.t.size() - 1);
+    for (std::size_t k = 1; k < s.t.size(); ++k) {
+      dt[k - 1] = s.t[k] - s.t[k - 1];
+      speed[k - 1] = std::abs(s.u_d[k] - s.u_d[k - 1]) / dt[k - 1];
+    }
+    const double base = 25.0 * quantile(std::move(dt), 0.5);
+    const double p95 = quantile(std::move(speed), 0.95);
+    const double q = s.scenario.sensors.output_resolution_deg;
+    return p95 > 0.0 ? std::max(base, 22.5 * q / p95) : base;
+  }
+
+  /// moving.hpp's automatic threshold, with what the loop knows in advance: the output
+  /// encoder's quantum q and noise σ (not estimated from a log: they are the scenario's),
+  /// and the desired output's speed instead of the logged one's.
+  double threshold(const EvaluationSetup& s) const {
+    if (o_.threshold > 0.0) return o_.threshold;
+    const double w = window(s);
+    std::vector<double> dt(s.t.size() - 1), speed(s.t.size() - 1);
+    for (std::size_t k = 1; k < s.t.size(); ++k) {
+      dt[k - 1] = s.t[k] - s.t[k - 1];
+      speed[k - 1] = std::abs(s.u_d[k] - s.u_d[k - 1]) / dt[k - 1];
+    }
+    const double samples = std::max(3.0, w / quantile(std::move(dt), 0.5) + 1.0);
+    const double q = s.scenario.sensors.output_resolution_deg, sigma = s.scenario.sensors.noise_std_deg;
+    const double still = std::hypot(1.5 * q / w, 3.0 * sigma * std::sqrt(12.0 / samples) / w);
+    const double thr = std::max(1.5 * still, o_.relative_threshold * quantile(std::move(speed), 0.95));
+    return thr > 0.0 ? thr : 1e-9;  // an output that is exact and a desired that never moves
+  }
+
+  std::string judge(double t, const BacklashParams& p) {
+    if (stats_.moving_up < o_.min_updates || stats_.moving_down < o_.min_updates) {
+      ++stats_.held_warmup;
+      return "warmup";
+    }
+    bool healthy = rls_.positive_definite() && rls_.resets() == resets_seen_;
+    if (healthy) {
+      Eigen::Matrix3d P;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) P(i, j) = rls_.covariance(i, j);
+      const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P, Eigen::EigenvaluesOnly).eigenvalues();
+      healthy = ev(0) > 0.0 && ev(2) / ev(0) <= o_.max_condition;
+    }
+    if (!healthy) {
+      ++stats_.held_covariance;
+      return "covariance";
+    }
+    if (!(std::isfinite(p.m) && std::isfinite(p.c_r) && std::isfinite(p.c_l) && p.m > 0.0 && p.c_l <= p.c_r)) {
+      ++stats_.held_invalid;
+      return "invalid";
+    }
+    const double dt = t - accepted_at_;
+    const double offset_allowed = o_.max_offset_rate_deg_s * dt;
+    if (std::abs(p.c_r - used_.c_r) > offset_allowed || std::abs(p.c_l - used_.c_l) > offset_allowed ||
+        std::abs(p.m - used_.m) > o_.max_slope_rate_per_s * dt * used_.m) {
+      ++stats_.held_change;
+      return "change";
+    }
+    return "accepted";
+  }
+
+  const AdaptiveOptions& o_;
+  AdaptiveStats& stats_;
+  BacklashParams used_;
+  Rls3 rls_;
+  CausalMovingDetector detector_;
+  std::vector<double> motor_, output_;
+  double weight_ = 0.0, residual2_ = 0.0;
+  double accepted_at_ = 0.0;
+  std::size_t resets_seen_ = 0;
+};
+
+/// The plant one interval at a time, behind one interface for both kinds.
+class SteppedPlant {
+ public:
+  virtual ~SteppedPlant() = default;
+  /// True motor and output angles now [rad].
+  virtual void angles(double& motor_rad, double& output_rad) = 0;
+  /// Records sample k (the command segment v0 → v1 over [t_k, t_{k+1}] decided), then
+  /// integrates to t_{k+1} unless k is the last.
+  virtual void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) = 0;
+};
+
+class SteppedBacklashPlant final : public SteppedPlant {
+ public:
+  SteppedBacklashPlant(const EvaluationSetup& s, const BacklashDrift& drift)
+      : s_(s), drift_(drift), plant_(actuator(s), radians(drift.at(s.backlash, s.t.front())), s.integrator),
+        next_drift_(s.t.front() + drift.step_s) {}
+
+  void angles(double& motor_rad, double& output_rad) override {
+    const BacklashPlantSample x = plant_.sample(0.0, 0.0);
+    motor_rad = x.motor_rad;
+    output_rad = x.output_rad;
+  }
+
+  void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) override {
+    const bool last = k + 1 == s_.t.size();
+    const double span = last ? 0.0 : s_.t[k + 1] - s_.t[k];
+    const double rate = last ? 0.0 : (v1 - v0) / span;
+    const BacklashPlantSample x = plant_.sample(v0, rate);
+    out.motor_rad[k] = x.motor_rad;
+    out.rate[k] = x.motor_rate;
+    out.torque[k] = x.torque;
+    out.output_rad[k] = x.output_rad;
+    out.saturated[k] = x.saturated ? 1 : 0;
+    if (last) return;
+    plant_.advance(v0, rate, span);
+    if (drift_.kind != BacklashDrift::Kind::none && s_.t[k + 1] >= next_drift_) {
+      plant_.set_backlash(radians(drift_.at(s_.backlash, s_.t[k + 1])));
+      while (next_drift_ <= s_.t[k + 1]) next_drift_ += drift_.step_s;
+    }
+    if (!plant_.finite())
+      throw SolverError("backlash plant: the state diverged (not finite at t = " + message_number(s_.t[k + 1]) + " s)");
+  }
+
+ private:
+  static ActuatorParams actuator(const EvaluationSetup& s) {
+    ActuatorParams a = actuator_of(s.scenario.plant);
+    a.load_inertia = s.load.inertia;
+    a.coulomb_torque = s.load.coulomb_torque;
+    return a;
+  }
+  static BacklashParams radians(const BacklashParams& b) { return {b.m, b.c_r / kDeg, b.c_l / kDeg}; }
+
+  const EvaluationSetup& s_;
+  BacklashDrift drift_;
+  BacklashPlantStepper plant_;
+  double next_drift_;
+};
+
+class SteppedCablePlant final : public SteppedPlant {
+ public:
+  explicit SteppedCablePlant(const EvaluationSetup& s)
+      : s_(s), plant_(s.scenario.plant, command()), integrator_(plant_, s.t.front(), plant_.initial_state(), s.scenario.solver) {}
+
+  void angles(double& motor_rad, double& output_rad) override {
+    const std::span<const double> y = integrator_.state();
+    motor_rad = y[CablePlant::kMotorAngle];
+    output_rad = y[plant_.output_angle_index()];
+  }
+
+  void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) override {
+    const bool last = k + 1 == s_.t.size();
+    segment_ = {s_.t[k], last ? s_.t[k] + 1.0 : s_.t[k + 1], v0, last ? v0 : v1};
+    const std::span<const double> y = integrator_.state();
+    out.motor_rad[k] = y[CablePlant::kMotorAngle];
+    out.rate[k] = y[CablePlant::kMotorRate];
+    out.output_rad[k] = y[plant_.output_angle_index()];
+    out.torque[k] = plant_.outputs(s_.t[k], y.data()).motor_torque;
+    out.saturated[k] = std::abs(out.torque[k]) >= s_.scenario.plant.tau_max * (1.0 - 1e-12) ? 1 : 0;
+    // The next command is not known beyond t_{k+1}: CVODE must not step past it.
+    if (!last) integrator_.advance_exactly_to(s_.t[k + 1]);
+    else out.stats = integrator_.stats();
+  }
+
+ private:
+  struct Segment {
+    double t0 = 0.0, t1 = 1.0, v0 = 0.0, v1 = 0.0;
+  };
+  MotorCommandFn command() {
+    const Segment* seg = &segment_;
+    return {[seg](double t) { return seg->v0 + (seg->v1 - seg->v0) * (t - seg->t0) / (seg->t1 - seg->t0); },
+            [seg](double) { return (seg->v1 - seg->v0) / (seg->t1 - seg->t0); }};
+  }
+
+  const EvaluationSetup& s_;
+  Segment segment_;
+  CablePlant plant_;
+  CvodeIntegrator integrator_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- the loop
+
+AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOptions& inverse,
+                                 const AdaptiveOptions& adaptive, const BacklashDrift& drift) {
+  setup.validate();
+  inverse.validate();
+  adaptive.validate();
+  drift.validate();
+  if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
+    throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+  const std::size_t n = setup.t.size();
+  AdaptiveReport report;
+  AdaptiveStats& stats = report.stats;
+  std::optional<Estimator> estimator;
+  if (adaptive.rls) estimator.emplace(adaptive, setup, stats);
+  BacklashParams fixed = adaptive.initial;
+  auto estimate = [&]() -> const BacklashParams& { return estimator ? estimator->used() : fixed; };
+
+  std::unique_ptr<SteppedPlant> plant;
+  if (setup.plant == PlantKind::backlash) plant = std::make_unique<SteppedBacklashPlant>(setup, drift);
+  else plant = std::make_unique<SteppedCablePlant>(setup);
+  Encoders encoders(setup.scenario.sensors);
+  OnlineInverse inv(inverse, setup.t, setup.u_d);
+
+  PlantSeries series;
+  for (auto* v : {&series.motor_rad, &series.rate, &series.torque, &series.output_rad}) v->resize(n);
+  series.saturated.resize(n);
+  std::vector<double> v_deg(n), v_rad(n);
+  v_deg[0] = inv.command(0, estimate());
+  const double tick = 1.0 / adaptive.update_rate_hz;
+  double next_tick = setup.t.front() + tick;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (estimator) {
+      double motor = 0.0, output = 0.0;
+      plant->angles(motor, output);
+      const double motor_deg = encoders.read(motor, setup.scenario.sensors.motor_resolution_deg);
+      const double output_deg = encoders.read(output, setup.scenario.sensors.output_resolution_deg);
+      estimator->push(setup.t[k], motor_deg, output_deg);
+      if (setup.t[k] >= next_tick) {
+        report.estimates.push_back(estimator->offer(setup.t[k]));
+        while (next_tick <= setup.t[k]) next_tick += tick;
+      }
+    }
+    if (k + 1 < n) v_deg[k + 1] = inv.command(k + 1, estimate());
+    v_rad[k] = v_deg[k] / kDeg;
+    const double v1 = k + 1 < n ? v_deg[k + 1] / kDeg : v_rad[k];
+    plant->record_and_advance(k, v_rad[k], v1, series);
+  }
+  if (estimator) stats.covariance_resets = estimator->forced_resets();
+  stats.final_estimate = estimate();
+  report.run = report_of(setup, v_deg, v_rad, series);
+  return report;
+}
+
+std::vector<double> max_error_per_cycle(const std::vector<double>& t, const std::vector<double>& error,
+                                        double period_s) {
+  if (t.size() != error.size()) throw DataError("per-cycle error: time and error differ in length");
+  if (!(std::isfinite(period_s) && period_s > 0.0))
+    throw UsageError("cycle period: must be > 0, got " + message_number(period_s));
+  std::vector<double> out;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < 0.0) continue;
+    const auto c = static_cast<std::size_t>(std::floor(t[k] / period_s));
+    if (out.size() <= c) out.resize(c + 1, 0.0);
+    out[c] = std::max(out[c], std::abs(error[k]));
+  }
+  return out;
+}
+
+nlohmann::json to_json(const AdaptiveStats& s) {
+  return {{"rls_updates", s.rls_updates},
+          {"moving_up", s.moving_up},
+          {"moving_down", s.moving_down},
+          {"offered", s.offered},
+          {"accepted", s.accepted},
+          {"held", {{"warmup", s.held_warmup}, {"covariance", s.held_covariance}, {"invalid", s.held_invalid},
+                    {"change", s.held_change}}},
+          {"covariance_resets", s.covariance_resets},
+          {"moving_threshold_deg_s", s.threshold},
+          {"moving_window_s", s.window_s},
+          {"detection_delay_s", s.delay_s},
+          {"final_estimate_deg", {{"m", s.final_estimate.m}, {"c_r", s.final_estimate.c_r}, {"c_l", s.final_estimate.c_l}}}};
+}
+
+void write_estimates_csv(const std::string& path, const std::vector<EstimateRow>& rows,
+                         const std::vector<std::string>& comments) {
+  std::vector<CsvColumn> c = {{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"m_2sigma", {}}, {"c_r_2sigma", {}},
+                              {"c_l_2sigma", {}}, {"rls_m", {}}, {"rls_c_r", {}}, {"rls_c_l", {}},
+                              {"covariance_trace", {}}, {"accepted", {}}};
+  for (auto& col : c) col.values.reserve(rows.size());
+  // ±2σ unknown (no residuals yet) and an RLS estimate with m = 0 are written as 0, the
+  // `accepted` column saying whether the row's estimate was used.
+  auto finite = [](double x) { return std::isfinite(x) ? x : 0.0; };
+  for (const EstimateRow& r : rows) {
+    const double values[] = {r.t, r.used.m, r.used.c_r, r.used.c_l, finite(r.m_2sigma), finite(r.c_r_2sigma),
+                             finite(r.c_l_2sigma), finite(r.rls.m), finite(r.rls.c_r), finite(r.rls.c_l),
+                             finite(r.covariance_trace), r.event == "accepted" ? 1.0 : 0.0};
+    for (std::size_t i = 0; i < c.size(); ++i) c[i].values.push_back(values[i]);
+  }
+  std::vector<std::string> lines = comments;
+  lines.push_back("units: t [s], m [deg/deg], c_r [deg], c_l [deg] (the inverse's estimate after the tick), *_2sigma: "
+                  "two standard deviations of the RLS estimate (sigma^2 P, fading residual variance), rls_*: the RLS "
+                  "estimate offered, accepted: 1 if it became the inverse's estimate");
+  write_csv(path, c, lines);
+}
+
+}  // namespace cablelash
