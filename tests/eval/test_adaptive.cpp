@@ -1,0 +1,234 @@
+// The adaptive loop: its moving detection is identify's, without adaptation it is
+// evaluate()'s fixed inverse, RLS finds the plant's backlash, the guard holds what it must,
+// and the paper's polymer experiment (section IV.B, Fig. 7) on the relaxing backlash plant.
+#include "cablelash/eval/adaptive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/trajectory.hpp"
+#include "cablelash/eval/closed_loop.hpp"
+#include "cablelash/identify/identify.hpp"
+#include "cablelash/io/params_io.hpp"
+
+namespace cablelash {
+namespace {
+
+EvaluationSetup setup_of(const std::string& scenario, PlantKind plant, const BacklashParams& b, const std::string& spec,
+                         double duration, double rate = 1000.0) {
+  EvaluationSetup s;
+  s.plant = plant;
+  s.scenario = load_scenario(scenario);
+  s.backlash = b;
+  s.load = cable_load_estimate(s.scenario.plant);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory(spec), rate, duration);
+  s.t = d.t;
+  s.u_d = d.value;
+  s.settle_s = 0.0;
+  return s;
+}
+
+InverseOptions smooth() {
+  InverseOptions o;
+  o.kind = InverseKind::smooth;
+  o.zeta = 1.0;
+  o.omega = 50.0;
+  return o;
+}
+
+BacklashParams laprotek_params() {
+  return read_params_file(std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json").params;
+}
+
+TEST(CausalMovingDetector, LabelsAreDetectMovingsOnTheSamplesItHasDecided) {
+  // A quantized 0.025 deg output that moves, holds (the backlash band) and moves back.
+  std::vector<double> t, u;
+  for (int k = 0; k <= 20000; ++k) {
+    const double time = 1e-3 * k;
+    const double x = std::clamp(10.0 * std::sin(2.0 * std::numbers::pi * 0.1 * time), -7.0, 7.0);
+    t.push_back(time);
+    u.push_back(0.025 * std::round(x / 0.025));
+  }
+  MovingOptions o;
+  o.window_s = 0.05;
+  o.threshold = 2.0;
+  o.trim_s = 0.025;
+  const MovingDetection offline = detect_moving(t, u, o);
+  CausalMovingDetector online(o.window_s, o.threshold, o.trim_s);
+  for (std::size_t k = 0; k < t.size(); ++k) online.push(t[k], u[k]);
+  const std::vector<Motion>& labels = online.labels();
+  ASSERT_GE(labels.size(), t.size() - 60) << "at most window/2 + trim = 50 ms undecided";
+  std::size_t moving = 0;
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    ASSERT_EQ(labels[k], offline.motion[k]) << "sample " << k;
+    moving += labels[k] != Motion::still;
+  }
+  EXPECT_GT(moving, 5000u);
+  EXPECT_LT(moving, 15000u);
+  EXPECT_DOUBLE_EQ(online.delay(), 0.05);
+}
+
+TEST(Adaptive, WithoutAdaptationItIsEvaluatesFixedInverseBitForBit) {
+  const EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 20.0);
+  for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::zhou, InverseKind::smooth}) {
+    InverseOptions inv = smooth();
+    inv.kind = kind;
+    AdaptiveOptions fixed;
+    fixed.rls = false;
+    fixed.initial = s.backlash;
+    const AdaptiveReport a = evaluate_adaptive(s, inv, fixed);
+    const EvaluationReport e = evaluate(s, inv);
+    ASSERT_EQ(a.run.v, e.v) << to_string(kind);
+    ASSERT_EQ(a.run.u, e.u) << to_string(kind);
+    EXPECT_EQ(a.run.metrics.max_error_deg, e.metrics.max_error_deg);
+    EXPECT_TRUE(a.estimates.empty());
+  }
+}
+
+TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunWithinTheSolversTolerance) {
+  // The loop stops CVODE at every sample (its next command is not known before), evaluate
+  // lets it step past and interpolate: the same solution to the tolerance.
+  const EvaluationSetup s = setup_of("laprotek", PlantKind::cable, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
+  AdaptiveOptions fixed;
+  fixed.rls = false;
+  fixed.initial = s.backlash;
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), fixed);
+  const EvaluationReport e = evaluate(s, smooth());
+  ASSERT_EQ(a.run.v, e.v);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < e.u.size(); ++k) worst = std::max(worst, std::abs(a.run.u[k] - e.u[k]));
+  EXPECT_LT(worst, 2e-3);
+  ASSERT_TRUE(a.run.metrics.solver.has_value());
+}
+
+TEST(Adaptive, RlsFindsTheBacklashPlantsParametersFromTheQuantizedEncoders) {
+  const BacklashParams truth = laprotek_params();
+  const EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, truth, "sine:amp=10,freq=0.1", 30.0);
+  AdaptiveOptions o;  // from no knowledge: the inverse is `none` until RLS has seen both ways
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+  const BacklashParams& p = a.stats.final_estimate;
+  // Encoders 0.18 deg (motor) and 0.025 deg (output): the offsets to a few hundredths.
+  EXPECT_NEAR(p.m, truth.m, 0.005);
+  EXPECT_NEAR(p.c_r, truth.c_r, 0.05);
+  EXPECT_NEAR(p.c_l, truth.c_l, 0.05);
+  EXPECT_GT(a.stats.accepted, 100u);
+  EXPECT_EQ(a.stats.accepted + a.stats.held_warmup + a.stats.held_covariance + a.stats.held_invalid +
+                a.stats.held_change,
+            a.stats.offered);
+  EXPECT_EQ(a.stats.moving_up + a.stats.moving_down, a.stats.rls_updates);
+  // The last cycle with the learnt inverse is as good as the one with the true parameters.
+  AdaptiveOptions known;
+  known.rls = false;
+  known.initial = truth;
+  const AdaptiveReport k = evaluate_adaptive(s, smooth(), known);
+  const double adaptive_last = max_error_per_cycle(a.run.t, a.run.error, 10.0).back();
+  const double known_last = max_error_per_cycle(k.run.t, k.run.error, 10.0).back();
+  EXPECT_LT(adaptive_last, known_last + 0.03);
+  // The estimates' history: ±2σ known once RLS has residuals, rows at the update rate.
+  ASSERT_NEAR(static_cast<double>(a.estimates.size()), 30.0 * o.update_rate_hz, 1.0);
+  EXPECT_GT(a.estimates.back().c_r_2sigma, 0.0);
+  EXPECT_LT(a.estimates.back().c_r_2sigma, 0.05);
+}
+
+TEST(Adaptive, TheGuardHoldsTheLastGoodEstimateAndCountsWhy) {
+  const EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 20.0);
+  {
+    AdaptiveOptions o;
+    o.max_condition = 1.0 + 1e-9;  // no real covariance is this well conditioned
+    const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+    EXPECT_EQ(a.stats.accepted, 0u);
+    EXPECT_GT(a.stats.held_covariance, 0u);
+    EXPECT_EQ(a.stats.held_warmup + a.stats.held_covariance, a.stats.offered);
+    EXPECT_EQ(a.stats.final_estimate.c_r, o.initial.c_r);
+    for (const EstimateRow& r : a.estimates) EXPECT_NE(r.event, "accepted");
+  }
+  {
+    AdaptiveOptions o;
+    o.max_offset_rate_deg_s = 1e-3;  // the offsets may move 0.02 deg in 20 s: RLS wants 1.9
+    const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+    EXPECT_GT(a.stats.held_change, 0u);
+    EXPECT_EQ(a.stats.accepted, 0u);
+    EXPECT_EQ(a.stats.final_estimate.c_r, 0.0);
+  }
+  AdaptiveOptions bad;
+  bad.forgetting = 1.5;
+  EXPECT_THROW((void)evaluate_adaptive(s, smooth(), bad), UsageError);
+}
+
+TEST(BacklashDrift, TheBandScalesWithTheRelaxingPretension) {
+  CablePlantParams p;
+  p.visco_alpha = 1.0;
+  p.visco_tau = 60.0;
+  const BacklashDrift d = BacklashDrift::relaxation_of(p, 10.0);
+  const BacklashParams ref{0.9, 20.0, -10.0};
+  const BacklashParams at_ref = d.at(ref, 10.0);
+  EXPECT_DOUBLE_EQ(at_ref.c_r, 20.0);
+  EXPECT_DOUBLE_EQ(at_ref.c_l, -10.0);
+  // T(∞)/T(10) = (1/2) / ((1 + e^{-1/6}) / 2): the half-width 15 shrinks by that, around 5.
+  const double ratio = 1.0 / (1.0 + std::exp(-10.0 / 60.0));
+  const BacklashParams late = d.at(ref, 1e6);
+  EXPECT_NEAR(late.c_r, 5.0 + 15.0 * ratio, 1e-12);
+  EXPECT_NEAR(late.c_l, 5.0 - 15.0 * ratio, 1e-12);
+  EXPECT_EQ(late.m, 0.9);
+}
+
+TEST(Adaptive, ReproducesThePapersPolymerExperimentOnTheRelaxingBacklashPlant) {
+  // polymer, the paper's trajectory (45 deg sine at 0.05 Hz + 135 deg trapezoid 80-190 s),
+  // 250 s. The plant: its identified backlash over 0-20 s (docs/plant.md: +18.5 / -17.0
+  // deg, slope 0.88) relaxing with the scenario's standard linear solid (α 1, τ 60 s).
+  EvaluationSetup s = setup_of("polymer", PlantKind::backlash, {0.88, 18.5, -17.0},
+                               "sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5", 250.0, 500.0);
+  const BacklashDrift drift = BacklashDrift::relaxation_of(s.scenario.plant, 10.0);
+  InverseOptions none;
+  none.kind = InverseKind::none;
+  AdaptiveOptions constant_gain;
+  constant_gain.rls = false;
+  const AdaptiveReport uncompensated = evaluate_adaptive(s, none, constant_gain, drift);
+  // The fixed inverse: batch identification on the first cycle of the uncompensated log
+  // (encoders 0.18 deg, as logged).
+  std::vector<double> t, v, u;
+  for (std::size_t k = 0; k < s.t.size() && s.t[k] < 20.0; ++k) {
+    t.push_back(s.t[k]);
+    v.push_back(0.18 * std::round(uncompensated.run.motor[k] / 0.18));
+    u.push_back(0.18 * std::round(uncompensated.run.u[k] / 0.18));
+  }
+  BatchOptions batch;
+  batch.moving.window_s = 0.3;
+  AdaptiveOptions fixed;
+  fixed.rls = false;
+  fixed.initial = identify_batch(t, v, u, batch).params;
+  const AdaptiveReport fixed_run = evaluate_adaptive(s, smooth(), fixed, drift);
+  AdaptiveOptions online;  // from no knowledge (the first cycle is uncompensated)
+  const AdaptiveReport rls = evaluate_adaptive(s, smooth(), online, drift);
+
+  const std::vector<double> n = max_error_per_cycle(s.t, uncompensated.run.error, 20.0);
+  const std::vector<double> f = max_error_per_cycle(s.t, fixed_run.run.error, 20.0);
+  const std::vector<double> a = max_error_per_cycle(s.t, rls.run.error, 20.0);
+  ASSERT_EQ(a.size(), 13u);
+  EXPECT_GT(n[0], 15.0) << "the paper: up to 25 deg without compensation";
+  for (std::size_t c = 4; c < a.size(); ++c) EXPECT_LT(a[c], 3.0) << "cycle " << c + 1;
+  EXPECT_GE(f.back(), 5.0 * a.back()) << "fixed " << f.back() << ", rls " << a.back();
+  EXPECT_LT(f[1], n[1]) << "the fixed inverse helps while the backlash is still the identified one";
+  EXPECT_EQ(rls.stats.held_invalid + rls.stats.held_covariance, 0u);
+}
+
+TEST(Adaptive, OnTheCablePlantRlsFindsTheBacklashTheOfflineIdentificationFinds) {
+  // laprotek cable plant, 20 s: the reference is identify_batch on a separate probe run.
+  const Scenario scenario = load_scenario("laprotek");
+  const BacklashParams offline = identify_plant_backlash(scenario, parse_trajectory("sine:amp=12,freq=0.1"), 20.0);
+  const EvaluationSetup s = setup_of("laprotek", PlantKind::cable, offline, "sine:amp=10,freq=0.1", 20.0);
+  AdaptiveOptions o;
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+  EXPECT_NEAR(a.stats.final_estimate.m, offline.m, 0.01);
+  EXPECT_NEAR(a.stats.final_estimate.c_r, offline.c_r, 0.1);
+  EXPECT_NEAR(a.stats.final_estimate.c_l, offline.c_l, 0.1);
+  EXPECT_GT(a.stats.accepted, 50u);
+}
+
+}  // namespace
+}  // namespace cablelash
