@@ -1,5 +1,6 @@
 // `cablelash evaluate`: one closed-loop run, its time series and its metrics.
 #include <cstdio>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
 
@@ -23,6 +25,7 @@ struct EvaluateArgs {
   std::string output;
   std::string metrics;
   bool quiet = false;
+  AdaptiveArgs adaptive;
 };
 
 void run_evaluate(const EvaluateArgs& a) {
@@ -30,7 +33,21 @@ void run_evaluate(const EvaluateArgs& a) {
   InverseOptions inv = a.options;
   inv.kind = parse_inverse_kind(a.inverse);
   inv.validate();
-  const EvaluationReport r = evaluate(in.setup, inv);
+  std::optional<AdaptiveReport> adaptive;
+  if (a.adaptive.needed()) {
+    if (a.adaptive.drift != "none" && in.setup.plant != PlantKind::backlash)
+      throw UsageError("--drift: the cable plant relaxes by its own physics; --drift is for --plant backlash");
+    const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash);
+    BacklashDrift drift;
+    if (a.adaptive.drift == "relaxation") {
+      drift = BacklashDrift::relaxation_of(in.setup.scenario.plant, a.adaptive.drift_reference_s);
+      if (drift.kind == BacklashDrift::Kind::none)
+        throw DataError("--drift relaxation: scenario " + in.setup.scenario.name +
+                        " does not relax (plant.visco_alpha and plant.visco_tau must be > 0)");
+    }
+    adaptive = evaluate_adaptive(in.setup, inv, options, drift);
+  }
+  const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);
 
   const std::vector<CsvColumn> columns = {{"t", r.t},       {"u_d", r.u_d},     {"v", r.v},
                                           {"theta_m", r.motor}, {"u", r.u},     {"error", r.error},
@@ -61,6 +78,20 @@ void run_evaluate(const EvaluateArgs& a) {
       {"settle_s", in.setup.settle_s},
       {"series", a.output},
       {"metrics", to_json(r.metrics)}};
+  if (adaptive) {
+    const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
+    meta["adaptive"] = {{"mode", a.adaptive.mode},
+                        {"initial_deg", {{"m", o.initial.m}, {"c_r", o.initial.c_r}, {"c_l", o.initial.c_l}}},
+                        {"forgetting", o.forgetting},
+                        {"update_rate_hz", o.update_rate_hz},
+                        {"drift", a.adaptive.drift},
+                        {"stats", to_json(adaptive->stats)}};
+    if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
+  }
+  if (a.adaptive.cycle_s) {
+    meta["metrics"]["cycle_s"] = *a.adaptive.cycle_s;
+    meta["metrics"]["max_error_per_cycle_deg"] = max_error_per_cycle(r.t, r.error, *a.adaptive.cycle_s);
+  }
   if (in.setup.plant == PlantKind::backlash)
     meta["backlash_plant"] = {{"load_inertia_kg_m2", in.setup.load.inertia},
                               {"coulomb_torque_Nm", in.setup.load.coulomb_torque},
@@ -72,7 +103,19 @@ void run_evaluate(const EvaluateArgs& a) {
   const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
   if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
   if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
+  const bool rls = adaptive && a.adaptive.mode == "rls";
+  const std::string estimates_path =
+      !rls ? "" : (a.adaptive.estimates.empty() ? (a.output == "-" ? "" : a.output + ".estimates.csv") : a.adaptive.estimates);
+  if (!estimates_path.empty()) meta["estimates"] = estimates_path;
   write_csv(a.output, columns, comments);
+  if (!estimates_path.empty()) {
+    try {
+      write_estimates_csv(estimates_path, adaptive->estimates, {comments.front()});
+    } catch (...) {
+      if (a.output != "-") std::remove(a.output.c_str());
+      throw;
+    }
+  }
   if (metrics_path == "-") {
     std::cout << meta.dump(2) << "\n";
   } else if (!metrics_path.empty()) {
@@ -80,6 +123,7 @@ void run_evaluate(const EvaluateArgs& a) {
       write_json_file(metrics_path, meta);
     } catch (...) {
       if (a.output != "-") std::remove(a.output.c_str());
+      if (!estimates_path.empty() && estimates_path != "-") std::remove(estimates_path.c_str());
       throw;
     }
   }
@@ -91,6 +135,14 @@ void run_evaluate(const EvaluateArgs& a) {
               << message_number(in.setup.settle_s) << " s)";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";
+    if (rls) {
+      const AdaptiveStats& st = adaptive->stats;
+      std::cerr << "  rls: " << st.rls_updates << " updates, " << st.accepted << " of " << st.offered
+                << " estimates accepted (held: " << st.held_warmup << " warm-up, " << st.held_covariance
+                << " covariance, " << st.held_invalid << " invalid, " << st.held_change << " change); final m "
+                << message_number(st.final_estimate.m) << ", c_r " << message_number(st.final_estimate.c_r)
+                << " deg, c_l " << message_number(st.final_estimate.c_l) << " deg\n";
+    }
   }
 }
 
@@ -111,6 +163,7 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "time series CSV ('-' = stdout)")->required();
   cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json; '-' = stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
+  add_adaptive_options(cmd, args->adaptive);
   cmd->callback([args] { run_evaluate(*args); });
 }
 
