@@ -1,0 +1,41 @@
+# End-to-end cases of `cablelash evaluate --adaptive rls` (docs/adaptive.md).
+set(params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+set(sine "sine:amp=10,freq=0.1")
+
+# From no knowledge (the inverse is `none` until RLS has seen both ways) to the plant's offsets.
+cablelash_e2e(adaptive.rls_backlash EXIT 0
+  STDERR "rls: [0-9]+ updates, [0-9]+ of 199 estimates accepted.*final m (1\\.000|0\\.999)[0-9]*, c_r 1\\.9[0-9]* deg"
+  FILE run.csv run.csv.metrics.json run.csv.estimates.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 20 --settle 10 --adaptive rls
+          --initial-guess 1,0,0 --update-rate 10 --cycle 10 -o run.csv)
+cablelash_e2e(adaptive.estimates_columns EXIT 0 STDOUT "^t,m,c_r,c_l,m_2sigma,c_r_2sigma,c_l_2sigma,rls_m,"
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 12 --settle 2 --adaptive rls
+          --estimates - -o run.csv -q)
+cablelash_e2e(adaptive.metrics_per_cycle EXIT 0 STDOUT "\"max_error_per_cycle_deg\""
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 12 --settle 2 --adaptive rls
+          --forgetting 0.999 --cycle 5 -o run.csv --metrics - -q)
+cablelash_e2e(adaptive.polymer_relaxation EXIT 0 STDERR "\"?held: [0-9]+ warm-up, 0 covariance, 0 invalid"
+  FILE run.csv.estimates.csv
+  COMMAND evaluate --params ${params} --scenario polymer --trajectory "sine:amp=45,freq=0.05" --duration 60
+          --rate 200 --settle 20 --adaptive rls --drift relaxation -o run.csv)
+cablelash_e2e(adaptive.bad_guess EXIT 2 STDERR "--initial-guess: expected 3 numbers" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-guess 1,2 -o run.csv)
+cablelash_e2e(adaptive.guess_not_a_backlash EXIT 2 STDERR "--initial-guess: .*c_l" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-guess 1,-1,1 -o run.csv)
+cablelash_e2e(adaptive.bad_forgetting EXIT 2 STDERR "--forgetting" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --forgetting 1.5 -o run.csv)
+cablelash_e2e(adaptive.drift_on_the_cable_plant EXIT 2 STDERR "--drift" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --plant cable
+          --drift relaxation -o run.csv)
+cablelash_e2e(adaptive.drift_without_relaxation EXIT 65 STDERR "does not relax" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --drift relaxation -o run.csv)
+cablelash_e2e(adaptive.missing_initial_params EXIT 66 STDERR "nope.json" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-params nope.json -o run.csv)
+cablelash_e2e(adaptive.unwritable_estimates_leaves_nothing EXIT 73 STDERR "/nonexistent-dir/e.csv"
+  NO_FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --estimates /nonexistent-dir/e.csv -o run.csv)
