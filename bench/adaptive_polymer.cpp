@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   EvaluationSetup s;
   s.plant = cable ? PlantKind::cable : PlantKind::backlash;
   s.scenario = load_scenario("polymer");
-  s.backlash = {0.88, 18.5, -17.0};
+  s.backlash = {0.88, 18.5, -17.0};  // docs/plant.md: identified on the true output, 0-20 s
   s.settle_s = 0;
   s.load = cable_load_estimate(s.scenario.plant);
   auto d = sample_trajectory(parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), rate, 250);

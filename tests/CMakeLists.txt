@@ -26,7 +26,7 @@ if(CABLELASH_MODULE_io)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
-    identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp)
+    identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp identify/test_actuator.cpp)
 endif()
 if(CABLELASH_MODULE_plant)
   # test_simulate also identifies its simulated logs, so it links identify too.
@@ -35,7 +35,7 @@ if(CABLELASH_MODULE_plant)
 endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
-    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp)
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp)
 endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
