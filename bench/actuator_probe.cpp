@@ -17,7 +17,12 @@ Log make(const std::string& spec, double duration) {
   const SampledTrajectory d = sample_trajectory(parse_trajectory(spec), 1000.0, duration);
   std::vector<double> v(d.value.size());
   for (size_t k = 0; k < v.size(); ++k) v[k] = d.value[k] / kDeg;
-  const BacklashPlantRun r = run_backlash_plant(actuator_of(s.plant), {1, 0, 0}, d.t, v);
+  ActuatorParams a = actuator_of(s.plant);
+  const ActuatorLoad load = cable_load_estimate(s.plant);
+  a.load_inertia = load.inertia;
+  a.coulomb_torque = load.coulomb_torque;
+  const BacklashParams b{1.0, 1.92 / kDeg, -1.92 / kDeg};  // laprotek's band: the Jenkins load's stiffness
+  const BacklashPlantRun r = run_backlash_plant(a, b, d.t, v);
   Log l{d.t, d.value, {}};
   for (double x : r.motor_rad) l.m.push_back(0.18 * std::round(x * kDeg / 0.18));
   return l;
