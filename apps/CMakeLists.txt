@@ -7,6 +7,7 @@ add_executable(cablelash
   cablelash/evaluate.cpp
   cablelash/sweep.cpp
   cablelash/merge.cpp
+  cablelash/identify_actuator.cpp
 )
 target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

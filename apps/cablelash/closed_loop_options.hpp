@@ -37,6 +37,7 @@ struct ClosedLoopArgs {
   std::optional<double> load_inertia, coulomb_torque;
   std::string integrator = "exponential";
   int switch_steps = 32;
+  std::string actuator_file;
 };
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
@@ -72,6 +73,8 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over an interval with a switch "
                                                     "(rk4: over every interval)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
+                                                 "identify-actuator) in place of the scenario's motor and load");
 }
 
 /// The setup and how its desired output was made (for the records).
@@ -96,6 +99,10 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
   s.integrator.exponential = a.integrator == "exponential";
   s.integrator.switch_steps = a.switch_steps;
   if (a.load == "cable") s.load = cable_load_estimate(s.scenario.plant);
+  if (!a.actuator_file.empty()) {
+    if (s.plant != PlantKind::backlash) throw UsageError("--actuator: for --plant backlash (the cable plant has its motor)");
+    s.actuator_model = read_actuator_file(a.actuator_file);
+  }
   if (a.load_inertia) s.load.inertia = *a.load_inertia;
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
   if (!a.desired_file.empty()) {

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   cablelash::cli::add_evaluate_command(app);
   cablelash::cli::add_sweep_command(app);
   cablelash::cli::add_merge_command(app);
+  cablelash::cli::add_identify_actuator_command(app);
 
   try {
     app.parse(argc, argv);

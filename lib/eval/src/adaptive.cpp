@@ -514,6 +514,8 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   drift.validate();
   if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
     throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+  if (setup.actuator_model)
+    throw UsageError("adaptive: an identified actuator (--actuator) is not supported in the adaptive loop yet");
   const std::size_t n = setup.t.size();
   AdaptiveReport report;
   AdaptiveStats& stats = report.stats;

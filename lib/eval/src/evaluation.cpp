@@ -47,7 +47,15 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
   return out;
 }
 
+PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  const ActuatorSimulation a = simulate_actuator(*s.actuator_model, s.t, scaled(v_rad, kDeg));
+  const std::vector<double> u = apply_backlash(s.backlash, a.motor, 0.0);
+  return {scaled(a.motor, 1.0 / kDeg), scaled(a.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
+          scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
+}
+
 PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  if (s.actuator_model) return run_identified_actuator(s, v_rad);
   ActuatorParams a = actuator_of(s.scenario.plant);
   a.load_inertia = s.load.inertia;
   a.coulomb_torque = s.load.coulomb_torque;
@@ -85,6 +93,11 @@ void EvaluationSetup::validate() const {
     throw DataError("load_inertia: must be >= 0, got " + message_number(load.inertia));
   if (!(std::isfinite(load.coulomb_torque) && load.coulomb_torque >= 0.0))
     throw DataError("coulomb_torque: must be >= 0, got " + message_number(load.coulomb_torque));
+  if (actuator_model) {
+    if (plant != PlantKind::backlash)
+      throw UsageError("actuator: an identified actuator drives the backlash plant only (the cable plant has its motor)");
+    actuator_model->validate("actuator: ");
+  }
   if (integrator.switch_steps < 1)
     throw DataError("switch_steps: must be >= 1, got " + std::to_string(integrator.switch_steps));
 }

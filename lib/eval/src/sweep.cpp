@@ -173,6 +173,11 @@ nlohmann::json settings_json(const SweepSettings& s) {
                              {"coulomb_torque_Nm", e.load.coulomb_torque},
                              {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
                              {"switch_steps", e.integrator.switch_steps}};
+  if (e.actuator_model) {
+    const ActuatorModel& m = *e.actuator_model;
+    doc["actuator_model"] = {{"omega_n", m.omega_n}, {"zeta", m.zeta}, {"gain", m.gain}, {"rate_limit", m.rate_limit},
+                             {"accel_limit", m.accel_limit}, {"dead_time", m.dead_time}};
+  }
   }
   return doc;
 }

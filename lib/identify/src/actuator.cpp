@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
@@ -71,9 +72,13 @@ void simulate(const Params& p, const std::vector<double>& t, const std::vector<d
     if (rate) rate[k] = omega;
     if (saturated) saturated[k] = sat ? 1 : 0;
     if (k + 1 == t.size()) break;
-    const double h = (t[k + 1] - t[k]) / substeps;
-    for (int i = 0; i < substeps; ++i) {
-      const double t0 = t[k] + i * h - p.dead_time;
+    // RK4 is accurate (and stable) for h |λ| <= 1; |λ| <= ω_n (ζ + √(ζ² − 1)) for ζ > 1, ω_n otherwise.
+    const double span = t[k + 1] - t[k];
+    const double fastest = p.omega_n * (p.zeta > 1.0 ? p.zeta + std::sqrt(p.zeta * p.zeta - 1.0) : 1.0);
+    const int steps = std::max(substeps, static_cast<int>(std::ceil(span * fastest)));
+    const double h = span / steps;
+    for (int i = 0; i < steps; ++i) {
+      const double t0 = t[k] + static_cast<double>(i) * h - p.dead_time;
       const double c0 = command_at(t, c, t0, hint), c1 = command_at(t, c, t0 + 0.5 * h, hint),
                    c2 = command_at(t, c, t0 + h, hint);
       bool s = false;
@@ -184,6 +189,11 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   cost->SetNumResiduals(static_cast<int>(t.size()));
   problem.AddResidualBlock(cost, nullptr, x);
   for (int i = 0; i < 5; ++i) problem.SetParameterLowerBound(x, i, 1e-6 * x[i]);
+  // A loop faster than a quarter of the sampling's Nyquist frequency is not in the log.
+  const double omega_max = 0.25 * std::numbers::pi / median_dt;
+  x[0] = std::min(x[0], 0.5 * omega_max);
+  problem.SetParameterUpperBound(x, 0, omega_max);
+  problem.SetParameterUpperBound(x, 1, 10.0);
   problem.SetParameterLowerBound(x, 5, 0.0);
   problem.SetParameterUpperBound(x, 5, 0.5);
   if (!options.fit_dead_time) problem.SetManifold(x, new ceres::SubsetManifold(6, {5}));

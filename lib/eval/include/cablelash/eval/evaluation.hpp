@@ -15,6 +15,7 @@
 #include "cablelash/core/backlash.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/identify/actuator.hpp"
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
 
@@ -36,6 +37,10 @@ struct EvaluationSetup {
   double settle_s = 10.0;              //!< [s] metrics count from this time on, >= 0, < t.back()
   ActuatorLoad load;                   //!< backlash plant only: what the cable puts on the motor
   BacklashPlantOptions integrator;     //!< backlash plant only: how it is integrated
+  /// backlash plant only: an identified actuator (identify-actuator's actuator.json) in place
+  /// of the scenario's motor and the load: its motor angle, then B; torque unknown (0),
+  /// "saturated" where the acceleration limit binds.
+  std::optional<ActuatorModel> actuator_model;
 
   void validate() const;  //!< DataError naming the field
 };

@@ -1,5 +1,7 @@
-// Probe: identify-actuator on a log of the laprotek actuator (backlash plant, its PID and
-// torque limit, 0.18 deg encoder) and its prediction of a held-out command.
+// identify-actuator's fit time (target < 1 s on a 60 s, 1 kHz log) and quality: a log of
+// the laprotek actuator (backlash plant: its PID, torque limit, cable load; 0.18 deg
+// encoder), then the prediction of a held-out command.
+//   bench_identify_actuator [DURATION_S [d]]   (d: also fit the dead time)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,8 +33,8 @@ double rms(const std::vector<double>& a, const std::vector<double>& b) {
   double e = 0; for (size_t k = 0; k < a.size(); ++k) e += (a[k]-b[k])*(a[k]-b[k]); return std::sqrt(e / a.size());
 }
 int main(int argc, char** argv) {
-  const double duration = argc > 1 ? atof(argv[1]) : 17;
-  Log train = make("chirp:amp=8,f0=0.1,f1=3,duration=10+trapezoid:amp=6,start=11,end=13,ramp=0.02+trapezoid:amp=-10,start=14,end=16,ramp=0.05", duration);
+  const double duration = argc > 1 ? atof(argv[1]) : 60;
+  Log train = make("chirp:amp=8,f0=0.1,f1=3,duration=6+trapezoid:amp=4,start=6.5,end=7.5,ramp=0.001+trapezoid:amp=-2,start=8,end=9,ramp=0.001", duration);
   auto c1 = std::chrono::steady_clock::now();
   ActuatorFitOptions o; o.fit_dead_time = argc > 2;
   auto fit = identify_actuator(train.t, train.c, train.m, o);

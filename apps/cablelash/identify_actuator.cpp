@@ -1,0 +1,81 @@
+// `cablelash identify-actuator`: fits the actuator's closed loop (actuator.hpp) to a log
+// of command and motor angle and writes actuator.json. Argument parsing only.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/identify/actuator.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "commands.hpp"
+#include "validators.hpp"
+
+namespace cablelash::cli {
+namespace {
+
+struct IdentifyActuatorArgs {
+  std::string log;
+  std::string command_col = "command", motor_col = "motor", time_col = "t";
+  ActuatorFitOptions options;
+  std::string output;
+  bool quiet = false;
+};
+
+void run_identify_actuator(const IdentifyActuatorArgs& a) {
+  CsvReadOptions ro;
+  ro.min_rows = 20;
+  CsvTable table = read_csv(a.log,
+                            {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.command_col),
+                             ColumnSelector::parse(a.motor_col)},
+                            ro);
+  require_increasing(table, 0);
+  const ActuatorFit fit = identify_actuator(table.columns[0], table.columns[1], table.columns[2], a.options);
+  const nlohmann::json inputs = {{"file", std::filesystem::path(a.log).filename().string()},
+                                 {"time_column", table.names[0]},
+                                 {"command_column", table.names[1]},
+                                 {"motor_column", table.names[2]},
+                                 {"unit", "deg"},
+                                 {"fit_dead_time", a.options.fit_dead_time},
+                                 {"max_iterations", a.options.max_iterations},
+                                 {"substeps", a.options.substeps}};
+  const nlohmann::json doc = actuator_to_json(fit, inputs);
+  if (a.output == "-") std::cout << doc.dump(2) << "\n";
+  else write_json_file(a.output, doc);
+  if (!a.quiet) {
+    const ActuatorModel& m = fit.model;
+    std::cerr << "cablelash identify-actuator: omega_n " << message_number(m.omega_n) << " rad/s, zeta "
+              << message_number(m.zeta) << ", gain " << message_number(m.gain) << ", rate limit "
+              << message_number(m.rate_limit) << " deg/s, acceleration limit " << message_number(m.accel_limit)
+              << " deg/s^2, dead time " << message_number(m.dead_time) << " s; rms " << message_number(fit.rms_deg)
+              << " deg (" << message_number(100.0 * fit.rms_deg / fit.motor_range_deg) << " % of the motor's range), "
+              << fit.iterations << " iterations, " << message_number(fit.time_s) << " s";
+    if (a.output != "-") std::cerr << " -> " << a.output;
+    std::cerr << "\n";
+  }
+}
+
+}  // namespace
+
+void add_identify_actuator_command(CLI::App& app) {
+  auto args = std::make_shared<IdentifyActuatorArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "identify-actuator", "Fit the actuator's closed loop (2nd order, rate/acceleration limits, dead time) to a log");
+  cmd->footer("Example:\n  cablelash identify-actuator log.csv --command-col command --motor-col motor -o actuator.json");
+  cmd->add_option("log", args->log, "logged CSV with time, command and motor angle [s, deg]")->required();
+  cmd->add_option("--command-col", args->command_col, "command column (name or 1-based index)")->capture_default_str();
+  cmd->add_option("--motor-col", args->motor_col, "motor angle column")->capture_default_str();
+  cmd->add_option("--time-col", args->time_col, "time column [s]")->capture_default_str();
+  cmd->add_flag("--dead-time", args->options.fit_dead_time, "also fit a dead time (else 0)");
+  cmd->add_option("--max-iterations", args->options.max_iterations, "Ceres iterations")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--substeps", args->options.substeps, "RK4 steps per sample interval (at least)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "actuator JSON ('-' = stdout)")->required();
+  cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
+  cmd->callback([args] { run_identify_actuator(*args); });
+}
+
+}  // namespace cablelash::cli
