@@ -1,5 +1,6 @@
 // `cablelash evaluate`: one closed-loop run, its time series and its metrics.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -88,6 +89,12 @@ void run_evaluate(const EvaluateArgs& a) {
                         {"stats", to_json(adaptive->stats)}};
     if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
   }
+  if (in.setup.actuator_model) {
+    const ActuatorModel& m = *in.setup.actuator_model;
+    meta["actuator_model"] = {{"file", a.loop.actuator_file}, {"omega_n_rad_s", m.omega_n}, {"zeta", m.zeta},
+                              {"gain", m.gain}, {"rate_limit_deg_s", m.rate_limit},
+                              {"accel_limit_deg_s2", m.accel_limit}, {"dead_time_s", m.dead_time}};
+  }
   if (a.adaptive.cycle_s) {
     meta["metrics"]["cycle_s"] = *a.adaptive.cycle_s;
     meta["metrics"]["max_error_per_cycle_deg"] = max_error_per_cycle(r.t, r.error, *a.adaptive.cycle_s);
@@ -102,6 +109,13 @@ void run_evaluate(const EvaluateArgs& a) {
   // written, and a series whose metrics cannot be written is removed again.
   const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
   if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
+  // A rename over a device or a symlink would replace it: refuse those.
+  for (const std::string& path : {a.output, metrics_path}) {
+    std::error_code ec;
+    const auto st = std::filesystem::symlink_status(path, ec);
+    if (path != "-" && !path.empty() && !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+      throw OutputError(path + ": exists and is not a regular file (use '-' for stdout)");
+  }
   if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
   const bool rls = adaptive && a.adaptive.mode == "rls";
   const std::string estimates_path =
