@@ -75,6 +75,7 @@ include(e2e/evaluate.cmake)
 include(e2e/sweep.cmake)
 include(e2e/merge.cmake)
 include(e2e/adaptive.cmake)
+include(e2e/identify_actuator.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package
