@@ -65,6 +65,10 @@ TEST(IdentifyActuator, RecoversItsOwnModelFromItsSimulation) {
   EXPECT_NEAR(fit.model.accel_limit, truth.accel_limit, 0.02 * truth.accel_limit);
   EXPECT_NEAR(fit.model.dead_time, truth.dead_time, 3e-4);
   EXPECT_LT(fit.rms_deg, 1e-3);
+  // Every limit is reached in this log: all six have a standard error.
+  for (const double se : {fit.standard_errors.omega_n, fit.standard_errors.zeta, fit.standard_errors.gain,
+                          fit.standard_errors.rate_limit, fit.standard_errors.accel_limit, fit.standard_errors.dead_time})
+    EXPECT_TRUE(std::isfinite(se) && se >= 0.0) << se;
 }
 
 TEST(IdentifyActuator, RefusesALogWhoseMotorNeverMoves) {

@@ -235,14 +235,25 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   const double variance = 2.0 * summary.final_cost / std::max(1.0, n - p);
   double se[6];
   std::fill(se, se + 6, std::numeric_limits<double>::quiet_NaN());
-  // Without the dead time its column is the manifold's zero: drop it.
+  // Without the dead time its column is the manifold's zero: drop it. A parameter the log
+  // does not excite (a limit never reached: a zero column) has no standard error (NaN);
+  // the others come from the sub-block of the excited ones.
   const int k = options.fit_dead_time ? 6 : 5;
-  const Eigen::MatrixXd M = JtJ.topLeftCorner(k, k);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
-  const Eigen::VectorXd lam = es.eigenvalues();
-  if (lam.minCoeff() > 1e-12 * lam.maxCoeff() && lam.minCoeff() > 0.0) {
-    const Eigen::MatrixXd C = es.eigenvectors() * lam.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-    for (int i = 0; i < k; ++i) se[i] = std::sqrt(variance * C(i, i));
+  const double scale = JtJ.diagonal().head(k).maxCoeff();
+  std::vector<int> excited;
+  for (int i = 0; i < k; ++i)
+    if (JtJ(i, i) > 1e-12 * scale) excited.push_back(i);
+  const auto m = static_cast<Eigen::Index>(excited.size());
+  Eigen::MatrixXd M(m, m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) M(i, j) = JtJ(excited[static_cast<std::size_t>(i)], excited[static_cast<std::size_t>(j)]);
+  if (m > 0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
+    const Eigen::VectorXd lam = es.eigenvalues();
+    if (lam.minCoeff() > 1e-14 * lam.maxCoeff() && lam.minCoeff() > 0.0) {
+      const Eigen::MatrixXd C = es.eigenvectors() * lam.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+      for (Eigen::Index i = 0; i < m; ++i) se[excited[static_cast<std::size_t>(i)]] = std::sqrt(variance * C(i, i));
+    }
   }
   if (!options.fit_dead_time) se[5] = 0.0;
   fit.standard_errors = {se[0], se[1], se[2], se[3], se[4], se[5]};
