@@ -210,8 +210,10 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   so.max_num_iterations = options.max_iterations;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
-  so.function_tolerance = 1e-10;
-  so.parameter_tolerance = 1e-10;
+  // The cost is an rms of encoder-quantized angles: a relative change of 1e-6 per step is
+  // far below what the data can tell (and stops tens of iterations earlier than 1e-10).
+  so.function_tolerance = 1e-6;
+  so.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   fit.iterations = static_cast<int>(summary.iterations.size()) - 1;
