@@ -1,5 +1,6 @@
 // `cablelash identify-actuator`: fits the actuator's closed loop (actuator.hpp) to a log
 // of command and motor angle and writes actuator.json. Argument parsing only.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -51,7 +52,7 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
               << message_number(m.rate_limit) << " deg/s, acceleration limit " << message_number(m.accel_limit)
               << " deg/s^2, dead time " << message_number(m.dead_time) << " s; rms " << message_number(fit.rms_deg)
               << " deg (" << message_number(100.0 * fit.rms_deg / fit.motor_range_deg) << " % of the motor's range), "
-              << fit.iterations << " iterations, " << message_number(fit.time_s) << " s";
+              << fit.iterations << " iterations, " << message_number(std::round(fit.time_s * 1e3) / 1e3) << " s";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";
   }
