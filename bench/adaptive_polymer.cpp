@@ -1,5 +1,13 @@
-#include <cstdio>
+// The paper's polymer experiment (docs/adaptive.md): maximum error per 20 s cycle without
+// compensation, with the inverse identified on the first cycle, and with online RLS.
+//   adaptive_polymer backlash|cable [RATE_HZ = 1000] [FORGETTING = 0.9999]
+// backlash: the relaxing backlash plant (B at 10 s from docs/plant.md); cable: CVODE (slow:
+// minutes at 1 kHz, the loop stops the solver at every sample).
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/identify/identify.hpp"
 #include "cablelash/core/trajectory.hpp"
@@ -24,7 +32,6 @@ int main(int argc, char** argv) {
   auto t0 = std::chrono::steady_clock::now();
   auto rn = evaluate_adaptive(s, invnone, none, drift);
   auto t1 = std::chrono::steady_clock::now();
-  { double lo=1e9,hi=-1e9; for (double x: rn.run.u) {lo=std::min(lo,x);hi=std::max(hi,x);} fprintf(stderr, "u range %g %g, motor max %g\n", lo, hi, rn.run.motor[5000]); }
   const double ra_window = 0.3;
   // identify on first cycle of quantized log
   std::vector<double> tt, vv, uu;
