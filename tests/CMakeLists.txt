@@ -28,7 +28,8 @@ endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
-    identify/test_output_error_cost.cpp identify/test_identify_log.cpp)
+    identify/test_output_error_cost.cpp identify/test_identify_log.cpp
+    identify/test_actuator.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)
@@ -40,7 +41,7 @@ if(CABLELASH_MODULE_plant)
 endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
-    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp)
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp)
 endif()
 if(CABLELASH_MODULE_plot)
   cablelash_unit_tests(plot LINKS cablelash::plot SOURCES
@@ -93,6 +94,8 @@ endif()
 if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
   include(e2e/plot.cmake)
 endif()
+include(e2e/adaptive.cmake)
+include(e2e/identify_actuator.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

@@ -7,6 +7,7 @@
 //   cable     the scenario's full cable plant on CVODE (true output angle)
 // Angles in degrees (the unit of the identified backlash), rates in deg/s, torque in N m.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "cablelash/core/backlash.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/identify/actuator.hpp"
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
 
@@ -35,6 +37,10 @@ struct EvaluationSetup {
   double settle_s = 10.0;              //!< [s] metrics count from this time on, >= 0, < t.back()
   ActuatorLoad load;                   //!< backlash plant only: what the cable puts on the motor
   BacklashPlantOptions integrator;     //!< backlash plant only: how it is integrated
+  /// backlash plant only: an identified actuator (identify-actuator's actuator.json) in place
+  /// of the scenario's motor and the load: its motor angle, then B; torque unknown (0),
+  /// "saturated" where the acceleration limit binds.
+  std::optional<ActuatorModel> actuator_model;
 
   void validate() const;  //!< DataError naming the field
 };
@@ -63,6 +69,21 @@ struct EvaluationReport {
   std::vector<double> error;       //!< [deg] u_d − u
   EvaluationMetrics metrics;
 };
+
+/// A plant's samples at setup.t, in radians (what both plants produce; adaptive.hpp too).
+struct PlantSeries {
+  std::vector<double> motor_rad, rate, torque, output_rad;  //!< [rad], [rad/s], [N m], [rad]
+  std::vector<std::uint8_t> saturated;                       //!< 1 where the PID hit tau_max
+  std::optional<CvodeStats> stats;                           //!< cable plant only
+};
+
+/// The metrics of `series` under the command `v_rad` over setup's window. SolverError if
+/// a metric is not finite (the run diverged).
+[[nodiscard]] EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad,
+                                           const PlantSeries& series);
+/// The report (degrees) of a run: series, error and metrics.
+[[nodiscard]] EvaluationReport report_of(const EvaluationSetup& setup, const std::vector<double>& v_deg,
+                                         const std::vector<double>& v_rad, const PlantSeries& series);
 
 /// Runs `inverse` on `setup` (validated; the inverse too). Throws DataError / UsageError for
 /// bad input, SolverError when CVODE fails (naming the flag, time and step).

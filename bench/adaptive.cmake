@@ -1,0 +1,9 @@
+# Adaptive compensation: bench_adaptive (the fixed-inverse and the online-RLS loop on the
+# backlash plant, 250 s at 1 kHz) and adaptive_polymer (the paper's polymer experiment,
+# per-cycle table for docs/adaptive.md).
+add_executable(adaptive_polymer ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_polymer.cpp)
+target_link_libraries(adaptive_polymer PRIVATE cablelash::eval)
+add_executable(bench_identify_actuator ${CMAKE_CURRENT_SOURCE_DIR}/bench_identify_actuator.cpp)
+target_link_libraries(bench_identify_actuator PRIVATE cablelash::eval)
+add_executable(bench_adaptive ${CMAKE_CURRENT_SOURCE_DIR}/bench_adaptive.cpp)
+target_link_libraries(bench_adaptive PRIVATE cablelash::eval benchmark::benchmark cablelash_warnings)
