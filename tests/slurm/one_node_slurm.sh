@@ -29,7 +29,7 @@ ours_alive() {
   [ -r "/proc/$pid/stat" ] || return 1
   stat=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null) || return 1
   [ "${stat%% *}" != Z ] || return 1
-  tr '\0' ' ' <"/proc/$pid/cmdline" 2>/dev/null | grep -qF -- "$dir"
+  tr '\0' ' ' 2>/dev/null <"/proc/$pid/cmdline" | grep -qF -- "$dir"
 }
 
 # Polls `$@` every 0.2 s until it succeeds or $wait_limit s pass.
