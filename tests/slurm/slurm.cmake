@@ -29,3 +29,23 @@ cablelash_slurm_test(harness_required_fails NO_CLUSTER COMMAND ${expect}
   --scratch ${CABLELASH_SLURM_SCRATCH}/harness_required_fails --exit 1
   --stderr "CABLELASH_REQUIRE_SLURM=1: failing instead of skipping"
   -- env PATH=/usr/bin:/bin CABLELASH_REQUIRE_SLURM=1 bash ${CABLELASH_SLURM_DIR}/one_node_slurm.sh run true)
+
+# The scripts' usage errors: one line naming the flag and value, exit 2, nothing submitted.
+foreach(script slurm-sweep parallel-sweep)
+  cablelash_slurm_test(${script}_bad_shards NO_CLUSTER COMMAND ${expect}
+    --scratch ${CABLELASH_SLURM_SCRATCH}/${script}_bad_shards --exit 2
+    --stderr "^${script}: --shards must be a positive whole number, got '0'$" --no-file shards
+    -- bash ${PROJECT_SOURCE_DIR}/scripts/${script} --shards 0 -- --zeta 1:1:1)
+  cablelash_slurm_test(${script}_refuses_output_flag NO_CLUSTER COMMAND ${expect}
+    --scratch ${CABLELASH_SLURM_SCRATCH}/${script}_refuses_output_flag --exit 2
+    --stderr "^${script}: sweep flag '-o' is set by ${script} \\(use --out-dir"
+    -- bash ${PROJECT_SOURCE_DIR}/scripts/${script} -- --zeta 1:1:1 -o mine.csv)
+  cablelash_slurm_test(${script}_needs_sweep_flags NO_CLUSTER COMMAND ${expect}
+    --scratch ${CABLELASH_SLURM_SCRATCH}/${script}_needs_sweep_flags --exit 2
+    --stderr "^${script}: no sweep flags after --"
+    -- bash ${PROJECT_SOURCE_DIR}/scripts/${script} --shards 2)
+endforeach()
+cablelash_slurm_test(parallel-sweep_bad_runner NO_CLUSTER COMMAND ${expect}
+  --scratch ${CABLELASH_SLURM_SCRATCH}/parallel-sweep_bad_runner --exit 2
+  --stderr "^parallel-sweep: --runner must be auto, parallel or xargs, got 'gnu'$"
+  -- bash ${PROJECT_SOURCE_DIR}/scripts/parallel-sweep --runner gnu -- --zeta 1:1:1)
