@@ -215,13 +215,22 @@ case "${1:-}" in
   run)
     shift
     [ $# -gt 0 ] || { say "usage: $0 run CMD ARGS..."; exit 2; }
+    cmd_pid=""
+    # On a signal: stop CMD's processes, then (EXIT) the daemons. CMD runs in the background so that
+    # `wait` returns at once on a signal instead of deferring the trap until CMD ends.
+    on_signal() { [ -z "$cmd_pid" ] || kill -TERM -- "-$cmd_pid" 2>/dev/null; exit "$1"; }
     trap 'stop_all' EXIT
-    trap 'exit 130' INT
-    trap 'exit 143' TERM
+    trap 'on_signal 130' INT
+    trap 'on_signal 143' TERM
     start_all 0
-    say "up: node $host idle ($(sed -n 's/^SlurmctldPort=//p' "$dir/slurm.conf")/$(sed -n 's/^SlurmdPort=//p' "$dir/slurm.conf")), $dir"
-    (clean_slurm_env; "$@")
-    exit $?
+    say "up: node $host idle (ports $(sed -n 's/^SlurmctldPort=//p' "$dir/slurm.conf")/$(sed -n 's/^SlurmdPort=//p' "$dir/slurm.conf")), $dir"
+    # In its own process group (setsid), so that a signal stops all of CMD's processes.
+    (clean_slurm_env; exec setsid "$@") <&0 &
+    cmd_pid=$!
+    wait "$cmd_pid"
+    rc=$?
+    cmd_pid=""
+    exit $rc
     ;;
   start)
     trap 'stop_all' EXIT   # only until the node is up: a failed start leaves nothing behind
