@@ -8,7 +8,8 @@
 #   one_node_slurm.sh stop DIR          stop the daemons started in DIR (by their pids), remove DIR
 #
 # CMD sees SLURM_CONF, ONE_NODE_SLURM_DIR (the folder) and ONE_NODE_SLURM_PARTITION, and no other
-# SLURM_* variable (a test run inside a real Slurm job must not talk to that cluster).
+# SLURM_* variable (a test run inside a real Slurm job must not talk to that cluster), and
+# /dev/null as stdin.
 # When the daemons cannot start (no slurm-wlm or munge, not root, a daemon dies, the node never
 # becomes idle), it prints why and exits 77 (CTest's SKIP_RETURN_CODE), or 1 when
 # CABLELASH_REQUIRE_SLURM=1. Every wait is bounded: ONE_NODE_SLURM_TIMEOUT seconds (default 30).
@@ -225,7 +226,7 @@ case "${1:-}" in
     start_all 0
     say "up: node $host idle (ports $(sed -n 's/^SlurmctldPort=//p' "$dir/slurm.conf")/$(sed -n 's/^SlurmdPort=//p' "$dir/slurm.conf")), $dir"
     # In its own process group (setsid), so that a signal stops all of CMD's processes.
-    (clean_slurm_env; exec setsid "$@") <&0 &
+    (clean_slurm_env; exec setsid "$@") &   # stdin: /dev/null (a background job)
     cmd_pid=$!
     wait "$cmd_pid"
     rc=$?
