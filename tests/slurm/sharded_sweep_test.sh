@@ -20,7 +20,7 @@ for v in $(compgen -e | grep '^SLURM_'); do unset "$v"; done
 
 # A 3 x 3 grid and the baselines (none, exact, zhou): 12 runs, 3 per shard.
 sweep_flags=(--params "$source_dir/data/params/laprotek.json" --scenario laprotek
-  --trajectory "sine:amp=10,freq=0.5" --duration 2 --rate 1000
+  --trajectory "sine:amp=10,freq=0.5" --duration 2 --settle 0.5 --rate 1000
   --zeta 0.5:1.5:3 --omega 20:80:3 --plant backlash)
 
 fail=0
@@ -42,10 +42,15 @@ case "$mode" in
     check grep -q "the sweep did not complete" stderr.txt
     check [ ! -e out/sweep.csv ]
     check [ ! -e out/logs/merge.log ]   # the merge job never ran: cancelled on the failed dependency
-    check grep -q -- "--zeta" out/logs/shard-0.log   # the shard's log says which flag
+    check grep -q "zeta: N must be in \[1, 100000\], got 0" out/logs/shard-0.log   # its log says why
     exit $fail
     ;;
-  slurm | parallel | xargs) ;;
+  slurm | xargs) ;;
+  parallel)
+    if ! parallel --version 2>/dev/null | grep -q 'GNU parallel'; then
+      echo "SKIP: GNU parallel is not installed (Debian package parallel; scripts/setup --test-deps)"
+      exit 77
+    fi ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac
 
@@ -94,5 +99,24 @@ for ((i = 0; i < shards; i++)); do
   check [ "$(($(data_rows "out/shards/shard-$i.csv") - 1))" -eq $((runs / shards)) ]
 done
 check cmp reference.csv out/sweep.csv
-check [ -s out/sweep.json ]
+# The summary's findings are the unsharded sweep's (its execution block and file names differ).
+command -v jq >/dev/null 2>&1 || { echo "jq is missing (scripts/setup --test-deps)"; exit 1; }
+findings='{best, baselines, counts, objective, settings, settings_hash}'
+check cmp <(jq -S "$findings" reference.json) <(jq -S "$findings" out/sweep.json)
+check [ "$(jq -r .best.inverse out/sweep.json)" = smooth ]
+
+if [ "$mode" != slurm ]; then
+  # The folder holds the sweep now: refused without --resume; with it, nothing is redone.
+  again=("$source_dir/scripts/parallel-sweep" --runner "$mode" --shards $shards --jobs 2 --out-dir out
+    --cablelash "$cablelash" -- "${sweep_flags[@]}")
+  timeout $limit "${again[@]}" >/dev/null 2>refused.txt
+  check [ $? -eq 2 ]
+  check grep -q "already holds a sweep" refused.txt
+  # A lost shard (as if it had failed) is redone alone on --resume.
+  rm out/shards/shard-2.csv
+  timeout $limit "${again[0]}" --resume "${again[@]:1}" >/dev/null 2>resumed.txt || { cat resumed.txt; fail=1; }
+  for i in 0 1 3; do check grep -q "3 runs (0 now, 3 resumed)" "out/logs/shard-$i.log"; done
+  check grep -q "3 runs (3 now, 0 resumed)" out/logs/shard-2.log
+  check cmp reference.csv out/sweep.csv
+fi
 exit $fail

@@ -49,3 +49,16 @@ cablelash_slurm_test(parallel-sweep_bad_runner NO_CLUSTER COMMAND ${expect}
   --scratch ${CABLELASH_SLURM_SCRATCH}/parallel-sweep_bad_runner --exit 2
   --stderr "^parallel-sweep: --runner must be auto, parallel or xargs, got 'gnu'$"
   -- bash ${PROJECT_SOURCE_DIR}/scripts/parallel-sweep --runner gnu -- --zeta 1:1:1)
+
+# A sharded sweep (3 x 3 grid + 3 baselines on the backlash plant, 2 s trajectory) merges
+# into the unsharded sweep's bytes: on the one-node Slurm through scripts/slurm-sweep (and
+# a plain array job leaning on the sweep's SLURM_ARRAY_* default), and on this machine
+# through scripts/parallel-sweep with GNU parallel and with xargs.
+foreach(mode slurm slurm-failing parallel xargs)
+  set(lock NO_CLUSTER)
+  if(mode MATCHES "^slurm")
+    set(lock)
+  endif()
+  cablelash_slurm_test(sharded_sweep_${mode} ${lock} COMMAND bash ${CABLELASH_SLURM_DIR}/sharded_sweep_test.sh
+    ${mode} $<TARGET_FILE:cablelash> ${PROJECT_SOURCE_DIR} ${CABLELASH_SLURM_SCRATCH}/sharded_sweep_${mode})
+endforeach()
