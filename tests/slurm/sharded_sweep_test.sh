@@ -3,7 +3,8 @@
 #   sharded_sweep_test.sh MODE CABLELASH SOURCE_DIR WORK_DIR
 # MODE slurm:    scripts/slurm-sweep --wait, 4 shards, on the real one-node Slurm
 #                (tests/slurm/one_node_slurm.sh); then the same sweep by hand as a plain
-#                array job that leaves the shard to the sweep's SLURM_ARRAY_* default.
+#                array job (ids 5-11:2) that leaves the shard to the sweep's SLURM_ARRAY_*
+#                default.
 #      slurm-failing: a sweep whose shards fail: --wait exits 1, the merge job is
 #                cancelled, no sweep.csv appears.
 #      parallel | xargs: scripts/parallel-sweep --runner MODE, 4 shards, 2 at a time.
@@ -67,8 +68,10 @@ set -u
 $(printf '%q ' "$source_dir/scripts/slurm-sweep" --shards $shards --wait --time 2 --out-dir out \
     --cablelash "$cablelash" -- "${sweep_flags[@]}") || exit 1
 mkdir -p by-hand
-timeout 60 sbatch --parsable --wait --array=0-$((shards - 1)) --output=by-hand/%a.log --wrap \
-  $(printf %q "$(printf '%q ' "$cablelash" sweep "${sweep_flags[@]}" --threads 1 -q) -o by-hand/shard-\$SLURM_ARRAY_TASK_ID.csv") \
+# Task ids 5, 7, 9, 11: the sweep counts its shard from SLURM_ARRAY_TASK_MIN in steps of
+# SLURM_ARRAY_TASK_STEP, so task 5 + 2 I sweeps shard I.
+timeout 60 sbatch --parsable --wait --array=5-$((5 + 2 * (shards - 1))):2 --output=by-hand/%a.log --wrap \
+  $(printf %q "$(printf '%q ' "$cablelash" sweep "${sweep_flags[@]}" --threads 1 -q) -o by-hand/shard-\$(((SLURM_ARRAY_TASK_ID - 5) / 2)).csv") \
   >/dev/null || { echo "the by-hand array job failed"; cat by-hand/*.log; exit 1; }
 EOF
   timeout -k 5 $limit "$source_dir/tests/slurm/one_node_slurm.sh" run bash inside.sh >stdout.txt 2>stderr.txt
