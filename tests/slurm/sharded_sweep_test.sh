@@ -5,8 +5,9 @@
 #                (tests/slurm/one_node_slurm.sh); then the same sweep by hand as a plain
 #                array job (ids 5-11:2) that leaves the shard to the sweep's SLURM_ARRAY_*
 #                default.
-#      slurm-failing: a sweep whose shards fail: --wait exits 1, the merge job is
-#                cancelled, no sweep.csv appears.
+#      slurm-failing: a partition that does not exist: exit 69, nothing queued; a sweep
+#                whose shards fail: --wait exits 1, the merge job is cancelled, no
+#                sweep.csv appears.
 #      parallel | xargs: scripts/parallel-sweep --runner MODE, 4 shards, 2 at a time.
 # The reference is one `cablelash sweep` of the same flags, run here without Slurm. A few
 # grid points on the backlash plant with a short trajectory: seconds.
@@ -30,20 +31,33 @@ data_rows() { grep -cv '^#' "$1"; }   # the header row and one row per run
 
 case "$mode" in
   slurm-failing)
-    # --zeta's N = 0 makes every shard exit 2 at once.
+    # A partition the cluster does not have: sbatch refuses, exit 69, nothing queued.
+    # Then --zeta's N = 0, which makes every shard exit 2 at once.
     bad_flags=("${sweep_flags[@]}")
     for i in "${!bad_flags[@]}"; do [ "${bad_flags[$i]}" = 0.5:1.5:3 ] && bad_flags[$i]=0.5:1.5:0; done
-    timeout -k 5 $limit "$source_dir/tests/slurm/one_node_slurm.sh" run \
-      "$source_dir/scripts/slurm-sweep" --shards $shards --wait --time 2 --out-dir out \
-      --cablelash "$cablelash" -- "${bad_flags[@]}" >stdout.txt 2>stderr.txt
+    {
+      printf '%q ' "$source_dir/scripts/slurm-sweep" --shards $shards --partition no-such-partition \
+        --out-dir refused --cablelash "$cablelash" -- "${sweep_flags[@]}"
+      echo ' >refused.out 2>refused.err'
+      echo 'echo $? >refused.rc'
+      echo 'squeue -h -o %A >queue-after-refusal'
+      printf 'exec '
+      printf '%q ' "$source_dir/scripts/slurm-sweep" --shards $shards --wait --time 2 --out-dir out \
+        --cablelash "$cablelash" -- "${bad_flags[@]}"
+      echo
+    } >inside.sh
+    timeout -k 5 $limit "$source_dir/tests/slurm/one_node_slurm.sh" run bash inside.sh >stdout.txt 2>stderr.txt
     rc=$?
-    cat stdout.txt stderr.txt
+    cat refused.out refused.err stdout.txt stderr.txt
     [ $rc -eq 77 ] && exit 77
+    check [ "$(cat refused.rc)" -eq 69 ]
+    check grep -q "^slurm-sweep: sbatch refused the array job" refused.err
+    check [ ! -s queue-after-refusal ]
     check [ $rc -eq 1 ]
-    check grep -q "the sweep did not complete" stderr.txt
+    check grep -q "the sweep did not complete (merge job [0-9]* CANCELLED" stderr.txt
     check [ ! -e out/sweep.csv ]
     check [ ! -e out/logs/merge.log ]   # the merge job never ran: cancelled on the failed dependency
-    check grep -q "zeta: N must be in \[1, 100000\], got 0" out/logs/shard-0.log   # its log says why
+    check grep -q "zeta: N must be in \\[1, 100000\\], got 0" out/logs/shard-0.log   # its log says why
     exit $fail
     ;;
   slurm | xargs) ;;

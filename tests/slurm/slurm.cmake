@@ -62,3 +62,21 @@ foreach(mode slurm slurm-failing parallel xargs)
   cablelash_slurm_test(sharded_sweep_${mode} ${lock} COMMAND bash ${CABLELASH_SLURM_DIR}/sharded_sweep_test.sh
     ${mode} $<TARGET_FILE:cablelash> ${PROJECT_SOURCE_DIR} ${CABLELASH_SLURM_SCRATCH}/sharded_sweep_${mode})
 endforeach()
+
+# --dry-run prints the job scripts (the array, the merge with every shard by name and the
+# summary's objective) and creates nothing; no Slurm needed.
+set(dry_run_command bash ${PROJECT_SOURCE_DIR}/scripts/slurm-sweep --dry-run --shards 3 --out-dir out
+  --cablelash $<TARGET_FILE:cablelash> -- --params p.json --zeta 0.5:2:3 --objective rms)
+cablelash_slurm_test(slurm-sweep_dry_run_array NO_CLUSTER COMMAND ${expect}
+  --scratch ${CABLELASH_SLURM_SCRATCH}/slurm-sweep_dry_run_array --exit 0
+  --stdout "^#SBATCH --array=0-2$" --no-file out -- ${dry_run_command})
+cablelash_slurm_test(slurm-sweep_dry_run_merge NO_CLUSTER COMMAND ${expect}
+  --scratch ${CABLELASH_SLURM_SCRATCH}/slurm-sweep_dry_run_merge --exit 0
+  --stdout "^exec .*cablelash merge [^ ]*/out/shards/shard-0\\.csv [^ ]*/out/shards/shard-1\\.csv [^ ]*/out/shards/shard-2\\.csv -o [^ ]*/out/sweep\\.csv --summary [^ ]*/out/sweep\\.json --objective rms$"
+  --no-file out -- ${dry_run_command})
+foreach(script slurm-sweep parallel-sweep)
+  cablelash_slurm_test(${script}_missing_cablelash NO_CLUSTER COMMAND ${expect}
+    --scratch ${CABLELASH_SLURM_SCRATCH}/${script}_missing_cablelash --exit 66
+    --stderr "^${script}: cablelash executable '/no/such/cablelash' not found or not executable"
+    -- bash ${PROJECT_SOURCE_DIR}/scripts/${script} --cablelash /no/such/cablelash -- --zeta 1:1:1)
+endforeach()
