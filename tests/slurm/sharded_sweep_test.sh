@@ -94,6 +94,7 @@ EOF
   [ $rc -eq 77 ] && exit 77
   [ $rc -eq 0 ] || { echo "the sharded sweep on Slurm failed (exit $rc)"; cat out/logs/*.log 2>/dev/null; exit 1; }
   check grep -Eq '^array job [0-9]+: 4 shard' stdout.txt
+  check grep -Eq "^merge job [0-9]+: after all shards succeed -> $work/out/sweep.csv and sweep.json$" stdout.txt
   check grep -q "^merged: $work/out/sweep.csv" stdout.txt
   for ((i = 0; i < shards; i++)); do
     # Each shard ran as its own array task (the job script's first line on stderr).
