@@ -219,6 +219,7 @@ case "${1:-}" in
     cmd_pid=""
     # On a signal: stop CMD's processes, then (EXIT) the daemons. CMD runs in the background so that
     # `wait` returns at once on a signal instead of deferring the trap until CMD ends.
+    # shellcheck disable=SC2329  # called by the traps below
     on_signal() { [ -z "$cmd_pid" ] || kill -TERM -- "-$cmd_pid" 2>/dev/null; exit "$1"; }
     trap 'stop_all' EXIT
     trap 'on_signal 130' INT

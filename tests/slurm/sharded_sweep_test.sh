@@ -34,7 +34,7 @@ case "$mode" in
     # A partition the cluster does not have: sbatch refuses, exit 69, nothing queued.
     # Then --zeta's N = 0, which makes every shard exit 2 at once.
     bad_flags=("${sweep_flags[@]}")
-    for i in "${!bad_flags[@]}"; do [ "${bad_flags[$i]}" = 0.5:1.5:3 ] && bad_flags[$i]=0.5:1.5:0; done
+    for i in "${!bad_flags[@]}"; do [ "${bad_flags[$i]}" = 0.5:1.5:3 ] && bad_flags[i]=0.5:1.5:0; done
     {
       printf '%q ' "$source_dir/scripts/slurm-sweep" --shards $shards --partition no-such-partition \
         --out-dir refused --cablelash "$cablelash" -- "${sweep_flags[@]}"
@@ -125,7 +125,7 @@ check [ "$(jq -r .best.inverse out/sweep.json)" = smooth ]
 
 if [ "$mode" != slurm ]; then
   # The folder holds the sweep now: refused without --resume; with it, nothing is redone.
-  again=("$source_dir/scripts/parallel-sweep" --runner "$mode" --shards $shards --jobs 2 --out-dir out
+  again=("$source_dir/scripts/parallel-sweep" --runner "$mode" --shards "$shards" --jobs 2 --out-dir out
     --cablelash "$cablelash" -- "${sweep_flags[@]}")
   timeout $limit "${again[@]}" >/dev/null 2>refused.txt
   check [ $? -eq 2 ]
