@@ -29,11 +29,12 @@ JOB
 array=$(timeout 20 sbatch --parsable --array=0-3 --output=task-%a.log task.sh) || { echo "sbatch of the array failed"; exit 1; }
 array=${array%%;*}
 echo "$array" >array_id
-timeout 40 sbatch --parsable --wait --dependency="afterok:$array" --kill-on-invalid-dep=yes \
-  --output=after.log after.sh >/dev/null || { echo "the dependent job failed"; cat after.log; exit 1; }
+after=$(timeout 20 sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes \
+  --output=after.log after.sh) || { echo "sbatch of the dependent job failed"; exit 1; }
+"$WAIT_JOB" "${after%%;*}" 40 || { echo "the dependent job failed"; cat after.log; exit 1; }
 EOF
 
-"$here/one_node_slurm.sh" run bash inside.sh
+WAIT_JOB=$here/wait_job.sh "$here/one_node_slurm.sh" run bash inside.sh
 rc=$?
 [ $rc -eq 77 ] && exit 77
 [ $rc -eq 0 ] || { echo "inside the harness: exit $rc"; exit 1; }

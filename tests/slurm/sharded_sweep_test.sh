@@ -84,9 +84,10 @@ $(printf '%q ' "$source_dir/scripts/slurm-sweep" --shards $shards --wait --time 
 mkdir -p by-hand
 # Task ids 5, 7, 9, 11: the sweep counts its shard from SLURM_ARRAY_TASK_MIN in steps of
 # SLURM_ARRAY_TASK_STEP, so task 5 + 2 I sweeps shard I.
-timeout 60 sbatch --parsable --wait --array=5-$((5 + 2 * (shards - 1))):2 --output=by-hand/%a.log --wrap \
-  $(printf %q "$(printf '%q ' "$cablelash" sweep "${sweep_flags[@]}" --threads 1 -q) -o by-hand/shard-\$(((SLURM_ARRAY_TASK_ID - 5) / 2)).csv") \
-  >/dev/null || { echo "the by-hand array job failed"; cat by-hand/*.log; exit 1; }
+id=\$(timeout 20 sbatch --parsable --array=5-$((5 + 2 * (shards - 1))):2 --output=by-hand/%a.log --wrap \
+  $(printf %q "$(printf '%q ' "$cablelash" sweep "${sweep_flags[@]}" --threads 1 -q) -o by-hand/shard-\$(((SLURM_ARRAY_TASK_ID - 5) / 2)).csv")) \
+  || { echo "sbatch of the by-hand array job failed"; exit 1; }
+$(printf %q "$source_dir/tests/slurm/wait_job.sh") "\${id%%;*}" 60 || { echo "the by-hand array job failed"; cat by-hand/*.log; exit 1; }
 EOF
   timeout -k 5 $limit "$source_dir/tests/slurm/one_node_slurm.sh" run bash inside.sh >stdout.txt 2>stderr.txt
   rc=$?
