@@ -19,6 +19,8 @@ endfunction()
 # The harness: a four-task array and an afterok job run, and it cleans up after itself.
 cablelash_slurm_test(harness_array_job COMMAND bash ${CABLELASH_SLURM_DIR}/array_job_test.sh
   ${CABLELASH_SLURM_SCRATCH}/harness_array_job)
+cablelash_slurm_test(harness_start_stop COMMAND bash ${CABLELASH_SLURM_DIR}/start_stop_test.sh
+  ${CABLELASH_SLURM_SCRATCH}/harness_start_stop)
 # Where the daemons cannot start it says why and skips (77), or fails when told to.
 set(expect bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/expect.sh)
 cablelash_slurm_test(harness_skips_without_daemons NO_CLUSTER COMMAND ${expect}
