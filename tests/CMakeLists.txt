@@ -18,11 +18,11 @@ function(cablelash_unit_tests module)
 endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
-  core/test_error.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
+  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
-    io/test_file_io.cpp io/test_csv_writer.cpp io/test_params_io.cpp io/test_csv_reader.cpp)
+    io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
@@ -81,3 +81,34 @@ add_test(NAME install.find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 600)
+
+# Parts of the library built alone: core with Eigen only, and identify without SUNDIALS,
+# OpenCV or CLI11 (README, "Architecture"). Each configures and builds a fresh tree.
+function(cablelash_module_build name)
+  cmake_parse_arguments(B "" "" "MODULES;HIDE;FORBIDDEN" ${ARGN})
+  string(REPLACE ";" "\\;" modules "${B_MODULES}")
+  string(REPLACE ";" "\\;" hide "${B_HIDE}")
+  string(REPLACE ";" "\\;" forbidden "${B_FORBIDDEN}")
+  add_test(NAME modules.${name}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/modules-${name}
+      -DMODULES=${modules} -DHIDE=${hide} -DFORBIDDEN=${forbidden} -DGENERATOR=Ninja
+      "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/run.cmake)
+  set_tests_properties(modules.${name} PROPERTIES TIMEOUT 900 LABELS modules RUN_SERIAL TRUE)
+endfunction()
+cablelash_module_build(core_alone MODULES core
+  HIDE nlohmann_json TBB Ceres SUNDIALS OpenCV CLI11
+  FORBIDDEN /usr/include/nlohmann /usr/include/tbb /usr/include/oneapi /usr/include/ceres /usr/include/glog
+            /usr/include/sundials /usr/include/cvode /usr/include/opencv4 /usr/include/CLI)
+cablelash_module_build(identify_without_sundials MODULES core io identify
+  HIDE SUNDIALS OpenCV CLI11
+  FORBIDDEN /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
+
+# libFuzzer targets, built with clang in their own tree and run for a fixed number of
+# executions each (README, "Reliability"); any crash found becomes a corpus case.
+add_test(NAME fuzz.run
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz
+    "-DRUNS=csv_reader=200000\\;trajectory=200000\\;params=4000\\;scenario=2000"
+    "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.cmake)
+set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIP: ")

@@ -133,7 +133,7 @@ start_all() {
   for c in munged munge unmunge slurmctld slurmd sinfo squeue scontrol scancel sbatch; do
     command -v "$c" >/dev/null 2>&1 || missing+=("$c")
   done
-  [ ${#missing[@]} -eq 0 ] || cannot_start "missing ${missing[*]} (Debian packages slurm-wlm and munge; scripts/setup --test-deps)"
+  [ ${#missing[@]} -eq 0 ] || cannot_start "missing ${missing[*]} (Debian packages slurm-wlm and munge; TEST_DEPS=1 scripts/setup --deps)"
 
   dir=$(mktemp -d "${TMPDIR:-/tmp}/one-node-slurm.XXXXXX") || cannot_start "cannot make a temp folder"
   touch "$dir/$marker"
