@@ -20,8 +20,10 @@ shards=4
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 for v in $(compgen -e | grep '^SLURM_'); do unset "$v"; done
 
-# A 3 x 3 grid and the baselines (none, exact, zhou): 12 runs, 3 per shard.
-sweep_flags=(--params "$source_dir/data/params/laprotek.json" --scenario laprotek
+# A 3 x 3 grid and the baselines (none, exact, zhou): 12 runs, 3 per shard. The params
+# file by a relative path: the jobs run in the folder they were submitted from.
+ln -s "$source_dir/data/params/laprotek.json" params.json || exit 1
+sweep_flags=(--params params.json --scenario laprotek
   --trajectory "sine:amp=10,freq=0.5" --duration 2 --settle 0.5 --rate 1000
   --zeta 0.5:1.5:3 --omega 20:80:3 --plant backlash)
 
