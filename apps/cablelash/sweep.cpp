@@ -5,6 +5,9 @@
 #include <sstream>
 
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/refine.hpp"
@@ -49,7 +52,7 @@ std::vector<double> parse_list(const std::string& text) {
   std::string item;
   while (std::getline(in, item, ',')) {
     double x = 0.0;
-    if (!detail::parse_finite(item, x) || !(x > 0.0))
+    if (!parse_finite(item, x) || !(x > 0.0))
       throw UsageError("--zhou-k: expected a comma-separated list of numbers > 0 (or none), got \"" + text + "\"");
     v.push_back(x);
   }
@@ -91,6 +94,13 @@ void run_sweep_command(const SweepArgs& a) {
   if (a.refine && request.shard.count > 1)
     throw UsageError("--refine needs the whole grid: run it on the merged table's best, not on a shard");
 
+#ifdef __GLIBC__
+  // Each run allocates its series anew (a few 100 kB vectors); glibc would map and unmap
+  // them every time: 2 s of page faults in a 50 x 50 sweep of 60 s runs (5.7 s of work).
+  // Kept on the heap, the memory is reused.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   const SweepReport report = run_sweep(request);
   std::size_t failed = 0;
   for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
@@ -165,7 +175,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress, no messages but errors");
   cmd->callback([args] {
     if (args->refine && args->objective.summary.empty()) throw UsageError("--refine writes into --summary FILE: give it");
-    run_sweep_command(*args);
+    run_with_flags(kClosedLoopFlags, [&] { run_sweep_command(*args); });
   });
 }
 

@@ -5,6 +5,7 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/second_order_filter.hpp"
+#include "cablelash/core/series.hpp"
 
 namespace cablelash {
 
@@ -13,7 +14,7 @@ InverseKind parse_inverse_kind(const std::string& name) {
   if (name == "exact") return InverseKind::exact;
   if (name == "zhou") return InverseKind::zhou;
   if (name == "smooth") return InverseKind::smooth;
-  throw UsageError("inverse: expected none, exact, zhou or smooth, got \"" + name + "\"");
+  throw FieldError(Problem{"inverse", "\"" + name + "\"", "must be none, exact, zhou or smooth"});
 }
 
 std::string to_string(InverseKind kind) {
@@ -26,35 +27,25 @@ std::string to_string(InverseKind kind) {
   return "?";
 }
 
-void InverseOptions::validate() const {
-  auto positive = [](const char* name, double x, const char* unit) {
-    if (!std::isfinite(x) || !(x > 0.0))
-      throw UsageError(std::string(name) + ": must be a finite number > 0" + unit + ", got " + message_number(x));
+CheckResult InverseOptions::check() const {
+  auto positive = [](const char* name, double x, const char* unit) -> CheckResult {
+    if (!std::isfinite(x) || !(x > 0.0)) return number_problem(name, x, std::string("must be a finite number > 0") + unit);
+    return std::nullopt;
   };
-  if (kind == InverseKind::zhou) positive("k", k, "");
+  if (kind == InverseKind::zhou)
+    if (auto p = positive("k", k, "")) return p;
   if (kind == InverseKind::smooth) {
-    positive("zeta", zeta, "");
-    positive("omega", omega, " [rad/s]");
+    if (auto p = positive("zeta", zeta, "")) return p;
+    if (auto p = positive("omega", omega, " [rad/s]")) return p;
   }
   if (!std::isfinite(dead_band) || dead_band < 0.0)
-    throw UsageError("dead_band: must be a finite number >= 0, got " + message_number(dead_band));
+    return number_problem("dead_band", dead_band, "must be a finite number >= 0");
+  return std::nullopt;
 }
+
+void InverseOptions::validate() const { throw_if(check()); }
 
 namespace {
-
-void check_samples(const std::vector<double>& t, const std::vector<double>& u_d) {
-  if (t.size() != u_d.size())
-    throw DataError("inverse: " + std::to_string(t.size()) + " times but " + std::to_string(u_d.size()) +
-                    " desired values");
-  if (t.size() < 2) throw DataError("inverse: need at least 2 samples, got " + std::to_string(t.size()));
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (!std::isfinite(t[k]) || !std::isfinite(u_d[k]))
-      throw DataError("inverse: sample " + std::to_string(k + 1) + " is not finite");
-    if (k > 0 && !(t[k] > t[k - 1]))
-      throw DataError("inverse: time must increase: sample " + std::to_string(k + 1) + " (t = " +
-                      format_number(t[k]) + " s) is not after the one before it");
-  }
-}
 
 /// Backward difference (forward at k = 0): the change that defines the direction.
 double difference_at(const std::vector<double>& x, std::size_t k) {
@@ -96,7 +87,7 @@ InverseResult compute_inverse(const BacklashParams& params, const std::vector<do
                               const std::vector<double>& u_d, const InverseOptions& options) {
   params.validate("inverse parameters");
   options.validate();
-  check_samples(t, u_d);
+  require_series("inverse", t, {{"desired output", u_d}});
 
   InverseResult r;
   const std::size_t n = u_d.size();
