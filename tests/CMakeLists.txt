@@ -23,12 +23,12 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
-    io/test_output_set.cpp)
+    io/test_output_set.cpp io/test_compensate.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
-    identify/test_output_error_cost.cpp)
+    identify/test_output_error_cost.cpp identify/test_identify_log.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)
@@ -41,6 +41,14 @@ endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
     eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp)
+endif()
+if(CABLELASH_MODULE_plot)
+  cablelash_unit_tests(plot LINKS cablelash::plot SOURCES
+    plot/test_ticks.cpp plot/test_render.cpp plot/test_figures.cpp)
+endif()
+if(CABLELASH_MODULE_report)
+  cablelash_unit_tests(report LINKS cablelash::report SOURCES
+    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp)
 endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e
@@ -79,6 +87,12 @@ include(e2e/identify.cmake)
 include(e2e/evaluate.cmake)
 include(e2e/sweep.cmake)
 include(e2e/merge.cmake)
+if(CABLELASH_MODULE_report)
+  include(e2e/report.cmake)
+endif()
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  include(e2e/plot.cmake)
+endif()
 include(slurm/slurm.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.

@@ -65,7 +65,7 @@ case "$mode" in
   slurm | xargs) ;;
   parallel)
     if ! parallel --version 2>/dev/null | grep -q 'GNU parallel'; then
-      echo "SKIP: GNU parallel is not installed (Debian package parallel; TEST_DEPS=1 scripts/setup --deps)"
+      echo "SKIP: GNU parallel is not installed (Debian package parallel; scripts/setup --test)"
       exit 77
     fi ;;
   *) echo "unknown mode $mode"; exit 2 ;;
@@ -121,7 +121,7 @@ for ((i = 0; i < shards; i++)); do
 done
 check cmp reference.csv out/sweep.csv
 # The summary's findings are the unsharded sweep's (its execution block and file names differ).
-command -v jq >/dev/null 2>&1 || { echo "jq is missing (TEST_DEPS=1 scripts/setup --deps)"; exit 1; }
+command -v jq >/dev/null 2>&1 || { echo "jq is missing (scripts/setup --test)"; exit 1; }
 findings='{best, baselines, counts, objective, settings, settings_hash}'
 check cmp <(jq -S "$findings" reference.json) <(jq -S "$findings" out/sweep.json)
 check [ "$(jq -r .best.inverse out/sweep.json)" = smooth ]
