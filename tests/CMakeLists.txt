@@ -96,6 +96,7 @@ if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
 endif()
 include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
+include(slurm/slurm.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package
@@ -124,7 +125,7 @@ cablelash_module_build(core_alone MODULES core
   HIDE nlohmann_json TBB Ceres SUNDIALS OpenCV CLI11
   FORBIDDEN /usr/include/nlohmann /usr/include/tbb /usr/include/oneapi /usr/include/ceres /usr/include/glog
             /usr/include/sundials /usr/include/cvode /usr/include/opencv4 /usr/include/CLI)
-cablelash_module_build(identify_without_sundials MODULES core io identify
+cablelash_module_build(identify_without_sundials MODULES core io identify report
   HIDE SUNDIALS OpenCV CLI11
   FORBIDDEN /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
 
