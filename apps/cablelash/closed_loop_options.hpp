@@ -44,7 +44,11 @@ struct ClosedLoopArgs {
 inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"},           {"zeta", "--zeta"},
                                         {"omega", "--omega"},     {"dead_band", "--dead-band"},
                                         {"duration", "--duration"}, {"duration_s", "--duration"},
-                                        {"rate", "--rate"},       {"rate_hz", "--rate"},      {"settle_s", "--settle"}};
+                                        {"rate", "--rate"},       {"rate_hz", "--rate"},      {"settle_s", "--settle"},
+                                        {"resume", "--resume"},   {"max_evaluations", "--refine-evals"},
+                                        {"max_saturation_fraction", "--max-saturation-fraction"},
+                                        {"max_rate_deg_s", "--max-rate"}, {"max_torque_Nm", "--max-torque"},
+                                        {"actuator_model", "--actuator"}};
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
   a.plant = default_plant;

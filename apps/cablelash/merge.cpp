@@ -46,7 +46,11 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "merged table CSV ('-' = stdout)")->required();
   add_objective_options(cmd, args->objective);
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
-  cmd->callback([args] { run_merge(*args); });
+  cmd->callback([args] {
+    run_with_flags({{"max_saturation_fraction", "--max-saturation-fraction"}, {"max_rate_deg_s", "--max-rate"},
+                    {"max_torque_Nm", "--max-torque"}},
+                   [&] { run_merge(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

@@ -6,7 +6,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/report/report.hpp"
 #include "commands.hpp"
-#include "validators.hpp"
+#include "cli_common.hpp"
 
 namespace cablelash::cli {
 
@@ -63,7 +63,11 @@ void add_report_command(CLI::App& app) {
       ->check(non_negative())
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
-  cmd->callback([args] { run_report_command(*args); });
+  cmd->callback([args] {
+    run_with_flags({{"inputs", "inputs (--params, --trace, --sweep, --evaluation, --log)"}, {"sweep", "--sweep"}, {"output_dir", "-o"},
+                    {"settle_s", "--settle"}},
+                   [&] { run_report_command(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

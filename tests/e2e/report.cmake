@@ -4,7 +4,7 @@ set(REPORT_PARAMS ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
 
 cablelash_e2e(report.params_and_log EXIT 0 STDOUT "out/index\\.html" FILE out/report.md FILE out/index.html
   COMMAND report --params ${REPORT_PARAMS} --log ${REPORT_LOG} -o out)
-cablelash_e2e(report.no_input EXIT 2 STDERR "give at least one input" NO_FILE out
+cablelash_e2e(report.no_input EXIT 2 STDERR "inputs \\(--params, --trace, --sweep, --evaluation, --log\\): give at least one" NO_FILE out
   COMMAND report -o out)
 cablelash_e2e(report.missing_input EXIT 66 STDERR "nope\\.csv: cannot open" NO_FILE out/report.md
   COMMAND report --params ${REPORT_PARAMS} --trace nope.csv -o out)

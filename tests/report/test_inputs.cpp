@@ -89,7 +89,7 @@ TEST(Inputs, CommandsAreRebuiltFromMetadata) {
       {"options", {{"forgetting", 0.999}, {"moving_threshold", 0.0}, {"loss", "none"}}}};
   EXPECT_EQ(identify_command(params, "p.json"),
             "cablelash identify 'my log.csv' --time-col Time --input-col 'Tendon Disp.' --output-col 'Angle x' "
-            "--input-unit mm --method rls --forgetting 0.999 -o p.json");
+            "--input-units mm --method rls --forgetting 0.999 -o p.json");
   const nlohmann::json meta = {{"scenario", {{"name", "laprotek"}}},
                                {"duration_s", 60.0},
                                {"log", {{"rate_hz", 1000.0}, {"path", "log.csv"}, {"truth", false}}},

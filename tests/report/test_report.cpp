@@ -191,5 +191,5 @@ TEST(Report, ABadInputIsAnErrorNamingItAndNothingIsWritten) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   ReportRequest none;
   none.output_dir = dir.string();
-  EXPECT_THROW(none.validate(), UsageError);
+  EXPECT_THROW(none.validate(), FieldError);
 }

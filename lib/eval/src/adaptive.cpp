@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/second_order_filter.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
@@ -515,7 +516,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
     throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
   if (setup.actuator_model)
-    throw UsageError("adaptive: an identified actuator (--actuator) is not supported in the adaptive loop yet");
+    throw FieldError(Problem{"actuator_model", "", "is not supported in the adaptive loop yet"});
   const std::size_t n = setup.t.size();
   AdaptiveReport report;
   AdaptiveStats& stats = report.stats;

@@ -7,6 +7,7 @@
 #include <nlopt.hpp>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 namespace cablelash {
 
@@ -85,7 +86,7 @@ RefineReport refine_smooth(const SweepSettings& settings, const SweepObjective& 
   settings.validate();
   objective.validate();
   if (request.max_evaluations < 1)
-    throw UsageError("--refine-evals: must be >= 1, got " + std::to_string(request.max_evaluations));
+    throw FieldError(Problem{"max_evaluations", std::to_string(request.max_evaluations), "must be >= 1"});
   RefineProblem problem;
   problem.settings = &settings;
   problem.objective = &objective;

@@ -23,6 +23,7 @@
 #include <tbb/task_arena.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -541,7 +542,7 @@ SweepReport run_sweep(const SweepRequest& request) {
   const std::string journal_path = request.output + ".partial";
   std::unique_ptr<Journal> journal;
   if (to_stdout) {
-    if (request.resume) throw UsageError("--resume needs an output file (-o FILE), not stdout");
+    if (request.resume) throw FieldError(Problem{"resume", "", "needs an output file, not stdout"});
   } else {
     require_regular_or_absent(request.output);
     require_regular_or_absent(journal_path);
@@ -551,7 +552,7 @@ SweepReport run_sweep(const SweepRequest& request) {
     auto adopt = [&](const SweepFile& f, const std::string& what) {
       if (f.hash != report.hash)
         throw UsageError(what + " is of a different sweep (settings hash " + f.hash + ", this sweep " + report.hash +
-                         "): remove it or run without --resume");
+                         "): remove it or run without resuming");
       if (!same_shard(f.shard))
         throw UsageError(what + " is shard " + f.shard.value_or(Shard{}).to_string() + ", this run is shard " +
                          request.shard.to_string());
@@ -714,11 +715,11 @@ bool SweepObjective::feasible(const EvaluationMetrics& m) const noexcept {
 void SweepObjective::validate() const {
   auto check = [](const char* name, const std::optional<double>& x) {
     if (x && !(std::isfinite(*x) && *x >= 0.0))
-      throw UsageError(std::string(name) + ": must be a finite number >= 0, got " + message_number(*x));
+      throw FieldError(number_problem(name, *x, "must be a finite number >= 0"));
   };
-  check("--max-saturation-fraction", max_saturation_fraction);
-  check("--max-rate", max_rate_deg_s);
-  check("--max-torque", max_torque_Nm);
+  check("max_saturation_fraction", max_saturation_fraction);
+  check("max_rate_deg_s", max_rate_deg_s);
+  check("max_torque_Nm", max_torque_Nm);
 }
 
 nlohmann::json to_json(const EvaluationMetrics& m) {

@@ -266,8 +266,8 @@ std::string identify_command(const nlohmann::json& d, const std::string& output)
   c += flag("--input-col", str_at(d, {"inputs", "columns", "input"}));
   c += flag("--output-col", str_at(d, {"inputs", "columns", "output"}));
   const std::string iu = str_at(d, {"inputs", "units", "input"}, "deg"), ou = str_at(d, {"inputs", "units", "output"}, "deg");
-  if (iu != "deg") c += flag("--input-unit", iu);
-  if (ou != "deg") c += flag("--output-unit", ou);
+  if (iu != "deg") c += flag("--input-units", iu);
+  if (ou != "deg") c += flag("--output-units", ou);
   const std::string method = str_at(d, {"method"}, "batch");
   if (method != "batch") c += flag("--method", method);
   if (d.contains("options") && d["options"].is_object())

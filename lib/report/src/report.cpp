@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -30,12 +31,12 @@ bool report_has_figures() noexcept { return CABLELASH_REPORT_FIGURES != 0; }
 
 void ReportRequest::validate() const {
   if (!params && !trace && !sweep && evaluations.empty() && !log)
-    throw UsageError("report: give at least one input (--params, --trace, --sweep, --evaluation, --log)");
-  if (output_dir.empty()) throw UsageError("report: -o DIR is required");
+    throw FieldError(Problem{"inputs", "", "give at least one"});
+  if (output_dir.empty()) throw FieldError(Problem{"output_dir", "", "is required"});
   if (!(settle_s >= 0.0) || !std::isfinite(settle_s))
     throw UsageError("report: settle_s must be a finite number >= 0, got " + message_number(settle_s));
 #if !CABLELASH_REPORT_SWEEP
-  if (sweep) throw UsageError("report: this build has no sweep module (--sweep)");
+  if (sweep) throw FieldError(Problem{"sweep", "", "needs a build with the eval module"});
 #endif
 }
 
