@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 using namespace cablelash;
 using namespace cablelash::report;
