@@ -7,6 +7,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/compensate.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -40,6 +41,8 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
     request.params = BacklashParams{*a.m, *a.c_r, *a.c_l};
   }
   request.inverse.kind = parse_inverse_kind(a.inverse);
+  require_separate_files({{request.desired_file, "--desired"}, {request.params_file, "--params"}},
+                         {{request.output, "-o"}});
   const CompensateReport report = run_compensate(request);
   if (!a.quiet && request.output != "-")
     std::cerr << "cablelash compensate: " << report.samples << " samples, " << report.settings << " -> "

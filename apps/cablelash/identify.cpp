@@ -6,6 +6,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/identify_log.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -53,6 +54,7 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   if (cmd.count("--output-unit") > 0) request.output_unit = a.old_output_unit;
   if (!a.input_units.empty()) request.input_unit = a.input_units;
   if (!a.output_units.empty()) request.output_unit = a.output_units;
+  require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
   if (!a.quiet) std::cerr << identification_summary(report.result, report.source);
 }

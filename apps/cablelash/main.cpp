@@ -7,9 +7,12 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/version.hpp"
+#include "cablelash/io/file_io.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
+  // SIGINT/SIGTERM while outputs are being written: no temporaries left, nothing half replaced.
+  cablelash::install_output_cleanup_on_signals();
   CLI::App app{"cablelash: identify, compensate and simulate backlash in cable-conduit drives"};
   app.name("cablelash");
   app.set_version_flag("--version", std::string("cablelash ") + cablelash::kVersion);

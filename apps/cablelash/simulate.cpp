@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "commands.hpp"
 #include "cli_common.hpp"
@@ -65,6 +66,10 @@ void add_simulate_command(CLI::App& app) {
     request.radians = opt->angle_units == AngleUnit::rad;
     if (cmd->count("--duration") > 0) request.duration_s = opt->duration;
     if (cmd->count("--rate") > 0) request.rate_hz = opt->rate;
+    std::vector<NamedPath> outputs{{request.output, "-o"}};
+    if (!request.metadata.empty()) outputs.push_back({request.metadata, "--meta"});
+    else if (request.output != "-") outputs.push_back({request.output + ".meta.json", "the metadata (-o + .meta.json)"});
+    require_separate_files({{request.scenario, "--scenario"}, {request.command_file, "--command"}}, outputs);
     const SimulateReport report = run_simulate(request);
     if (!opt->quiet) {
       const CvodeStats& s = report.log.stats;

@@ -29,7 +29,7 @@ if [ -n "$out_re" ] && ! grep -Eq -- "$out_re" stdout.txt; then echo "stdout doe
 for f in "${files[@]+"${files[@]}"}"; do [ -s "$f" ] || { echo "expected file $f is missing or empty"; fail=1; }; done
 for f in "${no_files[@]+"${no_files[@]}"}"; do [ -e "$f" ] && { echo "file $f exists but must not"; fail=1; }; done
 # No temporary file may be left behind by an all-or-nothing writer.
-if ls -a | grep -q '\.tmp-'; then echo "a temporary file was left behind"; fail=1; fi
+if ls -a | grep -Eq '\.cablelash\.(tmp|old)-|\.tmp-'; then echo "a temporary file was left behind"; fail=1; fi
 if [ $fail -ne 0 ]; then
   echo "--- command: $*"; echo "--- stderr:"; head -c 4000 stderr.txt; echo "--- stdout (head):"; head -c 2000 stdout.txt
 fi

@@ -55,3 +55,10 @@ cablelash_e2e(simulate.set_sensor_key EXIT 65 STDERR "scenario laprotek: sensors
 cablelash_e2e(simulate.log_onto_metadata_is_refused EXIT 2 STDERR "are the same file"
   NO_FILE log.csv
   COMMAND simulate --scenario laprotek --duration 0.05 --set plant.N=4 -o log.csv --meta log.csv)
+
+# Files are never lost: outputs onto inputs, two outputs onto one file, /dev/null, FIFOs,
+# symbolic links, SIGINT/SIGTERM in the write phase, stale temporaries (e2e/files_kept.sh).
+add_test(NAME e2e.files_kept
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/files_kept.sh $<TARGET_FILE:cablelash>
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/files_kept)
+set_tests_properties(e2e.files_kept PROPERTIES TIMEOUT 300)

@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
@@ -54,4 +57,13 @@ TEST(FileIo, MissingInputIsAnInputError) {
   EXPECT_THROW((void)read_file("/nonexistent-folder-cablelash/in.csv"), InputError);
   const auto dir = scratch_dir("dir");
   EXPECT_THROW((void)read_file(dir.string()), InputError);
+}
+
+TEST(FileIo, AFifoIsReadOnceToItsEnd) {
+  const auto dir = scratch_dir("fifo");
+  const std::string fifo = (dir / "in.fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo) << "{\"m\": 1}\n"; });
+  EXPECT_EQ(read_file(fifo), "{\"m\": 1}\n");
+  writer.join();
 }

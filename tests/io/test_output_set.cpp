@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
@@ -110,4 +112,83 @@ TEST(OutputSet, FormatJsonRefusesNonFiniteNumbersNamingThePointer) {
     EXPECT_EQ(std::string(e.what()), "p.json: /fit/rms: value is not finite");
   }
   EXPECT_EQ(format_json({{"a", 1}}, "p.json"), "{\n  \"a\": 1\n}\n");
+}
+
+TEST(OutputSet, ASymbolicLinkStaysAndItsTargetIsReplaced) {
+  const auto dir = scratch_dir("symlink");
+  write_file_atomically((dir / "real.csv").string(), "old\n");
+  fs::create_symlink("real.csv", dir / "link.csv");
+  write_file_atomically((dir / "link.csv").string(), "new\n");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(read_file((dir / "real.csv").string()), "new\n");
+  fs::create_symlink("not-yet.csv", dir / "dangling.csv");
+  write_file_atomically((dir / "dangling.csv").string(), "created\n");
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling.csv"));
+  EXPECT_EQ(read_file((dir / "not-yet.csv").string()), "created\n");
+  EXPECT_EQ(entries_in(dir), 4u);
+}
+
+TEST(OutputSet, DevNullTakesSeveralOutputsAndStaysADevice) {
+  OutputSet out;
+  out.add("/dev/null", "a\n", "log");
+  out.add("/dev/null", "b\n", "metadata");
+  out.commit();
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+TEST(OutputSet, AFolderAsTargetIsRefusedBeforeWriting) {
+  const auto dir = scratch_dir("folder");
+  fs::create_directories(dir / "out");
+  OutputSet out;
+  out.add((dir / "a.csv").string(), "a\n");
+  out.add((dir / "out").string(), "b\n");
+  EXPECT_THROW(out.commit(), OutputError);
+  EXPECT_FALSE(fs::exists(dir / "a.csv"));
+}
+
+TEST(OutputSet, ReplacingAFileKeepsItsPermissions) {
+  const auto dir = scratch_dir("mode");
+  const std::string path = (dir / "p.json").string();
+  write_file_atomically(path, "1\n");
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
+  write_file_atomically(path, "2\n");
+  EXPECT_EQ(fs::status(path).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST(OutputSet, StaleTemporariesOfDeadRunsAreRemovedLiveOnesKept) {
+  const auto dir = scratch_dir("stale");
+  const pid_t dead = 0x7ffffff0;  // above any pid_max: no such process
+  const auto stale = dir / (".log.csv.cablelash.tmp-" + std::to_string(dead) + "-ab");
+  const auto stale_backup = dir / (".log.csv.cablelash.old-" + std::to_string(dead) + "-cd");
+  const auto live = dir / (".log.csv.cablelash.tmp-" + std::to_string(::getppid()) + "-ef");
+  const auto other = dir / (".log.csv.x.cablelash.tmp-" + std::to_string(dead) + "-01");
+  for (const auto& p : {stale, stale_backup, live, other}) std::ofstream(p) << "x";
+  write_file_atomically((dir / "log.csv").string(), "new\n");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(stale_backup));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other)) << "another output's temporaries are not this one's";
+}
+
+TEST(RequireSeparateFiles, AnOutputOntoAnInputNamesBothEvenThroughLinks) {
+  const auto dir = scratch_dir("inputs");
+  const std::string in = (dir / "in.csv").string();
+  write_file_atomically(in, "t,v\n");
+  fs::create_hard_link(in, dir / "hard.csv");
+  fs::create_symlink(in, dir / "soft.csv");
+  for (const std::string& out : {in, (dir / "hard.csv").string(), (dir / "soft.csv").string()}) {
+    try {
+      require_separate_files({{in, "--desired"}}, {{out, "-o"}});
+      FAIL() << "expected a UsageError for " << out;
+    } catch (const UsageError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("-o"), std::string::npos) << what;
+      EXPECT_NE(what.find("--desired"), std::string::npos) << what;
+    }
+  }
+  EXPECT_NO_THROW(require_separate_files({{in, "--desired"}, {"-", "--params"}, {"", "--x"}},
+                                         {{(dir / "out.csv").string(), "-o"}, {"", "--trace"}, {"/dev/null", "--meta"}}));
+  EXPECT_THROW(require_separate_files({}, {{(dir / "new.csv").string(), "-o"}, {(dir / "new.csv").string(), "--meta"}}),
+               UsageError);
+  EXPECT_EQ(read_file(in), "t,v\n");
 }

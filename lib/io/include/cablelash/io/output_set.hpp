@@ -10,15 +10,34 @@
 //   out.add("log.csv.meta.json", format_json(meta, "log.csv.meta.json"));
 //   out.commit();   // OutputError naming the path on failure
 //
-// "-" is stdout: written after the files are in place, and a failure there rolls the
-// files back too. Two outputs onto the same file (after resolving ".." and symbolic
-// links) are refused before anything is written.
+// "-" is stdout; targets that are not regular files (devices such as /dev/null, FIFOs,
+// sockets) and anything under /dev or /proc (/dev/stdout, /dev/fd/N) are opened and
+// written directly, never renamed onto; these go after the files are in place, and a
+// failure there rolls the files back too. A symbolic link keeps pointing where it did:
+// its target is replaced. Two outputs onto the same file (the same device and inode, or
+// the same path after resolving ".." and links) are refused before anything is written;
+// several outputs onto one character device (/dev/null) are fine.
+//
+// Temporaries are named ".NAME.cablelash.tmp-PID-HEX" (backups ".cablelash.old-"); a
+// signal handled by install_output_cleanup_on_signals() removes them and puts replaced
+// files back, and the next commit onto NAME removes those left by dead processes.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace cablelash {
+
+/// A path and what names it in messages: the flag ("-o", "--trace") or "the input".
+struct NamedPath {
+  std::string path;
+  std::string name;
+};
+
+/// Before any work: UsageError naming both when an output is an existing input file
+/// (same device and inode) or two outputs are one file. Inputs that are not regular
+/// files (stdin, FIFOs) and "" are skipped.
+void require_separate_files(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs);
 
 class OutputSet {
  public:
