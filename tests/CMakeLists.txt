@@ -75,6 +75,7 @@ endfunction()
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)
 include(e2e/identify.cmake)
+include(e2e/bounds.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/problem.hpp"
@@ -62,6 +63,21 @@ CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet) {
   return cmd.add_flag("-q,--quiet", quiet, "No messages but errors");
 }
 
+CLI::Option* add_max_memory_option(CLI::App& cmd, double& bytes) {
+  return cmd
+      .add_option_function<std::string>(
+          "--max-memory", [&bytes](const std::string& text) {
+            try {
+              bytes = parse_memory_size(text);
+            } catch (const FieldError& e) {
+              throw CLI::ValidationError(e.problem().renamed("--max-memory").message());
+            }
+          },
+          "Refuse runs estimated to need more memory than this (4G, 500M, 1e9 bytes; default: half of RAM, " +
+              bytes_for_message(default_memory_limit_bytes()) + ")")
+      ->type_name("SIZE");
+}
+
 CLI::Option* add_angle_units_option(CLI::App& cmd, AngleUnit& unit, const std::string& what) {
   return cmd.add_option("--angle-units", unit, what)
       ->transform(CLI::CheckedTransformer(std::map<std::string, AngleUnit>{{"deg", AngleUnit::deg},
@@ -86,8 +102,17 @@ void run_with_flags(const FlagNames& flags, const std::function<void()>& work) {
     work();
   } catch (const FieldError& e) {
     if (!e.where().empty()) throw;
-    for (const auto& [field, flag] : flags)
-      if (e.problem().field == field) throw UsageError(e.problem().renamed(flag).message());
+    auto flag_of = [&](const std::string& field) -> const std::string* {
+      for (const auto& [f, flag] : flags)
+        if (f == field) return &flag;
+      return nullptr;
+    };
+    if (const std::string* flag = flag_of(e.problem().field)) {
+      Problem p = e.problem().renamed(*flag);
+      for (std::string& r : p.related)
+        if (const std::string* other = flag_of(r)) r = *other;
+      throw UsageError(p.message());
+    }
     throw;
   }
 }

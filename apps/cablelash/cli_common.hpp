@@ -37,6 +37,10 @@ CLI::Option* add_output_option(CLI::App& cmd, std::string& path, const std::stri
 /// `-q,--quiet`: no messages but errors.
 CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet);
 
+/// `--max-memory SIZE` ("4G", "500M", "2GiB", "1e9" bytes): refuse a run estimated to need
+/// more (default: half of physical memory). Sets `bytes`.
+CLI::Option* add_max_memory_option(CLI::App& cmd, double& bytes);
+
 /// `--angle-units deg|rad` (default deg).
 CLI::Option* add_angle_units_option(CLI::App& cmd, AngleUnit& unit, const std::string& what);
 

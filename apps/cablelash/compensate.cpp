@@ -27,7 +27,8 @@ const FlagNames kFlags{{"desired_file", "--desired"}, {"trajectory", "--trajecto
                        {"duration", "--duration"},    {"duration_s", "--duration"},    {"params_file", "--params"},
                        {"m", "--m"},                   {"c_r", "--c-r"},                {"c_l", "--c-l"},
                        {"inverse", "--inverse"},       {"k", "--k"},                    {"zeta", "--zeta"},
-                       {"omega", "--omega"},           {"dead_band", "--dead-band"}};
+                       {"omega", "--omega"},           {"dead_band", "--dead-band"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 void run(CompensateArgs& a, const CLI::App& cmd) {
   CompensateRequest request = a.request;
@@ -96,6 +97,7 @@ void add_compensate_command(CLI::App& app) {
       ->check(non_negative())
       ->capture_default_str();
   add_output_option(*cmd, r.output, "output CSV (t, u_d, v, ...)");
+  add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);
 
   cmd->callback([args, cmd] { run_with_flags(kFlags, [&] { run(*args, *cmd); }); });

@@ -38,7 +38,9 @@ const FlagNames kFlags{{"time_column", "--time-col"},
                        {"reset_period_s", "--reset-period"},
                        {"trace_interval_s", "--trace-interval"},
                        {"window_s", "--window"},
-                       {"step_s", "--window-step"}};
+                       {"step_s", "--window-step"},
+                       {"window_step_s", "--window-step"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 void run(IdentifyArgs& a, const CLI::App& cmd) {
   IdentifyRequest request = a.request;
@@ -116,6 +118,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--window-step", r.window_step_s, "Windowed: window advance [s] (0 = window / 10)")
       ->check(non_negative());
   cmd->add_option("--trace", r.trace_file, "Write t, m, c_r, c_l, covariance trace over time (rls, windowed)");
+  add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);
   cmd->callback([args, cmd] { run_with_flags(kFlags, [&] { run(*args, *cmd); }); });
 }

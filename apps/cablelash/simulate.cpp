@@ -21,7 +21,8 @@ struct SimulateOptions {
 };
 
 const FlagNames kFlags{{"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
-                       {"rate_hz", "--rate"},          {"overrides", "--set"}};
+                       {"rate_hz", "--rate"},          {"overrides", "--set"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 }  // namespace
 
@@ -59,6 +60,7 @@ void add_simulate_command(CLI::App& app) {
   add_output_option(*cmd, opt->request.output, "Log CSV");
   cmd->add_option("--meta", opt->request.metadata,
                   "Metadata JSON (default: <output>.meta.json; none for stdout)");
+  add_max_memory_option(*cmd, opt->request.max_memory_bytes);
   add_quiet_flag(*cmd, opt->quiet);
 
   cmd->callback([opt, cmd]() { run_with_flags(kFlags, [&] {

@@ -13,6 +13,8 @@ CheckResult BacklashParams::check() const {
   for (const auto& [name, x] : {std::pair{"m", m}, std::pair{"c_r", c_r}, std::pair{"c_l", c_l}})
     if (!std::isfinite(x)) return number_problem(name, x, "must be finite");
   if (!(m > 0.0)) return number_problem("m", m, "must be > 0");
+  // Beyond these 1/m or m * v leave the range where double precision means anything.
+  if (m < 1e-12 || m > 1e12) return number_problem("m", m, "must be in [1e-12, 1e12]");
   if (!(c_l <= c_r)) return number_problem("c_l", c_l, "must be <= c_r (" + message_number(c_r) + ")");
   return std::nullopt;
 }

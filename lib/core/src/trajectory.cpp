@@ -1,11 +1,13 @@
 #include "cablelash/core/trajectory.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
+#include <type_traits>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
@@ -211,6 +213,19 @@ SampledTrajectory sample_trajectory(const Trajectory& trajectory, double rate_hz
     s.value[k] = trajectory.value(s.t[k]);
   }
   return s;
+}
+
+double highest_frequency_hz(const Trajectory& trajectory) {
+  double f = 0.0;
+  for (const TrajectoryTerm& term : trajectory.terms)
+    std::visit(
+        [&f](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, SineTerm>) f = std::max(f, std::abs(x.frequency_hz));
+          if constexpr (std::is_same_v<T, ChirpTerm>) f = std::max({f, std::abs(x.f0_hz), std::abs(x.f1_hz)});
+        },
+        term);
+  return f;
 }
 
 }  // namespace cablelash

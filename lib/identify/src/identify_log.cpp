@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -14,6 +16,30 @@ namespace {
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
+}
+
+/// Periods and windows the log can resolve, and the memory and work they imply, checked
+/// before any fitting: a window or reset period below the sample interval would only
+/// repeat work (for hours) without telling anything new.
+void check_against_sampling(const IdentifyRequest& a, const std::vector<double>& t, const std::string& log) {
+  const double span = t.back() - t.front();                          // [s]
+  const double dt = span / static_cast<double>(t.size() - 1);        // [s] mean sample interval
+  const std::string interval = message_number(dt) + " s of " + quote_for_message(log);
+  if (a.method == "windowed") {
+    if (a.window_s < 10.0 * dt)
+      throw FieldError(number_problem("window_s", a.window_s,
+                                      "must cover at least 10 sample intervals (10 x " + interval + ")"));
+    if (a.window_step_s > 0.0 && a.window_step_s < dt)
+      throw FieldError(number_problem("window_step_s", a.window_step_s,
+                                      "must be at least the sample interval " + interval));
+    const double step = a.window_step_s > 0.0 ? a.window_step_s : a.window_s / 10.0;
+    const double windows = std::max(0.0, (span - a.window_s) / step) + 2.0;
+    require_memory({windows * 200.0, message_number(windows) + " windows x 200 B of trace", {"window_s", "step_s"}},
+                   a.max_memory_bytes);
+  }
+  if (a.method == "rls" && a.rls.reset_period_s > 0.0 && a.rls.reset_period_s < dt)
+    throw FieldError(number_problem("reset_period_s", a.rls.reset_period_s,
+                                    "must be 0 (never) or at least the sample interval " + interval));
 }
 
 }  // namespace
@@ -61,6 +87,7 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
     t.resize(table.rows());
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / a.sample_rate_hz;
   }
+  check_against_sampling(a, t, table.source);
   const std::vector<double>& v = table.columns[0];
   const std::vector<double>& u = table.columns[1];
 

@@ -17,6 +17,8 @@ CheckResult RlsOptions::check() const {
     return bad("forgetting", forgetting, "must be in (0, 1]");
   if (!(std::isfinite(initial_covariance) && initial_covariance > 0.0))
     return bad("initial_covariance", initial_covariance, "must be > 0");
+  // Above this the update P - P phi phi' P / (1 + phi' P phi) cancels every digit.
+  if (initial_covariance > 1e12) return bad("initial_covariance", initial_covariance, "must be at most 1e12");
   if (!(std::isfinite(reset_trace_floor) && reset_trace_floor >= 0.0))
     return bad("reset_trace_floor", reset_trace_floor, "must be >= 0 (0 = never)");
   if (reset_trace_floor >= 3.0 * initial_covariance)

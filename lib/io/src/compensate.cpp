@@ -1,5 +1,9 @@
 #include "cablelash/io/compensate.hpp"
 
+#include <cmath>
+#include <numbers>
+
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
@@ -10,6 +14,10 @@
 namespace cablelash {
 
 namespace {
+
+/// [bytes] per sample while computing and writing: t, u_d, v, u_s, u_s_filtered, chi_r and
+/// copies (~12 doubles) and the CSV text (~6 numbers of up to 24 characters).
+constexpr double kBytesPerSample = 240.0;
 
 struct Desired {
   std::vector<double> t;  // [s]
@@ -30,6 +38,17 @@ Desired load_desired(const CompensateRequest& r) {
     return d;
   }
   const Trajectory tr = parse_trajectory(r.trajectory);
+  if (const double f = highest_frequency_hz(tr); f > 0.5 * r.rate_hz)
+    throw FieldError(Problem{"trajectory", quote_for_message(r.trajectory),
+                             "has a frequency of " + message_number(f) + " Hz, above the Nyquist frequency " +
+                                 message_number(0.5 * r.rate_hz) + " Hz of {1} " + message_number(r.rate_hz) +
+                                 " Hz: raise the rate or lower the frequency",
+                             {"rate"}});
+  require_memory({sample_count(*r.duration_s, r.rate_hz) * kBytesPerSample,
+                  message_number(sample_count(*r.duration_s, r.rate_hz)) + " samples x " +
+                      message_number(kBytesPerSample) + " B",
+                  {"duration", "rate"}},
+                 r.max_memory_bytes);
   SampledTrajectory s = sample_trajectory(tr, r.rate_hz, *r.duration_s);
   d.t = std::move(s.t);
   d.u_d = std::move(s.value);
@@ -77,7 +96,31 @@ CompensateReport run_compensate(const CompensateRequest& request) {
   report.params = load_params(request);
   const Desired d = load_desired(request);
   const InverseOptions& o = request.inverse;
+  // Where the numbers stop meaning anything: a filter pole far beyond what the samples can
+  // show (100 x their Nyquist rate) only makes the command's rates overflow.
+  if (o.kind == InverseKind::smooth && d.t.size() >= 2) {
+    const double rate = static_cast<double>(d.t.size() - 1) / (d.t.back() - d.t.front());  // [Hz] mean
+    const double nyquist = std::numbers::pi * rate;                                          // [rad/s]
+    const double limit = 100.0 * nyquist;                                                    // [rad/s]
+    const double fast_pole = o.zeta > 1.0 ? o.omega * (o.zeta + std::sqrt((o.zeta - 1.0) * (o.zeta + 1.0))) : o.omega;
+    if (!(fast_pole <= limit))
+      throw FieldError(Problem{
+          o.zeta > 1.0 ? "zeta" : "omega", message_number(o.zeta > 1.0 ? o.zeta : o.omega),
+          "with {1}, puts the filter's fastest pole omega (zeta + sqrt(zeta^2 - 1)) at " +
+              message_number(fast_pole) + " rad/s, above 100 x the Nyquist rate pi x " + message_number(rate) +
+              " Hz of the desired samples (" + message_number(limit) + " rad/s): lower them",
+          {o.zeta > 1.0 ? "omega" : "zeta"}});
+  }
   report.inverse = compute_inverse(report.params.params, d.t, d.u_d, o);
+  // A command that overflowed: say which inputs, not which output column.
+  for (const auto* col : {&report.inverse.v, &report.inverse.u_s, &report.inverse.u_s_filtered})
+    for (std::size_t k = 0; k < col->size(); ++k)
+      if (!std::isfinite((*col)[k]))
+        throw DataError("the command overflows at t = " + message_number(d.t[k]) + " s (desired " +
+                        message_number(d.u_d[k]) + "): m " + message_number(report.params.params.m) + ", c_r " +
+                        message_number(report.params.params.c_r) + ", c_l " +
+                        message_number(report.params.params.c_l) +
+                        " and the desired values leave double precision's range; rescale the units");
   const InverseResult& r = report.inverse;
   const ParamsFile& params = report.params;
 

@@ -14,6 +14,7 @@
 
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/core/series.hpp"
@@ -87,8 +88,12 @@ SimulationLog simulate(const Scenario& scenario, const MotorCommand& command,
   CvodeIntegrator integrator(plant, 0.0, y0, scenario.solver);
 
   // Sample times t_k = k / rate (not accumulated, so they do not drift).
-  const auto samples =
-      static_cast<std::size_t>(std::floor(options.duration_s * options.rate_hz * (1.0 + 1e-12))) + 1;
+  // Counted in floating point first: 1e12 s at 1e9 Hz is no size_t.
+  const double count = sample_count(options.duration_s, options.rate_hz);
+  if (!(count <= 9007199254740992.0))  // 2^53: beyond, k / rate no longer gives distinct times
+    throw FieldError(number_problem("duration_s", options.duration_s,
+                                    "times rate_hz gives " + message_number(count) + " samples, more than 2^53"));
+  const auto samples = static_cast<std::size_t>(count);
   SimulationLog log;
   log.states = plant.size();
   log.bandwidth = plant.bandwidth();
@@ -195,6 +200,24 @@ SimulateReport run_simulate(const SimulateRequest& request) {
     throw DataError(request.command_file + ": the command ends at t = " + message_number(duration) +
                     " s: a simulation needs a duration > 0");
   const double rate = request.rate_hz.value_or(scenario.log_rate_hz);
+  // Bounded before any work: the memory of the log (and its text), and a command the log
+  // can show (a sine above the Nyquist frequency would alias and cost CVODE steps in vain).
+  const double samples = sample_count(duration, rate);
+  const double log_columns = request.truth ? 13.0 : 4.0;
+  const double bytes_per_sample = log_columns * (8.0 + 8.0 + 25.0);  // log + degrees copy + text
+  require_memory({samples * bytes_per_sample,
+                  message_number(samples) + " samples x " + message_number(bytes_per_sample) + " B",
+                  {"duration_s", "rate_hz"}},
+                 request.max_memory_bytes);
+  if (request.command_file.empty()) {
+    const std::string spec = request.trajectory.empty() ? scenario.command : request.trajectory;
+    if (const double f = highest_frequency_hz(parse_trajectory(spec)); f > 0.5 * rate)
+      throw FieldError(Problem{"trajectory", quote_for_message(spec),
+                               "has a frequency of " + message_number(f) + " Hz, above the Nyquist frequency " +
+                                   message_number(0.5 * rate) + " Hz of the log ({1} " + message_number(rate) +
+                                   " Hz): raise the rate or lower the frequency",
+                               {"rate_hz"}});
+  }
 
   SimulateReport report;
   report.log = simulate(scenario, *command, {duration, rate, request.truth});

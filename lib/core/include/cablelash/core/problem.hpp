@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
@@ -16,16 +17,29 @@ namespace cablelash {
 struct Problem {
   std::string field;  //!< the field's name, dotted for nested ones ("plant.mu", "omega")
   std::string value;  //!< the value as messages show it ("-0.1")
-  std::string rule;   //!< what it must be ("must be >= 0")
+  std::string rule;   //!< what it must be ("must be >= 0"); "{1}", "{2}" name `related`
+  /// Other fields the rule is about ("{1} x rate_hz gives ..."), so that a caller renaming
+  /// fields to flags renames them too.
+  std::vector<std::string> related = {};
 
   /// "plant.mu: must be >= 0, got -0.1" (", got ..." left out when `value` is empty).
   [[nodiscard]] std::string message() const {
-    return field + ": " + rule + (value.empty() ? "" : ", got " + value);
+    std::string r = rule;
+    for (std::size_t k = 0; k < related.size(); ++k) {
+      const std::string mark = "{" + std::to_string(k + 1) + "}";
+      for (std::size_t at = r.find(mark); at != std::string::npos; at = r.find(mark, at + related[k].size()))
+        r.replace(at, mark.size(), related[k]);
+    }
+    return field + ": " + r + (value.empty() ? "" : ", got " + value);
   }
   /// The same problem with the field renamed (a flag, a prefixed key).
-  [[nodiscard]] Problem renamed(std::string new_field) const { return {std::move(new_field), value, rule}; }
+  [[nodiscard]] Problem renamed(std::string new_field) const { return {std::move(new_field), value, rule, related}; }
   /// The same problem with "prefix" put before the field ("plant." + "mu").
-  [[nodiscard]] Problem prefixed(const std::string& prefix) const { return {prefix + field, value, rule}; }
+  [[nodiscard]] Problem prefixed(const std::string& prefix) const {
+    Problem p{prefix + field, value, rule, related};
+    for (auto& f : p.related) f = prefix + f;
+    return p;
+  }
 };
 
 /// A problem with a number: the value as message_number shows it.

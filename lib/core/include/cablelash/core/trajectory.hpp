@@ -56,6 +56,10 @@ struct Trajectory {
 /// and key at fault: "trajectory: term 1 (sine): unknown key 'fraq'; keys are: ...".
 [[nodiscard]] Trajectory parse_trajectory(const std::string& spec);
 
+/// The highest frequency in the trajectory [Hz]: of its sines and the ends of its chirps
+/// (trapezoids count 0), to hold against the Nyquist frequency of its samples.
+[[nodiscard]] double highest_frequency_hz(const Trajectory& trajectory);
+
 /// A trajectory sampled on a time grid.
 struct SampledTrajectory {
   std::vector<double> t;      //!< [s]

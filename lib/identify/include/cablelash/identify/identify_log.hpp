@@ -28,6 +28,7 @@ struct IdentifyRequest {
   double window_step_s = 0.0;      //!< [s] windowed: advance, 0 = window / 10
   std::string trace_file;          //!< "" = none (rls and windowed only)
   std::string output = "-";        //!< parameter JSON, "-" = stdout
+  double max_memory_bytes = 0.0;   //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
 
   /// method known, trace only for rls/windowed, max_iterations >= 0, sample_rate_hz >= 0.
   [[nodiscard]] CheckResult check() const;

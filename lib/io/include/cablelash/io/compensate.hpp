@@ -26,6 +26,7 @@ struct CompensateRequest {
   AngleUnit angle_unit = AngleUnit::deg; //!< unit of `params`, recorded in the output
   InverseOptions inverse;
   std::string output = "-";          //!< command CSV, "-" = stdout
+  double max_memory_bytes = 0.0;     //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
 
   /// desired_file xor trajectory (with duration_s); params_file xor params; or nothing.
   [[nodiscard]] CheckResult check() const;

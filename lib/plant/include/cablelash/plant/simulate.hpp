@@ -86,6 +86,7 @@ struct SimulateRequest {
   std::string output = "-";                //!< log CSV path, "-" = stdout
   std::string metadata;                    //!< metadata JSON path ("" = <output>.meta.json,
                                            //!< none when the log goes to stdout)
+  double max_memory_bytes = 0.0;           //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
 
   /// command_file and trajectory exclude each other; duration_s, rate_hz > 0 when given.
   [[nodiscard]] CheckResult check() const;
