@@ -116,3 +116,10 @@ add_test(NAME fuzz.run
     "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.cmake)
 set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIP: ")
+
+# The bad-input corpus (tests/corpus: bad CSVs, bad JSONs, bad flag values, big ones
+# generated) through every command that reads each kind of input; the command table is
+# at the top of tests/corpus/run.sh.
+add_test(NAME corpus.run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)

@@ -1,4 +1,5 @@
 // cablelash: identify, compensate and simulate backlash in cable-conduit drives.
+#include <algorithm>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -6,9 +7,38 @@
 #include <CLI/CLI.hpp>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "commands.hpp"
+
+namespace {
+
+constexpr std::size_t kMaxLine = 360;  //!< [characters] shown of a message line, after "cablelash: error: "
+
+/// A message as it goes to the terminal: each line's control bytes and invalid UTF-8
+/// escaped and cut at kMaxLine characters, whatever input text it quotes.
+std::string for_terminal(const std::string& message) {
+  std::string out;
+  std::size_t begin = 0;
+  while (begin <= message.size()) {
+    const std::size_t end = std::min(message.find('\n', begin), message.size());
+    if (!out.empty()) out += '\n';
+    // Escaped, then cut by what is shown (an escape "\\xff" shows 4 characters).
+    std::string line = cablelash::quote_for_message(std::string_view(message).substr(begin, end - begin), 400);
+    std::size_t shown = 0, cut = 0;
+    for (; cut < line.size(); ++cut) {
+      if ((static_cast<unsigned char>(line[cut]) & 0xC0) == 0x80) continue;  // UTF-8 continuation
+      if (++shown > kMaxLine) break;
+    }
+    if (cut < line.size()) line = line.substr(0, cut) + "…";
+    out += line;
+    begin = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // SIGINT/SIGTERM while outputs are being written: no temporaries left, nothing half replaced.
@@ -33,13 +63,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // Usage errors: one line, exit 2 (CLI11's own codes are not the documented ones).
-    std::cerr << "cablelash: " << e.what() << " (see --help)\n";
+    std::cerr << "cablelash: " << for_terminal(e.what()) << " (see --help)\n";
     return static_cast<int>(cablelash::ExitCode::usage);
   } catch (const cablelash::Error& e) {
-    std::cerr << "cablelash: error: " << e.what() << "\n";
+    std::cerr << "cablelash: error: " << for_terminal(e.what()) << "\n";
     return static_cast<int>(e.code());
   } catch (const std::exception& e) {
-    std::cerr << "cablelash: internal error: " << e.what() << "\n";
+    std::cerr << "cablelash: internal error: " << for_terminal(e.what()) << "\n";
     return static_cast<int>(cablelash::ExitCode::internal);
   }
   return 0;

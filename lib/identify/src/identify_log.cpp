@@ -112,32 +112,39 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
 
   IdentificationResult& result = report.result;
-  if (a.method == "batch") {
-    result = identify_batch(t, v, u, batch);
-  } else if (a.method == "output-error") {
-    OutputErrorOptions o;
-    o.batch = batch;
-    if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
-    opt["max_iterations"] = o.max_iterations;
-    result = identify_output_error(t, v, u, o);
-  } else if (a.method == "rls") {
-    RlsOptions o = a.rls;
-    o.moving = a.moving;
-    opt.erase("loss");
-    opt["forgetting"] = o.forgetting;
-    opt["initial_covariance"] = o.initial_covariance;
-    opt["reset_trace_floor"] = o.reset_trace_floor;
-    opt["reset_period_s"] = o.reset_period_s;
-    opt["trace_interval_s"] = o.trace_interval_s;
-    result = identify_rls(t, v, u, o);
-  } else {
-    WindowedOptions o;
-    o.batch = batch;
-    o.window_s = a.window_s;
-    o.step_s = a.window_step_s;
-    opt["window_s"] = o.window_s;
-    opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
-    result = identify_windowed(t, v, u, o);
+  // What the data cannot support is about this log: its name starts the message.
+  try {
+    if (a.method == "batch") {
+      result = identify_batch(t, v, u, batch);
+    } else if (a.method == "output-error") {
+      OutputErrorOptions o;
+      o.batch = batch;
+      if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
+      opt["max_iterations"] = o.max_iterations;
+      result = identify_output_error(t, v, u, o);
+    } else if (a.method == "rls") {
+      RlsOptions o = a.rls;
+      o.moving = a.moving;
+      opt.erase("loss");
+      opt["forgetting"] = o.forgetting;
+      opt["initial_covariance"] = o.initial_covariance;
+      opt["reset_trace_floor"] = o.reset_trace_floor;
+      opt["reset_period_s"] = o.reset_period_s;
+      opt["trace_interval_s"] = o.trace_interval_s;
+      result = identify_rls(t, v, u, o);
+    } else {
+      WindowedOptions o;
+      o.batch = batch;
+      o.window_s = a.window_s;
+      o.step_s = a.window_step_s;
+      opt["window_s"] = o.window_s;
+      opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
+      result = identify_windowed(t, v, u, o);
+    }
+  } catch (const FieldError&) {
+    throw;
+  } catch (const DataError& e) {
+    throw DataError(quote_for_message(a.log, 200) + ": " + e.what());
   }
   src.options = opt;
   nlohmann::json doc = identification_to_json(result, src);
