@@ -256,3 +256,60 @@ TEST_F(Catheter, BatchAndOutputErrorBeatTheConstantGainLine) {
 
 }  // namespace
 }  // namespace cablelash
+
+namespace cablelash {
+namespace {
+
+// Units and offsets of a log do not change the fit (issue 10, item 8): both columns
+// scaled by k and shifted by d give u' = k u + d, v' = k v + d, so u' = m (v' - c') with
+// the same m and c' = k c + d - d / m. Compared within 1e-9 relative over k in
+// 1e-6 ... 1e9 and d up to 1e6 of the log's units (the regression scales and centres
+// internally).
+TEST(IdentifyBatch, ResultsAreInvariantToUnitsAndOffsets) {
+  LogSpec spec;
+  spec.duration_s = 20.0;
+  const auto log = testing::simulate_log(spec);
+  const MovingDetection d = detect_moving(log.t, log.u, {});
+  const auto ref = fit_regression(log.v, log.u, d.motion);
+  const auto ref_full = identify_batch(log.t, log.v, log.u);
+  for (const double k : {1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9})
+    for (const double d_units : {0.0, 3600.0, -1e6, 1e6}) {
+      // The offset in the scaled log's own units: 1e6 deg shifted at k = 1e-6 is 1 in
+      // those units; an offset of 1e6 on data spanning 1e-5 keeps no digits to fit.
+      const double off = k * d_units;
+      std::vector<double> v = log.v, u = log.u;
+      for (double& x : v) x = k * x + off;
+      for (double& x : u) x = k * x + off;
+      const auto r = fit_regression(v, u, d.motion);
+      const double m = ref.params.m;
+      auto expect_close = [&](double got, double want, double scale, const char* what) {
+        EXPECT_LE(std::abs(got - want), 1e-9 * scale) << what << " at k = " << k << ", d = " << off << ": " << got
+                                                      << " vs " << want;
+      };
+      expect_close(r.params.m, m, m, "m");
+      const double c_scale = std::abs(k) * std::max(std::abs(ref.params.c_r), std::abs(ref.params.c_l)) +
+                             std::abs(off - off / m);
+      expect_close(r.params.c_r, k * ref.params.c_r + off - off / m, c_scale, "c_r");
+      expect_close(r.params.c_l, k * ref.params.c_l + off - off / m, c_scale, "c_l");
+      EXPECT_GE(r.solver.final_cost, 0.0);
+      // The cost sums squared residuals of ~1e-2 from data rounded at ~1e-10 when offset by
+      // 1e6: its own rounding is ~1e-9 relative, so it is held to 1e-8.
+      expect_close(r.solver.final_cost, k * k * ref.solver.final_cost, 10.0 * k * k * ref.solver.final_cost,
+                   "final_cost");
+      ASSERT_TRUE(r.has_errors);
+      EXPECT_LE(std::abs(r.errors.m - ref.errors.m), 1e-6 * ref.errors.m) << "k = " << k << ", d = " << off;
+      // The whole default path (moving detection included) agrees too.
+      const auto full = identify_batch(log.t, v, u);
+      EXPECT_LE(std::abs(full.params.m - ref_full.params.m), 1e-9 * ref_full.params.m)
+          << "identify_batch m at k = " << k << ", d = " << off;
+    }
+  // Data at 1e300 is not "an input that does not vary".
+  std::vector<double> v = log.v, u = log.u;
+  for (double& x : v) x *= 1e300;
+  for (double& x : u) x *= 1e300;
+  const auto huge = fit_regression(v, u, d.motion);
+  EXPECT_NEAR(huge.params.m / ref.params.m, 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace cablelash

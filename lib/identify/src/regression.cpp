@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -205,7 +206,86 @@ BacklashParams params_from_theta(const double* th, const std::string& where) {
 
 }  // namespace
 
+namespace {
+
+/// Centre and half range of the moving samples of x in [begin, end), computed without
+/// overflow (halves first) so that data at 1e300 and at 1e-300 scale alike; 0 and 1 if
+/// there is nothing to scale.
+struct Scaling {
+  double centre = 0.0, scale = 1.0;
+};
+
+Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion, std::size_t begin, std::size_t end) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (motion[i] == Motion::still) continue;
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
+  }
+  Scaling s;
+  if (!(lo <= hi)) return s;
+  s.centre = 0.5 * lo + 0.5 * hi;
+  const double half = 0.5 * hi - 0.5 * lo;
+  if (half > 0.0 && std::isfinite(half)) s.scale = half;
+  return s;
+}
+
+/// The regression on data already centred and scaled (see solve_regression).
+RegressionFit solve_scaled(const RegressionProblem& rp);
+
+}  // namespace
+
+// Scaled and centred internally: v' = (v - cv) / sv, u' = (u - cu) / su, so that the fit,
+// its cost and its covariance do not depend on the units or offsets of the log (the
+// normal equations of raw data at 1e6 or offset by 3600 lose most of their digits).
+// In scaled terms theta' = T^-1 (theta - o) with m = m' su / sv and
+// a = su a' + cu - cv m, i.e. theta = T theta' + o, T = [[su/sv,0,0],[-cv su/sv,su,0],[-cv su/sv,0,su]].
 RegressionFit solve_regression(const RegressionProblem& rp) {
+  const Scaling sv = scaling_of(rp.v, rp.motion, rp.begin, rp.end);
+  const Scaling su = scaling_of(rp.u, rp.motion, rp.begin, rp.end);
+  const std::size_t n = rp.end - rp.begin;
+  std::vector<double> v(n), u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = (rp.v[rp.begin + i] - sv.centre) / sv.scale;
+    u[i] = (rp.u[rp.begin + i] - su.centre) / su.scale;
+  }
+  Eigen::Matrix3d T;
+  T << su.scale / sv.scale, 0.0, 0.0, -sv.centre * su.scale / sv.scale, su.scale, 0.0,
+      -sv.centre * su.scale / sv.scale, 0.0, su.scale;
+  const Eigen::Vector3d o(0.0, su.centre, su.centre);
+  RegressionProblem scaled = rp;
+  scaled.v = v;
+  scaled.u = u;
+  scaled.motion = rp.motion.subspan(rp.begin, n);
+  scaled.begin = 0;
+  scaled.end = n;
+  if (scaled.options.loss.kind != RobustLoss::Kind::none) scaled.options.loss.scale /= su.scale;
+  if (rp.start) {
+    const Eigen::Vector3d th(rp.start->data());
+    const Eigen::Vector3d th_scaled = T.inverse() * (th - o);
+    scaled.start = std::array<double, 3>{th_scaled[0], th_scaled[1], th_scaled[2]};
+  }
+  RegressionFit fit = solve_scaled(scaled);
+  const Eigen::Vector3d th = T * Eigen::Vector3d(fit.theta.data()) + o;
+  std::copy(th.data(), th.data() + 3, fit.theta.begin());
+  fit.params = params_from_theta(fit.theta.data(), rp.where);
+  const double cost_unit = su.scale * su.scale;  // costs are sums of squared output errors
+  fit.solver.initial_cost *= cost_unit;
+  fit.solver.final_cost *= cost_unit;
+  if (fit.has_errors || std::isfinite(fit.covariance_trace)) {
+    const Eigen::Matrix3d C = T * fit.theta_covariance * T.transpose();
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c_row = C;
+    fit.theta_covariance = C;
+    fit.errors = param_errors_from_theta_covariance(fit.theta.data(), c_row.data());
+    fit.has_errors = std::isfinite(fit.errors.m) && std::isfinite(fit.errors.c_r) && std::isfinite(fit.errors.c_l);
+    fit.covariance_trace = C.trace();
+  }
+  return fit;
+}
+
+namespace {
+
+RegressionFit solve_scaled(const RegressionProblem& rp) {
   const std::span<const double> v = rp.v, u = rp.u;
   const std::span<const Motion> motion = rp.motion;
   const std::size_t begin = rp.begin, end = rp.end;
@@ -294,7 +374,7 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
   res.solver.residuals = residual_count;
   if (!summary.IsSolutionUsable())
     throw SolverError((where.empty() ? "" : where + ": ") + "Ceres found no usable solution: " + summary.message);
-  res.params = params_from_theta(th, where);
+  // (m > 0 and c_l <= c_r are checked by the caller on the unscaled parameters.)
   std::copy(th, th + 3, res.theta.begin());
 
   res.has_errors = false;
@@ -316,8 +396,11 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
   res.errors = param_errors_from_theta_covariance(th, c_row.data());
   res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
   res.covariance_trace = C.trace();
+  res.theta_covariance = C;
   return res;
 }
+
+}  // namespace
 
 }  // namespace detail
 

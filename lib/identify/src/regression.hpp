@@ -1,10 +1,13 @@
 #pragma once
 // Internal to cablelash::identify: the regression of eq. (7) as one value in, one out.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "cablelash/identify/identify.hpp"
 
@@ -30,6 +33,7 @@ struct RegressionFit {
   std::size_t up = 0, down = 0;    //!< [-] moving samples used
   SolverReport solver;             //!< this solve alone (solves = 1)
   double covariance_trace = 0.0;   //!< trace of theta's covariance, NaN if not computed
+  Eigen::Matrix3d theta_covariance = Eigen::Matrix3d::Constant(std::nan(""));  //!< of theta, when computed
 };
 
 /// Solves the problem with Ceres. DataError if it cannot be identified (no motion one
