@@ -58,7 +58,10 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   if (!a.output_units.empty()) request.output_unit = a.output_units;
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
-  if (!a.quiet) std::cerr << identification_summary(report.result, report.source);
+  if (!a.quiet) {
+    std::cerr << identification_summary(report.result, report.source);
+    for (const std::string& w : report.warnings) std::cerr << "cablelash identify: warning: " << w << "\n";
+  }
 }
 
 }  // namespace

@@ -87,3 +87,10 @@ cablelash_e2e(identify.moving_problem_names_the_flag EXIT 2 STDERR "--trace: is 
 cablelash_e2e(identify.trace_onto_params_is_refused EXIT 2 STDERR "are the same file"
   NO_FILE p.json
   COMMAND identify ${CATHETER} --input-col 2 --output-col 7 --method rls --trace p.json -o ./p.json)
+
+# A corrupt sample (1e100, from data/logs/laprotek.csv every other row) is a gross
+# outlier: exit 65 naming the file, line and value, instead of a fit it decides.
+cablelash_e2e(identify.gross_outlier_names_the_line EXIT 65
+  STDERR "identify_outlier\\.csv:753:4: 1e\\+100 in column \"output\" is a gross outlier \\(1 sample .*lines 753\\)"
+  NO_FILE p.json
+  COMMAND identify ${IDENT_DATA}/identify_outlier.csv --input-col motor --output-col output -o p.json)

@@ -2,6 +2,7 @@
 // `cablelash identify` as a library call: a logged CSV in, the parameter file (and for
 // rls / windowed an optional trace CSV) out, written as one output set.
 #include <string>
+#include <vector>
 
 #include "cablelash/core/problem.hpp"
 #include "cablelash/identify/identify.hpp"
@@ -38,6 +39,7 @@ struct IdentifyRequest {
 struct IdentifyReport {
   IdentificationResult result;
   IdentifySource source;
+  std::vector<std::string> warnings;  //!< what the user should know although it ran (rms worse than a line)
 };
 
 /// Reads the log, identifies, writes the files (see the top). Throws FieldError for a
