@@ -56,6 +56,14 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   if (cmd.count("--output-unit") > 0) request.output_unit = a.old_output_unit;
   if (!a.input_units.empty()) request.input_unit = a.input_units;
   if (!a.output_units.empty()) request.output_unit = a.output_units;
+  // Options of one method given with another: an error, as --trace with batch is.
+  for (const char* flag : {"--forgetting", "--initial-covariance", "--reset-trace-floor", "--reset-period",
+                           "--trace-interval"})
+    if (cmd.count(flag) > 0 && request.method != "rls")
+      throw UsageError(std::string(flag) + ": is used by --method rls only, not " + request.method);
+  for (const char* flag : {"--window", "--window-step"})
+    if (cmd.count(flag) > 0 && request.method != "windowed")
+      throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
   if (!a.quiet) {

@@ -94,3 +94,10 @@ cablelash_e2e(identify.gross_outlier_names_the_line EXIT 65
   STDERR "identify_outlier\\.csv:753:4: 1e\\+100 in column \"output\" is a gross outlier \\(1 sample .*lines 753\\)"
   NO_FILE p.json
   COMMAND identify ${IDENT_DATA}/identify_outlier.csv --input-col motor --output-col output -o p.json)
+
+# Inputs read once ("-", /dev/stdin, FIFOs, <(...)) and silent choices made loud.
+add_test(NAME e2e.inputs_once
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/inputs_once.sh $<TARGET_FILE:cablelash>
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/inputs_once)
+set_tests_properties(e2e.inputs_once PROPERTIES TIMEOUT 300
+  ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

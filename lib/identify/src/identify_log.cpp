@@ -6,6 +6,7 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 
@@ -99,24 +100,37 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   ro.delimiter = a.delimiter;
   const RobustLoss loss = RobustLoss::parse(a.loss);
 
+  const CsvInput input(a.log);  // read once: "-", FIFOs and /dev/stdin work
   // Time: the named column, else a column called time/t, else the sample rate.
   std::string time_col = a.time_column;
-  if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
-    for (const auto& name : read_csv_header(a.log, ro)) {
+  std::string found_time_col;  // a column called time/t, if any
+  if (time_col.empty()) {
+    for (const auto& name : input.header(ro)) {
       const std::string l = lower(name);
       if (l == "time" || l == "t" || l == "time_s" || l == "time [s]" || l == "t [s]") {
-        time_col = name;
+        found_time_col = name;
         break;
       }
     }
+  }
+  IdentifyReport report;
+  if (a.sample_rate_hz > 0.0 && !a.time_column.empty())
+    throw FieldError(Problem{"sample_rate_hz", message_number(a.sample_rate_hz),
+                             "and {1} exclude each other: give one", {"time_column"}});
+  if (a.sample_rate_hz > 0.0 && !found_time_col.empty())
+    report.warnings.push_back("the sample rate given (" + message_number(a.sample_rate_hz) +
+                              " Hz) replaces the times in column \"" + quote_for_message(found_time_col) + "\" of " +
+                              quote_for_message(a.log, 200));
+  if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
+    time_col = found_time_col;
     if (time_col.empty())
-      throw FieldError(Problem{"time_column", "", "is needed: " + a.log +
+      throw FieldError(Problem{"time_column", "", "is needed: " + quote_for_message(a.log, 200) +
                                                   " has no column named time or t (or give the sample rate)"});
   }
   std::vector<ColumnSelector> sel{ColumnSelector::parse(a.input_column), ColumnSelector::parse(a.output_column)};
   if (!time_col.empty()) sel.push_back(ColumnSelector::parse(time_col));
   ro.min_rows = 10;
-  CsvTable table = read_csv(a.log, sel, ro);
+  CsvTable table = input.read(sel, ro);
   std::vector<double> t;
   if (!time_col.empty()) {
     require_increasing(table, 2);
@@ -131,7 +145,6 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   const std::vector<double>& v = table.columns[0];
   const std::vector<double>& u = table.columns[1];
 
-  IdentifyReport report;
   IdentifySource& src = report.source;
   src.file = a.log;
   src.time_column = time_col.empty() ? "" : table.names[2];

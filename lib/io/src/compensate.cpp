@@ -7,6 +7,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -29,7 +30,7 @@ Desired load_desired(const CompensateRequest& r) {
   Desired d;
   if (!r.desired_file.empty()) {
     const CsvTable table =
-        read_csv(r.desired_file, {ColumnSelector::parse(r.time_column), ColumnSelector::parse(r.value_column)});
+        CsvInput(r.desired_file).read({ColumnSelector::parse(r.time_column), ColumnSelector::parse(r.value_column)});
     require_rows(table, 2, "an inverse needs at least two samples");
     require_increasing(table, 0);
     d.t = table.columns[0];

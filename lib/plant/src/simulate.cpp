@@ -12,6 +12,7 @@
 
 #include <sundials/sundials_config.h>
 
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/budget.hpp"
@@ -167,7 +168,7 @@ SimulateReport run_simulate(const SimulateRequest& request) {
   std::optional<MotorCommand> command;
   double duration = scenario.duration_s;
   if (!request.command_file.empty()) {
-    const CsvTable table = read_csv(request.command_file,
+    const CsvTable table = CsvInput(request.command_file).read(
                                     {ColumnSelector::parse(request.time_column),
                                      ColumnSelector::parse(request.command_column)});
     require_rows(table, 2, "a command needs two samples");
