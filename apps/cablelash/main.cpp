@@ -9,6 +9,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
+#include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "commands.hpp"
 
@@ -43,6 +44,8 @@ std::string for_terminal(const std::string& message) {
 int main(int argc, char** argv) {
   // SIGINT/SIGTERM while outputs are being written: no temporaries left, nothing half replaced.
   cablelash::install_output_cleanup_on_signals();
+  // Ceres' glog lines become identify's warnings (none with --quiet), never raw stderr.
+  cablelash::route_solver_messages();
   CLI::App app{"cablelash: identify, compensate and simulate backlash in cable-conduit drives"};
   app.name("cablelash");
   app.set_version_flag("--version", std::string("cablelash ") + cablelash::kVersion);

@@ -6,6 +6,7 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -200,6 +201,7 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
     throw DataError(quote_for_message(a.log, 200) + ": " + e.what());
   }
   src.options = opt;
+  for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   if (result.fit.rms_simulation > result.fit.rms_linear)
     report.warnings.push_back("the identified backlash reproduces " + quote_for_message(a.log, 200) +
                               " worse than a straight line (rms simulation " + message_number(result.fit.rms_simulation) +
