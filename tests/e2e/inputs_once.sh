@@ -45,5 +45,14 @@ grep -q 'warning: the sample rate given (200 Hz) replaces the times in column "t
 "$cablelash" identify log.csv --input-col motor --output-col output --method rls --window 3 -o k.json 2>err.txt
 [ $? = 2 ] && grep -q -- '--window: is used by --method windowed only, not rls' err.txt || fail "window: $(cat err.txt)"
 [ -e j.json ] || [ -e k.json ] && fail "a refused run wrote a file"
+# A log the backlash fits worse than a straight line (the output jumps by 6 every 2.5 s,
+# the input does not): said so, and nothing with -q.
+awk 'BEGIN { print "t,v,u"; for (i = 0; i < 4000; ++i) { t = i * 0.005; v = 10 * sin(6.283185307179586 * 0.2 * t)
+             printf "%.6f,%.17g,%.17g\n", t, v, v + (int(i / 500) % 2 ? 6 : 0) } }' >drift.csv
+"$cablelash" identify drift.csv --input-col v --output-col u -o l.json 2>err.txt || fail "drift.csv: $?"
+grep -Eq 'warning: the identified backlash reproduces drift.csv worse than a straight line \(rms simulation [0-9.]+ vs [0-9.]+' err.txt ||
+  fail "no rms warning: $(cat err.txt)"
+"$cablelash" identify drift.csv --input-col v --output-col u -o l.json -q 2>err.txt || fail "drift.csv -q: $?"
+[ -s err.txt ] && fail "-q printed: $(cat err.txt)"
 [ "$failures" = 0 ] || exit 1
 echo "inputs_once: all cases passed"
