@@ -23,7 +23,7 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
-    io/test_output_set.cpp io/test_compensate.cpp)
+    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES

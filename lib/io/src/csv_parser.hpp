@@ -225,7 +225,7 @@ class Parser {
         pos = sel.index;
       }
       if (pos == 0)
-        throw DataError(table_.source + ": column \"" + sel.describe() + "\" not found; columns are: " +
+        throw DataError(table_.source + ": column \"" + quote_for_message(sel.describe()) + "\" not found; columns are: " +
                         table_.header_list());
       table_.positions.push_back(pos);
       table_.names.push_back(table_.header[pos - 1]);
@@ -257,7 +257,7 @@ class Parser {
                       std::to_string(table_.positions[out_col]) + ": ";
     if (field.empty()) msg += "empty cell";
     else msg += "'" + shown(field) + "' " + what;
-    msg += " (column \"" + table_.names[out_col] + "\")";
+    msg += " (column \"" + quote_for_message(table_.names[out_col]) + "\")";
     throw DataError(msg);
   }
 

@@ -72,12 +72,7 @@ std::string CsvTable::where(std::size_t row, std::size_t selected) const {
 }
 
 std::string CsvTable::header_list() const {
-  std::string out;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (i) out += ", ";
-    out += header[i];
-  }
-  return out;
+  return list_for_message(header);  // escaped, at most 20 names: "... and 999,980 more"
 }
 
 void require_rows(const CsvTable& table, std::size_t min_rows, std::string_view why) {

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cctype>
 
+#include "cablelash/core/format.hpp"
+
 namespace cablelash::csv_internal {
 
 std::string shown(std::string_view field) {
-  constexpr std::size_t kMax = 40;
-  if (field.size() <= kMax) return std::string(field);
-  return std::string(field.substr(0, kMax)) + "...";
+  return quote_for_message(field, 40);  // control bytes, NULs and bad UTF-8 escaped
 }
 
 /// Splits one record (quotes allowed) into unescaped, trimmed fields.

@@ -12,7 +12,7 @@ inline bool is_blank(char c, char delimiter) noexcept {
   return c == ' ' || (c == '\t' && delimiter != '\t') || c == '\r';
 }
 
-/// A field as messages show it (cut after 40 characters).
+/// A field as messages show it (escaped, cut after 40 characters with "…").
 [[nodiscard]] std::string shown(std::string_view field);
 
 /// Splits one record (quotes allowed) into unescaped, trimmed fields.

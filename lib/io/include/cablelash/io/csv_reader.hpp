@@ -99,7 +99,8 @@ struct CsvTable {
   [[nodiscard]] std::string where(std::size_t row) const;
   [[nodiscard]] std::string where(std::size_t row, std::size_t selected) const;
 
-  /// The header names joined for a message: "Time, Tendon Disp., Angle x".
+  /// The header names joined for a message: "Time, Tendon Disp., Angle x", each escaped,
+  /// at most 20 ("... and 999,980 more").
   [[nodiscard]] std::string header_list() const;
 
   /// Rows from which the line number jumps: (first row, line of that row). Kept sparse so
