@@ -23,12 +23,12 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
-    io/test_output_set.cpp io/test_compensate.cpp)
+    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
-    identify/test_output_error_cost.cpp identify/test_identify_log.cpp
+    identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
     identify/test_actuator.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
@@ -97,6 +97,7 @@ endif()
 include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
 include(slurm/slurm.cmake)
+include(e2e/bounds.cmake)
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package
@@ -137,3 +138,10 @@ add_test(NAME fuzz.run
     "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.cmake)
 set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIP: ")
+
+# The bad-input corpus (tests/corpus: bad CSVs, bad JSONs, bad flag values, big ones
+# generated) through every command that reads each kind of input; the command table is
+# at the top of tests/corpus/run.sh.
+add_test(NAME corpus.run
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)

@@ -7,6 +7,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/compensate.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -26,7 +27,8 @@ const FlagNames kFlags{{"desired_file", "--desired"}, {"trajectory", "--trajecto
                        {"duration", "--duration"},    {"duration_s", "--duration"},    {"params_file", "--params"},
                        {"m", "--m"},                   {"c_r", "--c-r"},                {"c_l", "--c-l"},
                        {"inverse", "--inverse"},       {"k", "--k"},                    {"zeta", "--zeta"},
-                       {"omega", "--omega"},           {"dead_band", "--dead-band"}};
+                       {"omega", "--omega"},           {"dead_band", "--dead-band"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 void run(CompensateArgs& a, const CLI::App& cmd) {
   CompensateRequest request = a.request;
@@ -40,6 +42,8 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
     request.params = BacklashParams{*a.m, *a.c_r, *a.c_l};
   }
   request.inverse.kind = parse_inverse_kind(a.inverse);
+  require_separate_files({{request.desired_file, "--desired"}, {request.params_file, "--params"}},
+                         {{request.output, "-o"}});
   const CompensateReport report = run_compensate(request);
   if (!a.quiet && request.output != "-")
     std::cerr << "cablelash compensate: " << report.samples << " samples, " << report.settings << " -> "
@@ -93,6 +97,7 @@ void add_compensate_command(CLI::App& app) {
       ->check(non_negative())
       ->capture_default_str();
   add_output_option(*cmd, r.output, "output CSV (t, u_d, v, ...)");
+  add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);
 
   cmd->callback([args, cmd] { run_with_flags(kFlags, [&] { run(*args, *cmd); }); });

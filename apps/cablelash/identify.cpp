@@ -6,6 +6,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/identify_log.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -37,7 +38,9 @@ const FlagNames kFlags{{"time_column", "--time-col"},
                        {"reset_period_s", "--reset-period"},
                        {"trace_interval_s", "--trace-interval"},
                        {"window_s", "--window"},
-                       {"step_s", "--window-step"}};
+                       {"step_s", "--window-step"},
+                       {"window_step_s", "--window-step"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 void run(IdentifyArgs& a, const CLI::App& cmd) {
   IdentifyRequest request = a.request;
@@ -53,8 +56,20 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   if (cmd.count("--output-unit") > 0) request.output_unit = a.old_output_unit;
   if (!a.input_units.empty()) request.input_unit = a.input_units;
   if (!a.output_units.empty()) request.output_unit = a.output_units;
+  // Options of one method given with another: an error, as --trace with batch is.
+  for (const char* flag : {"--forgetting", "--initial-covariance", "--reset-trace-floor", "--reset-period",
+                           "--trace-interval"})
+    if (cmd.count(flag) > 0 && request.method != "rls")
+      throw UsageError(std::string(flag) + ": is used by --method rls only, not " + request.method);
+  for (const char* flag : {"--window", "--window-step"})
+    if (cmd.count(flag) > 0 && request.method != "windowed")
+      throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
+  require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
-  if (!a.quiet) std::cerr << identification_summary(report.result, report.source);
+  if (!a.quiet) {
+    std::cerr << identification_summary(report.result, report.source);
+    for (const std::string& w : report.warnings) std::cerr << "cablelash identify: warning: " << w << "\n";
+  }
 }
 
 }  // namespace
@@ -114,6 +129,7 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--window-step", r.window_step_s, "Windowed: window advance [s] (0 = window / 10)")
       ->check(non_negative());
   cmd->add_option("--trace", r.trace_file, "Write t, m, c_r, c_l, covariance trace over time (rls, windowed)");
+  add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);
   cmd->callback([args, cmd] { run_with_flags(kFlags, [&] { run(*args, *cmd); }); });
 }

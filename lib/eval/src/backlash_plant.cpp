@@ -101,7 +101,11 @@ class ModeSteps {
  public:
   using Rows = Eigen::Matrix<double, 3, 7>;
   ModeSteps(const ActuatorParams& a, const BacklashParams& b, double stiffness)
-      : a_(a), inv_inertia_(1.0 / (a.J_m + a.load_inertia)), stiffness_(stiffness), mid_(0.5 * (b.c_r + b.c_l)) {}
+      : a_(a), inv_inertia_(1.0 / (a.J_m + a.load_inertia)), stiffness_(stiffness), mid_(0.5 * (b.c_r + b.c_l)) {
+    // Filled on first use per step; zeroed so a copy never reads indeterminate values
+    // (GCC's -Wmaybe-uninitialized sees the copy under -O2 with sanitizers).
+    for (Rows& r : rows_) r.setZero();
+  }
 
   /// sat: -1, 0, +1 (torque at -tau_max, PID, +tau_max); play: -1 sliding down, 0 stuck, +1 up.
   const Rows& rows(int sat, int play, double h) {

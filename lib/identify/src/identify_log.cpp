@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/identify/solver_messages.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 
@@ -14,6 +18,68 @@ namespace {
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
+}
+
+/// The q-quantile (0..1) of `x` (a copy is partly sorted).
+double quantile(std::vector<double> x, double q) {
+  if (x.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(x.size() - 1));
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
+  return x[k];
+}
+
+/// DataError naming the lines of gross outliers in chosen column `selected` (0-based) of
+/// `table`: samples that stand further from both their neighbours than twenty times
+/// the column's own 1 %..99 % range and a thousand times its usual such distance. One
+/// corrupt "1e100" would otherwise decide the fit and its rms (issue 10, item 9).
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
+  const std::vector<double>& x = table.columns[selected];
+  if (x.size() < 3) return;
+  std::vector<double> jump(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == x.size() ? k - 1 : k + 1];
+    // Away from both neighbours (a neighbour of a spike is near its other neighbour).
+    jump[k] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
+  }
+  const double range = 0.5 * quantile(x, 0.99) - 0.5 * quantile(x, 0.01);  // halves: no overflow
+  const double limit = std::max(20.0 * range, 1e3 * quantile(jump, 0.99));
+  if (!(limit > 0.0)) return;
+  std::vector<std::size_t> rows;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (jump[k] > limit) rows.push_back(k);
+  if (rows.empty()) return;
+  std::vector<std::string> lines;
+  for (std::size_t k = 0; k < rows.size() && k < 20; ++k) lines.push_back(std::to_string(table.line_of(rows[k])));
+  throw DataError(table.where(rows[0], selected) + ": " + message_number(x[rows[0]]) + " in column \"" +
+                  quote_for_message(table.names[selected]) + "\" is a gross outlier (" + count_for_message(rows.size()) +
+                  (rows.size() == 1 ? " sample" : " samples") + " beyond " + message_number(limit) +
+                  " from their neighbours, 20 x the column's range; lines " +
+                  list_for_message(lines) + (rows.size() > 20 ? " and " + count_for_message(rows.size() - 20) + " more" : "") +
+                  "): fix or remove those rows");
+}
+
+/// Periods and windows the log can resolve, and the memory and work they imply, checked
+/// before any fitting: a window or reset period below the sample interval would only
+/// repeat work (for hours) without telling anything new.
+void check_against_sampling(const IdentifyRequest& a, const std::vector<double>& t, const std::string& log) {
+  const double span = t.back() - t.front();                          // [s]
+  const double dt = span / static_cast<double>(t.size() - 1);        // [s] mean sample interval
+  const std::string interval = message_number(dt) + " s of " + quote_for_message(log);
+  if (a.method == "windowed") {
+    if (a.window_s < 10.0 * dt)
+      throw FieldError(number_problem("window_s", a.window_s,
+                                      "must cover at least 10 sample intervals (10 x " + interval + ")"));
+    if (a.window_step_s > 0.0 && a.window_step_s < dt)
+      throw FieldError(number_problem("window_step_s", a.window_step_s,
+                                      "must be at least the sample interval " + interval));
+    const double step = a.window_step_s > 0.0 ? a.window_step_s : a.window_s / 10.0;
+    const double windows = std::max(0.0, (span - a.window_s) / step) + 2.0;
+    require_memory({windows * 200.0, message_number(windows) + " windows x 200 B of trace", {"window_s", "step_s"}},
+                   a.max_memory_bytes);
+  }
+  if (a.method == "rls" && a.rls.reset_period_s > 0.0 && a.rls.reset_period_s < dt)
+    throw FieldError(number_problem("reset_period_s", a.rls.reset_period_s,
+                                    "must be 0 (never) or at least the sample interval " + interval));
 }
 
 }  // namespace
@@ -35,24 +101,37 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   ro.delimiter = a.delimiter;
   const RobustLoss loss = RobustLoss::parse(a.loss);
 
+  const CsvInput input(a.log);  // read once: "-", FIFOs and /dev/stdin work
   // Time: the named column, else a column called time/t, else the sample rate.
   std::string time_col = a.time_column;
-  if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
-    for (const auto& name : read_csv_header(a.log, ro)) {
+  std::string found_time_col;  // a column called time/t, if any
+  if (time_col.empty()) {
+    for (const auto& name : input.header(ro)) {
       const std::string l = lower(name);
       if (l == "time" || l == "t" || l == "time_s" || l == "time [s]" || l == "t [s]") {
-        time_col = name;
+        found_time_col = name;
         break;
       }
     }
+  }
+  IdentifyReport report;
+  if (a.sample_rate_hz > 0.0 && !a.time_column.empty())
+    throw FieldError(Problem{"sample_rate_hz", message_number(a.sample_rate_hz),
+                             "and {1} exclude each other: give one", {"time_column"}});
+  if (a.sample_rate_hz > 0.0 && !found_time_col.empty())
+    report.warnings.push_back("the sample rate given (" + message_number(a.sample_rate_hz) +
+                              " Hz) replaces the times in column \"" + quote_for_message(found_time_col) + "\" of " +
+                              quote_for_message(a.log, 200));
+  if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
+    time_col = found_time_col;
     if (time_col.empty())
-      throw FieldError(Problem{"time_column", "", "is needed: " + a.log +
+      throw FieldError(Problem{"time_column", "", "is needed: " + quote_for_message(a.log, 200) +
                                                   " has no column named time or t (or give the sample rate)"});
   }
   std::vector<ColumnSelector> sel{ColumnSelector::parse(a.input_column), ColumnSelector::parse(a.output_column)};
   if (!time_col.empty()) sel.push_back(ColumnSelector::parse(time_col));
   ro.min_rows = 10;
-  CsvTable table = read_csv(a.log, sel, ro);
+  CsvTable table = input.read(sel, ro);
   std::vector<double> t;
   if (!time_col.empty()) {
     require_increasing(table, 2);
@@ -61,10 +140,12 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
     t.resize(table.rows());
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / a.sample_rate_hz;
   }
+  check_against_sampling(a, t, table.source);
+  refuse_gross_outliers(table, 0);
+  refuse_gross_outliers(table, 1);
   const std::vector<double>& v = table.columns[0];
   const std::vector<double>& u = table.columns[1];
 
-  IdentifyReport report;
   IdentifySource& src = report.source;
   src.file = a.log;
   src.time_column = time_col.empty() ? "" : table.names[2];
@@ -85,34 +166,47 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
 
   IdentificationResult& result = report.result;
-  if (a.method == "batch") {
-    result = identify_batch(t, v, u, batch);
-  } else if (a.method == "output-error") {
-    OutputErrorOptions o;
-    o.batch = batch;
-    if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
-    opt["max_iterations"] = o.max_iterations;
-    result = identify_output_error(t, v, u, o);
-  } else if (a.method == "rls") {
-    RlsOptions o = a.rls;
-    o.moving = a.moving;
-    opt.erase("loss");
-    opt["forgetting"] = o.forgetting;
-    opt["initial_covariance"] = o.initial_covariance;
-    opt["reset_trace_floor"] = o.reset_trace_floor;
-    opt["reset_period_s"] = o.reset_period_s;
-    opt["trace_interval_s"] = o.trace_interval_s;
-    result = identify_rls(t, v, u, o);
-  } else {
-    WindowedOptions o;
-    o.batch = batch;
-    o.window_s = a.window_s;
-    o.step_s = a.window_step_s;
-    opt["window_s"] = o.window_s;
-    opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
-    result = identify_windowed(t, v, u, o);
+  // What the data cannot support is about this log: its name starts the message.
+  try {
+    if (a.method == "batch") {
+      result = identify_batch(t, v, u, batch);
+    } else if (a.method == "output-error") {
+      OutputErrorOptions o;
+      o.batch = batch;
+      if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
+      opt["max_iterations"] = o.max_iterations;
+      result = identify_output_error(t, v, u, o);
+    } else if (a.method == "rls") {
+      RlsOptions o = a.rls;
+      o.moving = a.moving;
+      opt.erase("loss");
+      opt["forgetting"] = o.forgetting;
+      opt["initial_covariance"] = o.initial_covariance;
+      opt["reset_trace_floor"] = o.reset_trace_floor;
+      opt["reset_period_s"] = o.reset_period_s;
+      opt["trace_interval_s"] = o.trace_interval_s;
+      result = identify_rls(t, v, u, o);
+    } else {
+      WindowedOptions o;
+      o.batch = batch;
+      o.window_s = a.window_s;
+      o.step_s = a.window_step_s;
+      opt["window_s"] = o.window_s;
+      opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
+      result = identify_windowed(t, v, u, o);
+    }
+  } catch (const FieldError&) {
+    throw;
+  } catch (const DataError& e) {
+    throw DataError(quote_for_message(a.log, 200) + ": " + e.what());
   }
   src.options = opt;
+  for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
+  if (result.fit.rms_simulation > result.fit.rms_linear)
+    report.warnings.push_back("the identified backlash reproduces " + quote_for_message(a.log, 200) +
+                              " worse than a straight line (rms simulation " + message_number(result.fit.rms_simulation) +
+                              " vs " + message_number(result.fit.rms_linear) +
+                              " of the constant-gain line): check the columns, the units and the moving threshold");
   nlohmann::json doc = identification_to_json(result, src);
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
   // The trace and the parameter file are one result.

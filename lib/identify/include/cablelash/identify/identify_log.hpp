@@ -2,6 +2,7 @@
 // `cablelash identify` as a library call: a logged CSV in, the parameter file (and for
 // rls / windowed an optional trace CSV) out, written as one output set.
 #include <string>
+#include <vector>
 
 #include "cablelash/core/problem.hpp"
 #include "cablelash/identify/identify.hpp"
@@ -28,6 +29,7 @@ struct IdentifyRequest {
   double window_step_s = 0.0;      //!< [s] windowed: advance, 0 = window / 10
   std::string trace_file;          //!< "" = none (rls and windowed only)
   std::string output = "-";        //!< parameter JSON, "-" = stdout
+  double max_memory_bytes = 0.0;   //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
 
   /// method known, trace only for rls/windowed, max_iterations >= 0, sample_rate_hz >= 0.
   [[nodiscard]] CheckResult check() const;
@@ -37,6 +39,7 @@ struct IdentifyRequest {
 struct IdentifyReport {
   IdentificationResult result;
   IdentifySource source;
+  std::vector<std::string> warnings;  //!< what the user should know although it ran (rms worse than a line)
 };
 
 /// Reads the log, identifies, writes the files (see the top). Throws FieldError for a
