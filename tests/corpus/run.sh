@@ -19,6 +19,14 @@ COMMANDS=(
   "simulate|csv|simulate --command @IN@ --time-col t --command-col command --duration 0.1 -o @OUT@"
   "simulate|json|simulate --scenario @IN@ --duration 0.1 -o @OUT@"
   "identify|csv|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
+  "evaluate|csv|evaluate --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 -o @OUT@"
+  "evaluate|json|evaluate --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 -o @OUT@"
+  "sweep|csv|sweep --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
+  "sweep|json|sweep --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
+  "identify-actuator|csv|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
+  "merge|csv|merge @IN@ -o @OUT@"
+  "plot|csv|plot loop params.json @IN@ -o @OUT@.png"
+  "report|json|report --params @IN@ -o @OUT@"
 )
 
 rm -rf "$scratch" && mkdir -p "$scratch/cases" && cd "$scratch" || exit 2

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/identify/moving.hpp"
@@ -291,12 +292,7 @@ nlohmann::json actuator_to_json(const ActuatorFit& fit, const nlohmann::json& in
 
 ActuatorModel read_actuator_file(const std::string& path) {
   const std::string text = read_file(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw DataError(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json doc = parse_json_strict(text, path);
   if (!doc.is_object()) throw DataError(path + ": must be a JSON object");
   if (!doc.contains("schema_version") || doc.at("schema_version") != kActuatorSchemaVersion)
     throw DataError(path + ": schema_version: expected " + std::to_string(kActuatorSchemaVersion));

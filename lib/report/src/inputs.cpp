@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -72,12 +73,7 @@ std::string resolve_beside(const std::string& named, const std::string& beside) 
 }  // namespace
 
 nlohmann::json read_json_input(const std::string& path) {
-  const std::string text = read_file(path);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw DataError(path + ": not valid JSON (" + e.what() + ")");
-  }
+  return parse_json_strict(read_file(path), path);
 }
 
 ParamsInput read_params_input(const std::string& path) {
