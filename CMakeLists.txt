@@ -106,7 +106,10 @@ add_library(cablelash_sanitizers INTERFACE)
 if(CABLELASH_SANITIZE)
   target_compile_options(cablelash_sanitizers INTERFACE
     $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer>
-    $<$<BOOL:${CABLELASH_FUZZ}>:$<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>>)
+    $<$<BOOL:${CABLELASH_FUZZ}>:$<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>>
+    # GCC's -Wmaybe-uninitialized gives false positives under -fsanitize (inside
+    # libstdc++'s <regex> and Eigen's moves); the Release build keeps the warning.
+    $<$<CXX_COMPILER_ID:GNU>:$<BUILD_INTERFACE:-Wno-maybe-uninitialized>>)
   target_link_options(cablelash_sanitizers INTERFACE
     $<BUILD_INTERFACE:-fsanitize=address,undefined>)
 endif()
