@@ -43,19 +43,7 @@ CausalMovingDetector::CausalMovingDetector(double window_s, double threshold, do
 }
 
 double CausalMovingDetector::slope(std::size_t c) const noexcept {
-  // moving.cpp's direct_slope: the least-squares line with sums relative to sample c.
-  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
-  const double tc = t_[c], uc = u_[c];
-  for (std::size_t j = lo_; j < hi_; ++j) {
-    const double tau = t_[j] - tc, du = u_[j] - uc;
-    s0 += 1.0;
-    s1 += tau;
-    s2 += tau * tau;
-    su += du;
-    stu += tau * du;
-  }
-  const double den = s0 * s2 - s1 * s1;
-  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+  return direct_slope(t_.data(), u_.data(), c, lo_, hi_);
 }
 
 void CausalMovingDetector::rebase(std::size_t c) noexcept {

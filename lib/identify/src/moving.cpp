@@ -14,6 +14,24 @@
 
 namespace cablelash {
 
+/// The reference slope at k over the window [lo, hi): the least-squares line through
+/// those samples, with sums relative to the centre sample (small numbers, no cancellation).
+/// Every rate that decides anything is this value, bit for bit.
+double direct_slope(const double* t, const double* u, std::size_t k, std::size_t lo, std::size_t hi) noexcept {
+  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
+  const double tk = t[k], uk = u[k];
+  for (std::size_t j = lo; j < hi; ++j) {
+    const double tau = t[j] - tk, du = u[j] - uk;
+    s0 += 1.0;
+    s1 += tau;
+    s2 += tau * tau;
+    su += du;
+    stu += tau * du;
+  }
+  const double den = s0 * s2 - s1 * s1;
+  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
+}
+
 CheckResult MovingOptions::check(const std::string& prefix) const {
   auto bad = [&](const char* field, double x, const char* rule) { return number_problem(prefix + field, x, rule); };
   if (!std::isfinite(window_s) || window_s < 0.0) return bad("window_s", window_s, "must be >= 0 (0 = auto)");
@@ -46,23 +64,6 @@ double quantile(std::vector<double>& x, double q) {
 /// not every sample, and striding keeps them O(1) in memory and deterministic.
 std::size_t stride_for(std::size_t n) { return std::max<std::size_t>(1, n >> 20); }
 
-/// The reference slope at k over the window [lo, hi): the least-squares line through
-/// those samples, with sums relative to the centre sample (small numbers, no cancellation).
-/// Every rate that decides anything is this value, bit for bit.
-inline double direct_slope(const double* t, const double* u, std::size_t k, std::size_t lo, std::size_t hi) noexcept {
-  double s0 = 0, s1 = 0, s2 = 0, su = 0, stu = 0;
-  const double tk = t[k], uk = u[k];
-  for (std::size_t j = lo; j < hi; ++j) {
-    const double tau = t[j] - tk, du = u[j] - uk;
-    s0 += 1.0;
-    s1 += tau;
-    s2 += tau * tau;
-    su += du;
-    stu += tau * du;
-  }
-  const double den = s0 * s2 - s1 * s1;
-  return den > 0.0 ? (s0 * stu - s1 * su) / den : 0.0;
-}
 
 /// The window of sample k: [first t >= t_k - h, first t > t_k + h).
 struct Span {

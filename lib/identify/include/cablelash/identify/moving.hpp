@@ -87,4 +87,10 @@ struct MovingDetection {
 [[nodiscard]] std::vector<double> local_slope(const std::vector<double>& t, const std::vector<double>& u,
                                               double window_s);
 
+/// The reference slope at sample k over the samples [lo, hi) [output unit/s]: the
+/// least-squares line with sums relative to sample k. Every rate that decides whether a
+/// sample moves is this value, bit for bit (the causal detector of eval/adaptive too).
+[[nodiscard]] double direct_slope(const double* t, const double* u, std::size_t k, std::size_t lo,
+                                  std::size_t hi) noexcept;
+
 }  // namespace cablelash
