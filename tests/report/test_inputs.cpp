@@ -40,7 +40,8 @@ TEST(Inputs, MissingAndMalformedFilesAreErrorsNamingThem) {
             std::string::npos);
   write(dir / "broken.json", "{\"m\": 1,");
   const std::string broken = error_of<DataError>([&] { (void)read_params_input((dir / "broken.json").string()); });
-  EXPECT_NE(broken.find("broken.json: not valid JSON"), std::string::npos) << broken;
+  // The text ends after 8 bytes, where a key must follow: line 1, column 9.
+  EXPECT_NE(broken.find("broken.json:1:9: "), std::string::npos) << broken;
   write(dir / "neg.json", R"({"schema_version": 1, "model": "backlash", "m": -1, "c_r": 1, "c_l": -1})");
   const std::string neg = error_of<DataError>([&] { (void)read_params_input((dir / "neg.json").string()); });
   EXPECT_NE(neg.find("neg.json"), std::string::npos) << neg;
