@@ -52,7 +52,18 @@ class WrongJacobian final : public ceres::CostFunction {
 
 }  // namespace
 
+// Under AddressSanitizer, Ceres' GradientChecker (from Debian's libceres, built without
+// the sanitizer) frees Eigen storage of its result with an alignment our instrumented
+// build does not share, which ASan reports inside Eigen's handmade_aligned_free; the
+// Release suite runs these checks.
+#if defined(__SANITIZE_ADDRESS__)
+#define CABLELASH_SKIP_UNDER_ASAN() GTEST_SKIP() << "GradientChecker: Eigen alignment of Debian's libceres vs ASan"
+#else
+#define CABLELASH_SKIP_UNDER_ASAN() (void)0
+#endif
+
 TEST(OutputErrorCost, JacobianMatchesNumericDifferentiation) {
+  CABLELASH_SKIP_UNDER_ASAN();
   const Log log = make_log();
   const OutputErrorCost cost(log.v, log.u);
   ceres::NumericDiffOptions nd;
@@ -67,6 +78,7 @@ TEST(OutputErrorCost, JacobianMatchesNumericDifferentiation) {
 }
 
 TEST(OutputErrorCost, TheCheckCatchesAWrongDerivative) {
+  CABLELASH_SKIP_UNDER_ASAN();
   const Log log = make_log();
   const OutputErrorCost cost(log.v, log.u);
   const WrongJacobian wrong(cost);
