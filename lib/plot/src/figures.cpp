@@ -73,6 +73,7 @@ Figure backlash_loop_figure(const LoopData& d) {
     throw DataError("backlash loop: motion has " + std::to_string(d.motion.size()) + " values for " +
                     std::to_string(d.v.size()) + " samples");
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.width_px = 900;
   f.height_px = 700;
   Panel& p = f.panels.emplace_back();
@@ -127,6 +128,7 @@ Figure backlash_loop_figure(const LoopData& d) {
 
 Figure tracking_error_figure(const TrackingData& d) {
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.width_px = 1000;
   f.height_px = d.zoom_centre ? 760 : 480;
   f.title = d.title;
@@ -172,6 +174,7 @@ Figure tracking_error_figure(const TrackingData& d) {
 
 Figure motor_effort_figure(const MotorData& d) {
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.title = d.title;
   f.width_px = 1000;
   f.height_px = static_cast<int>(180 + 260 * std::max<std::size_t>(1, d.runs.size()));
@@ -212,6 +215,7 @@ Figure rls_trace_figure(const RlsTraceData& d) {
     throw DataError("RLS trace: t, m, c_r, c_l, covariance_trace differ in length");
   const bool bands = d.sd_m.size() == n && d.sd_c_r.size() == n && d.sd_c_l.size() == n && n > 0;
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.title = d.title;
   f.width_px = 1000;
   f.height_px = 900;
@@ -272,6 +276,7 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
     throw DataError("sweep heatmap: saturation flags for " + std::to_string(d.saturated.size()) + " cells, grid has " +
                     std::to_string(nx * ny));
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.title = d.title;
   f.caption = d.caption;
   f.width_px = 1300;
@@ -342,6 +347,7 @@ Figure trajectory_figure(const TrajectoryData& d) {
   const std::size_t n = d.t.size();
   if (d.desired.size() != n || d.output.size() != n) throw DataError("trajectory figure: t, desired, output differ in length");
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.width_px = 1000;
   f.height_px = 520;
   Panel& p = f.panels.emplace_back();
@@ -362,6 +368,7 @@ Figure trajectory_figure(const TrajectoryData& d) {
 
 Figure inverse_characteristics_figure(const InverseCurvesData& d) {
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.width_px = 800;
   f.height_px = 700;
   Panel& p = f.panels.emplace_back();
@@ -414,6 +421,7 @@ Histogram histogram(const std::vector<double>& values, std::size_t bins) {
 Figure residuals_figure(const ResidualData& d) {
   if (d.t.size() != d.residual.size()) throw DataError("residuals figure: t and residual differ in length");
   Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.title = d.title;
   f.width_px = 1200;
   f.height_px = 480;
