@@ -588,14 +588,14 @@ SweepReport run_sweep(const SweepRequest& request) {
   }
   report.resumed = done.size();
 
-  std::vector<SweepPoint> todo;
+  std::vector<SweepPoint> pending;
   std::size_t mine = 0;
   for (const SweepPoint& p : points) {
     if (!request.shard.holds(p.run)) continue;
     ++mine;
-    if (done.count(p.run) == 0) todo.push_back(p);
+    if (done.count(p.run) == 0) pending.push_back(p);
   }
-  std::vector<SweepRow> fresh(todo.size());
+  std::vector<SweepRow> fresh(pending.size());
   std::mutex mutex;
   std::size_t finished = done.size();
   std::exception_ptr write_error;
@@ -606,10 +606,10 @@ SweepReport run_sweep(const SweepRequest& request) {
   if (request.progress) request.progress(finished, mine);
   arena.execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, todo.size(), 1),
+        tbb::blocked_range<std::size_t>(0, pending.size(), 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            fresh[i] = run_point(settings, todo[i]);
+            fresh[i] = run_point(settings, pending[i]);
             const std::string line = format_sweep_row(fresh[i], settings.setup.plant);
             std::lock_guard<std::mutex> lock(mutex);
             try {
@@ -625,7 +625,7 @@ SweepReport run_sweep(const SweepRequest& request) {
   });
   if (write_error) std::rethrow_exception(write_error);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.ran = todo.size();
+  report.ran = pending.size();
   for (SweepRow& r : fresh) done.emplace(r.point.run, std::move(r));
   report.rows.reserve(done.size());
   for (auto& [run, row] : done) report.rows.push_back(std::move(row));
