@@ -189,6 +189,20 @@ void remove_stale_temporaries(const std::string& path) noexcept {
   }
 }
 
+void write_all(int fd, std::string_view contents, const std::string& name) {
+  const char* p = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw OutputError(name + ": write failed: " + std::strerror(errno));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
 std::string write_temporary_beside(const std::string& path, std::string_view contents, PendingSlot slot,
                                    unsigned mode) {
   const std::filesystem::path target(path);
@@ -204,16 +218,12 @@ std::string write_temporary_beside(const std::string& path, std::string_view con
     throw OutputError(path + ": " + what + ": " + why);
   };
   if (::fchmod(fd, static_cast<mode_t>(mode)) != 0) fail("cannot set permissions");
-  const char* p = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("write failed");
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+  try {
+    write_all(fd, contents, path);
+  } catch (const OutputError&) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
   }
   if (::fsync(fd) != 0) fail("write failed");
   if (::close(fd) != 0) {

@@ -23,6 +23,10 @@ inline constexpr PendingSlot kNoSlot = -1;
 [[nodiscard]] std::string write_temporary_beside(const std::string& path, std::string_view contents,
                                                  PendingSlot slot, unsigned mode = 0644);
 
+/// Writes all of `contents` to `fd` (retrying short writes and EINTR); throws OutputError
+/// naming `name` on failure.
+void write_all(int fd, std::string_view contents, const std::string& name);
+
 /// A hard link (or, where links are not possible, a copy) of the existing file `path`
 /// beside it, to restore it from; returns its name. Throws OutputError naming `path`.
 [[nodiscard]] std::string backup_beside(const std::string& path);

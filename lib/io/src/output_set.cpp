@@ -137,23 +137,9 @@ void roll_back(std::vector<Staged>& staged) noexcept {
   }
 }
 
-void write_all(int fd, const std::string& contents, const std::string& name) {
-  const char* p = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw OutputError(name + ": write failed: " + std::strerror(errno));
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-}
-
 void write_stdout(const std::string& contents) {
   std::cout.flush();
-  write_all(STDOUT_FILENO, contents, "stdout");
+  detail::write_all(STDOUT_FILENO, contents, "stdout");
 }
 
 /// A device, FIFO or /dev path: opened as it is (no temporary, no rename) and written.
@@ -161,7 +147,7 @@ void write_direct(const std::string& path, const std::string& contents) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) throw OutputError(path + ": cannot write: " + std::strerror(errno));
   try {
-    write_all(fd, contents, path);
+    detail::write_all(fd, contents, path);
   } catch (...) {
     ::close(fd);
     throw;

@@ -11,6 +11,7 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "json_at.hpp"
 
 namespace cablelash::report {
 
@@ -18,24 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string str_at(const nlohmann::json& doc, std::initializer_list<const char*> keys, const std::string& fallback = "") {
-  const nlohmann::json* node = &doc;
-  for (const char* k : keys) {
-    if (!node->is_object() || !node->contains(k)) return fallback;
-    node = &(*node)[k];
-  }
-  return node->is_string() ? node->get<std::string>() : fallback;
-}
-
-std::optional<double> num_at(const nlohmann::json& doc, std::initializer_list<const char*> keys) {
-  const nlohmann::json* node = &doc;
-  for (const char* k : keys) {
-    if (!node->is_object() || !node->contains(k)) return std::nullopt;
-    node = &(*node)[k];
-  }
-  if (!node->is_number()) return std::nullopt;
-  return node->get<double>();
-}
+using detail::num_at;
+using detail::str_at;
 
 /// A shell word: quoted when it holds anything but plain characters.
 std::string shell_word(const std::string& s) {

@@ -13,6 +13,7 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "json_at.hpp"
 #include "cablelash/report/html.hpp"
 #include "cablelash/report/inputs.hpp"
 #if CABLELASH_REPORT_SWEEP
@@ -41,6 +42,9 @@ void ReportRequest::validate() const {
 }
 
 namespace {
+
+using detail::num_at;
+using detail::str_at;
 
 // ---- Markdown pieces. Text from files goes into code spans or is backslash-escaped
 // (Markdown escaping, not HTML: cmark escapes for HTML).
@@ -77,26 +81,6 @@ std::string code_block(const std::string& s, const std::string& lang = "sh") {
 
 std::string num(double v) { return message_number(v); }
 
-std::optional<double> num_at(const nlohmann::json& doc, std::initializer_list<const char*> keys) {
-  const nlohmann::json* node = &doc;
-  for (const char* k : keys) {
-    if (!node->is_object() || !node->contains(k)) return std::nullopt;
-    node = &(*node)[k];
-  }
-  if (!node->is_number()) return std::nullopt;
-  return node->get<double>();
-}
-
-std::string str_at(const nlohmann::json& doc, std::initializer_list<const char*> keys) {
-  const nlohmann::json* node = &doc;
-  for (const char* k : keys) {
-    if (!node->is_object() || !node->contains(k)) return "";
-    node = &(*node)[k];
-  }
-  if (node->is_string()) return node->get<std::string>();
-  if (node->is_number()) return message_number(node->get<double>());
-  return "";
-}
 
 std::string opt_num(const std::optional<double>& v, double scale = 1.0) { return v ? num(*v * scale) : "–"; }
 
