@@ -1,5 +1,9 @@
 #include "identify_common.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "cablelash/core/series.hpp"
 
 namespace cablelash::detail {
@@ -52,6 +56,36 @@ bool covariance_from_information(const Eigen::Matrix3d& M, Eigen::Matrix3d& C) {
   if (llt.info() != Eigen::Success) return false;
   C = llt.solve(Eigen::Matrix3d::Identity());
   return C.allFinite();
+}
+
+Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!motion.empty() && motion[i] == Motion::still) continue;
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
+  }
+  Scaling s;
+  if (!(lo <= hi)) return s;
+  s.centre = 0.5 * lo + 0.5 * hi;
+  const double half = 0.5 * hi - 0.5 * lo;
+  if (half > 0.0 && std::isfinite(half)) s.scale = half;
+  return s;
+}
+
+ParamErrors errors_through(const Eigen::Matrix3d& J, const Eigen::Matrix3d& C) {
+  double e[3];
+  for (int i = 0; i < 3; ++i) {
+    const double s = J.row(i).cwiseAbs().maxCoeff();
+    if (!(s > 0.0)) {
+      e[i] = 0.0;
+      continue;
+    }
+    const Eigen::RowVector3d j = J.row(i) / s;
+    const double var = j * C * j.transpose();
+    e[i] = var >= 0.0 ? s * std::sqrt(var) : std::nan("");
+  }
+  return ParamErrors{e[0], e[1], e[2]};
 }
 
 void copy_moving(const MovingDetection& d, IdentificationResult& r) {

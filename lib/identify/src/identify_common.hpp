@@ -2,6 +2,7 @@
 // Internal to cablelash::identify: what the Ceres-based methods share (solver settings,
 // summaries as values, the covariance from the information matrix, timing).
 #include <chrono>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,24 @@ void accumulate(SolverReport& total, const SolverReport& one);
 /// Cholesky factor, or false if M is not positive definite.
 [[nodiscard]] bool covariance_from_information(const Eigen::Matrix3d& M, Eigen::Matrix3d& C);
 
+/// Standard errors of p = J x from the covariance C of x: sqrt(J_i C J_i^T) per row,
+/// each row scaled by its largest entry first, so that errors of data at 1e300 stay finite.
+[[nodiscard]] ParamErrors errors_through(const Eigen::Matrix3d& J, const Eigen::Matrix3d& C);
+
 /// Moving detection's settings and estimates into the result.
 void copy_moving(const MovingDetection& d, IdentificationResult& r);
+
+/// Centre and half range of a series, for working on x' = (x - centre) / scale: computed
+/// without overflow (halves first), so that data at 1e300 and at 1e-300 scale alike; 0 and
+/// 1 if there is nothing to scale. Fits on scaled data do not depend on the units or
+/// offsets of the log, and their tolerances mean the same at every scale (issue 10, item 8).
+struct Scaling {
+  double centre = 0.0, scale = 1.0;
+  [[nodiscard]] double to(double x) const noexcept { return (x - centre) / scale; }
+};
+
+/// Scaling of x over all samples, or (when `motion` is given) over its moving ones only.
+[[nodiscard]] Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion = {});
 
 /// A number for messages, "nan" when it is not finite.
 [[nodiscard]] inline std::string fmt(double x) { return message_number(x); }

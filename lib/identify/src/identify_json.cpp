@@ -1,4 +1,5 @@
 // Identification results as files and messages: the parameter JSON, the trace CSV, the summary.
+#include <cmath>
 
 #include <ceres/version.h>
 
@@ -45,12 +46,13 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
                    {"message", r.solver.message},
                    {"usable", r.solver.usable},
                    {"iterations", r.solver.iterations},
-                   {"initial_cost", r.solver.initial_cost},
-                   {"final_cost", r.solver.final_cost},
                    {"residuals", r.solver.residuals},
                    {"solves", r.solver.solves},
                    {"covariance_resets", r.solver.covariance_resets},
                    {"time_s", r.solver.time_s}};
+  // Sums of squares of data beyond ~1e154 exceed a double: left out (run_identify warns).
+  if (std::isfinite(r.solver.initial_cost)) doc["solver"]["initial_cost"] = r.solver.initial_cost;
+  if (std::isfinite(r.solver.final_cost)) doc["solver"]["final_cost"] = r.solver.final_cost;
   if (!r.trace.empty()) doc["trace_points"] = r.trace.size();
   return doc;
 }

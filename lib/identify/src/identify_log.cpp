@@ -202,6 +202,11 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   }
   src.options = opt;
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
+  if (!std::isfinite(result.solver.final_cost) || !std::isfinite(result.solver.initial_cost))
+    report.warnings.push_back("the solver's costs (sums of squared residuals in " + a.output_unit + "^2) of " +
+                              quote_for_message(a.log, 200) +
+                              " exceed the range of a double and are left out of the parameter file; the fit is "
+                              "computed on scaled data and is not affected");
   if (result.fit.rms_simulation > result.fit.rms_linear)
     report.warnings.push_back("the identified backlash reproduces " + quote_for_message(a.log, 200) +
                               " worse than a straight line (rms simulation " + message_number(result.fit.rms_simulation) +

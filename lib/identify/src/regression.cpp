@@ -192,42 +192,20 @@ ClosedForm closed_form(std::span<const double> v, std::span<const double> u, std
   return cf;
 }
 
+/// `p` (m > 0 already) if c_l <= c_r, else a DataError saying it is not a backlash.
+BacklashParams checked_params(const BacklashParams& p, const std::string& where) {
+  if (!(p.c_l <= p.c_r))
+    throw DataError((where.empty() ? "" : where + ": ") + "the fitted offsets have c_l = " + fmt(p.c_l) + " > c_r = " +
+                    fmt(p.c_r) + ": not a backlash (check the columns, or the moving threshold)");
+  return p;
+}
+
 BacklashParams params_from_theta(const double* th, const std::string& where) {
   const std::string at = where.empty() ? "" : where + ": ";
   if (!(th[0] > 0.0) || !std::isfinite(th[0]))
     throw DataError(at + "the fitted slope m = " + fmt(th[0]) +
                     " is not positive: the output does not follow the input (check the input and output columns)");
-  BacklashParams p{th[0], -th[1] / th[0], -th[2] / th[0]};
-  if (!(p.c_l <= p.c_r))
-    throw DataError(at + "the fitted offsets have c_l = " + fmt(p.c_l) + " > c_r = " + fmt(p.c_r) +
-                    ": not a backlash (check the columns, or the moving threshold)");
-  return p;
-}
-
-}  // namespace
-
-namespace {
-
-/// Centre and half range of the moving samples of x in [begin, end), computed without
-/// overflow (halves first) so that data at 1e300 and at 1e-300 scale alike; 0 and 1 if
-/// there is nothing to scale.
-struct Scaling {
-  double centre = 0.0, scale = 1.0;
-};
-
-Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion, std::size_t begin, std::size_t end) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t i = begin; i < end; ++i) {
-    if (motion[i] == Motion::still) continue;
-    lo = std::min(lo, x[i]);
-    hi = std::max(hi, x[i]);
-  }
-  Scaling s;
-  if (!(lo <= hi)) return s;
-  s.centre = 0.5 * lo + 0.5 * hi;
-  const double half = 0.5 * hi - 0.5 * lo;
-  if (half > 0.0 && std::isfinite(half)) s.scale = half;
-  return s;
+  return checked_params(BacklashParams{th[0], -th[1] / th[0], -th[2] / th[0]}, where);
 }
 
 /// The regression on data already centred and scaled (see solve_regression).
@@ -238,47 +216,60 @@ RegressionFit solve_scaled(const RegressionProblem& rp);
 // Scaled and centred internally: v' = (v - cv) / sv, u' = (u - cu) / su, so that the fit,
 // its cost and its covariance do not depend on the units or offsets of the log (the
 // normal equations of raw data at 1e6 or offset by 3600 lose most of their digits).
-// In scaled terms theta' = T^-1 (theta - o) with m = m' su / sv and
-// a = su a' + cu - cv m, i.e. theta = T theta' + o, T = [[su/sv,0,0],[-cv su/sv,su,0],[-cv su/sv,0,su]].
+// In scaled terms theta' = T^-1 (theta - o) with m = g m', g = su / sv, and
+// a = su a' + cu - cv m, i.e. theta = T theta' + o, T = [[g,0,0],[-cv g,su,0],[-cv g,0,su]].
+// Everything is computed in an order that cannot overflow while the data can be
+// represented (data at 1e300: su^2 cannot), so c = sv c' + cv - cu / m rather than -a / m.
 RegressionFit solve_regression(const RegressionProblem& rp) {
-  const Scaling sv = scaling_of(rp.v, rp.motion, rp.begin, rp.end);
-  const Scaling su = scaling_of(rp.u, rp.motion, rp.begin, rp.end);
   const std::size_t n = rp.end - rp.begin;
+  const std::span<const Motion> moving = rp.motion.subspan(rp.begin, n);
+  const Scaling sv = scaling_of(rp.v.subspan(rp.begin, n), moving);
+  const Scaling su = scaling_of(rp.u.subspan(rp.begin, n), moving);
   std::vector<double> v(n), u(n);
   for (std::size_t i = 0; i < n; ++i) {
-    v[i] = (rp.v[rp.begin + i] - sv.centre) / sv.scale;
-    u[i] = (rp.u[rp.begin + i] - su.centre) / su.scale;
+    v[i] = sv.to(rp.v[rp.begin + i]);
+    u[i] = su.to(rp.u[rp.begin + i]);
   }
-  Eigen::Matrix3d T;
-  T << su.scale / sv.scale, 0.0, 0.0, -sv.centre * su.scale / sv.scale, su.scale, 0.0,
-      -sv.centre * su.scale / sv.scale, 0.0, su.scale;
-  const Eigen::Vector3d o(0.0, su.centre, su.centre);
+  const double g = su.scale / sv.scale;
   RegressionProblem scaled = rp;
   scaled.v = v;
   scaled.u = u;
-  scaled.motion = rp.motion.subspan(rp.begin, n);
+  scaled.motion = moving;
   scaled.begin = 0;
   scaled.end = n;
   if (scaled.options.loss.kind != RobustLoss::Kind::none) scaled.options.loss.scale /= su.scale;
   if (rp.start) {
-    const Eigen::Vector3d th(rp.start->data());
-    const Eigen::Vector3d th_scaled = T.inverse() * (th - o);
-    scaled.start = std::array<double, 3>{th_scaled[0], th_scaled[1], th_scaled[2]};
+    const std::array<double, 3>& th = *rp.start;
+    scaled.start = std::array<double, 3>{th[0] / g, (th[1] - su.centre + sv.centre * th[0]) / su.scale,
+                                         (th[2] - su.centre + sv.centre * th[0]) / su.scale};
   }
   RegressionFit fit = solve_scaled(scaled);
-  const Eigen::Vector3d th = T * Eigen::Vector3d(fit.theta.data()) + o;
-  std::copy(th.data(), th.data() + 3, fit.theta.begin());
-  fit.params = params_from_theta(fit.theta.data(), rp.where);
+  const std::array<double, 3> ths = fit.theta;  // theta'
+  const double m = g * ths[0];
+  fit.theta = {m, su.scale * ths[1] + su.centre - sv.centre * m, su.scale * ths[2] + su.centre - sv.centre * m};
+  if (!(m > 0.0) || !std::isfinite(m)) {
+    fit.params = params_from_theta(fit.theta.data(), rp.where);  // names the problem
+  } else {
+    auto offset = [&](double a_scaled) { return sv.scale * (-a_scaled / ths[0]) + sv.centre - su.centre / m; };
+    fit.params = checked_params(BacklashParams{m, offset(ths[1]), offset(ths[2])}, rp.where);
+  }
   const double cost_unit = su.scale * su.scale;  // costs are sums of squared output errors
   fit.solver.initial_cost *= cost_unit;
   fit.solver.final_cost *= cost_unit;
   if (fit.has_errors || std::isfinite(fit.covariance_trace)) {
-    const Eigen::Matrix3d C = T * fit.theta_covariance * T.transpose();
-    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> c_row = C;
-    fit.theta_covariance = C;
-    fit.errors = param_errors_from_theta_covariance(fit.theta.data(), c_row.data());
+    const Eigen::Matrix3d& Cs = fit.theta_covariance;  // of theta'
+    // (m, c_r, c_l) by theta': the delta method of c' = -a' / m' (D), then G of
+    // m = g m', c = sv c' + cv - cu / (g m').
+    Eigen::Matrix3d D, G;
+    D << 1.0, 0.0, 0.0, ths[1] / (ths[0] * ths[0]), -1.0 / ths[0], 0.0, ths[2] / (ths[0] * ths[0]), 0.0, -1.0 / ths[0];
+    const double dc_dm = (su.centre / g) / (ths[0] * ths[0]);
+    G << g, 0.0, 0.0, dc_dm, sv.scale, 0.0, dc_dm, 0.0, sv.scale;
+    fit.errors = errors_through(G * D, Cs);
     fit.has_errors = std::isfinite(fit.errors.m) && std::isfinite(fit.errors.c_r) && std::isfinite(fit.errors.c_l);
-    fit.covariance_trace = C.trace();
+    Eigen::Matrix3d T;
+    T << g, 0.0, 0.0, -sv.centre * g, su.scale, 0.0, -sv.centre * g, 0.0, su.scale;
+    fit.theta_covariance = T * Cs * T.transpose();  // infinite when su^2 is
+    fit.covariance_trace = fit.theta_covariance.trace();
   }
   return fit;
 }
@@ -420,36 +411,42 @@ FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>&
   FitQuality f;
   const std::size_t n = v.size();
   if (n == 0) return f;
+  // Sums of squares in units of the data's own half ranges, so that data at 1e300 gives
+  // finite rms values and a line (squares of 1e300 overflow), the same at every scale.
+  const Scaling sv = scaling_of(v), su = scaling_of(u);
   double sim = 0.0, reg = 0.0;
   std::size_t nreg = 0;
   Backlash b(params, u[0]);
-  double sv = 0, su = 0;
+  double mv = 0, mu = 0;  // means of the scaled data
   for (std::size_t k = 0; k < n; ++k) {
-    const double e = b.step(v[k]) - u[k];
+    const double e = (b.step(v[k]) - u[k]) / su.scale;
     sim += e * e;
     if (k < motion.size() && motion[k] != Motion::still) {
       const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
-      const double r = params.m * (v[k] - c) - u[k];
+      const double r = (params.m * (v[k] - c) - u[k]) / su.scale;
       reg += r * r;
       ++nreg;
     }
-    sv += v[k];
-    su += u[k];
+    mv += sv.to(v[k]);
+    mu += su.to(u[k]);
   }
-  const double mv = sv / static_cast<double>(n), mu = su / static_cast<double>(n);
+  mv /= static_cast<double>(n);
+  mu /= static_cast<double>(n);
   double sxx = 0, sxy = 0, syy = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double dv = v[k] - mv, du = u[k] - mu;
+    const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
     sxx += dv * dv;
     sxy += dv * du;
     syy += du * du;
   }
-  f.linear_gain = sxx > 0.0 ? sxy / sxx : 0.0;
-  f.linear_offset = mu - f.linear_gain * mv;
-  const double lin = std::max(0.0, syy - f.linear_gain * sxy);  // residual sum of squares of the line
-  f.rms_linear = std::sqrt(lin / static_cast<double>(n));
-  f.rms_simulation = std::sqrt(sim / static_cast<double>(n));
-  f.rms_regression = nreg ? std::sqrt(reg / static_cast<double>(nreg)) : 0.0;
+  const double gain = sxx > 0.0 ? sxy / sxx : 0.0;  // of the scaled data
+  f.linear_gain = gain * su.scale / sv.scale;
+  // u = su (mu + gain (v' - mv)) + cu with v' = (v - cv) / sv.
+  f.linear_offset = su.scale * (mu - gain * mv) + su.centre - f.linear_gain * sv.centre;
+  const double lin = std::max(0.0, syy - gain * sxy);  // residual sum of squares of the line
+  f.rms_linear = su.scale * std::sqrt(lin / static_cast<double>(n));
+  f.rms_simulation = su.scale * std::sqrt(sim / static_cast<double>(n));
+  f.rms_regression = nreg ? su.scale * std::sqrt(reg / static_cast<double>(nreg)) : 0.0;
   return f;
 }
 

@@ -93,8 +93,9 @@ struct SolverReport {
   std::string message;             //!< Ceres' message
   bool usable = true;              //!< Ceres says the solution is usable
   int iterations = 0;              //!< [-] total over all solves
-  double initial_cost = 0.0;       //!< [output unit^2] 1/2 sum of (robust) squared residuals
-  double final_cost = 0.0;         //!< [output unit^2]
+  double initial_cost = 0.0;       //!< [output unit^2] 1/2 sum of (robust) squared residuals; infinite
+                                   //!< when that exceeds a double (data beyond ~1e154), the fit is still valid
+  double final_cost = 0.0;         //!< [output unit^2] (as initial_cost)
   std::size_t residuals = 0;       //!< [-] residuals in the (last) problem
   std::size_t solves = 0;          //!< [-] problems solved (windows for windowed)
   std::size_t covariance_resets = 0;  //!< [-] RLS covariance resets
