@@ -17,6 +17,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/identify/rls.hpp"
 #include "log_simulation.hpp"
 
 namespace cablelash {
@@ -320,17 +321,19 @@ TEST(IdentifyBatch, ResultsAreInvariantToUnitsAndOffsets) {
   EXPECT_NEAR(huge.fit.rms_simulation / (1e300 * ref.fit.rms_simulation), 1.0, 1e-9);
 }
 
-TEST(IdentifyOutputError, ResultsAreInvariantToUnitsAndOffsets) {
-  // The same log in other units and with an offset on both columns (u' = k u + d,
-  // v' = k v + d): B commutes with that map, so m stays, and u' = m (v' - c') gives
-  // c' = k c + d - d / m (backlash.hpp: u = m (v - c_r) moving up). Reference: the fit at
-  // k = 1, d = 0, transformed by that map; costs scale with k^2, rms and errors of c with k.
+/// The same log in other units and with an offset on both columns (u' = k u + d,
+/// v' = k v + d), fitted by `fit(t, v, u)`: B commutes with that map, so m stays, and
+/// u' = m (v' - c') gives c' = k c + d - d / m (backlash.hpp: u = m (v - c_r) moving up).
+/// Reference: the fit at k = 1, d = 0, transformed by that map; costs scale with k^2, rms
+/// and errors of c with k. `with_cost`: the method reports a cost (RLS does not);
+/// `with_errors`: and standard errors (RLS with resets or forgetting does not).
+template <class Fit>
+void expect_invariant_to_units_and_offsets(Fit fit, bool with_cost, bool with_errors = true) {
   LogSpec spec;
   spec.duration_s = 10.0;
   const auto log = testing::simulate_log(spec);
-  const auto ref = identify_output_error(log.t, log.v, log.u);
-  ASSERT_TRUE(ref.has_errors);
-  ASSERT_GT(ref.solver.iterations, 0);  // the refinement does move from the batch start
+  const IdentificationResult ref = fit(log.t, log.v, log.u);
+  ASSERT_EQ(ref.has_errors, with_errors);
   const double m = ref.params.m;
   for (const double k : {1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9})
     for (const double d_units : {0.0, 3600.0, -1e6, 1e6}) {
@@ -339,43 +342,88 @@ TEST(IdentifyOutputError, ResultsAreInvariantToUnitsAndOffsets) {
       for (double& x : v) x = k * x + off;
       for (double& x : u) x = k * x + off;
       SCOPED_TRACE("k = " + std::to_string(k) + ", d = " + std::to_string(off));
-      const auto r = identify_output_error(log.t, v, u);
+      const IdentificationResult r = fit(log.t, v, u);
       auto expect_close = [&](double got, double want, double scale, const char* what) {
-        EXPECT_LE(std::abs(got - want), 1e-9 * scale) << what << " at k = " << k << ", d = " << off << ": " << got
-                                                      << " vs " << want;
+        EXPECT_LE(std::abs(got - want), 1e-9 * scale) << what << ": " << got << " vs " << want;
       };
       expect_close(r.params.m, m, m, "m");
       const double c_scale = k * std::max(std::abs(ref.params.c_r), std::abs(ref.params.c_l)) + std::abs(off - off / m);
       expect_close(r.params.c_r, k * ref.params.c_r + off - off / m, c_scale, "c_r");
       expect_close(r.params.c_l, k * ref.params.c_l + off - off / m, c_scale, "c_l");
       // Residuals of ~1e-2 against data rounded at 1e-16 of the offset: held to 1e-8 as above.
-      expect_close(r.solver.final_cost, k * k * ref.solver.final_cost, 10.0 * k * k * ref.solver.final_cost,
-                   "final_cost");
+      if (with_cost) {
+        expect_close(r.solver.final_cost, k * k * ref.solver.final_cost, 10.0 * k * k * ref.solver.final_cost,
+                     "final_cost");
+      }
       expect_close(r.fit.rms_simulation, k * ref.fit.rms_simulation, 10.0 * k * ref.fit.rms_simulation,
                    "rms_simulation");
-      EXPECT_EQ(r.solver.iterations, ref.solver.iterations) << "k = " << k << ", d = " << off;
-      ASSERT_TRUE(r.has_errors);
-      EXPECT_LE(std::abs(r.errors.m - ref.errors.m), 1e-6 * ref.errors.m) << "k = " << k << ", d = " << off;
-      // c's error has a term d / m^2 sigma_m from the offset on top of k sigma_c.
-      EXPECT_GE(r.errors.c_r, (1.0 - 1e-6) * k * ref.errors.c_r) << "k = " << k << ", d = " << off;
+      EXPECT_EQ(r.solver.iterations, ref.solver.iterations);
+      EXPECT_EQ(r.solver.covariance_resets, ref.solver.covariance_resets);
+      if (!r.trace.empty() || !ref.trace.empty()) {
+        ASSERT_EQ(r.trace.size(), ref.trace.size());
+        expect_close(r.trace.back().m, ref.trace.back().m, m, "trace m");
+      }
+      ASSERT_EQ(r.has_errors, with_errors);
+      if (!with_errors) continue;
+      EXPECT_LE(std::abs(r.errors.m - ref.errors.m), 1e-6 * ref.errors.m);
+      // (With an offset, c's error gains a term d / m^2 sigma_m and its correlation.)
       if (off == 0.0) {
-        EXPECT_LE(std::abs(r.errors.c_r - k * ref.errors.c_r), 1e-6 * k * ref.errors.c_r) << "k = " << k;
+        EXPECT_LE(std::abs(r.errors.c_r - k * ref.errors.c_r), 1e-6 * k * ref.errors.c_r);
+        EXPECT_LE(std::abs(r.errors.c_l - k * ref.errors.c_l), 1e-6 * k * ref.errors.c_l);
       }
     }
-  // Data at 1e300 fits, with finite costs and rms (their squares would overflow).
+  // Data at 1e300 fits, with finite rms and errors (their squares would overflow).
   std::vector<double> v = log.v, u = log.u;
   for (double& x : v) x *= 1e300;
   for (double& x : u) x *= 1e300;
   SCOPED_TRACE("1e300");
-  const auto huge = identify_output_error(log.t, v, u);
+  const IdentificationResult huge = fit(log.t, v, u);
   EXPECT_NEAR(huge.params.m / m, 1.0, 1e-9);
   EXPECT_NEAR(huge.params.c_r / (1e300 * ref.params.c_r), 1.0, 1e-9);
+  EXPECT_NEAR(huge.params.c_l / (1e300 * ref.params.c_l), 1.0, 1e-9);
   EXPECT_NEAR(huge.fit.rms_simulation / (1e300 * ref.fit.rms_simulation), 1.0, 1e-9);
   EXPECT_NEAR(huge.fit.rms_linear / (1e300 * ref.fit.rms_linear), 1.0, 1e-9);
   // Its cost, ~1e596 deg^2, is beyond a double: infinite (not NaN), and the fit unaffected.
-  EXPECT_EQ(huge.solver.final_cost, std::numeric_limits<double>::infinity());
-  ASSERT_TRUE(huge.has_errors);
+  if (with_cost) {
+    EXPECT_EQ(huge.solver.final_cost, std::numeric_limits<double>::infinity());
+  }
+  ASSERT_EQ(huge.has_errors, with_errors);
+  if (!with_errors) return;
+  EXPECT_NEAR(huge.errors.m / ref.errors.m, 1.0, 1e-6);
   EXPECT_NEAR(huge.errors.c_r / (1e300 * ref.errors.c_r), 1.0, 1e-6);
+}
+
+TEST(IdentifyOutputError, ResultsAreInvariantToUnitsAndOffsets) {
+  expect_invariant_to_units_and_offsets(
+      [](const auto& t, const auto& v, const auto& u) {
+        const auto r = identify_output_error(t, v, u);
+        EXPECT_GT(r.solver.iterations, 0);  // the refinement does move from the batch start
+        return r;
+      },
+      true);
+}
+
+TEST(IdentifyWindowed, ResultsAreInvariantToUnitsAndOffsets) {
+  WindowedOptions o;
+  o.window_s = 4.0;
+  expect_invariant_to_units_and_offsets([&](const auto& t, const auto& v, const auto& u) { return identify_windowed(t, v, u, o); },
+                                        true);
+}
+
+TEST(IdentifyRls, ResultsAreInvariantToUnitsAndOffsets) {
+  // Also P0, the trace floor and the ceiling act on the scaled problem: the same resets.
+  expect_invariant_to_units_and_offsets([](const auto& t, const auto& v, const auto& u) { return identify_rls(t, v, u); },
+                                        false);
+  RlsOptions floor;
+  floor.reset_trace_floor = 1e-2;  // of the scaled problem's P: ~1e-3 after this log
+  floor.forgetting = 0.9999;
+  expect_invariant_to_units_and_offsets(
+      [&](const auto& t, const auto& v, const auto& u) {
+        const auto r = identify_rls(t, v, u, floor);
+        EXPECT_GT(r.solver.covariance_resets, 0u);
+        return r;
+      },
+      false, false);
 }
 
 }  // namespace

@@ -73,6 +73,33 @@ Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion) {
   return s;
 }
 
+BacklashParams ScaledLog::to_scaled(const BacklashParams& p) const noexcept {
+  auto c = [&](double x) { return (x - v.centre + u.centre / p.m) / v.scale; };
+  return BacklashParams{p.m / gain(), c(p.c_r), c(p.c_l)};
+}
+
+BacklashParams ScaledLog::from_scaled(const BacklashParams& q) const noexcept {
+  const double m = gain() * q.m;
+  auto c = [&](double x) { return v.scale * x + v.centre - u.centre / m; };
+  return BacklashParams{m, c(q.c_r), c(q.c_l)};
+}
+
+Eigen::Matrix3d ScaledLog::jacobian(const BacklashParams& q) const noexcept {
+  const double dc_dm = (u.centre / gain()) / (q.m * q.m);  // d(-cu / (gain m')) / dm'
+  Eigen::Matrix3d G;
+  G << gain(), 0.0, 0.0, dc_dm, v.scale, 0.0, dc_dm, 0.0, v.scale;
+  return G;
+}
+
+BacklashParams params_of_theta(const double th[3]) noexcept { return {th[0], -th[1] / th[0], -th[2] / th[0]}; }
+
+Eigen::Matrix3d params_by_theta(const double th[3]) noexcept {
+  // c = -a / m: dc = (a / m^2) dm - (1 / m) da.
+  Eigen::Matrix3d D;
+  D << 1.0, 0.0, 0.0, th[1] / (th[0] * th[0]), -1.0 / th[0], 0.0, th[2] / (th[0] * th[0]), 0.0, -1.0 / th[0];
+  return D;
+}
+
 ParamErrors errors_through(const Eigen::Matrix3d& J, const Eigen::Matrix3d& C) {
   double e[3];
   for (int i = 0; i < 3; ++i) {

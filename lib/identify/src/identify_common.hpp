@@ -56,6 +56,23 @@ struct Scaling {
 /// Scaling of x over all samples, or (when `motion` is given) over its moving ones only.
 [[nodiscard]] Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion = {});
 
+/// A log on scaled data v' = v.to(v), u' = u.to(u), and its parameters both ways. B
+/// commutes with increasing affine maps: u = m (v - c) is u' = m' (v' - c') with
+///   m' = m sv / su,  c' = (c - cv + cu / m) / sv;   back: m = m' su / sv,  c = sv c' + cv - cu / m,
+/// in an order that does not overflow while the data is a double.
+struct ScaledLog {
+  Scaling v, u;
+  [[nodiscard]] double gain() const noexcept { return u.scale / v.scale; }  //!< m / m'
+  [[nodiscard]] BacklashParams to_scaled(const BacklashParams& p) const noexcept;
+  [[nodiscard]] BacklashParams from_scaled(const BacklashParams& q) const noexcept;
+  /// d(m, c_r, c_l) / d(m', c_r', c_l') at the scaled parameters q.
+  [[nodiscard]] Eigen::Matrix3d jacobian(const BacklashParams& q) const noexcept;
+};
+
+/// Parameters of theta = [m, -m c_r, -m c_l] (m must not be 0) and d(m, c_r, c_l) / d theta.
+[[nodiscard]] BacklashParams params_of_theta(const double th[3]) noexcept;
+[[nodiscard]] Eigen::Matrix3d params_by_theta(const double th[3]) noexcept;
+
 /// A number for messages, "nan" when it is not finite.
 [[nodiscard]] inline std::string fmt(double x) { return message_number(x); }
 

@@ -13,11 +13,9 @@ namespace cablelash {
 
 using namespace detail;
 
-// Solved on v' = (v - cv) / sv, u' = (u - cu) / su (all samples: all of them count), so
-// the result, its cost and its errors do not depend on the log's units or offsets and the
-// tolerances mean the same at every scale (issue 10, item 8). B commutes with increasing
-// affine maps, and u = m (v - c) becomes u' = m' (v' - c') with
-//   m' = m sv / su,   c' = (c - cv + cu / m) / sv;   back: m = m' su / sv, c = sv c' + cv - cu / m.
+// Solved on the scaled log (ScaledLog, over all samples: all of them count), so the
+// result, its cost and its errors do not depend on the log's units or offsets and the
+// tolerances mean the same at every scale (issue 10, item 8).
 IdentificationResult identify_output_error(const std::vector<double>& t, const std::vector<double>& v,
                                            const std::vector<double>& u, const OutputErrorOptions& options) {
   options.validate();
@@ -30,17 +28,14 @@ IdentificationResult identify_output_error(const std::vector<double>& t, const s
   res.method = "output-error";
   res.solver = SolverReport{};
 
-  const Scaling sv = scaling_of(v), su = scaling_of(u);
+  const ScaledLog scaled{scaling_of(v), scaling_of(u)};
   std::vector<double> vs(v.size()), us(u.size());
   for (std::size_t k = 0; k < v.size(); ++k) {
-    vs[k] = sv.to(v[k]);
-    us[k] = su.to(u[k]);
+    vs[k] = scaled.v.to(v[k]);
+    us[k] = scaled.u.to(u[k]);
   }
-  const double gain = su.scale / sv.scale;  // m = gain m'
-  const BacklashParams& start = res.params;
-  const double m_start = start.m / gain;
-  auto offset_scaled = [&](double c) { return (c - sv.centre + su.centre / start.m) / sv.scale; };
-  double th[3] = {m_start, offset_scaled(start.c_r), offset_scaled(start.c_l)};
+  const BacklashParams start = scaled.to_scaled(res.params);
+  double th[3] = {start.m, start.c_r, start.c_l};
   ceres::Problem problem;
   auto* cost = new OutputErrorCost(vs, us);
   problem.AddResidualBlock(cost, nullptr, th);
@@ -51,25 +46,22 @@ IdentificationResult identify_output_error(const std::vector<double>& t, const s
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   SolverReport one = report_of(summary);
-  one.initial_cost *= su.scale * su.scale;  // sums of squared output errors
-  one.final_cost *= su.scale * su.scale;
+  const double cost_unit = scaled.u.scale * scaled.u.scale;  // sums of squared output errors
+  one.initial_cost *= cost_unit;
+  one.final_cost *= cost_unit;
   accumulate(res.solver, one);
   if (!summary.IsSolutionUsable()) throw SolverError("output error: Ceres found no usable solution: " + summary.message);
-  const double m = gain * th[0];
-  auto offset = [&](double c_scaled) { return sv.scale * c_scaled + sv.centre - su.centre / m; };
-  res.params = BacklashParams{m, offset(th[1]), offset(th[2])};
+  const BacklashParams found{th[0], th[1], th[2]};
+  res.params = scaled.from_scaled(found);
   res.params.validate("output error");
   // Standard errors from the Gauss-Newton information of the simulation residuals, in
-  // scaled terms, then through the Jacobian G of (m, c_r, c_l) by (m', c_r', c_l').
+  // scaled terms, then through the Jacobian of the map back.
   res.has_errors = false;
   Eigen::Matrix3d C;
   const double dof = static_cast<double>(v.size()) - 3.0;
   if (dof > 0.0 && covariance_from_information(cost->normal_matrix(th), C)) {
     C *= 2.0 * summary.final_cost / dof;
-    const double dc_dm = (su.centre / gain) / (th[0] * th[0]);  // d(-cu / (gain m')) / dm'
-    Eigen::Matrix3d G;
-    G << gain, 0.0, 0.0, dc_dm, sv.scale, 0.0, dc_dm, 0.0, sv.scale;
-    res.errors = errors_through(G, C);
+    res.errors = errors_through(scaled.jacobian(found), C);
     res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
   }
   // Moving counts stay those of the batch start; the fit covers every sample.

@@ -245,26 +245,20 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
   }
   RegressionFit fit = solve_scaled(scaled);
   const std::array<double, 3> ths = fit.theta;  // theta'
+  const ScaledLog scaled_log{sv, su};
   const double m = g * ths[0];
   fit.theta = {m, su.scale * ths[1] + su.centre - sv.centre * m, su.scale * ths[2] + su.centre - sv.centre * m};
-  if (!(m > 0.0) || !std::isfinite(m)) {
+  if (!(m > 0.0) || !std::isfinite(m))
     fit.params = params_from_theta(fit.theta.data(), rp.where);  // names the problem
-  } else {
-    auto offset = [&](double a_scaled) { return sv.scale * (-a_scaled / ths[0]) + sv.centre - su.centre / m; };
-    fit.params = checked_params(BacklashParams{m, offset(ths[1]), offset(ths[2])}, rp.where);
-  }
+  else
+    fit.params = checked_params(scaled_log.from_scaled(params_of_theta(ths.data())), rp.where);
   const double cost_unit = su.scale * su.scale;  // costs are sums of squared output errors
   fit.solver.initial_cost *= cost_unit;
   fit.solver.final_cost *= cost_unit;
   if (fit.has_errors || std::isfinite(fit.covariance_trace)) {
     const Eigen::Matrix3d& Cs = fit.theta_covariance;  // of theta'
-    // (m, c_r, c_l) by theta': the delta method of c' = -a' / m' (D), then G of
-    // m = g m', c = sv c' + cv - cu / (g m').
-    Eigen::Matrix3d D, G;
-    D << 1.0, 0.0, 0.0, ths[1] / (ths[0] * ths[0]), -1.0 / ths[0], 0.0, ths[2] / (ths[0] * ths[0]), 0.0, -1.0 / ths[0];
-    const double dc_dm = (su.centre / g) / (ths[0] * ths[0]);
-    G << g, 0.0, 0.0, dc_dm, sv.scale, 0.0, dc_dm, 0.0, sv.scale;
-    fit.errors = errors_through(G * D, Cs);
+    // (m, c_r, c_l) by theta': the delta method of c' = -a' / m', then back from scaled.
+    fit.errors = errors_through(scaled_log.jacobian(params_of_theta(ths.data())) * params_by_theta(ths.data()), Cs);
     fit.has_errors = std::isfinite(fit.errors.m) && std::isfinite(fit.errors.c_r) && std::isfinite(fit.errors.c_l);
     Eigen::Matrix3d T;
     T << g, 0.0, 0.0, -sv.centre * g, su.scale, 0.0, -sv.centre * g, 0.0, su.scale;

@@ -7,8 +7,11 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/series.hpp"
+#include "identify_common.hpp"
 
 namespace cablelash {
+
+using namespace detail;
 
 CheckResult RlsOptions::check() const {
   if (auto p = moving.check()) return p;
@@ -109,7 +112,12 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   if (d.down == 0) throw DataError("rls: c_l cannot be identified: the output never moves down");
 
   const auto t0 = std::chrono::steady_clock::now();
-  const BacklashParams& p = options.initial;
+  // Run on the scaled log (its moving samples' centres and half ranges), so that P0, the
+  // trace floor and ceiling mean the same whatever the units and offsets of the log and
+  // nothing overflows at 1e300 (issue 10, item 8). The scaling uses the whole log: this is
+  // the offline tool; the online loop of `adaptive` has its own.
+  const ScaledLog scaled{scaling_of(v, d.motion), scaling_of(u, d.motion)};
+  const BacklashParams p = scaled.to_scaled(options.initial);
   const double theta0[3] = {p.m, -p.m * p.c_r, -p.m * p.c_l};
   const double ceiling = options.trace_ceiling > 0.0 ? options.trace_ceiling : 3.0 * options.initial_covariance;
   Rls3 rls(theta0, options.initial_covariance, options.forgetting, ceiling);
@@ -118,9 +126,14 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   double last_trace = -INFINITY;
   auto params_now = [&](double& m, double& cr, double& cl) {
     const double* th = rls.theta();
-    m = th[0];
-    cr = th[0] != 0.0 ? -th[1] / th[0] : 0.0;
-    cl = th[0] != 0.0 ? -th[2] / th[0] : 0.0;
+    if (th[0] == 0.0) {  // no slope yet: nothing to map back
+      m = cr = cl = 0.0;
+      return;
+    }
+    const BacklashParams q = scaled.from_scaled(params_of_theta(th));
+    m = q.m;
+    cr = q.c_r;
+    cl = q.c_l;
   };
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (options.reset_period_s > 0.0 && t[k] - last_reset >= options.reset_period_s) {
@@ -130,8 +143,8 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
     }
     if (d.motion[k] == Motion::still) continue;
     const bool up = d.motion[k] == Motion::up;
-    const double phi[3] = {v[k], up ? 1.0 : 0.0, up ? 0.0 : 1.0};
-    rls.update(phi, u[k]);
+    const double phi[3] = {scaled.v.to(v[k]), up ? 1.0 : 0.0, up ? 0.0 : 1.0};
+    rls.update(phi, scaled.u.to(u[k]));
     if (options.reset_trace_floor > 0.0 && rls.trace() < options.reset_trace_floor) {
       rls.reset();
       ++scheduled_resets;
@@ -169,12 +182,14 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   // gives them. With forgetting, P describes a fading memory, not the final estimate's
   // uncertainty, so none are reported.
   const double n = static_cast<double>(rls.updates());
-  if (options.forgetting == 1.0 && res.solver.covariance_resets == 0 && n > 3.0) {
-    const double variance = res.fit.rms_regression * res.fit.rms_regression * n / (n - 3.0);
-    double C[9];
+  if (options.forgetting == 1.0 && res.solver.covariance_resets == 0 && n > 3.0 && rls.theta()[0] != 0.0) {
+    const double rms = res.fit.rms_regression / scaled.u.scale;  // in scaled units
+    const double variance = rms * rms * n / (n - 3.0);
+    Eigen::Matrix3d C;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) C[3 * i + j] = variance * rls.covariance(i, j);
-    res.errors = param_errors_from_theta_covariance(rls.theta(), C);
+      for (int j = 0; j < 3; ++j) C(i, j) = variance * rls.covariance(i, j);
+    const double* th = rls.theta();
+    res.errors = errors_through(scaled.jacobian(params_of_theta(th)) * params_by_theta(th), C);
     res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
   }
   return res;
