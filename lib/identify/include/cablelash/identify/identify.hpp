@@ -108,7 +108,7 @@ struct TracePoint {
   double m = 0.0;            //!< [output unit / input unit]
   double c_r = 0.0;          //!< [input unit]
   double c_l = 0.0;          //!< [input unit]
-  double covariance_trace = 0.0;  //!< trace of the covariance of [m, -m c_r, -m c_l]
+  double covariance_trace = 0.0;  //!< windowed: trace of the covariance of [m, -m c_r, -m c_l]; rls: trace(P) of the scaled problem (rls.hpp)
 };
 
 /// Everything an identification produces.

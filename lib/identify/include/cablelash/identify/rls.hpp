@@ -12,6 +12,9 @@
 //     `trace_ceiling` (bounded-trace RLS), so nothing overflows;
 //   * P is checked positive definite (Sylvester's criterion, a few flops) after each
 //     update and reset to P0 if rounding ever breaks it; resets are counted.
+// identify_rls runs it on the log centred and scaled by its moving samples' half ranges
+// (v' = (v - cv) / sv, u' likewise), so P0, the trace floor and ceiling and the trace it
+// reports are those of that scaled problem: the same whatever the units and offsets.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -24,7 +27,7 @@ namespace cablelash {
 struct RlsOptions {
   MovingOptions moving;             //!< which samples move (only those update)
   double forgetting = 1.0;          //!< [-] lambda in (0, 1]; 1 = no forgetting
-  double initial_covariance = 1e4;  //!< [-] P0 = this * I, > 0 (large: the initial theta counts little)
+  double initial_covariance = 1e4;  //!< [-] P0 = this * I of the scaled problem, > 0 (large: the initial theta counts little)
   BacklashParams initial{1.0, 0.0, 0.0};  //!< starting estimate
   double reset_trace_floor = 0.0;   //!< reset P to P0 when trace(P) falls below this; 0 = never
   double reset_period_s = 0.0;      //!< [s] reset P to P0 every this many seconds; 0 = never
