@@ -6,6 +6,7 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
@@ -20,40 +21,20 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// The q-quantile (0..1) of `x` (a copy is partly sorted).
-double quantile(std::vector<double> x, double q) {
-  if (x.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(x.size() - 1));
-  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
-  return x[k];
-}
-
-/// DataError naming the lines of gross outliers in chosen column `selected` (0-based) of
-/// `table`: samples that stand further from both their neighbours than twenty times
-/// the column's own 1 %..99 % range and a thousand times its usual such distance. One
-/// corrupt "1e100" would otherwise decide the fit and its rms (issue 10, item 9).
+/// DataError naming the lines of gross outliers (outliers.hpp) in chosen column
+/// `selected` (0-based) of `table`: one corrupt "1e100", or a run of them, would
+/// otherwise decide the fit and its rms (issue 10, item 9).
 void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
   const std::vector<double>& x = table.columns[selected];
-  if (x.size() < 3) return;
-  std::vector<double> jump(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == x.size() ? k - 1 : k + 1];
-    // Away from both neighbours (a neighbour of a spike is near its other neighbour).
-    jump[k] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
-  }
-  const double range = 0.5 * quantile(x, 0.99) - 0.5 * quantile(x, 0.01);  // halves: no overflow
-  const double limit = std::max(20.0 * range, 1e3 * quantile(jump, 0.99));
-  if (!(limit > 0.0)) return;
-  std::vector<std::size_t> rows;
-  for (std::size_t k = 0; k < x.size(); ++k)
-    if (jump[k] > limit) rows.push_back(k);
+  const GrossOutliers found = find_gross_outliers(x);
+  const std::vector<std::size_t>& rows = found.rows;
   if (rows.empty()) return;
   std::vector<std::string> lines;
   for (std::size_t k = 0; k < rows.size() && k < 20; ++k) lines.push_back(std::to_string(table.line_of(rows[k])));
   throw DataError(table.where(rows[0], selected) + ": " + message_number(x[rows[0]]) + " in column \"" +
                   quote_for_message(table.names[selected]) + "\" is a gross outlier (" + count_for_message(rows.size()) +
-                  (rows.size() == 1 ? " sample" : " samples") + " beyond " + message_number(limit) +
-                  " from their neighbours, 20 x the column's range; lines " +
+                  (rows.size() == 1 ? " sample" : " samples") + " more than " + message_number(found.limit) +
+                  " outside the column's 10..90 % range, reached and left by jumps as large; lines " +
                   list_for_message(lines) + (rows.size() > 20 ? " and " + count_for_message(rows.size() - 20) + " more" : "") +
                   "): fix or remove those rows");
 }

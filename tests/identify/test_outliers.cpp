@@ -1,0 +1,107 @@
+// Tests of gross-outlier detection: runs of 1, 2, 3 and 10 corrupt samples (1e100,
+// -1e100, 1e30) at the first row, in the middle and at the last row of either column of
+// a simulated log are found exactly; genuine motion, steps and every numeric column of
+// the real logs (the measured catheter logs, the bundled data/logs) are not flagged.
+#include "cablelash/identify/outliers.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cablelash/io/csv_reader.hpp"
+#include "log_simulation.hpp"
+
+namespace cablelash {
+namespace {
+
+std::vector<std::size_t> range(std::size_t first, std::size_t count) {
+  std::vector<std::size_t> r(count);
+  std::iota(r.begin(), r.end(), first);
+  return r;
+}
+
+TEST(GrossOutliers, RunsOfCorruptSamplesAreFoundWhereverTheyAre) {
+  testing::LogSpec spec;
+  spec.duration_s = 4.0;
+  const auto log = testing::simulate_log(spec);
+  const std::size_t n = log.v.size();
+  ASSERT_GT(n, 1000u);
+  for (const auto* column : {&log.v, &log.u})
+    EXPECT_TRUE(find_gross_outliers(*column).rows.empty());  // the clean log
+  for (const double bad : {1e100, -1e100, 1e30})
+    for (const std::size_t count : {1u, 2u, 3u, 10u})
+      for (const std::size_t first : {std::size_t{0}, n / 2, n - count})
+        for (const int which : {0, 1}) {
+          std::vector<double> x = which == 0 ? log.v : log.u;
+          for (std::size_t k = first; k < first + count; ++k) x[k] = bad;
+          const GrossOutliers g = find_gross_outliers(x);
+          EXPECT_EQ(g.rows, range(first, count))
+              << count << " x " << bad << " from row " << first << " in column " << which;
+        }
+}
+
+TEST(GrossOutliers, MixedRunsAndSeveralRunsAreFound) {
+  testing::LogSpec spec;
+  spec.duration_s = 4.0;
+  auto x = testing::simulate_log(spec).u;
+  x[100] = 1e100;
+  x[101] = -1e100;  // a run whose values differ
+  x[102] = 1e30;
+  x[700] = 1e100;   // and a second, single one
+  std::vector<std::size_t> want{100, 101, 102, 700};
+  EXPECT_EQ(find_gross_outliers(x).rows, want);
+  // A corrupt sample not astronomically large still is one: 1e4 x the column's range.
+  auto y = testing::simulate_log(spec).v;
+  y[333] = y[334] = 1e4 * 50.0;
+  EXPECT_EQ(find_gross_outliers(y).rows, (std::vector<std::size_t>{333, 334}));
+}
+
+TEST(GrossOutliers, GenuineStepsAndRampsAreNot) {
+  // A step of the whole level (half the log at 0, half at 1e6: its range covers both).
+  std::vector<double> step(2000, 0.0);
+  for (std::size_t k = 1000; k < step.size(); ++k) step[k] = 1e6;
+  EXPECT_TRUE(find_gross_outliers(step).rows.empty());
+  // A noisy log whose last 5 % ramps far out, fast but in small steps.
+  std::vector<double> ramp(2000);
+  for (std::size_t k = 0; k < ramp.size(); ++k)
+    ramp[k] = 0.01 * std::sin(0.7 * static_cast<double>(k)) + (k >= 1900 ? 50.0 * static_cast<double>(k - 1900) : 0.0);
+  EXPECT_TRUE(find_gross_outliers(ramp).rows.empty());
+  // A noisy log that steps far out for its last 5 %: a segment, not corrupt rows.
+  std::vector<double> late(2000);
+  for (std::size_t k = 0; k < late.size(); ++k)
+    late[k] = 0.01 * std::sin(0.7 * static_cast<double>(k)) + (k >= 1900 ? 1e6 : 0.0);
+  EXPECT_TRUE(find_gross_outliers(late).rows.empty());
+  // Constant almost everywhere (quantized, still): no scale, nothing flagged.
+  std::vector<double> still(2000, 3.0);
+  still[1500] = 4.0;
+  EXPECT_TRUE(find_gross_outliers(still).rows.empty());
+}
+
+TEST(GrossOutliers, NoColumnOfTheRealLogsIsFlagged) {
+  const std::vector<std::string> logs{std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv",
+                                      std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_5.csv",
+                                      std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv",
+                                      std::string(CABLELASH_SOURCE_DIR) + "/data/logs/polymer.csv"};
+  int read = 0;
+  for (const std::string& path : logs) {
+    if (!std::filesystem::exists(path)) continue;  // the shared data is not in every checkout
+    const std::vector<std::string> header = read_csv_header(path);
+    std::vector<ColumnSelector> all;
+    for (std::size_t c = 1; c <= header.size(); ++c) all.push_back(ColumnSelector::by_index(c));
+    const CsvTable table = read_csv(path, all);
+    for (std::size_t c = 0; c < table.columns.size(); ++c) {
+      const GrossOutliers g = find_gross_outliers(table.columns[c]);
+      EXPECT_TRUE(g.rows.empty()) << path << " column " << table.names[c] << ": " << g.rows.size()
+                                  << " rows flagged, first line " << table.line_of(g.rows.front());
+    }
+    ++read;
+  }
+  EXPECT_GE(read, 2);  // the bundled logs at least
+}
+
+}  // namespace
+}  // namespace cablelash
