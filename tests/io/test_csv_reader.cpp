@@ -1,14 +1,22 @@
 // Tests of the CSV reader: the dialects real logs come in, and the errors a user sees.
 #include "cablelash/io/csv_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <random>
 #include <algorithm>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -294,6 +302,75 @@ TEST(CsvReader, ReadsTheMeasuredCatheterLog) {
   EXPECT_EQ(t.header.size(), 9u);
   EXPECT_EQ(t.columns[2][0], 30.0);  // first row, as in the file
   EXPECT_NO_THROW(require_increasing(t, 0));
+}
+
+/// Writes `text` into the FIFO at `path` from a thread (once a reader opens it).
+class FifoWriter {
+ public:
+  FifoWriter(std::filesystem::path path, std::string text) : path_(std::move(path)) {
+    thread_ = std::thread([this, text = std::move(text)] {
+      const int fd = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);  // waits for a reader
+      if (fd < 0) return;
+      std::size_t done = 0;
+      while (done < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n <= 0) break;  // EPIPE: the reader went away early (SIGPIPE is ignored)
+        done += static_cast<std::size_t>(n);
+      }
+      ::close(fd);
+    });
+  }
+  ~FifoWriter() {
+    // A writer still waiting in open() for a reader is let go by a non-blocking reader.
+    const int fd = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    thread_.join();
+    if (fd >= 0) ::close(fd);
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::thread thread_;
+};
+
+TEST(CsvReader, AFifoIsReadOnceByAHeaderLookUpAndTheReadThatFollows) {
+  // Issue 10, item 12: a look-up of the header that opened the FIFO, read a block and
+  // closed it left the read of the columns waiting for a writer that was gone. With a
+  // timeout, so that a hang fails the test instead of blocking CI.
+  const auto old_pipe = std::signal(SIGPIPE, SIG_IGN);
+  const auto dir = std::filesystem::temp_directory_path() / ("cablelash_fifo_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "log.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  std::string text = "# a comment\nt,v,u\n";
+  const std::size_t rows = 20000;  // ~400 KB: more than a pipe holds, so a reader that stops early is seen
+  for (std::size_t i = 0; i < rows; ++i) text += std::to_string(i) + "," + std::to_string(2 * i) + ",1.5\n";
+  {
+    FifoWriter writer(fifo, text);
+    auto work = std::async(std::launch::async, [&] {
+      const std::vector<std::string> header = read_csv_header(fifo.string());
+      const std::vector<std::string> again = read_csv_header(fifo.string());  // the kept bytes, no second open
+      const CsvTable table = read_csv(fifo.string(), cols({"v", "t"}));
+      return std::make_tuple(header, again, table);
+    });
+    if (work.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+      // Let a reader waiting in open() go: a read-write open counts as a writer; then EOF.
+      const int fd = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (fd >= 0) ::close(fd);
+      work.wait();
+      ADD_FAILURE() << "reading the header and then the columns of a FIFO hangs";
+    } else {
+      const auto [header, again, table] = work.get();
+      EXPECT_EQ(header, (std::vector<std::string>{"t", "v", "u"}));
+      EXPECT_EQ(again, header);
+      ASSERT_EQ(table.rows(), rows);
+      EXPECT_EQ(table.columns[0].back(), 2.0 * static_cast<double>(rows - 1));
+      EXPECT_EQ(table.columns[1].back(), static_cast<double>(rows - 1));
+      EXPECT_EQ(table.line_of(rows - 1), rows + 2);
+    }
+  }
+  std::filesystem::remove_all(dir);
+  std::signal(SIGPIPE, old_pipe);
 }
 
 }  // namespace

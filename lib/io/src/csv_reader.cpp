@@ -1,12 +1,18 @@
 #include "cablelash/io/csv_reader.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <system_error>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/io/file_io.hpp"
 #include "csv_parser.hpp"
 #include "csv_source.hpp"
 
@@ -99,8 +105,53 @@ void require_increasing(const CsvTable& table, std::size_t selected) {
 
 using namespace csv_internal;
 
+namespace {
+
+/// An input that exists and is neither a regular file nor a folder: a FIFO, /dev/stdin,
+/// <(...), a device. It can be read only once.
+bool read_once_only(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+/// What a header look-up read whole from a read-once input, kept for the read of its
+/// columns that follows (which takes it out): opening a FIFO again would wait for a
+/// writer that is gone (issue 10, item 12). Keyed by the path as given.
+class OnceOnlyTexts {
+ public:
+  static OnceOnlyTexts& instance() {
+    static OnceOnlyTexts texts;
+    return texts;
+  }
+  /// The text kept for `path`, or the whole input read now and kept.
+  std::string peek_or_read(const std::string& path) {
+    std::lock_guard lock(mutex_);
+    auto it = texts_.find(path);
+    if (it == texts_.end()) it = texts_.emplace(path, read_file(path)).first;
+    return it->second;
+  }
+  /// The text kept for `path`, no longer kept; nothing if none is.
+  std::optional<std::string> take(const std::string& path) {
+    std::lock_guard lock(mutex_);
+    auto it = texts_.find(path);
+    if (it == texts_.end()) return std::nullopt;
+    std::string text = std::move(it->second);
+    texts_.erase(it);
+    return text;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::string> texts_;
+};
+
+}  // namespace
+
 CsvTable read_csv(const std::string& path, const std::vector<ColumnSelector>& columns,
                   const CsvReadOptions& options) {
+  if (read_once_only(path))
+    if (std::optional<std::string> text = OnceOnlyTexts::instance().take(path))
+      return read_csv_text(*text, path, columns, options);
   Parser parser(path, columns, options);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
@@ -121,6 +172,13 @@ CsvTable read_csv_text(std::string_view text, const std::string& source,
 }
 
 std::vector<std::string> read_csv_header(const std::string& path, const CsvReadOptions& options) {
+  if (read_once_only(path)) {
+    // Read whole and kept for the read_csv of its columns: the same bytes, one open.
+    const std::string text = OnceOnlyTexts::instance().peek_or_read(path);
+    CsvReadOptions o = options;
+    o.min_rows = 0;
+    return read_csv_text(text, path, {ColumnSelector::by_index(1)}, o).header;
+  }
   // A selector that matches the first column by position, only to get through the header.
   Parser parser(path, {ColumnSelector::by_index(1)}, options);
   try {

@@ -117,7 +117,10 @@ struct CsvTable {
                                      const std::vector<ColumnSelector>& columns,
                                      const CsvReadOptions& options = {});
 
-/// Only the header names of the file (for listing columns or choosing defaults).
+/// Only the header names of the file (for listing columns or choosing defaults). An input
+/// that can be read only once (a FIFO, /dev/stdin, <(...)) is read whole and kept for the
+/// next read_csv of the same path, which then parses those bytes instead of opening it
+/// again (CsvInput does the same for one input without the keeping).
 [[nodiscard]] std::vector<std::string> read_csv_header(const std::string& path,
                                                        const CsvReadOptions& options = {});
 
