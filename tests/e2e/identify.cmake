@@ -101,3 +101,10 @@ add_test(NAME e2e.inputs_once
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/inputs_once)
 set_tests_properties(e2e.inputs_once PROPERTIES TIMEOUT 300
   ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The same log in other units and offsets (1e-6 ... 1e300, offsets to 1e6 of its units) gives the same
+# fit for every method (e2e/identify_units.sh).
+add_test(NAME e2e.identify_units
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/identify_units.sh $<TARGET_FILE:cablelash>
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/identify_units)
+set_tests_properties(e2e.identify_units PROPERTIES TIMEOUT 300)
