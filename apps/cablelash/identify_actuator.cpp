@@ -9,6 +9,8 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/identify/actuator.hpp"
+#include "cablelash/identify/outliers.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "commands.hpp"
@@ -28,11 +30,13 @@ struct IdentifyActuatorArgs {
 void run_identify_actuator(const IdentifyActuatorArgs& a) {
   CsvReadOptions ro;
   ro.min_rows = 20;
-  CsvTable table = read_csv(a.log,
-                            {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.command_col),
-                             ColumnSelector::parse(a.motor_col)},
-                            ro);
+  // Read once ("-", FIFOs and /dev/stdin work); a corrupt row would decide the fit.
+  CsvTable table = CsvInput(a.log).read(
+      {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.command_col), ColumnSelector::parse(a.motor_col)},
+      ro);
   require_increasing(table, 0);
+  refuse_gross_outliers(table, 1);
+  refuse_gross_outliers(table, 2);
   const ActuatorFit fit = identify_actuator(table.columns[0], table.columns[1], table.columns[2], a.options);
   const nlohmann::json inputs = {{"file", std::filesystem::path(a.log).filename().string()},
                                  {"time_column", table.names[0]},

@@ -13,20 +13,21 @@ corpus=$(cd "$(dirname "$0")" && pwd)
 
 # The commands and how each reads a kind of input: NAME|KIND|ARGUMENTS, with @IN@ the
 # corpus file and @OUT@ the output file. Add a command here and it runs the whole corpus.
-# Kinds: csv and json (bad files of any use), log (a good log with runs of corrupt rows:
-# bad for the commands that fit it).
+# Kinds: csv and json (bad files of any use), log:COLUMNS (a good log with runs of
+# corrupt rows in one of the COLUMNS the command fits: bad for it).
 COMMANDS=(
   "compensate|csv|compensate --desired @IN@ --time-col t --value-col u_d --m 1 --c-r 1 --c-l -1 -o @OUT@"
   "compensate|json|compensate --trajectory sine:amp=1,freq=1 --duration 1 --params @IN@ -o @OUT@"
   "simulate|csv|simulate --command @IN@ --time-col t --command-col command --duration 0.1 -o @OUT@"
   "simulate|json|simulate --scenario @IN@ --duration 0.1 -o @OUT@"
   "identify|csv|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
-  "identify|log|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
+  "identify|log:3,4|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
   "evaluate|csv|evaluate --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 -o @OUT@"
   "evaluate|json|evaluate --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 -o @OUT@"
   "sweep|csv|sweep --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
   "sweep|json|sweep --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
   "identify-actuator|csv|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
+  "identify-actuator|log:2,3|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
   "merge|csv|merge @IN@ -o @OUT@"
   "plot|csv|plot loop params.json @IN@ -o @OUT@.png"
   "report|json|report --params @IN@ -o @OUT@"
@@ -62,7 +63,7 @@ printf '0.5,1\0002,3,4,5\n' >>"$gen/nul.csv"
 { printf '{"m": 1, "c_r": 1, "c_l": -1, "note": "'; head -c 1000000 /dev/zero | tr '\0' a; printf '"\n'; } >"$gen/megabyte_string.json"
 printf '{"m": 1, "c_r": 1, "c_l": -1, "x": "\001\033[2J\r"}\n{' >"$gen/escape_sequences.json"
 # Runs of 1, 2, 3 and 10 corrupt rows (1e100, -1e100, 1e30) at the first row, in the
-# middle and at the last row of either fitted column of log.csv; the message must name
+# middle and at the last row of column 2, 3 or 4 of log.csv; the message must name
 # the file, the first corrupt line and its column: LOG_LINE[name] = "input.log:LINE:COL:".
 mkdir -p "$gen/log"
 declare -A LOG_LINE=()
@@ -72,7 +73,7 @@ for value in 1e100 -1e100 1e30; do
   for count in 1 2 3 10; do
     for where in first middle last; do
       case $where in first) from=0 ;; middle) from=$((log_rows / 2)) ;; last) from=$((log_rows - count)) ;; esac
-      for col in 3 4; do
+      for col in 2 3 4; do
         name="outlier_${count}x${value}_col${col}_${where}"
         awk -F, -v OFS=, -v h="$header_line" -v a="$from" -v n="$count" -v c="$col" -v x="$value" \
           'NR > h && NR - h - 1 >= a && NR - h - 1 < a + n { $c = x } { print }' log.csv >"$gen/log/$name.csv"
@@ -108,7 +109,7 @@ check() {
 # Every file case through every command that reads its kind.
 files_of() {
   case $1 in
-    log) printf '%s\n' "$gen"/log/*.csv ;;
+    log:*) local cols=${1#log:}; for col in ${cols//,/ }; do printf '%s\n' "$gen"/log/*_col"$col"_*.csv; done ;;
     *) printf '%s\n' "$corpus/$1"/*."$1" "$gen"/*."$1" "missing.$1" "cases" ;;
   esac
 }
@@ -123,11 +124,11 @@ for entry in "${COMMANDS[@]}"; do
     [ -e "$file" ] || [ "$file" = "missing.$kind" ] || continue
     # Work on a copy, so "the input did not change" is checked too.
     input=$file
-    if [ -f "$file" ]; then input="input.$kind"; cp "$file" "$input"; fi
+    if [ -f "$file" ]; then input="input.${kind%%:*}"; cp "$file" "$input"; fi
     read -r -a args <<<"${template//@IN@/$input}"
     args=("${args[@]//@OUT@/out.result}")
     must_name=$input
-    [ "$kind" = log ] && must_name=${LOG_LINE[$(basename "$file" .csv)]}
+    case $kind in log:*) must_name=${LOG_LINE[$(basename "$file" .csv)]} ;; esac
     check "$command $(basename "$file")" "$want" "$must_name" "${args[@]}"
     if [ -f "$file" ]; then cmp -s "$file" "$input" || fail "$command $(basename "$file"): the input changed"; rm -f "$input"; fi
     per_command[$command]=$(( ${per_command[$command]:-0} + 1 ))

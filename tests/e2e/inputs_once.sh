@@ -21,6 +21,9 @@ mkfifo in.fifo
 timeout 60 "$cablelash" identify in.fifo --input-col motor --output-col output -o d.json -q || fail "FIFO: $?"
 wait
 for f in a b c d; do [ "$(m_of $f.json)" = "$(m_of want.json)" ] || fail "$f.json: $(m_of $f.json) vs $(m_of want.json)"; done
+"$cablelash" identify-actuator log.csv -o act_want.json -q || fail "identify-actuator a file: $?"
+cat log.csv | "$cablelash" identify-actuator - -o act_a.json -q || fail "identify-actuator -: $?"
+[ "$(grep -m1 '"omega_n"' act_a.json)" = "$(grep -m1 '"omega_n"' act_want.json)" ] || fail "identify-actuator -: another fit"
 printf '{"m": 1, "c_r": 1, "c_l": -1}\n' >p.json
 "$cablelash" compensate --trajectory sine:amp=1,freq=1 --duration 1 --params p.json -o want.csv -q || fail "compensate: $?"
 cat p.json | "$cablelash" compensate --trajectory sine:amp=1,freq=1 --duration 1 --params - -o e.csv -q || fail "--params -"

@@ -21,24 +21,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// DataError naming the lines of gross outliers (outliers.hpp) in chosen column
-/// `selected` (0-based) of `table`: one corrupt "1e100", or a run of them, would
-/// otherwise decide the fit and its rms (issue 10, item 9).
-void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
-  const std::vector<double>& x = table.columns[selected];
-  const GrossOutliers found = find_gross_outliers(x);
-  const std::vector<std::size_t>& rows = found.rows;
-  if (rows.empty()) return;
-  std::vector<std::string> lines;
-  for (std::size_t k = 0; k < rows.size() && k < 20; ++k) lines.push_back(std::to_string(table.line_of(rows[k])));
-  throw DataError(table.where(rows[0], selected) + ": " + message_number(x[rows[0]]) + " in column \"" +
-                  quote_for_message(table.names[selected]) + "\" is a gross outlier (" + count_for_message(rows.size()) +
-                  (rows.size() == 1 ? " sample" : " samples") + " more than " + message_number(found.limit) +
-                  " outside the column's 10..90 % range, reached and left by jumps as large; lines " +
-                  list_for_message(lines) + (rows.size() > 20 ? " and " + count_for_message(rows.size() - 20) + " more" : "") +
-                  "): fix or remove those rows");
-}
-
 /// Periods and windows the log can resolve, and the memory and work they imply, checked
 /// before any fitting: a window or reset period below the sample interval would only
 /// repeat work (for hours) without telling anything new.

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 
 namespace cablelash {
 
@@ -60,6 +64,21 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
     k = e;
   }
   return out;
+}
+
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
+  const std::vector<double>& x = table.columns[selected];
+  const GrossOutliers found = find_gross_outliers(x);
+  const std::vector<std::size_t>& rows = found.rows;
+  if (rows.empty()) return;
+  std::vector<std::string> lines;
+  for (std::size_t k = 0; k < rows.size() && k < 20; ++k) lines.push_back(std::to_string(table.line_of(rows[k])));
+  throw DataError(table.where(rows[0], selected) + ": " + message_number(x[rows[0]]) + " in column \"" +
+                  quote_for_message(table.names[selected]) + "\" is a gross outlier (" + count_for_message(rows.size()) +
+                  (rows.size() == 1 ? " sample" : " samples") + " more than " + message_number(found.limit) +
+                  " outside the column's 10..90 % range, reached and left by jumps as large; lines " +
+                  list_for_message(lines) + (rows.size() > 20 ? " and " + count_for_message(rows.size() - 20) + " more" : "") +
+                  "): fix or remove those rows");
 }
 
 }  // namespace cablelash

@@ -16,6 +16,8 @@
 #include <span>
 #include <vector>
 
+#include "cablelash/io/csv_reader.hpp"
+
 namespace cablelash {
 
 /// The rows (0-based) of gross outliers in `x`, and the limit they exceeded.
@@ -26,5 +28,9 @@ struct GrossOutliers {
 
 /// Finds the gross outliers of one column (see the header); `x` finite.
 [[nodiscard]] GrossOutliers find_gross_outliers(std::span<const double> x);
+
+/// DataError naming the file, the first line and column, the value and up to 20 lines of
+/// the gross outliers in chosen column `selected` (0-based) of `table`, if it has any.
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected);
 
 }  // namespace cablelash
