@@ -44,6 +44,11 @@ TEST(Rls, WithoutForgettingMatchesBatchOnTheSameSamples) {
   EXPECT_NEAR(r.errors.m, b.errors.m, 1e-3 * b.errors.m);
   EXPECT_NEAR(r.errors.c_r, b.errors.c_r, 1e-3 * b.errors.c_r);
   EXPECT_NEAR(r.errors.c_l, b.errors.c_l, 1e-3 * b.errors.c_l);
+  // A start with m = 0 (theta = 0: no line yet) is a start like any other.
+  o.initial = BacklashParams{0.0, 0.0, 0.0};
+  const auto z = identify_rls(log.t, log.v, log.u, o);
+  EXPECT_NEAR(z.params.m, b.params.m, 1e-6 * b.params.m);
+  EXPECT_NEAR(z.params.c_r, b.params.c_r, 1e-5);
 }
 
 TEST(Rls, WithForgettingReportsNoStandardErrors) {

@@ -84,6 +84,11 @@ BacklashParams ScaledLog::from_scaled(const BacklashParams& q) const noexcept {
   return BacklashParams{m, c(q.c_r), c(q.c_l)};
 }
 
+std::array<double, 3> ScaledLog::theta_to_scaled(const std::array<double, 3>& th) const noexcept {
+  auto a = [&](double x) { return (x + v.centre * th[0] - u.centre) / u.scale; };
+  return {th[0] / gain(), a(th[1]), a(th[2])};
+}
+
 Eigen::Matrix3d ScaledLog::jacobian(const BacklashParams& q) const noexcept {
   const double dc_dm = (u.centre / gain()) / (q.m * q.m);  // d(-cu / (gain m')) / dm'
   Eigen::Matrix3d G;

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to cablelash::identify: what the Ceres-based methods share (solver settings,
 // summaries as values, the covariance from the information matrix, timing).
+#include <array>
 #include <chrono>
 #include <span>
 #include <string>
@@ -65,6 +66,9 @@ struct ScaledLog {
   [[nodiscard]] double gain() const noexcept { return u.scale / v.scale; }  //!< m / m'
   [[nodiscard]] BacklashParams to_scaled(const BacklashParams& p) const noexcept;
   [[nodiscard]] BacklashParams from_scaled(const BacklashParams& q) const noexcept;
+  /// theta = [m, a_r, a_l] of u = m v + a in scaled terms: m' = m sv / su,
+  /// a' = (a + m cv - cu) / su (defined for m = 0 too).
+  [[nodiscard]] std::array<double, 3> theta_to_scaled(const std::array<double, 3>& th) const noexcept;
   /// d(m, c_r, c_l) / d(m', c_r', c_l') at the scaled parameters q.
   [[nodiscard]] Eigen::Matrix3d jacobian(const BacklashParams& q) const noexcept;
 };

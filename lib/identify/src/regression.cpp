@@ -238,14 +238,10 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
   scaled.begin = 0;
   scaled.end = n;
   if (scaled.options.loss.kind != RobustLoss::Kind::none) scaled.options.loss.scale /= su.scale;
-  if (rp.start) {
-    const std::array<double, 3>& th = *rp.start;
-    scaled.start = std::array<double, 3>{th[0] / g, (th[1] - su.centre + sv.centre * th[0]) / su.scale,
-                                         (th[2] - su.centre + sv.centre * th[0]) / su.scale};
-  }
+  const ScaledLog scaled_log{sv, su};
+  if (rp.start) scaled.start = scaled_log.theta_to_scaled(*rp.start);
   RegressionFit fit = solve_scaled(scaled);
   const std::array<double, 3> ths = fit.theta;  // theta'
-  const ScaledLog scaled_log{sv, su};
   const double m = g * ths[0];
   fit.theta = {m, su.scale * ths[1] + su.centre - sv.centre * m, su.scale * ths[2] + su.centre - sv.centre * m};
   if (!(m > 0.0) || !std::isfinite(m))

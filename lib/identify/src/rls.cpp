@@ -117,10 +117,10 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   // nothing overflows at 1e300 (issue 10, item 8). The scaling uses the whole log: this is
   // the offline tool; the online loop of `adaptive` has its own.
   const ScaledLog scaled{scaling_of(v, d.motion), scaling_of(u, d.motion)};
-  const BacklashParams p = scaled.to_scaled(options.initial);
-  const double theta0[3] = {p.m, -p.m * p.c_r, -p.m * p.c_l};
+  const BacklashParams& p = options.initial;
+  const std::array<double, 3> theta0 = scaled.theta_to_scaled({p.m, -p.m * p.c_r, -p.m * p.c_l});
   const double ceiling = options.trace_ceiling > 0.0 ? options.trace_ceiling : 3.0 * options.initial_covariance;
-  Rls3 rls(theta0, options.initial_covariance, options.forgetting, ceiling);
+  Rls3 rls(theta0.data(), options.initial_covariance, options.forgetting, ceiling);
   std::size_t scheduled_resets = 0;
   double last_reset = t.front();
   double last_trace = -INFINITY;
