@@ -114,8 +114,8 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
   const auto t0 = std::chrono::steady_clock::now();
   // Run on the scaled log (its moving samples' centres and half ranges), so that P0, the
   // trace floor and ceiling mean the same whatever the units and offsets of the log and
-  // nothing overflows at 1e300 (issue 10, item 8). The scaling uses the whole log: this is
-  // the offline tool; the online loop of `adaptive` has its own.
+  // nothing overflows at 1e300 (issue 10, item 8). The scaling uses the whole log, which
+  // this offline method has (the online estimator of `adaptive` runs on raw samples).
   const ScaledLog scaled{scaling_of(v, d.motion), scaling_of(u, d.motion)};
   const BacklashParams& p = options.initial;
   const std::array<double, 3> theta0 = scaled.theta_to_scaled({p.m, -p.m * p.c_r, -p.m * p.c_l});
