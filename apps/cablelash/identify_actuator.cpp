@@ -34,6 +34,7 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
   CsvTable table = CsvInput(a.log).read(
       {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.command_col), ColumnSelector::parse(a.motor_col)},
       ro);
+  refuse_gross_outliers(table, 0);  // a corrupt time first, else "not increasing" blames it
   require_increasing(table, 0);
   refuse_gross_outliers(table, 1);
   refuse_gross_outliers(table, 2);

@@ -21,13 +21,13 @@ COMMANDS=(
   "simulate|csv|simulate --command @IN@ --time-col t --command-col command --duration 0.1 -o @OUT@"
   "simulate|json|simulate --scenario @IN@ --duration 0.1 -o @OUT@"
   "identify|csv|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
-  "identify|log:3,4|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
+  "identify|log:1,3,4|identify @IN@ --time-col t --input-col motor --output-col output -o @OUT@"
   "evaluate|csv|evaluate --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 -o @OUT@"
   "evaluate|json|evaluate --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 -o @OUT@"
   "sweep|csv|sweep --params params.json --desired @IN@ --time-col t --value-col u_d --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
   "sweep|json|sweep --params @IN@ --trajectory sine:amp=1,freq=1 --duration 1 --settle 0 --zeta 1:2:2 --omega 10:20:2 -q -o @OUT@"
   "identify-actuator|csv|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
-  "identify-actuator|log:2,3|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
+  "identify-actuator|log:1,2,3|identify-actuator @IN@ --time-col t --command-col command --motor-col motor -o @OUT@"
   "merge|csv|merge @IN@ -o @OUT@"
   "plot|csv|plot loop params.json @IN@ -o @OUT@.png"
   "report|json|report --params @IN@ -o @OUT@"
@@ -63,8 +63,9 @@ printf '0.5,1\0002,3,4,5\n' >>"$gen/nul.csv"
 { printf '{"m": 1, "c_r": 1, "c_l": -1, "note": "'; head -c 1000000 /dev/zero | tr '\0' a; printf '"\n'; } >"$gen/megabyte_string.json"
 printf '{"m": 1, "c_r": 1, "c_l": -1, "x": "\001\033[2J\r"}\n{' >"$gen/escape_sequences.json"
 # Runs of 1, 2, 3 and 10 corrupt rows (1e100, -1e100, 1e30) at the first row, in the
-# middle and at the last row of column 2, 3 or 4 of log.csv; the message must name
-# the file, the first corrupt line and its column: LOG_LINE[name] = "input.log:LINE:COL:".
+# middle and at the last row of each column of log.csv (t, command, motor, output); the
+# message must name the file, the first corrupt line and its column:
+# LOG_LINE[name] = "input.log:LINE:COL:".
 mkdir -p "$gen/log"
 declare -A LOG_LINE=()
 log_rows=$(grep -cv '^#' log.csv) log_rows=$((log_rows - 1))  # data rows
@@ -73,7 +74,7 @@ for value in 1e100 -1e100 1e30; do
   for count in 1 2 3 10; do
     for where in first middle last; do
       case $where in first) from=0 ;; middle) from=$((log_rows / 2)) ;; last) from=$((log_rows - count)) ;; esac
-      for col in 2 3 4; do
+      for col in 1 2 3 4; do
         name="outlier_${count}x${value}_col${col}_${where}"
         awk -F, -v OFS=, -v h="$header_line" -v a="$from" -v n="$count" -v c="$col" -v x="$value" \
           'NR > h && NR - h - 1 >= a && NR - h - 1 < a + n { $c = x } { print }' log.csv >"$gen/log/$name.csv"

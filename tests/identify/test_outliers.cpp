@@ -1,6 +1,6 @@
 // Tests of gross-outlier detection: runs of 1, 2, 3 and 10 corrupt samples (1e100,
-// -1e100, 1e30) at the first row, in the middle and at the last row of either column of
-// a simulated log are found exactly; genuine motion, steps and every numeric column of
+// -1e100, 1e30) at the first row, in the middle and at the last row of any column (time,
+// input, output) of a simulated log are found exactly; genuine motion, steps and every numeric column of
 // the real logs (the measured catheter logs, the bundled data/logs) are not flagged.
 #include "cablelash/identify/outliers.hpp"
 
@@ -30,13 +30,13 @@ TEST(GrossOutliers, RunsOfCorruptSamplesAreFoundWhereverTheyAre) {
   const auto log = testing::simulate_log(spec);
   const std::size_t n = log.v.size();
   ASSERT_GT(n, 1000u);
-  for (const auto* column : {&log.v, &log.u})
-    EXPECT_TRUE(find_gross_outliers(*column).rows.empty());  // the clean log
+  const std::vector<const std::vector<double>*> columns{&log.t, &log.v, &log.u};  // time too
+  for (const auto* column : columns) EXPECT_TRUE(find_gross_outliers(*column).rows.empty());  // the clean log
   for (const double bad : {1e100, -1e100, 1e30})
     for (const std::size_t count : {1u, 2u, 3u, 10u})
       for (const std::size_t first : {std::size_t{0}, n / 2, n - count})
-        for (const int which : {0, 1}) {
-          std::vector<double> x = which == 0 ? log.v : log.u;
+        for (std::size_t which = 0; which < columns.size(); ++which) {
+          std::vector<double> x = *columns[which];
           for (std::size_t k = first; k < first + count; ++k) x[k] = bad;
           const GrossOutliers g = find_gross_outliers(x);
           EXPECT_EQ(g.rows, range(first, count))

@@ -97,6 +97,8 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   CsvTable table = input.read(sel, ro);
   std::vector<double> t;
   if (!time_col.empty()) {
+    // A corrupt time first: "not increasing" or the sampling would be blamed instead.
+    refuse_gross_outliers(table, 2);
     require_increasing(table, 2);
     t = std::move(table.columns[2]);
   } else {
