@@ -1,5 +1,9 @@
 #include "identify_common.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "cablelash/core/series.hpp"
 
 namespace cablelash::detail {
@@ -52,6 +56,68 @@ bool covariance_from_information(const Eigen::Matrix3d& M, Eigen::Matrix3d& C) {
   if (llt.info() != Eigen::Success) return false;
   C = llt.solve(Eigen::Matrix3d::Identity());
   return C.allFinite();
+}
+
+Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!motion.empty() && motion[i] == Motion::still) continue;
+    lo = std::min(lo, x[i]);
+    hi = std::max(hi, x[i]);
+  }
+  Scaling s;
+  if (!(lo <= hi)) return s;
+  s.centre = 0.5 * lo + 0.5 * hi;
+  const double half = 0.5 * hi - 0.5 * lo;
+  if (half > 0.0 && std::isfinite(half)) s.scale = half;
+  return s;
+}
+
+BacklashParams ScaledLog::to_scaled(const BacklashParams& p) const noexcept {
+  auto c = [&](double x) { return (x - v.centre + u.centre / p.m) / v.scale; };
+  return BacklashParams{p.m / gain(), c(p.c_r), c(p.c_l)};
+}
+
+BacklashParams ScaledLog::from_scaled(const BacklashParams& q) const noexcept {
+  const double m = gain() * q.m;
+  auto c = [&](double x) { return v.scale * x + v.centre - u.centre / m; };
+  return BacklashParams{m, c(q.c_r), c(q.c_l)};
+}
+
+std::array<double, 3> ScaledLog::theta_to_scaled(const std::array<double, 3>& th) const noexcept {
+  auto a = [&](double x) { return (x + v.centre * th[0] - u.centre) / u.scale; };
+  return {th[0] / gain(), a(th[1]), a(th[2])};
+}
+
+Eigen::Matrix3d ScaledLog::jacobian(const BacklashParams& q) const noexcept {
+  const double dc_dm = (u.centre / gain()) / (q.m * q.m);  // d(-cu / (gain m')) / dm'
+  Eigen::Matrix3d G;
+  G << gain(), 0.0, 0.0, dc_dm, v.scale, 0.0, dc_dm, 0.0, v.scale;
+  return G;
+}
+
+BacklashParams params_of_theta(const double th[3]) noexcept { return {th[0], -th[1] / th[0], -th[2] / th[0]}; }
+
+Eigen::Matrix3d params_by_theta(const double th[3]) noexcept {
+  // c = -a / m: dc = (a / m^2) dm - (1 / m) da.
+  Eigen::Matrix3d D;
+  D << 1.0, 0.0, 0.0, th[1] / (th[0] * th[0]), -1.0 / th[0], 0.0, th[2] / (th[0] * th[0]), 0.0, -1.0 / th[0];
+  return D;
+}
+
+ParamErrors errors_through(const Eigen::Matrix3d& J, const Eigen::Matrix3d& C) {
+  double e[3];
+  for (int i = 0; i < 3; ++i) {
+    const double s = J.row(i).cwiseAbs().maxCoeff();
+    if (!(s > 0.0)) {
+      e[i] = 0.0;
+      continue;
+    }
+    const Eigen::RowVector3d j = J.row(i) / s;
+    const double var = j * C * j.transpose();
+    e[i] = var >= 0.0 ? s * std::sqrt(var) : std::nan("");
+  }
+  return ParamErrors{e[0], e[1], e[2]};
 }
 
 void copy_moving(const MovingDetection& d, IdentificationResult& r) {

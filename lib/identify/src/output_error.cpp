@@ -13,6 +13,9 @@ namespace cablelash {
 
 using namespace detail;
 
+// Solved on the scaled log (ScaledLog, over all samples: all of them count), so the
+// result, its cost and its errors do not depend on the log's units or offsets and the
+// tolerances mean the same at every scale (issue 10, item 8).
 IdentificationResult identify_output_error(const std::vector<double>& t, const std::vector<double>& v,
                                            const std::vector<double>& u, const OutputErrorOptions& options) {
   options.validate();
@@ -24,9 +27,17 @@ IdentificationResult identify_output_error(const std::vector<double>& t, const s
   const auto t0 = Clock::now();
   res.method = "output-error";
   res.solver = SolverReport{};
-  double th[3] = {res.params.m, res.params.c_r, res.params.c_l};
+
+  const ScaledLog scaled{scaling_of(v), scaling_of(u)};
+  std::vector<double> vs(v.size()), us(u.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    vs[k] = scaled.v.to(v[k]);
+    us[k] = scaled.u.to(u[k]);
+  }
+  const BacklashParams start = scaled.to_scaled(res.params);
+  double th[3] = {start.m, start.c_r, start.c_l};
   ceres::Problem problem;
-  auto* cost = new OutputErrorCost(v, u);
+  auto* cost = new OutputErrorCost(vs, us);
   problem.AddResidualBlock(cost, nullptr, th);
   problem.SetParameterLowerBound(th, 0, 1e-9 * th[0]);
   auto so = solver_options(options.max_iterations);
@@ -34,18 +45,24 @@ IdentificationResult identify_output_error(const std::vector<double>& t, const s
   so.parameter_tolerance = 1e-10;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  accumulate(res.solver, report_of(summary));
+  SolverReport one = report_of(summary);
+  const double cost_unit = scaled.u.scale * scaled.u.scale;  // sums of squared output errors
+  one.initial_cost *= cost_unit;
+  one.final_cost *= cost_unit;
+  accumulate(res.solver, one);
   if (!summary.IsSolutionUsable()) throw SolverError("output error: Ceres found no usable solution: " + summary.message);
-  res.params = BacklashParams{th[0], th[1], th[2]};
+  const BacklashParams found{th[0], th[1], th[2]};
+  res.params = scaled.from_scaled(found);
   res.params.validate("output error");
-  // Standard errors from the Gauss-Newton information of the simulation residuals.
+  // Standard errors from the Gauss-Newton information of the simulation residuals, in
+  // scaled terms, then through the Jacobian of the map back.
   res.has_errors = false;
   Eigen::Matrix3d C;
   const double dof = static_cast<double>(v.size()) - 3.0;
   if (dof > 0.0 && covariance_from_information(cost->normal_matrix(th), C)) {
     C *= 2.0 * summary.final_cost / dof;
-    res.errors = ParamErrors{std::sqrt(C(0, 0)), std::sqrt(C(1, 1)), std::sqrt(C(2, 2))};
-    res.has_errors = C.allFinite() && C.diagonal().minCoeff() >= 0.0;
+    res.errors = errors_through(scaled.jacobian(found), C);
+    res.has_errors = std::isfinite(res.errors.m) && std::isfinite(res.errors.c_r) && std::isfinite(res.errors.c_l);
   }
   // Moving counts stay those of the batch start; the fit covers every sample.
   res.fit = evaluate_fit(v, u, d.motion, res.params);
