@@ -31,12 +31,12 @@ struct AdaptiveArgs {
   [[nodiscard]] bool needed() const { return mode == "rls" || drift != "none"; }
 };
 
-inline void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& a) {
+/// The options `evaluate` and `sweep` share (the forgetting factor is one value for
+/// evaluate, the λ axis for sweep; each adds its own).
+inline void add_adaptive_loop_options(CLI::App* cmd, AdaptiveArgs& a) {
   cmd->add_option("--adaptive", a.mode, "none (the fixed inverse of --params) | rls (online RLS updates the "
                                         "inverse's m, c_r, c_l from the quantized encoders)")
       ->check(CLI::IsMember({"none", "rls"}))->capture_default_str();
-  cmd->add_option("--forgetting", a.options.forgetting, "rls: forgetting factor per update, in (0, 1]")
-      ->check(in_range(1e-6, 1.0))->capture_default_str();
   auto* file = cmd->add_option("--initial-params", a.initial_params, "rls: initial estimate from a params JSON "
                                                                      "(default: --params)");
   auto* guess = cmd->add_option("--initial-guess", a.initial_guess, "rls: initial estimate m,c_r,c_l [-, deg, deg]");
@@ -44,13 +44,19 @@ inline void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& a) {
   guess->excludes(file);
   cmd->add_option("--update-rate", a.options.update_rate_hz, "rls: estimates offered to the inverse per second [Hz]")
       ->check(positive())->capture_default_str();
-  cmd->add_option("--estimates", a.estimates, "rls: estimates over time CSV (default: <output>.estimates.csv)");
   cmd->add_option("--drift", a.drift, "backlash plant: none | relaxation (the plant's backlash shrinks with the "
                                       "scenario's relaxing pretension, visco_alpha / visco_tau)")
       ->check(CLI::IsMember({"none", "relaxation"}))->capture_default_str();
   cmd->add_option("--drift-reference", a.drift_reference_s, "relaxation: time at which the plant's backlash is "
                                                             "--params' [s]")->check(non_negative())
       ->capture_default_str();
+}
+
+inline void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& a) {
+  add_adaptive_loop_options(cmd, a);
+  cmd->add_option("--forgetting", a.options.forgetting, "rls: forgetting factor per update, in (0, 1]")
+      ->check(in_range(1e-6, 1.0))->capture_default_str();
+  cmd->add_option("--estimates", a.estimates, "rls: estimates over time CSV (default: <output>.estimates.csv)");
   cmd->add_option("--cycle", a.cycle_s, "maximum error per cycle of this period in the metrics [s]")->check(positive());
 }
 
@@ -77,6 +83,18 @@ inline BacklashParams parse_initial_guess(const std::string& text) {
     throw UsageError(std::string("--initial-guess: ") + e.what());
   }
   return p;
+}
+
+/// The plant's drift (--drift), for `scenario`; DataError when it does not relax.
+inline BacklashDrift resolve_drift(const AdaptiveArgs& a, const Scenario& scenario, PlantKind plant) {
+  if (a.drift == "none") return {};
+  if (plant != PlantKind::backlash)
+    throw UsageError("--drift: the cable plant relaxes by its own physics; --drift is for --plant backlash");
+  const BacklashDrift drift = BacklashDrift::relaxation_of(scenario.plant, a.drift_reference_s);
+  if (drift.kind == BacklashDrift::Kind::none)
+    throw DataError("--drift relaxation: scenario " + scenario.name +
+                    " does not relax (plant.visco_alpha and plant.visco_tau must be > 0)");
+  return drift;
 }
 
 /// The options resolved against the loop's inputs (the default estimate is `params`).

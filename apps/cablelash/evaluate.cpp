@@ -36,16 +36,8 @@ void run_evaluate(const EvaluateArgs& a) {
   inv.validate();
   std::optional<AdaptiveReport> adaptive;
   if (a.adaptive.needed()) {
-    if (a.adaptive.drift != "none" && in.setup.plant != PlantKind::backlash)
-      throw UsageError("--drift: the cable plant relaxes by its own physics; --drift is for --plant backlash");
+    const BacklashDrift drift = resolve_drift(a.adaptive, in.setup.scenario, in.setup.plant);
     const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash);
-    BacklashDrift drift;
-    if (a.adaptive.drift == "relaxation") {
-      drift = BacklashDrift::relaxation_of(in.setup.scenario.plant, a.adaptive.drift_reference_s);
-      if (drift.kind == BacklashDrift::Kind::none)
-        throw DataError("--drift relaxation: scenario " + in.setup.scenario.name +
-                        " does not relax (plant.visco_alpha and plant.visco_tau must be > 0)");
-    }
     adaptive = evaluate_adaptive(in.setup, inv, options, drift);
   }
   const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);

@@ -13,6 +13,7 @@
 #include "cablelash/eval/refine.hpp"
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
@@ -34,6 +35,8 @@ struct SweepArgs {
   std::string output;
   bool resume = false;
   ObjectiveArgs objective;
+  AdaptiveArgs adaptive;
+  std::string forgetting = "0.9999";
   bool refine = false;
   int refine_evals = 40;
   bool quiet = false;
@@ -71,6 +74,18 @@ void run_sweep_command(const SweepArgs& a) {
   s.zhou_k = parse_list(a.zhou_k);
   s.baseline_none = !a.no_none;
   s.baseline_exact = !a.no_exact;
+  if (a.adaptive.needed()) {
+    if (a.adaptive.mode != "rls")
+      throw UsageError("--drift: in a sweep only with --adaptive rls (the baselines run the fixed inverse beside it)");
+    if (a.refine) throw UsageError("--refine: refines the fixed inverse's (zeta, omega); not with --adaptive rls");
+    AdaptiveSweep adaptive;
+    adaptive.drift = resolve_drift(a.adaptive, s.setup.scenario, s.setup.plant);
+    adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash);
+    adaptive.forgetting = parse_forgetting_axis(a.forgetting, "--forgetting", s.spacing);
+    s.adaptive = adaptive;
+  } else if (a.forgetting != "0.9999" || !a.adaptive.initial_params.empty() || !a.adaptive.initial_guess.empty()) {
+    throw UsageError("--forgetting, --initial-params, --initial-guess: only with --adaptive rls");
+  }
   const SweepObjective objective = a.objective.objective_value();
   if (!a.shard.empty()) {
     request.shard = Shard::parse(a.shard);
@@ -151,6 +166,7 @@ void add_sweep_command(CLI::App& app) {
       "  cablelash sweep --params data/params/laprotek.json --scenario laprotek --trajectory 'sine:amp=10,freq=0.1' "
       "--zeta 0.3:2:20 --omega 5:500:30 --spacing log -o sweep.csv --summary sweep.json\n"
       "  cablelash sweep ... --shard 2/8 -o shard-2.csv   (then: cablelash merge shard-*.csv -o sweep.csv)\n"
+      "  cablelash sweep ... --adaptive rls --forgetting 0.999,0.9999 --initial-guess 1,0,0   (lambda a third axis)\n"
       "In a Slurm array job --shard defaults to SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT. Table format: "
       "docs/sweep.md.");
   add_closed_loop_options(cmd, args->loop, "backlash");
@@ -169,6 +185,11 @@ void add_sweep_command(CLI::App& app) {
       ->required();
   cmd->add_flag("--resume", args->resume, "continue a killed sweep from <output>.partial");
   add_objective_options(cmd, args->objective);
+  add_adaptive_loop_options(cmd, args->adaptive);
+  cmd->add_option("--forgetting", args->forgetting,
+                  "rls: the lambda axis, a list L1,L2,... or LO:HI:N (--spacing log: memories 1/(1-lambda) in a "
+                  "constant ratio), each in (0, 1]")
+      ->capture_default_str();
   cmd->add_flag("--refine", args->refine, "refine the best grid point with NLopt COBYLA (into the summary)");
   cmd->add_option("--refine-evals", args->refine_evals, "closed-loop runs the refinement may use")
       ->check(CLI::Range(1, 100000))->capture_default_str();

@@ -85,6 +85,8 @@ RefineReport refine_smooth(const SweepSettings& settings, const SweepObjective& 
                            const RefineRequest& request) {
   settings.validate();
   objective.validate();
+  if (settings.adaptive)
+    throw UsageError("refine: refines the fixed inverse's (zeta, omega); an adaptive sweep has lambda as well");
   if (request.max_evaluations < 1)
     throw FieldError(Problem{"max_evaluations", std::to_string(request.max_evaluations), "must be >= 1"});
   RefineProblem problem;

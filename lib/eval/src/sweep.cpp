@@ -132,12 +132,60 @@ std::optional<Shard> Shard::from_slurm_environment(const std::function<const cha
 
 std::string Shard::to_string() const { return std::to_string(index) + "/" + std::to_string(count); }
 
+std::vector<double> parse_forgetting_axis(const std::string& text, const std::string& name, Spacing spacing) {
+  std::vector<double> values;
+  auto in_range = [&](double x) {
+    if (!(x > 0.0 && x <= 1.0)) throw UsageError(name + ": a forgetting factor must be in (0, 1], got " + message_number(x));
+  };
+  if (text.find(':') != std::string::npos) {
+    const GridAxis a = GridAxis::parse(text, name);
+    in_range(a.lo);
+    in_range(a.hi);
+    a.validate(name, spacing);
+    if (spacing == Spacing::lin) return a.values(Spacing::lin);
+    if (!(a.hi < 1.0)) throw UsageError(name + ": log spacing (of the memory 1/(1 - lambda)) needs HI < 1, got 1");
+    // A constant ratio of memories: 1 − λ log-spaced from 1 − LO down to 1 − HI.
+    values = GridAxis{1.0 - a.hi, 1.0 - a.lo, a.n}.values(Spacing::log);
+    std::reverse(values.begin(), values.end());
+    for (double& x : values) x = 1.0 - x;
+    values.front() = a.lo;
+    values.back() = a.hi;
+    return values;
+  }
+  for (std::string_view part : split(text, ',')) {
+    double x = 0.0;
+    if (!parse_double(part, x))
+      throw UsageError(name + ": expected a comma-separated list of forgetting factors or LO:HI:N, got \"" + text + "\"");
+    in_range(x);
+    values.push_back(x);
+  }
+  return values;
+}
+
+void AdaptiveSweep::validate() const {
+  options.validate();
+  drift.validate();
+  if (forgetting.empty()) throw UsageError("forgetting: the lambda axis needs at least one value");
+  if (forgetting.size() > 100000) throw UsageError("forgetting: at most 100000 values, got " + std::to_string(forgetting.size()));
+  std::set<double> seen;
+  for (double x : forgetting) {
+    if (!(std::isfinite(x) && x > 0.0 && x <= 1.0))
+      throw UsageError("forgetting: a forgetting factor must be in (0, 1], got " + message_number(x));
+    if (!seen.insert(x).second) throw UsageError("forgetting: " + message_number(x) + " is given twice");
+  }
+}
+
 void SweepSettings::validate() const {
   setup.validate();
   zeta.validate("zeta", spacing);
   omega.validate("omega", spacing);
   for (double k : zhou_k)
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
+  if (adaptive) {
+    adaptive->validate();
+    if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
+      throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+  }
 }
 
 nlohmann::json settings_json(const SweepSettings& s) {
@@ -180,6 +228,27 @@ nlohmann::json settings_json(const SweepSettings& s) {
                              {"accel_limit", m.accel_limit}, {"dead_time", m.dead_time}};
   }
   }
+  if (s.adaptive) {
+    // Only what an adaptive sweep has: a sweep without it keeps its settings (and hash).
+    const AdaptiveOptions& o = s.adaptive->options;
+    const BacklashDrift& d = s.adaptive->drift;
+    doc["grid"]["lambda"] = s.adaptive->forgetting;
+    doc["adaptive"] = {
+        {"mode", "rls"},
+        {"initial_deg", {{"m", o.initial.m}, {"c_r", o.initial.c_r}, {"c_l", o.initial.c_l}}},
+        {"initial_covariance", o.initial_covariance},
+        {"update_rate_hz", o.update_rate_hz},
+        {"window_s", o.window_s},
+        {"threshold_deg_s", o.threshold},
+        {"relative_threshold", o.relative_threshold},
+        {"guard", {{"min_updates", o.min_updates}, {"max_offset_rate_deg_s", o.max_offset_rate_deg_s},
+                   {"max_slope_rate_per_s", o.max_slope_rate_per_s}, {"max_condition", o.max_condition}}},
+        {"drift", d.kind == BacklashDrift::Kind::none
+                      ? nlohmann::json("none")
+                      : nlohmann::json{{"kind", "relaxation"}, {"alpha", d.alpha}, {"tau_s", d.tau_s},
+                                       {"reference_s", d.reference_s}, {"step_s", d.step_s}}},
+        {"baselines", "fixed inverse of backlash_deg, RLS off"}};
+  }
   return doc;
 }
 
@@ -201,9 +270,13 @@ std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
   if (s.baseline_exact) add({0, InverseKind::exact, 0, 0, 0, -1, -1});
   for (double k : s.zhou_k) add({0, InverseKind::zhou, k, 0, 0, -1, -1});
   const std::vector<double> zs = s.zeta.values(s.spacing), ws = s.omega.values(s.spacing);
-  for (std::size_t i = 0; i < zs.size(); ++i)
-    for (std::size_t j = 0; j < ws.size(); ++j)
-      add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j)});
+  // λ outermost: each λ is a whole ζ × ω grid (a sweep without it: one pass, no λ).
+  const std::vector<double> lambdas = s.adaptive ? s.adaptive->forgetting : std::vector<double>{0.0};
+  for (std::size_t l = 0; l < lambdas.size(); ++l)
+    for (std::size_t i = 0; i < zs.size(); ++i)
+      for (std::size_t j = 0; j < ws.size(); ++j)
+        add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j), lambdas[l],
+             s.adaptive ? static_cast<long>(l) : -1});
   return points;
 }
 
@@ -226,9 +299,22 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
     row.message = message;
     std::replace(row.message.begin(), row.message.end(), '\n', ' ');
     row.metrics = {};
+    row.adaptive.reset();
   };
   try {
-    row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
+    if (settings.adaptive) {
+      // Baselines: the fixed inverse of the setup's backlash through the same loop (and
+      // drift); grid points: online RLS with the point's λ.
+      AdaptiveOptions o = settings.adaptive->options;
+      o.rls = point.forgetting_index >= 0;
+      if (o.rls) o.forgetting = point.forgetting;
+      else o.initial = settings.setup.backlash;
+      AdaptiveReport r = evaluate_adaptive(settings.setup, inverse_options(point), o, settings.adaptive->drift);
+      row.metrics = r.run.metrics;
+      if (o.rls) row.adaptive = r.stats;
+    } else {
+      row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
+    }
   } catch (const SolverError& e) {
     static const std::regex flag("CV_[A-Z_]+");
     std::smatch m;
@@ -252,18 +338,29 @@ const std::vector<std::string> kSolverColumns = {
     "cvode_steps", "cvode_rhs_evals", "cvode_jac_evals", "cvode_lin_setups", "cvode_error_test_failures",
     "cvode_nonlinear_iterations", "cvode_nonlinear_conv_failures"};
 
-std::vector<std::string> columns(PlantKind plant) {
+// The adaptive sweep's columns: λ after the ζ/ω indices, the RLS counts and the final
+// estimate after the metrics.
+const std::vector<std::string> kLambdaColumns = {"lambda", "lambda_index"};
+const std::vector<std::string> kAdaptiveColumns = {
+    "rls_updates", "offered", "accepted", "held_warmup", "held_covariance", "held_invalid", "held_change",
+    "covariance_resets", "final_m", "final_c_r_deg", "final_c_l_deg"};
+constexpr std::size_t kAdaptiveCounts = 8;  // of kAdaptiveColumns, then the final estimate's 3
+
+std::vector<std::string> columns(const TableLayout& layout) {
   std::vector<std::string> c = {"run", "inverse", "zhou_k_s_per_deg", "zeta", "omega_rad_s", "zeta_index",
-                                "omega_index", "status", "max_error_deg", "rms_error_deg", "max_tracking_deg",
-                                "peak_rate_deg_s", "peak_torque_Nm", "saturation_fraction", "window_samples"};
-  if (plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
+                                "omega_index"};
+  if (layout.adaptive) c.insert(c.end(), kLambdaColumns.begin(), kLambdaColumns.end());
+  c.insert(c.end(), {"status", "max_error_deg", "rms_error_deg", "max_tracking_deg", "peak_rate_deg_s",
+                     "peak_torque_Nm", "saturation_fraction", "window_samples"});
+  if (layout.adaptive) c.insert(c.end(), kAdaptiveColumns.begin(), kAdaptiveColumns.end());
+  if (layout.plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
   c.push_back("message");
   return c;
 }
 
-std::string header_row(PlantKind plant) {
+std::string header_row(const TableLayout& layout) {
   std::string line;
-  for (const std::string& c : columns(plant)) line += (line.empty() ? "" : ",") + c;
+  for (const std::string& c : columns(layout)) line += (line.empty() ? "" : ",") + c;
   return line + "\n";
 }
 
@@ -315,6 +412,12 @@ std::string units_line() {
          "settle_s; an empty cell is not applicable (or the run failed: status)\n";
 }
 
+std::string adaptive_units_line() {
+  return "# adaptive: lambda [-] forgetting factor per RLS update; rls_updates .. covariance_resets [-] counts "
+         "(docs/adaptive.md); final_m [-], final_c_r_deg, final_c_l_deg [deg]: the inverse's estimate at the end; "
+         "baselines: the fixed inverse of backlash_deg, RLS off\n";
+}
+
 }  // namespace
 
 std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard) {
@@ -324,11 +427,24 @@ std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, co
   head += "# runs: " + std::to_string(runs) + "\n";
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
   head += units_line();
-  head += header_row(parse_plant_kind(settings.at("plant").get<std::string>()));
+  const TableLayout layout = TableLayout::of(settings);
+  if (layout.adaptive) head += adaptive_units_line();
+  head += header_row(layout);
   return head;
 }
 
-std::string format_sweep_row(const SweepRow& row, PlantKind plant) {
+TableLayout TableLayout::of(const nlohmann::json& settings) {
+  TableLayout layout;
+  try {
+    layout.plant = parse_plant_kind(settings.at("plant").get<std::string>());
+  } catch (const std::exception&) {
+    throw DataError("settings: no valid \"plant\"");
+  }
+  layout.adaptive = settings.contains("adaptive");
+  return layout;
+}
+
+std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
   const SweepPoint& p = row.point;
   std::string line = std::to_string(p.run) + "," + to_string(p.kind) + ",";
   line += (p.kind == InverseKind::zhou ? format_number(p.k) : "") + ",";
@@ -336,13 +452,29 @@ std::string format_sweep_row(const SweepRow& row, PlantKind plant) {
   line += (p.kind == InverseKind::smooth ? format_number(p.omega) : "") + ",";
   line += (p.zeta_index >= 0 ? std::to_string(p.zeta_index) : "") + ",";
   line += (p.omega_index >= 0 ? std::to_string(p.omega_index) : "") + ",";
+  if (layout.adaptive) {
+    line += (p.forgetting_index >= 0 ? format_number(p.forgetting) : "") + ",";
+    line += (p.forgetting_index >= 0 ? std::to_string(p.forgetting_index) : "") + ",";
+  }
   line += row.status + ",";
   const EvaluationMetrics& m = row.metrics;
+  const PlantKind plant = layout.plant;
   if (row.ok()) {
     for (double x : {m.max_error_deg, m.rms_error_deg, m.max_tracking_deg, m.peak_rate_deg_s, m.peak_torque_Nm,
                      m.saturation_fraction})
       line += format_number(x) + ",";
     line += std::to_string(m.window_samples) + ",";
+    if (layout.adaptive) {
+      if (row.adaptive) {
+        const AdaptiveStats& a = *row.adaptive;
+        for (std::size_t x : {a.rls_updates, a.offered, a.accepted, a.held_warmup, a.held_covariance, a.held_invalid,
+                              a.held_change, a.covariance_resets})
+          line += std::to_string(x) + ",";
+        for (double x : {a.final_estimate.m, a.final_estimate.c_r, a.final_estimate.c_l}) line += format_number(x) + ",";
+      } else {
+        line += std::string(kAdaptiveColumns.size(), ',');
+      }
+    }
     if (plant == PlantKind::cable) {
       const CvodeStats s = m.solver.value_or(CvodeStats{});
       for (long x : {s.steps, s.rhs_evals, s.jac_evals, s.lin_setups, s.error_test_failures, s.nonlinear_iterations,
@@ -350,7 +482,9 @@ std::string format_sweep_row(const SweepRow& row, PlantKind plant) {
         line += std::to_string(x) + ",";
     }
   } else {
-    line += std::string(7 + (plant == PlantKind::cable ? kSolverColumns.size() : 0), ',');
+    line += std::string(7 + (layout.adaptive ? kAdaptiveColumns.size() : 0) +
+                            (plant == PlantKind::cable ? kSolverColumns.size() : 0),
+                        ',');
   }
   line += quoted(row.message) + "\n";
   return line;
@@ -400,12 +534,12 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       if (settings_hash(f.settings) != f.hash)
         throw bad("the settings do not match their hash " + f.hash + " (edited?)");
       try {
-        f.plant = parse_plant_kind(f.settings.at("plant").get<std::string>());
-      } catch (const std::exception&) {
-        throw bad("settings: no valid \"plant\"");
+        f.layout = TableLayout::of(f.settings);
+      } catch (const DataError& e) {
+        throw bad(e.what());
       }
-      if (std::string(line) + "\n" != header_row(f.plant)) throw bad("unexpected header row (columns)");
-      names = columns(f.plant);
+      if (std::string(line) + "\n" != header_row(f.layout)) throw bad("unexpected header row (columns)");
+      names = columns(f.layout);
       have_header = true;
       continue;
     }
@@ -434,20 +568,38 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
     number(4, p.omega);
     count(5, p.zeta_index);
     count(6, p.omega_index);
-    row.status = fields[7];
+    std::size_t c = 7;  // the next column
+    if (f.layout.adaptive) {
+      const bool has_lambda = number(c, p.forgetting);
+      if (count(c + 1, p.forgetting_index) != has_lambda) throw bad("lambda and lambda_index: one without the other");
+      c += 2;
+    }
+    row.status = fields[c++];
     if (row.status.empty()) throw bad("status: empty");
     if (row.ok()) {
       EvaluationMetrics& m = row.metrics;
       double* metric[] = {&m.max_error_deg, &m.rms_error_deg, &m.max_tracking_deg, &m.peak_rate_deg_s,
                           &m.peak_torque_Nm, &m.saturation_fraction};
-      for (std::size_t i = 0; i < 6; ++i)
-        if (!number(8 + i, *metric[i])) throw bad("column \"" + names[8 + i] + "\" is empty in an ok row");
-      count(14, m.window_samples);
-      if (f.plant == PlantKind::cable) {
+      for (std::size_t i = 0; i < 6; ++i, ++c)
+        if (!number(c, *metric[i])) throw bad("column \"" + names[c] + "\" is empty in an ok row");
+      count(c++, m.window_samples);
+      if (f.layout.adaptive) {
+        AdaptiveStats a;
+        std::size_t* counts[] = {&a.rls_updates, &a.offered, &a.accepted, &a.held_warmup, &a.held_covariance,
+                                 &a.held_invalid, &a.held_change, &a.covariance_resets};
+        double* estimate[] = {&a.final_estimate.m, &a.final_estimate.c_r, &a.final_estimate.c_l};
+        std::size_t given = 0;
+        for (std::size_t i = 0; i < kAdaptiveCounts; ++i) given += count(c++, *counts[i]) ? 1 : 0;
+        for (double* x : estimate) given += number(c++, *x) ? 1 : 0;
+        if (given != 0 && given != kAdaptiveColumns.size())
+          throw bad("the RLS columns (rls_updates .. final_c_l_deg) are partly empty");
+        if (given != 0) row.adaptive = a;
+      }
+      if (f.layout.plant == PlantKind::cable) {
         CvodeStats s;
         long* stat[] = {&s.steps, &s.rhs_evals, &s.jac_evals, &s.lin_setups, &s.error_test_failures,
                         &s.nonlinear_iterations, &s.nonlinear_conv_failures};
-        for (std::size_t i = 0; i < 7; ++i) count(15 + i, *stat[i]);
+        for (std::size_t i = 0; i < 7; ++i) count(c++, *stat[i]);
         m.solver = s;
       }
     }
@@ -462,9 +614,9 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
 }
 
 std::string format_sweep_table(const nlohmann::json& settings, const std::vector<SweepRow>& rows) {
-  const PlantKind plant = parse_plant_kind(settings.at("plant").get<std::string>());
+  const TableLayout layout = TableLayout::of(settings);
   std::string text;
-  for (const SweepRow& r : rows) text += format_sweep_row(r, plant);
+  for (const SweepRow& r : rows) text += format_sweep_row(r, layout);
   return text;
 }
 
@@ -530,6 +682,7 @@ SweepReport run_sweep(const SweepRequest& request) {
   report.settings = settings_json(settings);
   report.hash = settings_hash(report.settings);
   const std::vector<SweepPoint> points = sweep_points(settings);
+  const TableLayout layout = TableLayout::of(report.settings);
   const std::optional<Shard> shard =
       request.shard.count > 1 ? std::optional<Shard>(request.shard) : std::nullopt;
   auto same_shard = [&](const std::optional<Shard>& s) {
@@ -583,7 +736,7 @@ SweepReport run_sweep(const SweepRequest& request) {
       journal = std::make_unique<Journal>(journal_path, true);
       journal->append(sweep_file_head(report.settings, points.size(), shard));
       // Rows of a finished table being resumed: carried into the new journal.
-      for (const auto& [run, row] : done) journal->append(format_sweep_row(row, settings.setup.plant));
+      for (const auto& [run, row] : done) journal->append(format_sweep_row(row, layout));
     }
   }
   report.resumed = done.size();
@@ -610,7 +763,7 @@ SweepReport run_sweep(const SweepRequest& request) {
         [&](const tbb::blocked_range<std::size_t>& range) {
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
             fresh[i] = run_point(settings, pending[i]);
-            const std::string line = format_sweep_row(fresh[i], settings.setup.plant);
+            const std::string line = format_sweep_row(fresh[i], layout);
             std::lock_guard<std::mutex> lock(mutex);
             try {
               if (journal && !write_error) journal->append(line);
@@ -741,7 +894,20 @@ nlohmann::json to_json(const SweepRow& row) {
     j["zeta_index"] = p.zeta_index;
     j["omega_index"] = p.omega_index;
   }
+  if (p.forgetting_index >= 0) {
+    j["lambda"] = p.forgetting;
+    j["lambda_index"] = p.forgetting_index;
+  }
   if (row.ok()) j["metrics"] = to_json(row.metrics);
+  if (row.adaptive) {
+    const AdaptiveStats& a = *row.adaptive;
+    j["adaptive"] = {{"rls_updates", a.rls_updates}, {"offered", a.offered}, {"accepted", a.accepted},
+                     {"held", {{"warmup", a.held_warmup}, {"covariance", a.held_covariance},
+                               {"invalid", a.held_invalid}, {"change", a.held_change}}},
+                     {"covariance_resets", a.covariance_resets},
+                     {"final_estimate_deg", {{"m", a.final_estimate.m}, {"c_r", a.final_estimate.c_r},
+                                             {"c_l", a.final_estimate.c_l}}}};
+  }
   else j["message"] = row.message;
   return j;
 }
@@ -785,10 +951,22 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
       return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
     };
     doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
+    if (g.contains("lambda")) doc["grid"]["lambda"] = g.at("lambda").get<std::vector<double>>();
   } catch (const std::exception& e) {
     throw DataError(std::string("sweep settings: grid: ") + e.what());
   }
   if (best != nullptr) doc["best"] = to_json(*best);
+  if (settings.contains("adaptive")) {
+    // The best of each λ's ζ × ω grid: how much the forgetting factor matters.
+    std::map<long, const SweepRow*> per_lambda;
+    for (const SweepRow& r : rows) {
+      if (!r.ok() || r.point.forgetting_index < 0 || !objective.feasible(r.metrics)) continue;
+      const SweepRow*& b = per_lambda[r.point.forgetting_index];
+      if (b == nullptr || objective.value(r.metrics) < objective.value(b->metrics)) b = &r;
+    }
+    doc["best_per_lambda"] = nlohmann::json::array();
+    for (const auto& [index, row] : per_lambda) doc["best_per_lambda"].push_back(to_json(*row));
+  }
   for (const SweepRow& r : rows) {
     if (r.point.kind == InverseKind::smooth) continue;
     nlohmann::json b = to_json(r);

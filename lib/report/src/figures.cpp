@@ -229,6 +229,13 @@ plot::Figure sweep_figure(const SweepInput& s) {
     for (std::size_t i = 0; i < parts.size(); ++i) caption += (i ? ", " : "") + parts[i];
     caption += ".";
   }
+  if (!s.lambda.empty()) {
+    // Three axes on a two-axis map: each cell is its best λ (the summary lists each λ's best).
+    std::string values;
+    for (std::size_t i = 0; i < s.lambda.size(); ++i) values += (i ? ", " : "") + message_number(s.lambda[i]);
+    caption += " Online RLS: each cell shows the smallest max error over the " + std::to_string(s.lambda.size()) +
+               " forgetting factors λ ∈ {" + values + "} (and its RMS error); the baselines are the fixed inverse.";
+  }
   if (s.failed > 0) caption += " Grey cells: " + std::to_string(s.failed) + " failed runs.";
   if (!d.saturated.empty())
     caption += " Dashed line: the actuator-limit boundary (the runs on its far side hit the torque limit).";

@@ -365,6 +365,14 @@ std::string sweep_command(const SweepInput& s) {
     return str_at(st, {"grid", key, "lo"}) + ":" + str_at(st, {"grid", key, "hi"}) + ":" + str_at(st, {"grid", key, "n"});
   };
   c += " --zeta " + axis("zeta") + " --omega " + axis("omega_rad_s");
+  if (!s.lambda.empty()) {
+    c += " --adaptive rls --forgetting ";
+    for (std::size_t i = 0; i < s.lambda.size(); ++i) c += (i ? "," : "") + message_number(s.lambda[i]);
+    if (const std::string m = str_at(st, {"adaptive", "initial_deg", "m"}); !m.empty())
+      c += " --initial-guess " + m + "," + str_at(st, {"adaptive", "initial_deg", "c_r"}) + "," +
+           str_at(st, {"adaptive", "initial_deg", "c_l"});
+    if (const std::string r = str_at(st, {"adaptive", "update_rate_hz"}); !r.empty() && r != "10") c += " --update-rate " + r;
+  }
   if (str_at(st, {"grid", "spacing"}) == "log") c += " --spacing log";
   if (const std::string plant = str_at(st, {"plant"}); !plant.empty() && plant != "backlash") c += " --plant " + plant;
   c += " -o " + s.table_path;
@@ -377,8 +385,11 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
   md.h2("Sweep of the smooth inverse over ζ and ω");
   md.para("From " + code(s.table_path) + (s.summary_path.empty() ? "" : " and " + code(s.summary_path)) + ": " +
           std::to_string(s.zeta.size()) + " ζ × " + std::to_string(s.omega.size()) + " ω (" +
-          (s.log_spacing ? "log" : "linear") + " spacing), " + std::to_string(s.failed) + " failed runs; objective " +
-          code(s.metric) + ".");
+          (s.log_spacing ? "log" : "linear") + " spacing)" +
+          (s.lambda.empty() ? std::string()
+                            : ", online RLS with " + std::to_string(s.lambda.size()) +
+                                  " forgetting factors λ (each ζ/ω cell of the figure: its best λ)") +
+          ", " + std::to_string(s.failed) + " failed runs; objective " + code(s.metric) + ".");
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const std::string& what, const SweepRunValue& v) {
     rows.push_back({md_text(what), md_text(v.name), v.zeta > 0 ? num(v.zeta) : "", v.omega > 0 ? num(v.omega) : "",

@@ -32,6 +32,7 @@ SweepRunValue value_of(const SweepRow& r) {
   if (r.point.kind == InverseKind::zhou) v.name += " k " + message_number(r.point.k) + " s/deg";
   v.zeta = r.point.zeta;
   v.omega = r.point.omega;
+  if (r.point.forgetting_index >= 0) v.lambda = r.point.forgetting;
   v.status = r.status;
   v.max_error = r.ok() ? r.metrics.max_error_deg : kNaN;
   v.rms_error = r.ok() ? r.metrics.rms_error_deg : kNaN;
@@ -44,6 +45,7 @@ SweepRunValue value_of(const nlohmann::json& j, const std::string& name) {
   v.name = name;
   v.zeta = j.value("zeta", 0.0);
   v.omega = j.value("omega_rad_s", 0.0);
+  v.lambda = j.value("lambda", 0.0);
   v.status = j.value("status", std::string("ok"));
   if (j.contains("metrics") && j["metrics"].is_object()) {
     v.max_error = j["metrics"].value("max_error_deg", kNaN);
@@ -82,7 +84,15 @@ SweepInput read_sweep_input(const std::string& path) {
   in.log_spacing = spacing == Spacing::log;
   in.zeta = axis_of(grid, "zeta", in.table_path).values(spacing);
   in.omega = axis_of(grid, "omega_rad_s", in.table_path).values(spacing);
+  if (grid.contains("lambda")) {
+    try {
+      in.lambda = grid.at("lambda").get<std::vector<double>>();
+    } catch (const nlohmann::json::exception& e) {
+      throw DataError(in.table_path + ": settings.grid.lambda: " + e.what());
+    }
+  }
   const std::size_t cells = in.zeta.size() * in.omega.size();
+  if (!in.lambda.empty()) in.cell_lambda.assign(cells, kNaN);
   in.max_error.assign(cells, kNaN);
   in.rms_error.assign(cells, kNaN);
   in.saturation.assign(cells, kNaN);
@@ -97,6 +107,16 @@ SweepInput read_sweep_input(const std::string& path) {
     const std::size_t cell = static_cast<std::size_t>(r.point.zeta_index) * in.omega.size() +
                              static_cast<std::size_t>(r.point.omega_index);
     if (cell >= cells) throw DataError(in.table_path + ": run " + std::to_string(r.point.run) + " lies outside the grid");
+    if (!in.lambda.empty()) {
+      // Several λ per cell: the cell shows the one with the smallest max error (a failed
+      // run only where none ran ok).
+      if (!r.ok()) {
+        if (std::isnan(in.max_error[cell])) in.status[cell] = r.status;
+        continue;
+      }
+      if (!std::isnan(in.max_error[cell]) && !(r.metrics.max_error_deg < in.max_error[cell])) continue;
+      in.cell_lambda[cell] = r.point.forgetting;
+    }
     in.status[cell] = r.status;
     if (!r.ok()) continue;
     in.max_error[cell] = r.metrics.max_error_deg;
@@ -114,7 +134,10 @@ SweepInput read_sweep_input(const std::string& path) {
   } else if (best) {
     in.best = value_of(*best);
   }
-  if (in.best) in.best->name = "smooth ζ " + message_number(in.best->zeta) + ", ω " + message_number(in.best->omega);
+  if (in.best) {
+    in.best->name = "smooth ζ " + message_number(in.best->zeta) + ", ω " + message_number(in.best->omega);
+    if (in.best->lambda > 0.0) in.best->name += ", RLS λ " + message_number(in.best->lambda);
+  }
   return in;
 }
 

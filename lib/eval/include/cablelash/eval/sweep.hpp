@@ -7,6 +7,11 @@
 // (run = baselines + i_ζ · n_ω + i_ω). A shard I/N holds the runs with run % N == I: a
 // fixed partition whatever the thread count, balanced across the grid.
 //
+// An adaptive sweep (AdaptiveSweep, `sweep --adaptive rls`) runs every point through the
+// adaptive loop (adaptive.hpp): the baselines with RLS off (the fixed inverse of the
+// setup's backlash), the grid with online RLS, the forgetting factor λ a third axis,
+// outermost: run = baselines + (i_λ · n_ζ + i_ζ) · n_ω + i_ω, each λ a whole ζ × ω grid.
+//
 // The table (docs/sweep.md): `#` lines (tool, the settings as one JSON line, their hash,
 // the run count, the shard of a shard file, the units), a header row, one row per run in
 // run order. Nothing in it depends on timing, host or threads, so an unsharded sweep and
@@ -23,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cablelash/core/inverse.hpp"
+#include "cablelash/eval/adaptive.hpp"
 #include "cablelash/eval/evaluation.hpp"
 
 namespace cablelash {
@@ -60,6 +66,22 @@ struct Shard {
   [[nodiscard]] std::string to_string() const;
 };
 
+/// The λ axis: "λ1,λ2,..." (a list, in the order given) or "LO:HI:N" (lin: λ evenly
+/// spaced; log: the memories 1/(1 − λ) in a constant ratio, so HI < 1). UsageError naming
+/// `name` for anything else or a λ outside (0, 1].
+[[nodiscard]] std::vector<double> parse_forgetting_axis(const std::string& text, const std::string& name,
+                                                        Spacing spacing);
+
+/// The adaptive loop in a sweep: its options (the forgetting factor is the axis), the
+/// plant's drift, and the λ values.
+struct AdaptiveSweep {
+  AdaptiveOptions options;          //!< rls, forgetting: per run (ignored here)
+  BacklashDrift drift;              //!< backlash plant only
+  std::vector<double> forgetting = {0.9999};  //!< [-] the λ axis, each in (0, 1], no duplicates
+
+  void validate() const;  //!< UsageError naming the field
+};
+
 /// What defines a sweep: everything that changes its rows (recorded, hashed).
 struct SweepSettings {
   EvaluationSetup setup;
@@ -70,6 +92,7 @@ struct SweepSettings {
   bool baseline_none = true;
   bool baseline_exact = true;
   std::vector<double> zhou_k = {1.0};  //!< [s/deg] one zhou baseline per k
+  std::optional<AdaptiveSweep> adaptive;  //!< the adaptive loop with online RLS, λ a third axis
 
   void validate() const;  //!< UsageError / DataError naming the field
 };
@@ -88,6 +111,8 @@ struct SweepPoint {
   double omega = 0.0;          //!< [rad/s] smooth only
   long zeta_index = -1;        //!< grid indices, -1 for baselines
   long omega_index = -1;
+  double forgetting = 0.0;     //!< [-] λ: adaptive grid points only
+  long forgetting_index = -1;  //!< -1: baselines, or not an adaptive sweep
 };
 [[nodiscard]] std::vector<SweepPoint> sweep_points(const SweepSettings& settings);
 [[nodiscard]] InverseOptions inverse_options(const SweepPoint& point);
@@ -98,6 +123,7 @@ struct SweepRow {
   std::string status = "ok";  //!< "ok", a CVODE flag ("CV_TOO_MUCH_WORK"), "invalid" or "error"
   std::string message;        //!< why it failed ("" when ok)
   EvaluationMetrics metrics;  //!< meaningful only when ok
+  std::optional<AdaptiveStats> adaptive;  //!< adaptive grid points when ok: the RLS and guard counts
   [[nodiscard]] bool ok() const noexcept { return status == "ok"; }
 };
 
@@ -108,14 +134,21 @@ struct SweepRow {
 /// The table's text pieces (each line ends with '\n').
 [[nodiscard]] std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs,
                                           const std::optional<Shard>& shard);
-[[nodiscard]] std::string format_sweep_row(const SweepRow& row, PlantKind plant);
+/// The columns depend on the plant (CVODE statistics) and on an adaptive sweep (λ and the
+/// RLS counts), both recorded in the settings.
+struct TableLayout {
+  PlantKind plant = PlantKind::backlash;
+  bool adaptive = false;
+  [[nodiscard]] static TableLayout of(const nlohmann::json& settings);  //!< DataError for bad settings
+};
+[[nodiscard]] std::string format_sweep_row(const SweepRow& row, const TableLayout& layout);
 
 /// A sweep table (or journal) read back.
 struct SweepFile {
   std::string path;
   nlohmann::json settings;
   std::string hash;
-  PlantKind plant = PlantKind::backlash;
+  TableLayout layout;
   std::size_t runs = 0;               //!< [-] runs of the whole sweep
   std::optional<Shard> shard;         //!< nullopt: a whole sweep
   std::vector<SweepRow> rows;         //!< in file order

@@ -12,6 +12,7 @@ namespace cablelash::report {
 struct SweepRunValue {
   std::string name;             //!< "none", "exact", "zhou k=1", "smooth ζ 1, ω 50", ...
   double zeta = 0.0, omega = 0.0;
+  double lambda = 0.0;          //!< [-] an adaptive sweep's forgetting factor (0: none)
   double max_error = 0.0;       //!< [deg]
   double rms_error = 0.0;       //!< [deg]
   double saturation = 0.0;      //!< [-] fraction of the window at the torque limit
@@ -24,6 +25,10 @@ struct SweepInput {
   nlohmann::json settings;                //!< as the table records them
   std::optional<nlohmann::json> summary;
   std::vector<double> zeta, omega;        //!< grid values (ζ rows, ω columns)
+  /// An adaptive sweep's λ axis (empty otherwise). Each cell then holds the λ whose max
+  /// error is smallest there (`cell_lambda`), as the heatmap's caption says.
+  std::vector<double> lambda;
+  std::vector<double> cell_lambda;        //!< ζ-major, NaN where no λ ran ok
   bool log_spacing = false;
   std::vector<double> max_error, rms_error, saturation;  //!< ζ-major, NaN where the run failed
   std::vector<std::string> status;        //!< per cell
