@@ -36,3 +36,42 @@ add_test(NAME e2e.sweep.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_kill_resume.sh $<TARGET_FILE:cablelash> ${params}
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_kill_resume)
 set_tests_properties(e2e.sweep.kill_and_resume PROPERTIES TIMEOUT 600)
+
+# `sweep --adaptive rls`: λ a third axis; each row is `evaluate --adaptive rls` on its point,
+# threads and shards + merge give the same bytes (docs/sweep.md).
+set(_adaptive_plot 0)
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  set(_adaptive_plot 1)
+endif()
+add_test(NAME e2e.sweep.adaptive_lambda_axis
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_adaptive.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/sweep.adaptive ${_adaptive_plot} ${CABLELASH_SYSTEM_PYTHON})
+set_tests_properties(e2e.sweep.adaptive_lambda_axis PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+cablelash_e2e(sweep.adaptive_bad_lambda EXIT 2 STDERR "--forgetting: a forgetting factor must be in .0, 1., got 1.5"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --forgetting 0.999,1.5 -o s.csv)
+cablelash_e2e(sweep.adaptive_bad_lambda_grid EXIT 2 STDERR "--forgetting: expected LO:HI:N"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --forgetting 0.99:0.999 -o s.csv)
+cablelash_e2e(sweep.adaptive_lambda_log_needs_memory EXIT 2 STDERR "--forgetting: log spacing .* needs HI < 1"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --forgetting 0.99:1:3 --spacing log -o s.csv)
+cablelash_e2e(sweep.adaptive_lambda_twice EXIT 2 STDERR "forgetting: 0.999 is given twice"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --forgetting 0.999,0.999 -o s.csv)
+cablelash_e2e(sweep.forgetting_without_adaptive EXIT 2 STDERR "--forgetting, --initial-params, --initial-guess: only with --adaptive rls"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --forgetting 0.99 -o s.csv)
+cablelash_e2e(sweep.adaptive_no_refine EXIT 2 STDERR "--refine: .*not with --adaptive rls"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls --refine
+          --summary s.json -o s.csv)
+cablelash_e2e(sweep.adaptive_bad_guess EXIT 2 STDERR "--initial-guess: expected 3 numbers"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-guess 1,2 -o s.csv)

@@ -269,6 +269,149 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
 }
 
+/// small_sweep with online RLS from no knowledge, λ a third axis.
+SweepSettings adaptive_sweep() {
+  SweepSettings s = small_sweep(8.0);
+  s.setup.settle_s = 4.0;  // RLS has seen both ways by then
+  s.zeta = {0.7, 1.4, 2};
+  s.omega = {30.0, 90.0, 2};
+  s.zhou_k = {1.0};
+  AdaptiveSweep a;
+  a.options.initial = {1.0, 0.0, 0.0};
+  a.options.update_rate_hz = 20.0;
+  a.options.min_updates = 100;
+  a.forgetting = {0.999, 0.9999};
+  s.adaptive = a;
+  return s;
+}
+
+TEST(AdaptiveSweep, TheForgettingAxisIsAListOrAGridWhoseLogSpacingIsOfTheMemory) {
+  EXPECT_EQ(parse_forgetting_axis("0.999,0.9999,1", "--forgetting", Spacing::lin),
+            (std::vector<double>{0.999, 0.9999, 1.0}));
+  const std::vector<double> lin = parse_forgetting_axis("0.99:0.999:3", "--forgetting", Spacing::lin);
+  ASSERT_EQ(lin.size(), 3u);
+  EXPECT_DOUBLE_EQ(lin[1], 0.9945);
+  // log: the memories 1/(1 − λ) 100, 1000, 10000.
+  const std::vector<double> log = parse_forgetting_axis("0.99:0.9999:3", "--forgetting", Spacing::log);
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log.front(), 0.99);
+  EXPECT_EQ(log.back(), 0.9999);
+  EXPECT_NEAR(1.0 / (1.0 - log[1]), 1000.0, 1e-9);
+  auto error = [](const std::string& text, Spacing spacing) {
+    return testing::error_message<UsageError>([&] { (void)parse_forgetting_axis(text, "--forgetting", spacing); });
+  };
+  EXPECT_NE(error("0.999,1.5", Spacing::lin).find("--forgetting: a forgetting factor must be in (0, 1], got 1.5"),
+            std::string::npos);
+  EXPECT_NE(error("0,0.9", Spacing::lin).find("(0, 1]"), std::string::npos);
+  EXPECT_NE(error("0.9,abc", Spacing::lin).find("--forgetting: expected"), std::string::npos);
+  EXPECT_NE(error("0.9:0.99", Spacing::lin).find("--forgetting: expected LO:HI:N"), std::string::npos);
+  EXPECT_NE(error("0.9:1:3", Spacing::log).find("HI < 1"), std::string::npos);
+  SweepSettings twice = adaptive_sweep();
+  twice.adaptive->forgetting = {0.999, 0.999};
+  EXPECT_NE(testing::error_message<UsageError>([&] { twice.validate(); }).find("given twice"), std::string::npos);
+}
+
+TEST(AdaptiveSweep, LambdaIsTheOutermostAxisAndEachRowIsTheAdaptiveLoopOnItsPoint) {
+  const SweepSettings s = adaptive_sweep();
+  const std::vector<SweepPoint> p = sweep_points(s);
+  ASSERT_EQ(p.size(), 3u + 2u * 2u * 2u);
+  // run = baselines + (i_λ n_ζ + i_ζ) n_ω + i_ω
+  EXPECT_EQ(p[3 + (1 * 2 + 0) * 2 + 1].forgetting, 0.9999);
+  EXPECT_EQ(p[3 + (1 * 2 + 0) * 2 + 1].forgetting_index, 1);
+  EXPECT_EQ(p[3 + (1 * 2 + 0) * 2 + 1].zeta, 0.7);
+  EXPECT_EQ(p[3 + (1 * 2 + 0) * 2 + 1].omega, 90.0);
+  EXPECT_EQ(p[0].forgetting_index, -1);
+
+  const fs::path dir = scratch("adaptive");
+  const SweepReport one = sweep_to(s, dir / "one.csv", 1);
+  ASSERT_EQ(one.rows.size(), p.size());
+  for (const SweepRow& r : one.rows) {
+    ASSERT_TRUE(r.ok()) << r.message;
+    if (r.point.kind != InverseKind::smooth) {
+      // Baselines: the fixed inverse of the setup's backlash, evaluate()'s bit for bit.
+      EXPECT_FALSE(r.adaptive.has_value());
+      const EvaluationMetrics ref = evaluate_metrics(s.setup, inverse_options(r.point));
+      EXPECT_EQ(r.metrics.max_error_deg, ref.max_error_deg) << r.point.run;
+      EXPECT_EQ(r.metrics.rms_error_deg, ref.rms_error_deg) << r.point.run;
+      continue;
+    }
+    // Grid points: the adaptive loop with the λ of the axis as given.
+    AdaptiveOptions o = s.adaptive->options;
+    o.forgetting = r.point.forgetting_index == 0 ? 0.999 : 0.9999;
+    InverseOptions inv;
+    inv.zeta = r.point.zeta_index == 0 ? 0.7 : 1.4;
+    inv.omega = r.point.omega_index == 0 ? 30.0 : 90.0;
+    const AdaptiveReport ref = evaluate_adaptive(s.setup, inv, o);
+    EXPECT_EQ(r.metrics.max_error_deg, ref.run.metrics.max_error_deg) << r.point.run;
+    EXPECT_EQ(r.metrics.peak_torque_Nm, ref.run.metrics.peak_torque_Nm) << r.point.run;
+    ASSERT_TRUE(r.adaptive.has_value());
+    EXPECT_EQ(r.adaptive->accepted, ref.stats.accepted);
+    EXPECT_EQ(r.adaptive->held_warmup, ref.stats.held_warmup);
+    EXPECT_EQ(r.adaptive->final_estimate.c_r, ref.stats.final_estimate.c_r);
+    EXPECT_GT(r.adaptive->accepted, 0u) << "RLS took over from no knowledge";
+  }
+  // The two λ differ (the axis is not ignored), and RLS from no knowledge beats none.
+  EXPECT_NE(one.rows[3].metrics.rms_error_deg, one.rows[3 + 4].metrics.rms_error_deg);
+  for (std::size_t run = 3; run < one.rows.size(); ++run)
+    EXPECT_LT(one.rows[run].metrics.max_error_deg, 0.5 * one.rows[0].metrics.max_error_deg) << run;
+
+  // Threads, shards + merge, a resumed journal: the same bytes; it reads back as written.
+  const std::string text = read_file((dir / "one.csv").string());
+  EXPECT_NE(text.find(",omega_index,lambda,lambda_index,status,"), std::string::npos);
+  EXPECT_NE(text.find(",window_samples,rls_updates,offered,accepted,held_warmup,"), std::string::npos);
+  (void)sweep_to(s, dir / "two.csv", 2);
+  EXPECT_EQ(read_file((dir / "two.csv").string()), text);
+  std::vector<std::string> shards;
+  for (std::size_t i = 0; i < 3; ++i) {
+    shards.push_back((dir / ("shard-" + std::to_string(i) + ".csv")).string());
+    (void)sweep_to(s, shards.back(), i == 1 ? 2 : 1, Shard{i, 3});
+  }
+  (void)merge_sweep_files({shards[1], shards[2], shards[0]}, (dir / "merged.csv").string());
+  EXPECT_EQ(read_file((dir / "merged.csv").string()), text);
+  const std::size_t body = text.find("\nrun,") + 1, head_end = text.find('\n', body) + 1;
+  const std::size_t row4 = [&] {
+    std::size_t q = head_end;
+    for (int i = 0; i < 4; ++i) q = text.find('\n', q) + 1;
+    return q;
+  }();
+  // The head, rows 0-3, half of row 4: a killed sweep's journal.
+  write_file_atomically((dir / "resumed.csv.partial").string(), text.substr(0, row4 + 20));
+  const SweepReport resumed = sweep_to(s, dir / "resumed.csv", 2, {}, true);
+  EXPECT_EQ(resumed.resumed, 4u);
+  EXPECT_EQ(resumed.torn_dropped, 1u);
+  EXPECT_EQ(read_file((dir / "resumed.csv").string()), text);
+  const SweepFile f = read_sweep_file((dir / "one.csv").string(), false);
+  EXPECT_TRUE(f.layout.adaptive);
+  EXPECT_EQ(format_sweep_table(f.settings, f.rows), text.substr(head_end));
+  // Another λ axis is another sweep.
+  SweepSettings other = s;
+  other.adaptive->forgetting = {0.999, 0.99999};
+  EXPECT_NE(settings_hash(settings_json(other)), one.hash);
+  // A sweep without it keeps its settings and columns.
+  const nlohmann::json plain = settings_json(small_sweep());
+  EXPECT_FALSE(plain.contains("adaptive"));
+  EXPECT_FALSE(plain["grid"].contains("lambda"));
+  EXPECT_EQ(sweep_file_head(plain, 13, std::nullopt).find("lambda"), std::string::npos);
+
+  // The summary: the best over all λ, and each λ's best.
+  const nlohmann::json doc = summarize_sweep(one.settings, one.rows, {});
+  const SweepRow* best = nullptr;
+  const SweepRow* best_of[2] = {nullptr, nullptr};
+  for (const SweepRow& r : one.rows) {
+    if (r.point.kind != InverseKind::smooth) continue;
+    if (!best || r.metrics.max_error_deg < best->metrics.max_error_deg) best = &r;
+    const SweepRow*& b = best_of[r.point.forgetting_index];
+    if (!b || r.metrics.max_error_deg < b->metrics.max_error_deg) b = &r;
+  }
+  EXPECT_EQ(doc["best"]["run"], best->point.run);
+  EXPECT_EQ(doc["best"]["lambda"], best->point.forgetting);
+  EXPECT_EQ(doc["best"]["adaptive"]["accepted"], best->adaptive->accepted);
+  ASSERT_EQ(doc["best_per_lambda"].size(), 2u);
+  EXPECT_EQ(doc["best_per_lambda"][0]["run"], best_of[0]->point.run);
+  EXPECT_EQ(doc["best_per_lambda"][1]["run"], best_of[1]->point.run);
+  EXPECT_EQ(doc["grid"]["lambda"], (std::vector<double>{0.999, 0.9999}));
+}
+
 TEST(Sweep, ReproducesThePapersFirstExperiment) {
   // Paper, IV.A (laprotek, 10 deg at 0.1 Hz): about 2 deg without compensation, 1 deg with
   // the exact inverse, 0.2 deg with the smooth inverse at zeta = 1, omega = 50 rad/s. A sweep
