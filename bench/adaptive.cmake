@@ -7,3 +7,5 @@ add_executable(bench_identify_actuator ${CMAKE_CURRENT_SOURCE_DIR}/bench_identif
 target_link_libraries(bench_identify_actuator PRIVATE cablelash::eval)
 add_executable(bench_adaptive ${CMAKE_CURRENT_SOURCE_DIR}/bench_adaptive.cpp)
 target_link_libraries(bench_adaptive PRIVATE cablelash::eval benchmark::benchmark cablelash_warnings)
+add_executable(bench_adaptive_cable ${CMAKE_CURRENT_SOURCE_DIR}/bench_adaptive_cable.cpp)
+target_link_libraries(bench_adaptive_cable PRIVATE cablelash::eval cablelash_warnings)

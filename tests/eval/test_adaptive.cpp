@@ -90,9 +90,8 @@ TEST(Adaptive, WithoutAdaptationItIsEvaluatesFixedInverseBitForBit) {
   }
 }
 
-TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunWithinTheSolversTolerance) {
-  // The loop stops CVODE at every sample (its next command is not known before), evaluate
-  // lets it step past and interpolate: the same solution to the tolerance.
+TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunBitForBit) {
+  // Without RLS every command is known at once: one block, evaluate's integration.
   const EvaluationSetup s = setup_of("laprotek", PlantKind::cable, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
   AdaptiveOptions fixed;
   fixed.rls = false;
@@ -100,10 +99,95 @@ TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunWithinTheSolversT
   const AdaptiveReport a = evaluate_adaptive(s, smooth(), fixed);
   const EvaluationReport e = evaluate(s, smooth());
   ASSERT_EQ(a.run.v, e.v);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < e.u.size(); ++k) worst = std::max(worst, std::abs(a.run.u[k] - e.u[k]));
-  EXPECT_LT(worst, 2e-3);
+  ASSERT_EQ(a.run.u, e.u);
+  ASSERT_EQ(a.run.torque, e.torque);
   ASSERT_TRUE(a.run.metrics.solver.has_value());
+  EXPECT_EQ(a.run.metrics.solver->steps, e.metrics.solver->steps);
+}
+
+TEST(Adaptive, OnTheCablePlantWithRlsTheRunIsTheCablePlantUnderItsOwnCommand) {
+  // With RLS the loop stops CVODE at every offer (the next commands are not known before);
+  // the reference: evaluate of the loop's own command with tolerances 10^4 tighter.
+  EvaluationSetup s = setup_of("laprotek", PlantKind::cable, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
+  s.scenario.plant.N = 6;  // a coarser cable: the same loop, the tight runs in seconds
+  AdaptiveOptions o;
+  o.min_updates = 100;
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+  EXPECT_GT(a.stats.accepted, 10u);
+  EvaluationSetup tight = s;
+  tight.scenario.solver.rtol = 1e-10;
+  tight.scenario.solver.atol = 1e-11;
+  const EvaluationReport ref = evaluate_motor_command(tight, a.run.v);
+  const EvaluationReport e = evaluate_motor_command(s, a.run.v);
+  double loop = 0.0, plain = 0.0;
+  for (std::size_t k = 0; k < ref.u.size(); ++k) {
+    loop = std::max(loop, std::abs(a.run.u[k] - ref.u[k]));
+    plain = std::max(plain, std::abs(e.u[k] - ref.u[k]));
+  }
+  EXPECT_LT(loop, 1e-3);       // [deg]
+  EXPECT_LT(loop, 3.0 * plain + 1e-5) << "as accurate as evaluate's own integration (" << plain << " deg)";
+  // At the tight tolerance the loop converges to the same solution.
+  const AdaptiveReport at = evaluate_adaptive(tight, smooth(), o);
+  const EvaluationReport rt = evaluate_motor_command(tight, at.run.v);
+  double converged = 0.0;
+  for (std::size_t k = 0; k < rt.u.size(); ++k) converged = std::max(converged, std::abs(at.run.u[k] - rt.u[k]));
+  EXPECT_LT(converged, 1e-6);  // [deg]
+}
+
+/// An identified actuator (identify-actuator's model) with a dead time of 2 samples.
+ActuatorModel a_fitted_actuator() {
+  ActuatorModel m;
+  m.omega_n = 60.0;
+  m.zeta = 0.8;
+  m.gain = 0.98;
+  m.rate_limit = 150.0;
+  m.accel_limit = 8000.0;
+  m.dead_time = 0.002;
+  return m;
+}
+
+TEST(Adaptive, WithAnIdentifiedActuatorAndNoAdaptationItIsEvaluatesRunBitForBit) {
+  EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 12.0);
+  s.actuator_model = a_fitted_actuator();
+  for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::smooth}) {
+    InverseOptions inv = smooth();
+    inv.kind = kind;
+    AdaptiveOptions fixed;
+    fixed.rls = false;
+    fixed.initial = s.backlash;
+    const AdaptiveReport a = evaluate_adaptive(s, inv, fixed);
+    const EvaluationReport e = evaluate(s, inv);
+    ASSERT_EQ(a.run.v, e.v) << to_string(kind);
+    ASSERT_EQ(a.run.motor, e.motor) << to_string(kind);
+    ASSERT_EQ(a.run.u, e.u) << to_string(kind);
+    EXPECT_EQ(a.run.metrics.saturation_fraction, e.metrics.saturation_fraction);
+  }
+}
+
+TEST(Adaptive, WithAnIdentifiedActuatorRlsFindsTheBandAndTheRunIsTheActuatorUnderItsCommand) {
+  const BacklashParams truth = laprotek_params();
+  EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, truth, "sine:amp=10,freq=0.1", 30.0);
+  s.actuator_model = a_fitted_actuator();
+  AdaptiveOptions o;  // from no knowledge
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+  const BacklashParams& p = a.stats.final_estimate;
+  EXPECT_NEAR(p.m, truth.m, 0.005);
+  EXPECT_NEAR(p.c_r, truth.c_r, 0.05);
+  EXPECT_NEAR(p.c_l, truth.c_l, 0.05);
+  EXPECT_GT(a.stats.accepted, 100u);
+  // The loop replays the model block by block over the commands decided so far: causal,
+  // so its motor angle is the model's under the whole command, to the last bit.
+  const EvaluationReport e = evaluate_motor_command(s, a.run.v);
+  ASSERT_EQ(a.run.motor, e.motor);
+  ASSERT_EQ(a.run.u, e.u);
+  // And the learnt inverse works: the last cycle within a few hundredths of the one with
+  // the true backlash.
+  AdaptiveOptions known;
+  known.rls = false;
+  known.initial = truth;
+  const AdaptiveReport k = evaluate_adaptive(s, smooth(), known);
+  EXPECT_LT(max_error_per_cycle(a.run.t, a.run.error, 10.0).back(),
+            max_error_per_cycle(k.run.t, k.run.error, 10.0).back() + 0.03);
 }
 
 TEST(Adaptive, RlsFindsTheBacklashPlantsParametersFromTheQuantizedEncoders) {

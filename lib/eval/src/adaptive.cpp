@@ -392,15 +392,19 @@ class Estimator {
   std::size_t resets_seen_ = 0;
 };
 
-/// The plant one interval at a time, behind one interface for both kinds.
+/// The plant a block of samples at a time, behind one interface for all kinds. The loop
+/// decides the commands of a block (the estimate is constant between two offers), the
+/// plant runs through it, the encoders read what it did.
 class SteppedPlant {
  public:
   virtual ~SteppedPlant() = default;
-  /// True motor and output angles now [rad].
-  virtual void angles(double& motor_rad, double& output_rad) = 0;
-  /// Records sample k (the command segment v0 → v1 over [t_k, t_{k+1}] decided), then
-  /// integrates to t_{k+1} unless k is the last.
-  virtual void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) = 0;
+  /// True motor and output angles at sample `k`, the last one the plant has reached [rad].
+  virtual void angles(std::size_t k, double& motor_rad, double& output_rad) = 0;
+  /// The plant is at sample a (samples before a recorded) and v_rad[0..b] is decided:
+  /// records samples a..b−1 (sample j under the segment v_j → v_{j+1}) and reaches b.
+  virtual void advance(std::size_t a, std::size_t b, const std::vector<double>& v_rad, PlantSeries& out) = 0;
+  /// Records the last sample k (the command held from there) and the solver's statistics.
+  virtual void record_last(std::size_t k, const std::vector<double>& v_rad, PlantSeries& out) = 0;
 };
 
 class SteppedBacklashPlant final : public SteppedPlant {
@@ -409,30 +413,29 @@ class SteppedBacklashPlant final : public SteppedPlant {
       : s_(s), drift_(drift), plant_(actuator(s), radians(drift.at(s.backlash, s.t.front())), s.integrator),
         next_drift_(s.t.front() + drift.step_s) {}
 
-  void angles(double& motor_rad, double& output_rad) override {
+  void angles(std::size_t, double& motor_rad, double& output_rad) override {
     const BacklashPlantSample x = plant_.sample(0.0, 0.0);
     motor_rad = x.motor_rad;
     output_rad = x.output_rad;
   }
 
-  void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) override {
-    const bool last = k + 1 == s_.t.size();
-    const double span = last ? 0.0 : s_.t[k + 1] - s_.t[k];
-    const double rate = last ? 0.0 : (v1 - v0) / span;
-    const BacklashPlantSample x = plant_.sample(v0, rate);
-    out.motor_rad[k] = x.motor_rad;
-    out.rate[k] = x.motor_rate;
-    out.torque[k] = x.torque;
-    out.output_rad[k] = x.output_rad;
-    out.saturated[k] = x.saturated ? 1 : 0;
-    if (last) return;
-    plant_.advance(v0, rate, span);
-    if (drift_.kind != BacklashDrift::Kind::none && s_.t[k + 1] >= next_drift_) {
-      plant_.set_backlash(radians(drift_.at(s_.backlash, s_.t[k + 1])));
-      while (next_drift_ <= s_.t[k + 1]) next_drift_ += drift_.step_s;
+  void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
+    for (std::size_t k = a; k < b; ++k) {
+      const double span = s_.t[k + 1] - s_.t[k];
+      const double rate = (v[k + 1] - v[k]) / span;
+      record(k, plant_.sample(v[k], rate), out);
+      plant_.advance(v[k], rate, span);
+      if (drift_.kind != BacklashDrift::Kind::none && s_.t[k + 1] >= next_drift_) {
+        plant_.set_backlash(radians(drift_.at(s_.backlash, s_.t[k + 1])));
+        while (next_drift_ <= s_.t[k + 1]) next_drift_ += drift_.step_s;
+      }
+      if (!plant_.finite())
+        throw SolverError("backlash plant: the state diverged (not finite at t = " + message_number(s_.t[k + 1]) + " s)");
     }
-    if (!plant_.finite())
-      throw SolverError("backlash plant: the state diverged (not finite at t = " + message_number(s_.t[k + 1]) + " s)");
+  }
+
+  void record_last(std::size_t k, const std::vector<double>& v, PlantSeries& out) override {
+    record(k, plant_.sample(v[k], 0.0), out);
   }
 
  private:
@@ -443,6 +446,13 @@ class SteppedBacklashPlant final : public SteppedPlant {
     return a;
   }
   static BacklashParams radians(const BacklashParams& b) { return {b.m, b.c_r / kDeg, b.c_l / kDeg}; }
+  static void record(std::size_t k, const BacklashPlantSample& x, PlantSeries& out) {
+    out.motor_rad[k] = x.motor_rad;
+    out.rate[k] = x.motor_rate;
+    out.torque[k] = x.torque;
+    out.output_rad[k] = x.output_rad;
+    out.saturated[k] = x.saturated ? 1 : 0;
+  }
 
   const EvaluationSetup& s_;
   BacklashDrift drift_;
@@ -450,43 +460,150 @@ class SteppedBacklashPlant final : public SteppedPlant {
   double next_drift_;
 };
 
+/// An identified actuator (actuator.hpp) followed by B, as evaluate's backlash plant with
+/// --actuator. The model is reached only through simulate_actuator, a run over a whole
+/// command: each block replays it over the commands decided so far (causal: its samples
+/// up to b depend on the commands up to b only), so a block costs the run so far. With
+/// one block (no RLS) it is evaluate's run exactly.
+class SteppedActuatorModelPlant final : public SteppedPlant {
+ public:
+  SteppedActuatorModelPlant(const EvaluationSetup& s, const std::vector<double>& v_rad, const BacklashDrift& drift)
+      : s_(s), v_(v_rad), drift_(drift), backlash_(drift.at(s.backlash, s.t.front()), 0.0),
+        next_drift_(s.t.front() + drift.step_s) {}
+
+  void angles(std::size_t k, double& motor_rad, double& output_rad) override {
+    if (u_.size() <= k) replay(k, v_);
+    motor_rad = sim_.motor[k] * kRad;
+    output_rad = u_[k] * kRad;
+  }
+
+  void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
+    replay(b, v);
+    for (std::size_t k = a; k < b; ++k) record(k, out);
+  }
+
+  void record_last(std::size_t k, const std::vector<double>& v, PlantSeries& out) override {
+    if (sim_.motor.size() <= k) replay(k, v);
+    record(k, out);
+  }
+
+ private:
+  /// Samples 0..b under the commands decided (a run needs 2 samples: at b = 0 the
+  /// command held for one more, which sample 0 does not depend on).
+  void replay(std::size_t b, const std::vector<double>& v_rad) {
+    const std::size_t m = std::max<std::size_t>(b, 1) + 1;
+    t_.assign(s_.t.begin(), s_.t.begin() + static_cast<std::ptrdiff_t>(m));
+    c_.resize(m);
+    for (std::size_t k = 0; k < m; ++k) c_[k] = v_rad[std::min(k, b)] * kDeg;  // as evaluate's (v_rad → deg)
+    sim_ = simulate_actuator(*s_.actuator_model, t_, c_);
+    // B sample by sample from where the last block left it (apply_backlash's steps).
+    for (std::size_t k = u_.size(); k <= b; ++k) {
+      if (drift_.kind != BacklashDrift::Kind::none && s_.t[k] >= next_drift_) {
+        backlash_ = Backlash(drift_.at(s_.backlash, s_.t[k]), backlash_.output());
+        while (next_drift_ <= s_.t[k]) next_drift_ += drift_.step_s;
+      }
+      u_.push_back(backlash_.step(sim_.motor[k]));
+    }
+  }
+  void record(std::size_t k, PlantSeries& out) const {
+    out.motor_rad[k] = sim_.motor[k] * kRad;
+    out.rate[k] = sim_.rate[k] * kRad;
+    out.torque[k] = 0.0;  // not modelled (evaluation.hpp)
+    out.output_rad[k] = u_[k] * kRad;
+    out.saturated[k] = sim_.saturated[k];
+    if (!std::isfinite(out.motor_rad[k]) || !std::isfinite(out.output_rad[k]))
+      throw SolverError("identified actuator: the state diverged (not finite at t = " + message_number(s_.t[k]) + " s)");
+  }
+
+  static constexpr double kRad = 1.0 / kDeg;  // [rad/deg] as evaluate's conversion, to the bit
+
+  const EvaluationSetup& s_;
+  const std::vector<double>& v_;
+  BacklashDrift drift_;
+  Backlash backlash_;
+  double next_drift_;
+  std::vector<double> t_, c_, u_;
+  ActuatorSimulation sim_;
+};
+
+/// The cable plant on CVODE. The command is the decided samples interpolated linearly
+/// (evaluate's MotorCommand::from_samples, the same arithmetic); CVODE may not step past
+/// the last decided sample, so it stops there (CVodeSetStopTime) and carries on from it
+/// without a restart (its step size, order, Jacobian and factorization are kept).
 class SteppedCablePlant final : public SteppedPlant {
  public:
-  explicit SteppedCablePlant(const EvaluationSetup& s)
-      : s_(s), plant_(s.scenario.plant, command()), integrator_(plant_, s.t.front(), plant_.initial_state(), s.scenario.solver) {}
+  SteppedCablePlant(const EvaluationSetup& s, const std::vector<double>& v_rad)
+      : s_(s), v_(v_rad), plant_(s.scenario.plant, command()),
+        integrator_(plant_, s.t.front(), plant_.initial_state(), s.scenario.solver) {}
 
-  void angles(double& motor_rad, double& output_rad) override {
+  void angles(std::size_t, double& motor_rad, double& output_rad) override {
     const std::span<const double> y = integrator_.state();
     motor_rad = y[CablePlant::kMotorAngle];
     output_rad = y[plant_.output_angle_index()];
   }
 
-  void record_and_advance(std::size_t k, double v0, double v1, PlantSeries& out) override {
-    const bool last = k + 1 == s_.t.size();
-    segment_ = {s_.t[k], last ? s_.t[k] + 1.0 : s_.t[k + 1], v0, last ? v0 : v1};
+  void advance(std::size_t a, std::size_t b, const std::vector<double>&, PlantSeries& out) override {
+    // One block (no RLS): evaluate's integration, bit for bit.
+    const bool whole = a == 0 && b + 1 == s_.t.size();
+    for (std::size_t k = a; k < b; ++k) {
+      record(k, out);
+      if (k == a) {
+        limit_ = b;
+        // The next command is not known beyond t_b: CVODE stops there (a block between
+        // two offers, 100 samples at 1 kHz and 10 Hz), and interpolates at the samples
+        // before it, as evaluate's. (Stopping at every sample instead cost 15-40 % more.)
+        if (!whole) integrator_.set_stop_time(s_.t[b]);
+      }
+      integrator_.advance_to(s_.t[k + 1]);
+    }
+  }
+
+  void record_last(std::size_t k, const std::vector<double>&, PlantSeries& out) override {
+    record(k, out);
+    out.stats = integrator_.stats();
+  }
+
+ private:
+  void record(std::size_t k, PlantSeries& out) const {
     const std::span<const double> y = integrator_.state();
     out.motor_rad[k] = y[CablePlant::kMotorAngle];
     out.rate[k] = y[CablePlant::kMotorRate];
     out.output_rad[k] = y[plant_.output_angle_index()];
     out.torque[k] = plant_.outputs(s_.t[k], y.data()).motor_torque;
     out.saturated[k] = std::abs(out.torque[k]) >= s_.scenario.plant.tau_max * (1.0 - 1e-12) ? 1 : 0;
-    // The next command is not known beyond t_{k+1}: CVODE must not step past it.
-    if (!last) integrator_.advance_exactly_to(s_.t[k + 1]);
-    else out.stats = integrator_.stats();
   }
-
- private:
-  struct Segment {
-    double t0 = 0.0, t1 = 1.0, v0 = 0.0, v1 = 0.0;
-  };
+  /// MotorCommand::value / rate over the samples 0..limit_ (held beyond the last of the
+  /// run; at a stop t_{limit_} before it the rate is the segment's that ends there, the
+  /// one CVODE is integrating).
+  double value(double t) const {
+    const std::vector<double>& ts = s_.t;
+    if (t <= ts.front()) return v_.front();
+    if (t >= ts[limit_]) return v_[limit_];
+    const std::size_t k = upper(t);
+    const double w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+    return v_[k - 1] + w * (v_[k] - v_[k - 1]);
+  }
+  double rate(double t) const {
+    const std::vector<double>& ts = s_.t;
+    if (t < ts.front()) return 0.0;
+    if (t >= ts[limit_]) {
+      if (limit_ + 1 == ts.size() || limit_ == 0) return 0.0;
+      return (v_[limit_] - v_[limit_ - 1]) / (ts[limit_] - ts[limit_ - 1]);
+    }
+    const std::size_t k = upper(t);
+    return (v_[k] - v_[k - 1]) / (ts[k] - ts[k - 1]);
+  }
+  std::size_t upper(double t) const {
+    const auto end = s_.t.begin() + static_cast<std::ptrdiff_t>(limit_ + 1);
+    return static_cast<std::size_t>(std::upper_bound(s_.t.begin(), end, t) - s_.t.begin());
+  }
   MotorCommandFn command() {
-    const Segment* seg = &segment_;
-    return {[seg](double t) { return seg->v0 + (seg->v1 - seg->v0) * (t - seg->t0) / (seg->t1 - seg->t0); },
-            [seg](double) { return (seg->v1 - seg->v0) / (seg->t1 - seg->t0); }};
+    return {[this](double t) { return value(t); }, [this](double t) { return rate(t); }};
   }
 
   const EvaluationSetup& s_;
-  Segment segment_;
+  const std::vector<double>& v_;
+  std::size_t limit_ = 0;
   CablePlant plant_;
   CvodeIntegrator integrator_;
 };
@@ -503,8 +620,6 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   drift.validate();
   if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
     throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
-  if (setup.actuator_model)
-    throw FieldError(Problem{"actuator_model", "", "is not supported in the adaptive loop yet"});
   const std::size_t n = setup.t.size();
   AdaptiveReport report;
   AdaptiveStats& stats = report.stats;
@@ -513,36 +628,61 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   BacklashParams fixed = adaptive.initial;
   auto estimate = [&]() -> const BacklashParams& { return estimator ? estimator->used() : fixed; };
 
+  std::vector<double> v_deg(n), v_rad(n);
   std::unique_ptr<SteppedPlant> plant;
-  if (setup.plant == PlantKind::backlash) plant = std::make_unique<SteppedBacklashPlant>(setup, drift);
-  else plant = std::make_unique<SteppedCablePlant>(setup);
+  if (setup.plant == PlantKind::cable) plant = std::make_unique<SteppedCablePlant>(setup, v_rad);
+  else if (setup.actuator_model) plant = std::make_unique<SteppedActuatorModelPlant>(setup, v_rad, drift);
+  else plant = std::make_unique<SteppedBacklashPlant>(setup, drift);
   Encoders encoders(setup.scenario.sensors);
   OnlineInverse inv(inverse, setup.t, setup.u_d);
 
   PlantSeries series;
   for (auto* v : {&series.motor_rad, &series.rate, &series.torque, &series.output_rad}) v->resize(n);
   series.saturated.resize(n);
-  std::vector<double> v_deg(n), v_rad(n);
-  v_deg[0] = inv.command(0, estimate());
-  const double tick = 1.0 / adaptive.update_rate_hz;
-  double next_tick = setup.t.front() + tick;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (estimator) {
-      double motor = 0.0, output = 0.0;
-      plant->angles(motor, output);
-      const double motor_deg = encoders.read(motor, setup.scenario.sensors.motor_resolution_deg);
-      const double output_deg = encoders.read(output, setup.scenario.sensors.output_resolution_deg);
-      estimator->push(setup.t[k], motor_deg, output_deg);
+  // The samples at which an estimate is offered (the update ticks): the estimate, and so
+  // the commands, change only there.
+  std::vector<std::uint8_t> tick(n, 0);
+  if (estimator) {
+    const double period = 1.0 / adaptive.update_rate_hz;
+    double next_tick = setup.t.front() + period;
+    for (std::size_t k = 0; k < n; ++k)
       if (setup.t[k] >= next_tick) {
-        report.estimates.push_back(estimator->offer(setup.t[k]));
-        while (next_tick <= setup.t[k]) next_tick += tick;
+        tick[k] = 1;
+        while (next_tick <= setup.t[k]) next_tick += period;
       }
-    }
-    if (k + 1 < n) v_deg[k + 1] = inv.command(k + 1, estimate());
-    v_rad[k] = v_deg[k] / kDeg;
-    const double v1 = k + 1 < n ? v_deg[k + 1] / kDeg : v_rad[k];
-    plant->record_and_advance(k, v_rad[k], v1, series);
   }
+  // Sample k read by the encoders, fed to RLS, and the estimate offered at a tick.
+  auto observe = [&](std::size_t k, double motor, double output) {
+    const double motor_deg = encoders.read(motor, setup.scenario.sensors.motor_resolution_deg);
+    const double output_deg = encoders.read(output, setup.scenario.sensors.output_resolution_deg);
+    estimator->push(setup.t[k], motor_deg, output_deg);
+    if (tick[k]) report.estimates.push_back(estimator->offer(setup.t[k]));
+  };
+  auto decide = [&](std::size_t k) {
+    v_deg[k] = inv.command(k, estimate());
+    v_rad[k] = v_deg[k] / kDeg;
+  };
+  decide(0);
+  std::size_t a = 0;
+  if (estimator) {
+    double motor = 0.0, output = 0.0;
+    plant->angles(0, motor, output);
+    observe(0, motor, output);
+  }
+  while (a + 1 < n) {
+    std::size_t b = a + 1;
+    while (b + 1 < n && !tick[b]) ++b;
+    for (std::size_t k = a + 1; k <= b; ++k) decide(k);
+    plant->advance(a, b, v_rad, series);
+    if (estimator) {
+      for (std::size_t k = a + 1; k < b; ++k) observe(k, series.motor_rad[k], series.output_rad[k]);
+      double motor = 0.0, output = 0.0;
+      plant->angles(b, motor, output);
+      observe(b, motor, output);
+    }
+    a = b;
+  }
+  plant->record_last(n - 1, v_rad, series);
   if (estimator) stats.covariance_resets = estimator->forced_resets();
   stats.final_estimate = estimate();
   report.run = report_of(setup, v_deg, v_rad, series);

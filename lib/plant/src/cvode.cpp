@@ -240,6 +240,12 @@ void CvodeIntegrator::advance_exactly_to(double t_out) {
   advance_to(t_out);
 }
 
+void CvodeIntegrator::set_stop_time(double t_stop) {
+  if (!(t_stop > t_)) throw SolverError("set_stop_time(" + message_number(t_stop) + "): must be beyond " + message_number(t_));
+  const int flag = CVodeSetStopTime(impl_->mem, t_stop);
+  if (flag < 0) throw SolverError("CVodeSetStopTime failed with " + cvode_flag_name(flag));
+}
+
 void CvodeIntegrator::advance_to(double t_out) {
   Impl& m = *impl_;
   if (!(t_out > t_)) {

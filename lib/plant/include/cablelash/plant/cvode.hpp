@@ -108,6 +108,10 @@ class CvodeIntegrator {
   /// a right-hand side whose input beyond t_out is not known yet (a loop that decides
   /// its next command from this state).
   void advance_exactly_to(double t_out);
+  /// CVODE will not step past `t_stop` (> time()) until it has returned there: advance_to
+  /// any time up to it interpolates as usual. (SUNDIALS keeps a stop time once reached:
+  /// call again before integrating beyond it.)
+  void set_stop_time(double t_stop);
 
   [[nodiscard]] double time() const noexcept { return t_; }
   /// The state at time().
