@@ -39,3 +39,21 @@ cablelash_e2e(adaptive.unwritable_estimates_leaves_nothing EXIT 73 STDERR "/none
   NO_FILE run.csv run.csv.metrics.json
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
           --estimates /nonexistent-dir/e.csv -o run.csv)
+
+# An identified actuator (identify-actuator's actuator.json) in the adaptive loop and in an
+# adaptive sweep (the model's values: docs/adaptive.md, laprotek-like, 2 ms dead time).
+set(_actuator_json ${CMAKE_CURRENT_BINARY_DIR}/e2e/adaptive-actuator.json)
+file(WRITE ${_actuator_json} "{\"schema_version\": 1, \"model\": \"second_order_limited\", \"omega_n\": 60, \"zeta\": 0.8, \"gain\": 0.98, \"rate_limit\": 150, \"accel_limit\": 8000, \"dead_time\": 0.002}\n")
+cablelash_e2e(adaptive.identified_actuator EXIT 0
+  STDERR "rls: [0-9]+ updates, [0-9]+ of 199 estimates accepted.*final m (1\\.00|0\\.99)[0-9]*, c_r 1\\.9[0-9]* deg"
+  FILE run.csv run.csv.metrics.json run.csv.estimates.csv
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 20 --settle 10 --adaptive rls
+          --initial-guess 1,0,0 --actuator ${_actuator_json} -o run.csv)
+cablelash_e2e(adaptive.identified_actuator_sweep EXIT 0 STDOUT "^4,smooth,,1,50,0,0,0\\.9999,1,ok,"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 12 --settle 6 --zeta 1:1:1 --omega 50:50:1
+          --adaptive rls --forgetting 0.999,0.9999 --initial-guess 1,0,0 --actuator ${_actuator_json} -q -o -)
+# The cable plant in an adaptive sweep: λ, the RLS counts and the CVODE counters in one row.
+cablelash_e2e(adaptive.cable_sweep_columns EXIT 0
+  STDOUT "lambda,lambda_index,status,.*,final_c_l_deg,cvode_steps,.*\n3,smooth,,1,50,0,0,0\\.999,0,ok,"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 1 --settle 0.5 --zeta 1:1:1 --omega 50:50:1
+          --plant cable --set plant.N=6 --zhou-k none --adaptive rls --forgetting 0.999 -q -o -)
