@@ -62,6 +62,13 @@ void CausalMovingDetector::add(std::size_t j, double sign) noexcept {
   stu_ += sign * (x * y);
 }
 
+void CausalMovingDetector::reserve(std::size_t samples) {
+  for (auto* v : {&t_, &u_}) v->reserve(samples);
+  raw_.reserve(samples);
+  final_.reserve(samples);
+  run_start_.reserve(samples);
+}
+
 std::size_t CausalMovingDetector::push(double t, double u) {
   t_.push_back(t);
   u_.push_back(u);
@@ -252,10 +259,13 @@ class Estimator {
   Estimator(const AdaptiveOptions& o, const EvaluationSetup& s, AdaptiveStats& stats)
       : o_(o), stats_(stats), used_(o.initial),
         rls_(theta_of(o.initial).data(), o.initial_covariance, o.forgetting, 3.0 * o.initial_covariance),
-        detector_(window(s), threshold(s), 0.5 * window(s)) {
-    stats_.window_s = window(s);
-    stats_.threshold = threshold(s);
+        window_s_(window(s)), detector_(window_s_, threshold(s, window_s_), 0.5 * window_s_) {
+    stats_.window_s = window_s_;
+    stats_.threshold = threshold(s, window_s_);
     stats_.delay_s = detector_.delay();
+    motor_.reserve(s.t.size());
+    output_.reserve(s.t.size());
+    detector_.reserve(s.t.size());
   }
 
   /// Feeds the encoder readings of one sample [deg].
@@ -335,9 +345,8 @@ class Estimator {
   /// moving.hpp's automatic threshold, with what the loop knows in advance: the output
   /// encoder's quantum q and noise σ (not estimated from a log: they are the scenario's),
   /// and the desired output's speed instead of the logged one's.
-  double threshold(const EvaluationSetup& s) const {
+  double threshold(const EvaluationSetup& s, double w) const {
     if (o_.threshold > 0.0) return o_.threshold;
-    const double w = window(s);
     std::vector<double> dt(s.t.size() - 1), speed(s.t.size() - 1);
     for (std::size_t k = 1; k < s.t.size(); ++k) {
       dt[k - 1] = s.t[k] - s.t[k - 1];
@@ -385,6 +394,7 @@ class Estimator {
   AdaptiveStats& stats_;
   BacklashParams used_;
   Rls3 rls_;
+  double window_s_;  // [s] the moving window (its quantiles once: they sort the whole run)
   CausalMovingDetector detector_;
   std::vector<double> motor_, output_;
   double weight_ = 0.0, residual2_ = 0.0;

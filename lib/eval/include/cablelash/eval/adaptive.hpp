@@ -44,6 +44,8 @@ class CausalMovingDetector {
   /// window_s > 0 [s], threshold > 0 [unit/s], trim_s >= 0 [s]. UsageError otherwise.
   CausalMovingDetector(double window_s, double threshold, double trim_s);
 
+  /// Room for this many samples (a loop knows its length).
+  void reserve(std::size_t samples);
   /// Adds sample (t, u) (t increasing). Returns how many more labels are final.
   std::size_t push(double t, double u);
   /// Labels final so far, sample by sample from the first.
