@@ -83,8 +83,9 @@ void run_sweep_command(const SweepArgs& a) {
     adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash);
     adaptive.forgetting = parse_forgetting_axis(a.forgetting, "--forgetting", s.spacing);
     s.adaptive = adaptive;
-  } else if (a.forgetting != "0.9999" || !a.adaptive.initial_params.empty() || !a.adaptive.initial_guess.empty()) {
-    throw UsageError("--forgetting, --initial-params, --initial-guess: only with --adaptive rls");
+  } else if (a.forgetting != "0.9999" || !a.adaptive.initial_params.empty() || !a.adaptive.initial_guess.empty() ||
+             a.adaptive.options.update_rate_hz != AdaptiveOptions{}.update_rate_hz) {
+    throw UsageError("--forgetting, --initial-params, --initial-guess, --update-rate: only with --adaptive rls");
   }
   const SweepObjective objective = a.objective.objective_value();
   if (!a.shard.empty()) {

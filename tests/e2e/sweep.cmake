@@ -64,7 +64,7 @@ cablelash_e2e(sweep.adaptive_lambda_twice EXIT 2 STDERR "forgetting: 0.999 is gi
   NO_FILE s.csv
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
           --forgetting 0.999,0.999 -o s.csv)
-cablelash_e2e(sweep.forgetting_without_adaptive EXIT 2 STDERR "--forgetting, --initial-params, --initial-guess: only with --adaptive rls"
+cablelash_e2e(sweep.forgetting_without_adaptive EXIT 2 STDERR "--forgetting, --initial-params, --initial-guess, --update-rate: only with --adaptive rls"
   NO_FILE s.csv
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --forgetting 0.99 -o s.csv)
 cablelash_e2e(sweep.adaptive_no_refine EXIT 2 STDERR "--refine: .*not with --adaptive rls"
@@ -75,3 +75,12 @@ cablelash_e2e(sweep.adaptive_bad_guess EXIT 2 STDERR "--initial-guess: expected 
   NO_FILE s.csv
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
           --initial-guess 1,2 -o s.csv)
+# The drifting backlash plant (polymer's relaxing pretension) under an adaptive sweep.
+cablelash_e2e(sweep.adaptive_drift EXIT 0 STDOUT "\"drift\":\\{\"alpha\":1\\.0,\"kind\":\"relaxation\".*\n3,smooth,,1,50,0,0,0\\.999,0,ok,"
+  COMMAND sweep --params ${params} --scenario polymer --trajectory "sine:amp=45,freq=0.05" --duration 30 --rate 200
+          --settle 20 --zeta 1:1:1 --omega 50:50:1 --zhou-k none --adaptive rls --forgetting 0.999
+          --drift relaxation -q -o -)
+cablelash_e2e(sweep.drift_without_adaptive EXIT 2 STDERR "--drift: in a sweep only with --adaptive rls"
+  NO_FILE s.csv
+  COMMAND sweep --params ${params} --scenario polymer --trajectory ${sine} --duration 2 --settle 1
+          --drift relaxation -o s.csv)
