@@ -382,7 +382,8 @@ std::string sweep_command(const SweepInput& s) {
 }
 
 void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
-  md.h2("Sweep of the smooth inverse over ζ and ω");
+  md.h2(s.lambda.empty() ? "Sweep of the smooth inverse over ζ and ω"
+                         : "Sweep of the smooth inverse with online RLS over ζ, ω and λ");
   md.para("From " + code(s.table_path) + (s.summary_path.empty() ? "" : " and " + code(s.summary_path)) + ": " +
           std::to_string(s.zeta.size()) + " ζ × " + std::to_string(s.omega.size()) + " ω (" +
           (s.log_spacing ? "log" : "linear") + " spacing)" +
