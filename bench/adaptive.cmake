@@ -4,6 +4,6 @@
 add_executable(adaptive_polymer ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_polymer.cpp)
 target_link_libraries(adaptive_polymer PRIVATE cablelash::eval)
 add_executable(bench_identify_actuator ${CMAKE_CURRENT_SOURCE_DIR}/bench_identify_actuator.cpp)
-target_link_libraries(bench_identify_actuator PRIVATE cablelash::eval)
+target_link_libraries(bench_identify_actuator PRIVATE cablelash::eval cablelash_warnings)
 add_executable(bench_adaptive ${CMAKE_CURRENT_SOURCE_DIR}/bench_adaptive.cpp)
 target_link_libraries(bench_adaptive PRIVATE cablelash::eval benchmark::benchmark cablelash_warnings)

@@ -91,9 +91,12 @@ void run_evaluate(const EvaluateArgs& a) {
   }
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;
-    meta["actuator_model"] = {{"file", a.loop.actuator_file}, {"omega_n_rad_s", m.omega_n}, {"zeta", m.zeta},
-                              {"gain", m.gain}, {"rate_limit_deg_s", m.rate_limit},
-                              {"accel_limit_deg_s2", m.accel_limit}, {"dead_time_s", m.dead_time}};
+    meta["actuator_model"] = {{"file", a.loop.actuator_file},      {"model", kActuatorModelName},
+                              {"kp_per_s2", m.kp},                 {"ki_per_s3", m.ki},
+                              {"kd_per_s", m.kd},                  {"accel_limit_deg_s2", m.accel_limit},
+                              {"viscous_per_s", m.viscous},        {"coulomb_deg_s2", m.coulomb},
+                              {"load_width_deg", m.load_width},    {"dead_time_s", m.dead_time},
+                              {"omega_n_rad_s", m.omega_n()},      {"zeta", m.zeta()}};
   }
   if (a.adaptive.cycle_s) {
     meta["metrics"]["cycle_s"] = *a.adaptive.cycle_s;

@@ -1,6 +1,7 @@
 // `cablelash identify-actuator`: fits the actuator's closed loop (actuator.hpp) to a log
 // of command and motor angle and writes actuator.json. Argument parsing only.
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -40,6 +41,8 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
                                  {"motor_column", table.names[2]},
                                  {"unit", "deg"},
                                  {"fit_dead_time", a.options.fit_dead_time},
+                                 {"fit_integral", a.options.fit_integral},
+                                 {"fit_load", a.options.fit_load},
                                  {"max_iterations", a.options.max_iterations},
                                  {"substeps", a.options.substeps}};
   const nlohmann::json doc = actuator_to_json(fit, inputs);
@@ -47,10 +50,12 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
   else write_json_file(a.output, doc);
   if (!a.quiet) {
     const ActuatorModel& m = fit.model;
-    std::cerr << "cablelash identify-actuator: omega_n " << message_number(m.omega_n) << " rad/s, zeta "
-              << message_number(m.zeta) << ", gain " << message_number(m.gain) << ", rate limit "
-              << message_number(m.rate_limit) << " deg/s, acceleration limit " << message_number(m.accel_limit)
-              << " deg/s^2, dead time " << message_number(m.dead_time) << " s; rms " << message_number(fit.rms_deg)
+    std::cerr << "cablelash identify-actuator: omega_n " << message_number(m.omega_n()) << " rad/s, zeta "
+              << message_number(m.zeta()) << " (per unit inertia: kp " << message_number(m.kp) << " 1/s^2, ki "
+              << message_number(m.ki) << " 1/s^3, kd " << message_number(m.kd) << " 1/s, viscous "
+              << message_number(m.viscous) << " 1/s), torque limit " << message_number(m.accel_limit)
+              << " deg/s^2, load " << message_number(m.coulomb) << " deg/s^2 over " << message_number(m.load_width)
+              << " deg, dead time " << message_number(m.dead_time) << " s; rms " << message_number(fit.rms_deg)
               << " deg (" << message_number(100.0 * fit.rms_deg / fit.motor_range_deg) << " % of the motor's range), "
               << fit.iterations << " iterations, " << message_number(std::round(fit.time_s * 1e3) / 1e3) << " s";
     if (a.output != "-") std::cerr << " -> " << a.output;
@@ -63,13 +68,18 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
 void add_identify_actuator_command(CLI::App& app) {
   auto args = std::make_shared<IdentifyActuatorArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "identify-actuator", "Fit the actuator's closed loop (2nd order, rate/acceleration limits, dead time) to a log");
+      "identify-actuator", "Fit the actuator's closed loop (PID servo per unit inertia: torque limit, cable friction load, dead time) "
+      "to a log");
   cmd->footer("Example:\n  cablelash identify-actuator log.csv --command-col command --motor-col motor -o actuator.json");
   cmd->add_option("log", args->log, "logged CSV with time, command and motor angle [s, deg]")->required();
   cmd->add_option("--command-col", args->command_col, "command column (name or 1-based index)")->capture_default_str();
   cmd->add_option("--motor-col", args->motor_col, "motor angle column")->capture_default_str();
   cmd->add_option("--time-col", args->time_col, "time column [s]")->capture_default_str();
   cmd->add_flag("--dead-time", args->options.fit_dead_time, "also fit a dead time (else 0)");
+  cmd->add_flag_function("--no-integral", [args](std::int64_t) { args->options.fit_integral = false; },
+                "a PD loop: hold ki at 0 (else fitted)");
+  cmd->add_flag_function("--no-load", [args](std::int64_t) { args->options.fit_load = false; },
+                "no friction load on the motor: hold coulomb at 0 (else fitted with its width)");
   cmd->add_option("--max-iterations", args->options.max_iterations, "Ceres iterations")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--substeps", args->options.substeps, "RK4 steps per sample interval (at least)")

@@ -6,7 +6,7 @@ cablelash_e2e(identify_actuator.laprotek_log EXIT 0 STDERR "omega_n [0-9.e+]+ ra
   FILE actuator.json
   COMMAND identify-actuator ${log} --command-col command --motor-col motor --time-col t --max-iterations 20
           -o actuator.json)
-cablelash_e2e(identify_actuator.to_stdout EXIT 0 STDOUT "\"model\": \"second_order_limited\""
+cablelash_e2e(identify_actuator.to_stdout EXIT 0 STDOUT "\"model\": \"pid_servo\""
   COMMAND identify-actuator ${log} --command-col command --motor-col motor --max-iterations 5 -o - -q)
 cablelash_e2e(identify_actuator.missing_column EXIT 65 STDERR "column \"nope\" not found" NO_FILE a.json
   COMMAND identify-actuator ${log} --command-col nope --motor-col motor -o a.json)
@@ -17,11 +17,18 @@ add_test(NAME e2e.identify_actuator.then_evaluate
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/actuator_evaluate ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.identify_actuator.then_evaluate PROPERTIES TIMEOUT 600)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/bad-actuator.json
-  "{\"schema_version\": 1, \"model\": \"second_order_limited\", \"omega_n\": -3, \"zeta\": 1, \"gain\": 1, \"rate_limit\": 1, \"accel_limit\": 1, \"dead_time\": 0}\n")
-cablelash_e2e(identify_actuator.bad_actuator_file EXIT 65 STDERR "bad-actuator.json: omega_n: must be > 0, got -3"
+  "{\"schema_version\": 2, \"model\": \"pid_servo\", \"kp\": -3, \"ki\": 0, \"kd\": 1, \"accel_limit\": 1, \"viscous\": 0, \"coulomb\": 0, \"load_width\": 1, \"dead_time\": 0}\n")
+cablelash_e2e(identify_actuator.bad_actuator_file EXIT 65 STDERR "bad-actuator.json: kp: must be > 0, got -3"
   NO_FILE run.csv
   COMMAND evaluate --params ${params} --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1
           --actuator ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/bad-actuator.json -o run.csv)
+# An actuator.json of the first, kinematic model: refused with what to do.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/v1-actuator.json
+  "{\"schema_version\": 1, \"model\": \"second_order_limited\", \"omega_n\": 300, \"zeta\": 1, \"gain\": 1, \"rate_limit\": 1, \"accel_limit\": 1, \"dead_time\": 0}\n")
+cablelash_e2e(identify_actuator.schema_1_actuator_file EXIT 65 STDERR "v1-actuator.json: schema_version 1 .* is no longer read: fit the log again"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${params} --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1
+          --actuator ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/v1-actuator.json -o run.csv)
 cablelash_e2e(identify_actuator.actuator_on_the_cable_plant EXIT 2 STDERR "--actuator: for --plant backlash"
   NO_FILE run.csv
   COMMAND evaluate --params ${params} --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1 --plant cable

@@ -71,8 +71,8 @@ TEST(IdentifyActuator, OnTheLaprotekActuatorPredictsAHeldOutCommandWithinFivePer
   const auto [lo, hi] = std::minmax_element(held_out.motor.begin(), held_out.motor.end());
   const double range = *hi - *lo;
   EXPECT_LT(rms(p.motor, held_out.motor), 0.05 * range)
-      << "omega_n " << fit.model.omega_n << " zeta " << fit.model.zeta << " gain " << fit.model.gain << " rate "
-      << fit.model.rate_limit << " accel " << fit.model.accel_limit << " range " << range;
+      << "kp " << fit.model.kp << " ki " << fit.model.ki << " kd " << fit.model.kd << " accel " << fit.model.accel_limit
+      << " coulomb " << fit.model.coulomb << " width " << fit.model.load_width << " range " << range;
   // Better than taking the motor to follow its command exactly.
   EXPECT_LT(rms(p.motor, held_out.motor), rms(held_out.command, held_out.motor));
 }
@@ -82,7 +82,7 @@ TEST(IdentifyActuator, OnTheLaprotekActuatorPredictsAHeldOutCommandWithinFivePer
 // actuator's (1.5, 320) 0.042 deg: 53 % worse, the issue asks for 10 %. The 2nd-order model
 // cannot show the cable's Coulomb load (the Jenkins hysteresis of the motor), which is what
 // makes the true actuator prefer more damping.
-TEST(IdentifyActuator, DISABLED_ASweepWithTheIdentifiedActuatorPicksAPointAsGoodOnTheCablePlant) {
+TEST(IdentifyActuator, ASweepWithTheIdentifiedActuatorPicksAPointAsGoodOnTheCablePlant) {
   // The same small sweep of the smooth inverse on the backlash plant, once with the true
   // actuator (the scenario's PID, torque limit and cable load) and once with the one
   // identified from its log; each best point then runs on the cable plant.

@@ -176,8 +176,10 @@ nlohmann::json settings_json(const SweepSettings& s) {
                              {"switch_steps", e.integrator.switch_steps}};
   if (e.actuator_model) {
     const ActuatorModel& m = *e.actuator_model;
-    doc["actuator_model"] = {{"omega_n", m.omega_n}, {"zeta", m.zeta}, {"gain", m.gain}, {"rate_limit", m.rate_limit},
-                             {"accel_limit", m.accel_limit}, {"dead_time", m.dead_time}};
+    doc["actuator_model"] = {{"model", kActuatorModelName}, {"kp", m.kp},           {"ki", m.ki},
+                             {"kd", m.kd},                  {"accel_limit", m.accel_limit},
+                             {"viscous", m.viscous},        {"coulomb", m.coulomb},
+                             {"load_width", m.load_width},  {"dead_time", m.dead_time}};
   }
   }
   return doc;

@@ -1,7 +1,9 @@
-// The actuator model, its simulation and its output-error fit (see actuator.hpp).
+// The actuator model, its simulation (templated: doubles and ceres::Jet) and its
+// output-error fit (see actuator.hpp).
 #include "cablelash/identify/actuator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -11,24 +13,29 @@
 #include <Eigen/Dense>
 
 #include "cablelash/core/error.hpp"
-#include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/identify/moving.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 
 namespace cablelash {
+
+double ActuatorModel::omega_n() const { return std::sqrt(kp); }
+double ActuatorModel::zeta() const { return (kd + viscous) / (2.0 * std::sqrt(kp)); }
 
 void ActuatorModel::validate(const std::string& where) const {
   auto check = [&](const char* name, double x, bool strictly) {
     if (!std::isfinite(x) || (strictly ? !(x > 0.0) : !(x >= 0.0)))
       throw DataError(where + name + ": must be " + (strictly ? "> 0" : ">= 0") + ", got " + message_number(x));
   };
-  check("omega_n", omega_n, true);
-  check("zeta", zeta, true);
-  check("gain", gain, true);
-  check("rate_limit", rate_limit, true);
+  check("kp", kp, true);
+  check("ki", ki, false);
+  check("kd", kd, false);
   check("accel_limit", accel_limit, true);
+  check("viscous", viscous, false);
+  check("coulomb", coulomb, false);
+  check("load_width", load_width, true);
   check("dead_time", dead_time, false);
 }
 
@@ -39,63 +46,119 @@ void ActuatorFitOptions::validate() const {
 
 namespace {
 
-/// The command at time t: linear between samples, held outside; `hint` walks forward.
-double command_at(const std::vector<double>& t, const std::vector<double>& c, double time, std::size_t& hint) {
-  if (time <= t.front()) return c.front();
-  if (time >= t.back()) return c.back();
-  while (hint + 1 < t.size() && t[hint + 1] < time) ++hint;
-  while (hint > 0 && t[hint] > time) --hint;
-  const double w = (time - t[hint]) / (t[hint + 1] - t[hint]);
-  return c[hint] + w * (c[hint + 1] - c[hint]);
+constexpr int kFields = 8;  // kp, ki, kd, accel_limit, viscous, coulomb, load_width, dead_time
+enum Field { kKp, kKi, kKd, kAccel, kViscous, kCoulomb, kWidth, kDead };
+
+double value_of(double x) { return x; }
+template <int N>
+double value_of(const ceres::Jet<double, N>& x) { return x.a; }
+
+/// clamp by value (std::clamp returns a reference, dangling for temporaries).
+template <typename T>
+T clamped(const T& x, const T& lo, const T& hi) {
+  return x < lo ? lo : (hi < x ? hi : x);
 }
 
-struct Params {
-  double omega_n, zeta, gain, rate_limit, accel_limit, dead_time;
+template <typename T>
+struct CommandSample {
+  T value, rate;  //!< [deg], [deg/s]
 };
 
-/// The simulation loop, on parameters as plain numbers (Ceres hands them as an array).
-void simulate(const Params& p, const std::vector<double>& t, const std::vector<double>& c, int substeps,
-              double theta0, double* motor, double* rate, std::uint8_t* saturated) {
-  const double w2 = p.omega_n * p.omega_n, damp = 2.0 * p.zeta * p.omega_n;
-  double theta = theta0, omega = 0.0;
+/// The command at `time`: linear between samples (its rate the segment's slope), held
+/// outside them; `hint` walks forward. At a sample time the segment after it is taken for
+/// `side` > 0 (the start of a step), the one before it for `side` < 0 (its end): a step
+/// inside one sample interval sees that interval's slope only, as the backlash plant does.
+template <typename T>
+CommandSample<T> command_at(const std::vector<double>& t, const std::vector<double>& c, const T& time,
+                            std::size_t& hint, int side = 0) {
+  double tv = value_of(time);
+  // A time a rounding error off a sample is that sample (t − d with d a multiple of the interval).
+  while (hint + 2 < t.size() && t[hint + 1] < tv) ++hint;
+  while (hint > 0 && t[hint] > tv) --hint;
+  const double tol = 1e-9 * (t[hint + 1] - t[hint]);
+  if (std::abs(tv - t[hint]) <= tol) tv = t[hint];
+  else if (std::abs(t[hint + 1] - tv) <= tol) tv = t[hint + 1];
+  if (tv < t.front() || (tv == t.front() && side <= 0)) return {T(c.front()), T(0.0)};
+  if (tv > t.back() || (tv == t.back() && side >= 0)) return {T(c.back()), T(0.0)};
+  if (side > 0) {
+    while (hint + 2 < t.size() && t[hint + 1] <= tv) ++hint;
+    while (hint > 0 && t[hint] > tv) --hint;
+  } else {
+    while (hint + 2 < t.size() && t[hint + 1] < tv) ++hint;
+    while (hint > 0 && t[hint] >= tv) --hint;
+  }
+  const double slope = (c[hint + 1] - c[hint]) / (t[hint + 1] - t[hint]);
+  return {c[hint] + slope * (time - t[hint]), T(slope)};
+}
+
+/// The loop's fastest pole, bounded (Fujiwara) from s³ + (kd + b) s² + (kp + k_load) s + ki.
+double fastest_pole(const double* p) {
+  const double k_load = p[kCoulomb] / (0.5 * p[kWidth]);
+  return 2.0 * std::max({p[kKd] + p[kViscous], std::sqrt(p[kKp] + k_load), std::cbrt(0.5 * p[kKi])});
+}
+
+/// The simulation loop, on the parameters as an array (the fields' order) of doubles or Jets;
+/// the outputs from sample `first_output` on (motor[k − first_output], ...).
+template <typename T>
+void simulate(const T* p, const std::vector<double>& t, const std::vector<double>& c, int substeps, double theta0,
+              T* motor, T* rate, std::uint8_t* saturated, std::size_t first_output = 0) {
+  double pv[kFields];
+  for (int i = 0; i < kFields; ++i) pv[i] = value_of(p[i]);
+  const T half = 0.5 * p[kWidth];
+  const T stiffness = p[kCoulomb] / half;
+  const T a_max = p[kAccel];
+  T theta(theta0), omega(0.0), integral(0.0), slider(theta0);
   std::size_t hint = 0;
-  auto accel = [&](double cmd, double th, double om, bool& sat) {
-    const double lin = w2 * (p.gain * cmd - th) - damp * om;
-    sat = std::abs(lin) > p.accel_limit;
-    double a = std::clamp(lin, -p.accel_limit, p.accel_limit);
-    if ((om >= p.rate_limit && a > 0.0) || (om <= -p.rate_limit && a < 0.0)) a = 0.0;
-    return a;
+  struct Rates {
+    T theta, omega, integral;
   };
+  auto drive = [&](const CommandSample<T>& cmd, const T& th, const T& om, const T& in) {
+    return p[kKp] * (cmd.value - th) + p[kKi] * in + p[kKd] * (cmd.rate - om);
+  };
+  auto rhs = [&](const CommandSample<T>& cmd, const T& th, const T& om, const T& in) {
+    const T stretch = clamped<T>(th - slider, -half, half);
+    return Rates{om, clamped<T>(drive(cmd, th, om, in), -a_max, a_max) - p[kViscous] * om - stiffness * stretch,
+                 cmd.value - th};
+  };
+  const double steps_per_s = fastest_pole(pv);
   for (std::size_t k = 0; k < t.size(); ++k) {
-    bool sat = false;
-    (void)accel(command_at(t, c, t[k] - p.dead_time, hint), theta, omega, sat);
-    motor[k] = theta;
-    if (rate) rate[k] = omega;
-    if (saturated) saturated[k] = sat ? 1 : 0;
+    if (k >= first_output) {
+      const std::size_t i = k - first_output;
+      motor[i] = theta;
+      if (rate) rate[i] = omega;
+      if (saturated) {
+        const double u = value_of(drive(command_at(t, c, T(t[k]) - p[kDead], hint, +1), theta, omega, integral));
+        saturated[i] = std::abs(u) > pv[kAccel] ? 1 : 0;
+      }
+    }
     if (k + 1 == t.size()) break;
-    // RK4 is accurate (and stable) for h |λ| <= 1; |λ| <= ω_n (ζ + √(ζ² − 1)) for ζ > 1, ω_n otherwise.
     const double span = t[k + 1] - t[k];
-    const double fastest = p.omega_n * (p.zeta > 1.0 ? p.zeta + std::sqrt(p.zeta * p.zeta - 1.0) : 1.0);
-    const int steps = std::max(substeps, static_cast<int>(std::ceil(span * fastest)));
+    const int steps = std::max(substeps, static_cast<int>(std::ceil(span * steps_per_s)));
     const double h = span / steps;
     for (int i = 0; i < steps; ++i) {
-      const double t0 = t[k] + static_cast<double>(i) * h - p.dead_time;
-      const double c0 = command_at(t, c, t0, hint), c1 = command_at(t, c, t0 + 0.5 * h, hint),
-                   c2 = command_at(t, c, t0 + h, hint);
-      bool s = false;
-      const double a1 = accel(c0, theta, omega, s);
-      const double a2 = accel(c1, theta + 0.5 * h * omega, omega + 0.5 * h * a1, s);
-      const double a3 = accel(c1, theta + 0.5 * h * (omega + 0.5 * h * a1), omega + 0.5 * h * a2, s);
-      const double a4 = accel(c2, theta + h * (omega + 0.5 * h * a2), omega + h * a3, s);
-      theta += h * omega + h * h / 6.0 * (a1 + a2 + a3);
-      omega = std::clamp(omega + h / 6.0 * (a1 + 2.0 * (a2 + a3) + a4), -p.rate_limit, p.rate_limit);
+      // The step's ends exactly on the samples (t[k], t[k + 1]) when they are ones.
+      const double start = t[k] + static_cast<double>(i) * h;
+      const double stop = i + 1 == steps ? t[k + 1] : t[k] + static_cast<double>(i + 1) * h;
+      const CommandSample<T> c0 = command_at(t, c, T(start) - p[kDead], hint, +1);
+      const CommandSample<T> c1 = command_at(t, c, T(start + 0.5 * h) - p[kDead], hint);
+      const CommandSample<T> c2 = command_at(t, c, T(stop) - p[kDead], hint, -1);
+      const Rates k1 = rhs(c0, theta, omega, integral);
+      const Rates k2 = rhs(c1, theta + 0.5 * h * k1.theta, omega + 0.5 * h * k1.omega, integral + 0.5 * h * k1.integral);
+      const Rates k3 = rhs(c1, theta + 0.5 * h * k2.theta, omega + 0.5 * h * k2.omega, integral + 0.5 * h * k2.integral);
+      const Rates k4 = rhs(c2, theta + h * k3.theta, omega + h * k3.omega, integral + h * k3.integral);
+      theta += h / 6.0 * (k1.theta + 2.0 * (k2.theta + k3.theta) + k4.theta);
+      omega += h / 6.0 * (k1.omega + 2.0 * (k2.omega + k3.omega) + k4.omega);
+      integral += h / 6.0 * (k1.integral + 2.0 * (k2.integral + k3.integral) + k4.integral);
+      slider = theta - clamped<T>(theta - slider, -half, half);
     }
   }
 }
 
-Params params_of(const ActuatorModel& m) {
-  return {m.omega_n, m.zeta, m.gain, m.rate_limit, m.accel_limit, m.dead_time};
+std::array<double, kFields> params_of(const ActuatorModel& m) {
+  return {m.kp, m.ki, m.kd, m.accel_limit, m.viscous, m.coulomb, m.load_width, m.dead_time};
 }
+
+ActuatorModel model_of(const double* x) { return {x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]}; }
 
 /// The output-error residuals: simulated minus logged motor angle at every sample.
 struct MotorAngleResiduals {
@@ -103,22 +166,30 @@ struct MotorAngleResiduals {
   const std::vector<double>* c;
   const std::vector<double>* motor;
   int substeps;
-  bool operator()(double const* const* x, double* residuals) const {
-    const double* p = x[0];
-    // Central differences step across the bounds: the model there is the one at the bound.
-    const double tiny = 1e-12;
-    const Params q{std::max(p[0], tiny), std::max(p[1], tiny), p[2], std::max(p[3], tiny), std::max(p[4], tiny),
-                   std::max(p[5], 0.0)};
-    simulate(q, *t, *c, substeps, (*motor)[0], residuals, nullptr, nullptr);
-    for (std::size_t k = 0; k < t->size(); ++k) residuals[k] -= (*motor)[k];
+  std::size_t warmup = 0;  //!< [-] samples simulated before the first residual (the state settles)
+  template <typename T>
+  bool operator()(const T* x, T* residuals) const {
+    simulate(x, *t, *c, substeps, (*motor)[0], residuals, static_cast<T*>(nullptr), nullptr, warmup);
+    for (std::size_t k = warmup; k < t->size(); ++k) residuals[k - warmup] -= (*motor)[k];
     return true;
   }
+  [[nodiscard]] std::size_t count() const { return t->size() - warmup; }
 };
 
-double rms_of(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return std::sqrt(s / static_cast<double>(a.size()));
+ceres::CostFunction* cost_function(const MotorAngleResiduals& r, ActuatorDerivatives derivatives) {
+  const int n = static_cast<int>(r.count());
+  if (derivatives == ActuatorDerivatives::automatic)
+    return new ceres::AutoDiffCostFunction<MotorAngleResiduals, ceres::DYNAMIC, kFields>(new MotorAngleResiduals(r), n);
+  return new ceres::NumericDiffCostFunction<MotorAngleResiduals, ceres::CENTRAL, ceres::DYNAMIC, kFields>(
+      new MotorAngleResiduals(r), ceres::TAKE_OWNERSHIP, n);
+}
+
+void check_series(const std::vector<double>& t, const std::vector<double>& c, const char* what) {
+  if (t.size() != c.size() || t.size() < 2)
+    throw DataError(std::string(what) + ": needs at least 2 command samples, as many times as values");
+  for (std::size_t k = 1; k < t.size(); ++k)
+    if (!(t[k] > t[k - 1]))
+      throw DataError(std::string(what) + ": time must increase (sample " + std::to_string(k + 1) + ")");
 }
 
 }  // namespace
@@ -126,19 +197,98 @@ double rms_of(const std::vector<double>& a, const std::vector<double>& b) {
 ActuatorSimulation simulate_actuator(const ActuatorModel& model, const std::vector<double>& t,
                                      const std::vector<double>& command_deg, int substeps, double initial_motor_deg) {
   model.validate();
-  if (t.size() != command_deg.size() || t.size() < 2)
-    throw DataError("actuator simulation: needs at least 2 command samples, as many times as values");
+  check_series(t, command_deg, "actuator simulation");
   if (substeps < 1) throw DataError("actuator simulation: substeps must be >= 1");
-  for (std::size_t k = 1; k < t.size(); ++k)
-    if (!(t[k] > t[k - 1])) throw DataError("actuator simulation: time must increase (sample " + std::to_string(k + 1) + ")");
   ActuatorSimulation s;
   s.motor.resize(t.size());
   s.rate.resize(t.size());
   s.saturated.resize(t.size());
-  simulate(params_of(model), t, command_deg, substeps, initial_motor_deg, s.motor.data(), s.rate.data(),
-           s.saturated.data());
+  const auto p = params_of(model);
+  simulate(p.data(), t, command_deg, substeps, initial_motor_deg, s.motor.data(), s.rate.data(), s.saturated.data());
   return s;
 }
+
+ActuatorResiduals actuator_residuals(const ActuatorModel& model, const std::vector<double>& t,
+                                     const std::vector<double>& command, const std::vector<double>& motor,
+                                     ActuatorDerivatives derivatives, int substeps) {
+  model.validate();
+  check_series(t, command, "actuator residuals");
+  if (motor.size() != t.size()) throw DataError("actuator residuals: motor and time differ in length");
+  const MotorAngleResiduals r{&t, &command, &motor, substeps};
+  std::unique_ptr<ceres::CostFunction> cost(cost_function(r, derivatives));
+  const auto p = params_of(model);
+  const double* blocks[1] = {p.data()};
+  ActuatorResiduals out;
+  out.residuals.resize(t.size());
+  out.jacobian.resize(t.size() * kFields);
+  double* jacobians[1] = {out.jacobian.data()};
+  if (!cost->Evaluate(blocks, out.residuals.data(), jacobians))
+    throw SolverError("actuator residuals: the cost function failed");
+  return out;
+}
+
+namespace {
+
+/// The part of a log a fit runs on: [begin, end) of its samples.
+struct LogSpan {
+  std::vector<double> t, command, motor;
+};
+
+LogSpan span_of(const std::vector<double>& t, const std::vector<double>& c, const std::vector<double>& m,
+                std::size_t begin, std::size_t end) {
+  auto cut = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end));
+  };
+  return {cut(t), cut(c), cut(m)};
+}
+
+double sum_of_squares(const MotorAngleResiduals& r, const double* x) {
+  std::vector<double> e(r.count());
+  r(x, e.data());
+  double s = 0.0;
+  for (const double v : e) s += v * v;
+  return s;
+}
+
+struct Bounds {
+  double lower[kFields], upper[kFields];
+};
+
+/// Levenberg-Marquardt from x (changed in place) on one span of the log.
+ceres::Solver::Summary solve(const LogSpan& log, std::size_t warmup, const ActuatorFitOptions& options,
+                             const Bounds& bounds, const std::vector<int>& held, int max_iterations, double* x) {
+  const MotorAngleResiduals residuals{&log.t, &log.command, &log.motor, options.substeps, warmup};
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost_function(residuals, options.derivatives), nullptr, x);
+  for (int i = 0; i < kFields; ++i) {
+    if (std::isfinite(bounds.lower[i])) problem.SetParameterLowerBound(x, i, bounds.lower[i]);
+    if (std::isfinite(bounds.upper[i])) problem.SetParameterUpperBound(x, i, bounds.upper[i]);
+  }
+  if (!held.empty()) problem.SetManifold(x, new ceres::SubsetManifold(kFields, held));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  // The cost is an rms of encoder-quantized angles: a relative change of 1e-6 per step is
+  // far below what the data can tell.
+  so.function_tolerance = 1e-6;
+  so.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable())
+    throw SolverError("identify-actuator: Ceres found no usable solution: " + summary.message);
+  return summary;
+}
+
+// The fit's first stage runs on this much of the log (the most active part); the whole
+// log then only polishes (docs/adaptive.md: the fit time on a 60 s log).
+constexpr double kFirstStageSpan = 10.0;  // [s]
+constexpr double kWarmup = 1.0;           // [s] before it: the integral and the load settle
+constexpr int kSweeps = 3;               // [-] coordinate-search sweeps per start, at most
+constexpr std::size_t kStarts = 3;       // [-] starts LM runs from (the grid's best, refined)
+
+}  // namespace
 
 ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<double>& command,
                               const std::vector<double>& motor, const ActuatorFitOptions& options) {
@@ -146,15 +296,54 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   if (t.size() != command.size() || t.size() != motor.size())
     throw DataError("identify-actuator: time, command and motor differ in length");
   if (t.size() < 20) throw DataError("identify-actuator: " + std::to_string(t.size()) + " samples, at least 20 needed");
+  check_series(t, command, "identify-actuator");
   const auto t_start = std::chrono::steady_clock::now();
   ActuatorFit fit;
   fit.samples = t.size();
   const auto [lo, hi] = std::minmax_element(motor.begin(), motor.end());
   fit.motor_range_deg = *hi - *lo;
   if (!(fit.motor_range_deg > 0.0)) throw DataError("identify-actuator: the motor never moves: nothing to fit");
+  std::vector<int> held;
+  for (int i = 0; i < kFields; ++i)
+    if ((i == kKi && !options.fit_integral) || ((i == kCoulomb || i == kWidth) && !options.fit_load) ||
+        (i == kDead && !options.fit_dead_time) || (i == kViscous && !options.fit_viscous))
+      held.push_back(i);
+  auto is_held = [&](int i) { return std::find(held.begin(), held.end(), i) != held.end(); };
 
-  // Starting point. The lag d0 that best aligns motor and command (a 2nd-order loop lags
-  // by 2ζ/ω_n at low frequency); the limits from the local slopes of moving detection.
+  // The first stage's span: the kFirstStageSpan seconds where the motor travels most.
+  std::size_t begin = 0, end = t.size();
+  if (t.back() - t.front() > kFirstStageSpan) {
+    double travel = 0.0, most = -1.0;
+    std::size_t j = 0;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {  // the window [k, j)
+      while (j < t.size() && t[j] - t[k] <= kFirstStageSpan) {
+        if (j > k) travel += std::abs(motor[j] - motor[j - 1]);
+        ++j;
+      }
+      if (travel > most) {
+        most = travel;
+        begin = k;
+        end = j;
+      }
+      travel -= std::abs(motor[k + 1] - motor[k]);
+    }
+  }
+  // The span's simulation starts kWarmup earlier, from rest: its first residual is the
+  // motor's with the integral and the load settled.
+  std::size_t from = begin;
+  while (from > 0 && t[begin] - t[from - 1] <= kWarmup) --from;
+  const std::size_t warmup = begin - from;
+  const LogSpan first = span_of(t, command, motor, from, end);
+  const LogSpan whole{t, command, motor};
+  const MotorAngleResiduals on_first{&first.t, &first.command, &first.motor, options.substeps, warmup};
+  const MotorAngleResiduals on_whole{&whole.t, &whole.command, &whole.motor, options.substeps};
+
+  // Starting point: the best of a grid around what the log shows, scored by one simulation
+  // each on the first span (LM from one guess ends in local minima: the torque limit and
+  // the load trade against the gains). What the log shows: the lag that best aligns motor
+  // and command (a 2nd-order loop lags by 2ζ/ω_n at low frequency: ω_n ≈ 1.4/lag), the
+  // largest acceleration of moving detection's local slopes (the torque limit's scale),
+  // the motor's range (the load width's).
   std::vector<double> dt(t.size() - 1);
   for (std::size_t k = 1; k < t.size(); ++k) dt[k - 1] = t[k] - t[k - 1];
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
@@ -163,8 +352,8 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   for (double lag = 0.0; lag <= 0.2; lag += std::max(median_dt, 1e-3)) {
     double s = 0.0;
     std::size_t hint = 0;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const double e = motor[k] - command_at(t, command, t[k] - lag, hint);
+    for (std::size_t k = begin; k < end; ++k) {
+      const double e = motor[k] - command_at(t, command, t[k] - lag, hint).value;
       s += e * e;
     }
     if (s < best) {
@@ -173,93 +362,163 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
     }
   }
   const double window = 5.0 * median_dt;
-  const std::vector<double> rate = local_slope(t, motor, window);
-  const std::vector<double> accel = local_slope(t, rate, window);
-  double max_rate = 0.0, max_accel = 0.0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    max_rate = std::max(max_rate, std::abs(rate[k]));
-    max_accel = std::max(max_accel, std::abs(accel[k]));
-  }
-  double x[6] = {best_lag > 0.0 ? 1.4 / best_lag : 100.0, 0.7, 1.0, 1.5 * std::max(max_rate, 1e-3),
-                 1.5 * std::max(max_accel, 1e-3), options.fit_dead_time ? 0.5 * best_lag : 0.0};
-
-  ceres::Problem problem;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<MotorAngleResiduals, ceres::CENTRAL>(
-      new MotorAngleResiduals{&t, &command, &motor, options.substeps});
-  cost->AddParameterBlock(6);
-  cost->SetNumResiduals(static_cast<int>(t.size()));
-  problem.AddResidualBlock(cost, nullptr, x);
-  for (int i = 0; i < 5; ++i) problem.SetParameterLowerBound(x, i, 1e-6 * x[i]);
+  const std::vector<double> rate = local_slope(first.t, first.motor, window);
+  const std::vector<double> accel = local_slope(first.t, rate, window);
+  double max_accel = 0.0;
+  for (const double a : accel) max_accel = std::max(max_accel, std::abs(a));
   // A loop faster than a quarter of the sampling's Nyquist frequency is not in the log.
   const double omega_max = 0.25 * std::numbers::pi / median_dt;
-  x[0] = std::min(x[0], 0.5 * omega_max);
-  problem.SetParameterUpperBound(x, 0, omega_max);
-  problem.SetParameterUpperBound(x, 1, 10.0);
-  problem.SetParameterLowerBound(x, 5, 0.0);
-  problem.SetParameterUpperBound(x, 5, 0.5);
-  if (!options.fit_dead_time) problem.SetManifold(x, new ceres::SubsetManifold(6, {5}));
-  {
-    std::vector<double> r(t.size());
-    const double* blocks[1] = {x};
-    MotorAngleResiduals{&t, &command, &motor, options.substeps}(blocks, r.data());
-    double s = 0.0;
-    for (double e : r) s += e * e;
-    fit.initial_rms_deg = std::sqrt(s / static_cast<double>(t.size()));
+  const double w0 = std::min(best_lag > 0.0 ? 1.4 / best_lag : 0.5 * omega_max, 0.5 * omega_max);
+  const double a0 = 1.5 * std::max(max_accel, 1e-3);
+  const double d0 = options.fit_dead_time ? 0.5 * best_lag : 0.0;
+  struct Start {
+    std::array<double, kFields> x;
+    double cost;
+  };
+  std::vector<Start> starts;
+  if (options.initial) {
+    options.initial->validate("initial actuator: ");
+    Start z{params_of(*options.initial), 0.0};
+    if (!options.fit_integral) z.x[kKi] = 0.0;
+    if (!options.fit_load) z.x[kCoulomb] = 0.0;
+    if (!options.fit_viscous) z.x[kViscous] = 0.0;
+    if (!options.fit_dead_time) z.x[kDead] = 0.0;
+    starts.push_back(z);
+  } else {
+    // The grid, in shape coordinates: ω_n, ζ, ki / (kp ω_n), accel_limit, coulomb /
+    // accel_limit, load_width; then a coordinate search from its best few.
+    using Shape = std::array<double, 6>;
+    auto params = [&](const Shape& q) {
+      const double w = std::min(q[0], omega_max);
+      return std::array<double, kFields>{w * w, options.fit_integral ? q[2] * w * w * w : 0.0, 2.0 * q[1] * w, q[3],
+                                         0.0, options.fit_load ? q[4] * q[3] : 0.0, q[5], d0};
+    };
+    struct Candidate {
+      Shape q;
+      double cost;
+    };
+    std::vector<Candidate> grid;
+    for (const double f_omega : {0.5, 0.71, 1.0, 1.41, 2.0})
+      for (const double zeta : {0.3, 0.7, 1.2})
+        for (const double f_accel : {0.1, 0.3, 1.0})
+          for (const double load : {0.0, 0.5, 0.9})
+            for (const double width : {0.05, 0.15}) {
+              if (load > 0.0 && !options.fit_load) continue;
+              const Shape q{f_omega * w0, zeta, 0.1, f_accel * a0, load, width * fit.motor_range_deg};
+              grid.push_back({q, sum_of_squares(on_first, params(q).data())});
+            }
+    std::sort(grid.begin(), grid.end(), [](const Candidate& l, const Candidate& r) { return l.cost < r.cost; });
+    grid.resize(std::min(grid.size(), kStarts));
+    for (Candidate& c : grid) {
+      for (int sweep = 0; sweep < kSweeps; ++sweep) {
+        bool better = false;
+        for (std::size_t i = 0; i < c.q.size(); ++i) {
+          if ((i == 2 && !options.fit_integral) || ((i == 4 || i == 5) && !options.fit_load)) continue;
+          for (const double f : {0.5, 0.7, 0.85, 1.2, 1.4, 2.0}) {
+            Shape q = c.q;
+            q[i] = i == 4 ? 1.0 - (1.0 - q[i]) * f : q[i] * f;  // the load ratio approaches 1 geometrically
+            if (i == 4 && q[i] <= 0.0) continue;
+            const double cost = sum_of_squares(on_first, params(q).data());
+            if (cost < c.cost) {
+              c = {q, cost};
+              better = true;
+            }
+          }
+        }
+        if (!better) break;
+      }
+      starts.push_back({params(c.q), c.cost});
+    }
+    std::sort(starts.begin(), starts.end(), [](const Start& l, const Start& r) { return l.cost < r.cost; });
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  // The cost is an rms of encoder-quantized angles: a relative change of 1e-6 per step is
-  // far below what the data can tell (and stops tens of iterations earlier than 1e-10).
-  so.function_tolerance = 1e-6;
-  so.parameter_tolerance = 1e-8;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  fit.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  fit.termination = ceres::TerminationTypeToString(summary.termination_type);
-  if (!summary.IsSolutionUsable())
-    throw SolverError("identify-actuator: Ceres found no usable solution: " + summary.message);
-  fit.model = {x[0], x[1], x[2], x[3], x[4], x[5]};
-  const ActuatorSimulation sim = simulate_actuator(fit.model, t, command, options.substeps, motor[0]);
-  fit.rms_deg = rms_of(sim.motor, motor);
+  Bounds bounds;
+  std::fill(bounds.lower, bounds.lower + kFields, 0.0);
+  std::fill(bounds.upper, bounds.upper + kFields, std::numeric_limits<double>::infinity());
+  bounds.lower[kKp] = 1e-6 * starts.front().x[kKp];
+  bounds.upper[kKp] = omega_max * omega_max;
+  bounds.upper[kKd] = 4.0 * omega_max;
+  bounds.lower[kAccel] = 1e-6 * starts.front().x[kAccel];
+  bounds.upper[kViscous] = 4.0 * omega_max;
+  bounds.lower[kWidth] = 1e-3 * fit.motor_range_deg;
+  bounds.upper[kWidth] = fit.motor_range_deg;
+  bounds.upper[kDead] = 0.5;
+  for (Start& z : starts)
+    for (int i = 0; i < kFields; ++i)
+      if (!is_held(i)) z.x[i] = std::clamp(z.x[i], bounds.lower[i], bounds.upper[i]);
+  double x[kFields];
+  std::copy(starts.front().x.begin(), starts.front().x.end(), x);
+  fit.initial_rms_deg = std::sqrt(sum_of_squares(on_whole, x) / static_cast<double>(t.size()));
 
-  // Standard errors: σ² (JᵀJ)⁻¹ with σ² the residual variance; a direction the log does
-  // not excite (a limit never reached) leaves them unknown (NaN).
-  ceres::CRSMatrix J;
-  double cost_now = 0.0;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost_now, nullptr, nullptr, &J);
-  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int r = 0; r < J.num_rows; ++r)
-    for (int i = J.rows[r]; i < J.rows[r + 1]; ++i)
-      for (int j = J.rows[r]; j < J.rows[r + 1]; ++j) JtJ(J.cols[i], J.cols[j]) += J.values[i] * J.values[j];
-  const double n = static_cast<double>(t.size()), p = options.fit_dead_time ? 6.0 : 5.0;
-  const double variance = 2.0 * summary.final_cost / std::max(1.0, n - p);
-  double se[6];
-  std::fill(se, se + 6, std::numeric_limits<double>::quiet_NaN());
-  // Without the dead time its column is the manifold's zero: drop it. A parameter the log
-  // does not excite (a limit never reached: a zero column) has no standard error (NaN);
-  // the others come from the sub-block of the excited ones.
-  const int k = options.fit_dead_time ? 6 : 5;
-  const double scale = JtJ.diagonal().head(k).maxCoeff();
+  // Stage 1: LM from each start on the first span (or the whole log, if that is short);
+  // the lowest wins. Stage 2: the winner polished on the whole log.
+  const bool two_stages = end - begin < t.size();
+  const LogSpan& span1 = two_stages ? first : whole;
+  int iterations = 0;
+  ceres::Solver::Summary summary;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (Start& z : starts) {
+    const ceres::Solver::Summary s1 = solve(span1, two_stages ? warmup : 0, options, bounds, held,
+                                            std::max(1, options.max_iterations - iterations), z.x.data());
+    iterations += static_cast<int>(s1.iterations.size()) - 1;
+    if (s1.final_cost < lowest) {
+      lowest = s1.final_cost;
+      std::copy(z.x.begin(), z.x.end(), x);
+      summary = s1;
+    }
+    if (iterations >= options.max_iterations) break;
+  }
+  if (two_stages) {
+    summary = solve(whole, 0, options, bounds, held, std::max(1, options.max_iterations - iterations), x);
+    iterations += static_cast<int>(summary.iterations.size()) - 1;
+  }
+  fit.iterations = iterations;
+  fit.termination = ceres::TerminationTypeToString(summary.termination_type);
+  fit.model = model_of(x);
+
+  // Standard errors: σ² (JᵀJ)⁻¹ with σ² the residual variance, on the fitted fields the
+  // log excites (a limit never reached, a load never felt: a zero column, no standard
+  // error, NaN); a held field has 0.
+  const ActuatorResiduals at = actuator_residuals(fit.model, t, command, motor, options.derivatives, options.substeps);
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kFields, Eigen::RowMajor>> J(
+      at.jacobian.data(), static_cast<Eigen::Index>(t.size()), kFields);
+  const Eigen::Matrix<double, kFields, kFields> JtJ = J.transpose() * J;
+  std::vector<int> fitted;
+  for (int i = 0; i < kFields; ++i)
+    if (std::find(held.begin(), held.end(), i) == held.end()) fitted.push_back(i);
+  const double n = static_cast<double>(t.size());
+  double sum2 = 0.0;
+  for (const double e : at.residuals) sum2 += e * e;
+  fit.rms_deg = std::sqrt(sum2 / n);
+  const double variance = sum2 / std::max(1.0, n - static_cast<double>(fitted.size()));
+  double se[kFields];
+  std::fill(se, se + kFields, std::numeric_limits<double>::quiet_NaN());
+  for (const int i : held) se[i] = 0.0;
+  double scale = 0.0;
+  for (const int i : fitted) scale = std::max(scale, JtJ(i, i) * x[i] * x[i]);
   std::vector<int> excited;
-  for (int i = 0; i < k; ++i)
-    if (JtJ(i, i) > 1e-12 * scale) excited.push_back(i);
+  for (const int i : fitted)
+    if (JtJ(i, i) * std::max(x[i] * x[i], 1e-300) > 1e-12 * scale) excited.push_back(i);
   const auto m = static_cast<Eigen::Index>(excited.size());
-  Eigen::MatrixXd M(m, m);
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = 0; j < m; ++j) M(i, j) = JtJ(excited[static_cast<std::size_t>(i)], excited[static_cast<std::size_t>(j)]);
   if (m > 0) {
+    // In relative units (each field scaled by its value), so the eigenvalue test is fair.
+    Eigen::MatrixXd M(m, m);
+    Eigen::VectorXd s(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int fi = excited[static_cast<std::size_t>(i)];
+      s(i) = std::abs(x[fi]) > 0.0 ? std::abs(x[fi]) : 1.0;
+    }
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = 0; j < m; ++j)
+        M(i, j) = JtJ(excited[static_cast<std::size_t>(i)], excited[static_cast<std::size_t>(j)]) * s(i) * s(j);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
     const Eigen::VectorXd lam = es.eigenvalues();
     if (lam.minCoeff() > 1e-14 * lam.maxCoeff() && lam.minCoeff() > 0.0) {
       const Eigen::MatrixXd C = es.eigenvectors() * lam.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-      for (Eigen::Index i = 0; i < m; ++i) se[excited[static_cast<std::size_t>(i)]] = std::sqrt(variance * C(i, i));
+      for (Eigen::Index i = 0; i < m; ++i)
+        se[excited[static_cast<std::size_t>(i)]] = s(i) * std::sqrt(variance * C(i, i));
     }
   }
-  if (!options.fit_dead_time) se[5] = 0.0;
-  fit.standard_errors = {se[0], se[1], se[2], se[3], se[4], se[5]};
+  fit.standard_errors = model_of(se);
   fit.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return fit;
 }
@@ -269,20 +528,25 @@ nlohmann::json actuator_to_json(const ActuatorFit& fit, const nlohmann::json& in
   const ActuatorModel& m = fit.model;
   const ActuatorModel& e = fit.standard_errors;
   return {{"schema_version", kActuatorSchemaVersion},
-          {"model", "second_order_limited"},
+          {"model", kActuatorModelName},
           {"tool", "cablelash identify-actuator"},
           {"version", kVersion},
-          {"omega_n", m.omega_n},
-          {"zeta", m.zeta},
-          {"gain", m.gain},
-          {"rate_limit", m.rate_limit},
+          {"kp", m.kp},
+          {"ki", m.ki},
+          {"kd", m.kd},
           {"accel_limit", m.accel_limit},
+          {"viscous", m.viscous},
+          {"coulomb", m.coulomb},
+          {"load_width", m.load_width},
           {"dead_time", m.dead_time},
-          {"units", {{"omega_n", "rad/s"}, {"zeta", "-"}, {"gain", "deg/deg"}, {"rate_limit", "deg/s"},
-                     {"accel_limit", "deg/s^2"}, {"dead_time", "s"}}},
-          {"standard_errors", {{"omega_n", number_or_null(e.omega_n)}, {"zeta", number_or_null(e.zeta)},
-                               {"gain", number_or_null(e.gain)}, {"rate_limit", number_or_null(e.rate_limit)},
-                               {"accel_limit", number_or_null(e.accel_limit)}, {"dead_time", number_or_null(e.dead_time)}}},
+          {"units", {{"kp", "1/s^2"}, {"ki", "1/s^3"}, {"kd", "1/s"}, {"accel_limit", "deg/s^2"}, {"viscous", "1/s"},
+                     {"coulomb", "deg/s^2"}, {"load_width", "deg"}, {"dead_time", "s"},
+                     {"omega_n", "rad/s"}, {"zeta", "-"}}},
+          {"derived", {{"omega_n", m.omega_n()}, {"zeta", m.zeta()}}},
+          {"standard_errors", {{"kp", number_or_null(e.kp)}, {"ki", number_or_null(e.ki)}, {"kd", number_or_null(e.kd)},
+                               {"accel_limit", number_or_null(e.accel_limit)}, {"viscous", number_or_null(e.viscous)},
+                               {"coulomb", number_or_null(e.coulomb)}, {"load_width", number_or_null(e.load_width)},
+                               {"dead_time", number_or_null(e.dead_time)}}},
           {"fit", {{"rms_deg", fit.rms_deg}, {"initial_rms_deg", fit.initial_rms_deg},
                    {"motor_range_deg", fit.motor_range_deg}, {"rms_fraction_of_range", fit.rms_deg / fit.motor_range_deg},
                    {"samples", fit.samples}, {"iterations", fit.iterations}, {"termination", fit.termination},
@@ -294,17 +558,22 @@ ActuatorModel read_actuator_file(const std::string& path) {
   const std::string text = read_file(path);
   const nlohmann::json doc = parse_json_strict(text, path);
   if (!doc.is_object()) throw DataError(path + ": must be a JSON object");
+  if (doc.contains("schema_version") && doc.at("schema_version") == 1)
+    throw DataError(path + ": schema_version 1 (model \"second_order_limited\", kinematic) is no longer read: "
+                    "fit the log again with identify-actuator (schema_version " +
+                    std::to_string(kActuatorSchemaVersion) + ", model \"" + kActuatorModelName + "\")");
   if (!doc.contains("schema_version") || doc.at("schema_version") != kActuatorSchemaVersion)
     throw DataError(path + ": schema_version: expected " + std::to_string(kActuatorSchemaVersion));
-  if (!doc.contains("model") || doc.at("model") != "second_order_limited")
-    throw DataError(path + ": model: expected \"second_order_limited\" (an actuator.json of identify-actuator)");
+  if (!doc.contains("model") || doc.at("model") != kActuatorModelName)
+    throw DataError(path + ": model: expected \"" + std::string(kActuatorModelName) +
+                    "\" (an actuator.json of identify-actuator)");
   auto number = [&](const char* key) {
     if (!doc.contains(key)) throw DataError(path + ": " + key + ": missing");
     if (!doc.at(key).is_number()) throw DataError(path + ": " + key + ": must be a number, got " + doc.at(key).dump());
     return doc.at(key).get<double>();
   };
-  ActuatorModel m{number("omega_n"), number("zeta"), number("gain"), number("rate_limit"), number("accel_limit"),
-                  number("dead_time")};
+  ActuatorModel m{number("kp"),      number("ki"),      number("kd"),         number("accel_limit"),
+                  number("viscous"), number("coulomb"), number("load_width"), number("dead_time")};
   m.validate(path + ": ");
   return m;
 }

@@ -38,8 +38,9 @@ struct EvaluationSetup {
   ActuatorLoad load;                   //!< backlash plant only: what the cable puts on the motor
   BacklashPlantOptions integrator;     //!< backlash plant only: how it is integrated
   /// backlash plant only: an identified actuator (identify-actuator's actuator.json) in place
-  /// of the scenario's motor and the load: its motor angle, then B; torque unknown (0),
-  /// "saturated" where the acceleration limit binds.
+  /// of the scenario's motor and `load` (the model has the load the log showed: its own
+  /// Jenkins element): its motor angle, then B; torque unknown (0), "saturated" where its
+  /// PID asks for more than its torque (acceleration) limit.
   std::optional<ActuatorModel> actuator_model;
 
   void validate() const;  //!< DataError naming the field

@@ -1,15 +1,26 @@
 #pragma once
-// The actuator from a log: a second-order position loop with rate and acceleration
-// (torque) limits and an optional dead time, fitted by output error (the model simulated
-// on the logged command, its motor angle matched to the logged one) with Ceres.
+// The actuator from a log: a servo (a PID position loop on a motor with a torque limit,
+// viscous damping and a cable's friction load), everything per unit inertia because a log
+// of command c and motor angle θ shows the torques only divided by the inertia. Fitted by
+// output error (the model simulated on the logged command, its motor angle matched to the
+// logged one) with Ceres, derivatives by automatic differentiation (ceres::Jet) through
+// the same simulation.
 //
-//   a_lin = ω_n² (K c(t − d) − θ) − 2 ζ ω_n θ̇,   θ̈ = clamp(a_lin, ±a_max),
-//   θ̈ = 0 where |θ̇| has reached r_max and a_lin pushes beyond it,   |θ̇| <= r_max
+//   e = c(t − d) − θ,   İ = e,   u = kp e + ki I + kd (ċ(t − d) − θ̇)
+//   θ̈ = clamp(u, ±accel_limit) − viscous θ̇ − coulomb · δ / (w/2)
+//   δ = clamp(θ − p, ±w/2)   (p the load's slider: p = θ − δ after every step)
 //
-// with c the command interpolated linearly between its samples (held outside them).
-// Integrated by RK4 on each sample interval (`substeps` steps, the rate clamped after
-// each). Angles in degrees, as logs and `evaluate` have them.
+// The load is a Jenkins element (a spring in series with a Coulomb slider): while the
+// motor drives the cable it pulls the friction `coulomb`, across a reversal that load
+// turns round over the motor travel w (`load_width`) — what the backlash plant puts on the
+// true motor (backlash_plant.hpp; there w is the band's width). c is the command
+// interpolated linearly between its samples (held outside them), ċ the segment's slope.
+// RK4 on each sample interval, at least `substeps` steps and enough that h |λ| <= 1 (λ the
+// loop's fastest pole, a Fujiwara bound), δ clamped at every stage (a Lipschitz
+// right-hand side). Angles in degrees, as logs and `evaluate` have them.
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,20 +28,30 @@
 
 namespace cablelash {
 
-inline constexpr int kActuatorSchemaVersion = 1;
+/// actuator.json: schema 2, model "pid_servo". Schema 1 ("second_order_limited", a
+/// kinematic 2nd-order model with rate and acceleration limits) is refused with a message.
+inline constexpr int kActuatorSchemaVersion = 2;
+inline constexpr const char* kActuatorModelName = "pid_servo";
 
 struct ActuatorModel {
-  double omega_n = 50.0;            //!< [rad/s] natural frequency, > 0
-  double zeta = 0.7;                //!< [-] damping ratio, > 0
-  double gain = 1.0;                //!< [-] static gain command -> motor, > 0
-  double rate_limit = 1e3;          //!< [deg/s] |θ̇| bound, > 0
-  double accel_limit = 1e5;         //!< [deg/s^2] |θ̈| bound (torque limit / inertia), > 0
-  double dead_time = 0.0;           //!< [s] command delay, >= 0
+  double kp = 1e4;           //!< [1/s^2] proportional gain / inertia, > 0
+  double ki = 0.0;           //!< [1/s^3] integral gain / inertia, >= 0
+  double kd = 100.0;         //!< [1/s] derivative gain / inertia, >= 0
+  double accel_limit = 1e5;  //!< [deg/s^2] torque limit / inertia, > 0
+  double viscous = 0.0;      //!< [1/s] viscous damping / inertia, >= 0
+  double coulomb = 0.0;      //!< [deg/s^2] the load's friction torque / inertia, >= 0
+  double load_width = 1.0;   //!< [deg] motor travel over which the load reverses, > 0
+  double dead_time = 0.0;    //!< [s] command delay, >= 0
+
+  /// The linear loop's natural frequency √kp [rad/s] and damping (kd + viscous) / (2 √kp).
+  [[nodiscard]] double omega_n() const;
+  [[nodiscard]] double zeta() const;
   void validate(const std::string& where = "actuator: ") const;  //!< DataError naming the field
 };
 
-/// The model's motor angle, rate and "saturated" (|a_lin| > a_max) at the times `t` (strictly
-/// increasing) under the command `command_deg`, from rest at the first command value × gain.
+/// The model's motor angle, rate and "saturated" (|u| > accel_limit) at the times `t`
+/// (strictly increasing) under the command `command_deg`, from rest at
+/// `initial_motor_deg` (integral 0, the load relaxed: δ = 0).
 struct ActuatorSimulation {
   std::vector<double> motor;      //!< [deg]
   std::vector<double> rate;       //!< [deg/s]
@@ -40,16 +61,25 @@ struct ActuatorSimulation {
                                                    const std::vector<double>& command_deg, int substeps = 2,
                                                    double initial_motor_deg = 0.0);
 
+/// How the fit's Jacobian is computed: forward-mode automatic differentiation through the
+/// simulation (one pass), or central differences (17 simulations; the peer of the bench).
+enum class ActuatorDerivatives { automatic, numeric };
+
 struct ActuatorFitOptions {
   bool fit_dead_time = false;   //!< fit d (else held at 0)
+  bool fit_integral = true;     //!< fit ki (else held at 0: a PD loop)
+  bool fit_load = true;         //!< fit coulomb and load_width (else no load)
+  bool fit_viscous = false;     //!< fit viscous (else held at 0: kd's −kd θ̇ carries the damping)
+  ActuatorDerivatives derivatives = ActuatorDerivatives::automatic;
   int max_iterations = 100;     //!< [-] Ceres iterations, >= 1
-  int substeps = 2;             //!< [-] RK4 steps per sample interval, >= 1
+  int substeps = 2;             //!< [-] RK4 steps per sample interval (at least), >= 1
+  std::optional<ActuatorModel> initial;  //!< the starting point (else from the log, as below)
   void validate() const;        //!< UsageError naming the field
 };
 
 struct ActuatorFit {
   ActuatorModel model;
-  ActuatorModel standard_errors;   //!< one sigma per field (0 for a field not fitted)
+  ActuatorModel standard_errors;   //!< one sigma per field (0 held, NaN not excited by the log)
   double rms_deg = 0.0;            //!< [deg] RMS of simulated − logged motor angle
   double motor_range_deg = 0.0;    //!< [deg] max − min of the logged motor angle
   std::size_t samples = 0;
@@ -59,15 +89,27 @@ struct ActuatorFit {
   double initial_rms_deg = 0.0;    //!< [deg] at the starting point
 };
 
-/// Fits the model to a log (t [s], command and motor [deg]). The starting point: gain 1,
-/// ζ 0.7, ω_n from the lag of the motor behind the command, the limits 1.5× the largest
-/// motor rate and acceleration moving detection's local slopes see. DataError for logs
-/// that cannot be fitted (too short, the motor never moves).
+/// Fits the model to a log (t [s], command and motor [deg]). The starting point: ω_n from
+/// the lag of the motor behind the command (kp = ω_n², kd = 1.4 ω_n, ki = 0.1 ω_n kp), the
+/// torque limit 1.5× the largest acceleration moving detection's local slopes see, the
+/// load a tenth of it over a tenth of the motor's range. DataError for logs that cannot be
+/// fitted (too short, the motor never moves).
 [[nodiscard]] ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<double>& command,
                                             const std::vector<double>& motor, const ActuatorFitOptions& options = {});
 
-/// The actuator.json document: schema_version, model, the fields with units, standard
-/// errors, fit, `inputs` (added by the caller), tool and version.
+/// The output-error residuals (simulated − logged motor angle, every sample) and their
+/// Jacobian by the fit's derivatives at `model`, row-major samples × 8 in the order of
+/// ActuatorModel's fields; for tests that compare automatic and numeric derivatives.
+struct ActuatorResiduals {
+  std::vector<double> residuals;  //!< [deg]
+  std::vector<double> jacobian;   //!< [deg per unit of the field]
+};
+[[nodiscard]] ActuatorResiduals actuator_residuals(const ActuatorModel& model, const std::vector<double>& t,
+                                                   const std::vector<double>& command, const std::vector<double>& motor,
+                                                   ActuatorDerivatives derivatives, int substeps = 2);
+
+/// The actuator.json document: schema_version, model, the fields with units, the derived
+/// ω_n and ζ, standard errors, fit, `inputs` (added by the caller), tool and version.
 [[nodiscard]] nlohmann::json actuator_to_json(const ActuatorFit& fit, const nlohmann::json& inputs);
 /// Reads an actuator.json (InputError if unreadable, DataError naming the field).
 [[nodiscard]] ActuatorModel read_actuator_file(const std::string& path);
