@@ -3,7 +3,7 @@
 // Jacobian instead of one pass of ceres::Jet), with the agreement of the two fits and the
 // prediction of a held-out command. The log: the laprotek actuator on the backlash plant
 // (its PID, torque limit and inertia, the cable's Jenkins load), 0.18 deg encoder.
-//   bench_identify_actuator [DURATION_S [d]]   (d: also fit the dead time)
+//   bench_identify_actuator [DURATION_S [dv]]   (d: also fit the dead time, v: hold the viscous term at 0)
 // CPU time is reported beside wall time: the machine may be shared.
 #include <algorithm>
 #include <chrono>
@@ -88,19 +88,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_identify_actuator: DURATION_S must be >= 10, got %s\n", argv[1]);
     return 2;
   }
-  // The tests' training command (a 0.1-3 Hz chirp in 6 s, two steps whose 1 ms ramps make
-  // the torque limit bind), repeated with amplitudes 1, 0.6, 1.3, 0.8, 1.1, 0.7, ...
-  const std::vector<double> pattern =
-      sampled("chirp:amp=8,f0=0.1,f1=3,duration=6+trapezoid:amp=4,start=6.5,end=7.5,ramp=0.001"
-              "+trapezoid:amp=-2,start=8,end=9,ramp=0.001",
-              10.0);
-  std::vector<double> command;
-  const double gains[] = {1.0, 0.6, 1.3, 0.8, 1.1, 0.7};
-  for (std::size_t k = 0; k <= static_cast<std::size_t>(std::lround(duration * 1000.0)); ++k)
-    command.push_back(gains[(k / 10000) % 6] * pattern[k % 10000]);
+  // A chirp 0.1-3 Hz over all but the last 4 s, then two steps whose 1 ms ramps make the
+  // torque limit bind.
+  const double c_end = duration - 4.0;
+  char spec[400];
+  std::snprintf(spec, sizeof spec,
+                "chirp:amp=8,f0=0.1,f1=3,duration=%g+trapezoid:amp=4,start=%g,end=%g,ramp=0.001"
+                "+trapezoid:amp=-2,start=%g,end=%g,ramp=0.001",
+                c_end, c_end + 0.5, c_end + 1.5, c_end + 2.0, c_end + 3.0);
+  const std::vector<double> command = sampled(spec, duration);
   const Log train = laprotek_log(command);
   ActuatorFitOptions o;
-  o.fit_dead_time = argc > 2;
+  o.fit_dead_time = argc > 2 && std::string(argv[2]).find('d') != std::string::npos;
+  o.fit_viscous = !(argc > 2 && std::string(argv[2]).find('v') != std::string::npos);
   const Timed jet = timed_fit(train, o);
   o.derivatives = ActuatorDerivatives::numeric;
   const Timed numeric = timed_fit(train, o);

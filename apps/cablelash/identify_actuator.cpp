@@ -43,6 +43,7 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
                                  {"fit_dead_time", a.options.fit_dead_time},
                                  {"fit_integral", a.options.fit_integral},
                                  {"fit_load", a.options.fit_load},
+                                 {"fit_viscous", a.options.fit_viscous},
                                  {"max_iterations", a.options.max_iterations},
                                  {"substeps", a.options.substeps}};
   const nlohmann::json doc = actuator_to_json(fit, inputs);
@@ -78,6 +79,8 @@ void add_identify_actuator_command(CLI::App& app) {
   cmd->add_flag("--dead-time", args->options.fit_dead_time, "also fit a dead time (else 0)");
   cmd->add_flag_function("--no-integral", [args](std::int64_t) { args->options.fit_integral = false; },
                 "a PD loop: hold ki at 0 (else fitted)");
+  cmd->add_flag_function("--no-viscous", [args](std::int64_t) { args->options.fit_viscous = false; },
+                         "hold the viscous term at 0 (else fitted)");
   cmd->add_flag_function("--no-load", [args](std::int64_t) { args->options.fit_load = false; },
                 "no friction load on the motor: hold coulomb at 0 (else fitted with its width)");
   cmd->add_option("--max-iterations", args->options.max_iterations, "Ceres iterations")

@@ -160,8 +160,7 @@ TEST(IdentifyActuator, RecoversItsOwnModelFromItsSimulation) {
   EXPECT_NEAR(fit.model.coulomb, truth.coulomb, 0.01 * truth.coulomb);
   EXPECT_NEAR(fit.model.load_width, truth.load_width, 0.01 * truth.load_width);
   EXPECT_NEAR(fit.model.dead_time, truth.dead_time, 2e-4);
-  EXPECT_EQ(fit.model.viscous, 0.0);           // held (fit_viscous off)
-  EXPECT_EQ(fit.standard_errors.viscous, 0.0);
+  EXPECT_NEAR(fit.model.viscous, truth.viscous, 0.05);  // [1/s]: kd 100 carries the damping
   for (const double se : {fit.standard_errors.kp, fit.standard_errors.ki, fit.standard_errors.kd,
                           fit.standard_errors.accel_limit, fit.standard_errors.coulomb,
                           fit.standard_errors.load_width, fit.standard_errors.dead_time})
@@ -174,13 +173,15 @@ TEST(IdentifyActuator, WithoutLoadAndIntegralFitsAPdLoop) {
   const Trajectory cmd = parse_trajectory("chirp:amp=5,f0=0.5,f1=5,duration=4+trapezoid:amp=8,start=4.5,end=5.5,ramp=0.001");
   sample(6.0, [&](double x) { return cmd.value(x); }, t, c);
   ActuatorFitOptions o;
-  o.fit_integral = o.fit_load = false;
+  o.fit_integral = o.fit_load = o.fit_viscous = false;
   const ActuatorFit fit = identify_actuator(t, c, simulate_actuator(truth, t, c).motor, o);
   EXPECT_NEAR(fit.model.kp, truth.kp, 1e-3 * truth.kp);
   EXPECT_NEAR(fit.model.kd, truth.kd, 1e-3 * truth.kd);
   EXPECT_NEAR(fit.model.accel_limit, truth.accel_limit, 1e-3 * truth.accel_limit);
   EXPECT_EQ(fit.model.ki, 0.0);
   EXPECT_EQ(fit.model.coulomb, 0.0);
+  EXPECT_EQ(fit.model.viscous, 0.0);
+  EXPECT_EQ(fit.standard_errors.ki, 0.0);  // held
 }
 
 TEST(IdentifyActuator, RefusesALogWhoseMotorNeverMoves) {

@@ -229,24 +229,57 @@ ActuatorResiduals actuator_residuals(const ActuatorModel& model, const std::vect
 
 namespace {
 
-/// The part of a log a fit runs on: [begin, end) of its samples.
-struct LogSpan {
+/// A piece of the log the fit simulates on its own: from `warmup` samples before its first
+/// residual (from rest at the logged motor angle: the integral and the load settle).
+struct Chunk {
   std::vector<double> t, command, motor;
+  std::size_t warmup = 0;  //!< [-] samples before the first residual
+  double travel = 0.0;     //!< [deg] the motor's travel over the residuals' samples
+  [[nodiscard]] MotorAngleResiduals residuals(int substeps) const { return {&t, &command, &motor, substeps, warmup}; }
 };
 
-LogSpan span_of(const std::vector<double>& t, const std::vector<double>& c, const std::vector<double>& m,
-                std::size_t begin, std::size_t end) {
-  auto cut = [&](const std::vector<double>& v) {
-    return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end));
-  };
-  return {cut(t), cut(c), cut(m)};
+// Output error over a whole log is a rugged function of the parameters: where the torque
+// limit and the friction load nearly balance, stick-slip makes small changes grow into
+// different motions seconds later. The fit sums the output errors of chunks instead, each
+// simulated over kChunk after kWarmup (docs/adaptive.md).
+constexpr double kChunk = 1.0;     // [s]
+constexpr double kWarmup = 0.5;    // [s]
+constexpr std::size_t kScout = 6;  // [-] the most active chunks the start is chosen on
+constexpr int kSweeps = 2;         // [-] coordinate-search sweeps per start, at most
+constexpr std::size_t kStarts = 2; // [-] starts LM runs from (the grid's best, refined)
+
+std::vector<Chunk> chunks_of(const std::vector<double>& t, const std::vector<double>& c, const std::vector<double>& m) {
+  std::vector<Chunk> out;
+  const std::size_t n = t.size();
+  for (std::size_t begin = 0; begin < n;) {
+    std::size_t end = begin;
+    while (end < n && t[end] - t[begin] < kChunk) ++end;
+    // The last piece joins its predecessor unless it is a chunk's half or more.
+    std::size_t rest = end;
+    while (rest < n && t[rest] - t[end] < 0.5 * kChunk) ++rest;
+    if (rest == n) end = n;
+    std::size_t from = begin;
+    while (from > 0 && t[begin] - t[from - 1] <= kWarmup) --from;
+    auto cut = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(end));
+    };
+    Chunk ch{cut(t), cut(c), cut(m), begin - from, 0.0};
+    for (std::size_t k = begin + 1; k < end; ++k) ch.travel += std::abs(m[k] - m[k - 1]);
+    if (ch.t.size() - ch.warmup >= 2) out.push_back(std::move(ch));
+    begin = end;
+  }
+  return out;
 }
 
-double sum_of_squares(const MotorAngleResiduals& r, const double* x) {
-  std::vector<double> e(r.count());
-  r(x, e.data());
+double sum_of_squares(const std::vector<const Chunk*>& chunks, int substeps, const double* x) {
   double s = 0.0;
-  for (const double v : e) s += v * v;
+  std::vector<double> e;
+  for (const Chunk* ch : chunks) {
+    const MotorAngleResiduals r = ch->residuals(substeps);
+    e.resize(r.count());
+    r(x, e.data());
+    for (const double v : e) s += v * v;
+  }
   return s;
 }
 
@@ -254,19 +287,19 @@ struct Bounds {
   double lower[kFields], upper[kFields];
 };
 
-/// Levenberg-Marquardt from x (changed in place) on one span of the log.
-ceres::Solver::Summary solve(const LogSpan& log, std::size_t warmup, const ActuatorFitOptions& options,
+/// Levenberg-Marquardt from x (changed in place) on the sum of the chunks' output errors.
+ceres::Solver::Summary solve(const std::vector<const Chunk*>& chunks, const ActuatorFitOptions& options,
                              const Bounds& bounds, const std::vector<int>& held, int max_iterations, double* x) {
-  const MotorAngleResiduals residuals{&log.t, &log.command, &log.motor, options.substeps, warmup};
   ceres::Problem problem;
-  problem.AddResidualBlock(cost_function(residuals, options.derivatives), nullptr, x);
+  for (const Chunk* ch : chunks)
+    problem.AddResidualBlock(cost_function(ch->residuals(options.substeps), options.derivatives), nullptr, x);
   for (int i = 0; i < kFields; ++i) {
     if (std::isfinite(bounds.lower[i])) problem.SetParameterLowerBound(x, i, bounds.lower[i]);
     if (std::isfinite(bounds.upper[i])) problem.SetParameterUpperBound(x, i, bounds.upper[i]);
   }
   if (!held.empty()) problem.SetManifold(x, new ceres::SubsetManifold(kFields, held));
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 8 columns: JᵀJ is cheap and well enough conditioned
   so.max_num_iterations = max_iterations;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
@@ -280,13 +313,6 @@ ceres::Solver::Summary solve(const LogSpan& log, std::size_t warmup, const Actua
     throw SolverError("identify-actuator: Ceres found no usable solution: " + summary.message);
   return summary;
 }
-
-// The fit's first stage runs on this much of the log (the most active part); the whole
-// log then only polishes (docs/adaptive.md: the fit time on a 60 s log).
-constexpr double kFirstStageSpan = 10.0;  // [s]
-constexpr double kWarmup = 1.0;           // [s] before it: the integral and the load settle
-constexpr int kSweeps = 3;               // [-] coordinate-search sweeps per start, at most
-constexpr std::size_t kStarts = 3;       // [-] starts LM runs from (the grid's best, refined)
 
 }  // namespace
 
@@ -310,40 +336,19 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
       held.push_back(i);
   auto is_held = [&](int i) { return std::find(held.begin(), held.end(), i) != held.end(); };
 
-  // The first stage's span: the kFirstStageSpan seconds where the motor travels most.
-  std::size_t begin = 0, end = t.size();
-  if (t.back() - t.front() > kFirstStageSpan) {
-    double travel = 0.0, most = -1.0;
-    std::size_t j = 0;
-    for (std::size_t k = 0; k + 1 < t.size(); ++k) {  // the window [k, j)
-      while (j < t.size() && t[j] - t[k] <= kFirstStageSpan) {
-        if (j > k) travel += std::abs(motor[j] - motor[j - 1]);
-        ++j;
-      }
-      if (travel > most) {
-        most = travel;
-        begin = k;
-        end = j;
-      }
-      travel -= std::abs(motor[k + 1] - motor[k]);
-    }
-  }
-  // The span's simulation starts kWarmup earlier, from rest: its first residual is the
-  // motor's with the integral and the load settled.
-  std::size_t from = begin;
-  while (from > 0 && t[begin] - t[from - 1] <= kWarmup) --from;
-  const std::size_t warmup = begin - from;
-  const LogSpan first = span_of(t, command, motor, from, end);
-  const LogSpan whole{t, command, motor};
-  const MotorAngleResiduals on_first{&first.t, &first.command, &first.motor, options.substeps, warmup};
-  const MotorAngleResiduals on_whole{&whole.t, &whole.command, &whole.motor, options.substeps};
+  const std::vector<Chunk> chunks = chunks_of(t, command, motor);
+  std::vector<const Chunk*> all, scout;
+  for (const Chunk& ch : chunks) all.push_back(&ch);
+  scout = all;
+  std::sort(scout.begin(), scout.end(), [](const Chunk* l, const Chunk* r) { return l->travel > r->travel; });
+  scout.resize(std::min(scout.size(), kScout));
 
   // Starting point: the best of a grid around what the log shows, scored by one simulation
-  // each on the first span (LM from one guess ends in local minima: the torque limit and
-  // the load trade against the gains). What the log shows: the lag that best aligns motor
-  // and command (a 2nd-order loop lags by 2ζ/ω_n at low frequency: ω_n ≈ 1.4/lag), the
-  // largest acceleration of moving detection's local slopes (the torque limit's scale),
-  // the motor's range (the load width's).
+  // each on the most active chunks, refined by a coordinate search (LM from one guess ends
+  // in local minima: the torque limit and the load trade against the gains). What the log
+  // shows: the lag that best aligns motor and command (a 2nd-order loop lags by 2ζ/ω_n at
+  // low frequency: ω_n ≈ 1.4/lag), the largest acceleration of moving detection's local
+  // slopes (the torque limit's scale), the motor's range (the load width's).
   std::vector<double> dt(t.size() - 1);
   for (std::size_t k = 1; k < t.size(); ++k) dt[k - 1] = t[k] - t[k - 1];
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
@@ -351,21 +356,24 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   double best_lag = 0.0, best = std::numeric_limits<double>::infinity();
   for (double lag = 0.0; lag <= 0.2; lag += std::max(median_dt, 1e-3)) {
     double s = 0.0;
-    std::size_t hint = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const double e = motor[k] - command_at(t, command, t[k] - lag, hint).value;
-      s += e * e;
+    for (const Chunk* ch : scout) {
+      std::size_t hint = 0;
+      for (std::size_t k = ch->warmup; k < ch->t.size(); ++k) {
+        const double e = ch->motor[k] - command_at(ch->t, ch->command, ch->t[k] - lag, hint).value;
+        s += e * e;
+      }
     }
     if (s < best) {
       best = s;
       best_lag = lag;
     }
   }
-  const double window = 5.0 * median_dt;
-  const std::vector<double> rate = local_slope(first.t, first.motor, window);
-  const std::vector<double> accel = local_slope(first.t, rate, window);
   double max_accel = 0.0;
-  for (const double a : accel) max_accel = std::max(max_accel, std::abs(a));
+  for (const Chunk* ch : scout) {
+    const double window = 5.0 * median_dt;
+    const std::vector<double> rate = local_slope(ch->t, ch->motor, window);
+    for (const double a : local_slope(ch->t, rate, window)) max_accel = std::max(max_accel, std::abs(a));
+  }
   // A loop faster than a quarter of the sampling's Nyquist frequency is not in the log.
   const double omega_max = 0.25 * std::numbers::pi / median_dt;
   const double w0 = std::min(best_lag > 0.0 ? 1.4 / best_lag : 0.5 * omega_max, 0.5 * omega_max);
@@ -393,6 +401,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
       return std::array<double, kFields>{w * w, options.fit_integral ? q[2] * w * w * w : 0.0, 2.0 * q[1] * w, q[3],
                                          0.0, options.fit_load ? q[4] * q[3] : 0.0, q[5], d0};
     };
+    auto cost_of = [&](const Shape& q) { return sum_of_squares(scout, options.substeps, params(q).data()); };
     struct Candidate {
       Shape q;
       double cost;
@@ -405,7 +414,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
             for (const double width : {0.05, 0.15}) {
               if (load > 0.0 && !options.fit_load) continue;
               const Shape q{f_omega * w0, zeta, 0.1, f_accel * a0, load, width * fit.motor_range_deg};
-              grid.push_back({q, sum_of_squares(on_first, params(q).data())});
+              grid.push_back({q, cost_of(q)});
             }
     std::sort(grid.begin(), grid.end(), [](const Candidate& l, const Candidate& r) { return l.cost < r.cost; });
     grid.resize(std::min(grid.size(), kStarts));
@@ -418,7 +427,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
             Shape q = c.q;
             q[i] = i == 4 ? 1.0 - (1.0 - q[i]) * f : q[i] * f;  // the load ratio approaches 1 geometrically
             if (i == 4 && q[i] <= 0.0) continue;
-            const double cost = sum_of_squares(on_first, params(q).data());
+            const double cost = cost_of(q);
             if (cost < c.cost) {
               c = {q, cost};
               better = true;
@@ -447,30 +456,34 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
       if (!is_held(i)) z.x[i] = std::clamp(z.x[i], bounds.lower[i], bounds.upper[i]);
   double x[kFields];
   std::copy(starts.front().x.begin(), starts.front().x.end(), x);
-  fit.initial_rms_deg = std::sqrt(sum_of_squares(on_whole, x) / static_cast<double>(t.size()));
+  {
+    const MotorAngleResiduals whole{&t, &command, &motor, options.substeps};
+    std::vector<double> e(t.size());
+    whole(x, e.data());
+    double s = 0.0;
+    for (const double v : e) s += v * v;
+    fit.initial_rms_deg = std::sqrt(s / static_cast<double>(t.size()));
+  }
 
-  // Stage 1: LM from each start on the first span (or the whole log, if that is short);
-  // the lowest wins. Stage 2: the winner polished on the whole log.
-  const bool two_stages = end - begin < t.size();
-  const LogSpan& span1 = two_stages ? first : whole;
+  // Stage 1: LM from each start on the most active chunks; the lowest wins. Stage 2: the
+  // winner polished on the whole log, one simulation from its start (the chunks' warm-ups
+  // begin from rest, not from the state the log was in: a bias the whole log removes).
   int iterations = 0;
   ceres::Solver::Summary summary;
   double lowest = std::numeric_limits<double>::infinity();
   for (Start& z : starts) {
-    const ceres::Solver::Summary s1 = solve(span1, two_stages ? warmup : 0, options, bounds, held,
-                                            std::max(1, options.max_iterations - iterations), z.x.data());
+    const ceres::Solver::Summary s1 =
+        solve(scout, options, bounds, held, std::max(1, options.max_iterations - iterations), z.x.data());
     iterations += static_cast<int>(s1.iterations.size()) - 1;
     if (s1.final_cost < lowest) {
       lowest = s1.final_cost;
       std::copy(z.x.begin(), z.x.end(), x);
-      summary = s1;
     }
     if (iterations >= options.max_iterations) break;
   }
-  if (two_stages) {
-    summary = solve(whole, 0, options, bounds, held, std::max(1, options.max_iterations - iterations), x);
-    iterations += static_cast<int>(summary.iterations.size()) - 1;
-  }
+  const Chunk whole{t, command, motor, 0, 0.0};
+  summary = solve({&whole}, options, bounds, held, std::max(1, options.max_iterations - iterations), x);
+  iterations += static_cast<int>(summary.iterations.size()) - 1;
   fit.iterations = iterations;
   fit.termination = ceres::TerminationTypeToString(summary.termination_type);
   fit.model = model_of(x);

@@ -69,7 +69,7 @@ struct ActuatorFitOptions {
   bool fit_dead_time = false;   //!< fit d (else held at 0)
   bool fit_integral = true;     //!< fit ki (else held at 0: a PD loop)
   bool fit_load = true;         //!< fit coulomb and load_width (else no load)
-  bool fit_viscous = false;     //!< fit viscous (else held at 0: kd's −kd θ̇ carries the damping)
+  bool fit_viscous = true;      //!< fit viscous (else held at 0)
   ActuatorDerivatives derivatives = ActuatorDerivatives::automatic;
   int max_iterations = 100;     //!< [-] Ceres iterations, >= 1
   int substeps = 2;             //!< [-] RK4 steps per sample interval (at least), >= 1
