@@ -72,6 +72,13 @@ template <typename T>
 CommandSample<T> command_at(const std::vector<double>& t, const std::vector<double>& c, const T& time,
                             std::size_t& hint, int side = 0) {
   double tv = value_of(time);
+  if (hint + 1 < t.size()) {  // most calls: inside the segment of the last one
+    const double a = t[hint], b = t[hint + 1], tol = 1e-9 * (b - a);
+    if (tv > a + tol && tv < b - tol) {
+      const double slope = (c[hint + 1] - c[hint]) / (b - a);
+      return {c[hint] + slope * (time - a), T(slope)};
+    }
+  }
   // A time a rounding error off a sample is that sample (t − d with d a multiple of the interval).
   while (hint + 2 < t.size() && t[hint + 1] < tv) ++hint;
   while (hint > 0 && t[hint] > tv) --hint;
@@ -289,10 +296,11 @@ struct Bounds {
 
 /// Levenberg-Marquardt from x (changed in place) on the sum of the chunks' output errors.
 ceres::Solver::Summary solve(const std::vector<const Chunk*>& chunks, const ActuatorFitOptions& options,
-                             const Bounds& bounds, const std::vector<int>& held, int max_iterations, double* x) {
+                             int substeps, const Bounds& bounds, const std::vector<int>& held, int max_iterations,
+                             double* x) {
   ceres::Problem problem;
   for (const Chunk* ch : chunks)
-    problem.AddResidualBlock(cost_function(ch->residuals(options.substeps), options.derivatives), nullptr, x);
+    problem.AddResidualBlock(cost_function(ch->residuals(substeps), options.derivatives), nullptr, x);
   for (int i = 0; i < kFields; ++i) {
     if (std::isfinite(bounds.lower[i])) problem.SetParameterLowerBound(x, i, bounds.lower[i]);
     if (std::isfinite(bounds.upper[i])) problem.SetParameterUpperBound(x, i, bounds.upper[i]);
@@ -303,9 +311,9 @@ ceres::Solver::Summary solve(const std::vector<const Chunk*>& chunks, const Actu
   so.max_num_iterations = max_iterations;
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
-  // The cost is an rms of encoder-quantized angles: a relative change of 1e-6 per step is
+  // The cost is an rms of encoder-quantized angles: a relative change of 1e-5 per step is
   // far below what the data can tell.
-  so.function_tolerance = 1e-6;
+  so.function_tolerance = 1e-5;
   so.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
@@ -337,6 +345,9 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   auto is_held = [&](int i) { return std::find(held.begin(), held.end(), i) != held.end(); };
 
   const std::vector<Chunk> chunks = chunks_of(t, command, motor);
+  // Finding the basin needs less accuracy than the polish: one RK4 step per interval (as
+  // long as h |λ| <= 1) on the chunks.
+  const int scout_substeps = 1;
   std::vector<const Chunk*> all, scout;
   for (const Chunk& ch : chunks) all.push_back(&ch);
   scout = all;
@@ -378,7 +389,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   const double omega_max = 0.25 * std::numbers::pi / median_dt;
   const double w0 = std::min(best_lag > 0.0 ? 1.4 / best_lag : 0.5 * omega_max, 0.5 * omega_max);
   const double a0 = 1.5 * std::max(max_accel, 1e-3);
-  const double d0 = options.fit_dead_time ? 0.5 * best_lag : 0.0;
+  const double d0 = 0.0;  // a delay the log needs, LM finds from 0 (half the lag as a start: other basins)
   struct Start {
     std::array<double, kFields> x;
     double cost;
@@ -401,7 +412,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
       return std::array<double, kFields>{w * w, options.fit_integral ? q[2] * w * w * w : 0.0, 2.0 * q[1] * w, q[3],
                                          0.0, options.fit_load ? q[4] * q[3] : 0.0, q[5], d0};
     };
-    auto cost_of = [&](const Shape& q) { return sum_of_squares(scout, options.substeps, params(q).data()); };
+    auto cost_of = [&](const Shape& q) { return sum_of_squares(scout, scout_substeps, params(q).data()); };
     struct Candidate {
       Shape q;
       double cost;
@@ -473,7 +484,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   double lowest = std::numeric_limits<double>::infinity();
   for (Start& z : starts) {
     const ceres::Solver::Summary s1 =
-        solve(scout, options, bounds, held, std::max(1, options.max_iterations - iterations), z.x.data());
+        solve(scout, options, scout_substeps, bounds, held, std::max(1, options.max_iterations - iterations), z.x.data());
     iterations += static_cast<int>(s1.iterations.size()) - 1;
     if (s1.final_cost < lowest) {
       lowest = s1.final_cost;
@@ -482,7 +493,7 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
     if (iterations >= options.max_iterations) break;
   }
   const Chunk whole{t, command, motor, 0, 0.0};
-  summary = solve({&whole}, options, bounds, held, std::max(1, options.max_iterations - iterations), x);
+  summary = solve({&whole}, options, options.substeps, bounds, held, std::max(1, options.max_iterations - iterations), x);
   iterations += static_cast<int>(summary.iterations.size()) - 1;
   fit.iterations = iterations;
   fit.termination = ceres::TerminationTypeToString(summary.termination_type);
