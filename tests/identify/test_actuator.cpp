@@ -184,6 +184,21 @@ TEST(IdentifyActuator, WithoutLoadAndIntegralFitsAPdLoop) {
   EXPECT_EQ(fit.standard_errors.ki, 0.0);  // held
 }
 
+TEST(IdentifyActuator, FromAGivenStartSkipsTheSearch) {
+  const ActuatorModel truth{4e4, 1e6, 100.0, 3e4, 1.0, 2e4, 2.0, 0.0};
+  std::vector<double> t, c;
+  const Trajectory cmd = parse_trajectory("chirp:amp=10,f0=0.2,f1=4,duration=4+trapezoid:amp=5,start=4.5,end=5.5,ramp=0.002");
+  sample(6.0, [&](double x) { return cmd.value(x); }, t, c);
+  ActuatorFitOptions o;
+  o.initial = ActuatorModel{4.2e4, 1.05e6, 105.0, 3.1e4, 1.0, 2.1e4, 2.1, 0.0};
+  const ActuatorFit fit = identify_actuator(t, c, simulate_actuator(truth, t, c).motor, o);
+  EXPECT_NEAR(fit.model.kp, truth.kp, 1e-3 * truth.kp);
+  EXPECT_NEAR(fit.model.coulomb, truth.coulomb, 1e-3 * truth.coulomb);
+  EXPECT_GT(fit.initial_rms_deg, 10.0 * fit.rms_deg);
+  o.initial->kp = -1.0;
+  EXPECT_THROW((void)identify_actuator(t, c, simulate_actuator(truth, t, c).motor, o), DataError);
+}
+
 TEST(IdentifyActuator, RefusesALogWhoseMotorNeverMoves) {
   std::vector<double> t(100), c(100, 1.0), m(100, 0.0);
   for (std::size_t k = 0; k < t.size(); ++k) t[k] = 1e-3 * static_cast<double>(k);

@@ -17,7 +17,10 @@
 // interpolated linearly between its samples (held outside them), ċ the segment's slope.
 // RK4 on each sample interval, at least `substeps` steps and enough that h |λ| <= 1 (λ the
 // loop's fastest pole, a Fujiwara bound), δ clamped at every stage (a Lipschitz
-// right-hand side). Angles in degrees, as logs and `evaluate` have them.
+// right-hand side), the same scheme for doubles and ceres::Jet. The clamps are not
+// smoothed: Jets through them are the exact derivatives of the discrete simulation off the
+// switching instants (docs/adaptive.md: smoothing biased the fit and did not help it).
+// Angles in degrees, as logs and `evaluate` have them.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -89,11 +92,16 @@ struct ActuatorFit {
   double initial_rms_deg = 0.0;    //!< [deg] at the starting point
 };
 
-/// Fits the model to a log (t [s], command and motor [deg]). The starting point: ω_n from
-/// the lag of the motor behind the command (kp = ω_n², kd = 1.4 ω_n, ki = 0.1 ω_n kp), the
-/// torque limit 1.5× the largest acceleration moving detection's local slopes see, the
-/// load a tenth of it over a tenth of the motor's range. DataError for logs that cannot be
-/// fitted (too short, the motor never moves).
+/// Fits the model to a log (t [s], command and motor [deg]) by output error, in two stages.
+/// Output error over a long log is rugged (where torque limit and friction nearly balance,
+/// stick-slip turns small differences into different motions seconds later), so the basin
+/// is found on short chunks: the 6 one-second chunks where the motor travels most, each
+/// simulated from rest 0.5 s before it. Their starting points: a grid around what the log
+/// shows (ω_n ≈ 1.4 / the lag that best aligns motor and command; the torque limit's scale
+/// 1.5× the largest acceleration of moving detection's local slopes; the load width's the
+/// motor's range), the best two refined by a coordinate search, LM from each. The best is
+/// then polished on the whole log, one simulation from its start. DataError for logs that
+/// cannot be fitted (too short, the motor never moves).
 [[nodiscard]] ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<double>& command,
                                             const std::vector<double>& motor, const ActuatorFitOptions& options = {});
 
