@@ -83,9 +83,9 @@ void add_identify_actuator_command(CLI::App& app) {
                          "hold the viscous term at 0 (else fitted)");
   cmd->add_flag_function("--no-load", [args](std::int64_t) { args->options.fit_load = false; },
                 "no friction load on the motor: hold coulomb at 0 (else fitted with its width)");
-  cmd->add_option("--max-iterations", args->options.max_iterations, "Ceres iterations")
+  cmd->add_option("--max-iterations", args->options.max_iterations, "Ceres iterations, all stages of the fit together")
       ->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--substeps", args->options.substeps, "RK4 steps per sample interval (at least)")
+  cmd->add_option("--substeps", args->options.substeps, "RK4 steps per sample interval (at least) on the whole log")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("-o,--output", args->output, "actuator JSON ('-' = stdout)")->required();
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");

@@ -8,6 +8,9 @@ cablelash_e2e(identify_actuator.laprotek_log EXIT 0 STDERR "omega_n [0-9.e+]+ ra
           -o actuator.json)
 cablelash_e2e(identify_actuator.to_stdout EXIT 0 STDOUT "\"model\": \"pid_servo\""
   COMMAND identify-actuator ${log} --command-col command --motor-col motor --max-iterations 5 -o - -q)
+# A term held at 0 is written as 0.
+cablelash_e2e(identify_actuator.held_terms EXIT 0 STDOUT "\"coulomb\": 0\\.0,"
+  COMMAND identify-actuator ${log} --no-load --no-integral --max-iterations 5 -o - -q)
 cablelash_e2e(identify_actuator.missing_column EXIT 65 STDERR "column \"nope\" not found" NO_FILE a.json
   COMMAND identify-actuator ${log} --command-col nope --motor-col motor -o a.json)
 cablelash_e2e(identify_actuator.missing_log EXIT 66 STDERR "nope.csv" NO_FILE a.json

@@ -74,8 +74,8 @@ struct ActuatorFitOptions {
   bool fit_load = true;         //!< fit coulomb and load_width (else no load)
   bool fit_viscous = true;      //!< fit viscous (else held at 0)
   ActuatorDerivatives derivatives = ActuatorDerivatives::automatic;
-  int max_iterations = 100;     //!< [-] Ceres iterations, >= 1
-  int substeps = 2;             //!< [-] RK4 steps per sample interval (at least), >= 1
+  int max_iterations = 100;     //!< [-] Ceres iterations of all stages together, >= 1
+  int substeps = 2;             //!< [-] RK4 steps per sample interval (at least) on the whole log, >= 1
   std::optional<ActuatorModel> initial;  //!< the starting point (else from the log, as below)
   void validate() const;        //!< UsageError naming the field
 };
