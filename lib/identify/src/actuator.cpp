@@ -247,8 +247,9 @@ struct Chunk {
 
 // Output error over a whole log is a rugged function of the parameters: where the torque
 // limit and the friction load nearly balance, stick-slip makes small changes grow into
-// different motions seconds later. The fit sums the output errors of chunks instead, each
-// simulated over kChunk after kWarmup (docs/adaptive.md).
+// different motions seconds later. The basin is found on short chunks (the sum of their
+// output errors, each simulated over kChunk after kWarmup), the whole log then polishes
+// (docs/adaptive.md).
 constexpr double kChunk = 1.0;     // [s]
 constexpr double kWarmup = 0.5;    // [s]
 constexpr std::size_t kScout = 6;  // [-] the most active chunks the start is chosen on
@@ -348,10 +349,9 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
   // Finding the basin needs less accuracy than the polish: one RK4 step per interval (as
   // long as h |λ| <= 1) on the chunks.
   const int scout_substeps = 1;
-  std::vector<const Chunk*> all, scout;
-  for (const Chunk& ch : chunks) all.push_back(&ch);
-  scout = all;
-  std::sort(scout.begin(), scout.end(), [](const Chunk* l, const Chunk* r) { return l->travel > r->travel; });
+  std::vector<const Chunk*> scout;
+  for (const Chunk& ch : chunks) scout.push_back(&ch);
+  std::stable_sort(scout.begin(), scout.end(), [](const Chunk* l, const Chunk* r) { return l->travel > r->travel; });
   scout.resize(std::min(scout.size(), kScout));
 
   // Starting point: the best of a grid around what the log shows, scored by one simulation
