@@ -41,9 +41,9 @@ cablelash_e2e(adaptive.unwritable_estimates_leaves_nothing EXIT 73 STDERR "/none
           --estimates /nonexistent-dir/e.csv -o run.csv)
 
 # An identified actuator (identify-actuator's actuator.json) in the adaptive loop and in an
-# adaptive sweep (the model's values: docs/adaptive.md, laprotek-like, 2 ms dead time).
+# adaptive sweep (a PID servo: ω_n 60 rad/s, ζ 0.8, a friction load of a quarter of its torque limit, 2 ms dead time).
 set(_actuator_json ${CMAKE_CURRENT_BINARY_DIR}/e2e/adaptive-actuator.json)
-file(WRITE ${_actuator_json} "{\"schema_version\": 1, \"model\": \"second_order_limited\", \"omega_n\": 60, \"zeta\": 0.8, \"gain\": 0.98, \"rate_limit\": 150, \"accel_limit\": 8000, \"dead_time\": 0.002}\n")
+file(WRITE ${_actuator_json} "{\"schema_version\": 2, \"model\": \"pid_servo\", \"kp\": 3600, \"ki\": 20000, \"kd\": 96, \"accel_limit\": 8000, \"viscous\": 0.5, \"coulomb\": 2000, \"load_width\": 2, \"dead_time\": 0.002}\n")
 cablelash_e2e(adaptive.identified_actuator EXIT 0
   STDERR "rls: [0-9]+ updates, [0-9]+ of 199 estimates accepted.*final m (1\\.00|0\\.99)[0-9]*, c_r 1\\.9[0-9]* deg"
   FILE run.csv run.csv.metrics.json run.csv.estimates.csv

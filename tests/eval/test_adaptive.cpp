@@ -136,12 +136,14 @@ TEST(Adaptive, OnTheCablePlantWithRlsTheRunIsTheCablePlantUnderItsOwnCommand) {
 
 /// An identified actuator (identify-actuator's model) with a dead time of 2 samples.
 ActuatorModel a_fitted_actuator() {
-  ActuatorModel m;
-  m.omega_n = 60.0;
-  m.zeta = 0.8;
-  m.gain = 0.98;
-  m.rate_limit = 150.0;
+  ActuatorModel m;  // omega_n 60 rad/s, zeta 0.8; a friction load of a quarter of its torque limit
+  m.kp = 3600.0;
+  m.ki = 20000.0;
+  m.kd = 96.0;
   m.accel_limit = 8000.0;
+  m.viscous = 0.5;
+  m.coulomb = 2000.0;
+  m.load_width = 2.0;
   m.dead_time = 0.002;
   return m;
 }
