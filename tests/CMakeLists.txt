@@ -50,6 +50,9 @@ endif()
 if(CABLELASH_MODULE_report)
   cablelash_unit_tests(report LINKS cablelash::report SOURCES
     report/test_html.cpp report/test_inputs.cpp report/test_report.cpp)
+  if(CABLELASH_MODULE_plot)
+    target_sources(cablelash_report_tests PRIVATE report/test_figures.cpp)
+  endif()
 endif()
 if(NOT CABLELASH_APP)
   return()  # a partial build (tests/modules): unit tests of the modules it has, no e2e

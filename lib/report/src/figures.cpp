@@ -237,8 +237,12 @@ plot::Figure sweep_figure(const SweepInput& s) {
                " forgetting factors λ ∈ {" + values + "} (and its RMS error); the baselines are the fixed inverse.";
   }
   if (s.failed > 0) caption += " Grey cells: " + std::to_string(s.failed) + " failed runs.";
-  if (!d.saturated.empty())
+  // The boundary is drawn between saturated and unsaturated cells: said only where there is one.
+  const auto some = [&](std::uint8_t v) { return std::find(d.saturated.begin(), d.saturated.end(), v) != d.saturated.end(); };
+  if (some(1) && some(0))
     caption += " Dashed line: the actuator-limit boundary (the runs on its far side hit the torque limit).";
+  else if (some(1))
+    caption += " Every run hit the torque limit.";
   d.caption = caption;
   return plot::sweep_heatmap_figure(d);
 }
