@@ -1,6 +1,6 @@
 // The sweep figure's caption says what the figure shows: the actuator-limit boundary only
 // where saturated and unsaturated cells meet (the heatmap draws it there), and the λ axis
-// of an adaptive sweep.
+// of an adaptive sweep, whose best λ per cell is a map of its own.
 #include "cablelash/report/figures.hpp"
 
 #include <string>
@@ -38,7 +38,13 @@ TEST(SweepFigure, AnAdaptiveSweepSaysItsForgettingFactors) {
   SweepInput s = two_by_two({0, 0, 0, 0});
   s.lambda = {0.999, 0.9999};
   s.cell_lambda = {0.999, 0.9999, 0.999, 0.999};
-  EXPECT_TRUE(says(sweep_figure(s), "over the 2 forgetting factors λ ∈ {0.999, 0.9999}"));
+  const plot::Figure f = sweep_figure(s);
+  EXPECT_TRUE(says(f, "over the 2 forgetting factors λ ∈ {0.999, 0.9999}"));
+  // A third map: each cell's best λ, the values as the table gave them.
+  ASSERT_EQ(f.panels.size(), 3u);
+  ASSERT_TRUE(f.panels[2].heatmap);
+  EXPECT_EQ(f.panels[2].heatmap->values, s.cell_lambda);
+  EXPECT_EQ(sweep_figure(two_by_two({0, 0, 0, 0})).panels.size(), 2u);
 }
 
 }  // namespace

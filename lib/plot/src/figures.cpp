@@ -275,13 +275,17 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
   if (!d.saturated.empty() && d.saturated.size() != nx * ny)
     throw DataError("sweep heatmap: saturation flags for " + std::to_string(d.saturated.size()) + " cells, grid has " +
                     std::to_string(nx * ny));
+  if (!d.best_lambda.empty() && d.best_lambda.size() != nx * ny)
+    throw DataError("sweep heatmap: best λ for " + std::to_string(d.best_lambda.size()) + " cells, grid has " +
+                    std::to_string(nx * ny));
   Figure f;
   f.panels.reserve(8);  // panels are filled through references: no reallocation
   f.title = d.title;
   f.caption = d.caption;
-  f.width_px = 1300;
+  const int maps = d.best_lambda.empty() ? 2 : 3;
+  f.width_px = maps == 2 ? 1300 : 1900;
   f.height_px = 560;
-  f.columns = 2;
+  f.columns = maps;
   // The actuator-limit boundary: cell edges between saturated and unsaturated cells.
   // White under black dashes: visible on every viridis colour and in the legend.
   Series boundary{.x = {}, .y = {}, .label = "", .colour = {255, 255, 255}, .style = LineStyle::solid,
@@ -310,15 +314,16 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
         if (j + 1 < ny && s != (d.saturated[(j + 1) * nx + i] != 0)) segment(x_lo(i), y_hi(j), x_hi(i), y_hi(j));
       }
   }
-  for (int which = 0; which < 2; ++which) {
+  for (int which = 0; which < maps; ++which) {
     Panel& p = f.panels.emplace_back();
-    p.title = which == 0 ? "maximum |error|" : "RMS error";
+    p.title = which == 0 ? "maximum |error|" : which == 1 ? "RMS error" : "best forgetting factor λ";
     p.x.label = "ω [rad/s]";
     p.y.label = "ζ [-]";
     p.x.log = d.log_omega;
     p.y.log = d.log_zeta;
-    Heatmap h{.x = d.omega, .y = d.zeta, .values = which == 0 ? d.max_error : d.rms_error,
-              .colour_label = unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
+    Heatmap h{.x = d.omega, .y = d.zeta, .values = which == 0 ? d.max_error : which == 1 ? d.rms_error : d.best_lambda,
+              .colour_label = which == 2 ? "λ [-] (smallest max |error|)"
+                                         : unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
               .log_colour = false, .lo = {}, .hi = {}};
     p.heatmap = std::move(h);
     if (!boundary.x.empty()) {

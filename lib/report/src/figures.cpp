@@ -212,6 +212,7 @@ plot::Figure sweep_figure(const SweepInput& s) {
   d.max_error = s.max_error;
   d.rms_error = s.rms_error;
   d.log_zeta = d.log_omega = s.log_spacing;
+  d.best_lambda = s.cell_lambda;
   d.saturated.resize(s.saturation.size());
   for (std::size_t i = 0; i < s.saturation.size(); ++i) d.saturated[i] = s.saturation[i] > 0.0 ? 1 : 0;
   if (s.best) d.best = plot::SweepPointMark{s.best->zeta, s.best->omega};
@@ -234,7 +235,7 @@ plot::Figure sweep_figure(const SweepInput& s) {
     std::string values;
     for (std::size_t i = 0; i < s.lambda.size(); ++i) values += (i ? ", " : "") + message_number(s.lambda[i]);
     caption += " Online RLS: each cell shows the smallest max error over the " + std::to_string(s.lambda.size()) +
-               " forgetting factors λ ∈ {" + values + "} (and its RMS error); the baselines are the fixed inverse.";
+               " forgetting factors λ ∈ {" + values + "} (and its RMS error), the right map the λ that gave it; the baselines are the fixed inverse.";
   }
   if (s.failed > 0) caption += " Grey cells: " + std::to_string(s.failed) + " failed runs.";
   // The boundary is drawn between saturated and unsaturated cells: said only where there is one.

@@ -85,6 +85,7 @@ struct SweepGridData {
   std::vector<double> max_error;      //!< [unit] ny * nx, row = ζ index (NaN: failed run)
   std::vector<double> rms_error;      //!< [unit] ny * nx
   std::vector<std::uint8_t> saturated;//!< ny * nx, 1 where the actuator hit its limit (may be empty)
+  std::vector<double> best_lambda;    //!< [-] ny * nx, an adaptive sweep's best λ per cell (may be empty: no panel)
   bool log_zeta = false, log_omega = false;
   std::optional<SweepPointMark> best, refined, paper;
   std::string caption;                //!< the baselines' values, say
