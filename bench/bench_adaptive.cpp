@@ -4,23 +4,29 @@
 //   Rls         online RLS in the loop (target < 50 ms; <= 2x Fixed)
 //   Evaluate    evaluate() with the same fixed inverse: the peer the fixed loop must equal
 //   *Drift      the same with the relaxing band (the plant's B updated every 0.1 s)
-// Counter max_error_deg: the runs' results, to see that they agree.
+//   ActuatorRls/S    RLS with an identified actuator (--actuator) on the backlash plant, S s
+//                    (60, 250): the model stepped block by block (ActuatorStepper)
+//   ActuatorFixed/S  its peer: the same loop without RLS (one block: evaluate's run)
+// Counter max_error_deg: the runs' results, to see that they agree. motor_is_evaluates
+// (1/0): the RLS loop's motor angle and output are evaluate's under the loop's own command
+// bit for bit.
 #include <benchmark/benchmark.h>
 
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/adaptive.hpp"
+#include "cablelash/identify/actuator.hpp"
 
 namespace {
 
 using namespace cablelash;
 
-EvaluationSetup polymer() {
+EvaluationSetup polymer(double duration_s = 250.0) {
   EvaluationSetup s;
   s.scenario = load_scenario("polymer");
   s.backlash = {0.88, 18.5, -17.0};
   s.load = cable_load_estimate(s.scenario.plant);
   const SampledTrajectory d = sample_trajectory(
-      parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), 1000.0, 250.0);
+      parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), 1000.0, duration_s);
   s.t = d.t;
   s.u_d = d.value;
   s.settle_s = 80.0;
@@ -58,11 +64,45 @@ void Evaluate(benchmark::State& state) {
   state.counters["max_error_deg"] = error;
 }
 
+/// An identified actuator (identify-actuator's model; tests/eval/test_adaptive.cpp's):
+/// ω_n 60 rad/s, ζ 0.8, a friction load of a quarter of its torque limit, dead time 2 ms.
+ActuatorModel a_fitted_actuator() {
+  ActuatorModel m;
+  m.kp = 3600.0;
+  m.ki = 20000.0;
+  m.kd = 96.0;
+  m.accel_limit = 8000.0;
+  m.viscous = 0.5;
+  m.coulomb = 2000.0;
+  m.load_width = 2.0;
+  m.dead_time = 0.002;
+  return m;
+}
+
+void run_actuator_loop(benchmark::State& state, bool rls) {
+  EvaluationSetup s = polymer(static_cast<double>(state.range(0)));
+  s.settle_s = 10.0;
+  s.actuator_model = a_fitted_actuator();
+  AdaptiveOptions o;
+  o.rls = rls;
+  if (!rls) o.initial = s.backlash;
+  const AdaptiveReport once = evaluate_adaptive(s, smooth(), o);
+  for (auto _ : state) benchmark::DoNotOptimize(evaluate_adaptive(s, smooth(), o).run.metrics.max_error_deg);
+  const EvaluationReport e = evaluate_motor_command(s, once.run.v);
+  state.counters["max_error_deg"] = once.run.metrics.max_error_deg;
+  state.counters["accepted"] = static_cast<double>(once.stats.accepted);
+  state.counters["motor_is_evaluates"] = once.run.motor == e.motor && once.run.u == e.u ? 1.0 : 0.0;
+}
+void ActuatorRls(benchmark::State& state) { run_actuator_loop(state, true); }
+void ActuatorFixed(benchmark::State& state) { run_actuator_loop(state, false); }
+
 BENCHMARK(Evaluate)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(Fixed)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(Rls)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(FixedDrift)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(RlsDrift)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(ActuatorFixed)->Arg(60)->Arg(250)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->MinTime(0.5);
+BENCHMARK(ActuatorRls)->Arg(60)->Arg(250)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->MinTime(0.5);
 
 }  // namespace
 

@@ -471,56 +471,57 @@ class SteppedBacklashPlant final : public SteppedPlant {
 };
 
 /// An identified actuator (actuator.hpp) followed by B, as evaluate's backlash plant with
-/// --actuator. The model is reached only through simulate_actuator, a run over a whole
-/// command: each block replays it over the commands decided so far (causal: its samples
-/// up to b depend on the commands up to b only), so a block costs the run so far. With
-/// one block (no RLS) it is evaluate's run exactly.
+/// --actuator. The model steps from where the last block left it (ActuatorStepper: causal,
+/// the same arithmetic as simulate_actuator), so the loop's run is evaluate's of its own
+/// command to the bit; with one block (no RLS) it is evaluate's run exactly.
 class SteppedActuatorModelPlant final : public SteppedPlant {
  public:
   SteppedActuatorModelPlant(const EvaluationSetup& s, const std::vector<double>& v_rad, const BacklashDrift& drift)
       : s_(s), v_(v_rad), drift_(drift), backlash_(drift.at(s.backlash, s.t.front()), 0.0),
-        next_drift_(s.t.front() + drift.step_s) {}
+        next_drift_(s.t.front() + drift.step_s), model_(*s.actuator_model, s.t) {}
 
   void angles(std::size_t k, double& motor_rad, double& output_rad) override {
-    if (u_.size() <= k) replay(k, v_);
-    motor_rad = sim_.motor[k] * kRad;
+    reach(k, v_);
+    motor_rad = motor_deg(k) * kRad;
     output_rad = u_[k] * kRad;
   }
 
   void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
-    replay(b, v);
+    reach(b, v);
     for (std::size_t k = a; k < b; ++k) record(k, out);
   }
 
   void record_last(std::size_t k, const std::vector<double>& v, PlantSeries& out) override {
-    if (sim_.motor.size() <= k) replay(k, v);
+    reach(k, v);
     record(k, out);
   }
 
  private:
-  /// Samples 0..b under the commands decided (a run needs 2 samples: at b = 0 the
-  /// command held for one more, which sample 0 does not depend on).
-  void replay(std::size_t b, const std::vector<double>& v_rad) {
-    const std::size_t m = std::max<std::size_t>(b, 1) + 1;
-    t_.assign(s_.t.begin(), s_.t.begin() + static_cast<std::ptrdiff_t>(m));
-    c_.resize(m);
-    for (std::size_t k = 0; k < m; ++k) c_[k] = v_rad[std::min(k, b)] * kDeg;  // as evaluate's (v_rad → deg)
-    sim_ = simulate_actuator(*s_.actuator_model, t_, c_);
+  /// Samples 0..b under the commands decided (v_rad[0..b]).
+  void reach(std::size_t b, const std::vector<double>& v_rad) {
+    for (std::size_t k = c_.size(); k <= b; ++k) c_.push_back(v_rad[k] * kDeg);  // as evaluate's (v_rad → deg)
+    model_.advance_to(b, c_);
     // B sample by sample from where the last block left it (apply_backlash's steps).
     for (std::size_t k = u_.size(); k <= b; ++k) {
       if (drift_.kind != BacklashDrift::Kind::none && s_.t[k] >= next_drift_) {
         backlash_ = Backlash(drift_.at(s_.backlash, s_.t[k]), backlash_.output());
         while (next_drift_ <= s_.t[k]) next_drift_ += drift_.step_s;
       }
-      u_.push_back(backlash_.step(sim_.motor[k]));
+      u_.push_back(backlash_.step(motor_deg(k)));
     }
   }
+  /// [deg] at sample k (one passed or the current one).
+  double motor_deg(std::size_t k) const {
+    return k < model_.sample() ? model_.passed().motor[k] : model_.motor_deg();
+  }
   void record(std::size_t k, PlantSeries& out) const {
-    out.motor_rad[k] = sim_.motor[k] * kRad;
-    out.rate[k] = sim_.rate[k] * kRad;
+    const bool passed = k < model_.sample();
+    const ActuatorSimulation& p = model_.passed();
+    out.motor_rad[k] = motor_deg(k) * kRad;
+    out.rate[k] = (passed ? p.rate[k] : model_.rate_deg_s()) * kRad;
     out.torque[k] = 0.0;  // not modelled (evaluation.hpp)
     out.output_rad[k] = u_[k] * kRad;
-    out.saturated[k] = sim_.saturated[k];
+    out.saturated[k] = passed ? p.saturated[k] : (model_.saturated(c_) ? 1 : 0);  // the last: the command held
     if (!std::isfinite(out.motor_rad[k]) || !std::isfinite(out.output_rad[k]))
       throw SolverError("identified actuator: the state diverged (not finite at t = " + message_number(s_.t[k]) + " s)");
   }
@@ -532,8 +533,8 @@ class SteppedActuatorModelPlant final : public SteppedPlant {
   BacklashDrift drift_;
   Backlash backlash_;
   double next_drift_;
-  std::vector<double> t_, c_, u_;
-  ActuatorSimulation sim_;
+  ActuatorStepper model_;
+  std::vector<double> c_, u_;  // [deg] the commands decided, B's output
 };
 
 /// The cable plant on CVODE. The command is the decided samples interpolated linearly

@@ -64,15 +64,25 @@ struct CommandSample {
   T value, rate;  //!< [deg], [deg/s]
 };
 
+/// The command samples a simulation may read: t[0..n), c[0..n), n >= 2 (the stepper's
+/// view ends at the last decided sample: the command is held beyond it).
+struct CommandView {
+  const double* t;  //!< [s]
+  const double* c;  //!< [deg]
+  std::size_t n;
+};
+
 /// The command at `time`: linear between samples (its rate the segment's slope), held
 /// outside them; `hint` walks forward. At a sample time the segment after it is taken for
 /// `side` > 0 (the start of a step), the one before it for `side` < 0 (its end): a step
 /// inside one sample interval sees that interval's slope only, as the backlash plant does.
 template <typename T>
-CommandSample<T> command_at(const std::vector<double>& t, const std::vector<double>& c, const T& time,
-                            std::size_t& hint, int side = 0) {
+CommandSample<T> command_at(const CommandView& v, const T& time, std::size_t& hint, int side = 0) {
+  const double* t = v.t;
+  const double* c = v.c;
+  const std::size_t n = v.n;
   double tv = value_of(time);
-  if (hint + 1 < t.size()) {  // most calls: inside the segment of the last one
+  if (hint + 1 < n) {  // most calls: inside the segment of the last one
     const double a = t[hint], b = t[hint + 1], tol = 1e-9 * (b - a);
     if (tv > a + tol && tv < b - tol) {
       const double slope = (c[hint + 1] - c[hint]) / (b - a);
@@ -80,18 +90,18 @@ CommandSample<T> command_at(const std::vector<double>& t, const std::vector<doub
     }
   }
   // A time a rounding error off a sample is that sample (t − d with d a multiple of the interval).
-  while (hint + 2 < t.size() && t[hint + 1] < tv) ++hint;
+  while (hint + 2 < n && t[hint + 1] < tv) ++hint;
   while (hint > 0 && t[hint] > tv) --hint;
   const double tol = 1e-9 * (t[hint + 1] - t[hint]);
   if (std::abs(tv - t[hint]) <= tol) tv = t[hint];
   else if (std::abs(t[hint + 1] - tv) <= tol) tv = t[hint + 1];
-  if (tv < t.front() || (tv == t.front() && side <= 0)) return {T(c.front()), T(0.0)};
-  if (tv > t.back() || (tv == t.back() && side >= 0)) return {T(c.back()), T(0.0)};
+  if (tv < t[0] || (tv == t[0] && side <= 0)) return {T(c[0]), T(0.0)};
+  if (tv > t[n - 1] || (tv == t[n - 1] && side >= 0)) return {T(c[n - 1]), T(0.0)};
   if (side > 0) {
-    while (hint + 2 < t.size() && t[hint + 1] <= tv) ++hint;
+    while (hint + 2 < n && t[hint + 1] <= tv) ++hint;
     while (hint > 0 && t[hint] > tv) --hint;
   } else {
-    while (hint + 2 < t.size() && t[hint + 1] < tv) ++hint;
+    while (hint + 2 < n && t[hint + 1] < tv) ++hint;
     while (hint > 0 && t[hint] >= tv) --hint;
   }
   const double slope = (c[hint + 1] - c[hint]) / (t[hint + 1] - t[hint]);
@@ -104,51 +114,41 @@ double fastest_pole(const double* p) {
   return 2.0 * std::max({p[kKd] + p[kViscous], std::sqrt(p[kKp] + k_load), std::cbrt(0.5 * p[kKi])});
 }
 
-/// The simulation loop, on the parameters as an array (the fields' order) of doubles or Jets;
-/// the outputs from sample `first_output` on (motor[k − first_output], ...).
+/// The servo's state and its per-sample arithmetic, on the parameters as an array (the
+/// fields' order) of doubles or Jets: what the simulation loop and ActuatorStepper share,
+/// so both compute the same to the bit.
 template <typename T>
-void simulate(const T* p, const std::vector<double>& t, const std::vector<double>& c, int substeps, double theta0,
-              T* motor, T* rate, std::uint8_t* saturated, std::size_t first_output = 0) {
-  double pv[kFields];
-  for (int i = 0; i < kFields; ++i) pv[i] = value_of(p[i]);
-  const T half = 0.5 * p[kWidth];
-  const T stiffness = p[kCoulomb] / half;
-  const T a_max = p[kAccel];
-  T theta(theta0), omega(0.0), integral(0.0), slider(theta0);
-  std::size_t hint = 0;
-  struct Rates {
-    T theta, omega, integral;
-  };
-  auto drive = [&](const CommandSample<T>& cmd, const T& th, const T& om, const T& in) {
-    return p[kKp] * (cmd.value - th) + p[kKi] * in + p[kKd] * (cmd.rate - om);
-  };
-  auto rhs = [&](const CommandSample<T>& cmd, const T& th, const T& om, const T& in) {
-    const T stretch = clamped<T>(th - slider, -half, half);
-    return Rates{om, clamped<T>(drive(cmd, th, om, in), -a_max, a_max) - p[kViscous] * om - stiffness * stretch,
-                 cmd.value - th};
-  };
-  const double steps_per_s = fastest_pole(pv);
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (k >= first_output) {
-      const std::size_t i = k - first_output;
-      motor[i] = theta;
-      if (rate) rate[i] = omega;
-      if (saturated) {
-        const double u = value_of(drive(command_at(t, c, T(t[k]) - p[kDead], hint, +1), theta, omega, integral));
-        saturated[i] = std::abs(u) > pv[kAccel] ? 1 : 0;
-      }
-    }
-    if (k + 1 == t.size()) break;
+class ServoLoop {
+ public:
+  ServoLoop(const T* p, int substeps, double theta0)
+      : p_(p), half_(0.5 * p[kWidth]), stiffness_(p[kCoulomb] / half_), substeps_(substeps),
+        theta(theta0), omega(0.0), integral(0.0), slider(theta0) {
+    for (int i = 0; i < kFields; ++i) pv_[i] = value_of(p[i]);
+    steps_per_s_ = fastest_pole(pv_);
+  }
+
+  /// The output at sample time `tk`: |u| > accel_limit under the command from t_k − d on.
+  [[nodiscard]] std::uint8_t saturated(const CommandView& v, double tk, std::size_t& lookup) const {
+    return saturated(command_at(v, T(tk) - p_[kDead], lookup, +1));
+  }
+  [[nodiscard]] std::uint8_t saturated(const CommandSample<T>& cmd) const {
+    const double u = value_of(drive(cmd, theta, omega, integral));
+    return std::abs(u) > pv_[kAccel] ? 1 : 0;
+  }
+
+  /// RK4 from sample k to k + 1 (v.n > k + 1): at least `substeps` steps and h |λ| <= 1.
+  void step(const CommandView& v, std::size_t k) {
+    const double* t = v.t;
     const double span = t[k + 1] - t[k];
-    const int steps = std::max(substeps, static_cast<int>(std::ceil(span * steps_per_s)));
+    const int steps = std::max(substeps_, static_cast<int>(std::ceil(span * steps_per_s_)));
     const double h = span / steps;
     for (int i = 0; i < steps; ++i) {
       // The step's ends exactly on the samples (t[k], t[k + 1]) when they are ones.
       const double start = t[k] + static_cast<double>(i) * h;
       const double stop = i + 1 == steps ? t[k + 1] : t[k] + static_cast<double>(i + 1) * h;
-      const CommandSample<T> c0 = command_at(t, c, T(start) - p[kDead], hint, +1);
-      const CommandSample<T> c1 = command_at(t, c, T(start + 0.5 * h) - p[kDead], hint);
-      const CommandSample<T> c2 = command_at(t, c, T(stop) - p[kDead], hint, -1);
+      const CommandSample<T> c0 = command_at(v, T(start) - p_[kDead], hint, +1);
+      const CommandSample<T> c1 = command_at(v, T(start + 0.5 * h) - p_[kDead], hint);
+      const CommandSample<T> c2 = command_at(v, T(stop) - p_[kDead], hint, -1);
       const Rates k1 = rhs(c0, theta, omega, integral);
       const Rates k2 = rhs(c1, theta + 0.5 * h * k1.theta, omega + 0.5 * h * k1.omega, integral + 0.5 * h * k1.integral);
       const Rates k3 = rhs(c1, theta + 0.5 * h * k2.theta, omega + 0.5 * h * k2.omega, integral + 0.5 * h * k2.integral);
@@ -156,8 +156,49 @@ void simulate(const T* p, const std::vector<double>& t, const std::vector<double
       theta += h / 6.0 * (k1.theta + 2.0 * (k2.theta + k3.theta) + k4.theta);
       omega += h / 6.0 * (k1.omega + 2.0 * (k2.omega + k3.omega) + k4.omega);
       integral += h / 6.0 * (k1.integral + 2.0 * (k2.integral + k3.integral) + k4.integral);
-      slider = theta - clamped<T>(theta - slider, -half, half);
+      slider = theta - clamped<T>(theta - slider, -half_, half_);
     }
+  }
+
+ private:
+  struct Rates {
+    T theta, omega, integral;
+  };
+  T drive(const CommandSample<T>& cmd, const T& th, const T& om, const T& in) const {
+    return p_[kKp] * (cmd.value - th) + p_[kKi] * in + p_[kKd] * (cmd.rate - om);
+  }
+  Rates rhs(const CommandSample<T>& cmd, const T& th, const T& om, const T& in) const {
+    const T stretch = clamped<T>(th - slider, -half_, half_);
+    return Rates{om, clamped<T>(drive(cmd, th, om, in), -p_[kAccel], p_[kAccel]) - p_[kViscous] * om - stiffness_ * stretch,
+                 cmd.value - th};
+  }
+
+  const T* p_;
+  double pv_[kFields];
+  double steps_per_s_;
+  T half_, stiffness_;
+  int substeps_;
+
+ public:
+  T theta, omega, integral, slider;  //!< [deg], [deg/s], [deg s], [deg]: the state at the current sample
+  std::size_t hint = 0;              //!< the command segment the last lookup found
+};
+
+/// The simulation loop; the outputs from sample `first_output` on (motor[k − first_output], ...).
+template <typename T>
+void simulate(const T* p, const std::vector<double>& t, const std::vector<double>& c, int substeps, double theta0,
+              T* motor, T* rate, std::uint8_t* saturated, std::size_t first_output = 0) {
+  ServoLoop<T> loop(p, substeps, theta0);
+  const CommandView view{t.data(), c.data(), t.size()};
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (k >= first_output) {
+      const std::size_t i = k - first_output;
+      motor[i] = loop.theta;
+      if (rate) rate[i] = loop.omega;
+      if (saturated) saturated[i] = loop.saturated(view, t[k], loop.hint);
+    }
+    if (k + 1 == t.size()) break;
+    loop.step(view, k);
   }
 }
 
@@ -191,12 +232,17 @@ ceres::CostFunction* cost_function(const MotorAngleResiduals& r, ActuatorDerivat
       new MotorAngleResiduals(r), ceres::TAKE_OWNERSHIP, n);
 }
 
-void check_series(const std::vector<double>& t, const std::vector<double>& c, const char* what) {
-  if (t.size() != c.size() || t.size() < 2)
-    throw DataError(std::string(what) + ": needs at least 2 command samples, as many times as values");
+void check_times(const std::vector<double>& t, const char* what) {
+  if (t.size() < 2) throw DataError(std::string(what) + ": needs at least 2 samples, got " + std::to_string(t.size()));
   for (std::size_t k = 1; k < t.size(); ++k)
     if (!(t[k] > t[k - 1]))
       throw DataError(std::string(what) + ": time must increase (sample " + std::to_string(k + 1) + ")");
+}
+
+void check_series(const std::vector<double>& t, const std::vector<double>& c, const char* what) {
+  if (t.size() != c.size() || t.size() < 2)
+    throw DataError(std::string(what) + ": needs at least 2 command samples, as many times as values");
+  check_times(t, what);
 }
 
 }  // namespace
@@ -213,6 +259,62 @@ ActuatorSimulation simulate_actuator(const ActuatorModel& model, const std::vect
   const auto p = params_of(model);
   simulate(p.data(), t, command_deg, substeps, initial_motor_deg, s.motor.data(), s.rate.data(), s.saturated.data());
   return s;
+}
+
+struct ActuatorStepper::Impl {
+  Impl(const ActuatorModel& model, std::vector<double> times, int substeps, double theta0)
+      : p(params_of(model)), t(std::move(times)), loop(p.data(), substeps, theta0) {}
+  std::array<double, kFields> p;
+  std::vector<double> t;
+  ServoLoop<double> loop;  // points into p: Impl stays where it was made (behind impl_)
+  std::size_t k = 0;
+  ActuatorSimulation passed;
+};
+
+ActuatorStepper::ActuatorStepper(const ActuatorModel& model, std::vector<double> t, int substeps,
+                                 double initial_motor_deg) {
+  model.validate();
+  check_times(t, "actuator stepper");
+  if (substeps < 1) throw DataError("actuator stepper: substeps must be >= 1, got " + std::to_string(substeps));
+  impl_ = std::make_unique<Impl>(model, std::move(t), substeps, initial_motor_deg);
+}
+ActuatorStepper::~ActuatorStepper() = default;
+ActuatorStepper::ActuatorStepper(ActuatorStepper&&) noexcept = default;
+ActuatorStepper& ActuatorStepper::operator=(ActuatorStepper&&) noexcept = default;
+
+void ActuatorStepper::advance_to(std::size_t b, const std::vector<double>& command_deg) {
+  Impl& s = *impl_;
+  if (b < s.k || b >= s.t.size())
+    throw DataError("actuator stepper: cannot advance from sample " + std::to_string(s.k) + " to " +
+                    std::to_string(b) + " (of " + std::to_string(s.t.size()) + ")");
+  if (command_deg.size() <= b)
+    throw DataError("actuator stepper: " + std::to_string(command_deg.size()) + " commands, sample " +
+                    std::to_string(b) + " needs " + std::to_string(b + 1));
+  // The commands up to b, held after it: what a run of them alone sees (for the samples
+  // before b the segments after b are never reached, so a whole run sees the same).
+  const CommandView view{s.t.data(), command_deg.data(), b + 1};
+  for (; s.k < b; ++s.k) {
+    s.passed.motor.push_back(s.loop.theta);
+    s.passed.rate.push_back(s.loop.omega);
+    s.passed.saturated.push_back(s.loop.saturated(view, s.t[s.k], s.loop.hint));
+    s.loop.step(view, s.k);
+  }
+}
+
+std::size_t ActuatorStepper::sample() const { return impl_->k; }
+double ActuatorStepper::motor_deg() const { return impl_->loop.theta; }
+double ActuatorStepper::rate_deg_s() const { return impl_->loop.omega; }
+const ActuatorSimulation& ActuatorStepper::passed() const { return impl_->passed; }
+
+bool ActuatorStepper::saturated(const std::vector<double>& command_deg) const {
+  const Impl& s = *impl_;
+  if (command_deg.size() <= s.k)
+    throw DataError("actuator stepper: " + std::to_string(command_deg.size()) + " commands, sample " +
+                    std::to_string(s.k) + " needs " + std::to_string(s.k + 1));
+  // At sample 0 one command: held everywhere (a lookup needs a segment).
+  if (s.k == 0) return s.loop.saturated(CommandSample<double>{command_deg[0], 0.0}) != 0;
+  std::size_t hint = s.loop.hint;  // a lookup of its own: the run's walks on unchanged
+  return s.loop.saturated(CommandView{s.t.data(), command_deg.data(), s.k + 1}, s.t[s.k], hint) != 0;
 }
 
 ActuatorResiduals actuator_residuals(const ActuatorModel& model, const std::vector<double>& t,
@@ -369,8 +471,9 @@ ActuatorFit identify_actuator(const std::vector<double>& t, const std::vector<do
     double s = 0.0;
     for (const Chunk* ch : scout) {
       std::size_t hint = 0;
+      const CommandView view{ch->t.data(), ch->command.data(), ch->t.size()};
       for (std::size_t k = ch->warmup; k < ch->t.size(); ++k) {
-        const double e = ch->motor[k] - command_at(ch->t, ch->command, ch->t[k] - lag, hint).value;
+        const double e = ch->motor[k] - command_at(view, ch->t[k] - lag, hint).value;
         s += e * e;
       }
     }

@@ -23,6 +23,7 @@
 // Angles in degrees, as logs and `evaluate` have them.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,38 @@ struct ActuatorSimulation {
 [[nodiscard]] ActuatorSimulation simulate_actuator(const ActuatorModel& model, const std::vector<double>& t,
                                                    const std::vector<double>& command_deg, int substeps = 2,
                                                    double initial_motor_deg = 0.0);
+
+/// The model run causally, a stretch of samples at a time, for a loop that decides the
+/// command as it goes (evaluate_adaptive with --actuator): the same arithmetic as
+/// simulate_actuator, so run in any blocks it gives its results to the bit. It stands at a
+/// sample (0 at construction, from rest at `initial_motor_deg`); advancing to sample b reads
+/// the commands up to b only (the dead time looks back), sample j's flag "saturated"
+/// (the drive from t_j − d on, the segment after it) included for the samples it passes.
+class ActuatorStepper {
+ public:
+  /// `t` [s] strictly increasing, at least 2 samples (DataError naming what is wrong).
+  ActuatorStepper(const ActuatorModel& model, std::vector<double> t, int substeps = 2, double initial_motor_deg = 0.0);
+  ~ActuatorStepper();
+  ActuatorStepper(ActuatorStepper&&) noexcept;
+  ActuatorStepper& operator=(ActuatorStepper&&) noexcept;
+
+  /// From the current sample to sample b (sample() <= b < t.size()) under command_deg [deg]
+  /// (size > b; entries after b are not read); records the samples sample()..b − 1.
+  void advance_to(std::size_t b, const std::vector<double>& command_deg);
+
+  [[nodiscard]] std::size_t sample() const;  //!< [-] the current sample
+  [[nodiscard]] double motor_deg() const;    //!< [deg] at the current sample
+  [[nodiscard]] double rate_deg_s() const;   //!< [deg/s] at the current sample
+  /// The current sample's "saturated" with the command held after command_deg[sample()]
+  /// (as simulate_actuator's last sample, and its run of the commands decided so far).
+  [[nodiscard]] bool saturated(const std::vector<double>& command_deg) const;
+  /// Samples 0..sample() − 1 as simulate_actuator has them.
+  [[nodiscard]] const ActuatorSimulation& passed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// How the fit's Jacobian is computed: forward-mode automatic differentiation through the
 /// simulation (one pass), or central differences (17 simulations; the peer of the bench).
