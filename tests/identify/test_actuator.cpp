@@ -7,6 +7,7 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -112,6 +113,69 @@ TEST(ActuatorModel, DeadTimeDelaysTheMotor) {
   m.dead_time = 0.02;
   const ActuatorSimulation later = simulate_actuator(m, t, c, 2);
   for (std::size_t k = 20; k < t.size(); ++k) EXPECT_NEAR(later.motor[k], now.motor[k - 20], 1e-9);
+}
+
+/// Commands decided up to sample b, the rest unknown (NaN: read, it would spoil the run).
+std::vector<double> decided_up_to(const std::vector<double>& c, std::size_t b) {
+  std::vector<double> out(c.size(), std::numeric_limits<double>::quiet_NaN());
+  std::copy(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(b + 1), out.begin());
+  return out;
+}
+
+TEST(ActuatorStepper, InUnevenBlocksItIsTheWholeRunToTheBitReadingNoCommandAhead) {
+  // Steps the torque limit cuts (saturated on and off) on a sine; the dead time off the
+  // sample grid (lookups inside intervals), on it, and none (lookups at the samples).
+  std::vector<double> t, c;
+  sample(0.6, [](double x) { return 4.0 * std::sin(2.0 * kPi * 3.0 * x) + (x > 0.05 ? 10.0 : 0.0) - (x > 0.3 ? 25.0 : 0.0); },
+         t, c);
+  for (const double d : {0.0023, 0.002, 0.0}) {
+    const ActuatorModel m{1e4, 1e5, 120.0, 3e4, 2.0, 6e3, 1.5, d};
+    const ActuatorSimulation whole = simulate_actuator(m, t, c, 2, 3.0);
+    std::size_t on = 0;
+    for (const auto f : whole.saturated) on += f;
+    ASSERT_GT(on, 10u) << "the torque limit is reached";
+    ASSERT_LT(on, t.size() - 10) << "and left";
+    ActuatorStepper stepper(m, t, 2, 3.0);
+    std::size_t held_differs = 0;  // a block's end before a step: held, no drive; the run's is the step's
+    for (const std::size_t b : {std::size_t{0}, std::size_t{1}, std::size_t{8}, std::size_t{50}, std::size_t{51}, std::size_t{150},
+                                t.size() - 1}) {
+      const std::vector<double> known = decided_up_to(c, b);
+      stepper.advance_to(b, known);
+      ASSERT_EQ(stepper.sample(), b);
+      EXPECT_EQ(stepper.motor_deg(), whole.motor[b]) << "d " << d << ", sample " << b;
+      EXPECT_EQ(stepper.rate_deg_s(), whole.rate[b]) << "d " << d << ", sample " << b;
+      // Its flag with the command held after b: a run of the commands decided so far (two
+      // samples at least: at b = 0 the command held for one more).
+      const std::size_t n = std::max<std::size_t>(b, 1) + 1;
+      std::vector<double> tb(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(n)), cb(n);
+      for (std::size_t k = 0; k < n; ++k) cb[k] = c[std::min(k, b)];
+      EXPECT_EQ(stepper.saturated(known), simulate_actuator(m, tb, cb, 2, 3.0).saturated[b] != 0) << "sample " << b;
+      held_differs += stepper.saturated(known) != (whole.saturated[b] != 0);
+    }
+    if (d == 0.0) {
+      EXPECT_EQ(held_differs, 1u) << "at sample 50, before the step at 51";
+    }
+    const ActuatorSimulation& p = stepper.passed();
+    ASSERT_EQ(p.motor.size(), t.size() - 1);
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+      ASSERT_EQ(p.motor[k], whole.motor[k]) << "d " << d << ", sample " << k;
+      ASSERT_EQ(p.rate[k], whole.rate[k]) << "d " << d << ", sample " << k;
+      ASSERT_EQ(p.saturated[k], whole.saturated[k]) << "d " << d << ", sample " << k;
+    }
+    EXPECT_EQ(stepper.saturated(c), whole.saturated.back() != 0);
+  }
+}
+
+TEST(ActuatorStepper, RefusesToGoBackOrPastItsGridOrItsCommands) {
+  const ActuatorModel m;
+  const std::vector<double> t{0.0, 0.001, 0.002, 0.003}, c{0.0, 1.0, 2.0, 3.0};
+  ActuatorStepper s(m, t);
+  s.advance_to(2, c);
+  EXPECT_THROW(s.advance_to(1, c), DataError);
+  EXPECT_THROW(s.advance_to(4, c), DataError);
+  EXPECT_THROW(s.advance_to(3, {0.0, 1.0, 2.0}), DataError);
+  EXPECT_THROW(ActuatorStepper(m, {0.0}), DataError);
+  EXPECT_THROW(ActuatorStepper(m, {0.0, 0.0}), DataError);
 }
 
 TEST(ActuatorModel, AutomaticDerivativesAgreeWithCentralDifferences) {
