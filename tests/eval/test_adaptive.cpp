@@ -177,7 +177,7 @@ TEST(Adaptive, WithAnIdentifiedActuatorRlsFindsTheBandAndTheRunIsTheActuatorUnde
   EXPECT_NEAR(p.c_r, truth.c_r, 0.05);
   EXPECT_NEAR(p.c_l, truth.c_l, 0.05);
   EXPECT_GT(a.stats.accepted, 100u);
-  // The loop replays the model block by block over the commands decided so far: causal,
+  // The loop steps the model block by block (ActuatorStepper) over the commands decided: causal,
   // so its motor angle is the model's under the whole command, to the last bit.
   const EvaluationReport e = evaluate_motor_command(s, a.run.v);
   ASSERT_EQ(a.run.motor, e.motor);
