@@ -24,6 +24,7 @@ struct PlotArgs {
   double dpi = 0.0;
   std::string title;
   report::InverseShape shape;
+  std::string estimates;  // adaptive: the estimates CSV (default: beside the RLS run)
   bool quiet = false;
 };
 
@@ -70,6 +71,19 @@ plot::Figure make_figure(const PlotArgs& a) {
     if (a.kind == "motor") return motor_figure(runs);
     return trajectory_figure(runs.front());
   }
+  if (a.kind == "adaptive") {
+    need(a, 1, 16, "RUN... (evaluate's CSVs or metrics JSONs; one of them --adaptive rls, or --estimates FILE)");
+    std::vector<EvaluationInput> runs;
+    for (const auto& f : a.files) runs.push_back(read_evaluation_input(f));
+    std::optional<EstimatesInput> estimates;
+    if (!a.estimates.empty()) estimates = read_estimates_input(a.estimates);
+    bool found = estimates.has_value();
+    for (const auto& r : runs) found = found || (adaptive_mode_of(r) == "rls" && !estimates_path_of(r).empty());
+    if (!found)
+      throw UsageError("plot adaptive: none of the runs has estimates beside it (RUN.csv.estimates.csv of "
+                       "`cablelash evaluate --adaptive rls`); give such a run or --estimates FILE");
+    return adaptive_figure(runs, estimates);
+  }
   if (a.kind == "inverses") {
     need(a, 1, 1, "PARAMS.json");
     return inverses_figure(read_params_input(a.files[0]), a.shape);
@@ -83,7 +97,7 @@ plot::Figure make_figure(const PlotArgs& a) {
 #endif
   }
   throw UsageError("plot: unknown kind '" + a.kind +
-                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, inverses, heatmap");
+                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, adaptive, inverses, heatmap");
 }
 
 void run_plot(const PlotArgs& a) {
@@ -135,6 +149,8 @@ void add_plot_command(CLI::App& app) {
       "  tracking RUN...                  tracking error of each run, zoomed at a direction change (Fig. 5b, c)\n"
       "  motor RUN...                     motor command and motor angle (exact and smooth)\n"
       "  trajectory RUN                   desired and measured output, error on the right axis\n"
+      "  adaptive RUN... [--estimates F]  error of each run and the inverse's m, c_r, c_l (+-2 sigma) over time\n"
+      "                                   (Fig. 7c, d); estimates: beside the `evaluate --adaptive rls` run\n"
       "  inverses PARAMS.json             exact, Zhou-Wen, smooth inverse on one triangle cycle (Fig. 2)\n"
       "  heatmap SWEEP                    max and RMS error over zeta, omega (sweep.csv / sweep.json)\n"
       "RUN: `cablelash evaluate` output (CSV or its metrics JSON) or a `simulate --command` log.\n"
@@ -146,6 +162,8 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--dpi", args->dpi, "resolution [dots per inch]: scales text and lines (default 100)")
       ->check(in_range(30, 1200));
   cmd->add_option("--title", args->title, "figure title");
+  cmd->add_option("--estimates", args->estimates,
+                  "adaptive: the estimates CSV (default: RUN.csv.estimates.csv of the --adaptive rls run)");
   cmd->add_option("--amplitude", args->shape.amplitude, "inverses: triangle peak [output unit] (default: 3 widths)")
       ->check(non_negative());
   cmd->add_option("--period", args->shape.period_s, "inverses: triangle period [s]")->check(positive())->capture_default_str();

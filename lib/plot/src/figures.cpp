@@ -40,6 +40,20 @@ void robust_y(Axis& axis, std::vector<double> values) {
   axis.hi = p99 + pad;
 }
 
+/// The finite range of `values`, padded by 8 % (at least 1e-9) each side.
+void fit_y(Axis& axis, const std::vector<double>& values) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : values)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  if (!(lo <= hi)) return;
+  const double pad = std::max(0.08 * (hi - lo), std::max(1e-9, 0.01 * std::fabs(hi)));
+  axis.lo = lo - pad;
+  axis.hi = hi + pad;
+}
+
 std::string unit_label(const std::string& name, const std::string& unit) {
   return unit.empty() ? name : name + " [" + unit + "]";
 }
@@ -263,6 +277,133 @@ Figure rls_trace_figure(const RlsTraceData& d) {
   pt.x.label = "time [s]";
   pt.series.push_back({.x = d.t, .y = d.covariance_trace, .label = "", .colour = palette(0), .width_pt = 1.4});
   pt.legend = LegendPlace::none;
+  return f;
+}
+
+Figure adaptive_figure(const AdaptiveRunData& d) {
+  if (d.errors.empty()) throw DataError("adaptive figure: no runs");
+  for (const NamedSeries& e : d.errors)
+    if (e.x.size() != e.y.size())
+      throw DataError("adaptive figure: run \"" + e.label + "\" has " + std::to_string(e.x.size()) + " times and " +
+                      std::to_string(e.y.size()) + " errors");
+  const bool estimates = d.estimates.has_value();
+  bool bands = false;
+  if (estimates) {
+    const AdaptiveEstimates& a = *d.estimates;
+    const std::size_t n = a.t.size();
+    if (a.m.size() != n || a.c_r.size() != n || a.c_l.size() != n)
+      throw DataError("adaptive figure: estimates: t, m, c_r, c_l have " + std::to_string(n) + ", " +
+                      std::to_string(a.m.size()) + ", " + std::to_string(a.c_r.size()) + ", " +
+                      std::to_string(a.c_l.size()) + " values");
+    const bool any = !a.m_2sigma.empty() || !a.c_r_2sigma.empty() || !a.c_l_2sigma.empty();
+    if (any && (a.m_2sigma.size() != n || a.c_r_2sigma.size() != n || a.c_l_2sigma.size() != n))
+      throw DataError("adaptive figure: estimates: m_2sigma, c_r_2sigma, c_l_2sigma have " +
+                      std::to_string(a.m_2sigma.size()) + ", " + std::to_string(a.c_r_2sigma.size()) + ", " +
+                      std::to_string(a.c_l_2sigma.size()) + " values for " + std::to_string(n) + " times");
+    bands = any && n > 0;
+    if (!a.accepted.empty() && a.accepted.size() != n)
+      throw DataError("adaptive figure: estimates: " + std::to_string(a.accepted.size()) + " accepted flags for " +
+                      std::to_string(n) + " times");
+  }
+  Figure f;
+  f.panels.reserve(8);  // panels are filled through references: no reallocation
+  f.title = d.title;
+  f.caption = d.caption;
+  f.width_px = 1100;
+  f.height_px = estimates ? 1100 : 480;
+  Panel& pe = f.panels.emplace_back();
+  pe.title = "tracking error";
+  pe.x.label = "time [s]";
+  pe.y.label = unit_label("error u_d − u", d.unit);
+  pe.legend = LegendPlace::below;
+  for (const NamedSeries& e : d.errors) {
+    Series s{.x = e.x, .y = e.y, .label = e.label};
+    if (e.label.rfind("none", 0) == 0) {
+      style_series_for_inverse(s, "none");
+      s.colour = grey(110);  // the largest error, drawn first: grey keeps the others readable over it
+    } else if (e.label.find("RLS") != std::string::npos) {
+      s.colour = palette(4);
+      s.style = LineStyle::solid;
+      s.width_pt = 1.3;
+    } else {
+      style_series_for_inverse(s, e.label);
+      if (s.colour == palette(3)) s.colour = palette(5);  // a fixed inverse: blue
+      s.style = LineStyle::solid;
+      s.width_pt = 1.3;
+    }
+    pe.series.push_back(std::move(s));
+  }
+  pe.lines.push_back({.vertical = false, .value = 0.0, .colour = grey(150), .style = LineStyle::solid, .width_pt = 0.8, .label = {}});
+  if (!estimates) return f;
+  const AdaptiveEstimates& a = *d.estimates;
+  auto band = [&](const std::vector<double>& mean, const std::vector<double>& two_sd, Colour c, const std::string& label) {
+    Band b{.x = a.t, .lo = mean, .hi = mean, .label = label, .colour = c, .opacity = 0.25};
+    for (std::size_t i = 0; i < a.t.size(); ++i) {
+      const bool held = !a.accepted.empty() && a.accepted[i] == 0;
+      b.lo[i] = held ? kNaN : mean[i] - two_sd[i];
+      b.hi[i] = held ? kNaN : mean[i] + two_sd[i];
+    }
+    return b;
+  };
+  // Same time axis as the error panel.
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  for (const NamedSeries& e : d.errors)
+    for (double t : e.x)
+      if (std::isfinite(t)) {
+        t0 = std::min(t0, t);
+        t1 = std::max(t1, t);
+      }
+  for (double t : a.t)
+    if (std::isfinite(t)) {
+      t0 = std::min(t0, t);
+      t1 = std::max(t1, t);
+    }
+  if (t0 < t1) {
+    pe.x.lo = t0;
+    pe.x.hi = t1;
+  }
+  Panel& pc = f.panels.emplace_back();
+  pc.title = "the inverse's offsets c_r, c_l";
+  pc.x = pe.x;
+  pc.y.label = unit_label("offset", d.unit);
+  if (bands) {
+    pc.bands.push_back(band(a.c_r, a.c_r_2sigma, palette(4), "±2σ (while RLS drives the inverse)"));
+    pc.bands.push_back(band(a.c_l, a.c_l_2sigma, palette(5), ""));
+  }
+  pc.series.push_back({.x = a.t, .y = a.c_r, .label = "c_r", .colour = palette(4), .width_pt = 1.6});
+  pc.series.push_back({.x = a.t, .y = a.c_l, .label = "c_l", .colour = palette(5), .style = LineStyle::dashed, .width_pt = 1.6});
+  Panel& pm = f.panels.emplace_back();
+  pm.title = "the inverse's slope m";
+  pm.x = pe.x;
+  pm.y.label = "m [-]";
+  if (bands) pm.bands.push_back(band(a.m, a.m_2sigma, palette(3), "±2σ (while RLS drives the inverse)"));
+  pm.series.push_back({.x = a.t, .y = a.m, .label = "m", .colour = palette(3), .width_pt = 1.6});
+  // The y ranges come from the estimates (and the reference), not from the bands: the 2σ of
+  // an RLS that has seen little is orders of magnitude wider than the estimate moves.
+  std::vector<double> offsets = a.c_r, slope = a.m;
+  offsets.insert(offsets.end(), a.c_l.begin(), a.c_l.end());
+  if (d.reference) {
+    offsets.insert(offsets.end(), {d.reference->c_r, d.reference->c_l});
+    slope.push_back(d.reference->m);
+  }
+  fit_y(pc.y, offsets);
+  fit_y(pm.y, slope);
+  if (d.reference) {
+    const std::string lbl = d.reference_label.empty() ? std::string("reference") : d.reference_label;
+    pc.lines.push_back({.vertical = false, .value = d.reference->c_r, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.3, .label = lbl + ": c_r " + message_number(d.reference->c_r) + ", c_l " +
+                                                  message_number(d.reference->c_l)});
+    pc.lines.push_back({.vertical = false, .value = d.reference->c_l, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.3, .label = {}});
+    pm.lines.push_back({.vertical = false, .value = d.reference->m, .colour = grey(90), .style = LineStyle::dotted,
+                        .width_pt = 1.3, .label = lbl + ": " + message_number(d.reference->m)});
+  }
+  // The error panel is the figure's point: half the height; the estimates share the rest.
+  pe.place = std::array<double, 4>{0.0, 0.0, 1.0, 0.46};
+  pc.place = std::array<double, 4>{0.0, 0.46, 1.0, 0.32};
+  pm.place = std::array<double, 4>{0.0, 0.78, 1.0, 0.22};
+  pc.legend = LegendPlace::below;  // inside, every corner covers an estimate
+  pm.legend = LegendPlace::below;
   return f;
 }
 

@@ -9,6 +9,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/inverse.hpp"
+#include "json_at.hpp"
 
 namespace cablelash::report {
 
@@ -125,6 +126,62 @@ plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs) {
       if (!r->settings.empty() && !p.series[i].label.empty()) p.series[i].label = run_label(*r);
     }
   return f;
+}
+
+plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std::optional<EstimatesInput>& estimates) {
+  if (runs.empty()) throw DataError("adaptive figure: no runs");
+  plot::AdaptiveRunData d;
+  std::optional<EstimatesInput> est = estimates;
+  std::string est_run;
+  for (const auto* r : ordered(runs)) {
+    const std::string mode = adaptive_mode_of(*r);
+    std::string label;
+    if (mode == "rls") {
+      label = "online RLS, " + run_label(*r);
+      if (auto lam = detail::num_at(*r->meta, {"adaptive", "forgetting"})) label += ", λ " + message_number(*lam);
+      if (!est)
+        if (const std::string p = estimates_path_of(*r); !p.empty()) {
+          est = read_estimates_input(p);
+          est_run = r->path;
+        }
+    } else if (r->label == "none") {
+      label = "none";
+    } else {
+      label = "fixed " + run_label(*r);
+      if (!d.reference) {
+        // The fixed inverse's B: the adaptive loop's initial estimate, else the backlash of --params.
+        auto at = [&](const char* name) -> std::optional<double> {
+          if (!r->meta) return std::nullopt;
+          if (r->meta->contains("adaptive")) return detail::num_at(*r->meta, {"adaptive", "initial_deg", name});
+          return detail::num_at(*r->meta, {"backlash_deg", name});
+        };
+        if (auto m = at("m"), cr = at("c_r"), cl = at("c_l"); m && cr && cl) {
+          d.reference = BacklashParams{*m, *cr, *cl};
+          d.reference_label = "fixed inverse";
+        }
+      }
+    }
+    d.errors.push_back({label, r->t, r->error});
+  }
+  if (!est)
+    throw DataError("adaptive figure: none of the runs has estimates (run `cablelash evaluate --adaptive rls`, "
+                    "which writes RUN.csv.estimates.csv, or name the estimates file)");
+  d.estimates = plot::AdaptiveEstimates{est->t,          est->m,          est->c_r,        est->c_l,
+                                       est->m_2sigma,   est->c_r_2sigma, est->c_l_2sigma, est->accepted};
+  d.caption = "Estimates: " + std::filesystem::path(est->path).filename().string();
+  if (!est->m_2sigma.empty()) {
+    // The bands can be thinner than the line: their widest, where they are drawn, in words.
+    double offset = 0.0, slope = 0.0;
+    for (std::size_t i = 0; i < est->t.size(); ++i)
+      if (est->accepted.empty() || est->accepted[i]) {
+        offset = std::max({offset, est->c_r_2sigma[i], est->c_l_2sigma[i]});
+        slope = std::max(slope, est->m_2sigma[i]);
+      }
+    d.caption += "; ±2σ of the RLS estimate while it drives the inverse: at most " + message_number(offset) +
+                 " deg for c_r, c_l and " + message_number(slope) + " for m";
+  }
+  d.caption += ".";
+  return plot::adaptive_figure(d);
 }
 
 plot::Figure motor_figure(const std::vector<EvaluationInput>& runs) {

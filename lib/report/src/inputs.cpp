@@ -220,6 +220,63 @@ EvaluationInput read_evaluation_input(const std::string& path) {
   return run;
 }
 
+EstimatesInput read_estimates_input(const std::string& path) {
+  EstimatesInput e;
+  e.path = path;
+  const std::vector<std::string> header = read_csv_header(path);
+  for (const char* c : {"t", "m", "c_r", "c_l"})
+    if (!has_column(header, c))
+      throw DataError(path + ": no column \"" + c + "\": not the estimates of `cablelash evaluate --adaptive rls`");
+  std::vector<ColumnSelector> cols;
+  for (const char* c : {"t", "m", "c_r", "c_l"}) cols.push_back(ColumnSelector::by_name(c));
+  const bool sd = has_column(header, "m_2sigma") && has_column(header, "c_r_2sigma") && has_column(header, "c_l_2sigma");
+  if (sd)
+    for (const char* c : {"m_2sigma", "c_r_2sigma", "c_l_2sigma"}) cols.push_back(ColumnSelector::by_name(c));
+  const bool flags = has_column(header, "accepted");
+  if (flags) cols.push_back(ColumnSelector::by_name("accepted"));
+  const CsvTable table = read_csv(path, cols);
+  require_rows(table, 2, "estimates need at least two rows");
+  require_increasing(table, 0);
+  e.t = table.columns[0];
+  e.m = table.columns[1];
+  e.c_r = table.columns[2];
+  e.c_l = table.columns[3];
+  if (sd) {
+    e.m_2sigma = table.columns[4];
+    e.c_r_2sigma = table.columns[5];
+    e.c_l_2sigma = table.columns[6];
+  }
+  if (flags) {
+    const std::size_t col = table.columns.size() - 1;
+    e.accepted.reserve(table.rows());
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+      const double a = table.columns[col][i];
+      if (a != 0.0 && a != 1.0)
+        throw DataError(table.where(i, col) + ": accepted is " + message_number(a) + ", expected 0 or 1");
+      e.accepted.push_back(a == 1.0 ? 1 : 0);
+    }
+  }
+  return e;
+}
+
+std::string estimates_path_of(const EvaluationInput& run) {
+  std::error_code ec;
+  if (run.meta) {
+    const std::string named = str_at(*run.meta, {"estimates"});
+    if (!named.empty()) {
+      const std::string p = resolve_beside(named, run.metrics_path.empty() ? run.path : run.metrics_path);
+      if (fs::exists(p, ec)) return p;
+      throw InputError(run.metrics_path + ": names estimates " + named + ", which do not exist (beside it either)");
+    }
+  }
+  if (fs::exists(run.path + ".estimates.csv", ec)) return run.path + ".estimates.csv";
+  return "";
+}
+
+std::string adaptive_mode_of(const EvaluationInput& run) {
+  return run.meta ? str_at(*run.meta, {"adaptive", "mode"}) : std::string();
+}
+
 bool is_papers_smooth(const EvaluationInput& run) {
   return run.label == "smooth" && run.zeta && run.omega && *run.zeta == 1.0 && *run.omega == 50.0;
 }

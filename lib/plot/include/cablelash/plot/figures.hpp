@@ -1,7 +1,7 @@
 #pragma once
 // The report's figures, each built from plain values (whoever reads the files fills
 // these in): the paper's Fig. 2 (inverse characteristics), Fig. 5 (backlash loop,
-// tracking errors with a zoom), Fig. 7 (RLS estimates), and the sweep's heatmaps.
+// tracking errors with a zoom), Fig. 7 (RLS estimates; error and estimates of an adaptive run), and the sweep's heatmaps.
 // Every function returns a Figure (figure.hpp) ready for write_figure().
 #include <cstdint>
 #include <optional>
@@ -73,6 +73,31 @@ struct RlsTraceData {
   std::string title = "Recursive least squares estimates";
 };
 [[nodiscard]] Figure rls_trace_figure(const RlsTraceData& data);
+
+// --- 3b. Adaptive compensation over time (paper Fig. 7(c), (d)) -----------------------
+/// The inverse's estimate over time, as the adaptive loop used it.
+struct AdaptiveEstimates {
+  std::vector<double> t;                        //!< [s]
+  std::vector<double> m;                        //!< [output unit / input unit]
+  std::vector<double> c_r, c_l;                 //!< [input unit]
+  std::vector<double> m_2sigma, c_r_2sigma, c_l_2sigma;  //!< two standard deviations; empty: no bands
+  /// Per time: 1 where the RLS estimate was the inverse's (bands drawn only there: a held
+  /// estimate is not the one the 2σ belong to); empty: everywhere.
+  std::vector<std::uint8_t> accepted;
+};
+struct AdaptiveRunData {
+  /// x = t [s], y = u_d − u [unit]; label "none…", "…RLS…" or an inverse (style_series_for_inverse).
+  std::vector<NamedSeries> errors;
+  std::optional<AdaptiveEstimates> estimates;   //!< none: the figure is the error panel only
+  std::optional<BacklashParams> reference;      //!< a fixed inverse's B, dotted in the estimate panels
+  std::string reference_label = "fixed inverse";
+  std::string unit = "deg";
+  std::string title = "Adaptive compensation: tracking error and the inverse's estimates";
+  std::string caption;
+};
+/// Top: the error of each run; below: c_r, c_l (±2σ) and m of the estimates, on one time axis.
+/// DataError naming the series for mismatched lengths or no runs.
+[[nodiscard]] Figure adaptive_figure(const AdaptiveRunData& data);
 
 // --- 4. Sweep heatmaps over ζ and ω --------------------------------------------------
 struct SweepPointMark {

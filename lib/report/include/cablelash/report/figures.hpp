@@ -29,6 +29,13 @@ namespace cablelash::report {
 /// Fig. 5(b), (c): error over time of each run, with a zoomed panel at a direction change.
 [[nodiscard]] plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs);
 
+/// Fig. 7(c), (d): error over time of each run (none, a fixed inverse, online RLS, ...) and
+/// the inverse's estimates of the first run that has them (`estimates`, else the file
+/// beside it), the first fixed run's inverse as reference. DataError when no run has
+/// estimates.
+[[nodiscard]] plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs,
+                                           const std::optional<EstimatesInput>& estimates = std::nullopt);
+
 /// Command and motor angle of each run around the same direction change.
 [[nodiscard]] plot::Figure motor_figure(const std::vector<EvaluationInput>& runs);
 

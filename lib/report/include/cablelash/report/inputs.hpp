@@ -7,8 +7,10 @@
 //              --trace trace.csv                 read_trace_input
 //   simulate   log.csv (+ log.csv.meta.json)     read_log_input
 //   evaluate   run.csv + run.csv.metrics.json    read_evaluation_input
+//   evaluate --adaptive rls: run.csv.estimates.csv  read_estimates_input (estimates_of finds it)
 //   simulate --command cmd.csv (a tracking log whose meta names compensate's cmd.csv,
 //              which holds u_d)                  read_evaluation_input
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +68,23 @@ struct EvaluationInput {
 /// `path` is evaluate's CSV, its metrics JSON (which names the CSV), or simulate's
 /// tracking log (its meta names the compensate CSV with u_d).
 [[nodiscard]] EvaluationInput read_evaluation_input(const std::string& path);
+
+/// evaluate --adaptive rls's estimates: the inverse's m, c_r, c_l over time (+ 2σ columns).
+struct EstimatesInput {
+  std::string path;
+  std::vector<double> t, m, c_r, c_l;            //!< [s], [-], [deg], [deg]
+  std::vector<double> m_2sigma, c_r_2sigma, c_l_2sigma;  //!< empty when the file has none
+  std::vector<std::uint8_t> accepted;            //!< 1: the RLS estimate was the inverse's; empty when no column
+};
+[[nodiscard]] EstimatesInput read_estimates_input(const std::string& path);
+
+/// The estimates file of a run: the one its metrics name ("estimates", resolved beside the
+/// metrics file), else <series>.estimates.csv when it exists; empty when there is none.
+[[nodiscard]] std::string estimates_path_of(const EvaluationInput& run);
+
+/// An adaptive run's mode and its inverse's initial estimate as the metrics recorded them
+/// ("rls", "none"; empty for a run without the adaptive loop).
+[[nodiscard]] std::string adaptive_mode_of(const EvaluationInput& run);
 
 /// A smooth run at the paper's Laprotek setting (ζ 1, ω 50 rad/s, Section III.A).
 [[nodiscard]] bool is_papers_smooth(const EvaluationInput& run);
