@@ -20,3 +20,11 @@ cablelash_e2e(plot.wrong_file_kind EXIT 65 STDERR "a simulate log without its \\
   COMMAND plot tracking ${PLOT_LOG} -o x.png)
 cablelash_e2e(plot.unwritable EXIT 73 STDERR "nodir/x\\.png"
   COMMAND plot inverses ${PLOT_PARAMS} -o nodir/x.png)
+cablelash_e2e(plot.adaptive_missing_run EXIT 66 STDERR "nope\\.csv" NO_FILE x.png
+  COMMAND plot adaptive nope.csv -o x.png)
+# evaluate --inverse none and --adaptive rls, then `plot adaptive` (good and bad cases) and
+# `report --evaluation` with its fig-adaptive.png (e2e/plot_adaptive.sh).
+add_test(NAME e2e.plot.adaptive_runs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/plot_adaptive.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/plot.adaptive_runs)
+set_tests_properties(e2e.plot.adaptive_runs PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

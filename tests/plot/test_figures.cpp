@@ -164,3 +164,118 @@ TEST(Figures, RlsBandsAreTwoSigmaWide) {
   d.sd_m.clear();
   EXPECT_TRUE(rls_trace_figure(d).panels[0].bands.empty());
 }
+
+namespace {
+/// Two runs over 0..10 s and estimates every second; the first two estimates held (warm-up).
+AdaptiveRunData adaptive_data() {
+  AdaptiveRunData d;
+  NamedSeries none{"none", {}, {}}, rls{"online RLS, smooth", {}, {}};
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.1 * i;
+    none.x.push_back(t);
+    none.y.push_back(20.0 * std::sin(t));
+    rls.x.push_back(t);
+    rls.y.push_back(t < 2 ? 20.0 * std::sin(t) : 0.5 * std::sin(t));
+  }
+  d.errors = {none, rls};
+  AdaptiveEstimates e;
+  for (int i = 0; i <= 10; ++i) {
+    e.t.push_back(i);
+    e.m.push_back(i < 2 ? 1.0 : 0.9);
+    e.c_r.push_back(i < 2 ? 0.0 : 18.0 - 0.5 * i);
+    e.c_l.push_back(i < 2 ? 0.0 : -16.0 + 0.4 * i);
+    // The RLS's 2σ while it has seen little is huge; it does not set the axes.
+    e.m_2sigma.push_back(i < 2 ? 100.0 : 0.01);
+    e.c_r_2sigma.push_back(i < 2 ? 5e4 : 0.5);
+    e.c_l_2sigma.push_back(i < 2 ? 5e4 : 0.25);
+    e.accepted.push_back(i < 2 ? 0 : 1);
+  }
+  d.estimates = e;
+  d.reference = BacklashParams{0.87, 19.0, -16.5};
+  return d;
+}
+}  // namespace
+
+TEST(Figures, TheAdaptiveFigureDrawsEachRunsErrorAndTheEstimatesOnOneTimeAxis) {
+  const AdaptiveRunData d = adaptive_data();
+  const Figure f = adaptive_figure(d);
+  ASSERT_EQ(f.panels.size(), 3u);
+  const Panel &pe = f.panels[0], &pc = f.panels[1], &pm = f.panels[2];
+  ASSERT_EQ(pe.series.size(), 2u);
+  EXPECT_EQ(pe.series[0].label, "none");
+  EXPECT_EQ(pe.series[1].label, "online RLS, smooth");
+  EXPECT_EQ(pe.series[1].y, d.errors[1].y);
+  EXPECT_NE(pe.series[0].colour, pe.series[1].colour);
+  EXPECT_NE(pe.y.label.find("[deg]"), std::string::npos);
+  // The estimate panels share the error panel's time axis: 0..10 s.
+  for (const Panel* p : {&pe, &pc, &pm}) {
+    ASSERT_TRUE(p->x.lo && p->x.hi);
+    EXPECT_DOUBLE_EQ(*p->x.lo, 0.0);
+    EXPECT_DOUBLE_EQ(*p->x.hi, 10.0);
+  }
+  ASSERT_EQ(pc.series.size(), 2u);
+  EXPECT_EQ(pc.series[0].y, d.estimates->c_r);
+  EXPECT_EQ(pc.series[1].y, d.estimates->c_l);
+  EXPECT_EQ(pm.series.at(0).y, d.estimates->m);
+  // Bands: c_r ± 2σ where RLS drove the inverse, gaps where the estimate was held.
+  ASSERT_EQ(pc.bands.size(), 2u);
+  EXPECT_TRUE(std::isnan(pc.bands[0].lo[1]) && std::isnan(pc.bands[0].hi[1]));
+  EXPECT_DOUBLE_EQ(pc.bands[0].lo[4], 16.0 - 0.5);
+  EXPECT_DOUBLE_EQ(pc.bands[1].hi[4], -14.4 + 0.25);
+  EXPECT_DOUBLE_EQ(pm.bands.at(0).lo[10], 0.9 - 0.01);
+  // The offsets' axis spans the estimates and the reference (−16.5 .. 19), not the held 2σ.
+  ASSERT_TRUE(pc.y.lo && pc.y.hi);
+  EXPECT_LT(*pc.y.lo, -16.5);
+  EXPECT_GT(*pc.y.hi, 19.0);
+  EXPECT_LT(*pc.y.hi, 25.0);
+  ASSERT_TRUE(pm.y.lo && pm.y.hi);
+  EXPECT_LT(*pm.y.lo, 0.87);
+  EXPECT_GT(*pm.y.hi, 1.0);
+  EXPECT_LT(*pm.y.hi, 1.1);
+  // The fixed inverse's B as dotted lines.
+  ASSERT_EQ(pc.lines.size(), 2u);
+  EXPECT_DOUBLE_EQ(pc.lines[0].value, 19.0);
+  EXPECT_DOUBLE_EQ(pc.lines[1].value, -16.5);
+  EXPECT_DOUBLE_EQ(pm.lines.at(0).value, 0.87);
+  EXPECT_NE(pc.lines[0].label.find("c_r 19"), std::string::npos) << pc.lines[0].label;
+  EXPECT_NO_THROW(f.validate());
+}
+
+TEST(Figures, TheAdaptiveFigureWithoutEstimatesIsTheErrorPanel) {
+  AdaptiveRunData d = adaptive_data();
+  d.estimates.reset();
+  const Figure f = adaptive_figure(d);
+  ASSERT_EQ(f.panels.size(), 1u);
+  EXPECT_EQ(f.panels[0].series.size(), 2u);
+  AdaptiveRunData no_bands = adaptive_data();
+  no_bands.estimates->m_2sigma.clear();
+  no_bands.estimates->c_r_2sigma.clear();
+  no_bands.estimates->c_l_2sigma.clear();
+  EXPECT_TRUE(adaptive_figure(no_bands).panels[1].bands.empty());
+}
+
+TEST(Figures, TheAdaptiveFigureRefusesMismatchedLengthsNamingWhat) {
+  auto message = [](const AdaptiveRunData& d) {
+    try {
+      (void)adaptive_figure(d);
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  AdaptiveRunData d = adaptive_data();
+  d.errors[1].y.pop_back();
+  EXPECT_NE(message(d).find("run \"online RLS, smooth\" has 101 times and 100 errors"), std::string::npos) << message(d);
+  d = adaptive_data();
+  d.estimates->c_l.pop_back();
+  EXPECT_NE(message(d).find("t, m, c_r, c_l have 11, 11, 11, 10 values"), std::string::npos) << message(d);
+  d = adaptive_data();
+  d.estimates->c_r_2sigma.pop_back();
+  EXPECT_NE(message(d).find("c_r_2sigma"), std::string::npos) << message(d);
+  d = adaptive_data();
+  d.estimates->accepted.pop_back();
+  EXPECT_NE(message(d).find("10 accepted flags for 11 times"), std::string::npos) << message(d);
+  d = adaptive_data();
+  d.errors.clear();
+  EXPECT_NE(message(d).find("no runs"), std::string::npos) << message(d);
+}

@@ -49,3 +49,60 @@ TEST(SweepFigure, AnAdaptiveSweepSaysItsForgettingFactors) {
 
 }  // namespace
 }  // namespace cablelash::report
+
+namespace cablelash::report {
+namespace {
+
+EvaluationInput run_of(const std::string& label, const nlohmann::json& meta, double error) {
+  EvaluationInput r;
+  r.path = label + ".csv";
+  r.label = meta["inverse"]["kind"].get<std::string>();
+  if (meta["inverse"].contains("zeta")) r.settings = "ζ 1, ω 50 rad/s";
+  r.meta = meta;
+  r.t = {0.0, 1.0, 2.0};
+  r.error = {error, -error, error};
+  return r;
+}
+
+TEST(AdaptiveFigure, LabelsEachRunAndDrawsTheRlsRunsEstimatesWithTheFixedInverseAsReference) {
+  const nlohmann::json none = {{"inverse", {{"kind", "none"}}}, {"adaptive", {{"mode", "none"}}}};
+  const nlohmann::json fixed = {{"inverse", {{"kind", "smooth"}, {"zeta", 1}, {"omega_rad_s", 50}}},
+                                {"adaptive", {{"mode", "none"}, {"initial_deg", {{"m", 0.87}, {"c_r", 19.04}, {"c_l", -16.66}}}}}};
+  const nlohmann::json rls = {{"inverse", {{"kind", "smooth"}, {"zeta", 1}, {"omega_rad_s", 50}}},
+                              {"adaptive", {{"mode", "rls"}, {"forgetting", 0.9999}}}};
+  EstimatesInput e;
+  e.path = "/somewhere/rls.csv.estimates.csv";
+  e.t = {0.5, 1.5};
+  e.m = {1.0, 0.9};
+  e.c_r = {0.0, 18.0};
+  e.c_l = {0.0, -16.0};
+  e.m_2sigma = {50.0, 0.002};
+  e.c_r_2sigma = {900.0, 0.03};
+  e.c_l_2sigma = {900.0, 0.05};
+  e.accepted = {0, 1};
+  const std::vector<EvaluationInput> runs = {run_of("none", none, 20), run_of("fixed", fixed, 5), run_of("rls", rls, 1)};
+  const plot::Figure f = adaptive_figure(runs, e);
+  ASSERT_EQ(f.panels.size(), 3u);
+  ASSERT_EQ(f.panels[0].series.size(), 3u);
+  EXPECT_EQ(f.panels[0].series[0].label, "none");
+  EXPECT_EQ(f.panels[0].series[1].label, "fixed smooth (ζ 1, ω 50 rad/s)");
+  EXPECT_EQ(f.panels[0].series[2].label, "online RLS, smooth (ζ 1, ω 50 rad/s), λ 0.9999");
+  EXPECT_EQ(f.panels[0].series[2].y, (std::vector<double>{1, -1, 1}));
+  EXPECT_EQ(f.panels[1].series[0].y, e.c_r);
+  ASSERT_EQ(f.panels[1].lines.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.panels[1].lines[0].value, 19.04);
+  EXPECT_DOUBLE_EQ(f.panels[2].lines.at(0).value, 0.87);
+  // The caption names the file and the widest 2σ where RLS drove the inverse (not the held 900).
+  EXPECT_NE(f.caption.find("rls.csv.estimates.csv"), std::string::npos) << f.caption;
+  EXPECT_NE(f.caption.find("at most 0.05 deg for c_r, c_l and 0.002 for m"), std::string::npos) << f.caption;
+  // Without estimates (none given, none beside the runs): an error saying how to get them.
+  try {
+    (void)adaptive_figure({runs[0], runs[1]});
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& err) {
+    EXPECT_NE(std::string(err.what()).find("--adaptive rls"), std::string::npos) << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace cablelash::report

@@ -114,3 +114,49 @@ TEST(Inputs, TheLoopUsesTheColumnsAndMovingSettingsParamsRecorded) {
   EXPECT_EQ(m.up, p.doc["samples"]["moving_up"].get<std::size_t>());
   EXPECT_EQ(m.down, p.doc["samples"]["moving_down"].get<std::size_t>());
 }
+
+TEST(Inputs, EstimatesAreReadAndFoundBesideTheirRun) {
+  const auto dir = scratch("estimates");
+  write(dir / "run.csv", "t,u_d,v,theta_m,u,error,motor_rate,torque\n0,0,1,0.5,0,0,0,0\n1,1,2,1.5,0.75,0.25,1,0.1\n");
+  write(dir / "run.csv.metrics.json",
+        R"({"tool": "cablelash evaluate", "inverse": {"kind": "smooth", "zeta": 1, "omega_rad_s": 50},
+            "adaptive": {"mode": "rls", "forgetting": 0.999}, "series": "run.csv", "estimates": "e.csv"})");
+  // Named by the metrics: found beside it.
+  write(dir / "e.csv", "# evaluate\nt,m,c_r,c_l,m_2sigma,c_r_2sigma,c_l_2sigma,rls_m,accepted\n0.1,1,0,0,9,9,9,1,0\n0.2,0.9,2,-1,0.1,0.2,0.3,0.9,1\n");
+  const EvaluationInput run = read_evaluation_input((dir / "run.csv").string());
+  EXPECT_EQ(adaptive_mode_of(run), "rls");
+  EXPECT_EQ(estimates_path_of(run), (dir / "e.csv").string());
+  const EstimatesInput e = read_estimates_input(estimates_path_of(run));
+  EXPECT_EQ(e.t, (std::vector<double>{0.1, 0.2}));
+  EXPECT_EQ(e.c_r, (std::vector<double>{0, 2}));
+  EXPECT_EQ(e.c_l_2sigma, (std::vector<double>{9, 0.3}));
+  EXPECT_EQ(e.accepted, (std::vector<std::uint8_t>{0, 1}));
+  // Named but gone: an error naming the metrics file and the name.
+  std::filesystem::remove(dir / "e.csv");
+  const std::string gone = error_of<InputError>([&] { (void)estimates_path_of(run); });
+  EXPECT_NE(gone.find("run.csv.metrics.json: names estimates e.csv"), std::string::npos) << gone;
+  // No metrics: <series>.estimates.csv when it exists, else none.
+  const auto bare = dir / "bare.csv";
+  std::filesystem::copy_file(dir / "run.csv", bare);
+  EXPECT_EQ(estimates_path_of(read_evaluation_input(bare.string())), "");
+  write(dir / "bare.csv.estimates.csv", "t,m,c_r,c_l\n0,1,0,0\n1,1,1,-1\n");
+  EXPECT_EQ(estimates_path_of(read_evaluation_input(bare.string())), bare.string() + ".estimates.csv");
+  const EstimatesInput plain = read_estimates_input(bare.string() + ".estimates.csv");
+  EXPECT_TRUE(plain.m_2sigma.empty() && plain.accepted.empty());
+}
+
+TEST(Inputs, BadEstimatesAreErrorsNamingFileLineAndColumn) {
+  const auto dir = scratch("bad_estimates");
+  write(dir / "few.csv", "t,m,c_r\n0,1,0\n1,1,1\n");
+  const std::string few = error_of<DataError>([&] { (void)read_estimates_input((dir / "few.csv").string()); });
+  EXPECT_NE(few.find("few.csv: no column \"c_l\""), std::string::npos) << few;
+  write(dir / "flag.csv", "# c\nt,m,c_r,c_l,accepted\n0,1,0,0,0\n1,1,1,-1,2\n");
+  const std::string flag = error_of<DataError>([&] { (void)read_estimates_input((dir / "flag.csv").string()); });
+  EXPECT_NE(flag.find("flag.csv:4:"), std::string::npos) << flag;
+  EXPECT_NE(flag.find("accepted is 2, expected 0 or 1"), std::string::npos) << flag;
+  write(dir / "text.csv", "t,m,c_r,c_l\n0,1,0,0\n1,x,1,-1\n");
+  const std::string text = error_of<DataError>([&] { (void)read_estimates_input((dir / "text.csv").string()); });
+  EXPECT_NE(text.find("text.csv:3"), std::string::npos) << text;
+  EXPECT_NE(error_of<InputError>([&] { (void)read_estimates_input((dir / "nope.csv").string()); }).find("nope.csv"),
+            std::string::npos);
+}

@@ -245,7 +245,8 @@ struct RunRow {
   std::optional<double> peak_torque, saturation;
 };
 
-void evaluation_section(Markdown& md, Figures& figs, const std::vector<EvaluationInput>& runs, double settle_s) {
+void evaluation_section(Markdown& md, Figures& figs, const std::vector<EvaluationInput>& runs, double settle_s,
+                        const std::optional<EstimatesInput>& estimates) {
   md.h2("Inverses compared");
   std::vector<RunRow> rows;
   bool computed = false;
@@ -316,8 +317,12 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
                                      [](const RunRow& a, const RunRow& b) { return a.max_error < b.max_error; });
   figs.add(md, "fig-trajectory.png", "Desired and measured output of the best run, error on the right axis",
            [&] { return trajectory_figure(*best->run); });
+  if (estimates)
+    figs.add(md, "fig-adaptive.png", "Tracking error of each run and the online RLS estimates of the inverse over time",
+             [&] { return adaptive_figure(runs, estimates); });
 #else
   (void)figs;
+  (void)estimates;
 #endif
   for (const auto& r : runs) {
     if (!r.meta) continue;
@@ -420,6 +425,14 @@ ReportResult run_report(const ReportRequest& r) {
   if (r.trace) trace = read_trace_input(*r.trace);
   std::vector<EvaluationInput> runs;
   for (const auto& e : r.evaluations) runs.push_back(read_evaluation_input(e));
+  // An online RLS run's estimates (beside it), read with the other inputs.
+  std::optional<EstimatesInput> estimates;
+  for (const auto& run : runs)
+    if (adaptive_mode_of(run) == "rls")
+      if (const std::string p = estimates_path_of(run); !p.empty()) {
+        estimates = read_estimates_input(p);
+        break;
+      }
 #if CABLELASH_REPORT_SWEEP
   std::optional<SweepInput> sweep;
   if (r.sweep) sweep = read_sweep_input(*r.sweep);
@@ -452,7 +465,7 @@ ReportResult run_report(const ReportRequest& r) {
       command_block(md, "The log", str_at(*log->meta, {"tool"}), str_at(*log->meta, {"version"}), simulate_command(*log->meta));
   }
   if (trace) trace_section(md, figs, *trace, params ? &*params : nullptr);
-  if (!runs.empty()) evaluation_section(md, figs, runs, r.settle_s);
+  if (!runs.empty()) evaluation_section(md, figs, runs, r.settle_s, estimates);
 #if CABLELASH_REPORT_SWEEP
   if (sweep) sweep_section(md, figs, *sweep);
 #endif
