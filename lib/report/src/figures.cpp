@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -177,8 +178,13 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
         offset = std::max({offset, est->c_r_2sigma[i], est->c_l_2sigma[i]});
         slope = std::max(slope, est->m_2sigma[i]);
       }
-    d.caption += "; ±2σ of the RLS estimate while it drives the inverse: at most " + message_number(offset) +
-                 " deg for c_r, c_l and " + message_number(slope) + " for m";
+    auto two_digits = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2g", v);
+      return std::string(buf);
+    };
+    d.caption += "; ±2σ of the RLS estimate while it drives the inverse: at most " + two_digits(offset) +
+                 " deg for c_r, c_l and " + two_digits(slope) + " for m";
   }
   d.caption += ".";
   return plot::adaptive_figure(d);
