@@ -135,6 +135,10 @@ TEST(Inputs, EstimatesAreReadAndFoundBesideTheirRun) {
   std::filesystem::remove(dir / "e.csv");
   const std::string gone = error_of<InputError>([&] { (void)estimates_path_of(run); });
   EXPECT_NE(gone.find("run.csv.metrics.json: names estimates e.csv"), std::string::npos) << gone;
+  // Written to stdout ("-"): nothing to read back.
+  write(dir / "out.csv", "t,u_d,v,theta_m,u,error,motor_rate,torque\n0,0,1,0.5,0,0,0,0\n1,1,2,1.5,0.75,0.25,1,0.1\n");
+  write(dir / "out.csv.metrics.json", R"({"adaptive": {"mode": "rls"}, "series": "out.csv", "estimates": "-"})");
+  EXPECT_EQ(estimates_path_of(read_evaluation_input((dir / "out.csv").string())), "");
   // No metrics: <series>.estimates.csv when it exists, else none.
   const auto bare = dir / "bare.csv";
   std::filesystem::copy_file(dir / "run.csv", bare);

@@ -133,7 +133,6 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
   if (runs.empty()) throw DataError("adaptive figure: no runs");
   plot::AdaptiveRunData d;
   std::optional<EstimatesInput> est = estimates;
-  std::string est_run;
   for (const auto* r : ordered(runs)) {
     const std::string mode = adaptive_mode_of(*r);
     std::string label;
@@ -141,10 +140,7 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
       label = "online RLS, " + run_label(*r);
       if (auto lam = detail::num_at(*r->meta, {"adaptive", "forgetting"})) label += ", λ " + message_number(*lam);
       if (!est)
-        if (const std::string p = estimates_path_of(*r); !p.empty()) {
-          est = read_estimates_input(p);
-          est_run = r->path;
-        }
+        if (const std::string p = estimates_path_of(*r); !p.empty()) est = read_estimates_input(p);
     } else if (r->label == "none") {
       label = "none";
     } else {

@@ -263,6 +263,7 @@ std::string estimates_path_of(const EvaluationInput& run) {
   std::error_code ec;
   if (run.meta) {
     const std::string named = str_at(*run.meta, {"estimates"});
+    if (named == "-") return "";  // written to stdout: nothing to read back
     if (!named.empty()) {
       const std::string p = resolve_beside(named, run.metrics_path.empty() ? run.path : run.metrics_path);
       if (fs::exists(p, ec)) return p;

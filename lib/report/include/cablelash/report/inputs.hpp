@@ -79,7 +79,8 @@ struct EstimatesInput {
 [[nodiscard]] EstimatesInput read_estimates_input(const std::string& path);
 
 /// The estimates file of a run: the one its metrics name ("estimates", resolved beside the
-/// metrics file), else <series>.estimates.csv when it exists; empty when there is none.
+/// metrics file), else <series>.estimates.csv when it exists; empty when there is none (or they
+/// went to stdout, "-"). InputError when the metrics name a file that is gone.
 [[nodiscard]] std::string estimates_path_of(const EvaluationInput& run);
 
 /// An adaptive run's mode and its inverse's initial estimate as the metrics recorded them
