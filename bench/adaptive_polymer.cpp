@@ -12,21 +12,15 @@
 #include "cablelash/identify/identify.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/plant/scenario.hpp"
+#include "polymer_experiment.hpp"
 using namespace cablelash;
 int main(int argc, char** argv) {
   const bool cable = argc > 1 && std::string(argv[1]) == "cable";
   double rate = argc > 2 ? atof(argv[2]) : 1000;
   double lam = argc > 3 ? atof(argv[3]) : 0.9999;
-  EvaluationSetup s;
-  s.plant = cable ? PlantKind::cable : PlantKind::backlash;
-  s.scenario = load_scenario("polymer");
-  s.backlash = {0.88, 18.5, -17.0};  // docs/plant.md: identified on the true output, 0-20 s
-  s.settle_s = 0;
-  s.load = cable_load_estimate(s.scenario.plant);
-  auto d = sample_trajectory(parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), rate, 250);
-  s.t = d.t; s.u_d = d.value;
+  const EvaluationSetup s = bench::polymer_experiment(cable ? PlantKind::cable : PlantKind::backlash, rate, 250.0);
   BacklashDrift drift = cable ? BacklashDrift{} : BacklashDrift::relaxation_of(s.scenario.plant, 10.0);
-  InverseOptions inv; inv.kind = InverseKind::smooth; inv.zeta = 1; inv.omega = 50;
+  const InverseOptions inv = bench::papers_smooth();
   AdaptiveOptions none; none.rls = false; none.initial = {1.0, 0, 0};
   InverseOptions invnone; invnone.kind = InverseKind::none;
   auto t0 = std::chrono::steady_clock::now();

@@ -15,31 +15,17 @@
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/identify/actuator.hpp"
+#include "polymer_experiment.hpp"
 
 namespace {
 
 using namespace cablelash;
 
 EvaluationSetup polymer(double duration_s = 250.0) {
-  EvaluationSetup s;
-  s.scenario = load_scenario("polymer");
-  s.backlash = {0.88, 18.5, -17.0};
-  s.load = cable_load_estimate(s.scenario.plant);
-  const SampledTrajectory d = sample_trajectory(
-      parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), 1000.0, duration_s);
-  s.t = d.t;
-  s.u_d = d.value;
-  s.settle_s = 80.0;
-  return s;
+  return bench::polymer_experiment(PlantKind::backlash, 1000.0, duration_s, 80.0);
 }
 
-InverseOptions smooth() {
-  InverseOptions o;
-  o.kind = InverseKind::smooth;
-  o.zeta = 1.0;
-  o.omega = 50.0;
-  return o;
-}
+InverseOptions smooth() { return bench::papers_smooth(); }
 
 void run_loop(benchmark::State& state, bool rls, bool drift) {
   const EvaluationSetup s = polymer();

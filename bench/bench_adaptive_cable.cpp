@@ -16,6 +16,7 @@
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/plant/scenario.hpp"
+#include "polymer_experiment.hpp"
 
 using namespace cablelash;
 
@@ -39,19 +40,8 @@ int main(int argc, char** argv) {
   const double duration = argc > 1 ? std::atof(argv[1]) : 60.0;
   const double rate = argc > 2 ? std::atof(argv[2]) : 1000.0;
   const double forgetting = argc > 3 ? std::atof(argv[3]) : 0.9999;
-  EvaluationSetup s;
-  s.plant = PlantKind::cable;
-  s.scenario = load_scenario("polymer");
-  s.backlash = {0.88, 18.5, -17.0};  // docs/plant.md: identified on the true output, 0-20 s
-  s.settle_s = 0.0;
-  const SampledTrajectory d = sample_trajectory(
-      parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), rate, duration);
-  s.t = d.t;
-  s.u_d = d.value;
-  InverseOptions inv;
-  inv.kind = InverseKind::smooth;
-  inv.zeta = 1.0;
-  inv.omega = 50.0;
+  const EvaluationSetup s = bench::polymer_experiment(PlantKind::cable, rate, duration);
+  const InverseOptions inv = bench::papers_smooth();
   AdaptiveOptions fixed;
   fixed.rls = false;
   fixed.initial = s.backlash;

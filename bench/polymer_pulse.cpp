@@ -19,6 +19,7 @@
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "polymer_experiment.hpp"
 
 using namespace cablelash;
 
@@ -26,13 +27,9 @@ int main(int argc, char** argv) {
   const double rate = argc > 1 ? std::atof(argv[1]) : 1000.0;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   const Scenario sc = load_scenario("polymer");
-  const SampledTrajectory d = sample_trajectory(
-      parse_trajectory("sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5"), rate, 250.0);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory(bench::kPolymerTrajectory), rate, 250.0);
   const BacklashParams first_cycle{0.877, 18.67, -17.04};  // docs/adaptive.md: identified on cycle 1
-  InverseOptions inv;
-  inv.kind = InverseKind::smooth;
-  inv.zeta = 1.0;
-  inv.omega = 50.0;
+  const InverseOptions inv = bench::papers_smooth();
   std::vector<double> v = compute_inverse(first_cycle, d.t, d.value, inv).v;
   for (double& x : v) x /= kDeg;
   const MotorCommand command = MotorCommand::from_samples(d.t, v);

@@ -420,7 +420,7 @@ class SteppedPlant {
 class SteppedBacklashPlant final : public SteppedPlant {
  public:
   SteppedBacklashPlant(const EvaluationSetup& s, const BacklashDrift& drift)
-      : s_(s), drift_(drift), plant_(actuator(s), radians(drift.at(s.backlash, s.t.front())), s.integrator),
+      : s_(s), drift_(drift), plant_(loaded_actuator(s), radians(drift.at(s.backlash, s.t.front())), s.integrator),
         next_drift_(s.t.front() + drift.step_s) {}
 
   void angles(std::size_t, double& motor_rad, double& output_rad) override {
@@ -449,12 +449,6 @@ class SteppedBacklashPlant final : public SteppedPlant {
   }
 
  private:
-  static ActuatorParams actuator(const EvaluationSetup& s) {
-    ActuatorParams a = actuator_of(s.scenario.plant);
-    a.load_inertia = s.load.inertia;
-    a.coulomb_torque = s.load.coulomb_torque;
-    return a;
-  }
   static BacklashParams radians(const BacklashParams& b) { return {b.m, b.c_r / kDeg, b.c_l / kDeg}; }
   static void record(std::size_t k, const BacklashPlantSample& x, PlantSeries& out) {
     out.motor_rad[k] = x.motor_rad;

@@ -12,6 +12,13 @@
 
 namespace cablelash {
 
+ActuatorParams loaded_actuator(const EvaluationSetup& s) {
+  ActuatorParams a = actuator_of(s.scenario.plant);
+  a.load_inertia = s.load.inertia;
+  a.coulomb_torque = s.load.coulomb_torque;
+  return a;
+}
+
 namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;  // [deg/rad]
 
@@ -56,11 +63,8 @@ PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<
 
 PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   if (s.actuator_model) return run_identified_actuator(s, v_rad);
-  ActuatorParams a = actuator_of(s.scenario.plant);
-  a.load_inertia = s.load.inertia;
-  a.coulomb_torque = s.load.coulomb_torque;
   const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
-  BacklashPlantRun r = run_backlash_plant(a, b_rad, s.t, v_rad, s.integrator);
+  BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), b_rad, s.t, v_rad, s.integrator);
   return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(r.output_rad),
           std::move(r.saturated), std::nullopt};
 }

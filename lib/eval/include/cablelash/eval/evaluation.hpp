@@ -78,6 +78,9 @@ struct PlantSeries {
   std::optional<CvodeStats> stats;                           //!< cable plant only
 };
 
+/// The backlash plant's actuator: the scenario's motor and PID with the setup's cable load.
+[[nodiscard]] ActuatorParams loaded_actuator(const EvaluationSetup& setup);
+
 /// The metrics of `series` under the command `v_rad` over setup's window. SolverError if
 /// a metric is not finite (the run diverged).
 [[nodiscard]] EvaluationMetrics metrics_of(const EvaluationSetup& setup, const std::vector<double>& v_rad,
