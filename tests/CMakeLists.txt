@@ -101,6 +101,14 @@ include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
+include(e2e/promises.cmake)
+# Every command through one table of output cases (docs/output-set.md).
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  add_test(NAME e2e.output_set_table
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/output_set_table.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/output_set_table)
+  set_tests_properties(e2e.output_set_table PROPERTIES TIMEOUT 600)
+endif()
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

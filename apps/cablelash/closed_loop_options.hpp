@@ -10,11 +10,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cli_common.hpp"
@@ -38,7 +41,24 @@ struct ClosedLoopArgs {
   std::string integrator = "exponential";
   int switch_steps = 32;
   std::string actuator_file;
+  double max_memory_bytes = 0.0;  //!< [bytes] --max-memory; 0: half the physical memory
 };
+
+/// What a command holds while it runs, to refuse (--max-memory) before the work: the
+/// samples of each run held at once, and what it keeps besides (a sweep's rows).
+struct ClosedLoopFootprint {
+  double bytes_per_sample = 700.0;  //!< [B] per sample of one run (see kEvaluateBytesPerSample)
+  double runs_at_once = 1.0;        //!< [-] runs in memory together (a sweep's threads)
+  double other_bytes = 0.0;         //!< [B]
+  std::string other_what;           //!< how other_bytes was counted ("2.5e+07 rows x 600 B")
+};
+
+/// One evaluate run per sample: the desired t, u_d (2 doubles), the inverse's v, u_s,
+/// filtered u_s, direction (4), the plant's motor, output, rate, torque, saturation (5),
+/// the report's 8 columns and the command in rad (9): 20 doubles = 160 B; the CSV text,
+/// 8 numbers of up to 24 characters = 192 B; with vectors' growth and the adaptive loop's
+/// per-sample records, 700 B covers it.
+inline constexpr double kEvaluateBytesPerSample = 700.0;
 
 /// The library fields these options set, for run_with_flags: a bad value names its flag.
 inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"},           {"zeta", "--zeta"},
@@ -48,7 +68,8 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"resume", "--resume"},   {"max_evaluations", "--refine-evals"},
                                         {"max_saturation_fraction", "--max-saturation-fraction"},
                                         {"max_rate_deg_s", "--max-rate"}, {"max_torque_Nm", "--max-torque"},
-                                        {"actuator_model", "--actuator"}};
+                                        {"actuator_model", "--actuator"}, {"overrides", "--set"},
+                                        {"max_memory_bytes", "--max-memory"}};
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
   a.plant = default_plant;
@@ -83,6 +104,7 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over an interval with a switch "
                                                     "(rk4: over every interval)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
+  add_max_memory_option(*cmd, a.max_memory_bytes);
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");
 }
@@ -94,7 +116,26 @@ struct ClosedLoopInputs {
   ParamsFile params;
 };
 
-inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
+/// The files a closed loop reads, as inputs of the command's output set.
+inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
+  out.add_input(a.params_file, "--params");
+  out.add_input(a.scenario, "--scenario");
+  out.add_input(a.desired_file, "--desired");
+  out.add_input(a.actuator_file, "--actuator");
+}
+
+/// Refuses (FieldError on max_memory_bytes, the flags named) a run of `samples` samples
+/// that would need more than --max-memory.
+inline void require_closed_loop_memory(double samples, const ClosedLoopArgs& a, const ClosedLoopFootprint& f,
+                                       std::vector<std::string> fields) {
+  std::string what = message_number(samples) + " samples x " + message_number(f.bytes_per_sample) + " B";
+  if (f.runs_at_once > 1.0) what += " x " + message_number(f.runs_at_once) + " runs at once";
+  if (f.other_bytes > 0.0) what += " + " + f.other_what;
+  require_memory({samples * f.bytes_per_sample * f.runs_at_once + f.other_bytes, what, std::move(fields)},
+                 a.max_memory_bytes);
+}
+
+inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const ClosedLoopFootprint& footprint = {}) {
   if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
@@ -117,8 +158,11 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
-    const CsvTable table = read_csv(a.desired_file, {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.value_col)});
+    // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.
+    const CsvTable table =
+        CsvInput(a.desired_file).read({ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.value_col)});
     require_rows(table, 2, "a closed loop needs at least two samples");
+    require_closed_loop_memory(static_cast<double>(table.rows()), a, footprint, {});
     require_increasing(table, 0);
     s.t = table.columns[0];
     s.u_d = table.columns[1];
@@ -126,6 +170,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
                          {"time_column", table.names[0]}, {"value_column", table.names[1]}, {"unit", "deg"}};
   } else {
     const double duration = a.duration_s.value_or(s.scenario.duration_s);
+    require_closed_loop_memory(sample_count(duration, a.rate_hz), a, footprint, {"duration", "rate"});
     const SampledTrajectory d = sample_trajectory(parse_trajectory(a.trajectory), a.rate_hz, duration);
     s.t = d.t;
     s.u_d = d.value;

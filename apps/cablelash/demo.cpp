@@ -16,6 +16,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "commands.hpp"
 
 namespace cablelash::cli {
@@ -60,9 +61,9 @@ void add_demo_command(CLI::App& app) {
   cmd->callback([out] {
     namespace fs = std::filesystem;
     const fs::path dir(*out);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (!fs::is_directory(dir, ec)) throw OutputError(*out + ": cannot create the output folder");
+    OutputSet folder;  // each step writes its files through its own set, into this folder
+    folder.folder(*out, "-o");
+    folder.commit();
     const std::string log = (dir / "laprotek-log.csv").string(), params = (dir / "laprotek-params.json").string();
     const std::string sweep = (dir / "sweep.csv").string(), summary = (dir / "sweep.json").string();
     const auto t0 = std::chrono::steady_clock::now();

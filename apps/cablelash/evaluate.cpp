@@ -9,6 +9,7 @@
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_writer.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "adaptive_options.hpp"
@@ -30,7 +31,28 @@ struct EvaluateArgs {
 };
 
 void run_evaluate(const EvaluateArgs& a) {
+  // Every output declared and checked before any input is read or any work done.
+  const bool rls = a.adaptive.mode == "rls";
+  const std::string metrics_path = a.metrics.empty() ? beside(a.output, ".metrics.json") : a.metrics;
+  const std::string estimates_path =
+      !rls ? "" : (a.adaptive.estimates.empty() ? beside(a.output, ".estimates.csv") : a.adaptive.estimates);
+  OutputSet out;
+  add_closed_loop_inputs(out, a.loop);
+  out.add_input(a.adaptive.initial_params, "--initial-params");
+  out.declare(a.output, "-o");
+  out.declare(metrics_path, a.metrics.empty() ? "the metrics (-o + .metrics.json)" : "--metrics");
+  out.declare(estimates_path, a.adaptive.estimates.empty() ? "the estimates (-o + .estimates.csv)" : "--estimates");
+  out.check();
+
   ClosedLoopInputs in = load_closed_loop_inputs(a.loop);
+  // The per-cycle table is bounded by the run: a cycle of at least one sample interval.
+  if (a.adaptive.cycle_s) {
+    const std::vector<double>& t = in.setup.t;
+    const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);  // [s] mean
+    if (!(*a.adaptive.cycle_s >= dt))
+      throw UsageError("--cycle: must be at least the sampling interval " + message_number(dt) +
+                       " s (a row per cycle, at most one per sample), got " + message_number(*a.adaptive.cycle_s));
+  }
   InverseOptions inv = a.options;
   inv.kind = parse_inverse_kind(a.inverse);
   inv.validate();
@@ -100,42 +122,12 @@ void run_evaluate(const EvaluateArgs& a) {
                               {"integrator", in.setup.integrator.exponential ? "exponential" : "rk4"},
                               {"switch_steps", in.setup.integrator.switch_steps}};
 
-  // The series and its metrics are one result: the metrics are checked before anything is
-  // written, and a series whose metrics cannot be written is removed again.
-  const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
-  if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
-  // A rename over a device or a symlink would replace it: refuse those.
-  for (const std::string& path : {a.output, metrics_path}) {
-    std::error_code ec;
-    const auto st = std::filesystem::symlink_status(path, ec);
-    if (path != "-" && !path.empty() && !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-      throw OutputError(path + ": exists and is not a regular file (use '-' for stdout)");
-  }
-  if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
-  const bool rls = adaptive && a.adaptive.mode == "rls";
-  const std::string estimates_path =
-      !rls ? "" : (a.adaptive.estimates.empty() ? (a.output == "-" ? "" : a.output + ".estimates.csv") : a.adaptive.estimates);
+  // The series, its estimates and its metrics are one result: one commit.
   if (!estimates_path.empty()) meta["estimates"] = estimates_path;
-  write_csv(a.output, columns, comments);
-  if (!estimates_path.empty()) {
-    try {
-      write_estimates_csv(estimates_path, adaptive->estimates, {comments.front()});
-    } catch (...) {
-      if (a.output != "-") std::remove(a.output.c_str());
-      throw;
-    }
-  }
-  if (metrics_path == "-") {
-    std::cout << meta.dump(2) << "\n";
-  } else if (!metrics_path.empty()) {
-    try {
-      write_json_file(metrics_path, meta);
-    } catch (...) {
-      if (a.output != "-") std::remove(a.output.c_str());
-      if (!estimates_path.empty() && estimates_path != "-") std::remove(estimates_path.c_str());
-      throw;
-    }
-  }
+  out.set(a.output, format_csv(columns, comments));
+  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front()}));
+  if (!metrics_path.empty()) out.set(metrics_path, format_json(meta, metrics_path));
+  out.commit();
   if (!a.quiet) {
     const EvaluationMetrics& m = r.metrics;
     std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << settings << ": max error "
@@ -173,7 +165,13 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json; '-' = stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
   add_adaptive_options(cmd, args->adaptive);
-  cmd->callback([args] { run_with_flags(kClosedLoopFlags, [&] { run_evaluate(*args); }); });
+  cmd->callback([args, cmd] {
+    // The online estimator's options with no estimator: an error, as in sweep.
+    if (args->adaptive.mode != "rls")
+      for (const char* flag : {"--forgetting", "--estimates", "--initial-params", "--initial-guess", "--update-rate"})
+        if (cmd->count(flag) > 0) throw UsageError(std::string(flag) + ": only with --adaptive rls");
+    run_with_flags(kClosedLoopFlags, [&] { run_evaluate(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

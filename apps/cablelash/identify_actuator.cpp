@@ -13,6 +13,7 @@
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "commands.hpp"
 #include "validators.hpp"
@@ -29,12 +30,22 @@ struct IdentifyActuatorArgs {
 };
 
 void run_identify_actuator(const IdentifyActuatorArgs& a) {
+  OutputSet out;
+  out.add_input(a.log, "the log");
+  out.declare(a.output, "-o");
+  out.check();
   CsvReadOptions ro;
   ro.min_rows = 20;
   // Read once ("-", FIFOs and /dev/stdin work); a corrupt row would decide the fit.
   CsvTable table = CsvInput(a.log).read(
       {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.command_col), ColumnSelector::parse(a.motor_col)},
       ro);
+  const char* flags[] = {"--time-col", "--command-col", "--motor-col"};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (table.names[i] == table.names[j])
+        throw UsageError(std::string(flags[j]) + " and " + flags[i] + " are the same column \"" + table.names[i] +
+                         "\": the fit needs time, command and motor angle as three columns");
   refuse_gross_outliers(table, 0);  // a corrupt time first, else "not increasing" blames it
   require_increasing(table, 0);
   refuse_gross_outliers(table, 1);
@@ -52,8 +63,8 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
                                  {"max_iterations", a.options.max_iterations},
                                  {"substeps", a.options.substeps}};
   const nlohmann::json doc = actuator_to_json(fit, inputs);
-  if (a.output == "-") std::cout << doc.dump(2) << "\n";
-  else write_json_file(a.output, doc);
+  out.set(a.output, format_json(doc, a.output));
+  out.commit();
   if (!a.quiet) {
     const ActuatorModel& m = fit.model;
     std::cerr << "cablelash identify-actuator: omega_n " << message_number(m.omega_n()) << " rad/s, zeta "

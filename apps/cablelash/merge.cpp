@@ -3,6 +3,7 @@
 
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "commands.hpp"
 #include "sweep_options.hpp"
@@ -20,15 +21,21 @@ struct MergeArgs {
 
 void run_merge(const MergeArgs& a) {
   const SweepObjective objective = a.objective.objective_value();
-  const MergeReport r = merge_sweep_files(a.inputs, a.output);
+  OutputSet out;
+  for (const std::string& shard : a.inputs) out.add_input(shard, "the shard");
+  out.declare(a.output, "-o");
+  out.declare(a.objective.summary, "--summary");
+  out.check();
+  const MergeReport r = merge_sweep_files(a.inputs, a.output, out);
   if (!a.objective.summary.empty()) {
     nlohmann::json doc = summarize_sweep(r.settings, r.rows, objective);
     doc["tool"] = "cablelash merge";
     doc["version"] = kVersion;
     doc["table"] = a.output;
     doc["merged_from"] = a.inputs;
-    write_json_file(a.objective.summary, doc);
+    out.set(a.objective.summary, format_json(doc, a.objective.summary));
   }
+  out.commit();
   if (!a.quiet)
     std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.rows.size() << " runs -> " << a.output
               << "\n";

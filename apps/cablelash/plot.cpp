@@ -5,7 +5,12 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/plot/render.hpp"
 #include "cablelash/report/figures.hpp"
 #include "cablelash/report/inputs.hpp"
@@ -24,6 +29,7 @@ struct PlotArgs {
   double dpi = 0.0;
   std::string title;
   report::InverseShape shape;
+  double max_memory_bytes = 0.0;  //!< [bytes] --max-memory
   std::string estimates;  // adaptive: the estimates CSV (default: beside the RLS run)
   bool quiet = false;
 };
@@ -101,6 +107,18 @@ plot::Figure make_figure(const PlotArgs& a) {
 }
 
 void run_plot(const PlotArgs& a) {
+  const std::string format = plot::figure_format_for(a.output, "-o");
+  if (a.kind == "inverses") {
+    // One triangle cycle and a half at the shape's rate: t, u and each inverse's command,
+    // offset, filtered offset and direction (about 12 doubles = 96 B, 128 B with growth).
+    const double samples = std::ceil(1.5 * a.shape.period_s * a.shape.rate_hz) + 1.0;
+    require_memory({samples * 128.0, message_number(samples) + " samples x 128 B", {"period_s"}}, a.max_memory_bytes);
+  }
+  OutputSet out;
+  for (const std::string& file : a.files) out.add_input(file, "the input");
+  out.add_input(a.estimates, "--estimates");
+  out.declare(a.output, "-o");
+  out.check();
   plot::Figure f = make_figure(a);
   if (!a.size.empty()) {
     const auto x = a.size.find('x');
@@ -132,7 +150,8 @@ void run_plot(const PlotArgs& a) {
   } catch (const DataError& e) {
     throw UsageError(e.what());
   }
-  plot::write_figure(f, a.output);
+  out.set(a.output, plot::encode_figure(f, format));
+  out.commit();
   if (!a.quiet) std::cerr << "cablelash plot " << a.kind << ": " << f.width_px << "x" << f.height_px << " px -> " << a.output << "\n";
 }
 
@@ -173,7 +192,10 @@ void add_plot_command(CLI::App& app) {
       ->check(positive())
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "no message on stderr");
-  cmd->callback([args] { run_plot(*args); });
+  add_max_memory_option(*cmd, args->max_memory_bytes);
+  cmd->callback([args] {
+    run_with_flags({{"period_s", "--period"}, {"max_memory_bytes", "--max-memory"}}, [&] { run_plot(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/report/report.hpp"
 #include "commands.hpp"
 #include "cli_common.hpp"
@@ -33,7 +34,9 @@ void run_report_command(const ReportArgs& a) {
   r.embed = a.embed;
   r.figures = !a.no_figures;
   r.settle_s = a.settle_s;
-  const report::ReportResult out = report::run_report(r);
+  OutputSet set;
+  const report::ReportResult out = report::run_report(r, set);
+  set.commit();
   if (!a.quiet) {
     std::cerr << "cablelash report: " << out.sections.size() << " sections, " << out.figure_paths.size()
               << " figures -> " << out.markdown_path << "\n";

@@ -59,7 +59,7 @@ void add_simulate_command(CLI::App& app) {
   add_angle_units_option(*cmd, opt->angle_units, "Angle unit of the files and --trajectory");
   add_output_option(*cmd, opt->request.output, "Log CSV");
   cmd->add_option("--meta", opt->request.metadata,
-                  "Metadata JSON (default: <output>.meta.json; none for stdout)");
+                  "Metadata JSON (default: <output>.meta.json; none for stdout or a device)");
   add_max_memory_option(*cmd, opt->request.max_memory_bytes);
   add_quiet_flag(*cmd, opt->quiet);
 
@@ -70,7 +70,7 @@ void add_simulate_command(CLI::App& app) {
     if (cmd->count("--rate") > 0) request.rate_hz = opt->rate;
     std::vector<NamedPath> outputs{{request.output, "-o"}};
     if (!request.metadata.empty()) outputs.push_back({request.metadata, "--meta"});
-    else if (request.output != "-") outputs.push_back({request.output + ".meta.json", "the metadata (-o + .meta.json)"});
+    else outputs.push_back({beside(request.output, ".meta.json"), "the metadata (-o + .meta.json)"});
     require_separate_files({{request.scenario, "--scenario"}, {request.command_file, "--command"}}, outputs);
     const SimulateReport report = run_simulate(request);
     if (!opt->quiet) {

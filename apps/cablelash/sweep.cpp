@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 #ifdef __GLIBC__
@@ -12,6 +13,7 @@
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/refine.hpp"
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
@@ -42,6 +44,13 @@ struct SweepArgs {
   bool quiet = false;
 };
 
+/// One run of a sweep per sample: the command, the plant's five series and the command
+/// in rad (7 doubles = 56 B), with vectors' growth: 100 B.
+constexpr double kSweepRunBytesPerSample = 100.0;
+/// One row of the table kept until the end: its text (up to about 300 B) and the SweepRow
+/// (point, status, message, metrics, solver and RLS counts: about 300 B).
+constexpr double kSweepRowBytes = 600.0;
+
 std::string seconds(double s) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", s);
@@ -63,7 +72,28 @@ std::vector<double> parse_list(const std::string& text) {
 }
 
 void run_sweep_command(const SweepArgs& a) {
-  ClosedLoopInputs in = load_closed_loop_inputs(a.loop);
+  // Every output declared and checked before any input is read (the journal joins them
+  // in run_sweep, checked again before the first run).
+  OutputSet out;
+  add_closed_loop_inputs(out, a.loop);
+  out.add_input(a.adaptive.initial_params, "--initial-params");
+  out.declare(a.output, "-o");
+  out.declare(a.objective.summary, "--summary");
+  out.check();
+
+  // Bounds before work: the runs in flight hold their samples, the table holds its rows.
+  const double runs = 3.0 + static_cast<double>(parse_list(a.zhou_k).size()) +
+                      static_cast<double>(GridAxis::parse(a.zeta, "--zeta").n) *
+                          static_cast<double>(GridAxis::parse(a.omega, "--omega").n) *
+                          (a.adaptive.mode == "rls" ? static_cast<double>(parse_forgetting_axis(
+                                                          a.forgetting, "--forgetting", parse_spacing(a.spacing)).size())
+                                                    : 1.0);
+  ClosedLoopFootprint footprint;
+  footprint.bytes_per_sample = kSweepRunBytesPerSample;
+  footprint.runs_at_once = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+  footprint.other_bytes = runs * kSweepRowBytes;
+  footprint.other_what = message_number(runs) + " rows x " + message_number(kSweepRowBytes) + " B (--zeta x --omega)";
+  ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
   SweepRequest request;
   SweepSettings& s = request.settings;
   s.setup = std::move(in.setup);
@@ -117,7 +147,7 @@ void run_sweep_command(const SweepArgs& a) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
-  const SweepReport report = run_sweep(request);
+  const SweepReport report = run_sweep(request, out);
   std::size_t failed = 0;
   for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
 
@@ -146,8 +176,9 @@ void run_sweep_command(const SweepArgs& a) {
                         {"runs_now", report.ran}, {"runs_resumed", report.resumed},
                         {"torn_lines_dropped", report.torn_dropped},
                         {"runs_per_s", report.wall_time_s > 0 ? static_cast<double>(report.ran) / report.wall_time_s : 0.0}};
-    write_json_file(a.objective.summary, doc);
+    out.set(a.objective.summary, format_json(doc, a.objective.summary));
   }
+  out.commit();  // the table and the summary together; the journal goes after them
   if (!a.quiet) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
               << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "

@@ -3,7 +3,7 @@
 #include <exception>
 #include <iostream>
 
-#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/plant/scenario.hpp"
 
 int main(int argc, char** argv) {
@@ -12,7 +12,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    cablelash::write_file_atomically(argv[1], cablelash::scenario_keys_markdown());
+    cablelash::OutputSet out;
+    out.add(argv[1], cablelash::scenario_keys_markdown());
+    out.commit();
   } catch (const std::exception& e) {
     std::cerr << "cablelash_scenario_keys: " << e.what() << "\n";
     return 73;

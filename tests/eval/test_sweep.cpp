@@ -18,6 +18,8 @@
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "error_message.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 namespace cablelash {
 namespace {
@@ -172,12 +174,12 @@ TEST(Sweep, MergeRefusesGapsDuplicatesAndShardsOfOtherSweeps) {
   const std::string rows1 = read_file(shards[1]);
   text += rows1.substr(rows1.rfind('\n', rows1.size() - 2) + 1);
   const std::string tampered = (dir / "tampered.csv").string();
-  write_file_atomically(tampered, text);
+  put_file(tampered, text);
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("does not belong to shard 0/3"), std::string::npos);
   // Edited settings no longer match their hash.
   std::string edited = read_file(shards[0]);
   edited.replace(edited.find("\"settle_s\":1"), 12, "\"settle_s\":2");
-  write_file_atomically(tampered, edited);
+  put_file(tampered, edited);
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("do not match their hash"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
 }
@@ -199,7 +201,7 @@ TEST(Sweep, ResumeDropsATornLastLineAndRedoesIt) {
   }
   std::string journal = table.substr(0, head_end) + lines[7] + lines[2] + lines[0] + lines[11] + lines[5];
   journal += lines[8].substr(0, lines[8].size() / 2);
-  write_file_atomically(out.string() + ".partial", journal);
+  put_file(out.string() + ".partial", journal);
   const SweepReport r = sweep_to(s, out, 2, {}, true);
   EXPECT_EQ(r.resumed, 5u);
   EXPECT_EQ(r.torn_dropped, 1u);
@@ -208,7 +210,7 @@ TEST(Sweep, ResumeDropsATornLastLineAndRedoesIt) {
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   // Resuming a finished table runs nothing; resuming with other settings is refused.
   EXPECT_EQ(sweep_to(s, out, 1, {}, true).ran, 0u);
-  write_file_atomically(out.string() + ".partial", journal);
+  put_file(out.string() + ".partial", journal);
   SweepSettings other = s;
   other.zhou_k = {1.0};
   EXPECT_NE(testing::error_message<UsageError>([&] { (void)sweep_to(other, out, 1, {}, true); })
@@ -375,7 +377,7 @@ TEST(AdaptiveSweep, LambdaIsTheOutermostAxisAndEachRowIsTheAdaptiveLoopOnItsPoin
     return q;
   }();
   // The head, rows 0-3, half of row 4: a killed sweep's journal.
-  write_file_atomically((dir / "resumed.csv.partial").string(), text.substr(0, row4 + 20));
+  put_file((dir / "resumed.csv.partial").string(), text.substr(0, row4 + 20));
   const SweepReport resumed = sweep_to(s, dir / "resumed.csv", 2, {}, true);
   EXPECT_EQ(resumed.resumed, 4u);
   EXPECT_EQ(resumed.torn_dropped, 1u);

@@ -10,6 +10,12 @@
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
+static void put_csv(const std::string& path, const std::vector<cablelash::CsvColumn>& c,
+                    const std::vector<std::string>& comments = {}) {
+  put_file(path, cablelash::format_csv(c, comments));
+}
 
 namespace fs = std::filesystem;
 using namespace cablelash;
@@ -40,7 +46,7 @@ TEST(IdentifyLog, WritesTheParameterFileOfAnExactBacklash) {
     u.push_back(b.step(v.back()));
   }
   const std::string log = (dir / "log.csv").string();
-  write_csv(log, {{"t", t}, {"v", v}, {"u", u}});
+  put_csv(log, {{"t", t}, {"v", v}, {"u", u}});
   IdentifyRequest r;
   r.log = log;
   r.input_column = "v";

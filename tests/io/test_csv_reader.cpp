@@ -25,6 +25,12 @@
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
+static void put_csv(const std::string& path, const std::vector<cablelash::CsvColumn>& c,
+                    const std::vector<std::string>& comments = {}) {
+  put_file(path, cablelash::format_csv(c, comments));
+}
 
 namespace cablelash {
 namespace {
@@ -277,7 +283,7 @@ TEST(CsvReader, RoundTripsWhatCsvWriterWritesAcrossBlocks) {
     columns[2].values.push_back(n(rng) * 1e-9);
   }
   const auto path = std::filesystem::temp_directory_path() / ("cablelash_csv_rt_" + std::to_string(::getpid()) + ".csv");
-  write_csv(path.string(), columns, {"round trip"});
+  put_csv(path.string(), columns, {"round trip"});
   const auto t = read_csv(path.string(), cols({"Angle x", "time", "Tendon Disp."}));
   std::filesystem::remove(path);
   ASSERT_EQ(t.rows(), rows);

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 namespace fs = std::filesystem;
 using namespace cablelash;
@@ -29,7 +31,7 @@ TEST(FileIo, AtomicWriteThenReadGivesTheSameBytes) {
   const auto dir = scratch_dir("roundtrip");
   const std::string path = (dir / "out.txt").string();
   const std::string bytes = std::string("line 1\nzero byte: ") + '\0' + "\nend";
-  write_file_atomically(path, bytes);
+  put_file(path, bytes);
   EXPECT_EQ(read_file(path), bytes);
   EXPECT_EQ(files_in(dir), 1u) << "no temporary file may be left beside the output";
 }
@@ -37,15 +39,15 @@ TEST(FileIo, AtomicWriteThenReadGivesTheSameBytes) {
 TEST(FileIo, OverwriteReplacesTheWholeFile) {
   const auto dir = scratch_dir("overwrite");
   const std::string path = (dir / "out.txt").string();
-  write_file_atomically(path, std::string(10000, 'a'));
-  write_file_atomically(path, "short");
+  put_file(path, std::string(10000, 'a'));
+  put_file(path, "short");
   EXPECT_EQ(read_file(path), "short");
 }
 
 TEST(FileIo, UnwritableFolderIsAnOutputErrorNamingThePath) {
   const std::string path = "/nonexistent-folder-cablelash/out.csv";
   try {
-    write_file_atomically(path, "x");
+    put_file(path, "x");
     FAIL() << "expected OutputError";
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();

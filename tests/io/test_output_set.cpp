@@ -9,6 +9,8 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 namespace fs = std::filesystem;
 using namespace cablelash;
@@ -41,7 +43,7 @@ TEST(OutputSet, WritesEveryFileWhole) {
 TEST(OutputSet, AFailedSecondRenamePutsTheFirstFileBack) {
   const auto dir = scratch_dir("rollback");
   const std::string first = (dir / "log.csv").string();
-  write_file_atomically(first, "old log\n");
+  put_file(first, "old log\n");
   fs::create_directories(dir / "meta.json" / "occupied");
   OutputSet out;
   out.add(first, "new log\n");
@@ -70,7 +72,7 @@ TEST(OutputSet, AFailedSecondRenameRemovesAFirstFileThatWasNotThere) {
 TEST(OutputSet, AnUnwritableSecondFileLeavesTheFirstUntouched) {
   const auto dir = scratch_dir("unwritable");
   const std::string first = (dir / "trace.csv").string();
-  write_file_atomically(first, "old trace\n");
+  put_file(first, "old trace\n");
   OutputSet out;
   out.add(first, "new trace\n");
   out.add("/nonexistent-folder-cablelash/params.json", "{}\n");
@@ -116,13 +118,13 @@ TEST(OutputSet, FormatJsonRefusesNonFiniteNumbersNamingThePointer) {
 
 TEST(OutputSet, ASymbolicLinkStaysAndItsTargetIsReplaced) {
   const auto dir = scratch_dir("symlink");
-  write_file_atomically((dir / "real.csv").string(), "old\n");
+  put_file((dir / "real.csv").string(), "old\n");
   fs::create_symlink("real.csv", dir / "link.csv");
-  write_file_atomically((dir / "link.csv").string(), "new\n");
+  put_file((dir / "link.csv").string(), "new\n");
   EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
   EXPECT_EQ(read_file((dir / "real.csv").string()), "new\n");
   fs::create_symlink("not-yet.csv", dir / "dangling.csv");
-  write_file_atomically((dir / "dangling.csv").string(), "created\n");
+  put_file((dir / "dangling.csv").string(), "created\n");
   EXPECT_TRUE(fs::is_symlink(dir / "dangling.csv"));
   EXPECT_EQ(read_file((dir / "not-yet.csv").string()), "created\n");
   EXPECT_EQ(entries_in(dir), 4u);
@@ -149,9 +151,9 @@ TEST(OutputSet, AFolderAsTargetIsRefusedBeforeWriting) {
 TEST(OutputSet, ReplacingAFileKeepsItsPermissions) {
   const auto dir = scratch_dir("mode");
   const std::string path = (dir / "p.json").string();
-  write_file_atomically(path, "1\n");
+  put_file(path, "1\n");
   fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
-  write_file_atomically(path, "2\n");
+  put_file(path, "2\n");
   EXPECT_EQ(fs::status(path).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
 }
 
@@ -163,7 +165,7 @@ TEST(OutputSet, StaleTemporariesOfDeadRunsAreRemovedLiveOnesKept) {
   const auto live = dir / (".log.csv.cablelash.tmp-" + std::to_string(::getppid()) + "-ef");
   const auto other = dir / (".log.csv.x.cablelash.tmp-" + std::to_string(dead) + "-01");
   for (const auto& p : {stale, stale_backup, live, other}) std::ofstream(p) << "x";
-  write_file_atomically((dir / "log.csv").string(), "new\n");
+  put_file((dir / "log.csv").string(), "new\n");
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_FALSE(fs::exists(stale_backup));
   EXPECT_TRUE(fs::exists(live));
@@ -173,7 +175,7 @@ TEST(OutputSet, StaleTemporariesOfDeadRunsAreRemovedLiveOnesKept) {
 TEST(RequireSeparateFiles, AnOutputOntoAnInputNamesBothEvenThroughLinks) {
   const auto dir = scratch_dir("inputs");
   const std::string in = (dir / "in.csv").string();
-  write_file_atomically(in, "t,v\n");
+  put_file(in, "t,v\n");
   fs::create_hard_link(in, dir / "hard.csv");
   fs::create_symlink(in, dir / "soft.csv");
   for (const std::string& out : {in, (dir / "hard.csv").string(), (dir / "soft.csv").string()}) {
@@ -191,4 +193,125 @@ TEST(RequireSeparateFiles, AnOutputOntoAnInputNamesBothEvenThroughLinks) {
   EXPECT_THROW(require_separate_files({}, {{(dir / "new.csv").string(), "-o"}, {(dir / "new.csv").string(), "--meta"}}),
                UsageError);
   EXPECT_EQ(read_file(in), "t,v\n");
+}
+
+// ---------------------------------------------------------------- declared before the work
+
+TEST(OutputSet, CheckRefusesAnOutputOntoAnInputBeforeAnythingIsWritten) {
+  const auto dir = scratch_dir("declared_input");
+  const std::string params = (dir / "p.json").string();
+  put_file(params, "{}\n");
+  OutputSet out;
+  out.add_input(params, "--params");
+  out.declare((dir / "ok.csv").string(), "-o");
+  out.declare(params, "--summary");
+  try {
+    out.check();
+    FAIL() << "expected a UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("--summary " + params + " is the input --params"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_file(params), "{}\n");
+  EXPECT_EQ(entries_in(dir), 1u);
+}
+
+TEST(OutputSet, CheckRefusesTwoOutputsOnStdoutNamingBothFlags) {
+  OutputSet out;
+  out.declare("-", "-o");
+  out.declare("/dev/stdout", "--summary");
+  try {
+    out.check();
+    FAIL() << "expected a UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("-o - (stdout) and --summary /dev/stdout both go to stdout"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(OutputSet, CheckRefusesAMissingFolderNamingTheOutput) {
+  const auto dir = scratch_dir("missing_folder");
+  OutputSet out;
+  out.declare((dir / "a.csv").string(), "-o");
+  out.declare((dir / "nodir" / "m.json").string(), "--metrics");
+  try {
+    out.check();
+    FAIL() << "expected an OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--metrics"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OutputSet, ADeclaredOutputWithoutContentsIsAProgrammingError) {
+  const auto dir = scratch_dir("unset");
+  OutputSet out;
+  out.declare((dir / "a.csv").string(), "-o");
+  EXPECT_THROW(out.commit(), std::logic_error);
+  EXPECT_EQ(entries_in(dir), 0u);
+}
+
+TEST(OutputSet, AFolderItMakesIsThereAfterACommitAndGoneAfterAFailedOne) {
+  const auto dir = scratch_dir("folder");
+  {
+    OutputSet out;
+    out.folder((dir / "rep" / "sub").string(), "-o");
+    out.add((dir / "rep" / "sub" / "report.md").string(), "# r\n");
+    out.commit();
+    EXPECT_EQ(read_file((dir / "rep" / "sub" / "report.md").string()), "# r\n");
+  }
+  fs::create_directories(dir / "blocked" / "occupied");
+  OutputSet out;
+  out.folder((dir / "new" / "deep").string(), "-o");
+  out.add((dir / "new" / "deep" / "report.md").string(), "# r\n");
+  out.add((dir / "blocked").string(), "x\n");  // a folder as a file: refused
+  EXPECT_THROW(out.commit(), OutputError);
+  EXPECT_FALSE(fs::exists(dir / "new")) << "both levels the set made are removed again";
+}
+
+TEST(OutputSet, AForeignFileAtTheJournalPathIsRefusedAndKept) {
+  const auto dir = scratch_dir("journal_foreign");
+  const std::string path = (dir / "z.csv.partial").string();
+  put_file(path, "{\"m\": 1, \"c_r\": 0.5, \"c_l\": -0.5}\n");
+  OutputSet out;
+  out.declare((dir / "z.csv").string(), "-o");
+  Journal& j = out.journal(path, "the journal", "# marker\n");
+  EXPECT_THROW(out.check(), OutputError);
+  EXPECT_THROW(j.start("# marker\nrow\n"), OutputError);
+  EXPECT_EQ(read_file(path), "{\"m\": 1, \"c_r\": 0.5, \"c_l\": -0.5}\n");
+}
+
+TEST(OutputSet, TheJournalIsRemovedByASuccessfulCommitOnlyAfterTheFilesAreInPlace) {
+  const auto dir = scratch_dir("journal");
+  const std::string table = (dir / "s.csv").string(), path = table + ".partial";
+  {
+    OutputSet out;
+    out.declare(table, "-o");
+    out.declare((dir / "nodir" / "s.json").string(), "--summary");
+    Journal& j = out.journal(path, "the journal", "# marker\n");
+    j.start("# marker\n");
+    j.append("row 1\n");
+    out.set(table, "table\n");
+    out.set((dir / "nodir" / "s.json").string(), "{}\n");
+    EXPECT_THROW(out.commit(), OutputError);
+  }
+  EXPECT_EQ(read_file(path), "# marker\nrow 1\n") << "a failed commit keeps the journal to resume from";
+  EXPECT_FALSE(fs::exists(table));
+  OutputSet out;
+  out.declare(table, "-o");
+  Journal& j = out.journal(path, "the journal", "# marker\n");
+  out.check();  // its own journal: accepted
+  j.resume_at(9);
+  j.append("row 1 again\n");
+  EXPECT_EQ(read_file(path), "# marker\nrow 1 again\n");
+  out.set(table, "table\n");
+  out.commit();
+  EXPECT_EQ(read_file(table), "table\n");
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(OutputSet, BesideNamesNoFileNextToStdoutOrADevice) {
+  EXPECT_EQ(beside("run.csv", ".metrics.json"), "run.csv.metrics.json");
+  EXPECT_EQ(beside("-", ".metrics.json"), "");
+  EXPECT_EQ(beside("/dev/null", ".metrics.json"), "");
+  EXPECT_EQ(beside("/dev/stdout", ".partial"), "");
 }

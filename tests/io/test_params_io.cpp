@@ -7,6 +7,9 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
+static void put_json(const std::string& path, const nlohmann::json& doc) { put_file(path, cablelash::format_json(doc, path)); }
 
 namespace fs = std::filesystem;
 using namespace cablelash;
@@ -27,7 +30,7 @@ TEST(ParamsIo, WrittenFileReadsBackExactly) {
   fs::create_directories(dir);
   const std::string path = (dir / "params.json").string();
   ParamsFile in{{1.0123456789012345, 2.4200000000000004, -2.41}, "mm", "deg"};
-  write_json_file(path, params_to_json(in));
+  put_json(path, params_to_json(in));
   const ParamsFile out = read_params_file(path);
   EXPECT_EQ(out.params.m, in.params.m);
   EXPECT_EQ(out.params.c_r, in.params.c_r);
@@ -54,7 +57,7 @@ TEST(ParamsIo, EachBadValueGivesAnErrorNamingIt) {
 TEST(ParamsIo, NonFiniteNumbersNeverReachAFile) {
   nlohmann::json doc = {{"fit", {{"rms", std::numeric_limits<double>::quiet_NaN()}}}};
   try {
-    write_json_file((fs::temp_directory_path() / "cablelash_nan.json").string(), doc);
+    put_json((fs::temp_directory_path() / "cablelash_nan.json").string(), doc);
     FAIL();
   } catch (const DataError& e) {
     EXPECT_NE(std::string(e.what()).find("/fit/rms"), std::string::npos) << e.what();
@@ -64,7 +67,7 @@ TEST(ParamsIo, NonFiniteNumbersNeverReachAFile) {
 
 TEST(ParamsIo, BrokenJsonIsADataErrorNamingTheFile) {
   const fs::path path = fs::temp_directory_path() / "cablelash_broken.json";
-  write_file_atomically(path.string(), "{\"m\": 1,");
+  put_file(path.string(), "{\"m\": 1,");
   try {
     (void)read_params_file(path.string());
     FAIL();

@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 using namespace cablelash::plot;
 
@@ -333,18 +335,22 @@ TEST(Render, SvgHasTheSameContentAndEscapesText) {
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
 }
 
-TEST(Render, WriteFigureWritesPngOrSvgWholeAndReportsUnwritablePaths) {
+TEST(Render, EncodeFigureGivesPngOrSvgByTheFileNamesEnding) {
   const auto dir = std::filesystem::temp_directory_path() / "cablelash_plot_test";
   std::filesystem::create_directories(dir);
   const Figure f = line_figure({0, 1}, {0, 1}, 0, 1, 0, 1);
-  write_figure(f, (dir / "a.png").string());
-  write_figure(f, (dir / "a.svg").string());
+  put_file((dir / "a.png").string(), encode_figure(f, figure_format_for((dir / "a.png").string(), "-o")));
+  put_file((dir / "a.svg").string(), encode_figure(f, figure_format_for((dir / "A.SVG").string(), "-o")));
   std::ifstream png(dir / "a.png", std::ios::binary);
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
   ASSERT_GT(bytes.size(), 100u);
   EXPECT_EQ(png_size(bytes), std::make_pair(640, 480));
   EXPECT_GT(std::filesystem::file_size(dir / "a.svg"), 500u);
-  EXPECT_THROW(write_figure(f, "/nonexistent/dir/a.png"), cablelash::OutputError);
+  std::ifstream svg(dir / "a.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("<svg"), std::string::npos) << "an .SVG name is SVG, not PNG";
+  EXPECT_THROW((void)figure_format_for("x.jpg", "-o"), cablelash::UsageError);
+  EXPECT_THROW((void)figure_format_for("x", "-o"), cablelash::UsageError);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 #include "cablelash/core/inverse.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
@@ -25,6 +26,25 @@ std::string to_string(InverseKind kind) {
     case InverseKind::smooth: return "smooth";
   }
   return "?";
+}
+
+double smooth_fastest_pole(double zeta, double omega) noexcept {
+  return zeta > 1.0 ? omega * (zeta + std::sqrt((zeta - 1.0) * (zeta + 1.0))) : omega;
+}
+
+CheckResult smooth_pole_problem(const InverseOptions& o, double rate_hz, const std::string& samples) {
+  if (o.kind != InverseKind::smooth) return std::nullopt;
+  const double nyquist = std::numbers::pi * rate_hz;  // [rad/s]
+  const double limit = 100.0 * nyquist;                // [rad/s]
+  const double fast_pole = smooth_fastest_pole(o.zeta, o.omega);
+  if (fast_pole <= limit) return std::nullopt;
+  const bool by_zeta = o.zeta > 1.0;
+  return Problem{by_zeta ? "zeta" : "omega", message_number(by_zeta ? o.zeta : o.omega),
+                 "with {1}, puts the filter's fastest pole omega (zeta + sqrt(zeta^2 - 1)) at " +
+                     message_number(fast_pole) + " rad/s, above 100 x the Nyquist rate pi x " +
+                     message_number(rate_hz) + " Hz of " + samples + " (" + message_number(limit) +
+                     " rad/s): lower them",
+                 {by_zeta ? "omega" : "zeta"}};
 }
 
 CheckResult InverseOptions::check() const {

@@ -1,11 +1,28 @@
 #include "cablelash/core/series.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 
 namespace cablelash {
+
+std::string samples_hash(std::initializer_list<std::span<const double>> series) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::span<const double> s : series)
+    for (const double x : s) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &x, sizeof x);
+      h = (h ^ bits) * 1099511628211ull;  // a word at a time: 10^7 samples in milliseconds
+    }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 
 std::optional<std::string> check_series(std::span<const double> t, std::initializer_list<NamedSeries> values,
                                         const SeriesRules& rules) {

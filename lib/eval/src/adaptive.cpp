@@ -621,6 +621,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
                                  const AdaptiveOptions& adaptive, const BacklashDrift& drift) {
   setup.validate();
   inverse.validate();
+  require_filter_within_sampling(setup, inverse);
   adaptive.validate();
   drift.validate();
   if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
@@ -724,8 +725,7 @@ nlohmann::json to_json(const AdaptiveStats& s) {
           {"final_estimate_deg", {{"m", s.final_estimate.m}, {"c_r", s.final_estimate.c_r}, {"c_l", s.final_estimate.c_l}}}};
 }
 
-void write_estimates_csv(const std::string& path, const std::vector<EstimateRow>& rows,
-                         const std::vector<std::string>& comments) {
+std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments) {
   std::vector<CsvColumn> c = {{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"m_2sigma", {}}, {"c_r_2sigma", {}},
                               {"c_l_2sigma", {}}, {"rls_m", {}}, {"rls_c_r", {}}, {"rls_c_l", {}},
                               {"covariance_trace", {}}, {"accepted", {}}};
@@ -743,7 +743,7 @@ void write_estimates_csv(const std::string& path, const std::vector<EstimateRow>
   lines.push_back("units: t [s], m [deg/deg], c_r [deg], c_l [deg] (the inverse's estimate after the tick), *_2sigma: "
                   "two standard deviations of the RLS estimate (sigma^2 P, fading residual variance), rls_*: the RLS "
                   "estimate offered, accepted: 1 if it became the inverse's estimate");
-  write_csv(path, c, lines);
+  return format_csv(c, lines);
 }
 
 }  // namespace cablelash

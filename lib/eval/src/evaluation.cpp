@@ -164,14 +164,22 @@ EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std:
   return report_of(setup, v_deg, v_rad, run_plant(setup, v_rad));
 }
 
+void require_filter_within_sampling(const EvaluationSetup& setup, const InverseOptions& inverse) {
+  if (setup.t.size() < 2) return;
+  const double rate = static_cast<double>(setup.t.size() - 1) / (setup.t.back() - setup.t.front());  // [Hz] mean
+  if (auto p = smooth_pole_problem(inverse, rate, "the desired samples")) throw FieldError(*p);
+}
+
 EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {
   setup.validate();
+  require_filter_within_sampling(setup, inverse);
   const InverseResult v = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse);
   return evaluate_motor_command(setup, v.v);
 }
 
 EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse, bool validated) {
   if (!validated) setup.validate();
+  require_filter_within_sampling(setup, inverse);
   std::vector<double> v = std::move(compute_inverse(setup.backlash, setup.t, setup.u_d, inverse).v);
   for (double& x : v) x /= kDeg;
   return metrics_of(setup, v, run_plant(setup, v));

@@ -111,7 +111,13 @@ Shard Shard::parse(const std::string& text) {
 std::optional<Shard> Shard::from_slurm_environment(const std::function<const char*(const char*)>& getenv) {
   const char* id = getenv("SLURM_ARRAY_TASK_ID");
   const char* count = getenv("SLURM_ARRAY_TASK_COUNT");
-  if (id == nullptr || count == nullptr) return std::nullopt;
+  if (id == nullptr && count == nullptr) return std::nullopt;
+  // One without the other: a job script mistake; running the whole sweep in every task
+  // would repeat the same work N times.
+  if (id == nullptr || count == nullptr)
+    throw UsageError(std::string(id == nullptr ? "SLURM_ARRAY_TASK_COUNT" : "SLURM_ARRAY_TASK_ID") + " is set but " +
+                     (id == nullptr ? "SLURM_ARRAY_TASK_ID" : "SLURM_ARRAY_TASK_COUNT") +
+                     " is not: set both (a Slurm array job does) or give --shard I/N");
   auto number = [&](const char* name, const char* text) {
     long x = 0;
     if (!parse_int(std::string_view(text), x))
@@ -423,7 +429,7 @@ std::string adaptive_units_line() {
 }  // namespace
 
 std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard) {
-  std::string head = "# cablelash sweep table (docs/sweep.md)\n";
+  std::string head = kSweepTableMarker;
   head += "# settings: " + settings.dump() + "\n";
   head += "# settings_hash: " + settings_hash(settings) + "\n";
   head += "# runs: " + std::to_string(runs) + "\n";
@@ -508,7 +514,8 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       f.torn_tail = true;
       break;
     }
-    const std::string_view line(text.data() + pos, nl - pos);
+    std::string_view line(text.data() + pos, nl - pos);
+    if (line.ends_with('\r')) line.remove_suffix(1);  // a table that went through a CRLF editor or transfer
     pos = nl + 1;
     f.complete_bytes = pos;  // everything up to here is whole lines
     if (line.starts_with("#")) {
@@ -626,47 +633,6 @@ std::string format_sweep_table(const nlohmann::json& settings, const std::vector
 
 namespace {
 
-/// A journal opened for appending whole lines.
-class Journal {
- public:
-  Journal(const std::string& path, bool truncate) : path_(path) {
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (truncate ? O_TRUNC : 0), 0644);
-    if (fd_ < 0) throw OutputError(path + ": cannot write: " + std::strerror(errno));
-  }
-  ~Journal() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Journal(const Journal&) = delete;
-  Journal& operator=(const Journal&) = delete;
-
-  /// One write per call, so a killed process leaves whole lines (or one torn last line).
-  void append(const std::string& text) {
-    const char* p = text.data();
-    std::size_t left = text.size();
-    while (left > 0) {
-      const ssize_t n = ::write(fd_, p, left);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        throw OutputError(path_ + ": write failed: " + std::strerror(errno));
-      }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
-/// A rename over a device or a symlink would replace it (/dev/stdout once): refuse.
-void require_regular_or_absent(const std::string& path) {
-  std::error_code ec;
-  const auto st = std::filesystem::symlink_status(path, ec);
-  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-    throw OutputError(path + ": exists and is not a regular file (use -o - for stdout)");
-}
-
 std::string whole_table(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard,
                         const std::vector<SweepRow>& rows) {
   return sweep_file_head(settings, runs, shard) + format_sweep_table(settings, rows);
@@ -675,6 +641,14 @@ std::string whole_table(const nlohmann::json& settings, std::size_t runs, const 
 }  // namespace
 
 SweepReport run_sweep(const SweepRequest& request) {
+  OutputSet out;
+  out.declare(request.output, "-o");
+  SweepReport report = run_sweep(request, out);
+  out.commit();
+  return report;
+}
+
+SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
   const SweepSettings& settings = request.settings;
   settings.validate();
   if (request.shard.count < 1 || request.shard.index >= request.shard.count)
@@ -693,16 +667,18 @@ SweepReport run_sweep(const SweepRequest& request) {
   };
 
   std::map<std::size_t, SweepRow> done;
-  const bool to_stdout = request.output == "-";
-  const std::string journal_path = request.output + ".partial";
-  std::unique_ptr<Journal> journal;
+  // A journal goes beside a file; stdout, devices and FIFOs get none (and cannot resume).
+  const std::string journal_path = beside(request.output, ".partial");
+  const bool to_stdout = journal_path.empty();
+  Journal* journal = nullptr;
   if (to_stdout) {
-    if (request.resume) throw FieldError(Problem{"resume", "", "needs an output file, not stdout"});
+    if (request.resume) throw FieldError(Problem{"resume", "", "needs an output file, not stdout or a device"});
+    out.check();
   } else {
-    require_regular_or_absent(request.output);
-    require_regular_or_absent(journal_path);
+    journal = &out.journal(journal_path, "the journal (-o + .partial)", kSweepTableMarker);
+    out.check();  // the journal with the outputs and inputs, before any run
     std::error_code ec;
-    const bool have_journal = std::filesystem::exists(journal_path, ec);
+    const bool have_journal = journal->exists();
     const bool have_output = std::filesystem::exists(request.output, ec);
     auto adopt = [&](const SweepFile& f, const std::string& what) {
       if (f.hash != report.hash)
@@ -718,25 +694,23 @@ SweepReport run_sweep(const SweepRequest& request) {
       }
     };
     if (request.resume && have_journal) {
-      const SweepFile f = read_sweep_file(journal_path, true);
+      SweepFile f;
+      try {
+        f = read_sweep_file(journal_path, true);
+      } catch (const DataError& e) {
+        throw DataError(std::string(e.what()) + "; this journal cannot be resumed: delete " + journal_path +
+                        " to start the sweep over");
+      }
       if (f.settings.is_null() || f.complete_bytes == 0) {
-        journal = std::make_unique<Journal>(journal_path, true);  // killed before its head: start over
-        journal->append(sweep_file_head(report.settings, points.size(), shard));
+        journal->start(sweep_file_head(report.settings, points.size(), shard));  // killed before its head
       } else {
         adopt(f, journal_path);
-        if (f.torn_tail) {
-          report.torn_dropped = 1;
-          if (::truncate(journal_path.c_str(), static_cast<off_t>(f.complete_bytes)) != 0)
-            throw OutputError(journal_path + ": cannot drop the torn last line: " + std::strerror(errno));
-        }
-        journal = std::make_unique<Journal>(journal_path, false);
+        if (f.torn_tail) report.torn_dropped = 1;
+        journal->resume_at(f.complete_bytes);
       }
-    } else if (request.resume && have_output) {
-      adopt(read_sweep_file(request.output, false), request.output);
-    }
-    if (!journal) {
-      journal = std::make_unique<Journal>(journal_path, true);
-      journal->append(sweep_file_head(report.settings, points.size(), shard));
+    } else {
+      if (request.resume && have_output) adopt(read_sweep_file(request.output, false), request.output);
+      journal->start(sweep_file_head(report.settings, points.size(), shard));
       // Rows of a finished table being resumed: carried into the new journal.
       for (const auto& [run, row] : done) journal->append(format_sweep_row(row, layout));
     }
@@ -785,21 +759,23 @@ SweepReport run_sweep(const SweepRequest& request) {
   report.rows.reserve(done.size());
   for (auto& [run, row] : done) report.rows.push_back(std::move(row));
 
-  const std::string table = whole_table(report.settings, points.size(), shard, report.rows);
-  if (to_stdout) {
-    std::fwrite(table.data(), 1, table.size(), stdout);
-    std::fflush(stdout);
-  } else {
-    write_file_atomically(request.output, table);
-    journal.reset();
-    std::remove(journal_path.c_str());
-  }
-  return report;
+  out.set(request.output, whole_table(report.settings, points.size(), shard, report.rows));
+  return report;  // the caller's commit puts the table in place and removes the journal
 }
 
 // ---------------------------------------------------------------- merge
 
 MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output) {
+  OutputSet out;
+  for (const std::string& p : paths) out.add_input(p, "the shard");
+  out.declare(output, "-o");
+  out.check();
+  MergeReport report = merge_sweep_files(paths, output, out);
+  out.commit();
+  return report;
+}
+
+MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output, OutputSet& out) {
   if (paths.empty()) throw UsageError("merge: no shard files given");
   std::vector<SweepFile> files;
   files.reserve(paths.size());
@@ -845,16 +821,7 @@ MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::
   report.hash = first.hash;
   report.shards = files.size();
   for (auto& [run, entry] : rows) report.rows.push_back(std::move(entry.first));
-  if (!output.empty()) {
-    if (output != "-") require_regular_or_absent(output);
-    const std::string table = whole_table(report.settings, first.runs, std::nullopt, report.rows);
-    if (output == "-") {
-      std::fwrite(table.data(), 1, table.size(), stdout);
-      std::fflush(stdout);
-    } else {
-      write_file_atomically(output, table);
-    }
-  }
+  if (!output.empty()) out.set(output, whole_table(report.settings, first.runs, std::nullopt, report.rows));
   return report;
 }
 

@@ -685,7 +685,11 @@ ActuatorModel read_actuator_file(const std::string& path) {
   const std::string text = read_file(path);
   const nlohmann::json doc = parse_json_strict(text, path);
   if (!doc.is_object()) throw DataError(path + ": must be a JSON object");
-  if (doc.contains("schema_version") && doc.at("schema_version") == 1)
+  if (!doc.contains("model") && doc.contains("m") && doc.contains("c_r") && doc.contains("c_l"))
+    throw DataError(path + ": is a backlash parameter file (m, c_r, c_l from identify), not an actuator file: "
+                    "--actuator takes the actuator.json of identify-actuator");
+  if (doc.contains("schema_version") && doc.at("schema_version") == 1 &&
+      (!doc.contains("model") || doc.at("model") == "second_order_limited"))
     throw DataError(path + ": schema_version 1 (model \"second_order_limited\", kinematic) is no longer read: "
                     "fit the log again with identify-actuator (schema_version " +
                     std::to_string(kActuatorSchemaVersion) + ", model \"" + kActuatorModelName + "\")");

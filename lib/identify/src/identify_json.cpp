@@ -21,6 +21,7 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
   else
     doc["standard_errors"] = nullptr;
   doc["inputs"] = {{"file", s.file},
+                   {"samples_hash", s.samples_hash},
                    {"columns", {{"time", s.time_column}, {"input", s.input_column}, {"output", s.output_column}}},
                    {"units", {{"time", "s"}, {"input", s.input_unit}, {"output", s.output_unit}}}};
   doc["samples"] = {{"total", r.samples},
@@ -68,10 +69,6 @@ std::string format_trace_csv(const std::vector<TracePoint>& trace) {
     cols[4].values.push_back(p.covariance_trace);
   }
   return format_csv(cols, {"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"});
-}
-
-void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace) {
-  write_file_atomically(path, format_trace_csv(trace));
 }
 
 std::string identification_summary(const IdentificationResult& r, const IdentifySource& s) {

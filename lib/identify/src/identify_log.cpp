@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/csv_input.hpp"
@@ -13,6 +15,22 @@
 #include "cablelash/io/output_set.hpp"
 
 namespace cablelash {
+
+namespace {
+
+/// The log's path as the params file records it: relative to the params file's folder
+/// (read back from there wherever the pair is moved), as given for stdin or stdout.
+std::string recorded_path(const std::string& log, const std::string& params) {
+  if (log == "-" || params.empty() || params == "-" || params.rfind("/dev/", 0) == 0) return log;
+  std::error_code ec;
+  const std::filesystem::path from = std::filesystem::weakly_canonical(std::filesystem::absolute(params, ec).parent_path(), ec);
+  const std::filesystem::path to = std::filesystem::weakly_canonical(std::filesystem::absolute(log, ec), ec);
+  if (ec) return log;
+  const std::filesystem::path rel = to.lexically_relative(from);
+  return rel.empty() ? log : rel.string();
+}
+
+}  // namespace
 
 namespace {
 
@@ -112,7 +130,8 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   const std::vector<double>& u = table.columns[1];
 
   IdentifySource& src = report.source;
-  src.file = a.log;
+  src.file = recorded_path(a.log, a.output);
+  src.samples_hash = samples_hash({v, u});
   src.time_column = time_col.empty() ? "" : table.names[2];
   src.input_column = table.names[0];
   src.output_column = table.names[1];

@@ -99,18 +99,9 @@ CompensateReport run_compensate(const CompensateRequest& request) {
   const InverseOptions& o = request.inverse;
   // Where the numbers stop meaning anything: a filter pole far beyond what the samples can
   // show (100 x their Nyquist rate) only makes the command's rates overflow.
-  if (o.kind == InverseKind::smooth && d.t.size() >= 2) {
+  if (d.t.size() >= 2) {
     const double rate = static_cast<double>(d.t.size() - 1) / (d.t.back() - d.t.front());  // [Hz] mean
-    const double nyquist = std::numbers::pi * rate;                                          // [rad/s]
-    const double limit = 100.0 * nyquist;                                                    // [rad/s]
-    const double fast_pole = o.zeta > 1.0 ? o.omega * (o.zeta + std::sqrt((o.zeta - 1.0) * (o.zeta + 1.0))) : o.omega;
-    if (!(fast_pole <= limit))
-      throw FieldError(Problem{
-          o.zeta > 1.0 ? "zeta" : "omega", message_number(o.zeta > 1.0 ? o.zeta : o.omega),
-          "with {1}, puts the filter's fastest pole omega (zeta + sqrt(zeta^2 - 1)) at " +
-              message_number(fast_pole) + " rad/s, above 100 x the Nyquist rate pi x " + message_number(rate) +
-              " Hz of the desired samples (" + message_number(limit) + " rad/s): lower them",
-          {o.zeta > 1.0 ? "omega" : "zeta"}});
+    if (auto p = smooth_pole_problem(o, rate, "the desired samples")) throw FieldError(*p);
   }
   report.inverse = compute_inverse(report.params.params, d.t, d.u_d, o);
   // A command that overflowed: say which inputs, not which output column.

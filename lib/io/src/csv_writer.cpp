@@ -57,16 +57,4 @@ std::string format_csv(const std::vector<CsvColumn>& columns,
   return out;
 }
 
-void write_csv(const std::string& path, const std::vector<CsvColumn>& columns,
-               const std::vector<std::string>& comment_lines) {
-  const std::string text = format_csv(columns, comment_lines);
-  if (path == "-") {
-    std::cout << text;
-    std::cout.flush();
-    if (!std::cout) throw OutputError("stdout: write failed");
-    return;
-  }
-  write_file_atomically(path, text);
-}
-
 }  // namespace cablelash

@@ -77,9 +77,9 @@ std::string temporary_name_beside(const std::filesystem::path& target, const cha
 
 // ---------------------------------------------------------------- cleanup list
 
-enum PendingState : int { kFree = 0, kClaimed, kTemporary, kBackedUp, kRenamed, kCommitted };
+enum PendingState : int { kFree = 0, kClaimed, kTemporary, kBackedUp, kRenamed, kCommitted, kFolder };
 
-constexpr std::size_t kSlots = 32;
+constexpr std::size_t kSlots = 64;
 constexpr std::size_t kPathBytes = 4096;
 
 struct Pending {
@@ -119,6 +119,9 @@ extern "C" void clean_up_and_exit(int sig) {
       case kCommitted:
         if (p.backup[0] != '\0') ::unlink(p.backup);
         break;
+      case kFolder:
+        ::rmdir(p.target);
+        break;
       default:
         break;
     }
@@ -154,6 +157,10 @@ void pending_backup(PendingSlot slot, const std::string& backup) noexcept {
 
 void pending_renamed(PendingSlot slot) noexcept {
   if (slot != kNoSlot) g_pending[slot].state.store(kRenamed);
+}
+
+void pending_folder(PendingSlot slot) noexcept {
+  if (slot != kNoSlot) g_pending[slot].state.store(kFolder);
 }
 
 void pending_committed(PendingSlot slot) noexcept {

@@ -1,6 +1,6 @@
 #pragma once
-// Internal to cablelash::io: the temporary-file steps shared by write_file_atomically
-// and OutputSet, and the list of files a signal must clean up.
+// Internal to cablelash::io: the temporary-file steps of OutputSet, and the list of files
+// a signal must clean up.
 //
 // Temporaries and backups have recognisable names beside their target,
 // ".NAME.cablelash.tmp-PID-HEX" and ".NAME.cablelash.old-PID-HEX", so that a run killed
@@ -8,6 +8,14 @@
 // those whose process is gone.
 #include <string>
 #include <string_view>
+
+namespace cablelash {
+
+/// Writes `contents` to `path` whole or not at all: an OutputSet of one file. Internal:
+/// commands declare their outputs in one OutputSet.
+void write_file_atomically(const std::string& path, std::string_view contents);
+
+}  // namespace cablelash
 
 namespace cablelash::detail {
 
@@ -45,6 +53,9 @@ void pending_backup(PendingSlot slot, const std::string& backup) noexcept;
 /// The temporary was renamed onto the target: a signal puts the backup back (or removes
 /// the target if there was none).
 void pending_renamed(PendingSlot slot) noexcept;
+/// The folder `path` of the slot was made by the set: a signal removes it again (after
+/// the files in it, which are in later slots).
+void pending_folder(PendingSlot slot) noexcept;
 /// The set is committed: a signal only removes a backup still there.
 void pending_committed(PendingSlot slot) noexcept;
 /// The slot is free again.

@@ -2,10 +2,12 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <system_error>
 
 #include <fcntl.h>
@@ -24,10 +26,6 @@ namespace fs = std::filesystem;
 std::string format_json(const nlohmann::json& doc, const std::string& where) {
   require_finite_numbers(doc, where);
   return doc.dump(2) + "\n";
-}
-
-void OutputSet::add(std::string path, std::string contents, std::string role) {
-  outputs_.push_back({std::move(path), std::move(contents), std::move(role)});
 }
 
 namespace {
@@ -53,6 +51,14 @@ bool in_device_folder(const std::string& path) {
   return abs.rfind("/dev/", 0) == 0 || abs.rfind("/proc/", 0) == 0;
 }
 
+/// Names of the standard output besides "-".
+bool names_stdout(const std::string& path) {
+  if (path == "-") return true;
+  std::error_code ec;
+  const std::string abs = fs::absolute(path, ec).lexically_normal().string();
+  return abs == "/dev/stdout" || abs == "/dev/fd/1" || abs == "/proc/self/fd/1";
+}
+
 /// How an output reaches its target.
 enum class Way {
   to_stdout,  ///< "-"
@@ -70,7 +76,12 @@ struct Target {
   unsigned mode = 0644;               //!< permissions of the replacement (those of the old file)
 };
 
-Target classify(const std::string& path) {
+std::string label(const std::string& path, const std::string& role) {
+  const std::string shown = path == "-" ? "- (stdout)" : quote_for_message(path, 200);
+  return role.empty() ? shown : role + " " + shown;
+}
+
+Target classify(const std::string& path, const std::string& role) {
   Target t;
   if (path == "-") {
     t.way = Way::to_stdout;
@@ -85,7 +96,7 @@ Target classify(const std::string& path) {
   const bool exists = ::stat(path.c_str(), &st) == 0;
   if (exists) {
     t.id = std::pair{st.st_dev, st.st_ino};
-    if (S_ISDIR(st.st_mode)) throw OutputError(path + ": is a directory, not a file");
+    if (S_ISDIR(st.st_mode)) throw OutputError(label(path, role) + ": is a directory, not a file");
     t.char_device = S_ISCHR(st.st_mode);
   }
   if (in_device_folder(path) || (exists && !S_ISREG(st.st_mode))) {
@@ -108,9 +119,38 @@ bool same_file(const Target& a, const Target& b) {
   return !a.id && !b.id && a.key == b.key;
 }
 
-std::string label(const std::string& path, const std::string& role) {
-  const std::string shown = path == "-" ? "- (stdout)" : quote_for_message(path, 200);
-  return role.empty() ? shown : role + " " + shown;
+/// The folder a file goes to ("." for a bare name).
+fs::path folder_of(const std::string& file) {
+  const fs::path parent = fs::path(file).parent_path();
+  return parent.empty() ? fs::path(".") : parent;
+}
+
+/// Is `dir` one of `made` (folders the set creates) or inside one?
+bool inside_any(const fs::path& dir, const std::vector<NamedPath>& made) {
+  const std::string d = resolved(dir.string());
+  for (const NamedPath& f : made) {
+    const std::string m = resolved(f.path);
+    if (d == m || (d.size() > m.size() && d.compare(0, m.size(), m) == 0 && d[m.size()] == '/')) return true;
+  }
+  return false;
+}
+
+/// OutputError unless files can be made in `dir`; a folder the set creates counts as
+/// writable where its nearest existing ancestor is.
+void require_writable_folder(const fs::path& dir, const std::string& what, const std::vector<NamedPath>& made) {
+  std::error_code ec;
+  fs::path d = dir;
+  if (!fs::exists(d, ec)) {
+    if (!inside_any(d, made))
+      throw OutputError(what + ": folder " + quote_for_message(d.string(), 200) + " does not exist");
+    while (!d.empty() && !fs::exists(d, ec)) d = d.parent_path();
+    if (d.empty()) d = ".";
+  }
+  if (!fs::is_directory(d, ec))
+    throw OutputError(what + ": " + quote_for_message(d.string(), 200) + " is not a folder");
+  if (::access(d.c_str(), W_OK | X_OK) != 0)
+    throw OutputError(what + ": folder " + quote_for_message(d.string(), 200) + " is not writable: " +
+                      std::strerror(errno));
 }
 
 /// A target being replaced: its temporary, and the backup of what was there.
@@ -120,8 +160,15 @@ struct Staged {
   bool renamed = false;
 };
 
-/// Puts every renamed target back as it was; removes temporaries and backups.
-void roll_back(std::vector<Staged>& staged) noexcept {
+/// A folder the commit made, removed again on failure.
+struct MadeFolder {
+  std::string path;
+  detail::PendingSlot slot = detail::kNoSlot;
+};
+
+/// Puts every renamed target back as it was; removes temporaries and backups, then the
+/// folders this commit made.
+void roll_back(std::vector<Staged>& staged, std::vector<MadeFolder>& made) noexcept {
   for (auto it = staged.rbegin(); it != staged.rend(); ++it) {
     if (it->renamed) {
       if (!it->backup.empty()) {
@@ -133,6 +180,10 @@ void roll_back(std::vector<Staged>& staged) noexcept {
       ::unlink(it->tmp.c_str());
     }
     if (!it->backup.empty()) ::unlink(it->backup.c_str());
+    detail::pending_release(it->slot);
+  }
+  for (auto it = made.rbegin(); it != made.rend(); ++it) {
+    ::rmdir(it->path.c_str());
     detail::pending_release(it->slot);
   }
 }
@@ -155,52 +206,204 @@ void write_direct(const std::string& path, const std::string& contents) {
   if (::close(fd) != 0) throw OutputError(path + ": write failed: " + std::strerror(errno));
 }
 
+/// The test hook (see the header): seconds to pause after the first rename, 0 for none.
+unsigned test_pause_seconds() {
+  const char* v = std::getenv("CABLELASH_TEST_PAUSE_IN_COMMIT");
+  if (v == nullptr) return 0;
+  const long s = std::strtol(v, nullptr, 10);
+  return s > 0 && s < 3600 ? static_cast<unsigned>(s) : 0;
+}
+
 }  // namespace
 
-void require_separate_files(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& all_outputs) {
-  std::vector<NamedPath> outputs;  // those that are given
-  for (const NamedPath& o : all_outputs)
-    if (!o.path.empty()) outputs.push_back(o);
-  std::vector<Target> out;
-  out.reserve(outputs.size());
-  for (const NamedPath& o : outputs) {
-    try {
-      out.push_back(classify(o.path));
-    } catch (const OutputError&) {
-      out.push_back(Target{});  // a folder: commit() says so; no collision to report here
-      out.back().key = "\x01" + std::to_string(out.size());
-    }
+// ---------------------------------------------------------------- journal
+
+Journal::Journal(std::string path, std::string flag, std::string marker)
+    : path_(std::move(path)), flag_(std::move(flag)), marker_(std::move(marker)) {}
+
+Journal::~Journal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool Journal::exists() const {
+  struct stat st {};
+  return ::stat(path_.c_str(), &st) == 0;
+}
+
+void Journal::refuse_if_foreign() const {
+  struct stat st {};
+  if (::lstat(path_.c_str(), &st) != 0) return;
+  const std::string what = label(path_, flag_);
+  if (!S_ISREG(st.st_mode))
+    throw OutputError(what + ": exists and is not a regular file; move it away or give another -o");
+  if (st.st_size == 0) return;  // an empty journal: a run killed before its first line
+  std::string head;
+  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    head.resize(marker_.size());
+    const ssize_t n = ::read(fd, head.data(), head.size());
+    head.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+    ::close(fd);
   }
-  for (std::size_t i = 0; i < outputs.size(); ++i)
+  if (head != marker_)
+    throw OutputError(what + ": exists and is not a journal of this command (its first line is not \"" +
+                      marker_.substr(0, marker_.find('\n')) + "\"); it is left as it is: move it away or give another -o");
+}
+
+void Journal::start(const std::string& head) {
+  refuse_if_foreign();
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
+  append(head);
+}
+
+void Journal::resume_at(std::size_t bytes) {
+  refuse_if_foreign();
+  if (::truncate(path_.c_str(), static_cast<off_t>(bytes)) != 0)
+    throw OutputError(path_ + ": cannot drop the torn last line: " + std::strerror(errno));
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
+}
+
+void Journal::append(std::string_view text) {
+  if (fd_ < 0) throw std::logic_error("Journal::append before start() or resume_at()");
+  detail::write_all(fd_, text, path_);
+}
+
+void Journal::remove() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(path_.c_str());
+}
+
+// ---------------------------------------------------------------- the set
+
+OutputSet::OutputSet() = default;
+OutputSet::~OutputSet() = default;
+
+void OutputSet::add_input(std::string path, std::string flag) {
+  if (path.empty() || path == "-") return;
+  inputs_.push_back({std::move(path), std::move(flag)});
+}
+
+void OutputSet::declare(std::string path, std::string flag) {
+  if (path.empty()) return;
+  outputs_.push_back({std::move(path), std::move(flag), "", false});
+}
+
+void OutputSet::folder(std::string dir, std::string flag) {
+  if (dir.empty()) return;
+  folders_.push_back({std::move(dir), std::move(flag)});
+}
+
+Journal& OutputSet::journal(std::string path, std::string flag, std::string marker) {
+  if (journal_) throw std::logic_error("OutputSet: one journal per set");
+  journal_ = std::make_unique<Journal>(std::move(path), std::move(flag), std::move(marker));
+  return *journal_;
+}
+
+void OutputSet::set(const std::string& path, std::string contents) {
+  for (Output& o : outputs_)
+    if (o.path == path && !o.has_contents) {
+      o.contents = std::move(contents);
+      o.has_contents = true;
+      return;
+    }
+  throw std::logic_error("OutputSet::set: " + path + " was not declared");
+}
+
+void OutputSet::add(std::string path, std::string contents, std::string role) {
+  outputs_.push_back({std::move(path), std::move(role), std::move(contents), true});
+}
+
+void OutputSet::check() const {
+  // Everything that will be written: the outputs, then the journal.
+  std::vector<NamedPath> named;
+  for (const Output& o : outputs_) named.push_back({o.path, o.role});
+  if (journal_) named.push_back({journal_->path_, journal_->flag_});
+
+  std::vector<Target> targets;
+  targets.reserve(named.size());
+  for (const NamedPath& n : named) targets.push_back(classify(n.path, n.name));
+
+  // One stdout: two results interleaved there are neither.
+  const NamedPath* on_stdout = nullptr;
+  for (const NamedPath& n : named) {
+    if (!names_stdout(n.path)) continue;
+    if (on_stdout != nullptr)
+      throw UsageError(label(on_stdout->path, on_stdout->name) + " and " + label(n.path, n.name) +
+                       " both go to stdout: give one of them a file");
+    on_stdout = &n;
+  }
+  for (std::size_t i = 0; i < named.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (same_file(out[i], out[j]))
-        throw UsageError(label(outputs[j].path, outputs[j].name) + " and " + label(outputs[i].path, outputs[i].name) +
+      if (same_file(targets[i], targets[j]))
+        throw UsageError(label(named[j].path, named[j].name) + " and " + label(named[i].path, named[i].name) +
                          " are the same file: give them different names");
-  for (const NamedPath& in : inputs) {
-    if (in.path.empty() || in.path == "-") continue;
+  for (const NamedPath& in : inputs_) {
     struct stat st {};
     if (::stat(in.path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;  // only files can be lost
-    for (std::size_t i = 0; i < outputs.size(); ++i)
-      if (out[i].id && out[i].id->first == st.st_dev && out[i].id->second == st.st_ino)
-        throw UsageError(label(outputs[i].path, outputs[i].name) + " is the input " + label(in.path, in.name) +
+    const std::string in_key = resolved(in.path);
+    for (std::size_t i = 0; i < named.size(); ++i) {
+      const bool same = targets[i].id ? (targets[i].id->first == st.st_dev && targets[i].id->second == st.st_ino)
+                                      : (targets[i].way == Way::replace && targets[i].key == in_key);
+      if (same)
+        throw UsageError(label(named[i].path, named[i].name) + " is the input " + label(in.path, in.name) +
                          ": writing it would destroy the input; give another output name");
+    }
   }
+  // Folders: each one the set makes must be (or go into) a writable folder.
+  for (const NamedPath& f : folders_) {
+    std::error_code ec;
+    if (fs::exists(f.path, ec) && !fs::is_directory(f.path, ec))
+      throw OutputError(label(f.path, f.name) + ": exists and is not a folder");
+    fs::path d = f.path;
+    while (!d.empty() && !fs::exists(d, ec)) d = d.parent_path();
+    require_writable_folder(d.empty() ? fs::path(".") : d, label(f.path, f.name), {});
+  }
+  for (std::size_t i = 0; i < named.size(); ++i) {
+    const Target& t = targets[i];
+    if (t.way == Way::replace) {
+      require_writable_folder(folder_of(t.file), label(named[i].path, named[i].name), folders_);
+    } else if (t.way == Way::direct && ::access(t.file.c_str(), W_OK) != 0) {
+      throw OutputError(label(named[i].path, named[i].name) + ": cannot write: " + std::strerror(errno));
+    }
+  }
+  if (journal_) journal_->refuse_if_foreign();
 }
 
 void OutputSet::commit() {
-  // Refuse collisions and folders before touching anything.
+  check();
   std::vector<Target> targets;
   targets.reserve(outputs_.size());
-  for (const Output& o : outputs_) targets.push_back(classify(o.path));
-  for (std::size_t i = 0; i < outputs_.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (same_file(targets[i], targets[j]))
-        throw UsageError(label(outputs_[j].path, outputs_[j].role) + " and " +
-                         label(outputs_[i].path, outputs_[i].role) + " are the same file: give them different names");
+  for (const Output& o : outputs_) {
+    if (!o.has_contents) throw std::logic_error("OutputSet::commit: " + o.path + " was declared but not set");
+    targets.push_back(classify(o.path, o.role));
+  }
 
   std::vector<Staged> staged;
+  std::vector<MadeFolder> made;
   staged.reserve(outputs_.size());
+  const unsigned pause = test_pause_seconds();
   try {
+    for (const NamedPath& f : folders_) {
+      // Each missing level, outermost first, so a failure removes exactly what was made.
+      std::vector<fs::path> missing;
+      std::error_code ec;
+      for (fs::path d = f.path; !d.empty() && !fs::exists(d, ec); d = d.parent_path()) missing.push_back(d);
+      for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+        MadeFolder m{it->string(), detail::pending_claim(it->string())};
+        if (::mkdir(m.path.c_str(), 0777) != 0) {
+          detail::pending_release(m.slot);
+          throw OutputError(label(f.path, f.name) + ": cannot create the folder " + quote_for_message(m.path, 200) +
+                            ": " + std::strerror(errno));
+        }
+        detail::pending_folder(m.slot);
+        made.push_back(m);
+      }
+    }
     for (std::size_t i = 0; i < outputs_.size(); ++i) {
       if (targets[i].way != Way::replace) continue;
       Staged s;
@@ -221,6 +424,11 @@ void OutputSet::commit() {
       s.renamed = true;
       detail::pending_renamed(s.slot);
       s.tmp.clear();
+      if (pause > 0 && &s == &staged.front()) {
+        std::fputs("cablelash: test: paused in commit\n", stderr);
+        std::fflush(stderr);
+        for (unsigned left = pause; left > 0;) left = ::sleep(left);
+      }
     }
     // What cannot be rolled back goes last: devices and FIFOs, then stdout.
     for (std::size_t i = 0; i < outputs_.size(); ++i)
@@ -228,7 +436,7 @@ void OutputSet::commit() {
     for (std::size_t i = 0; i < outputs_.size(); ++i)
       if (targets[i].way == Way::to_stdout) write_stdout(outputs_[i].contents);
   } catch (...) {
-    roll_back(staged);
+    roll_back(staged, made);
     throw;
   }
   for (const Staged& s : staged) {
@@ -236,6 +444,22 @@ void OutputSet::commit() {
     if (!s.backup.empty()) ::unlink(s.backup.c_str());
     detail::pending_release(s.slot);
   }
+  for (const MadeFolder& m : made) detail::pending_release(m.slot);
+  if (journal_) journal_->remove();
+}
+
+std::string beside(const std::string& output, const std::string& suffix) {
+  if (output.empty() || output == "-" || in_device_folder(output)) return "";
+  struct stat st {};
+  if (::stat(output.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return "";
+  return output + suffix;
+}
+
+void require_separate_files(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
+  OutputSet set;
+  for (const NamedPath& in : inputs) set.add_input(in.path, in.name);
+  for (const NamedPath& o : outputs) set.declare(o.path, o.name);
+  set.check();
 }
 
 }  // namespace cablelash

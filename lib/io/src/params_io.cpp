@@ -78,9 +78,4 @@ void require_finite_numbers(const nlohmann::json& doc, const std::string& where)
   walk(walk, doc, "");
 }
 
-void write_json_file(const std::string& path, const nlohmann::json& doc) {
-  require_finite_numbers(doc, path);
-  write_file_atomically(path, doc.dump(2) + "\n");
-}
-
 }  // namespace cablelash

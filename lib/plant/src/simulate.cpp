@@ -278,7 +278,7 @@ SimulateReport run_simulate(const SimulateRequest& request) {
       {"wall_time_s", log.wall_time_s}};
 
   report.metadata_path = request.metadata;
-  if (report.metadata_path.empty() && request.output != "-") report.metadata_path = request.output + ".meta.json";
+  if (report.metadata_path.empty()) report.metadata_path = beside(request.output, ".meta.json");
   // The log and its metadata are one result.
   OutputSet out;
   out.add(request.output, format_csv(columns, comments), "log");

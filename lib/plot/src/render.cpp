@@ -2,6 +2,8 @@
 #include "cablelash/plot/render.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -13,7 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cablelash/core/error.hpp"
-#include "cablelash/io/file_io.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/plot/ticks.hpp"
 #include "canvas.hpp"
 
@@ -757,14 +759,21 @@ std::string render_svg(const Figure& figure) {
   return canvas.document();
 }
 
-void write_figure(const Figure& figure, const std::string& path) {
-  const bool svg = path.size() >= 4 && path.compare(path.size() - 4, 4, ".svg") == 0;
-  if (svg) {
-    write_file_atomically(path, render_svg(figure));
-    return;
-  }
+std::string figure_format_for(const std::string& path, const std::string& flag) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".png" || ext == ".svg") return ext.substr(1);
+  if (path == "-" || path.rfind("/dev/", 0) == 0)
+    throw UsageError(flag + " " + quote_for_message(path, 200) +
+                     ": the format comes from the file name's ending (.png or .svg); give a file name");
+  throw UsageError(flag + " " + quote_for_message(path, 200) + ": cablelash draws PNG (.png) and SVG (.svg), not " +
+                   (ext.empty() ? std::string("a file without an ending") : quote_for_message(ext, 20)));
+}
+
+std::string encode_figure(const Figure& figure, const std::string& format) {
+  if (format == "svg") return render_svg(figure);
   const auto png = encode_png(render(figure));
-  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  return std::string(reinterpret_cast<const char*>(png.data()), png.size());
 }
 
 }  // namespace cablelash::plot

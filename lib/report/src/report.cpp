@@ -12,7 +12,9 @@
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
+#include "cablelash/core/series.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "json_at.hpp"
 #include "cablelash/report/html.hpp"
 #include "cablelash/report/inputs.hpp"
@@ -409,17 +411,53 @@ std::string image_data_uri(const std::vector<PendingFigure>& figs, const std::st
 }  // namespace
 
 ReportResult run_report(const ReportRequest& r) {
+  OutputSet out;
+  ReportResult result = run_report(r, out);
+  out.commit();
+  return result;
+}
+
+ReportResult run_report(const ReportRequest& r, OutputSet& out) {
   r.validate();
-  // Every input is read before anything is written.
+  // Every output declared and checked before any input is read.
+  if (r.params) out.add_input(*r.params, "--params");
+  if (r.log) out.add_input(*r.log, "--log");
+  if (r.trace) out.add_input(*r.trace, "--trace");
+  if (r.sweep) out.add_input(*r.sweep, "--sweep");
+  for (const auto& e : r.evaluations) out.add_input(e, "--evaluation");
+  out.folder(r.output_dir, "-o");
+  ReportResult result;
+  result.markdown_path = (fs::path(r.output_dir) / "report.md").string();
+  result.html_path = (fs::path(r.output_dir) / "index.html").string();
+  out.declare(result.markdown_path, "-o");
+  out.declare(result.html_path, "-o");
+  out.check();
   std::optional<ParamsInput> params;
   if (r.params) params = read_params_input(*r.params);
   std::optional<LogInput> log;
   if (r.log) {
     log = read_log_input(*r.log, params ? &*params : nullptr);
   } else if (params) {
+    // A recorded path is relative to the file that records it, not to where report runs.
     const std::string named = str_at(params->doc, {"inputs", "file"});
+    fs::path found = named;
+    if (!named.empty() && found.is_relative()) found = fs::path(*r.params).parent_path() / found;
     std::error_code ec;
-    if (!named.empty() && fs::is_regular_file(named, ec)) log = read_log_input(named, &*params);
+    if (!named.empty() && named != "-" && fs::is_regular_file(found, ec)) {
+      out.add_input(found.string(), "the log of --params");
+      out.check();
+      log = read_log_input(found.string(), &*params);
+      // Another log at that path would draw its loop against these parameters: refuse it.
+      const std::string recorded = str_at(params->doc, {"inputs", "samples_hash"});
+      if (!recorded.empty()) {
+        const std::string now = samples_hash({log->v, log->u});
+        if (now != recorded)
+          throw InputError(quote_for_message(*r.params, 200) + ": inputs.file " + quote_for_message(named, 200) +
+                           " (found at " + quote_for_message(found.string(), 200) +
+                           ") is not the log these parameters were identified from (samples hash " + now +
+                           ", recorded " + recorded + "); give that log with --log");
+      }
+    }
   }
   std::optional<TraceInput> trace;
   if (r.trace) trace = read_trace_input(*r.trace);
@@ -470,26 +508,20 @@ ReportResult run_report(const ReportRequest& r) {
   if (sweep) sweep_section(md, figs, *sweep);
 #endif
 
-  ReportResult out;
-  out.markdown = md.str();
-  out.sections = md.sections;
+  result.markdown = md.str();
+  result.sections = md.sections;
   ImageUrlMap embed;
   if (r.embed) embed = [&](const std::string& url) -> std::optional<std::string> { return image_data_uri(figs.list, url); };
-  const std::string html = markdown_to_html_page(out.markdown, "cablelash report", embed);
+  const std::string html = markdown_to_html_page(result.markdown, "cablelash report", embed);
 
-  std::error_code ec;
-  fs::create_directories(r.output_dir, ec);
-  if (!fs::is_directory(r.output_dir, ec)) throw OutputError(r.output_dir + ": cannot create the report folder");
   for (const auto& f : figs.list) {
     const std::string path = (fs::path(r.output_dir) / f.file).string();
-    write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(f.png.data()), f.png.size()));
-    out.figure_paths.push_back(path);
+    out.add(path, std::string(reinterpret_cast<const char*>(f.png.data()), f.png.size()), "-o");
+    result.figure_paths.push_back(path);
   }
-  out.markdown_path = (fs::path(r.output_dir) / "report.md").string();
-  out.html_path = (fs::path(r.output_dir) / "index.html").string();
-  write_file_atomically(out.markdown_path, out.markdown);
-  write_file_atomically(out.html_path, html);
-  return out;
+  out.set(result.markdown_path, result.markdown);
+  out.set(result.html_path, html);
+  return result;
 }
 
 }  // namespace cablelash::report

@@ -42,6 +42,18 @@ struct InverseOptions {
   void validate() const;    //!< throws check()'s problem as a FieldError
 };
 
+/// The smooth filter's fastest pole [rad/s]: omega (zeta + sqrt(zeta^2 - 1)) for zeta > 1,
+/// omega otherwise (infinite where it leaves double precision's range).
+[[nodiscard]] double smooth_fastest_pole(double zeta, double omega) noexcept;
+
+/// The one bound on the smooth filter against the sampling, for every command: its
+/// fastest pole at most 100 x the Nyquist rate of samples at `rate_hz` [Hz] (beyond it
+/// the samples cannot show the filter, the command's rates overflow, the filter sticks).
+/// The problem names zeta (for zeta > 1) or omega, the other as related, and
+/// `samples` ("the desired samples") in its rule. Nothing for other kinds.
+[[nodiscard]] CheckResult smooth_pole_problem(const InverseOptions& options, double rate_hz,
+                                              const std::string& samples);
+
 /// The command and its parts, one value per input sample.
 struct InverseResult {
   std::vector<double> v;           //!< [input unit] motor command

@@ -23,6 +23,11 @@ struct SeriesRules {
   bool finite = true;           //!< every value (and time) must be finite
 };
 
+/// A 64-bit FNV-style hash (xor, multiply by the FNV prime) over the 64 bits of each
+/// sample of each series in turn, as 16 hex digits:
+/// the identity of what a file recorded (a params file's log), independent of its path.
+[[nodiscard]] std::string samples_hash(std::initializer_list<std::span<const double>> series);
+
 /// The first problem with time `t` and the series `values` sampled at it, as a message
 /// without a prefix ("time has 3 samples, u 4"), or nothing.
 [[nodiscard]] std::optional<std::string> check_series(std::span<const double> t,

@@ -151,8 +151,8 @@ struct AdaptiveReport {
 [[nodiscard]] nlohmann::json to_json(const AdaptiveStats& stats);
 
 /// The estimates as CSV columns t, m, c_r, c_l (the estimate in use), their ±2σ,
-/// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0).
-void write_estimates_csv(const std::string& path, const std::vector<EstimateRow>& rows,
-                         const std::vector<std::string>& comments = {});
+/// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0): the CSV text.
+[[nodiscard]] std::string format_estimates_csv(const std::vector<EstimateRow>& rows,
+                                               const std::vector<std::string>& comments = {});
 
 }  // namespace cablelash

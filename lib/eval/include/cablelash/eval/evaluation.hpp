@@ -89,6 +89,10 @@ struct PlantSeries {
 [[nodiscard]] EvaluationReport report_of(const EvaluationSetup& setup, const std::vector<double>& v_deg,
                                          const std::vector<double>& v_rad, const PlantSeries& series);
 
+/// The one bound on the smooth filter against the sampling (smooth_pole_problem) for the
+/// desired samples of `setup`: FieldError naming zeta or omega. Every run checks it.
+void require_filter_within_sampling(const EvaluationSetup& setup, const InverseOptions& inverse);
+
 /// Runs `inverse` on `setup` (validated; the inverse too). Throws DataError / UsageError for
 /// bad input, SolverError when CVODE fails (naming the flag, time and step).
 [[nodiscard]] EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse);

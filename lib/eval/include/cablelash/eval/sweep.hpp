@@ -27,6 +27,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cablelash/io/output_set.hpp"
+
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/eval/evaluation.hpp"
@@ -183,17 +185,30 @@ struct SweepReport {
   double wall_time_s = 0.0;     //!< [s] of the runs (metadata only)
 };
 
-/// Runs the sweep (TBB, `threads`), writing the table as described at the top.
+/// Runs the sweep (TBB, `threads`) as described at the top: the journal is `out`'s
+/// (checked with the outputs before any run), the table is given to `out` as the
+/// contents of `request.output`, which the caller declared in `out` and commits.
+[[nodiscard]] SweepReport run_sweep(const SweepRequest& request, OutputSet& out);
+
+/// The same in an output set of its own (the table only), committed.
 [[nodiscard]] SweepReport run_sweep(const SweepRequest& request);
 
+/// The first line of every sweep table and journal: a journal path holding a file that
+/// does not start so is not cablelash's and is never truncated or removed.
+inline constexpr const char* kSweepTableMarker = "# cablelash sweep table (docs/sweep.md)\n";
+
 /// Joins shard tables into the whole table: refuses tables of different sweeps (hash),
-/// duplicate or missing runs, a row in the wrong shard. Writes `output` whole (unless "").
+/// duplicate or missing runs, a row in the wrong shard. Gives `out` the table as the
+/// contents of `output` (declared by the caller, who commits) unless `output` is "".
 struct MergeReport {
   nlohmann::json settings;
   std::string hash;
   std::vector<SweepRow> rows;   //!< every run, in run order
   std::size_t shards = 0;
 };
+[[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output,
+                                            OutputSet& out);
+/// The same in an output set of its own (the shards its inputs), committed.
 [[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output);
 
 /// The whole table's text (head without shard + rows in run order).

@@ -161,7 +161,8 @@ struct IdentificationResult {
 
 /// Where the data came from, for the result file.
 struct IdentifySource {
-  std::string file;          //!< the log's path as given
+  std::string file;          //!< the log's path, relative to the params file's folder where both are files
+  std::string samples_hash;  //!< samples_hash({input, output}) of the samples read
   std::string time_column;   //!< header name ("" if sampled at a given rate)
   std::string input_column;
   std::string output_column;
@@ -177,9 +178,6 @@ struct IdentifySource {
 
 /// The trace as CSV text (t, m, c_r, c_l, covariance_trace).
 [[nodiscard]] std::string format_trace_csv(const std::vector<TracePoint>& trace);
-
-/// Writes the trace as CSV (t, m, c_r, c_l, covariance_trace), whole or not at all.
-void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace);
 
 /// A few lines for stderr: parameters with errors, counts, fit against the line.
 [[nodiscard]] std::string identification_summary(const IdentificationResult& result, const IdentifySource& source);

@@ -20,8 +20,4 @@ struct CsvColumn {
 [[nodiscard]] std::string format_csv(const std::vector<CsvColumn>& columns,
                                      const std::vector<std::string>& comment_lines = {});
 
-/// Formats and writes the table whole or not at all; `path` "-" writes to stdout.
-void write_csv(const std::string& path, const std::vector<CsvColumn>& columns,
-               const std::vector<std::string>& comment_lines = {});
-
 }  // namespace cablelash

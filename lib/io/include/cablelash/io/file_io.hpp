@@ -1,5 +1,5 @@
 #pragma once
-// Whole-file reading and all-or-nothing writing.
+// Whole-file reading; writing is OutputSet's (output_set.hpp).
 #include <string>
 #include <string_view>
 
@@ -9,11 +9,6 @@ namespace cablelash {
 /// `<(...)` and /dev/stdin work like files; "-" is stdin. Throws InputError naming the
 /// path if it cannot.
 [[nodiscard]] std::string read_file(const std::string& path);
-
-/// Writes `contents` to `path` whole or not at all: an OutputSet of one file (see
-/// output_set.hpp: temporary + rename, devices and FIFOs written directly, symbolic links
-/// resolved). On any failure OutputError names the path.
-void write_file_atomically(const std::string& path, std::string_view contents);
 
 /// Installs handlers for SIGINT, SIGTERM, SIGHUP and SIGPIPE that remove the temporaries
 /// of outputs being written, put back files an unfinished output set had replaced, and

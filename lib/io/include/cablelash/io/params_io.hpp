@@ -34,7 +34,4 @@ struct ParamsFile {
 /// Throws DataError naming the first non-finite number inside `doc` (its JSON pointer).
 void require_finite_numbers(const nlohmann::json& doc, const std::string& where);
 
-/// Writes `doc` (pretty, 2-space indent) whole or not at all, after require_finite_numbers.
-void write_json_file(const std::string& path, const nlohmann::json& doc);
-
 }  // namespace cablelash

@@ -7,7 +7,7 @@
 //   Panel& p = f.panels.emplace_back();
 //   p.title = "Tracking error"; p.x.label = "time [s]"; p.y.label = "error [deg]";
 //   p.series.push_back({.x = t, .y = e, .label = "smooth", .colour = palette(1)});
-//   write_figure(f, "error.png");
+//   out.add("error.png", encode_figure(f, "png"));
 //
 // Non-finite values (and values <= 0 on a log axis) leave gaps in lines.
 #include <array>

@@ -2,7 +2,7 @@
 // The report's figures, each built from plain values (whoever reads the files fills
 // these in): the paper's Fig. 2 (inverse characteristics), Fig. 5 (backlash loop,
 // tracking errors with a zoom), Fig. 7 (RLS estimates; error and estimates of an adaptive run), and the sweep's heatmaps.
-// Every function returns a Figure (figure.hpp) ready for write_figure().
+// Every function returns a Figure (figure.hpp) ready for encode_figure().
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -67,7 +67,11 @@ struct Image {
 /// The figure as a standalone SVG document (same layout as the raster).
 [[nodiscard]] std::string render_svg(const Figure& figure);
 
-/// Renders and writes `path` whole or not at all: SVG if it ends in ".svg", else PNG.
-void write_figure(const Figure& figure, const std::string& path);
+/// The image format a file name asks for: "png" for *.png, "svg" for *.svg (either case).
+/// UsageError naming `flag` for any other ending (a *.jpg written as PNG would lie).
+[[nodiscard]] std::string figure_format_for(const std::string& path, const std::string& flag);
+
+/// The figure's file contents in `format` ("png" or "svg"), for an OutputSet.
+[[nodiscard]] std::string encode_figure(const Figure& figure, const std::string& format);
 
 }  // namespace cablelash::plot

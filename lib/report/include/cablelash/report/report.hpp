@@ -16,6 +16,10 @@
 #include <string>
 #include <vector>
 
+namespace cablelash {
+class OutputSet;
+}
+
 namespace cablelash::report {
 
 struct ReportRequest {
@@ -39,8 +43,12 @@ struct ReportResult {
   std::string markdown;                  //!< what report.md holds
 };
 
-/// Reads the inputs (all of them before anything is written: a bad input is an error
-/// naming the file and nothing is written), draws the figures, writes the files.
+/// Declares the inputs, the folder and its files in `out` and checks them (before any
+/// work), reads the inputs (a bad input is an error naming the file), draws the figures
+/// and gives `out` their contents; the caller commits `out` (all or nothing).
+[[nodiscard]] ReportResult run_report(const ReportRequest& request, OutputSet& out);
+
+/// The same in an output set of its own, committed.
 [[nodiscard]] ReportResult run_report(const ReportRequest& request);
 
 /// Whether this build draws figures (the plot module is built).

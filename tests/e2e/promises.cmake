@@ -1,0 +1,56 @@
+# Issue 17: one bound on the smooth filter for every command, bounds before work, and the
+# one-line flag-naming messages of the README's table (docs/output-set.md for the files).
+set(_pp ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
+set(_loop --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 4 --settle 1)
+# The filter's fastest pole against the samples' Nyquist rate (compensate's bound).
+cablelash_e2e(promises.evaluate_omega_2e12 EXIT 2
+  STDERR "--omega: with --zeta, puts the filter's fastest pole .* at 2e\\+12 rad/s, above 100 x the Nyquist rate pi x 1000 Hz of the desired samples"
+  NO_FILE r.csv r.csv.metrics.json COMMAND evaluate ${_loop} --omega 2e12 -o r.csv)
+cablelash_e2e(promises.evaluate_omega_1e10_names_omega EXIT 2 STDERR "^cablelash: error: --omega: with --zeta"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --omega 1e10 -o r.csv)
+cablelash_e2e(promises.evaluate_zeta_1e300 EXIT 2 STDERR "--zeta: with --omega, puts the filter's fastest pole"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --zeta 1e300 -o r.csv)
+cablelash_e2e(promises.sweep_omega_past_the_bound_is_no_best EXIT 0 STDOUT "\"best\": null"
+  FILE s.csv NO_FILE s.csv.partial
+  COMMAND sweep ${_loop} --zeta 1:1:1 --omega 1e12:2e12:2 --zhou-k none --no-none --no-exact -o s.csv --summary - -q)
+# Bounds before work, with the estimate.
+cablelash_e2e(promises.sweep_grid_bounded_by_memory EXIT 2
+  STDERR "--max-memory: --duration and --rate ask for about .* \\(4001 samples x 100 B x 2 runs at once \\+ 1e\\+08 rows x 600 B \\(--zeta x --omega\\)\\)"
+  NO_FILE s.csv s.csv.partial
+  COMMAND sweep ${_loop} --zeta 0.5:2:10000 --omega 10:200:10000 --threads 2 --max-memory 4G -o s.csv)
+cablelash_e2e(promises.evaluate_duration_100000 EXIT 2
+  STDERR "--max-memory: --duration and --rate ask for about 70 GB of memory \\(1e\\+08 samples x 700 B\\)"
+  NO_FILE r.csv COMMAND evaluate --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 100000 --max-memory 4G -o r.csv)
+cablelash_e2e(promises.evaluate_cycle_1e-9 EXIT 2
+  STDERR "--cycle: must be at least the sampling interval 0.001 s .*, got 1e-09"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --cycle 1e-9 -o r.csv)
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  cablelash_e2e(promises.plot_inverses_period_1e9 EXIT 2
+    STDERR "--max-memory: --period ask for about .* \\(1.5e\\+12 samples x 128 B\\)"
+    NO_FILE i.png COMMAND plot inverses ${_pp} --period 1e9 -o i.png)
+  cablelash_e2e(promises.plot_jpg_refused EXIT 2 STDERR "-o x.jpg: cablelash draws PNG \\(.png\\) and SVG \\(.svg\\), not"
+    NO_FILE x.jpg COMMAND plot inverses ${_pp} -o x.jpg)
+endif()
+# Messages: the flag, one line, the README's code.
+cablelash_e2e(promises.evaluate_set_names_the_flag EXIT 2 STDERR "^cablelash: error: --set: must be KEY=VALUE"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --set nokey -o r.csv)
+cablelash_e2e(promises.sweep_set_names_the_flag EXIT 2 STDERR "^cablelash: error: --set: must be KEY=VALUE"
+  NO_FILE s.csv COMMAND sweep ${_loop} --set nokey -o s.csv)
+cablelash_e2e(promises.evaluate_forgetting_without_rls EXIT 2 STDERR "--forgetting: only with --adaptive rls"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --forgetting 0.9 -o r.csv)
+cablelash_e2e(promises.evaluate_estimates_without_rls EXIT 2 STDERR "--estimates: only with --adaptive rls"
+  NO_FILE r.csv e.csv COMMAND evaluate ${_loop} --estimates e.csv -o r.csv)
+cablelash_e2e(promises.evaluate_two_stdouts EXIT 2 STDERR "-o - \\(stdout\\) and --metrics - \\(stdout\\) both go to stdout"
+  COMMAND evaluate ${_loop} -o - --metrics -)
+cablelash_e2e(promises.sweep_two_stdouts EXIT 2 STDERR "-o - \\(stdout\\) and --summary - \\(stdout\\) both go to stdout"
+  COMMAND sweep ${_loop} -o - --summary -)
+cablelash_e2e(promises.evaluate_actuator_given_a_params_file EXIT 65
+  STDERR "laprotek.json: is a backlash parameter file \\(m, c_r, c_l from identify\\), not an actuator file"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --actuator ${_pp} -o r.csv)
+cablelash_e2e(promises.identify_actuator_one_column_twice EXIT 2
+  STDERR "--command-col and --motor-col are the same column \"motor\""
+  NO_FILE a.json COMMAND identify-actuator ${PROJECT_SOURCE_DIR}/data/logs/laprotek.csv --command-col motor --motor-col motor -o a.json)
+add_test(NAME e2e.promises.messages
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/promises_messages.sh $<TARGET_FILE:cablelash> ${_pp}
+          ${CABLELASH_E2E_SCRATCH}/promises_messages)
+set_tests_properties(e2e.promises.messages PROPERTIES TIMEOUT 300)
