@@ -72,3 +72,88 @@ TEST(ParamsIo, BrokenJsonIsADataErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
   }
 }
+
+namespace {
+std::string model_error_of(const std::string& json_text) {
+  try {
+    (void)model_from_json(nlohmann::json::parse(json_text), "pi.json");
+  } catch (const DataError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(ParamsIo, PiFileReadsBackExactlyWithItsUnits) {
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_params_io";
+  fs::create_directories(dir);
+  const std::string path = (dir / "pi.json").string();
+  ModelFile in;
+  PiParams p;
+  p.thresholds = {0.0, 0.30000000000000004, 1.1};
+  p.weights = {0.1, 2.0000000000000004, 0.0};
+  p.linear_gain = 0.25;
+  p.offset = -3.3;
+  in.params = p;
+  in.input_unit = "mm";
+  in.output_unit = "deg";
+  write_json_file(path, model_to_json(in));
+  const ModelFile out = read_model_file(path);
+  ASSERT_NE(out.pi(), nullptr);
+  EXPECT_EQ(out.kind(), "pi");
+  EXPECT_EQ(out.pi()->thresholds, p.thresholds);
+  EXPECT_EQ(out.pi()->weights, p.weights);
+  EXPECT_EQ(out.pi()->linear_gain, p.linear_gain);
+  EXPECT_EQ(out.pi()->offset, p.offset);
+  EXPECT_EQ(out.input_unit, "mm");
+  EXPECT_EQ(out.output_unit, "deg");
+  EXPECT_EQ(out.model()->kind(), "pi");
+  const auto doc = nlohmann::json::parse(read_file(path));
+  EXPECT_EQ(doc.at("model"), "pi");
+  EXPECT_EQ(doc.at("units").at("weights"), "deg/mm");
+  EXPECT_EQ(doc.at("units").at("thresholds"), "mm");
+  EXPECT_EQ(doc.at("units").at("offset"), "deg");
+  // A backlash-only reader refuses it by its kind.
+  try {
+    (void)read_params_file(path);
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("model: \"pi\""), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParamsIo, BacklashFilesReadUnchangedAsAModel) {
+  const std::string path = std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json";
+  const ParamsFile old = read_params_file(path);
+  const ModelFile f = read_model_file(path);
+  ASSERT_NE(f.backlash(), nullptr);
+  EXPECT_EQ(f.kind(), "backlash");
+  EXPECT_EQ(f.backlash()->m, old.params.m);
+  EXPECT_EQ(f.backlash()->c_r, old.params.c_r);
+  EXPECT_EQ(f.backlash()->c_l, old.params.c_l);
+  EXPECT_EQ(f.model()->kind(), "backlash");
+  // Without "model" (files written before the key): a backlash.
+  EXPECT_EQ(model_from_json(nlohmann::json::parse(R"({"m": 1, "c_r": 1, "c_l": 0})"), "old.json").kind(), "backlash");
+  EXPECT_EQ(model_to_json(f), params_to_json(old));
+}
+
+TEST(ParamsIo, BadPiFilesAreRefusedNamingTheKey) {
+  const std::string head = R"({"model": "pi", "linear_gain": 0.1, "offset": 0, )";
+  EXPECT_NE(model_error_of(head + R"("thresholds": [0, 1], "weights": [1, -0.5]})")
+                .find("pi.json: weights[1]: must be >= 0, got -0.5"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(head + R"("thresholds": [0, 2, 1], "weights": [1, 1, 1]})")
+                .find("pi.json: thresholds[2]: must be > thresholds[1]"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(head + R"("thresholds": [0, 1, 2], "weights": [1, 1]})")
+                .find("pi.json: weights: must have one per threshold (3), got 2 values"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(head + R"("thresholds": [0, "x"], "weights": [1, 1]})").find("pi.json: thresholds[1]: must be a number"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(R"({"model": "pi", "thresholds": [0], "weights": [1], "offset": 0})").find("pi.json: linear_gain: missing"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(head + R"("thresholds": [0, 1], "weights": [1, 1], "standard_errors": {"weights": [0.1]}})")
+                .find("pi.json: standard_errors.weights: 1 values, must have one per threshold (2)"),
+            std::string::npos);
+  EXPECT_NE(model_error_of(R"({"model": "bouc-wen"})").find("model: expected \"backlash\" or \"pi\""), std::string::npos);
+}

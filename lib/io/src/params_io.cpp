@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cablelash/core/backlash_model.hpp"
+
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/json_reader.hpp"
@@ -35,9 +37,7 @@ double required_number(const nlohmann::json& doc, const char* key, const std::st
   return v.get<double>();
 }
 
-}  // namespace
-
-ParamsFile params_from_json(const nlohmann::json& doc, const std::string& where) {
+void check_header(const nlohmann::json& doc, const std::string& where) {
   if (!doc.is_object()) throw DataError(where + ": must be a JSON object");
   if (doc.contains("schema_version")) {
     const auto& s = doc.at("schema_version");
@@ -45,19 +45,108 @@ ParamsFile params_from_json(const nlohmann::json& doc, const std::string& where)
       throw DataError(where + ": schema_version: expected " + std::to_string(kParamsSchemaVersion) +
                       ", got " + s.dump());
   }
+}
+
+std::vector<double> required_numbers(const nlohmann::json& doc, const char* key, const std::string& where) {
+  if (!doc.contains(key)) throw DataError(where + ": " + key + ": missing");
+  const auto& a = doc.at(key);
+  if (!a.is_array()) throw DataError(where + ": " + key + ": must be an array of numbers, got " + a.dump());
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].is_number())
+      throw DataError(where + ": " + key + "[" + std::to_string(i) + "]: must be a number, got " + a[i].dump());
+    out.push_back(a[i].get<double>());
+  }
+  return out;
+}
+
+void read_units(const nlohmann::json& doc, std::string& input, std::string& output) {
+  if (doc.contains("units") && doc.at("units").is_object()) {
+    const auto& u = doc.at("units");
+    if (u.contains("input") && u.at("input").is_string()) input = u.at("input").get<std::string>();
+    if (u.contains("output") && u.at("output").is_string()) output = u.at("output").get<std::string>();
+  }
+}
+
+PiParams pi_from_json(const nlohmann::json& doc, const std::string& where) {
+  PiParams p;
+  p.thresholds = required_numbers(doc, "thresholds", where);
+  p.weights = required_numbers(doc, "weights", where);
+  p.linear_gain = required_number(doc, "linear_gain", where);
+  p.offset = required_number(doc, "offset", where);
+  p.validate(where);
+  if (doc.contains("standard_errors") && doc.at("standard_errors").is_object()) {
+    const auto& e = doc.at("standard_errors");
+    for (const char* key : {"thresholds", "weights"})
+      if (e.contains(key)) {
+        const auto values = required_numbers(e, key, where + ": standard_errors");
+        if (values.size() != p.thresholds.size())
+          throw DataError(where + ": standard_errors." + key + ": " + std::to_string(values.size()) +
+                          " values, must have one per threshold (" + std::to_string(p.thresholds.size()) + ")");
+      }
+  }
+  return p;
+}
+
+}  // namespace
+
+ParamsFile params_from_json(const nlohmann::json& doc, const std::string& where) {
+  check_header(doc, where);
+  if (doc.contains("model") && doc.at("model") == "pi")
+    throw DataError(where + ": model: \"pi\" is a Prandtl-Ishlinskii model; this needs a backlash (m, c_r, c_l)");
   if (doc.contains("model") && doc.at("model") != "backlash")
-    throw DataError(where + ": model: expected \"backlash\", got " + doc.at("model").dump());
+    throw DataError(where + ": model: expected \"backlash\" or \"pi\", got " + doc.at("model").dump());
   ParamsFile file;
   file.params.m = required_number(doc, "m", where);
   file.params.c_r = required_number(doc, "c_r", where);
   file.params.c_l = required_number(doc, "c_l", where);
   file.params.validate(where);
-  if (doc.contains("units") && doc.at("units").is_object()) {
-    const auto& u = doc.at("units");
-    if (u.contains("input") && u.at("input").is_string()) file.input_unit = u.at("input").get<std::string>();
-    if (u.contains("output") && u.at("output").is_string()) file.output_unit = u.at("output").get<std::string>();
-  }
+  read_units(doc, file.input_unit, file.output_unit);
   return file;
+}
+
+std::shared_ptr<const HysteresisModel> ModelFile::model() const {
+  if (const auto* b = backlash()) return std::make_shared<BacklashModel>(*b);
+  return std::make_shared<PiModel>(*pi());
+}
+
+nlohmann::json model_to_json(const ModelFile& file) {
+  if (const auto* b = file.backlash()) return params_to_json(ParamsFile{*b, file.input_unit, file.output_unit});
+  const PiParams& p = *file.pi();
+  p.validate("parameters");
+  nlohmann::json doc;
+  doc["schema_version"] = kParamsSchemaVersion;
+  doc["model"] = "pi";
+  doc["thresholds"] = p.thresholds;
+  doc["weights"] = p.weights;
+  doc["linear_gain"] = p.linear_gain;
+  doc["offset"] = p.offset;
+  const std::string ratio = file.output_unit + "/" + file.input_unit;
+  doc["units"] = {{"input", file.input_unit},   {"output", file.output_unit}, {"thresholds", file.input_unit},
+                  {"weights", ratio},           {"linear_gain", ratio},        {"offset", file.output_unit}};
+  doc["tool"] = {{"name", "cablelash"}, {"version", kVersion}};
+  require_finite_numbers(doc, "parameters");
+  return doc;
+}
+
+ModelFile model_from_json(const nlohmann::json& doc, const std::string& where) {
+  check_header(doc, where);
+  ModelFile file;
+  if (doc.contains("model") && doc.at("model") == "pi") {
+    file.params = pi_from_json(doc, where);
+    read_units(doc, file.input_unit, file.output_unit);
+    return file;
+  }
+  const ParamsFile b = params_from_json(doc, where);
+  file.params = b.params;
+  file.input_unit = b.input_unit;
+  file.output_unit = b.output_unit;
+  return file;
+}
+
+ModelFile read_model_file(const std::string& path) {
+  const std::string text = read_file(path);
+  return model_from_json(parse_json_strict(text, path), path);
 }
 
 ParamsFile read_params_file(const std::string& path) {

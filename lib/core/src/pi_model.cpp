@@ -1,0 +1,226 @@
+#include "cablelash/core/pi_model.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "cablelash/core/format.hpp"
+
+namespace cablelash {
+
+namespace {
+
+// Operators per pass of the apply loop: their states live in registers across samples,
+// so the only chain from one sample to the next is each play's own max/min (measured
+// against 8, exact-K blocks and one play per pass: docs/models.md).
+constexpr std::size_t kBlock = 4;
+
+std::string indexed(const char* key, std::size_t i) { return std::string(key) + "[" + std::to_string(i) + "]"; }
+
+// u[k] += sum_j w_j z_j over B plays, z advanced over the whole series.
+template <std::size_t B>
+void add_plays(const double* r, const double* w, double* z, const double* v, double* u, std::size_t n) noexcept {
+  std::array<double, B> zz{}, rr{}, ww{};
+  std::copy(r, r + B, rr.begin());
+  std::copy(w, w + B, ww.begin());
+  std::copy(z, z + B, zz.begin());
+  for (std::size_t k = 0; k < n; ++k) {
+    const double vk = v[k];
+    double acc = 0.0;
+    for (std::size_t j = 0; j < B; ++j) {
+      zz[j] = std::min(std::max(zz[j], vk - rr[j]), vk + rr[j]);
+      acc += ww[j] * zz[j];
+    }
+    u[k] += acc;
+  }
+  std::copy(zz.begin(), zz.end(), z);
+}
+
+// Every play, kBlock at a time and the rest in one pass.
+void add_all_plays(const std::vector<double>& r, const std::vector<double>& w, double* z, const double* v, double* u,
+                   std::size_t n) noexcept {
+  std::size_t i = 0;
+  for (; i + kBlock <= r.size(); i += kBlock) add_plays<kBlock>(&r[i], &w[i], z + i, v, u, n);
+  switch (r.size() - i) {
+    case 3: add_plays<3>(&r[i], &w[i], z + i, v, u, n); break;
+    case 2: add_plays<2>(&r[i], &w[i], z + i, v, u, n); break;
+    case 1: add_plays<1>(&r[i], &w[i], z + i, v, u, n); break;
+    default: break;
+  }
+}
+
+}  // namespace
+
+CheckResult PiParams::check() const {
+  if (thresholds.empty()) return Problem{"thresholds", "[]", "must have at least one operator"};
+  if (weights.size() != thresholds.size())
+    return Problem{"weights", std::to_string(weights.size()) + " values",
+                   "must have one per threshold (" + std::to_string(thresholds.size()) + ")"};
+  for (std::size_t i = 0; i < thresholds.size(); ++i) {
+    const double r = thresholds[i];
+    if (!std::isfinite(r)) return number_problem(indexed("thresholds", i), r, "must be finite");
+    if (!(r >= 0.0)) return number_problem(indexed("thresholds", i), r, "must be >= 0");
+    if (i > 0 && !(r > thresholds[i - 1]))
+      return number_problem(indexed("thresholds", i), r,
+                            "must be > " + indexed("thresholds", i - 1) + " (" + message_number(thresholds[i - 1]) +
+                                "): thresholds increase strictly");
+  }
+  double total = linear_gain;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    const double w = weights[i];
+    if (!std::isfinite(w)) return number_problem(indexed("weights", i), w, "must be finite");
+    if (!(w >= 0.0)) return number_problem(indexed("weights", i), w, "must be >= 0");
+    total += w;
+  }
+  if (!std::isfinite(linear_gain)) return number_problem("linear_gain", linear_gain, "must be finite");
+  if (!(linear_gain >= 0.0)) return number_problem("linear_gain", linear_gain, "must be >= 0");
+  if (!std::isfinite(offset)) return number_problem("offset", offset, "must be finite");
+  if (!(total > 0.0))
+    return number_problem("weights", total, "linear_gain + sum of weights must be > 0 (the output never moves)");
+  return std::nullopt;
+}
+
+void PiParams::validate(const std::string& where) const { throw_if(check(), where); }
+
+PiParams PiParams::from_backlash(const BacklashParams& b) {
+  PiParams p;
+  p.thresholds = {(b.c_r - b.c_l) / 2.0};
+  p.weights = {b.m};
+  p.linear_gain = 0.0;
+  p.offset = -b.m * (b.c_r + b.c_l) / 2.0;
+  return p;
+}
+
+PiModel::PiModel(PiParams params) : p_(std::move(params)) {
+  p_.validate();
+  const std::size_t n = p_.thresholds.size();
+
+  // The inverse operator (see the header): positive-weight operators relative to the first.
+  std::vector<double> rho, c;
+  std::vector<std::size_t> idx;
+  if (p_.linear_gain > 0.0) {
+    inv_.play = 0.0;
+    rho.push_back(0.0);
+    c.push_back(p_.linear_gain);
+    idx.push_back(std::numeric_limits<std::size_t>::max());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p_.weights[i] > 0.0)) continue;
+    if (idx.empty()) inv_.play = p_.thresholds[i];
+    rho.push_back(p_.thresholds[i] - inv_.play);
+    c.push_back(p_.weights[i]);
+    idx.push_back(i);
+  }
+  double a = 0.0, sum_c_rho = 0.0;
+  for (std::size_t j = 0; j < rho.size(); ++j) {
+    const double a_prev = a;
+    a += c[j];
+    sum_c_rho += c[j] * rho[j];
+    inv_.slopes.push_back(a);
+    inv_.thresholds.push_back(j == 0 ? 0.0 : a * rho[j] - sum_c_rho);
+    inv_.weights.push_back(j == 0 ? 1.0 / a : 1.0 / a - 1.0 / a_prev);
+  }
+  inv_.operators = idx;
+}
+
+HysteresisState PiModel::start(double v0, double u0) const {
+  const std::size_t n = p_.thresholds.size();
+  double sum_w = 0.0, sum_wr = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum_w += p_.weights[i];
+    sum_wr += p_.weights[i] * p_.thresholds[i];
+  }
+  const double target = u0 - p_.linear_gain * v0 - p_.offset;  // sum_i w_i z_i wanted
+  const double s = sum_wr > 0.0 ? std::clamp((target - sum_w * v0) / sum_wr, -1.0, 1.0) : 0.0;
+  HysteresisState state;
+  state.memory.resize(n);
+  for (std::size_t i = 0; i < n; ++i) state.memory[i] = v0 + s * p_.thresholds[i];
+  state.v = v0;
+  return state;
+}
+
+double PiModel::step(HysteresisState& state, double v) const {
+  const std::vector<double> u = apply({v}, state);
+  return u.front();
+}
+
+std::vector<double> PiModel::apply(const std::vector<double>& v, HysteresisState& state) const {
+  std::vector<double> u(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) u[k] = p_.linear_gain * v[k] + p_.offset;
+  add_all_plays(p_.thresholds, p_.weights, state.memory.data(), v.data(), u.data(), v.size());
+  if (!v.empty()) state.v = v.back();
+  return u;
+}
+
+std::vector<double> PiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
+  const std::size_t m = inv_.weights.size();
+  std::vector<double> z(m), zi(m);
+  std::vector<double> v(u_d.size());
+  // The output before the first sample: the direction at k = 0 is taken against it.
+  double u_before = p_.linear_gain * state.v + p_.offset;
+  for (std::size_t i = 0; i < p_.thresholds.size(); ++i) u_before += p_.weights[i] * state.memory[i];
+  for (std::size_t k = 0; k < u_d.size(); ++k) {
+    // The model's plays in the inverse's order; the linear term's "play" is the last input.
+    for (std::size_t j = 0; j < m; ++j)
+      z[j] = inv_.operators[j] < p_.thresholds.size() ? state.memory[inv_.operators[j]] : state.v;
+    // z'_j = a_j z_j + sum_{i>j} c_i z_i, from the back.
+    double tail = 0.0;
+    for (std::size_t j = m; j-- > 0;) {
+      zi[j] = inv_.slopes[j] * z[j] + tail;
+      const double c = j == 0 ? inv_.slopes[0] : inv_.slopes[j] - inv_.slopes[j - 1];
+      tail += c * z[j];
+    }
+    const double target = u_d[k] - p_.offset;
+    double y = 0.0;
+    for (std::size_t j = 0; j < m; ++j)
+      y += inv_.weights[j] * std::clamp(zi[j], target - inv_.thresholds[j], target + inv_.thresholds[j]);
+    if (inv_.play == 0.0) {
+      v[k] = y;
+    } else {
+      // The play's exact inverse; the direction from the desired series (y rises with it,
+      // and the model's state matches it only to rounding), held inside the band when still.
+      const double before = k == 0 ? u_before : u_d[k - 1];
+      if (u_d[k] > before)
+        v[k] = y + inv_.play;
+      else if (u_d[k] < before)
+        v[k] = y - inv_.play;
+      else
+        v[k] = std::clamp(state.v, y - inv_.play, y + inv_.play);
+    }
+    (void)step(state, v[k]);
+  }
+  return v;
+}
+
+double PiModel::width_at(double amplitude) const {
+  const double a = std::abs(amplitude);
+  // Rising from -A after a full stroke down: z_i = max(-A + r_i, v - r_i) (plays wider than
+  // A never move and, centred, contribute 0). h = sup{v : u'(v) <= 0}; width 2h.
+  auto rising = [&](double v) {
+    double u = p_.linear_gain * v;
+    for (std::size_t i = 0; i < p_.thresholds.size(); ++i)
+      if (p_.thresholds[i] < a) u += p_.weights[i] * std::max(-a + p_.thresholds[i], v - p_.thresholds[i]);
+    return u;
+  };
+  std::vector<double> points{-a, a};
+  for (double r : p_.thresholds)
+    if (r < a) points.push_back(2.0 * r - a);
+  std::sort(points.begin(), points.end());
+  for (std::size_t j = 1; j < points.size(); ++j) {
+    const double f0 = rising(points[j - 1]), f1 = rising(points[j]);
+    if (f1 > 0.0) {
+      const double h = f0 >= 0.0 ? points[j - 1] : points[j - 1] + (0.0 - f0) / (f1 - f0) * (points[j] - points[j - 1]);
+      return 2.0 * h;
+    }
+  }
+  return 2.0 * a;
+}
+
+double PiModel::slope() const noexcept {
+  double s = p_.linear_gain;
+  for (double w : p_.weights) s += w;
+  return s;
+}
+
+}  // namespace cablelash
