@@ -1,9 +1,11 @@
 #include "cablelash/core/inverse.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/backlash.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/trajectory.hpp"
@@ -22,11 +24,47 @@ InverseResult run(InverseKind kind, const SampledTrajectory& s, double omega = 5
 }
 }  // namespace
 
-TEST(Inverse, NoneIsTheConstantGain) {
+TEST(Inverse, NoneIsTheConstantGainAroundTheBandsCentre) {
+  // The best linear map without backlash compensation: v = u_d / m + (c_r + c_l) / 2.
   const auto s = sample_trajectory(parse_trajectory("sine:amp=10,freq=0.1"), 100.0, 5.0);
   const auto r = run(InverseKind::none, s);
-  for (std::size_t k = 0; k < s.t.size(); ++k) EXPECT_DOUBLE_EQ(r.v[k], s.value[k] / 0.8);
+  for (std::size_t k = 0; k < s.t.size(); ++k) EXPECT_DOUBLE_EQ(r.v[k], s.value[k] / 0.8 + 0.5);
   EXPECT_TRUE(r.u_s.empty());
+}
+
+TEST(Inverse, NonesSteadyStateErrorIsHalfTheBandWidth) {
+  // A device with a rest angle (the catheter's band lies at -3.57 .. -4.31 mm, off 0):
+  // through B, moving up u = m (v - c_r) = u_d - m (c_r - c_l) / 2, moving down
+  // u = u_d + m (c_r - c_l) / 2, so |u_d - u| is m (c_r - c_l) / 2 wherever the output
+  // slides, and at most that in between (the output held inside the band).
+  const BacklashParams device{2.7, -3.57, -4.31};
+  const double half = device.m * (device.c_r - device.c_l) / 2.0;  // [output unit] 0.999
+  const auto s = sample_trajectory(parse_trajectory("sine:amp=30,freq=0.1,offset=10"), 1000.0, 30.0);
+  InverseOptions o;
+  o.kind = InverseKind::none;
+  const InverseResult r = compute_inverse(device, s.t, s.value, o);
+  const std::vector<double> u = apply_backlash(device, r.v, s.value.front());
+  double max_error = 0.0;
+  std::size_t sliding = 0;
+  for (std::size_t k = 1; k < s.t.size(); ++k) {
+    if (s.t[k] < 10.0) continue;  // after the first cycle: the steady state
+    const double e = s.value[k] - u[k];
+    max_error = std::max(max_error, std::abs(e));
+    if (u[k] != u[k - 1]) {  // sliding: the error is the half width, its sign the direction's
+      EXPECT_NEAR(e, u[k] > u[k - 1] ? half : -half, 1e-9) << "t = " << s.t[k];
+      ++sliding;
+    }
+  }
+  EXPECT_NEAR(max_error, half, 1e-9);
+  EXPECT_GT(sliding, 15000u) << "the output slides most of the time";
+  // The old baseline v = u_d / m carried the band's centre as an error of its own.
+  std::vector<double> v_gain(s.value.size());
+  for (std::size_t k = 0; k < v_gain.size(); ++k) v_gain[k] = s.value[k] / device.m;
+  const std::vector<double> u_gain = apply_backlash(device, v_gain, s.value.front());
+  double gain_error = 0.0;
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (s.t[k] >= 10.0) gain_error = std::max(gain_error, std::abs(s.value[k] - u_gain[k]));
+  EXPECT_NEAR(gain_error, half + device.m * 3.94, 1e-9) << "offset m (c_r + c_l) / 2 on top";
 }
 
 TEST(Inverse, ExactSwitchesOffsetWithDirectionAndHoldsWhenStill) {

@@ -12,7 +12,7 @@ cablelash_e2e(evaluate.cable_exact EXIT 0 STDERR "cable plant, inverse exact" FI
           --plant cable --set plant.N=6 -o run.csv)
 cablelash_e2e(evaluate.to_stdout EXIT 0 STDOUT "^t,u_d,v,theta_m,u,error,motor_rate,torque$"
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --inverse none -o -)
-# No load: the uncompensated error of the strong actuator is the backlash offset, 1.92 deg.
+# No load: the uncompensated error of the strong actuator is half the band, m (c_r − c_l) / 2 = 1.92 deg.
 cablelash_e2e(evaluate.metrics_json EXIT 0 STDOUT "\"max_error_deg\": 1\\.9[0-9]*,"
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 12 --settle 3 --inverse none --load none
           --set plant.tau_max=100 --set plant.Kp=3000 --set plant.Kd=5 -o run.csv --metrics - -q)

@@ -57,9 +57,10 @@ TEST(Evaluation, TheBacklashPlantsMaximumErrorIsTheCablePlantsOnLaprotek) {
   }
 }
 
-TEST(Evaluation, WithoutCompensationTheErrorIsTheBacklashOffsetPlusTheLag) {
-  // A stiff, strong actuator without load tracks v = u_d / m almost exactly, so the output
-  // lags by the offset on the side it moves: |u_d − u| <= m c_r, reached while sliding.
+TEST(Evaluation, WithoutCompensationTheErrorIsHalfTheBandWidthPlusTheLag) {
+  // A stiff, strong actuator without load tracks v = u_d / m + (c_r + c_l) / 2 almost
+  // exactly, so the output lags by half the band on the side it moves:
+  // |u_d − u| <= m (c_r − c_l) / 2, reached while sliding.
   EvaluationSetup s = laprotek_setup(PlantKind::backlash, 20.0, 5.0);
   s.scenario.plant.tau_max = 100.0;
   s.scenario.plant.Kp = 3000.0;
@@ -79,6 +80,11 @@ TEST(Evaluation, WithoutCompensationTheErrorIsTheBacklashOffsetPlusTheLag) {
   for (std::size_t k = 0; k < r.t.size(); ++k)
     if (r.t[k] >= 5.0) max_error = std::max(max_error, std::abs(r.error[k]));
   EXPECT_EQ(max_error, r.metrics.max_error_deg);
+  // A band off the centre (a device with a rest angle: the catheter's, in its mm of
+  // tendon): the same half width, not the offset m (c_r + c_l) / 2 = 10.6 on top of it.
+  s.backlash = {2.7, -3.57, -4.31};
+  const double half = 2.7 * (-3.57 + 4.31) / 2.0;
+  EXPECT_NEAR(evaluate(s, inverse(InverseKind::none)).metrics.max_error_deg, half, 0.01 * 2.7);
 }
 
 TEST(Evaluation, BadSetupsAreNamed) {

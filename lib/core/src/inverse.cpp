@@ -96,8 +96,13 @@ InverseResult compute_inverse(const BacklashParams& params, const std::vector<do
   for (std::size_t k = 0; k < n; ++k) r.v[k] = u_d[k] / params.m;
 
   switch (options.kind) {
-    case InverseKind::none:
+    case InverseKind::none: {
+      // The band's centre: without it "no compensation" would be the offset of a device
+      // with a rest angle, not the backlash (a steady-state error of m (c_r - c_l) / 2).
+      const double centre = 0.5 * (params.c_r + params.c_l);
+      for (std::size_t k = 0; k < n; ++k) r.v[k] += centre;
       break;
+    }
     case InverseKind::exact:
       r.u_s = offset_term(params, r.direction);
       for (std::size_t k = 0; k < n; ++k) r.v[k] += r.u_s[k];

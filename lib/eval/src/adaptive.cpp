@@ -188,7 +188,7 @@ class OnlineInverse {
     if (dir != 0) side_ = dir;
     double v = u_d_[k] / p.m;
     switch (o_.kind) {
-      case InverseKind::none: break;
+      case InverseKind::none: v += 0.5 * (p.c_r + p.c_l); break;
       case InverseKind::exact: v += offset(p); break;
       case InverseKind::zhou: {
         const double step = k == 0 ? t_[1] - t_[0] : t_[k] - t_[k - 1];

@@ -1,7 +1,8 @@
 #pragma once
 // Backlash inverses: the motor command v that makes B(v) follow a desired output u_d.
 //
-//   none    v = u_d / m                                 (constant gain, the baseline)
+//   none    v = u_d / m + (c_r + c_l)/2                  (the best linear map: no compensation of the
+//                                                         band, only its centre; the baseline)
 //   exact   v = u_d / m + u_s, eq. (4)-(5)               (Tao-Kokotovic, hold when still)
 //   zhou    v = u_d / m + chi_r c_r + chi_l c_l, eq. (3)  (tanh weights, gain k)
 //   smooth  v = u_d / m + y, y = F(s) u_s, F = w^2 / (s^2 + 2 zeta w s + w^2)  (the paper)
