@@ -1,11 +1,16 @@
 // `cablelash identify`: flags to an IdentifyRequest (identify/identify_log.hpp), the
 // report to the summary on stderr.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/identify/identify_log.hpp"
+#include "cablelash/identify/identify_logs.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -20,7 +25,17 @@ struct IdentifyArgs {
   std::string input_units, output_units;  // beyond angles: "mm" of a tendon, say
   std::string old_input_unit, old_output_unit;
   bool quiet = false;
+  std::vector<std::string> logs;
+  bool joint = false;
+  unsigned threads = 0;
 };
+
+/// `-o DIR/` (a trailing slash) or an existing folder: one params file per log and the summary.
+bool is_folder_output(const std::string& path) {
+  if (path.empty() || path == "-") return false;
+  std::error_code ec;
+  return path.back() == '/' || std::filesystem::is_directory(path, ec);
+}
 
 const FlagNames kFlags{{"time_column", "--time-col"},
                        {"sample_rate_hz", "--sample-rate"},
@@ -40,7 +55,13 @@ const FlagNames kFlags{{"time_column", "--time-col"},
                        {"window_s", "--window"},
                        {"step_s", "--window-step"},
                        {"window_step_s", "--window-step"},
-                       {"max_memory_bytes", "--max-memory"}};
+                       {"max_memory_bytes", "--max-memory"},
+                       {"from_s", "--from"},
+                       {"to_s", "--to"},
+                       {"holdout", "--holdout"},
+                       {"joint", "--joint"},
+                       {"trace_file", "--trace"},
+                       {"logs", "LOG"}};
 
 void run(IdentifyArgs& a, const CLI::App& cmd) {
   IdentifyRequest request = a.request;
@@ -64,10 +85,38 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   for (const char* flag : {"--window", "--window-step"})
     if (cmd.count(flag) > 0 && request.method != "windowed")
       throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
+  if (a.logs.size() > 1 || is_folder_output(request.output)) {
+    if (!is_folder_output(request.output))
+      throw UsageError("-o: " + std::to_string(a.logs.size()) +
+                       " logs write one parameter file each and a summary: give a folder, e.g. -o fits/");
+    IdentifyLogsRequest many;
+    many.base = request;
+    many.logs = a.logs;
+    many.output_dir = request.output;
+    many.joint = a.joint;
+    many.threads = a.threads;
+    std::vector<NamedPath> inputs;
+    for (const std::string& log : a.logs) inputs.push_back({log, "the input"});
+    std::vector<NamedPath> outputs;
+    for (const std::string& log : a.logs) outputs.push_back({params_file_for(many.output_dir, log), "-o"});
+    require_separate_files(inputs, outputs);
+    const IdentifyLogsReport report = run_identify_logs(many);
+    if (!a.quiet) {
+      std::cerr << identify_logs_summary(report);
+      for (const std::string& w : report.warnings) std::cerr << "cablelash identify: warning: " << w << "\n";
+    }
+    return;
+  }
+  if (a.joint) throw UsageError("--joint: fits several logs together: give them and -o DIR/");
+  request.log = a.logs.front();
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
   if (!a.quiet) {
     std::cerr << identification_summary(report.result, report.source);
+    if (report.holdout_rms)
+      std::cerr << "  held out: rms " << format_significant(*report.holdout_rms, 6) << " " << report.source.output_unit
+                << " on the last " << format_significant(100.0 * request.holdout, 3) << " % of the time (fitted on "
+                << report.fit_samples << " samples)\n";
     for (const std::string& w : report.warnings) std::cerr << "cablelash identify: warning: " << w << "\n";
   }
 }
@@ -78,13 +127,24 @@ void add_identify_command(CLI::App& app) {
   auto args = std::make_shared<IdentifyArgs>();
   IdentifyRequest& r = args->request;
   CLI::App* cmd = app.add_subcommand("identify", "Identify backlash parameters m, c_r, c_l from a logged CSV");
-  add_input_argument(*cmd, r.log, "Logged CSV (header row; ',', ';' or tab)");
+  cmd->add_option("logs", args->logs,
+                  "Logged CSV(s) (header row; ',', ';' or tab); several with -o DIR/: one params file each and "
+                  "identify-summary.csv/.json")
+      ->required();
   cmd->add_option("--input-col", r.input_column, "Input (motor/tendon) column: name or 1-based index")->required();
   cmd->add_option("--output-col", r.output_column, "Output column: name or 1-based index")->required();
   cmd->add_option("--time-col", r.time_column, "Time column [s] (default: a column named time or t)");
   cmd->add_option("--sample-rate", r.sample_rate_hz, "Uniform sampling rate [Hz] when the log has no time column")
       ->check(positive());
-  add_output_option(*cmd, r.output, "Parameter file to write (JSON)");
+  add_output_option(*cmd, r.output, "Parameter file to write (JSON), or a folder DIR/ for one file per log");
+  cmd->add_option("--from", r.from_s, "Use the rows with time >= this [s] (the log's own times)")->check(finite());
+  cmd->add_option("--to", r.to_s, "Use the rows with time < this [s]")->check(finite());
+  cmd->add_option("--holdout", r.holdout,
+                  "Fit on the first 1 - F of the time, score on the rest (held-out rms in the file's fit section)")
+      ->check(in_range(0.0, 0.95));
+  cmd->add_flag("--joint", args->joint,
+                "Several logs: also one parameter set for all of them (DIR/joint.params.json; batch, output-error)");
+  cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
   cmd->add_option("--method", r.method, "batch | output-error | rls | windowed")
       ->check(CLI::IsMember({"batch", "output-error", "rls", "windowed"}))
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
+#include "cablelash/identify/validate.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -55,14 +56,19 @@ CheckResult IdentifyRequest::check() const {
   if (max_iterations < 0) return Problem{"max_iterations", std::to_string(max_iterations), "must be >= 0 (0: default)"};
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz >= 0.0))
     return number_problem("sample_rate_hz", sample_rate_hz, "must be >= 0 (0: from the time column)");
+  if (from_s && !std::isfinite(*from_s)) return number_problem("from_s", *from_s, "must be finite");
+  if (to_s && !std::isfinite(*to_s)) return number_problem("to_s", *to_s, "must be finite");
+  if (from_s && to_s && !(*from_s < *to_s))
+    return number_problem("to_s", *to_s, "must be above from_s (" + message_number(*from_s) + " s)");
+  if (!(std::isfinite(holdout) && holdout >= 0.0 && holdout < 1.0))
+    return number_problem("holdout", holdout, "must be in [0, 1): the fraction of the time held out");
   return std::nullopt;
 }
 
-IdentifyReport run_identify(const IdentifyRequest& a) {
+LoggedSeries read_identify_log(const IdentifyRequest& a) {
   throw_if(a.check());
   CsvReadOptions ro;
   ro.delimiter = a.delimiter;
-  const RobustLoss loss = RobustLoss::parse(a.loss);
 
   const CsvInput input(a.log);  // read once: "-", FIFOs and /dev/stdin work
   // Time: the named column, else a column called time/t, else the sample rate.
@@ -77,14 +83,14 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
       }
     }
   }
-  IdentifyReport report;
+  LoggedSeries log;
   if (a.sample_rate_hz > 0.0 && !a.time_column.empty())
     throw FieldError(Problem{"sample_rate_hz", message_number(a.sample_rate_hz),
                              "and {1} exclude each other: give one", {"time_column"}});
   if (a.sample_rate_hz > 0.0 && !found_time_col.empty())
-    report.warnings.push_back("the sample rate given (" + message_number(a.sample_rate_hz) +
-                              " Hz) replaces the times in column \"" + quote_for_message(found_time_col) + "\" of " +
-                              quote_for_message(a.log, 200));
+    log.warnings.push_back("the sample rate given (" + message_number(a.sample_rate_hz) +
+                           " Hz) replaces the times in column \"" + quote_for_message(found_time_col) + "\" of " +
+                           quote_for_message(a.log, 200));
   if (time_col.empty() && !(a.sample_rate_hz > 0.0)) {
     time_col = found_time_col;
     if (time_col.empty())
@@ -105,43 +111,61 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
     t.resize(table.rows());
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i) / a.sample_rate_hz;
   }
-  check_against_sampling(a, t, table.source);
+  log.rows = t.size();
+  // The window [from, to) of the log's own times: the rows a CSV cut by hand would keep.
+  std::size_t first = 0, last = t.size();
+  if (a.from_s) first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *a.from_s) - t.begin());
+  if (a.to_s) last = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), *a.to_s) - t.begin());
+  if (last < first + 10) {
+    const double from = a.from_s.value_or(t.front()), to = a.to_s.value_or(t.back());
+    throw FieldError(Problem{a.from_s ? "from_s" : "to_s", message_number(a.from_s ? from : to),
+                             "leaves " + std::to_string(last > first ? last - first : 0) + " rows of " +
+                                 quote_for_message(a.log, 200) + " (times " + message_number(t.front()) + " to " +
+                                 message_number(t.back()) + " s); at least 10 are needed"});
+  }
+  auto cut = [&](std::vector<double>& x) {
+    if (first == 0 && last == x.size()) return std::move(x);
+    return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(first),
+                               x.begin() + static_cast<std::ptrdiff_t>(last));
+  };
+  log.t = cut(t);
+  check_against_sampling(a, log.t, table.source);
   refuse_gross_outliers(table, 0);
   refuse_gross_outliers(table, 1);
-  const std::vector<double>& v = table.columns[0];
-  const std::vector<double>& u = table.columns[1];
+  log.v = cut(table.columns[0]);
+  log.u = cut(table.columns[1]);
 
-  IdentifySource& src = report.source;
+  IdentifySource& src = log.source;
   src.file = a.log;
   src.time_column = time_col.empty() ? "" : table.names[2];
   src.input_column = table.names[0];
   src.output_column = table.names[1];
   src.input_unit = a.input_unit;
   src.output_unit = a.output_unit;
-  nlohmann::json opt = {{"moving_window_s", a.moving.window_s},
-                        {"moving_threshold", a.moving.threshold},
-                        {"threshold_factor", a.moving.threshold_factor},
-                        {"relative_threshold", a.moving.relative_threshold},
-                        {"loss", loss.describe()}};
-  if (time_col.empty()) opt["sample_rate_hz"] = a.sample_rate_hz;
+  return log;
+}
 
+namespace {
+
+/// The chosen method on t, v, u (the whole window, or its fitted part).
+IdentificationResult fit_method(const IdentifyRequest& a, const std::vector<double>& t, const std::vector<double>& v,
+                                const std::vector<double>& u, nlohmann::json& opt) {
+  const RobustLoss loss = RobustLoss::parse(a.loss);
   BatchOptions batch;
   batch.moving = a.moving;
   batch.loss = loss;
   if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
-
-  IdentificationResult& result = report.result;
   // What the data cannot support is about this log: its name starts the message.
   try {
-    if (a.method == "batch") {
-      result = identify_batch(t, v, u, batch);
-    } else if (a.method == "output-error") {
+    if (a.method == "batch") return identify_batch(t, v, u, batch);
+    if (a.method == "output-error") {
       OutputErrorOptions o;
       o.batch = batch;
       if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
       opt["max_iterations"] = o.max_iterations;
-      result = identify_output_error(t, v, u, o);
-    } else if (a.method == "rls") {
+      return identify_output_error(t, v, u, o);
+    }
+    if (a.method == "rls") {
       RlsOptions o = a.rls;
       o.moving = a.moving;
       opt.erase("loss");
@@ -150,23 +174,59 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
       opt["reset_trace_floor"] = o.reset_trace_floor;
       opt["reset_period_s"] = o.reset_period_s;
       opt["trace_interval_s"] = o.trace_interval_s;
-      result = identify_rls(t, v, u, o);
-    } else {
-      WindowedOptions o;
-      o.batch = batch;
-      o.window_s = a.window_s;
-      o.step_s = a.window_step_s;
-      opt["window_s"] = o.window_s;
-      opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
-      result = identify_windowed(t, v, u, o);
+      return identify_rls(t, v, u, o);
     }
+    WindowedOptions o;
+    o.batch = batch;
+    o.window_s = a.window_s;
+    o.step_s = a.window_step_s;
+    opt["window_s"] = o.window_s;
+    opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
+    return identify_windowed(t, v, u, o);
   } catch (const FieldError&) {
     throw;
   } catch (const DataError& e) {
     throw DataError(quote_for_message(a.log, 200) + ": " + e.what());
   }
+}
+
+}  // namespace
+
+IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log) {
+  throw_if(a.check());
+  IdentifyReport report;
+  report.warnings = log.warnings;
+  report.source = log.source;
+  IdentifySource& src = report.source;
+  const RobustLoss loss = RobustLoss::parse(a.loss);
+  nlohmann::json opt = {{"moving_window_s", a.moving.window_s},
+                        {"moving_threshold", a.moving.threshold},
+                        {"threshold_factor", a.moving.threshold_factor},
+                        {"relative_threshold", a.moving.relative_threshold},
+                        {"loss", loss.describe()}};
+  if (src.time_column.empty()) opt["sample_rate_hz"] = a.sample_rate_hz;
+
+  // --holdout: the fit sees [t0, split), the score [split, end], split by time.
+  const std::vector<double>& t = log.t;
+  std::size_t fitted = t.size();
+  double split = t.back();
+  if (a.holdout > 0.0) {
+    split = t.front() + (1.0 - a.holdout) * (t.back() - t.front());
+    fitted = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), split) - t.begin());
+    if (fitted < 10 || t.size() - fitted < 2)
+      throw FieldError(number_problem("holdout", a.holdout,
+                                      "leaves " + std::to_string(fitted) + " rows to fit and " +
+                                          std::to_string(t.size() - fitted) + " to score in " +
+                                          quote_for_message(a.log, 200) + " (at least 10 and 2 are needed)"));
+  }
+  auto head = [&](const std::vector<double>& x) {
+    return fitted == x.size() ? x : std::vector<double>(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(fitted));
+  };
+  IdentificationResult& result = report.result;
+  if (fitted == t.size()) result = fit_method(a, log.t, log.v, log.u, opt);
+  else result = fit_method(a, head(log.t), head(log.v), head(log.u), opt);
+  report.fit_samples = fitted;
   src.options = opt;
-  for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   if (!std::isfinite(result.solver.final_cost) || !std::isfinite(result.solver.initial_cost))
     report.warnings.push_back("the solver's costs (sums of squared residuals in " + a.output_unit + "^2) of " +
                               quote_for_message(a.log, 200) +
@@ -177,12 +237,46 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
                               " worse than a straight line (rms simulation " + message_number(result.fit.rms_simulation) +
                               " vs " + message_number(result.fit.rms_linear) +
                               " of the constant-gain line): check the columns, the units and the moving threshold");
-  nlohmann::json doc = identification_to_json(result, src);
+  nlohmann::json& doc = report.document;
+  doc = identification_to_json(result, src);
+  if (a.from_s || a.to_s) {
+    doc["inputs"]["window"] = {{"from_s", a.from_s ? nlohmann::json(*a.from_s) : nlohmann::json(nullptr)},
+                               {"to_s", a.to_s ? nlohmann::json(*a.to_s) : nlohmann::json(nullptr)},
+                               {"rows", t.size()},
+                               {"rows_in_log", log.rows}};
+  }
+  if (fitted < t.size()) {
+    const auto tail = [&](const std::vector<double>& x) {
+      return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(fitted), x.end());
+    };
+    const ParamsFile pf{result.params, src.input_unit, src.output_unit};
+    const ValidationScore held = score_params(pf, tail(log.t), tail(log.v), tail(log.u));
+    report.holdout_rms = held.rms;
+    doc["fit"]["samples"] = fitted;
+    doc["fit"]["holdout"] = {{"fraction", a.holdout},
+                             {"split_s", split},
+                             {"fitted", {{"from_s", t.front()}, {"to_s", split}, {"samples", fitted}}},
+                             {"samples", held.samples},
+                             {"from_s", t[fitted]},
+                             {"to_s", t.back()},
+                             {"rms", held.rms},
+                             {"max", held.max},
+                             {"rms_linear", held.rms_linear},
+                             {"unit", src.output_unit},
+                             {"start", "the held-out part's own first output"}};
+  }
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
+  return report;
+}
+
+IdentifyReport run_identify(const IdentifyRequest& a) {
+  const LoggedSeries log = read_identify_log(a);
+  IdentifyReport report = identify_series(a, log);
+  for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   // The trace and the parameter file are one result.
   OutputSet out;
-  if (!a.trace_file.empty()) out.add(a.trace_file, format_trace_csv(result.trace), "trace");
-  out.add(a.output, format_json(doc, a.output), "parameter file");
+  if (!a.trace_file.empty()) out.add(a.trace_file, format_trace_csv(report.result.trace), "trace");
+  out.add(a.output, format_json(report.document, a.output), "parameter file");
   out.commit();
   return report;
 }

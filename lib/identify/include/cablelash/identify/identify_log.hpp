@@ -1,6 +1,7 @@
 #pragma once
 // `cablelash identify` as a library call: a logged CSV in, the parameter file (and for
 // rls / windowed an optional trace CSV) out, written as one output set.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,17 +31,44 @@ struct IdentifyRequest {
   std::string trace_file;          //!< "" = none (rls and windowed only)
   std::string output = "-";        //!< parameter JSON, "-" = stdout
   double max_memory_bytes = 0.0;   //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
+  std::optional<double> from_s;    //!< [s] use rows with time >= this (the log's times, not from 0)
+  std::optional<double> to_s;      //!< [s] use rows with time < this: [from, to) windows tile a log
+  double holdout = 0.0;            //!< [-] fit on the first 1 - holdout of the (window's) time, score on the rest
 
-  /// method known, trace only for rls/windowed, max_iterations >= 0, sample_rate_hz >= 0.
+  /// method known, trace only for rls/windowed, max_iterations >= 0, sample_rate_hz >= 0,
+  /// from < to, holdout in [0, 1).
   [[nodiscard]] CheckResult check() const;
 };
+
+/// A log as identify reads it: its time, input and output over the window, and where they
+/// came from.
+struct LoggedSeries {
+  std::vector<double> t;  //!< [s] increasing
+  std::vector<double> v;  //!< [input unit]
+  std::vector<double> u;  //!< [output unit]
+  IdentifySource source;  //!< file, columns, units (options not yet set)
+  std::size_t rows = 0;   //!< [-] data rows of the log before the window
+  std::vector<std::string> warnings;
+};
+
+/// Reads `request.log` as identify does (columns, time or rate, outliers, window). Throws
+/// FieldError for a bad request field (a window with fewer than 10 rows names from_s/to_s),
+/// the cablelash error that fits otherwise.
+[[nodiscard]] LoggedSeries read_identify_log(const IdentifyRequest& request);
 
 /// What a run produced.
 struct IdentifyReport {
   IdentificationResult result;
   IdentifySource source;
   std::vector<std::string> warnings;  //!< what the user should know although it ran (rms worse than a line)
+  nlohmann::json document;            //!< the parameter file's contents
+  std::size_t fit_samples = 0;        //!< [-] samples fitted (all of the window but the held-out part)
+  std::optional<double> holdout_rms;  //!< [output unit] rms on the held-out part (holdout > 0)
 };
+
+/// Fits a log read by read_identify_log and builds its parameter document (no file written;
+/// no solver messages taken). The same numbers as run_identify on that log.
+[[nodiscard]] IdentifyReport identify_series(const IdentifyRequest& request, const LoggedSeries& log);
 
 /// Reads the log, identifies, writes the files (see the top). Throws FieldError for a
 /// bad request field, the cablelash error that fits otherwise.
