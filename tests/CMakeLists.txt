@@ -1,12 +1,19 @@
 include(GoogleTest)
 
-# Real data from the shared folder beside the repository (never copied into it).
+# Real data from the shared folder beside the repository (never copied into it). This is
+# the default only: the tests read the environment variable CABLELASH_SHARED_DIR at run
+# time first (tests/shared_data.hpp, e2e/expect.sh), so one build runs with the folder
+# present or hidden. Every test that reads it has the label `shared-data` and skips with
+# one line naming the missing file where it is absent; scripts/test runs
+# `ctest -L shared-data` once more with the folder hidden.
 set(CABLELASH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared/ folder")
 
 # One unit-test executable per module, one test file per public header, named after it:
-# tests/<module>/test_<header>.cpp. cablelash_unit_tests(MODULE LINKS... SOURCES...)
+# tests/<module>/test_<header>.cpp. cablelash_unit_tests(MODULE [SHARED_DATA gtest-filter]
+# LINKS... SOURCES...): SHARED_DATA names the tests that read the shared folder (a GTest
+# filter, "Suite.*:Suite.Test"); they get the label shared-data too.
 function(cablelash_unit_tests module)
-  cmake_parse_arguments(T "" "" "LINKS;SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "SHARED_DATA" "LINKS;SOURCES" ${ARGN})
   set(exe cablelash_${module}_tests)
   add_executable(${exe} ${T_SOURCES})
   target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -14,19 +21,35 @@ function(cablelash_unit_tests module)
   target_compile_definitions(${exe} PRIVATE
     CABLELASH_SHARED_DIR="${CABLELASH_SHARED_DIR}"
     CABLELASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS ${module})
+  if(T_SHARED_DATA)
+    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120 TEST_FILTER "-${T_SHARED_DATA}"
+      PROPERTIES TIMEOUT 600 LABELS ${module})
+    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120 TEST_FILTER "${T_SHARED_DATA}"
+      TEST_LIST ${exe}_shared_data PROPERTIES TIMEOUT 600)
+    # Two labels: a list does not survive gtest_discover_tests' PROPERTIES, so they are set
+    # by a file CTest includes after the discovered tests.
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${exe}_shared_data_labels.cmake)
+    file(WRITE ${labels_file}
+      "if(${exe}_shared_data)\n"
+      "  set_tests_properties(\${${exe}_shared_data} PROPERTIES LABELS \"${module};shared-data\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  else()
+    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 LABELS ${module})
+  endif()
 endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp)
 if(CABLELASH_MODULE_io)
-  cablelash_unit_tests(io LINKS cablelash::io SOURCES
+  cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged"
+    LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
     identify/test_actuator.cpp identify/test_outliers.cpp)
@@ -44,7 +67,8 @@ if(CABLELASH_MODULE_eval)
     eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp)
 endif()
 if(CABLELASH_MODULE_plot)
-  cablelash_unit_tests(plot LINKS cablelash::plot SOURCES
+  # test_render decodes the PNG bytes with libpng's reader.
+  cablelash_unit_tests(plot LINKS cablelash::plot PNG::PNG SOURCES
     plot/test_ticks.cpp plot/test_render.cpp plot/test_figures.cpp)
 endif()
 if(CABLELASH_MODULE_report)
@@ -59,12 +83,18 @@ if(NOT CABLELASH_APP)
 endif()
 
 # End-to-end tests of the executable. cablelash_e2e(NAME EXIT code [STDERR regex]
-# [STDOUT regex] [NO_FILE path] [FILE path] COMMAND args...) runs `cablelash args...` in a
-# scratch folder and checks the exit code, the messages, and which files exist after.
+# [STDOUT regex] [NO_FILE path] [FILE path] [SHARED file...] [FIXTURES name...]
+# COMMAND args...) runs `cablelash args...` in a scratch folder and checks the exit code,
+# the messages, and which files exist after. SHARED lists the files of the shared folder
+# the test reads (relative to it; `{shared}` in COMMAND is the folder, resolved at run
+# time): the test is labelled shared-data and skips (77) naming the first one missing.
 set(CABLELASH_E2E_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/e2e)
 function(cablelash_e2e name)
-  cmake_parse_arguments(E "" "EXIT;STDERR;STDOUT" "NO_FILE;FILE;COMMAND" ${ARGN})
+  cmake_parse_arguments(E "" "EXIT;STDERR;STDOUT" "NO_FILE;FILE;SHARED;FIXTURES;COMMAND" ${ARGN})
   set(checks)
+  foreach(f IN LISTS E_SHARED)
+    list(APPEND checks --shared "${f}")
+  endforeach()
   if(DEFINED E_STDERR)
     list(APPEND checks --stderr "${E_STDERR}")
   endif()
@@ -82,8 +112,24 @@ function(cablelash_e2e name)
             --scratch ${CABLELASH_E2E_SCRATCH}/${name} --exit ${E_EXIT} ${checks}
             -- $<TARGET_FILE:cablelash> ${E_COMMAND})
   set_tests_properties(e2e.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
-    "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR};CABLELASH_SHARED_DIR=${CABLELASH_SHARED_DIR}")
+    "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR};CABLELASH_SHARED_DIR_DEFAULT=${CABLELASH_SHARED_DIR}")
+  if(E_SHARED)
+    set_tests_properties(e2e.${name} PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)
+  endif()
+  if(E_FIXTURES)
+    set_tests_properties(e2e.${name} PROPERTIES FIXTURES_REQUIRED "${E_FIXTURES}")
+  endif()
 endfunction()
+
+# A log shaped like the shared folder's catheter logs (e2e/catheter_shaped_log.cpp), for
+# the cases that need only its shape: fixture catheter_shaped_log, file CATHETER_SHAPED.
+add_executable(cablelash_catheter_shaped_log e2e/catheter_shaped_log.cpp)
+target_include_directories(cablelash_catheter_shaped_log PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cablelash_catheter_shaped_log PRIVATE cablelash_warnings)
+set(CATHETER_SHAPED ${CABLELASH_E2E_SCRATCH}/catheter_shaped.csv)
+add_test(NAME e2e.make_catheter_shaped_log
+  COMMAND $<TARGET_FILE:cablelash_catheter_shaped_log> ${CATHETER_SHAPED})
+set_tests_properties(e2e.make_catheter_shaped_log PROPERTIES FIXTURES_SETUP catheter_shaped_log)
 
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)

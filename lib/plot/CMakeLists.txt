@@ -1,7 +1,8 @@
 # cablelash::plot — figures from plain series on OpenCV's drawing primitives (optional:
-# CABLELASH_WITH_PLOTS). OpenCV stays private: the public headers are plain C++.
+# CABLELASH_WITH_PLOTS). OpenCV stays private: the public headers are plain C++. PNG through
+# libpng, not OpenCV's imgcodecs (its Debian build loads ~120 libraries at start-up).
 cablelash_module(plot
   SOURCES src/figure.cpp src/ticks.cpp src/fonts.cpp src/raster_canvas.cpp src/svg_canvas.cpp src/render.cpp
-          src/figures.cpp
+          src/figures.cpp src/png.cpp
   DEPENDS cablelash::core
-  PRIVATE_DEPENDS cablelash::io opencv_core opencv_imgproc opencv_imgcodecs opencv_freetype)
+  PRIVATE_DEPENDS cablelash::io opencv_core opencv_imgproc opencv_freetype PNG::PNG)

@@ -19,6 +19,7 @@
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/identify/rls.hpp"
 #include "log_simulation.hpp"
+#include "shared_data.hpp"
 
 namespace cablelash {
 namespace {
@@ -233,8 +234,8 @@ TEST(Identify, RobustLossSpelling) {
 class Catheter : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const std::string path = testing::shared_file("data/tendon-catheter/data_1_1.csv");
+    CABLELASH_SKIP_WITHOUT(path);
     table_ = read_csv(path, {ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
                              ColumnSelector::parse("Angle x")});
   }

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/io/csv_reader.hpp"
+#include "shared_data.hpp"
 #include "log_simulation.hpp"
 
 namespace cablelash {
@@ -81,26 +82,30 @@ TEST(GrossOutliers, GenuineStepsAndRampsAreNot) {
   EXPECT_TRUE(find_gross_outliers(still).rows.empty());
 }
 
-TEST(GrossOutliers, NoColumnOfTheRealLogsIsFlagged) {
-  const std::vector<std::string> logs{std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv",
-                                      std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_5.csv",
-                                      std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv",
-                                      std::string(CABLELASH_SOURCE_DIR) + "/data/logs/polymer.csv"};
-  int read = 0;
-  for (const std::string& path : logs) {
-    if (!std::filesystem::exists(path)) continue;  // the shared data is not in every checkout
-    const std::vector<std::string> header = read_csv_header(path);
-    std::vector<ColumnSelector> all;
-    for (std::size_t c = 1; c <= header.size(); ++c) all.push_back(ColumnSelector::by_index(c));
-    const CsvTable table = read_csv(path, all);
-    for (std::size_t c = 0; c < table.columns.size(); ++c) {
-      const GrossOutliers g = find_gross_outliers(table.columns[c]);
-      EXPECT_TRUE(g.rows.empty()) << path << " column " << table.names[c] << ": " << g.rows.size()
-                                  << " rows flagged, first line " << table.line_of(g.rows.front());
-    }
-    ++read;
+/// Every column of the CSV log at `path`, each through find_gross_outliers: none flagged.
+void expect_no_column_flagged(const std::string& path) {
+  const std::vector<std::string> header = read_csv_header(path);
+  std::vector<ColumnSelector> all;
+  for (std::size_t c = 1; c <= header.size(); ++c) all.push_back(ColumnSelector::by_index(c));
+  const CsvTable table = read_csv(path, all);
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    const GrossOutliers g = find_gross_outliers(table.columns[c]);
+    EXPECT_TRUE(g.rows.empty()) << path << " column " << table.names[c] << ": " << g.rows.size()
+                                << " rows flagged, first line " << table.line_of(g.rows.front());
   }
-  EXPECT_GE(read, 2);  // the bundled logs at least
+}
+
+TEST(GrossOutliers, NoColumnOfTheBundledLogsIsFlagged) {
+  for (const char* log : {"/data/logs/laprotek.csv", "/data/logs/polymer.csv"})
+    expect_no_column_flagged(std::string(CABLELASH_SOURCE_DIR) + log);
+}
+
+TEST(GrossOutliers, NoColumnOfTheMeasuredCatheterLogsIsFlagged) {
+  for (const char* log : {"data/tendon-catheter/data_1_1.csv", "data/tendon-catheter/data_1_5.csv"}) {
+    const std::string path = testing::shared_file(log);
+    CABLELASH_SKIP_WITHOUT(path);
+    expect_no_column_flagged(path);
+  }
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "error_message.hpp"
+#include "shared_data.hpp"
 #include <tbb/global_control.h>
 
 #include "cablelash/io/csv_writer.hpp"
@@ -295,12 +296,46 @@ TEST(CsvReader, ReadsTheHeaderOnly) {
 }
 
 TEST(CsvReader, ReadsTheMeasuredCatheterLog) {
-  const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = testing::shared_file("data/tendon-catheter/data_1_1.csv");
+  CABLELASH_SKIP_WITHOUT(path);
   const auto t = read_csv(path, cols({"Time", "Tendon Disp.", "Angle x"}));
   EXPECT_EQ(t.rows(), 34061u);  // the README's row count
   EXPECT_EQ(t.header.size(), 9u);
   EXPECT_EQ(t.columns[2][0], 30.0);  // first row, as in the file
+  EXPECT_NO_THROW(require_increasing(t, 0));
+}
+
+// The measured log's shape without the shared folder: nine columns whose names have
+// spaces and dots, time jittered around 2 ms, values as a rig writes them (%.7g).
+TEST(CsvReader, ReadsALogShapedLikeTheCatheterLog) {
+  const auto path = std::filesystem::temp_directory_path() / ("cablelash_catheter_shape_" + std::to_string(::getpid()) + ".csv");
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> jitter(0.0015, 0.0025);  // [s]
+  std::vector<std::vector<double>> want(3);
+  {
+    std::ofstream out(path);
+    out << "Time,Tendon Disp.,Motor Curr.,Pos x,Pos y,Pos z,Angle x,Angle y,Angle z\n";
+    double t = 0.0;
+    char line[256];
+    for (int k = 0; k < 5000; ++k, t += jitter(rng)) {
+      const double disp = 3.0 * std::sin(0.6 * t), angle = 30.0 + 12.0 * std::sin(0.6 * t - 0.2);
+      std::snprintf(line, sizeof line, "%.10g,%.7g,%d,157.3784,15.8496,-13.1826,%.7g,5.752,16.216\n", t, disp,
+                    64 + k % 3, angle);
+      out << line;
+      // The reference: the same text parsed by strtod.
+      char* p = line;
+      want[0].push_back(std::strtod(p, &p));
+      want[1].push_back(std::strtod(p + 1, &p));
+      for (int skip = 0; skip < 4; ++skip) (void)std::strtod(p + 1, &p);
+      want[2].push_back(std::strtod(p + 1, &p));
+    }
+  }
+  const auto t = read_csv(path.string(), cols({"Time", "Tendon Disp.", "Angle x"}));
+  std::filesystem::remove(path);
+  EXPECT_EQ(t.rows(), 5000u);
+  EXPECT_EQ(t.header.size(), 9u);
+  EXPECT_EQ(t.names, (std::vector<std::string>{"Time", "Tendon Disp.", "Angle x"}));
+  for (std::size_t c = 0; c < 3; ++c) EXPECT_EQ(t.columns[c], want[c]) << t.names[c];
   EXPECT_NO_THROW(require_increasing(t, 0));
 }
 

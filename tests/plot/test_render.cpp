@@ -3,6 +3,7 @@
 // heatmap colours against viridis' published end colours.
 #include "cablelash/plot/render.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include "cablelash/core/error.hpp"
 
@@ -100,6 +102,35 @@ TEST(Render, ImageAndPngHaveTheRequestedSize) {
   EXPECT_EQ(png[2], 'N');
   EXPECT_EQ(png[3], 'G');
   EXPECT_EQ(png_size(png), std::make_pair(731, 389));
+}
+
+// The PNG bytes are the rendered pixels, read back by libpng's own decoder (not the
+// encoder under test): every byte of a figure with axes, tick labels and a line.
+TEST(Render, PngDecodesToTheRenderedPixels) {
+  Figure f = line_figure({0, 1, 2, 3}, {0, 3, 1, 2}, 0, 3, 0, 3);
+  f.width_px = 517;  // odd: no row padding hides a stride error
+  f.height_px = 301;
+  const Image img = render(f);
+  const std::vector<std::uint8_t> bytes = encode_png(img);
+  png_image decoded{};
+  decoded.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_memory(&decoded, bytes.data(), bytes.size())) << decoded.message;
+  EXPECT_EQ(decoded.width, 517u);
+  EXPECT_EQ(decoded.height, 301u);
+  decoded.format = PNG_FORMAT_RGB;
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(decoded));
+  ASSERT_TRUE(png_image_finish_read(&decoded, nullptr, pixels.data(), 0, nullptr)) << decoded.message;
+  EXPECT_EQ(pixels, img.rgb);
+  EXPECT_GT(std::count(img.rgb.begin(), img.rgb.end(), std::uint8_t{255}), 0);  // not all one colour
+  EXPECT_LT(std::count(img.rgb.begin(), img.rgb.end(), std::uint8_t{255}), static_cast<long>(img.rgb.size()));
+}
+
+TEST(Render, PngOfAMalformedImageIsRefused) {
+  Image bad;
+  bad.width = 10;
+  bad.height = 10;
+  bad.rgb.assign(10 * 10 * 3 - 1, 0);
+  EXPECT_THROW((void)encode_png(bad), cablelash::SolverError);
 }
 
 TEST(Render, ALineOfKnownSlopeLiesWhereTheAxesSay) {

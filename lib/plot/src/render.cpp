@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cablelash/core/error.hpp"
@@ -738,15 +737,6 @@ Image render(const Figure& figure) {
   cv::cvtColor(canvas.image(), rgb, cv::COLOR_BGR2RGB);
   out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
   return out;
-}
-
-std::vector<std::uint8_t> encode_png(const Image& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", bgr, png)) throw SolverError("PNG encoding failed (OpenCV imencode)");
-  return png;
 }
 
 std::string render_svg(const Figure& figure) {

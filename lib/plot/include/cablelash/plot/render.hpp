@@ -61,7 +61,7 @@ struct Image {
 /// Draws the figure. Throws DataError (Figure::validate) for malformed figures.
 [[nodiscard]] Image render(const Figure& figure);
 
-/// PNG bytes of an image (cv::imencode).
+/// PNG bytes of an image (libpng; 8-bit RGB). Throws SolverError if libpng fails.
 [[nodiscard]] std::vector<std::uint8_t> encode_png(const Image& image);
 
 /// The figure as a standalone SVG document (same layout as the raster).
