@@ -148,6 +148,7 @@ include(e2e/identify_actuator.cmake)
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
 include(e2e/promises.cmake)
+add_test(NAME lint.one_writer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/one_writer.sh ${PROJECT_SOURCE_DIR})
 # Every command through one table of output cases (docs/output-set.md).
 if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
   add_test(NAME e2e.output_set_table

@@ -107,7 +107,6 @@ plot::Figure make_figure(const PlotArgs& a) {
 }
 
 void run_plot(const PlotArgs& a) {
-  const std::string format = plot::figure_format_for(a.output, "-o");
   if (a.kind == "inverses") {
     // One triangle cycle and a half at the shape's rate: t, u and each inverse's command,
     // offset, filtered offset and direction (about 12 doubles = 96 B, 128 B with growth).
@@ -119,6 +118,7 @@ void run_plot(const PlotArgs& a) {
   out.add_input(a.estimates, "--estimates");
   out.declare(a.output, "-o");
   out.check();
+  const std::string format = plot::figure_format_for(a.output, "-o");
   plot::Figure f = make_figure(a);
   if (!a.size.empty()) {
     const auto x = a.size.find('x');

@@ -82,7 +82,7 @@ void run_sweep_command(const SweepArgs& a) {
   out.check();
 
   // Bounds before work: the runs in flight hold their samples, the table holds its rows.
-  const double runs = 3.0 + static_cast<double>(parse_list(a.zhou_k).size()) +
+  const double runs = 2.0 + static_cast<double>(parse_list(a.zhou_k).size()) +
                       static_cast<double>(GridAxis::parse(a.zeta, "--zeta").n) *
                           static_cast<double>(GridAxis::parse(a.omega, "--omega").n) *
                           (a.adaptive.mode == "rls" ? static_cast<double>(parse_forgetting_axis(

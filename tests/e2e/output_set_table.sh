@@ -15,6 +15,7 @@
 #   output_set_table.sh CABLELASH SCRATCH
 # Everything happens inside SCRATCH; the only devices used are /dev/null and /dev/stdout.
 set -u
+unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_COUNT SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_STEP
 cablelash=$1
 scratch=$2
 rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 2
@@ -28,7 +29,7 @@ no_temporaries() {
 }
 
 # --- fixtures: small, fast inputs of every kind ---
-"$cablelash" simulate --duration 4 --rate 200 -o log.csv -q || { echo "simulate fixture failed" >&2; exit 1; }
+"$cablelash" simulate --duration 12 --rate 100 -o log.csv -q || { echo "simulate fixture failed" >&2; exit 1; }
 "$cablelash" identify log.csv --input-col motor --output-col output -o params.json -q ||
   { echo "identify fixture failed" >&2; exit 1; }
 "$cablelash" compensate --trajectory sine:amp=5,freq=0.5 --duration 2 --rate 100 --params params.json \
@@ -181,7 +182,7 @@ for c in "${commands[@]}"; do
     run "${args[@]}" "$o1" "work/link.$e"; rc=$?
     expect "$c symlink" 0
     [ -L "work/link.$e" ] || fail "$c symlink: the link was replaced"
-    [ "$(head -c 9 "work/real.$e")" = precious ] && fail "$c symlink: the link's target was not written"
+    echo precious | cmp -s - "work/real.$e" && fail "$c symlink: the link's target was not written"
   else
     mkdir work/realdir && ln -s realdir work/linkdir
     run "${args[@]}" -o work/linkdir; rc=$?

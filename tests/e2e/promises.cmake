@@ -15,18 +15,18 @@ cablelash_e2e(promises.sweep_omega_past_the_bound_is_no_best EXIT 0 STDOUT "\"be
   COMMAND sweep ${_loop} --zeta 1:1:1 --omega 1e12:2e12:2 --zhou-k none --no-none --no-exact -o s.csv --summary - -q)
 # Bounds before work, with the estimate.
 cablelash_e2e(promises.sweep_grid_bounded_by_memory EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about .* \\(4001 samples x 100 B x 2 runs at once \\+ 1e\\+08 rows x 600 B \\(--zeta x --omega\\)\\)"
+  STDERR "--max-memory: --duration and --rate ask for about 60 GB of memory \\(4001 samples x 100 B x 2 runs at once \\+ 100000003 rows x 600 B \\(--zeta x --omega\\)\\)"
   NO_FILE s.csv s.csv.partial
   COMMAND sweep ${_loop} --zeta 0.5:2:10000 --omega 10:200:10000 --threads 2 --max-memory 4G -o s.csv)
 cablelash_e2e(promises.evaluate_duration_100000 EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about 70 GB of memory \\(1e\\+08 samples x 700 B\\)"
+  STDERR "--max-memory: --duration and --rate ask for about 70 GB of memory \\(100000001 samples x 700 B\\)"
   NO_FILE r.csv COMMAND evaluate --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 100000 --max-memory 4G -o r.csv)
 cablelash_e2e(promises.evaluate_cycle_1e-9 EXIT 2
   STDERR "--cycle: must be at least the sampling interval 0.001 s .*, got 1e-09"
   NO_FILE r.csv COMMAND evaluate ${_loop} --cycle 1e-9 -o r.csv)
 if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
   cablelash_e2e(promises.plot_inverses_period_1e9 EXIT 2
-    STDERR "--max-memory: --period ask for about .* \\(1.5e\\+12 samples x 128 B\\)"
+    STDERR "--max-memory: --period ask for about 192 TB of memory \\([0-9.e+]+ samples x 128 B\\)"
     NO_FILE i.png COMMAND plot inverses ${_pp} --period 1e9 -o i.png)
   cablelash_e2e(promises.plot_jpg_refused EXIT 2 STDERR "-o x.jpg: cablelash draws PNG \\(.png\\) and SVG \\(.svg\\), not"
     NO_FILE x.jpg COMMAND plot inverses ${_pp} -o x.jpg)
@@ -45,7 +45,7 @@ cablelash_e2e(promises.evaluate_two_stdouts EXIT 2 STDERR "-o - \\(stdout\\) and
 cablelash_e2e(promises.sweep_two_stdouts EXIT 2 STDERR "-o - \\(stdout\\) and --summary - \\(stdout\\) both go to stdout"
   COMMAND sweep ${_loop} -o - --summary -)
 cablelash_e2e(promises.evaluate_actuator_given_a_params_file EXIT 65
-  STDERR "laprotek.json: is a backlash parameter file \\(m, c_r, c_l from identify\\), not an actuator file"
+  STDERR "laprotek.json: is a parameter file of identify \\(its backlash or hysteresis model\\), not an actuator file"
   NO_FILE r.csv COMMAND evaluate ${_loop} --actuator ${_pp} -o r.csv)
 cablelash_e2e(promises.identify_actuator_one_column_twice EXIT 2
   STDERR "--command-col and --motor-col are the same column \"motor\""

@@ -2,6 +2,7 @@
 # End-to-end messages of issue 17 that need stdin, the environment or files made first.
 #   promises_messages.sh CABLELASH PARAMS SCRATCH
 set -u
+unset SLURM_ARRAY_TASK_ID SLURM_ARRAY_TASK_COUNT SLURM_ARRAY_TASK_MIN SLURM_ARRAY_TASK_STEP
 cablelash=$1
 params=$2
 scratch=$3
@@ -28,8 +29,8 @@ expect "Slurm id without count" 2 "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TA
 [ -e s.csv ] && fail "Slurm id without count: wrote a table"
 
 # A shard table with CRLF line ends merges like the original.
-env -u SLURM_ARRAY_TASK_ID -u SLURM_ARRAY_TASK_COUNT "$cablelash" sweep "${loop[@]}" "${grid[@]}" --shard 0/2 -o s0.csv -q
-env -u SLURM_ARRAY_TASK_ID -u SLURM_ARRAY_TASK_COUNT "$cablelash" sweep "${loop[@]}" "${grid[@]}" --shard 1/2 -o s1.csv -q
+"$cablelash" sweep "${loop[@]}" "${grid[@]}" --shard 0/2 -o s0.csv -q
+"$cablelash" sweep "${loop[@]}" "${grid[@]}" --shard 1/2 -o s1.csv -q
 sed 's/$/\r/' s0.csv >s0-crlf.csv
 "$cablelash" merge s0.csv s1.csv -o m.csv -q 2>err.txt || fail "merge: exit $? ($(cat err.txt))"
 "$cablelash" merge s0-crlf.csv s1.csv -o m-crlf.csv -q 2>err.txt || fail "merge of a CRLF shard: exit $? ($(cat err.txt))"
@@ -38,15 +39,15 @@ cmp -s m.csv m-crlf.csv || fail "a CRLF shard merges to another table"
 # A journal that cannot be resumed says to delete it; a params file named like the
 # journal is never taken for one.
 printf '# cablelash sweep table (docs/sweep.md)\n# settings: {"tool"' >j.csv.partial
-env -u SLURM_ARRAY_TASK_ID "$cablelash" sweep "${loop[@]}" "${grid[@]}" --resume -o j.csv -q 2>err.txt; rc=$?
+"$cablelash" sweep "${loop[@]}" "${grid[@]}" --resume -o j.csv -q 2>err.txt; rc=$?
 expect "torn-header journal" 65 "delete j.csv.partial to start the sweep over"
 cp "$params" z.csv.partial && cp z.csv.partial z.orig
-env -u SLURM_ARRAY_TASK_ID "$cablelash" sweep --params z.csv.partial --trajectory sine:amp=10,freq=0.1 --duration 4 \
+"$cablelash" sweep --params z.csv.partial --trajectory sine:amp=10,freq=0.1 --duration 4 \
   --settle 1 "${grid[@]}" -o z.csv -q 2>err.txt; rc=$?
 expect "params named as the journal" 2 "the journal \(-o \+ \.partial\) z.csv.partial is the input --params z.csv.partial"
 cmp -s z.csv.partial z.orig || fail "the params file named z.csv.partial changed"
 cp "$params" p.json
-env -u SLURM_ARRAY_TASK_ID "$cablelash" sweep --params p.json --trajectory sine:amp=10,freq=0.1 --duration 4 \
+"$cablelash" sweep --params p.json --trajectory sine:amp=10,freq=0.1 --duration 4 \
   --settle 1 "${grid[@]}" -o z.csv -q 2>err.txt; rc=$?
 expect "a foreign file at the journal's path" 73 "z.csv.partial: exists and is not a journal of this command"
 cmp -s z.csv.partial z.orig || fail "a foreign z.csv.partial changed"
@@ -54,14 +55,14 @@ cmp -s z.csv.partial z.orig || fail "a foreign z.csv.partial changed"
 # report --params: the recorded log is found beside the params file, and refused (66)
 # when its samples are not the ones identified.
 mkdir -p run sub
-"$cablelash" simulate --duration 4 --rate 200 -o run/log.csv -q
+"$cablelash" simulate --duration 12 --rate 100 -o run/log.csv -q
 "$cablelash" identify run/log.csv --input-col motor --output-col output -o run/params.json -q
 grep -q '"file": "log.csv"' run/params.json || fail "identify did not record the log relative to params.json"
 grep -q '"samples_hash": "[0-9a-f]\{16\}"' run/params.json || fail "identify recorded no samples_hash"
 (cd sub && "$cablelash" report --params ../run/params.json --no-figures -o rep -q 2>../err.txt) ||
   fail "report from another folder: exit $? ($(cat err.txt))"
 grep -q "log.csv" sub/rep/report.md || fail "report did not find the log beside params.json"
-"$cablelash" simulate --duration 4 --rate 200 --set plant.mu=0.3 -o run/log.csv -q
+"$cablelash" simulate --duration 12 --rate 100 --set plant.mu=0.3 -o run/log.csv -q
 "$cablelash" report --params run/params.json --no-figures -o rep2 -q 2>err.txt; rc=$?
 expect "another log at the recorded path" 66 "is not the log these parameters were identified from"
 [ -e rep2 ] && fail "a refused report made its folder"

@@ -25,9 +25,10 @@ cablelash_e2e(sweep.refine_needs_summary EXIT 2 STDERR "--summary"
   COMMAND sweep --params ${params} --trajectory ${sine} --refine -o s.csv)
 cablelash_e2e(sweep.bad_limit EXIT 2 STDERR "max-saturation-fraction"
   COMMAND sweep --params ${params} --trajectory ${sine} --max-saturation-fraction 2 -o s.csv)
-cablelash_e2e(sweep.device_output_refused EXIT 73 STDERR "/dev/null: exists and is not a regular file"
-  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o /dev/null)
-cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume: needs an output file, not stdout"
+# A device takes the table as the README documents (no journal beside it).
+cablelash_e2e(sweep.device_output_written EXIT 0 NO_FILE /dev/null.partial
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o /dev/null -q)
+cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume: needs an output file, not stdout or a device"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 --resume -o -)
 
 # SIGKILL in the middle of a sweep, --resume, and the table equals an uninterrupted one;

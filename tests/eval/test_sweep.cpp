@@ -104,6 +104,9 @@ TEST(Sweep, ShardsComeFromTheFlagOrFromSlurmsArrayVariables) {
   EXPECT_THROW((void)Shard::from_slurm_environment(
                    env({{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}})),
                UsageError);
+  // One without the other: a job script mistake, not the whole sweep in every task.
+  EXPECT_THROW((void)Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_ID", "3"}})), UsageError);
+  EXPECT_THROW((void)Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_COUNT", "4"}})), UsageError);
 }
 
 TEST(Sweep, RunsAreBaselinesThenTheGridZetaMajor) {

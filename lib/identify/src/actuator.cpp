@@ -685,8 +685,9 @@ ActuatorModel read_actuator_file(const std::string& path) {
   const std::string text = read_file(path);
   const nlohmann::json doc = parse_json_strict(text, path);
   if (!doc.is_object()) throw DataError(path + ": must be a JSON object");
-  if (!doc.contains("model") && doc.contains("m") && doc.contains("c_r") && doc.contains("c_l"))
-    throw DataError(path + ": is a backlash parameter file (m, c_r, c_l from identify), not an actuator file: "
+  const bool hysteresis_model = doc.contains("model") && (doc.at("model") == "backlash" || doc.at("model") == "pi");
+  if (hysteresis_model || (!doc.contains("model") && doc.contains("m") && doc.contains("c_r") && doc.contains("c_l")))
+    throw DataError(path + ": is a parameter file of identify (its backlash or hysteresis model), not an actuator file: "
                     "--actuator takes the actuator.json of identify-actuator");
   if (doc.contains("schema_version") && doc.at("schema_version") == 1 &&
       (!doc.contains("model") || doc.at("model") == "second_order_limited"))

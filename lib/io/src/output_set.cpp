@@ -116,7 +116,9 @@ Target classify(const std::string& path, const std::string& role) {
 bool same_file(const Target& a, const Target& b) {
   if (a.id && b.id) return *a.id == *b.id && !(a.char_device && b.char_device);
   if (a.way == Way::to_stdout || b.way == Way::to_stdout) return a.way == b.way;
-  return !a.id && !b.id && a.key == b.key;
+  if (a.id || b.id) return false;
+  if (a.way == Way::direct || b.way == Way::direct) return a.way == b.way && a.file == b.file;
+  return a.key == b.key;
 }
 
 /// The folder a file goes to ("." for a bare name).
@@ -319,6 +321,15 @@ void OutputSet::add(std::string path, std::string contents, std::string role) {
 }
 
 void OutputSet::check() const {
+  // Folders: each one the set makes must be (or go into) a writable folder.
+  for (const NamedPath& f : folders_) {
+    std::error_code ec;
+    if (fs::exists(f.path, ec) && !fs::is_directory(f.path, ec))
+      throw OutputError(label(f.path, f.name) + ": exists and is not a folder");
+    fs::path d = f.path;
+    while (!d.empty() && !fs::exists(d, ec)) d = d.parent_path();
+    require_writable_folder(d.empty() ? fs::path(".") : d, label(f.path, f.name), {});
+  }
   // Everything that will be written: the outputs, then the journal.
   std::vector<NamedPath> named;
   for (const Output& o : outputs_) named.push_back({o.path, o.role});
@@ -353,15 +364,6 @@ void OutputSet::check() const {
         throw UsageError(label(named[i].path, named[i].name) + " is the input " + label(in.path, in.name) +
                          ": writing it would destroy the input; give another output name");
     }
-  }
-  // Folders: each one the set makes must be (or go into) a writable folder.
-  for (const NamedPath& f : folders_) {
-    std::error_code ec;
-    if (fs::exists(f.path, ec) && !fs::is_directory(f.path, ec))
-      throw OutputError(label(f.path, f.name) + ": exists and is not a folder");
-    fs::path d = f.path;
-    while (!d.empty() && !fs::exists(d, ec)) d = d.parent_path();
-    require_writable_folder(d.empty() ? fs::path(".") : d, label(f.path, f.name), {});
   }
   for (std::size_t i = 0; i < named.size(); ++i) {
     const Target& t = targets[i];
