@@ -4,9 +4,11 @@
 // the real logs (the measured catheter logs, the bundled data/logs) are not flagged.
 #include "cablelash/identify/outliers.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -80,6 +82,42 @@ TEST(GrossOutliers, GenuineStepsAndRampsAreNot) {
   std::vector<double> still(2000, 3.0);
   still[1500] = 4.0;
   EXPECT_TRUE(find_gross_outliers(still).rows.empty());
+}
+
+/// The limit find_gross_outliers must report, computed the plain way: copies of the
+/// steps and of the values reordered by std::nth_element (what it did before its
+/// streaming selection), max(10 x the 10..90 % spread, 1000 x the 99 % step).
+double limit_by_sorting(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  auto q = [&](std::vector<double> w, double p) {
+    const auto k = static_cast<std::size_t>(p * static_cast<double>(n - 1));
+    std::nth_element(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(k), w.end());
+    return w[k];
+  };
+  std::vector<double> step(n);
+  for (std::size_t k = 0; k < n; ++k)
+    step[k] = std::min(std::abs(x[k] - x[k == 0 ? 1 : k - 1]), std::abs(x[k] - x[k + 1 == n ? k - 1 : k + 1]));
+  const double q10 = q(x, 0.10), q90 = q(x, 0.90);
+  return std::max(10.0 * (2.0 * (0.5 * q90 - 0.5 * q10)), 1e3 * q(step, 0.99));
+}
+
+TEST(GrossOutliers, TheLimitIsExactlyThatOfSortedCopies) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const std::size_t n : {3u, 17u, 1000u, 300000u}) {
+    // A noisy sine of negative and positive values; the same quantized to 0.25 (many
+    // equal values and steps, where a selection by the keys' bits must still count
+    // exactly); and one at 1e-300 (subnormal steps) shifted by -1e6 for another.
+    std::vector<double> smooth(n), quantized(n), tiny(n), shifted(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      smooth[k] = 40.0 * std::sin(0.001 * static_cast<double>(k)) + 0.3 * noise(rng);
+      quantized[k] = 0.25 * std::round(smooth[k] / 0.25);
+      tiny[k] = 1e-300 * smooth[k];
+      shifted[k] = smooth[k] - 1e6;
+    }
+    for (const auto* x : {&smooth, &quantized, &tiny, &shifted})
+      EXPECT_EQ(find_gross_outliers(*x).limit, limit_by_sorting(*x)) << "n = " << n;
+  }
 }
 
 /// Every column of the CSV log at `path`, each through find_gross_outliers: none flagged.

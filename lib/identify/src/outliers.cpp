@@ -1,8 +1,13 @@
 #include "cablelash/identify/outliers.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
@@ -16,12 +21,90 @@ namespace {
 /// told apart from one here.
 constexpr std::size_t kMinRun = 32;
 
-/// The q-quantile (0..1) of `x` (which it reorders).
-double quantile(std::vector<double>& x, double q) {
-  if (x.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(x.size() - 1));
-  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(k), x.end());
-  return x[k];
+/// The rank of the q-quantile (0..1) among n values, as std::nth_element would be asked.
+std::size_t rank_of(double q, std::size_t n) { return static_cast<std::size_t>(q * static_cast<double>(n - 1)); }
+
+/// Doubles as unsigned keys in the same order (negative values flipped whole, positive
+/// ones with the sign bit set); -0 sorts just before +0.
+std::uint64_t order_key(double x) noexcept {
+  const auto b = std::bit_cast<std::uint64_t>(x);
+  return (b >> 63) != 0 ? ~b : (b | (std::uint64_t{1} << 63));
+}
+double from_order_key(std::uint64_t k) noexcept {
+  return std::bit_cast<double>((k >> 63) != 0 ? (k & ~(std::uint64_t{1} << 63)) : ~k);
+}
+
+/// One order statistic wanted: the value of rank `rank` (0-based, as std::nth_element)
+/// among the values of series `series`.
+struct Wanted {
+  Wanted(int series_index, std::size_t wanted_rank) : series(series_index), rank(wanted_rank) {}
+  int series = 0;
+  std::size_t rank = 0;
+  double value = 0.0;
+  // The search: the key's top `fixed` bits are `prefix`; `rank` is then within them.
+  std::uint64_t prefix = 0;
+  int fixed = 0;
+  bool done = false, collect = false;
+  std::vector<double> pool;
+};
+
+/// Exact order statistics of series computed on the fly (`sample(i, values)` writes the
+/// series' values of sample i), by radix selection on the keys, 16 bits a pass: a few
+/// streaming passes and 1.5 MB of counts instead of a copy of every series to reorder
+/// (80 MB and its page faults for 10^7 rows). Once the wanted rank lies in at most 16384
+/// values, those are collected and selected with std::nth_element. The result is the
+/// value std::nth_element on a copy gives (but for the sign of a zero).
+template <class Sample>
+void select_exact(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
+  constexpr int kBits = 16;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits, kPool = 16384;
+  std::vector<std::size_t> count(wanted.size() * kBuckets);
+  auto matches = [](const Wanted& w, std::uint64_t key) { return w.fixed == 0 || (key >> (64 - w.fixed)) == w.prefix; };
+  double values[2];
+  for (int level = 0; level < 64 / kBits; ++level) {
+    if (std::all_of(wanted.begin(), wanted.end(), [](const Wanted& w) { return w.done; })) return;
+    std::fill(count.begin(), count.end(), 0);
+    const int shift = 64 - kBits * (level + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      sample(i, values);
+      for (std::size_t w = 0; w < wanted.size(); ++w) {
+        if (wanted[w].done) continue;
+        const std::uint64_t key = order_key(values[wanted[w].series]);
+        if (matches(wanted[w], key)) ++count[w * kBuckets + ((key >> shift) & (kBuckets - 1))];
+      }
+    }
+    bool collect = false;
+    for (std::size_t w = 0; w < wanted.size(); ++w) {
+      Wanted& x = wanted[w];
+      if (x.done) continue;
+      const std::size_t* c = count.data() + w * kBuckets;
+      std::size_t b = 0;
+      while (x.rank >= c[b]) x.rank -= c[b++];  // the rank is below the total: b stays in range
+      x.prefix = (x.prefix << kBits) | b;
+      x.fixed += kBits;
+      if (x.fixed == 64) {
+        x.value = from_order_key(x.prefix);
+        x.done = true;
+      } else if (c[b] <= kPool) {
+        x.collect = collect = true;
+        x.pool.reserve(c[b]);
+      }
+    }
+    if (!collect) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      sample(i, values);
+      for (Wanted& x : wanted)
+        if (x.collect && matches(x, order_key(values[x.series]))) x.pool.push_back(values[x.series]);
+    }
+    for (Wanted& x : wanted) {
+      if (!x.collect) continue;
+      std::nth_element(x.pool.begin(), x.pool.begin() + static_cast<std::ptrdiff_t>(x.rank), x.pool.end());
+      x.value = x.pool[x.rank];
+      x.pool = {};
+      x.collect = false;
+      x.done = true;
+    }
+  }
 }
 
 }  // namespace
@@ -30,16 +113,15 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   GrossOutliers out;
   const std::size_t n = x.size();
   if (n < 3) return out;
-  std::vector<double> work(n);
-  for (std::size_t k = 0; k < n; ++k) {
+  // Series 0 is x; series 1 its step: the distance to the nearer neighbour (inside a run
+  // of equal corrupt values it is 0, so the runs do not inflate this scale).
+  std::array<Wanted, 3> wanted{Wanted{1, rank_of(0.99, n)}, Wanted{0, rank_of(0.10, n)}, Wanted{0, rank_of(0.90, n)}};
+  select_exact(n, wanted, [&](std::size_t k, double* values) {
     const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == n ? k - 1 : k + 1];
-    // Distance to the nearer neighbour: inside a run of equal corrupt values it is 0, so
-    // the runs do not inflate this scale.
-    work[k] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
-  }
-  const double step = quantile(work, 0.99);
-  work.assign(x.begin(), x.end());
-  const double q10 = quantile(work, 0.10), q90 = quantile(work, 0.90);
+    values[0] = x[k];
+    values[1] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
+  });
+  const double step = wanted[0].value, q10 = wanted[1].value, q90 = wanted[2].value;
   const double spread = 2.0 * (0.5 * q90 - 0.5 * q10);  // halves: no overflow
   out.limit = std::max(10.0 * spread, 1e3 * step);
   if (!(out.limit > 0.0) || !std::isfinite(out.limit)) return out;

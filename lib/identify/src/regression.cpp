@@ -19,6 +19,15 @@ namespace detail {
 
 namespace {
 
+/// A series seen centred and scaled, x'_i = s.to(x_i), computed where it is read rather
+/// than copied: the same doubles as a scaled copy, without 2 x 8 bytes a sample of memory
+/// (and their page faults) on a 10^7-row log.
+struct ScaledSeries {
+  const double* x;
+  Scaling s;
+  [[nodiscard]] double operator[](std::size_t i) const noexcept { return s.to(x[i]); }
+};
+
 std::unique_ptr<ceres::LossFunction> make_loss(const RobustLoss& loss) {
   switch (loss.kind) {
     case RobustLoss::Kind::huber: return std::make_unique<ceres::HuberLoss>(loss.scale);
@@ -54,7 +63,7 @@ struct PerSampleLoss {
 /// per sample costs far more in Ceres' bookkeeping than the arithmetic.
 class RegressionChunk final : public ceres::CostFunction {
  public:
-  RegressionChunk(const double* v, const double* u, const Motion* motion, std::size_t begin, std::size_t end,
+  RegressionChunk(ScaledSeries v, ScaledSeries u, const Motion* motion, std::size_t begin, std::size_t end,
                   int moving, const ceres::LossFunction* loss)
       : v_(v), u_(u), motion_(motion), begin_(begin), end_(end), loss_{loss} {
     set_num_residuals(moving);
@@ -88,14 +97,14 @@ class RegressionChunk final : public ceres::CostFunction {
       const Motion m = motion_[i];
       if (m == Motion::still) continue;
       const bool up = m == Motion::up;
-      double e = th[0] * v_[i] + (up ? th[1] : th[2]) - u_[i];
+      const double vi = v_[i];
+      double e = th[0] * vi + (up ? th[1] : th[2]) - u_[i];
       const double g = loss_.apply(e);
-      f(e, Eigen::Vector3d(g * v_[i], up ? g : 0.0, up ? 0.0 : g));
+      f(e, Eigen::Vector3d(g * vi, up ? g : 0.0, up ? 0.0 : g));
     }
   }
 
-  const double* v_;
-  const double* u_;
+  ScaledSeries v_, u_;
   const Motion* motion_;
   std::size_t begin_, end_;
   PerSampleLoss loss_;
@@ -148,7 +157,7 @@ struct ClosedForm {
   double mean_v[2] = {0.0, 0.0}, mean_u[2] = {0.0, 0.0};  // per direction (up, down)
 };
 
-ClosedForm closed_form(std::span<const double> v, std::span<const double> u, std::span<const Motion> motion,
+ClosedForm closed_form(ScaledSeries v, ScaledSeries u, std::span<const Motion> motion,
                        std::size_t begin, std::size_t end, const std::string& where) {
   ClosedForm cf;
   double sv[2] = {0, 0}, su[2] = {0, 0};
@@ -176,10 +185,11 @@ ClosedForm closed_form(std::span<const double> v, std::span<const double> u, std
   for (std::size_t i = begin; i < end; ++i) {
     if (motion[i] == Motion::still) continue;
     const int c = motion[i] == Motion::up ? 0 : 1;
-    const double dv = v[i] - mv[c];
+    const double vi = v[i];
+    const double dv = vi - mv[c];
     sxx += dv * dv;
     sxy += dv * (u[i] - mu[c]);
-    scale += v[i] * v[i];
+    scale += vi * vi;
   }
   if (!(sxx > 1e-20 * scale) || !(sxx > 0.0))
     throw DataError(at + "m cannot be identified: the input does not vary while the output moves");
@@ -208,8 +218,9 @@ BacklashParams params_from_theta(const double* th, const std::string& where) {
   return checked_params(BacklashParams{th[0], -th[1] / th[0], -th[2] / th[0]}, where);
 }
 
-/// The regression on data already centred and scaled (see solve_regression).
-RegressionFit solve_scaled(const RegressionProblem& rp);
+/// The regression on data centred and scaled (see solve_regression): `rp`'s samples
+/// [begin, end) of motion, read through v and u (rp.v and rp.u are not used).
+RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSeries u);
 
 }  // namespace
 
@@ -225,22 +236,18 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
   const std::span<const Motion> moving = rp.motion.subspan(rp.begin, n);
   const Scaling sv = scaling_of(rp.v.subspan(rp.begin, n), moving);
   const Scaling su = scaling_of(rp.u.subspan(rp.begin, n), moving);
-  std::vector<double> v(n), u(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    v[i] = sv.to(rp.v[rp.begin + i]);
-    u[i] = su.to(rp.u[rp.begin + i]);
-  }
+  const ScaledSeries v{rp.v.data() + rp.begin, sv}, u{rp.u.data() + rp.begin, su};
   const double g = su.scale / sv.scale;
   RegressionProblem scaled = rp;
-  scaled.v = v;
-  scaled.u = u;
+  scaled.v = {};
+  scaled.u = {};
   scaled.motion = moving;
   scaled.begin = 0;
   scaled.end = n;
   if (scaled.options.loss.kind != RobustLoss::Kind::none) scaled.options.loss.scale /= su.scale;
   const ScaledLog scaled_log{sv, su};
   if (rp.start) scaled.start = scaled_log.theta_to_scaled(*rp.start);
-  RegressionFit fit = solve_scaled(scaled);
+  RegressionFit fit = solve_scaled(scaled, v, u);
   const std::array<double, 3> ths = fit.theta;  // theta'
   const double m = g * ths[0];
   fit.theta = {m, su.scale * ths[1] + su.centre - sv.centre * m, su.scale * ths[2] + su.centre - sv.centre * m};
@@ -266,8 +273,7 @@ RegressionFit solve_regression(const RegressionProblem& rp) {
 
 namespace {
 
-RegressionFit solve_scaled(const RegressionProblem& rp) {
-  const std::span<const double> v = rp.v, u = rp.u;
+RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSeries u) {
   const std::span<const Motion> motion = rp.motion;
   const std::size_t begin = rp.begin, end = rp.end;
   const BatchOptions& options = rp.options;
@@ -309,7 +315,7 @@ RegressionFit solve_scaled(const RegressionProblem& rp) {
     if (count > 0) {
       residual_count += static_cast<std::size_t>(count);
       if (loss) {
-        auto* c = new RegressionChunk(v.data(), u.data(), motion.data(), i, j, count, loss.get());
+        auto* c = new RegressionChunk(v, u, motion.data(), i, j, count, loss.get());
         chunks.push_back(c);
         problem.AddResidualBlock(c, nullptr, th);
       } else {
