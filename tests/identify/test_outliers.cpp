@@ -108,14 +108,17 @@ TEST(GrossOutliers, TheLimitIsExactlyThatOfSortedCopies) {
     // A noisy sine of negative and positive values; the same quantized to 0.25 (many
     // equal values and steps, where a selection by the keys' bits must still count
     // exactly); and one at 1e-300 (subnormal steps) shifted by -1e6 for another.
-    std::vector<double> smooth(n), quantized(n), tiny(n), shifted(n);
+    // And one whose every 4th sample is far off: a strided sample of it sees only those
+    // (the selection must still be exact where its first guess fails).
+    std::vector<double> smooth(n), quantized(n), tiny(n), shifted(n), strided(n);
     for (std::size_t k = 0; k < n; ++k) {
       smooth[k] = 40.0 * std::sin(0.001 * static_cast<double>(k)) + 0.3 * noise(rng);
       quantized[k] = 0.25 * std::round(smooth[k] / 0.25);
       tiny[k] = 1e-300 * smooth[k];
       shifted[k] = smooth[k] - 1e6;
+      strided[k] = k % 4 == 0 ? 1e4 + static_cast<double>(k) : smooth[k];
     }
-    for (const auto* x : {&smooth, &quantized, &tiny, &shifted})
+    for (const auto* x : {&smooth, &quantized, &tiny, &shifted, &strided})
       EXPECT_EQ(find_gross_outliers(*x).limit, limit_by_sorting(*x)) << "n = " << n;
   }
 }

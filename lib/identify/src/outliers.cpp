@@ -107,6 +107,83 @@ void select_exact(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
   }
 }
 
+/// The same order statistics in one streaming pass, mostly: each wanted rank is
+/// bracketed by order statistics of a strided sample of 65536 values (a few standard
+/// deviations of the sample's rank either side), and the pass counts the values below the
+/// bracket, at each end, and collects the few inside it, where std::nth_element finds the
+/// value. Exact, like select_exact, which finishes a rank the bracket missed (data that
+/// fools the sample) or whose inside held too many values.
+template <class Sample>
+void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
+  constexpr std::size_t kSample = 65536;
+  const std::size_t stride = std::max<std::size_t>(1, n / kSample);
+  const std::size_t m = (n + stride - 1) / stride;
+  struct Bracket {
+    double lo = 0.0, hi = 0.0;
+    std::size_t below = 0, at_lo = 0, at_hi = 0;
+    bool overflow = false;
+    std::vector<double> inside;
+  };
+  std::vector<Bracket> br(wanted.size());
+  double values[2];
+  {
+    std::vector<double> drawn[2];
+    for (std::size_t j = 0; j < m; ++j) {
+      sample(j * stride, values);
+      drawn[0].push_back(values[0]);
+      drawn[1].push_back(values[1]);
+    }
+    const auto spread = static_cast<std::size_t>(4.0 * std::sqrt(static_cast<double>(m))) + 8;
+    for (std::size_t w = 0; w < wanted.size(); ++w) {
+      std::vector<double>& d = drawn[wanted[w].series];
+      const auto r = static_cast<std::size_t>(static_cast<double>(wanted[w].rank) / static_cast<double>(n - 1) *
+                                              static_cast<double>(m - 1));
+      const std::size_t a = r > spread ? r - spread : 0, b = std::min(m - 1, r + spread);
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(a), d.end());
+      br[w].lo = d[a];
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(b), d.end());
+      br[w].hi = d[b];
+    }
+  }
+  const std::size_t cap = n / 16 + 1024;
+  for (std::size_t i = 0; i < n; ++i) {
+    sample(i, values);
+    for (std::size_t w = 0; w < wanted.size(); ++w) {
+      Bracket& b = br[w];
+      const double x = values[wanted[w].series];
+      if (x < b.lo) {
+        ++b.below;
+      } else if (x == b.lo) {
+        ++b.at_lo;
+      } else if (x < b.hi) {
+        if (b.inside.size() < cap) b.inside.push_back(x);
+        else b.overflow = true;
+      } else if (x == b.hi) {
+        ++b.at_hi;
+      }
+    }
+  }
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    Bracket& b = br[w];
+    Wanted& x = wanted[w];
+    std::size_t k = x.rank;
+    if (b.overflow || k < b.below) continue;  // select_exact below
+    k -= b.below;
+    if (k < b.at_lo) {
+      x.value = b.lo;
+    } else if ((k -= b.at_lo) < b.inside.size()) {
+      std::nth_element(b.inside.begin(), b.inside.begin() + static_cast<std::ptrdiff_t>(k), b.inside.end());
+      x.value = b.inside[k];
+    } else if (k - b.inside.size() < b.at_hi) {
+      x.value = b.hi;
+    } else {
+      continue;
+    }
+    x.done = true;
+  }
+  select_exact(n, wanted, sample);  // the ranks a bracket missed, if any
+}
+
 }  // namespace
 
 GrossOutliers find_gross_outliers(std::span<const double> x) {
@@ -116,7 +193,7 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   // Series 0 is x; series 1 its step: the distance to the nearer neighbour (inside a run
   // of equal corrupt values it is 0, so the runs do not inflate this scale).
   std::array<Wanted, 3> wanted{Wanted{1, rank_of(0.99, n)}, Wanted{0, rank_of(0.10, n)}, Wanted{0, rank_of(0.90, n)}};
-  select_exact(n, wanted, [&](std::size_t k, double* values) {
+  select_bracketed(n, wanted, [&](std::size_t k, double* values) {
     const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == n ? k - 1 : k + 1];
     values[0] = x[k];
     values[1] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
