@@ -113,6 +113,7 @@ def main():
     ap.add_argument("--rows", type=int, default=10_000_000)
     ap.add_argument("--log", default="/tmp/cablelash_bench_log.csv")
     ap.add_argument("--repeat", type=int, default=3, help="runs of each side; medians are reported")
+    ap.add_argument("--json", help="also write the figures to this JSON file (scripts/bench)")
     ap.add_argument("--peer-pipeline", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.peer_pipeline:
@@ -175,6 +176,15 @@ def main():
     print(f"rls: {r['updates_per_s'] / 1e6:.0f} M updates/s (P SPD and finite after 1e8: "
           f"{bool(r['spd_and_finite'])}), numpy loop {np_rate / 1e3:.0f} k updates/s; "
           f"{r['updates_per_s'] / np_rate:.0f}x")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"rows": a.rows, "log_mb": mb, "repeat": a.repeat,
+                       "pipeline": {"cablelash_s": cpp_wall, "cablelash_rss_mib": cpp_rss, "python_s": py_wall,
+                                    "python_rss_mib": py_rss, "speedup": py_wall / cpp_wall,
+                                    "parameters_differ": worst},
+                       "reading": {"cablelash_mbs": ours, "pandas_mbs": pandas_mbs, "strtod_mbs": strtod},
+                       "rls": {"updates_per_s": r["updates_per_s"], "numpy_per_s": np_rate,
+                               "spd_and_finite": bool(r["spd_and_finite"])}}, f, indent=1)
 
 
 if __name__ == "__main__":
