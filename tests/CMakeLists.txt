@@ -40,7 +40,7 @@ function(cablelash_unit_tests module)
 endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
-  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
+  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
@@ -52,7 +52,7 @@ if(CABLELASH_MODULE_identify)
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
-    identify/test_actuator.cpp identify/test_outliers.cpp)
+    identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)
