@@ -53,10 +53,15 @@ def row(what, ours, peer, ratio):
 def startup_rows(build):
     r = json.loads(py("startup_compare.py", "--build", build).strip().splitlines()[-1])
     c, h, t = r["cablelash"], r["hello"], r["true"]
-    return [row("start-up: `cablelash --version` (`bench/startup_compare.py`, median of 50)",
-                f"{c['wall_ms']:.1f} ms wall, {c['cpu_ms']:.1f} ms CPU; {c['libraries']} shared libraries",
-                f"C++ hello world {h['wall_ms']:.1f} ms, {h['libraries']} libraries; `/bin/true` {t['wall_ms']:.1f} ms",
-                f"{c['wall_ms'] / h['wall_ms']:.1f}× hello (target ≤ 20 ms, ≤ 40 libraries)")]
+    peer = f"C++ hello world {h['wall_ms']:.1f} ms wall, {h['cpu_ms']:.1f} ms CPU, {h['libraries']} libraries"
+    if "hello_imgcodecs" in r:
+        i = r["hello_imgcodecs"]
+        peer += (f"; the same linking OpenCV imgcodecs (as cablelash did) {i['wall_ms']:.1f} ms, "
+                 f"{i['cpu_ms']:.1f} ms CPU, {i['libraries']} libraries")
+    peer += f"; `/bin/true` {t['wall_ms']:.1f} ms"
+    return [row("start-up: `cablelash --version` (`bench/startup_compare.py`, medians of 50)",
+                f"{c['wall_ms']:.1f} ms wall, {c['cpu_ms']:.1f} ms CPU; {c['libraries']} shared libraries", peer,
+                f"{c['cpu_ms'] / h['cpu_ms']:.1f}× hello's CPU (target ≤ 20 ms, ≤ 40 libraries)")]
 
 
 def plant_rows(build):

@@ -4,7 +4,8 @@
   python3 bench/startup_compare.py --build build [--runs 50]
 
 Runs `cablelash --version`, a C++ hello world (bench/startup_hello.cpp, the C++ runtime
-only) and /bin/true, interleaved so that load from other work falls on each alike, and
+only), the same linking OpenCV's imgcodecs (what cablelash linked before libpng) and
+/bin/true, interleaved so that load from other work falls on each alike, and
 prints the median wall time of each, the CPU time (user + system, less sensitive to a
 busy machine), the ratios, and the shared libraries each loads (ldd). JSON on the last line.
 """
@@ -46,6 +47,9 @@ def main():
         "hello": [os.path.join(a.build, "bench", "startup_hello")],
         "true": ["/bin/true"],
     }
+    imgcodecs = os.path.join(a.build, "bench", "startup_hello_imgcodecs")
+    if os.path.exists(imgcodecs):
+        progs["hello_imgcodecs"] = [imgcodecs]
     for cmd in progs.values():  # warm the page cache
         run_once(cmd)
     walls = {k: [] for k in progs}

@@ -13,12 +13,14 @@
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/file_io.hpp"
 
+#include "shared_data.hpp"
+
 namespace fs = std::filesystem;
 using namespace cablelash;
 
 namespace {
 
-const std::string kCatheter = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/";
+const std::string kCatheter = cablelash::testing::shared_file("data/tendon-catheter/");
 
 std::vector<std::string> catheter_logs() {
   std::vector<std::string> logs;
@@ -55,7 +57,7 @@ std::string without_wall_time(const std::string& path) {
 // summary and the files are the same bytes on 1 and on 2 threads.
 TEST(IdentifyLogs, EachFileIsTheSingleLogRunOnAnyThreadCount) {
   for (const std::string& log : catheter_logs())
-    if (!fs::exists(log)) GTEST_SKIP() << log << " not present";
+    CABLELASH_SKIP_WITHOUT(log);
   const fs::path one = fresh_dir("one"), two = fresh_dir("two"), single = fresh_dir("single");
   IdentifyLogsRequest many;
   many.base = catheter_request();
@@ -92,7 +94,7 @@ TEST(IdentifyLogs, EachFileIsTheSingleLogRunOnAnyThreadCount) {
 // --from/--to: the fit of the rows [from, to) is the fit of the CSV cut by hand.
 TEST(IdentifyLogs, TimeWindowEqualsTheCsvCutByHand) {
   const std::string log = kCatheter + "data_1_2.csv";
-  if (!fs::exists(log)) GTEST_SKIP() << log << " not present";
+  CABLELASH_SKIP_WITHOUT(log);
   const fs::path dir = fresh_dir("window");
   fs::create_directories(dir);
   // Cut by hand: the header and the lines whose first field (Time) is in [5, 25).

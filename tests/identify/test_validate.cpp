@@ -10,12 +10,14 @@
 #include "cablelash/identify/identify_log.hpp"
 #include "cablelash/io/csv_reader.hpp"
 
+#include "shared_data.hpp"
+
 namespace fs = std::filesystem;
 using namespace cablelash;
 
 namespace {
 
-const std::string kCatheter = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/";
+const std::string kCatheter = cablelash::testing::shared_file("data/tendon-catheter/");
 
 IdentifyRequest catheter_request(const std::string& log) {
   IdentifyRequest r;
@@ -51,7 +53,7 @@ double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs
 TEST(Validate, ScoreOnAnotherLogIsThePlayRecursions) {
   const std::string fit_log = kCatheter + "data_1_1.csv", test_log = kCatheter + "data_1_5.csv";
   for (const std::string& f : {fit_log, test_log})
-    if (!fs::exists(f)) GTEST_SKIP() << f << " not present";
+    CABLELASH_SKIP_WITHOUT(f);
   const IdentifyReport fit = run_identify(catheter_request(fit_log));
   const ParamsFile pf{fit.result.params, "mm", "deg"};
   const CsvTable table = read_csv(test_log, {ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
@@ -104,7 +106,7 @@ TEST(Validate, ScoreOnAnotherLogIsThePlayRecursions) {
 // that fit on the second half (from the split, from its own first output).
 TEST(Validate, HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond) {
   const std::string log = kCatheter + "data_1_1.csv";
-  if (!fs::exists(log)) GTEST_SKIP() << log << " not present";
+  CABLELASH_SKIP_WITHOUT(log);
   IdentifyRequest r = catheter_request(log);
   r.holdout = 0.5;
   const IdentifyReport held = run_identify(r);
