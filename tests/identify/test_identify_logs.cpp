@@ -12,6 +12,8 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 #include "shared_data.hpp"
 
@@ -153,7 +155,7 @@ TEST(IdentifyLogs, JointFitOfLogsOfOneBacklashIsThatBacklash) {
       u.push_back(b.step(v.back()));
     }
     logs.push_back((dir / ("log" + std::to_string(i) + ".csv")).string());
-    write_csv(logs.back(), {{"t", t}, {"v", v}, {"u", u}});
+    put_file(logs.back(), cablelash::format_csv({{"t", t}, {"v", v}, {"u", u}}));
   }
   for (const std::string method : {"batch", "output-error"}) {
     IdentifyLogsRequest r;

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/series.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/identify/validate.hpp"
@@ -14,6 +16,22 @@
 #include "cablelash/io/output_set.hpp"
 
 namespace cablelash {
+
+namespace {
+
+/// The log's path as the params file records it: relative to the params file's folder
+/// (read back from there wherever the pair is moved), as given for stdin or stdout.
+std::string recorded_path(const std::string& log, const std::string& params) {
+  if (log == "-" || params.empty() || params == "-" || params.rfind("/dev/", 0) == 0) return log;
+  std::error_code ec;
+  const std::filesystem::path from = std::filesystem::weakly_canonical(std::filesystem::absolute(params, ec).parent_path(), ec);
+  const std::filesystem::path to = std::filesystem::weakly_canonical(std::filesystem::absolute(log, ec), ec);
+  if (ec) return log;
+  const std::filesystem::path rel = to.lexically_relative(from);
+  return rel.empty() ? log : rel.string();
+}
+
+}  // namespace
 
 namespace {
 
@@ -132,11 +150,14 @@ LoggedSeries read_identify_log(const IdentifyRequest& a) {
   check_against_sampling(a, log.t, table.source);
   refuse_gross_outliers(table, 0);
   refuse_gross_outliers(table, 1);
+  // The whole columns read (before --from/--to), as report reads the log again.
+  const std::string hash = samples_hash({table.columns[0], table.columns[1]});
   log.v = cut(table.columns[0]);
   log.u = cut(table.columns[1]);
 
   IdentifySource& src = log.source;
-  src.file = a.log;
+  src.file = recorded_path(a.log, a.output);
+  src.samples_hash = hash;
   src.time_column = time_col.empty() ? "" : table.names[2];
   src.input_column = table.names[0];
   src.output_column = table.names[1];

@@ -234,16 +234,11 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   out.add(report.summary_csv, format_identify_summary_csv(report), "summary");
   out.add(report.summary_json, format_json(identify_summary_to_json(report), report.summary_json), "summary");
-  // The folder last, when everything is computed; removed again if the files cannot go in.
-  std::error_code ec;
-  const bool made = std::filesystem::create_directories(r.output_dir, ec);
-  if (ec) throw OutputError(r.output_dir + ": cannot create the folder: " + ec.message());
-  try {
-    out.commit();
-  } catch (...) {
-    if (made) std::filesystem::remove(r.output_dir, ec);
-    throw;
-  }
+  // The folder made by the commit, when everything is computed; removed again if the
+  // files cannot go in.
+  for (const std::string& log : r.logs) out.add_input(log, "the input");
+  out.folder(r.output_dir, "-o");
+  out.commit();
   return report;
 }
 
