@@ -16,8 +16,6 @@
 #include <png.h>
 
 #include "cablelash/core/error.hpp"
-#include "put_file.hpp"
-using testing_files::put_file;
 
 using namespace cablelash::plot;
 
@@ -366,12 +364,19 @@ TEST(Render, SvgHasTheSameContentAndEscapesText) {
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
 }
 
+namespace {
+// The plot module writes nothing itself (its bytes go to an OutputSet in lib/io).
+void put_file(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+}  // namespace
+
 TEST(Render, EncodeFigureGivesPngOrSvgByTheFileNamesEnding) {
   const auto dir = std::filesystem::temp_directory_path() / "cablelash_plot_test";
   std::filesystem::create_directories(dir);
   const Figure f = line_figure({0, 1}, {0, 1}, 0, 1, 0, 1);
-  put_file((dir / "a.png").string(), encode_figure(f, figure_format_for((dir / "a.png").string(), "-o")));
-  put_file((dir / "a.svg").string(), encode_figure(f, figure_format_for((dir / "A.SVG").string(), "-o")));
+  put_file(dir / "a.png", encode_figure(f, figure_format_for((dir / "a.png").string(), "-o")));
+  put_file(dir / "a.svg", encode_figure(f, figure_format_for((dir / "A.SVG").string(), "-o")));
   std::ifstream png(dir / "a.png", std::ios::binary);
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
   ASSERT_GT(bytes.size(), 100u);
