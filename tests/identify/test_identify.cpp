@@ -206,7 +206,7 @@ TEST(IdentifyWindowed, FollowsAShrinkingBacklashAndResistsOutliers) {
 TEST(Identify, ResultFileIsAParameterFileWithTheFit) {
   const auto log = simulate_log(LogSpec{});
   const auto r = identify_batch(log.t, log.v, log.u);
-  IdentifySource s{"log.csv", "t", "v", "u", "deg", "deg", {{"loss", "none"}}};
+  IdentifySource s{"log.csv", "", "t", "v", "u", "deg", "deg", {{"loss", "none"}}};
   const auto doc = identification_to_json(r, s);
   const auto back = params_from_json(doc, "params.json");
   EXPECT_EQ(back.params.m, r.params.m);
