@@ -30,8 +30,9 @@ def gbench(build, name, filt, extra=()):
     """Google Benchmark results of build/bench/NAME (benchmarks matching FILT) by name."""
     out = subprocess.run([os.path.join(build, "bench", name), f"--benchmark_filter={filt}",
                           "--benchmark_format=json", *extra], check=True, capture_output=True, text=True)
-    return {b["name"].split("/min_time")[0].replace("/real_time", "").replace("/process_time", ""): b
-            for b in json.loads(out.stdout)["benchmarks"]}
+    def key(name):  # "PerN/20/iterations:1/real_time" -> "PerN/20"
+        return "/".join(p for p in name.split("/") if ":" not in p and p not in ("real_time", "process_time"))
+    return {key(b["name"]): b for b in json.loads(out.stdout)["benchmarks"]}
 
 
 def seconds(b):
@@ -65,7 +66,7 @@ def startup_rows(build):
 
 
 def plant_rows(build):
-    b = gbench(build, "bench_plant", "^(Laprotek60s|PerN/20|PerN/200)$")
+    b = gbench(build, "bench_plant", "^(Laprotek60s|PerN/20|PerN/200)/")
     lap = b["Laprotek60s"]
     wall, _ = seconds(lap)
     n20, n200 = b["PerN/20"]["wall_per_sim_s"], b["PerN/200"]["wall_per_sim_s"]
@@ -122,7 +123,7 @@ def sweep_rows(build, long):
 
 
 def adaptive_rows(build):
-    b = gbench(build, "bench_adaptive", "^(Evaluate|Fixed|Rls|ActuatorFixed/250|ActuatorRls/250)$")
+    b = gbench(build, "bench_adaptive", "^(Evaluate|Fixed|Rls|ActuatorFixed/250|ActuatorRls/250)/")
     ms = {k: 1e3 * seconds(v)[1] for k, v in b.items()}
     return [row("adaptive evaluation, polymer, backlash plant, 250 s at 1 kHz (`bench_adaptive`)",
                 f"online RLS {ms['Rls']:.1f} ms CPU",
