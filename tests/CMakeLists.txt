@@ -19,7 +19,8 @@ endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_second_order_filter.cpp
-  core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp)
+  core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
+  core/test_provenance.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp

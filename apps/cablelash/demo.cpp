@@ -1,12 +1,14 @@
 // `cablelash demo [-o DIR]`: the main job on the bundled default, as the documented
 // commands in order (each step is the same command a user would type, run in-process):
-//   simulate laprotek → identify → sweep ζ/ω (backlash plant, refined) → evaluate none,
+//   simulate laprotek → identify → sweep ζ/ω (backlash plant, within the actuator limits,
+//   the best 3 confirmed on the cable plant) → evaluate none,
 //   exact, zhou, the paper's smooth and the best smooth on the cable plant → report.
 // Ends with the path of index.html and the table of the inverses beside the paper's.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "commands.hpp"
 
@@ -25,6 +28,9 @@ namespace {
 // The paper's Laprotek experiment (Section III.A): 10° at 0.1 Hz; smooth at ζ 1, ω 50 rad/s.
 constexpr const char* kDesired = "sine:amp=10,freq=0.1";
 constexpr const char* kRunSeconds = "30";
+// The grid: its best (within the torque limit) lies inside it, not on an edge (tested).
+constexpr const char* kZetaGrid = "0.3:3:12";
+constexpr const char* kOmegaGrid = "5:500:14";
 
 /// Runs one subcommand as `cablelash ARGS...` would.
 void run_step(const std::vector<std::string>& args) {
@@ -38,6 +44,19 @@ void run_step(const std::vector<std::string>& args) {
   add_merge_command(app);
   add_report_command(app);
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  // The step's files record the step's own command line (the same program, in the same folder).
+  const std::optional<Invocation> demo = invocation();
+  Invocation step;
+  step.argv = {demo && !demo->argv.empty() ? demo->argv.front() : "cablelash"};
+  step.argv.insert(step.argv.end(), args.begin(), args.end());
+  step.cwd = demo ? demo->cwd : std::filesystem::current_path().string();
+  set_invocation(step);
+  struct Restore {
+    const std::optional<Invocation>& was;
+    ~Restore() {
+      if (was) set_invocation(*was);
+    }
+  } restore{demo};
   try {
     app.parse(reversed);
   } catch (const CLI::ParseError& e) {
@@ -74,12 +93,18 @@ void add_demo_command(CLI::App& app) {
     run_step({"simulate", "--scenario", "laprotek", "--duration", "60", "-o", log, "-q"});
     say(2, "identify its backlash (batch least squares, Ceres)");
     run_step({"identify", log, "--input-col", "motor", "--output-col", "output", "-o", params, "-q"});
-    say(3, "sweep zeta 0.3..3 x omega 5..500 rad/s on the identified backlash, refine with NLopt");
+    say(3, std::string("sweep zeta ") + kZetaGrid + " x omega " + kOmegaGrid +
+               " rad/s on the identified backlash within the motor's limits (no sample at the torque limit), "
+               "confirm the 3 best on the cable plant");
     run_step({"sweep", "--params", params, "--scenario", "laprotek", "--trajectory", kDesired, "--duration", kRunSeconds,
-              "--zeta", "0.3:3:12", "--omega", "5:500:14", "--spacing", "log", "--refine", "-o", sweep, "--summary",
-              summary, "-q"});
+              "--zeta", kZetaGrid, "--omega", kOmegaGrid, "--spacing", "log", "--max-saturation-fraction", "0",
+              "--confirm", "3", "--confirm-plant", "cable", "-o", sweep, "--summary", summary, "-q"});
     const nlohmann::json s = nlohmann::json::parse(read_file(summary));
-    const nlohmann::json& best = s.contains("refined") && s["refined"].is_object() ? s["refined"] : s.at("best");
+    if (!s.contains("recommended") || !s["recommended"].contains("run") || !s["recommended"]["run"].is_object())
+      throw SolverError("demo: the sweep recommends no (zeta, omega) within the actuator limits (" + summary + ")");
+    if (s["best_on_edge"].is_object())
+      std::cerr << "demo: warning: " << s["best_on_edge"]["message"].get<std::string>() << "\n";
+    const nlohmann::json& best = s["recommended"]["run"];
     const std::string zeta = format_number(best.at("zeta").get<double>());
     const std::string omega = format_number(best.at("omega_rad_s").get<double>());
     std::vector<Step> runs = {{"none", {"--inverse", "none"}},

@@ -10,6 +10,7 @@
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
@@ -70,7 +71,9 @@ void run_evaluate(const EvaluateArgs& a) {
       {"inverse", inverse},
       {"settle_s", in.setup.settle_s},
       {"series", a.output},
-      {"metrics", to_json(r.metrics)}};
+      {"metrics", to_json(r.metrics)},
+      {"provenance", provenance_to_json({params_hash(in.params), scenario_hash(in.setup.scenario),
+                                         bundled_scenario_of(in.setup.scenario)})}};
   if (adaptive) {
     const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
     meta["adaptive"] = {{"mode", a.adaptive.mode},

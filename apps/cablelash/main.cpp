@@ -8,6 +8,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -42,6 +43,8 @@ std::string for_terminal(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every file a command writes records this command line and folder (its provenance).
+  cablelash::set_invocation(argc, argv);
   // SIGINT/SIGTERM while outputs are being written: no temporaries left, nothing half replaced.
   cablelash::install_output_cleanup_on_signals();
   // Ceres' glog lines become identify's warnings (none with --quiet), never raw stderr.

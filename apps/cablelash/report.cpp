@@ -1,6 +1,8 @@
 // `cablelash report`: report.md and index.html (with figures) from the files the commands write.
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "cablelash/core/error.hpp"
@@ -18,6 +20,10 @@ struct ReportArgs {
   std::string output;
   bool embed = false;
   bool no_figures = false;
+  bool allow_mixed = false;
+  std::optional<double> from_s;
+  double dpi = 0.0;
+  std::string size;
   double settle_s = 10.0;
   bool quiet = false;
 };
@@ -33,6 +39,22 @@ void run_report_command(const ReportArgs& a) {
   r.embed = a.embed;
   r.figures = !a.no_figures;
   r.settle_s = a.settle_s;
+  r.allow_mixed = a.allow_mixed;
+  r.from_s = a.from_s;
+  r.dpi = a.dpi;
+  if (!a.size.empty()) {
+    const auto x = a.size.find('x');
+    try {
+      if (x == std::string::npos) throw std::invalid_argument("no x");
+      std::size_t used = 0;
+      r.width_px = std::stoi(a.size.substr(0, x), &used);
+      if (used != x) throw std::invalid_argument("width");
+      r.height_px = std::stoi(a.size.substr(x + 1), &used);
+      if (used != a.size.size() - x - 1) throw std::invalid_argument("height");
+    } catch (const std::exception&) {
+      throw UsageError("--size: expected WIDTHxHEIGHT in pixels (1050x800), got " + a.size);
+    }
+  }
   const report::ReportResult out = report::run_report(r);
   if (!a.quiet) {
     std::cerr << "cablelash report: " << out.sections.size() << " sections, " << out.figure_paths.size()
@@ -59,13 +81,22 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "report folder")->required();
   cmd->add_flag("--embed", args->embed, "index.html carries the figures as data URIs (one file)");
   cmd->add_flag("--no-figures", args->no_figures, "tables and text only");
+  cmd->add_flag("--allow-mixed", args->allow_mixed,
+                "report inputs made from different params or scenarios (refused otherwise, exit 65), each row "
+                "labelled with its source");
   cmd->add_option("--settle", args->settle_s, "runs without metrics: count errors from this time [s]")
       ->check(non_negative())
       ->capture_default_str();
+  cmd->add_option("--from", args->from_s,
+                  "tracking and trajectory figures from this time [s] (default: each run's settle time; 0: the start-up)")
+      ->check(non_negative());
+  cmd->add_option("--dpi", args->dpi, "figures' resolution [dots per inch] (default 100): text and lines scale")
+      ->check(positive());
+  cmd->add_option("--size", args->size, "every figure's size WIDTHxHEIGHT [px] (default: each figure's own)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
   cmd->callback([args] {
     run_with_flags({{"inputs", "inputs (--params, --trace, --sweep, --evaluation, --log)"}, {"sweep", "--sweep"}, {"output_dir", "-o"},
-                    {"settle_s", "--settle"}},
+                    {"settle_s", "--settle"}, {"dpi", "--dpi"}, {"size", "--size"}},
                    [&] { run_report_command(*args); });
   });
 }

@@ -1,6 +1,7 @@
 // `cablelash sweep`: the ζ/ω grid of the smooth inverse and the baselines, one row per run.
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -9,9 +10,11 @@
 #include <malloc.h>
 #endif
 
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/refine.hpp"
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/eval/sweep_confirm.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
@@ -39,6 +42,8 @@ struct SweepArgs {
   std::string forgetting = "0.9999";
   bool refine = false;
   int refine_evals = 40;
+  std::size_t confirm = 0;
+  std::string confirm_plant = "cable";
   bool quiet = false;
 };
 
@@ -109,6 +114,12 @@ void run_sweep_command(const SweepArgs& a) {
   };
   if (a.refine && request.shard.count > 1)
     throw UsageError("--refine needs the whole grid: run it on the merged table's best, not on a shard");
+  std::optional<ConfirmRequest> confirm;
+  if (a.confirm > 0) {
+    if (request.shard.count > 1) throw UsageError("--confirm needs the whole grid's ranking, not a shard's");
+    confirm = ConfirmRequest{a.confirm, parse_plant_kind(a.confirm_plant)};
+    confirm->validate(s);  // before the sweep's work, not after it
+  }
 
 #ifdef __GLIBC__
   // Each run allocates its series anew (a few 100 kB vectors); glibc would map and unmap
@@ -121,8 +132,11 @@ void run_sweep_command(const SweepArgs& a) {
   std::size_t failed = 0;
   for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
 
+  // The summary's content is computed whether or not it is written: the edge warning needs it.
+  nlohmann::json doc = summarize_sweep(report.settings, report.rows, objective);
+  if (!a.quiet && doc["best_on_edge"].is_object() && request.shard.count <= 1)
+    std::cerr << "cablelash sweep: warning: " << doc["best_on_edge"]["message"].get<std::string>() << "\n";
   if (!a.objective.summary.empty()) {
-    nlohmann::json doc = summarize_sweep(report.settings, report.rows, objective);
     doc["tool"] = "cablelash sweep";
     doc["version"] = kVersion;
     doc["table"] = a.output;
@@ -139,6 +153,34 @@ void run_sweep_command(const SweepArgs& a) {
         const RefineReport refined = refine_smooth(s, objective, rr);
         doc["refined"] = to_json(refined);
       }
+    }
+    if (confirm) {
+      const ConfirmReport c = confirm_sweep(s, report.rows, objective, *confirm);
+      doc["confirmation"] = to_json(c, objective);
+      // The recommendation: the best confirmed run (the screening best when none is feasible there).
+      if (c.best) {
+        doc["recommended"] = {{"from", "confirmed"}, {"plant", to_string(c.plant)},
+                              {"run", doc["confirmation"]["best"]}};
+      } else {
+        doc["recommended"] = {{"from", "screening (no confirmed run was feasible)"},
+                              {"plant", to_string(s.setup.plant)}, {"run", doc["best"]}};
+      }
+      if (!a.quiet) {
+        if (c.best) {
+          const ConfirmedPoint& b = c.points[*c.best];
+          std::cerr << "cablelash sweep: confirmed " << c.points.size() << " best points on the " << to_string(c.plant)
+                    << " plant: best zeta " << message_number(b.screening.point.zeta) << ", omega "
+                    << message_number(b.screening.point.omega) << " rad/s, max error "
+                    << message_number(b.confirmed.metrics.max_error_deg) << " deg (rank " << b.screening_rank
+                    << " on the " << to_string(c.screening_plant) << " plant, "
+                    << message_number(b.screening.metrics.max_error_deg) << " deg there)\n";
+        } else {
+          std::cerr << "cablelash sweep: warning: none of the " << c.points.size() << " best points is feasible on the "
+                    << to_string(c.plant) << " plant; the recommendation is the screening best\n";
+        }
+      }
+    } else if (!doc["best"].is_null()) {
+      doc["recommended"] = {{"from", "screening"}, {"plant", to_string(s.setup.plant)}, {"run", doc["best"]}};
     }
     char host[256] = "";
     ::gethostname(host, sizeof host - 1);
@@ -194,9 +236,17 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--refine", args->refine, "refine the best grid point with NLopt COBYLA (into the summary)");
   cmd->add_option("--refine-evals", args->refine_evals, "closed-loop runs the refinement may use")
       ->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--confirm", args->confirm,
+                  "re-evaluate the K best feasible grid points (and none, exact) on --confirm-plant; the summary's "
+                  "recommendation is the best confirmed run")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--confirm-plant", args->confirm_plant, "the plant --confirm runs on: cable | backlash")
+      ->check(CLI::IsMember({"backlash", "cable"}))->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "no progress, no messages but errors");
   cmd->callback([args] {
     if (args->refine && args->objective.summary.empty()) throw UsageError("--refine writes into --summary FILE: give it");
+    if (args->confirm > 0 && args->objective.summary.empty())
+      throw UsageError("--confirm writes into --summary FILE: give it");
     run_with_flags(kClosedLoopFlags, [&] { run_sweep_command(*args); });
   });
 }

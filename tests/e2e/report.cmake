@@ -41,3 +41,26 @@ endif()
 cablelash_e2e(demo EXIT 0 STDOUT "out/report/index\\.html" STDERR "demo \\[5/5, [0-9]+ s\\]: done"
   FILE out/report/index.html FILE out/report/report.md FILE out/sweep.json FILE out/run-smooth-best.csv
   COMMAND demo -o out)
+
+# Provenance: recorded commands rerun to the same files; mixed inputs refused or labelled.
+if(CABLELASH_MODULE_eval)
+  add_test(NAME e2e.report.provenance
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_provenance.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/report.provenance ${CABLELASH_SYSTEM_PYTHON})
+  set_tests_properties(e2e.report.provenance PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The report answers first: Markdown against sweep.json, then headless Chromium.
+if(CABLELASH_MODULE_eval)
+  add_test(NAME e2e.report.answer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/report_answer.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/report.answer ${CABLELASH_SYSTEM_PYTHON})
+  set_tests_properties(e2e.report.answer PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT
+    "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The demo's best lies inside its grid, within the torque limit, confirmed on the cable plant.
+add_test(NAME e2e.demo.inside
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/demo_inside.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/demo.inside ${CABLELASH_SYSTEM_PYTHON})
+set_tests_properties(e2e.demo.inside PROPERTIES TIMEOUT 600)

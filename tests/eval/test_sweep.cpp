@@ -2,6 +2,7 @@
 // journal give the same bytes), merge's refusals, failing points, the summary, and the
 // paper's first experiment.
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/eval/sweep_confirm.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -267,6 +268,68 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   SweepObjective rms;
   rms.rms = true;
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
+}
+
+TEST(Sweep, ABestOnTheGridsEdgeSaysWhichFlagToWiden) {
+  const nlohmann::json grid = {{"zeta", {{"lo", 0.5}, {"hi", 2.0}, {"n", 3}}},
+                               {"omega_rad_s", {{"lo", 10.0}, {"hi", 160.0}, {"n", 3}}},
+                               {"spacing", "log"}};
+  SweepPoint inside{0, InverseKind::smooth, 0, 1.0, 40.0, 1, 1};
+  EXPECT_TRUE(best_on_edge(grid, inside).is_null());
+  SweepPoint high_omega{0, InverseKind::smooth, 0, 1.0, 160.0, 1, 2};
+  const nlohmann::json e = best_on_edge(grid, high_omega);
+  ASSERT_EQ(e["edges"].size(), 1u);
+  EXPECT_EQ(e["edges"][0]["flag"], "--omega");
+  EXPECT_EQ(e["edges"][0]["side"], "high");
+  EXPECT_NE(e["message"].get<std::string>().find("widen --omega (now 10:160:3) above 160 rad/s"), std::string::npos)
+      << e["message"];
+  SweepPoint corner{0, InverseKind::smooth, 0, 0.5, 10.0, 0, 0};
+  const nlohmann::json c = best_on_edge(grid, corner);
+  ASSERT_EQ(c["edges"].size(), 2u);
+  EXPECT_EQ(c["edges"][0]["flag"], "--zeta");
+  EXPECT_EQ(c["edges"][0]["side"], "low");
+  // An axis of one value is the user's choice: no edge.
+  nlohmann::json fixed = grid;
+  fixed["zeta"]["n"] = 1;
+  SweepPoint one{0, InverseKind::smooth, 0, 0.5, 40.0, 0, 1};
+  EXPECT_TRUE(best_on_edge(fixed, one).is_null());
+}
+
+// The K best screening points run again on the cable plant: each confirmed row is what
+// the cable plant gives at that point (run_point on a cable setup, computed here), the
+// ranks order the confirmed errors, and the recommendation is the confirmed best.
+TEST(Sweep, ConfirmReEvaluatesTheBestPointsOnTheCablePlantAndRanksThem) {
+  const fs::path dir = scratch("confirm");
+  const SweepSettings s = small_sweep(3.0);
+  const SweepReport r = sweep_to(s, dir / "s.csv", 2);
+  SweepObjective o;
+  const ConfirmReport c = confirm_sweep(s, r.rows, o, ConfirmRequest{3, PlantKind::cable});
+  ASSERT_EQ(c.points.size(), 3u);
+  EXPECT_EQ(c.baselines.size(), 2u);  // none, exact
+  SweepSettings cable = s;
+  cable.setup.plant = PlantKind::cable;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    EXPECT_EQ(c.points[i].screening_rank, i + 1);
+    if (i > 0)
+      EXPECT_LE(c.points[i - 1].screening.metrics.max_error_deg, c.points[i].screening.metrics.max_error_deg);
+    const SweepRow again = run_point(cable, c.points[i].screening.point);
+    EXPECT_EQ(again.metrics.max_error_deg, c.points[i].confirmed.metrics.max_error_deg);
+  }
+  ASSERT_TRUE(c.best.has_value());
+  EXPECT_EQ(c.points[*c.best].confirmed_rank, 1u);
+  for (const ConfirmedPoint& p : c.points)
+    if (p.confirmed_rank)
+      EXPECT_LE(c.points[*c.best].confirmed.metrics.max_error_deg, p.confirmed.metrics.max_error_deg);
+  const nlohmann::json j = to_json(c, o);
+  EXPECT_EQ(j["plant"], "cable");
+  EXPECT_EQ(j["screening_plant"], "backlash");
+  EXPECT_EQ(j["points"].size(), 3u);
+  EXPECT_EQ(j["best"]["run"], c.points[*c.best].screening.point.run);
+  EXPECT_DOUBLE_EQ(j["baselines"][0]["ratio_to_best"].get<double>(),
+                   c.baselines[0].confirmed.metrics.max_error_deg / c.points[*c.best].confirmed.metrics.max_error_deg);
+  // Confirming on the sweep's own plant, or with K 0, is a usage error.
+  EXPECT_THROW((void)confirm_sweep(s, r.rows, o, ConfirmRequest{3, PlantKind::backlash}), UsageError);
+  EXPECT_THROW((void)confirm_sweep(s, r.rows, o, ConfirmRequest{0, PlantKind::cable}), UsageError);
 }
 
 /// small_sweep with online RLS from no knowledge, λ a third axis.

@@ -4,6 +4,11 @@ that every image loaded (naturalWidth > 0) and that the tables are there; saves 
 screenshot of the whole page.
 
   browser_check.py REPORT_DIR/index.html SCREENSHOT.png [--min-images N] [--min-tables N]
+                   [--first-section TITLE] [--first-table-has TEXT ...] [--top-screenshot FILE]
+
+--first-section: the page's first h2 must read TITLE (the report answers first);
+--first-table-has: the first table below it holds each TEXT; --top-screenshot: the top
+of the page as a reader first sees it (1280 x 1000).
 
 Exit 0: checks passed; 1: a check failed; 77: Chromium, chromedriver or Selenium is not
 available here (ctest reports the test as skipped, with the reason on stderr).
@@ -27,6 +32,9 @@ def main():
     ap.add_argument("screenshot")
     ap.add_argument("--min-images", type=int, default=1)
     ap.add_argument("--min-tables", type=int, default=1)
+    ap.add_argument("--first-section")
+    ap.add_argument("--first-table-has", action="append", default=[])
+    ap.add_argument("--top-screenshot")
     a = ap.parse_args()
     try:
         from selenium import webdriver
@@ -59,6 +67,16 @@ def main():
               .then(() => done(imgs.map(i => [i.getAttribute('src').slice(0, 60), i.naturalWidth, i.naturalHeight])));
         """)
         tables = drv.execute_script("return Array.from(document.querySelectorAll('table')).map(t => t.rows.length)")
+        first = drv.execute_script("""
+            const h = document.querySelector('h2');
+            if (!h) return [null, null, 0];
+            let n = h.nextElementSibling;
+            while (n && n.tagName !== 'TABLE' && n.tagName !== 'H2') n = n.nextElementSibling;
+            const t = n && n.tagName === 'TABLE' ? n.innerText : null;
+            return [h.innerText, t, h.getBoundingClientRect().top];
+        """)
+        if a.top_screenshot:
+            drv.save_screenshot(a.top_screenshot)
         title = drv.title
         height = drv.execute_script("return document.body.scrollHeight")
         drv.set_window_size(1280, max(1000, min(int(height) + 50, 16000)))
@@ -77,6 +95,17 @@ def main():
         print("tables (rows each): %s, expected at least %d with a header and a row" % (tables, a.min_tables),
               file=sys.stderr)
         failed = True
+    if a.first_section is not None:
+        if first[0] != a.first_section:
+            print("first section %r, expected %r" % (first[0], a.first_section), file=sys.stderr)
+            failed = True
+        elif first[2] > 1000:
+            print("first section starts %d px down: below the first screen" % first[2], file=sys.stderr)
+            failed = True
+        for text in a.first_table_has:
+            if first[1] is None or text not in first[1]:
+                print("the first section's table lacks %r: %r" % (text, first[1]), file=sys.stderr)
+                failed = True
     print("title %r, %d images loaded (%s), %d tables, screenshot %s" %
           (title, sum(1 for _, w, _ in images if w > 0), ", ".join("%dx%d" % (w, h) for _, w, h in images),
            len(tables), a.screenshot))

@@ -3,6 +3,7 @@
 // of an adaptive sweep, whose best λ per cell is a map of its own.
 #include "cablelash/report/figures.hpp"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -101,6 +102,103 @@ TEST(AdaptiveFigure, LabelsEachRunAndDrawsTheRlsRunsEstimatesWithTheFixedInverse
     ADD_FAILURE() << "no error";
   } catch (const DataError& err) {
     EXPECT_NE(std::string(err.what()).find("--adaptive rls"), std::string::npos) << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace cablelash::report
+
+#include "cablelash/plot/render.hpp"
+
+namespace cablelash::report {
+namespace {
+
+const std::string kRoot = CABLELASH_SOURCE_DIR;
+
+/// A run of a sine with a start-up transient: error 30 deg before t = 5 s, 0.1 deg after.
+EvaluationInput transient_run() {
+  EvaluationInput r;
+  r.path = "run.csv";
+  r.label = "exact";
+  for (int i = 0; i <= 2000; ++i) {
+    const double t = 0.01 * i, ud = 10.0 + 5.0 * std::sin(t);
+    const double e = t < 5.0 ? 30.0 : 0.1 * std::sin(3.0 * t);
+    r.t.push_back(t);
+    r.u_d.push_back(ud);
+    r.u.push_back(ud - e);
+    r.error.push_back(e);
+    r.v.push_back(ud);
+    r.motor.push_back(ud);
+  }
+  r.meta = nlohmann::json{{"settle_s", 5.0}};
+  return r;
+}
+
+TEST(TrackingFigure, StartsAtTheSettleTimeUnlessFromSaysOtherwise) {
+  const std::vector<EvaluationInput> runs = {transient_run()};
+  const plot::Figure f = tracking_figure(runs);
+  ASSERT_FALSE(f.panels.empty());
+  ASSERT_FALSE(f.panels[0].series.empty());
+  EXPECT_GE(f.panels[0].series[0].x.front(), 5.0);
+  for (double y : f.panels[0].series[0].y) EXPECT_LE(std::abs(y), 0.1 + 1e-12);
+  EXPECT_NE(f.caption.find("From t = 5"), std::string::npos) << f.caption;
+  const plot::Figure all = tracking_figure(runs, 0.0);
+  EXPECT_EQ(all.panels[0].series[0].x.front(), 0.0);
+  const plot::Figure traj = trajectory_figure(runs.front());
+  EXPECT_GE(traj.panels[0].series[0].x.front(), 5.0);
+  EXPECT_EQ(trajectory_figure(runs.front(), 0.0).panels[0].series[0].x.front(), 0.0);
+}
+
+TEST(InversesFigure, IsDrawnOverTheDataRangeGiven) {
+  const ParamsInput p = read_params_input(kRoot + "/data/params/laprotek.json");
+  InverseShape shape;
+  shape.centre = -4.0;  // a tendon between -7 and -1: the triangle stays there
+  shape.amplitude = 3.0;
+  shape.range_source = "the log's output range";
+  const plot::Figure f = inverses_figure(p, shape);
+  // The characteristic panel: command against the desired output u_d on x.
+  const auto& ch = f.panels.front().series.front();
+  double xlo = INFINITY, xhi = -INFINITY;
+  for (double x : ch.x) xlo = std::min(xlo, x), xhi = std::max(xhi, x);
+  EXPECT_NEAR(xlo, -7.0, 1e-9);
+  EXPECT_NEAR(xhi, -1.0, 1e-9);
+  EXPECT_NE(f.caption.find("-7 to -1 deg (the log's output range)"), std::string::npos) << f.caption;
+  EXPECT_NE(f.caption.find("Zhou"), std::string::npos);
+}
+
+/// Every legend and tick label of a rendered figure lies inside the image.
+void expect_inside(const plot::Figure& figure, const std::string& what) {
+  const plot::Image img = plot::render(figure);
+  const plot::PixelRect frame{0, 0, static_cast<double>(img.width), static_cast<double>(img.height)};
+  auto inside = [&](const plot::PixelRect& r) {
+    return r.x >= frame.x - 0.5 && r.y >= frame.y - 0.5 && r.x + r.w <= frame.w + 0.5 && r.y + r.h <= frame.h + 0.5;
+  };
+  for (std::size_t p = 0; p < img.panels.size(); ++p) {
+    const plot::PanelLayout& l = img.panels[p];
+    if (l.legend.w > 0) {
+      EXPECT_TRUE(inside(l.legend)) << what << ": panel " << p << " legend at " << l.legend.x << "," << l.legend.y << " "
+                                    << l.legend.w << "x" << l.legend.h << " in " << img.width << "x" << img.height;
+    }
+    for (std::size_t i = 0; i < l.tick_labels.size(); ++i)
+      EXPECT_TRUE(inside(l.tick_labels[i])) << what << ": panel " << p << " tick label '" << l.tick_texts[i] << "'";
+  }
+}
+
+TEST(ReportFigures, LegendsAndLabelsStayInsideAt300DpiAnd1050x800) {
+  const ParamsInput p = read_params_input(kRoot + "/data/params/laprotek.json");
+  const LogInput log = read_log_input(kRoot + "/data/logs/laprotek.csv", &p);
+  const std::vector<EvaluationInput> runs = {transient_run()};
+  const std::vector<std::pair<std::string, plot::Figure>> figures = {
+      {"loop", loop_figure(log, &p)},       {"residuals", residuals_figure(log, p)},
+      {"inverses", inverses_figure(p)},     {"tracking", tracking_figure(runs)},
+      {"trajectory", trajectory_figure(runs.front())}, {"motor", motor_figure(runs)}};
+  for (auto [name, f] : figures) {
+    f.width_px = 1050;
+    f.height_px = 800;
+    f.dpi = 300;
+    expect_inside(f, name + " at 300 dpi, 1050x800");
+    f.dpi = 100;
+    expect_inside(f, name + " at 100 dpi, 1050x800");
   }
 }
 

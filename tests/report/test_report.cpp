@@ -95,7 +95,7 @@ TEST(Report, HoldsTheParameterFilesNumbers) {
   EXPECT_EQ(number(samples[1]), doc["samples"]["total"].get<double>());
   EXPECT_EQ(number(samples[2]), doc["samples"]["moving_up"].get<double>());
   EXPECT_EQ(number(samples[3]), doc["samples"]["moving_down"].get<double>());
-  EXPECT_EQ(out.sections, (std::vector<std::string>{"Identified backlash"}));
+  EXPECT_EQ(out.sections, (std::vector<std::string>{"The answer", "Identified backlash"}));
   EXPECT_NE(md.find("cablelash identify data/logs/laprotek.csv --input-col motor --output-col output"), std::string::npos);
   EXPECT_NE(md.find("cablelash " + std::string("0.")), std::string::npos);  // the tool version
   if (report_has_figures()) {
@@ -132,6 +132,8 @@ TEST(Report, ComparesTheRunsWithTheMetricsTheyRecorded) {
                                         {"max_tracking_deg", 0.5}, {"peak_torque_Nm", 0.3}, {"saturation_fraction", 0.125},
                                         {"solver", {{"steps", 1234}, {"rhs_evals", 2345}}}}}};
     if (kind == "smooth") meta["inverse"].update({{"zeta", 1.0}, {"omega_rad_s", 50.0}});
+    // Runs on the bundled Laprotek scenario as bundled: the paper's column beside them.
+    meta["provenance"] = {{"params_hash", "p1"}, {"scenario_hash", "s1"}, {"bundled_scenario", "laprotek"}};
     std::ofstream(csv.string() + ".metrics.json") << meta.dump();
     paths.push_back(csv.string());
   }
@@ -139,7 +141,8 @@ TEST(Report, ComparesTheRunsWithTheMetricsTheyRecorded) {
   r.evaluations = paths;
   r.output_dir = (dir / "out").string();
   const ReportResult out = run_report(r);
-  EXPECT_EQ(out.sections.front(), "Inverses compared");
+  EXPECT_EQ(out.sections.at(0), "The answer");
+  EXPECT_EQ(out.sections.at(1), "Inverses compared");
   const std::string& md = out.markdown;
   for (const auto& [kind, max_error] : runs) {
     const auto cells = row(md, kind);
@@ -158,6 +161,66 @@ TEST(Report, ComparesTheRunsWithTheMetricsTheyRecorded) {
     EXPECT_EQ(out.figure_paths.size(), 3u);
     for (const auto& f : out.figure_paths) EXPECT_TRUE(std::filesystem::exists(f)) << f;
   }
+}
+
+/// A run's metrics file with the given provenance (params and scenario hashes).
+std::string run_with(const std::filesystem::path& dir, const std::string& name, const std::string& params_hash,
+                     const std::string& scenario_hash, const std::string& bundled) {
+  const auto csv = dir / (name + ".csv");
+  std::ofstream c(csv);
+  c << "t,u_d,v,theta_m,u,error,motor_rate,torque\n";
+  for (int i = 0; i <= 200; ++i) c << i * 0.1 << ",1,1,1,0.9,0.1,0,0\n";
+  c.close();
+  const nlohmann::json meta = {{"tool", "cablelash evaluate"},
+                               {"inverse", {{"kind", name}}},
+                               {"scenario", {{"name", "laprotek"}}},
+                               {"series", csv.string()},
+                               {"metrics", {{"max_error_deg", 0.1}, {"rms_error_deg", 0.1}, {"max_tracking_deg", 0.0}}},
+                               {"provenance", {{"params_hash", params_hash}, {"scenario_hash", scenario_hash},
+                                               {"bundled_scenario", bundled}}}};
+  std::ofstream(csv.string() + ".metrics.json") << meta.dump();
+  return csv.string();
+}
+
+TEST(Report, RefusesRunsOfDifferentParamsOrScenariosUnlessAllowed) {
+  const auto dir = scratch("mixed");
+  ReportRequest r;
+  r.output_dir = (dir / "out").string();
+  r.evaluations = {run_with(dir, "none", "aaaa", "ssss", "laprotek"), run_with(dir, "exact", "bbbb", "ssss", "laprotek")};
+  try {
+    (void)run_report(r);
+    ADD_FAILURE() << "runs of two parameter files were reported together";
+  } catch (const DataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("none.csv.metrics.json and "), std::string::npos) << m;
+    EXPECT_NE(m.find("exact.csv.metrics.json were made from different parameters (params_hash aaaa and bbbb)"),
+              std::string::npos) << m;
+    EXPECT_NE(m.find("--allow-mixed"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "report.md"));
+  r.evaluations[1] = run_with(dir, "exact", "aaaa", "tttt", "");
+  EXPECT_THROW((void)run_report(r), DataError);  // different scenarios
+  r.allow_mixed = true;
+  const ReportResult out = run_report(r);
+  EXPECT_NE(out.markdown.find("source (--allow-mixed)"), std::string::npos);
+  const auto none = row(out.markdown, "none"), exact = row(out.markdown, "exact");
+  EXPECT_NE(none.back().find("params aaaa, scenario laprotek ssss (bundled)"), std::string::npos) << none.back();
+  EXPECT_NE(exact.back().find("params aaaa, scenario laprotek tttt"), std::string::npos) << exact.back();
+  EXPECT_EQ(exact.back().find("(bundled)"), std::string::npos) << exact.back();
+  // Equal hashes: one source, no refusal, no source column.
+  r.allow_mixed = false;
+  r.evaluations[1] = run_with(dir, "exact", "aaaa", "ssss", "laprotek");
+  EXPECT_EQ(run_report(r).markdown.find("source (--allow-mixed)"), std::string::npos);
+}
+
+TEST(Report, ThePapersColumnOnlyBesideTheBundledScenario) {
+  const auto dir = scratch("paper");
+  ReportRequest r;
+  r.output_dir = (dir / "out").string();
+  r.evaluations = {run_with(dir, "none", "aaaa", "ssss", "")};  // a scenario named laprotek, not the bundled one
+  EXPECT_EQ(run_report(r).markdown.find("paper max error"), std::string::npos);
+  r.evaluations = {run_with(dir, "none", "aaaa", "ssss", "laprotek")};
+  EXPECT_NE(run_report(r).markdown.find("paper max error"), std::string::npos);
 }
 
 TEST(Report, EmbedPutsTheFiguresIntoTheHtml) {

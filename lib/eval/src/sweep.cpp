@@ -27,6 +27,8 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
+#include "cablelash/plant/scenario.hpp"
 #include "cablelash/plant/simulate.hpp"
 
 namespace cablelash {
@@ -422,10 +424,27 @@ std::string adaptive_units_line() {
 
 }  // namespace
 
+Provenance sweep_provenance(const nlohmann::json& settings) {
+  Provenance p;
+  try {
+    const nlohmann::json& b = settings.at("backlash_deg");
+    p.params_hash = params_hash(ParamsFile{{b.at("m").get<double>(), b.at("c_r").get<double>(), b.at("c_l").get<double>()},
+                                           "deg", "deg"});
+    const Scenario scenario = scenario_from_json(settings.at("scenario"), "sweep settings: scenario");
+    p.scenario_hash = scenario_hash(scenario);
+    p.bundled_scenario = bundled_scenario_of(scenario);
+  } catch (const std::exception& e) {
+    throw DataError(std::string("sweep settings: ") + e.what());
+  }
+  return p;
+}
+
 std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard) {
   std::string head = "# cablelash sweep table (docs/sweep.md)\n";
   head += "# settings: " + settings.dump() + "\n";
   head += "# settings_hash: " + settings_hash(settings) + "\n";
+  // Not part of the settings (a resumed or merged table keeps its hash): who wrote it.
+  head += "# provenance: " + provenance_to_json(sweep_provenance(settings)).dump() + "\n";
   head += "# runs: " + std::to_string(runs) + "\n";
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
   head += units_line();
@@ -525,6 +544,12 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       } else if (line.starts_with("# runs: ")) {
         if (!parse_int(line.substr(8), f.runs)) throw bad("runs: not a count");
         have_runs = true;
+      } else if (line.starts_with("# provenance: ")) {
+        try {
+          f.provenance = nlohmann::json::parse(line.substr(14));
+        } catch (const std::exception& e) {
+          throw bad(std::string("provenance: not valid JSON: ") + e.what());
+        }
       } else if (line.starts_with("# shard: ")) {
         f.shard = Shard::parse(std::string(line.substr(9)));
       }
@@ -914,6 +939,31 @@ nlohmann::json to_json(const SweepRow& row) {
   return j;
 }
 
+nlohmann::json best_on_edge(const nlohmann::json& grid, const SweepPoint& best) {
+  // An axis of one value is the user's choice, not an edge; otherwise the first or last
+  // value of an axis means the optimum may lie beyond it.
+  nlohmann::json edges = nlohmann::json::array();
+  std::string where, widen;
+  auto check = [&](const char* key, const char* flag, const char* symbol, const char* unit, long index, double value) {
+    const nlohmann::json& a = grid.at(key);
+    const long n = a.at("n").get<long>();
+    if (n < 2 || (index != 0 && index != n - 1)) return;
+    const bool low = index == 0;
+    const std::string range = message_number(a.at("lo").get<double>()) + ":" + message_number(a.at("hi").get<double>()) +
+                              ":" + std::to_string(n);
+    edges.push_back({{"axis", key}, {"side", low ? "low" : "high"}, {"value", value}, {"flag", flag}, {"grid", range}});
+    where += std::string(where.empty() ? "" : " and ") + (low ? "lower " : "upper ") + symbol + " edge";
+    widen += std::string(widen.empty() ? "" : "; ") + "widen " + flag + " (now " + range + ") " +
+             (low ? "below " : "above ") + message_number(value) + unit;
+  };
+  check("zeta", "--zeta", "ζ", "", best.zeta_index, best.zeta);
+  check("omega_rad_s", "--omega", "ω", " rad/s", best.omega_index, best.omega);
+  if (edges.empty()) return nullptr;
+  return {{"edges", edges},
+          {"message", "the best grid point (ζ " + message_number(best.zeta) + ", ω " + message_number(best.omega) +
+                          " rad/s) lies on the grid's " + where + ": the optimum may lie beyond it; " + widen}};
+}
+
 nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
                                const SweepObjective& objective) {
   objective.validate();
@@ -936,6 +986,7 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
       {"schema_version", 1},
       {"settings_hash", settings_hash(settings)},
       {"settings", settings},
+      {"provenance", provenance_to_json(sweep_provenance(settings))},
       {"objective", {{"metric", metric},
                      {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
                                       {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
@@ -958,6 +1009,7 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
     throw DataError(std::string("sweep settings: grid: ") + e.what());
   }
   if (best != nullptr) doc["best"] = to_json(*best);
+  doc["best_on_edge"] = best != nullptr ? best_on_edge(settings.at("grid"), best->point) : nlohmann::json(nullptr);
   if (settings.contains("adaptive")) {
     // The best of each λ's ζ × ω grid: how much the forgetting factor matters.
     std::map<long, const SweepRow*> per_lambda;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
@@ -10,7 +11,10 @@
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 #include "cablelash/io/output_set.hpp"
+#include "cablelash/io/provenance_json.hpp"
 
 namespace cablelash {
 
@@ -172,6 +176,19 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
                               quote_for_message(a.log, 200) +
                               " exceed the range of a double and are left out of the parameter file; the fit is "
                               "computed on scaled data and is not affected");
+  const std::string windows_table = !a.trace_file.empty() ? "--trace " + quote_for_message(a.trace_file, 200)
+                                                          : "\"windows\" in " + quote_for_message(a.output, 200);
+  if (a.method == "windowed") {
+    // The windows' spread is the cause to name; the straight-line check is the window's own.
+    if (std::string w = windows_change_warning(result.windows, a.input_unit, a.output_unit); !w.empty())
+      report.warnings.push_back(quote_for_message(a.log, 200) + ": " + w + " (" + windows_table + ")");
+    if (result.fit_whole_log && result.fit_whole_log->rms_simulation > result.fit_whole_log->rms_linear)
+      report.warnings.push_back("the last window's backlash reproduces the whole of " + quote_for_message(a.log, 200) +
+                                " worse than a straight line (rms simulation " +
+                                message_number(result.fit_whole_log->rms_simulation) + " vs " +
+                                message_number(result.fit_whole_log->rms_linear) +
+                                "): the parameters change along the log; see the window table (" + windows_table + ")");
+  }
   if (result.fit.rms_simulation > result.fit.rms_linear)
     report.warnings.push_back("the identified backlash reproduces " + quote_for_message(a.log, 200) +
                               " worse than a straight line (rms simulation " + message_number(result.fit.rms_simulation) +
@@ -179,9 +196,24 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
                               " of the constant-gain line): check the columns, the units and the moving threshold");
   nlohmann::json doc = identification_to_json(result, src);
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
+  // A simulated log's scenario (its metadata beside it) is the scenario these parameters came from.
+  std::error_code no_meta;
+  if (const std::string meta = a.log + ".meta.json"; a.log != "-" && std::filesystem::is_regular_file(meta, no_meta)) {
+    try {
+      const Provenance from = provenance_from_json(parse_json_strict(read_file(meta), meta));
+      doc["provenance"]["scenario_hash"] = from.scenario_hash;
+      doc["provenance"]["bundled_scenario"] = from.bundled_scenario;
+    } catch (const Error&) {
+      // Unreadable metadata is not this log's: the parameters are recorded without a scenario.
+    }
+  }
   // The trace and the parameter file are one result.
   OutputSet out;
-  if (!a.trace_file.empty()) out.add(a.trace_file, format_trace_csv(result.trace), "trace");
+  if (!a.trace_file.empty())
+    out.add(a.trace_file,
+            a.method == "windowed" ? format_windows_csv(result.windows, a.input_unit, a.output_unit)
+                                   : format_trace_csv(result.trace),
+            "trace");
   out.add(a.output, format_json(doc, a.output), "parameter file");
   out.commit();
   return report;

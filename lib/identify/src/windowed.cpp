@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/identify.hpp"
@@ -40,8 +41,21 @@ IdentificationResult identify_windowed(const std::vector<double>& t, const std::
       win = solve_regression(RegressionProblem{v, u, d.motion, b, e, options.batch, theta, ""});
       accumulate(solver, win.solver);
       theta = win.theta;
-      const double tr = win.covariance_trace;
-      res.trace.push_back(TracePoint{te, win.params.m, win.params.c_r, win.params.c_l, std::isfinite(tr) ? tr : 0.0});
+      const double tr = std::isfinite(win.covariance_trace) ? win.covariance_trace : 0.0;
+      res.trace.push_back(TracePoint{te, win.params.m, win.params.c_r, win.params.c_l, tr});
+      // The window's own fit: B simulated from its first sample, the line, the regression.
+      auto slice = [&](const auto& x) { return std::vector<typename std::decay_t<decltype(x)>::value_type>(x.begin() + b, x.begin() + e); };
+      WindowFit w;
+      w.t_from = t[b];
+      w.t_to = t[e - 1];
+      w.params = win.params;
+      w.has_errors = win.has_errors;
+      w.errors = win.errors;
+      w.fit = evaluate_fit(slice(v), slice(u), slice(d.motion), win.params);
+      w.samples = e - b;
+      w.moving = win.up + win.down;
+      w.covariance_trace = tr;
+      res.windows.push_back(w);
     } catch (const DataError& err) {
       ++skipped;  // a window without motion both ways: keep the previous estimate
       last_reason = err.what();
@@ -58,7 +72,9 @@ IdentificationResult identify_windowed(const std::vector<double>& t, const std::
                        " skipped (not identifiable); last: " + solver.message;
   res.moving_up = d.up;
   res.moving_down = d.down;
-  res.fit = evaluate_fit(v, u, d.motion, res.params);
+  // The parameters are the last window's: so is their fit; on the whole log for comparison.
+  res.fit = res.windows.back().fit;
+  res.fit_whole_log = evaluate_fit(v, u, d.motion, res.params);
   res.solver.time_s = seconds_since(t0);
   return res;
 }

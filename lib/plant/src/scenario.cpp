@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/io/field_json.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/json_reader.hpp"
@@ -186,6 +187,15 @@ std::vector<std::string> bundled_scenario_names() { return {"laprotek", "polymer
 std::string bundled_scenario_text(const std::string& name) {
   if (name == "laprotek") return std::string(detail::kLaprotekScenario);
   if (name == "polymer") return std::string(detail::kPolymerScenario);
+  return "";
+}
+
+std::string scenario_hash(const Scenario& scenario) { return content_hash(scenario_to_json(scenario).dump()); }
+
+std::string bundled_scenario_of(const Scenario& scenario) {
+  const std::string h = scenario_hash(scenario);
+  for (const std::string& name : bundled_scenario_names())
+    if (scenario.name == name && scenario_hash(load_scenario(name)) == h) return name;
   return "";
 }
 

@@ -18,6 +18,7 @@
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/output_set.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/core/series.hpp"
 #include "cablelash/core/units.hpp"
 #include "cablelash/core/version.hpp"
@@ -275,7 +276,8 @@ SimulateReport run_simulate(const SimulateRequest& request) {
         {"bandwidth", {{"upper", log.bandwidth.upper}, {"lower", log.bandwidth.lower}}},
         {"settings", scenario_to_json(scenario)["solver"]},
         {"statistics", to_json(log.stats)}}},
-      {"wall_time_s", log.wall_time_s}};
+      {"wall_time_s", log.wall_time_s},
+      {"provenance", provenance_to_json({"", scenario_hash(scenario), bundled_scenario_of(scenario)})}};
 
   report.metadata_path = request.metadata;
   if (report.metadata_path.empty() && request.output != "-") report.metadata_path = request.output + ".meta.json";

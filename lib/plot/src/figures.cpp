@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "cablelash/core/error.hpp"
@@ -10,6 +11,15 @@
 namespace cablelash::plot {
 
 namespace {
+
+/// `x` to 4 significant digits, trailing zeros kept ("1.000", "-1.916", "0.04210"): a
+/// parameter's value in a legend, its precision visible.
+std::string legend_number(double x) {
+  if (!std::isfinite(x)) return message_number(x);
+  char buf[64];
+  const int n = std::snprintf(buf, sizeof buf, "%#.4g", x);
+  return std::string(buf, static_cast<std::size_t>(n > 0 ? n : 0));
+}
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -126,8 +136,9 @@ Figure backlash_loop_figure(const LoopData& d) {
     if (ulo <= uhi) {
       // The band edges u = m (v − c_r) and u = m (v − c_l) over the output's range.
       Series right{.x = {ulo / b.m + b.c_r, uhi / b.m + b.c_r}, .y = {ulo, uhi},
-                   .label = "identified B: m = " + message_number(b.m) + ", c_r = " + message_number(b.c_r) +
-                            ", c_l = " + message_number(b.c_l),
+                   .label = "identified B: m = " + legend_number(b.m) + " " + d.output_unit + "/" + d.input_unit +
+                            ", c_r = " + legend_number(b.c_r) + " " + d.input_unit + ", c_l = " + legend_number(b.c_l) +
+                            " " + d.input_unit,
                    .colour = palette(0), .style = LineStyle::dashed, .width_pt = 1.3};
       Series left = right;
       left.label.clear();
@@ -244,29 +255,31 @@ Figure rls_trace_figure(const RlsTraceData& d) {
   Panel& pm = f.panels.emplace_back();
   pm.title = "slope m";
   pm.y.label = unit_label("m", d.output_unit + "/" + d.input_unit);
-  pm.x.label = "time [s]";
+  pm.x.label = d.time_label;
   if (bands) pm.bands.push_back(band(d.m, d.sd_m, palette(5), "±2σ"));
-  pm.series.push_back({.x = d.t, .y = d.m, .label = "m (RLS)", .colour = palette(5), .width_pt = 1.6});
+  pm.series.push_back({.x = d.t, .y = d.m, .label = "m (" + d.estimate_label + ")", .colour = palette(5), .width_pt = 1.6});
   robust_y(pm.y, d.m);
   Panel& pc = f.panels.emplace_back();
   pc.title = "offsets c_r, c_l";
   pc.y.label = unit_label("offset", d.input_unit);
-  pc.x.label = "time [s]";
+  pc.x.label = d.time_label;
   if (bands) {
     pc.bands.push_back(band(d.c_r, d.sd_c_r, palette(4), "±2σ c_r"));
     pc.bands.push_back(band(d.c_l, d.sd_c_l, palette(3), "±2σ c_l"));
   }
-  pc.series.push_back({.x = d.t, .y = d.c_r, .label = "c_r (RLS)", .colour = palette(4), .width_pt = 1.6});
-  pc.series.push_back({.x = d.t, .y = d.c_l, .label = "c_l (RLS)", .colour = palette(3), .style = LineStyle::dashed,
+  pc.series.push_back({.x = d.t, .y = d.c_r, .label = "c_r (" + d.estimate_label + ")", .colour = palette(4), .width_pt = 1.6});
+  pc.series.push_back({.x = d.t, .y = d.c_l, .label = "c_l (" + d.estimate_label + ")", .colour = palette(3), .style = LineStyle::dashed,
                        .width_pt = 1.6});
   std::vector<double> both = d.c_r;
   both.insert(both.end(), d.c_l.begin(), d.c_l.end());
   robust_y(pc.y, both);
   if (d.reference) {
     pm.lines.push_back({.vertical = false, .value = d.reference->m, .colour = grey(90), .style = LineStyle::dotted,
-                        .width_pt = 1.2, .label = "batch: " + message_number(d.reference->m)});
+                        .width_pt = 1.2, .label = d.reference_label + ": m " + legend_number(d.reference->m) + " " + d.output_unit + "/" +
+                                 d.input_unit});
     pc.lines.push_back({.vertical = false, .value = d.reference->c_r, .colour = grey(90), .style = LineStyle::dotted,
-                        .width_pt = 1.2, .label = "batch c_r, c_l"});
+                        .width_pt = 1.2, .label = d.reference_label + ": c_r " + legend_number(d.reference->c_r) + ", c_l " +
+                                 legend_number(d.reference->c_l) + " " + d.input_unit});
     pc.lines.push_back({.vertical = false, .value = d.reference->c_l, .colour = grey(90), .style = LineStyle::dotted,
                         .width_pt = 1.2, .label = {}});
   }
@@ -274,7 +287,7 @@ Figure rls_trace_figure(const RlsTraceData& d) {
   pt.title = "trace of the covariance P";
   pt.y.label = "trace P [-]";
   pt.y.log = true;
-  pt.x.label = "time [s]";
+  pt.x.label = d.time_label;
   pt.series.push_back({.x = d.t, .y = d.covariance_trace, .label = "", .colour = palette(0), .width_pt = 1.4});
   pt.legend = LegendPlace::none;
   return f;
@@ -391,12 +404,12 @@ Figure adaptive_figure(const AdaptiveRunData& d) {
   if (d.reference) {
     const std::string lbl = d.reference_label.empty() ? std::string("reference") : d.reference_label;
     pc.lines.push_back({.vertical = false, .value = d.reference->c_r, .colour = grey(90), .style = LineStyle::dotted,
-                        .width_pt = 1.3, .label = lbl + ": c_r " + message_number(d.reference->c_r) + ", c_l " +
-                                                  message_number(d.reference->c_l)});
+                        .width_pt = 1.3, .label = lbl + ": c_r " + legend_number(d.reference->c_r) + ", c_l " +
+                                                  legend_number(d.reference->c_l) + " " + d.unit});
     pc.lines.push_back({.vertical = false, .value = d.reference->c_l, .colour = grey(90), .style = LineStyle::dotted,
                         .width_pt = 1.3, .label = {}});
     pm.lines.push_back({.vertical = false, .value = d.reference->m, .colour = grey(90), .style = LineStyle::dotted,
-                        .width_pt = 1.3, .label = lbl + ": " + message_number(d.reference->m)});
+                        .width_pt = 1.3, .label = lbl + ": m " + legend_number(d.reference->m) + " " + d.unit + "/" + d.unit});
   }
   // The error panel is the figure's point: half the height; the estimates share the rest.
   pe.place = std::array<double, 4>{0.0, 0.0, 1.0, 0.46};

@@ -46,6 +46,12 @@ double settle_of(const EvaluationInput& r) {
   return 0.0;
 }
 
+/// The samples of `x` whose time `t` is >= from (t increasing).
+std::vector<double> from_time(const std::vector<double>& t, const std::vector<double>& x, double from) {
+  const auto first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), from) - t.begin());
+  return first < x.size() ? std::vector<double>(x.begin() + static_cast<long>(first), x.end()) : std::vector<double>{};
+}
+
 }  // namespace
 
 plot::Figure loop_figure(const LogInput& log, const ParamsInput* params) {
@@ -88,8 +94,25 @@ plot::Figure rls_figure(const TraceInput& tr, const ParamsInput* params) {
   d.sd_m = tr.sd_m;
   d.sd_c_r = tr.sd_c_r;
   d.sd_c_l = tr.sd_c_l;
-  // The batch reference only when params is not the RLS result itself.
-  if (params && params->doc.value("method", std::string("batch")) != "rls") d.reference = params->params.params;
+  const std::string params_method = params ? params->doc.value("method", std::string("batch")) : "";
+  if (tr.method == "windowed") {
+    // Each point is one window, drawn at its end; a windowed params file is the last window.
+    d.title = "Windowed re-fit: the estimate of each window (" + std::to_string(tr.t.size()) + " windows of " +
+              message_number(tr.t.back() - tr.t_from.back()) + " s)";
+    d.estimate_label = "window";
+    d.time_label = "window end [s]";
+    if (params && params_method == "windowed") {
+      d.reference_label = "params file (last window, " + message_number(detail::num_at(params->doc, {"window", "t_from_s"}).value_or(tr.t_from.back())) +
+                          "–" + message_number(detail::num_at(params->doc, {"window", "t_to_s"}).value_or(tr.t.back())) + " s)";
+    } else if (params) {
+      d.reference_label = params_method;
+    }
+    if (params) d.reference = params->params.params;
+  } else if (params && params_method != "rls") {
+    // The batch reference only when params is not the RLS result itself.
+    d.reference = params->params.params;
+    d.reference_label = params_method;
+  }
   d.input_unit = unit_of(params, true);
   d.output_unit = unit_of(params, false);
   return plot::rls_trace_figure(d);
@@ -110,17 +133,22 @@ std::optional<double> direction_change(const EvaluationInput& run, double settle
   return std::nullopt;
 }
 
-plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs) {
+plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs, std::optional<double> from_s) {
   if (runs.empty()) throw DataError("tracking figure: no runs");
   plot::TrackingData d;
+  const double from = from_s.value_or(settle_of(runs.front()));
   // Styles key on the name: a smooth run at another setting than the paper's gets its own.
   for (const auto* r : ordered(runs))
-    d.errors.push_back({r->label == "smooth" && r->zeta && !is_papers_smooth(*r) ? "smooth (other)" : r->label, r->t, r->error});
+    d.errors.push_back({r->label == "smooth" && r->zeta && !is_papers_smooth(*r) ? "smooth (other)" : r->label,
+                        from_time(r->t, r->t, from), from_time(r->t, r->error, from)});
   // Labels: the inverse (styles key on it); settings go in the title when unique.
   d.zoom_centre = direction_change(runs.front(), settle_of(runs.front()));
   const double span = runs.front().t.back() - runs.front().t.front();
   d.zoom_half_width = std::max(0.5, 0.015 * span);
   plot::Figure f = plot::tracking_error_figure(d);
+  if (from > runs.front().t.front())
+    f.caption += std::string(f.caption.empty() ? "" : " ") + "From t = " + format_significant(from, 4) +
+                 " s (the settle time; --from 0 shows the start-up).";
   for (auto& p : f.panels)
     for (std::size_t i = 0; i < p.series.size() && i < d.errors.size(); ++i) {
       const auto* r = ordered(runs)[i];
@@ -205,13 +233,19 @@ plot::Figure motor_figure(const std::vector<EvaluationInput>& runs) {
   return plot::motor_effort_figure(d);
 }
 
-plot::Figure trajectory_figure(const EvaluationInput& run) {
+plot::Figure trajectory_figure(const EvaluationInput& run, std::optional<double> from_s) {
   plot::TrajectoryData d;
-  d.t = run.t;
-  d.desired = run.u_d;
-  d.output = run.u;
+  const double from = from_s.value_or(settle_of(run));
+  d.t = from_time(run.t, run.t, from);
+  d.desired = from_time(run.t, run.u_d, from);
+  d.output = from_time(run.t, run.u, from);
+  if (d.t.size() < 2) throw DataError("trajectory figure: no samples from t = " + message_number(from) + " s");
   d.title = "Desired and measured output: " + run_label(run);
-  return plot::trajectory_figure(d);
+  plot::Figure f = plot::trajectory_figure(d);
+  if (from > run.t.front())
+    f.caption += std::string(f.caption.empty() ? "" : " ") + "From t = " + format_significant(from, 4) +
+                 " s (the settle time; --from 0 shows the start-up).";
+  return f;
 }
 
 plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shape) {
@@ -233,7 +267,7 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
       else ui = -amp * (1.0 - (s - 3 * quarter) / quarter);
     }
     t.push_back(ti);
-    u.push_back(ui);
+    u.push_back(shape.centre + ui);
   }
   const double rate = amp / quarter;  // [output unit/s]
   plot::InverseCurvesData d;
@@ -258,9 +292,17 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
   plot::style_series_for_inverse(f.panels[0].series[1], "zhou");
   plot::style_series_for_inverse(f.panels[0].series[2], "smooth");
   for (auto& s : f.panels[0].series) s.width_pt = 1.8;
-  f.caption = "Triangle of ±" + message_number(amp) + " " + d.output_unit + " over " + message_number(period) +
-              " s (|u̇_d| = " + message_number(rate) + " " + d.output_unit + "/s), identified m = " +
-              message_number(b.m) + ", c_r = " + message_number(b.c_r) + ", c_l = " + message_number(b.c_l) + ".";
+  const std::string range =
+      shape.range_source.empty()
+          ? "±" + format_significant(amp, 4) + " " + d.output_unit
+          : format_significant(shape.centre - amp, 4) + " to " + format_significant(shape.centre + amp, 4) + " " +
+                d.output_unit + " (" + shape.range_source + ")";
+  f.caption = "Triangle over " + range + " in " + format_significant(period, 4) + " s (|u̇_d| = " +
+              format_significant(rate, 4) + " " + d.output_unit + "/s), identified m = " + format_significant(b.m, 4) +
+              " " + d.output_unit + "/" + d.input_unit + ", c_r = " + format_significant(b.c_r, 4) + " " + d.input_unit +
+              ", c_l = " + format_significant(b.c_l, 4) + " " + d.input_unit +
+              ". Zhou–Wen's command crosses the band through tanh(k u̇_d): it jumps where u̇_d changes sign or "
+              "starts from rest (the spikes), and sits mid-band while u_d rests.";
   return f;
 }
 

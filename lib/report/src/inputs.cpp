@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/csv_reader.hpp"
@@ -124,6 +125,10 @@ TraceInput read_trace_input(const std::string& path) {
     tr.sd_m = table.columns[5];
     tr.sd_c_r = table.columns[6];
     tr.sd_c_l = table.columns[7];
+  }
+  if (has_column(header, "t_from") && has_column(header, "t_to")) {
+    tr.method = "windowed";
+    tr.t_from = read_csv(path, {ColumnSelector::by_name("t_from")}).columns[0];
   }
   return tr;
 }
@@ -326,6 +331,19 @@ std::string identify_command(const nlohmann::json& d, const std::string& output)
     }
   if (!output.empty()) c += flag("-o", output);
   return c;
+}
+
+std::string recorded_command(const nlohmann::json& doc) {
+  if (!doc.is_object() || !doc.contains("provenance") || !doc["provenance"].is_object()) return "";
+  const nlohmann::json& p = doc["provenance"];
+  if (!p.contains("argv") || !p["argv"].is_array() || p["argv"].empty()) return "";
+  Invocation inv;
+  for (const auto& w : p["argv"]) {
+    if (!w.is_string()) return "";
+    inv.argv.push_back(w.get<std::string>());
+  }
+  inv.cwd = p.value("cwd", std::string());
+  return shell_command(inv);
 }
 
 std::string simulate_command(const nlohmann::json& meta) {

@@ -11,8 +11,10 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "json_at.hpp"
 #include "cablelash/report/html.hpp"
 #include "cablelash/report/inputs.hpp"
@@ -34,6 +36,11 @@ void ReportRequest::validate() const {
   if (!params && !trace && !sweep && evaluations.empty() && !log)
     throw FieldError(Problem{"inputs", "", "give at least one"});
   if (output_dir.empty()) throw FieldError(Problem{"output_dir", "", "is required"});
+  if (dpi != 0.0 && !(dpi >= 20.0 && dpi <= 1200.0))
+    throw FieldError(Problem{"dpi", message_number(dpi), "must be in [20, 1200]"});
+  if ((width_px != 0 || height_px != 0) && !(width_px >= 100 && height_px >= 100 && width_px <= 20000 && height_px <= 20000))
+    throw FieldError(Problem{"size", std::to_string(width_px) + "x" + std::to_string(height_px),
+                             "must be WIDTHxHEIGHT, each in [100, 20000] px"});
   if (!(settle_s >= 0.0) || !std::isfinite(settle_s))
     throw UsageError("report: settle_s must be a finite number >= 0, got " + message_number(settle_s));
 #if !CABLELASH_REPORT_SWEEP
@@ -43,6 +50,7 @@ void ReportRequest::validate() const {
 
 namespace {
 
+using detail::node_at;
 using detail::num_at;
 using detail::str_at;
 
@@ -126,11 +134,24 @@ struct PendingFigure {
 /// Draws a figure now (so a failure happens before anything is written).
 class Figures {
  public:
-  explicit Figures(bool on) : on_(on) {}
+  Figures(bool on, double dpi, int width_px, int height_px) : on_(on), dpi_(dpi), width_(width_px), height_(height_px) {}
 #if CABLELASH_REPORT_FIGURES
   void add(Markdown& md, const std::string& file, const std::string& alt, const std::function<plot::Figure()>& make) {
     if (!on_) return;
-    list.push_back({file, alt, plot::encode_png(plot::render(make()))});
+    plot::Figure f = make();
+    if (width_ > 0 && height_ > 0) {
+      f.width_px = width_;
+      f.height_px = height_;
+    }
+    if (dpi_ > 0) {
+      // The same physical size at another resolution, unless the size is given.
+      if (width_ <= 0) {
+        f.width_px = static_cast<int>(f.width_px * dpi_ / f.dpi);
+        f.height_px = static_cast<int>(f.height_px * dpi_ / f.dpi);
+      }
+      f.dpi = dpi_;
+    }
+    list.push_back({file, alt, plot::encode_png(plot::render(f))});
     md.image(alt, file);
   }
 #endif
@@ -138,28 +159,101 @@ class Figures {
 
  private:
   bool on_;
+  double dpi_;
+  int width_, height_;
 };
 
-std::string paper_max_error(const EvaluationInput& run, const std::string& scenario) {
+std::string paper_max_error(const EvaluationInput& run) {
   // The paper's Laprotek experiment, Section III.A (Fig. 5): about 2°, 1° and 0.2°
-  // (smooth at ζ 1, ω 50 rad/s).
-  if (scenario != "laprotek") return "";
+  // (smooth at ζ 1, ω 50 rad/s), only for a run on the bundled scenario as bundled.
+  if (!run.meta || provenance_from_json(*run.meta).bundled_scenario != "laprotek") return "";
   if (run.label == "none") return "≈ 2";
   if (run.label == "exact") return "≈ 1";
   if (is_papers_smooth(run)) return "≈ 0.2";
   return "";
 }
 
+/// The command that made a file: as it recorded it (argv and folder), else reconstructed.
 void command_block(Markdown& md, const std::string& what, const std::string& tool, const std::string& version,
-                   const std::string& cmd) {
-  if (cmd.empty()) return;
+                   const nlohmann::json& doc, const std::string& reconstructed) {
+  const std::string recorded = recorded_command(doc);
+  if (recorded.empty() && reconstructed.empty()) return;
   md.para(what + " was made by " + md_text(tool.empty() ? "cablelash" : tool) +
-          (version.empty() ? "" : " " + md_text(version)) + "; the command, reconstructed from its metadata:");
-  md.raw(code_block(cmd));
+          (version.empty() ? "" : " " + md_text(version)) +
+          (recorded.empty() ? "; the command, reconstructed from its metadata (the file records no command line):"
+                            : "; the command as it ran, in its folder:"));
+  md.raw(code_block(recorded.empty() ? reconstructed : recorded));
   md.raw("\n");
 }
 
-void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log) {
+/// What each input was made from (its recorded hashes), for the mixed-inputs check and
+/// the source labels.
+struct Source {
+  std::string path;
+  Provenance p;
+};
+
+std::string short_hash(const std::string& h) { return h.substr(0, 8); }
+
+/// DataError when two sources name different parameters (or scenarios), unless allowed.
+/// Returns whether the inputs are mixed.
+bool check_mixed(const std::vector<Source>& sources, bool allow) {
+  bool mixed = false;
+  auto check = [&](const char* what, std::string Provenance::*key) {
+    const Source* first = nullptr;
+    for (const Source& s : sources) {
+      if ((s.p.*key).empty()) continue;
+      if (!first) {
+        first = &s;
+      } else if (s.p.*key != first->p.*key) {
+        mixed = true;
+        if (!allow)
+          throw DataError("report: " + first->path + " and " + s.path + " were made from different " + what + " (" +
+                          std::string(what == std::string("parameters") ? "params_hash " : "scenario_hash ") +
+                          first->p.*key + " and " + s.p.*key +
+                          "); give --allow-mixed to report them side by side, each row labelled with its source");
+      }
+    }
+  };
+  check("parameters", &Provenance::params_hash);
+  check("scenarios", &Provenance::scenario_hash);
+  return mixed;
+}
+
+/// "params 1a2b3c4d, scenario laprotek (5e6f7a8b)": a row's source where inputs are mixed.
+std::string source_label(const nlohmann::json* doc) {
+  if (!doc) return "–";
+  const Provenance p = provenance_from_json(*doc);
+  std::string scenario = str_at(*doc, {"scenario", "name"});
+  std::string out = p.params_hash.empty() ? "params –" : "params " + short_hash(p.params_hash);
+  out += ", scenario " + (scenario.empty() ? std::string("–") : scenario);
+  if (!p.scenario_hash.empty()) out += " " + short_hash(p.scenario_hash);
+  if (!p.bundled_scenario.empty()) out += " (bundled)";
+  return out;
+}
+
+void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log,
+                    const std::vector<EvaluationInput>& runs) {
+#if CABLELASH_REPORT_FIGURES
+  // The inverses over the data's own range: the desired outputs', else the log's output.
+  InverseShape shape;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& r : runs)
+    for (double x : r.u_d) lo = std::min(lo, x), hi = std::max(hi, x);
+  shape.range_source = "the desired output's range";
+  if (!(lo < hi) && log) {
+    for (double x : log->u) lo = std::min(lo, x), hi = std::max(hi, x);
+    shape.range_source = "the log's output range";
+  }
+  if (lo < hi && std::isfinite(lo) && std::isfinite(hi)) {
+    shape.centre = 0.5 * (lo + hi);
+    shape.amplitude = 0.5 * (hi - lo);
+  } else {
+    shape.range_source.clear();
+  }
+#else
+  (void)runs;
+#endif
   const nlohmann::json& d = p.doc;
   const std::string in_unit = p.params.input_unit, out_unit = p.params.output_unit;
   const std::string method = str_at(d, {"method"}).empty() ? "batch" : str_at(d, {"method"});
@@ -172,12 +266,21 @@ void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const Log
             {"c_l", num(p.params.params.c_l), opt_num(num_at(d, {"standard_errors", "c_l"})), md_text(in_unit)},
             {"width c_r − c_l", num(p.params.params.width()), "", md_text(in_unit)}},
            {false, true, true, false});
+  const bool windowed = d.contains("window") && d["window"].is_object();
+  if (windowed)
+    md.para("**These are the parameters of one window** (t " + opt_num(num_at(d, {"window", "t_from_s"})) + " to " +
+            opt_num(num_at(d, {"window", "t_to_s"})) + " s, the last of " + str_at(d, {"window", "of"}) +
+            "); the parameters change along the log where the windows differ (the window table: the parameter "
+            "file's \"windows\", or its --trace CSV). Over the whole log these parameters give an RMS of " +
+            opt_num(num_at(d, {"fit_whole_log", "rms_simulation"})) + " " + md_text(out_unit) + " against " +
+            opt_num(num_at(d, {"fit_whole_log", "rms_linear"})) + " of the best straight line.");
+  const std::string over = windowed ? "over its window" : "over the whole log";
   if (d.contains("fit")) {
     md.h3("Fit");
     md.table({"measure", "value", "unit"},
-             {{"RMS of u − B(v) over the whole log (rms\\_simulation)", opt_num(num_at(d, {"fit", "rms_simulation"})), md_text(out_unit)},
+             {{"RMS of u − B(v) " + over + " (rms\\_simulation)", opt_num(num_at(d, {"fit", "rms_simulation"})), md_text(out_unit)},
               {"RMS of the regression on moving samples (rms\\_regression)", opt_num(num_at(d, {"fit", "rms_regression"})), md_text(out_unit)},
-              {"RMS of the best constant-gain line (rms\\_linear)", opt_num(num_at(d, {"fit", "rms_linear"})), md_text(out_unit)}},
+              {"RMS of the best constant-gain line " + over + " (rms\\_linear)", opt_num(num_at(d, {"fit", "rms_linear"})), md_text(out_unit)}},
              {false, true, false});
   }
   if (d.contains("samples"))
@@ -200,20 +303,22 @@ void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const Log
     figs.add(md, "fig-residuals.png", "Residuals of the identification over time and as a histogram",
              [&] { return residuals_figure(*log, p); });
   }
-  figs.add(md, "fig-inverses.png", "Inverse characteristics on one triangle cycle: exact, Zhou–Wen and smooth",
-           [&] { return inverses_figure(p); });
+  figs.add(md, "fig-inverses.png", "Inverse characteristics on one triangle cycle over the data's range: exact, Zhou–Wen and smooth",
+           [&] { return inverses_figure(p, shape); });
 #else
   (void)figs;
   (void)log;
 #endif
-  command_block(md, "The parameter file", str_at(d, {"tool", "name"}), str_at(d, {"tool", "version"}), identify_command(d, p.path));
+  command_block(md, "The parameter file", str_at(d, {"tool", "name"}), str_at(d, {"tool", "version"}), d,
+                identify_command(d, p.path));
   if (log && log->meta)
     command_block(md, "The log " + code(log->path), str_at(*log->meta, {"tool"}), str_at(*log->meta, {"version"}),
-                  simulate_command(*log->meta));
+                  *log->meta, simulate_command(*log->meta));
 }
 
 void trace_section(Markdown& md, Figures& figs, const TraceInput& tr, const ParamsInput* params) {
-  md.h2("Recursive least squares");
+  const bool windowed = tr.method == "windowed";
+  md.h2(windowed ? "Windowed re-fit" : "Recursive least squares");
   const std::size_t last = tr.t.size() - 1;
   md.para("From " + code(tr.path) + ": " + std::to_string(tr.t.size()) + " estimates from t = " + num(tr.t.front()) +
           " s to " + num(tr.t.back()) + " s.");
@@ -228,11 +333,25 @@ void trace_section(Markdown& md, Figures& figs, const TraceInput& tr, const Para
     rows[2].push_back(num(params->params.params.c_l));
     rows[3].push_back("");
   }
-  std::vector<std::string> head = {"final estimate", "value", "standard deviation"};
+  std::vector<std::string> head = {windowed ? "last window" : "final estimate", "value", "standard deviation"};
   if (params) head.push_back("identified (params)");
   md.table(head, rows, {false, true, true, true});
+  if (windowed) {
+    // The windows themselves (at most 20 rows, evenly picked, the last always).
+    std::vector<std::vector<std::string>> w;
+    const std::size_t n = tr.t.size(), shown = std::min<std::size_t>(n, 20);
+    for (std::size_t k = 0; k < shown; ++k) {
+      const std::size_t i = shown == 1 ? last : k * last / (shown - 1);
+      w.push_back({num(tr.t_from[i]), num(tr.t[i]), num(tr.m[i]), num(tr.c_r[i]), num(tr.c_l[i])});
+    }
+    md.para(n > shown ? std::to_string(shown) + " of the " + std::to_string(n) + " windows (all in " + code(tr.path) + "):"
+                      : "Every window:");
+    md.table({"t_from [s]", "t_to [s]", "m", "c_r", "c_l"}, w, {true, true, true, true, true});
+  }
 #if CABLELASH_REPORT_FIGURES
-  figs.add(md, "fig-rls.png", "RLS estimates of m, c_r, c_l over time and the trace of the covariance",
+  figs.add(md, "fig-rls.png",
+           windowed ? "Windowed re-fit: m, c_r, c_l of each window at its end, and the trace of their covariance"
+                    : "RLS estimates of m, c_r, c_l over time and the trace of the covariance",
            [&] { return rls_figure(tr, params); });
 #else
   (void)figs;
@@ -246,7 +365,7 @@ struct RunRow {
 };
 
 void evaluation_section(Markdown& md, Figures& figs, const std::vector<EvaluationInput>& runs, double settle_s,
-                        const std::optional<EstimatesInput>& estimates) {
+                        const std::optional<EstimatesInput>& estimates, bool mixed, std::optional<double> from_s) {
   md.h2("Inverses compared");
   std::vector<RunRow> rows;
   bool computed = false;
@@ -267,20 +386,39 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
     }
     rows.push_back(row);
   }
+  // The paper's numbers only beside runs on its bundled Laprotek scenario, unmodified.
+  bool papers = false;
+  for (const auto& row : rows) papers = papers || !paper_max_error(*row.run).empty();
   std::vector<std::vector<std::string>> table;
   for (const auto& row : rows) {
-    const std::string scenario = row.run->meta ? str_at(*row.run->meta, {"scenario", "name"}) : "";
-    table.push_back({md_text(row.run->label), md_text(row.run->settings), num(row.max_error), num(row.rms_error),
-                     num(row.max_tracking), opt_num(row.peak_torque), opt_num(row.saturation, 100.0),
-                     paper_max_error(*row.run, scenario)});
+    std::vector<std::string> cells = {md_text(row.run->label), md_text(row.run->settings), num(row.max_error),
+                                      num(row.rms_error), num(row.max_tracking), opt_num(row.peak_torque),
+                                      opt_num(row.saturation, 100.0)};
+    if (papers) cells.push_back(paper_max_error(*row.run));
+    if (mixed) cells.push_back(md_text(source_label(row.run->meta ? &*row.run->meta : nullptr)));
+    table.push_back(cells);
   }
-  md.table({"inverse", "settings", "max error [deg]", "RMS error [deg]", "max \\|v − θm\\| [deg]", "peak torque [N m]",
-            "saturated [%]", "paper max error [deg]"},
-           table, {false, false, true, true, true, true, true, true});
+  std::vector<std::string> columns = {"inverse", "settings", "max error [deg]", "RMS error [deg]", "max \\|v − θm\\| [deg]",
+                                      "peak torque [N m]", "saturated [%]"};
+  std::vector<bool> right = {false, false, true, true, true, true, true};
+  if (papers) {
+    columns.push_back("paper max error [deg]");
+    right.push_back(true);
+  }
+  if (mixed) {
+    columns.push_back("source (--allow-mixed)");
+    right.push_back(false);
+  }
+  md.table(columns, table, right);
   if (computed)
     md.para("Runs without a metrics file: metrics from their series for t ≥ " + num(settle_s) + " s.");
-  md.para("Error = u_d − u (desired minus measured output); the paper's column is Section III.A (Fig. 5) where the "
-          "scenario is the Laprotek arm.");
+  md.para(std::string("Error = u_d − u (desired minus measured output).") +
+          (papers ? " The paper's column is Section III.A (Fig. 5), shown for runs on the bundled Laprotek scenario "
+                    "as bundled."
+                  : ""));
+  if (mixed)
+    md.para("**These runs were made from different parameters or scenarios** (the report was asked to show them "
+            "together with --allow-mixed): compare rows only within one source.");
   // Solver statistics, every key any run recorded.
   std::set<std::string> keys;
   auto stats_of = [](const EvaluationInput& r) -> const nlohmann::json* {
@@ -310,25 +448,26 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
   }
 #if CABLELASH_REPORT_FIGURES
   figs.add(md, "fig-tracking.png", "Tracking error of each inverse over time, zoomed at a direction change",
-           [&] { return tracking_figure(runs); });
+           [&] { return tracking_figure(runs, from_s); });
   figs.add(md, "fig-motor.png", "Motor command and motor angle around the direction change",
            [&] { return motor_figure(runs); });
   const auto best = std::min_element(rows.begin(), rows.end(),
                                      [](const RunRow& a, const RunRow& b) { return a.max_error < b.max_error; });
   figs.add(md, "fig-trajectory.png", "Desired and measured output of the best run, error on the right axis",
-           [&] { return trajectory_figure(*best->run); });
+           [&] { return trajectory_figure(*best->run, from_s); });
   if (estimates)
     figs.add(md, "fig-adaptive.png", "Tracking error of each run and the online RLS estimates of the inverse over time",
              [&] { return adaptive_figure(runs, estimates); });
 #else
   (void)figs;
   (void)estimates;
+  (void)from_s;
 #endif
   for (const auto& r : runs) {
     if (!r.meta) continue;
     std::string cmd = evaluate_command(*r.meta);
     if (cmd.empty()) cmd = simulate_command(*r.meta);
-    command_block(md, "The run " + code(r.path), str_at(*r.meta, {"tool"}), str_at(*r.meta, {"version"}), cmd);
+    command_block(md, "The run " + code(r.path), str_at(*r.meta, {"tool"}), str_at(*r.meta, {"version"}), *r.meta, cmd);
   }
 }
 
@@ -370,7 +509,7 @@ std::string sweep_command(const SweepInput& s) {
   return c;
 }
 
-void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
+void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed) {
   md.h2(s.lambda.empty() ? "Sweep of the smooth inverse over ζ and ω"
                          : "Sweep of the smooth inverse with online RLS over ζ, ω and λ");
   md.para("From " + code(s.table_path) + (s.summary_path.empty() ? "" : " and " + code(s.summary_path)) + ": " +
@@ -390,7 +529,44 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
   for (const auto& b : s.baselines) add("baseline", b);
   md.table({"", "run", "ζ [-]", "ω [rad/s]", "max error [deg]", "RMS error [deg]", "saturated [%]", "status"}, rows,
            {false, false, true, true, true, true, true, false});
-  command_block(md, "The sweep", "cablelash sweep", str_at(s.settings, {"version"}), sweep_command(s));
+  if (s.summary) {
+    if (const nlohmann::json* edge = node_at(*s.summary, {"best_on_edge", "message"}); edge && edge->is_string())
+      md.para("**The best grid point lies on an edge of the grid:** " + md_text(edge->get<std::string>()) + ".");
+  }
+  if (const nlohmann::json* c = s.summary ? node_at(*s.summary, {"confirmation"}) : nullptr; c && c->is_object()) {
+    // Both rankings: the screening plant's and the confirming plant's.
+    const std::string sp = str_at(*c, {"screening_plant"}), cp = str_at(*c, {"plant"});
+    md.h3("Confirmed on the " + md_text(cp) + " plant");
+    std::vector<std::vector<std::string>> t;
+    for (const auto& p : (*c)["points"]) {
+      const nlohmann::json* cr = node_at(p, {"confirmed_rank"});
+      t.push_back({num(p.value("zeta", 0.0)), num(p.value("omega_rad_s", 0.0)), str_at(p, {"screening_rank"}),
+                   opt_num(num_at(p, {"screening", "metrics", "max_error_deg"})),
+                   cr && cr->is_number() ? str_at(p, {"confirmed_rank"}) : "not feasible",
+                   opt_num(num_at(p, {"confirmed", "metrics", "max_error_deg"})),
+                   opt_num(num_at(p, {"confirmed", "metrics", "rms_error_deg"})),
+                   opt_num(num_at(p, {"confirmed", "metrics", "saturation_fraction"}), 100.0)});
+    }
+    md.table({"ζ [-]", "ω [rad/s]", "rank on " + md_text(sp), "max error on " + md_text(sp) + " [deg]",
+              "rank on " + md_text(cp), "max error on " + md_text(cp) + " [deg]", "RMS on " + md_text(cp) + " [deg]",
+              "saturated on " + md_text(cp) + " [%]"},
+             t, {true, true, true, true, true, true, true, true});
+    std::vector<std::vector<std::string>> b;
+    for (const auto& x : (*c)["baselines"])
+      b.push_back({md_text(str_at(x, {"inverse"})), opt_num(num_at(x, {"metrics", "max_error_deg"})),
+                   opt_num(num_at(x, {"metrics", "rms_error_deg"})), opt_num(num_at(x, {"ratio_to_best"}))});
+    if (!b.empty())
+      md.table({"baseline on " + md_text(cp), "max error [deg]", "RMS error [deg]", "ratio to the confirmed best"}, b,
+               {false, true, true, true});
+    md.para("The recommendation is the best confirmed run (rank 1 on " + md_text(cp) + "), whatever its rank on " +
+            md_text(sp) + ".");
+  }
+  if (mixed) {
+    nlohmann::json doc = {{"provenance", s.provenance}, {"scenario", s.settings.value("scenario", nlohmann::json::object())}};
+    md.para("Source of this sweep (--allow-mixed): " + md_text(source_label(&doc)) + ".");
+  }
+  command_block(md, "The sweep", "cablelash sweep", str_at(s.settings, {"version"}),
+                nlohmann::json{{"provenance", s.provenance}}, sweep_command(s));
 #if CABLELASH_REPORT_FIGURES
   figs.add(md, "fig-sweep.png", "Maximum and RMS tracking error over ζ and ω", [&] { return sweep_figure(s); });
 #else
@@ -398,6 +574,152 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s) {
 #endif
 }
 #endif
+
+/// The answer first: which inverse to use, how well it tracks, against what, within which
+/// limits, on which plant; the parameters it rests on; what this report does not know.
+struct Answer {
+  std::string inverse, settings, plant, from;     // from: "sweep (confirmed on cable)", "run FILE"
+  std::optional<double> zeta, omega, max_error, rms_error, saturation, peak_torque;
+  std::optional<double> none_max, exact_max;      // the baselines' max error on the same plant
+  std::string limits;                             // the sweep's objective constraints
+};
+
+void answer_section(Markdown& md, const std::optional<ParamsInput>& params, const std::vector<EvaluationInput>& runs,
+                    const nlohmann::json* summary, const nlohmann::json* sweep_settings) {
+  Answer a;
+  const EvaluationInput* best_run = nullptr;
+  for (const auto& r : runs) {
+    if (!r.metrics || r.label == "none") continue;
+    const double e = num_at(*r.metrics, {"max_error_deg"}).value_or(INFINITY);
+    if (!best_run || e < num_at(*best_run->metrics, {"max_error_deg"}).value_or(INFINITY)) best_run = &r;
+  }
+  if (summary && summary->contains("recommended") && (*summary)["recommended"].contains("run") &&
+      (*summary)["recommended"]["run"].is_object()) {
+    const nlohmann::json& rec = (*summary)["recommended"];
+    const nlohmann::json& run = rec["run"];
+    a.inverse = "smooth";
+    a.zeta = num_at(run, {"zeta"});
+    a.omega = num_at(run, {"omega_rad_s"});
+    a.plant = str_at(rec, {"plant"});
+    a.from = str_at(rec, {"from"}) == "confirmed" ? "the sweep's best, confirmed on the " + a.plant + " plant"
+                                                  : "the sweep's best on the " + a.plant + " plant (not confirmed on another plant)";
+    a.max_error = num_at(run, {"metrics", "max_error_deg"});
+    a.rms_error = num_at(run, {"metrics", "rms_error_deg"});
+    a.saturation = num_at(run, {"metrics", "saturation_fraction"});
+    a.peak_torque = num_at(run, {"metrics", "peak_torque_Nm"});
+    const nlohmann::json* base = node_at(*summary, {"confirmation", "baselines"});
+    if (str_at(rec, {"from"}) != "confirmed") base = node_at(*summary, {"baselines"});
+    if (base && base->is_array())
+      for (const auto& b : *base) {
+        if (str_at(b, {"inverse"}) == "none") a.none_max = num_at(b, {"metrics", "max_error_deg"});
+        if (str_at(b, {"inverse"}) == "exact") a.exact_max = num_at(b, {"metrics", "max_error_deg"});
+      }
+  } else if (summary && summary->contains("best") && (*summary)["best"].is_object()) {
+    const nlohmann::json& run = (*summary)["best"];
+    a.inverse = "smooth";
+    a.zeta = num_at(run, {"zeta"});
+    a.omega = num_at(run, {"omega_rad_s"});
+    a.plant = sweep_settings ? str_at(*sweep_settings, {"plant"}) : "";
+    a.from = "the sweep's best on the " + a.plant + " plant (not confirmed on another plant)";
+    a.max_error = num_at(run, {"metrics", "max_error_deg"});
+    a.rms_error = num_at(run, {"metrics", "rms_error_deg"});
+    a.saturation = num_at(run, {"metrics", "saturation_fraction"});
+    a.peak_torque = num_at(run, {"metrics", "peak_torque_Nm"});
+    if (const nlohmann::json* base = node_at(*summary, {"baselines"}); base && base->is_array())
+      for (const auto& b : *base) {
+        if (str_at(b, {"inverse"}) == "none") a.none_max = num_at(b, {"metrics", "max_error_deg"});
+        if (str_at(b, {"inverse"}) == "exact") a.exact_max = num_at(b, {"metrics", "max_error_deg"});
+      }
+  } else if (best_run) {
+    a.inverse = best_run->label;
+    a.settings = best_run->settings;
+    a.zeta = best_run->zeta;
+    a.omega = best_run->omega;
+    a.plant = best_run->meta ? str_at(*best_run->meta, {"plant"}) : "";
+    a.from = "the best of the runs given (" + best_run->path + ")";
+    a.max_error = num_at(*best_run->metrics, {"max_error_deg"});
+    a.rms_error = num_at(*best_run->metrics, {"rms_error_deg"});
+    a.saturation = num_at(*best_run->metrics, {"saturation_fraction"});
+    a.peak_torque = num_at(*best_run->metrics, {"peak_torque_Nm"});
+  }
+  // The runs given, on the recommendation's plant, are the baselines where they exist.
+  for (const auto& r : runs) {
+    if (!r.metrics || !r.meta || str_at(*r.meta, {"plant"}) != a.plant) continue;
+    if (r.label == "none") a.none_max = num_at(*r.metrics, {"max_error_deg"});
+    if (r.label == "exact") a.exact_max = num_at(*r.metrics, {"max_error_deg"});
+  }
+  if (summary) {
+    std::string lim;
+    auto limit = [&](const char* key, const std::string& what, double scale, const std::string& unit) {
+      if (auto v = num_at(*summary, {"objective", "constraints", key}))
+        lim += (lim.empty() ? "" : ", ") + what + " ≤ " + num(*v * scale) + unit;
+    };
+    limit("max_saturation_fraction", "samples at the torque limit", 100.0, " %");
+    limit("max_rate_deg_s", "motor rate", 1.0, " deg/s");
+    limit("max_torque_Nm", "motor torque", 1.0, " N m");
+    a.limits = lim;
+  }
+  if (a.inverse.empty() && !params) return;
+  md.h2("The answer");
+  std::vector<std::vector<std::string>> rows;
+  if (!a.inverse.empty()) {
+    std::string inv = md_text(a.inverse);
+    if (a.zeta && a.omega) inv += ", ζ " + num(*a.zeta) + ", ω " + num(*a.omega) + " rad/s";
+    else if (!a.settings.empty()) inv += " (" + md_text(a.settings) + ")";
+    rows.push_back({"recommended inverse", "**" + inv + "**"});
+    rows.push_back({"chosen as", md_text(a.from)});
+    rows.push_back({"max error", a.max_error ? num(*a.max_error) + " deg" : "–"});
+    rows.push_back({"RMS error", a.rms_error ? num(*a.rms_error) + " deg" : "–"});
+    auto ratio = [&](const std::optional<double>& base) -> std::string {
+      if (!base || !a.max_error || !(*a.max_error > 0)) return "– (no such run on the " + md_text(a.plant) + " plant)";
+      return num(*base / *a.max_error) + "× smaller than its max error " + num(*base) + " deg";
+    };
+    rows.push_back({"against no compensation (none)", ratio(a.none_max)});
+    rows.push_back({"against the exact inverse", ratio(a.exact_max)});
+    rows.push_back({"actuator limits respected",
+                    (a.limits.empty() ? std::string("none imposed") : md_text(a.limits)) +
+                        (a.saturation ? "; at the torque limit " + num(100.0 * *a.saturation) + " % of the samples" : "") +
+                        (a.peak_torque ? ", peak torque " + num(*a.peak_torque) + " N m" : "")});
+    rows.push_back({"plant", a.plant.empty() ? "–" : md_text(a.plant)});
+  }
+  if (params) {
+    const ParamsFile& p = params->params;
+    auto se = [&](const char* k) {
+      const auto v = num_at(params->doc, {"standard_errors", k});
+      return v ? " ± " + num(*v) : std::string(" (no standard error)");
+    };
+    rows.push_back({"identified backlash",
+                    "m " + num(p.params.m) + se("m") + " " + md_text(p.output_unit + "/" + p.input_unit) + ", c_r " +
+                        num(p.params.c_r) + se("c_r") + " " + md_text(p.input_unit) + ", c_l " + num(p.params.c_l) +
+                        se("c_l") + " " + md_text(p.input_unit) + " (" + code(params->path) + ")"});
+  }
+  md.table({"", ""}, rows);
+  // What the numbers above do not rest on.
+  std::vector<std::string> unknown;
+  bool identified_actuator = false;
+  for (const auto& r : runs) identified_actuator = identified_actuator || (r.meta && r.meta->contains("actuator_model"));
+  if (sweep_settings && sweep_settings->contains("actuator_model")) identified_actuator = true;
+  if (!identified_actuator)
+    unknown.push_back("The actuator is the scenario's motor model, not identified from your drive "
+                      "(identify-actuator, then --actuator).");
+  if (!a.inverse.empty() && a.plant == "backlash")
+    unknown.push_back("The errors are on the backlash plant (the identified B behind the actuator), not on the cable "
+                      "plant's physics (sweep --confirm K --confirm-plant cable, or evaluate --plant cable).");
+  if (!a.inverse.empty())
+    unknown.push_back("Every error is simulated; no closed-loop run on the real device is among the inputs.");
+  if (params && !params->doc.contains("standard_errors"))
+    unknown.push_back("The parameter file has no standard errors.");
+  if (params && params->doc.contains("window"))
+    unknown.push_back("The parameters are one window's of a log whose parameters may change along it (see the "
+                      "window table).");
+  if (!a.inverse.empty() && !a.none_max)
+    unknown.push_back("No uncompensated (none) run on the same plant: the improvement over no compensation is not known.");
+  if (!unknown.empty()) {
+    std::string list = "**What this report does not know:**\n\n";
+    for (const auto& u : unknown) list += "- " + u + "\n";
+    md.para(list);
+  }
+}
 
 std::string image_data_uri(const std::vector<PendingFigure>& figs, const std::string& url) {
   for (const auto& f : figs)
@@ -438,9 +760,34 @@ ReportResult run_report(const ReportRequest& r) {
   if (r.sweep) sweep = read_sweep_input(*r.sweep);
 #endif
 
+  // Inputs made from different parameters or scenarios are not one result.
+  std::vector<Source> sources;
+  if (params) {
+    // A parameter file is its values: hashed here, whether or not it recorded its hash.
+    Provenance p = provenance_from_json(params->doc);
+    p.params_hash = params_hash(params->params);
+    sources.push_back({params->path, p});
+  }
+  if (log && log->meta) sources.push_back({log->path, provenance_from_json(*log->meta)});
+  for (const auto& run : runs)
+    if (run.meta) sources.push_back({run.metrics_path.empty() ? run.path : run.metrics_path, provenance_from_json(*run.meta)});
+#if CABLELASH_REPORT_SWEEP
+  if (sweep) sources.push_back({sweep->table_path, provenance_from_json(nlohmann::json{{"provenance", sweep->provenance}})});
+#endif
+  const bool mixed = check_mixed(sources, r.allow_mixed);
+
   Markdown md;
-  Figures figs(r.figures && report_has_figures());
+  Figures figs(r.figures && report_has_figures(), r.dpi, r.width_px, r.height_px);
   md.h1("cablelash report");
+  {
+    const nlohmann::json* summary = nullptr;
+    const nlohmann::json* settings = nullptr;
+#if CABLELASH_REPORT_SWEEP
+    if (sweep && sweep->summary) summary = &*sweep->summary;
+    if (sweep) settings = &sweep->settings;
+#endif
+    answer_section(md, params, runs, summary, settings);
+  }
   std::string inputs = "Made by cablelash " + std::string(kVersion) + " from:\n\n";
   auto item = [&](const std::string& what, const std::string& path) { inputs += "- " + what + ": " + code(path) + "\n"; };
   if (params) item("parameters", params->path);
@@ -451,9 +798,14 @@ ReportResult run_report(const ReportRequest& r) {
   if (sweep) item("sweep", sweep->table_path);
 #endif
   md.para(inputs);
+  if (const auto& inv = invocation()) {
+    md.para("This report was made by (in its folder):");
+    md.raw(code_block(shell_command(*inv)));
+    md.raw("\n");
+  }
   if (!report_has_figures()) md.para("This build draws no figures (configured with CABLELASH_WITH_PLOTS=OFF).");
 
-  if (params) params_section(md, figs, *params, log ? &*log : nullptr);
+  if (params) params_section(md, figs, *params, log ? &*log : nullptr, runs);
   if (log && !params) {
     md.h2("Log");
     md.para(code(log->path) + ": " + std::to_string(log->t.size()) + " samples over " + num(log->t.back() - log->t.front()) + " s.");
@@ -462,12 +814,13 @@ ReportResult run_report(const ReportRequest& r) {
              [&] { return loop_figure(*log, nullptr); });
 #endif
     if (log->meta)
-      command_block(md, "The log", str_at(*log->meta, {"tool"}), str_at(*log->meta, {"version"}), simulate_command(*log->meta));
+      command_block(md, "The log", str_at(*log->meta, {"tool"}), str_at(*log->meta, {"version"}), *log->meta,
+                    simulate_command(*log->meta));
   }
   if (trace) trace_section(md, figs, *trace, params ? &*params : nullptr);
-  if (!runs.empty()) evaluation_section(md, figs, runs, r.settle_s, estimates);
+  if (!runs.empty()) evaluation_section(md, figs, runs, r.settle_s, estimates, mixed, r.from_s);
 #if CABLELASH_REPORT_SWEEP
-  if (sweep) sweep_section(md, figs, *sweep);
+  if (sweep) sweep_section(md, figs, *sweep, mixed);
 #endif
 
   ReportResult out;

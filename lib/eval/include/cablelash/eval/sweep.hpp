@@ -30,6 +30,7 @@
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/eval/evaluation.hpp"
+#include "cablelash/io/provenance_json.hpp"
 
 namespace cablelash {
 
@@ -131,6 +132,10 @@ struct SweepRow {
 /// the row's status, never an exception.
 [[nodiscard]] SweepRow run_point(const SweepSettings& settings, const SweepPoint& point);
 
+/// The params and scenario hashes of a sweep's settings (io/provenance_json.hpp), the
+/// same as evaluate records for the same parameters and scenario.
+[[nodiscard]] Provenance sweep_provenance(const nlohmann::json& settings);
+
 /// The table's text pieces (each line ends with '\n').
 [[nodiscard]] std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs,
                                           const std::optional<Shard>& shard);
@@ -148,6 +153,7 @@ struct SweepFile {
   std::string path;
   nlohmann::json settings;
   std::string hash;
+  nlohmann::json provenance;          //!< the '# provenance:' line (null in tables written before it)
   TableLayout layout;
   std::size_t runs = 0;               //!< [-] runs of the whole sweep
   std::optional<Shard> shard;         //!< nullopt: a whole sweep
@@ -214,6 +220,11 @@ struct SweepObjective {
 
 [[nodiscard]] nlohmann::json to_json(const EvaluationMetrics& metrics);
 [[nodiscard]] nlohmann::json to_json(const SweepRow& row);
+
+/// Where `best` lies on an edge of the grid (settings "grid"): {"edges": [{axis, side,
+/// value, flag, grid}], "message": "... widen --omega (now 10:500:20) above 500 rad/s"},
+/// or null when it lies inside (an axis of one value has no edge).
+[[nodiscard]] nlohmann::json best_on_edge(const nlohmann::json& grid, const SweepPoint& best);
 
 /// The summary document: best feasible grid point, baselines beside it and the ratio
 /// baseline / best of the objective, counts. Only the table's information (reproducible);

@@ -20,6 +20,7 @@
 // Unidentifiable data (the output never moves, or only one way, or the input does not
 // vary while it moves) is a DataError that names the parameter and why, never a number.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,6 +112,18 @@ struct TracePoint {
   double covariance_trace = 0.0;  //!< windowed: trace of the covariance of [m, -m c_r, -m c_l]; rls: trace(P) of the scaled problem (rls.hpp)
 };
 
+/// One window of the windowed re-fit: where it lies and what it found there.
+struct WindowFit {
+  double t_from = 0.0, t_to = 0.0;  //!< [s] the window's first and last time
+  BacklashParams params;
+  bool has_errors = false;
+  ParamErrors errors;               //!< standard errors (when has_errors)
+  FitQuality fit;                   //!< over the window's samples only
+  std::size_t samples = 0;          //!< [-] in the window
+  std::size_t moving = 0;           //!< [-] moving samples used (up + down)
+  double covariance_trace = 0.0;    //!< trace of the covariance of [m, -m c_r, -m c_l]
+};
+
 /// Everything an identification produces.
 struct IdentificationResult {
   std::string method;            //!< "batch", "output-error", "rls", "windowed"
@@ -128,6 +141,10 @@ struct IdentificationResult {
   FitQuality fit;
   SolverReport solver;
   std::vector<TracePoint> trace; //!< over time (rls, windowed); empty otherwise
+  /// windowed: every window solved, in time order; `params`, `errors` and `fit` are the
+  /// last one's (fit over its own samples), `fit_whole_log` those parameters on the whole log.
+  std::vector<WindowFit> windows;
+  std::optional<FitQuality> fit_whole_log;
 };
 
 /// Standard errors of m, c_r, c_l from the covariance `covariance` (row-major 3x3) of
@@ -177,6 +194,17 @@ struct IdentifySource {
 
 /// The trace as CSV text (t, m, c_r, c_l, covariance_trace).
 [[nodiscard]] std::string format_trace_csv(const std::vector<TracePoint>& trace);
+
+/// The windowed re-fit's table: one row per window (t_from, t_to, m, c_r, c_l, their
+/// standard errors, rms_simulation, rms_regression, rms_linear over the window, samples,
+/// moving) and, for the trace readers, t (= t_to) and covariance_trace.
+[[nodiscard]] std::string format_windows_csv(const std::vector<WindowFit>& windows, const std::string& input_unit,
+                                             const std::string& output_unit);
+
+/// How far the windows' parameters spread: a warning naming the cause when they change
+/// along the log by more than their standard errors allow (and more than 5 %), "" when not.
+[[nodiscard]] std::string windows_change_warning(const std::vector<WindowFit>& windows, const std::string& input_unit,
+                                                 const std::string& output_unit);
 
 /// Writes the trace as CSV (t, m, c_r, c_l, covariance_trace), whole or not at all.
 void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace);

@@ -74,6 +74,14 @@ struct Scenario {
 /// The JSON text of a bundled scenario (compiled in from data/scenarios/), or "" if none.
 [[nodiscard]] std::string bundled_scenario_text(const std::string& name);
 
+/// The hash of a scenario's values (scenario_to_json, every key): equal scenarios hash
+/// equal wherever they came from (a bundled name, a file, --set).
+[[nodiscard]] std::string scenario_hash(const Scenario& scenario);
+
+/// The bundled scenario `scenario` is, value for value ("laprotek"), or "" when it is none
+/// of them (a file of its own, or a bundled one changed by --set).
+[[nodiscard]] std::string bundled_scenario_of(const Scenario& scenario);
+
 /// Sets `key` (a dotted path such as "plant.mu") in `doc` to `value`, parsed as JSON when
 /// it is a JSON literal (number, true, false) and as a string otherwise (text keys always as
 /// text). Throws FieldError (field "overrides") for a malformed assignment; an unknown key

@@ -68,6 +68,9 @@ struct RlsTraceData {
   std::vector<double> t, m, c_r, c_l, covariance_trace;
   std::vector<double> sd_m, sd_c_r, sd_c_l;  //!< standard deviations per sample; empty: no bands
   std::optional<BacklashParams> reference;   //!< a batch estimate, drawn as dashed lines
+  std::string reference_label = "batch";     //!< what the reference is
+  std::string estimate_label = "RLS";        //!< what each point is ("RLS", "window")
+  std::string time_label = "time [s]";       //!< the x axis (a windowed trace: the window's end)
   std::string input_unit = "deg";
   std::string output_unit = "deg";
   std::string title = "Recursive least squares estimates";

@@ -3,6 +3,7 @@
 // what `cablelash plot KIND` draws and the report embeds. Built only with the plot
 // module (CABLELASH_WITH_PLOTS).
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cablelash/plot/figures.hpp"
@@ -27,7 +28,10 @@ namespace cablelash::report {
 [[nodiscard]] std::optional<double> direction_change(const EvaluationInput& run, double settle_s);
 
 /// Fig. 5(b), (c): error over time of each run, with a zoomed panel at a direction change.
-[[nodiscard]] plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs);
+/// From `from_s` on (default: the first run's settle time, so the start-up transient does
+/// not set the scale; 0 shows it).
+[[nodiscard]] plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs,
+                                           std::optional<double> from_s = std::nullopt);
 
 /// Fig. 7(c), (d): error over time of each run (none, a fixed inverse, online RLS, ...) and
 /// the inverse's estimates of the first run that has them (`estimates`, else the file
@@ -39,12 +43,16 @@ namespace cablelash::report {
 /// Command and motor angle of each run around the same direction change.
 [[nodiscard]] plot::Figure motor_figure(const std::vector<EvaluationInput>& runs);
 
-/// Desired and measured output of one run, the error on the right axis.
-[[nodiscard]] plot::Figure trajectory_figure(const EvaluationInput& run);
+/// Desired and measured output of one run, the error on the right axis, from `from_s` on
+/// (default: the run's settle time).
+[[nodiscard]] plot::Figure trajectory_figure(const EvaluationInput& run, std::optional<double> from_s = std::nullopt);
 
-/// Fig. 2: exact, Zhou–Wen and smooth inverses of `params` on one triangle cycle.
+/// Fig. 2: exact, Zhou–Wen and smooth inverses of `params` on one triangle cycle: over the
+/// data's own range where `range_source` names it (centre ± amplitude), else centred on 0.
 struct InverseShape {
   double amplitude = 0.0;   //!< [output unit] triangle peak; 0: three backlash widths (at least 1)
+  double centre = 0.0;      //!< [output unit] the triangle's middle (and rest)
+  std::string range_source; //!< what centre ± amplitude is ("the log's output"), "" for the default
   double period_s = 2.0;    //!< [s]
   double rate_hz = 1000.0;  //!< [Hz] samples
   double k = 0.0;           //!< [s / output unit] zhou's gain; 0: 1 / (peak rate), so tanh(k u̇) = 0.76

@@ -46,11 +46,14 @@ struct LogInput {
 /// Moving detection with the settings params.json recorded (window, threshold).
 [[nodiscard]] MovingDetection moving_for(const LogInput& log, const ParamsInput* params);
 
-/// identify --trace: t, m, c_r, c_l, covariance_trace (+ sd_m, sd_c_r, sd_c_l when written).
+/// identify --trace: t, m, c_r, c_l, covariance_trace (+ sd_m, sd_c_r, sd_c_l when written;
+/// + t_from, t_to, rms_* of each window for --method windowed).
 struct TraceInput {
   std::string path;
   std::vector<double> t, m, c_r, c_l, covariance_trace;
   std::vector<double> sd_m, sd_c_r, sd_c_l;      //!< empty when the trace has none
+  std::string method = "rls";                    //!< "windowed" when the trace is identify --method windowed's table
+  std::vector<double> t_from;                    //!< windowed: each window's start [s] (t is its end)
 };
 [[nodiscard]] TraceInput read_trace_input(const std::string& path);
 
@@ -101,6 +104,10 @@ struct RunMetrics {
 /// The command that made a file, from its metadata: identify's params.json, simulate's
 /// meta, evaluate's metrics. Reconstructed flag by flag from the recorded inputs and
 /// options; empty when the metadata does not say.
+/// The command that made a file as the file recorded it (its provenance's argv and cwd),
+/// shell-quoted so that pasted into `sh` it runs again where it ran; "" when the file
+/// records no command line (written before cablelash recorded them).
+[[nodiscard]] std::string recorded_command(const nlohmann::json& doc);
 [[nodiscard]] std::string identify_command(const nlohmann::json& params_doc, const std::string& output = "");
 [[nodiscard]] std::string simulate_command(const nlohmann::json& meta);
 [[nodiscard]] std::string evaluate_command(const nlohmann::json& meta);

@@ -11,7 +11,9 @@
 //               motor command against motor angle, desired against measured output
 //   sweep       best, refined and baseline settings; heatmaps over ζ and ω
 //
-// and, for every input, the tool version and the command that made it (from its metadata).
+// and, for every input, the tool version and the command that made it: the command line
+// and folder the file recorded, shell-quoted (a file written before they were recorded:
+// reconstructed from its metadata, and said so).
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +30,13 @@ struct ReportRequest {
   bool embed = false;                    //!< index.html carries the figures as data URIs
   bool figures = true;                   //!< draw figures (only when the plot module is built)
   double settle_s = 10.0;                //!< [s] metrics of runs without a metrics file count from here
+  /// Inputs made from different parameters or scenarios (their recorded hashes differ)
+  /// are refused (DataError naming two of them) unless this is set; then each run and
+  /// the sweep are labelled with their source.
+  bool allow_mixed = false;
+  std::optional<double> from_s;          //!< [s] tracking and trajectory figures from here (default: the settle time)
+  double dpi = 0.0;                      //!< [dots per inch] figures' resolution (0: each figure's own, 100)
+  int width_px = 0, height_px = 0;       //!< [px] every figure's size (0: each figure's own; at --dpi: scaled)
 
   void validate() const;                 //!< UsageError: no input, no output dir
 };

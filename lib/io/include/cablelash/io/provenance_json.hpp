@@ -1,0 +1,31 @@
+#pragma once
+// The "provenance" object every command records in the documents it writes:
+//   {"argv": [...], "cwd": "...", "params_hash": "...", "scenario_hash": "...",
+//    "bundled_scenario": "laprotek"}
+// argv and cwd are the process's (core/provenance.hpp; absent in a library user's program
+// that never set them); the hashes are of the parameters' and the scenario's values
+// (params_hash, plant's scenario_hash), "" where the command used none.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/io/params_io.hpp"
+
+namespace cablelash {
+
+struct Provenance {
+  std::string params_hash;       //!< params_hash() of the parameters used ("" if none)
+  std::string scenario_hash;     //!< scenario_hash() of the scenario used ("" if none)
+  std::string bundled_scenario;  //!< the bundled scenario it is, unmodified ("" if none)
+};
+
+/// The hash of a parameter file's values (model, m, c_r, c_l, units): the same for the
+/// file identify wrote and for every command that read it, wherever it lies.
+[[nodiscard]] std::string params_hash(const ParamsFile& file);
+
+[[nodiscard]] nlohmann::json provenance_to_json(const Provenance& p);
+
+/// The provenance a document records (its "provenance" object), or an empty one.
+[[nodiscard]] Provenance provenance_from_json(const nlohmann::json& doc);
+
+}  // namespace cablelash

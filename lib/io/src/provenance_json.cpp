@@ -1,0 +1,38 @@
+#include "cablelash/io/provenance_json.hpp"
+
+#include "cablelash/core/provenance.hpp"
+
+namespace cablelash {
+
+std::string params_hash(const ParamsFile& file) {
+  // Numbers are dumped in shortest round-trip form, so a file read back hashes the same.
+  const nlohmann::json values = {{"model", "backlash"},         {"m", file.params.m},
+                                 {"c_r", file.params.c_r},      {"c_l", file.params.c_l},
+                                 {"input", file.input_unit},    {"output", file.output_unit}};
+  return content_hash(values.dump());
+}
+
+nlohmann::json provenance_to_json(const Provenance& p) {
+  nlohmann::json doc = nlohmann::json::object();
+  if (const auto& inv = invocation()) {
+    doc["argv"] = inv->argv;
+    doc["cwd"] = inv->cwd;
+  }
+  doc["params_hash"] = p.params_hash;
+  doc["scenario_hash"] = p.scenario_hash;
+  doc["bundled_scenario"] = p.bundled_scenario;
+  return doc;
+}
+
+Provenance provenance_from_json(const nlohmann::json& doc) {
+  Provenance p;
+  if (!doc.is_object() || !doc.contains("provenance") || !doc["provenance"].is_object()) return p;
+  const nlohmann::json& pr = doc["provenance"];
+  auto str = [&](const char* k) { return pr.contains(k) && pr[k].is_string() ? pr[k].get<std::string>() : std::string(); };
+  p.params_hash = str("params_hash");
+  p.scenario_hash = str("scenario_hash");
+  p.bundled_scenario = str("bundled_scenario");
+  return p;
+}
+
+}  // namespace cablelash
