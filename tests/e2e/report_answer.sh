@@ -45,7 +45,7 @@ if abs(mx - r["metrics"]["max_error_deg"]) > 5e-6 * r["metrics"]["max_error_deg"
 none = json.load(open("none.csv.metrics.json"))["metrics"]["max_error_deg"]
 ratio = float(row("against no compensation (none)").split("×")[0])
 if abs(ratio - none / r["metrics"]["max_error_deg"]) > 1e-4 * ratio: fail("ratio to none %r, expected %r" % (ratio, none / r["metrics"]["max_error_deg"]))
-if "samples at the torque limit ≤ 0 %" not in row("actuator limits respected"): fail("limits: %r" % row("actuator limits respected"))
+if "no sample at the torque limit" not in row("actuator limits respected"): fail("limits: %r" % row("actuator limits respected"))
 if row("plant") != "cable": fail("plant %r" % row("plant"))
 if "± " not in row("identified backlash"): fail("no standard errors: %r" % row("identified backlash"))
 if "What this report does not know" not in answer or "not identified" not in answer: fail("no unknowns listed")

@@ -26,7 +26,7 @@ void set_invocation(Invocation inv) { invocation_slot() = std::move(inv); }
 const std::optional<Invocation>& invocation() { return invocation_slot(); }
 
 std::string content_hash(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;  // the FNV-1a 64 offset basis
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

@@ -174,8 +174,15 @@ std::string identification_summary(const IdentificationResult& r, const Identify
   o += "  samples: " + std::to_string(r.samples) + " (moving up " + std::to_string(r.moving_up) + ", down " +
        std::to_string(r.moving_down) + "); moving threshold " + g(r.threshold) + " " + s.output_unit + "/s over " +
        g(r.window_s) + " s\n";
-  o += "  fit: rms simulation " + g(r.fit.rms_simulation) + " " + s.output_unit + " vs constant-gain line " +
-       g(r.fit.rms_linear) + "; rms regression " + g(r.fit.rms_regression) + "\n";
+  o += "  fit" + std::string(r.windows.empty() ? "" : " over the last window") + ": rms simulation " +
+       g(r.fit.rms_simulation) + " " + s.output_unit + " vs constant-gain line " + g(r.fit.rms_linear) +
+       "; rms regression " + g(r.fit.rms_regression) + "\n";
+  if (r.fit_whole_log)
+    o += "  the last window's parameters over the whole log: rms simulation " + g(r.fit_whole_log->rms_simulation) +
+         " " + s.output_unit + " vs constant-gain line " + g(r.fit_whole_log->rms_linear) + "\n";
+  if (!r.windows.empty())
+    o += "  windows: " + std::to_string(r.windows.size()) + " (the last from t " + g(r.windows.back().t_from) + " to " +
+         g(r.windows.back().t_to) + " s is the parameter file's)\n";
   o += "  solver: " + r.solver.solver + ", " + r.solver.termination + ", " + std::to_string(r.solver.iterations) +
        " iterations, " + g(r.solver.time_s) + " s\n";
   return o;

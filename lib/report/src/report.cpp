@@ -654,7 +654,10 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
       if (auto v = num_at(*summary, {"objective", "constraints", key}))
         lim += (lim.empty() ? "" : ", ") + what + " ≤ " + num(*v * scale) + unit;
     };
-    limit("max_saturation_fraction", "samples at the torque limit", 100.0, " %");
+    if (auto v = num_at(*summary, {"objective", "constraints", "max_saturation_fraction"}); v && *v == 0.0)
+      lim = "no sample at the torque limit";
+    else
+      limit("max_saturation_fraction", "samples at the torque limit", 100.0, " %");
     limit("max_rate_deg_s", "motor rate", 1.0, " deg/s");
     limit("max_torque_Nm", "motor torque", 1.0, " N m");
     a.limits = lim;
@@ -667,7 +670,11 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     if (a.zeta && a.omega) inv += ", ζ " + num(*a.zeta) + ", ω " + num(*a.omega) + " rad/s";
     else if (!a.settings.empty()) inv += " (" + md_text(a.settings) + ")";
     rows.push_back({"recommended inverse", "**" + inv + "**"});
-    rows.push_back({"chosen as", md_text(a.from)});
+    std::string chosen = md_text(a.from);
+    if (summary)
+      if (const nlohmann::json* edge = node_at(*summary, {"best_on_edge", "message"}); edge && edge->is_string())
+        chosen += "; **the sweep's best lies on an edge of its grid**: " + md_text(edge->get<std::string>());
+    rows.push_back({"chosen as", chosen});
     rows.push_back({"max error", a.max_error ? num(*a.max_error) + " deg" : "–"});
     rows.push_back({"RMS error", a.rms_error ? num(*a.rms_error) + " deg" : "–"});
     auto ratio = [&](const std::optional<double>& base) -> std::string {
