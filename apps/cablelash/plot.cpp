@@ -25,6 +25,7 @@ struct PlotArgs {
   std::string title;
   report::InverseShape shape;
   std::string estimates;  // adaptive: the estimates CSV (default: beside the RLS run)
+  std::string colour_scale = "auto";  // heatmap: auto | lin | log
   bool quiet = false;
 };
 
@@ -91,7 +92,7 @@ plot::Figure make_figure(const PlotArgs& a) {
   if (a.kind == "heatmap") {
 #if CABLELASH_REPORT_SWEEP
     need(a, 1, 1, "SWEEP (sweep.csv or sweep.json)");
-    return sweep_figure(read_sweep_input(a.files[0]));
+    return sweep_figure(read_sweep_input(a.files[0]), a.colour_scale);
 #else
     throw UsageError("plot heatmap: this build has no sweep module");
 #endif
@@ -162,6 +163,9 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--dpi", args->dpi, "resolution [dots per inch]: scales text and lines (default 100)")
       ->check(in_range(30, 1200));
   cmd->add_option("--title", args->title, "figure title");
+  cmd->add_option("--color-scale,--colour-scale", args->colour_scale,
+                  "heatmap: error colours lin | log | auto (log where the errors span more than two decades)")
+      ->check(CLI::IsMember({"auto", "lin", "log"}))->capture_default_str();
   cmd->add_option("--estimates", args->estimates,
                   "adaptive: the estimates CSV (default: RUN.csv.estimates.csv of the --adaptive rls run)");
   cmd->add_option("--amplitude", args->shape.amplitude, "inverses: triangle peak [output unit] (default: 3 widths)")

@@ -24,6 +24,7 @@ struct ReportArgs {
   std::optional<double> from_s;
   double dpi = 0.0;
   std::string size;
+  std::string colour_scale = "auto";
   double settle_s = 10.0;
   bool quiet = false;
 };
@@ -42,6 +43,7 @@ void run_report_command(const ReportArgs& a) {
   r.allow_mixed = a.allow_mixed;
   r.from_s = a.from_s;
   r.dpi = a.dpi;
+  r.colour_scale = a.colour_scale;
   if (!a.size.empty()) {
     const auto x = a.size.find('x');
     try {
@@ -92,6 +94,9 @@ void add_report_command(CLI::App& app) {
       ->check(non_negative());
   cmd->add_option("--dpi", args->dpi, "figures' resolution [dots per inch] (default 100): text and lines scale")
       ->check(positive());
+  cmd->add_option("--color-scale,--colour-scale", args->colour_scale,
+                  "sweep heatmaps: error colours lin | log | auto (log where the errors span more than two decades)")
+      ->check(CLI::IsMember({"auto", "lin", "log"}))->capture_default_str();
   cmd->add_option("--size", args->size, "every figure's size WIDTHxHEIGHT [px] (default: each figure's own)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
   cmd->callback([args] {

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# demo_inside.sh CABLELASH SCRATCH PYTHON: `cablelash demo` sweeps within the actuator
+# demo_inside.sh CABLELASH SCRATCH PYTHON: `cablelash demo` runs to its end (its files, the
+# path of index.html), sweeps within the actuator
 # limits, its best (and its confirmed recommendation) lie inside the grid, the
 # recommendation was confirmed on the cable plant, and the report shows both rankings.
 set -euo pipefail
@@ -7,6 +8,11 @@ bin=$1 scratch=$2 python=${3:-python3}
 rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch"
 "$bin" demo -o out >demo.out 2>demo.err || { cat demo.err >&2; exit 1; }
 if grep -q "warning" demo.err; then echo "demo warned:" >&2; cat demo.err >&2; exit 1; fi
+grep -Eq "demo \[5/5, [0-9]+ s\]: done" demo.err || { echo "demo did not say done:" >&2; cat demo.err >&2; exit 1; }
+grep -q "out/report/index.html" demo.out || { echo "demo printed no index.html:" >&2; cat demo.out >&2; exit 1; }
+for f in out/report/index.html out/report/report.md out/sweep.json out/run-smooth-best.csv; do
+  [ -s "$f" ] || { echo "demo wrote no $f" >&2; exit 1; }
+done
 "$python" - <<'PY'
 import json, sys
 def fail(m): sys.exit("demo_inside: " + m)

@@ -37,10 +37,7 @@ if(CABLELASH_MODULE_plot)
   set_tests_properties(e2e.report.sweep PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
-# The main job end to end (simulate, identify, sweep, evaluate x 5, report).
-cablelash_e2e(demo EXIT 0 STDOUT "out/report/index\\.html" STDERR "demo \\[5/5, [0-9]+ s\\]: done"
-  FILE out/report/index.html FILE out/report/report.md FILE out/sweep.json FILE out/run-smooth-best.csv
-  COMMAND demo -o out)
+# The main job end to end (simulate, identify, sweep, evaluate x 5, report): e2e.demo.inside below.
 
 # Provenance: recorded commands rerun to the same files; mixed inputs refused or labelled.
 if(CABLELASH_MODULE_eval)
@@ -59,7 +56,8 @@ if(CABLELASH_MODULE_eval)
     "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
-# The demo's best lies inside its grid, within the torque limit, confirmed on the cable plant.
+# The demo runs to its end; its best lies inside its grid, within the torque limit, confirmed
+# on the cable plant (one run of the demo for both).
 add_test(NAME e2e.demo.inside
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/demo_inside.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/demo.inside ${CABLELASH_SYSTEM_PYTHON})

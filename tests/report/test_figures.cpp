@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/error.hpp"
 #include "cablelash/report/sweep_input.hpp"
 
 namespace cablelash::report {
@@ -200,6 +201,25 @@ TEST(ReportFigures, LegendsAndLabelsStayInsideAt300DpiAnd1050x800) {
     f.dpi = 100;
     expect_inside(f, name + " at 100 dpi, 1050x800");
   }
+}
+
+}  // namespace
+}  // namespace cablelash::report
+
+namespace cablelash::report {
+namespace {
+
+TEST(SweepFigure, ErrorsSpanningMoreThanTwoDecadesAreColouredOnALogScale) {
+  SweepInput s = two_by_two({0, 0, 0, 0});
+  EXPECT_FALSE(sweep_figure(s).panels[0].heatmap->log_colour);  // 0.1 .. 0.4: one decade
+  s.max_error = {0.01, 0.5, 2.0, 3.0};                          // 300x: log by default
+  const plot::Figure f = sweep_figure(s);
+  EXPECT_TRUE(f.panels[0].heatmap->log_colour);
+  EXPECT_NE(f.panels[0].heatmap->colour_label.find("log scale"), std::string::npos);
+  EXPECT_FALSE(f.panels[1].heatmap->log_colour);                // RMS 0.01 .. 0.04
+  EXPECT_FALSE(sweep_figure(s, "lin").panels[0].heatmap->log_colour);
+  EXPECT_TRUE(sweep_figure(s, "log").panels[1].heatmap->log_colour);
+  EXPECT_THROW((void)sweep_figure(s, "cubic"), UsageError);
 }
 
 }  // namespace

@@ -420,6 +420,19 @@ Figure adaptive_figure(const AdaptiveRunData& d) {
   return f;
 }
 
+bool log_colour_for(const std::vector<double>& values, const std::string& colour_scale) {
+  if (colour_scale == "log") return true;
+  if (colour_scale == "lin") return false;
+  if (colour_scale != "auto") throw UsageError("colour scale: auto, lin or log, got \"" + colour_scale + "\"");
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (double v : values)
+    if (std::isfinite(v) && v > 0.0) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return hi > 0.0 && hi > 100.0 * lo;
+}
+
 Figure sweep_heatmap_figure(const SweepGridData& d) {
   const std::size_t nx = d.omega.size(), ny = d.zeta.size();
   if (d.max_error.size() != nx * ny || d.rms_error.size() != nx * ny)
@@ -478,7 +491,9 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
     Heatmap h{.x = d.omega, .y = d.zeta, .values = which == 0 ? d.max_error : which == 1 ? d.rms_error : d.best_lambda,
               .colour_label = which == 2 ? "λ [-] (smallest max |error|)"
                                          : unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
-              .log_colour = false, .lo = {}, .hi = {}};
+              .log_colour = which < 2 && log_colour_for(which == 0 ? d.max_error : d.rms_error, d.colour_scale),
+              .lo = {}, .hi = {}};
+    if (h.log_colour) h.colour_label += " (log scale)";
     p.heatmap = std::move(h);
     if (!boundary.x.empty()) {
       p.series.push_back(boundary);

@@ -306,8 +306,9 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
   return f;
 }
 
-plot::Figure sweep_figure(const SweepInput& s) {
+plot::Figure sweep_figure(const SweepInput& s, const std::string& colour_scale) {
   plot::SweepGridData d;
+  d.colour_scale = colour_scale;
   d.zeta = s.zeta;
   d.omega = s.omega;
   d.max_error = s.max_error;

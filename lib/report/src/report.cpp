@@ -36,6 +36,8 @@ void ReportRequest::validate() const {
   if (!params && !trace && !sweep && evaluations.empty() && !log)
     throw FieldError(Problem{"inputs", "", "give at least one"});
   if (output_dir.empty()) throw FieldError(Problem{"output_dir", "", "is required"});
+  if (colour_scale != "auto" && colour_scale != "lin" && colour_scale != "log")
+    throw FieldError(Problem{"colour_scale", colour_scale, "must be auto, lin or log"});
   if (dpi != 0.0 && !(dpi >= 20.0 && dpi <= 1200.0))
     throw FieldError(Problem{"dpi", message_number(dpi), "must be in [20, 1200]"});
   if ((width_px != 0 || height_px != 0) && !(width_px >= 100 && height_px >= 100 && width_px <= 20000 && height_px <= 20000))
@@ -509,7 +511,7 @@ std::string sweep_command(const SweepInput& s) {
   return c;
 }
 
-void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed) {
+void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed, const std::string& colour_scale) {
   md.h2(s.lambda.empty() ? "Sweep of the smooth inverse over ζ and ω"
                          : "Sweep of the smooth inverse with online RLS over ζ, ω and λ");
   md.para("From " + code(s.table_path) + (s.summary_path.empty() ? "" : " and " + code(s.summary_path)) + ": " +
@@ -568,9 +570,10 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed)
   command_block(md, "The sweep", "cablelash sweep", str_at(s.settings, {"version"}),
                 nlohmann::json{{"provenance", s.provenance}}, sweep_command(s));
 #if CABLELASH_REPORT_FIGURES
-  figs.add(md, "fig-sweep.png", "Maximum and RMS tracking error over ζ and ω", [&] { return sweep_figure(s); });
+  figs.add(md, "fig-sweep.png", "Maximum and RMS tracking error over ζ and ω", [&] { return sweep_figure(s, colour_scale); });
 #else
   (void)figs;
+  (void)colour_scale;
 #endif
 }
 #endif
@@ -827,7 +830,7 @@ ReportResult run_report(const ReportRequest& r) {
   if (trace) trace_section(md, figs, *trace, params ? &*params : nullptr);
   if (!runs.empty()) evaluation_section(md, figs, runs, r.settle_s, estimates, mixed, r.from_s);
 #if CABLELASH_REPORT_SWEEP
-  if (sweep) sweep_section(md, figs, *sweep, mixed);
+  if (sweep) sweep_section(md, figs, *sweep, mixed, r.colour_scale);
 #endif
 
   ReportResult out;

@@ -119,7 +119,12 @@ struct SweepGridData {
   std::string caption;                //!< the baselines' values, say
   std::string unit = "deg";
   std::string title = "Smooth inverse over ζ and ω";
+  /// The error maps' colour scale: "auto" (log where the finite positive errors span more
+  /// than two decades, so the good cells are not all one shade), "lin" or "log".
+  std::string colour_scale = "auto";
 };
+/// Whether an error map with `values` is coloured on log10 under `colour_scale`.
+[[nodiscard]] bool log_colour_for(const std::vector<double>& values, const std::string& colour_scale);
 [[nodiscard]] Figure sweep_heatmap_figure(const SweepGridData& data);
 
 // --- 5. Desired trajectory and output, error on the right axis ----------------------

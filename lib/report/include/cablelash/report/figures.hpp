@@ -63,6 +63,7 @@ struct InverseShape {
 
 /// The sweep's heatmaps (maximum and RMS error over ζ, ω) with best, refined and paper
 /// points, the actuator-limit boundary, the baselines in the caption.
-[[nodiscard]] plot::Figure sweep_figure(const SweepInput& sweep);
+/// `colour_scale`: auto | lin | log (plot::SweepGridData::colour_scale).
+[[nodiscard]] plot::Figure sweep_figure(const SweepInput& sweep, const std::string& colour_scale = "auto");
 
 }  // namespace cablelash::report

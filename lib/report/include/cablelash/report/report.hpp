@@ -37,6 +37,7 @@ struct ReportRequest {
   std::optional<double> from_s;          //!< [s] tracking and trajectory figures from here (default: the settle time)
   double dpi = 0.0;                      //!< [dots per inch] figures' resolution (0: each figure's own, 100)
   int width_px = 0, height_px = 0;       //!< [px] every figure's size (0: each figure's own; at --dpi: scaled)
+  std::string colour_scale = "auto";     //!< the sweep heatmaps': auto (log beyond two decades) | lin | log
 
   void validate() const;                 //!< UsageError: no input, no output dir
 };
