@@ -49,7 +49,7 @@ if(CABLELASH_MODULE_io)
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged"
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand"
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
@@ -148,6 +148,14 @@ include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
+include(e2e/promises.cmake)
+# Every command through one table of output cases (docs/output-set.md).
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  add_test(NAME e2e.output_set_table
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/output_set_table.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/output_set_table)
+  set_tests_properties(e2e.output_set_table PROPERTIES TIMEOUT 600)
+endif()
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

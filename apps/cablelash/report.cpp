@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/report/report.hpp"
 #include "commands.hpp"
 #include "cli_common.hpp"
@@ -57,7 +58,9 @@ void run_report_command(const ReportArgs& a) {
       throw UsageError("--size: expected WIDTHxHEIGHT in pixels (1050x800), got " + a.size);
     }
   }
-  const report::ReportResult out = report::run_report(r);
+  OutputSet set;
+  const report::ReportResult out = report::run_report(r, set);
+  set.commit();
   if (!a.quiet) {
     std::cerr << "cablelash report: " << out.sections.size() << " sections, " << out.figure_paths.size()
               << " figures -> " << out.markdown_path << "\n";

@@ -14,6 +14,12 @@
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "log_simulation.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
+static void put_csv(const std::string& path, const std::vector<cablelash::CsvColumn>& c,
+                    const std::vector<std::string>& comments = {}) {
+  put_file(path, cablelash::format_csv(c, comments));
+}
 
 namespace fs = std::filesystem;
 using namespace cablelash;
@@ -44,7 +50,7 @@ TEST(IdentifyLog, WritesTheParameterFileOfAnExactBacklash) {
     u.push_back(b.step(v.back()));
   }
   const std::string log = (dir / "log.csv").string();
-  write_csv(log, {{"t", t}, {"v", v}, {"u", u}});
+  put_csv(log, {{"t", t}, {"v", v}, {"u", u}});
   IdentifyRequest r;
   r.log = log;
   r.input_column = "v";
@@ -98,7 +104,7 @@ TEST(IdentifyLog, WindowedWritesEveryWindowOfALogWhoseBacklashChanges) {
   };
   const cablelash::testing::SimulatedLog log = cablelash::testing::simulate_log(spec);
   const std::string log_path = (dir / "log.csv").string();
-  write_csv(log_path, {{"t", log.t}, {"v", log.v}, {"u", log.u}});
+  put_csv(log_path, {{"t", log.t}, {"v", log.v}, {"u", log.u}});
   IdentifyRequest r;
   r.log = log_path;
   r.input_column = "v";
@@ -154,7 +160,7 @@ TEST(IdentifyLog, WindowedDoesNotWarnOfAChangeWhereThereIsNone) {
   fs::create_directories(dir);
   const cablelash::testing::SimulatedLog log = cablelash::testing::simulate_log(cablelash::testing::LogSpec{});
   const std::string log_path = (dir / "log.csv").string();
-  write_csv(log_path, {{"t", log.t}, {"v", log.v}, {"u", log.u}});
+  put_csv(log_path, {{"t", log.t}, {"v", log.v}, {"u", log.u}});
   IdentifyRequest r;
   r.log = log_path;
   r.input_column = "v";

@@ -23,6 +23,7 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
   else
     doc["standard_errors"] = nullptr;
   doc["inputs"] = {{"file", s.file},
+                   {"samples_hash", s.samples_hash},
                    {"columns", {{"time", s.time_column}, {"input", s.input_column}, {"output", s.output_column}}},
                    {"units", {{"time", "s"}, {"input", s.input_unit}, {"output", s.output_unit}}}};
   doc["samples"] = {{"total", r.samples},
@@ -158,10 +159,6 @@ std::string windows_change_warning(const std::vector<WindowFit>& windows, const 
          " windows): no one backlash fits the whole log, and the parameter file holds the last window's (t " +
          format_significant(windows.back().t_from, 6) + " to " + format_significant(windows.back().t_to, 6) +
          " s); see the window table";
-}
-
-void write_trace_csv(const std::string& path, const std::vector<TracePoint>& trace) {
-  write_file_atomically(path, format_trace_csv(trace));
 }
 
 std::string identification_summary(const IdentificationResult& r, const IdentifySource& s) {
