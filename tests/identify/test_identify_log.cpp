@@ -14,6 +14,7 @@
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "log_simulation.hpp"
+#include "shared_data.hpp"
 #include "put_file.hpp"
 using testing_files::put_file;
 static void put_csv(const std::string& path, const std::vector<cablelash::CsvColumn>& c,
@@ -178,8 +179,8 @@ TEST(IdentifyLog, WindowedDoesNotWarnOfAChangeWhereThereIsNone) {
 // The measured catheter log (tendon mm in, angle deg out; its README): the windowed fit
 // writes every window, and the params file names the last one.
 TEST(IdentifyLog, WindowedOnTheMeasuredCatheterLogWritesEveryWindow) {
-  const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
-  if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
+  CABLELASH_SKIP_WITHOUT(path);
   const fs::path dir = fs::temp_directory_path() / "cablelash_test_identify_windowed_catheter";
   fs::remove_all(dir);
   fs::create_directories(dir);
