@@ -8,3 +8,7 @@ target_link_libraries(plant_tune PRIVATE cablelash::eval cablelash_warnings)
 # The laprotek actuator calibration scan (docs/plant.md, "Calibration").
 add_executable(plant_calibrate ${CMAKE_CURRENT_SOURCE_DIR}/plant_calibrate.cpp)
 target_link_libraries(plant_calibrate PRIVATE cablelash::eval cablelash_warnings)
+# The backlash plant's cost per run, at 1 kHz and at coarse command rates.
+add_executable(bench_backlash_plant ${CMAKE_CURRENT_SOURCE_DIR}/bench_backlash_plant.cpp)
+target_link_libraries(bench_backlash_plant PRIVATE cablelash::eval benchmark::benchmark cablelash_warnings)
+target_compile_definitions(bench_backlash_plant PRIVATE CABLELASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

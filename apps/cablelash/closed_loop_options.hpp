@@ -80,8 +80,8 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
                                                         "[N m] (overrides --load's)")->check(non_negative());
   cmd->add_option("--integrator", a.integrator, "backlash plant: exponential (exact between switches) | rk4")
       ->check(CLI::IsMember({"exponential", "rk4"}))->capture_default_str();
-  cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over an interval with a switch "
-                                                    "(rk4: over every interval)")
+  cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over a sub-step with a switch "
+                                                    "(rk4: over every sub-step)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");

@@ -16,6 +16,12 @@ cablelash_e2e(evaluate.to_stdout EXIT 0 STDOUT "^t,u_d,v,theta_m,u,error,motor_r
 cablelash_e2e(evaluate.metrics_json EXIT 0 STDOUT "\"max_error_deg\": 1\\.9[0-9]*,"
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 12 --settle 3 --inverse none --load none
           --set plant.tau_max=100 --set plant.Kp=3000 --set plant.Kd=5 -o run.csv --metrics - -q)
+# A 1 Hz command (issue 17: 18187 deg): the backlash plant sub-steps by the actuator's time
+# scale, so the uncompensated error is half the band plus the lag, 1.917 deg (cable plant: 1.917).
+cablelash_e2e(evaluate.one_hertz_command EXIT 0 STDERR "inverse none: max error 1\\.91[0-9]* deg"
+  FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${params} --trajectory sine:amp=10,freq=0.02 --duration 60 --rate 1 --inverse none
+          -o run.csv)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/wanted.csv
   "# a desired output\ntime s,angle\n0,0\n0.25,1\n0.5,2\n0.75,3\n1,2\n1.25,1\n1.5,0\n1.75,-1\n2,-2\n")
 cablelash_e2e(evaluate.desired_file EXIT 0 FILE run.csv

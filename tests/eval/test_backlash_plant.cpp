@@ -11,6 +11,7 @@
 
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/core/trajectory.hpp"
+#include "cablelash/eval/evaluation.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
@@ -130,6 +131,140 @@ TEST(BacklashPlant, AgreesWithCvodeOnTheSmoothInverse) {
   const auto [motor, output] = deviation_from_cvode(c, {});
   EXPECT_LT(motor, 1e-3);
   EXPECT_LT(output, 1e-3);
+}
+
+/// The backlash plant's equations integrated independently of its exact steps: classic
+/// RK4 with a fixed step of at most `max_step` [s] through every sample interval, the
+/// command interpolated linearly (its value and the segment's slope), the play clamped
+/// into the band after each step. Motor angle and output [rad] at the samples.
+std::pair<std::vector<double>, std::vector<double>> fixed_step_reference(const Case& c, double max_step) {
+  const ActuatorParams& a = c.actuator;
+  const BacklashParams& b = c.backlash_rad;
+  const double g = 1.0 / (a.J_m + a.load_inertia), mid = 0.5 * (b.c_r + b.c_l);
+  const double k = a.coulomb_torque > 0.0 ? a.coulomb_torque / (0.5 * (b.c_r - b.c_l)) : 0.0;
+  double th = 0.0, om = 0.0, in = 0.0, s = std::clamp(0.0, -b.c_r, -b.c_l);
+  auto play = [&](double x, double theta) { return std::clamp(x, theta - b.c_r, theta - b.c_l); };
+  struct D { double th, om, in; };
+  auto f = [&](double cmd, double rate, double theta, double omega, double integral) -> D {
+    const double tau = std::clamp(a.Kp * (cmd - theta) + a.Ki * integral + a.Kd * (rate - omega), -a.tau_max, a.tau_max);
+    const double load = -k * (theta - play(s, theta) - mid);
+    return {omega, g * (tau - a.b_m * omega + load), cmd - theta};
+  };
+  std::vector<double> motor(c.t.size()), output(c.t.size());
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    motor[i] = th;
+    output[i] = b.m * s;
+    if (i + 1 == c.t.size()) break;
+    const double span = c.t[i + 1] - c.t[i], rate = (c.v_rad[i + 1] - c.v_rad[i]) / span;
+    const int steps = static_cast<int>(std::ceil(span / max_step));
+    const double h = span / steps;
+    for (int j = 0; j < steps; ++j) {
+      const double c0 = c.v_rad[i] + rate * j * h, c1 = c0 + 0.5 * h * rate, c2 = c0 + h * rate;
+      const D k1 = f(c0, rate, th, om, in);
+      const D k2 = f(c1, rate, th + 0.5 * h * k1.th, om + 0.5 * h * k1.om, in + 0.5 * h * k1.in);
+      const D k3 = f(c1, rate, th + 0.5 * h * k2.th, om + 0.5 * h * k2.om, in + 0.5 * h * k2.in);
+      const D k4 = f(c2, rate, th + h * k3.th, om + h * k3.om, in + h * k3.in);
+      th += h / 6.0 * (k1.th + 2.0 * (k2.th + k3.th) + k4.th);
+      om += h / 6.0 * (k1.om + 2.0 * (k2.om + k3.om) + k4.om);
+      in += h / 6.0 * (k1.in + 2.0 * (k2.in + k3.in) + k4.in);
+      s = play(s, th);
+    }
+  }
+  return {motor, output};
+}
+
+/// laprotek's actuator, load and identified backlash; the desired output u_d sampled at
+/// `rate_hz`, its `inverse` command.
+EvaluationSetup laprotek_at(PlantKind plant, const std::string& spec, double rate_hz, double duration, double settle) {
+  EvaluationSetup s;
+  s.plant = plant;
+  s.scenario = load_scenario("laprotek");
+  s.backlash = read_params_file(std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json").params;
+  s.load = cable_load_estimate(s.scenario.plant);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory(spec), rate_hz, duration);
+  s.t = d.t;
+  s.u_d = d.value;
+  s.settle_s = settle;
+  return s;
+}
+
+/// The plant's motor and output against fixed_step_reference's at every sample [deg].
+std::pair<double, double> deviation_from_fixed_step(const EvaluationSetup& setup, const InverseOptions& inverse) {
+  Case c;
+  c.actuator = loaded_actuator(setup);
+  c.backlash_rad = {setup.backlash.m, setup.backlash.c_r / kDeg, setup.backlash.c_l / kDeg};
+  c.t = setup.t;
+  c.v_rad = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse).v;
+  for (double& v : c.v_rad) v /= kDeg;
+  const BacklashPlantRun run = run_backlash_plant(c.actuator, c.backlash_rad, c.t, c.v_rad);
+  const auto [motor, output] = fixed_step_reference(c, 2e-5);
+  double motor_dev = 0.0, output_dev = 0.0;
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    motor_dev = std::max(motor_dev, std::abs(run.motor_rad[k] - motor[k]) * kDeg);
+    output_dev = std::max(output_dev, std::abs(run.output_rad[k] - output[k]) * kDeg);
+  }
+  return {motor_dev, output_dev};
+}
+
+TEST(BacklashPlant, IsRightAtEveryCommandRateAgainstAFixedStepIntegrationAndTheCablePlant) {
+  // Issue 17: at a 1 Hz command the plant took one exact step per second and redid a
+  // switching one with 32 RK4 steps of 31 ms, 10x the actuator's 3 ms time scale (18187 deg
+  // of error). It sub-steps by that time scale now, at any rate.
+  const std::string spec = "sine:amp=10,freq=0.05";
+  const std::vector<double> rates = {1.0, 2.0, 10.0, 100.0, 1000.0};  // [Hz]
+  std::vector<double> fast_error, cable_error;  // [deg] none's maximum error, t >= 10 s
+  for (const double rate : rates) {
+    SCOPED_TRACE("command rate " + std::to_string(rate) + " Hz");
+    const EvaluationSetup fast = laprotek_at(PlantKind::backlash, spec, rate, 30.0, 10.0);
+    for (const InverseKind kind : {InverseKind::none, InverseKind::smooth}) {
+      InverseOptions inv;
+      inv.kind = kind;
+      const auto [motor, output] = deviation_from_fixed_step(fast, inv);
+      EXPECT_LT(motor, 1e-4) << to_string(kind);
+      EXPECT_LT(output, 1e-4) << to_string(kind);
+    }
+    fast_error.push_back(evaluate(fast, InverseOptions{InverseKind::none}).metrics.max_error_deg);
+    EvaluationSetup cable = fast;
+    cable.plant = PlantKind::cable;
+    cable_error.push_back(evaluate(cable, InverseOptions{InverseKind::none}).metrics.max_error_deg);
+  }
+  // The uncompensated error is half the band plus a little lag at every rate, on both
+  // plants (measured 1.917 .. 1.938 deg backlash, 1.917 .. 1.933 cable), and the two
+  // plants move together from rate to rate (the sampled desired output differs).
+  const BacklashParams b = laprotek_at(PlantKind::backlash, spec, 1.0, 30.0, 10.0).backlash;
+  const double half = b.m * (b.c_r - b.c_l) / 2.0;
+  for (std::size_t i = 0; i < rates.size(); ++i) {
+    SCOPED_TRACE("command rate " + std::to_string(rates[i]) + " Hz");
+    EXPECT_GT(fast_error[i], half - 0.01);
+    EXPECT_LT(fast_error[i], half + 0.05);
+    EXPECT_NEAR(fast_error[i], cable_error[i], 0.02 * cable_error[i]);
+    EXPECT_NEAR(fast_error[i] / fast_error.back(), cable_error[i] / cable_error.back(), 0.015);
+  }
+}
+
+TEST(BacklashPlant, IsRightOnADesiredOutputSampledUnevenlyEveryOneToFiveSeconds) {
+  // A --desired CSV logged every 1-5 s: a new sub-step length in every interval.
+  EvaluationSetup s = laprotek_at(PlantKind::backlash, "sine:amp=10,freq=0.1", 1000.0, 2.0, 0.0);
+  const Trajectory wanted = parse_trajectory("sine:amp=10,freq=0.02");
+  s.t.clear();
+  s.u_d.clear();
+  const double steps[] = {1.0, 3.5, 2.0, 5.0, 1.25, 4.0, 2.75};  // [s]
+  for (double t = 0.0, i = 0; t <= 120.0; t += steps[static_cast<int>(i++) % 7]) {
+    s.t.push_back(t);
+    s.u_d.push_back(wanted.value(t));
+  }
+  s.settle_s = 50.0;
+  for (const InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::smooth}) {
+    InverseOptions inv;
+    inv.kind = kind;
+    const auto [motor, output] = deviation_from_fixed_step(s, inv);
+    EXPECT_LT(motor, 1e-4) << to_string(kind);
+    EXPECT_LT(output, 1e-4) << to_string(kind);
+  }
+  const double half = s.backlash.m * (s.backlash.c_r - s.backlash.c_l) / 2.0;
+  const double none = evaluate(s, InverseOptions{InverseKind::none}).metrics.max_error_deg;
+  EXPECT_GT(none, half - 0.01);
+  EXPECT_LT(none, half + 0.05);
 }
 
 TEST(BacklashPlant, FollowsTheStepResponseOfTheSecondOrderLoop) {

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "cablelash/core/error.hpp"
@@ -121,6 +123,19 @@ class ModeSteps {
     return rows_[i];
   }
 
+  /// [rad/s] the largest |eigenvalue| of the motor's dynamics (θm, ωm, I) over the nine
+  /// modes: the actuator's fastest pole, whose inverse is its time scale.
+  [[nodiscard]] double fastest_rate() const {
+    double fastest = 0.0;
+    for (int sat = -1; sat <= 1; ++sat)
+      for (int play = -1; play <= 1; ++play) {
+        const Eigen::Matrix3d a = generator(sat, play).topLeftCorner<3, 3>();
+        const Eigen::EigenSolver<Eigen::Matrix3d> eig(a, false);
+        fastest = std::max(fastest, eig.eigenvalues().cwiseAbs().maxCoeff());
+      }
+    return fastest;
+  }
+
  private:
   [[nodiscard]] Eigen::Matrix<double, 7, 7> generator(int sat, int play) const {
     Eigen::Matrix<double, 7, 7> m = Eigen::Matrix<double, 7, 7>::Zero();
@@ -156,17 +171,28 @@ class ModeSteps {
   std::array<bool, 9> ready_{};
 };
 
+/// [s] the longest sub-step of an interval: the actuator's time scale 1 / |λ|max, so that
+/// a switch (the torque limit, a band edge, a reversal) cannot come and go unseen within
+/// one exact step and the RK4 redo of a sub-step stays stable (|λ| h / switch_steps <= 1).
+/// Not below 10 µs: a pole above 1e5 rad/s costs 100k sub-steps per second already.
+double longest_substep(const ModeSteps& modes) {
+  constexpr double kShortest = 1e-5;  // [s]
+  const double fastest = modes.fastest_rate();
+  return fastest > 0.0 ? std::max(kShortest, 1.0 / fastest) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 struct BacklashPlantStepper::Impl {
   Impl(const ActuatorParams& a, const BacklashParams& b, const BacklashPlantOptions& o)
-      : actuator(a), backlash(b), options(o), f(a, b), modes(a, b, f.stiffness()) {}
+      : actuator(a), backlash(b), options(o), f(a, b), modes(a, b, f.stiffness()), max_substep(longest_substep(modes)) {}
 
   ActuatorParams actuator;
   BacklashParams backlash;
   BacklashPlantOptions options;
   ActuatorRhs f;
   ModeSteps modes;
+  double max_substep;  //!< [s] longest_substep(modes)
   double theta = 0.0, omega = 0.0, integral = 0.0, s = 0.0;
   std::size_t switched = 0;
 
@@ -184,6 +210,40 @@ struct BacklashPlantStepper::Impl {
     if (th - sl - backlash.c_l <= edge_tol() && om < 0.0) return -1;
     return 0;
   }
+  /// One sub-step of `span` [s] (at most max_substep) under command + rate (t − now).
+  void step(double command, double rate, double span) {
+    if (!options.exponential) {
+      rk4(command, rate, span);
+      return;
+    }
+    const double pid = f.pid(command, rate, theta, omega, integral);
+    const int sat = saturation(pid);
+    const int play = play_mode(theta, omega, s);
+    const ModeSteps::Rows& e = modes.rows(sat, play, span);
+    Eigen::Matrix<double, 7, 1> z;
+    z << theta, omega, integral, command, rate, s, 1.0;
+    const Eigen::Vector3d x = e * z;
+    // Still in the same mode at the end? Else the sub-step holds a switch: redo it finely.
+    const double pid_end = f.pid(command + rate * span, rate, x(0), x(1), x(2));
+    bool same = saturation(pid_end) == sat;
+    double s_end = s;
+    if (loaded() && same) {
+      const double tol = edge_tol();
+      if (play == 0) same = x(0) - s - backlash.c_r <= tol && x(0) - s - backlash.c_l >= -tol;
+      else same = play * x(1) > 0.0;
+      if (play != 0) s_end = x(0) - (play > 0 ? backlash.c_r : backlash.c_l);
+    }
+    if (same) {
+      theta = x(0);
+      omega = x(1);
+      integral = x(2);
+      s = f.play(s_end, theta);
+    } else {
+      ++switched;
+      rk4(command, rate, span);
+    }
+  }
+
   void rk4(double c_start, double rate, double span) {
     const double h = span / options.switch_steps;
     for (int i = 0; i < options.switch_steps; ++i) {
@@ -227,6 +287,7 @@ void BacklashPlantStepper::set_backlash(const BacklashParams& backlash_rad) {
   Impl& m = *impl_;
   ActuatorRhs f(m.actuator, backlash_rad);
   m.modes = ModeSteps(m.actuator, backlash_rad, f.stiffness());
+  m.max_substep = longest_substep(m.modes);
   m.f = f;
   m.backlash = backlash_rad;
   m.s = m.f.play(m.s, m.theta);  // a narrower band drags the play (and the output) with it
@@ -238,36 +299,21 @@ void BacklashPlantStepper::advance(double command, double rate, double span) {
   Impl& m = *impl_;
   if (!(span > 0.0) || !std::isfinite(span) || !std::isfinite(command) || !std::isfinite(rate))
     throw DataError("backlash plant: an interval must be > 0 and its command finite");
-  if (!m.options.exponential) {
-    m.rk4(command, rate, span);
+  // Sub-steps of equal length, at most the actuator's time scale: one at 1 kHz for the
+  // bundled actuators (their time scales are 1.5 and 3 ms), hundreds for a 1 Hz command.
+  // Each sees the linearly interpolated command: its value at the sub-step's start, the
+  // segment's slope.
+  if (!(span > m.max_substep)) {
+    m.step(command, rate, span);
     return;
   }
-  const double pid = m.f.pid(command, rate, m.theta, m.omega, m.integral);
-  const int sat = m.saturation(pid);
-  const int play = m.play_mode(m.theta, m.omega, m.s);
-  const ModeSteps::Rows& e = m.modes.rows(sat, play, span);
-  Eigen::Matrix<double, 7, 1> z;
-  z << m.theta, m.omega, m.integral, command, rate, m.s, 1.0;
-  const Eigen::Vector3d x = e * z;
-  // Still in the same mode at the end? Else the interval holds a switch: redo it finely.
-  const double pid_end = m.f.pid(command + rate * span, rate, x(0), x(1), x(2));
-  bool same = m.saturation(pid_end) == sat;
-  double s_end = m.s;
-  if (m.loaded() && same) {
-    const double tol = m.edge_tol();
-    if (play == 0) same = x(0) - m.s - m.backlash.c_r <= tol && x(0) - m.s - m.backlash.c_l >= -tol;
-    else same = play * x(1) > 0.0;
-    if (play != 0) s_end = x(0) - (play > 0 ? m.backlash.c_r : m.backlash.c_l);
-  }
-  if (same) {
-    m.theta = x(0);
-    m.omega = x(1);
-    m.integral = x(2);
-    m.s = m.f.play(s_end, m.theta);
-  } else {
-    ++m.switched;
-    m.rk4(command, rate, span);
-  }
+  const double count = std::ceil(span / m.max_substep);
+  if (!(count <= 1e9))
+    throw DataError("backlash plant: an interval of " + message_number(span) + " s needs more than 1e9 sub-steps of " +
+                    message_number(m.max_substep) + " s (the actuator's time scale)");
+  const auto n = static_cast<std::size_t>(count);
+  const double h = span / count;
+  for (std::size_t i = 0; i < n; ++i) m.step(command + rate * (static_cast<double>(i) * h), rate, h);
 }
 
 bool BacklashPlantStepper::finite() const noexcept {

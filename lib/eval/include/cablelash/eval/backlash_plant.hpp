@@ -15,15 +15,20 @@
 // is only the inertia.
 //
 // Integration, with the command as samples interpolated linearly (its rate the segment's
-// slope), as the cable plant's. Between switches the system is linear in one of nine
-// modes (PID | saturated up | saturated down) × (play stuck | sliding up | sliding down),
-// so a sample interval is one exact step: the matrix exponential of the mode's generator
-// over [θm, ωm, I, θc, θ̇c, s, 1] (cached per mode and step). When the state at the end of
-// the interval is not in the mode it started in (the torque limit or a band edge was
-// crossed, the motor reversed while sliding), the interval is redone with fixed-step RK4
-// (`switch_steps` steps, the play clamped at every stage: a Lipschitz right-hand side).
-// The pure RK4 integrator (`exponential = false`) is there to compare. Checked against
-// CVODE on the same equations in tests/eval/test_backlash_plant.cpp.
+// slope), as the cable plant's. A sample interval is cut into equal sub-steps no longer
+// than the actuator's time scale 1/|λ|max (its fastest pole over the modes below, at
+// least 10 µs): one sub-step at 1 kHz for the bundled actuators (3 ms laprotek, 1.5 ms
+// polymer), hundreds at a 1 Hz command; each sub-step sees the interpolated command.
+// Between switches the system is linear in one of nine modes (PID | saturated up |
+// saturated down) × (play stuck | sliding up | sliding down), so a sub-step is one exact
+// step: the matrix exponential of the mode's generator over [θm, ωm, I, θc, θ̇c, s, 1]
+// (cached per mode and step length). When the state at the end of the sub-step is not in
+// the mode it started in (the torque limit or a band edge was crossed, the motor reversed
+// while sliding), the sub-step is redone with fixed-step RK4 (`switch_steps` steps, the
+// play clamped at every stage: a Lipschitz right-hand side). The pure RK4 integrator
+// (`exponential = false`) is there to compare. Checked against CVODE on the same equations
+// and, at 1 Hz … 1 kHz commands, against a fixed-step integration and the cable plant in
+// tests/eval/test_backlash_plant.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -70,13 +75,13 @@ struct BacklashPlantRun {
   std::vector<double> torque;         //!< [N m] τ after the limit
   std::vector<std::uint8_t> saturated;//!< 1 where the PID asked for more than tau_max
   std::vector<double> output_rad;     //!< [rad] u = B(θm), the backlash in radians
-  std::size_t switched_intervals = 0; //!< [-] intervals redone with RK4 (exponential only)
+  std::size_t switched_intervals = 0; //!< [-] sub-steps redone with RK4 (exponential only)
 };
 
 /// How run_backlash_plant integrates.
 struct BacklashPlantOptions {
   bool exponential = true;  //!< exact steps between switches (false: RK4 everywhere)
-  int switch_steps = 32;    //!< [-] RK4 steps over an interval with a switch (or every interval), >= 1
+  int switch_steps = 32;    //!< [-] RK4 steps over a sub-step with a switch (or every sub-step), >= 1
 };
 
 /// The plant's outputs at one instant (radians, SI).
