@@ -9,6 +9,7 @@ add_executable(cablelash
   cablelash/sweep.cpp
   cablelash/merge.cpp
   cablelash/identify_actuator.cpp
+  cablelash/validate.cpp
 )
 target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

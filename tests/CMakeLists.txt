@@ -41,7 +41,7 @@ if(CABLELASH_MODULE_plant)
 endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
-    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp)
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp eval/test_servo.cpp)
 endif()
 if(CABLELASH_MODULE_plot)
   cablelash_unit_tests(plot LINKS cablelash::plot SOURCES

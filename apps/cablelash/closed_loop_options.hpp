@@ -23,7 +23,8 @@ namespace cablelash::cli {
 
 struct ClosedLoopArgs {
   std::string params_file;
-  std::string scenario = "laprotek";
+  std::string scenario;  // "" = the default scenario, said on stderr where its motor is used
+  std::string servo;     // "" = none; "ideal" or "bandwidth=HZ[,zeta=Z,rate=R,accel=A]"
   std::vector<std::string> overrides;
   std::string trajectory;
   std::string desired_file;
@@ -48,14 +49,18 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"resume", "--resume"},   {"max_evaluations", "--refine-evals"},
                                         {"max_saturation_fraction", "--max-saturation-fraction"},
                                         {"max_rate_deg_s", "--max-rate"}, {"max_torque_Nm", "--max-torque"},
-                                        {"actuator_model", "--actuator"}};
+                                        {"actuator_model", "--actuator"}, {"servo", "--servo"}};
+
+inline constexpr const char* kDefaultScenario = "laprotek";
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
   a.plant = default_plant;
   cmd->add_option("--params", a.params_file, "identified backlash JSON (from identify): the inverse's and the "
-                                             "backlash plant's B [deg]")->required();
+                                             "backlash plant's B, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
-                                            "for --plant cable)")->capture_default_str();
+                                            "for --plant cable); default laprotek (said on stderr)");
+  cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
+                                      "scenario's motor: ideal | bandwidth=HZ[,zeta=Z,rate=R,accel=A]");
   cmd->add_option("--set", a.overrides, "override a scenario key, e.g. --set plant.tau_max=0.4");
   auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [deg]");
   auto* file = cmd->add_option("--desired", a.desired_file, "CSV with the desired output");
@@ -92,6 +97,8 @@ struct ClosedLoopInputs {
   EvaluationSetup setup;
   nlohmann::json desired_source;
   ParamsFile params;
+  std::vector<std::string> notes;  //!< defaults used, one line each for stderr
+  std::string actuator;            //!< what drives the plant, for the records
 };
 
 inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
@@ -99,12 +106,34 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
   in.params = read_params_file(a.params_file);
-  if (in.params.input_unit != "deg" || in.params.output_unit != "deg")
-    throw DataError(a.params_file + ": units: the closed loop works in degrees, the file is in " +
-                    in.params.input_unit + " / " + in.params.output_unit);
-  s.backlash = in.params.params;
-  s.scenario = load_scenario(a.scenario, a.overrides);
   s.plant = parse_plant_kind(a.plant);
+  const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
+  const std::string units = in.params.input_unit + " in, " + in.params.output_unit + " out";
+  if (!a.servo.empty() && !a.actuator_file.empty()) throw UsageError("--servo and --actuator exclude each other: give one");
+  if (!a.servo.empty() && s.plant != PlantKind::backlash)
+    throw UsageError("--servo: for --plant backlash (the cable plant has its motor)");
+  // No silent default: a drive not in degrees has no rotary motor in the scenario to borrow.
+  if (!in_degrees && s.plant == PlantKind::cable)
+    throw UsageError("--plant cable: the scenario's cable works in degrees; " + a.params_file + " is in " + units +
+                     ": use --plant backlash with --servo or --actuator");
+  if (!in_degrees && a.servo.empty() && a.actuator_file.empty())
+    throw UsageError("--params " + a.params_file + " is in " + units +
+                     ", not the degrees of the scenario's rotary motor: give the drive in " + in.params.input_unit +
+                     ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
+                     "(identify-actuator)");
+  s.backlash = in.params.params;
+  s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
+  if (!a.servo.empty()) {
+    s.servo = ServoParams::parse(a.servo);
+    in.actuator = "servo " + s.servo->describe() + " [" + in.params.input_unit + "]";
+  } else if (!a.actuator_file.empty()) {
+    in.actuator = "identified actuator " + a.actuator_file;
+  } else {
+    in.actuator = "scenario " + s.scenario.name + "'s motor";
+    if (a.scenario.empty())
+      in.notes.push_back("the actuator is the default scenario " + std::string(kDefaultScenario) +
+                         "'s motor (--scenario, --servo or --actuator to choose)");
+  }
   s.settle_s = a.settle_s;
   s.integrator.exponential = a.integrator == "exponential";
   s.integrator.switch_steps = a.switch_steps;
@@ -123,13 +152,15 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
     s.t = table.columns[0];
     s.u_d = table.columns[1];
     in.desired_source = {{"file", std::filesystem::path(a.desired_file).filename().string()},
-                         {"time_column", table.names[0]}, {"value_column", table.names[1]}, {"unit", "deg"}};
+                         {"time_column", table.names[0]}, {"value_column", table.names[1]},
+                         {"unit", in.params.output_unit}};
   } else {
     const double duration = a.duration_s.value_or(s.scenario.duration_s);
     const SampledTrajectory d = sample_trajectory(parse_trajectory(a.trajectory), a.rate_hz, duration);
     s.t = d.t;
     s.u_d = d.value;
-    in.desired_source = {{"trajectory", a.trajectory}, {"rate_hz", a.rate_hz}, {"duration_s", duration}, {"unit", "deg"}};
+    in.desired_source = {{"trajectory", a.trajectory}, {"rate_hz", a.rate_hz}, {"duration_s", duration},
+                         {"unit", in.params.output_unit}};
   }
   if (!(s.settle_s < s.t.back()))
     throw UsageError("--settle: must be below the run's end " + message_number(s.t.back()) + " s, got " +

@@ -13,6 +13,7 @@ void add_evaluate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_identify_actuator_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
 #if CABLELASH_APP_REPORT
 void add_report_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

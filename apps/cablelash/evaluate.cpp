@@ -42,18 +42,21 @@ void run_evaluate(const EvaluateArgs& a) {
   }
   const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);
 
+  const std::string iu = in.params.input_unit, ou = in.params.output_unit;
+  const bool in_degrees = iu == "deg" && ou == "deg";
   const std::vector<CsvColumn> columns = {{"t", r.t},       {"u_d", r.u_d},     {"v", r.v},
                                           {"theta_m", r.motor}, {"u", r.u},     {"error", r.error},
                                           {"motor_rate", r.motor_rate}, {"torque", r.torque}};
   std::string settings = "inverse " + to_string(inv.kind);
-  if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/deg";
+  if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
   const std::vector<std::string> comments = {
       std::string("cablelash ") + kVersion + " evaluate, plant " + to_string(in.setup.plant) + ", scenario " +
-          in.setup.scenario.name + ", " + settings,
-      "units: t [s], u_d [deg], v [deg], theta_m [deg], u [deg], error [deg] (= u_d - u), motor_rate [deg/s], "
-      "torque [N m]"};
+          in.setup.scenario.name + ", actuator " + in.actuator + ", " + settings,
+      "units: t [s], u_d [" + ou + "], v [" + iu + "], theta_m [" + iu + "] (the drive's position), u [" + ou +
+          "], error [" + ou + "] (= u_d - u), motor_rate [" + iu + "/s], torque [N m]" +
+          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : "")};
 
   nlohmann::json inverse = {{"kind", to_string(inv.kind)}};
   if (inv.kind == InverseKind::zhou) inverse["k_s_per_deg"] = inv.k;
@@ -65,7 +68,10 @@ void run_evaluate(const EvaluateArgs& a) {
       {"plant", to_string(in.setup.plant)},
       {"scenario", scenario_to_json(in.setup.scenario)},
       {"params_file", a.loop.params_file},
-      {"backlash_deg", {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      {in_degrees ? "backlash_deg" : "backlash",
+       {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      {"units", {{"input", iu}, {"output", ou}, {"command", iu}, {"error", ou}, {"rate", iu + "/s"}}},
+      {"actuator", in.actuator},
       {"desired", in.desired_source},
       {"inverse", inverse},
       {"settle_s", in.setup.settle_s},
@@ -81,6 +87,22 @@ void run_evaluate(const EvaluateArgs& a) {
                         {"stats", to_json(adaptive->stats)}};
     if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
   }
+  if (!in_degrees) {
+    // A "_deg" name must not label another unit: errors are in the output's unit, the
+    // drive's tracking and rate in the input's.
+    nlohmann::json& m = meta["metrics"];
+    const auto rename = [&](const char* from, const char* to, bool lies) {
+      if (!lies || !m.contains(from)) return;
+      m[to] = m[from];
+      m.erase(from);
+    };
+    rename("max_error_deg", "max_error", ou != "deg");
+    rename("rms_error_deg", "rms_error", ou != "deg");
+    rename("max_tracking_deg", "max_tracking", iu != "deg");
+    rename("peak_rate_deg_s", "peak_rate", iu != "deg");
+    m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
+  }
+  if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;
     meta["actuator_model"] = {{"file", a.loop.actuator_file},      {"model", kActuatorModelName},
@@ -137,10 +159,11 @@ void run_evaluate(const EvaluateArgs& a) {
     }
   }
   if (!a.quiet) {
+    for (const std::string& note : in.notes) std::cerr << "cablelash evaluate: note: " << note << "\n";
     const EvaluationMetrics& m = r.metrics;
-    std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << settings << ": max error "
-              << message_number(m.max_error_deg) << " deg, rms " << message_number(m.rms_error_deg)
-              << " deg, saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
+    std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << in.actuator << ", " << settings
+              << ": max error " << message_number(m.max_error_deg) << " " << ou << ", rms "
+              << message_number(m.rms_error_deg) << " " << ou << ", saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
               << message_number(in.setup.settle_s) << " s)";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";

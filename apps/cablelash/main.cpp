@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   cablelash::cli::add_sweep_command(app);
   cablelash::cli::add_merge_command(app);
   cablelash::cli::add_identify_actuator_command(app);
+  cablelash::cli::add_validate_command(app);
 #if CABLELASH_APP_REPORT
   cablelash::cli::add_report_command(app);
   cablelash::cli::add_demo_command(app);

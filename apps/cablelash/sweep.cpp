@@ -64,6 +64,8 @@ std::vector<double> parse_list(const std::string& text) {
 
 void run_sweep_command(const SweepArgs& a) {
   ClosedLoopInputs in = load_closed_loop_inputs(a.loop);
+  if (!a.quiet)
+    for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
   SweepRequest request;
   SweepSettings& s = request.settings;
   s.setup = std::move(in.setup);

@@ -108,3 +108,10 @@ add_test(NAME e2e.identify_units
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/identify_units.sh $<TARGET_FILE:cablelash>
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/identify_units)
 set_tests_properties(e2e.identify_units PROPERTIES TIMEOUT 300)
+
+# The README's "Your own device" commands, run as written on ../shared's catheter logs
+# (skipped without them).
+add_test(NAME e2e.your_own_device
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/your_own_device.sh $<TARGET_FILE:cablelash>
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/your_own_device ${PROJECT_SOURCE_DIR}/README.md ${CABLELASH_SHARED_DIR})
+set_tests_properties(e2e.your_own_device PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

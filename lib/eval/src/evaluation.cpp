@@ -61,7 +61,15 @@ PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<
           scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
 }
 
+PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  const ServoRun r = simulate_servo(*s.servo, s.t, scaled(v_rad, kDeg));
+  const std::vector<double> u = apply_backlash(s.backlash, r.position, 0.0);
+  return {scaled(r.position, 1.0 / kDeg), scaled(r.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
+          scaled(u, 1.0 / kDeg), r.saturated, std::nullopt};
+}
+
 PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  if (s.servo) return run_servo(s, v_rad);
   if (s.actuator_model) return run_identified_actuator(s, v_rad);
   const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
   BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), b_rad, s.t, v_rad, s.integrator);
@@ -101,6 +109,12 @@ void EvaluationSetup::validate() const {
     if (plant != PlantKind::backlash)
       throw UsageError("actuator: an identified actuator drives the backlash plant only (the cable plant has its motor)");
     actuator_model->validate("actuator: ");
+  }
+  if (servo) {
+    if (plant != PlantKind::backlash)
+      throw UsageError("servo: a position servo drives the backlash plant only (the cable plant has its motor)");
+    if (actuator_model) throw UsageError("servo: and an identified actuator exclude each other: give one");
+    servo->validate();
   }
   if (integrator.switch_steps < 1)
     throw DataError("switch_steps: must be >= 1, got " + std::to_string(integrator.switch_steps));

@@ -229,6 +229,8 @@ nlohmann::json settings_json(const SweepSettings& s) {
                              {"viscous", m.viscous},        {"coulomb", m.coulomb},
                              {"load_width", m.load_width},  {"dead_time", m.dead_time}};
   }
+  // Only a servo run has it: other sweeps keep their settings (and hash).
+  if (e.servo) doc["servo"] = e.servo->describe();
   }
   if (s.adaptive) {
     // Only what an adaptive sweep has: a sweep without it keeps its settings (and hash).

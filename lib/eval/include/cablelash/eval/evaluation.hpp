@@ -15,6 +15,7 @@
 #include "cablelash/core/backlash.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/eval/servo.hpp"
 #include "cablelash/identify/actuator.hpp"
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
@@ -42,6 +43,10 @@ struct EvaluationSetup {
   /// Jenkins element): its motor angle, then B; torque unknown (0), "saturated" where its
   /// PID asks for more than its torque (acceleration) limit.
   std::optional<ActuatorModel> actuator_model;
+  /// backlash plant only: a second-order position servo (or the ideal one) in the params'
+  /// input unit in place of the scenario's motor: its position, then B; torque unknown (0).
+  /// With it the series are in the params' units, whatever the "deg" in their names.
+  std::optional<ServoParams> servo;
 
   void validate() const;  //!< DataError naming the field
 };

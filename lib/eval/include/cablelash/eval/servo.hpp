@@ -1,0 +1,40 @@
+#pragma once
+// An ideal position servo as the closed loop's actuator when the drive is not the
+// scenario's rotary motor (a linear tendon drive in mm, say): a second-order follower of
+// the command c,
+//   x'' = clamp(wn^2 (c - x) - 2 zeta wn x', -accel, accel),   |x'| <= rate,
+// in the input's unit (mm, deg, ...), the command held between samples; or `ideal`: the
+// position is the command. Spelled "ideal" or "bandwidth=HZ[,zeta=Z,rate=R,accel=A]"
+// (wn = 2 pi HZ; no rate or accel: unlimited).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cablelash {
+
+struct ServoParams {
+  bool ideal = false;         //!< the position is the command
+  double bandwidth_hz = 0.0;  //!< [Hz] natural frequency wn / 2 pi, > 0 unless ideal
+  double zeta = 1.0;          //!< [-] damping ratio, > 0
+  double rate_limit = 0.0;    //!< [input unit/s] |x'| bound, 0 = none
+  double accel_limit = 0.0;   //!< [input unit/s^2] |x''| bound, 0 = none
+
+  /// Parses the spelling above; FieldError (field "servo") names the part that is wrong.
+  [[nodiscard]] static ServoParams parse(const std::string& spec);
+  [[nodiscard]] std::string describe() const;  //!< the spelling back
+  void validate() const;                       //!< FieldError "servo" naming the bad value
+};
+
+/// The servo's motion at the command's sample times.
+struct ServoRun {
+  std::vector<double> position;         //!< [input unit]
+  std::vector<double> rate;             //!< [input unit/s]
+  std::vector<std::uint8_t> saturated;  //!< 1 where the rate or acceleration limit held it back
+};
+
+/// The servo over `command` at times `t` (strictly increasing), from rest at command[0];
+/// each interval in RK4 steps of at most 1/(40 wn) (a hundredth of the period and less).
+[[nodiscard]] ServoRun simulate_servo(const ServoParams& servo, const std::vector<double>& t,
+                                      const std::vector<double>& command);
+
+}  // namespace cablelash

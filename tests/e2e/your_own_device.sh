@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# End-to-end: the README's "Your own device" walk-through, exactly its commands (the sh
+# block between the your-own-device markers), on the measured catheter logs in
+# ../shared/data/tendon-catheter/. Skips (exit 77) where that folder is absent.
+#   your_own_device.sh CABLELASH SCRATCH README SHARED_DIR
+set -u
+bin=$1
+scratch=$2
+readme=$3
+shared=$4
+for i in 1 2 3 4 5; do
+  [ -f "$shared/data/tendon-catheter/data_1_$i.csv" ] || { echo "skip: $shared/data/tendon-catheter/data_1_$i.csv not present"; exit 77; }
+done
+rm -rf "$scratch" && mkdir -p "$scratch/work" && ln -s "$(cd "$shared" && pwd)" "$scratch/shared" || exit 2
+cd "$scratch/work" || exit 2
+commands=$(awk '/<!-- your-own-device:begin -->/ { on = 1; next } /<!-- your-own-device:end -->/ { on = 0 }
+  on && !/^```/' "$readme")
+[ -n "$commands" ] || { echo "your_own_device: no commands between the markers in $readme" >&2; exit 1; }
+cablelash() { "$bin" "$@"; }
+set -e
+eval "$commands"
+set +e
+failures=0
+fail() { echo "your_own_device: $*" >&2; failures=$((failures + 1)); }
+for f in fits/data_1_{1,2,3,4,5}.params.json fits/joint.params.json fits/identify-summary.csv \
+         fits/identify-summary.json fits/data_1_1.holdout.json fits/validate.json fits/validate-cycles.csv \
+         fits/cross.json fits/cross.csv run.csv run.csv.metrics.json report/report.md; do
+  [ -s "$f" ] || fail "$f missing"
+done
+grep -q '"m": "deg/mm"' fits/identify-summary.json || fail "the summary's m is not in deg/mm"
+grep -q '"holdout"' fits/data_1_1.holdout.json || fail "no held-out rms in the holdout fit"
+grep -q 'v \[mm\]' run.csv || fail "run.csv's units do not say the command is in mm"
+grep -q '"tracking": "mm"' run.csv.metrics.json || fail "the metrics do not say tracking is in mm"
+[ "$(wc -l < fits/cross.csv)" -eq 7 ] || fail "cross.csv is not a comment, a header and 5 rows"
+exit $((failures > 0))
