@@ -95,11 +95,11 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
     many.output_dir = request.output;
     many.joint = a.joint;
     many.threads = a.threads;
-    std::vector<NamedPath> inputs;
-    for (const std::string& log : a.logs) inputs.push_back({log, "the input"});
-    std::vector<NamedPath> outputs;
-    for (const std::string& log : a.logs) outputs.push_back({params_file_for(many.output_dir, log), "-o"});
-    require_separate_files(inputs, outputs);
+    OutputSet declared;  // checked before the work; run_identify_logs writes its own
+    for (const std::string& log : a.logs) declared.add_input(log, "the input");
+    declared.folder(many.output_dir, "-o");
+    for (const std::string& log : a.logs) declared.declare(params_file_for(many.output_dir, log), "-o");
+    declared.check();
     const IdentifyLogsReport report = run_identify_logs(many);
     if (!a.quiet) {
       std::cerr << identify_logs_summary(report);

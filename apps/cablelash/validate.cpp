@@ -40,10 +40,12 @@ void run(ValidateArgs& a) {
   } else if (!a.input_units.empty() || !a.output_units.empty()) {
     throw UsageError("--input-units/--output-units: the params file's units are used; they are for --cross");
   }
-  std::vector<NamedPath> inputs;
-  for (const std::string& log : q.logs) inputs.push_back({log, "the input"});
-  if (!q.params_file.empty()) inputs.push_back({q.params_file, "--params"});
-  require_separate_files(inputs, {{q.output, "-o"}, {q.table, "--table"}});
+  OutputSet declared;  // checked before the work; run_validate writes its own
+  for (const std::string& log : q.logs) declared.add_input(log, "the input");
+  declared.add_input(q.params_file, "--params");
+  declared.declare(q.output, "-o");
+  declared.declare(q.table, "--table");
+  declared.check();
   const ValidateReport report = run_validate(q);
   if (!a.quiet) {
     std::cerr << validate_summary(report);

@@ -150,6 +150,8 @@ ValidateReport run_validate(const ValidateRequest& q) {
     }
   }
   OutputSet out;
+  for (const std::string& log : q.logs) out.add_input(log, "the input");
+  out.add_input(q.params_file, "--params");
   out.add(q.output, format_json(doc, q.output), "validation");
   if (!q.table.empty()) out.add(q.table, csv, q.cross ? "cross matrix" : "per-cycle table");
   out.commit();

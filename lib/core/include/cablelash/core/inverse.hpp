@@ -1,7 +1,8 @@
 #pragma once
 // Backlash inverses: the motor command v that makes B(v) follow a desired output u_d.
 //
-//   none    v = u_d / m                                 (constant gain, the baseline)
+//   none    v = u_d / m + (c_r + c_l)/2                  (the best linear map: no compensation of the
+//                                                         band, only its centre; the baseline)
 //   exact   v = u_d / m + u_s, eq. (4)-(5)               (Tao-Kokotovic, hold when still)
 //   zhou    v = u_d / m + chi_r c_r + chi_l c_l, eq. (3)  (tanh weights, gain k)
 //   smooth  v = u_d / m + y, y = F(s) u_s, F = w^2 / (s^2 + 2 zeta w s + w^2)  (the paper)
@@ -41,6 +42,18 @@ struct InverseOptions {
   [[nodiscard]] CheckResult check() const;  //!< the first bad field ("omega") or nothing
   void validate() const;    //!< throws check()'s problem as a FieldError
 };
+
+/// The smooth filter's fastest pole [rad/s]: omega (zeta + sqrt(zeta^2 - 1)) for zeta > 1,
+/// omega otherwise (infinite where it leaves double precision's range).
+[[nodiscard]] double smooth_fastest_pole(double zeta, double omega) noexcept;
+
+/// The one bound on the smooth filter against the sampling, for every command: its
+/// fastest pole at most 100 x the Nyquist rate of samples at `rate_hz` [Hz] (beyond it
+/// the samples cannot show the filter, the command's rates overflow, the filter sticks).
+/// The problem names zeta (for zeta > 1) or omega, the other as related, and
+/// `samples` ("the desired samples") in its rule. Nothing for other kinds.
+[[nodiscard]] CheckResult smooth_pole_problem(const InverseOptions& options, double rate_hz,
+                                              const std::string& samples);
 
 /// The command and its parts, one value per input sample.
 struct InverseResult {
