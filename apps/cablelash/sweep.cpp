@@ -99,6 +99,8 @@ void run_sweep_command(const SweepArgs& a) {
   footprint.other_bytes = runs * kSweepRowBytes;
   footprint.other_what = message_number(runs) + " rows x " + message_number(kSweepRowBytes) + " B (--zeta x --omega)";
   ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
+  if (!a.quiet)
+    for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
   SweepRequest request;
   SweepSettings& s = request.settings;
   s.setup = std::move(in.setup);
