@@ -179,13 +179,13 @@ struct IdentificationResult {
 /// Where the data came from, for the result file.
 struct IdentifySource {
   std::string file;          //!< the log's path, relative to the params file's folder where both are files
+  std::string samples_hash;  //!< samples_hash({input, output}) of the whole columns read
   std::string time_column;   //!< header name ("" if sampled at a given rate)
   std::string input_column;
   std::string output_column;
   std::string input_unit = "deg";
   std::string output_unit = "deg";
   nlohmann::json options = nlohmann::json::object();  //!< the method's options as given
-  std::string samples_hash;  //!< samples_hash({input, output}) of the whole columns read
 };
 
 /// The parameter document `compensate` reads (params_io.hpp), with standard errors,
