@@ -34,7 +34,7 @@ expect "Slurm id without count" 2 "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TA
 sed 's/$/\r/' s0.csv >s0-crlf.csv
 "$cablelash" merge s0.csv s1.csv -o m.csv -q 2>err.txt || fail "merge: exit $? ($(cat err.txt))"
 "$cablelash" merge s0-crlf.csv s1.csv -o m-crlf.csv -q 2>err.txt || fail "merge of a CRLF shard: exit $? ($(cat err.txt))"
-cmp -s m.csv m-crlf.csv || fail "a CRLF shard merges to another table"
+cmp -s <(grep -v "^# provenance" m.csv) <(grep -v "^# provenance" m-crlf.csv) || fail "a CRLF shard merges to another table"
 
 # A journal that cannot be resumed says to delete it; a params file named like the
 # journal is never taken for one.
