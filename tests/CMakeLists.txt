@@ -27,7 +27,7 @@ if(CABLELASH_MODULE_io)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify LINKS cablelash::identify SOURCES
-    identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
+    identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
     identify/test_actuator.cpp identify/test_outliers.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.

@@ -19,12 +19,17 @@ struct IdentifyArgs {
   AngleUnit angle_units = AngleUnit::deg;
   std::string input_units, output_units;  // beyond angles: "mm" of a tendon, say
   std::string old_input_unit, old_output_unit;
+  std::string thresholds;  // "a,b,..." of a PI
   bool quiet = false;
 };
 
 const FlagNames kFlags{{"time_column", "--time-col"},
                        {"sample_rate_hz", "--sample-rate"},
                        {"method", "--method"},
+                       {"model", "--model"},
+                       {"holdout", "--holdout"},
+                       {"operators", "--model"},
+                       {"thresholds", "--thresholds"},
                        {"loss", "--loss"},
                        {"trace_file", "--trace"},
                        {"max_iterations", "--max-iterations"},
@@ -64,10 +69,23 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   for (const char* flag : {"--window", "--window-step"})
     if (cmd.count(flag) > 0 && request.method != "windowed")
       throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
+  if (!a.thresholds.empty()) {
+    if (request.model.rfind("pi", 0) != 0 && request.model != "auto")
+      throw UsageError("--thresholds: is used by --model pi or auto only, not " + request.model);
+    std::size_t at = 0;
+    while (at <= a.thresholds.size()) {
+      const std::size_t comma = std::min(a.thresholds.find(',', at), a.thresholds.size());
+      const std::string item = a.thresholds.substr(at, comma - at);
+      double x = 0.0;
+      if (!parse_finite(item, x)) throw UsageError("--thresholds: '" + item + "' is not a number (in \"" + a.thresholds + "\")");
+      request.thresholds.push_back(x);
+      at = comma + 1;
+    }
+  }
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
   if (!a.quiet) {
-    std::cerr << identification_summary(report.result, report.source);
+    std::cerr << (report.summary.empty() ? identification_summary(report.result, report.source) : report.summary);
     for (const std::string& w : report.warnings) std::cerr << "cablelash identify: warning: " << w << "\n";
   }
 }
@@ -85,7 +103,14 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--sample-rate", r.sample_rate_hz, "Uniform sampling rate [Hz] when the log has no time column")
       ->check(positive());
   add_output_option(*cmd, r.output, "Parameter file to write (JSON)");
-  cmd->add_option("--method", r.method, "batch | output-error | rls | windowed")
+  cmd->add_option("--model", r.model,
+                  "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | auto (the lowest held-out rms)")
+      ->capture_default_str();
+  cmd->add_option("--thresholds", args->thresholds, "PI play thresholds a,b,... [input unit] (default: K evenly over half the input range)");
+  cmd->add_option("--holdout", r.holdout,
+                  "Fraction of the log at its end held out for scoring (default 0.3 with --model auto, else 0)")
+      ->check(in_range(0.0, 0.9));
+  cmd->add_option("--method", r.method, "Backlash fit: batch | output-error | rls | windowed")
       ->check(CLI::IsMember({"batch", "output-error", "rls", "windowed"}))
       ->capture_default_str();
   cmd->add_option("--loss", r.loss, "Robust loss: none | huber:DELTA | cauchy:DELTA (output units)")

@@ -6,6 +6,8 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/backlash_model.hpp"
+#include "cablelash/identify/model_choice.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/csv_input.hpp"
@@ -43,6 +45,90 @@ void check_against_sampling(const IdentifyRequest& a, const std::vector<double>&
   if (a.method == "rls" && a.rls.reset_period_s > 0.0 && a.rls.reset_period_s < dt)
     throw FieldError(number_problem("reset_period_s", a.rls.reset_period_s,
                                     "must be 0 (never) or at least the sample interval " + interval));
+}
+
+using BacklashFitter = std::function<IdentificationResult(const std::vector<double>&, const std::vector<double>&,
+                                                          const std::vector<double>&)>;
+
+std::string rms_text(double x, const std::string& unit) { return format_significant(x, 4) + " " + unit; }
+
+/// --model pi / auto / --holdout: fits each candidate on the first part, scores all on
+/// both parts, keeps the chosen one's document (with the selection when there is one).
+nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<double>& t, const std::vector<double>& v,
+                               const std::vector<double>& u, const RobustLoss& loss, const BacklashFitter& fit_backlash,
+                               IdentifyReport& report) {
+  const ModelSpec spec = ModelSpec::parse(a.model);
+  const double holdout = a.holdout >= 0.0 ? a.holdout : (spec.kind == "auto" ? 0.3 : 0.0);
+  const std::size_t n = v.size(), nf = fit_samples(n, holdout);
+  const std::vector<double> tf(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(nf));
+  const std::vector<double> vf(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(nf));
+  const std::vector<double> uf(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(nf));
+  const IdentifySource& src = report.source;
+  std::vector<ModelScore> scores;
+  std::vector<nlohmann::json> docs;
+  if (spec.kind == "backlash" || spec.kind == "auto") {
+    IdentificationResult r = fit_backlash(tf, vf, uf);
+    const BacklashModel model(r.params);
+    ModelScore s{"backlash", "backlash (" + r.method + ")", simulated_rms(model, v, u, 0, nf),
+                 simulated_rms(model, v, u, nf, n)};
+    nlohmann::json doc = identification_to_json(r, src);
+    if (nf < n) {
+      doc["fit"]["rms_held_out"] = s.rms_held_out;
+      doc["fit"]["held_out_samples"] = n - nf;
+    }
+    scores.push_back(s);
+    docs.push_back(std::move(doc));
+    report.result = r;
+  }
+  if (spec.kind == "pi" || spec.kind == "auto") {
+    PiFitOptions o;
+    o.operators = spec.operators;
+    o.thresholds = a.thresholds;
+    o.loss = loss;
+    const PiFitResult f = fit_pi(vf, uf, o);
+    const PiModel model(f.params);
+    ModelScore s{"pi", "pi (" + std::to_string(f.params.thresholds.size()) + " operators)",
+                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n)};
+    nlohmann::json opt = src.options;
+    opt["operators"] = f.params.thresholds.size();
+    opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
+    IdentifySource s_pi = src;
+    s_pi.options = opt;
+    docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
+    scores.push_back(s);
+  }
+  std::size_t chosen = 0;
+  for (std::size_t i = 1; i < scores.size(); ++i)
+    if (scores[i].rms_held_out < scores[chosen].rms_held_out) chosen = i;
+  nlohmann::json doc = docs[chosen];
+  report.model = scores[chosen].model;
+  const std::string& unit = src.output_unit;
+  std::string& o = report.summary;
+  if (report.model == "pi") {
+    const auto& d = doc;
+    o += "identify (pi, " + std::to_string(d.at("thresholds").size()) + " operators, NNLS): linear gain " +
+         format_significant(d.at("linear_gain").get<double>(), 6) + " " + unit + "/" + src.input_unit + ", offset " +
+         format_significant(d.at("offset").get<double>(), 6) + " " + unit + ", " +
+         std::to_string(d.at("fit").at("active_operators").get<std::size_t>()) + " operators with weight > 0\n";
+  } else {
+    o += identification_summary(report.result, src);
+  }
+  if (nf < n || scores.size() > 1) {
+    o += "  fitted on the first " + std::to_string(nf) + " of " + std::to_string(n) + " samples (to t = " +
+         message_number(t[nf - 1]) + " s)";
+    o += nf < n ? ", scored on the last " + std::to_string(n - nf) + ":\n" : ":\n";
+    for (std::size_t i = 0; i < scores.size(); ++i)
+      o += "    " + scores[i].label + ": rms " + rms_text(scores[i].rms_fit, unit) + " on the fit part" +
+           (nf < n ? ", " + rms_text(scores[i].rms_held_out, unit) + " held out" : std::string()) +
+           (scores.size() > 1 && i == chosen ? "  <- chosen (lowest held-out rms)" : "") + "\n";
+  } else {
+    o += "  fit: rms simulation " + rms_text(scores[chosen].rms_fit, unit) + " over all samples\n";
+  }
+  if (nf < n || scores.size() > 1) {
+    report.selection = selection_document(scores, chosen, holdout, nf, n - nf, t[nf - 1]);
+    doc["model_selection"] = report.selection;
+  }
+  return doc;
 }
 
 }  // namespace
@@ -131,16 +217,17 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
 
   IdentificationResult& result = report.result;
-  // What the data cannot support is about this log: its name starts the message.
-  try {
+  // The backlash by the method asked for, on any part of the log.
+  const BacklashFitter fit_backlash = [&](const std::vector<double>& ts, const std::vector<double>& vs,
+                                          const std::vector<double>& us) -> IdentificationResult {
     if (a.method == "batch") {
-      result = identify_batch(t, v, u, batch);
+      return identify_batch(ts, vs, us, batch);
     } else if (a.method == "output-error") {
       OutputErrorOptions o;
       o.batch = batch;
       if (a.max_iterations > 0) o.max_iterations = a.max_iterations;
       opt["max_iterations"] = o.max_iterations;
-      result = identify_output_error(t, v, u, o);
+      return identify_output_error(ts, vs, us, o);
     } else if (a.method == "rls") {
       RlsOptions o = a.rls;
       o.moving = a.moving;
@@ -150,7 +237,7 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
       opt["reset_trace_floor"] = o.reset_trace_floor;
       opt["reset_period_s"] = o.reset_period_s;
       opt["trace_interval_s"] = o.trace_interval_s;
-      result = identify_rls(t, v, u, o);
+      return identify_rls(ts, vs, us, o);
     } else {
       WindowedOptions o;
       o.batch = batch;
@@ -158,7 +245,21 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
       o.step_s = a.window_step_s;
       opt["window_s"] = o.window_s;
       opt["window_step_s"] = o.step_s > 0.0 ? o.step_s : o.window_s / 10.0;
-      result = identify_windowed(t, v, u, o);
+      return identify_windowed(ts, vs, us, o);
+    }
+  };
+  nlohmann::json model_doc;  // --model pi / auto / --holdout
+  const bool models = a.model != "backlash" || a.holdout > 0.0;
+  // What the data cannot support is about this log: its name starts the message.
+  try {
+    if (models) {
+      if (!a.trace_file.empty()) throw FieldError(Problem{"trace_file", "", "is written for --model backlash only"});
+      opt["model"] = a.model;
+      if (a.holdout >= 0.0) opt["holdout"] = a.holdout;
+      src.options = opt;
+      model_doc = identify_models(a, t, v, u, loss, fit_backlash, report);
+    } else {
+      result = fit_backlash(t, v, u);
     }
   } catch (const FieldError&) {
     throw;
@@ -167,6 +268,12 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   }
   src.options = opt;
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
+  if (models) {
+    OutputSet out;
+    out.add(a.output, format_json(model_doc, a.output), "parameter file");
+    out.commit();
+    return report;
+  }
   if (!std::isfinite(result.solver.final_cost) || !std::isfinite(result.solver.initial_cost))
     report.warnings.push_back("the solver's costs (sums of squared residuals in " + a.output_unit + "^2) of " +
                               quote_for_message(a.log, 200) +

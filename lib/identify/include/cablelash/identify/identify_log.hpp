@@ -17,7 +17,10 @@ struct IdentifyRequest {
   std::string output_column;       //!< name or 1-based index
   std::string time_column;         //!< [s] "" = a column named time/t, else `sample_rate_hz`
   double sample_rate_hz = 0.0;     //!< [Hz] uniform rate when the log has no time column (0: none)
-  std::string method = "batch";    //!< batch | output-error | rls | windowed
+  std::string method = "batch";    //!< batch | output-error | rls | windowed (of the backlash)
+  std::string model = "backlash";  //!< backlash | pi | pi:n=K | auto (model_choice.hpp)
+  std::vector<double> thresholds;  //!< [input unit] the PI's, given; empty = evenly over half the input range
+  double holdout = -1.0;           //!< [-] fraction of the log held out at its end; < 0: 0.3 for auto, else 0
   std::string loss = "none";       //!< none | huber:DELTA | cauchy:DELTA [output unit]
   char delimiter = '\0';           //!< '\0' = detected
   std::string input_unit = "deg";  //!< recorded
@@ -40,6 +43,9 @@ struct IdentifyReport {
   IdentificationResult result;
   IdentifySource source;
   std::vector<std::string> warnings;  //!< what the user should know although it ran (rms worse than a line)
+  std::string model = "backlash";     //!< the kind written
+  std::string summary;                //!< lines for stderr where they are not identification_summary's
+  nlohmann::json selection;           //!< --model auto / --holdout: the candidates' scores (null otherwise)
 };
 
 /// Reads the log, identifies, writes the files (see the top). Throws FieldError for a

@@ -1,0 +1,58 @@
+#pragma once
+// `identify --model backlash|pi[:n=K]|auto`: which hysteresis model to fit, on which part
+// of the log, and (auto) which one to keep by its rms on the held-out rest.
+//
+// The held-out part is the last `holdout` fraction of the samples. A model fitted on the
+// first part is simulated over the whole log from the log's first output (its state at
+// the split follows from the input before it, as on the rig) and scored on each part.
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cablelash/core/hysteresis_model.hpp"
+#include "cablelash/core/problem.hpp"
+#include "cablelash/identify/identify.hpp"
+#include "cablelash/identify/pi_fit.hpp"
+
+namespace cablelash {
+
+/// "backlash", "pi", "pi:n=K", "auto".
+struct ModelSpec {
+  std::string kind = "backlash";  //!< backlash | pi | auto
+  std::size_t operators = 10;     //!< [-] K of a PI
+  bool operators_given = false;
+
+  /// FieldError (field "model") naming what is wrong.
+  [[nodiscard]] static ModelSpec parse(const std::string& spec);
+  [[nodiscard]] std::string describe() const;
+};
+
+/// One candidate's scores.
+struct ModelScore {
+  std::string model;              //!< "backlash", "pi"
+  std::string label;              //!< "backlash (batch)", "pi (10 operators)"
+  double rms_fit = 0.0;           //!< [output unit] simulated over the fit part
+  double rms_held_out = 0.0;      //!< [output unit] simulated, on the held-out part (NaN without one)
+};
+
+/// rms of model(v) from (v_0, u_0) against u over [from, to).
+[[nodiscard]] double simulated_rms(const HysteresisModel& model, const std::vector<double>& v,
+                                   const std::vector<double>& u, std::size_t from, std::size_t to);
+
+/// Samples in the fit part for a held-out fraction in [0, 0.9]; DataError if a part would
+/// have fewer than 10 samples.
+[[nodiscard]] std::size_t fit_samples(std::size_t samples, double holdout);
+
+/// What identify wrote about the PI it fitted (the doc's model-specific sections).
+[[nodiscard]] nlohmann::json pi_document(const PiFitResult& fit, const IdentifySource& source, const RobustLoss& loss,
+                                         const ModelScore& score, std::size_t fit_n, std::size_t held_n);
+
+/// "model_selection" of the file: the split, every candidate's scores and the choice.
+[[nodiscard]] nlohmann::json selection_document(const std::vector<ModelScore>& scores, std::size_t chosen,
+                                                double holdout, std::size_t fit_n, std::size_t held_n,
+                                                double split_time_s);
+
+}  // namespace cablelash

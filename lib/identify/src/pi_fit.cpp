@@ -1,0 +1,209 @@
+#include "cablelash/identify/pi_fit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/identify/nnls.hpp"
+
+namespace cablelash {
+
+namespace {
+
+constexpr Eigen::Index kChunk = 4096;  // rows of the regressor matrix held at once
+
+// Regressor columns for rows [k0, k0 + rows): v, then each play (states advanced).
+void fill_chunk(const std::vector<double>& v, std::size_t k0, Eigen::Index rows, const std::vector<double>& r,
+                std::vector<double>& z, Eigen::MatrixXd& A) {
+  for (Eigen::Index k = 0; k < rows; ++k) {
+    const double vk = v[k0 + static_cast<std::size_t>(k)];
+    A(k, 0) = vk;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      z[i] = std::min(std::max(z[i], vk - r[i]), vk + r[i]);
+      A(k, static_cast<Eigen::Index>(i + 1)) = z[i];
+    }
+  }
+}
+
+double robust_weight(const RobustLoss& loss, double residual) {
+  const double a = std::abs(residual);
+  switch (loss.kind) {
+    case RobustLoss::Kind::huber: return a <= loss.scale ? 1.0 : loss.scale / a;
+    case RobustLoss::Kind::cauchy: return 1.0 / (1.0 + (residual / loss.scale) * (residual / loss.scale));
+    default: return 1.0;
+  }
+}
+
+}  // namespace
+
+CheckResult PiFitOptions::check() const {
+  if (thresholds.empty() && (operators < 1 || operators > 1000))
+    return Problem{"operators", std::to_string(operators), "must be in [1, 1000]"};
+  PiParams probe;
+  probe.thresholds = thresholds;
+  probe.weights.assign(thresholds.size(), 1.0);
+  if (!thresholds.empty())
+    if (auto p = probe.check()) return p;
+  if (auto p = loss.check()) return p;
+  if (max_reweightings < 1) return Problem{"max_reweightings", std::to_string(max_reweightings), "must be >= 1"};
+  return std::nullopt;
+}
+
+void PiFitOptions::validate() const { throw_if(check()); }
+
+std::vector<double> even_thresholds(const std::vector<double>& v, std::size_t operators) {
+  if (v.empty() || operators == 0) throw DataError("thresholds: no input samples or no operators");
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  const double range = *hi - *lo;
+  if (!(range > 0.0)) throw DataError("thresholds: the input never varies, so no play can be placed");
+  std::vector<double> r(operators);
+  for (std::size_t i = 0; i < operators; ++i) r[i] = static_cast<double>(i) * range / (2.0 * static_cast<double>(operators));
+  return r;
+}
+
+PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u, const PiFitOptions& options) {
+  options.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (v.size() != u.size()) throw DataError("input and output have different lengths");
+  if (v.size() < 10) throw DataError("at least 10 samples are needed to fit a PI model, got " + std::to_string(v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]) || !std::isfinite(u[k])) throw DataError("sample " + std::to_string(k) + " is not finite");
+  const std::vector<double> r = options.thresholds.empty() ? even_thresholds(v, options.operators) : options.thresholds;
+  const auto p = static_cast<Eigen::Index>(r.size() + 1);  // g, w_1 .. w_K
+  const std::size_t n = v.size();
+  // Shifts that keep the sums small: every column starts at v_0, the output at u_0.
+  const double v0 = v.front(), u0 = u.front();
+
+  std::vector<double> omega(n, 1.0);  // IRLS weights
+  PiFitResult out;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(p);
+  double d = 0.0;
+  Eigen::MatrixXd G(p, p), A(kChunk, p);
+  Eigen::VectorXd gx(p), bx(p);
+  std::vector<double> residual(n);
+  for (int pass = 0; pass < options.max_reweightings; ++pass) {
+    // Augmented normal equations with the intercept, then the intercept eliminated.
+    G.setZero();
+    gx.setZero();
+    bx.setZero();
+    double sw = 0.0, sb = 0.0;
+    std::vector<double> z(r.size(), v0);
+    for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
+      const auto rows = static_cast<Eigen::Index>(std::min<std::size_t>(kChunk, n - k0));
+      fill_chunk(v, k0, rows, r, z, A);
+      auto Ac = A.topRows(rows).array() - v0;
+      const Eigen::Map<const Eigen::VectorXd> w(omega.data() + k0, rows);
+      Eigen::VectorXd y(rows);
+      for (Eigen::Index k = 0; k < rows; ++k) y(k) = u[k0 + static_cast<std::size_t>(k)] - u0;
+      const Eigen::MatrixXd Aw = Ac.matrix().array().colwise() * w.array();
+      G.noalias() += Aw.transpose() * Ac.matrix();
+      gx += Aw.colwise().sum().transpose();
+      bx.noalias() += Aw.transpose() * y;
+      sw += w.sum();
+      sb += w.dot(y);
+    }
+    Eigen::MatrixXd Gc = G - gx * gx.transpose() / sw;
+    Eigen::VectorXd bc = bx - gx * (sb / sw);
+    if (r.front() == 0.0) {  // the play of threshold 0 is the input: it is the linear term, g stays 0
+      Gc.row(0).setZero();
+      Gc.col(0).setZero();
+      bc(0) = 0.0;
+    }
+    const NnlsResult sol = solve_nnls(Gc, bc);
+    out.nnls_iterations += sol.iterations;
+    out.converged = out.converged && sol.converged;
+    const Eigen::VectorXd x_new = sol.x;
+    const double d_shifted = (sb - gx.dot(x_new)) / sw;  // intercept of the shifted problem
+    const double change = (x_new - x).cwiseAbs().maxCoeff() / std::max(1e-300, x_new.cwiseAbs().maxCoeff());
+    x = x_new;
+    d = d_shifted + u0 - v0 * x.sum();
+    ++out.reweightings;
+    // Residuals (for the weights, the rms and the errors).
+    {
+      std::vector<double> zz(r.size(), v0);
+      for (std::size_t k = 0; k < n; ++k) {
+        double y = x(0) * v[k] + d;
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          zz[i] = std::min(std::max(zz[i], v[k] - r[i]), v[k] + r[i]);
+          y += x(static_cast<Eigen::Index>(i + 1)) * zz[i];
+        }
+        residual[k] = u[k] - y;
+      }
+    }
+    if (options.loss.kind == RobustLoss::Kind::none) break;
+    if (pass > 0 && change < 1e-9) break;
+    if (pass + 1 == options.max_reweightings) out.converged = false;
+    for (std::size_t k = 0; k < n; ++k) omega[k] = robust_weight(options.loss, residual[k]);
+  }
+
+  out.params.thresholds = r;
+  out.params.linear_gain = x(0);
+  out.params.weights.assign(r.size(), 0.0);
+  for (std::size_t i = 0; i < r.size(); ++i) out.params.weights[i] = x(static_cast<Eigen::Index>(i + 1));
+  out.params.offset = d;
+  double ss = 0.0, wss = 0.0, sw = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    ss += residual[k] * residual[k];
+    wss += omega[k] * residual[k] * residual[k];
+    sw += omega[k];
+  }
+  out.rms = std::sqrt(ss / static_cast<double>(n));
+
+  // Standard errors on the free (positive) set: sigma^2 (G_PP)^-1, and the intercept's
+  // from the centred means (independent samples assumed: docs/models.md on what that means).
+  {
+    std::vector<Eigen::Index> free;
+    for (Eigen::Index i = 0; i < p; ++i)
+      if (x(i) > 0.0) free.push_back(i);
+    out.active = free.size();
+    const double dof = std::max(1.0, sw - static_cast<double>(free.size()) - 1.0);
+    const double sigma2 = wss / dof;
+    // The last pass's centred Gram matrix, rebuilt for the final weights.
+    Eigen::MatrixXd Gf = Eigen::MatrixXd::Zero(p, p);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(p);
+    {
+      std::vector<double> z(r.size(), v0);
+      for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
+        const auto rows = static_cast<Eigen::Index>(std::min<std::size_t>(kChunk, n - k0));
+        fill_chunk(v, k0, rows, r, z, A);
+        const Eigen::Map<const Eigen::VectorXd> w(omega.data() + k0, rows);
+        const Eigen::MatrixXd Ac = A.topRows(rows).array() - v0;
+        const Eigen::MatrixXd Aw = Ac.array().colwise() * w.array();
+        Gf.noalias() += Aw.transpose() * Ac;
+        mean += Aw.colwise().sum().transpose();
+      }
+      Gf -= mean * mean.transpose() / sw;
+      mean /= sw;
+    }
+    out.weight_errors.assign(r.size(), 0.0);
+    if (!free.empty()) {
+      const auto m = static_cast<Eigen::Index>(free.size());
+      Eigen::MatrixXd Gp(m, m);
+      Eigen::VectorXd mp(m);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        mp(i) = mean(free[static_cast<std::size_t>(i)]);
+        for (Eigen::Index j = 0; j < m; ++j) Gp(i, j) = Gf(free[static_cast<std::size_t>(i)], free[static_cast<std::size_t>(j)]);
+      }
+      const Eigen::MatrixXd C = sigma2 * Gp.ldlt().solve(Eigen::MatrixXd::Identity(m, m));
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double e = std::sqrt(std::max(0.0, C(i, i)));
+        const Eigen::Index col = free[static_cast<std::size_t>(i)];
+        if (col == 0)
+          out.linear_gain_error = e;
+        else
+          out.weight_errors[static_cast<std::size_t>(col - 1)] = e;
+      }
+      // d = mean_u - mean_A . x in the shifted frame (the shift is exact): its variance.
+      out.offset_error = std::sqrt(std::max(0.0, sigma2 / sw + mp.dot(C * mp)));
+    } else {
+      out.offset_error = std::sqrt(sigma2 / sw);
+    }
+  }
+  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace cablelash

@@ -1,0 +1,70 @@
+#include "cablelash/identify/model_choice.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/identify/identify_log.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/params_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace cablelash;
+
+namespace {
+nlohmann::json identify_auto(const std::string& log, const std::string& in, const std::string& out_col,
+                             const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_model_choice";
+  fs::create_directories(dir);
+  IdentifyRequest r;
+  r.log = log;
+  r.input_column = in;
+  r.output_column = out_col;
+  r.model = "auto";
+  r.output = (dir / name).string();
+  const IdentifyReport report = run_identify(r);
+  EXPECT_NE(report.summary.find("<- chosen (lowest held-out rms)"), std::string::npos) << report.summary;
+  (void)read_model_file(r.output);  // what it wrote reads back as a model
+  return nlohmann::json::parse(read_file(r.output));
+}
+}  // namespace
+
+TEST(ModelSpec, ParsesTheKindsAndNamesTheFlagOtherwise) {
+  EXPECT_EQ(ModelSpec::parse("pi").operators, 10u);
+  EXPECT_EQ(ModelSpec::parse("pi:n=20").operators, 20u);
+  EXPECT_EQ(ModelSpec::parse("pi:n=20").describe(), "pi:n=20");
+  EXPECT_EQ(ModelSpec::parse("auto").kind, "auto");
+  for (const char* bad : {"pi:n=0", "pi:n=x", "pi:n=", "bouc-wen", "pi:n=3.5"}) {
+    try {
+      (void)ModelSpec::parse(bad);
+      ADD_FAILURE() << bad;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.problem().field, "model") << bad;
+    }
+  }
+}
+
+TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
+  const auto doc = identify_auto(std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv", "motor", "output", "lap.json");
+  EXPECT_EQ(doc.at("model"), "backlash");
+  EXPECT_EQ(doc.at("model_selection").at("chosen"), "backlash");
+  EXPECT_EQ(doc.at("model_selection").at("holdout"), 0.3);
+  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 2u);
+}
+
+TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
+  const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
+  const auto doc = identify_auto(path, "Tendon Disp.", "Angle x", "cath.json");
+  EXPECT_EQ(doc.at("model"), "pi");
+  const auto& c = doc.at("model_selection").at("candidates");
+  EXPECT_LT(c.at(1).at("rms_held_out").get<double>(), c.at(0).at("rms_held_out").get<double>());
+  EXPECT_EQ(doc.at("thresholds").size(), 10u);
+}
+
+TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {
+  EXPECT_EQ(fit_samples(100, 0.3), 70u);
+  EXPECT_THROW((void)fit_samples(15, 0.5), DataError);
+  EXPECT_THROW((void)fit_samples(100, 0.95), FieldError);
+}
