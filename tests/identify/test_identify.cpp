@@ -19,6 +19,7 @@
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/identify/rls.hpp"
 #include "log_simulation.hpp"
+#include "shared_data.hpp"
 
 namespace cablelash {
 namespace {
@@ -205,7 +206,7 @@ TEST(IdentifyWindowed, FollowsAShrinkingBacklashAndResistsOutliers) {
 TEST(Identify, ResultFileIsAParameterFileWithTheFit) {
   const auto log = simulate_log(LogSpec{});
   const auto r = identify_batch(log.t, log.v, log.u);
-  IdentifySource s{"log.csv", "t", "v", "u", "deg", "deg", {{"loss", "none"}}};
+  IdentifySource s{"log.csv", "", "t", "v", "u", "deg", "deg", {{"loss", "none"}}};
   const auto doc = identification_to_json(r, s);
   const auto back = params_from_json(doc, "params.json");
   EXPECT_EQ(back.params.m, r.params.m);
@@ -233,8 +234,8 @@ TEST(Identify, RobustLossSpelling) {
 class Catheter : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const std::string path = testing::shared_file("data/tendon-catheter/data_1_1.csv");
+    CABLELASH_SKIP_WITHOUT(path);
     table_ = read_csv(path, {ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
                              ColumnSelector::parse("Angle x")});
   }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shared_data.hpp"
+
 #include "cablelash/core/error.hpp"
 #include "cablelash/identify/identify_log.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -54,8 +56,8 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
 }
 
 TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
-  const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_1.csv";
-  if (!fs::exists(path)) GTEST_SKIP() << path << " not present";
+  const std::string path = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
+  CABLELASH_SKIP_WITHOUT(path);
   const auto doc = identify_auto(path, "Tendon Disp.", "Angle x", "cath.json");
   EXPECT_EQ(doc.at("model"), "pi");
   const auto& c = doc.at("model_selection").at("candidates");
@@ -64,7 +66,10 @@ TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
 }
 
 TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {
-  EXPECT_EQ(fit_samples(100, 0.3), 70u);
-  EXPECT_THROW((void)fit_samples(15, 0.5), DataError);
-  EXPECT_THROW((void)fit_samples(100, 0.95), FieldError);
+  std::vector<double> t(101);
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = 0.5 * static_cast<double>(k);  // 0 .. 50 s
+  EXPECT_EQ(fit_samples(t, 0.3), 70u);  // before 35 s
+  EXPECT_EQ(fit_samples(t, 0.0), 101u);
+  EXPECT_THROW((void)fit_samples(std::vector<double>(t.begin(), t.begin() + 15), 0.5), DataError);
+  EXPECT_THROW((void)fit_samples(t, 0.99), FieldError);
 }

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shared_data.hpp"
+
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/identify/model_choice.hpp"
 #include "cablelash/identify/nnls.hpp"
@@ -163,8 +165,8 @@ TEST(FitPi, BadOptionsNameTheField) {
 TEST(FitPi, CatheterLogsSecondHalvesWithinTheIssuesBounds) {
   const double bound[] = {0.75, 0.78, 0.89, 0.96, 1.07};  // [deg]
   for (int f = 1; f <= 5; ++f) {
-    const std::string path = std::string(CABLELASH_SHARED_DIR) + "/data/tendon-catheter/data_1_" + std::to_string(f) + ".csv";
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+    const std::string path = cablelash::testing::shared_file("data/tendon-catheter/data_1_" + std::to_string(f) + ".csv");
+    CABLELASH_SKIP_WITHOUT(path);
     const CsvTable t = read_csv(path, {ColumnSelector::parse("Tendon Disp."), ColumnSelector::parse("Angle x")});
     const std::vector<double>& v = t.columns[0];
     const std::vector<double>& u = t.columns[1];

@@ -1,5 +1,6 @@
 #include "cablelash/identify/model_choice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -48,9 +49,13 @@ double simulated_rms(const HysteresisModel& model, const std::vector<double>& v,
   return std::sqrt(ss / static_cast<double>(to - from));
 }
 
-std::size_t fit_samples(std::size_t samples, double holdout) {
-  if (!(holdout >= 0.0 && holdout <= 0.9)) throw FieldError(number_problem("holdout", holdout, "must be in [0, 0.9]"));
-  const auto fit = static_cast<std::size_t>(std::llround(static_cast<double>(samples) * (1.0 - holdout)));
+std::size_t fit_samples(const std::vector<double>& t, double holdout) {
+  if (!(holdout >= 0.0 && holdout <= 0.95)) throw FieldError(number_problem("holdout", holdout, "must be in [0, 0.95]"));
+  const std::size_t samples = t.size();
+  if (samples == 0) throw DataError("the log has no samples");
+  const double split = t.front() + (1.0 - holdout) * (t.back() - t.front());
+  const std::size_t fit =
+      holdout > 0.0 ? static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), split) - t.begin()) : samples;
   if (fit < 10 || (holdout > 0.0 && samples - fit < 10))
     throw DataError("the log's " + std::to_string(samples) + " samples split at " + message_number(holdout) +
                     " leave fewer than 10 in a part");

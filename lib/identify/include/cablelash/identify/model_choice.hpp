@@ -2,7 +2,7 @@
 // `identify --model backlash|pi[:n=K]|auto`: which hysteresis model to fit, on which part
 // of the log, and (auto) which one to keep by its rms on the held-out rest.
 //
-// The held-out part is the last `holdout` fraction of the samples. A model fitted on the
+// The held-out part is the last `holdout` fraction of the log's time. A model fitted on the
 // first part is simulated over the whole log from the log's first output (its state at
 // the split follows from the input before it, as on the rig) and scored on each part.
 #include <cstddef>
@@ -42,9 +42,10 @@ struct ModelScore {
 [[nodiscard]] double simulated_rms(const HysteresisModel& model, const std::vector<double>& v,
                                    const std::vector<double>& u, std::size_t from, std::size_t to);
 
-/// Samples in the fit part for a held-out fraction in [0, 0.9]; DataError if a part would
-/// have fewer than 10 samples.
-[[nodiscard]] std::size_t fit_samples(std::size_t samples, double holdout);
+/// Samples in the fit part: those before t_0 + (1 - holdout) (t_end - t_0), as
+/// identify --holdout splits a backlash's log, holdout in [0, 0.95]; DataError if a part
+/// would have fewer than 10 samples.
+[[nodiscard]] std::size_t fit_samples(const std::vector<double>& t, double holdout);
 
 /// What identify wrote about the PI it fitted (the doc's model-specific sections).
 [[nodiscard]] nlohmann::json pi_document(const PiFitResult& fit, const IdentifySource& source, const RobustLoss& loss,
