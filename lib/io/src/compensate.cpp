@@ -5,6 +5,7 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_input.hpp"
@@ -91,8 +92,51 @@ CheckResult CompensateRequest::check() const {
   return std::nullopt;
 }
 
+namespace {
+
+/// compensate with a PI params file: the PI's inverses (core/pi_inverse.hpp).
+CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile& file, const Desired& d) {
+  const PiModel model(*file.pi());
+  const InverseOptions& o = request.inverse;
+  const PiInverseResult r = compute_pi_inverse(model, d.t, d.u_d, o);
+  for (std::size_t k = 0; k < r.v.size(); ++k)
+    if (!std::isfinite(r.v[k]))
+      throw DataError("the command overflows at t = " + message_number(d.t[k]) + " s (desired " +
+                      message_number(d.u_d[k]) + "): rescale the units");
+  std::vector<CsvColumn> columns{{"t", d.t}, {"u_d", d.u_d}, {"v", r.v}};
+  if (!r.u_s.empty()) columns.push_back({"u_s", r.u_s});
+  if (!r.u_s_filtered.empty()) columns.push_back({"u_s_filtered", r.u_s_filtered});
+  std::string settings = "inverse " + to_string(o.kind) + " of the PI";
+  if (o.kind == InverseKind::smooth)
+    settings += ", zeta " + format_number(o.zeta) + ", omega " + format_number(o.omega) + " rad/s";
+  const PiParams& p = *file.pi();
+  std::string units = "units: t [s], u_d [" + file.output_unit + "], v [" + file.input_unit + "]";
+  if (!r.u_s.empty()) units += ", u_s [" + file.input_unit + "], u_s_filtered [" + file.input_unit + "]";
+  const std::vector<std::string> comments{
+      std::string("cablelash ") + kVersion + " compensate",
+      "desired: " + d.source,
+      "pi: " + std::to_string(p.thresholds.size()) + " operators, linear gain " + format_number(p.linear_gain) + " " +
+          file.output_unit + "/" + file.input_unit + ", offset " + format_number(p.offset) + " " + file.output_unit,
+      settings, units};
+  OutputSet out;
+  out.add(request.output, format_csv(columns, comments), "command");
+  out.commit();
+  CompensateReport report;
+  report.samples = d.t.size();
+  report.settings = settings;
+  report.model = "pi";
+  report.inverse.v = r.v;
+  return report;
+}
+
+}  // namespace
+
 CompensateReport run_compensate(const CompensateRequest& request) {
   throw_if(request.check());
+  if (!request.params_file.empty()) {
+    const ModelFile file = read_model_file(request.params_file);
+    if (file.pi() != nullptr) return compensate_pi(request, file, load_desired(request));
+  }
   CompensateReport report;
   report.params = load_params(request);
   const Desired d = load_desired(request);

@@ -37,7 +37,8 @@ struct CompensateReport {
   std::size_t samples = 0;  //!< [-] rows written
   std::string settings;     //!< "inverse smooth, zeta 1, omega 50 rad/s"
   ParamsFile params;        //!< the parameters used, with their units
-  InverseResult inverse;    //!< the command and its parts
+  InverseResult inverse;    //!< the command and its parts (a PI's: v only)
+  std::string model = "backlash";  //!< the params file's kind ("pi": `params` is not set)
 };
 
 /// Reads, computes and writes (see the top). Throws FieldError for a bad request field,
