@@ -48,7 +48,7 @@ if(CABLELASH_MODULE_io)
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:ModelChoice.AutoPicksThePiOnTheCatheterLog"
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog"
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp

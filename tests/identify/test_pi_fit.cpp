@@ -9,6 +9,7 @@
 
 #include "shared_data.hpp"
 
+#include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/identify/model_choice.hpp"
 #include "cablelash/identify/nnls.hpp"
@@ -180,4 +181,42 @@ TEST(FitPi, CatheterLogsSecondHalvesWithinTheIssuesBounds) {
     EXPECT_LE(held_out, bound[f - 1]) << "data_1_" << f;
     std::cout << "data_1_" << f << ": held-out rms " << held_out << " deg (bound " << bound[f - 1] << ")\n";
   }
+}
+
+// The issue's plant done-when, in library terms: the PI of data_1_1 as the plant behind an
+// ideal servo (the command is the tendon position), data_1_5's logged angle as the desired
+// output; the PI inverse (smooth, zeta 1, omega 50 rad/s) against the backlash inverse of
+// the same log.
+TEST(FitPi, PiInverseTracksAnotherLogOnThePiPlant) {
+  const std::string fit_path = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
+  const std::string desired_path = cablelash::testing::shared_file("data/tendon-catheter/data_1_5.csv");
+  CABLELASH_SKIP_WITHOUT(fit_path);
+  CABLELASH_SKIP_WITHOUT(desired_path);
+  const auto cols = std::vector<ColumnSelector>{ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
+                                                ColumnSelector::parse("Angle x")};
+  const CsvTable fit_log = read_csv(fit_path, cols);
+  const CsvTable desired = read_csv(desired_path, cols);
+  PiFitOptions o;
+  o.loss = RobustLoss::parse("huber:0.5");
+  const PiModel plant(fit_pi(fit_log.columns[1], fit_log.columns[2], o).params);
+  const BacklashParams backlash = identify_batch(fit_log.columns[0], fit_log.columns[1], fit_log.columns[2]).params;
+  const std::vector<double>& t = desired.columns[0];
+  const std::vector<double>& u_d = desired.columns[2];
+  InverseOptions inv;
+  inv.kind = InverseKind::smooth;
+  inv.zeta = 1.0;
+  inv.omega = 50.0;
+  const auto rms_on_plant = [&](const std::vector<double>& v) {
+    HysteresisState s = pi_inverse_start(plant, u_d.front());
+    const std::vector<double> u = plant.apply(v, s);
+    double ss = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) ss += (u[k] - u_d[k]) * (u[k] - u_d[k]);
+    return std::sqrt(ss / static_cast<double>(u.size()));
+  };
+  const double pi_rms = rms_on_plant(compute_pi_inverse(plant, t, u_d, inv).v);
+  const double backlash_rms = rms_on_plant(compute_inverse(backlash, t, u_d, inv).v);
+  std::cout << "PI plant of data_1_1, desired data_1_5: PI inverse rms " << pi_rms << " deg, backlash inverse rms "
+            << backlash_rms << " deg\n";
+  EXPECT_LE(pi_rms, 0.05);
+  EXPECT_GT(backlash_rms, 10 * pi_rms);
 }
