@@ -8,6 +8,8 @@
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/series.hpp"
+#include "cablelash/core/backlash_model.hpp"
+#include "cablelash/identify/model_choice.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/identify/validate.hpp"
@@ -214,6 +216,90 @@ IdentificationResult fit_method(const IdentifyRequest& a, const std::vector<doub
   }
 }
 
+using BacklashFitter = std::function<IdentificationResult(const std::vector<double>&, const std::vector<double>&,
+                                                          const std::vector<double>&)>;
+
+std::string rms_text(double x, const std::string& unit) { return format_significant(x, 4) + " " + unit; }
+
+/// --model pi / auto / --holdout: fits each candidate on the first part, scores all on
+/// both parts, keeps the chosen one's document (with the selection when there is one).
+nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<double>& t, const std::vector<double>& v,
+                               const std::vector<double>& u, const RobustLoss& loss, const BacklashFitter& fit_backlash,
+                               IdentifyReport& report) {
+  const ModelSpec spec = ModelSpec::parse(a.model);
+  const double holdout = a.holdout > 0.0 ? a.holdout : (spec.kind == "auto" ? 0.3 : 0.0);
+  const std::size_t n = v.size(), nf = fit_samples(t, holdout);
+  const std::vector<double> tf(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(nf));
+  const std::vector<double> vf(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(nf));
+  const std::vector<double> uf(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(nf));
+  const IdentifySource& src = report.source;
+  std::vector<ModelScore> scores;
+  std::vector<nlohmann::json> docs;
+  if (spec.kind == "backlash" || spec.kind == "auto") {
+    IdentificationResult r = fit_backlash(tf, vf, uf);
+    const BacklashModel model(r.params);
+    ModelScore s{"backlash", "backlash (" + r.method + ")", simulated_rms(model, v, u, 0, nf),
+                 simulated_rms(model, v, u, nf, n)};
+    nlohmann::json doc = identification_to_json(r, src);
+    if (nf < n) {
+      doc["fit"]["rms_held_out"] = s.rms_held_out;
+      doc["fit"]["held_out_samples"] = n - nf;
+    }
+    scores.push_back(s);
+    docs.push_back(std::move(doc));
+    report.result = r;
+  }
+  if (spec.kind == "pi" || spec.kind == "auto") {
+    PiFitOptions o;
+    o.operators = spec.operators;
+    o.thresholds = a.thresholds;
+    o.loss = loss;
+    const PiFitResult f = fit_pi(vf, uf, o);
+    const PiModel model(f.params);
+    ModelScore s{"pi", "pi (" + std::to_string(f.params.thresholds.size()) + " operators)",
+                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n)};
+    nlohmann::json opt = src.options;
+    opt["operators"] = f.params.thresholds.size();
+    opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
+    IdentifySource s_pi = src;
+    s_pi.options = opt;
+    docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
+    scores.push_back(s);
+  }
+  std::size_t chosen = 0;
+  for (std::size_t i = 1; i < scores.size(); ++i)
+    if (scores[i].rms_held_out < scores[chosen].rms_held_out) chosen = i;
+  nlohmann::json doc = docs[chosen];
+  report.model = scores[chosen].model;
+  const std::string& unit = src.output_unit;
+  std::string& o = report.summary;
+  if (report.model == "pi") {
+    const auto& d = doc;
+    o += "identify (pi, " + std::to_string(d.at("thresholds").size()) + " operators, NNLS): linear gain " +
+         format_significant(d.at("linear_gain").get<double>(), 6) + " " + unit + "/" + src.input_unit + ", offset " +
+         format_significant(d.at("offset").get<double>(), 6) + " " + unit + ", " +
+         std::to_string(d.at("fit").at("active_operators").get<std::size_t>()) + " operators with weight > 0\n";
+  } else {
+    o += identification_summary(report.result, src);
+  }
+  if (nf < n || scores.size() > 1) {
+    o += "  fitted on the first " + std::to_string(nf) + " of " + std::to_string(n) + " samples (to t = " +
+         message_number(t[nf - 1]) + " s)";
+    o += nf < n ? ", scored on the last " + std::to_string(n - nf) + ":\n" : ":\n";
+    for (std::size_t i = 0; i < scores.size(); ++i)
+      o += "    " + scores[i].label + ": rms " + rms_text(scores[i].rms_fit, unit) + " on the fit part" +
+           (nf < n ? ", " + rms_text(scores[i].rms_held_out, unit) + " held out" : std::string()) +
+           (scores.size() > 1 && i == chosen ? "  <- chosen (lowest held-out rms)" : "") + "\n";
+  } else {
+    o += "  fit: rms simulation " + rms_text(scores[chosen].rms_fit, unit) + " over all samples\n";
+  }
+  if (nf < n || scores.size() > 1) {
+    report.selection = selection_document(scores, chosen, holdout, nf, n - nf, t[nf - 1]);
+    doc["model_selection"] = report.selection;
+  }
+  return doc;
+}
+
 }  // namespace
 
 IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log) {
@@ -229,6 +315,27 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
                         {"relative_threshold", a.moving.relative_threshold},
                         {"loss", loss.describe()}};
   if (src.time_column.empty()) opt["sample_rate_hz"] = a.sample_rate_hz;
+  if (a.model != "backlash") {  // --model pi / auto (model_choice.hpp)
+    if (!a.trace_file.empty()) throw FieldError(Problem{"trace_file", "", "is written for --model backlash only"});
+    opt["model"] = a.model;
+    opt["holdout"] = a.holdout;
+    src.options = opt;
+    const BacklashFitter fit_backlash = [&](const std::vector<double>& ts, const std::vector<double>& vs,
+                                            const std::vector<double>& us) { return fit_method(a, ts, vs, us, opt); };
+    try {
+      report.document = identify_models(a, log.t, log.v, log.u, loss, fit_backlash, report);
+    } catch (const FieldError&) {
+      throw;
+    } catch (const DataError& e) {
+      throw DataError(quote_for_message(a.log, 200) + ": " + e.what());
+    }
+    if (a.from_s || a.to_s)
+      report.document["inputs"]["window"] = {{"from_s", a.from_s ? nlohmann::json(*a.from_s) : nlohmann::json(nullptr)},
+                                             {"to_s", a.to_s ? nlohmann::json(*a.to_s) : nlohmann::json(nullptr)},
+                                             {"rows", log.t.size()},
+                                             {"rows_in_log", log.rows}};
+    return report;
+  }
 
   // --holdout: the fit sees [t0, split), the score [split, end], split by time.
   const std::vector<double>& t = log.t;
