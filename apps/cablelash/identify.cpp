@@ -25,6 +25,7 @@ struct IdentifyArgs {
   std::string input_units, output_units;  // beyond angles: "mm" of a tendon, say
   std::string old_input_unit, old_output_unit;
   bool quiet = false;
+  std::string thresholds;  // "a,b,..." of a PI
   std::vector<std::string> logs;
   bool joint = false;
   unsigned threads = 0;
@@ -40,6 +41,9 @@ bool is_folder_output(const std::string& path) {
 const FlagNames kFlags{{"time_column", "--time-col"},
                        {"sample_rate_hz", "--sample-rate"},
                        {"method", "--method"},
+                       {"model", "--model"},
+                       {"operators", "--model"},
+                       {"thresholds", "--thresholds"},
                        {"loss", "--loss"},
                        {"trace_file", "--trace"},
                        {"max_iterations", "--max-iterations"},
@@ -85,6 +89,19 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   for (const char* flag : {"--window", "--window-step"})
     if (cmd.count(flag) > 0 && request.method != "windowed")
       throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
+  if (!a.thresholds.empty()) {
+    if (request.model.rfind("pi", 0) != 0 && request.model != "auto")
+      throw UsageError("--thresholds: is used by --model pi or auto only, not " + request.model);
+    std::size_t at = 0;
+    while (at <= a.thresholds.size()) {
+      const std::size_t comma = std::min(a.thresholds.find(',', at), a.thresholds.size());
+      const std::string item = a.thresholds.substr(at, comma - at);
+      double x = 0.0;
+      if (!parse_finite(item, x)) throw UsageError("--thresholds: '" + item + "' is not a number (in \"" + a.thresholds + "\")");
+      request.thresholds.push_back(x);
+      at = comma + 1;
+    }
+  }
   if (a.logs.size() > 1 || is_folder_output(request.output)) {
     if (!is_folder_output(request.output))
       throw UsageError("-o: " + std::to_string(a.logs.size()) +
@@ -112,8 +129,8 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
   if (!a.quiet) {
-    std::cerr << identification_summary(report.result, report.source);
-    if (report.holdout_rms)
+    std::cerr << (report.summary.empty() ? identification_summary(report.result, report.source) : report.summary);
+    if (report.holdout_rms && report.summary.empty())
       std::cerr << "  held out: rms " << format_significant(*report.holdout_rms, 6) << " " << report.source.output_unit
                 << " on the last " << format_significant(100.0 * request.holdout, 3) << " % of the time (fitted on "
                 << report.fit_samples << " samples)\n";
@@ -145,7 +162,13 @@ void add_identify_command(CLI::App& app) {
   cmd->add_flag("--joint", args->joint,
                 "Several logs: also one parameter set for all of them (DIR/joint.params.json; batch, output-error)");
   cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
-  cmd->add_option("--method", r.method, "batch | output-error | rls | windowed")
+  cmd->add_option("--model", r.model,
+                  "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | auto (the lowest held-out rms; "
+                  "--holdout 0.3 unless given)")
+      ->capture_default_str();
+  cmd->add_option("--thresholds", args->thresholds,
+                  "PI play thresholds a,b,... [input unit] (default: K evenly over half the input range)");
+  cmd->add_option("--method", r.method, "Backlash fit: batch | output-error | rls | windowed")
       ->check(CLI::IsMember({"batch", "output-error", "rls", "windowed"}))
       ->capture_default_str();
   cmd->add_option("--loss", r.loss, "Robust loss: none | huber:DELTA | cauchy:DELTA (output units)")
