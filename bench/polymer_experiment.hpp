@@ -11,8 +11,9 @@ namespace cablelash::bench {
 
 inline constexpr const char* kPolymerTrajectory = "sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5";
 
-/// B of the polymer plant (docs/plant.md: identified on the cable plant's true output, 0–20 s).
-inline constexpr BacklashParams kPolymerBand{0.88, 18.5, -17.0};
+/// B of the polymer plant (docs/plant.md: identified on the cable plant's true output, 0–20 s,
+/// under v = u_d with the paper's trajectory).
+inline constexpr BacklashParams kPolymerBand{0.961, 18.77, -17.18};
 
 /// The paper's smooth inverse (Section III.A).
 inline InverseOptions papers_smooth() {

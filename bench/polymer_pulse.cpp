@@ -2,8 +2,8 @@
 // plant during the pulse"): per 20 s cycle, the cable tensions at both ends of each cable
 // (minimum, and the share of the time a cable is slack: below 5 % of the pretension), the
 // output's excursion u − m θm of a backlash of slope m (how far the band moves), and the
-// maximum tracking error, under the smooth inverse with the first-cycle backlash (the
-// "fixed" column of the polymer table).
+// maximum tracking error, under the smooth inverse with the first-cycle backlash of the
+// cable plant's true angles (bench::kPolymerBand).
 //   polymer_pulse [RATE_HZ = 1000]
 #include <algorithm>
 #include <cmath>
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   const Scenario sc = load_scenario("polymer");
   const SampledTrajectory d = sample_trajectory(parse_trajectory(bench::kPolymerTrajectory), rate, 250.0);
-  const BacklashParams first_cycle{0.877, 18.67, -17.04};  // docs/adaptive.md: identified on cycle 1
+  const BacklashParams first_cycle = bench::kPolymerBand;  // docs/plant.md: identified on cycle 1
   const InverseOptions inv = bench::papers_smooth();
   std::vector<double> v = compute_inverse(first_cycle, d.t, d.value, inv).v;
   for (double& x : v) x /= kDeg;

@@ -15,6 +15,7 @@
 #include "cablelash/eval/closed_loop.hpp"
 #include "cablelash/identify/identify.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/plant/simulate.hpp"
 
 namespace cablelash {
 namespace {
@@ -43,6 +44,23 @@ InverseOptions smooth() {
 
 BacklashParams laprotek_params() {
   return read_params_file(std::string(CABLELASH_SOURCE_DIR) + "/data/params/laprotek.json").params;
+}
+
+constexpr const char* kPapersTrajectory = "sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5";
+
+/// The polymer cable plant's B over its first 20 s cycle under v = u_d (the paper's
+/// trajectory): identify_batch on the simulated true motor and output angles [deg].
+BacklashParams polymer_cable_band() {
+  const Scenario sc = load_scenario("polymer");
+  const SimulationLog log = simulate(sc, MotorCommand::from_trajectory(parse_trajectory(kPapersTrajectory)), {20.0, 200.0, true});
+  std::vector<double> v(log.t.size()), u(log.t.size());
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    v[k] = log.motor_true[k] * 180.0 / std::numbers::pi;
+    u[k] = log.output_true[k] * 180.0 / std::numbers::pi;
+  }
+  BatchOptions o;
+  o.standard_errors = false;
+  return identify_batch(log.t, v, u, o).params;
 }
 
 TEST(CausalMovingDetector, LabelsAreDetectMovingsOnTheSamplesItHasDecided) {
@@ -265,10 +283,10 @@ TEST(BacklashDrift, TheBandScalesWithTheRelaxingPretension) {
 
 TEST(Adaptive, ReproducesThePapersPolymerExperimentOnTheRelaxingBacklashPlant) {
   // polymer, the paper's trajectory (45 deg sine at 0.05 Hz + 135 deg trapezoid 80-190 s),
-  // 250 s. The plant: its identified backlash over 0-20 s (docs/plant.md: +18.5 / -17.0
-  // deg, slope 0.88) relaxing with the scenario's standard linear solid (α 1, τ 60 s).
-  EvaluationSetup s = setup_of("polymer", PlantKind::backlash, {0.88, 18.5, -17.0},
-                               "sine:amp=45,freq=0.05+trapezoid:amp=135,start=80,end=190,ramp=5", 250.0, 500.0);
+  // 250 s. The plant: the cable plant's backlash over 0-20 s (identified here on its true
+  // angles; docs/plant.md: m 0.961, +18.77 / -17.18 deg) relaxing with the scenario's
+  // standard linear solid (α 1, τ 60 s).
+  EvaluationSetup s = setup_of("polymer", PlantKind::backlash, polymer_cable_band(), kPapersTrajectory, 250.0, 500.0);
   const BacklashDrift drift = BacklashDrift::relaxation_of(s.scenario.plant, 10.0);
   InverseOptions none;
   none.kind = InverseKind::none;
@@ -300,6 +318,41 @@ TEST(Adaptive, ReproducesThePapersPolymerExperimentOnTheRelaxingBacklashPlant) {
   for (std::size_t c = 4; c < a.size(); ++c) EXPECT_LT(a[c], 3.0) << "cycle " << c + 1;
   EXPECT_GE(f.back(), 5.0 * a.back()) << "fixed " << f.back() << ", rls " << a.back();
   EXPECT_LT(f[1], n[1]) << "the fixed inverse helps while the backlash is still the identified one";
+  EXPECT_EQ(rls.stats.held_invalid + rls.stats.held_covariance, 0u);
+}
+
+TEST(Adaptive, MeetsThePapersFig7OnThePolymerCablePlantThroughThePulsesRise) {
+  // The paper's polymer experiment on the cable plant, shortened to the first 100 s (four
+  // sine cycles, then the 135 deg pulse's rise to 180 deg at 80-85 s and 15 s there) and a
+  // 100 Hz command, so that it costs seconds; the full 250 s are in the README.
+  // The paper (section IV.B, Fig. 7c): up to 25 deg without compensation, under 3 deg after
+  // four cycles with online RLS and the smooth inverse.
+  const Scenario sc = load_scenario("polymer");
+  const double duration = 100.0;  // [s]
+  // Uncompensated (v = u_d, no knowledge): both cables taut at 180 deg (above 5 % of the
+  // pretension, polymer_pulse's "slack") and the error within the paper's 25 deg.
+  const Trajectory desired = parse_trajectory(kPapersTrajectory);
+  const SimulationLog log = simulate(sc, MotorCommand::from_trajectory(desired), {duration, 100.0, true});
+  double min_tension = 1e9, max_error = 0.0;
+  for (std::size_t k = 0; k < log.t.size(); ++k) {
+    for (const auto* T : {&log.tension_A_motor, &log.tension_A_output, &log.tension_B_motor, &log.tension_B_output})
+      min_tension = std::min(min_tension, (*T)[k]);
+    max_error = std::max(max_error, std::abs(desired.value(log.t[k]) - log.output_true[k] * 180.0 / std::numbers::pi));
+  }
+  EXPECT_GT(min_tension, 0.05 * sc.plant.T0) << "a cable goes slack";
+  EXPECT_LT(max_error, 25.0);
+  EXPECT_GT(max_error, 15.0) << "the backlash is tens of degrees wide";
+  // Online RLS from no knowledge (its first cycle uncompensated) through the closed loop.
+  const EvaluationSetup s = setup_of("polymer", PlantKind::cable, {1.0, 0.0, 0.0}, kPapersTrajectory, duration, 100.0);
+  AdaptiveOptions online;
+  online.forgetting = 0.999;
+  const AdaptiveReport rls = evaluate_adaptive(s, smooth(), online);
+  const std::vector<double> a = max_error_per_cycle(s.t, rls.run.error, 20.0);
+  ASSERT_EQ(a.size(), 6u) << "five cycles and the sample at 100 s";
+  EXPECT_GT(a[0], 15.0) << "the first cycle is uncompensated";
+  for (std::size_t c = 1; c < 4; ++c) EXPECT_LT(a[c], 0.5 * a[0]) << "cycle " << c + 1 << ": RLS has learnt";
+  EXPECT_LT(a[4], 3.0) << "the fifth cycle, with the pulse's rise to 180 deg";
+  EXPECT_LT(a[5], 3.0) << "at 100 s";
   EXPECT_EQ(rls.stats.held_invalid + rls.stats.held_covariance, 0u);
 }
 
