@@ -10,11 +10,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cli_common.hpp"
@@ -23,7 +26,8 @@ namespace cablelash::cli {
 
 struct ClosedLoopArgs {
   std::string params_file;
-  std::string scenario = "laprotek";
+  std::string scenario;  // "" = the default scenario, said on stderr where its motor is used
+  std::string servo;     // "" = none; "ideal" or "bandwidth=HZ[,zeta=Z,rate=R,accel=A]"
   std::vector<std::string> overrides;
   std::string trajectory;
   std::string desired_file;
@@ -38,7 +42,24 @@ struct ClosedLoopArgs {
   std::string integrator = "exponential";
   int switch_steps = 32;
   std::string actuator_file;
+  double max_memory_bytes = 0.0;  //!< [bytes] --max-memory; 0: half the physical memory
 };
+
+/// What a command holds while it runs, to refuse (--max-memory) before the work: the
+/// samples of each run held at once, and what it keeps besides (a sweep's rows).
+struct ClosedLoopFootprint {
+  double bytes_per_sample = 700.0;  //!< [B] per sample of one run (see kEvaluateBytesPerSample)
+  double runs_at_once = 1.0;        //!< [-] runs in memory together (a sweep's threads)
+  double other_bytes = 0.0;         //!< [B]
+  std::string other_what;           //!< how other_bytes was counted ("2.5e+07 rows x 600 B")
+};
+
+/// One evaluate run per sample: the desired t, u_d (2 doubles), the inverse's v, u_s,
+/// filtered u_s, direction (4), the plant's motor, output, rate, torque, saturation (5),
+/// the report's 8 columns and the command in rad (9): 20 doubles = 160 B; the CSV text,
+/// 8 numbers of up to 24 characters = 192 B; with vectors' growth and the adaptive loop's
+/// per-sample records, 700 B covers it.
+inline constexpr double kEvaluateBytesPerSample = 700.0;
 
 /// The library fields these options set, for run_with_flags: a bad value names its flag.
 inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"},           {"zeta", "--zeta"},
@@ -48,14 +69,19 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"resume", "--resume"},   {"max_evaluations", "--refine-evals"},
                                         {"max_saturation_fraction", "--max-saturation-fraction"},
                                         {"max_rate_deg_s", "--max-rate"}, {"max_torque_Nm", "--max-torque"},
-                                        {"actuator_model", "--actuator"}};
+                                        {"actuator_model", "--actuator"}, {"overrides", "--set"},
+                                        {"max_memory_bytes", "--max-memory"}, {"servo", "--servo"}};
+
+inline constexpr const char* kDefaultScenario = "laprotek";
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
   a.plant = default_plant;
   cmd->add_option("--params", a.params_file, "identified backlash JSON (from identify): the inverse's and the "
-                                             "backlash plant's B [deg]")->required();
+                                             "backlash plant's B, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
-                                            "for --plant cable)")->capture_default_str();
+                                            "for --plant cable); default laprotek (said on stderr)");
+  cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
+                                      "scenario's motor: ideal | bandwidth=HZ[,zeta=Z,rate=R,accel=A]");
   cmd->add_option("--set", a.overrides, "override a scenario key, e.g. --set plant.tau_max=0.4");
   auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [deg]");
   auto* file = cmd->add_option("--desired", a.desired_file, "CSV with the desired output");
@@ -83,6 +109,7 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--switch-steps", a.switch_steps, "backlash plant: RK4 steps over a sub-step with a switch "
                                                     "(rk4: over every sub-step)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
+  add_max_memory_option(*cmd, a.max_memory_bytes);
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");
 }
@@ -92,19 +119,62 @@ struct ClosedLoopInputs {
   EvaluationSetup setup;
   nlohmann::json desired_source;
   ParamsFile params;
+  std::vector<std::string> notes;  //!< defaults used, one line each for stderr
+  std::string actuator;            //!< what drives the plant, for the records
 };
 
-inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
+/// The files a closed loop reads, as inputs of the command's output set.
+inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
+  out.add_input(a.params_file, "--params");
+  out.add_input(a.scenario, "--scenario");
+  out.add_input(a.desired_file, "--desired");
+  out.add_input(a.actuator_file, "--actuator");
+}
+
+/// Refuses (FieldError on max_memory_bytes, the flags named) a run of `samples` samples
+/// that would need more than --max-memory.
+inline void require_closed_loop_memory(double samples, const ClosedLoopArgs& a, const ClosedLoopFootprint& f,
+                                       std::vector<std::string> fields) {
+  std::string what = message_number(samples) + " samples x " + message_number(f.bytes_per_sample) + " B";
+  if (f.runs_at_once > 1.0) what += " x " + message_number(f.runs_at_once) + " runs at once";
+  if (f.other_bytes > 0.0) what += " + " + f.other_what;
+  require_memory({samples * f.bytes_per_sample * f.runs_at_once + f.other_bytes, what, std::move(fields)},
+                 a.max_memory_bytes);
+}
+
+inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const ClosedLoopFootprint& footprint = {}) {
   if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
   in.params = read_params_file(a.params_file);
-  if (in.params.input_unit != "deg" || in.params.output_unit != "deg")
-    throw DataError(a.params_file + ": units: the closed loop works in degrees, the file is in " +
-                    in.params.input_unit + " / " + in.params.output_unit);
-  s.backlash = in.params.params;
-  s.scenario = load_scenario(a.scenario, a.overrides);
   s.plant = parse_plant_kind(a.plant);
+  const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
+  const std::string units = in.params.input_unit + " in, " + in.params.output_unit + " out";
+  if (!a.servo.empty() && !a.actuator_file.empty()) throw UsageError("--servo and --actuator exclude each other: give one");
+  if (!a.servo.empty() && s.plant != PlantKind::backlash)
+    throw UsageError("--servo: for --plant backlash (the cable plant has its motor)");
+  // No silent default: a drive not in degrees has no rotary motor in the scenario to borrow.
+  if (!in_degrees && s.plant == PlantKind::cable)
+    throw UsageError("--plant cable: the scenario's cable works in degrees; " + a.params_file + " is in " + units +
+                     ": use --plant backlash with --servo or --actuator");
+  if (!in_degrees && a.servo.empty() && a.actuator_file.empty())
+    throw UsageError("--params " + a.params_file + " is in " + units +
+                     ", not the degrees of the scenario's rotary motor: give the drive in " + in.params.input_unit +
+                     ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
+                     "(identify-actuator)");
+  s.backlash = in.params.params;
+  s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
+  if (!a.servo.empty()) {
+    s.servo = ServoParams::parse(a.servo);
+    in.actuator = "servo " + s.servo->describe() + " [" + in.params.input_unit + "]";
+  } else if (!a.actuator_file.empty()) {
+    in.actuator = "identified actuator " + a.actuator_file;
+  } else {
+    in.actuator = "scenario " + s.scenario.name + "'s motor";
+    if (a.scenario.empty())
+      in.notes.push_back("the actuator is the default scenario " + std::string(kDefaultScenario) +
+                         "'s motor (--scenario, --servo or --actuator to choose)");
+  }
   s.settle_s = a.settle_s;
   s.integrator.exponential = a.integrator == "exponential";
   s.integrator.switch_steps = a.switch_steps;
@@ -117,19 +187,25 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a) {
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
-    const CsvTable table = read_csv(a.desired_file, {ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.value_col)});
+    // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.
+    const CsvTable table =
+        CsvInput(a.desired_file).read({ColumnSelector::parse(a.time_col), ColumnSelector::parse(a.value_col)});
     require_rows(table, 2, "a closed loop needs at least two samples");
+    require_closed_loop_memory(static_cast<double>(table.rows()), a, footprint, {});
     require_increasing(table, 0);
     s.t = table.columns[0];
     s.u_d = table.columns[1];
     in.desired_source = {{"file", std::filesystem::path(a.desired_file).filename().string()},
-                         {"time_column", table.names[0]}, {"value_column", table.names[1]}, {"unit", "deg"}};
+                         {"time_column", table.names[0]}, {"value_column", table.names[1]},
+                         {"unit", in.params.output_unit}};
   } else {
     const double duration = a.duration_s.value_or(s.scenario.duration_s);
+    require_closed_loop_memory(sample_count(duration, a.rate_hz), a, footprint, {"duration", "rate"});
     const SampledTrajectory d = sample_trajectory(parse_trajectory(a.trajectory), a.rate_hz, duration);
     s.t = d.t;
     s.u_d = d.value;
-    in.desired_source = {{"trajectory", a.trajectory}, {"rate_hz", a.rate_hz}, {"duration_s", duration}, {"unit", "deg"}};
+    in.desired_source = {{"trajectory", a.trajectory}, {"rate_hz", a.rate_hz}, {"duration_s", duration},
+                         {"unit", in.params.output_unit}};
   }
   if (!(s.settle_s < s.t.back()))
     throw UsageError("--settle: must be below the run's end " + message_number(s.t.back()) + " s, got " +

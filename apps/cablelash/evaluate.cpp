@@ -9,7 +9,9 @@
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_writer.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "adaptive_options.hpp"
 #include "closed_loop_options.hpp"
@@ -30,7 +32,28 @@ struct EvaluateArgs {
 };
 
 void run_evaluate(const EvaluateArgs& a) {
+  // Every output declared and checked before any input is read or any work done.
+  const bool rls = a.adaptive.mode == "rls";
+  const std::string metrics_path = a.metrics.empty() ? beside(a.output, ".metrics.json") : a.metrics;
+  const std::string estimates_path =
+      !rls ? "" : (a.adaptive.estimates.empty() ? beside(a.output, ".estimates.csv") : a.adaptive.estimates);
+  OutputSet out;
+  add_closed_loop_inputs(out, a.loop);
+  out.add_input(a.adaptive.initial_params, "--initial-params");
+  out.declare(a.output, "-o");
+  out.declare(metrics_path, a.metrics.empty() ? "the metrics (-o + .metrics.json)" : "--metrics");
+  out.declare(estimates_path, a.adaptive.estimates.empty() ? "the estimates (-o + .estimates.csv)" : "--estimates");
+  out.check();
+
   ClosedLoopInputs in = load_closed_loop_inputs(a.loop);
+  // The per-cycle table is bounded by the run: a cycle of at least one sample interval.
+  if (a.adaptive.cycle_s) {
+    const std::vector<double>& t = in.setup.t;
+    const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);  // [s] mean
+    if (!(*a.adaptive.cycle_s >= dt))
+      throw UsageError("--cycle: must be at least the sampling interval " + message_number(dt) +
+                       " s (a row per cycle, at most one per sample), got " + message_number(*a.adaptive.cycle_s));
+  }
   InverseOptions inv = a.options;
   inv.kind = parse_inverse_kind(a.inverse);
   inv.validate();
@@ -42,18 +65,21 @@ void run_evaluate(const EvaluateArgs& a) {
   }
   const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);
 
+  const std::string iu = in.params.input_unit, ou = in.params.output_unit;
+  const bool in_degrees = iu == "deg" && ou == "deg";
   const std::vector<CsvColumn> columns = {{"t", r.t},       {"u_d", r.u_d},     {"v", r.v},
                                           {"theta_m", r.motor}, {"u", r.u},     {"error", r.error},
                                           {"motor_rate", r.motor_rate}, {"torque", r.torque}};
   std::string settings = "inverse " + to_string(inv.kind);
-  if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/deg";
+  if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
   const std::vector<std::string> comments = {
       std::string("cablelash ") + kVersion + " evaluate, plant " + to_string(in.setup.plant) + ", scenario " +
-          in.setup.scenario.name + ", " + settings,
-      "units: t [s], u_d [deg], v [deg], theta_m [deg], u [deg], error [deg] (= u_d - u), motor_rate [deg/s], "
-      "torque [N m]"};
+          in.setup.scenario.name + ", actuator " + in.actuator + ", " + settings,
+      "units: t [s], u_d [" + ou + "], v [" + iu + "], theta_m [" + iu + "] (the drive's position), u [" + ou +
+          "], error [" + ou + "] (= u_d - u), motor_rate [" + iu + "/s], torque [N m]" +
+          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : "")};
 
   nlohmann::json inverse = {{"kind", to_string(inv.kind)}};
   if (inv.kind == InverseKind::zhou) inverse["k_s_per_deg"] = inv.k;
@@ -65,12 +91,17 @@ void run_evaluate(const EvaluateArgs& a) {
       {"plant", to_string(in.setup.plant)},
       {"scenario", scenario_to_json(in.setup.scenario)},
       {"params_file", a.loop.params_file},
-      {"backlash_deg", {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      {in_degrees ? "backlash_deg" : "backlash",
+       {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      {"units", {{"input", iu}, {"output", ou}, {"command", iu}, {"error", ou}, {"rate", iu + "/s"}}},
+      {"actuator", in.actuator},
       {"desired", in.desired_source},
       {"inverse", inverse},
       {"settle_s", in.setup.settle_s},
       {"series", a.output},
-      {"metrics", to_json(r.metrics)}};
+      {"metrics", to_json(r.metrics)},
+      {"provenance", provenance_to_json({params_hash(in.params), scenario_hash(in.setup.scenario),
+                                         bundled_scenario_of(in.setup.scenario)})}};
   if (adaptive) {
     const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
     meta["adaptive"] = {{"mode", a.adaptive.mode},
@@ -81,6 +112,22 @@ void run_evaluate(const EvaluateArgs& a) {
                         {"stats", to_json(adaptive->stats)}};
     if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
   }
+  if (!in_degrees) {
+    // A "_deg" name must not label another unit: errors are in the output's unit, the
+    // drive's tracking and rate in the input's.
+    nlohmann::json& m = meta["metrics"];
+    const auto rename = [&](const char* from, const char* to, bool lies) {
+      if (!lies || !m.contains(from)) return;
+      m[to] = m[from];
+      m.erase(from);
+    };
+    rename("max_error_deg", "max_error", ou != "deg");
+    rename("rms_error_deg", "rms_error", ou != "deg");
+    rename("max_tracking_deg", "max_tracking", iu != "deg");
+    rename("peak_rate_deg_s", "peak_rate", iu != "deg");
+    m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
+  }
+  if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;
     meta["actuator_model"] = {{"file", a.loop.actuator_file},      {"model", kActuatorModelName},
@@ -100,47 +147,18 @@ void run_evaluate(const EvaluateArgs& a) {
                               {"integrator", in.setup.integrator.exponential ? "exponential" : "rk4"},
                               {"switch_steps", in.setup.integrator.switch_steps}};
 
-  // The series and its metrics are one result: the metrics are checked before anything is
-  // written, and a series whose metrics cannot be written is removed again.
-  const std::string metrics_path = a.metrics.empty() ? (a.output == "-" ? "" : a.output + ".metrics.json") : a.metrics;
-  if (!metrics_path.empty()) require_finite_numbers(meta, metrics_path);
-  // A rename over a device or a symlink would replace it: refuse those.
-  for (const std::string& path : {a.output, metrics_path}) {
-    std::error_code ec;
-    const auto st = std::filesystem::symlink_status(path, ec);
-    if (path != "-" && !path.empty() && !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
-      throw OutputError(path + ": exists and is not a regular file (use '-' for stdout)");
-  }
-  if (metrics_path == "-" && a.output == "-") throw UsageError("--metrics - and -o - cannot both go to stdout");
-  const bool rls = adaptive && a.adaptive.mode == "rls";
-  const std::string estimates_path =
-      !rls ? "" : (a.adaptive.estimates.empty() ? (a.output == "-" ? "" : a.output + ".estimates.csv") : a.adaptive.estimates);
+  // The series, its estimates and its metrics are one result: one commit.
   if (!estimates_path.empty()) meta["estimates"] = estimates_path;
-  write_csv(a.output, columns, comments);
-  if (!estimates_path.empty()) {
-    try {
-      write_estimates_csv(estimates_path, adaptive->estimates, {comments.front()});
-    } catch (...) {
-      if (a.output != "-") std::remove(a.output.c_str());
-      throw;
-    }
-  }
-  if (metrics_path == "-") {
-    std::cout << meta.dump(2) << "\n";
-  } else if (!metrics_path.empty()) {
-    try {
-      write_json_file(metrics_path, meta);
-    } catch (...) {
-      if (a.output != "-") std::remove(a.output.c_str());
-      if (!estimates_path.empty() && estimates_path != "-") std::remove(estimates_path.c_str());
-      throw;
-    }
-  }
+  out.set(a.output, format_csv(columns, comments));
+  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front()}));
+  if (!metrics_path.empty()) out.set(metrics_path, format_json(meta, metrics_path));
+  out.commit();
   if (!a.quiet) {
+    for (const std::string& note : in.notes) std::cerr << "cablelash evaluate: note: " << note << "\n";
     const EvaluationMetrics& m = r.metrics;
-    std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << settings << ": max error "
-              << message_number(m.max_error_deg) << " deg, rms " << message_number(m.rms_error_deg)
-              << " deg, saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
+    std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << in.actuator << ", " << settings
+              << ": max error " << message_number(m.max_error_deg) << " " << ou << ", rms "
+              << message_number(m.rms_error_deg) << " " << ou << ", saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
               << message_number(in.setup.settle_s) << " s)";
     if (a.output != "-") std::cerr << " -> " << a.output;
     std::cerr << "\n";
@@ -173,7 +191,13 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--metrics", args->metrics, "metrics JSON (default: <output>.metrics.json; '-' = stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
   add_adaptive_options(cmd, args->adaptive);
-  cmd->callback([args] { run_with_flags(kClosedLoopFlags, [&] { run_evaluate(*args); }); });
+  cmd->callback([args, cmd] {
+    // The online estimator's options with no estimator: an error, as in sweep.
+    if (args->adaptive.mode != "rls")
+      for (const char* flag : {"--forgetting", "--estimates", "--initial-params", "--initial-guess", "--update-rate"})
+        if (cmd->count(flag) > 0) throw UsageError(std::string(flag) + ": only with --adaptive rls");
+    run_with_flags(kClosedLoopFlags, [&] { run_evaluate(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

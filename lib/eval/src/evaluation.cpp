@@ -61,7 +61,15 @@ PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<
           scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
 }
 
+PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  const ServoRun r = simulate_servo(*s.servo, s.t, scaled(v_rad, kDeg));
+  const std::vector<double> u = apply_backlash(s.backlash, r.position, 0.0);
+  return {scaled(r.position, 1.0 / kDeg), scaled(r.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
+          scaled(u, 1.0 / kDeg), r.saturated, std::nullopt};
+}
+
 PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
+  if (s.servo) return run_servo(s, v_rad);
   if (s.actuator_model) return run_identified_actuator(s, v_rad);
   const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
   BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), b_rad, s.t, v_rad, s.integrator);
@@ -101,6 +109,12 @@ void EvaluationSetup::validate() const {
     if (plant != PlantKind::backlash)
       throw UsageError("actuator: an identified actuator drives the backlash plant only (the cable plant has its motor)");
     actuator_model->validate("actuator: ");
+  }
+  if (servo) {
+    if (plant != PlantKind::backlash)
+      throw UsageError("servo: a position servo drives the backlash plant only (the cable plant has its motor)");
+    if (actuator_model) throw UsageError("servo: and an identified actuator exclude each other: give one");
+    servo->validate();
   }
   if (integrator.switch_steps < 1)
     throw DataError("switch_steps: must be >= 1, got " + std::to_string(integrator.switch_steps));
@@ -164,14 +178,22 @@ EvaluationReport evaluate_motor_command(const EvaluationSetup& setup, const std:
   return report_of(setup, v_deg, v_rad, run_plant(setup, v_rad));
 }
 
+void require_filter_within_sampling(const EvaluationSetup& setup, const InverseOptions& inverse) {
+  if (setup.t.size() < 2) return;
+  const double rate = static_cast<double>(setup.t.size() - 1) / (setup.t.back() - setup.t.front());  // [Hz] mean
+  if (auto p = smooth_pole_problem(inverse, rate, "the desired samples")) throw FieldError(*p);
+}
+
 EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {
   setup.validate();
+  require_filter_within_sampling(setup, inverse);
   const InverseResult v = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse);
   return evaluate_motor_command(setup, v.v);
 }
 
 EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse, bool validated) {
   if (!validated) setup.validate();
+  require_filter_within_sampling(setup, inverse);
   std::vector<double> v = std::move(compute_inverse(setup.backlash, setup.t, setup.u_d, inverse).v);
   for (double& x : v) x /= kDeg;
   return metrics_of(setup, v, run_plant(setup, v));

@@ -11,10 +11,16 @@
 //               motor command against motor angle, desired against measured output
 //   sweep       best, refined and baseline settings; heatmaps over ζ and ω
 //
-// and, for every input, the tool version and the command that made it (from its metadata).
+// and, for every input, the tool version and the command that made it: the command line
+// and folder the file recorded, shell-quoted (a file written before they were recorded:
+// reconstructed from its metadata, and said so).
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace cablelash {
+class OutputSet;
+}
 
 namespace cablelash::report {
 
@@ -28,6 +34,14 @@ struct ReportRequest {
   bool embed = false;                    //!< index.html carries the figures as data URIs
   bool figures = true;                   //!< draw figures (only when the plot module is built)
   double settle_s = 10.0;                //!< [s] metrics of runs without a metrics file count from here
+  /// Inputs made from different parameters or scenarios (their recorded hashes differ)
+  /// are refused (DataError naming two of them) unless this is set; then each run and
+  /// the sweep are labelled with their source.
+  bool allow_mixed = false;
+  std::optional<double> from_s;          //!< [s] tracking and trajectory figures from here (default: the settle time)
+  double dpi = 0.0;                      //!< [dots per inch] figures' resolution (0: each figure's own, 100)
+  int width_px = 0, height_px = 0;       //!< [px] every figure's size (0: each figure's own; at --dpi: scaled)
+  std::string colour_scale = "auto";     //!< the sweep heatmaps': auto (log beyond two decades) | lin | log
 
   void validate() const;                 //!< UsageError: no input, no output dir
 };
@@ -39,8 +53,12 @@ struct ReportResult {
   std::string markdown;                  //!< what report.md holds
 };
 
-/// Reads the inputs (all of them before anything is written: a bad input is an error
-/// naming the file and nothing is written), draws the figures, writes the files.
+/// Declares the inputs, the folder and its files in `out` and checks them (before any
+/// work), reads the inputs (a bad input is an error naming the file), draws the figures
+/// and gives `out` their contents; the caller commits `out` (all or nothing).
+[[nodiscard]] ReportResult run_report(const ReportRequest& request, OutputSet& out);
+
+/// The same in an output set of its own, committed.
 [[nodiscard]] ReportResult run_report(const ReportRequest& request);
 
 /// Whether this build draws figures (the plot module is built).
