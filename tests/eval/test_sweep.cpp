@@ -315,16 +315,18 @@ TEST(Sweep, ConfirmReEvaluatesTheBestPointsOnTheCablePlantAndRanksThem) {
   cable.setup.plant = PlantKind::cable;
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     EXPECT_EQ(c.points[i].screening_rank, i + 1);
-    if (i > 0)
+    if (i > 0) {
       EXPECT_LE(c.points[i - 1].screening.metrics.max_error_deg, c.points[i].screening.metrics.max_error_deg);
+    }
     const SweepRow again = run_point(cable, c.points[i].screening.point);
     EXPECT_EQ(again.metrics.max_error_deg, c.points[i].confirmed.metrics.max_error_deg);
   }
   ASSERT_TRUE(c.best.has_value());
   EXPECT_EQ(c.points[*c.best].confirmed_rank, 1u);
   for (const ConfirmedPoint& p : c.points)
-    if (p.confirmed_rank)
+    if (p.confirmed_rank) {
       EXPECT_LE(c.points[*c.best].confirmed.metrics.max_error_deg, p.confirmed.metrics.max_error_deg);
+    }
   const nlohmann::json j = to_json(c, o);
   EXPECT_EQ(j["plant"], "cable");
   EXPECT_EQ(j["screening_plant"], "backlash");
