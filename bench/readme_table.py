@@ -168,13 +168,15 @@ def main():
                     continue
                 if what in old:
                     rows.append(old[what])
-                    kept.append(what.split(" (")[0] + (" (bench/sweep_python.py)" if "closed-loop" in what else ""))
+                    kept.append(what.split(" (")[0] + (" (`bench/sweep_python.py` alone measures it; needs "
+                                                       "`pip install control`)" if "closed-loop" in what
+                                                       else " (`scripts/bench --long`)"))
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     load = open("/proc/loadavg").read().split()[:3]
     note = (f"\nMeasured by `scripts/bench` on {when} on {os.cpu_count()} cores (load average "
             f"{' / '.join(load)} at the end: the machine was shared, so read the ratios, not the seconds).")
     if kept:
-        note += (" Kept from an earlier run (`scripts/bench --long` measures them): " + "; ".join(kept) + ".")
+        note += (" Kept from an earlier run: " + "; ".join(kept) + ".")
     table = BEGIN + "\n" + HEADER + "\n".join(rows) + "\n" + note + "\n" + END
     if a.dry_run:
         print(table)
