@@ -41,14 +41,15 @@ endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_second_order_filter.cpp
-  core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp)
+  core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
+  core/test_provenance.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand"
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow"
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
@@ -64,7 +65,7 @@ if(CABLELASH_MODULE_plant)
 endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
-    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp)
+    eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp eval/test_servo.cpp)
 endif()
 if(CABLELASH_MODULE_plot)
   # test_render decodes the PNG bytes with libpng's reader.
@@ -147,6 +148,15 @@ include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
+include(e2e/promises.cmake)
+add_test(NAME lint.one_writer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/one_writer.sh ${PROJECT_SOURCE_DIR})
+# Every command through one table of output cases (docs/output-set.md).
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  add_test(NAME e2e.output_set_table
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/output_set_table.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/output_set_table)
+  set_tests_properties(e2e.output_set_table PROPERTIES TIMEOUT 600)
+endif()
 
 # A downstream project that finds the installed package and links cablelash::core.
 add_test(NAME install.find_package

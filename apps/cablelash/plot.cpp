@@ -5,7 +5,12 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
+#include "cablelash/io/output_set.hpp"
 #include "cablelash/plot/render.hpp"
 #include "cablelash/report/figures.hpp"
 #include "cablelash/report/inputs.hpp"
@@ -24,7 +29,9 @@ struct PlotArgs {
   double dpi = 0.0;
   std::string title;
   report::InverseShape shape;
+  double max_memory_bytes = 0.0;  //!< [bytes] --max-memory
   std::string estimates;  // adaptive: the estimates CSV (default: beside the RLS run)
+  std::string colour_scale = "auto";  // heatmap: auto | lin | log
   bool quiet = false;
 };
 
@@ -91,7 +98,7 @@ plot::Figure make_figure(const PlotArgs& a) {
   if (a.kind == "heatmap") {
 #if CABLELASH_REPORT_SWEEP
     need(a, 1, 1, "SWEEP (sweep.csv or sweep.json)");
-    return sweep_figure(read_sweep_input(a.files[0]));
+    return sweep_figure(read_sweep_input(a.files[0]), a.colour_scale);
 #else
     throw UsageError("plot heatmap: this build has no sweep module");
 #endif
@@ -101,6 +108,18 @@ plot::Figure make_figure(const PlotArgs& a) {
 }
 
 void run_plot(const PlotArgs& a) {
+  if (a.kind == "inverses") {
+    // One triangle cycle and a half at the shape's rate: t, u and each inverse's command,
+    // offset, filtered offset and direction (about 12 doubles = 96 B, 128 B with growth).
+    const double samples = std::ceil(1.5 * a.shape.period_s * a.shape.rate_hz) + 1.0;
+    require_memory({samples * 128.0, message_number(samples) + " samples x 128 B", {"period_s"}}, a.max_memory_bytes);
+  }
+  OutputSet out;
+  for (const std::string& file : a.files) out.add_input(file, "the input");
+  out.add_input(a.estimates, "--estimates");
+  out.declare(a.output, "-o");
+  out.check();
+  const std::string format = plot::figure_format_for(a.output, "-o");
   plot::Figure f = make_figure(a);
   if (!a.size.empty()) {
     const auto x = a.size.find('x');
@@ -132,7 +151,8 @@ void run_plot(const PlotArgs& a) {
   } catch (const DataError& e) {
     throw UsageError(e.what());
   }
-  plot::write_figure(f, a.output);
+  out.set(a.output, plot::encode_figure(f, format));
+  out.commit();
   if (!a.quiet) std::cerr << "cablelash plot " << a.kind << ": " << f.width_px << "x" << f.height_px << " px -> " << a.output << "\n";
 }
 
@@ -162,6 +182,9 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("--dpi", args->dpi, "resolution [dots per inch]: scales text and lines (default 100)")
       ->check(in_range(30, 1200));
   cmd->add_option("--title", args->title, "figure title");
+  cmd->add_option("--color-scale,--colour-scale", args->colour_scale,
+                  "heatmap: error colours lin | log | auto (log where the errors span more than two decades)")
+      ->check(CLI::IsMember({"auto", "lin", "log"}))->capture_default_str();
   cmd->add_option("--estimates", args->estimates,
                   "adaptive: the estimates CSV (default: RUN.csv.estimates.csv of the --adaptive rls run)");
   cmd->add_option("--amplitude", args->shape.amplitude, "inverses: triangle peak [output unit] (default: 3 widths)")
@@ -173,7 +196,10 @@ void add_plot_command(CLI::App& app) {
       ->check(positive())
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "no message on stderr");
-  cmd->callback([args] { run_plot(*args); });
+  add_max_memory_option(*cmd, args->max_memory_bytes);
+  cmd->callback([args] {
+    run_with_flags({{"period_s", "--period"}, {"max_memory_bytes", "--max-memory"}}, [&] { run_plot(*args); });
+  });
 }
 
 }  // namespace cablelash::cli

@@ -2,6 +2,7 @@
 // journal give the same bytes), merge's refusals, failing points, the summary, and the
 // paper's first experiment.
 #include "cablelash/eval/sweep.hpp"
+#include "cablelash/eval/sweep_confirm.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -18,6 +19,8 @@
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "error_message.hpp"
+#include "put_file.hpp"
+using testing_files::put_file;
 
 namespace cablelash {
 namespace {
@@ -102,6 +105,9 @@ TEST(Sweep, ShardsComeFromTheFlagOrFromSlurmsArrayVariables) {
   EXPECT_THROW((void)Shard::from_slurm_environment(
                    env({{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}})),
                UsageError);
+  // One without the other: a job script mistake, not the whole sweep in every task.
+  EXPECT_THROW((void)Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_ID", "3"}})), UsageError);
+  EXPECT_THROW((void)Shard::from_slurm_environment(env({{"SLURM_ARRAY_TASK_COUNT", "4"}})), UsageError);
 }
 
 TEST(Sweep, RunsAreBaselinesThenTheGridZetaMajor) {
@@ -172,12 +178,12 @@ TEST(Sweep, MergeRefusesGapsDuplicatesAndShardsOfOtherSweeps) {
   const std::string rows1 = read_file(shards[1]);
   text += rows1.substr(rows1.rfind('\n', rows1.size() - 2) + 1);
   const std::string tampered = (dir / "tampered.csv").string();
-  write_file_atomically(tampered, text);
+  put_file(tampered, text);
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("does not belong to shard 0/3"), std::string::npos);
   // Edited settings no longer match their hash.
   std::string edited = read_file(shards[0]);
   edited.replace(edited.find("\"settle_s\":1"), 12, "\"settle_s\":2");
-  write_file_atomically(tampered, edited);
+  put_file(tampered, edited);
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("do not match their hash"), std::string::npos);
   EXPECT_FALSE(fs::exists(out));
 }
@@ -199,7 +205,7 @@ TEST(Sweep, ResumeDropsATornLastLineAndRedoesIt) {
   }
   std::string journal = table.substr(0, head_end) + lines[7] + lines[2] + lines[0] + lines[11] + lines[5];
   journal += lines[8].substr(0, lines[8].size() / 2);
-  write_file_atomically(out.string() + ".partial", journal);
+  put_file(out.string() + ".partial", journal);
   const SweepReport r = sweep_to(s, out, 2, {}, true);
   EXPECT_EQ(r.resumed, 5u);
   EXPECT_EQ(r.torn_dropped, 1u);
@@ -208,7 +214,7 @@ TEST(Sweep, ResumeDropsATornLastLineAndRedoesIt) {
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   // Resuming a finished table runs nothing; resuming with other settings is refused.
   EXPECT_EQ(sweep_to(s, out, 1, {}, true).ran, 0u);
-  write_file_atomically(out.string() + ".partial", journal);
+  put_file(out.string() + ".partial", journal);
   SweepSettings other = s;
   other.zhou_k = {1.0};
   EXPECT_NE(testing::error_message<UsageError>([&] { (void)sweep_to(other, out, 1, {}, true); })
@@ -267,6 +273,68 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   SweepObjective rms;
   rms.rms = true;
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
+}
+
+TEST(Sweep, ABestOnTheGridsEdgeSaysWhichFlagToWiden) {
+  const nlohmann::json grid = {{"zeta", {{"lo", 0.5}, {"hi", 2.0}, {"n", 3}}},
+                               {"omega_rad_s", {{"lo", 10.0}, {"hi", 160.0}, {"n", 3}}},
+                               {"spacing", "log"}};
+  SweepPoint inside{0, InverseKind::smooth, 0, 1.0, 40.0, 1, 1};
+  EXPECT_TRUE(best_on_edge(grid, inside).is_null());
+  SweepPoint high_omega{0, InverseKind::smooth, 0, 1.0, 160.0, 1, 2};
+  const nlohmann::json e = best_on_edge(grid, high_omega);
+  ASSERT_EQ(e["edges"].size(), 1u);
+  EXPECT_EQ(e["edges"][0]["flag"], "--omega");
+  EXPECT_EQ(e["edges"][0]["side"], "high");
+  EXPECT_NE(e["message"].get<std::string>().find("widen --omega (now 10:160:3) above 160 rad/s"), std::string::npos)
+      << e["message"];
+  SweepPoint corner{0, InverseKind::smooth, 0, 0.5, 10.0, 0, 0};
+  const nlohmann::json c = best_on_edge(grid, corner);
+  ASSERT_EQ(c["edges"].size(), 2u);
+  EXPECT_EQ(c["edges"][0]["flag"], "--zeta");
+  EXPECT_EQ(c["edges"][0]["side"], "low");
+  // An axis of one value is the user's choice: no edge.
+  nlohmann::json fixed = grid;
+  fixed["zeta"]["n"] = 1;
+  SweepPoint one{0, InverseKind::smooth, 0, 0.5, 40.0, 0, 1};
+  EXPECT_TRUE(best_on_edge(fixed, one).is_null());
+}
+
+// The K best screening points run again on the cable plant: each confirmed row is what
+// the cable plant gives at that point (run_point on a cable setup, computed here), the
+// ranks order the confirmed errors, and the recommendation is the confirmed best.
+TEST(Sweep, ConfirmReEvaluatesTheBestPointsOnTheCablePlantAndRanksThem) {
+  const fs::path dir = scratch("confirm");
+  const SweepSettings s = small_sweep(3.0);
+  const SweepReport r = sweep_to(s, dir / "s.csv", 2);
+  SweepObjective o;
+  const ConfirmReport c = confirm_sweep(s, r.rows, o, ConfirmRequest{3, PlantKind::cable});
+  ASSERT_EQ(c.points.size(), 3u);
+  EXPECT_EQ(c.baselines.size(), 2u);  // none, exact
+  SweepSettings cable = s;
+  cable.setup.plant = PlantKind::cable;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    EXPECT_EQ(c.points[i].screening_rank, i + 1);
+    if (i > 0)
+      EXPECT_LE(c.points[i - 1].screening.metrics.max_error_deg, c.points[i].screening.metrics.max_error_deg);
+    const SweepRow again = run_point(cable, c.points[i].screening.point);
+    EXPECT_EQ(again.metrics.max_error_deg, c.points[i].confirmed.metrics.max_error_deg);
+  }
+  ASSERT_TRUE(c.best.has_value());
+  EXPECT_EQ(c.points[*c.best].confirmed_rank, 1u);
+  for (const ConfirmedPoint& p : c.points)
+    if (p.confirmed_rank)
+      EXPECT_LE(c.points[*c.best].confirmed.metrics.max_error_deg, p.confirmed.metrics.max_error_deg);
+  const nlohmann::json j = to_json(c, o);
+  EXPECT_EQ(j["plant"], "cable");
+  EXPECT_EQ(j["screening_plant"], "backlash");
+  EXPECT_EQ(j["points"].size(), 3u);
+  EXPECT_EQ(j["best"]["run"], c.points[*c.best].screening.point.run);
+  EXPECT_DOUBLE_EQ(j["baselines"][0]["ratio_to_best"].get<double>(),
+                   c.baselines[0].confirmed.metrics.max_error_deg / c.points[*c.best].confirmed.metrics.max_error_deg);
+  // Confirming on the sweep's own plant, or with K 0, is a usage error.
+  EXPECT_THROW((void)confirm_sweep(s, r.rows, o, ConfirmRequest{3, PlantKind::backlash}), UsageError);
+  EXPECT_THROW((void)confirm_sweep(s, r.rows, o, ConfirmRequest{0, PlantKind::cable}), UsageError);
 }
 
 /// small_sweep with online RLS from no knowledge, λ a third axis.
@@ -375,7 +443,7 @@ TEST(AdaptiveSweep, LambdaIsTheOutermostAxisAndEachRowIsTheAdaptiveLoopOnItsPoin
     return q;
   }();
   // The head, rows 0-3, half of row 4: a killed sweep's journal.
-  write_file_atomically((dir / "resumed.csv.partial").string(), text.substr(0, row4 + 20));
+  put_file((dir / "resumed.csv.partial").string(), text.substr(0, row4 + 20));
   const SweepReport resumed = sweep_to(s, dir / "resumed.csv", 2, {}, true);
   EXPECT_EQ(resumed.resumed, 4u);
   EXPECT_EQ(resumed.torn_dropped, 1u);

@@ -27,9 +27,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cablelash/io/output_set.hpp"
+
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/adaptive.hpp"
 #include "cablelash/eval/evaluation.hpp"
+#include "cablelash/io/provenance_json.hpp"
 
 namespace cablelash {
 
@@ -131,6 +134,10 @@ struct SweepRow {
 /// the row's status, never an exception.
 [[nodiscard]] SweepRow run_point(const SweepSettings& settings, const SweepPoint& point);
 
+/// The params and scenario hashes of a sweep's settings (io/provenance_json.hpp), the
+/// same as evaluate records for the same parameters and scenario.
+[[nodiscard]] Provenance sweep_provenance(const nlohmann::json& settings);
+
 /// The table's text pieces (each line ends with '\n').
 [[nodiscard]] std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs,
                                           const std::optional<Shard>& shard);
@@ -148,6 +155,7 @@ struct SweepFile {
   std::string path;
   nlohmann::json settings;
   std::string hash;
+  nlohmann::json provenance;          //!< the '# provenance:' line (null in tables written before it)
   TableLayout layout;
   std::size_t runs = 0;               //!< [-] runs of the whole sweep
   std::optional<Shard> shard;         //!< nullopt: a whole sweep
@@ -183,17 +191,30 @@ struct SweepReport {
   double wall_time_s = 0.0;     //!< [s] of the runs (metadata only)
 };
 
-/// Runs the sweep (TBB, `threads`), writing the table as described at the top.
+/// Runs the sweep (TBB, `threads`) as described at the top: the journal is `out`'s
+/// (checked with the outputs before any run), the table is given to `out` as the
+/// contents of `request.output`, which the caller declared in `out` and commits.
+[[nodiscard]] SweepReport run_sweep(const SweepRequest& request, OutputSet& out);
+
+/// The same in an output set of its own (the table only), committed.
 [[nodiscard]] SweepReport run_sweep(const SweepRequest& request);
 
+/// The first line of every sweep table and journal: a journal path holding a file that
+/// does not start so is not cablelash's and is never truncated or removed.
+inline constexpr const char* kSweepTableMarker = "# cablelash sweep table (docs/sweep.md)\n";
+
 /// Joins shard tables into the whole table: refuses tables of different sweeps (hash),
-/// duplicate or missing runs, a row in the wrong shard. Writes `output` whole (unless "").
+/// duplicate or missing runs, a row in the wrong shard. Gives `out` the table as the
+/// contents of `output` (declared by the caller, who commits) unless `output` is "".
 struct MergeReport {
   nlohmann::json settings;
   std::string hash;
   std::vector<SweepRow> rows;   //!< every run, in run order
   std::size_t shards = 0;
 };
+[[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output,
+                                            OutputSet& out);
+/// The same in an output set of its own (the shards its inputs), committed.
 [[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output);
 
 /// The whole table's text (head without shard + rows in run order).
@@ -214,6 +235,11 @@ struct SweepObjective {
 
 [[nodiscard]] nlohmann::json to_json(const EvaluationMetrics& metrics);
 [[nodiscard]] nlohmann::json to_json(const SweepRow& row);
+
+/// Where `best` lies on an edge of the grid (settings "grid"): {"edges": [{axis, side,
+/// value, flag, grid}], "message": "... widen --omega (now 10:500:20) above 500 rad/s"},
+/// or null when it lies inside (an axis of one value has no edge).
+[[nodiscard]] nlohmann::json best_on_edge(const nlohmann::json& grid, const SweepPoint& best);
 
 /// The summary document: best feasible grid point, baselines beside it and the ratio
 /// baseline / best of the objective, counts. Only the table's information (reproducible);

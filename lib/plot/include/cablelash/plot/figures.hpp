@@ -2,7 +2,7 @@
 // The report's figures, each built from plain values (whoever reads the files fills
 // these in): the paper's Fig. 2 (inverse characteristics), Fig. 5 (backlash loop,
 // tracking errors with a zoom), Fig. 7 (RLS estimates; error and estimates of an adaptive run), and the sweep's heatmaps.
-// Every function returns a Figure (figure.hpp) ready for write_figure().
+// Every function returns a Figure (figure.hpp) ready for encode_figure().
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -68,6 +68,9 @@ struct RlsTraceData {
   std::vector<double> t, m, c_r, c_l, covariance_trace;
   std::vector<double> sd_m, sd_c_r, sd_c_l;  //!< standard deviations per sample; empty: no bands
   std::optional<BacklashParams> reference;   //!< a batch estimate, drawn as dashed lines
+  std::string reference_label = "batch";     //!< what the reference is
+  std::string estimate_label = "RLS";        //!< what each point is ("RLS", "window")
+  std::string time_label = "time [s]";       //!< the x axis (a windowed trace: the window's end)
   std::string input_unit = "deg";
   std::string output_unit = "deg";
   std::string title = "Recursive least squares estimates";
@@ -116,7 +119,12 @@ struct SweepGridData {
   std::string caption;                //!< the baselines' values, say
   std::string unit = "deg";
   std::string title = "Smooth inverse over ζ and ω";
+  /// The error maps' colour scale: "auto" (log where the finite positive errors span more
+  /// than two decades, so the good cells are not all one shade), "lin" or "log".
+  std::string colour_scale = "auto";
 };
+/// Whether an error map with `values` is coloured on log10 under `colour_scale`.
+[[nodiscard]] bool log_colour_for(const std::vector<double>& values, const std::string& colour_scale);
 [[nodiscard]] Figure sweep_heatmap_figure(const SweepGridData& data);
 
 // --- 5. Desired trajectory and output, error on the right axis ----------------------
