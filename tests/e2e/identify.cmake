@@ -139,4 +139,4 @@ set_tests_properties(e2e.identify_units PROPERTIES TIMEOUT 300)
 add_test(NAME e2e.your_own_device
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/your_own_device.sh $<TARGET_FILE:cablelash>
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/your_own_device ${PROJECT_SOURCE_DIR}/README.md ${CABLELASH_SHARED_DIR})
-set_tests_properties(e2e.your_own_device PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(e2e.your_own_device PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS shared-data)

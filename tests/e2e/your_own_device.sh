@@ -3,11 +3,13 @@
 # block between the your-own-device markers), on the measured catheter logs in
 # ../shared/data/tendon-catheter/. Skips (exit 77) where that folder is absent.
 #   your_own_device.sh CABLELASH SCRATCH README SHARED_DIR
+# The shared folder is $CABLELASH_SHARED_DIR when set (a run-time setting: scripts/test
+# hides it so), else SHARED_DIR (the CMake value).
 set -u
 bin=$1
 scratch=$2
 readme=$3
-shared=$4
+shared=${CABLELASH_SHARED_DIR:-$4}
 for i in 1 2 3 4 5; do
   [ -f "$shared/data/tendon-catheter/data_1_$i.csv" ] || { echo "skip: $shared/data/tendon-catheter/data_1_$i.csv not present"; exit 77; }
 done
