@@ -321,7 +321,7 @@ TEST(Sweep, ConfirmReEvaluatesTheBestPointsOnTheCablePlantAndRanksThem) {
     EXPECT_EQ(again.metrics.max_error_deg, c.points[i].confirmed.metrics.max_error_deg);
   }
   ASSERT_TRUE(c.best.has_value());
-  EXPECT_EQ(c.points[*c.best].confirmed_rank, 1u);
+  EXPECT_EQ(c.points[*c.best].confirmed_rank.value_or(0), 1u);
   for (const ConfirmedPoint& p : c.points)
     if (p.confirmed_rank)
       EXPECT_LE(c.points[*c.best].confirmed.metrics.max_error_deg, p.confirmed.metrics.max_error_deg);
