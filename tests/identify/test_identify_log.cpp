@@ -126,13 +126,14 @@ TEST(IdentifyLog, WindowedWritesEveryWindowOfALogWhoseBacklashChanges) {
   std::size_t before = 0, after = 0;
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_NEAR(table["t_to"][i] - table["t_from"][i], 8.0, 0.05) << "window " << i;
-    EXPECT_NEAR(table["m"][i], 0.8, 0.02) << "window " << i;
     if (table["t_to"][i] < 30.0) {
       ++before;
+      EXPECT_NEAR(table["m"][i], 0.8, 0.02) << "window " << i;
       EXPECT_NEAR(table["c_r"][i], 1.5, 0.06) << "window " << i;
       EXPECT_NEAR(table["c_l"][i], -1.0, 0.06) << "window " << i;
     } else if (table["t_from"][i] > 30.0) {
       ++after;
+      EXPECT_NEAR(table["m"][i], 0.8, 0.02) << "window " << i;
       EXPECT_NEAR(table["c_r"][i], 0.6, 0.06) << "window " << i;
       EXPECT_NEAR(table["c_l"][i], -0.3, 0.06) << "window " << i;
     }

@@ -89,7 +89,7 @@ TEST(Report, HoldsTheParameterFilesNumbers) {
   }
   expect_close(row(md, "width c_r − c_l").at(1), doc["c_r"].get<double>() - doc["c_l"].get<double>());
   expect_close(row(md, "RMS of u − B(v) over the whole log (rms\\_simulation)").at(1), doc["fit"]["rms_simulation"].get<double>());
-  expect_close(row(md, "RMS of the best constant-gain line (rms\\_linear)").at(1), doc["fit"]["rms_linear"].get<double>());
+  expect_close(row(md, "RMS of the best constant-gain line over the whole log (rms\\_linear)").at(1), doc["fit"]["rms_linear"].get<double>());
   const auto samples = row(md, "count");
   ASSERT_EQ(samples.size(), 5u);
   EXPECT_EQ(number(samples[1]), doc["samples"]["total"].get<double>());
