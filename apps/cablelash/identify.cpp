@@ -93,6 +93,8 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
     many.base = request;
     many.logs = a.logs;
     many.output_dir = request.output;
+    // "fits/" and "fits" are one folder (the set matches a file's folder by its path).
+    while (many.output_dir.size() > 1 && many.output_dir.back() == '/') many.output_dir.pop_back();
     many.joint = a.joint;
     many.threads = a.threads;
     OutputSet declared;  // checked before the work; run_identify_logs writes its own

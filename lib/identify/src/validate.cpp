@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cablelash/core/backlash.hpp"
+#include "cablelash/core/backlash_model.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/identify/identify.hpp"
@@ -52,12 +53,16 @@ InputCycles input_cycles(const std::vector<double>& t, const std::vector<double>
 }
 
 std::vector<double> simulate_params(const ParamsFile& params, const std::vector<double>& v, double u0) {
-  // u_{-1} = u0: the first step clamps it into the band at v[0].
-  return apply_backlash(params.params, v, u0);
+  return BacklashModel(params.params).apply_from(v, u0);
 }
 
 ValidationScore score_params(const ParamsFile& params, const std::vector<double>& t, const std::vector<double>& v,
                              const std::vector<double>& u) {
+  return score_model(BacklashModel(params.params), t, v, u);
+}
+
+ValidationScore score_model(const HysteresisModel& model, const std::vector<double>& t, const std::vector<double>& v,
+                            const std::vector<double>& u) {
   if (t.size() != v.size() || v.size() != u.size())
     throw DataError("validate: time, input and output differ in length");
   if (v.size() < 2) throw DataError("validate: needs at least two samples, got " + std::to_string(v.size()));
@@ -65,7 +70,7 @@ ValidationScore score_params(const ParamsFile& params, const std::vector<double>
   s.samples = v.size();
   s.duration_s = t.back() - t.front();
   s.initial_output = u.front();
-  const std::vector<double> y = simulate_params(params, v, u.front());
+  const std::vector<double> y = model.apply_from(v, u.front());
   s.input = input_cycles(t, v);
   // Cycle k runs from minimum k-1 (the log's start for k = 0) to minimum k.
   const std::vector<double>& x = s.input.minima_s;
@@ -97,7 +102,7 @@ ValidationScore score_params(const ParamsFile& params, const std::vector<double>
   }
   if (cur.samples > 0) close(v.size() - 1);
   s.rms = std::sqrt(sum / static_cast<double>(v.size()));
-  s.rms_linear = evaluate_fit(v, u, {}, params.params).rms_linear;
+  s.rms_linear = evaluate_fit(v, u, {}, BacklashParams{}).rms_linear;  // the line does not depend on B
   return s;
 }
 

@@ -53,7 +53,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
   ValidateReport report;
   IdentifyRequest read = q.read;
   if (!q.cross) {
-    report.params = read_params_file(q.params_file);
+    report.params = read_model_file(q.params_file);
     const nlohmann::json doc = parse_json_strict(read_file(q.params_file), q.params_file);
     // The columns the file was fitted on, unless given: a log of the same rig has them.
     const auto column = [&](const char* key) {
@@ -85,17 +85,21 @@ ValidateReport run_validate(const ValidateRequest& q) {
     series[i] = read_identify_log(one);
     if (q.cross) report.fits[i] = identify_series(one, series[i]).result.params;
   });
-  const auto model = [&](std::size_t i) {
-    return q.cross ? ParamsFile{report.fits[i], read.input_unit, read.output_unit} : report.params;
-  };
+  // The model interface: a params file of any kind (backlash, PI) scores the same way.
+  std::vector<std::shared_ptr<const HysteresisModel>> models;
+  if (q.cross)
+    for (const BacklashParams& p : report.fits) models.push_back(ModelFile{p, read.input_unit, read.output_unit}.model());
+  else
+    models.push_back(report.params.model());
+  const auto model = [&](std::size_t i) -> const HysteresisModel& { return *models[q.cross ? i : 0]; };
   if (q.cross) report.cross.assign(n, std::vector<double>(n, 0.0));
   for_each_log(n, q.threads, [&](std::size_t j) {
     report.logs[j].log = q.logs[j];
-    report.logs[j].score = score_params(model(j), series[j].t, series[j].v, series[j].u);
+    report.logs[j].score = score_model(model(j), series[j].t, series[j].v, series[j].u);
     if (q.cross)
       for (std::size_t i = 0; i < n; ++i)
         report.cross[i][j] = i == j ? report.logs[j].score.rms
-                                    : score_params(model(i), series[j].t, series[j].v, series[j].u).rms;
+                                    : score_model(model(i), series[j].t, series[j].v, series[j].u).rms;
   });
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
 
@@ -119,8 +123,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
   std::string& csv = report.table_csv;
   if (!q.cross) {
     doc["params_file"] = q.params_file;
-    doc["params"] = {{"m", report.params.params.m}, {"c_r", report.params.params.c_r},
-                     {"c_l", report.params.params.c_l}};
+    doc["model"] = model_to_json(report.params);
     csv = "# cablelash validate: " + csv_field(q.params_file) + " on each log from its first output, per cycle of "
           "the input (minimum to minimum); t [s], rms and max of simulated - measured [" + ou + "]\n";
     csv += "log,cycle,t_start,t_end,samples,rms,max,whole\n";
@@ -162,8 +165,9 @@ std::string validate_summary(const ValidateReport& r) {
   const auto g = [](double x) { return format_significant(x, 4); };
   std::string o;
   if (r.cross.empty()) {
-    o = "validate: m " + g(r.params.params.m) + " " + r.output_unit + "/" + r.input_unit + ", width " +
-        g(r.params.params.width()) + " " + r.input_unit + " (rms, max, line in " + r.output_unit + ")\n";
+    const std::shared_ptr<const HysteresisModel> m = r.params.model();
+    o = "validate: " + std::string(r.params.kind()) + " model, slope " + g(m->slope()) + " " + r.output_unit + "/" +
+        r.input_unit + " (rms, max, line in " + r.output_unit + ")\n";
     for (const LogValidation& l : r.logs)
       o += "  " + quote_for_message(l.log, 120) + ": rms " + g(l.score.rms) + ", max " + g(l.score.max) + ", line " +
            g(l.score.rms_linear) + ", " + std::to_string(l.score.cycles.size()) + " cycles\n";

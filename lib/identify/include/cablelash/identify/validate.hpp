@@ -54,8 +54,12 @@ struct ValidationScore {
 /// v[0]). The one place that knows how a params file's model runs.
 [[nodiscard]] std::vector<double> simulate_params(const ParamsFile& params, const std::vector<double>& v, double u0);
 
-/// Scores `params` on the log t [s], v [input unit], u [output unit] (equal lengths, >= 2
-/// samples): simulate_params from u[0], the errors, the line, the cycles.
+/// Scores `model` on the log t [s], v [input unit], u [output unit] (equal lengths, >= 2
+/// samples): model.apply_from(v, u[0]), the errors, the line, the cycles.
+[[nodiscard]] ValidationScore score_model(const HysteresisModel& model, const std::vector<double>& t,
+                                          const std::vector<double>& v, const std::vector<double>& u);
+
+/// score_model of the file's backlash.
 [[nodiscard]] ValidationScore score_params(const ParamsFile& params, const std::vector<double>& t,
                                            const std::vector<double>& v, const std::vector<double>& u);
 

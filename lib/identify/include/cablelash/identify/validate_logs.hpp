@@ -34,7 +34,7 @@ struct LogValidation {
 };
 
 struct ValidateReport {
-  ParamsFile params;                       //!< the scored model (not with cross)
+  ModelFile params;                        //!< the scored model, any kind (not with cross)
   std::vector<LogValidation> logs;         //!< in the order given (cross: each log's own fit on it)
   std::vector<std::vector<double>> cross;  //!< [fitted on][scored on] rms [output unit] (cross only)
   std::vector<BacklashParams> fits;        //!< each log's fit (cross only)
