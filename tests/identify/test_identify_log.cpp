@@ -207,5 +207,7 @@ TEST(IdentifyLog, WindowedOnTheMeasuredCatheterLogWritesEveryWindow) {
   // Whatever this log's windows find, no warning blames the columns or units for the
   // windows' spread.
   for (const auto& w : report.warnings)
-    if (w.find("window") != std::string::npos) EXPECT_EQ(w.find("check the columns"), std::string::npos) << w;
+    if (w.find("window") != std::string::npos) {
+      EXPECT_EQ(w.find("check the columns"), std::string::npos) << w;
+    }
 }

@@ -140,6 +140,9 @@ std::string params_file_for(const std::string& dir, const std::string& log) {
 }
 
 IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
+  // "fits/" and "fits" are one folder (the output set matches files to it by path).
+  std::string dir = r.output_dir;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
   throw_if(r.base.check());
   if (r.logs.empty()) throw FieldError(Problem{"logs", "", "give at least one log"});
   if (!r.base.trace_file.empty())
@@ -149,18 +152,18 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
   IdentifyLogsReport report;
   std::map<std::string, std::string> by_file;  // params file -> the log writing it
   for (const std::string& log : r.logs) {
-    const std::string file = params_file_for(r.output_dir, log);
+    const std::string file = params_file_for(dir, log);
     const auto [it, fresh] = by_file.emplace(file, log);
     if (!fresh)
       throw UsageError("logs " + quote_for_message(it->second, 200) + " and " + quote_for_message(log, 200) +
                        " would both write " + quote_for_message(file, 200) + ": give logs with different file names");
     report.logs.push_back({log, file, {}, {}, 0.0, std::nullopt});
   }
-  const std::string joint_file = (std::filesystem::path(r.output_dir) / "joint.params.json").string();
+  const std::string joint_file = (std::filesystem::path(dir) / "joint.params.json").string();
   if (r.joint && by_file.count(joint_file))
     throw UsageError("a log named joint.* would write " + quote_for_message(joint_file, 200) + ", the joint fit's file");
-  report.summary_csv = (std::filesystem::path(r.output_dir) / "identify-summary.csv").string();
-  report.summary_json = (std::filesystem::path(r.output_dir) / "identify-summary.json").string();
+  report.summary_csv = (std::filesystem::path(dir) / "identify-summary.csv").string();
+  report.summary_json = (std::filesystem::path(dir) / "identify-summary.json").string();
 
   // Every log read and fitted on its own (each fit single-threaded): the numbers are those
   // of a single-log run, whatever the thread count and order.
@@ -237,7 +240,7 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
   // The folder made by the commit, when everything is computed; removed again if the
   // files cannot go in.
   for (const std::string& log : r.logs) out.add_input(log, "the input");
-  out.folder(r.output_dir, "-o");
+  out.folder(dir, "-o");
   out.commit();
   return report;
 }
