@@ -34,6 +34,9 @@ struct IdentifyRequest {
   std::optional<double> from_s;    //!< [s] use rows with time >= this (the log's times, not from 0)
   std::optional<double> to_s;      //!< [s] use rows with time < this: [from, to) windows tile a log
   double holdout = 0.0;            //!< [-] fit on the first 1 - holdout of the (window's) time, score on the rest
+                                   //!<     (0 with model auto: 0.3)
+  std::string model = "backlash";  //!< backlash | pi | pi:n=K | auto (model_choice.hpp)
+  std::vector<double> thresholds;  //!< [input unit] the PI's, given; empty = evenly over half the input range
 
   /// method known, trace only for rls/windowed, max_iterations >= 0, sample_rate_hz >= 0,
   /// from < to, holdout in [0, 1).
@@ -64,6 +67,9 @@ struct IdentifyReport {
   nlohmann::json document;            //!< the parameter file's contents
   std::size_t fit_samples = 0;        //!< [-] samples fitted (all of the window but the held-out part)
   std::optional<double> holdout_rms;  //!< [output unit] rms on the held-out part (holdout > 0)
+  std::string model = "backlash";     //!< the kind written
+  std::string summary;                //!< lines for stderr where they are not identification_summary's
+  nlohmann::json selection;           //!< --model pi / auto: the candidates' scores (null otherwise)
 };
 
 /// Fits a log read by read_identify_log and builds its parameter document (no file written;
