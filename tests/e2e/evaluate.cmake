@@ -3,11 +3,11 @@ set(params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
 set(sine "sine:amp=10,freq=0.1")
 
 cablelash_e2e(evaluate.help EXIT 0 STDOUT "--plant" COMMAND evaluate --help)
-cablelash_e2e(evaluate.backlash_smooth EXIT 0 STDERR "backlash plant, inverse smooth.*max error 0\\.0[0-9]* deg"
+cablelash_e2e(evaluate.backlash_smooth EXIT 0 STDERR "backlash plant, scenario laprotek.s motor, inverse smooth.*max error 0\\.0[0-9]* deg"
   FILE run.csv run.csv.metrics.json
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 15 --settle 5 --inverse smooth
           --zeta 1 --omega 50 -o run.csv)
-cablelash_e2e(evaluate.cable_exact EXIT 0 STDERR "cable plant, inverse exact" FILE run.csv run.csv.metrics.json
+cablelash_e2e(evaluate.cable_exact EXIT 0 STDERR "cable plant, scenario laprotek.s motor, inverse exact" FILE run.csv run.csv.metrics.json
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 3 --settle 1 --inverse exact
           --plant cable --set plant.N=6 -o run.csv)
 cablelash_e2e(evaluate.to_stdout EXIT 0 STDOUT "^t,u_d,v,theta_m,u,error,motor_rate,torque$"

@@ -451,8 +451,9 @@ std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, co
   std::string head = kSweepTableMarker;
   head += "# settings: " + settings.dump() + "\n";
   head += "# settings_hash: " + settings_hash(settings) + "\n";
-  // Not part of the settings (a resumed or merged table keeps its hash): who wrote it.
-  head += "# provenance: " + provenance_to_json(sweep_provenance(settings)).dump() + "\n";
+  // Not part of the settings (a resumed or merged table keeps its hash): what it was made
+  // from. The command line is in the summary only: shards and their merge are one table.
+  head += "# provenance: " + provenance_to_json(sweep_provenance(settings), false).dump() + "\n";
   head += "# runs: " + std::to_string(runs) + "\n";
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
   head += units_line();

@@ -1,6 +1,7 @@
 #include "cablelash/io/compensate.hpp"
 
 #include <cmath>
+#include <optional>
 #include <numbers>
 
 #include "cablelash/core/budget.hpp"
@@ -58,8 +59,10 @@ Desired load_desired(const CompensateRequest& r) {
   return d;
 }
 
-ParamsFile load_params(const CompensateRequest& r) {
-  if (!r.params_file.empty()) return read_params_file(r.params_file);
+/// The backlash of the request: the file already read (read once: it may be stdin), or
+/// the numbers given.
+ParamsFile load_params(const CompensateRequest& r, const std::optional<ModelFile>& file) {
+  if (file) return ParamsFile{*file->backlash(), file->input_unit, file->output_unit};
   ParamsFile p;
   p.params = *r.params;
   p.params.validate();
@@ -133,12 +136,13 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
 
 CompensateReport run_compensate(const CompensateRequest& request) {
   throw_if(request.check());
+  std::optional<ModelFile> file;
   if (!request.params_file.empty()) {
-    const ModelFile file = read_model_file(request.params_file);
-    if (file.pi() != nullptr) return compensate_pi(request, file, load_desired(request));
+    file = read_model_file(request.params_file);
+    if (file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
   }
   CompensateReport report;
-  report.params = load_params(request);
+  report.params = load_params(request, file);
   const Desired d = load_desired(request);
   const InverseOptions& o = request.inverse;
   // Where the numbers stop meaning anything: a filter pole far beyond what the samples can

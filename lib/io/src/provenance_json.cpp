@@ -12,9 +12,9 @@ std::string params_hash(const ParamsFile& file) {
   return content_hash(values.dump());
 }
 
-nlohmann::json provenance_to_json(const Provenance& p) {
+nlohmann::json provenance_to_json(const Provenance& p, bool with_invocation) {
   nlohmann::json doc = nlohmann::json::object();
-  if (const auto& inv = invocation()) {
+  if (const auto& inv = invocation(); inv && with_invocation) {
     doc["argv"] = inv->argv;
     doc["cwd"] = inv->cwd;
   }

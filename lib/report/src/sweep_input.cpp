@@ -77,7 +77,9 @@ SweepInput read_sweep_input(const std::string& path) {
   const SweepFile file = read_sweep_file(in.table_path, false);
   if (file.shard) throw DataError(in.table_path + ": a shard (" + file.shard->to_string() + "); merge the shards first");
   in.settings = file.settings;
-  in.provenance = file.provenance;
+  // The summary's provenance has the command line; the table's only the hashes (its shards
+  // and their merge are one table).
+  in.provenance = in.summary && in.summary->contains("provenance") ? in.summary->at("provenance") : file.provenance;
   if (in.summary && in.summary->value("settings_hash", file.hash) != file.hash)
     throw DataError(in.summary_path + ": its settings_hash is not the table's " + file.hash + " (" + in.table_path + ")");
   const nlohmann::json grid = in.settings.value("grid", nlohmann::json::object());

@@ -23,7 +23,10 @@ struct Provenance {
 /// file identify wrote and for every command that read it, wherever it lies.
 [[nodiscard]] std::string params_hash(const ParamsFile& file);
 
-[[nodiscard]] nlohmann::json provenance_to_json(const Provenance& p);
+/// `p` with the process's argv and working folder (where recorded). A sweep table's head
+/// leaves them out (`with_invocation` false): shards, a resumed run and their merge must be
+/// the same bytes as the whole sweep, and only the hashes are the same for all of them.
+[[nodiscard]] nlohmann::json provenance_to_json(const Provenance& p, bool with_invocation = true);
 
 /// The provenance a document records (its "provenance" object), or an empty one.
 [[nodiscard]] Provenance provenance_from_json(const nlohmann::json& doc);

@@ -23,7 +23,7 @@ struct SweepInput {
   std::string table_path;                 //!< sweep.csv
   std::string summary_path;               //!< sweep.json ("" when there is none)
   nlohmann::json settings;                //!< as the table records them
-  nlohmann::json provenance;              //!< the table's (null when it records none)
+  nlohmann::json provenance;              //!< the summary's, else the table's (null when neither records one)
   std::optional<nlohmann::json> summary;
   std::vector<double> zeta, omega;        //!< grid values (ζ rows, ω columns)
   /// An adaptive sweep's λ axis (empty otherwise). Each cell then holds the λ whose max
