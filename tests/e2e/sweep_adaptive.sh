@@ -65,6 +65,7 @@ if [ "$plot" = 1 ]; then
   test -s heat.png
   "$bin" report --sweep one.json -o report -q
   grep -q "online RLS with 2 forgetting factors λ (each ζ/ω cell of the figure: its best λ)" report/report.md
-  grep -q -- "--adaptive rls --forgetting 0.999,0.9999 --initial-guess 1,0,0 --update-rate 20" report/report.md
+  # The recorded command line as typed: its flags in the order given.
+  grep -q -- "--adaptive rls --initial-guess 1,0,0 --update-rate 20 --forgetting 0.999,0.9999" report/report.md
   grep -q "RLS λ" report/report.md
 fi

@@ -96,7 +96,7 @@ TEST(Report, HoldsTheParameterFilesNumbers) {
   EXPECT_EQ(number(samples[2]), doc["samples"]["moving_up"].get<double>());
   EXPECT_EQ(number(samples[3]), doc["samples"]["moving_down"].get<double>());
   EXPECT_EQ(out.sections, (std::vector<std::string>{"The answer", "Identified backlash"}));
-  EXPECT_NE(md.find("cablelash identify data/logs/laprotek.csv --input-col motor --output-col output"), std::string::npos);
+  EXPECT_NE(md.find("cablelash identify ../logs/laprotek.csv --input-col motor --output-col output"), std::string::npos);
   EXPECT_NE(md.find("cablelash " + std::string("0.")), std::string::npos);  // the tool version
   if (report_has_figures()) {
     for (const char* f : {"fig-loop.png", "fig-residuals.png", "fig-inverses.png"}) {
