@@ -5,24 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "random_walk.hpp"
+
 #include "cablelash/core/backlash.hpp"
 
 using namespace cablelash;
 
 namespace {
 
-std::vector<double> random_walk(std::size_t n, unsigned seed, double step, double still_fraction = 0.0) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> d(0.0, step);
-  std::uniform_real_distribution<double> coin(0.0, 1.0);
-  std::vector<double> v(n);
-  double x = 0.0;
-  for (auto& e : v) {
-    if (coin(rng) >= still_fraction) x += d(rng);
-    e = x;
-  }
-  return v;
-}
+using cablelash::testing::random_walk;
 
 PiParams random_pi(std::size_t n, unsigned seed, double gain) {
   std::mt19937 rng(seed);
