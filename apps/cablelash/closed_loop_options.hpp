@@ -13,6 +13,7 @@
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/trajectory.hpp"
+#include "cablelash/eval/cable_plant_check.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/io/csv_input.hpp"
@@ -43,6 +44,7 @@ struct ClosedLoopArgs {
   int switch_steps = 32;
   std::string actuator_file;
   double max_memory_bytes = 0.0;  //!< [bytes] --max-memory; 0: half the physical memory
+  bool allow_mismatch = false;    //!< --allow-mismatch: the cable plant runs under params it does not match
 };
 
 /// What a command holds while it runs, to refuse (--max-memory) before the work: the
@@ -110,6 +112,9 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
                                                     "(rk4: over every sub-step)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   add_max_memory_option(*cmd, a.max_memory_bytes);
+  cmd->add_flag("--allow-mismatch", a.allow_mismatch, "cable plant: run even where the scenario's cable is not the "
+                                                      "backlash of --params (m off by > 10 %, width by > 25 %); "
+                                                      "the mismatch is recorded");
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");
 }
@@ -121,7 +126,29 @@ struct ClosedLoopInputs {
   ParamsFile params;
   std::vector<std::string> notes;  //!< defaults used, one line each for stderr
   std::string actuator;            //!< what drives the plant, for the records
+  nlohmann::json cable_check;      //!< --plant cable: its check against the params (null: none)
 };
+
+/// Refuses (exit 65) a cable plant whose own backlash (closed form from the scenario) is not
+/// the params' (CablePlantCheck), unless --allow-mismatch, which notes it; params in other
+/// units than the cable's degrees are refused either way. `flag`: "--plant cable" or
+/// "--confirm-plant cable". The check's record, for the metrics or the summary.
+inline nlohmann::json require_cable_plant_match(const ParamsFile& params, const Scenario& scenario,
+                                                const ClosedLoopArgs& a, const std::string& flag,
+                                                std::vector<std::string>* notes) {
+  const CablePlantCheck c =
+      check_cable_plant(params.params, params.input_unit, params.output_unit, scenario.plant);
+  const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
+                           a.params_file + ": " + c.describe();
+  if (!c.units_match())
+    throw DataError(what + "; use --plant backlash with --servo or --actuator (in the params' units)");
+  if (!c.matches() && !a.allow_mismatch)
+    throw DataError(what + "; --plant backlash runs the params' own B, --allow-mismatch runs anyway (recorded)");
+  if (!c.matches() && notes) notes->push_back(what + " (--allow-mismatch: run anyway, recorded)");
+  nlohmann::json record = to_json(c);
+  record["allow_mismatch"] = a.allow_mismatch;
+  return record;
+}
 
 /// The files a closed loop reads, as inputs of the command's output set.
 inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
@@ -154,9 +181,9 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (!a.servo.empty() && s.plant != PlantKind::backlash)
     throw UsageError("--servo: for --plant backlash (the cable plant has its motor)");
   // No silent default: a drive not in degrees has no rotary motor in the scenario to borrow.
-  if (!in_degrees && s.plant == PlantKind::cable)
-    throw UsageError("--plant cable: the scenario's cable works in degrees; " + a.params_file + " is in " + units +
-                     ": use --plant backlash with --servo or --actuator");
+  if (!in_degrees && s.plant == PlantKind::cable)  // refused with both backlashes named (exit 65)
+    (void)require_cable_plant_match(in.params, load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario,
+                                                             a.overrides), a, "--plant cable", nullptr);
   if (!in_degrees && a.servo.empty() && a.actuator_file.empty())
     throw UsageError("--params " + a.params_file + " is in " + units +
                      ", not the degrees of the scenario's rotary motor: give the drive in " + in.params.input_unit +
@@ -164,6 +191,8 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
                      "(identify-actuator)");
   s.backlash = in.params.params;
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
+  if (s.plant == PlantKind::cable)
+    in.cable_check = require_cable_plant_match(in.params, s.scenario, a, "--plant cable", &in.notes);
   if (!a.servo.empty()) {
     s.servo = ServoParams::parse(a.servo);
     in.actuator = "servo " + s.servo->describe() + " [" + in.params.input_unit + "]";

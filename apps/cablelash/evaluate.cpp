@@ -91,8 +91,10 @@ void run_evaluate(const EvaluateArgs& a) {
       {"plant", to_string(in.setup.plant)},
       {"scenario", scenario_to_json(in.setup.scenario)},
       {"params_file", a.loop.params_file},
-      {in_degrees ? "backlash_deg" : "backlash",
-       {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      // One key whatever the units (it was "backlash_deg" for degrees): its units inside.
+      {"backlash",
+       {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l},
+        {"units", {{"m", ou + "/" + iu}, {"c_r", iu}, {"c_l", iu}}}}},
       {"units", {{"input", iu}, {"output", ou}, {"command", iu}, {"error", ou}, {"rate", iu + "/s"}}},
       {"actuator", in.actuator},
       {"desired", in.desired_source},
@@ -127,6 +129,7 @@ void run_evaluate(const EvaluateArgs& a) {
     rename("peak_rate_deg_s", "peak_rate", iu != "deg");
     m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
   }
+  if (!in.cable_check.is_null()) meta["cable_plant_check"] = in.cable_check;
   if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;

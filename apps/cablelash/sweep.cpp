@@ -151,6 +151,12 @@ void run_sweep_command(const SweepArgs& a) {
     if (request.shard.count > 1) throw UsageError("--confirm needs the whole grid's ranking, not a shard's");
     confirm = ConfirmRequest{a.confirm, parse_plant_kind(a.confirm_plant)};
     confirm->validate(s);  // before the sweep's work, not after it
+    if (confirm->plant == PlantKind::cable) {
+      std::vector<std::string> notes;
+      in.cable_check = require_cable_plant_match(in.params, s.setup.scenario, a.loop, "--confirm-plant cable", &notes);
+      if (!a.quiet)
+        for (const std::string& note : notes) std::cerr << "cablelash sweep: note: " << note << "\n";
+    }
   }
 
 #ifdef __GLIBC__
@@ -173,6 +179,7 @@ void run_sweep_command(const SweepArgs& a) {
     doc["version"] = kVersion;
     doc["table"] = a.output;
     doc["params_file"] = a.loop.params_file;
+    if (!in.cable_check.is_null()) doc["cable_plant_check"] = in.cable_check;
     if (request.shard.count > 1) doc["shard"] = request.shard.to_string();
     if (a.refine) {
       if (doc["best"].is_null()) {

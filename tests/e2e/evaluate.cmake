@@ -40,3 +40,29 @@ cablelash_e2e(evaluate.bad_zeta EXIT 2 STDERR "zeta: must be a finite number > 0
 cablelash_e2e(evaluate.unwritable_metrics_leaves_no_series EXIT 73 STDERR "/nonexistent-dir/m.json" NO_FILE run.csv
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o run.csv
           --metrics /nonexistent-dir/m.json)
+
+# --plant cable checks that the scenario's cable is the params' device (issue 15): laprotek's
+# cable, m = r_m / r_o = 1 and width 2 T0 L tanh(μΦ/2) / (EA r_m) = 3.831 deg, under a
+# catheter's backlash. The catheter's own units (data_1_1's fit: m 10.4 deg/mm, width 0.73 mm):
+set(_catheter ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/catheter-mm.params.json)
+file(WRITE ${_catheter} "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 10.4, \"c_r\": 0.38, \"c_l\": -0.35, \"units\": {\"input\": \"mm\", \"output\": \"deg\", \"m\": \"deg/mm\", \"c_r\": \"mm\", \"c_l\": \"mm\"}}\n")
+cablelash_e2e(evaluate.cable_under_catheter_params EXIT 65
+  STDERR "--plant cable: scenario laprotek is not the device of --params .*catheter-mm.params.json: the cable's m 1 deg/deg, c_r - c_l 3\\.831 deg; the params' m 10\\.4 deg/mm, c_r - c_l 0\\.73 mm \\(not the cable's degrees\\); use --plant backlash with --servo or --actuator"
+  NO_FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${_catheter} --trajectory ${sine} --duration 3 --settle 1 --plant cable -o run.csv)
+# The same converted to "motor degrees" by a guessed 10 mm pulley (1 mm = 5.73 deg): the
+# width fits (3.78 deg), the slope does not (1.815 deg/deg, 81.5 % off).
+set(_converted ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/catheter-deg.params.json)
+file(WRITE ${_converted} "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 1.815, \"c_r\": 1.97, \"c_l\": -1.81}\n")
+cablelash_e2e(evaluate.cable_mismatch_refused EXIT 65
+  STDERR "the cable's m 1 deg/deg, c_r - c_l 3\\.831 deg; the params' m 1\\.815 deg/deg, c_r - c_l 3\\.78 deg: m off by 81\\.5 % \\(limit 10 %\\), the width by 1\\.34 % \\(limit 25 %\\); --plant backlash runs the params' own B, --allow-mismatch runs anyway \\(recorded\\)$"
+  NO_FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${_converted} --trajectory ${sine} --duration 3 --settle 1 --plant cable -o run.csv)
+cablelash_e2e(evaluate.cable_mismatch_allowed_is_recorded EXIT 0
+  STDOUT "\"cable_plant_check\": \\{\n *\"allow_mismatch\": true,.*\"matches\": false,.*\"slope_difference\": 0\\.81"
+  COMMAND evaluate --params ${_converted} --trajectory ${sine} --duration 2 --settle 1 --plant cable
+          --set plant.N=6 --allow-mismatch -o run.csv --metrics - -q)
+# The bundled params are laprotek's cable (3.833 deg identified): checked, and recorded as a match.
+cablelash_e2e(evaluate.cable_match_is_recorded EXIT 0 STDOUT "\"matches\": true,"
+  COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --plant cable
+          --set plant.N=6 -o run.csv --metrics - -q)

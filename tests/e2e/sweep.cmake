@@ -85,3 +85,12 @@ cablelash_e2e(sweep.drift_without_adaptive EXIT 2 STDERR "--drift: in a sweep on
   NO_FILE s.csv
   COMMAND sweep --params ${params} --scenario polymer --trajectory ${sine} --duration 2 --settle 1
           --drift relaxation -o s.csv)
+# --confirm-plant cable is checked before the sweep's work, as --plant cable (evaluate.cmake).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/sweep-catheter-deg.params.json
+  "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 1.815, \"c_r\": 1.97, \"c_l\": -1.81}\n")
+cablelash_e2e(sweep.confirm_cable_mismatch_refused EXIT 65
+  STDERR "--confirm-plant cable: scenario laprotek is not the device of --params .*m off by 81\\.5 %"
+  NO_FILE s.csv s.json
+  COMMAND sweep --params ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/sweep-catheter-deg.params.json --trajectory ${sine}
+          --duration 2 --settle 1 --zeta 1:1:1 --omega 50:50:1 --confirm 1 --confirm-plant cable
+          --summary s.json -o s.csv)

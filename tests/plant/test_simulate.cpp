@@ -1,5 +1,6 @@
 // Simulation: accuracy against a tight-tolerance run, thread independence, the backlash
 // that friction and compliance make (and that relaxation shrinks), the sensor model.
+#include "cablelash/plant/cable_backlash.hpp"
 #include "cablelash/plant/simulate.hpp"
 
 #include <cmath>
@@ -342,6 +343,30 @@ TEST(Simulate, RunWritesTheLogAndItsMetadata) {
   EXPECT_GT(meta["solver"]["statistics"]["steps"].get<long>(), 0);
   EXPECT_EQ(meta["log"]["samples"], 21);
   std::filesystem::remove_all(dir);
+}
+
+// The closed form that --plant cable is checked against (cable_backlash.hpp) against the
+// backlash identified on the simulated plant's log (CVODE, N = 6, the true angles): the
+// slope r_m / r_o and the width 2 T0 L tanh(μΦ/2) / (EA r_m) as friction, pretension and
+// the pulley ratio change.
+TEST(Simulate, CableBacklashClosedFormMatchesTheIdentifiedBacklash) {
+  auto compare = [&](auto change, const char* what) {
+    Scenario s = fast_scenario();
+    change(s.plant);
+    const SimulationLog log = run(s, 3.0);
+    std::vector<double> v = log.motor, u = log.output;
+    for (double& x : v) x *= kDeg;
+    for (double& x : u) x *= kDeg;
+    const BacklashParams identified = identify_batch(log.t, v, u).params;
+    const BacklashParams closed = cable_backlash_deg(s.plant);
+    EXPECT_NEAR(closed.m, identified.m, 0.01 * identified.m) << what;
+    EXPECT_NEAR(closed.width(), identified.width(), 0.03 * identified.width()) << what;
+    EXPECT_NEAR(closed.c_r + closed.c_l, identified.c_r + identified.c_l, 0.05 * identified.width()) << what;
+  };
+  compare([](CablePlantParams&) {}, "fast scenario");
+  compare([](CablePlantParams& p) { p.mu *= 2.0; }, "mu x 2");
+  compare([](CablePlantParams& p) { p.T0 *= 1.5; }, "T0 x 1.5");
+  compare([](CablePlantParams& p) { p.r_o *= 1.25; }, "r_o x 1.25");
 }
 
 }  // namespace

@@ -178,6 +178,8 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
         auto at = [&](const char* name) -> std::optional<double> {
           if (!r->meta) return std::nullopt;
           if (r->meta->contains("adaptive")) return detail::num_at(*r->meta, {"adaptive", "initial_deg", name});
+          // "backlash" (with its units) since issue 15; "backlash_deg" in older metrics.
+          if (auto v = detail::num_at(*r->meta, {"backlash", name})) return v;
           return detail::num_at(*r->meta, {"backlash_deg", name});
         };
         if (auto m = at("m"), cr = at("c_r"), cl = at("c_l"); m && cr && cl) {
