@@ -95,6 +95,10 @@ plot::Figure make_figure(const PlotArgs& a) {
     need(a, 1, 1, "PARAMS.json");
     return inverses_figure(read_params_input(a.files[0]), a.shape);
   }
+  if (a.kind == "cross") {
+    need(a, 1, 1, "CROSS (validate --cross's JSON or its --table CSV)");
+    return cross_figure(read_cross_input(a.files[0]), a.colour_scale);
+  }
   if (a.kind == "heatmap") {
 #if CABLELASH_REPORT_SWEEP
     need(a, 1, 1, "SWEEP (sweep.csv or sweep.json)");
@@ -104,7 +108,7 @@ plot::Figure make_figure(const PlotArgs& a) {
 #endif
   }
   throw UsageError("plot: unknown kind '" + a.kind +
-                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, adaptive, inverses, heatmap");
+                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, adaptive, inverses, heatmap, cross");
 }
 
 void run_plot(const PlotArgs& a) {
@@ -173,6 +177,7 @@ void add_plot_command(CLI::App& app) {
       "                                   (Fig. 7c, d); estimates: beside the `evaluate --adaptive rls` run\n"
       "  inverses PARAMS.json             exact, Zhou-Wen, smooth inverse on one triangle cycle (Fig. 2)\n"
       "  heatmap SWEEP                    max and RMS error over zeta, omega (sweep.csv / sweep.json)\n"
+      "  cross CROSS                      validate --cross's rms matrix, fitted on x scored on (cross.json / .csv)\n"
       "RUN: `cablelash evaluate` output (CSV or its metrics JSON) or a `simulate --command` log.\n"
       "Example:\n  cablelash plot loop data/logs/laprotek.csv data/params/laprotek.json -o loop.png");
   cmd->add_option("kind", args->kind, "figure kind (see below)")->required();
@@ -183,7 +188,7 @@ void add_plot_command(CLI::App& app) {
       ->check(in_range(30, 1200));
   cmd->add_option("--title", args->title, "figure title");
   cmd->add_option("--color-scale,--colour-scale", args->colour_scale,
-                  "heatmap: error colours lin | log | auto (log where the errors span more than two decades)")
+                  "heatmap, cross: error colours lin | log | auto (log where the errors span more than two decades)")
       ->check(CLI::IsMember({"auto", "lin", "log"}))->capture_default_str();
   cmd->add_option("--estimates", args->estimates,
                   "adaptive: the estimates CSV (default: RUN.csv.estimates.csv of the --adaptive rls run)");

@@ -28,3 +28,8 @@ add_test(NAME e2e.plot.adaptive_runs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/plot_adaptive.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/plot.adaptive_runs)
 set_tests_properties(e2e.plot.adaptive_runs PROPERTIES TIMEOUT 300 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# validate --cross on the bundled logs, then `plot cross` from its CSV and its JSON (e2e/plot_cross.sh).
+add_test(NAME e2e.plot.cross_from_validate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/plot_cross.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/plot.cross_from_validate)
+set_tests_properties(e2e.plot.cross_from_validate PROPERTIES TIMEOUT 120 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -26,7 +26,7 @@ failures=0
 fail() { echo "your_own_device: $*" >&2; failures=$((failures + 1)); }
 for f in fits/data_1_{1,2,3,4,5}.params.json fits/joint.params.json fits/identify-summary.csv \
          fits/identify-summary.json fits/data_1_1.holdout.json fits/validate.json fits/validate-cycles.csv \
-         fits/cross.json fits/cross.csv run.csv run.csv.metrics.json report/report.md; do
+         fits/cross.json fits/cross.csv fits/cross.png run.csv run.csv.metrics.json report/report.md; do
   [ -s "$f" ] || fail "$f missing"
 done
 grep -q '"m": "deg/mm"' fits/identify-summary.json || fail "the summary's m is not in deg/mm"

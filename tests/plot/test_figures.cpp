@@ -1,6 +1,7 @@
 // The figure builders: what they put in a Figure, from data whose answer is known.
 #include "cablelash/plot/figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -278,4 +279,53 @@ TEST(Figures, TheAdaptiveFigureRefusesMismatchedLengthsNamingWhat) {
   d = adaptive_data();
   d.errors.clear();
   EXPECT_NE(message(d).find("no runs"), std::string::npos) << message(d);
+}
+
+// validate --cross's matrix: 2 fits (rows) × 3 scored logs (columns), the first row on
+// top, each value in its cell, the diagonal framed where the names agree, viridis from the
+// smallest (dark) to the largest (yellow) value.
+TEST(Figures, TheCrossMatrixPutsTheFirstFitOnTopWithEachRmsInItsCell) {
+  CrossMatrixData d;
+  d.fitted_on = {"a", "b"};
+  d.scored_on = {"a", "b", "c"};
+  d.rms = {1.0, 2.5, 3.0,    // fitted on a
+           2.0, 1.25, 4.0};  // fitted on b
+  d.unit = "deg";
+  d.colour_scale = "lin";
+  const Figure f = cross_validation_figure(d);
+  ASSERT_EQ(f.panels.size(), 1u);
+  const Panel& p = f.panels[0];
+  ASSERT_TRUE(p.heatmap.has_value());
+  EXPECT_EQ(p.x.categories, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(p.y.categories, (std::vector<std::string>{"b", "a"}));  // from the bottom: a on top
+  // Heatmap rows from the bottom: b's row, then a's.
+  EXPECT_EQ(p.heatmap->values, (std::vector<double>{2.0, 1.25, 4.0, 1.0, 2.5, 3.0}));
+  EXPECT_EQ(p.heatmap->cell_texts, (std::vector<std::string>{"2.00", "1.25", "4.00", "1.00", "2.50", "3.00"}));
+  EXPECT_NE(p.heatmap->colour_label.find("[deg]"), std::string::npos);
+  ASSERT_EQ(p.series.size(), 1u);
+  EXPECT_EQ(p.series[0].x.size(), 2u * 6u);  // two framed diagonal cells: (a, a) and (b, b)
+
+  const Image img = render(f);
+  EXPECT_EQ(img.width, f.width_px);
+  EXPECT_EQ(img.height, f.height_px);
+  const PanelLayout& L = img.panels.at(0);
+  for (const char* name : {"a", "b", "c"})
+    EXPECT_NE(std::find(L.tick_texts.begin(), L.tick_texts.end(), name), L.tick_texts.end()) << name;
+  EXPECT_EQ(L.cell_texts.size(), 6u);
+  // A cell's colour a quarter of a cell off its centre (clear of its text and frame).
+  auto cell = [&](double x, double y) {
+    const double dx = 0.25 * (L.px(1.0) - L.px(0.0));
+    return img.at(static_cast<int>(L.px(x) + dx), static_cast<int>(L.py(y) + 0.3 * dx));
+  };
+  const Colour lowest = cell(0, 1), highest = cell(2, 0);  // (a, a) = 1.0 and (b, c) = 4.0
+  EXPECT_LT(lowest.g, 40);    // viridis starts dark purple (68, 1, 84)
+  EXPECT_GT(highest.g, 200);  // and ends yellow (253, 231, 37)
+  EXPECT_GT(highest.r, 200);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) {
+      const Colour c = cell(x, y);
+      EXPECT_FALSE(c.r == 255 && c.g == 255 && c.b == 255) << "cell " << x << "," << y << " not drawn";
+    }
+  d.rms.pop_back();
+  EXPECT_THROW((void)cross_validation_figure(d), DataError);
 }

@@ -241,7 +241,7 @@ TEST(Render, HeatmapCellsHaveTheirViridisColour) {
   f.height_px = 500;
   Panel& p = f.panels.emplace_back();
   p.heatmap = Heatmap{.x = {10, 20, 40}, .y = {0.5, 1.0}, .values = {0, 1, 2, 3, kNaN, 5},
-                      .colour_label = "error [deg]", .log_colour = false, .lo = {}, .hi = {}};
+                      .colour_label = "error [deg]", .log_colour = false, .lo = {}, .hi = {}, .cell_texts = {}};
   p.x.log = true;
   const Image img = render(f);
   const PanelLayout& L = img.panels[0];
@@ -404,6 +404,6 @@ TEST(Render, MalformedFiguresAreDataErrorsNamingTheSeries) {
   EXPECT_THROW((void)render(tiny), cablelash::DataError);
   Figure heat;
   heat.panels.emplace_back().heatmap = Heatmap{.x = {1, 2}, .y = {1}, .values = {1}, .colour_label = "",
-                                               .log_colour = false, .lo = {}, .hi = {}};
+                                               .log_colour = false, .lo = {}, .hi = {}, .cell_texts = {}};
   EXPECT_THROW((void)render(heat), cablelash::DataError);
 }

@@ -55,6 +55,9 @@ void Figure::validate() const {
         if (!(h.x[i] > h.x[i - 1])) throw DataError(where + ": heatmap x centres must increase");
       for (std::size_t i = 1; i < h.y.size(); ++i)
         if (!(h.y[i] > h.y[i - 1])) throw DataError(where + ": heatmap y centres must increase");
+      if (!h.cell_texts.empty() && h.cell_texts.size() != h.values.size())
+        throw DataError(where + ": heatmap needs a cell text per value, got " + std::to_string(h.cell_texts.size()) +
+                        " for " + std::to_string(h.values.size()));
     }
     if (panel.place) {
       const auto& q = *panel.place;

@@ -492,7 +492,7 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
               .colour_label = which == 2 ? "λ [-] (smallest max |error|)"
                                          : unit_label(which == 0 ? "max |u_d − u|" : "RMS u_d − u", d.unit),
               .log_colour = which < 2 && log_colour_for(which == 0 ? d.max_error : d.rms_error, d.colour_scale),
-              .lo = {}, .hi = {}};
+              .lo = {}, .hi = {}, .cell_texts = {}};
     if (h.log_colour) h.colour_label += " (log scale)";
     p.heatmap = std::move(h);
     if (!boundary.x.empty()) {
@@ -514,6 +514,55 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
     mark(d.paper, "paper (ζ 1, ω 50)", MarkerShape::square, palette(6));
     p.legend = LegendPlace::automatic;
   }
+  return f;
+}
+
+Figure cross_validation_figure(const CrossMatrixData& d) {
+  const std::size_t rows = d.fitted_on.size(), cols = d.scored_on.size();
+  if (rows == 0 || cols == 0 || d.rms.size() != rows * cols)
+    throw DataError("cross-validation figure: " + std::to_string(rows) + " fitted-on rows × " + std::to_string(cols) +
+                    " scored-on columns but " + std::to_string(d.rms.size()) + " rms values");
+  Figure f;
+  f.panels.reserve(2);
+  f.title = d.title;
+  f.caption = d.caption;
+  // Wide enough for the names under the columns, square-ish cells.
+  f.width_px = static_cast<int>(std::clamp<std::size_t>(260 + 110 * cols, 640, 1800));
+  f.height_px = static_cast<int>(std::clamp<std::size_t>(200 + 70 * rows, 440, 1400));
+  Panel& p = f.panels.emplace_back();
+  p.x.label = "scored on (log)";
+  p.y.label = "fitted on (log)";
+  p.x.categories = d.scored_on;
+  p.y.categories.assign(d.fitted_on.rbegin(), d.fitted_on.rend());  // the first row on top
+  p.grid = false;
+  p.legend = LegendPlace::below;
+  Heatmap h;
+  for (std::size_t j = 0; j < cols; ++j) h.x.push_back(static_cast<double>(j));
+  for (std::size_t i = 0; i < rows; ++i) h.y.push_back(static_cast<double>(i));
+  for (std::size_t k = 0; k < rows; ++k) {  // heatmap row k (from the bottom) is matrix row rows-1-k
+    const std::size_t i = rows - 1 - k;
+    for (std::size_t j = 0; j < cols; ++j) {
+      const double v = d.rms[i * cols + j];
+      h.values.push_back(v);
+      char text[32] = "–";  // three significant digits, trailing zeros kept: 2.40, not 2.4
+      if (std::isfinite(v)) std::snprintf(text, sizeof text, "%#.3g", v);
+      h.cell_texts.emplace_back(text);
+    }
+  }
+  h.log_colour = log_colour_for(d.rms, d.colour_scale);
+  h.colour_label = unit_label("rms simulated − measured", d.unit) + (h.log_colour ? " (log scale)" : "");
+  p.heatmap = std::move(h);
+  // The diagonal (a log's own fit on itself: in-sample) framed where the names agree.
+  Series diagonal{.x = {}, .y = {}, .label = "own log (in-sample)", .colour = palette(0), .style = LineStyle::solid,
+                  .width_pt = 1.6};
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      if (d.fitted_on[i] == d.scored_on[j]) {
+        const double x = static_cast<double>(j), y = static_cast<double>(rows - 1 - i);
+        diagonal.x.insert(diagonal.x.end(), {x - 0.46, x + 0.46, x + 0.46, x - 0.46, x - 0.46, kNaN});
+        diagonal.y.insert(diagonal.y.end(), {y - 0.46, y - 0.46, y + 0.46, y + 0.46, y - 0.46, kNaN});
+      }
+  if (!diagonal.x.empty()) p.series.push_back(std::move(diagonal));
   return f;
 }
 

@@ -149,6 +149,13 @@ std::vector<Tick> ticks_for(const AxisScale& s, int target) {
   return s.log ? log_ticks(s.lo, s.hi) : linear_ticks(s.lo, s.hi, target);
 }
 
+/// A categorical axis's ticks: one per name at 0, 1, ..., n - 1.
+std::vector<Tick> category_ticks(const Axis& a) {
+  std::vector<Tick> t;
+  for (std::size_t i = 0; i < a.categories.size(); ++i) t.push_back({static_cast<double>(i), a.categories[i], true});
+  return t;
+}
+
 /// Dash pattern (on, off, on, off ...) in units of the line width, or empty for solid.
 std::vector<double> dash_pattern(LineStyle style) {
   switch (style) {
@@ -428,7 +435,8 @@ class Renderer {
 
     // --- margins (tick labels are measured for the actual ticks)
     const double est_h = area.h * 0.7, est_w = area.w * 0.75;
-    const auto yt = ticks_for(L.y, std::max(2, static_cast<int>(est_h / (28 * m_.pt))));
+    const auto yt = !p.y.categories.empty() ? category_ticks(p.y)
+                                            : ticks_for(L.y, std::max(2, static_cast<int>(est_h / (28 * m_.pt))));
     std::vector<Tick> y2t, ct;
     double yw = 0, y2w = 0, cw = 0;
     for (const Tick& t : yt) yw = std::max(yw, canvas_.text_width(t.label, m_.tick));
@@ -462,7 +470,7 @@ class Renderer {
     }
 
     // x ticks: fewer until their labels do not touch.
-    std::vector<Tick> xt;
+    std::vector<Tick> xt = category_ticks(p.x);
     for (int target = std::max(2, static_cast<int>(L.plot.w / (60 * m_.pt))); target >= 1; --target) {
       xt = ticks_for(L.x, target);
       double prev_end = -1e9;
@@ -476,11 +484,13 @@ class Renderer {
       }
       if (fits || L.x.log) break;
     }
+    if (!p.x.categories.empty()) xt = category_ticks(p.x);
 
     const PixelRect& R = L.plot;
     // --- contents, clipped to the plot area
     canvas_.clip(R);
     if (p.heatmap) draw_heatmap(*p.heatmap, L);
+    if (p.heatmap && !p.heatmap->cell_texts.empty()) draw_cell_texts(*p.heatmap, L);
     if (p.grid && !p.heatmap) {
       for (const Tick& t : xt)
         if (t.major) canvas_.polyline({{L.px(t.value), R.y}, {L.px(t.value), R.y + R.h}}, kGrid, 1.0);
@@ -615,6 +625,22 @@ class Renderer {
         const double x0 = L.px(ex[i]), x1 = L.px(ex[i + 1]);
         const double y0 = L.py(ey[j + 1]), y1 = L.py(ey[j]);
         canvas_.fill_rect({x0, y0, x1 - x0, y1 - y0}, colour_of(L.colour.fraction(h.values[j * nx + i])));
+      }
+  }
+
+  /// Each cell's text at its centre: white on the dark end of viridis, ink on the light end.
+  void draw_cell_texts(const Heatmap& h, PanelLayout& L) {
+    const auto ex = cell_edges(h.x, L.x.log), ey = cell_edges(h.y, L.y.log);
+    const std::size_t nx = h.x.size();
+    for (std::size_t j = 0; j < h.y.size(); ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::string& text = h.cell_texts[j * nx + i];
+        if (text.empty()) continue;
+        const double f = L.colour.fraction(h.values[j * nx + i]);
+        const Colour c = std::isfinite(f) && f < 0.55 ? kWhite : kInk;
+        const Pt at{0.5 * (L.px(ex[i]) + L.px(ex[i + 1])), 0.5 * (L.py(ey[j]) + L.py(ey[j + 1]))};
+        canvas_.text(text, at, {m_.tick, c, false, HAlign::centre, VAlign::middle, false});
+        L.cell_texts.push_back(text);
       }
   }
 

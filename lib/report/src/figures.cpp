@@ -308,6 +308,28 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
   return f;
 }
 
+plot::Figure cross_figure(const CrossInput& c, const std::string& colour_scale) {
+  plot::CrossMatrixData d;
+  d.fitted_on = c.fitted_on;
+  d.scored_on = c.scored_on;
+  d.rms = c.rms;
+  d.unit = c.unit;
+  d.colour_scale = colour_scale;
+  if (!c.method.empty()) d.title = "Cross validation: each log's " + c.method + " fit scored on every log";
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < c.fitted_on.size(); ++i)
+    for (std::size_t j = 0; j < c.scored_on.size(); ++j) {
+      const double v = c.rms.at(i * c.scored_on.size() + j);
+      if (c.fitted_on[i] == c.scored_on[j] || !std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  d.caption = "rms of simulated − measured output [" + c.unit + "], each log simulated from its own first output";
+  if (hi >= lo)
+    d.caption += "; on another log: " + format_significant(lo, 3) + " to " + format_significant(hi, 3) + " " + c.unit;
+  return plot::cross_validation_figure(d);
+}
+
 plot::Figure sweep_figure(const SweepInput& s, const std::string& colour_scale) {
   plot::SweepGridData d;
   d.colour_scale = colour_scale;

@@ -133,6 +133,103 @@ TraceInput read_trace_input(const std::string& path) {
   return tr;
 }
 
+namespace {
+
+/// The first field of a CSV line as csv_field writes it (quoted with doubled quotes, or plain).
+std::string first_csv_field(std::string_view line) {
+  if (line.empty() || line.front() != '"') return std::string(line.substr(0, line.find(',')));
+  std::string out;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    if (line[i] == '"') {
+      if (i + 1 < line.size() && line[i + 1] == '"') {
+        out += '"';
+        ++i;
+        continue;
+      }
+      break;
+    }
+    out += line[i];
+  }
+  return out;
+}
+
+/// Text between `open` and the next `close` after it in `s`, or "".
+std::string between(const std::string& s, const std::string& open, const std::string& close) {
+  const std::size_t a = s.find(open);
+  if (a == std::string::npos) return "";
+  const std::size_t b = s.find(close, a + open.size());
+  return b == std::string::npos ? "" : s.substr(a + open.size(), b - a - open.size());
+}
+
+}  // namespace
+
+CrossInput read_cross_input(const std::string& path) {
+  CrossInput c;
+  c.path = path;
+  if (path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0) {
+    const nlohmann::json doc = read_json_input(path);
+    const nlohmann::json* m = detail::node_at(doc, {"cross"});
+    if (m == nullptr || !m->is_object())
+      throw DataError(path + ": \"cross\" missing: not the JSON of `cablelash validate --cross`");
+    try {
+      c.fitted_on = m->at("fitted_on").get<std::vector<std::string>>();
+      c.scored_on = m->at("scored_on").get<std::vector<std::string>>();
+      for (const auto& row : m->at("rms")) {
+        if (!row.is_array() || row.size() != c.scored_on.size())
+          throw DataError(path + ": cross.rms: each row needs " + std::to_string(c.scored_on.size()) + " values");
+        for (const auto& v : row) c.rms.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw DataError(path + ": cross: " + e.what());
+    }
+    if (c.rms.size() != c.fitted_on.size() * c.scored_on.size())
+      throw DataError(path + ": cross.rms: " + std::to_string(c.rms.size() / std::max<std::size_t>(1, c.scored_on.size())) +
+                      " rows for " + std::to_string(c.fitted_on.size()) + " fitted_on names");
+    c.unit = str_at(*m, {"unit"}, c.unit);
+    if (const nlohmann::json* fits = detail::node_at(*m, {"fits"}); fits && fits->is_array() && !fits->empty())
+      c.method = str_at(fits->front(), {"method"});
+    return c;
+  }
+  const std::vector<std::string> header = read_csv_header(path);
+  if (header.size() < 2 || header.front() != "fitted_on")
+    throw DataError(path + ": the header must be fitted_on,LOG,...: not the --table of `cablelash validate --cross`");
+  c.scored_on.assign(header.begin() + 1, header.end());
+  std::vector<ColumnSelector> cols;
+  for (std::size_t j = 2; j <= header.size(); ++j) cols.push_back(ColumnSelector::by_index(j));
+  const CsvTable table = read_csv(path, cols);
+  require_rows(table, 1, "a cross matrix needs at least one row");
+  for (std::size_t i = 0; i < table.rows(); ++i)
+    for (std::size_t j = 0; j < cols.size(); ++j) c.rms.push_back(table.columns[j][i]);
+  // The row names: the first field of each row (the numeric reader skips text columns).
+  const std::string text = read_file(path);
+  bool header_seen = false;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      if (c.method.empty()) {
+        if (const std::string u = between(line, "rms [", "]"); !u.empty()) c.unit = u;
+        c.method = between(line, "of the ", " fit");
+      }
+      continue;
+    }
+    if (!header_seen) {
+      header_seen = true;
+      continue;
+    }
+    c.fitted_on.push_back(first_csv_field(line));
+  }
+  if (c.fitted_on.size() != table.rows())
+    throw DataError(path + ": " + std::to_string(c.fitted_on.size()) + " row names for " +
+                    std::to_string(table.rows()) + " rows of numbers");
+  return c;
+}
+
 EvaluationInput read_evaluation_input(const std::string& path) {
   EvaluationInput run;
   std::string csv = path;

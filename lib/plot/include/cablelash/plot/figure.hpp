@@ -98,6 +98,7 @@ struct Heatmap {
   std::string colour_label;          //!< colour bar label with unit
   bool log_colour = false;           //!< colour on log10(value)
   std::optional<double> lo, hi;      //!< colour range; default: finite min / max
+  std::vector<std::string> cell_texts;  //!< ny * nx texts written centred in the cells (may be empty)
 };
 
 /// One axis. lo/hi unset: from the data (padded by `padding` of the span).
@@ -106,6 +107,9 @@ struct Axis {
   bool log = false;
   std::optional<double> lo, hi;
   double padding = 0.04;             //!< [-] fraction of the span added each side when automatic
+  /// Non-empty: a categorical axis, one tick at 0, 1, ..., n - 1 labelled by each name (a
+  /// matrix's rows or columns) in place of the numeric ticks.
+  std::vector<std::string> categories;
 };
 
 /// automatic: the inside corner that covers the fewest drawn points; below: a row under
@@ -115,7 +119,7 @@ enum class LegendPlace { automatic, upper_right, upper_left, lower_right, lower_
 /// One set of axes placed in the figure.
 struct Panel {
   std::string title;
-  Axis x{.label = "", .log = false, .lo = {}, .hi = {}, .padding = 0.0};
+  Axis x{.label = "", .log = false, .lo = {}, .hi = {}, .padding = 0.0, .categories = {}};
   Axis y;
   Axis y2;                           //!< used when a series or band has secondary_y
   std::vector<Band> bands;

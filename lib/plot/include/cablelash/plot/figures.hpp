@@ -127,6 +127,22 @@ struct SweepGridData {
 [[nodiscard]] bool log_colour_for(const std::vector<double>& values, const std::string& colour_scale);
 [[nodiscard]] Figure sweep_heatmap_figure(const SweepGridData& data);
 
+// --- 4b. The cross-validation matrix (validate --cross) -----------------------------
+struct CrossMatrixData {
+  std::vector<std::string> fitted_on;  //!< the rows: the log each fit was made on
+  std::vector<std::string> scored_on;  //!< the columns: the log each fit was scored on
+  std::vector<double> rms;             //!< [unit] rows * columns, row by row: rms[i * columns + j]
+  std::string unit = "deg";            //!< the output's unit
+  std::string title = "Cross validation: each log's fit scored on every log";
+  std::string caption;
+  std::string colour_scale = "auto";   //!< as the sweep's maps: auto | lin | log
+};
+/// One heatmap, rows fitted on (top to bottom in the given order) × columns scored on,
+/// coloured by the rms (viridis, as the sweep's maps) with each value written in its cell
+/// (3 significant digits) and the diagonal (in-sample) framed. DataError for a matrix
+/// whose size is not rows × columns.
+[[nodiscard]] Figure cross_validation_figure(const CrossMatrixData& data);
+
 // --- 5. Desired trajectory and output, error on the right axis ----------------------
 struct TrajectoryData {
   std::vector<double> t, desired, output;

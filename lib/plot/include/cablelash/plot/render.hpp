@@ -42,6 +42,7 @@ struct PanelLayout {
   PixelRect legend;                      //!< w = 0 when there is none
   PixelRect colour_bar;                  //!< w = 0 when there is none
   AxisScale colour;                      //!< the colour bar's value range
+  std::vector<std::string> cell_texts;   //!< the heatmap's cell texts drawn, row by row
 
   /// Pixel position (x right, y down; pixel centres at integer + 0.5) of data (x, y).
   [[nodiscard]] double px(double x_value) const noexcept;

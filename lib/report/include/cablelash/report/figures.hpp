@@ -66,4 +66,9 @@ struct InverseShape {
 /// `colour_scale`: auto | lin | log (plot::SweepGridData::colour_scale).
 [[nodiscard]] plot::Figure sweep_figure(const SweepInput& sweep, const std::string& colour_scale = "auto");
 
+/// validate --cross's matrix as a heatmap: rows fitted on × columns scored on, the rms in
+/// the output's unit written in each cell, the diagonal (in-sample) framed; the caption
+/// gives the off-diagonal range. `colour_scale`: auto | lin | log.
+[[nodiscard]] plot::Figure cross_figure(const CrossInput& cross, const std::string& colour_scale = "auto");
+
 }  // namespace cablelash::report

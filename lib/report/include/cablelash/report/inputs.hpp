@@ -57,6 +57,18 @@ struct TraceInput {
 };
 [[nodiscard]] TraceInput read_trace_input(const std::string& path);
 
+/// validate --cross: the matrix of each log's fit (rows) scored on every log (columns),
+/// from its JSON (-o, "cross") or its CSV (--table: a "# ... rms [unit] of the METHOD fit"
+/// comment, "fitted_on,LOG,..." and one row per fit).
+struct CrossInput {
+  std::string path;
+  std::vector<std::string> fitted_on, scored_on;
+  std::vector<double> rms;   //!< [unit] fitted_on.size() * scored_on.size(), row by row
+  std::string unit = "deg";  //!< the output's unit
+  std::string method;        //!< the fits' method ("batch"), "" when not recorded
+};
+[[nodiscard]] CrossInput read_cross_input(const std::string& path);
+
 /// One closed-loop run: desired output, command, motor, output, error over time.
 struct EvaluationInput {
   std::string path;                              //!< the series CSV
