@@ -53,6 +53,13 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   EXPECT_EQ(doc.at("model_selection").at("chosen"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("holdout"), 0.3);
   EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 2u);
+  // Each candidate's numbers are recorded (the report draws them all): the chosen one's are the file's.
+  const auto& chosen = doc.at("model_selection").at("candidates").at(0);
+  EXPECT_EQ(chosen.at("model"), "backlash");
+  for (const char* k : {"m", "c_r", "c_l"}) EXPECT_EQ(chosen.at("parameters").at(k), doc.at(k)) << k;
+  const auto& pi = doc.at("model_selection").at("candidates").at(1).at("parameters");
+  EXPECT_EQ(pi.at("model"), "pi");
+  EXPECT_EQ(pi.at("weights").size(), pi.at("thresholds").size());
 }
 
 TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {

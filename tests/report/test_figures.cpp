@@ -9,7 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/report/inputs.hpp"
 #include "cablelash/report/sweep_input.hpp"
+#include "pi_fixture.hpp"
+
+#include <filesystem>
 
 namespace cablelash::report {
 namespace {
@@ -224,6 +228,48 @@ TEST(SweepFigure, ErrorsSpanningMoreThanTwoDecadesAreColouredOnALogScale) {
   EXPECT_FALSE(sweep_figure(s, "lin").panels[0].heatmap->log_colour);
   EXPECT_TRUE(sweep_figure(s, "log").panels[1].heatmap->log_colour);
   EXPECT_THROW((void)sweep_figure(s, "cubic"), UsageError);
+}
+
+}  // namespace
+}  // namespace cablelash::report
+
+namespace cablelash::report {
+namespace {
+
+// Every candidate identify recorded is simulated on the log: the PI the log was made from
+// leaves nothing, the backlash its rms computed by the fixture's own recursion; the chosen
+// model is drawn first. The weights figure has a stem and an error bar per operator.
+TEST(ModelFigures, EachRecordedModelIsScoredOnTheLogAndThePiWeightsAreStems) {
+  const auto dir = std::filesystem::temp_directory_path() / "cablelash_report_model_figures";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const test::PiFixture f = test::write_pi_fixture(dir);
+  const ParamsInput p = read_params_input(f.params.string());
+  ASSERT_TRUE(p.pi());
+  const LogInput log = read_log_input(f.log.string(), &p);
+  std::vector<std::pair<std::string, double>> rms;
+  const plot::Figure loops = model_loops_figure(log, p, &rms);
+  ASSERT_EQ(rms.size(), 2u);
+  EXPECT_EQ(rms[0].first, "backlash (batch)");
+  EXPECT_NEAR(rms[0].second, f.backlash_rms, 1e-9 * f.backlash_rms);
+  EXPECT_EQ(rms[1].first, "pi (3 operators)");
+  EXPECT_LT(rms[1].second, 1e-9);
+  const auto& series = loops.panels.at(0).series;
+  ASSERT_EQ(series.size(), 3u);  // measured, then the chosen PI, then the backlash
+  EXPECT_EQ(series[0].label, "measured");
+  EXPECT_NE(series[1].label.find("pi (3 operators)"), std::string::npos);
+  EXPECT_NE(series[1].label.find("(chosen)"), std::string::npos);
+  EXPECT_NE(series[2].label.find("backlash (batch)"), std::string::npos);
+
+  const plot::Figure w = pi_weights_figure(p);
+  const auto& ws = w.panels.at(0).series;
+  ASSERT_EQ(ws.size(), 3u);  // stems, tops, error bars
+  EXPECT_EQ(ws[0].x.size(), 3u * 3u);  // (r, r, NaN) per operator
+  EXPECT_EQ(ws[1].y, f.weights);
+  EXPECT_EQ(ws[2].y.size(), 3u * 3u);
+  EXPECT_NEAR(ws[2].y[1] - ws[2].y[0], 2 * 0.01, 1e-12);  // w ± its standard error
+  EXPECT_NE(w.caption.find("3.8"), std::string::npos);  // g + Σ w = 0.3 + 3.5
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

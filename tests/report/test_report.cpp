@@ -13,6 +13,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
+#include "pi_fixture.hpp"
 
 using namespace cablelash;
 using namespace cablelash::report;
@@ -256,4 +257,45 @@ TEST(Report, ABadInputIsAnErrorNamingItAndNothingIsWritten) {
   ReportRequest none;
   none.output_dir = dir.string();
   EXPECT_THROW(none.validate(), FieldError);
+}
+
+// identify --model auto's PI file: its operators, its fit, the model comparison (in-sample
+// and held-out rms of each candidate as the file records them, the chosen one marked), the
+// command that made it, and the loop and weight figures.
+TEST(Report, APiFileHasItsOperatorsTheModelComparisonAndItsFigures) {
+  const auto dir = scratch("pi");
+  const test::PiFixture f = test::write_pi_fixture(dir);
+  ReportRequest r;
+  r.params = f.params.string();
+  r.output_dir = (dir / "out").string();
+  const ReportResult out = run_report(r);
+  const std::string& md = out.markdown;
+  EXPECT_EQ(out.sections, (std::vector<std::string>{"The answer", "Identified Prandtl–Ishlinskii model"}));
+  expect_close(row(md, "linear gain g").at(1), f.linear_gain);
+  expect_close(row(md, "offset d").at(1), f.offset);
+  expect_close(row(md, "slope on a long stroke g + Σ w_i").at(1), f.linear_gain + 1.0 + 2.0 + 0.5);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto cells = row(md, std::to_string(i + 1));
+    ASSERT_EQ(cells.size(), 4u) << i;
+    expect_close(cells[1], f.thresholds[i]);
+    expect_close(cells[2], f.weights[i]);
+  }
+  const auto backlash = row(md, "backlash (batch)"), pi = row(md, "pi (3 operators)");
+  ASSERT_EQ(backlash.size(), 5u);
+  ASSERT_EQ(pi.size(), 5u);
+  expect_close(backlash[1], 0.91);
+  expect_close(backlash[2], 0.97);
+  expect_close(pi[1], 0.11);
+  expect_close(pi[2], 0.13);
+  EXPECT_EQ(pi[4], "**chosen**");
+  EXPECT_EQ(backlash[4], "");
+  // The command: --model auto, the given thresholds, no "--method nnls" (not a flag).
+  EXPECT_NE(md.find("cablelash identify log.csv --input-col v --output-col u --input-units mm --model auto "
+                    "--thresholds 0,0.5,1"), std::string::npos);
+  EXPECT_EQ(md.find("--method nnls"), std::string::npos);
+  if (report_has_figures())
+    for (const char* fig : {"fig-models.png", "fig-pi-weights.png"}) {
+      EXPECT_TRUE(std::filesystem::exists(dir / "out" / fig)) << fig;
+      EXPECT_NE(md.find(std::string("](") + fig + ")"), std::string::npos) << fig;
+    }
 }

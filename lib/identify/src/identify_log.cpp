@@ -239,7 +239,8 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     IdentificationResult r = fit_backlash(tf, vf, uf);
     const BacklashModel model(r.params);
     ModelScore s{"backlash", "backlash (" + r.method + ")", simulated_rms(model, v, u, 0, nf),
-                 simulated_rms(model, v, u, nf, n)};
+                 simulated_rms(model, v, u, nf, n),
+                 {{"model", "backlash"}, {"m", r.params.m}, {"c_r", r.params.c_r}, {"c_l", r.params.c_l}}};
     nlohmann::json doc = identification_to_json(r, src);
     if (nf < n) {
       doc["fit"]["rms_held_out"] = s.rms_held_out;
@@ -257,7 +258,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     const PiFitResult f = fit_pi(vf, uf, o);
     const PiModel model(f.params);
     ModelScore s{"pi", "pi (" + std::to_string(f.params.thresholds.size()) + " operators)",
-                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n)};
+                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
+                 {{"model", "pi"}, {"thresholds", f.params.thresholds}, {"weights", f.params.weights},
+                  {"linear_gain", f.params.linear_gain}, {"offset", f.params.offset}}};
     nlohmann::json opt = src.options;
     opt["operators"] = f.params.thresholds.size();
     opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";

@@ -106,6 +106,7 @@ nlohmann::json selection_document(const std::vector<ModelScore>& scores, std::si
   for (const auto& s : scores) {
     nlohmann::json e = {{"model", s.model}, {"label", s.label}, {"rms_fit", s.rms_fit}};
     if (std::isfinite(s.rms_held_out)) e["rms_held_out"] = s.rms_held_out;
+    if (!s.parameters.is_null()) e["parameters"] = s.parameters;
     c.push_back(e);
   }
   return {{"holdout", holdout},

@@ -517,6 +517,70 @@ Figure sweep_heatmap_figure(const SweepGridData& d) {
   return f;
 }
 
+Figure model_loops_figure(const ModelLoopsData& d) {
+  if (d.v.size() != d.u.size()) throw DataError("model loops: v and u differ in length");
+  for (const NamedSeries& m : d.models)
+    if (m.x.size() != d.v.size() || m.y.size() != d.v.size())
+      throw DataError("model loops: \"" + m.label + "\" has " + std::to_string(m.y.size()) + " values for " +
+                      std::to_string(d.v.size()) + " samples");
+  Figure f;
+  f.panels.reserve(2);
+  f.width_px = 900;
+  f.height_px = 700;
+  Panel& p = f.panels.emplace_back();
+  p.title = d.title;
+  p.x.label = unit_label("input v", d.input_unit);
+  p.y.label = unit_label("output u", d.output_unit);
+  p.x.padding = 0.04;
+  p.series.push_back({.x = d.v, .y = d.u, .label = "measured", .colour = grey(150), .width_pt = 2.4});
+  const std::size_t colours[] = {4, 5, 3, 1, 6, 2};
+  for (std::size_t k = 0; k < d.models.size(); ++k)
+    p.series.push_back({.x = d.models[k].x, .y = d.models[k].y, .label = d.models[k].label,
+                        .colour = palette(colours[k % 6]), .style = k == 0 ? LineStyle::solid : LineStyle::dashed,
+                        .width_pt = 1.2});
+  p.legend = LegendPlace::below;
+  return f;
+}
+
+Figure pi_weights_figure(const PiWeightsData& d) {
+  const std::size_t n = d.thresholds.size();
+  if (d.weights.size() != n || (!d.weight_errors.empty() && d.weight_errors.size() != n))
+    throw DataError("PI weights: " + std::to_string(n) + " thresholds but " + std::to_string(d.weights.size()) +
+                    " weights and " + std::to_string(d.weight_errors.size()) + " standard errors");
+  Figure f;
+  f.panels.reserve(2);
+  f.width_px = 900;
+  f.height_px = 520;
+  f.title = d.title;
+  double sum = d.linear_gain;
+  for (double w : d.weights) sum += w;
+  f.caption = "linear gain g = " + legend_number(d.linear_gain) + " " + d.output_unit + "/" + d.input_unit +
+              "; slope on a long stroke g + Σ w_i = " + legend_number(sum) + " " + d.output_unit + "/" + d.input_unit;
+  Panel& p = f.panels.emplace_back();
+  p.x.label = unit_label("threshold r_i", d.input_unit);
+  p.y.label = unit_label("weight w_i", d.output_unit + "/" + d.input_unit);
+  p.x.padding = 0.06;
+  Series stems{.x = {}, .y = {}, .label = "", .colour = palette(5), .width_pt = 2.0};
+  Series tops{.x = d.thresholds, .y = d.weights, .label = "w_i (NNLS, ≥ 0)", .colour = palette(5),
+              .style = LineStyle::none, .marker = MarkerShape::circle, .marker_pt = 6.0};
+  Series errors{.x = {}, .y = {}, .label = "± 1 standard error", .colour = palette(4), .width_pt = 1.6};
+  for (std::size_t i = 0; i < n; ++i) {
+    stems.x.insert(stems.x.end(), {d.thresholds[i], d.thresholds[i], kNaN});
+    stems.y.insert(stems.y.end(), {0.0, d.weights[i], kNaN});
+    if (!d.weight_errors.empty() && std::isfinite(d.weight_errors[i])) {
+      errors.x.insert(errors.x.end(), {d.thresholds[i], d.thresholds[i], kNaN});
+      errors.y.insert(errors.y.end(), {d.weights[i] - d.weight_errors[i], d.weights[i] + d.weight_errors[i], kNaN});
+    }
+  }
+  p.series.push_back(std::move(stems));
+  p.series.push_back(std::move(tops));
+  if (!errors.x.empty()) p.series.push_back(std::move(errors));  // over the stems, in another colour
+  p.lines.push_back({.vertical = false, .value = 0.0, .colour = {120, 120, 120}, .style = LineStyle::solid,
+                     .width_pt = 0.8, .label = ""});
+  p.legend = LegendPlace::automatic;
+  return f;
+}
+
 Figure cross_validation_figure(const CrossMatrixData& d) {
   const std::size_t rows = d.fitted_on.size(), cols = d.scored_on.size();
   if (rows == 0 || cols == 0 || d.rms.size() != rows * cols)

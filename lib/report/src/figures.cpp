@@ -308,6 +308,68 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
   return f;
 }
 
+namespace {
+
+/// The models a params file records: its model_selection's candidates with their numbers,
+/// else the file's own model. Labels as identify printed them.
+std::vector<std::pair<std::string, ModelFile>> recorded_models(const ParamsInput& p) {
+  std::vector<std::pair<std::string, ModelFile>> out;
+  if (const nlohmann::json* c = detail::node_at(p.doc, {"model_selection", "candidates"}); c && c->is_array())
+    for (const nlohmann::json& e : *c) {
+      const nlohmann::json* numbers = detail::node_at(e, {"parameters"});
+      if (numbers == nullptr || !numbers->is_object()) continue;
+      nlohmann::json doc = *numbers;
+      doc["units"] = {{"input", p.model.input_unit}, {"output", p.model.output_unit}};
+      const std::string label = detail::str_at(e, {"label"}, detail::str_at(e, {"model"}));
+      out.emplace_back(label, model_from_json(doc, p.path + ": model_selection: " + label));
+    }
+  if (out.empty()) out.emplace_back(std::string(p.model.kind()) + " (this file)", p.model);
+  return out;
+}
+
+}  // namespace
+
+plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& p,
+                                std::vector<std::pair<std::string, double>>* rms) {
+  plot::ModelLoopsData d;
+  d.v = log.v;
+  d.u = log.u;
+  d.input_unit = p.model.input_unit;
+  d.output_unit = p.model.output_unit;
+  d.title = "Models over the measured loop of " + std::filesystem::path(log.path).filename().string();
+  const std::string chosen = detail::str_at(p.doc, {"model_selection", "chosen"});
+  for (const auto& [label, file] : recorded_models(p)) {
+    const std::vector<double> u = file.model()->apply_from(log.v, log.u.front());
+    double ss = 0.0;
+    for (std::size_t i = 0; i < u.size(); ++i) ss += (u[i] - log.u[i]) * (u[i] - log.u[i]);
+    const double r = std::sqrt(ss / static_cast<double>(u.size()));
+    if (rms) rms->emplace_back(label, r);
+    std::string name = label + ": rms " + format_significant(r, 3) + " " + d.output_unit;
+    if (!chosen.empty() && file.kind() == chosen) name += " (chosen)";
+    d.models.push_back({name, log.v, u});
+  }
+  // The chosen model first: drawn solid, the others dashed.
+  std::stable_partition(d.models.begin(), d.models.end(),
+                        [](const plot::NamedSeries& m) { return m.label.find("(chosen)") != std::string::npos; });
+  return plot::model_loops_figure(d);
+}
+
+plot::Figure pi_weights_figure(const ParamsInput& p) {
+  const PiParams* pi = p.model.pi();
+  if (pi == nullptr) throw DataError(p.path + ": not a PI file (\"model\": \"pi\"): no weights to draw");
+  plot::PiWeightsData d;
+  d.thresholds = pi->thresholds;
+  d.weights = pi->weights;
+  d.linear_gain = pi->linear_gain;
+  d.input_unit = p.model.input_unit;
+  d.output_unit = p.model.output_unit;
+  if (const nlohmann::json* se = detail::node_at(p.doc, {"standard_errors", "weights"});
+      se && se->is_array() && se->size() == d.weights.size())
+    for (const nlohmann::json& x : *se) d.weight_errors.push_back(x.is_number() ? x.get<double>() : std::nan(""));
+  d.title = "PI weights over the thresholds (" + std::filesystem::path(p.path).filename().string() + ")";
+  return plot::pi_weights_figure(d);
+}
+
 plot::Figure cross_figure(const CrossInput& c, const std::string& colour_scale) {
   plot::CrossMatrixData d;
   d.fitted_on = c.fitted_on;

@@ -67,7 +67,13 @@ ParamsInput read_params_input(const std::string& path) {
   in.path = path;
   in.doc = read_json_input(path);
   if (!in.doc.is_object()) throw DataError(path + ": not a parameter file (expected a JSON object)");
-  in.params = params_from_json(in.doc, path);
+  in.model = model_from_json(in.doc, path);
+  if (in.pi()) {
+    in.params.input_unit = in.model.input_unit;
+    in.params.output_unit = in.model.output_unit;
+  } else {
+    in.params = params_from_json(in.doc, path);
+  }
   return in;
 }
 
@@ -410,11 +416,24 @@ std::string identify_command(const nlohmann::json& d, const std::string& output)
   if (iu != "deg") c += flag("--input-units", iu);
   if (ou != "deg") c += flag("--output-units", ou);
   const std::string method = str_at(d, {"method"}, "batch");
-  if (method != "batch") c += flag("--method", method);
+  if (method != "batch" && method != "nnls") c += flag("--method", method);  // nnls: the PI's, not a flag
+  // --model pi / auto: the held-out part the choice was made on, when not auto's default.
+  const std::string model = str_at(d, {"options", "model"});
+  if (const auto holdout = num_at(d, {"model_selection", "holdout"}); holdout && !(model == "auto" && *holdout == 0.3))
+    c += flag("--holdout", message_number(*holdout));
   if (d.contains("options") && d["options"].is_object())
     for (const auto& [key, value] : d["options"].items()) {
       // Options at their defaults are left out; the ones recorded as set are spelled as flags.
       if (value.is_number() && value.get<double>() == 0.0) continue;
+      if (key == "operators") continue;  // in --model pi:n=K
+      if (key == "thresholds") {         // "given" (the file's thresholds) or the even default
+        if (value == "given" && d.contains("thresholds") && d["thresholds"].is_array()) {
+          std::string list;
+          for (const auto& r : d["thresholds"]) list += (list.empty() ? "" : ",") + number_text(r);
+          c += flag("--thresholds", list);
+        }
+        continue;
+      }
       if (key == "loss" && value == "none") continue;
       if (key == "threshold_factor" && value.is_number() && value.get<double>() == 1.5) continue;
       if (key == "relative_threshold" && value.is_number() && value.get<double>() == 0.05) continue;

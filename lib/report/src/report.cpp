@@ -236,6 +236,82 @@ std::string source_label(const nlohmann::json* doc) {
   return out;
 }
 
+/// identify --model auto's record (model_selection): each candidate's rms on the fit part
+/// and held out, the choice, and (with the log) every candidate's loop over the measured one.
+void model_comparison(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log) {
+  const nlohmann::json& d = p.doc;
+  const nlohmann::json* c = node_at(d, {"model_selection", "candidates"});
+  const std::string unit = md_text(p.model.output_unit);
+  if (c && c->is_array() && !c->empty()) {
+    md.h3("Model comparison");
+    const std::string chosen = str_at(d, {"model_selection", "chosen"});
+    md.para("identify fitted each model on the first " + str_at(d, {"model_selection", "fit_samples"}) +
+            " samples (to t = " + opt_num(num_at(d, {"model_selection", "split_time_s"})) + " s) and scored it on the " +
+            str_at(d, {"model_selection", "held_out_samples"}) + " after them (held out, " +
+            opt_num(num_at(d, {"model_selection", "holdout"})) + " of the time), each simulated from the log's first "
+            "output; the choice: the " + md_text(str_at(d, {"model_selection", "rule"}, "lowest rms on the held-out part")) + ".");
+    std::vector<std::vector<std::string>> rows;
+    for (const nlohmann::json& e : *c) {
+      const std::string model = str_at(e, {"model"});
+      rows.push_back({md_text(str_at(e, {"label"}, model)), opt_num(num_at(e, {"rms_fit"})),
+                      opt_num(num_at(e, {"rms_held_out"})), unit, model == chosen ? "**chosen**" : ""});
+    }
+    md.table({"model", "rms in-sample (fit part)", "rms held out", "unit", ""}, rows, {false, true, true, false, false});
+  }
+#if CABLELASH_REPORT_FIGURES
+  if (log && (p.pi() || (c && c->is_array() && c->size() > 1)))
+    figs.add(md, "fig-models.png",
+             "Each model's loop (simulated over the log's input from its first output) over the measured loop; "
+             "rms over the whole log in the legend",
+             [&] { return model_loops_figure(*log, p); });
+#else
+  (void)figs;
+  (void)log;
+#endif
+}
+
+/// A Prandtl–Ishlinskii file: its operators, fit, model comparison and figures.
+void pi_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log) {
+  const nlohmann::json& d = p.doc;
+  const PiParams& pi = *p.model.pi();
+  const std::string iu = md_text(p.model.input_unit), ou = md_text(p.model.output_unit);
+  md.h2("Identified Prandtl–Ishlinskii model");
+  md.para("From " + code(p.path) + ", method " + md_text(str_at(d, {"method"}, "nnls")) +
+          (str_at(d, {"inputs", "file"}).empty() ? "" : ", on the log " + code(str_at(d, {"inputs", "file"}))) +
+          ": u = g v + Σ w_i F_{r_i}[v] + d, " + std::to_string(pi.thresholds.size()) + " play operators.");
+  const auto se = [&](const char* key) { return opt_num(num_at(d, {"standard_errors", key})); };
+  md.table({"parameter", "value", "standard error", "unit"},
+           {{"linear gain g", num(pi.linear_gain), se("linear_gain"), ou + "/" + iu},
+            {"offset d", num(pi.offset), se("offset"), ou},
+            {"slope on a long stroke g + Σ w_i", num(p.model.model()->slope()), "", ou + "/" + iu}},
+           {false, true, true, false});
+  std::vector<std::vector<std::string>> ops;
+  const nlohmann::json* wse = node_at(d, {"standard_errors", "weights"});
+  for (std::size_t i = 0; i < pi.thresholds.size(); ++i) {
+    std::string e = "–";
+    if (wse && wse->is_array() && i < wse->size() && (*wse)[i].is_number()) e = num((*wse)[i].get<double>());
+    ops.push_back({std::to_string(i + 1), num(pi.thresholds[i]), num(pi.weights[i]), e});
+  }
+  md.table({"operator", "threshold r_i [" + iu + "]", "weight w_i [" + ou + "/" + iu + "]", "standard error"}, ops,
+           {true, true, true, true});
+  if (d.contains("fit")) {
+    md.h3("Fit");
+    std::vector<std::vector<std::string>> rows = {
+        {"RMS of u − PI(v) on the fit part (rms\\_simulation)", opt_num(num_at(d, {"fit", "rms_simulation"})), ou}};
+    if (num_at(d, {"fit", "rms_held_out"}))
+      rows.push_back({"RMS held out (rms\\_held\\_out)", opt_num(num_at(d, {"fit", "rms_held_out"})), ou});
+    rows.push_back({"operators with weight > 0", str_at(d, {"fit", "active_operators"}), ""});
+    md.table({"measure", "value", "unit"}, rows, {false, true, false});
+  }
+  model_comparison(md, figs, p, log);
+#if CABLELASH_REPORT_FIGURES
+  figs.add(md, "fig-pi-weights.png", "The PI's weights over its thresholds (± one standard error)",
+           [&] { return pi_weights_figure(p); });
+#endif
+  command_block(md, "The parameter file", str_at(d, {"tool", "name"}), str_at(d, {"tool", "version"}), d,
+                identify_command(d, p.path));
+}
+
 void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log,
                     const std::vector<EvaluationInput>& runs) {
 #if CABLELASH_REPORT_FIGURES
@@ -259,6 +335,10 @@ void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const Log
   (void)runs;
 #endif
   const nlohmann::json& d = p.doc;
+  if (p.pi()) {
+    pi_section(md, figs, p, log);
+    return;
+  }
   const std::string in_unit = p.params.input_unit, out_unit = p.params.output_unit;
   const std::string method = str_at(d, {"method"}).empty() ? "batch" : str_at(d, {"method"});
   md.h2("Identified backlash");
@@ -278,6 +358,7 @@ void params_section(Markdown& md, Figures& figs, const ParamsInput& p, const Log
             "file's \"windows\", or its --trace CSV). Over the whole log these parameters give an RMS of " +
             opt_num(num_at(d, {"fit_whole_log", "rms_simulation"})) + " " + md_text(out_unit) + " against " +
             opt_num(num_at(d, {"fit_whole_log", "rms_linear"})) + " of the best straight line.");
+  model_comparison(md, figs, p, log);
   const std::string over = windowed ? "over its window" : "over the whole log";
   if (d.contains("fit")) {
     md.h3("Fit");
@@ -331,6 +412,7 @@ void trace_section(Markdown& md, Figures& figs, const TraceInput& tr, const Para
       {"c_r", num(tr.c_r[last]), tr.sd_c_r.empty() ? "–" : num(tr.sd_c_r[last])},
       {"c_l", num(tr.c_l[last]), tr.sd_c_l.empty() ? "–" : num(tr.sd_c_l[last])},
       {"trace of P", num(tr.covariance_trace[last]), ""}};
+  if (params && params->pi()) params = nullptr;  // a PI has no m, c_r, c_l to set beside the estimates
   if (params) {
     rows[0].push_back(num(params->params.params.m));
     rows[1].push_back(num(params->params.params.c_r));
@@ -694,7 +776,10 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
                         (a.peak_torque ? ", peak torque " + num(*a.peak_torque) + " N m" : "")});
     rows.push_back({"plant", a.plant.empty() ? "–" : md_text(a.plant)});
   }
-  if (params) {
+  if (params && params->pi()) {
+    rows.push_back({"identified model", "Prandtl–Ishlinskii, " + std::to_string(params->model.pi()->thresholds.size()) +
+                                            " operators (" + code(params->path) + ")"});
+  } else if (params) {
     const ParamsFile& p = params->params;
     auto se = [&](const char* k) {
       const auto v = num_at(params->doc, {"standard_errors", k});
@@ -813,7 +898,7 @@ ReportResult run_report(const ReportRequest& r, OutputSet& out) {
   if (params) {
     // A parameter file is its values: hashed here, whether or not it recorded its hash.
     Provenance p = provenance_from_json(params->doc);
-    p.params_hash = params_hash(params->params);
+    if (!params->pi()) p.params_hash = params_hash(params->params);  // a PI: the hash it recorded
     sources.push_back({params->path, p});
   }
   if (log && log->meta) sources.push_back({log->path, provenance_from_json(*log->meta)});

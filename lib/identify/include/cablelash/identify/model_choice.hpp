@@ -36,6 +36,10 @@ struct ModelScore {
   std::string label;              //!< "backlash (batch)", "pi (10 operators)"
   double rms_fit = 0.0;           //!< [output unit] simulated over the fit part
   double rms_held_out = 0.0;      //!< [output unit] simulated, on the held-out part (NaN without one)
+  /// The candidate's numbers as its params file holds them ({"model": "backlash", "m", "c_r",
+  /// "c_l"} or {"model": "pi", "thresholds", "weights", "linear_gain", "offset"}), so a report
+  /// can draw every candidate, not only the chosen one (null: not recorded).
+  nlohmann::json parameters;
 };
 
 /// rms of model(v) from (v_0, u_0) against u over [from, to).

@@ -37,6 +37,32 @@ struct LoopData {
 };
 [[nodiscard]] Figure backlash_loop_figure(const LoopData& data);
 
+// --- 1b. Several models' loops over the measured one, and a PI's weights --------------
+struct ModelLoopsData {
+  std::vector<double> v;              //!< [input unit] the log's input
+  std::vector<double> u;              //!< [output unit] its measured output
+  std::vector<NamedSeries> models;    //!< each model's simulated output (y) over v (x), from the log's first output
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Hysteresis loops: measured and each model";
+};
+/// The measured loop (grey) and each model's simulated loop over it, one colour each.
+/// DataError naming the series whose length is not the log's.
+[[nodiscard]] Figure model_loops_figure(const ModelLoopsData& data);
+
+struct PiWeightsData {
+  std::vector<double> thresholds;     //!< [input unit] r_i
+  std::vector<double> weights;        //!< [output unit / input unit] w_i
+  std::vector<double> weight_errors;  //!< [output unit / input unit] standard errors (may be empty)
+  double linear_gain = 0.0;           //!< [output unit / input unit] g
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Prandtl–Ishlinskii weights over the thresholds";
+};
+/// A stem per play operator: w_i at r_i (±1 standard error where given), the linear gain
+/// and the total slope in the caption. DataError for lengths that differ.
+[[nodiscard]] Figure pi_weights_figure(const PiWeightsData& data);
+
 // --- 2. Tracking error of several inverses, zoomed at a direction change (Fig. 5(b), (c))
 struct TrackingData {
   std::vector<NamedSeries> errors;    //!< x = t [s], y = u_d − u [unit], label = the inverse

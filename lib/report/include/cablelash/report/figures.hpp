@@ -66,6 +66,17 @@ struct InverseShape {
 /// `colour_scale`: auto | lin | log (plot::SweepGridData::colour_scale).
 [[nodiscard]] plot::Figure sweep_figure(const SweepInput& sweep, const std::string& colour_scale = "auto");
 
+/// Every model the params file records over the log's measured loop: identify --model
+/// auto's candidates (model_selection.candidates[].parameters), else the file's own model;
+/// each simulated over the log's input from its first output. `rms` (may be null): each
+/// model's rms over the whole log, in the figure's order.
+[[nodiscard]] plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& params,
+                                              std::vector<std::pair<std::string, double>>* rms = nullptr);
+
+/// A PI file's weights over its thresholds (± standard errors where recorded).
+/// DataError for a file that is not a PI.
+[[nodiscard]] plot::Figure pi_weights_figure(const ParamsInput& params);
+
 /// validate --cross's matrix as a heatmap: rows fitted on × columns scored on, the rms in
 /// the output's unit written in each cell, the diagonal (in-sample) framed; the caption
 /// gives the off-diagonal range. `colour_scale`: auto | lin | log.

@@ -29,7 +29,10 @@ namespace cablelash::report {
 struct ParamsInput {
   std::string path;
   nlohmann::json doc;
-  ParamsFile params;
+  ParamsFile params;  //!< the backlash (of a PI file: its units only; see model)
+  ModelFile model;    //!< the file's model, any kind
+
+  [[nodiscard]] bool pi() const noexcept { return model.pi() != nullptr; }
 };
 [[nodiscard]] ParamsInput read_params_input(const std::string& path);
 
