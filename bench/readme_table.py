@@ -105,6 +105,18 @@ def identify_rows(build):
                 f"numpy loop {rls['numpy_per_s'] / 1e3:.0f} k/s", f"{rls['updates_per_s'] / rls['numpy_per_s']:.0f}×")]
 
 
+def identify_logs_rows(build):
+    out = subprocess.run(["bash", os.path.join(here, "identify_logs.sh"), build, os.path.join(root, "..", "shared")],
+                         check=True, capture_output=True, text=True).stdout
+    m = re.search(r"ten logs \((.*)\): one call ([0-9.]+) s wall, a loop of ten calls ([0-9.]+) s wall", out)
+    if not m:
+        sys.exit(f"readme_table: bench/identify_logs.sh printed no timing: {out!r}")
+    what, one, loop = m.group(1), float(m.group(2)), float(m.group(3))
+    return [row(f"ten 30k-row logs ({what}) in one `identify LOG... -o DIR/` (`bench/identify_logs.sh`)",
+                f"{one:.2f} s wall, best of 3 (target ≤ 0.5 s)", f"a loop of ten single-log calls: {loop:.2f} s",
+                f"{loop / one:.1f}×")]
+
+
 def sweep_rows(build, long):
     b = gbench(build, "bench_sweep", "^Backlash50x50/")
     one, two = b["Backlash50x50/1"], b["Backlash50x50/2"]
@@ -153,8 +165,10 @@ def main():
     old = {first_cell(l): l for l in old_rows}
 
     rows, kept = [], []
+    load_at_start = float(open("/proc/loadavg").read().split()[0])
     steps = [("start-up", lambda: startup_rows(a.build)), ("plant", lambda: plant_rows(a.build)),
-             ("identify", lambda: identify_rows(a.build)), ("sweep", lambda: sweep_rows(a.build, a.long)),
+             ("identify", lambda: identify_rows(a.build)),
+             ("identify many logs", lambda: identify_logs_rows(a.build)), ("sweep", lambda: sweep_rows(a.build, a.long)),
              ("adaptive", lambda: adaptive_rows(a.build))]
     for name, step in steps:
         print(f"readme_table: {name} ...", file=sys.stderr, flush=True)
@@ -173,8 +187,11 @@ def main():
                                                        else " (`scripts/bench --long`)"))
     when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     load = open("/proc/loadavg").read().split()[:3]
+    busiest = max(load_at_start, float(load[0]))
+    state = ("the machine was shared, so read the ratios, not the seconds" if busiest > 0.75 * os.cpu_count()
+             else "nothing else ran")
     note = (f"\nMeasured by `scripts/bench` on {when} on {os.cpu_count()} cores (load average "
-            f"{' / '.join(load)} at the end: the machine was shared, so read the ratios, not the seconds).")
+            f"{load_at_start:.2f} at the start, {' / '.join(load)} at the end: {state}).")
     if kept:
         note += (" Kept from an earlier run: " + "; ".join(kept) + ".")
     table = BEGIN + "\n" + HEADER + "\n".join(rows) + "\n" + note + "\n" + END
