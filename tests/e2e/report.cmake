@@ -4,6 +4,9 @@ set(REPORT_PARAMS ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
 
 cablelash_e2e(report.params_and_log EXIT 0 STDOUT "out/index\\.html" FILE out/report.md FILE out/index.html
   COMMAND report --params ${REPORT_PARAMS} --log ${REPORT_LOG} -o out)
+# -o DIR/ (a trailing slash, as shells complete a folder) is the folder DIR.
+cablelash_e2e(report.output_folder_with_a_slash EXIT 0 FILE out/report.md FILE out/index.html
+  COMMAND report --params ${REPORT_PARAMS} --log ${REPORT_LOG} -o out/)
 cablelash_e2e(report.no_input EXIT 2 STDERR "inputs \\(--params, --trace, --sweep, --evaluation, --log\\): give at least one" NO_FILE out
   COMMAND report -o out)
 cablelash_e2e(report.missing_input EXIT 66 STDERR "nope\\.csv: cannot open" NO_FILE out/report.md

@@ -13,6 +13,7 @@
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "put_file.hpp"
+#include "test_folder.hpp"
 using testing_files::put_file;
 
 #include "shared_data.hpp"
@@ -39,11 +40,9 @@ IdentifyRequest catheter_request() {
   return r;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cablelash_test_identify_logs_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+/// A folder that does not exist yet, in this test's own scratch folder (not a fixed /tmp
+/// path another run could be using at the same time).
+fs::path fresh_dir(const std::string& name) { return cablelash::testing::test_folder(name) / "out"; }
 
 /// A parameter file without its one wall-clock entry (solver.time_s), which differs
 /// between any two runs, single-log or not.

@@ -268,6 +268,16 @@ TEST(OutputSet, AFolderItMakesIsThereAfterACommitAndGoneAfterAFailedOne) {
   EXPECT_FALSE(fs::exists(dir / "new")) << "both levels the set made are removed again";
 }
 
+// report -o DIR/ (issue 15): the folder named with a trailing slash holds its files.
+TEST(OutputSet, AFolderNamedWithATrailingSlashIsMadeAndHoldsItsFiles) {
+  const auto dir = scratch_dir("folder_slash");
+  OutputSet out;
+  out.folder((dir / "rep").string() + "//", "-o");
+  out.add((dir / "rep" / "report.md").string(), "# r\n");
+  out.commit();
+  EXPECT_EQ(read_file((dir / "rep" / "report.md").string()), "# r\n");
+}
+
 TEST(OutputSet, AForeignFileAtTheJournalPathIsRefusedAndKept) {
   const auto dir = scratch_dir("journal_foreign");
   const std::string path = (dir / "z.csv.partial").string();

@@ -297,6 +297,9 @@ void OutputSet::declare(std::string path, std::string flag) {
 
 void OutputSet::folder(std::string dir, std::string flag) {
   if (dir.empty()) return;
+  // "rep/" is the folder "rep": its files ("rep/report.md") are inside it, which the
+  // comparison of resolved paths sees only without the trailing slash.
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
   folders_.push_back({std::move(dir), std::move(flag)});
 }
 
