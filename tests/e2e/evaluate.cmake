@@ -66,3 +66,8 @@ cablelash_e2e(evaluate.cable_mismatch_allowed_is_recorded EXIT 0
 cablelash_e2e(evaluate.cable_match_is_recorded EXIT 0 STDOUT "\"matches\": true,"
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --plant cable
           --set plant.N=6 -o run.csv --metrics - -q)
+# The metrics name the backlash in its own units (one key, "backlash", whatever the units).
+cablelash_e2e(evaluate.metrics_backlash_in_its_units EXIT 0
+  STDOUT "\"backlash\": \\{\n *\"c_l\": -0\\.35,\n *\"c_r\": 0\\.38,\n *\"m\": 10\\.4,\n *\"units\": \\{\n *\"c_l\": \"mm\",\n *\"c_r\": \"mm\",\n *\"m\": \"deg/mm\""
+  COMMAND evaluate --params ${_catheter} --servo ideal --trajectory sine:amp=5,freq=0.5,offset=40 --duration 2
+          --settle 1 -o run.csv --metrics - -q)
