@@ -1,4 +1,4 @@
-// PiModel::apply against a naive peer in the same run, and fit_pi on 10^6 samples.
+// PiModel::apply against the previous loop and a naive peer in the same run, and fit_pi on 10^6 samples.
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -53,6 +53,35 @@ void BM_PiApply(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(v.size()));
 }
 BENCHMARK(BM_PiApply)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
+
+// The peer of the chunked loop: the same blocks of 4 plays, each over the whole series
+// (PiModel::apply before the chunks; 43 M samples/s at K = 20 on the shared machine).
+void BM_PiApplyWholeSeriesPassesPeer(benchmark::State& state) {
+  const PiParams p = params(static_cast<std::size_t>(state.range(0)));
+  const std::vector<double> v = input(1 << 20);
+  for (auto _ : state) {
+    std::vector<double> z(p.thresholds.size(), v.front());
+    std::vector<double> u(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) u[k] = p.linear_gain * v[k] + p.offset;
+    for (std::size_t i = 0; i + 4 <= p.thresholds.size(); i += 4) {
+      double zz[4], rr[4], ww[4];
+      for (std::size_t j = 0; j < 4; ++j) zz[j] = z[i + j], rr[j] = p.thresholds[i + j], ww[j] = p.weights[i + j];
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const double vk = v[k];
+        double acc = 0.0;
+        for (std::size_t j = 0; j < 4; ++j) {
+          zz[j] = std::min(std::max(zz[j], vk - rr[j]), vk + rr[j]);
+          acc += ww[j] * zz[j];
+        }
+        u[k] += acc;
+      }
+      for (std::size_t j = 0; j < 4; ++j) z[i + j] = zz[j];
+    }
+    benchmark::DoNotOptimize(u);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(v.size()));
+}
+BENCHMARK(BM_PiApplyWholeSeriesPassesPeer)->Arg(20)->Unit(benchmark::kMillisecond);
 
 void BM_PiApplyNaiveVirtualPeer(benchmark::State& state) {
   const PiParams p = params(static_cast<std::size_t>(state.range(0)));

@@ -78,7 +78,7 @@ TEST(PiModel, OneOperatorIsTheBacklash) {
 }
 
 TEST(PiModel, ApplyIsTheSumOfItsPlaysInAnyBlockCount) {
-  for (std::size_t n : {1u, 7u, 8u, 13u, 20u}) {
+  for (std::size_t n : {1u, 2u, 3u, 7u, 8u, 9u, 10u, 11u, 13u, 20u, 21u, 25u}) {  // every pass and remainder shape
     const PiParams p = random_pi(n, 100 + static_cast<unsigned>(n), 0.25);
     const PiModel model(p);
     const auto v = random_walk(3000, 5, 0.5);

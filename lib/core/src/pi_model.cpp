@@ -11,42 +11,76 @@ namespace cablelash {
 
 namespace {
 
-// Operators per pass of the apply loop: their states live in registers across samples,
-// so the only chain from one sample to the next is each play's own max/min (measured
-// against 8, exact-K blocks and one play per pass: docs/models.md).
-constexpr std::size_t kBlock = 4;
+// The apply loop: plays in pairs, one SSE2 register (two doubles, the baseline x86-64 and
+// AArch64 vector) per pair, kPairs pairs per pass over a chunk of samples. A pair's
+// states stay in a register across samples, so the only chain from one sample to the next
+// is each play's own max/min; ten plays per pass keep enough independent chains to hide
+// that latency (bench_pi, docs/models.md: 2.0x the scalar blocks of four).
+using Pair = double __attribute__((vector_size(16)));
+constexpr std::size_t kPairs = 5;
+// Samples per chunk: the passes of one chunk reuse its v and u from L1.
+constexpr std::size_t kChunk = 512;
 
 std::string indexed(const char* key, std::size_t i) { return std::string(key) + "[" + std::to_string(i) + "]"; }
 
-// u[k] += sum_j w_j z_j over B plays, z advanced over the whole series.
-template <std::size_t B>
-void add_plays(const double* r, const double* w, double* z, const double* v, double* u, std::size_t n) noexcept {
-  std::array<double, B> zz{}, rr{}, ww{};
-  std::copy(r, r + B, rr.begin());
-  std::copy(w, w + B, ww.begin());
-  std::copy(z, z + B, zz.begin());
-  for (std::size_t k = 0; k < n; ++k) {
-    const double vk = v[k];
-    double acc = 0.0;
-    for (std::size_t j = 0; j < B; ++j) {
-      zz[j] = std::min(std::max(zz[j], vk - rr[j]), vk + rr[j]);
-      acc += ww[j] * zz[j];
-    }
-    u[k] += acc;
+// u[k] += sum_j w_j z_j over 2P plays, z advanced over the chunk. Branch-free: the
+// vector ternaries are maxpd / minpd (clamp(z, v - r, v + r) = min(max(z, v - r), v + r)).
+template <std::size_t P>
+void add_play_pairs(const double* r, const double* w, double* z, const double* v, double* u, std::size_t n) noexcept {
+  Pair zz[P], rr[P], ww[P];
+  for (std::size_t j = 0; j < P; ++j) {
+    zz[j] = Pair{z[2 * j], z[2 * j + 1]};
+    rr[j] = Pair{r[2 * j], r[2 * j + 1]};
+    ww[j] = Pair{w[2 * j], w[2 * j + 1]};
   }
-  std::copy(zz.begin(), zz.end(), z);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Pair vk = {v[k], v[k]};
+    Pair acc = {0.0, 0.0};
+    for (std::size_t j = 0; j < P; ++j) {
+      const Pair lo = vk - rr[j], hi = vk + rr[j];
+      Pair x = zz[j] < lo ? lo : zz[j];
+      x = hi < x ? hi : x;
+      zz[j] = x;
+      acc += ww[j] * x;
+    }
+    u[k] += acc[0] + acc[1];
+  }
+  for (std::size_t j = 0; j < P; ++j) {
+    z[2 * j] = zz[j][0];
+    z[2 * j + 1] = zz[j][1];
+  }
 }
 
-// Every play, kBlock at a time and the rest in one pass.
+// One play alone (an odd count's last).
+void add_play(double r, double w, double* z, const double* v, double* u, std::size_t n) noexcept {
+  double zz = *z;
+  for (std::size_t k = 0; k < n; ++k) {
+    zz = std::min(std::max(zz, v[k] - r), v[k] + r);
+    u[k] += w * zz;
+  }
+  *z = zz;
+}
+
+// Every play, chunk by chunk: kPairs pairs per pass, the remaining pairs in one pass, an
+// odd last play alone.
 void add_all_plays(const std::vector<double>& r, const std::vector<double>& w, double* z, const double* v, double* u,
                    std::size_t n) noexcept {
-  std::size_t i = 0;
-  for (; i + kBlock <= r.size(); i += kBlock) add_plays<kBlock>(&r[i], &w[i], z + i, v, u, n);
-  switch (r.size() - i) {
-    case 3: add_plays<3>(&r[i], &w[i], z + i, v, u, n); break;
-    case 2: add_plays<2>(&r[i], &w[i], z + i, v, u, n); break;
-    case 1: add_plays<1>(&r[i], &w[i], z + i, v, u, n); break;
-    default: break;
+  const std::size_t plays = r.size();
+  for (std::size_t c = 0; c < n; c += kChunk) {
+    const std::size_t m = std::min(kChunk, n - c);
+    const double* vc = v + c;
+    double* uc = u + c;
+    std::size_t i = 0;
+    for (; i + 2 * kPairs <= plays; i += 2 * kPairs) add_play_pairs<kPairs>(&r[i], &w[i], z + i, vc, uc, m);
+    switch ((plays - i) / 2) {
+      case 4: add_play_pairs<4>(&r[i], &w[i], z + i, vc, uc, m); break;
+      case 3: add_play_pairs<3>(&r[i], &w[i], z + i, vc, uc, m); break;
+      case 2: add_play_pairs<2>(&r[i], &w[i], z + i, vc, uc, m); break;
+      case 1: add_play_pairs<1>(&r[i], &w[i], z + i, vc, uc, m); break;
+      default: break;
+    }
+    i += 2 * ((plays - i) / 2);
+    if (i < plays) add_play(r[i], w[i], z + i, vc, uc, m);
   }
 }
 
