@@ -94,3 +94,8 @@ cablelash_e2e(sweep.confirm_cable_mismatch_refused EXIT 65
   COMMAND sweep --params ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/sweep-catheter-deg.params.json --trajectory ${sine}
           --duration 2 --settle 1 --zeta 1:1:1 --omega 50:50:1 --confirm 1 --confirm-plant cable
           --summary s.json -o s.csv)
+# A cable-plant sweep records the check in its summary.
+cablelash_e2e(sweep.cable_check_in_the_summary EXIT 0
+  STDOUT "\"cable_plant_check\": \\{\n *\"allow_mismatch\": false,.*\"matches\": true,"
+  COMMAND sweep --params ${params} --trajectory ${sine} --duration 1 --settle 0.5 --zeta 1:1:1 --omega 50:50:1
+          --plant cable --set plant.N=6 --summary - -o s.csv -q)
