@@ -19,6 +19,7 @@
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cli_common.hpp"
 
@@ -74,10 +75,21 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
 
 inline constexpr const char* kDefaultScenario = "laprotek";
 
-inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
+/// --plant's help: evaluate takes one plant, sweep a list of params: plants.
+inline constexpr const char* kPlantHelp =
+    "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
+    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash or PI, the "
+    "same units as --params)";
+inline constexpr const char* kSweepPlantHelp =
+    "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
+    "scenario's cable (CVODE) | params:A.json[,params:B.json,...]: every run on the actuator + each file's model "
+    "(backlash or PI, the same units as --params), chosen by --objective-over-plants";
+
+inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant,
+                                    const char* plant_help = kPlantHelp) {
   a.plant = default_plant;
-  cmd->add_option("--params", a.params_file, "identified backlash JSON (from identify): the inverse's and the "
-                                             "backlash plant's B, in its own units")->required();
+  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash or a PI): the "
+                                             "inverse's model and the model plant's, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
                                             "for --plant cable); default laprotek (said on stderr)");
   cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
@@ -95,8 +107,7 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
       ->capture_default_str();
   cmd->add_option("--settle", a.settle_s, "metrics count from this time on [s]")->check(non_negative())
       ->capture_default_str();
-  cmd->add_option("--plant", a.plant, "backlash (actuator + identified B, fast) | cable (CVODE)")
-      ->check(CLI::IsMember({"backlash", "cable"}))->capture_default_str();
+  cmd->add_option("--plant", a.plant, plant_help)->capture_default_str();
   cmd->add_option("--load", a.load, "backlash plant: what the cable puts on the motor: cable (inertia and "
                                     "friction torque estimated from the scenario's cable) | none")
       ->check(CLI::IsMember({"cable", "none"}))->capture_default_str();
@@ -114,11 +125,38 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
                                                  "identify-actuator) in place of the scenario's motor and load");
 }
 
+/// The files of --plant params:A.json[,params:B.json,...]; none for backlash or cable.
+/// UsageError naming --plant for anything else.
+inline std::vector<std::string> plant_files(const std::string& plant) {
+  if (plant == "backlash" || plant == "cable") return {};
+  std::vector<std::string> files;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = plant.find(',', start);
+    const std::string item = plant.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.starts_with("params:") || item.size() == 7)
+      throw UsageError("--plant: expected backlash, cable or params:FILE[,params:FILE,...], got \"" + plant + "\"");
+    files.push_back(item.substr(7));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return files;
+}
+
+/// The plant as the messages and records say it: "backlash", "cable", "backlash (the
+/// params' own pi)" or "params:FILE (pi)".
+inline std::string plant_description(const EvaluationSetup& s) {
+  if (s.plant_model) return "params:" + s.plant_model->file + " (" + model_kind(s.plant_model->params) + ")";
+  if (s.inverse_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi)";
+  return to_string(s.plant);
+}
+
 /// The setup and how its desired output was made (for the records).
 struct ClosedLoopInputs {
   EvaluationSetup setup;
   nlohmann::json desired_source;
-  ParamsFile params;
+  ModelFile params;                     //!< --params
+  std::vector<PlantModel> plant_models; //!< --plant params:FILE,... in order (evaluate: setup.plant_model too)
   std::vector<std::string> notes;  //!< defaults used, one line each for stderr
   std::string actuator;            //!< what drives the plant, for the records
 };
@@ -129,6 +167,7 @@ inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
   out.add_input(a.scenario, "--scenario");
   out.add_input(a.desired_file, "--desired");
   out.add_input(a.actuator_file, "--actuator");
+  for (const std::string& f : plant_files(a.plant)) out.add_input(f, "--plant");
 }
 
 /// Refuses (FieldError on max_memory_bytes, the flags named) a run of `samples` samples
@@ -146,8 +185,9 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
-  in.params = read_params_file(a.params_file);
-  s.plant = parse_plant_kind(a.plant);
+  in.params = read_model_file(a.params_file);
+  const std::vector<std::string> model_plants = plant_files(a.plant);
+  s.plant = model_plants.empty() ? parse_plant_kind(a.plant) : PlantKind::backlash;
   const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
   const std::string units = in.params.input_unit + " in, " + in.params.output_unit + " out";
   if (!a.servo.empty() && !a.actuator_file.empty()) throw UsageError("--servo and --actuator exclude each other: give one");
@@ -162,7 +202,19 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
                      ", not the degrees of the scenario's rotary motor: give the drive in " + in.params.input_unit +
                      ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
                      "(identify-actuator)");
-  s.backlash = in.params.params;
+  if (const BacklashParams* b = in.params.backlash()) s.backlash = *b;
+  else s.inverse_pi = *in.params.pi();
+  s.input_unit = in.params.input_unit;
+  s.output_unit = in.params.output_unit;
+  for (const std::string& file : model_plants) {
+    const ModelFile f = read_model_file(file);
+    // Nothing converted silently: the plant's model takes the inverse's command in its unit.
+    if (f.input_unit != in.params.input_unit || f.output_unit != in.params.output_unit)
+      throw DataError(file + ": units: the plant's model is in " + f.input_unit + " in, " + f.output_unit +
+                      " out; --params " + a.params_file + " is in " + units + ": identify both in the same units");
+    in.plant_models.push_back({f.params, file, params_hash(f)});
+  }
+  if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
   if (!a.servo.empty()) {
     s.servo = ServoParams::parse(a.servo);

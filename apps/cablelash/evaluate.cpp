@@ -37,6 +37,8 @@ void run_evaluate(const EvaluateArgs& a) {
   const std::string metrics_path = a.metrics.empty() ? beside(a.output, ".metrics.json") : a.metrics;
   const std::string estimates_path =
       !rls ? "" : (a.adaptive.estimates.empty() ? beside(a.output, ".estimates.csv") : a.adaptive.estimates);
+  if (plant_files(a.loop.plant).size() > 1)
+    throw UsageError("--plant: evaluate runs one plant; a list of params: plants is for sweep");
   OutputSet out;
   add_closed_loop_inputs(out, a.loop);
   out.add_input(a.adaptive.initial_params, "--initial-params");
@@ -57,6 +59,9 @@ void run_evaluate(const EvaluateArgs& a) {
   InverseOptions inv = a.options;
   inv.kind = parse_inverse_kind(a.inverse);
   inv.validate();
+  if (inv.kind == InverseKind::zhou && in.setup.inverse_pi)
+    throw UsageError("--inverse zhou: a backlash inverse; --params " + a.loop.params_file +
+                     " is a PI model: give --inverse none, exact or smooth");
   std::optional<AdaptiveReport> adaptive;
   if (a.adaptive.needed()) {
     const BacklashDrift drift = resolve_drift(a.adaptive, in.setup.scenario, in.setup.plant);
@@ -67,6 +72,7 @@ void run_evaluate(const EvaluateArgs& a) {
 
   const std::string iu = in.params.input_unit, ou = in.params.output_unit;
   const bool in_degrees = iu == "deg" && ou == "deg";
+  const std::string plant = plant_description(in.setup);
   const std::vector<CsvColumn> columns = {{"t", r.t},       {"u_d", r.u_d},     {"v", r.v},
                                           {"theta_m", r.motor}, {"u", r.u},     {"error", r.error},
                                           {"motor_rate", r.motor_rate}, {"torque", r.torque}};
@@ -75,7 +81,7 @@ void run_evaluate(const EvaluateArgs& a) {
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
   const std::vector<std::string> comments = {
-      std::string("cablelash ") + kVersion + " evaluate, plant " + to_string(in.setup.plant) + ", scenario " +
+      std::string("cablelash ") + kVersion + " evaluate, plant " + plant + ", scenario " +
           in.setup.scenario.name + ", actuator " + in.actuator + ", " + settings,
       "units: t [s], u_d [" + ou + "], v [" + iu + "], theta_m [" + iu + "] (the drive's position), u [" + ou +
           "], error [" + ou + "] (= u_d - u), motor_rate [" + iu + "/s], torque [N m]" +
@@ -91,8 +97,7 @@ void run_evaluate(const EvaluateArgs& a) {
       {"plant", to_string(in.setup.plant)},
       {"scenario", scenario_to_json(in.setup.scenario)},
       {"params_file", a.loop.params_file},
-      {in_degrees ? "backlash_deg" : "backlash",
-       {{"m", in.setup.backlash.m}, {"c_r", in.setup.backlash.c_r}, {"c_l", in.setup.backlash.c_l}}},
+      {"model", in.params.kind()},
       {"units", {{"input", iu}, {"output", ou}, {"command", iu}, {"error", ou}, {"rate", iu + "/s"}}},
       {"actuator", in.actuator},
       {"desired", in.desired_source},
@@ -102,6 +107,17 @@ void run_evaluate(const EvaluateArgs& a) {
       {"metrics", to_json(r.metrics)},
       {"provenance", provenance_to_json({params_hash(in.params), scenario_hash(in.setup.scenario),
                                          bundled_scenario_of(in.setup.scenario)})}};
+  // The inverse's model, in the params' units (a "_deg" key only where it is degrees).
+  if (const BacklashParams* b = in.params.backlash())
+    meta[in_degrees ? "backlash_deg" : "backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+  else
+    meta["pi"] = to_json(ModelParams{*in.params.pi()});
+  if (in.setup.plant_model) {
+    const PlantModel& pm = *in.setup.plant_model;
+    meta["plant_model"] = {{"file", pm.file}, {"model", model_kind(pm.params)}, {"params_hash", pm.hash}};
+    meta["plant_model"]["params"] = to_json(pm.params);
+    meta["provenance"]["plant_params_hash"] = pm.hash;
+  }
   if (adaptive) {
     const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
     meta["adaptive"] = {{"mode", a.adaptive.mode},
@@ -156,7 +172,7 @@ void run_evaluate(const EvaluateArgs& a) {
   if (!a.quiet) {
     for (const std::string& note : in.notes) std::cerr << "cablelash evaluate: note: " << note << "\n";
     const EvaluationMetrics& m = r.metrics;
-    std::cerr << "cablelash evaluate: " << to_string(in.setup.plant) << " plant, " << in.actuator << ", " << settings
+    std::cerr << "cablelash evaluate: " << plant << " plant, " << in.actuator << ", " << settings
               << ": max error " << message_number(m.max_error_deg) << " " << ou << ", rms "
               << message_number(m.rms_error_deg) << " " << ou << ", saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
               << message_number(in.setup.settle_s) << " s)";

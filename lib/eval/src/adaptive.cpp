@@ -619,6 +619,21 @@ class SteppedCablePlant final : public SteppedPlant {
 
 AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOptions& inverse,
                                  const AdaptiveOptions& adaptive, const BacklashDrift& drift) {
+  // RLS estimates a backlash's (m, c_r, c_l), linear in them given the direction; a PI's
+  // weights would be linear given the plays' outputs, which is not built (docs/models.md).
+  if (setup.inverse_pi)
+    throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run it "
+                     "without --adaptive rls");
+  if (setup.plant_model) {
+    const auto* b = std::get_if<BacklashParams>(&setup.plant_model->params);
+    if (b == nullptr)
+      throw UsageError("adaptive: the plant model " + setup.plant_model->file +
+                       " is a PI; the adaptive loop's plants are backlashes");
+    EvaluationSetup on = setup;  // the plant's B, the inverse's from adaptive.initial as always
+    on.backlash = *b;
+    on.plant_model.reset();
+    return evaluate_adaptive(on, inverse, adaptive, drift);
+  }
   setup.validate();
   inverse.validate();
   require_filter_within_sampling(setup, inverse);

@@ -7,6 +7,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/plant/cable_plant.hpp"
 #include "cablelash/plant/simulate.hpp"
 
@@ -54,16 +55,24 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
   return out;
 }
 
+/// The model's output over the drive's position series [input unit] from rest: output 0
+/// as near as the model allows at the first position (apply_backlash's start, the cable
+/// plant's rest).
+std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position) {
+  if (const auto* b = std::get_if<BacklashParams>(&model)) return apply_backlash(*b, position, 0.0);
+  return PiModel(std::get<PiParams>(model)).apply_from(position, 0.0);
+}
+
 PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ActuatorSimulation a = simulate_actuator(*s.actuator_model, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = apply_backlash(s.backlash, a.motor, 0.0);
+  const std::vector<double> u = model_output(plant_model_params(s), a.motor);
   return {scaled(a.motor, 1.0 / kDeg), scaled(a.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
 }
 
 PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ServoRun r = simulate_servo(*s.servo, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = apply_backlash(s.backlash, r.position, 0.0);
+  const std::vector<double> u = model_output(plant_model_params(s), r.position);
   return {scaled(r.position, 1.0 / kDeg), scaled(r.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), r.saturated, std::nullopt};
 }
@@ -71,10 +80,20 @@ PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad
 PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   if (s.servo) return run_servo(s, v_rad);
   if (s.actuator_model) return run_identified_actuator(s, v_rad);
-  const BacklashParams b_rad{s.backlash.m, s.backlash.c_r / kDeg, s.backlash.c_l / kDeg};
-  BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), b_rad, s.t, v_rad, s.integrator);
-  return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(r.output_rad),
-          std::move(r.saturated), std::nullopt};
+  const ModelParams model = plant_model_params(s);
+  if (const auto* b = std::get_if<BacklashParams>(&model)) {
+    // The band inside the integrator: the cable's friction load acts across it.
+    const BacklashParams b_rad{b->m, b->c_r / kDeg, b->c_l / kDeg};
+    BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), b_rad, s.t, v_rad, s.integrator);
+    return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(r.output_rad),
+            std::move(r.saturated), std::nullopt};
+  }
+  // A PI: the motor under its inertia load alone (validate() refuses a friction load, which
+  // acts across a backlash's band), then the model on its angle.
+  BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), BacklashParams{1.0, 0.0, 0.0}, s.t, v_rad, s.integrator);
+  std::vector<double> u = scaled(model_output(model, scaled(r.motor_rad, kDeg)), 1.0 / kDeg);
+  return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(u), std::move(r.saturated),
+          std::nullopt};
 }
 
 }  // namespace
@@ -87,9 +106,38 @@ PlantKind parse_plant_kind(const std::string& name) {
 
 std::string to_string(PlantKind kind) { return kind == PlantKind::backlash ? "backlash" : "cable"; }
 
+std::string model_kind(const ModelParams& params) { return params.index() == 0 ? "backlash" : "pi"; }
+
+ModelParams plant_model_params(const EvaluationSetup& s) {
+  if (s.plant_model) return s.plant_model->params;
+  if (s.inverse_pi) return *s.inverse_pi;
+  return s.backlash;
+}
+
+ModelParams inverse_model_params(const EvaluationSetup& s) {
+  if (s.inverse_pi) return *s.inverse_pi;
+  return s.backlash;
+}
+
+std::vector<double> inverse_command(const EvaluationSetup& s, const InverseOptions& inverse) {
+  if (s.inverse_pi) return std::move(compute_pi_inverse(PiModel(*s.inverse_pi), s.t, s.u_d, inverse).v);
+  return std::move(compute_inverse(s.backlash, s.t, s.u_d, inverse).v);
+}
+
 void EvaluationSetup::validate() const {
   scenario.validate();
   backlash.validate("backlash: ");
+  if (inverse_pi) inverse_pi->validate("inverse pi: ");
+  if (plant_model) {
+    if (plant != PlantKind::backlash)
+      throw UsageError("plant model: " + plant_model->file + " is a model plant; the cable plant is the scenario's");
+    if (const auto* b = std::get_if<BacklashParams>(&plant_model->params)) b->validate(plant_model->file + ": ");
+    else std::get<PiParams>(plant_model->params).validate(plant_model->file + ": ");
+  }
+  if (plant == PlantKind::backlash && !servo && !actuator_model && load.coulomb_torque > 0.0 &&
+      std::holds_alternative<PiParams>(plant_model_params(*this)))
+    throw UsageError("coulomb_torque: the cable's friction load acts across a backlash's band, and the plant is a PI "
+                     "model: give --load none (or --coulomb-torque 0), --servo or --actuator");
   if (t.size() != u_d.size()) throw DataError("desired output: t and u_d differ in length");
   if (t.size() < 2) throw DataError("desired output: needs at least 2 samples");
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -187,14 +235,13 @@ void require_filter_within_sampling(const EvaluationSetup& setup, const InverseO
 EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {
   setup.validate();
   require_filter_within_sampling(setup, inverse);
-  const InverseResult v = compute_inverse(setup.backlash, setup.t, setup.u_d, inverse);
-  return evaluate_motor_command(setup, v.v);
+  return evaluate_motor_command(setup, inverse_command(setup, inverse));
 }
 
 EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse, bool validated) {
   if (!validated) setup.validate();
   require_filter_within_sampling(setup, inverse);
-  std::vector<double> v = std::move(compute_inverse(setup.backlash, setup.t, setup.u_d, inverse).v);
+  std::vector<double> v = inverse_command(setup, inverse);
   for (double& x : v) x /= kDeg;
   return metrics_of(setup, v, run_plant(setup, v));
 }

@@ -881,6 +881,14 @@ nlohmann::json to_json(const EvaluationMetrics& m) {
   return j;
 }
 
+nlohmann::json to_json(const ModelParams& params) {
+  if (const auto* b = std::get_if<BacklashParams>(&params))
+    return {{"model", "backlash"}, {"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+  const PiParams& p = std::get<PiParams>(params);
+  return {{"model", "pi"}, {"thresholds", p.thresholds}, {"weights", p.weights}, {"linear_gain", p.linear_gain},
+          {"offset", p.offset}};
+}
+
 nlohmann::json to_json(const SweepRow& row) {
   const SweepPoint& p = row.point;
   nlohmann::json j = {{"run", p.run}, {"inverse", to_string(p.kind)}, {"status", row.status}};

@@ -12,6 +12,15 @@ std::string params_hash(const ParamsFile& file) {
   return content_hash(values.dump());
 }
 
+std::string params_hash(const ModelFile& file) {
+  if (const BacklashParams* b = file.backlash()) return params_hash(ParamsFile{*b, file.input_unit, file.output_unit});
+  const PiParams& p = *file.pi();
+  const nlohmann::json values = {{"model", "pi"},          {"thresholds", p.thresholds},  {"weights", p.weights},
+                                 {"linear_gain", p.linear_gain}, {"offset", p.offset},
+                                 {"input", file.input_unit}, {"output", file.output_unit}};
+  return content_hash(values.dump());
+}
+
 nlohmann::json provenance_to_json(const Provenance& p, bool with_invocation) {
   nlohmann::json doc = nlohmann::json::object();
   if (const auto& inv = invocation(); inv && with_invocation) {

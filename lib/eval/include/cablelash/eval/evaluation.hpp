@@ -1,18 +1,23 @@
 #pragma once
 // One closed-loop run: a desired output u_d (samples) → an inverse (none, exact, zhou,
-// smooth) with the identified backlash → motor command v → actuator → plant → output u,
+// smooth) with the identified model → motor command v → actuator → plant → output u,
 // and its metrics over the window t >= settle_s. Two plants behind one request:
-//   backlash  the scenario's actuator + the identified B on the motor angle (fast, RK4:
-//             backlash_plant.hpp)
+//   backlash  the model plant: the actuator (the scenario's motor, an identified actuator
+//             or a position servo) + a hysteresis model on its position: the inverse's
+//             own (a backlash B, or the PI of a PI params file) or `plant_model`, the
+//             model of another params file (design on one log, evaluate on another)
 //   cable     the scenario's full cable plant on CVODE (true output angle)
-// Angles in degrees (the unit of the identified backlash), rates in deg/s, torque in N m.
+// In the params' units (input_unit, output_unit; degrees for the scenario's motor and the
+// cable plant, whatever the "deg" in the names), rates per second, torque in N m.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "cablelash/core/backlash.hpp"
+#include "cablelash/core/pi_model.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
 #include "cablelash/eval/servo.hpp"
@@ -28,11 +33,29 @@ enum class PlantKind { backlash, cable };
 [[nodiscard]] PlantKind parse_plant_kind(const std::string& name);
 [[nodiscard]] std::string to_string(PlantKind kind);
 
+/// The numbers of a hysteresis model of either kind (a params file's "model").
+using ModelParams = std::variant<BacklashParams, PiParams>;
+[[nodiscard]] std::string model_kind(const ModelParams& params);  //!< "backlash" | "pi"
+
+/// A model plant from a params file other than the inverse's (--plant params:FILE).
+struct PlantModel {
+  ModelParams params;    //!< in the inverse's units (the caller checks the file's)
+  std::string file;      //!< for the records: the file as given
+  std::string hash;      //!< for the records: the hash of the file's values (provenance)
+};
+
 /// What stays the same across the runs of a sweep.
 struct EvaluationSetup {
   PlantKind plant = PlantKind::backlash;
   Scenario scenario;                   //!< actuator (both plants) and cable (cable plant)
-  BacklashParams backlash;             //!< [deg] identified B: the inverse's and the backlash plant's
+  BacklashParams backlash;             //!< identified B: the inverse's and the model plant's (unless below)
+  /// The inverse is this PI (a PI params file) in place of `backlash`'s, and the model
+  /// plant's model unless `plant_model`. The adaptive loop refuses it.
+  std::optional<PiParams> inverse_pi;
+  /// The model plant's model when it is not the inverse's (backlash plant only).
+  std::optional<PlantModel> plant_model;
+  std::string input_unit = "deg";      //!< of v, the drive's position, c_r, c_l, thresholds (records only)
+  std::string output_unit = "deg";     //!< of u_d, u, the error (records only)
   std::vector<double> t;               //!< [s] desired-output sample times, strictly increasing
   std::vector<double> u_d;             //!< [deg] desired output at t
   double settle_s = 10.0;              //!< [s] metrics count from this time on, >= 0, < t.back()
@@ -82,6 +105,15 @@ struct PlantSeries {
   std::vector<std::uint8_t> saturated;                       //!< 1 where the PID hit tau_max
   std::optional<CvodeStats> stats;                           //!< cable plant only
 };
+
+/// The model plant's model: plant_model, else inverse_pi, else backlash.
+[[nodiscard]] ModelParams plant_model_params(const EvaluationSetup& setup);
+/// The inverse's model: inverse_pi, else backlash.
+[[nodiscard]] ModelParams inverse_model_params(const EvaluationSetup& setup);
+
+/// The command of `inverse` for setup's desired samples, with the inverse's model
+/// (compute_inverse or compute_pi_inverse; zhou of a PI: FieldError on "inverse").
+[[nodiscard]] std::vector<double> inverse_command(const EvaluationSetup& setup, const InverseOptions& inverse);
 
 /// The backlash plant's actuator: the scenario's motor and PID with the setup's cable load.
 [[nodiscard]] ActuatorParams loaded_actuator(const EvaluationSetup& setup);

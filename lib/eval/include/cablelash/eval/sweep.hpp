@@ -234,6 +234,9 @@ struct SweepObjective {
 };
 
 [[nodiscard]] nlohmann::json to_json(const EvaluationMetrics& metrics);
+/// {"model": "backlash", "m", "c_r", "c_l"} or {"model": "pi", "thresholds", "weights",
+/// "linear_gain", "offset"}: the numbers in their file's units.
+[[nodiscard]] nlohmann::json to_json(const ModelParams& params);
 [[nodiscard]] nlohmann::json to_json(const SweepRow& row);
 
 /// Where `best` lies on an edge of the grid (settings "grid"): {"edges": [{axis, side,

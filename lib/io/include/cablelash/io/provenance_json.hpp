@@ -22,6 +22,9 @@ struct Provenance {
 /// The hash of a parameter file's values (model, m, c_r, c_l, units): the same for the
 /// file identify wrote and for every command that read it, wherever it lies.
 [[nodiscard]] std::string params_hash(const ParamsFile& file);
+/// The same for a file of any model kind (a backlash's is the one above; a PI's hashes
+/// its thresholds, weights, linear gain, offset and units).
+[[nodiscard]] std::string params_hash(const ModelFile& file);
 
 /// `p` with the process's argv and working folder (where recorded). A sweep table's head
 /// leaves them out (`with_invocation` false): shards, a resumed run and their merge must be
