@@ -34,6 +34,7 @@ struct SweepArgs {
   std::string omega = "10:200:4";
   std::string spacing = "lin";
   std::string zhou_k = "1";
+  bool zhou_given = false;
   bool no_none = false, no_exact = false;
   unsigned threads = 0;
   std::string shard;
@@ -92,7 +93,8 @@ void run_sweep_command(const SweepArgs& a) {
                           static_cast<double>(GridAxis::parse(a.omega, "--omega").n) *
                           (a.adaptive.mode == "rls" ? static_cast<double>(parse_forgetting_axis(
                                                           a.forgetting, "--forgetting", parse_spacing(a.spacing)).size())
-                                                    : 1.0);
+                                                    : 1.0) *
+                          static_cast<double>(std::max<std::size_t>(1, plant_files(a.loop.plant).size()));
   ClosedLoopFootprint footprint;
   footprint.bytes_per_sample = kSweepRunBytesPerSample;
   footprint.runs_at_once = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -109,6 +111,20 @@ void run_sweep_command(const SweepArgs& a) {
   s.zeta = GridAxis::parse(a.zeta, "--zeta");
   s.omega = GridAxis::parse(a.omega, "--omega");
   s.zhou_k = parse_list(a.zhou_k);
+  if (s.setup.inverse_pi) {
+    // zhou is a backlash inverse: a PI file's sweep has none, exact and the grid.
+    if (a.zhou_given && !s.zhou_k.empty())
+      throw UsageError("--zhou-k: zhou is a backlash inverse; --params " + a.loop.params_file +
+                       " is a PI model: give --zhou-k none (or leave it out)");
+    s.zhou_k.clear();
+  }
+  if (!in.plant_models.empty()) {
+    // Every run on each plant (one plant too: the table says which in its plant column).
+    s.plants = std::move(in.plant_models);
+    s.setup.plant_model.reset();
+    if (a.refine) throw UsageError("--refine: refines on one plant; not with --plant params:... (a list of plants)");
+    if (a.confirm > 0) throw UsageError("--confirm: confirms on one plant; not with --plant params:...");
+  }
   s.baseline_none = !a.no_none;
   s.baseline_exact = !a.no_exact;
   if (a.adaptive.needed()) {
@@ -245,12 +261,13 @@ void add_sweep_command(CLI::App& app) {
       "  cablelash sweep ... --adaptive rls --forgetting 0.999,0.9999 --initial-guess 1,0,0   (lambda a third axis)\n"
       "In a Slurm array job --shard defaults to SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT. Table format: "
       "docs/sweep.md.");
-  add_closed_loop_options(cmd, args->loop, "backlash");
+  add_closed_loop_options(cmd, args->loop, "backlash", kSweepPlantHelp);
   cmd->add_option("--zeta", args->zeta, "damping ratio grid LO:HI:N [-]")->capture_default_str();
   cmd->add_option("--omega", args->omega, "natural frequency grid LO:HI:N [rad/s]")->capture_default_str();
   cmd->add_option("--spacing", args->spacing, "grid spacing of both axes: lin | log")
       ->check(CLI::IsMember({"lin", "log"}))->capture_default_str();
-  cmd->add_option("--zhou-k", args->zhou_k, "zhou baselines: comma-separated gains k [s/deg], or none")
+  cmd->add_option("--zhou-k", args->zhou_k, "zhou baselines: comma-separated gains k [s per output unit], or "
+                                           "none (a PI params file: none)")
       ->capture_default_str();
   cmd->add_flag("--no-none", args->no_none, "leave out the uncompensated baseline");
   cmd->add_flag("--no-exact", args->no_exact, "leave out the exact-inverse baseline");
@@ -276,7 +293,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--confirm-plant", args->confirm_plant, "the plant --confirm runs on: cable | backlash")
       ->check(CLI::IsMember({"backlash", "cable"}))->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "no progress, no messages but errors");
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    args->zhou_given = cmd->count("--zhou-k") > 0;
     if (args->refine && args->objective.summary.empty()) throw UsageError("--refine writes into --summary FILE: give it");
     if (args->confirm > 0 && args->objective.summary.empty())
       throw UsageError("--confirm writes into --summary FILE: give it");

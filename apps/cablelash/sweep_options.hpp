@@ -13,11 +13,13 @@ namespace cablelash::cli {
 struct ObjectiveArgs {
   std::string summary;
   std::string objective = "max";
+  std::string over_plants = "worst";
   std::optional<double> max_saturation_fraction, max_rate, max_torque;
 
   [[nodiscard]] SweepObjective objective_value() const {
     SweepObjective o;
     o.rms = objective == "rms";
+    o.mean_over_plants = over_plants == "mean";
     o.max_saturation_fraction = max_saturation_fraction;
     o.max_rate_deg_s = max_rate;
     o.max_torque_Nm = max_torque;
@@ -30,6 +32,9 @@ inline void add_objective_options(CLI::App* cmd, ObjectiveArgs& a) {
   cmd->add_option("--summary", a.summary, "summary JSON: best (zeta, omega), baselines, improvement ratios");
   cmd->add_option("--objective", a.objective, "what best minimizes: max | rms (tracking error)")
       ->check(CLI::IsMember({"max", "rms"}))->capture_default_str();
+  cmd->add_option("--objective-over-plants", a.over_plants, "--plant params:A.json,params:B.json,...: a grid point's "
+                  "objective is the worst plant's or the mean over them: worst | mean")
+      ->check(CLI::IsMember({"worst", "mean"}))->capture_default_str();
   cmd->add_option("--max-saturation-fraction", a.max_saturation_fraction,
                   "best must saturate the motor on at most this share of the window [-]")->check(in_range(0.0, 1.0));
   cmd->add_option("--max-rate", a.max_rate, "best must keep the motor rate below this [deg/s]")->check(non_negative());

@@ -14,6 +14,7 @@
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/closed_loop.hpp"
 #include "cablelash/identify/identify.hpp"
+#include "error_message.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/simulate.hpp"
 
@@ -106,6 +107,33 @@ TEST(Adaptive, WithoutAdaptationItIsEvaluatesFixedInverseBitForBit) {
     EXPECT_EQ(a.run.metrics.max_error_deg, e.metrics.max_error_deg);
     EXPECT_TRUE(a.estimates.empty());
   }
+}
+
+TEST(Adaptive, APlantModelIsTheLoopsPlantAndAPiIsRefused) {
+  // --plant params:FILE of a backlash: the loop's plant is that B, the fixed inverse the
+  // setup's, bit for bit as evaluate's.
+  EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
+  BacklashParams other = s.backlash;
+  other.c_r += 0.3;
+  s.plant_model = PlantModel{other, "other.json", "0"};
+  AdaptiveOptions fixed;
+  fixed.rls = false;
+  fixed.initial = s.backlash;
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), fixed);
+  const EvaluationReport e = evaluate(s, smooth());
+  ASSERT_EQ(a.run.u, e.u);
+  EvaluationSetup plain = s;
+  plain.plant_model.reset();
+  EXPECT_NE(evaluate(plain, smooth()).u, e.u);  // the plant model mattered
+  // RLS estimates a backlash: a PI inverse or plant is refused, by name.
+  s.plant_model->params = PiParams::from_backlash(other);
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("is a PI"),
+            std::string::npos);
+  s.plant_model.reset();
+  s.inverse_pi = PiParams::from_backlash(s.backlash);
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
+                .find("the inverse is a PI model"),
+            std::string::npos);
 }
 
 TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunBitForBit) {

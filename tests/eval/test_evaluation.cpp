@@ -111,3 +111,115 @@ TEST(Evaluation, ACvodeFailureIsASolverErrorNamingTheFlag) {
 
 }  // namespace
 }  // namespace cablelash
+
+// ---------------------------------------------------------------- models of any kind (issue 16)
+
+namespace cablelash {
+namespace {
+
+/// A catheter-like setup in mm in, deg out, on an ideal servo: the desired output a
+/// sine of 6 deg at 0.5 Hz about 30 deg, 1 kHz, 6 s, metrics after 2 s (one cycle wipes
+/// every play's memory: the stroke 1.2 mm exceeds twice the largest threshold).
+EvaluationSetup servo_setup() {
+  EvaluationSetup s;
+  s.scenario = load_scenario("laprotek");
+  s.servo = ServoParams::parse("ideal");
+  s.input_unit = "mm";
+  s.output_unit = "deg";
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=6,freq=0.5,offset=30"), 1000.0, 6.0);
+  s.t = d.t;
+  s.u_d = d.value;
+  s.settle_s = 2.0;
+  return s;
+}
+
+PiParams catheter_like_pi() {
+  PiParams p;
+  p.thresholds = {0.0, 0.1, 0.2, 0.4};
+  p.weights = {1.0, 4.0, 2.0, 1.5};  // slope 8.5 + 1.5 deg/mm
+  p.linear_gain = 1.5;
+  p.offset = 30.0;
+  return p;
+}
+
+/// The PI sum of plays, written out here (not the library's PiModel): any start, since
+/// the run's first cycle wipes it.
+std::vector<double> pi_reference(const PiParams& p, const std::vector<double>& v) {
+  std::vector<double> z(p.thresholds.size(), v.front()), u(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    u[k] = p.linear_gain * v[k] + p.offset;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      z[i] = std::min(std::max(z[i], v[k] - p.thresholds[i]), v[k] + p.thresholds[i]);
+      u[k] += p.weights[i] * z[i];
+    }
+  }
+  return u;
+}
+
+TEST(ModelPlant, APiPlantIsTheSumOfPlaysOnTheServosPosition) {
+  EvaluationSetup s = servo_setup();
+  s.inverse_pi = catheter_like_pi();
+  const EvaluationReport r = evaluate(s, inverse(InverseKind::none));
+  const std::vector<double> u = pi_reference(*s.inverse_pi, r.v);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    if (r.t[k] >= s.settle_s) worst = std::max(worst, std::abs(r.u[k] - u[k]));
+  EXPECT_LT(worst, 1e-10);
+  // none of a PI: the loop's centre line u = (g + sum w) v + d, inverted.
+  for (std::size_t k = 0; k < r.t.size(); k += 97) EXPECT_NEAR(r.v[k], (r.u_d[k] - 30.0) / 10.0, 1e-12);
+}
+
+TEST(ModelPlant, ThePiInverseOnItsOwnPiPlantTracksExactly) {
+  EvaluationSetup s = servo_setup();
+  s.inverse_pi = catheter_like_pi();
+  // A linear term: the exact inverse has no jumps, and smooth is exact (pi_inverse.hpp).
+  for (InverseKind kind : {InverseKind::exact, InverseKind::smooth}) {
+    const EvaluationMetrics m = evaluate_metrics(s, inverse(kind));
+    EXPECT_LT(m.max_error_deg, 1e-9) << to_string(kind);
+  }
+  // Without one (g = 0, r_1 > 0) smooth filters the first play's jumps; still close.
+  s.inverse_pi->linear_gain = 0.0;
+  s.inverse_pi->thresholds = {0.05, 0.1, 0.2, 0.4};
+  EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::exact)).max_error_deg, 1e-9);
+  const double smooth = evaluate_metrics(s, inverse(InverseKind::smooth)).rms_error_deg;
+  EXPECT_GT(smooth, 1e-6);
+  EXPECT_LT(smooth, 0.5);
+}
+
+TEST(ModelPlant, ABacklashShiftedByDeltaLeavesTheErrorMDelta) {
+  // B'(v) = B(v - delta): under B's exact inverse the output is u_d - m delta once the
+  // plant's start is wiped, so the max and the rms error are both m delta = 0.2 deg.
+  EvaluationSetup s = servo_setup();
+  s.backlash = {2.0, 14.0, 13.0};
+  s.plant_model = PlantModel{BacklashParams{2.0, 14.1, 13.1}, "shifted.json", "0"};
+  const EvaluationMetrics m = evaluate_metrics(s, inverse(InverseKind::exact));
+  EXPECT_NEAR(m.max_error_deg, 0.2, 1e-9);
+  EXPECT_NEAR(m.rms_error_deg, 0.2, 1e-9);
+  // And the PI of that shifted backlash is the same plant (one operator, pi_model.hpp).
+  s.plant_model->params = PiParams::from_backlash(BacklashParams{2.0, 14.1, 13.1});
+  EXPECT_NEAR(evaluate_metrics(s, inverse(InverseKind::exact)).rms_error_deg, 0.2, 1e-9);
+}
+
+TEST(ModelPlant, APiPlantBehindTheScenariosMotorRefusesTheFrictionLoad) {
+  EvaluationSetup s = laprotek_setup(PlantKind::backlash, 3.0, 1.0);
+  s.inverse_pi = PiParams::from_backlash(s.backlash);
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_metrics(s, inverse(InverseKind::exact)); })
+                .find("coulomb_torque: the cable's friction load acts across a backlash's band"),
+            std::string::npos);
+  // Without it, the motor's angle under its inertia then the one-operator PI: the
+  // backlash's own plant without friction, to rounding.
+  s.load.coulomb_torque = 0.0;
+  const double pi = evaluate_metrics(s, inverse(InverseKind::exact)).max_error_deg;
+  s.inverse_pi.reset();
+  EXPECT_NEAR(pi, evaluate_metrics(s, inverse(InverseKind::exact)).max_error_deg, 1e-9);
+}
+
+TEST(ModelPlant, TheCablePlantTakesNoPlantModel) {
+  EvaluationSetup s = laprotek_setup(PlantKind::cable, 3.0, 1.0);
+  s.plant_model = PlantModel{s.backlash, "other.json", "0"};
+  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("plant model: other.json is a model plant"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace cablelash

@@ -55,24 +55,27 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
   return out;
 }
 
-/// The model's output over the drive's position series [input unit] from rest: output 0
-/// as near as the model allows at the first position (apply_backlash's start, the cable
-/// plant's rest).
-std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position) {
+/// The model's output over the drive's position series [input unit] from rest. A
+/// backlash starts at output 0 clamped into its band (apply_backlash's start, the cable
+/// plant's rest): its first stroke wipes that. A PI starts at the desired output's first
+/// value `u_d0`, as near as its plays allow (the state the PI inverse assumes): a play
+/// wider than the strokes keeps its start for ever, so a start at 0 would be an offset
+/// of the whole run.
+std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position, double u_d0) {
   if (const auto* b = std::get_if<BacklashParams>(&model)) return apply_backlash(*b, position, 0.0);
-  return PiModel(std::get<PiParams>(model)).apply_from(position, 0.0);
+  return PiModel(std::get<PiParams>(model)).apply_from(position, u_d0);
 }
 
 PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ActuatorSimulation a = simulate_actuator(*s.actuator_model, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = model_output(plant_model_params(s), a.motor);
+  const std::vector<double> u = model_output(plant_model_params(s), a.motor, s.u_d.front());
   return {scaled(a.motor, 1.0 / kDeg), scaled(a.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
 }
 
 PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ServoRun r = simulate_servo(*s.servo, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = model_output(plant_model_params(s), r.position);
+  const std::vector<double> u = model_output(plant_model_params(s), r.position, s.u_d.front());
   return {scaled(r.position, 1.0 / kDeg), scaled(r.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), r.saturated, std::nullopt};
 }
@@ -91,7 +94,7 @@ PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_
   // A PI: the motor under its inertia load alone (validate() refuses a friction load, which
   // acts across a backlash's band), then the model on its angle.
   BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), BacklashParams{1.0, 0.0, 0.0}, s.t, v_rad, s.integrator);
-  std::vector<double> u = scaled(model_output(model, scaled(r.motor_rad, kDeg)), 1.0 / kDeg);
+  std::vector<double> u = scaled(model_output(model, scaled(r.motor_rad, kDeg), s.u_d.front()), 1.0 / kDeg);
   return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(u), std::move(r.saturated),
           std::nullopt};
 }

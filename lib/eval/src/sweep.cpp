@@ -14,6 +14,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -191,8 +192,20 @@ void SweepSettings::validate() const {
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
   if (adaptive) {
     adaptive->validate();
+    if (setup.inverse_pi)
+      throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run "
+                       "the sweep without --adaptive rls");
     if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
       throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+  }
+  if (!plants.empty()) {
+    if (adaptive) throw UsageError("plants: a sweep over many plants runs the fixed inverse; not with --adaptive rls");
+    if (setup.plant_model) throw UsageError("plants: give the plant models as the list, not setup.plant_model too");
+    for (const PlantModel& p : plants) {
+      EvaluationSetup on = setup;
+      on.plant_model = p;
+      on.validate();
+    }
   }
 }
 
@@ -217,7 +230,6 @@ nlohmann::json settings_json(const SweepSettings& s) {
       {"version", kVersion},
       {"plant", to_string(e.plant)},
       {"scenario", scenario_to_json(e.scenario)},
-      {"backlash_deg", {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}}},
       {"desired", {{"source", s.desired_source}, {"samples", e.t.size()}, {"t_first_s", e.t.front()},
                    {"t_last_s", e.t.back()}, {"samples_hash", hex}}},
       {"settle_s", e.settle_s},
@@ -225,6 +237,30 @@ nlohmann::json settings_json(const SweepSettings& s) {
                 {"omega_rad_s", {{"lo", s.omega.lo}, {"hi", s.omega.hi}, {"n", s.omega.n}}},
                 {"spacing", to_string(s.spacing)}}},
       {"baselines", {{"none", s.baseline_none}, {"exact", s.baseline_exact}, {"zhou_k_s_per_deg", s.zhou_k}}}};
+  // The inverse's model in its units; a sweep in degrees of a backlash keeps its settings
+  // (and hash) as before models and units were recorded.
+  const bool degrees = e.input_unit == "deg" && e.output_unit == "deg";
+  if (!degrees) {
+    doc["units"] = {{"input", e.input_unit}, {"output", e.output_unit}};
+    doc["baselines"].erase("zhou_k_s_per_deg");
+    doc["baselines"]["zhou_k_s_per_output_unit"] = s.zhou_k;
+  }
+  if (e.inverse_pi) {
+    doc["model"] = "pi";
+    doc["pi"] = to_json(ModelParams{*e.inverse_pi});
+  } else {
+    doc[degrees ? "backlash_deg" : "backlash"] = {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}};
+  }
+  auto plant_json = [](const PlantModel& p) {
+    return nlohmann::json{{"file", std::filesystem::path(p.file).filename().string()},
+                          {"params_hash", p.hash},
+                          {"params", to_json(p.params)}};
+  };
+  if (e.plant_model) doc["plant_model"] = plant_json(*e.plant_model);
+  if (!s.plants.empty()) {
+    doc["plants"] = nlohmann::json::array();
+    for (const PlantModel& p : s.plants) doc["plants"].push_back(plant_json(p));
+  }
   if (e.plant == PlantKind::backlash) {
     doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
                              {"coulomb_torque_Nm", e.load.coulomb_torque},
@@ -289,7 +325,17 @@ std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
       for (std::size_t j = 0; j < ws.size(); ++j)
         add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j), lambdas[l],
              s.adaptive ? static_cast<long>(l) : -1});
-  return points;
+  if (s.plants.empty()) return points;
+  // Every run on every plant, the plant outermost: each plant a whole table.
+  std::vector<SweepPoint> all;
+  all.reserve(points.size() * s.plants.size());
+  for (std::size_t p = 0; p < s.plants.size(); ++p)
+    for (SweepPoint q : points) {
+      q.run = all.size();
+      q.plant_index = static_cast<long>(p);
+      all.push_back(q);
+    }
+  return all;
 }
 
 InverseOptions inverse_options(const SweepPoint& p) {
@@ -324,6 +370,10 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
       AdaptiveReport r = evaluate_adaptive(settings.setup, inverse_options(point), o, settings.adaptive->drift);
       row.metrics = r.run.metrics;
       if (o.rls) row.adaptive = r.stats;
+    } else if (point.plant_index >= 0) {
+      EvaluationSetup on = settings.setup;  // validated with each plant in settings.validate()
+      on.plant_model = settings.plants.at(static_cast<std::size_t>(point.plant_index));
+      row.metrics = evaluate_metrics(on, inverse_options(point), true);
     } else {
       row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
     }
@@ -359,10 +409,14 @@ const std::vector<std::string> kAdaptiveColumns = {
 constexpr std::size_t kAdaptiveCounts = 8;  // of kAdaptiveColumns, then the final estimate's 3
 
 std::vector<std::string> columns(const TableLayout& layout) {
-  std::vector<std::string> c = {"run", "inverse", "zhou_k_s_per_deg", "zeta", "omega_rad_s", "zeta_index",
-                                "omega_index"};
+  // A "_deg" name only where the quantity is in degrees (mm in, deg out: a catheter).
+  const bool out_deg = layout.output_unit == "deg", in_deg = layout.input_unit == "deg";
+  std::vector<std::string> c = {"run", "inverse", out_deg ? "zhou_k_s_per_deg" : "zhou_k", "zeta", "omega_rad_s",
+                                "zeta_index", "omega_index"};
   if (layout.adaptive) c.insert(c.end(), kLambdaColumns.begin(), kLambdaColumns.end());
-  c.insert(c.end(), {"status", "max_error_deg", "rms_error_deg", "max_tracking_deg", "peak_rate_deg_s",
+  if (layout.plants) c.push_back("plant");
+  c.insert(c.end(), {"status", out_deg ? "max_error_deg" : "max_error", out_deg ? "rms_error_deg" : "rms_error",
+                     in_deg ? "max_tracking_deg" : "max_tracking", in_deg ? "peak_rate_deg_s" : "peak_rate",
                      "peak_torque_Nm", "saturation_fraction", "window_samples"});
   if (layout.adaptive) c.insert(c.end(), kAdaptiveColumns.begin(), kAdaptiveColumns.end());
   if (layout.plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
@@ -418,7 +472,22 @@ bool split_fields(std::string_view line, std::vector<std::string>& fields) {
   }
 }
 
-std::string units_line() {
+std::string units_line(const TableLayout& layout) {
+  const std::string& iu = layout.input_unit;
+  const std::string& ou = layout.output_unit;
+  std::string plants = layout.plants ? "; plant [-]: the index into the settings' plants (from 0)" : "";
+  if (iu != "deg" || ou != "deg")
+    return "# units: zhou_k" + std::string(ou == "deg" ? "_s_per_deg" : "") + " [s/" + ou +
+           "], zeta [-], omega_rad_s [rad/s], max_error" + (ou == "deg" ? "_deg" : "") + ", rms_error" +
+           (ou == "deg" ? "_deg" : "") + " [" + ou + "] (the output's unit), max_tracking" +
+           (iu == "deg" ? "_deg" : "") + " [" + iu + "], peak_rate" + (iu == "deg" ? "_deg_s" : "") + " [" + iu +
+           "/s] (the drive's, in the input's unit), peak_torque_Nm [N m], saturation_fraction [-] (of the window's "
+           "samples)" + plants + "; metrics over t >= settle_s; an empty cell is not applicable (or the run failed: "
+           "status)\n";
+  if (layout.plants)
+    return "# units: zhou_k_s_per_deg [s/deg], zeta [-], omega_rad_s [rad/s], *_deg [deg], peak_rate_deg_s "
+           "[deg/s], peak_torque_Nm [N m], saturation_fraction [-] (of the window's samples)" + plants +
+           "; metrics over t >= settle_s; an empty cell is not applicable (or the run failed: status)\n";
   return "# units: zhou_k_s_per_deg [s/deg], zeta [-], omega_rad_s [rad/s], *_deg [deg], peak_rate_deg_s "
          "[deg/s], peak_torque_Nm [N m], saturation_fraction [-] (of the window's samples); metrics over t >= "
          "settle_s; an empty cell is not applicable (or the run failed: status)\n";
@@ -435,9 +504,20 @@ std::string adaptive_units_line() {
 Provenance sweep_provenance(const nlohmann::json& settings) {
   Provenance p;
   try {
-    const nlohmann::json& b = settings.at("backlash_deg");
-    p.params_hash = params_hash(ParamsFile{{b.at("m").get<double>(), b.at("c_r").get<double>(), b.at("c_l").get<double>()},
-                                           "deg", "deg"});
+    ModelFile model;
+    if (settings.contains("units")) {
+      model.input_unit = settings.at("units").at("input").get<std::string>();
+      model.output_unit = settings.at("units").at("output").get<std::string>();
+    }
+    if (settings.contains("pi")) {
+      const nlohmann::json& pi = settings.at("pi");
+      model.params = PiParams{pi.at("thresholds").get<std::vector<double>>(), pi.at("weights").get<std::vector<double>>(),
+                              pi.at("linear_gain").get<double>(), pi.at("offset").get<double>()};
+    } else {
+      const nlohmann::json& b = settings.contains("backlash") ? settings.at("backlash") : settings.at("backlash_deg");
+      model.params = BacklashParams{b.at("m").get<double>(), b.at("c_r").get<double>(), b.at("c_l").get<double>()};
+    }
+    p.params_hash = params_hash(model);
     const Scenario scenario = scenario_from_json(settings.at("scenario"), "sweep settings: scenario");
     p.scenario_hash = scenario_hash(scenario);
     p.bundled_scenario = bundled_scenario_of(scenario);
@@ -456,8 +536,8 @@ std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, co
   head += "# provenance: " + provenance_to_json(sweep_provenance(settings), false).dump() + "\n";
   head += "# runs: " + std::to_string(runs) + "\n";
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
-  head += units_line();
   const TableLayout layout = TableLayout::of(settings);
+  head += units_line(layout);
   if (layout.adaptive) head += adaptive_units_line();
   head += header_row(layout);
   return head;
@@ -471,6 +551,15 @@ TableLayout TableLayout::of(const nlohmann::json& settings) {
     throw DataError("settings: no valid \"plant\"");
   }
   layout.adaptive = settings.contains("adaptive");
+  layout.plants = settings.contains("plants");
+  if (settings.contains("units")) {
+    try {
+      layout.input_unit = settings.at("units").at("input").get<std::string>();
+      layout.output_unit = settings.at("units").at("output").get<std::string>();
+    } catch (const std::exception&) {
+      throw DataError("settings: \"units\" needs \"input\" and \"output\"");
+    }
+  }
   return layout;
 }
 
@@ -486,6 +575,7 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
     line += (p.forgetting_index >= 0 ? format_number(p.forgetting) : "") + ",";
     line += (p.forgetting_index >= 0 ? std::to_string(p.forgetting_index) : "") + ",";
   }
+  if (layout.plants) line += (p.plant_index >= 0 ? std::to_string(p.plant_index) : "") + ",";
   line += row.status + ",";
   const EvaluationMetrics& m = row.metrics;
   const PlantKind plant = layout.plant;
@@ -610,6 +700,11 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       const bool has_lambda = number(c, p.forgetting);
       if (count(c + 1, p.forgetting_index) != has_lambda) throw bad("lambda and lambda_index: one without the other");
       c += 2;
+    }
+    if (f.layout.plants) {
+      if (!count(c, p.plant_index) || p.plant_index >= static_cast<long>(f.settings.at("plants").size()))
+        throw bad("plant: missing or not an index into the settings' plants");
+      ++c;
     }
     row.status = fields[c++];
     if (row.status.empty()) throw bad("status: empty");
@@ -903,6 +998,7 @@ nlohmann::json to_json(const SweepRow& row) {
     j["lambda"] = p.forgetting;
     j["lambda_index"] = p.forgetting_index;
   }
+  if (p.plant_index >= 0) j["plant"] = p.plant_index;
   if (row.ok()) j["metrics"] = to_json(row.metrics);
   if (row.adaptive) {
     const AdaptiveStats& a = *row.adaptive;
@@ -942,37 +1038,142 @@ nlohmann::json best_on_edge(const nlohmann::json& grid, const SweepPoint& best) 
                           " rad/s) lies on the grid's " + where + ": the optimum may lie beyond it; " + widen}};
 }
 
+void label_metric_units(nlohmann::json& m, const std::string& iu, const std::string& ou) {
+  if (iu == "deg" && ou == "deg") return;
+  const auto rename = [&](const char* from, const char* to, bool lies) {
+    if (!lies || !m.contains(from)) return;
+    m[to] = m[from];
+    m.erase(from);
+  };
+  rename("max_error_deg", "max_error", ou != "deg");
+  rename("rms_error_deg", "rms_error", ou != "deg");
+  rename("max_tracking_deg", "max_tracking", iu != "deg");
+  rename("peak_rate_deg_s", "peak_rate", iu != "deg");
+  m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
+}
+
 nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
                                const SweepObjective& objective) {
   objective.validate();
-  const std::string metric = objective.rms ? "rms_error_deg" : "max_error_deg";
+  const TableLayout layout = TableLayout::of(settings);
+  const std::string& iu = layout.input_unit;
+  const std::string& ou = layout.output_unit;
+  const std::string metric = std::string(objective.rms ? "rms_error" : "max_error") + (ou == "deg" ? "_deg" : "");
   auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
-  const SweepRow* best = nullptr;
-  std::size_t ok = 0, feasible = 0;
+  auto row_json = [&](const SweepRow& r) {
+    nlohmann::json j = to_json(r);
+    if (j.contains("metrics")) label_metric_units(j["metrics"], iu, ou);
+    if (ou != "deg" && j.contains("zhou_k_s_per_deg")) {
+      j["zhou_k_s_per_output_unit"] = j["zhou_k_s_per_deg"];
+      j.erase("zhou_k_s_per_deg");
+    }
+    return j;
+  };
+  // A candidate is a run, or with many plants a point over all of them (feasible on
+  // each, its value the worst plant's or the mean).
+  const bool many = layout.plants;
+  const nlohmann::json plants = many ? settings.at("plants") : nlohmann::json::array();
+  const std::size_t n_plants = many ? plants.size() : 1;
+  std::vector<std::vector<const SweepRow*>> groups;
+  std::map<std::tuple<int, double, long, long, long>, std::size_t> group_of;
+  std::size_t ok = 0;
   std::map<std::string, std::size_t> failures;
   for (const SweepRow& r : rows) {
-    if (!r.ok()) {
-      ++failures[r.status];
+    if (r.ok()) ++ok;
+    else ++failures[r.status];
+    if (!many) {
+      groups.push_back({&r});
       continue;
     }
-    ++ok;
-    if (r.point.kind != InverseKind::smooth || !objective.feasible(r.metrics)) continue;
-    ++feasible;
-    if (best == nullptr || objective.value(r.metrics) < objective.value(best->metrics)) best = &r;
+    const SweepPoint& p = r.point;
+    const auto key = std::make_tuple(static_cast<int>(p.kind), p.k, p.zeta_index, p.omega_index, p.forgetting_index);
+    const auto [it, fresh] = group_of.emplace(key, groups.size());
+    if (fresh) groups.emplace_back(n_plants, nullptr);
+    if (p.plant_index < 0 || static_cast<std::size_t>(p.plant_index) >= n_plants)
+      throw DataError("sweep rows: run " + std::to_string(p.run) + " has no plant of the settings' plants");
+    groups[it->second][static_cast<std::size_t>(p.plant_index)] = &r;
   }
+  struct Outcome {
+    bool complete = true;  // every plant's run is there and ok
+    bool feasible = true;
+    double value = 0.0;
+    const SweepRow* decisive = nullptr;  // the worst plant's run (the run itself with one plant)
+  };
+  auto outcome = [&](const std::vector<const SweepRow*>& g) {
+    Outcome o;
+    double sum = 0.0, worst = 0.0;
+    for (const SweepRow* r : g) {
+      if (r == nullptr || !r->ok()) {
+        o.complete = o.feasible = false;
+        continue;
+      }
+      if (!objective.feasible(r->metrics)) o.feasible = false;
+      const double v = objective.value(r->metrics);
+      sum += v;
+      if (o.decisive == nullptr || v > worst) {
+        worst = v;
+        o.decisive = r;
+      }
+    }
+    o.feasible = o.feasible && o.complete;
+    o.value = objective.mean_over_plants ? sum / static_cast<double>(g.size()) : worst;
+    return o;
+  };
+  auto over_plants = [&](const std::vector<const SweepRow*>& g, const Outcome& o) {
+    nlohmann::json each = nlohmann::json::array();
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      nlohmann::json e = {{"plant", i}, {"file", plants.at(i).at("file")}, {"model", plants.at(i).at("params").at("model")}};
+      if (g[i] == nullptr) {
+        e["status"] = "missing";
+      } else {
+        e["status"] = g[i]->status;
+        if (g[i]->ok()) {
+          e["metrics"] = to_json(g[i]->metrics);
+          label_metric_units(e["metrics"], iu, ou);
+        } else {
+          e["message"] = g[i]->message;
+        }
+      }
+      each.push_back(std::move(e));
+    }
+    return nlohmann::json{{"objective", objective.mean_over_plants ? "mean" : "worst"},
+                          {"metric", metric},
+                          {"value", o.complete ? nlohmann::json(o.value) : nlohmann::json(nullptr)},
+                          {"plants", each}};
+  };
+  const std::vector<const SweepRow*>* best = nullptr;
+  Outcome best_outcome;
+  std::size_t feasible = 0;
+  for (const auto& g : groups) {
+    const SweepRow* any = g.front() != nullptr ? g.front() : g.back();
+    if (any == nullptr || any->point.kind != InverseKind::smooth) continue;
+    const Outcome o = outcome(g);
+    if (!o.feasible) continue;
+    ++feasible;
+    if (best == nullptr || o.value < best_outcome.value) {
+      best = &g;
+      best_outcome = o;
+    }
+  }
+  nlohmann::json objective_json = {{"metric", metric},
+                                   {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
+                                                    {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
+                                                    {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
+  if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
   nlohmann::json doc = {
       {"schema_version", 1},
       {"settings_hash", settings_hash(settings)},
       {"settings", settings},
       {"provenance", provenance_to_json(sweep_provenance(settings))},
-      {"objective", {{"metric", metric},
-                     {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
-                                      {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
-                                      {"max_torque_Nm", limit(objective.max_torque_Nm)}}}}},
+      {"objective", objective_json},
       {"counts", {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
                   {"feasible_grid_points", feasible}}},
       {"best", nullptr},
       {"baselines", nlohmann::json::array()}};
+  if (many) {
+    doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
+    for (const nlohmann::json& p : plants) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
+  }
   // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
   try {
     const nlohmann::json& g = settings.at("grid");
@@ -986,8 +1187,12 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
   } catch (const std::exception& e) {
     throw DataError(std::string("sweep settings: grid: ") + e.what());
   }
-  if (best != nullptr) doc["best"] = to_json(*best);
-  doc["best_on_edge"] = best != nullptr ? best_on_edge(settings.at("grid"), best->point) : nlohmann::json(nullptr);
+  if (best != nullptr) {
+    doc["best"] = row_json(*best_outcome.decisive);
+    if (many) doc["best"]["over_plants"] = over_plants(*best, best_outcome);
+  }
+  doc["best_on_edge"] =
+      best != nullptr ? best_on_edge(settings.at("grid"), best_outcome.decisive->point) : nlohmann::json(nullptr);
   if (settings.contains("adaptive")) {
     // The best of each λ's ζ × ω grid: how much the forgetting factor matters.
     std::map<long, const SweepRow*> per_lambda;
@@ -997,18 +1202,22 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
       if (b == nullptr || objective.value(r.metrics) < objective.value(b->metrics)) b = &r;
     }
     doc["best_per_lambda"] = nlohmann::json::array();
-    for (const auto& [index, row] : per_lambda) doc["best_per_lambda"].push_back(to_json(*row));
+    for (const auto& [index, row] : per_lambda) doc["best_per_lambda"].push_back(row_json(*row));
   }
-  for (const SweepRow& r : rows) {
-    if (r.point.kind == InverseKind::smooth) continue;
-    nlohmann::json b = to_json(r);
-    if (r.ok()) {
-      b["feasible"] = objective.feasible(r.metrics);
-      const double best_value = best != nullptr ? objective.value(best->metrics) : 0.0;
+  for (const auto& g : groups) {
+    const Outcome o = outcome(g);
+    const SweepRow* shown = o.decisive;
+    for (const SweepRow* r : g) shown = shown != nullptr ? shown : r;
+    if (shown == nullptr || shown->point.kind == InverseKind::smooth) continue;
+    nlohmann::json b = row_json(*shown);
+    if (o.complete) {
+      b["feasible"] = o.feasible;
+      const double best_value = best != nullptr ? best_outcome.value : 0.0;
       // How many times the best grid point's error fits into the baseline's.
-      b["ratio_to_best"] = best != nullptr && best_value > 0.0 ? nlohmann::json(objective.value(r.metrics) / best_value)
+      b["ratio_to_best"] = best != nullptr && best_value > 0.0 ? nlohmann::json(o.value / best_value)
                                                                : nlohmann::json(nullptr);
     }
+    if (many) b["over_plants"] = over_plants(g, o);
     doc["baselines"].push_back(std::move(b));
   }
   return doc;

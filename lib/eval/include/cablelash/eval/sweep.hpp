@@ -96,6 +96,10 @@ struct SweepSettings {
   bool baseline_exact = true;
   std::vector<double> zhou_k = {1.0};  //!< [s/deg] one zhou baseline per k
   std::optional<AdaptiveSweep> adaptive;  //!< the adaptive loop with online RLS, λ a third axis
+  /// Model plants (--plant params:A.json,params:B.json,...): every run on each, the plant
+  /// outermost (run = i_plant · runs per plant + the run on one plant). Empty: the setup's
+  /// own plant. Not with `adaptive` nor setup.plant_model.
+  std::vector<PlantModel> plants;
 
   void validate() const;  //!< UsageError / DataError naming the field
 };
@@ -116,6 +120,7 @@ struct SweepPoint {
   long omega_index = -1;
   double forgetting = 0.0;     //!< [-] λ: adaptive grid points only
   long forgetting_index = -1;  //!< -1: baselines, or not an adaptive sweep
+  long plant_index = -1;       //!< index into SweepSettings::plants; -1: the setup's own plant
 };
 [[nodiscard]] std::vector<SweepPoint> sweep_points(const SweepSettings& settings);
 [[nodiscard]] InverseOptions inverse_options(const SweepPoint& point);
@@ -146,6 +151,9 @@ struct SweepRow {
 struct TableLayout {
   PlantKind plant = PlantKind::backlash;
   bool adaptive = false;
+  bool plants = false;             //!< a "plant" column (settings "plants")
+  std::string input_unit = "deg";  //!< settings "units" (absent: degrees); names the columns
+  std::string output_unit = "deg";
   [[nodiscard]] static TableLayout of(const nlohmann::json& settings);  //!< DataError for bad settings
 };
 [[nodiscard]] std::string format_sweep_row(const SweepRow& row, const TableLayout& layout);
@@ -223,6 +231,7 @@ struct MergeReport {
 /// What "best" means: the objective, and the actuator limits a run must respect.
 struct SweepObjective {
   bool rms = false;                              //!< false: max error, true: RMS error
+  bool mean_over_plants = false;                 //!< many plants: false the worst plant's, true their mean
   std::optional<double> max_saturation_fraction; //!< [-]
   std::optional<double> max_rate_deg_s;          //!< [deg/s]
   std::optional<double> max_torque_Nm;           //!< [N m]
@@ -244,8 +253,15 @@ struct SweepObjective {
 /// or null when it lies inside (an axis of one value has no edge).
 [[nodiscard]] nlohmann::json best_on_edge(const nlohmann::json& grid, const SweepPoint& best);
 
+/// The metrics' JSON keys in the params' units: a "_deg" key that would label another
+/// unit loses it ("max_tracking" for mm) and "units" says each (nothing changes in degrees).
+void label_metric_units(nlohmann::json& metrics, const std::string& input_unit, const std::string& output_unit);
+
 /// The summary document: best feasible grid point, baselines beside it and the ratio
-/// baseline / best of the objective, counts. Only the table's information (reproducible);
+/// baseline / best of the objective, counts. With many plants (settings "plants") a grid
+/// point is feasible where it is on every plant, its objective is the worst plant's (or
+/// the mean over them), and "best" and each baseline carry "over_plants": the objective's
+/// value and each plant's error at that point. Only the table's information (reproducible);
 /// the caller adds execution details and refinement.
 [[nodiscard]] nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
                                              const SweepObjective& objective);
