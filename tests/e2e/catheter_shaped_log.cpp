@@ -4,16 +4,17 @@
 // `Angle x` [deg] out through a known backlash (tests/log_simulation.hpp: eq. (1) directly,
 // not the code under test), so the end-to-end cases that only need a log of that shape run
 // without the shared folder.
-//   cablelash_catheter_shaped_log OUT.csv
+//   cablelash_catheter_shaped_log OUT.csv [SEED]   (another seed: another log of the same device)
 // The truth: m = 2.5 deg/mm, c_r = 0.4 mm, c_l = -0.3 mm (identify must find it).
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "log_simulation.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s OUT.csv\n", argv[0]);
+  if (argc != 2 && argc != 3) {
+    std::fprintf(stderr, "usage: %s OUT.csv [SEED]\n", argv[0]);
     return 2;
   }
   cablelash::testing::LogSpec spec;
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   spec.motor_quantum = 0.001;   // [mm]
   spec.output_quantum = 0.005;  // [deg]
   spec.noise_deg = 0.01;
+  if (argc == 3) spec.seed = std::strtoull(argv[2], nullptr, 10);
   const auto log = cablelash::testing::simulate_log(spec);
   const std::filesystem::path out(argv[1]);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());

@@ -40,3 +40,16 @@ cablelash_e2e(evaluate.bad_zeta EXIT 2 STDERR "zeta: must be a finite number > 0
 cablelash_e2e(evaluate.unwritable_metrics_leaves_no_series EXIT 73 STDERR "/nonexistent-dir/m.json" NO_FILE run.csv
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o run.csv
           --metrics /nonexistent-dir/m.json)
+
+# The closed loop with models of any kind (issues 15, 16): the PI inverse on the PI plant
+# of one log tracks another log's output (<= 0.05 deg rms), the backlash inverse beside
+# it, a sweep over both logs' plants, units, refusals (tests/e2e/model_plants.sh): on the
+# catheter's data_1_1 and data_1_5, and on two generated logs of that shape.
+add_test(NAME e2e.model_plants.catheter
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/model_plants_catheter shared ${CABLELASH_SHARED_DIR})
+set_tests_properties(e2e.model_plants.catheter PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS shared-data)
+add_test(NAME e2e.model_plants.generated
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/model_plants_generated generated $<TARGET_FILE:cablelash_catheter_shaped_log>)
+set_tests_properties(e2e.model_plants.generated PROPERTIES TIMEOUT 300)

@@ -541,3 +541,119 @@ TEST(Sweep, ReproducesThePapersFirstExperiment) {
 
 }  // namespace
 }  // namespace cablelash
+
+// ---------------------------------------------------------------- many plants (issue 15)
+
+namespace cablelash {
+namespace {
+
+/// mm in, deg out on an ideal servo: the inverse's B and two plants, B shifted by 0.05 mm
+/// and the PI of B shifted by 0.1 mm (under B's exact inverse: errors m delta = 0.1 and
+/// 0.2 deg once the first stroke wiped the start).
+SweepSettings catheter_like_sweep() {
+  SweepSettings s;
+  EvaluationSetup& e = s.setup;
+  e.scenario = load_scenario("laprotek");
+  e.servo = ServoParams::parse("ideal");
+  e.input_unit = "mm";
+  e.output_unit = "deg";
+  e.backlash = {2.0, 14.0, 13.0};
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=6,freq=0.5,offset=30"), 200.0, 4.0);
+  e.t = d.t;
+  e.u_d = d.value;
+  e.settle_s = 2.0;
+  s.desired_source = {{"trajectory", "sine:amp=6,freq=0.5,offset=30"}};
+  s.zeta = {0.7, 1.4, 2};
+  s.omega = {20.0, 80.0, 2};
+  s.zhou_k = {};
+  s.plants = {PlantModel{BacklashParams{2.0, 14.05, 13.05}, "near.json", "h1"},
+              PlantModel{PiParams::from_backlash(BacklashParams{2.0, 14.1, 13.1}), "far.json", "h2"}};
+  return s;
+}
+
+TEST(Sweep, ManyPlantsRunEveryPointOnEachAndTheTableSurvivesShardsAndMerge) {
+  const fs::path dir = scratch("plants");
+  const SweepSettings s = catheter_like_sweep();
+  const SweepReport whole = sweep_to(s, dir / "whole.csv", 2);
+  ASSERT_EQ(whole.rows.size(), 2u * (2u + 4u));
+  for (const SweepRow& r : whole.rows) {
+    EXPECT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.point.plant_index, static_cast<long>(r.point.run / 6));
+  }
+  // B's exact inverse on each plant: m delta.
+  EXPECT_NEAR(whole.rows[1].metrics.max_error_deg, 0.1, 1e-9);
+  EXPECT_NEAR(whole.rows[7].metrics.max_error_deg, 0.2, 1e-9);
+  std::vector<std::string> shards;
+  for (std::size_t i = 0; i < 3; ++i) {
+    shards.push_back((dir / ("s" + std::to_string(i) + ".csv")).string());
+    (void)sweep_to(s, shards.back(), 1, Shard{i, 3});
+  }
+  (void)merge_sweep_files(shards, (dir / "merged.csv").string());
+  const std::string text = read_file((dir / "whole.csv").string());
+  EXPECT_EQ(text, read_file((dir / "merged.csv").string()));
+  // The names say the units: errors in deg, the drive's tracking and rate in mm.
+  EXPECT_NE(text.find(",plant,status,max_error_deg,rms_error_deg,max_tracking,peak_rate,"), std::string::npos);
+  EXPECT_NE(text.find("max_tracking [mm], peak_rate [mm/s]"), std::string::npos);
+  const SweepFile back = read_sweep_file((dir / "whole.csv").string(), false);
+  ASSERT_EQ(back.rows.size(), whole.rows.size());
+  for (std::size_t i = 0; i < back.rows.size(); ++i) EXPECT_EQ(back.rows[i].point.plant_index, whole.rows[i].point.plant_index);
+}
+
+TEST(Sweep, OverManyPlantsTheWorstOrTheMeanChoosesAndEachPlantIsListed) {
+  const fs::path dir = scratch("plants-summary");
+  const SweepSettings s = catheter_like_sweep();
+  const SweepReport r = sweep_to(s, dir / "t.csv", 1);
+  for (const bool mean : {false, true}) {
+    SweepObjective o;
+    o.mean_over_plants = mean;
+    const nlohmann::json doc = summarize_sweep(r.settings, r.rows, o);
+    // Written out here: each grid point's max error on plant 0 and 1 (runs i and i + 6).
+    double best = 1e300;
+    std::size_t best_run = 0;
+    for (std::size_t i = 2; i < 6; ++i) {
+      const double a = r.rows[i].metrics.max_error_deg, b = r.rows[i + 6].metrics.max_error_deg;
+      const double v = mean ? 0.5 * (a + b) : std::max(a, b);
+      if (v < best) {
+        best = v;
+        best_run = i;
+      }
+    }
+    const nlohmann::json& over = doc["best"]["over_plants"];
+    EXPECT_EQ(over["objective"], mean ? "mean" : "worst");
+    EXPECT_DOUBLE_EQ(over["value"].get<double>(), best);
+    EXPECT_EQ(doc["best"]["zeta"].get<double>(), r.rows[best_run].point.zeta);
+    EXPECT_EQ(doc["best"]["omega_rad_s"].get<double>(), r.rows[best_run].point.omega);
+    ASSERT_EQ(over["plants"].size(), 2u);
+    EXPECT_EQ(over["plants"][1]["file"], "far.json");
+    EXPECT_EQ(over["plants"][1]["model"], "pi");
+    EXPECT_DOUBLE_EQ(over["plants"][1]["metrics"]["max_error_deg"].get<double>(),
+                     r.rows[best_run + 6].metrics.max_error_deg);
+    EXPECT_EQ(over["plants"][0]["metrics"]["units"]["tracking"], "mm");
+    // The exact baseline: 0.1 and 0.2 deg, so worst 0.2 and mean 0.15.
+    const nlohmann::json& exact = doc["baselines"][1];
+    ASSERT_EQ(exact["inverse"], "exact");
+    EXPECT_NEAR(exact["over_plants"]["value"].get<double>(), mean ? 0.15 : 0.2, 1e-9);
+    EXPECT_NEAR(exact["ratio_to_best"].get<double>(), (mean ? 0.15 : 0.2) / best, 1e-9);
+    EXPECT_EQ(doc["provenance"]["plant_params_hashes"], nlohmann::json::array({"h1", "h2"}));
+  }
+}
+
+TEST(Sweep, APiInverseSweepsWithoutZhouAndRecordsItsModel) {
+  SweepSettings s = catheter_like_sweep();
+  s.plants.clear();
+  s.setup.inverse_pi = PiParams::from_backlash(s.setup.backlash);
+  const nlohmann::json settings = settings_json(s);
+  EXPECT_EQ(settings["model"], "pi");
+  EXPECT_FALSE(settings.contains("backlash_deg"));
+  EXPECT_FALSE(settings.contains("backlash"));
+  // The one-operator PI's inverse on its own plant is the backlash's on its own: exact 0.
+  const std::vector<SweepPoint> points = sweep_points(s);
+  ASSERT_EQ(points.size(), 2u + 4u);
+  EXPECT_LT(run_point(s, points[1]).metrics.max_error_deg, 1e-9);
+  s.adaptive = AdaptiveSweep{};
+  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("the inverse is a PI model"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace cablelash
