@@ -33,5 +33,8 @@ grep -q '"m": "deg/mm"' fits/identify-summary.json || fail "the summary's m is n
 grep -q '"holdout"' fits/data_1_1.holdout.json || fail "no held-out rms in the holdout fit"
 grep -q 'v \[mm\]' run.csv || fail "run.csv's units do not say the command is in mm"
 grep -q '"tracking": "mm"' run.csv.metrics.json || fail "the metrics do not say tracking is in mm"
+grep -q '"plant_params_hash"' run-other.csv.metrics.json || fail "run-other's metrics do not record the plant file's hash"
+python3 -c "import json; d = json.load(open('fits/robust.json')); assert len(d['best']['over_plants']['plants']) == 3" ||
+  fail "fits/robust.json does not list the three plants' errors at the choice"
 [ "$(wc -l < fits/cross.csv)" -eq 7 ] || fail "cross.csv is not a comment, a header and 5 rows"
 exit $((failures > 0))
