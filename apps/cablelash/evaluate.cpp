@@ -109,7 +109,9 @@ void run_evaluate(const EvaluateArgs& a) {
                                          bundled_scenario_of(in.setup.scenario)})}};
   // The inverse's model, in the params' units (a "_deg" key only where it is degrees).
   if (const BacklashParams* b = in.params.backlash())
-    meta[in_degrees ? "backlash_deg" : "backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+    // One key whatever the units (it was "backlash_deg" for degrees): its units inside.
+    meta["backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l},
+                        {"units", {{"m", ou + "/" + iu}, {"c_r", iu}, {"c_l", iu}}}};
   else
     meta["pi"] = to_json(ModelParams{*in.params.pi()});
   if (in.setup.plant_model) {
@@ -143,6 +145,7 @@ void run_evaluate(const EvaluateArgs& a) {
     rename("peak_rate_deg_s", "peak_rate", iu != "deg");
     m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
   }
+  if (!in.cable_check.is_null()) meta["cable_plant_check"] = in.cable_check;
   if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;

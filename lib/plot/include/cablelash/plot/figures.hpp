@@ -37,6 +37,32 @@ struct LoopData {
 };
 [[nodiscard]] Figure backlash_loop_figure(const LoopData& data);
 
+// --- 1b. Several models' loops over the measured one, and a PI's weights --------------
+struct ModelLoopsData {
+  std::vector<double> v;              //!< [input unit] the log's input
+  std::vector<double> u;              //!< [output unit] its measured output
+  std::vector<NamedSeries> models;    //!< each model's simulated output (y) over v (x), from the log's first output
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Hysteresis loops: measured and each model";
+};
+/// The measured loop (grey) and each model's simulated loop over it, one colour each.
+/// DataError naming the series whose length is not the log's.
+[[nodiscard]] Figure model_loops_figure(const ModelLoopsData& data);
+
+struct PiWeightsData {
+  std::vector<double> thresholds;     //!< [input unit] r_i
+  std::vector<double> weights;        //!< [output unit / input unit] w_i
+  std::vector<double> weight_errors;  //!< [output unit / input unit] standard errors (may be empty)
+  double linear_gain = 0.0;           //!< [output unit / input unit] g
+  std::string input_unit = "deg";
+  std::string output_unit = "deg";
+  std::string title = "Prandtl–Ishlinskii weights over the thresholds";
+};
+/// A stem per play operator: w_i at r_i (±1 standard error where given), the linear gain
+/// and the total slope in the caption. DataError for lengths that differ.
+[[nodiscard]] Figure pi_weights_figure(const PiWeightsData& data);
+
 // --- 2. Tracking error of several inverses, zoomed at a direction change (Fig. 5(b), (c))
 struct TrackingData {
   std::vector<NamedSeries> errors;    //!< x = t [s], y = u_d − u [unit], label = the inverse
@@ -126,6 +152,22 @@ struct SweepGridData {
 /// Whether an error map with `values` is coloured on log10 under `colour_scale`.
 [[nodiscard]] bool log_colour_for(const std::vector<double>& values, const std::string& colour_scale);
 [[nodiscard]] Figure sweep_heatmap_figure(const SweepGridData& data);
+
+// --- 4b. The cross-validation matrix (validate --cross) -----------------------------
+struct CrossMatrixData {
+  std::vector<std::string> fitted_on;  //!< the rows: the log each fit was made on
+  std::vector<std::string> scored_on;  //!< the columns: the log each fit was scored on
+  std::vector<double> rms;             //!< [unit] rows * columns, row by row: rms[i * columns + j]
+  std::string unit = "deg";            //!< the output's unit
+  std::string title = "Cross validation: each log's fit scored on every log";
+  std::string caption;
+  std::string colour_scale = "auto";   //!< as the sweep's maps: auto | lin | log
+};
+/// One heatmap, rows fitted on (top to bottom in the given order) × columns scored on,
+/// coloured by the rms (viridis, as the sweep's maps) with each value written in its cell
+/// (3 significant digits) and the diagonal (in-sample) framed. DataError for a matrix
+/// whose size is not rows × columns.
+[[nodiscard]] Figure cross_validation_figure(const CrossMatrixData& data);
 
 // --- 5. Desired trajectory and output, error on the right axis ----------------------
 struct TrajectoryData {
