@@ -12,6 +12,7 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/eval/sweep.hpp"
@@ -185,6 +186,15 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   }
   if (a.load_inertia) s.load.inertia = *a.load_inertia;
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
+  // The load's friction reverses across the band (a Jenkins element): no band, no spring.
+  if (s.plant == PlantKind::backlash && !s.servo && a.actuator_file.empty() && s.load.coulomb_torque > 0.0 &&
+      !(s.backlash.c_r > s.backlash.c_l))
+    throw UsageError("--params " + quote_for_message(a.params_file, 200) + ": a backlash of zero width (c_r = c_l = " +
+                     message_number(s.backlash.c_r) + " " + in.params.input_unit +
+                     ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +
+                     message_number(s.load.coulomb_torque) + " N m across (" +
+                     (a.coulomb_torque ? std::string("--coulomb-torque") : "--load " + a.load) +
+                     "): give --load none or --coulomb-torque 0 (the inertia only), or --plant cable");
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
     // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/compensate.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -47,7 +48,7 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
   const CompensateReport report = run_compensate(request);
   if (!a.quiet && request.output != "-")
     std::cerr << "cablelash compensate: " << report.samples << " samples, " << report.settings << " -> "
-              << request.output << "\n";
+              << quote_for_message(request.output, 200) << "\n";
 }
 
 }  // namespace

@@ -160,7 +160,7 @@ void run_evaluate(const EvaluateArgs& a) {
               << ": max error " << message_number(m.max_error_deg) << " " << ou << ", rms "
               << message_number(m.rms_error_deg) << " " << ou << ", saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
               << message_number(in.setup.settle_s) << " s)";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
     if (rls) {
       const AdaptiveStats& st = adaptive->stats;

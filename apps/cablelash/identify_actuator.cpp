@@ -75,7 +75,7 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
               << " deg, dead time " << message_number(m.dead_time) << " s; rms " << message_number(fit.rms_deg)
               << " deg (" << message_number(100.0 * fit.rms_deg / fit.motor_range_deg) << " % of the motor's range), "
               << fit.iterations << " iterations, " << message_number(std::round(fit.time_s * 1e3) / 1e3) << " s";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
   }
 }

@@ -18,26 +18,19 @@ namespace {
 
 constexpr std::size_t kMaxLine = 360;  //!< [characters] shown of a message line, after "cablelash: error: "
 
-/// A message as it goes to the terminal: each line's control bytes and invalid UTF-8
-/// escaped and cut at kMaxLine characters, whatever input text it quotes.
+/// A message as it goes to the terminal: one line (a newline in a file name or a quoted
+/// field shows as "\\n"), control bytes and invalid UTF-8 escaped, cut at kMaxLine
+/// characters, whatever input text it quotes.
 std::string for_terminal(const std::string& message) {
-  std::string out;
-  std::size_t begin = 0;
-  while (begin <= message.size()) {
-    const std::size_t end = std::min(message.find('\n', begin), message.size());
-    if (!out.empty()) out += '\n';
-    // Escaped, then cut by what is shown (an escape "\\xff" shows 4 characters).
-    std::string line = cablelash::quote_for_message(std::string_view(message).substr(begin, end - begin), 400);
-    std::size_t shown = 0, cut = 0;
-    for (; cut < line.size(); ++cut) {
-      if ((static_cast<unsigned char>(line[cut]) & 0xC0) == 0x80) continue;  // UTF-8 continuation
-      if (++shown > kMaxLine) break;
-    }
-    if (cut < line.size()) line = line.substr(0, cut) + "…";
-    out += line;
-    begin = end + 1;
+  // Escaped, then cut by what is shown (an escape "\\xff" shows 4 characters).
+  std::string line = cablelash::quote_for_message(message, 400);
+  std::size_t shown = 0, cut = 0;
+  for (; cut < line.size(); ++cut) {
+    if ((static_cast<unsigned char>(line[cut]) & 0xC0) == 0x80) continue;  // UTF-8 continuation
+    if (++shown > kMaxLine) break;
   }
-  return out;
+  if (cut < line.size()) line = line.substr(0, cut) + "…";
+  return line;
 }
 
 }  // namespace

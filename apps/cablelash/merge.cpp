@@ -1,6 +1,7 @@
 // `cablelash merge`: shard tables of one sweep into the whole table (and its summary).
 #include <iostream>
 
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/io/output_set.hpp"
@@ -37,7 +38,7 @@ void run_merge(const MergeArgs& a) {
   }
   out.commit();
   if (!a.quiet)
-    std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.rows.size() << " runs -> " << a.output
+    std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.rows.size() << " runs -> " << quote_for_message(a.output, 200)
               << "\n";
 }
 

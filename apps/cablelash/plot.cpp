@@ -153,7 +153,7 @@ void run_plot(const PlotArgs& a) {
   }
   out.set(a.output, plot::encode_figure(f, format));
   out.commit();
-  if (!a.quiet) std::cerr << "cablelash plot " << a.kind << ": " << f.width_px << "x" << f.height_px << " px -> " << a.output << "\n";
+  if (!a.quiet) std::cerr << "cablelash plot " << a.kind << ": " << f.width_px << "x" << f.height_px << " px -> " << quote_for_message(a.output, 200) << "\n";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/report/report.hpp"
@@ -63,7 +64,7 @@ void run_report_command(const ReportArgs& a) {
   set.commit();
   if (!a.quiet) {
     std::cerr << "cablelash report: " << out.sections.size() << " sections, " << out.figure_paths.size()
-              << " figures -> " << out.markdown_path << "\n";
+              << " figures -> " << quote_for_message(out.markdown_path, 200) << "\n";
     std::cout << out.html_path << "\n";
   }
 }

@@ -108,6 +108,8 @@ void run_sweep_command(const SweepArgs& a) {
   s.spacing = parse_spacing(a.spacing);
   s.zeta = GridAxis::parse(a.zeta, "--zeta");
   s.omega = GridAxis::parse(a.omega, "--omega");
+  s.zeta.validate("--zeta", s.spacing);  // the flag in the message; SweepSettings names the field
+  s.omega.validate("--omega", s.spacing);
   s.zhou_k = parse_list(a.zhou_k);
   s.baseline_none = !a.no_none;
   s.baseline_exact = !a.no_exact;
@@ -227,7 +229,7 @@ void run_sweep_command(const SweepArgs& a) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
               << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
   }
 }

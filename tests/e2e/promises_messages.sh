@@ -67,5 +67,43 @@ grep -q "log.csv" sub/rep/report.md || fail "report did not find the log beside 
 expect "another log at the recorded path" 66 "is not the log these parameters were identified from"
 [ -e rep2 ] && fail "a refused report made its folder"
 
+# Zero-width params (valid per the README): the backlash plant's cable load is refused
+# naming the flags that change it; without the load, and on the cable plant, they run.
+printf '{"schema_version": 1, "model": "backlash", "m": 1.0, "c_r": 0, "c_l": 0, "units": {"input": "deg", "output": "deg", "m": "deg/deg", "c_r": "deg", "c_l": "deg"}}\n' >zero.json
+short=(--params zero.json --trajectory sine:amp=10,freq=0.1 --duration 4 --settle 1)
+"$cablelash" evaluate "${short[@]}" -o zr.csv -q 2>err.txt; rc=$?
+expect "zero-width params, cable load" 2 "^cablelash: error: --params zero.json: a backlash of zero width \(c_r = c_l = 0 deg\) .*\(--load cable\): give --load none or --coulomb-torque 0"
+[ -e zr.csv ] && fail "zero-width params: a refused evaluate wrote zr.csv"
+"$cablelash" sweep "${short[@]}" "${grid[@]}" -o zs.csv -q 2>err.txt; rc=$?
+expect "zero-width params, sweep" 2 "^cablelash: error: --params zero.json: a backlash of zero width"
+[ -e zs.csv ] && fail "zero-width params: a refused sweep wrote zs.csv"
+"$cablelash" evaluate "${short[@]}" --load none -o zr.csv -q 2>err.txt || fail "zero-width params, --load none: exit $? ($(cat err.txt))"
+"$cablelash" evaluate --params zero.json --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1 --plant cable -o zc.csv -q 2>err.txt ||
+  fail "zero-width params, --plant cable: exit $? ($(cat err.txt))"
+
+# A file name with a newline is printed escaped, on one line.
+"$cablelash" evaluate --params $'no\nsuch.json' --trajectory sine:amp=10,freq=0.1 --duration 4 --settle 1 -o r.csv 2>err.txt; rc=$?
+expect "a newline in a missing file's name" 66 '^cablelash: error: no\\nsuch.json: cannot open'
+[ "$(wc -l <err.txt)" = 1 ] || fail "a newline in a file name: $(wc -l <err.txt) lines of stderr"
+printf 't,v,y\n0,1,x\n' >$'bad\nname.csv'
+"$cablelash" identify $'bad\nname.csv' --input-col v --output-col y -o p.json 2>err.txt; rc=$?
+expect "a newline in a bad log's name" 65 "^cablelash: error: bad\\\\nname.csv:2:3: 'x' is not a number"
+[ "$(wc -l <err.txt)" = 1 ] || fail "a newline in a log's name: $(wc -l <err.txt) lines of stderr"
+"$cablelash" compensate --params "$params" --trajectory sine:amp=1,freq=1 --duration 2 -o $'out\nput.csv' 2>err.txt ||
+  fail "compensate to a name with a newline: exit $?"
+grep -q '^cablelash compensate: .* -> out\\nput.csv$' err.txt || fail "compensate's line shows the name raw: $(cat err.txt)"
+[ "$(wc -l <err.txt)" = 1 ] || fail "compensate to a name with a newline: $(wc -l <err.txt) lines of stderr"
+
+# Grid errors name the flag, not the field.
+"$cablelash" sweep "${loop[@]}" --zeta 1:0.5:2 --omega 10:20:2 -o g.csv -q 2>err.txt; rc=$?
+expect "zeta grid HI < LO" 2 "^cablelash: error: --zeta: HI must be >= LO, got 0.5 < 1"
+"$cablelash" sweep "${loop[@]}" --zeta 0.5:1:2 --omega 0:20:2 -o g.csv -q 2>err.txt; rc=$?
+expect "omega grid LO 0" 2 "^cablelash: error: --omega: LO must be a finite number > 0, got 0"
+"$cablelash" sweep "${loop[@]}" --zeta 0.5:1:2 --omega 10:20:1 -o g.csv -q 2>err.txt; rc=$?
+expect "omega grid N 1" 2 "^cablelash: error: --omega: N = 1 needs LO = HI"
+"$cablelash" sweep "${loop[@]}" --zeta 0.5:1:0 --omega 10:20:2 -o g.csv -q 2>err.txt; rc=$?
+expect "zeta grid N 0" 2 "^cablelash: error: --zeta: N must be"
+[ -e g.csv ] && fail "a refused grid wrote g.csv"
+
 [ "$failures" = 0 ] || { echo "promises_messages: $failures failures" >&2; exit 1; }
 echo "promises_messages: all cases"

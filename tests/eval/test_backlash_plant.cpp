@@ -322,7 +322,8 @@ TEST(BacklashPlant, BadInputIsNamed) {
             std::string::npos);
   a = {};
   a.coulomb_torque = 0.1;
-  EXPECT_NE(testing::data_error([&] { (void)run_backlash_plant(a, {1.0, 0.0, 0.0}, t, v); }).find("non-zero width"),
+  EXPECT_NE(testing::data_error([&] { (void)run_backlash_plant(a, {1.0, 0.0, 0.0}, t, v); })
+                .find("Coulomb torque 0.1 N m reverses across the band and needs c_r > c_l"),
             std::string::npos);
   a = {};
   const std::vector<double> back = {0.0, 0.0};

@@ -66,7 +66,9 @@ class ActuatorRhs {
     const double half_width = 0.5 * (b.c_r - b.c_l);
     if (a.coulomb_torque > 0.0) {
       if (!(half_width > 0.0))
-        throw DataError("actuator.coulomb_torque: needs a backlash of non-zero width (c_r > c_l)");
+        throw DataError("backlash plant: the load's Coulomb torque " + message_number(a.coulomb_torque) +
+                        " N m reverses across the band and needs c_r > c_l, got c_r " + message_number(b.c_r) +
+                        " rad, c_l " + message_number(b.c_l) + " rad (no load: coulomb_torque 0)");
       stiffness_ = a.coulomb_torque / half_width;
     }
   }
