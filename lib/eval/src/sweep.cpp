@@ -23,6 +23,7 @@
 #include <tbb/task_arena.h>
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
@@ -200,7 +201,7 @@ nlohmann::json settings_json(const SweepSettings& s) {
   const EvaluationSetup& e = s.setup;
   // The desired samples enter through a hash of their bytes: a file's path may differ
   // between machines, its numbers may not.
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;  // the FNV-1a 64 offset basis
   auto mix = [&h](const std::vector<double>& v) {
     for (double x : v) {
       unsigned char bytes[sizeof(double)];
@@ -264,13 +265,7 @@ nlohmann::json settings_json(const SweepSettings& s) {
   return doc;
 }
 
-std::string settings_hash(const nlohmann::json& settings) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : settings.dump()) h = (h ^ c) * 1099511628211ull;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
+std::string settings_hash(const nlohmann::json& settings) { return content_hash(settings.dump()); }
 
 std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
   std::vector<SweepPoint> points;
