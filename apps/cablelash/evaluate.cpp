@@ -74,12 +74,16 @@ void run_evaluate(const EvaluateArgs& a) {
   if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
+  // Every file of the result records the params and scenario it used.
+  const nlohmann::json provenance = provenance_to_json(
+      {params_hash(in.params), scenario_hash(in.setup.scenario), bundled_scenario_of(in.setup.scenario)});
   const std::vector<std::string> comments = {
       std::string("cablelash ") + kVersion + " evaluate, plant " + to_string(in.setup.plant) + ", scenario " +
           in.setup.scenario.name + ", actuator " + in.actuator + ", " + settings,
       "units: t [s], u_d [" + ou + "], v [" + iu + "], theta_m [" + iu + "] (the drive's position), u [" + ou +
           "], error [" + ou + "] (= u_d - u), motor_rate [" + iu + "/s], torque [N m]" +
-          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : "")};
+          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : ""),
+      provenance_comment(provenance)};
 
   nlohmann::json inverse = {{"kind", to_string(inv.kind)}};
   if (inv.kind == InverseKind::zhou) inverse["k_s_per_deg"] = inv.k;
@@ -100,8 +104,7 @@ void run_evaluate(const EvaluateArgs& a) {
       {"settle_s", in.setup.settle_s},
       {"series", a.output},
       {"metrics", to_json(r.metrics)},
-      {"provenance", provenance_to_json({params_hash(in.params), scenario_hash(in.setup.scenario),
-                                         bundled_scenario_of(in.setup.scenario)})}};
+      {"provenance", provenance}};
   if (adaptive) {
     const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
     meta["adaptive"] = {{"mode", a.adaptive.mode},
@@ -150,7 +153,7 @@ void run_evaluate(const EvaluateArgs& a) {
   // The series, its estimates and its metrics are one result: one commit.
   if (!estimates_path.empty()) meta["estimates"] = estimates_path;
   out.set(a.output, format_csv(columns, comments));
-  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front()}));
+  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front(), comments.back()}));
   if (!metrics_path.empty()) out.set(metrics_path, format_json(meta, metrics_path));
   out.commit();
   if (!a.quiet) {

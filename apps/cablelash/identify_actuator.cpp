@@ -9,12 +9,14 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/series.hpp"
 #include "cablelash/identify/actuator.hpp"
 #include "cablelash/identify/outliers.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "commands.hpp"
 #include "validators.hpp"
 
@@ -52,6 +54,7 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
   refuse_gross_outliers(table, 2);
   const ActuatorFit fit = identify_actuator(table.columns[0], table.columns[1], table.columns[2], a.options);
   const nlohmann::json inputs = {{"file", std::filesystem::path(a.log).filename().string()},
+                                 {"samples_hash", samples_hash({table.columns[0], table.columns[1], table.columns[2]})},
                                  {"time_column", table.names[0]},
                                  {"command_column", table.names[1]},
                                  {"motor_column", table.names[2]},
@@ -62,7 +65,9 @@ void run_identify_actuator(const IdentifyActuatorArgs& a) {
                                  {"fit_viscous", a.options.fit_viscous},
                                  {"max_iterations", a.options.max_iterations},
                                  {"substeps", a.options.substeps}};
-  const nlohmann::json doc = actuator_to_json(fit, inputs);
+  nlohmann::json doc = actuator_to_json(fit, inputs);
+  // No parameters used; the scenario of a simulated log (its metadata), the command line.
+  doc["provenance"] = provenance_to_json(log_provenance(a.log));
   out.set(a.output, format_json(doc, a.output));
   out.commit();
   if (!a.quiet) {

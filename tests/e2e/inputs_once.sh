@@ -28,7 +28,9 @@ printf '{"m": 1, "c_r": 1, "c_l": -1}\n' >p.json
 "$cablelash" compensate --trajectory sine:amp=1,freq=1 --duration 1 --params p.json -o want.csv -q || fail "compensate: $?"
 cat p.json | "$cablelash" compensate --trajectory sine:amp=1,freq=1 --duration 1 --params - -o e.csv -q || fail "--params -"
 "$cablelash" compensate --trajectory sine:amp=1,freq=1 --duration 1 --params /dev/stdin -o f.csv -q <p.json || fail "--params /dev/stdin"
-cmp -s want.csv e.csv && cmp -s want.csv f.csv || fail "--params from stdin gave another command"
+# The same command; only the recorded command line (its provenance) names another input.
+same_command() { cmp -s <(grep -v '^# provenance: ' "$1") <(grep -v '^# provenance: ' "$2"); }
+same_command want.csv e.csv && same_command want.csv f.csv || fail "--params from stdin gave another command"
 cat want.csv | "$cablelash" compensate --desired - --m 1 --c-r 1 --c-l -1 -o g.csv -q || fail "--desired -: $?"
 "$cablelash" simulate --command <(cat want.csv) --command-col v --duration 0.1 -o s.csv -q || fail "--command <(...): $?"
 "$cablelash" simulate --scenario /dev/stdin --duration 0.05 -o s2.csv -q <"$CABLELASH_SOURCE_DIR/data/scenarios/polymer.json" ||

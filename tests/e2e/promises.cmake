@@ -54,3 +54,12 @@ add_test(NAME e2e.promises.messages
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/promises_messages.sh $<TARGET_FILE:cablelash> ${_pp}
           ${CABLELASH_E2E_SCRATCH}/promises_messages)
 set_tests_properties(e2e.promises.messages PROPERTIES TIMEOUT 300)
+# Issue 18: every file a command writes records its provenance, with hashes recomputed apart.
+find_program(CABLELASH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CABLELASH_SYSTEM_PYTHON)
+  find_program(CABLELASH_SYSTEM_PYTHON NAMES python3)
+endif()
+add_test(NAME e2e.promises.provenance_files
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/provenance_files.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/promises_provenance_files ${CABLELASH_SYSTEM_PYTHON})
+set_tests_properties(e2e.promises.provenance_files PROPERTIES TIMEOUT 300)

@@ -545,6 +545,6 @@ TEST(Sweep, ReproducesThePapersFirstExperiment) {
 TEST(SweepSettings, HashIsFnv1a64OfTheCompactJsonWithThePublishedOffsetBasis) {
   // FNV-1a 64 (offset basis 14695981039346656037, prime 1099511628211) of the bytes
   // "null" and {"a":1}, computed apart in Python; a basis one digit short gives others.
-  EXPECT_EQ(settings_hash(nlohmann::json(nullptr)), "5b9bc4ba528108e4");
-  EXPECT_EQ(settings_hash(nlohmann::json{{"a", 1}}), "9c3e82dd6fcae8b1");
+  EXPECT_EQ(cablelash::settings_hash(nlohmann::json(nullptr)), "5b9bc4ba528108e4");
+  EXPECT_EQ(cablelash::settings_hash(nlohmann::json{{"a", 1}}), "9c3e82dd6fcae8b1");
 }

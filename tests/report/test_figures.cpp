@@ -185,11 +185,10 @@ void expect_inside(const plot::Figure& figure, const std::string& what) {
   }
 }
 
-// Open defect (issue 18, figures): at 300 dpi in 1050 x 800 px the loop figure's legend
-// (its parameter line) runs past the frame's right edge, as `plot loop --dpi 300 --size
-// 1050x800` shows; the legend layout in lib/plot/src/render.cpp does not yet wrap or
-// shrink it. Disabled until it does, so that it names the defect without failing CI.
-TEST(ReportFigures, DISABLED_LegendsAndLabelsStayInsideAt300DpiAnd1050x800) {
+// Issue 18, figures: at 300 dpi in 1050 x 800 px the text is four times its 100 dpi size
+// in the same pixels; the loop figure's legend (its parameter line) ran past the frame's
+// right edge. The legend wraps its labels after their commas and shrinks to its panel.
+TEST(ReportFigures, LegendsAndLabelsStayInsideAt300DpiAnd1050x800) {
   const ParamsInput p = read_params_input(kRoot + "/data/params/laprotek.json");
   const LogInput log = read_log_input(kRoot + "/data/logs/laprotek.csv", &p);
   const std::vector<EvaluationInput> runs = {transient_run()};

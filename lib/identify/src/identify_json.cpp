@@ -86,7 +86,7 @@ nlohmann::json identification_to_json(const IdentificationResult& r, const Ident
   return doc;
 }
 
-std::string format_trace_csv(const std::vector<TracePoint>& trace) {
+std::string format_trace_csv(const std::vector<TracePoint>& trace, const std::vector<std::string>& comments) {
   std::vector<CsvColumn> cols{{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"covariance_trace", {}}};
   for (auto& c : cols) c.values.reserve(trace.size());
   for (const auto& p : trace) {
@@ -96,11 +96,13 @@ std::string format_trace_csv(const std::vector<TracePoint>& trace) {
     cols[3].values.push_back(p.c_l);
     cols[4].values.push_back(p.covariance_trace);
   }
-  return format_csv(cols, {"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"});
+  std::vector<std::string> lines{"cablelash identify trace: t [s], m, c_r, c_l, trace of the covariance of [m, -m c_r, -m c_l]"};
+  lines.insert(lines.end(), comments.begin(), comments.end());
+  return format_csv(cols, lines);
 }
 
 std::string format_windows_csv(const std::vector<WindowFit>& windows, const std::string& input_unit,
-                               const std::string& output_unit) {
+                               const std::string& output_unit, const std::vector<std::string>& comments) {
   std::vector<CsvColumn> cols{{"t", {}},      {"m", {}},      {"c_r", {}},    {"c_l", {}},   {"covariance_trace", {}},
                               {"t_from", {}}, {"t_to", {}},   {"sd_m", {}},   {"sd_c_r", {}}, {"sd_c_l", {}},
                               {"rms_simulation", {}}, {"rms_regression", {}}, {"rms_linear", {}}, {"samples", {}},
@@ -117,10 +119,12 @@ std::string format_windows_csv(const std::vector<WindowFit>& windows, const std:
   }
   if (!sd) cols.erase(cols.begin() + 7, cols.begin() + 10);
   const std::string io = output_unit + "/" + input_unit;
-  return format_csv(cols, {"cablelash identify windowed: one row per window (t = t_to, the window's end)",
-                           "units: t, t_from, t_to [s]; m, sd_m [" + io + "]; c_r, c_l, sd_c_r, sd_c_l [" + input_unit +
-                               "]; rms_* [" + output_unit + "] over the window; samples, moving [-]; covariance_trace: "
-                               "of [m, -m c_r, -m c_l]"});
+  std::vector<std::string> lines{
+      "cablelash identify windowed: one row per window (t = t_to, the window's end)",
+      "units: t, t_from, t_to [s]; m, sd_m [" + io + "]; c_r, c_l, sd_c_r, sd_c_l [" + input_unit + "]; rms_* [" +
+          output_unit + "] over the window; samples, moving [-]; covariance_trace: of [m, -m c_r, -m c_l]"};
+  lines.insert(lines.end(), comments.begin(), comments.end());
+  return format_csv(cols, lines);
 }
 
 std::string windows_change_warning(const std::vector<WindowFit>& windows, const std::string& input_unit,

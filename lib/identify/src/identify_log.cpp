@@ -411,16 +411,9 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
   }
   if (!a.trace_file.empty()) doc["trace_file"] = a.trace_file;
   // A simulated log's scenario (its metadata beside it) is the scenario these parameters came from.
-  std::error_code no_meta;
-  if (const std::string meta = a.log + ".meta.json"; a.log != "-" && std::filesystem::is_regular_file(meta, no_meta)) {
-    try {
-      const Provenance from = provenance_from_json(parse_json_strict(read_file(meta), meta));
-      doc["provenance"]["scenario_hash"] = from.scenario_hash;
-      doc["provenance"]["bundled_scenario"] = from.bundled_scenario;
-    } catch (const Error&) {
-      // Unreadable metadata is not this log's: the parameters are recorded without a scenario.
-    }
-  }
+  const Provenance from = log_provenance(a.log);
+  doc["provenance"]["scenario_hash"] = from.scenario_hash;
+  doc["provenance"]["bundled_scenario"] = from.bundled_scenario;
   return report;
 }
 
@@ -430,10 +423,12 @@ IdentifyReport run_identify(const IdentifyRequest& a) {
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   // The trace and the parameter file are one result.
   OutputSet out;
+  // The trace records the parameter file's provenance (its params_hash is of that file).
+  const std::string provenance = provenance_comment(report.document.value("provenance", nlohmann::json::object()));
   if (!a.trace_file.empty())
     out.add(a.trace_file,
-            a.method == "windowed" ? format_windows_csv(report.result.windows, a.input_unit, a.output_unit)
-                                   : format_trace_csv(report.result.trace),
+            a.method == "windowed" ? format_windows_csv(report.result.windows, a.input_unit, a.output_unit, {provenance})
+                                   : format_trace_csv(report.result.trace, {provenance}),
             "trace");
   out.add(a.output, format_json(report.document, a.output), "parameter file");
   out.commit();

@@ -7,12 +7,14 @@
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/pi_inverse.hpp"
+#include "cablelash/core/provenance.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/output_set.hpp"
+#include "cablelash/io/provenance_json.hpp"
 
 namespace cablelash {
 
@@ -120,7 +122,9 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
       "desired: " + d.source,
       "pi: " + std::to_string(p.thresholds.size()) + " operators, linear gain " + format_number(p.linear_gain) + " " +
           file.output_unit + "/" + file.input_unit + ", offset " + format_number(p.offset) + " " + file.output_unit,
-      settings, units};
+      settings, units,
+      // The PI's values as its file holds them: the same hash wherever the file lies.
+      provenance_comment(provenance_to_json({content_hash(model_to_json(file).dump()), "", ""}))};
   OutputSet out;
   out.add(request.output, format_csv(columns, comments), "command");
   out.commit();
@@ -182,6 +186,7 @@ CompensateReport run_compensate(const CompensateRequest& request) {
           format_number(params.params.c_l) + " " + params.input_unit,
       settings,
       units_line(columns, params),
+      provenance_comment(provenance_to_json({params_hash(params), "", ""})),
   };
   OutputSet out;
   out.add(request.output, format_csv(columns, comments), "command");

@@ -1,6 +1,11 @@
 #include "cablelash/io/provenance_json.hpp"
 
+#include <filesystem>
+
+#include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 
 namespace cablelash {
 
@@ -34,5 +39,22 @@ Provenance provenance_from_json(const nlohmann::json& doc) {
   p.bundled_scenario = str("bundled_scenario");
   return p;
 }
+
+Provenance log_provenance(const std::string& log) {
+  Provenance p;
+  std::error_code ec;
+  const std::string meta = log + ".meta.json";
+  if (log == "-" || !std::filesystem::is_regular_file(meta, ec)) return p;
+  try {
+    const Provenance from = provenance_from_json(parse_json_strict(read_file(meta), meta));
+    p.scenario_hash = from.scenario_hash;
+    p.bundled_scenario = from.bundled_scenario;
+  } catch (const Error&) {
+    // Unreadable metadata is not this log's: recorded without a scenario.
+  }
+  return p;
+}
+
+std::string provenance_comment(const nlohmann::json& provenance) { return "provenance: " + provenance.dump(); }
 
 }  // namespace cablelash

@@ -193,14 +193,16 @@ struct IdentifySource {
 [[nodiscard]] nlohmann::json identification_to_json(const IdentificationResult& result,
                                                     const IdentifySource& source);
 
-/// The trace as CSV text (t, m, c_r, c_l, covariance_trace).
-[[nodiscard]] std::string format_trace_csv(const std::vector<TracePoint>& trace);
+/// The trace as CSV text (t, m, c_r, c_l, covariance_trace), `comments` after its first line.
+[[nodiscard]] std::string format_trace_csv(const std::vector<TracePoint>& trace,
+                                           const std::vector<std::string>& comments = {});
 
 /// The windowed re-fit's table: one row per window (t_from, t_to, m, c_r, c_l, their
 /// standard errors, rms_simulation, rms_regression, rms_linear over the window, samples,
 /// moving) and, for the trace readers, t (= t_to) and covariance_trace.
 [[nodiscard]] std::string format_windows_csv(const std::vector<WindowFit>& windows, const std::string& input_unit,
-                                             const std::string& output_unit);
+                                             const std::string& output_unit,
+                                             const std::vector<std::string>& comments = {});
 
 /// How far the windows' parameters spread: a warning naming the cause when they change
 /// along the log by more than their standard errors allow (and more than 5 %), "" when not.

@@ -31,4 +31,13 @@ struct Provenance {
 /// The provenance a document records (its "provenance" object), or an empty one.
 [[nodiscard]] Provenance provenance_from_json(const nlohmann::json& doc);
 
+/// The scenario a simulated log came from, as its metadata `LOG.meta.json` (simulate
+/// --meta) beside it records it; empty for a log without one (a rig's), stdin, or
+/// unreadable metadata (then it is not this log's).
+[[nodiscard]] Provenance log_provenance(const std::string& log);
+
+/// The comment line "provenance: {...}" (compact JSON) of a CSV a command writes;
+/// format_csv adds the "# ". A CSV records what its JSON sibling records.
+[[nodiscard]] std::string provenance_comment(const nlohmann::json& provenance);
+
 }  // namespace cablelash
