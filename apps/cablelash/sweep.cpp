@@ -110,6 +110,8 @@ void run_sweep_command(const SweepArgs& a) {
   s.spacing = parse_spacing(a.spacing);
   s.zeta = GridAxis::parse(a.zeta, "--zeta");
   s.omega = GridAxis::parse(a.omega, "--omega");
+  s.zeta.validate("--zeta", s.spacing);  // the flag in the message; SweepSettings names the field
+  s.omega.validate("--omega", s.spacing);
   s.zhou_k = parse_list(a.zhou_k);
   if (s.setup.inverse_pi) {
     // zhou is a backlash inverse: a PI file's sweep has none, exact and the grid.
@@ -250,7 +252,7 @@ void run_sweep_command(const SweepArgs& a) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
               << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
   }
 }
