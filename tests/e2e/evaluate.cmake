@@ -41,6 +41,18 @@ cablelash_e2e(evaluate.unwritable_metrics_leaves_no_series EXIT 73 STDERR "/none
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o run.csv
           --metrics /nonexistent-dir/m.json)
 
+# The closed loop with models of any kind (issues 15, 16): the PI inverse on the PI plant
+# of one log tracks another log's output (<= 0.05 deg rms), the backlash inverse beside
+# it, a sweep over both logs' plants, units, refusals (tests/e2e/model_plants.sh): on the
+# catheter's data_1_1 and data_1_5, and on two generated logs of that shape.
+add_test(NAME e2e.model_plants.catheter
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/model_plants_catheter shared ${CABLELASH_SHARED_DIR})
+set_tests_properties(e2e.model_plants.catheter PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS shared-data)
+add_test(NAME e2e.model_plants.generated
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/model_plants_generated generated $<TARGET_FILE:cablelash_catheter_shaped_log>)
+set_tests_properties(e2e.model_plants.generated PROPERTIES TIMEOUT 300)
 # --plant cable checks that the scenario's cable is the params' device (issue 15): laprotek's
 # cable, m = r_m / r_o = 1 and width 2 T0 L tanh(μΦ/2) / (EA r_m) = 3.831 deg, under a
 # catheter's backlash. The catheter's own units (data_1_1's fit: m 10.4 deg/mm, width 0.73 mm):

@@ -22,6 +22,9 @@ struct Provenance {
 /// The hash of a parameter file's values (model, m, c_r, c_l, units): the same for the
 /// file identify wrote and for every command that read it, wherever it lies.
 [[nodiscard]] std::string params_hash(const ParamsFile& file);
+/// The same for a file of any model kind (a backlash's is the one above; a PI's hashes
+/// its thresholds, weights, linear gain, offset and units).
+[[nodiscard]] std::string params_hash(const ModelFile& file);
 
 /// `p` with the process's argv and working folder (where recorded). A sweep table's head
 /// leaves them out (`with_invocation` false): shards, a resumed run and their merge must be
@@ -30,5 +33,14 @@ struct Provenance {
 
 /// The provenance a document records (its "provenance" object), or an empty one.
 [[nodiscard]] Provenance provenance_from_json(const nlohmann::json& doc);
+
+/// The scenario a simulated log came from, as its metadata `LOG.meta.json` (simulate
+/// --meta) beside it records it; empty for a log without one (a rig's), stdin, or
+/// unreadable metadata (then it is not this log's).
+[[nodiscard]] Provenance log_provenance(const std::string& log);
+
+/// The comment line "provenance: {...}" (compact JSON) of a CSV a command writes;
+/// format_csv adds the "# ". A CSV records what its JSON sibling records.
+[[nodiscard]] std::string provenance_comment(const nlohmann::json& provenance);
 
 }  // namespace cablelash
