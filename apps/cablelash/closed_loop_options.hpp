@@ -1,6 +1,7 @@
 #pragma once
 // The options `evaluate` and `sweep` share: the identified backlash, the scenario, the
 // desired output, the plant and its window; turned into an EvaluationSetup here.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -172,11 +173,17 @@ struct ClosedLoopInputs {
 /// the params' (CablePlantCheck), unless --allow-mismatch, which notes it; params in other
 /// units than the cable's degrees are refused either way. `flag`: "--plant cable" or
 /// "--confirm-plant cable". The check's record, for the metrics or the summary.
-inline nlohmann::json require_cable_plant_match(const ParamsFile& params, const Scenario& scenario,
+/// `u_d`: the run's desired output, whose amplitude (over the params' slope) is where a PI's
+/// loop width is taken (empty: half the cable's width, only where the units refuse anyway).
+inline nlohmann::json require_cable_plant_match(const ModelFile& params, const Scenario& scenario,
                                                 const ClosedLoopArgs& a, const std::string& flag,
-                                                std::vector<std::string>* notes) {
-  const CablePlantCheck c =
-      check_cable_plant(params.params, params.input_unit, params.output_unit, scenario.plant);
+                                                std::vector<std::string>* notes, const std::vector<double>& u_d = {}) {
+  double amplitude = 0.0;  // [input unit]
+  if (!u_d.empty()) {
+    const auto [lo, hi] = std::minmax_element(u_d.begin(), u_d.end());
+    amplitude = 0.5 * (*hi - *lo) / params.model()->slope();
+  }
+  const CablePlantCheck c = check_cable_plant(params, amplitude, scenario.plant);
   const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
                            a.params_file + ": " + c.describe();
   if (!c.units_match())
@@ -244,8 +251,6 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   }
   if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
-  if (s.plant == PlantKind::cable)
-    in.cable_check = require_cable_plant_match(in.params, s.scenario, a, "--plant cable", &in.notes);
   if (!a.servo.empty()) {
     s.servo = ServoParams::parse(a.servo);
     in.actuator = "servo " + s.servo->describe() + " [" + in.params.input_unit + "]";
@@ -301,6 +306,8 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (!(s.settle_s < s.t.back()))
     throw UsageError("--settle: must be below the run's end " + message_number(s.t.back()) + " s, got " +
                      message_number(s.settle_s));
+  if (s.plant == PlantKind::cable)  // a PI's loop width at this run's amplitude
+    in.cable_check = require_cable_plant_match(in.params, s.scenario, a, "--plant cable", &in.notes, s.u_d);
   return in;
 }
 

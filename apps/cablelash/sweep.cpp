@@ -171,7 +171,8 @@ void run_sweep_command(const SweepArgs& a) {
     confirm->validate(s);  // before the sweep's work, not after it
     if (confirm->plant == PlantKind::cable) {
       std::vector<std::string> notes;
-      in.cable_check = require_cable_plant_match(in.params, s.setup.scenario, a.loop, "--confirm-plant cable", &notes);
+      in.cable_check =
+          require_cable_plant_match(in.params, s.setup.scenario, a.loop, "--confirm-plant cable", &notes, s.setup.u_d);
       if (!a.quiet)
         for (const std::string& note : notes) std::cerr << "cablelash sweep: note: " << note << "\n";
     }

@@ -83,3 +83,11 @@ cablelash_e2e(evaluate.metrics_backlash_in_its_units EXIT 0
   STDOUT "\"backlash\": \\{\n *\"c_l\": -0\\.35,\n *\"c_r\": 0\\.38,\n *\"m\": 10\\.4,\n *\"units\": \\{\n *\"c_l\": \"mm\",\n *\"c_r\": \"mm\",\n *\"m\": \"deg/mm\""
   COMMAND evaluate --params ${_catheter} --servo ideal --trajectory sine:amp=5,freq=0.5,offset=40 --duration 2
           --settle 1 -o run.csv --metrics - -q)
+# A PI's loop is checked at the run's amplitude (2 s of the 10 deg, 0.1 Hz sine: +-4.76 deg):
+# plays 0 and 1.9 deg weighted 0.4, 0.6 are 2 x 0.6 x 1.9 = 2.28 deg wide there, 40.5 % off.
+set(_pi_deg ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/pi-deg.params.json)
+file(WRITE ${_pi_deg} "{\"schema_version\": 1, \"model\": \"pi\", \"thresholds\": [0, 1.9], \"weights\": [0.4, 0.6], \"linear_gain\": 0, \"offset\": 0, \"units\": {\"input\": \"deg\", \"output\": \"deg\"}}\n")
+cablelash_e2e(evaluate.cable_pi_mismatch_refused EXIT 65
+  STDERR "the params' slope 1 deg/deg, loop width 2\\.28 deg at \\+-4\\.76 deg: m off by 0 % \\(limit 10 %\\), the width by 40\\.5 %"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${_pi_deg} --trajectory ${sine} --duration 2 --settle 1 --plant cable -o run.csv)

@@ -78,8 +78,12 @@ expect "zero-width params, cable load" 2 "^cablelash: error: --params zero.json:
 expect "zero-width params, sweep" 2 "^cablelash: error: --params zero.json: a backlash of zero width"
 [ -e zs.csv ] && fail "zero-width params: a refused sweep wrote zs.csv"
 "$cablelash" evaluate "${short[@]}" --load none -o zr.csv -q 2>err.txt || fail "zero-width params, --load none: exit $? ($(cat err.txt))"
-"$cablelash" evaluate --params zero.json --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1 --plant cable -o zc.csv -q 2>err.txt ||
-  fail "zero-width params, --plant cable: exit $? ($(cat err.txt))"
+# (Zero width is not laprotek's 3.83 deg cable: --plant cable refuses it, exit 65, unless
+# --allow-mismatch, issue 15; with it the cable plant runs them.)
+"$cablelash" evaluate --params zero.json --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1 --plant cable -o zc.csv -q 2>err.txt; rc=$?
+expect "zero-width params, --plant cable" 65 "the params' m 1 deg/deg, c_r - c_l 0 deg: m off by 0 % \(limit 10 %\), the width by 100 %"
+"$cablelash" evaluate --params zero.json --trajectory sine:amp=10,freq=0.1 --duration 2 --settle 1 --plant cable --allow-mismatch -o zc.csv -q 2>err.txt ||
+  fail "zero-width params, --plant cable --allow-mismatch: exit $? ($(cat err.txt))"
 
 # A file name with a newline is printed escaped, on one line.
 "$cablelash" evaluate --params $'no\nsuch.json' --trajectory sine:amp=10,freq=0.1 --duration 4 --settle 1 -o r.csv 2>err.txt; rc=$?

@@ -19,30 +19,43 @@ nlohmann::json backlash_json(const BacklashParams& b, const std::string& iu, con
 
 }  // namespace
 
-CablePlantCheck check_cable_plant(const BacklashParams& params, const std::string& input_unit,
-                                  const std::string& output_unit, const CablePlantParams& plant) {
+CablePlantCheck check_cable_plant(const ModelFile& params, double amplitude, const CablePlantParams& plant) {
   CablePlantCheck c;
-  c.params = params;
-  c.input_unit = input_unit;
-  c.output_unit = output_unit;
+  c.kind = std::string(params.kind());
+  c.input_unit = params.input_unit;
+  c.output_unit = params.output_unit;
+  if (const BacklashParams* b = params.backlash()) {
+    c.slope = b->m;
+    c.width = b->width();
+  } else {
+    const auto model = params.model();
+    c.slope = model->slope();
+    c.amplitude = amplitude;
+    c.width = model->width_at(amplitude);
+  }
   c.cable = cable_backlash_deg(plant);
-  c.slope_difference = std::abs(params.m - c.cable.m) / c.cable.m;
-  c.width_difference = std::abs(params.width() - c.cable.width()) / c.cable.width();
+  c.slope_difference = std::abs(c.slope - c.cable.m) / c.cable.m;
+  c.width_difference = std::abs(c.width - c.cable.width()) / c.cable.width();
   return c;
 }
 
 std::string CablePlantCheck::describe() const {
-  const std::string s = "the cable's m " + format_significant(cable.m, 4) + " deg/deg, c_r - c_l " +
-                        format_significant(cable.width(), 4) + " deg; the params' m " +
-                        format_significant(params.m, 4) + " " + output_unit + "/" + input_unit + ", c_r - c_l " +
-                        format_significant(params.width(), 4) + " " + input_unit;
+  const bool pi = kind != "backlash";
+  std::string s = "the cable's m " + format_significant(cable.m, 4) + " deg/deg, c_r - c_l " +
+                  format_significant(cable.width(), 4) + " deg; the params' " + (pi ? "slope " : "m ") +
+                  format_significant(slope, 4) + " " + output_unit + "/" + input_unit + ", " +
+                  (pi ? "loop width " : "c_r - c_l ") + format_significant(width, 4) + " " + input_unit +
+                  (pi ? " at +-" + format_significant(amplitude, 3) + " " + input_unit : "");
   if (!units_match()) return s + " (not the cable's degrees)";
   return s + ": m off by " + percent(slope_difference) + " (limit " + percent(kCableSlopeTolerance) +
          "), the width by " + percent(width_difference) + " (limit " + percent(kCableWidthTolerance) + ")";
 }
 
 nlohmann::json to_json(const CablePlantCheck& c) {
-  return {{"params", backlash_json(c.params, c.input_unit, c.output_unit)},
+  nlohmann::json params = {{"kind", c.kind}, {c.kind == "backlash" ? "m" : "slope", c.slope}, {"width", c.width},
+                           {"units", {{"slope", c.output_unit + "/" + c.input_unit}, {"width", c.input_unit}}}};
+  if (c.kind != "backlash") params["amplitude"] = c.amplitude;
+  return {{"params", params},
           {"cable", backlash_json(c.cable, "deg", "deg")},
           {"cable_source", "closed form from the scenario's plant (docs/plant.md)"},
           {"slope_difference", c.slope_difference},

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cablelash/core/backlash.hpp"
+#include "cablelash/io/params_io.hpp"
 #include "cablelash/plant/cable_plant.hpp"
 
 namespace cablelash {
@@ -15,13 +16,18 @@ namespace cablelash {
 inline constexpr double kCableSlopeTolerance = 0.10;  //!< [-] |m - m_cable| / m_cable allowed
 inline constexpr double kCableWidthTolerance = 0.25;  //!< [-] |width - width_cable| / width_cable allowed
 
-/// The identified backlash beside the cable plant's own (cable_backlash_deg).
+/// The identified model beside the cable plant's own backlash (cable_backlash_deg): a
+/// backlash's m and c_r - c_l, a PI's slope on a long stroke and its loop's width at the
+/// run's amplitude (HysteresisModel::slope, width_at).
 struct CablePlantCheck {
-  BacklashParams params;             //!< the params' B, in their units
+  std::string kind = "backlash";     //!< the params' model kind
+  double slope = 1.0;                //!< [output / input unit] m, or a PI's slope()
+  double width = 0.0;                //!< [input unit] c_r - c_l, or a PI's width_at(amplitude)
+  double amplitude = 0.0;            //!< [input unit] where a PI's width was taken (0 for a backlash)
   std::string input_unit = "deg";    //!< the params' input unit
   std::string output_unit = "deg";   //!< the params' output unit
   BacklashParams cable;              //!< the cable's B [deg/deg, deg]
-  double slope_difference = 0.0;     //!< [-] |m - m_cable| / m_cable
+  double slope_difference = 0.0;     //!< [-] |slope - m_cable| / m_cable
   double width_difference = 0.0;     //!< [-] |width - width_cable| / width_cable
 
   /// The cable works in degrees of motor and output angle: params in other units are not
@@ -35,11 +41,13 @@ struct CablePlantCheck {
   [[nodiscard]] std::string describe() const;
 };
 
-[[nodiscard]] CablePlantCheck check_cable_plant(const BacklashParams& params, const std::string& input_unit,
-                                                const std::string& output_unit, const CablePlantParams& plant);
+/// `amplitude` [input unit]: the run's input amplitude, where a PI's loop width is taken
+/// (unused for a backlash).
+[[nodiscard]] CablePlantCheck check_cable_plant(const ModelFile& params, double amplitude,
+                                                const CablePlantParams& plant);
 
-/// {"params": {m, c_r, c_l, width, units}, "cable": {...}, "slope_difference", "width_difference",
-///  "limits", "units_match", "matches"} for the metrics and the summary.
+/// {"params": {kind, m or slope, width, units}, "cable": {...}, "slope_difference",
+///  "width_difference", "limits", "units_match", "matches"} for the metrics and the summary.
 [[nodiscard]] nlohmann::json to_json(const CablePlantCheck& check);
 
 }  // namespace cablelash
