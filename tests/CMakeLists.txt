@@ -40,7 +40,7 @@ function(cablelash_unit_tests module)
 endfunction()
 
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
-  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_pi_inverse.cpp core/test_second_order_filter.cpp
+  core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_pi_inverse.cpp core/test_rate_pi_model.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
   core/test_provenance.cpp)
 if(CABLELASH_MODULE_io)

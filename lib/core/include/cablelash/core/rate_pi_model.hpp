@@ -1,0 +1,75 @@
+#pragma once
+// The rate-dependent Prandtl–Ishlinskii model (issue 16 item 2; docs/models.md): the
+// classical PI (pi_model.hpp) whose play thresholds grow with the input's speed,
+//   r_i,k = r_i (1 + beta rho_k / s),
+//   rho_k = |v_{k-1} - v_{k-1-W}| / (W dt),   W = max(1, round(window_s / dt)),
+//   z_i,k = clamp(z_i,k-1, v_k - r_i,k, v_k + r_i,k),  u_k = g v_k + sum_i w_i z_i,k + d.
+// The rate is causal and strictly before the sample (the inputs already fed): an inverse
+// knows sample k's thresholds before it chooses v_k, so its per-step inverse is exact.
+// The window is in seconds and the model is built for a uniform sample period dt [s]
+// (HysteresisModel takes no times; the commands and plants run at one rate), so one file
+// serves another sample rate: the window is W samples of that rate.
+//
+// Units: r_i, v in the input's unit; beta [-]; s [input unit/s]; window_s, dt [s].
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "cablelash/core/hysteresis_model.hpp"
+#include "cablelash/core/pi_model.hpp"
+#include "cablelash/core/problem.hpp"
+
+namespace cablelash {
+
+struct RatePiParams {
+  PiParams pi;                  //!< thresholds at zero rate, weights, linear gain, offset
+  double rate_gain = 0.0;       //!< [-] beta >= 0 (0: the classical PI)
+  double rate_scale = 1.0;      //!< [input unit / s] s > 0, the rate at which thresholds grow by beta
+  double rate_window_s = 0.05;  //!< [s] > 0, the backward window of the rate
+
+  /// The PI's problem, or "rate_gain" (finite, >= 0), "rate_scale" (finite, > 0),
+  /// "rate_window_s" (finite, > 0); or nothing.
+  [[nodiscard]] CheckResult check() const;
+  void validate(const std::string& where = "") const;
+};
+
+/// Samples in the rate's window at sample period dt: max(1, round(window_s / dt)).
+[[nodiscard]] std::size_t rate_window_samples(double window_s, double sample_period_s);
+
+class RatePiModel final : public HysteresisModel {
+ public:
+  /// Validates `params` and `sample_period_s` (finite, > 0) (FieldError naming the field).
+  RatePiModel(RatePiParams params, double sample_period_s);
+
+  [[nodiscard]] std::string_view kind() const noexcept override { return "pi"; }
+  /// The classical PI's start at zero rate (PiModel::start); the window filled with v0.
+  /// memory = z_0 .. z_{n-1}, then the last W + 1 inputs, oldest first.
+  [[nodiscard]] HysteresisState start(double v0, double u0) const override;
+  double step(HysteresisState& state, double v) const override;
+  [[nodiscard]] std::vector<double> apply(const std::vector<double>& v, HysteresisState& state) const override;
+  /// Per sample, exact: with sample k's thresholds known (the rate of the commands already
+  /// made), u(v) = g v + sum w_i clamp(z_i, v - r_i,k, v + r_i,k) + d is non-decreasing and
+  /// piecewise linear in v; v_k solves u(v_k) = u_d,k between its breakpoints z_i +- r_i,k.
+  /// Where u is flat at u_d,k the command is held (the last input clamped to that interval).
+  [[nodiscard]] std::vector<double> inverse(const std::vector<double>& u_d, HysteresisState& state) const override;
+  /// At zero rate: the classical PI's (a quasi-static loop).
+  [[nodiscard]] double width_at(double amplitude) const override { return classical_.width_at(amplitude); }
+  [[nodiscard]] double slope() const noexcept override { return classical_.slope(); }
+
+  [[nodiscard]] const RatePiParams& params() const noexcept { return p_; }
+  [[nodiscard]] double sample_period_s() const noexcept { return dt_; }
+  [[nodiscard]] std::size_t window_samples() const noexcept { return window_; }
+
+  /// The thresholds' factor 1 + beta rho / s for the inputs in `state` (the next sample's).
+  [[nodiscard]] double threshold_factor(const HysteresisState& state) const;
+
+ private:
+  void push_input(HysteresisState& state, double v) const;
+
+  RatePiParams p_;
+  PiModel classical_;
+  double dt_;           //!< [s]
+  std::size_t window_;  //!< [-] W
+};
+
+}  // namespace cablelash

@@ -1,0 +1,132 @@
+#include "cablelash/core/rate_pi_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cablelash/core/format.hpp"
+
+namespace cablelash {
+
+CheckResult RatePiParams::check() const {
+  if (auto p = pi.check()) return p;
+  if (!std::isfinite(rate_gain)) return number_problem("rate_gain", rate_gain, "must be finite");
+  if (!(rate_gain >= 0.0)) return number_problem("rate_gain", rate_gain, "must be >= 0");
+  if (!std::isfinite(rate_scale)) return number_problem("rate_scale", rate_scale, "must be finite");
+  if (!(rate_scale > 0.0)) return number_problem("rate_scale", rate_scale, "must be > 0");
+  if (!std::isfinite(rate_window_s)) return number_problem("rate_window_s", rate_window_s, "must be finite");
+  if (!(rate_window_s > 0.0)) return number_problem("rate_window_s", rate_window_s, "must be > 0");
+  return std::nullopt;
+}
+
+void RatePiParams::validate(const std::string& where) const { throw_if(check(), where); }
+
+std::size_t rate_window_samples(double window_s, double sample_period_s) {
+  const double w = std::round(window_s / sample_period_s);
+  return w >= 1.0 ? static_cast<std::size_t>(std::min(w, 1e7)) : 1;
+}
+
+namespace {
+const RatePiParams& validated(const RatePiParams& p, double dt) {
+  p.validate();
+  if (!std::isfinite(dt) || !(dt > 0.0)) throw FieldError(number_problem("sample_period_s", dt, "must be finite and > 0"));
+  return p;
+}
+}  // namespace
+
+RatePiModel::RatePiModel(RatePiParams params, double sample_period_s)
+    : p_(validated(params, sample_period_s)),
+      classical_(p_.pi),
+      dt_(sample_period_s),
+      window_(rate_window_samples(p_.rate_window_s, sample_period_s)) {}
+
+HysteresisState RatePiModel::start(double v0, double u0) const {
+  HysteresisState s = classical_.start(v0, u0);
+  s.memory.resize(p_.pi.thresholds.size() + window_ + 1, v0);
+  return s;
+}
+
+double RatePiModel::threshold_factor(const HysteresisState& state) const {
+  const std::size_t h = p_.pi.thresholds.size();  // the window: memory[h] (oldest) .. memory[h + W] (last)
+  const double rate = std::abs(state.memory[h + window_] - state.memory[h]) / (static_cast<double>(window_) * dt_);
+  return 1.0 + p_.rate_gain * rate / p_.rate_scale;
+}
+
+void RatePiModel::push_input(HysteresisState& state, double v) const {
+  const auto h = static_cast<std::ptrdiff_t>(p_.pi.thresholds.size());
+  std::rotate(state.memory.begin() + h, state.memory.begin() + h + 1, state.memory.end());
+  state.memory.back() = v;
+  state.v = v;
+}
+
+double RatePiModel::step(HysteresisState& state, double v) const {
+  const double f = threshold_factor(state);
+  const std::vector<double>& r = p_.pi.thresholds;
+  double u = p_.pi.linear_gain * v + p_.pi.offset;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    double& z = state.memory[i];
+    z = std::clamp(z, v - f * r[i], v + f * r[i]);
+    u += p_.pi.weights[i] * z;
+  }
+  push_input(state, v);
+  return u;
+}
+
+std::vector<double> RatePiModel::apply(const std::vector<double>& v, HysteresisState& state) const {
+  std::vector<double> u(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) u[k] = step(state, v[k]);
+  return u;
+}
+
+std::vector<double> RatePiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
+  const std::vector<double>& r = p_.pi.thresholds;
+  const std::vector<double>& w = p_.pi.weights;
+  const double slope_outside = slope();  // every play dragged: g + sum w_i (> 0 by check())
+  std::vector<double> b;
+  std::vector<double> ub;
+  std::vector<double> v(u_d.size());
+  for (std::size_t k = 0; k < u_d.size(); ++k) {
+    const double f = threshold_factor(state);
+    auto output = [&](double x) {
+      double u = p_.pi.linear_gain * x + p_.pi.offset;
+      for (std::size_t i = 0; i < r.size(); ++i) u += w[i] * std::clamp(state.memory[i], x - f * r[i], x + f * r[i]);
+      return u;
+    };
+    b.clear();
+    for (std::size_t i = 0; i < r.size(); ++i)
+      if (w[i] > 0.0) {
+        b.push_back(state.memory[i] - f * r[i]);
+        b.push_back(state.memory[i] + f * r[i]);
+      }
+    if (b.empty()) b.push_back(state.v);  // only the linear term
+    std::sort(b.begin(), b.end());
+    ub.resize(b.size());
+    for (std::size_t j = 0; j < b.size(); ++j) ub[j] = output(b[j]);
+    const double target = u_d[k];
+    const std::size_t m = b.size();
+    // lo: the least v with u(v) >= target; hi: the greatest v with u(v) <= target.
+    double lo, hi;
+    const auto first_ge = std::lower_bound(ub.begin(), ub.end(), target) - ub.begin();
+    if (first_ge == 0)
+      lo = b[0] - (ub[0] - target) / slope_outside;
+    else if (static_cast<std::size_t>(first_ge) == m)
+      lo = b[m - 1] + (target - ub[m - 1]) / slope_outside;
+    else {
+      const auto j = static_cast<std::size_t>(first_ge);
+      lo = b[j - 1] + (target - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
+    }
+    const auto after_le = std::upper_bound(ub.begin(), ub.end(), target) - ub.begin();  // first > target
+    if (after_le == 0)
+      hi = b[0] - (ub[0] - target) / slope_outside;
+    else if (static_cast<std::size_t>(after_le) == m)
+      hi = b[m - 1] + (target - ub[m - 1]) / slope_outside;
+    else {
+      const auto j = static_cast<std::size_t>(after_le);
+      hi = b[j - 1] + (target - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
+    }
+    v[k] = lo < hi ? std::clamp(state.v, lo, hi) : 0.5 * (lo + hi);
+    (void)step(state, v[k]);
+  }
+  return v;
+}
+
+}  // namespace cablelash

@@ -1,0 +1,151 @@
+#include "cablelash/core/rate_pi_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "../random_walk.hpp"
+
+using namespace cablelash;
+
+namespace {
+
+RatePiParams example(double gain, double beta) {
+  RatePiParams p;
+  p.pi.thresholds = {0.2, 0.7, 1.3, 2.0};
+  p.pi.weights = {0.9, 0.0, 0.5, 0.25};
+  p.pi.linear_gain = gain;
+  p.pi.offset = 30.0;
+  p.rate_gain = beta;
+  p.rate_scale = 4.0;      // [input unit/s]
+  p.rate_window_s = 0.01;  // [s]: 10 samples at 1 ms
+  return p;
+}
+
+// The recursion written out over the whole series (the header's formula, indices by hand):
+// the rate before sample k from v[k-1] and v[k-1-W], inputs before the series at v[0].
+std::vector<double> reference(const RatePiParams& p, const std::vector<double>& v, double dt) {
+  const auto W = static_cast<long>(std::max(1.0, std::round(p.rate_window_s / dt)));
+  auto at = [&](long j) { return v[static_cast<std::size_t>(std::max(0L, j))]; };
+  std::vector<double> z(p.pi.thresholds.size(), v[0]), u(v.size());
+  for (long k = 0; k < static_cast<long>(v.size()); ++k) {
+    const double rate = std::abs(at(k - 1) - at(k - 1 - W)) / (static_cast<double>(W) * dt);
+    const double f = 1.0 + p.rate_gain * rate / p.rate_scale;
+    double y = p.pi.linear_gain * at(k) + p.pi.offset;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const double r = f * p.pi.thresholds[i];
+      z[i] = std::min(std::max(z[i], at(k) - r), at(k) + r);
+      y += p.pi.weights[i] * z[i];
+    }
+    u[static_cast<std::size_t>(k)] = y;
+  }
+  return u;
+}
+
+// The output at rest at v0 (every play at v0): start() then puts every z_i at v0.
+double rest_output(const RatePiParams& p, double v0) {
+  double s = p.pi.linear_gain;
+  for (double w : p.pi.weights) s += w;
+  return s * v0 + p.pi.offset;
+}
+
+}  // namespace
+
+TEST(RatePiModel, ApplyIsTheRateDependentPlayRecursion) {
+  const double dt = 0.001;
+  const std::vector<double> v = cablelash::testing::random_walk(4000, 11, 0.05, 0.3);
+  for (double gain : {0.0, 0.4}) {
+    const RatePiParams p = example(gain, 0.5);
+    const RatePiModel model(p, dt);
+    const std::vector<double> u = model.apply_from(v, rest_output(p, v[0]));
+    const std::vector<double> ref = reference(p, v, dt);
+    for (std::size_t k = 0; k < v.size(); ++k) ASSERT_NEAR(u[k], ref[k], 1e-12) << "sample " << k;
+  }
+}
+
+TEST(RatePiModel, StepByStepIsApply) {
+  const RatePiParams p = example(0.4, 0.5);
+  const RatePiModel model(p, 0.001);
+  const std::vector<double> v = cablelash::testing::random_walk(500, 3, 0.05);
+  HysteresisState a = model.start(v[0], 31.0), b = a;
+  const std::vector<double> u = model.apply(v, a);
+  for (std::size_t k = 0; k < v.size(); ++k) ASSERT_EQ(model.step(b, v[k]), u[k]);
+  EXPECT_EQ(a.memory, b.memory);
+}
+
+TEST(RatePiModel, ZeroRateGainIsTheClassicalPi) {
+  const RatePiParams p = example(0.4, 0.0);
+  const std::vector<double> v = cablelash::testing::random_walk(3000, 5, 0.05, 0.2);
+  const std::vector<double> a = RatePiModel(p, 0.001).apply_from(v, 33.0);
+  const std::vector<double> b = PiModel(p.pi).apply_from(v, 33.0);
+  for (std::size_t k = 0; k < v.size(); ++k) ASSERT_NEAR(a[k], b[k], 1e-12);
+}
+
+TEST(RatePiModel, WindowIsInSecondsAndTheRateInInputUnitPerSecond) {
+  // A ramp of slope a [unit/s]: after the window fills, the factor is 1 + beta a / s at
+  // any sample period, the window being W = window_s / dt samples of that period.
+  const RatePiParams p = example(0.4, 0.5);
+  const double a = 2.0;
+  for (double dt : {0.001, 0.0005, 0.004}) {
+    const RatePiModel model(p, dt);
+    EXPECT_EQ(model.window_samples(), static_cast<std::size_t>(std::round(0.01 / dt)));
+    HysteresisState s = model.start(0.0, 30.0);
+    for (int k = 0; k < 100; ++k) (void)model.step(s, a * dt * k);
+    EXPECT_NEAR(model.threshold_factor(s), 1.0 + 0.5 * a / 4.0, 1e-12) << "dt " << dt;
+  }
+  EXPECT_EQ(rate_window_samples(0.0001, 0.001), 1u);  // never less than one sample
+}
+
+TEST(RatePiModel, ExactInverseMakesTheModelOutputTheDesiredOne) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> d(0.0, 0.05);
+  std::vector<double> u_d(6000);
+  double x = 31.0;
+  for (std::size_t k = 0; k < u_d.size(); ++k) {
+    if (k % 7 != 0) x += d(rng);  // standing still at times: the command is held there
+    u_d[k] = x;
+  }
+  // g = 0: the command jumps by 2 r_1 f at reversals, and the jump's rate widens the next
+  // thresholds: with beta 0.8 that feedback diverges (seen: 1e286), so a small beta there.
+  for (double gain : {0.0, 0.4}) {
+    const RatePiModel model(example(gain, gain > 0.0 ? 0.8 : 0.05), 0.001);
+    HysteresisState inv = model.start(0.0, u_d[0]);
+    HysteresisState plant = inv;
+    const std::vector<double> v = model.inverse(u_d, inv);
+    const std::vector<double> u = model.apply(v, plant);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < u.size(); ++k) worst = std::max(worst, std::abs(u[k] - u_d[k]));
+    EXPECT_LT(worst, 1e-12) << "gain " << gain;
+    EXPECT_EQ(inv.memory, plant.memory);
+    // Held while u_d stands still, where the model allows (g = 0: inside the play's band).
+    std::size_t held = 0, still = 0;
+    for (std::size_t k = 1; k < u_d.size(); ++k) {
+      if (u_d[k] != u_d[k - 1]) continue;
+      ++still;
+      if (v[k] == v[k - 1]) ++held;
+    }
+    if (gain == 0.0) {
+      EXPECT_GT(held, still / 2);
+    }
+  }
+}
+
+TEST(RatePiModel, BadParamsNameTheirField) {
+  auto problem = [](RatePiParams p) { return p.check().value().field; };
+  RatePiParams p = example(0.4, 0.5);
+  EXPECT_FALSE(p.check().has_value());
+  p.rate_gain = -0.1;
+  EXPECT_EQ(problem(p), "rate_gain");
+  p = example(0.4, 0.5);
+  p.rate_scale = 0.0;
+  EXPECT_EQ(problem(p), "rate_scale");
+  p = example(0.4, 0.5);
+  p.rate_window_s = NAN;
+  EXPECT_EQ(problem(p), "rate_window_s");
+  p = example(0.4, 0.5);
+  p.pi.weights[2] = -1.0;
+  EXPECT_EQ(problem(p), "weights[2]");
+  EXPECT_THROW(RatePiModel(example(0.4, 0.5), 0.0), FieldError);
+}
