@@ -160,3 +160,101 @@ TEST(ParamsIo, BadPiFilesAreRefusedNamingTheKey) {
             std::string::npos);
   EXPECT_NE(model_error_of(R"({"model": "bouc-wen"})").find("model: expected \"backlash\" or \"pi\""), std::string::npos);
 }
+
+namespace {
+std::string rate_error_of(const std::string& json_text, PiVariants accepted = PiVariants::rate) {
+  try {
+    (void)model_from_json(nlohmann::json::parse(json_text), "rate.json", accepted);
+  } catch (const DataError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(ParamsIo, RatePiFileReadsBackExactlyWithItsUnits) {
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_params_io";
+  fs::create_directories(dir);
+  const std::string path = (dir / "rate_pi.json").string();
+  RatePiParams p;
+  p.pi.thresholds = {0.0, 0.30000000000000004, 1.1};
+  p.pi.weights = {0.1, 2.0000000000000004, 0.0};
+  p.pi.linear_gain = 0.25;
+  p.pi.offset = -3.3;
+  p.rate_gain = 0.2;
+  p.rate_scale = 3.0000000000000004;
+  p.rate_window_s = 0.048;
+  ModelFile in;
+  in.params = p;
+  in.input_unit = "mm";
+  in.output_unit = "deg";
+  put_json(path, model_to_json(in));
+  const ModelFile out = read_model_file(path, PiVariants::rate);
+  ASSERT_NE(out.rate_pi(), nullptr);
+  EXPECT_EQ(out.pi(), nullptr);  // never mistaken for the classical PI
+  EXPECT_EQ(out.kind(), "pi");
+  EXPECT_EQ(out.variant(), "rate");
+  EXPECT_EQ(out.rate_pi()->pi.thresholds, p.pi.thresholds);
+  EXPECT_EQ(out.rate_pi()->pi.weights, p.pi.weights);
+  EXPECT_EQ(out.rate_pi()->pi.linear_gain, p.pi.linear_gain);
+  EXPECT_EQ(out.rate_pi()->pi.offset, p.pi.offset);
+  EXPECT_EQ(out.rate_pi()->rate_gain, p.rate_gain);
+  EXPECT_EQ(out.rate_pi()->rate_scale, p.rate_scale);
+  EXPECT_EQ(out.rate_pi()->rate_window_s, p.rate_window_s);
+  const auto doc = nlohmann::json::parse(read_file(path));
+  EXPECT_EQ(doc.at("model"), "pi");
+  EXPECT_EQ(doc.at("variant"), "rate");
+  EXPECT_EQ(doc.at("units").at("rate_scale"), "mm/s");
+  EXPECT_EQ(doc.at("units").at("rate_window_s"), "s");
+  EXPECT_EQ(doc.at("units").at("rate_gain"), "1");
+  // The model needs the samples' period: 0.048 s at 2 ms is 24 samples.
+  EXPECT_THROW((void)out.model(), DataError);
+  const auto model = out.model_at(0.002);
+  EXPECT_EQ(model->kind(), "pi");
+  ASSERT_NE(dynamic_cast<const RatePiModel*>(model.get()), nullptr);
+  EXPECT_EQ(dynamic_cast<const RatePiModel*>(model.get())->window_samples(), 24u);
+  // A reader of the classical kinds refuses it by its variant, as the backlash reader does by kind.
+  try {
+    (void)read_model_file(path);
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": variant: \"rate\""), std::string::npos) << e.what();
+  }
+  try {
+    (void)read_params_file(path);
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("model: \"pi\""), std::string::npos) << e.what();
+  }
+  // A classical PI file reads unchanged by the reader that takes the variant.
+  ModelFile classical;
+  classical.params = p.pi;
+  const ModelFile back = model_from_json(model_to_json(classical), "c.json", PiVariants::rate);
+  ASSERT_NE(back.pi(), nullptr);
+  EXPECT_EQ(back.variant(), "");
+  EXPECT_EQ(back.pi()->weights, p.pi.weights);
+  EXPECT_FALSE(model_to_json(classical).contains("variant"));
+}
+
+TEST(ParamsIo, BadRatePiFilesAreRefusedNamingTheKey) {
+  const std::string head =
+      R"({"model": "pi", "variant": "rate", "linear_gain": 0.1, "offset": 0, "thresholds": [0, 1], "weights": [1, 1], )";
+  EXPECT_NE(rate_error_of(head + R"("rate_gain": -1, "rate_scale": 2, "rate_window_s": 0.05})")
+                .find("rate.json: rate_gain: must be >= 0, got -1"),
+            std::string::npos);
+  EXPECT_NE(rate_error_of(head + R"("rate_gain": 0.2, "rate_scale": 0, "rate_window_s": 0.05})")
+                .find("rate.json: rate_scale: must be > 0, got 0"),
+            std::string::npos);
+  EXPECT_NE(rate_error_of(head + R"("rate_gain": 0.2, "rate_scale": 2})").find("rate.json: rate_window_s: missing"),
+            std::string::npos);
+  EXPECT_NE(rate_error_of(head + R"("rate_gain": 0.2, "rate_scale": 2, "rate_window_s": "x"})")
+                .find("rate.json: rate_window_s: must be a number"),
+            std::string::npos);
+  EXPECT_NE(rate_error_of(R"({"model": "pi", "variant": "asymmetric", "linear_gain": 0.1, "offset": 0,
+                              "thresholds": [0], "weights": [1]})")
+                .find("rate.json: variant: expected \"rate\" (or no variant: the classical PI), got \"asymmetric\""),
+            std::string::npos);
+  EXPECT_NE(rate_error_of(head + R"("rate_gain": 0.2, "rate_scale": 2, "rate_window_s": 0.05})", PiVariants::classical_only)
+                .find("rate.json: variant: \"rate\" (a rate-dependent PI) is not taken here"),
+            std::string::npos);
+}

@@ -107,16 +107,25 @@ ParamsFile params_from_json(const nlohmann::json& doc, const std::string& where)
 
 std::shared_ptr<const HysteresisModel> ModelFile::model() const {
   if (const auto* b = backlash()) return std::make_shared<BacklashModel>(*b);
-  return std::make_shared<PiModel>(*pi());
+  if (const auto* p = pi()) return std::make_shared<PiModel>(*p);
+  throw DataError("variant: \"rate\": the rate-dependent PI needs the samples' period here, which this use does not have");
+}
+
+std::shared_ptr<const HysteresisModel> ModelFile::model_at(double sample_period_s) const {
+  if (const auto* r = rate_pi()) return std::make_shared<RatePiModel>(*r, sample_period_s);
+  return model();
 }
 
 nlohmann::json model_to_json(const ModelFile& file) {
   if (const auto* b = file.backlash()) return params_to_json(ParamsFile{*b, file.input_unit, file.output_unit});
-  const PiParams& p = *file.pi();
+  const RatePiParams* rate = file.rate_pi();
+  if (rate) rate->validate("parameters");
+  const PiParams& p = rate ? rate->pi : *file.pi();
   p.validate("parameters");
   nlohmann::json doc;
   doc["schema_version"] = kParamsSchemaVersion;
   doc["model"] = "pi";
+  if (rate) doc["variant"] = "rate";
   doc["thresholds"] = p.thresholds;
   doc["weights"] = p.weights;
   doc["linear_gain"] = p.linear_gain;
@@ -124,15 +133,40 @@ nlohmann::json model_to_json(const ModelFile& file) {
   const std::string ratio = file.output_unit + "/" + file.input_unit;
   doc["units"] = {{"input", file.input_unit},   {"output", file.output_unit}, {"thresholds", file.input_unit},
                   {"weights", ratio},           {"linear_gain", ratio},        {"offset", file.output_unit}};
+  if (rate) {
+    doc["rate_gain"] = rate->rate_gain;
+    doc["rate_scale"] = rate->rate_scale;
+    doc["rate_window_s"] = rate->rate_window_s;
+    doc["units"]["rate_gain"] = "1";
+    doc["units"]["rate_scale"] = file.input_unit + "/s";
+    doc["units"]["rate_window_s"] = "s";
+  }
   doc["tool"] = {{"name", "cablelash"}, {"version", kVersion}};
   require_finite_numbers(doc, "parameters");
   return doc;
 }
 
-ModelFile model_from_json(const nlohmann::json& doc, const std::string& where) {
+ModelFile model_from_json(const nlohmann::json& doc, const std::string& where, PiVariants accepted) {
   check_header(doc, where);
   ModelFile file;
   if (doc.contains("model") && doc.at("model") == "pi") {
+    if (doc.contains("variant")) {
+      const auto& variant = doc.at("variant");
+      if (variant != "rate")
+        throw DataError(where + ": variant: expected \"rate\" (or no variant: the classical PI), got " + variant.dump());
+      if (accepted != PiVariants::rate)
+        throw DataError(where + ": variant: \"rate\" (a rate-dependent PI) is not taken here: this needs a backlash "
+                        "or a classical PI (no \"variant\")");
+      RatePiParams r;
+      r.pi = pi_from_json(doc, where);
+      r.rate_gain = required_number(doc, "rate_gain", where);
+      r.rate_scale = required_number(doc, "rate_scale", where);
+      r.rate_window_s = required_number(doc, "rate_window_s", where);
+      r.validate(where);
+      file.params = r;
+      read_units(doc, file.input_unit, file.output_unit);
+      return file;
+    }
     file.params = pi_from_json(doc, where);
     read_units(doc, file.input_unit, file.output_unit);
     return file;
@@ -144,9 +178,9 @@ ModelFile model_from_json(const nlohmann::json& doc, const std::string& where) {
   return file;
 }
 
-ModelFile read_model_file(const std::string& path) {
+ModelFile read_model_file(const std::string& path, PiVariants accepted) {
   const std::string text = read_file(path);
-  return model_from_json(parse_json_strict(text, path), path);
+  return model_from_json(parse_json_strict(text, path), path, accepted);
 }
 
 ParamsFile read_params_file(const std::string& path) {
