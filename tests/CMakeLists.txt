@@ -49,9 +49,9 @@ if(CABLELASH_MODULE_io)
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog"
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures"
     LINKS cablelash::identify SOURCES
-    identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
+    identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_rate_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
     identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.

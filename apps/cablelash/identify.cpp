@@ -165,8 +165,9 @@ void add_identify_command(CLI::App& app) {
                 "Several logs: also one parameter set for all of them (DIR/joint.params.json; batch, output-error)");
   cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
   cmd->add_option("--model", r.model,
-                  "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | auto (the lowest held-out rms; "
-                  "--holdout 0.3 unless given)")
+                  "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | pi:rate[,n=K][,window=S] "
+                  "(thresholds growing with |dv/dt| over the last S seconds, default 0.05) | auto (the lowest held-out "
+                  "rms of the three; --holdout 0.3 unless given)")
       ->capture_default_str();
   cmd->add_option("--thresholds", args->thresholds,
                   "PI play thresholds a,b,... [input unit] (default: K evenly over half the input range)");

@@ -27,7 +27,7 @@ nlohmann::json identify_auto(const std::string& log, const std::string& in, cons
   r.output = (dir / name).string();
   const IdentifyReport report = run_identify(r);
   EXPECT_NE(report.summary.find("<- chosen (lowest held-out rms)"), std::string::npos) << report.summary;
-  (void)read_model_file(r.output);  // what it wrote reads back as a model
+  (void)read_model_file(r.output, PiVariants::rate);  // what it wrote reads back as a model
   return nlohmann::json::parse(read_file(r.output));
 }
 }  // namespace
@@ -37,7 +37,20 @@ TEST(ModelSpec, ParsesTheKindsAndNamesTheFlagOtherwise) {
   EXPECT_EQ(ModelSpec::parse("pi:n=20").operators, 20u);
   EXPECT_EQ(ModelSpec::parse("pi:n=20").describe(), "pi:n=20");
   EXPECT_EQ(ModelSpec::parse("auto").kind, "auto");
-  for (const char* bad : {"pi:n=0", "pi:n=x", "pi:n=", "bouc-wen", "pi:n=3.5"}) {
+  EXPECT_FALSE(ModelSpec::parse("pi:n=20").rate);
+  const ModelSpec rate = ModelSpec::parse("pi:rate");
+  EXPECT_EQ(rate.kind, "pi");
+  EXPECT_TRUE(rate.rate);
+  EXPECT_EQ(rate.operators, 10u);
+  EXPECT_EQ(rate.rate_window_s, 0.05);
+  EXPECT_EQ(rate.describe(), "pi:rate");
+  const ModelSpec rate_n = ModelSpec::parse("pi:n=12,rate,window=0.1");
+  EXPECT_TRUE(rate_n.rate);
+  EXPECT_EQ(rate_n.operators, 12u);
+  EXPECT_EQ(rate_n.rate_window_s, 0.1);
+  EXPECT_EQ(rate_n.describe(), "pi:rate,n=12,window=0.1");
+  for (const char* bad : {"pi:n=0", "pi:n=x", "pi:n=", "bouc-wen", "pi:n=3.5", "pi:rate,rate", "pi:rate,n=3,n=4",
+                          "pi:window=0.1", "pi:rate,window=0", "pi:rate,window=x", "pi:", "pi:fast", "pi:rate,"}) {
     try {
       (void)ModelSpec::parse(bad);
       ADD_FAILURE() << bad;
@@ -52,7 +65,7 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   EXPECT_EQ(doc.at("model"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("chosen"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("holdout"), 0.3);
-  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 2u);
+  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 3u);  // backlash, pi, rate-dependent pi
   // Each candidate's numbers are recorded (the report draws them all): the chosen one's are the file's.
   const auto& chosen = doc.at("model_selection").at("candidates").at(0);
   EXPECT_EQ(chosen.at("model"), "backlash");
@@ -60,6 +73,7 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   const auto& pi = doc.at("model_selection").at("candidates").at(1).at("parameters");
   EXPECT_EQ(pi.at("model"), "pi");
   EXPECT_EQ(pi.at("weights").size(), pi.at("thresholds").size());
+  EXPECT_EQ(doc.at("model_selection").at("candidates").at(2).at("model"), "pi:rate");
 }
 
 TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
@@ -70,6 +84,13 @@ TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
   const auto& c = doc.at("model_selection").at("candidates");
   EXPECT_LT(c.at(1).at("rms_held_out").get<double>(), c.at(0).at("rms_held_out").get<double>());
   EXPECT_EQ(doc.at("thresholds").size(), 10u);
+  // The rate-dependent PI beats the classical one held out (docs/models.md), so it is kept.
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.at(2).at("model"), "pi:rate");
+  EXPECT_LT(c.at(2).at("rms_held_out").get<double>(), c.at(1).at("rms_held_out").get<double>());
+  EXPECT_EQ(doc.at("model_selection").at("chosen"), "pi:rate");
+  EXPECT_EQ(doc.at("variant"), "rate");
+  EXPECT_GT(doc.at("rate_gain").get<double>(), 0.0);
 }
 
 TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {

@@ -250,7 +250,7 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(std::move(doc));
     report.result = r;
   }
-  if (spec.kind == "pi" || spec.kind == "auto") {
+  if ((spec.kind == "pi" && !spec.rate) || spec.kind == "auto") {
     PiFitOptions o;
     o.operators = spec.operators;
     o.thresholds = a.thresholds;
@@ -269,6 +269,30 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
     scores.push_back(s);
   }
+  if ((spec.kind == "pi" && spec.rate) || spec.kind == "auto") {
+    RatePiFitOptions o;
+    o.pi.operators = spec.operators;
+    o.pi.thresholds = a.thresholds;
+    o.pi.loss = loss;
+    o.window_s = spec.rate_window_s;
+    const RatePiFitResult f = fit_rate_pi(tf, vf, uf, o);
+    const RatePiModel model(f.params, f.sample_period_s);
+    const PiParams& q = f.params.pi;
+    ModelScore s{"pi:rate", "rate-dependent pi (" + std::to_string(q.thresholds.size()) + " operators, rate gain " +
+                                format_significant(f.params.rate_gain, 3) + ")",
+                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
+                 // Not recorded among the candidates' numbers: the report reads those as
+                 // classical models (a rate file chosen is the file's own numbers).
+                 nullptr};
+    nlohmann::json opt = src.options;
+    opt["operators"] = q.thresholds.size();
+    opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
+    opt["rate_window_s"] = f.params.rate_window_s;
+    IdentifySource s_pi = src;
+    s_pi.options = opt;
+    docs.push_back(rate_pi_document(f, s_pi, loss, s, nf, n - nf));
+    scores.push_back(s);
+  }
   std::size_t chosen = 0;
   for (std::size_t i = 1; i < scores.size(); ++i)
     if (scores[i].rms_held_out < scores[chosen].rms_held_out) chosen = i;
@@ -276,7 +300,17 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
   report.model = scores[chosen].model;
   const std::string& unit = src.output_unit;
   std::string& o = report.summary;
-  if (report.model == "pi") {
+  if (report.model == "pi:rate") {
+    const auto& d = doc;
+    o += "identify (rate-dependent pi, " + std::to_string(d.at("thresholds").size()) +
+         " operators, NNLS at each rate gain): rate gain " + format_significant(d.at("rate_gain").get<double>(), 4) +
+         ", rate scale " + format_significant(d.at("rate_scale").get<double>(), 4) + " " + src.input_unit +
+         "/s, window " + message_number(d.at("rate_window_s").get<double>()) + " s (" +
+         std::to_string(d.at("rate_fit").at("window_samples").get<std::size_t>()) + " samples), linear gain " +
+         format_significant(d.at("linear_gain").get<double>(), 6) + " " + unit + "/" + src.input_unit + ", offset " +
+         format_significant(d.at("offset").get<double>(), 6) + " " + unit + ", " +
+         std::to_string(d.at("fit").at("active_operators").get<std::size_t>()) + " operators with weight > 0\n";
+  } else if (report.model == "pi") {
     const auto& d = doc;
     o += "identify (pi, " + std::to_string(d.at("thresholds").size()) + " operators, NNLS): linear gain " +
          format_significant(d.at("linear_gain").get<double>(), 6) + " " + unit + "/" + src.input_unit + ", offset " +

@@ -15,29 +15,58 @@ ModelSpec ModelSpec::parse(const std::string& spec) {
     m.kind = spec;
     return m;
   }
-  const std::string prefix = "pi:n=";
-  if (spec.rfind(prefix, 0) == 0) {
-    const std::string n = spec.substr(prefix.size());
-    std::size_t used = 0;
-    long k = -1;
-    try {
-      k = std::stol(n, &used);
-    } catch (const std::exception&) {
-      used = 0;
+  const std::string usage = "must be backlash, pi, pi:n=K, pi:rate[,n=K][,window=S] or auto";
+  if (spec.rfind("pi:", 0) != 0) throw FieldError(Problem{"model", "\"" + spec + "\"", usage});
+  m.kind = "pi";
+  std::size_t at = 3;
+  while (at <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', at), spec.size());
+    const std::string item = spec.substr(at, comma - at);
+    at = comma + 1;
+    if (item == "rate" && !m.rate) {
+      m.rate = true;
+    } else if (item.rfind("n=", 0) == 0 && !m.operators_given) {
+      const std::string n = item.substr(2);
+      std::size_t used = 0;
+      long k = -1;
+      try {
+        k = std::stol(n, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != n.size() || n.empty() || k < 1 || k > 1000)
+        throw FieldError(Problem{"model", "\"" + spec + "\"", "pi:n=K needs a whole number K in [1, 1000]"});
+      m.operators = static_cast<std::size_t>(k);
+      m.operators_given = true;
+    } else if (item.rfind("window=", 0) == 0 && !m.window_given) {
+      const std::string w = item.substr(7);
+      std::size_t used = 0;
+      double x = NAN;
+      try {
+        x = std::stod(w, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != w.size() || w.empty() || !std::isfinite(x) || !(x > 0.0))
+        throw FieldError(Problem{"model", "\"" + spec + "\"", "window=S needs a number of seconds > 0"});
+      m.rate_window_s = x;
+      m.window_given = true;
+    } else {
+      throw FieldError(Problem{"model", "\"" + spec + "\"", usage + " (\"" + item + "\" is none of rate, n=K, window=S, or repeated)"});
     }
-    if (used != n.size() || n.empty() || k < 1 || k > 1000)
-      throw FieldError(Problem{"model", "\"" + spec + "\"", "pi:n=K needs a whole number K in [1, 1000]"});
-    m.kind = "pi";
-    m.operators = static_cast<std::size_t>(k);
-    m.operators_given = true;
-    return m;
   }
-  throw FieldError(Problem{"model", "\"" + spec + "\"", "must be backlash, pi, pi:n=K or auto"});
+  if (m.window_given && !m.rate)
+    throw FieldError(Problem{"model", "\"" + spec + "\"", "window=S is the rate's window: pi:rate,window=S"});
+  return m;
 }
 
 std::string ModelSpec::describe() const {
-  if (kind == "pi" && operators_given) return "pi:n=" + std::to_string(operators);
-  return kind;
+  if (kind != "pi" || (!operators_given && !rate)) return kind;
+  std::string s = "pi:";
+  if (rate) s += "rate";
+  if (operators_given) s += std::string(rate ? "," : "") + "n=" + std::to_string(operators);
+  if (window_given) s += ",window=" + message_number(rate_window_s);
+  return s;
 }
 
 double simulated_rms(const HysteresisModel& model, const std::vector<double>& v, const std::vector<double>& u,
@@ -97,6 +126,29 @@ nlohmann::json pi_document(const PiFitResult& f, const IdentifySource& s, const 
                    {"reweightings", f.reweightings},
                    {"converged", f.converged},
                    {"time_s", f.time_s}};
+  return doc;
+}
+
+nlohmann::json rate_pi_document(const RatePiFitResult& f, const IdentifySource& s, const RobustLoss& loss,
+                                const ModelScore& score, std::size_t fit_n, std::size_t held_n) {
+  nlohmann::json doc = pi_document(f.fit, s, loss, score, fit_n, held_n);
+  ModelFile file;
+  file.params = f.params;
+  file.input_unit = s.input_unit;
+  file.output_unit = s.output_unit;
+  const nlohmann::json base = model_to_json(file);
+  for (const char* key : {"variant", "rate_gain", "rate_scale", "rate_window_s", "units"}) doc[key] = base.at(key);
+  nlohmann::json search = nlohmann::json::array();
+  for (const auto& [beta, rms] : f.search) search.push_back({{"rate_gain", beta}, {"rms", rms}});
+  doc["rate_fit"] = {
+      {"sample_period_s", f.sample_period_s},
+      {"window_samples", rate_window_samples(f.params.rate_window_s, f.sample_period_s)},
+      {"rate_scale_rule", "the median |dv/dt| > 0 of the fit part"},
+      {"rate_gain_rule", "fitted on the fit part's first share, the rms on its rest: a grid, then golden section"},
+      {"selection_rms", f.selection_rms},
+      {"search", search},
+      {"note", "the weights' standard errors are conditional on the chosen rate_gain"}};
+  doc["fit"]["time_s"] = f.time_s;
   return doc;
 }
 

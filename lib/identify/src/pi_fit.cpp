@@ -15,14 +15,17 @@ namespace {
 
 constexpr Eigen::Index kChunk = 4096;  // rows of the regressor matrix held at once
 
-// Regressor columns for rows [k0, k0 + rows): v, then each play (states advanced).
+// Regressor columns for rows [k0, k0 + rows): v, then each play (states advanced), the
+// thresholds scaled by factor[k] where factors are given (the rate-dependent PI).
 void fill_chunk(const std::vector<double>& v, std::size_t k0, Eigen::Index rows, const std::vector<double>& r,
-                std::vector<double>& z, Eigen::MatrixXd& A) {
+                const std::vector<double>& factor, std::vector<double>& z, Eigen::MatrixXd& A) {
   for (Eigen::Index k = 0; k < rows; ++k) {
-    const double vk = v[k0 + static_cast<std::size_t>(k)];
+    const std::size_t kk = k0 + static_cast<std::size_t>(k);
+    const double vk = v[kk];
+    const double f = factor.empty() ? 1.0 : factor[kk];
     A(k, 0) = vk;
     for (std::size_t i = 0; i < r.size(); ++i) {
-      z[i] = std::min(std::max(z[i], vk - r[i]), vk + r[i]);
+      z[i] = std::min(std::max(z[i], vk - f * r[i]), vk + f * r[i]);
       A(k, static_cast<Eigen::Index>(i + 1)) = z[i];
     }
   }
@@ -71,6 +74,9 @@ PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u, c
   if (v.size() < 10) throw DataError("at least 10 samples are needed to fit a PI model, got " + std::to_string(v.size()));
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k]) || !std::isfinite(u[k])) throw DataError("sample " + std::to_string(k) + " is not finite");
+  if (!options.threshold_factors.empty() && options.threshold_factors.size() != v.size())
+    throw DataError("threshold_factors: " + std::to_string(options.threshold_factors.size()) +
+                    " values, must have one per sample (" + std::to_string(v.size()) + ")");
   const std::vector<double> r = options.thresholds.empty() ? even_thresholds(v, options.operators) : options.thresholds;
   const auto p = static_cast<Eigen::Index>(r.size() + 1);  // g, w_1 .. w_K
   const std::size_t n = v.size();
@@ -93,7 +99,7 @@ PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u, c
     std::vector<double> z(r.size(), v0);
     for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
       const auto rows = static_cast<Eigen::Index>(std::min<std::size_t>(kChunk, n - k0));
-      fill_chunk(v, k0, rows, r, z, A);
+      fill_chunk(v, k0, rows, r, options.threshold_factors, z, A);
       auto Ac = A.topRows(rows).array() - v0;
       const Eigen::Map<const Eigen::VectorXd> w(omega.data() + k0, rows);
       Eigen::VectorXd y(rows);
@@ -126,8 +132,9 @@ PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u, c
       std::vector<double> zz(r.size(), v0);
       for (std::size_t k = 0; k < n; ++k) {
         double y = x(0) * v[k] + d;
+        const double f = options.threshold_factors.empty() ? 1.0 : options.threshold_factors[k];
         for (std::size_t i = 0; i < r.size(); ++i) {
-          zz[i] = std::min(std::max(zz[i], v[k] - r[i]), v[k] + r[i]);
+          zz[i] = std::min(std::max(zz[i], v[k] - f * r[i]), v[k] + f * r[i]);
           y += x(static_cast<Eigen::Index>(i + 1)) * zz[i];
         }
         residual[k] = u[k] - y;
@@ -168,7 +175,7 @@ PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u, c
       std::vector<double> z(r.size(), v0);
       for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
         const auto rows = static_cast<Eigen::Index>(std::min<std::size_t>(kChunk, n - k0));
-        fill_chunk(v, k0, rows, r, z, A);
+        fill_chunk(v, k0, rows, r, options.threshold_factors, z, A);
         const Eigen::Map<const Eigen::VectorXd> w(omega.data() + k0, rows);
         const Eigen::MatrixXd Ac = A.topRows(rows).array() - v0;
         const Eigen::MatrixXd Aw = Ac.array().colwise() * w.array();

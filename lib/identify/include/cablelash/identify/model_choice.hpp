@@ -1,5 +1,5 @@
 #pragma once
-// `identify --model backlash|pi[:n=K]|auto`: which hysteresis model to fit, on which part
+// `identify --model backlash|pi[:n=K]|pi:rate[,n=K][,window=S]|auto`: which hysteresis model to fit, on which part
 // of the log, and (auto) which one to keep by its rms on the held-out rest.
 //
 // The held-out part is the last `holdout` fraction of the log's time. A model fitted on the
@@ -16,14 +16,19 @@
 #include "cablelash/core/problem.hpp"
 #include "cablelash/identify/identify.hpp"
 #include "cablelash/identify/pi_fit.hpp"
+#include "cablelash/identify/rate_pi_fit.hpp"
 
 namespace cablelash {
 
-/// "backlash", "pi", "pi:n=K", "auto".
+/// "backlash", "pi", "pi:n=K", "pi:rate", "pi:rate,n=K,window=S" (the options after "pi:"
+/// comma-separated in any order), "auto".
 struct ModelSpec {
   std::string kind = "backlash";  //!< backlash | pi | auto
   std::size_t operators = 10;     //!< [-] K of a PI
   bool operators_given = false;
+  bool rate = false;              //!< the rate-dependent PI (kind "pi")
+  double rate_window_s = 0.05;    //!< [s] its rate's window (24 samples of the catheter logs' 2.06 ms)
+  bool window_given = false;
 
   /// FieldError (field "model") naming what is wrong.
   [[nodiscard]] static ModelSpec parse(const std::string& spec);
@@ -54,6 +59,13 @@ struct ModelScore {
 /// What identify wrote about the PI it fitted (the doc's model-specific sections).
 [[nodiscard]] nlohmann::json pi_document(const PiFitResult& fit, const IdentifySource& source, const RobustLoss& loss,
                                          const ModelScore& score, std::size_t fit_n, std::size_t held_n);
+
+/// The same for the rate-dependent PI: "variant": "rate", its rate_gain, rate_scale,
+/// rate_window_s, and under "rate_fit" the sample period, the window in samples and the
+/// search over beta (the weights' standard errors are conditional on the chosen beta).
+[[nodiscard]] nlohmann::json rate_pi_document(const RatePiFitResult& fit, const IdentifySource& source,
+                                              const RobustLoss& loss, const ModelScore& score, std::size_t fit_n,
+                                              std::size_t held_n);
 
 /// "model_selection" of the file: the split, every candidate's scores and the choice.
 [[nodiscard]] nlohmann::json selection_document(const std::vector<ModelScore>& scores, std::size_t chosen,

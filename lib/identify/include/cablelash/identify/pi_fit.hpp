@@ -19,6 +19,9 @@ struct PiFitOptions {
   std::vector<double> thresholds;   //!< [input unit] given thresholds; empty = even_thresholds(v, K)
   RobustLoss loss;                  //!< on the output residuals
   int max_reweightings = 50;        //!< [-] IRLS passes for a robust loss
+  /// [-] per sample, the factor on every threshold (r_i f_k: the rate-dependent PI at a
+  /// given rate gain, rate_pi_fit.hpp); empty = 1 (the classical PI). One per sample.
+  std::vector<double> threshold_factors;
 
   [[nodiscard]] CheckResult check() const;  //!< operators in [1, 1000], thresholds >= 0 increasing
   void validate() const;
