@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
+#include <fstream>
 #include <numbers>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -65,5 +69,61 @@ TEST(Compensate, RequestProblemsNameTheField) {
   } catch (const FieldError& e) {
     EXPECT_EQ(e.problem().field, "m");
     EXPECT_TRUE(e.where().empty()) << "values given directly, not from a file";
+  }
+}
+
+// A rate-dependent PI file: the exact command, fed to the recursion written out here from
+// the state the inverse starts in (every play at v0 = (u_d0 - d) / (g + sum w), the
+// window's inputs at v0), gives u_d back; none is the constant gain; smooth is refused.
+TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_compensate";
+  fs::create_directories(dir);
+  const std::vector<double> r{0.0, 0.4, 0.9}, w{0.3, 1.2, 0.6};
+  const double d = 5.0, beta = 0.3, s = 2.0, window_s = 0.02;  // 20 samples at 1 kHz
+  const nlohmann::json doc = {{"model", "pi"},        {"variant", "rate"},  {"thresholds", r},
+                              {"weights", w},         {"linear_gain", 0.0}, {"offset", d},
+                              {"rate_gain", beta},    {"rate_scale", s},    {"rate_window_s", window_s},
+                              {"units", {{"input", "mm"}, {"output", "deg"}}}};
+  const std::string params = (dir / "rate_pi.json").string();
+  { std::ofstream(params) << doc.dump(); }
+  CompensateRequest q;
+  q.trajectory = "sine:amp=10,freq=0.5";
+  q.rate_hz = 1000.0;
+  q.duration_s = 3.0;
+  q.params_file = params;
+  q.inverse.kind = InverseKind::exact;
+  q.output = (dir / "rate_cmd.csv").string();
+  const CompensateReport report = run_compensate(q);
+  EXPECT_EQ(report.settings, "inverse exact of the rate-dependent PI");
+  const std::vector<double>& v = report.inverse.v;
+  ASSERT_EQ(v.size(), 3001u);
+  const double slope = 0.3 + 1.2 + 0.6, dt = 0.001;
+  const long W = 20;
+  std::vector<double> u_d(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) u_d[k] = 10.0 * std::sin(2.0 * std::numbers::pi * 0.5 * dt * static_cast<double>(k));
+  const double v0 = (u_d[0] - d) / slope;
+  std::vector<double> z(r.size(), v0), history(static_cast<std::size_t>(W) + 1, v0);  // oldest first
+  double worst = 0.0;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const double f = 1.0 + beta * std::abs(history.back() - history.front()) / (static_cast<double>(W) * dt) / s;
+    double y = d;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      z[i] = std::clamp(z[i], v[k] - f * r[i], v[k] + f * r[i]);
+      y += w[i] * z[i];
+    }
+    history.erase(history.begin());
+    history.push_back(v[k]);
+    worst = std::max(worst, std::abs(y - u_d[k]));
+  }
+  EXPECT_LT(worst, 1e-12);
+  q.inverse.kind = InverseKind::none;
+  const CompensateReport none = run_compensate(q);
+  for (std::size_t k = 0; k < v.size(); k += 250) EXPECT_NEAR(none.inverse.v[k], (u_d[k] - d) / slope, 1e-12);
+  q.inverse.kind = InverseKind::smooth;
+  try {
+    (void)run_compensate(q);
+    FAIL() << "smooth of a rate-dependent PI";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.problem().field, "inverse");
   }
 }

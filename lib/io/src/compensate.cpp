@@ -7,6 +7,7 @@
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/pi_inverse.hpp"
+#include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/core/provenance.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
@@ -136,14 +137,62 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
   return report;
 }
 
+/// compensate with a rate-dependent PI file: exact (RatePiModel::inverse, per sample) or
+/// none (the constant gain, as for the classical PI). The model runs at the desired
+/// samples' mean period (its rate window is that many samples of it).
+CompensateReport compensate_rate_pi(const CompensateRequest& request, const ModelFile& file, const Desired& d) {
+  const InverseOptions& o = request.inverse;
+  if (o.kind != InverseKind::exact && o.kind != InverseKind::none)
+    throw FieldError(Problem{"inverse", to_string(o.kind),
+                             "the rate-dependent PI (\"variant\": \"rate\") has the exact and none inverses only"});
+  const RatePiParams& p = *file.rate_pi();
+  const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.t.size() - 1);  // [s]
+  const RatePiModel model(p, dt);
+  const double gain = model.slope();
+  std::vector<double> v(d.u_d.size());
+  if (o.kind == InverseKind::none) {
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = (d.u_d[k] - p.pi.offset) / gain;
+  } else {
+    HysteresisState state = model.start((d.u_d.front() - p.pi.offset) / gain, d.u_d.front());
+    v = model.inverse(d.u_d, state);
+  }
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw DataError("the command overflows at t = " + message_number(d.t[k]) + " s (desired " +
+                      message_number(d.u_d[k]) + "): rescale the units, or the rate gain drives the thresholds away");
+  const std::string settings = "inverse " + to_string(o.kind) + " of the rate-dependent PI";
+  const std::vector<std::string> comments{
+      std::string("cablelash ") + kVersion + " compensate",
+      "desired: " + d.source,
+      "rate-dependent pi: " + std::to_string(p.pi.thresholds.size()) + " operators, linear gain " +
+          format_number(p.pi.linear_gain) + " " + file.output_unit + "/" + file.input_unit + ", offset " +
+          format_number(p.pi.offset) + " " + file.output_unit + ", rate gain " + format_number(p.rate_gain) +
+          ", rate scale " + format_number(p.rate_scale) + " " + file.input_unit + "/s, window " +
+          format_number(p.rate_window_s) + " s = " + std::to_string(model.window_samples()) +
+          " samples of the desired series' mean period " + format_number(dt) + " s",
+      settings,
+      "units: t [s], u_d [" + file.output_unit + "], v [" + file.input_unit + "]",
+      provenance_comment(provenance_to_json({content_hash(model_to_json(file).dump()), "", ""}))};
+  OutputSet out;
+  out.add(request.output, format_csv({{"t", d.t}, {"u_d", d.u_d}, {"v", v}}, comments), "command");
+  out.commit();
+  CompensateReport report;
+  report.samples = d.t.size();
+  report.settings = settings;
+  report.model = "pi";
+  report.inverse.v = v;
+  return report;
+}
+
 }  // namespace
 
 CompensateReport run_compensate(const CompensateRequest& request) {
   throw_if(request.check());
   std::optional<ModelFile> file;
   if (!request.params_file.empty()) {
-    file = read_model_file(request.params_file);
+    file = read_model_file(request.params_file, PiVariants::rate);
     if (file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
+    if (file->rate_pi() != nullptr) return compensate_rate_pi(request, *file, load_desired(request));
   }
   CompensateReport report;
   report.params = load_params(request, file);
