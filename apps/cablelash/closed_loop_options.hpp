@@ -247,7 +247,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
     if (f.input_unit != in.params.input_unit || f.output_unit != in.params.output_unit)
       throw DataError(file + ": units: the plant's model is in " + f.input_unit + " in, " + f.output_unit +
                       " out; --params " + a.params_file + " is in " + units + ": identify both in the same units");
-    in.plant_models.push_back({f.params, file, params_hash(f)});
+    in.plant_models.push_back({classical_params(f), file, params_hash(f)});
   }
   if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);

@@ -116,6 +116,12 @@ std::shared_ptr<const HysteresisModel> ModelFile::model_at(double sample_period_
   return model();
 }
 
+std::variant<BacklashParams, PiParams> classical_params(const ModelFile& file) {
+  if (const auto* b = file.backlash()) return *b;
+  if (const auto* p = file.pi()) return *p;
+  throw DataError("variant: \"rate\" (a rate-dependent PI) is not taken here: this needs a backlash or a classical PI");
+}
+
 nlohmann::json model_to_json(const ModelFile& file) {
   if (const auto* b = file.backlash()) return params_to_json(ParamsFile{*b, file.input_unit, file.output_unit});
   const RatePiParams* rate = file.rate_pi();

@@ -74,6 +74,10 @@ struct ModelFile {
   [[nodiscard]] std::shared_ptr<const HysteresisModel> model_at(double sample_period_s) const;
 };
 
+/// The backlash or classical PI of `file` (the two kinds every model consumer takes);
+/// DataError naming the variant for a rate-dependent PI.
+[[nodiscard]] std::variant<BacklashParams, PiParams> classical_params(const ModelFile& file);
+
 /// The base document of any kind (schema, model, its numbers, units, tool version);
 /// a backlash's is params_to_json's. Throws DataError if a value is not finite.
 [[nodiscard]] nlohmann::json model_to_json(const ModelFile& file);
