@@ -74,7 +74,7 @@ if(CABLELASH_MODULE_plot)
 endif()
 if(CABLELASH_MODULE_report)
   cablelash_unit_tests(report LINKS cablelash::report SOURCES
-    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp)
+    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp report/test_sweep_input.cpp)
   if(CABLELASH_MODULE_plot)
     target_sources(cablelash_report_tests PRIVATE report/test_figures.cpp)
   endif()

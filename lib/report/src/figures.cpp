@@ -339,6 +339,9 @@ plot::Figure sweep_figure(const SweepInput& s, const std::string& colour_scale) 
     caption += " Online RLS: each cell shows the smallest max error over the " + std::to_string(s.lambda.size()) +
                " forgetting factors λ ∈ {" + values + "} (and its RMS error), the right map the λ that gave it; the baselines are the fixed inverse.";
   }
+  if (!s.plants.empty())
+    caption += " Every run on " + std::to_string(s.plants.size()) +
+               " plants: each cell and baseline is its worst plant (the summary lists each plant's error).";
   if (s.failed > 0) caption += " Grey cells: " + std::to_string(s.failed) + " failed runs.";
   // The boundary is drawn between saturated and unsaturated cells: said only where there is one.
   const auto some = [&](std::uint8_t v) { return std::find(d.saturated.begin(), d.saturated.end(), v) != d.saturated.end(); };

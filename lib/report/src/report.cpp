@@ -507,6 +507,11 @@ std::string sweep_command(const SweepInput& s) {
   }
   if (str_at(st, {"grid", "spacing"}) == "log") c += " --spacing log";
   if (const std::string plant = str_at(st, {"plant"}); !plant.empty() && plant != "backlash") c += " --plant " + plant;
+  if (st.contains("plants") && st.at("plants").is_array()) {
+    std::string list;
+    for (const auto& p : st.at("plants")) list += (list.empty() ? "params:" : ",params:") + str_at(p, {"file"});
+    c += " --plant " + list;
+  }
   c += " -o " + s.table_path;
   if (!s.summary_path.empty()) c += " --summary " + s.summary_path;
   if (s.refined) c += " --refine";
@@ -522,7 +527,11 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
           (s.lambda.empty() ? std::string()
                             : ", online RLS with " + std::to_string(s.lambda.size()) +
                                   " forgetting factors λ (each ζ/ω cell of the figure: its best λ)") +
-          ", " + std::to_string(s.failed) + " failed runs; objective " + code(s.metric) + ".");
+          ", " + std::to_string(s.failed) + " failed runs; objective " + code(s.metric) +
+          (s.plants.empty() ? std::string()
+                            : "; every run on " + std::to_string(s.plants.size()) +
+                                  " plants, each cell and baseline showing its worst plant") +
+          ".");
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const std::string& what, const SweepRunValue& v) {
     rows.push_back({md_text(what), md_text(v.name), v.zeta > 0 ? num(v.zeta) : "", v.omega > 0 ? num(v.omega) : "",
@@ -533,6 +542,18 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
   for (const auto& b : s.baselines) add("baseline", b);
   md.table({"", "run", "ζ [-]", "ω [rad/s]", "max error [deg]", "RMS error [deg]", "saturated [%]", "status"}, rows,
            {false, false, true, true, true, true, true, false});
+  if (const nlohmann::json* over = s.summary ? node_at(*s.summary, {"best", "over_plants", "plants"}) : nullptr;
+      over && over->is_array()) {
+    // Each plant's error at the chosen point (the choice: the worst plant's or the mean).
+    std::vector<std::vector<std::string>> t;
+    for (const auto& p : *over)
+      t.push_back({md_text(str_at(p, {"file"})), md_text(str_at(p, {"model"})),
+                   opt_num(num_at(p, {"metrics", "max_error_deg"})), opt_num(num_at(p, {"metrics", "rms_error_deg"})),
+                   md_text(str_at(p, {"status"}))});
+    md.para("The best point on each plant (chosen by the " + md_text(str_at(*s.summary, {"best", "over_plants", "objective"})) +
+            " over them):");
+    md.table({"plant", "model", "max error [deg]", "RMS error [deg]", "status"}, t, {false, false, true, true, false});
+  }
   if (s.summary) {
     if (const nlohmann::json* edge = node_at(*s.summary, {"best_on_edge", "message"}); edge && edge->is_string())
       md.para("**The best grid point lies on an edge of the grid:** " + md_text(edge->get<std::string>()) + ".");

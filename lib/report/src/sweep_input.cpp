@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
@@ -48,8 +49,9 @@ SweepRunValue value_of(const nlohmann::json& j, const std::string& name) {
   v.lambda = j.value("lambda", 0.0);
   v.status = j.value("status", std::string("ok"));
   if (j.contains("metrics") && j["metrics"].is_object()) {
-    v.max_error = j["metrics"].value("max_error_deg", kNaN);
-    v.rms_error = j["metrics"].value("rms_error_deg", kNaN);
+    // An output not in degrees has "max_error" (sweep.hpp label_metric_units).
+    v.max_error = j["metrics"].value("max_error_deg", j["metrics"].value("max_error", kNaN));
+    v.rms_error = j["metrics"].value("rms_error_deg", j["metrics"].value("rms_error", kNaN));
     v.saturation = j["metrics"].value("saturation_fraction", kNaN);
   }
   return v;
@@ -100,16 +102,55 @@ SweepInput read_sweep_input(const std::string& path) {
   in.rms_error.assign(cells, kNaN);
   in.saturation.assign(cells, kNaN);
   in.status.assign(cells, "missing");
+  if (in.settings.contains("plants"))
+    for (const nlohmann::json& p : in.settings.at("plants")) in.plants.push_back(p.value("file", std::string("?")));
+  const bool many = !in.plants.empty();
+  // Many plants: a value is its worst plant's, a failure on any plant the value's status.
+  auto worst_of = [](SweepRunValue& into, const SweepRunValue& v) {
+    if (into.status != "ok") return;
+    if (v.status != "ok") {
+      into = v;
+      return;
+    }
+    into.max_error = std::max(into.max_error, v.max_error);
+    into.rms_error = std::max(into.rms_error, v.rms_error);
+    into.saturation = std::max(into.saturation, v.saturation);
+  };
+  std::map<std::string, std::size_t> baseline_of;
+  std::vector<char> cell_failed(cells, 0);
   const SweepRow* best = nullptr;
   for (const SweepRow& r : file.rows) {
     if (!r.ok()) ++in.failed;
     if (r.point.kind != InverseKind::smooth || r.point.zeta_index < 0 || r.point.omega_index < 0) {
-      in.baselines.push_back(value_of(r));
+      const SweepRunValue v = value_of(r);
+      if (!many) {
+        in.baselines.push_back(v);
+        continue;
+      }
+      const auto [it, fresh] = baseline_of.emplace(v.name, in.baselines.size());
+      if (fresh) in.baselines.push_back(v);
+      else worst_of(in.baselines[it->second], v);
       continue;
     }
     const std::size_t cell = static_cast<std::size_t>(r.point.zeta_index) * in.omega.size() +
                              static_cast<std::size_t>(r.point.omega_index);
     if (cell >= cells) throw DataError(in.table_path + ": run " + std::to_string(r.point.run) + " lies outside the grid");
+    if (many) {
+      if (cell_failed[cell]) continue;
+      if (!r.ok()) {
+        cell_failed[cell] = 1;
+        in.status[cell] = r.status;
+        in.max_error[cell] = in.rms_error[cell] = in.saturation[cell] = kNaN;
+        continue;
+      }
+      const bool first = std::isnan(in.max_error[cell]);
+      in.status[cell] = "ok";
+      in.max_error[cell] = first ? r.metrics.max_error_deg : std::max(in.max_error[cell], r.metrics.max_error_deg);
+      in.rms_error[cell] = first ? r.metrics.rms_error_deg : std::max(in.rms_error[cell], r.metrics.rms_error_deg);
+      in.saturation[cell] =
+          first ? r.metrics.saturation_fraction : std::max(in.saturation[cell], r.metrics.saturation_fraction);
+      continue;
+    }
     if (!in.lambda.empty()) {
       // Several λ per cell: the cell shows the one with the smallest max error (a failed
       // run only where none ran ok).
@@ -136,6 +177,21 @@ SweepInput read_sweep_input(const std::string& path) {
       in.refined = value_of((*in.summary)["refined"], "smooth (refined)");
   } else if (best) {
     in.best = value_of(*best);
+  } else if (many) {
+    // No summary: the cell whose worst plant's max error is least.
+    std::size_t at = cells;
+    for (std::size_t c = 0; c < cells; ++c)
+      if (!std::isnan(in.max_error[c]) && (at == cells || in.max_error[c] < in.max_error[at])) at = c;
+    if (at < cells) {
+      SweepRunValue v;
+      v.name = "smooth";
+      v.zeta = in.zeta[at / in.omega.size()];
+      v.omega = in.omega[at % in.omega.size()];
+      v.max_error = in.max_error[at];
+      v.rms_error = in.rms_error[at];
+      v.saturation = in.saturation[at];
+      in.best = v;
+    }
   }
   if (in.best) {
     in.best->name = "smooth ζ " + message_number(in.best->zeta) + ", ω " + message_number(in.best->omega);

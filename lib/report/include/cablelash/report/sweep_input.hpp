@@ -37,6 +37,9 @@ struct SweepInput {
   std::optional<SweepRunValue> best, refined;  //!< from the summary (best: else the grid minimum of max error)
   std::size_t failed = 0;                 //!< runs whose status is not ok
   std::string metric = "max_error_deg";   //!< the summary's objective
+  /// A sweep over many plants (settings "plants"): their files; each cell and baseline
+  /// then shows its worst plant (max of each metric; a failure on any plant fails it).
+  std::vector<std::string> plants;
 };
 
 /// `path` is the table or the summary; the other is found beside it (same stem, .csv /
