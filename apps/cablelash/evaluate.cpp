@@ -157,7 +157,8 @@ void run_evaluate(const EvaluateArgs& a) {
     meta["metrics"]["cycle_s"] = *a.adaptive.cycle_s;
     meta["metrics"]["max_error_per_cycle_deg"] = max_error_per_cycle(r.t, r.error, *a.adaptive.cycle_s);
   }
-  if (in.setup.plant == PlantKind::backlash)
+  // The scenario motor's load and integrator: not used behind a servo or an identified actuator.
+  if (in.setup.plant == PlantKind::backlash && !in.setup.servo && !in.setup.actuator_model)
     meta["backlash_plant"] = {{"load_inertia_kg_m2", in.setup.load.inertia},
                               {"coulomb_torque_Nm", in.setup.load.coulomb_torque},
                               {"integrator", in.setup.integrator.exponential ? "exponential" : "rk4"},

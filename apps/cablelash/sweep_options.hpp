@@ -37,7 +37,7 @@ inline void add_objective_options(CLI::App* cmd, ObjectiveArgs& a) {
       ->check(CLI::IsMember({"worst", "mean"}))->capture_default_str();
   cmd->add_option("--max-saturation-fraction", a.max_saturation_fraction,
                   "best must saturate the motor on at most this share of the window [-]")->check(in_range(0.0, 1.0));
-  cmd->add_option("--max-rate", a.max_rate, "best must keep the motor rate below this [deg/s]")->check(non_negative());
+  cmd->add_option("--max-rate", a.max_rate, "best must keep the drive's rate below this [input unit/s: deg/s, mm/s]")->check(non_negative());
   cmd->add_option("--max-torque", a.max_torque, "best must keep the motor torque below this [N m]")
       ->check(non_negative());
 }

@@ -53,3 +53,19 @@ add_test(NAME e2e.model_plants.generated
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/model_plants_generated generated $<TARGET_FILE:cablelash_catheter_shaped_log>)
 set_tests_properties(e2e.model_plants.generated PROPERTIES TIMEOUT 300)
+# --plant params: one plant for evaluate, and the spelling of the list.
+cablelash_e2e(evaluate.one_params_plant EXIT 2 STDERR "--plant: evaluate runs one plant; a list of params: plants is for sweep"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${params} --plant params:${params},params:${params} --trajectory ${sine} --duration 2
+          --settle 1 -o run.csv)
+cablelash_e2e(evaluate.params_plant_spelling EXIT 2 STDERR "--plant: expected backlash, cable or params:FILE"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${params} --plant params: --trajectory ${sine} --duration 2 --settle 1 -o run.csv)
+cablelash_e2e(evaluate.missing_params_plant EXIT 66 STDERR "nope.json" NO_FILE run.csv
+  COMMAND evaluate --params ${params} --plant params:nope.json --trajectory ${sine} --duration 2 --settle 1 -o run.csv)
+# The params' own model as the plant, by another file: the same run as --plant backlash.
+cablelash_e2e(evaluate.params_plant_of_the_same_file EXIT 0
+  STDERR "params:.*laprotek.json \\(backlash\\) plant, scenario laprotek.s motor, inverse none: max error 1\\.9"
+  FILE run.csv run.csv.metrics.json
+  COMMAND evaluate --params ${params} --plant params:${params} --trajectory ${sine} --duration 12 --settle 3
+          --inverse none -o run.csv)

@@ -1160,6 +1160,13 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
                                                     {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
                                                     {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
   if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
+  if (iu != "deg") {
+    // The drive's rate limit is in the input's unit per second (mm/s for a tendon).
+    nlohmann::json& c = objective_json["constraints"];
+    c["max_rate"] = c["max_rate_deg_s"];
+    c.erase("max_rate_deg_s");
+    c["units"] = {{"max_rate", iu + "/s"}};
+  }
   nlohmann::json doc = {
       {"schema_version", 1},
       {"settings_hash", settings_hash(settings)},
