@@ -80,12 +80,17 @@ void run_evaluate(const EvaluateArgs& a) {
   if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
+  // Every file of the result records the params and scenario it used.
+  nlohmann::json provenance = provenance_to_json(
+      {params_hash(in.params), scenario_hash(in.setup.scenario), bundled_scenario_of(in.setup.scenario)});
+  if (in.setup.plant_model) provenance["plant_params_hash"] = in.setup.plant_model->hash;
   const std::vector<std::string> comments = {
       std::string("cablelash ") + kVersion + " evaluate, plant " + plant + ", scenario " +
           in.setup.scenario.name + ", actuator " + in.actuator + ", " + settings,
       "units: t [s], u_d [" + ou + "], v [" + iu + "], theta_m [" + iu + "] (the drive's position), u [" + ou +
           "], error [" + ou + "] (= u_d - u), motor_rate [" + iu + "/s], torque [N m]" +
-          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : "")};
+          (in.setup.servo || in.setup.actuator_model ? " (0: not modelled)" : ""),
+      provenance_comment(provenance)};
 
   nlohmann::json inverse = {{"kind", to_string(inv.kind)}};
   if (inv.kind == InverseKind::zhou) inverse["k_s_per_deg"] = inv.k;
@@ -105,18 +110,18 @@ void run_evaluate(const EvaluateArgs& a) {
       {"settle_s", in.setup.settle_s},
       {"series", a.output},
       {"metrics", to_json(r.metrics)},
-      {"provenance", provenance_to_json({params_hash(in.params), scenario_hash(in.setup.scenario),
-                                         bundled_scenario_of(in.setup.scenario)})}};
-  // The inverse's model, in the params' units (a "_deg" key only where it is degrees).
+      {"provenance", provenance}};
+  // The inverse's model in the params' units.
   if (const BacklashParams* b = in.params.backlash())
-    meta[in_degrees ? "backlash_deg" : "backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+    // One key whatever the units (it was "backlash_deg" for degrees): its units inside.
+    meta["backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l},
+                        {"units", {{"m", ou + "/" + iu}, {"c_r", iu}, {"c_l", iu}}}};
   else
     meta["pi"] = to_json(ModelParams{*in.params.pi()});
   if (in.setup.plant_model) {
     const PlantModel& pm = *in.setup.plant_model;
     meta["plant_model"] = {{"file", pm.file}, {"model", model_kind(pm.params)}, {"params_hash", pm.hash}};
     meta["plant_model"]["params"] = to_json(pm.params);
-    meta["provenance"]["plant_params_hash"] = pm.hash;
   }
   if (adaptive) {
     const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
@@ -143,6 +148,7 @@ void run_evaluate(const EvaluateArgs& a) {
     rename("peak_rate_deg_s", "peak_rate", iu != "deg");
     m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
   }
+  if (!in.cable_check.is_null()) meta["cable_plant_check"] = in.cable_check;
   if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {
     const ActuatorModel& m = *in.setup.actuator_model;
@@ -167,7 +173,7 @@ void run_evaluate(const EvaluateArgs& a) {
   // The series, its estimates and its metrics are one result: one commit.
   if (!estimates_path.empty()) meta["estimates"] = estimates_path;
   out.set(a.output, format_csv(columns, comments));
-  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front()}));
+  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front(), comments.back()}));
   if (!metrics_path.empty()) out.set(metrics_path, format_json(meta, metrics_path));
   out.commit();
   if (!a.quiet) {
@@ -177,7 +183,7 @@ void run_evaluate(const EvaluateArgs& a) {
               << ": max error " << message_number(m.max_error_deg) << " " << ou << ", rms "
               << message_number(m.rms_error_deg) << " " << ou << ", saturated " << message_number(100.0 * m.saturation_fraction) << " % (t >= "
               << message_number(in.setup.settle_s) << " s)";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
     if (rls) {
       const AdaptiveStats& st = adaptive->stats;

@@ -110,6 +110,8 @@ void run_sweep_command(const SweepArgs& a) {
   s.spacing = parse_spacing(a.spacing);
   s.zeta = GridAxis::parse(a.zeta, "--zeta");
   s.omega = GridAxis::parse(a.omega, "--omega");
+  s.zeta.validate("--zeta", s.spacing);  // the flag in the message; SweepSettings names the field
+  s.omega.validate("--omega", s.spacing);
   s.zhou_k = parse_list(a.zhou_k);
   if (s.setup.inverse_pi) {
     // zhou is a backlash inverse: a PI file's sweep has none, exact and the grid.
@@ -167,6 +169,12 @@ void run_sweep_command(const SweepArgs& a) {
     if (request.shard.count > 1) throw UsageError("--confirm needs the whole grid's ranking, not a shard's");
     confirm = ConfirmRequest{a.confirm, parse_plant_kind(a.confirm_plant)};
     confirm->validate(s);  // before the sweep's work, not after it
+    if (confirm->plant == PlantKind::cable) {
+      std::vector<std::string> notes;
+      in.cable_check = require_cable_plant_match(in.params, s.setup.scenario, a.loop, "--confirm-plant cable", &notes);
+      if (!a.quiet)
+        for (const std::string& note : notes) std::cerr << "cablelash sweep: note: " << note << "\n";
+    }
   }
 
 #ifdef __GLIBC__
@@ -189,6 +197,7 @@ void run_sweep_command(const SweepArgs& a) {
     doc["version"] = kVersion;
     doc["table"] = a.output;
     doc["params_file"] = a.loop.params_file;
+    if (!in.cable_check.is_null()) doc["cable_plant_check"] = in.cable_check;
     if (request.shard.count > 1) doc["shard"] = request.shard.to_string();
     if (a.refine) {
       if (doc["best"].is_null()) {
@@ -243,7 +252,7 @@ void run_sweep_command(const SweepArgs& a) {
     std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
               << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
-    if (a.output != "-") std::cerr << " -> " << a.output;
+    if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);
     std::cerr << "\n";
   }
 }

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -147,6 +148,13 @@ AxisScale resolve_axis(const Axis& axis, Extent data, bool bars_from_zero) {
 
 std::vector<Tick> ticks_for(const AxisScale& s, int target) {
   return s.log ? log_ticks(s.lo, s.hi) : linear_ticks(s.lo, s.hi, target);
+}
+
+/// A categorical axis's ticks: one per name at 0, 1, ..., n - 1.
+std::vector<Tick> category_ticks(const Axis& a) {
+  std::vector<Tick> t;
+  for (std::size_t i = 0; i < a.categories.size(); ++i) t.push_back({static_cast<double>(i), a.categories[i], true});
+  return t;
 }
 
 /// Dash pattern (on, off, on, off ...) in units of the line width, or empty for solid.
@@ -428,7 +436,8 @@ class Renderer {
 
     // --- margins (tick labels are measured for the actual ticks)
     const double est_h = area.h * 0.7, est_w = area.w * 0.75;
-    const auto yt = ticks_for(L.y, std::max(2, static_cast<int>(est_h / (28 * m_.pt))));
+    const auto yt = !p.y.categories.empty() ? category_ticks(p.y)
+                                            : ticks_for(L.y, std::max(2, static_cast<int>(est_h / (28 * m_.pt))));
     std::vector<Tick> y2t, ct;
     double yw = 0, y2w = 0, cw = 0;
     for (const Tick& t : yt) yw = std::max(yw, canvas_.text_width(t.label, m_.tick));
@@ -462,7 +471,7 @@ class Renderer {
     }
 
     // x ticks: fewer until their labels do not touch.
-    std::vector<Tick> xt;
+    std::vector<Tick> xt = category_ticks(p.x);
     for (int target = std::max(2, static_cast<int>(L.plot.w / (60 * m_.pt))); target >= 1; --target) {
       xt = ticks_for(L.x, target);
       double prev_end = -1e9;
@@ -476,11 +485,13 @@ class Renderer {
       }
       if (fits || L.x.log) break;
     }
+    if (!p.x.categories.empty()) xt = category_ticks(p.x);
 
     const PixelRect& R = L.plot;
     // --- contents, clipped to the plot area
     canvas_.clip(R);
     if (p.heatmap) draw_heatmap(*p.heatmap, L);
+    if (p.heatmap && !p.heatmap->cell_texts.empty()) draw_cell_texts(*p.heatmap, L);
     if (p.grid && !p.heatmap) {
       for (const Tick& t : xt)
         if (t.major) canvas_.polyline({{L.px(t.value), R.y}, {L.px(t.value), R.y + R.h}}, kGrid, 1.0);
@@ -618,6 +629,22 @@ class Renderer {
       }
   }
 
+  /// Each cell's text at its centre: white on the dark end of viridis, ink on the light end.
+  void draw_cell_texts(const Heatmap& h, PanelLayout& L) {
+    const auto ex = cell_edges(h.x, L.x.log), ey = cell_edges(h.y, L.y.log);
+    const std::size_t nx = h.x.size();
+    for (std::size_t j = 0; j < h.y.size(); ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::string& text = h.cell_texts[j * nx + i];
+        if (text.empty()) continue;
+        const double f = L.colour.fraction(h.values[j * nx + i]);
+        const Colour c = std::isfinite(f) && f < 0.55 ? kWhite : kInk;
+        const Pt at{0.5 * (L.px(ex[i]) + L.px(ex[i + 1])), 0.5 * (L.py(ey[j]) + L.py(ey[j + 1]))};
+        canvas_.text(text, at, {m_.tick, c, false, HAlign::centre, VAlign::middle, false});
+        L.cell_texts.push_back(text);
+      }
+  }
+
   void draw_colour_bar(const Heatmap& h, PanelLayout& L, const std::vector<Tick>& ticks, double gap, double width) {
     const PixelRect& R = L.plot;
     L.colour_bar = {std::floor(R.x + R.w + gap) + 0.5, R.y, std::round(width), R.h};
@@ -645,42 +672,94 @@ class Renderer {
                    {m_.label, kInk, false, HAlign::left, VAlign::middle, true});
   }
 
-  void draw_legend_swatch(const LegendEntry& e, double x0, double x1, double mid) {
+  /// `scale` shrinks the swatch with a legend scaled to fit its panel.
+  void draw_legend_swatch(const LegendEntry& e, double x0, double x1, double mid, double scale = 1.0) {
+    const double pt = m_.pt * scale, size = m_.legend * scale;
     if (e.kind == LegendEntry::line) {
-      const double wpx = e.width_pt * m_.pt;
-      stroke(canvas_, {{x0, mid}, {x1, mid}}, e.colour, wpx, e.style, std::max(wpx, m_.pt));
-      if (e.shape != MarkerShape::none) canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 5 * m_.pt, e.colour, m_.pt);
+      const double wpx = e.width_pt * pt;
+      stroke(canvas_, {{x0, mid}, {x1, mid}}, e.colour, wpx, e.style, std::max(wpx, pt));
+      if (e.shape != MarkerShape::none) canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 5 * pt, e.colour, pt);
     } else if (e.kind == LegendEntry::patch) {
-      canvas_.fill_rect({x0, mid - m_.legend * 0.35, x1 - x0, m_.legend * 0.7}, e.colour, std::min(1.0, e.opacity * 2));
+      canvas_.fill_rect({x0, mid - size * 0.35, x1 - x0, size * 0.7}, e.colour, std::min(1.0, e.opacity * 2));
     } else {
-      canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 7 * m_.pt, e.colour, 1.6 * m_.pt);
+      canvas_.marker({(x0 + x1) / 2, mid}, e.shape, 7 * pt, e.colour, 1.6 * pt);
     }
+  }
+
+  /// A legend label cut into lines after its commas so that each line fits `width` px at
+  /// `size` px ("identified B: m = 1.000 deg/deg," / "c_r = 1.916 deg, c_l = ..."); a part
+  /// longer than `width` keeps a line of its own.
+  [[nodiscard]] std::vector<std::string> wrap_label(const std::string& label, double size, double width) const {
+    std::vector<std::string> lines;
+    std::string line;
+    for (std::size_t start = 0; start < label.size();) {
+      const std::size_t comma = label.find(", ", start);
+      const std::string part = label.substr(start, comma == std::string::npos ? std::string::npos : comma + 1 - start);
+      start = comma == std::string::npos ? label.size() : comma + 2;
+      const std::string joined = line.empty() ? part : line + " " + part;
+      if (!line.empty() && canvas_.text_width(joined, size) > width) {
+        lines.push_back(line);
+        line = part;
+      } else {
+        line = joined;
+      }
+    }
+    if (!line.empty() || lines.empty()) lines.push_back(line);
+    return lines;
   }
 
   void draw_legend(const Panel& p, PanelLayout& L, const std::vector<Pt>& sample) {
     const auto entries = legend_entries(p);
     if (entries.empty() || p.legend == LegendPlace::none) return;
-    const double row = m_.legend * 1.45, swatch = 22 * m_.pt, inner = 5 * m_.pt;
-    double text_w = 0;
-    for (const auto& e : entries) text_w = std::max(text_w, canvas_.text_width(e.label, m_.legend));
-    const double w = inner * 3 + swatch + text_w, h = inner * 2 + row * static_cast<double>(entries.size()) - (row - m_.legend);
     const PixelRect& R = L.plot;
     const double margin = 6 * m_.pt;
     if (p.legend == LegendPlace::below) {
-      // One row under the x-axis label, centred on the plot.
-      double row_w = 0;
-      for (const auto& e : entries) row_w += swatch + inner + canvas_.text_width(e.label, m_.legend) + 3 * inner;
+      // One row under the x-axis label, centred on the plot; scaled down to the plot's
+      // width where its labels are wider (a high dpi in few pixels).
+      auto row_width = [&](double scale) {
+        double w = 0;
+        for (const auto& e : entries)
+          w += (22 * m_.pt + 5 * m_.pt + 3 * 5 * m_.pt) * scale + canvas_.text_width(e.label, m_.legend * scale);
+        return w;
+      };
+      double scale = 1.0;
+      for (int i = 0; i < 4 && row_width(scale) > R.w; ++i) scale *= R.w / row_width(scale) * 0.999;
+      const double size = m_.legend * scale, swatch = 22 * m_.pt * scale, inner = 5 * m_.pt * scale;
+      const double row_w = row_width(scale);
       const double y = R.y + R.h + m_.tick_len + m_.gap + m_.tick * 1.25 + (p.x.label.empty() ? 0 : m_.label * 1.4) + m_.gap;
       double x = R.x + std::max(0.0, (R.w - row_w) / 2);
-      L.legend = {x, y, row_w, m_.legend * 1.4};
+      L.legend = {x, y, row_w, size * 1.4};
       for (const auto& e : entries) {
-        draw_legend_swatch(e, x, x + swatch, y + m_.legend * 0.7);
-        canvas_.text(e.label, {x + swatch + inner, y + m_.legend * 0.7},
-                     {m_.legend, kInk, false, HAlign::left, VAlign::middle, false});
-        x += swatch + inner + canvas_.text_width(e.label, m_.legend) + 3 * inner;
+        draw_legend_swatch(e, x, x + swatch, y + size * 0.7, scale);
+        canvas_.text(e.label, {x + swatch + inner, y + size * 0.7}, {size, kInk, false, HAlign::left, VAlign::middle, false});
+        x += swatch + inner + canvas_.text_width(e.label, size) + 3 * inner;
       }
       return;
     }
+    // A box in a corner of the plot: labels wrapped after their commas to the plot's
+    // width, then the whole box scaled down where it is still wider or taller than the
+    // plot, so that it stays inside the frame at any dpi and size.
+    const double avail_w = std::max(1.0, R.w - 2 * margin), avail_h = std::max(1.0, R.h - 2 * margin);
+    std::vector<std::vector<std::string>> lines;
+    lines.reserve(entries.size());
+    for (const auto& e : entries) lines.push_back(wrap_label(e.label, m_.legend, avail_w - 3 * 5 * m_.pt - 22 * m_.pt));
+    auto box_size = [&](double scale) {
+      const double size = m_.legend * scale, inner = 5 * m_.pt * scale;
+      double text_w = 0, h = inner * 2;
+      for (std::size_t k = 0; k < lines.size(); ++k) {
+        for (const std::string& l : lines[k]) text_w = std::max(text_w, canvas_.text_width(l, size));
+        h += size + size * 1.2 * static_cast<double>(lines[k].size() - 1) + (k + 1 < lines.size() ? size * 0.45 : 0.0);
+      }
+      return std::pair<double, double>{inner * 3 + 22 * m_.pt * scale + text_w, h};
+    };
+    double scale = 1.0;
+    for (int i = 0; i < 4; ++i) {
+      const auto [bw, bh] = box_size(scale);
+      if (bw <= avail_w && bh <= avail_h) break;
+      scale *= std::min(avail_w / bw, avail_h / bh) * 0.999;
+    }
+    const auto [w, h] = box_size(scale);
+    const double size = m_.legend * scale, swatch = 22 * m_.pt * scale, inner = 5 * m_.pt * scale;
     const std::array<PixelRect, 4> corners = {{{R.x + R.w - w - margin, R.y + margin, w, h},
                                                {R.x + margin, R.y + margin, w, h},
                                                {R.x + R.w - w - margin, R.y + R.h - h - margin, w, h},
@@ -709,13 +788,15 @@ class Renderer {
     canvas_.fill_rect(box, kWhite, 0.9);
     canvas_.stroke_rect({std::floor(box.x) + 0.5, std::floor(box.y) + 0.5, std::round(box.w), std::round(box.h)},
                         Colour{190, 190, 190}, 1.0);
+    double top = box.y + inner;
     for (std::size_t k = 0; k < entries.size(); ++k) {
-      const auto& e = entries[k];
-      const double top = box.y + inner + row * static_cast<double>(k);
-      const double mid = top + m_.legend * 0.5;
+      const double mid = top + size * 0.5;
       const double x0 = box.x + inner, x1 = x0 + swatch;
-      draw_legend_swatch(e, x0, x1, mid);
-      canvas_.text(e.label, {x1 + inner, mid}, {m_.legend, kInk, false, HAlign::left, VAlign::middle, false});
+      draw_legend_swatch(entries[k], x0, x1, mid, scale);
+      for (std::size_t i = 0; i < lines[k].size(); ++i)
+        canvas_.text(lines[k][i], {x1 + inner, mid + size * 1.2 * static_cast<double>(i)},
+                     {size, kInk, false, HAlign::left, VAlign::middle, false});
+      top += size + size * 1.2 * static_cast<double>(lines[k].size() - 1) + size * 0.45;
     }
   }
 

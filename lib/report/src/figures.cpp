@@ -178,6 +178,8 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
         auto at = [&](const char* name) -> std::optional<double> {
           if (!r->meta) return std::nullopt;
           if (r->meta->contains("adaptive")) return detail::num_at(*r->meta, {"adaptive", "initial_deg", name});
+          // "backlash" (with its units) since issue 15; "backlash_deg" in older metrics.
+          if (auto v = detail::num_at(*r->meta, {"backlash", name})) return v;
           return detail::num_at(*r->meta, {"backlash_deg", name});
         };
         if (auto m = at("m"), cr = at("c_r"), cl = at("c_l"); m && cr && cl) {
@@ -304,6 +306,90 @@ plot::Figure inverses_figure(const ParamsInput& params, const InverseShape& shap
               ". Zhou–Wen's command crosses the band through tanh(k u̇_d): it jumps where u̇_d changes sign or "
               "starts from rest (the spikes), and sits mid-band while u_d rests.";
   return f;
+}
+
+namespace {
+
+/// The models a params file records: its model_selection's candidates with their numbers,
+/// else the file's own model. Labels as identify printed them.
+std::vector<std::pair<std::string, ModelFile>> recorded_models(const ParamsInput& p) {
+  std::vector<std::pair<std::string, ModelFile>> out;
+  if (const nlohmann::json* c = detail::node_at(p.doc, {"model_selection", "candidates"}); c && c->is_array())
+    for (const nlohmann::json& e : *c) {
+      const nlohmann::json* numbers = detail::node_at(e, {"parameters"});
+      if (numbers == nullptr || !numbers->is_object()) continue;
+      nlohmann::json doc = *numbers;
+      doc["units"] = {{"input", p.model.input_unit}, {"output", p.model.output_unit}};
+      const std::string label = detail::str_at(e, {"label"}, detail::str_at(e, {"model"}));
+      out.emplace_back(label, model_from_json(doc, p.path + ": model_selection: " + label));
+    }
+  if (out.empty()) out.emplace_back(std::string(p.model.kind()) + " (this file)", p.model);
+  return out;
+}
+
+}  // namespace
+
+plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& p,
+                                std::vector<std::pair<std::string, double>>* rms) {
+  plot::ModelLoopsData d;
+  d.v = log.v;
+  d.u = log.u;
+  d.input_unit = p.model.input_unit;
+  d.output_unit = p.model.output_unit;
+  d.title = "Models over the measured loop of " + std::filesystem::path(log.path).filename().string();
+  const std::string chosen = detail::str_at(p.doc, {"model_selection", "chosen"});
+  for (const auto& [label, file] : recorded_models(p)) {
+    const std::vector<double> u = file.model()->apply_from(log.v, log.u.front());
+    double ss = 0.0;
+    for (std::size_t i = 0; i < u.size(); ++i) ss += (u[i] - log.u[i]) * (u[i] - log.u[i]);
+    const double r = std::sqrt(ss / static_cast<double>(u.size()));
+    if (rms) rms->emplace_back(label, r);
+    std::string name = label + ": rms " + format_significant(r, 3) + " " + d.output_unit;
+    if (!chosen.empty() && file.kind() == chosen) name += " (chosen)";
+    d.models.push_back({name, log.v, u});
+  }
+  // The chosen model first: drawn solid, the others dashed.
+  std::stable_partition(d.models.begin(), d.models.end(),
+                        [](const plot::NamedSeries& m) { return m.label.find("(chosen)") != std::string::npos; });
+  return plot::model_loops_figure(d);
+}
+
+plot::Figure pi_weights_figure(const ParamsInput& p) {
+  const PiParams* pi = p.model.pi();
+  if (pi == nullptr) throw DataError(p.path + ": not a PI file (\"model\": \"pi\"): no weights to draw");
+  plot::PiWeightsData d;
+  d.thresholds = pi->thresholds;
+  d.weights = pi->weights;
+  d.linear_gain = pi->linear_gain;
+  d.input_unit = p.model.input_unit;
+  d.output_unit = p.model.output_unit;
+  if (const nlohmann::json* se = detail::node_at(p.doc, {"standard_errors", "weights"});
+      se && se->is_array() && se->size() == d.weights.size())
+    for (const nlohmann::json& x : *se) d.weight_errors.push_back(x.is_number() ? x.get<double>() : std::nan(""));
+  d.title = "PI weights over the thresholds (" + std::filesystem::path(p.path).filename().string() + ")";
+  return plot::pi_weights_figure(d);
+}
+
+plot::Figure cross_figure(const CrossInput& c, const std::string& colour_scale) {
+  plot::CrossMatrixData d;
+  d.fitted_on = c.fitted_on;
+  d.scored_on = c.scored_on;
+  d.rms = c.rms;
+  d.unit = c.unit;
+  d.colour_scale = colour_scale;
+  if (!c.method.empty()) d.title = "Cross validation: each log's " + c.method + " fit scored on every log";
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < c.fitted_on.size(); ++i)
+    for (std::size_t j = 0; j < c.scored_on.size(); ++j) {
+      const double v = c.rms.at(i * c.scored_on.size() + j);
+      if (c.fitted_on[i] == c.scored_on[j] || !std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  d.caption = "rms of simulated − measured output [" + c.unit + "], each log simulated from its own first output";
+  if (hi >= lo)
+    d.caption += "; on another log: " + format_significant(lo, 3) + " to " + format_significant(hi, 3) + " " + c.unit;
+  return plot::cross_validation_figure(d);
 }
 
 plot::Figure sweep_figure(const SweepInput& s, const std::string& colour_scale) {
