@@ -172,11 +172,20 @@ struct ClosedLoopInputs {
 /// the params' (CablePlantCheck), unless --allow-mismatch, which notes it; params in other
 /// units than the cable's degrees are refused either way. `flag`: "--plant cable" or
 /// "--confirm-plant cable". The check's record, for the metrics or the summary.
-inline nlohmann::json require_cable_plant_match(const ParamsFile& params, const Scenario& scenario,
+/// The backlash a params file stands for in the cable plant's check: its own, or for a PI
+/// the slope g + sum w_i and its major loop's width (an input cycling beyond every threshold).
+inline BacklashParams check_backlash_of(const ModelFile& f) {
+  if (const BacklashParams* b = f.backlash()) return *b;
+  const PiModel pi(*f.pi());
+  const double width = pi.width_at(2.0 * f.pi()->thresholds.back());
+  return {pi.slope(), 0.5 * width, -0.5 * width};
+}
+
+inline nlohmann::json require_cable_plant_match(const ModelFile& params, const Scenario& scenario,
                                                 const ClosedLoopArgs& a, const std::string& flag,
                                                 std::vector<std::string>* notes) {
   const CablePlantCheck c =
-      check_cable_plant(params.params, params.input_unit, params.output_unit, scenario.plant);
+      check_cable_plant(check_backlash_of(params), params.input_unit, params.output_unit, scenario.plant);
   const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
                            a.params_file + ": " + c.describe();
   if (!c.units_match())
