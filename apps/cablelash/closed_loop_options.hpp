@@ -98,12 +98,12 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
                                       "scenario's motor: ideal | bandwidth=HZ[,zeta=Z,rate=R,accel=A]");
   cmd->add_option("--set", a.overrides, "override a scenario key, e.g. --set plant.tau_max=0.4");
-  auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [deg]");
+  auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [the params' output unit]");
   auto* file = cmd->add_option("--desired", a.desired_file, "CSV with the desired output");
   traj->excludes(file);
   file->excludes(traj);
   cmd->add_option("--time-col", a.time_col, "time column of --desired [s]")->capture_default_str();
-  cmd->add_option("--value-col", a.value_col, "desired-output column of --desired [deg]")->capture_default_str();
+  cmd->add_option("--value-col", a.value_col, "desired-output column of --desired [the params' output unit]")->capture_default_str();
   cmd->add_option("--duration", a.duration_s, "--trajectory: run length [s] (default: the scenario's)")
       ->check(positive());
   cmd->add_option("--rate", a.rate_hz, "--trajectory: command sample rate [Hz]")->check(positive())

@@ -191,7 +191,7 @@ void run_evaluate(const EvaluateArgs& a) {
                 << " estimates accepted (held: " << st.held_warmup << " warm-up, " << st.held_covariance
                 << " covariance, " << st.held_invalid << " invalid, " << st.held_change << " change); final m "
                 << message_number(st.final_estimate.m) << ", c_r " << message_number(st.final_estimate.c_r)
-                << " deg, c_l " << message_number(st.final_estimate.c_l) << " deg\n";
+                << " " << iu << ", c_l " << message_number(st.final_estimate.c_l) << " " << iu << "\n";
     }
   }
 }
