@@ -74,7 +74,10 @@ if(CABLELASH_MODULE_plot)
 endif()
 if(CABLELASH_MODULE_report)
   cablelash_unit_tests(report LINKS cablelash::report SOURCES
-    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp report/test_sweep_input.cpp)
+    report/test_html.cpp report/test_inputs.cpp report/test_report.cpp)
+  if(CABLELASH_MODULE_eval)  # the report reads sweeps only where eval is built
+    target_sources(cablelash_report_tests PRIVATE report/test_sweep_input.cpp)
+  endif()
   if(CABLELASH_MODULE_plot)
     target_sources(cablelash_report_tests PRIVATE report/test_figures.cpp)
   endif()
