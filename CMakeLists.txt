@@ -17,6 +17,7 @@ option(CABLELASH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CABLELASH_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(CABLELASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CABLELASH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies CABLELASH_SANITIZE)" OFF)
+option(CABLELASH_PYTHON "Build the Python module cablelash (python/; nanobind from the Python found)" OFF)
 option(CABLELASH_WERROR "Treat warnings of the project's own code as errors" ON)
 if(CABLELASH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -26,6 +27,15 @@ if(CABLELASH_FUZZ)
 endif()
 
 include(GNUInstallDirs)
+
+# `pip install .` (scikit-build-core sets SKBUILD): ccache where installed, as the
+# developers' builds use it; CCACHE_BASEDIR makes a clone's paths hit the same cache.
+if(DEFINED SKBUILD AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(CABLELASH_CCACHE ccache)
+  if(CABLELASH_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CABLELASH_CCACHE})
+  endif()
+endif()
 
 # --- dependencies: all from Debian's packages (scripts/setup installs them) ---
 # Only Eigen is required: each module is built when its dependencies are found (or
@@ -122,6 +132,13 @@ endif()
 add_subdirectory(lib)
 if(CABLELASH_APP)
   add_subdirectory(apps)
+endif()
+
+if(CABLELASH_PYTHON)
+  if(NOT CABLELASH_APP)
+    message(FATAL_ERROR "CABLELASH_PYTHON=ON needs every module of the command (CLI11, eval)")
+  endif()
+  add_subdirectory(python)
 endif()
 
 if(CABLELASH_FUZZ)

@@ -3,11 +3,16 @@
 // stderr is a terminal, a plain line every few seconds otherwise, nothing when quiet.
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include <unistd.h>
 
 namespace cablelash::cli {
+
+/// Called on every progress update, quiet or not: a host that runs a command in-process
+/// (the Python module) stops it here on Ctrl-C by throwing. Empty in the executable.
+inline std::function<void()> progress_hook;
 
 class ProgressReporter {
  public:
@@ -17,6 +22,7 @@ class ProgressReporter {
 
   /// `done` of `total`, `first` of them done before this process started (resumed).
   void update(std::size_t done, std::size_t total, std::size_t first) {
+    if (progress_hook) progress_hook();
     if (quiet_) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();

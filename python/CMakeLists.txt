@@ -1,0 +1,35 @@
+# The Python module `cablelash` (CABLELASH_PYTHON=ON): nanobind over the same lib/ targets
+# and the command's subcommands (apps/, cablelash_cli), in this build. The package lands in
+# ${PROJECT_BINARY_DIR}/python/cablelash (PYTHONPATH=build/python), and `pip install .`
+# (pyproject.toml, scikit-build-core) installs it from the component "python".
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_VARIABLE _nanobind_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _nanobind_rc)
+if(NOT _nanobind_rc EQUAL 0)
+  message(FATAL_ERROR "CABLELASH_PYTHON=ON: ${Python_EXECUTABLE} has no nanobind "
+                      "(scripts/setup --python makes build/python-venv with it)")
+endif()
+find_package(nanobind CONFIG REQUIRED PATHS "${_nanobind_dir}" NO_DEFAULT_PATH)
+
+set(_package_dir ${PROJECT_BINARY_DIR}/python/cablelash)
+nanobind_add_module(_cablelash NB_STATIC src/module.cpp)
+target_link_libraries(_cablelash PRIVATE cablelash_cli cablelash::eval)
+target_compile_definitions(_cablelash PRIVATE CABLELASH_VERSION_STRING="${PROJECT_VERSION}")
+set_target_properties(_cablelash PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
+
+# The package's Python files beside the module, copied on every build (edits show at once).
+file(GLOB _py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cablelash/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/cablelash/py.typed)
+add_custom_target(cablelash_python_files
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_package_dir}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_py_files} ${_package_dir}/
+  COMMENT "Copying the cablelash Python package to ${_package_dir}")
+add_dependencies(_cablelash cablelash_python_files)
+
+# Stubs of the native part for editors and help() (nanobind's stubgen imports the module).
+nanobind_add_stub(_cablelash_stub MODULE cablelash._cablelash
+  OUTPUT ${_package_dir}/_cablelash.pyi PYTHON_PATH ${PROJECT_BINARY_DIR}/python
+  DEPENDS _cablelash)
+
+install(TARGETS _cablelash LIBRARY DESTINATION cablelash COMPONENT python)
+install(FILES ${_package_dir}/_cablelash.pyi DESTINATION cablelash COMPONENT python)

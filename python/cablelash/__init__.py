@@ -1,0 +1,1 @@
+from ._cablelash import __version__  # noqa

@@ -1,0 +1,365 @@
+// cablelash._cablelash: the native part of the Python package (python/cablelash/ wraps it).
+//
+// Two kinds of calls:
+//  - run_command(args): a subcommand of `cablelash` run in-process, with the command's own
+//    parser, request, run_* and report code (apps/, cablelash_cli), so its files are the
+//    command's bytes and every flag the command gains is bound with no code here. The GIL
+//    is released while it runs; Ctrl-C stops a sweep between runs (progress_hook).
+//  - the array calls (read_csv, identify_arrays, model_apply): numpy in and out, no file.
+// Errors are the cablelash error classes as Python exceptions (UsageError ... OutputError).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pthread.h>
+#include <unistd.h>
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <CLI/CLI.hpp>
+
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
+#include "cablelash/core/provenance.hpp"
+#include "cablelash/core/series.hpp"
+#include "cablelash/identify/identify_log.hpp"
+#include "cablelash/identify/solver_messages.hpp"
+#include "cablelash/io/csv_reader.hpp"
+#include "cablelash/io/output_set.hpp"
+#include "cablelash/io/params_io.hpp"
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using Array = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using OwnedArray = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
+
+/// A numpy array owning `values` (moved into the array's capsule: no copy).
+OwnedArray to_numpy(std::vector<double>&& values) {
+  auto* owner = new std::vector<double>(std::move(values));
+  nb::capsule free_when_done(owner, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
+  return OwnedArray(owner->data(), {owner->size()}, free_when_done);
+}
+
+// ---------------------------------------------------------------- Ctrl-C
+
+std::atomic<bool> g_interrupted{false};
+pthread_t g_main_thread;
+
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+struct Interrupted : std::exception {
+  [[nodiscard]] const char* what() const noexcept override { return "interrupted (Ctrl-C)"; }
+};
+
+/// While a command runs on the main thread, SIGINT sets a flag (Python's handler cannot
+/// run without the GIL); the command's progress hook throws on it, and KeyboardInterrupt
+/// is raised when the call returns.
+class InterruptScope {
+ public:
+  InterruptScope() : active_(pthread_equal(pthread_self(), g_main_thread) != 0) {
+    if (!active_) return;
+    g_interrupted.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &previous_);
+  }
+  ~InterruptScope() {
+    if (active_) sigaction(SIGINT, &previous_, nullptr);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  [[nodiscard]] bool interrupted() const { return active_ && g_interrupted.load(); }
+
+ private:
+  bool active_;
+  struct sigaction previous_ {};
+};
+
+// ---------------------------------------------------------------- stdout capture
+
+/// fd 1 into a temporary file while alive (a command's `-o -` output as bytes).
+class StdoutCapture {
+ public:
+  StdoutCapture() {
+    std::cout.flush();
+    std::fflush(stdout);
+    file_ = std::tmpfile();
+    if (file_ == nullptr) throw cablelash::OutputError("cannot create a temporary file for the command's stdout");
+    saved_ = ::dup(1);
+    ::dup2(::fileno(file_), 1);
+  }
+  ~StdoutCapture() { restore(); if (file_) std::fclose(file_); }
+  StdoutCapture(const StdoutCapture&) = delete;
+  StdoutCapture& operator=(const StdoutCapture&) = delete;
+  std::string take() {
+    restore();
+    std::string bytes;
+    std::rewind(file_);
+    char buffer[65536];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, file_)) > 0) bytes.append(buffer, n);
+    return bytes;
+  }
+
+ private:
+  void restore() {
+    if (saved_ < 0) return;
+    std::cout.flush();
+    std::fflush(stdout);
+    ::dup2(saved_, 1);
+    ::close(saved_);
+    saved_ = -1;
+  }
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+// ---------------------------------------------------------------- commands
+
+/// Runs `cablelash ARGS...` in-process; returns what it wrote to stdout when `capture`.
+nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
+  if (args.empty()) throw cablelash::UsageError("run_command: give the subcommand and its arguments");
+  std::string captured;
+  bool interrupted = false;
+  {
+    nb::gil_scoped_release unlocked;
+    CLI::App app{"cablelash"};
+    app.name("cablelash");
+    app.require_subcommand(1);
+    app.fallthrough(false);
+    cablelash::cli::add_compensate_command(app);
+    cablelash::cli::add_simulate_command(app);
+    cablelash::cli::add_identify_command(app);
+    cablelash::cli::add_evaluate_command(app);
+    cablelash::cli::add_sweep_command(app);
+    cablelash::cli::add_merge_command(app);
+    cablelash::cli::add_identify_actuator_command(app);
+    cablelash::cli::add_validate_command(app);
+#if CABLELASH_APP_REPORT
+    cablelash::cli::add_report_command(app);
+    cablelash::cli::add_demo_command(app);
+#endif
+#if CABLELASH_APP_PLOT
+    cablelash::cli::add_plot_command(app);
+#endif
+    // The files record the equivalent command line: `cablelash ARGS...` in this folder.
+    cablelash::Invocation inv;
+    inv.argv = {"cablelash"};
+    inv.argv.insert(inv.argv.end(), args.begin(), args.end());
+    inv.cwd = std::filesystem::current_path().string();
+    cablelash::set_invocation(inv);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+    InterruptScope scope;
+    cablelash::cli::progress_hook = [&scope] {
+      if (scope.interrupted()) throw Interrupted{};
+    };
+    struct ClearHook {
+      ~ClearHook() { cablelash::cli::progress_hook = nullptr; }
+    } clear;
+    std::optional<StdoutCapture> capture_scope;
+    if (capture) capture_scope.emplace();
+    try {
+      app.parse(reversed);
+    } catch (const Interrupted&) {
+      interrupted = true;
+    } catch (const CLI::CallForHelp&) {
+      throw cablelash::UsageError("--help: see help(cablelash) or `cablelash " + args.front() + " --help`");
+    } catch (const CLI::ParseError& e) {
+      throw cablelash::UsageError(std::string(e.what()) + " (see `cablelash " + args.front() + " --help`)");
+    }
+    if (capture_scope) captured = capture_scope->take();
+    interrupted = interrupted || scope.interrupted();
+  }
+  if (interrupted) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw nb::python_error();
+  }
+  return nb::bytes(captured.data(), captured.size());
+}
+
+// ---------------------------------------------------------------- read_log
+
+nb::tuple read_csv(const std::string& path, const std::optional<std::vector<std::string>>& columns,
+                   const std::string& delimiter) {
+  cablelash::CsvReadOptions options;
+  if (!delimiter.empty()) {
+    const std::string d = delimiter == "tab" || delimiter == "\\t" ? "\t" : delimiter;
+    if (d.size() != 1) throw cablelash::UsageError("delimiter: one character (or 'tab'), got \"" + delimiter + "\"");
+    options.delimiter = d[0];
+  }
+  cablelash::CsvTable table;
+  {
+    nb::gil_scoped_release unlocked;
+    std::vector<cablelash::ColumnSelector> selectors;
+    if (columns) {
+      for (const std::string& c : *columns) selectors.push_back(cablelash::ColumnSelector::parse(c));
+    } else {
+      for (std::size_t i = 1; i <= cablelash::read_csv_header(path, options).size(); ++i)
+        selectors.push_back(cablelash::ColumnSelector::by_index(i));
+    }
+    table = cablelash::read_csv(path, selectors, options);
+  }
+  nb::list arrays;
+  for (std::vector<double>& c : table.columns) arrays.append(to_numpy(std::move(c)));
+  return nb::make_tuple(table.names, arrays, table.header);
+}
+
+// ---------------------------------------------------------------- identify on arrays
+
+std::vector<double> as_vector(const Array& a) {
+  return std::vector<double>(a.data(), a.data() + a.shape(0));
+}
+
+/// One option of identify by its command flag's name (without "--", '-' as '_').
+void set_identify_option(cablelash::IdentifyRequest& r, const std::string& key, nb::handle value) {
+  const auto num = [&] { return nb::cast<double>(value); };
+  const auto text = [&] { return nb::cast<std::string>(nb::str(value)); };
+  if (key == "method") r.method = text();
+  else if (key == "model") r.model = text();
+  else if (key == "loss") r.loss = text();
+  else if (key == "input_units") r.input_unit = text();
+  else if (key == "output_units") r.output_unit = text();
+  else if (key == "angle_units") r.input_unit = r.output_unit = text();
+  else if (key == "moving_window") r.moving.window_s = num();
+  else if (key == "moving_threshold") r.moving.threshold = num();
+  else if (key == "threshold_factor") r.moving.threshold_factor = num();
+  else if (key == "moving_relative") r.moving.relative_threshold = num();
+  else if (key == "max_iterations") r.max_iterations = nb::cast<int>(value);
+  else if (key == "forgetting") r.rls.forgetting = num();
+  else if (key == "initial_covariance") r.rls.initial_covariance = num();
+  else if (key == "reset_trace_floor") r.rls.reset_trace_floor = num();
+  else if (key == "reset_period") r.rls.reset_period_s = num();
+  else if (key == "trace_interval") r.rls.trace_interval_s = num();
+  else if (key == "window") r.window_s = num();
+  else if (key == "window_step") r.window_step_s = num();
+  else if (key == "from_") r.from_s = num();
+  else if (key == "to") r.to_s = num();
+  else if (key == "holdout") r.holdout = num();
+  else if (key == "max_memory") r.max_memory_bytes = num();
+  else if (key == "thresholds") r.thresholds = nb::cast<std::vector<double>>(value);
+  else
+    throw cablelash::UsageError(key + ": not an option of identify on arrays (method, model, loss, input_units, "
+                                      "output_units, moving_window, moving_threshold, threshold_factor, "
+                                      "moving_relative, max_iterations, forgetting, initial_covariance, "
+                                      "reset_trace_floor, reset_period, trace_interval, window, window_step, from_, "
+                                      "to, holdout, max_memory, thresholds)");
+}
+
+/// identify's fit of t, v, u held in memory: the parameter document's JSON text (as the
+/// command formats it), the warnings and the summary lines.
+nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const nb::dict& options,
+                          const std::string& input_column, const std::string& output_column,
+                          const std::string& time_column) {
+  if (t.shape(0) != v.shape(0) || t.shape(0) != u.shape(0))
+    throw cablelash::UsageError("identify: t, v and u must have one length, got " + std::to_string(t.shape(0)) +
+                                ", " + std::to_string(v.shape(0)) + " and " + std::to_string(u.shape(0)));
+  cablelash::IdentifyRequest request;
+  request.input_column = input_column;
+  request.output_column = output_column;
+  request.time_column = time_column;
+  for (auto [key, value] : options) set_identify_option(request, nb::cast<std::string>(key), value);
+  std::string text, summary;
+  std::vector<std::string> warnings;
+  {
+    nb::gil_scoped_release unlocked;
+    cablelash::throw_if(request.check());
+    cablelash::LoggedSeries log;
+    log.t = as_vector(t);
+    log.v = as_vector(v);
+    log.u = as_vector(u);
+    if (log.t.size() < 10)
+      throw cablelash::DataError("identify: " + std::to_string(log.t.size()) + " samples, at least 10 are needed");
+    for (std::size_t i = 1; i < log.t.size(); ++i)
+      if (!(log.t[i] > log.t[i - 1]))
+        throw cablelash::DataError("identify: t is not increasing at index " + std::to_string(i) + ": " +
+                                   cablelash::message_number(log.t[i]) + " after " +
+                                   cablelash::message_number(log.t[i - 1]));
+    log.rows = log.t.size();
+    log.source.samples_hash = cablelash::samples_hash({log.v, log.u});
+    log.source.time_column = time_column;
+    log.source.input_column = input_column;
+    log.source.output_column = output_column;
+    log.source.input_unit = request.input_unit;
+    log.source.output_unit = request.output_unit;
+    const cablelash::IdentifyReport report = cablelash::identify_series(request, log);
+    text = cablelash::format_json(report.document, "identify");
+    summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
+                                     : report.summary;
+    warnings = report.warnings;
+  }
+  return nb::make_tuple(nb::bytes(text.data(), text.size()), warnings, summary);
+}
+
+/// The model of a parameter document over the input v from the output u0.
+OwnedArray model_apply(const std::string& document, const Array& v, double u0) {
+  std::vector<double> out;
+  {
+    nb::gil_scoped_release unlocked;
+    const cablelash::ModelFile file =
+        cablelash::model_from_json(nlohmann::json::parse(document), "the parameter document");
+    out = file.model()->apply_from(as_vector(v), u0);
+  }
+  return to_numpy(std::move(out));
+}
+
+}  // namespace
+
+NB_MODULE(_cablelash, m) {
+  m.doc() = "cablelash's native part: the commands in-process and the array calls (see the package cablelash)";
+  m.attr("__version__") = CABLELASH_VERSION_STRING;
+  g_main_thread = pthread_self();
+  cablelash::route_solver_messages();  // Ceres' lines become identify's warnings, as in the command
+
+  // The exit-code classes of the command (README, "Exit codes"); derived ones registered
+  // after the base, so they are tried first.
+  static nb::exception<cablelash::Error> error(m, "Error");
+  static nb::exception<cablelash::UsageError> usage(m, "UsageError", error);
+  static nb::exception<cablelash::DataError> data(m, "DataError", error);
+  static nb::exception<cablelash::InputError> input(m, "InputError", error);
+  static nb::exception<cablelash::SolverError> solver(m, "SolverError", error);
+  static nb::exception<cablelash::OutputError> output(m, "OutputError", error);
+  // FieldError (a request field out of range) is a cablelash::Error of its own code.
+  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+    try {
+      std::rethrow_exception(p);
+    } catch (const cablelash::Error& e) {
+      PyObject* type = error.ptr();
+      switch (e.code()) {
+        case cablelash::ExitCode::usage: type = usage.ptr(); break;
+        case cablelash::ExitCode::data: type = data.ptr(); break;
+        case cablelash::ExitCode::no_input: type = input.ptr(); break;
+        case cablelash::ExitCode::internal: type = solver.ptr(); break;
+        case cablelash::ExitCode::cannot_create: type = output.ptr(); break;
+        default: break;
+      }
+      PyErr_SetString(type, e.what());
+    }
+  });
+
+  m.def("run_command", &run_command, "args"_a, "capture_stdout"_a = false,
+        "Runs `cablelash ARGS...` in-process (the GIL released); returns its stdout when capture_stdout.\n"
+        "Raises the cablelash error of the command's exit code; KeyboardInterrupt on Ctrl-C.");
+  m.def("read_csv", &read_csv, "path"_a, "columns"_a = nb::none(), "delimiter"_a = "",
+        "The chosen columns (default: all) of a CSV as float64 arrays: (names, arrays, header).");
+  m.def("identify_arrays", &identify_arrays, "t"_a, "v"_a, "u"_a, "options"_a, "input_column"_a = "v",
+        "output_column"_a = "u", "time_column"_a = "t",
+        "identify on arrays: (parameter document JSON bytes, warnings, summary).");
+  m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0,
+        "The model of a parameter document (JSON text) over the input v [input unit] from output u0.");
+}
