@@ -1,1 +1,404 @@
-from ._cablelash import __version__  # noqa
+"""cablelash in Python: backlash identification and compensation for cable-conduit drives.
+
+Each function is the ``cablelash`` command of the same name, run in-process by the same
+code (so the same numbers and the same files, bit for bit), with numpy in and out::
+
+    import cablelash
+    log = cablelash.read_log("data/logs/laprotek.csv")          # {"t": array, ...}
+    fit = cablelash.identify(log["t"], log["motor"], log["output"])
+    fit.params, fit.standard_errors, fit.fit["rms_simulation"]
+    fit.to_json()                                                # the file `identify` writes
+    run = cablelash.evaluate(fit, trajectory="sine:amp=10,freq=0.1", duration=20)
+    sw = cablelash.sweep(fit, trajectory="sine:amp=10,freq=0.1", duration=5, zeta="0.5:2:4")
+
+Keywords are the command's flags (``moving_window=0.05`` is ``--moving-window 0.05``,
+``from_`` is ``--from``, ``out`` is ``-o``; True gives a flag alone); every quantity is in
+the unit the command's ``--help`` and the README give it. Errors are ``cablelash.Error``
+subclasses named after the command's exit codes: UsageError (2), DataError (65),
+InputError (66), SolverError (70), OutputError (73), with the command's message. Long
+calls release the GIL; Ctrl-C stops a sweep between runs (KeyboardInterrupt).
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _cablelash
+from ._cablelash import DataError, Error, InputError, OutputError, SolverError, UsageError
+from ._flags import to_flags
+
+__version__: str = _cablelash.__version__
+__all__ = ["read_log", "identify", "IdentifyResult", "compensate", "simulate", "evaluate", "validate", "sweep",
+           "SweepResult", "plot", "run", "Error", "UsageError", "DataError", "InputError", "SolverError",
+           "OutputError", "__version__"]
+
+for _cls, _code in ((Error, 1), (UsageError, 2), (DataError, 65), (InputError, 66), (SolverError, 70),
+                    (OutputError, 73)):
+    _cls.exit_code = _code  # the command's exit status for this error
+    _cls.__module__ = "cablelash"
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def run(*args: Any, capture_stdout: bool = False) -> bytes:
+    """Runs ``cablelash ARGS...`` in-process, e.g. ``run("merge", "a.csv", "b.csv", "-o", "m.csv")``.
+
+    Returns what it wrote to stdout when ``capture_stdout``. Raises the cablelash error of
+    the command's exit code."""
+    return _cablelash.run_command([os.fspath(a) if isinstance(a, os.PathLike) else str(a) for a in args],
+                                  capture_stdout)
+
+
+def _command(name: str, positional: Sequence[Any], options: Dict[str, Any], capture: bool = False) -> bytes:
+    return run(name, *positional, *to_flags(options), capture_stdout=capture)
+
+
+def _frame_or_columns(names: Sequence[str], arrays: Sequence[np.ndarray], as_frame: bool):
+    columns = dict(zip(names, arrays))
+    if not as_frame:
+        return columns
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - depends on the machine
+        raise ImportError("as_frame=True needs pandas (pip install pandas)") from e
+    return pd.DataFrame(columns, copy=False)
+
+
+# ---------------------------------------------------------------- read_log
+
+def read_log(path: PathLike, columns: Optional[Sequence[Union[str, int]]] = None, *, delimiter: str = "",
+             as_frame: bool = False):
+    """Reads a logged CSV as the commands do (header row; ',', ';' or tab detected; '#'
+    comment lines; quotes) into float64 numpy arrays that own the reader's buffers.
+
+    path: the CSV file. columns: names or 1-based indices to read (default: every column;
+        each must hold finite numbers). delimiter: one character or "tab" (default: detected).
+    as_frame: a pandas DataFrame instead of a dict name -> array.
+    Raises InputError (cannot open) or DataError (file:line:column and what is wrong)."""
+    names, arrays, _header = _cablelash.read_csv(os.fspath(path),
+                                                 None if columns is None else [str(c) for c in columns], delimiter)
+    return _frame_or_columns(names, arrays, as_frame)
+
+
+# ---------------------------------------------------------------- identify
+
+class IdentifyResult:
+    """An identified model: the parameter document ``identify`` writes, and its numbers.
+
+    params: the model's numbers (backlash: m [output unit/input unit], c_r, c_l [input
+    unit]; PI: its document's numbers). standard_errors: the same keys where the fit gives
+    them. fit: rms_simulation, rms_regression, rms_linear [output unit] and the line's gain
+    and offset. units: {"input": ..., "output": ...}. document: the whole file as a dict."""
+
+    def __init__(self, text: bytes, warnings: Sequence[str] = (), summary: str = ""):
+        self._text = bytes(text)
+        self.document: Dict[str, Any] = json.loads(self._text)
+        self.warnings: List[str] = list(warnings)
+        self.summary: str = summary
+
+    @property
+    def model(self) -> str:
+        """The model kind written: "backlash" or "pi"."""
+        return self.document.get("model", "backlash")
+
+    @property
+    def params(self) -> Dict[str, Any]:
+        d = self.document
+        if self.model == "backlash":
+            return {k: d[k] for k in ("m", "c_r", "c_l")}
+        skip = {"schema_version", "model", "fit", "inputs", "options", "provenance", "samples", "solver", "method",
+                "moving_detection", "standard_errors", "units", "tool", "version", "selection", "created_by"}
+        return {k: v for k, v in d.items() if k not in skip}
+
+    @property
+    def standard_errors(self) -> Dict[str, float]:
+        return dict(self.document.get("standard_errors", {}))
+
+    @property
+    def fit(self) -> Dict[str, Any]:
+        return dict(self.document.get("fit", {}))
+
+    @property
+    def units(self) -> Dict[str, str]:
+        return dict(self.document.get("inputs", {}).get("units", self.document.get("units", {})))
+
+    def to_json(self) -> str:
+        """The parameter file's text, as the command writes it."""
+        return self._text.decode("utf-8")
+
+    def save(self, path: PathLike) -> None:
+        """Writes the parameter file (what ``compensate``, ``evaluate`` and ``sweep`` read)."""
+        with open(path, "wb") as f:
+            f.write(self._text)
+
+    def simulate(self, v: Any, u0: float = 0.0) -> np.ndarray:
+        """The model's output u [output unit] for the input series v [input unit], from the
+        output u0 (the state nearest it)."""
+        return _cablelash.model_apply(self._text.decode("utf-8"), np.ascontiguousarray(v, dtype=np.float64),
+                                      float(u0))
+
+    def __repr__(self) -> str:
+        p = ", ".join(f"{k}={v!r}" for k, v in self.params.items() if not isinstance(v, (list, dict)))
+        return f"IdentifyResult({self.model}: {p})"
+
+
+def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[str, int]] = None,
+             output: Optional[Union[str, int]] = None, time: Optional[Union[str, int]] = None,
+             out: Optional[PathLike] = None, method: str = "batch", model: str = "backlash",
+             **options: Any) -> IdentifyResult:
+    """Identifies the backlash (or Prandtl-Ishlinskii) model of a log: ``cablelash identify``.
+
+    Three ways to give the log:
+      identify(t, v, u): arrays of time [s] (increasing), input [input unit] and output
+          [output unit]; contiguous float64 arrays are read in place (no CSV, no file).
+      identify(frame, input="Tendon Disp.", output="Angle x", time="t"): columns of a
+          pandas DataFrame or a dict of arrays (time default: "t").
+      identify("log.csv", input=..., output=..., time=None): the file, read by the command
+          (time: a column named time/t unless given; ``sample_rate`` for none); with ``out``
+          the parameter file is also written there.
+    method: batch | output-error | rls | windowed (default batch). model: backlash |
+    pi[:n=K] | auto (default backlash). Other keywords are identify's flags: loss ("none",
+    "huber:DELTA", "cauchy:DELTA" [output unit]), input_units / output_units (recorded,
+    default deg), moving_window [s] (0: 25 median sample intervals), moving_threshold
+    [output unit/s] (0: from the data), threshold_factor (1.5), moving_relative (0.05),
+    max_iterations, holdout [-], from_ / to [s], thresholds [input unit], window /
+    window_step [s] (windowed), forgetting, initial_covariance, reset_trace_floor,
+    reset_period [s], trace_interval [s] (rls).
+    Returns an IdentifyResult."""
+    if isinstance(data, (str, os.PathLike)):
+        if v is not None or u is not None:
+            raise UsageError("identify(path, ...): give the columns as input=, output= (and time=)")
+        if input is None or output is None:
+            raise UsageError("identify(path): input= and output= name the log's columns (--input-col, --output-col)")
+        flags = {"input_col": input, "output_col": output, "time_col": time, "method": method, "model": model,
+                 **options}
+        flags.setdefault("quiet", True)
+        if out is None:
+            text = _command("identify", [data], {**flags, "out": "-"}, capture=True)
+        else:
+            _command("identify", [data], {**flags, "out": out})
+            with open(out, "rb") as f:
+                text = f.read()
+        return IdentifyResult(text)
+    if v is None and u is None:
+        frame = data
+        if input is None or output is None:
+            raise UsageError("identify(frame): input= and output= name the frame's columns")
+        time_name = "t" if time is None else time
+        t_arr, v_arr, u_arr = (np.ascontiguousarray(frame[c], dtype=np.float64) for c in (time_name, input, output))
+        names = (str(time_name), str(input), str(output))
+    elif v is not None and u is not None:
+        t_arr, v_arr, u_arr = (np.ascontiguousarray(x, dtype=np.float64) for x in (data, v, u))
+        names = (str(time) if time is not None else "t", str(input) if input is not None else "v",
+                 str(output) if output is not None else "u")
+    else:
+        raise UsageError("identify: give t, v and u, or a frame with input= and output=")
+    if out is not None or "sample_rate" in options:
+        raise UsageError("identify on arrays: out= and sample_rate= are for a log file (save() writes the file)")
+    text, warnings, summary = _cablelash.identify_arrays(t_arr, v_arr, u_arr, {"method": method, "model": model,
+                                                                               **options}, names[1], names[2], names[0])
+    return IdentifyResult(text, warnings, summary)
+
+
+# ---------------------------------------------------------------- the file commands
+
+def _params_path(params: Any, folder: str) -> str:
+    """A params argument as a file: a path as given, an IdentifyResult or dict written."""
+    if isinstance(params, (str, os.PathLike)):
+        return os.fspath(params)
+    path = os.path.join(folder, "params.json")
+    if isinstance(params, IdentifyResult):
+        params.save(path)
+    elif isinstance(params, Mapping):
+        with open(path, "w") as f:
+            json.dump(params, f)
+    else:
+        raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
+    return path
+
+
+def _write_desired(folder: str, t: Any, u_d: Any) -> str:
+    """t [s], u_d [output unit] as the CSV the command reads (17 significant digits: exact)."""
+    t_arr, u_arr = np.asarray(t, dtype=np.float64), np.asarray(u_d, dtype=np.float64)
+    if t_arr.shape != u_arr.shape or t_arr.ndim != 1:
+        raise UsageError(f"t and u_d must be 1-D of one length, got {t_arr.shape} and {u_arr.shape}")
+    path = os.path.join(folder, "desired.csv")
+    np.savetxt(path, np.column_stack([t_arr, u_arr]), delimiter=",", header="t,u_d", comments="", fmt="%.17g")
+    return path
+
+
+def _read_table(path: str, as_frame: bool):
+    names, arrays, _ = _cablelash.read_csv(path, None, "")
+    return _frame_or_columns(names, arrays, as_frame)
+
+
+def _output(out: Optional[PathLike], folder: str, name: str) -> str:
+    return os.fspath(out) if out is not None else os.path.join(folder, name)
+
+
+def compensate(params: Any, t: Any = None, u_d: Any = None, *, out: Optional[PathLike] = None,
+               as_frame: bool = False, **options: Any):
+    """The motor command that makes the identified drive follow u_d: ``cablelash compensate``.
+
+    params: a parameter file, an IdentifyResult or its document. t [s], u_d [output unit]:
+    the desired output as arrays (or give desired= a CSV, or trajectory="sine:amp=10,freq=0.1"
+    with duration [s] and rate [Hz], default 1000). inverse: smooth | exact | zhou | none
+    (default smooth), zeta [-] (default 1), omega [rad/s] (default 50), k [s/output unit]
+    (zhou), and the command's other flags. out: also write the CSV there.
+    Returns the CSV's columns (t, u_d, v [input unit], ...) as arrays or a DataFrame."""
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        flags: Dict[str, Any] = {"params": _params_path(params, folder)}
+        if t is not None or u_d is not None:
+            flags["desired"] = _write_desired(folder, t, u_d)
+        flags.update(options)
+        flags["out"] = _output(out, folder, "command.csv")
+        flags.setdefault("quiet", True)
+        _command("compensate", [], flags)
+        return _read_table(flags["out"], as_frame)
+
+
+def simulate(scenario: str = "laprotek", *, out: Optional[PathLike] = None, as_frame: bool = False,
+             **options: Any):
+    """A simulated log of the cable-conduit plant (CVODE): ``cablelash simulate``.
+
+    scenario: bundled name (laprotek, polymer) or a scenario JSON. trajectory: the motor
+    command spec [deg] (default the scenario's), duration [s], rate [Hz], set={"plant.mu":
+    0.2}, truth=True, and the command's other flags. out: also write the log (and its
+    .meta.json) there. Returns the log's columns (t [s], command, motor, output [deg], ...)."""
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        flags = {"scenario": scenario, **options, "out": _output(out, folder, "log.csv"), "quiet": True}
+        _command("simulate", [], flags)
+        return _read_table(flags["out"], as_frame)
+
+
+def evaluate(params: Any, *, out: Optional[PathLike] = None, as_frame: bool = False,
+             **options: Any) -> Tuple[Any, Dict[str, Any]]:
+    """One closed-loop run of an inverse on a simulated plant: ``cablelash evaluate``.
+
+    params: a parameter file, an IdentifyResult or its document. trajectory (desired output
+    [deg], e.g. "sine:amp=10,freq=0.1") or desired (a CSV); duration [s], rate [Hz] (1000),
+    settle [s] (10), inverse (smooth | exact | zhou | none), zeta [-], omega [rad/s], k,
+    plant (backlash | cable), scenario, servo, set, and the command's other flags.
+    out: also write the series CSV there (and its .metrics.json beside it).
+    Returns (series: t, u_d, v, theta_m, u, error, motor_rate, torque; the metrics JSON as a dict)."""
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        flags = {"params": _params_path(params, folder), **options, "out": _output(out, folder, "run.csv"),
+                 "quiet": True}
+        _command("evaluate", [], flags)
+        metrics_path = options.get("metrics") or flags["out"] + ".metrics.json"
+        with open(metrics_path) as f:
+            metrics = json.load(f)
+        return _read_table(flags["out"], as_frame), metrics
+
+
+def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, out: Optional[PathLike] = None,
+             table: Optional[PathLike] = None, **options: Any) -> Dict[str, Any]:
+    """Scores parameters on logs they were not fitted on: ``cablelash validate``.
+
+    logs: one CSV or several. params: a parameter file, an IdentifyResult or its document
+    (or cross=True: fit each log and score each fit on every log). input_col, output_col,
+    time_col (default: the params file's), from_ / to [s], and the command's other flags.
+    out / table: also write the JSON / the per-cycle CSV there.
+    Returns the validation JSON as a dict (rms and max [output unit] per log and cycle)."""
+    log_list = [logs] if isinstance(logs, (str, os.PathLike)) else list(logs)
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        flags: Dict[str, Any] = {}
+        if params is not None:
+            flags["params"] = _params_path(params, folder)
+        flags.update(options)
+        flags["table"] = table
+        flags["out"] = _output(out, folder, "validate.json")
+        flags.setdefault("quiet", True)
+        _command("validate", log_list, flags)
+        with open(flags["out"]) as f:
+            return json.load(f)
+
+
+class SweepResult:
+    """A sweep: ``table`` (one row per run, the table's columns; a structured numpy array,
+    or a DataFrame with as_frame=True), ``summary`` (the summary JSON as a dict: the best
+    feasible (zeta, omega) and the baselines) and ``text`` (the table file's bytes)."""
+
+    def __init__(self, table: Any, summary: Dict[str, Any], text: bytes):
+        self.table = table
+        self.summary = summary
+        self.text = text
+
+    @property
+    def best(self) -> Optional[Dict[str, Any]]:
+        return self.summary.get("best")
+
+    def __repr__(self) -> str:
+        b = self.best
+        return f"SweepResult({len(self.table)} runs, best {b and {k: b.get(k) for k in ('zeta', 'omega_rad_s')}})"
+
+
+def _sweep_table(path: str, as_frame: bool):
+    """The table's rows: `#` lines skipped, numbers as float64, status and message as text."""
+    import io
+    with open(path, "rb") as f:
+        text = f.read()
+    lines = [ln for ln in text.decode("utf-8").splitlines() if not ln.startswith("#")]
+    if as_frame:
+        import pandas as pd
+        return pd.read_csv(io.StringIO("\n".join(lines)), float_precision="round_trip"), text
+    import csv
+    rows = list(csv.reader(lines))
+    header, body = rows[0], rows[1:]
+    columns = list(zip(*body)) if body else [()] * len(header)
+    dtypes = []
+    values = []
+    for name, col in zip(header, columns):
+        try:  # numbers (empty: not applicable, NaN) unless a cell is text or the column is all empty
+            if all(x == "" for x in col):
+                raise ValueError
+            arr = np.array([float(x) if x != "" else np.nan for x in col], dtype=np.float64)
+        except ValueError:
+            arr = np.array(col, dtype=str)
+        values.append(arr)
+        dtypes.append((name, arr.dtype))
+    table = np.empty(len(body), dtype=dtypes)
+    for (name, _), arr in zip(dtypes, values):
+        table[name] = arr
+    return table, text
+
+
+def sweep(params: Any, *, out: Optional[PathLike] = None, summary: Optional[PathLike] = None,
+          as_frame: bool = False, **options: Any) -> SweepResult:
+    """The zeta/omega sweep of the smooth inverse beside the baselines: ``cablelash sweep``.
+
+    params: a parameter file, an IdentifyResult or its document. trajectory / desired,
+    duration [s], rate [Hz], settle [s], zeta "LO:HI:N" [-] (default "0.5:2:4"), omega
+    "LO:HI:N" [rad/s] (default "10:200:4"), spacing (lin | log), zhou_k [s/deg] (a list),
+    threads (0: all cores; the table does not depend on it), plant, scenario, max_rate,
+    max_torque, rms=True, refine=True, confirm=K, and the command's other flags.
+    out / summary: also write the table CSV / the summary JSON there.
+    Returns a SweepResult. Ctrl-C stops it between runs (KeyboardInterrupt; with out= the
+    journal <out>.partial is kept, and resume=True continues it)."""
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        flags = {"params": _params_path(params, folder), **options, "out": _output(out, folder, "sweep.csv"),
+                 "summary": _output(summary, folder, "sweep.json")}
+        flags.setdefault("quiet", True)
+        _command("sweep", [], flags)
+        table, text = _sweep_table(flags["out"], as_frame)
+        with open(flags["summary"]) as f:
+            doc = json.load(f)
+        return SweepResult(table, doc, text)
+
+
+def plot(kind: str, *files: Any, out: Optional[PathLike] = None, **options: Any) -> bytes:
+    """A figure of the command's: ``cablelash plot KIND FILES...`` (kinds: loop, residuals,
+    rls, tracking, motor, trajectory, adaptive, inverses, heatmap; see ``cablelash plot
+    --help``). files: paths, or an IdentifyResult for a params file. size "WxH" [px], dpi,
+    title, and the command's other flags. out: also write the image there (.png or .svg).
+    Returns the image's bytes (PNG unless out ends in .svg)."""
+    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
+        paths = [_params_path(f, folder) if isinstance(f, (IdentifyResult, Mapping)) else os.fspath(f) for f in files]
+        target = _output(out, folder, "figure.png")
+        _command("plot", [kind, *paths], {**options, "out": target, "quiet": options.get("quiet", True)})
+        with open(target, "rb") as f:
+            return f.read()
