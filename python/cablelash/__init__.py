@@ -49,8 +49,15 @@ def run(*args: Any, capture_stdout: bool = False) -> bytes:
 
     Returns what it wrote to stdout when ``capture_stdout``. Raises the cablelash error of
     the command's exit code."""
-    return _cablelash.run_command([os.fspath(a) if isinstance(a, os.PathLike) else str(a) for a in args],
-                                  capture_stdout)
+    global last_command
+    words = [os.fspath(a) if isinstance(a, os.PathLike) else str(a) for a in args]
+    last_command = ["cablelash", *words]
+    return _cablelash.run_command(words, capture_stdout)
+
+
+#: The command line of the last call (argv, as its files record it): run in the same folder,
+#: `cablelash` gives the same files.
+last_command: List[str] = []
 
 
 def _command(name: str, positional: Sequence[Any], options: Dict[str, Any], capture: bool = False) -> bytes:

@@ -181,7 +181,7 @@ nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
     } catch (const CLI::CallForHelp&) {
       throw cablelash::UsageError("--help: see help(cablelash) or `cablelash " + args.front() + " --help`");
     } catch (const CLI::ParseError& e) {
-      throw cablelash::UsageError(std::string(e.what()) + " (see `cablelash " + args.front() + " --help`)");
+      throw cablelash::UsageError(std::string(e.what()) + " (see --help)");  // the command's words
     }
     if (capture_scope) captured = capture_scope->take();
     interrupted = interrupted || scope.interrupted();
@@ -278,7 +278,11 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
   std::vector<std::string> warnings;
   {
     nb::gil_scoped_release unlocked;
-    cablelash::throw_if(request.check());
+    try {
+      cablelash::throw_if(request.check());
+    } catch (const cablelash::FieldError& e) {
+      throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
+    }
     cablelash::LoggedSeries log;
     log.t = as_vector(t);
     log.v = as_vector(v);
@@ -297,7 +301,12 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
     log.source.output_column = output_column;
     log.source.input_unit = request.input_unit;
     log.source.output_unit = request.output_unit;
-    const cablelash::IdentifyReport report = cablelash::identify_series(request, log);
+    cablelash::IdentifyReport report;
+    try {
+      report = cablelash::identify_series(request, log);
+    } catch (const cablelash::FieldError& e) {
+      throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
+    }
     text = cablelash::format_json(report.document, "identify");
     summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
                                      : report.summary;
