@@ -33,3 +33,17 @@ nanobind_add_stub(_cablelash_stub MODULE cablelash._cablelash
 
 install(TARGETS _cablelash LIBRARY DESTINATION cablelash COMPONENT python)
 install(FILES ${_package_dir}/_cablelash.pyi DESTINATION cablelash COMPONENT python)
+
+# The pytest suite (tests/python) against this build's module and command, and the fresh
+# clone's `pip install .`; both in scripts/test (not in the sanitizer pass: not built there).
+if(CABLELASH_BUILD_TESTS)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CABLELASH_CLI=$<TARGET_FILE:cablelash>"
+    TIMEOUT 300)
+  add_test(NAME python.fresh_clone COMMAND ${PROJECT_SOURCE_DIR}/tests/python/fresh_clone_install.sh)
+  set_tests_properties(python.fresh_clone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+  # The module and its stubs are built by `all` (ALL), so ctest finds them.
+  add_custom_target(cablelash_python_all ALL DEPENDS _cablelash_stub)
+endif()
