@@ -2,8 +2,10 @@
 # A fresh clone of this repository, `pip install .` into a new virtual environment, then
 # `python -c "import cablelash; print(cablelash.__version__)"`: the issue's "done when".
 # Fast: scikit-build-core builds only the module's targets (pyproject.toml build.targets),
-# through ccache when installed (CCACHE_BASEDIR: the clone's paths hit the cache that a
-# clone at the same depth filled). Prints its time. Exit 77 (skipped) when PyPI cannot be
+# through ccache when installed, in the clone's build/: with CCACHE_BASEDIR at the clone,
+# its compile lines are those of the repository's own build/ (scripts/setup --python
+# builds it through ccache with CCACHE_BASEDIR at the repository), so the objects that
+# build made are cache hits. Prints its time. Exit 77 (skipped) when PyPI cannot be
 # reached (pip needs scikit-build-core and nanobind), with a line saying so.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -14,9 +16,11 @@ start=$(date +%s)
 git clone -q "$repo" "$work/clone"
 # The working tree's uncommitted state is not the clone's: test what is committed.
 "$python" -m venv --system-site-packages "$work/venv"
-export CCACHE_BASEDIR="$work/clone" PIP_DISABLE_PIP_VERSION_CHECK=1
+# CXX: the compiler by the name CMake gives it in build/ (Debian's Python would name it
+# x86_64-linux-gnu-g++, another compiler to ccache).
+export CCACHE_BASEDIR="$work/clone" PIP_DISABLE_PIP_VERSION_CHECK=1 CXX=${CXX:-c++}
 cd "$work/clone"
-if ! "$work/venv/bin/pip" install -q --config-settings=build-dir=build/pip . >"$work/pip.log" 2>&1; then
+if ! "$work/venv/bin/pip" install -q --config-settings=build-dir=build . >"$work/pip.log" 2>&1; then
   if grep -qiE "Could not find a version|Failed to establish a new connection|Temporary failure in name resolution|No matching distribution" "$work/pip.log"; then
     echo "fresh clone: skipped: pip could not reach PyPI for the build's scikit-build-core and nanobind:" >&2
     grep -iE "connection|resolution|no matching" "$work/pip.log" | head -2 >&2
