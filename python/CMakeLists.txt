@@ -19,20 +19,22 @@ set_target_properties(_cablelash PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_package_
 
 # The package's Python files beside the module, copied on every build (edits show at once).
 file(GLOB _py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cablelash/*.py
-     ${CMAKE_CURRENT_SOURCE_DIR}/cablelash/py.typed)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cablelash/py.typed)  # not the .pyi: this build makes it
 add_custom_target(cablelash_python_files
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_package_dir}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_py_files} ${_package_dir}/
   COMMENT "Copying the cablelash Python package to ${_package_dir}")
 add_dependencies(_cablelash cablelash_python_files)
 
-# Stubs of the native part for editors and help() (nanobind's stubgen imports the module).
+# Stubs of the native part for editors and help(): python/cablelash/_cablelash.pyi is
+# committed (the wheel takes it from there: stubgen imports the package, which needs
+# numpy, absent from pip's isolated build environment); this build makes them anew with
+# nanobind's stubgen and tests/python checks the two are the same.
 nanobind_add_stub(_cablelash_stub MODULE cablelash._cablelash
   OUTPUT ${_package_dir}/_cablelash.pyi PYTHON_PATH ${PROJECT_BINARY_DIR}/python
   DEPENDS _cablelash)
 
 install(TARGETS _cablelash LIBRARY DESTINATION cablelash COMPONENT python)
-install(FILES ${_package_dir}/_cablelash.pyi DESTINATION cablelash COMPONENT python)
 
 # The pytest suite (tests/python) against this build's module and command, and the fresh
 # clone's `pip install .`; both in scripts/test (not in the sanitizer pass: not built there).

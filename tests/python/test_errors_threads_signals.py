@@ -1,6 +1,7 @@
 """Errors are the command's (class from its exit code, its message); long calls release
 the GIL; Ctrl-C stops a sweep."""
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -110,3 +111,11 @@ def test_ctrl_c_stops_a_sweep_with_keyboard_interrupt(tmp_path):
 def test_version_is_the_projects():
     cmake = (REPO / "CMakeLists.txt").read_text()
     assert f"project(cablelash VERSION {cablelash.__version__}" in cmake
+
+
+def test_the_committed_stubs_are_stubgens_of_this_build():
+    built = pathlib.Path(cablelash.__file__).parent / "_cablelash.pyi"
+    committed = REPO / "python" / "cablelash" / "_cablelash.pyi"
+    assert built.read_text() == committed.read_text(), (
+        f"{committed} is not nanobind's stubgen of the module: copy {built} over it")
+    assert "def identify_arrays(" in committed.read_text()

@@ -1,0 +1,40 @@
+"""
+cablelash's native part: the commands in-process and the array calls (see the package cablelash)
+"""
+
+from collections.abc import Sequence
+from typing import Annotated
+
+import numpy
+from numpy.typing import NDArray
+
+from cablelash import (
+    DataError as DataError,
+    Error as Error,
+    InputError as InputError,
+    OutputError as OutputError,
+    SolverError as SolverError,
+    UsageError as UsageError
+)
+
+
+def run_command(args: Sequence[str], capture_stdout: bool = False) -> bytes:
+    """
+    Runs `cablelash ARGS...` in-process (the GIL released); returns its stdout when capture_stdout.
+    Raises the cablelash error of the command's exit code; KeyboardInterrupt on Ctrl-C.
+    """
+
+def read_csv(path: str, columns: Sequence[str] | None = None, delimiter: str = '') -> tuple:
+    """
+    The chosen columns (default: all) of a CSV as float64 arrays: (names, arrays, header).
+    """
+
+def identify_arrays(t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], options: dict, input_column: str = 'v', output_column: str = 'u', time_column: str = 't') -> tuple:
+    """
+    identify on arrays: (parameter document JSON bytes, warnings, summary).
+    """
+
+def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u0: float = 0.0) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:
+    """
+    The model of a parameter document (JSON text) over the input v [input unit] from output u0.
+    """
