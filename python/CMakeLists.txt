@@ -39,6 +39,7 @@ install(TARGETS _cablelash LIBRARY DESTINATION cablelash COMPONENT python)
 # The pytest suite (tests/python) against this build's module and command, and the fresh
 # clone's `pip install .`; both in scripts/test (not in the sanitizer pass: not built there).
 if(CABLELASH_BUILD_TESTS)
+  enable_testing()  # this folder is added before the top level's tests/
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(python.pytest PROPERTIES

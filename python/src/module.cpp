@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -132,6 +133,10 @@ class StdoutCapture {
 
 // ---------------------------------------------------------------- commands
 
+/// One call at a time touches the process's command line record and the progress hook
+/// (globals of the command's code); other Python threads run meanwhile (no GIL held).
+std::mutex g_call;
+
 /// Runs `cablelash ARGS...` in-process; returns what it wrote to stdout when `capture`.
 nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
   if (args.empty()) throw cablelash::UsageError("run_command: give the subcommand and its arguments");
@@ -139,6 +144,7 @@ nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
   bool interrupted = false;
   {
     nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
     CLI::App app{"cablelash"};
     app.name("cablelash");
     app.require_subcommand(1);
@@ -278,6 +284,8 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
   std::vector<std::string> warnings;
   {
     nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
+    cablelash::clear_invocation();  // no command line made this document
     try {
       cablelash::throw_if(request.check());
     } catch (const cablelash::FieldError& e) {

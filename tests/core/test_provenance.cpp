@@ -58,3 +58,11 @@ TEST(ShellCommand, ChangesToTheFolderFirst) {
 
 }  // namespace
 }  // namespace cablelash
+
+TEST(Invocation, ClearedRecordsNoCommandLine) {
+  cablelash::set_invocation(cablelash::Invocation{{"cablelash", "identify", "log.csv"}, "/tmp"});
+  ASSERT_TRUE(cablelash::invocation().has_value());
+  EXPECT_EQ(cablelash::invocation()->argv.size(), 3u);
+  cablelash::clear_invocation();
+  EXPECT_FALSE(cablelash::invocation().has_value());
+}

@@ -198,3 +198,11 @@ def test_plot_writes_the_commands_png(command, in_tmp):
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     assert png == (in_tmp / "py-loop.png").read_bytes() == (in_tmp / "loop.png").read_bytes()
     assert cablelash.plot("loop", LOG, PARAMS) == png  # bytes only, no file
+
+
+def test_identify_on_arrays_records_no_command_line():
+    log = cablelash.read_log(LOG)
+    cablelash.run("identify", str(LOG), "--input-col", "motor", "--output-col", "output", "-q", capture_stdout=True)
+    fit = cablelash.identify(log["t"], log["motor"], log["output"])
+    # No command made it: the previous command's line must not be recorded.
+    assert "argv" not in fit.document["provenance"] and "cwd" not in fit.document["provenance"]

@@ -23,6 +23,8 @@ void set_invocation(int argc, const char* const* argv) {
 
 void set_invocation(Invocation inv) { invocation_slot() = std::move(inv); }
 
+void clear_invocation() { invocation_slot().reset(); }
+
 const std::optional<Invocation>& invocation() { return invocation_slot(); }
 
 std::string content_hash(std::string_view bytes) {

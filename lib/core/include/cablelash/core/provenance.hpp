@@ -21,6 +21,9 @@ void set_invocation(int argc, const char* const* argv);
 /// Records `inv` in place of the process's (a program running a command in-process, as
 /// `demo` runs each step, records the step's own command line).
 void set_invocation(Invocation inv);
+/// Forgets the recorded command line: what is made next records none (the Python module's
+/// calls on arrays, after a command it ran in-process).
+void clear_invocation();
 /// What set_invocation recorded; nullopt in a program that never called it (a library user).
 [[nodiscard]] const std::optional<Invocation>& invocation();
 
