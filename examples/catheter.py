@@ -27,7 +27,7 @@ out.mkdir(exist_ok=True)
 
 try:
     import pandas as pd
-    frame = pd.read_csv(fit_log)
+    frame = pd.read_csv(fit_log, float_precision="round_trip")  # the exact doubles: the command's numbers
 except ImportError:  # the module's own reader gives the same columns as arrays
     frame = cablelash.read_log(fit_log)
 print(f"cablelash {cablelash.__version__}: {fit_log.name}, {len(frame['Time'])} rows")

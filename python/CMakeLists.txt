@@ -47,6 +47,15 @@ if(CABLELASH_BUILD_TESTS)
     TIMEOUT 300)
   add_test(NAME python.fresh_clone COMMAND ${PROJECT_SOURCE_DIR}/tests/python/fresh_clone_install.sh)
   set_tests_properties(python.fresh_clone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+  # examples/catheter.py on the measured logs (skips without ../shared).
+  if(NOT DEFINED CABLELASH_SHARED_DIR)
+    set(CABLELASH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")  # tests/ sets the cache value later
+  endif()
+  add_test(NAME python.example_catheter
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/python/example_catheter.sh ${Python_EXECUTABLE} $<TARGET_FILE:cablelash>
+            ${PROJECT_BINARY_DIR}/python-example ${CABLELASH_SHARED_DIR})
+  set_tests_properties(python.example_catheter PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   # The module and its stubs are built by `all` (ALL), so ctest finds them.
   add_custom_target(cablelash_python_all ALL DEPENDS _cablelash_stub)
 endif()
