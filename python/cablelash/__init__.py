@@ -102,6 +102,7 @@ class IdentifyResult:
     and offset. units: {"input": ..., "output": ...}. document: the whole file as a dict."""
 
     def __init__(self, text: bytes, warnings: Sequence[str] = (), summary: str = ""):
+        self.arrays_copied: int = 0  #: identify on arrays: how many of t, v, u it copied
         self._text = bytes(text)
         self.document: Dict[str, Any] = json.loads(self._text)
         self.warnings: List[str] = list(warnings)
@@ -161,7 +162,9 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
 
     Three ways to give the log:
       identify(t, v, u): arrays of time [s] (increasing), input [input unit] and output
-          [output unit]; contiguous float64 arrays are read in place (no CSV, no file).
+          [output unit], no CSV, no file. read_log's arrays are lent to the library as
+          they are (no copy); other float64 arrays are copied once into its vectors
+          (result.arrays_copied says how many).
       identify(frame, input="Tendon Disp.", output="Angle x", time="t"): columns of a
           pandas DataFrame or a dict of arrays (time default: "t").
       identify("log.csv", input=..., output=..., time=None): the file, read by the command
@@ -206,9 +209,11 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
         raise UsageError("identify: give t, v and u, or a frame with input= and output=")
     if out is not None or "sample_rate" in options:
         raise UsageError("identify on arrays: out= and sample_rate= are for a log file (save() writes the file)")
-    text, warnings, summary = _cablelash.identify_arrays(t_arr, v_arr, u_arr, {"method": method, "model": model,
-                                                                               **options}, names[1], names[2], names[0])
-    return IdentifyResult(text, warnings, summary)
+    text, warnings, summary, copies = _cablelash.identify_arrays(
+        t_arr, v_arr, u_arr, {"method": method, "model": model, **options}, names[1], names[2], names[0])
+    result = IdentifyResult(text, warnings, summary)
+    result.arrays_copied = copies
+    return result
 
 
 # ---------------------------------------------------------------- the file commands

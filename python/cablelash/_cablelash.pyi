@@ -31,7 +31,7 @@ def read_csv(path: str, columns: Sequence[str] | None = None, delimiter: str = '
 
 def identify_arrays(t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], options: dict, input_column: str = 'v', output_column: str = 'u', time_column: str = 't') -> tuple:
     """
-    identify on arrays: (parameter document JSON bytes, warnings, summary).
+    identify on arrays: (parameter document JSON bytes, warnings, summary, arrays copied).
     """
 
 def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u0: float = 0.0) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:

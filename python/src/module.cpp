@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <pthread.h>
@@ -49,12 +50,69 @@ namespace {
 using Array = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using OwnedArray = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
 
+/// A library buffer handed to numpy: the vector, the address numpy sees (its key in the
+/// registry), and whether a call has it on loan (moved into the library's request).
+struct Buffer {
+  std::vector<double> values;
+  const double* key = nullptr;
+  bool lent = false;
+};
+std::mutex g_buffers_mutex;
+std::unordered_map<const double*, Buffer*> g_buffers;  //!< the live buffers behind our arrays
+
 /// A numpy array owning `values` (moved into the array's capsule: no copy).
 OwnedArray to_numpy(std::vector<double>&& values) {
-  auto* owner = new std::vector<double>(std::move(values));
-  nb::capsule free_when_done(owner, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-  return OwnedArray(owner->data(), {owner->size()}, free_when_done);
+  auto* buffer = new Buffer{std::move(values)};
+  buffer->key = buffer->values.data();
+  if (buffer->key != nullptr) {
+    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
+    g_buffers[buffer->key] = buffer;
+  }
+  nb::capsule free_when_done(buffer, [](void* p) noexcept {
+    auto* b = static_cast<Buffer*>(p);
+    {
+      const std::lock_guard<std::mutex> lock(g_buffers_mutex);
+      g_buffers.erase(b->key);
+    }
+    delete b;
+  });
+  return OwnedArray(buffer->values.data(), {buffer->values.size()}, free_when_done);
 }
+
+/// The vector behind an array for a library call that takes vectors: the library's own
+/// buffer, whole (read_log's arrays), is lent by move and given back when this ends (the
+/// address numpy sees never changes; the caller's ndarray keeps the buffer alive); any
+/// other array is copied once.
+class VectorOf {
+ public:
+  explicit VectorOf(const nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>& a) {
+    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
+    const auto it = g_buffers.find(a.data());
+    if (it != g_buffers.end() && !it->second->lent && it->second->values.size() == a.shape(0)) {
+      lent_ = it->second;
+      lent_->lent = true;
+      values = std::move(lent_->values);
+    } else {
+      values.assign(a.data(), a.data() + a.shape(0));
+    }
+  }
+  ~VectorOf() { give_back(values); }
+  VectorOf(const VectorOf&) = delete;
+  VectorOf& operator=(const VectorOf&) = delete;
+  [[nodiscard]] bool copied() const { return lent_ == nullptr; }
+  /// Returns the loan from `holder` (where `values` was moved to), once.
+  void give_back(std::vector<double>& holder) {
+    if (lent_ == nullptr || holder.data() != lent_->key) return;
+    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
+    lent_->values = std::move(holder);
+    lent_->lent = false;
+    lent_ = nullptr;
+  }
+  std::vector<double> values;
+
+ private:
+  Buffer* lent_ = nullptr;
+};
 
 // ---------------------------------------------------------------- Ctrl-C
 
@@ -268,7 +326,8 @@ void set_identify_option(cablelash::IdentifyRequest& r, const std::string& key, 
 }
 
 /// identify's fit of t, v, u held in memory: the parameter document's JSON text (as the
-/// command formats it), the warnings and the summary lines.
+/// command formats it), the warnings, the summary lines and how many of the arrays were
+/// copied (0 for read_log's: their buffers are lent to the library, see VectorOf).
 nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const nb::dict& options,
                           const std::string& input_column, const std::string& output_column,
                           const std::string& time_column) {
@@ -282,6 +341,7 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
   for (auto [key, value] : options) set_identify_option(request, nb::cast<std::string>(key), value);
   std::string text, summary;
   std::vector<std::string> warnings;
+  int copies = 0;
   {
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
@@ -291,10 +351,22 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
     } catch (const cablelash::FieldError& e) {
       throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
     }
+    VectorOf t_in(t), v_in(v), u_in(u);
+    copies = (t_in.copied() ? 1 : 0) + (v_in.copied() ? 1 : 0) + (u_in.copied() ? 1 : 0);
     cablelash::LoggedSeries log;
-    log.t = as_vector(t);
-    log.v = as_vector(v);
-    log.u = as_vector(u);
+    log.t = std::move(t_in.values);
+    log.v = std::move(v_in.values);
+    log.u = std::move(u_in.values);
+    // The loans go back however the call ends (the library takes the series by const &).
+    struct GiveBack {
+      VectorOf &t, &v, &u;
+      cablelash::LoggedSeries& log;
+      ~GiveBack() {
+        t.give_back(log.t);
+        v.give_back(log.v);
+        u.give_back(log.u);
+      }
+    } give_back{t_in, v_in, u_in, log};
     if (log.t.size() < 10)
       throw cablelash::DataError("identify: " + std::to_string(log.t.size()) + " samples, at least 10 are needed");
     for (std::size_t i = 1; i < log.t.size(); ++i)
@@ -314,13 +386,23 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
       report = cablelash::identify_series(request, log);
     } catch (const cablelash::FieldError& e) {
       throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
+    } catch (const cablelash::Error& e) {
+      // The library names the log's file first; these samples have none.
+      const std::string m = e.what();
+      if (m.rfind(": ", 0) != 0) throw;
+      const std::string named = "identify(t, v, u)" + m;
+      switch (e.code()) {
+        case cablelash::ExitCode::data: throw cablelash::DataError(named);
+        case cablelash::ExitCode::internal: throw cablelash::SolverError(named);
+        default: throw;
+      }
     }
     text = cablelash::format_json(report.document, "identify");
     summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
                                      : report.summary;
     warnings = report.warnings;
   }
-  return nb::make_tuple(nb::bytes(text.data(), text.size()), warnings, summary);
+  return nb::make_tuple(nb::bytes(text.data(), text.size()), warnings, summary, copies);
 }
 
 /// The model of a parameter document over the input v from the output u0.
@@ -376,7 +458,7 @@ NB_MODULE(_cablelash, m) {
         "The chosen columns (default: all) of a CSV as float64 arrays: (names, arrays, header).");
   m.def("identify_arrays", &identify_arrays, "t"_a, "v"_a, "u"_a, "options"_a, "input_column"_a = "v",
         "output_column"_a = "u", "time_column"_a = "t",
-        "identify on arrays: (parameter document JSON bytes, warnings, summary).");
+        "identify on arrays: (parameter document JSON bytes, warnings, summary, arrays copied).");
   m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0,
         "The model of a parameter document (JSON text) over the input v [input unit] from output u0.");
 }

@@ -55,6 +55,8 @@ def test_identify_on_arrays_refuses_bad_arrays():
         cablelash.identify(np.r_[0, 1, 2, 2, np.arange(4, 20)].astype(float), t, t)
     with pytest.raises(cablelash.UsageError, match="holdout"):
         cablelash.identify(t, t, t, holdout=2.0)
+    with pytest.raises(cablelash.DataError, match=r"^identify\(t, v, u\): m, c_r and c_l cannot be identified"):
+        cablelash.identify(t, t, np.zeros(20))  # the output never moves
 
 
 def long_sweep_kwargs(zeta_n):

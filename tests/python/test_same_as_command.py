@@ -206,3 +206,22 @@ def test_identify_on_arrays_records_no_command_line():
     fit = cablelash.identify(log["t"], log["motor"], log["output"])
     # No command made it: the previous command's line must not be recorded.
     assert "argv" not in fit.document["provenance"] and "cwd" not in fit.document["provenance"]
+
+
+def test_identify_borrows_read_logs_arrays_and_copies_others():
+    log = cablelash.read_log(LOG)
+    before = {k: log[k].copy() for k in ("t", "motor", "output")}
+    lent = cablelash.identify(log["t"], log["motor"], log["output"])
+    assert lent.arrays_copied == 0
+    # Given back as they were, at the same address, and lent again.
+    for k in before:
+        np.testing.assert_array_equal(log[k], before[k])
+    again = cablelash.identify(log["t"], log["motor"], log["output"])
+    assert again.arrays_copied == 0 and again.params == lent.params
+    # Foreign arrays and slices: copied, the same numbers.
+    copied = cablelash.identify(before["t"], before["motor"], before["output"])
+    assert copied.arrays_copied == 3 and copied.params == lent.params
+    part = cablelash.identify(log["t"][:-5], log["motor"][:-5], log["output"][:-5])
+    assert part.arrays_copied == 3
+    for k in before:
+        np.testing.assert_array_equal(log[k], before[k])
