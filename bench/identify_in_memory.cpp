@@ -2,6 +2,8 @@
 // `identify` and cablelash.identify) on t, v, u already in memory, read from a raw
 // float64 file of 3 x n doubles (numpy's tofile of [t, v, u]). Prints one JSON line: the
 // call's wall time [s], the process's peak RSS (VmHWM) [KiB] and m, c_r, c_l.
+// With FILE.csv (columns t, v, u) the series are read by read_csv, as cablelash.read_log
+// reads them, in place of the raw file.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -10,6 +12,7 @@
 #include <fstream>
 
 #include "cablelash/core/series.hpp"
+#include "cablelash/io/csv_reader.hpp"
 #include "cablelash/identify/identify_log.hpp"
 
 int main(int argc, char** argv) {
@@ -19,13 +22,24 @@ int main(int argc, char** argv) {
   }
   const std::size_t n = std::stoul(argv[2]);
   cablelash::LoggedSeries log;
-  std::FILE* f = std::fopen(argv[1], "rb");
-  if (f == nullptr) return 66;
-  for (std::vector<double>* c : {&log.t, &log.v, &log.u}) {
-    c->resize(n);
-    if (std::fread(c->data(), sizeof(double), n, f) != n) return 65;
+  const std::string path = argv[1];
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".csv") {
+    cablelash::CsvTable table = cablelash::read_csv(path, {cablelash::ColumnSelector::parse("t"),
+                                                           cablelash::ColumnSelector::parse("v"),
+                                                           cablelash::ColumnSelector::parse("u")});
+    if (table.rows() != n) return 65;
+    log.t = std::move(table.columns[0]);
+    log.v = std::move(table.columns[1]);
+    log.u = std::move(table.columns[2]);
+  } else {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) return 66;
+    for (std::vector<double>* c : {&log.t, &log.v, &log.u}) {
+      c->resize(n);
+      if (std::fread(c->data(), sizeof(double), n, f) != n) return 65;
+    }
+    std::fclose(f);
   }
-  std::fclose(f);
   log.rows = n;
   log.source.samples_hash = cablelash::samples_hash({log.v, log.u});
   log.source.time_column = "t";

@@ -5,7 +5,10 @@
 
 1. identify of an n-row log already in numpy (t, v, u float64): cablelash.identify(t, v, u)
    in one process vs the library call identify_series on the same arrays in another
-   (bench/identify_in_memory.cpp); wall time of the call (median of --repeat) and each
+   (bench/identify_in_memory.cpp), twice: arrays from cablelash.read_log (the library's
+   buffers, lent to the call) vs read_csv in C++, on cablelash_log_make's log; and numpy's
+   own arrays (np.fromfile, copied once) vs the raw file read into vectors. Wall time of
+   the call (median of --repeat) and each
    process's peak RSS (VmHWM: getrusage's ru_maxrss keeps the forked parent's across exec) (the arrays themselves are 24 n bytes in both).
 2. one closed-loop evaluate, 60 s at 1 kHz on the backlash plant: cablelash.evaluate(...)
    (in-process; series CSV written and read back into numpy) vs the `cablelash evaluate`
@@ -39,17 +42,21 @@ def make_log(path, rows):
 
 
 PYTHON_SIDE = r"""
-import json, resource, sys, time
+import json, sys, time
 import numpy as np
 import cablelash
 rows = int(sys.argv[2])
-data = np.fromfile(sys.argv[1], dtype=np.float64).reshape(3, rows)
-t, v, u = data[0], data[1], data[2]     # contiguous rows of one buffer: read in place
+if sys.argv[1].endswith(".csv"):
+    log = cablelash.read_log(sys.argv[1], ["t", "v", "u"])   # the library's buffers
+    t, v, u = log["t"], log["v"], log["u"]
+else:
+    data = np.fromfile(sys.argv[1], dtype=np.float64).reshape(3, rows)
+    t, v, u = data[0], data[1], data[2]     # numpy's own memory
 start = time.perf_counter()
 fit = cablelash.identify(t, v, u)
 seconds = time.perf_counter() - start
 hwm = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM:"))
-print(json.dumps({"seconds": seconds, "peak_rss_kib": hwm,
+print(json.dumps({"seconds": seconds, "peak_rss_kib": hwm, "copied": fit.arrays_copied,
                   **{k: fit.params[k] for k in ("m", "c_r", "c_l")}}))
 """
 
@@ -75,23 +82,27 @@ def main():
     result = {"rows": a.rows, "load_start": os.getloadavg()}
     with tempfile.TemporaryDirectory() as tmp:
         raw = os.path.join(tmp, "log.f64")
+        csv = os.path.join(tmp, "log.csv")
         make_log(raw, a.rows)
-        py, cc = [], []
-        for _ in range(a.repeat):  # alternating, so both sides see the same load
-            py.append(run_json([sys.executable, "-c", PYTHON_SIDE, raw, str(a.rows)], env))
-            cc.append(run_json([str(peer), raw, str(a.rows)]))
-        assert all(p[k] == c[k] for p, c in zip(py, cc) for k in ("m", "c_r", "c_l")), (py, cc)
+        subprocess.run([str(build / "bench" / "cablelash_log_make"), csv, str(a.rows)], check=True)
         baseline = run_json([sys.executable, "-c", "import json, numpy, cablelash; print(json.dumps({'peak_rss_kib': "
                              "next(int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmHWM:'))}))"],
                             env)
-        result["identify"] = {
-            "python_s": statistics.median(p["seconds"] for p in py),
-            "cpp_s": statistics.median(c["seconds"] for c in cc),
-            "python_peak_mib": max(p["peak_rss_kib"] for p in py) / 1024,
-            "cpp_peak_mib": max(c["peak_rss_kib"] for c in cc) / 1024,
-            "python_import_peak_mib": baseline["peak_rss_kib"] / 1024,
-            "arrays_mib": 24 * a.rows / 2**20,
-            "params_equal": True}
+        result["python_import_peak_mib"] = baseline["peak_rss_kib"] / 1024
+        result["arrays_mib"] = 24 * a.rows / 2**20
+        for name, path in (("read_log", csv), ("numpy", raw)):
+            py, cc = [], []
+            for _ in range(a.repeat):  # alternating, so both sides see the same load
+                py.append(run_json([sys.executable, "-c", PYTHON_SIDE, path, str(a.rows)], env))
+                cc.append(run_json([str(peer), path, str(a.rows)]))
+            assert all(p[k] == c[k] for p, c in zip(py, cc) for k in ("m", "c_r", "c_l")), (py, cc)
+            result["identify_" + name] = {
+                "python_s": statistics.median(p["seconds"] for p in py),
+                "cpp_s": statistics.median(c["seconds"] for c in cc),
+                "python_peak_mib": max(p["peak_rss_kib"] for p in py) / 1024,
+                "cpp_peak_mib": max(c["peak_rss_kib"] for c in cc) / 1024,
+                "arrays_copied": py[0]["copied"],
+                "params_equal": True}
 
         os.chdir(tmp)
         py_eval, cli_eval = [], []
@@ -111,10 +122,14 @@ def main():
                                   "samples": len(series["t"])}
     result["load_end"] = os.getloadavg()
     print(json.dumps(result, indent=2))
-    i, e = result["identify"], result["evaluate_60s"]
-    print(f"| identify of a {a.rows:.0e}-row log in numpy (`bench/python_compare.py`) | cablelash.identify "
-          f"{i['python_s']:.3f} s, peak RSS {i['python_peak_mib']:.0f} MiB | identify_series in C++ {i['cpp_s']:.3f} s, "
-          f"{i['cpp_peak_mib']:.0f} MiB (arrays {i['arrays_mib']:.0f} MiB) | {i['python_s'] / i['cpp_s']:.2f}× |")
+    e = result["evaluate_60s"]
+    for name, what in (("read_log", "from `read_log`, lent"), ("numpy", "numpy's own, copied once")):
+        i = result["identify_" + name]
+        print(f"| identify of a {a.rows:.0e}-row log in numpy, arrays {what} (`bench/python_compare.py`) "
+              f"| cablelash.identify {i['python_s']:.3f} s, peak RSS {i['python_peak_mib']:.0f} MiB "
+              f"| identify_series in C++ {i['cpp_s']:.3f} s, {i['cpp_peak_mib']:.0f} MiB "
+              f"(arrays {result['arrays_mib']:.0f} MiB; Python's import {result['python_import_peak_mib']:.0f} MiB) "
+              f"| {i['python_s'] / i['cpp_s']:.2f}× time, +{i['python_peak_mib'] - i['cpp_peak_mib']:.0f} MiB |")
     print(f"| one 60 s closed-loop evaluate, backlash plant | cablelash.evaluate {e['python_s'] * 1e3:.1f} ms "
           f"| `cablelash evaluate` process {e['command_s'] * 1e3:.1f} ms | {e['python_s'] / e['command_s']:.2f}× |")
 
