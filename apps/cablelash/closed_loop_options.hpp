@@ -12,13 +12,16 @@
 
 #include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/core/trajectory.hpp"
+#include "cablelash/eval/cable_plant_check.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cli_common.hpp"
 
@@ -43,6 +46,7 @@ struct ClosedLoopArgs {
   int switch_steps = 32;
   std::string actuator_file;
   double max_memory_bytes = 0.0;  //!< [bytes] --max-memory; 0: half the physical memory
+  bool allow_mismatch = false;    //!< --allow-mismatch: the cable plant runs under params it does not match
 };
 
 /// What a command holds while it runs, to refuse (--max-memory) before the work: the
@@ -74,10 +78,21 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
 
 inline constexpr const char* kDefaultScenario = "laprotek";
 
-inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant) {
+/// --plant's help: evaluate takes one plant, sweep a list of params: plants.
+inline constexpr const char* kPlantHelp =
+    "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
+    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash or PI, the "
+    "same units as --params)";
+inline constexpr const char* kSweepPlantHelp =
+    "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
+    "scenario's cable (CVODE) | params:A.json[,params:B.json,...]: every run on the actuator + each file's model "
+    "(backlash or PI, the same units as --params), chosen by --objective-over-plants";
+
+inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant,
+                                    const char* plant_help = kPlantHelp) {
   a.plant = default_plant;
-  cmd->add_option("--params", a.params_file, "identified backlash JSON (from identify): the inverse's and the "
-                                             "backlash plant's B, in its own units")->required();
+  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash or a PI): the "
+                                             "inverse's model and the model plant's, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
                                             "for --plant cable); default laprotek (said on stderr)");
   cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
@@ -95,8 +110,7 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
       ->capture_default_str();
   cmd->add_option("--settle", a.settle_s, "metrics count from this time on [s]")->check(non_negative())
       ->capture_default_str();
-  cmd->add_option("--plant", a.plant, "backlash (actuator + identified B, fast) | cable (CVODE)")
-      ->check(CLI::IsMember({"backlash", "cable"}))->capture_default_str();
+  cmd->add_option("--plant", a.plant, plant_help)->capture_default_str();
   cmd->add_option("--load", a.load, "backlash plant: what the cable puts on the motor: cable (inertia and "
                                     "friction torque estimated from the scenario's cable) | none")
       ->check(CLI::IsMember({"cable", "none"}))->capture_default_str();
@@ -110,18 +124,70 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
                                                     "(rk4: over every sub-step)")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   add_max_memory_option(*cmd, a.max_memory_bytes);
+  cmd->add_flag("--allow-mismatch", a.allow_mismatch, "cable plant: run even where the scenario's cable is not the "
+                                                      "backlash of --params (m off by > 10 %, width by > 25 %); "
+                                                      "the mismatch is recorded");
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");
+}
+
+/// The files of --plant params:A.json[,params:B.json,...]; none for backlash or cable.
+/// UsageError naming --plant for anything else.
+inline std::vector<std::string> plant_files(const std::string& plant) {
+  if (plant == "backlash" || plant == "cable") return {};
+  std::vector<std::string> files;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = plant.find(',', start);
+    const std::string item = plant.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.starts_with("params:") || item.size() == 7)
+      throw UsageError("--plant: expected backlash, cable or params:FILE[,params:FILE,...], got \"" + plant + "\"");
+    files.push_back(item.substr(7));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return files;
+}
+
+/// The plant as the messages and records say it: "backlash", "cable", "backlash (the
+/// params' own pi)" or "params:FILE (pi)".
+inline std::string plant_description(const EvaluationSetup& s) {
+  if (s.plant_model) return "params:" + s.plant_model->file + " (" + model_kind(s.plant_model->params) + ")";
+  if (s.inverse_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi)";
+  return to_string(s.plant);
 }
 
 /// The setup and how its desired output was made (for the records).
 struct ClosedLoopInputs {
   EvaluationSetup setup;
   nlohmann::json desired_source;
-  ParamsFile params;
+  ModelFile params;                     //!< --params
+  std::vector<PlantModel> plant_models; //!< --plant params:FILE,... in order (evaluate: setup.plant_model too)
   std::vector<std::string> notes;  //!< defaults used, one line each for stderr
   std::string actuator;            //!< what drives the plant, for the records
+  nlohmann::json cable_check;      //!< --plant cable: its check against the params (null: none)
 };
+
+/// Refuses (exit 65) a cable plant whose own backlash (closed form from the scenario) is not
+/// the params' (CablePlantCheck), unless --allow-mismatch, which notes it; params in other
+/// units than the cable's degrees are refused either way. `flag`: "--plant cable" or
+/// "--confirm-plant cable". The check's record, for the metrics or the summary.
+inline nlohmann::json require_cable_plant_match(const ParamsFile& params, const Scenario& scenario,
+                                                const ClosedLoopArgs& a, const std::string& flag,
+                                                std::vector<std::string>* notes) {
+  const CablePlantCheck c =
+      check_cable_plant(params.params, params.input_unit, params.output_unit, scenario.plant);
+  const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
+                           a.params_file + ": " + c.describe();
+  if (!c.units_match())
+    throw DataError(what + "; use --plant backlash with --servo or --actuator (in the params' units)");
+  if (!c.matches() && !a.allow_mismatch)
+    throw DataError(what + "; --plant backlash runs the params' own B, --allow-mismatch runs anyway (recorded)");
+  if (!c.matches() && notes) notes->push_back(what + " (--allow-mismatch: run anyway, recorded)");
+  nlohmann::json record = to_json(c);
+  record["allow_mismatch"] = a.allow_mismatch;
+  return record;
+}
 
 /// The files a closed loop reads, as inputs of the command's output set.
 inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
@@ -129,6 +195,7 @@ inline void add_closed_loop_inputs(OutputSet& out, const ClosedLoopArgs& a) {
   out.add_input(a.scenario, "--scenario");
   out.add_input(a.desired_file, "--desired");
   out.add_input(a.actuator_file, "--actuator");
+  for (const std::string& f : plant_files(a.plant)) out.add_input(f, "--plant");
 }
 
 /// Refuses (FieldError on max_memory_bytes, the flags named) a run of `samples` samples
@@ -146,24 +213,39 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
-  in.params = read_params_file(a.params_file);
-  s.plant = parse_plant_kind(a.plant);
+  in.params = read_model_file(a.params_file);
+  const std::vector<std::string> model_plants = plant_files(a.plant);
+  s.plant = model_plants.empty() ? parse_plant_kind(a.plant) : PlantKind::backlash;
   const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
   const std::string units = in.params.input_unit + " in, " + in.params.output_unit + " out";
   if (!a.servo.empty() && !a.actuator_file.empty()) throw UsageError("--servo and --actuator exclude each other: give one");
   if (!a.servo.empty() && s.plant != PlantKind::backlash)
     throw UsageError("--servo: for --plant backlash (the cable plant has its motor)");
   // No silent default: a drive not in degrees has no rotary motor in the scenario to borrow.
-  if (!in_degrees && s.plant == PlantKind::cable)
-    throw UsageError("--plant cable: the scenario's cable works in degrees; " + a.params_file + " is in " + units +
-                     ": use --plant backlash with --servo or --actuator");
+  if (!in_degrees && s.plant == PlantKind::cable)  // refused with both backlashes named (exit 65)
+    (void)require_cable_plant_match(in.params, load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario,
+                                                             a.overrides), a, "--plant cable", nullptr);
   if (!in_degrees && a.servo.empty() && a.actuator_file.empty())
     throw UsageError("--params " + a.params_file + " is in " + units +
                      ", not the degrees of the scenario's rotary motor: give the drive in " + in.params.input_unit +
                      ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
                      "(identify-actuator)");
-  s.backlash = in.params.params;
+  if (const BacklashParams* b = in.params.backlash()) s.backlash = *b;
+  else s.inverse_pi = *in.params.pi();
+  s.input_unit = in.params.input_unit;
+  s.output_unit = in.params.output_unit;
+  for (const std::string& file : model_plants) {
+    const ModelFile f = read_model_file(file);
+    // Nothing converted silently: the plant's model takes the inverse's command in its unit.
+    if (f.input_unit != in.params.input_unit || f.output_unit != in.params.output_unit)
+      throw DataError(file + ": units: the plant's model is in " + f.input_unit + " in, " + f.output_unit +
+                      " out; --params " + a.params_file + " is in " + units + ": identify both in the same units");
+    in.plant_models.push_back({f.params, file, params_hash(f)});
+  }
+  if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
+  if (s.plant == PlantKind::cable)
+    in.cable_check = require_cable_plant_match(in.params, s.scenario, a, "--plant cable", &in.notes);
   if (!a.servo.empty()) {
     s.servo = ServoParams::parse(a.servo);
     in.actuator = "servo " + s.servo->describe() + " [" + in.params.input_unit + "]";
@@ -185,6 +267,15 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   }
   if (a.load_inertia) s.load.inertia = *a.load_inertia;
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
+  // The load's friction reverses across the band (a Jenkins element): no band, no spring.
+  if (s.plant == PlantKind::backlash && !s.servo && a.actuator_file.empty() && s.load.coulomb_torque > 0.0 &&
+      !(s.backlash.c_r > s.backlash.c_l))
+    throw UsageError("--params " + quote_for_message(a.params_file, 200) + ": a backlash of zero width (c_r = c_l = " +
+                     message_number(s.backlash.c_r) + " " + in.params.input_unit +
+                     ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +
+                     message_number(s.load.coulomb_torque) + " N m across (" +
+                     (a.coulomb_torque ? std::string("--coulomb-torque") : "--load " + a.load) +
+                     "): give --load none or --coulomb-torque 0 (the inertia only), or --plant cable");
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
     // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.

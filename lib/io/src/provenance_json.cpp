@@ -1,6 +1,11 @@
 #include "cablelash/io/provenance_json.hpp"
 
+#include <filesystem>
+
+#include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/io/json_reader.hpp"
 
 namespace cablelash {
 
@@ -9,6 +14,15 @@ std::string params_hash(const ParamsFile& file) {
   const nlohmann::json values = {{"model", "backlash"},         {"m", file.params.m},
                                  {"c_r", file.params.c_r},      {"c_l", file.params.c_l},
                                  {"input", file.input_unit},    {"output", file.output_unit}};
+  return content_hash(values.dump());
+}
+
+std::string params_hash(const ModelFile& file) {
+  if (const BacklashParams* b = file.backlash()) return params_hash(ParamsFile{*b, file.input_unit, file.output_unit});
+  const PiParams& p = *file.pi();
+  const nlohmann::json values = {{"model", "pi"},          {"thresholds", p.thresholds},  {"weights", p.weights},
+                                 {"linear_gain", p.linear_gain}, {"offset", p.offset},
+                                 {"input", file.input_unit}, {"output", file.output_unit}};
   return content_hash(values.dump());
 }
 
@@ -34,5 +48,22 @@ Provenance provenance_from_json(const nlohmann::json& doc) {
   p.bundled_scenario = str("bundled_scenario");
   return p;
 }
+
+Provenance log_provenance(const std::string& log) {
+  Provenance p;
+  std::error_code ec;
+  const std::string meta = log + ".meta.json";
+  if (log == "-" || !std::filesystem::is_regular_file(meta, ec)) return p;
+  try {
+    const Provenance from = provenance_from_json(parse_json_strict(read_file(meta), meta));
+    p.scenario_hash = from.scenario_hash;
+    p.bundled_scenario = from.bundled_scenario;
+  } catch (const Error&) {
+    // Unreadable metadata is not this log's: recorded without a scenario.
+  }
+  return p;
+}
+
+std::string provenance_comment(const nlohmann::json& provenance) { return "provenance: " + provenance.dump(); }
 
 }  // namespace cablelash

@@ -29,7 +29,10 @@ namespace cablelash::report {
 struct ParamsInput {
   std::string path;
   nlohmann::json doc;
-  ParamsFile params;
+  ParamsFile params;  //!< the backlash (of a PI file: its units only; see model)
+  ModelFile model;    //!< the file's model, any kind
+
+  [[nodiscard]] bool pi() const noexcept { return model.pi() != nullptr; }
 };
 [[nodiscard]] ParamsInput read_params_input(const std::string& path);
 
@@ -56,6 +59,18 @@ struct TraceInput {
   std::vector<double> t_from;                    //!< windowed: each window's start [s] (t is its end)
 };
 [[nodiscard]] TraceInput read_trace_input(const std::string& path);
+
+/// validate --cross: the matrix of each log's fit (rows) scored on every log (columns),
+/// from its JSON (-o, "cross") or its CSV (--table: a "# ... rms [unit] of the METHOD fit"
+/// comment, "fitted_on,LOG,..." and one row per fit).
+struct CrossInput {
+  std::string path;
+  std::vector<std::string> fitted_on, scored_on;
+  std::vector<double> rms;   //!< [unit] fitted_on.size() * scored_on.size(), row by row
+  std::string unit = "deg";  //!< the output's unit
+  std::string method;        //!< the fits' method ("batch"), "" when not recorded
+};
+[[nodiscard]] CrossInput read_cross_input(const std::string& path);
 
 /// One closed-loop run: desired output, command, motor, output, error over time.
 struct EvaluationInput {
