@@ -225,3 +225,25 @@ def test_identify_borrows_read_logs_arrays_and_copies_others():
     assert part.arrays_copied == 3
     for k in before:
         np.testing.assert_array_equal(log[k], before[k])
+
+
+def test_a_pi_fit_and_a_sweep_over_params_plants_are_the_commands(command, in_tmp):
+    # What the command gained (the PI model, --plant params:FILE,...) is bound with no code:
+    # the keywords are the flags.
+    log = cablelash.read_log(LOG)
+    pi = cablelash.identify(log["t"], log["motor"], log["output"], input="motor", output="output", model="pi:n=4")
+    doc = json.loads(command("identify", LOG, "--input-col", "motor", "--output-col", "output", "--model", "pi:n=4",
+                             "-o", "-", "-q").stdout)
+    assert pi.model == "pi" and pi.params == {k: doc[k] for k in pi.params}
+    pi.save(in_tmp / "pi.json")
+    result = cablelash.sweep(str(PARAMS), plant=f"params:{PARAMS},params:pi.json", objective_over_plants="worst",
+                             load="none",  # the command refuses the cable's friction load on a PI plant
+                             trajectory=SINE, duration=6, settle=1, zeta="0.5:2:2", omega="10:100:2", zhou_k="none",
+                             out="s.csv", summary="s.json")
+    replay(command, in_tmp, "s.csv", "s.json")
+    same_files(in_tmp, "s.csv")
+    theirs = json.loads((in_tmp / "s.json").read_text())
+    theirs.pop("execution")
+    ours = dict(result.summary)
+    ours.pop("execution")
+    assert ours == theirs
