@@ -148,6 +148,9 @@ endif()
 include(CMakePackageConfigHelpers)
 if(CABLELASH_APP)
   install(TARGETS cablelash RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(TARGET cablelash-figures)  # plot, report and demo, run by cablelash from beside it
+    install(TARGETS cablelash-figures RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endif()
 get_property(CABLELASH_INSTALLED_MODULES GLOBAL PROPERTY CABLELASH_MODULES)
 configure_package_config_file(cmake/cablelashConfig.cmake.in

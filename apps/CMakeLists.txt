@@ -1,6 +1,11 @@
 # The `cablelash` command: argument parsing only; every computation is a library call.
-add_executable(cablelash
-  cablelash/main.cpp
+# Two programs from one set of command files (cablelash_cli, compiled once):
+#   cablelash          every command but plot, report and demo, which it hands on (exec)
+#                      to cablelash-figures beside it: start-up loads no OpenCV, FreeType,
+#                      X11 or cmark (30 shared libraries, not 50; issue 17, "Start-up");
+#   cablelash-figures  every command (the figures' modules linked in).
+# A build without the report module has cablelash alone, with what it has.
+add_library(cablelash_cli STATIC
   cablelash/cli_common.cpp
   cablelash/compensate.cpp
   cablelash/simulate.cpp
@@ -11,18 +16,26 @@ add_executable(cablelash
   cablelash/identify_actuator.cpp
   cablelash/validate.cpp
 )
-target_link_libraries(cablelash PRIVATE cablelash::eval CLI11::CLI11 cablelash_warnings)
+target_link_libraries(cablelash_cli PUBLIC cablelash::eval CLI11::CLI11 PRIVATE cablelash_warnings)
+
+add_executable(cablelash cablelash/main.cpp)
+target_link_libraries(cablelash PRIVATE cablelash_cli cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-# report and plot: only in builds that have those modules.
 if(CABLELASH_MODULE_report)
-  target_sources(cablelash PRIVATE cablelash/report.cpp cablelash/demo.cpp)
-  target_link_libraries(cablelash PRIVATE cablelash::report)
-  target_compile_definitions(cablelash PRIVATE CABLELASH_APP_REPORT=1)
-endif()
-if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
-  target_sources(cablelash PRIVATE cablelash/plot.cpp)
-  target_link_libraries(cablelash PRIVATE cablelash::plot)
-  target_compile_definitions(cablelash PRIVATE CABLELASH_APP_PLOT=1)
+  add_executable(cablelash-figures cablelash/main.cpp cablelash/report.cpp cablelash/demo.cpp)
+  target_link_libraries(cablelash-figures PRIVATE cablelash_cli cablelash::report cablelash_warnings)
+  target_compile_definitions(cablelash-figures PRIVATE CABLELASH_APP_REPORT=1)
+  set_target_properties(cablelash-figures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  if(CABLELASH_MODULE_plot)
+    target_sources(cablelash-figures PRIVATE cablelash/plot.cpp)
+    target_link_libraries(cablelash-figures PRIVATE cablelash::plot)
+    target_compile_definitions(cablelash-figures PRIVATE CABLELASH_APP_PLOT=1)
+  endif()
+  # cablelash hands plot, report and demo on: building it builds both (the e2e tests run
+  # those commands through it).
+  target_compile_definitions(cablelash PRIVATE CABLELASH_FIGURES_PROGRAM="cablelash-figures"
+                             CABLELASH_FIGURES_PLOT=$<BOOL:${CABLELASH_MODULE_plot}>)
+  add_dependencies(cablelash cablelash-figures)
 endif()
 
 # docs/scenario-keys.md from the field tables: `cmake --build build --target

@@ -14,6 +14,12 @@ void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_identify_actuator_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
+/// What --help says of the commands cablelash-figures runs (listed by both programs).
+inline constexpr const char* kReportDescription = "Write DIR/report.md and DIR/index.html (figures beside them)";
+inline constexpr const char* kDemoDescription = "The main job: simulate laprotek, identify, sweep, evaluate, report";
+inline constexpr const char* kPlotDescription =
+    "Draw one figure (PNG, or SVG for -o *.svg) from the files the commands write";
+
 #if CABLELASH_APP_REPORT
 void add_report_command(CLI::App& app);
 void add_demo_command(CLI::App& app);

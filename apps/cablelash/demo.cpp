@@ -74,7 +74,7 @@ struct Step {
 
 void add_demo_command(CLI::App& app) {
   auto out = std::make_shared<std::string>("out");
-  CLI::App* cmd = app.add_subcommand("demo", "The main job: simulate laprotek, identify, sweep, evaluate, report");
+  CLI::App* cmd = app.add_subcommand("demo", kDemoDescription);
   cmd->footer("Writes DIR/ (default out/): the log, params.json, sweep.csv/.json, run-*.csv and report/index.html.");
   cmd->add_option("-o,--output", *out, "output folder")->capture_default_str();
   cmd->callback([out] {

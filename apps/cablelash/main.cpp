@@ -1,8 +1,14 @@
 // cablelash: identify, compensate and simulate backlash in cable-conduit drives.
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -33,9 +39,32 @@ std::string for_terminal(const std::string& message) {
   return line;
 }
 
+#ifdef CABLELASH_FIGURES_PROGRAM
+/// plot, report and demo run in CABLELASH_FIGURES_PROGRAM, beside this program: its
+/// figures' libraries (OpenCV, FreeType, X11, cmark) stay out of every other command's
+/// start-up. The same argv, so its messages and recorded command line are this one's.
+bool figures_command(const char* name) {
+  const std::string_view n(name);
+  return n == "report" || n == "demo" || (CABLELASH_FIGURES_PLOT && n == "plot");
+}
+
+[[noreturn]] void run_figures_program(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path figures = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / CABLELASH_FIGURES_PROGRAM;
+  ::execv(figures.c_str(), argv);
+  std::cerr << "cablelash: error: " << argv[1] << ": cannot run " << for_terminal(figures.string()) << " (it draws "
+            << "the figures and reports): " << std::strerror(errno) << "\n";
+  std::exit(static_cast<int>(cablelash::ExitCode::internal));
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef CABLELASH_FIGURES_PROGRAM
+  if (argc >= 2 && figures_command(argv[1])) run_figures_program(argv);
+#endif
   // Every file a command writes records this command line and folder (its provenance).
   cablelash::set_invocation(argc, argv);
   // SIGINT/SIGTERM while outputs are being written: no temporaries left, nothing half replaced.
@@ -62,6 +91,12 @@ int main(int argc, char** argv) {
 #endif
 #if CABLELASH_APP_PLOT
   cablelash::cli::add_plot_command(app);
+#endif
+#ifdef CABLELASH_FIGURES_PROGRAM
+  // Listed in --help; run by the figures program before any parsing here.
+  app.add_subcommand("report", cablelash::cli::kReportDescription);
+  app.add_subcommand("demo", cablelash::cli::kDemoDescription);
+  if (CABLELASH_FIGURES_PLOT) app.add_subcommand("plot", cablelash::cli::kPlotDescription);
 #endif
 
   try {

@@ -160,7 +160,7 @@ void run_plot(const PlotArgs& a) {
 
 void add_plot_command(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* cmd = app.add_subcommand("plot", "Draw one figure (PNG, or SVG for -o *.svg) from the files the commands write");
+  CLI::App* cmd = app.add_subcommand("plot", kPlotDescription);
   cmd->footer(
       "Kinds and their files:\n"
       "  loop LOG.csv [PARAMS.json]       backlash loop, moving samples coloured, identified B (Fig. 5a)\n"

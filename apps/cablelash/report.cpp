@@ -73,7 +73,7 @@ void run_report_command(const ReportArgs& a) {
 
 void add_report_command(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* cmd = app.add_subcommand("report", "Write DIR/report.md and DIR/index.html (figures beside them)");
+  CLI::App* cmd = app.add_subcommand("report", kReportDescription);
   cmd->footer(
       "Each input adds its sections; give any of them.\n"
       "Example:\n  cablelash report --params params.json --log log.csv --trace trace.csv \\\n"

@@ -63,3 +63,8 @@ add_test(NAME e2e.promises.provenance_files
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/provenance_files.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/promises_provenance_files ${CABLELASH_SYSTEM_PYTHON})
 set_tests_properties(e2e.promises.provenance_files PROPERTIES TIMEOUT 300)
+# Start-up: no figures' libraries (and at most 40 in all) in any command but plot, report, demo.
+if(TARGET cablelash-figures)
+  add_test(NAME e2e.promises.startup_libraries
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/startup_libraries.sh $<TARGET_FILE:cablelash>)
+endif()
