@@ -52,10 +52,10 @@ struct SweepArgs {
 /// One run of a sweep per sample: the command, the plant's five series and the command
 /// in rad (7 doubles = 56 B), with vectors' growth: 100 B.
 constexpr double kSweepRunBytesPerSample = 100.0;
-/// One row of the table kept until the end (the point, the SweepRow in the runs' vector,
-/// the map and the report, the table's text): measured 1.73-1.78 kB a row (peak RSS of
-/// 150 x 150 and 300 x 300 grids of 0.2 s runs against a 2 x 2 one), so 2 kB.
-constexpr double kSweepRowBytes = 2000.0;
+/// One row of the table kept until the end (its point twice, its SweepRow, the table's
+/// text): measured 0.93-0.94 kB a row (peak RSS of 150 x 150 and 300 x 300 grids of 0.2 s
+/// runs against a 2 x 2 one), so 1.2 kB (a failed row carries its message too).
+constexpr double kSweepRowBytes = 1200.0;
 
 std::string seconds(double s) {
   char b[32];

@@ -15,14 +15,14 @@ cablelash_e2e(promises.sweep_omega_past_the_bound_is_no_best EXIT 0 STDOUT "\"be
   COMMAND sweep ${_loop} --zeta 1:1:1 --omega 1e12:2e12:2 --zhou-k none --no-none --no-exact -o s.csv --summary - -q)
 # Bounds before work, with the estimate.
 cablelash_e2e(promises.sweep_grid_bounded_by_memory EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about 200 GB of memory \\(4001 samples x 100 B x 2 runs at once \\+ 100000003 rows x 2000 B \\(--zeta x --omega\\)\\)"
+  STDERR "--max-memory: --duration and --rate ask for about 120 GB of memory \\(4001 samples x 100 B x 2 runs at once \\+ 100000003 rows x 1200 B \\(--zeta x --omega\\)\\)"
   NO_FILE s.csv s.csv.partial
   COMMAND sweep ${_loop} --zeta 0.5:2:10000 --omega 10:200:10000 --threads 2 --max-memory 4G -o s.csv)
-# The rows' share, at a size a user meets: 22,500 rows hold about 40 MB (measured 39 MB).
+# The rows' share, at a size a user meets: 22,500 rows hold about 21 MB (measured).
 cablelash_e2e(promises.sweep_rows_count_against_max_memory EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about 45.8 MB of memory \\(.* \\+ 22502 rows x 2000 B"
+  STDERR "--max-memory: --duration and --rate ask for about 27.8 MB of memory \\(.* \\+ 22502 rows x 1200 B"
   NO_FILE s.csv s.csv.partial
-  COMMAND sweep ${_loop} --zeta 0.5:2:150 --omega 10:200:150 --zhou-k none --threads 2 --max-memory 40M -o s.csv)
+  COMMAND sweep ${_loop} --zeta 0.5:2:150 --omega 10:200:150 --zhou-k none --threads 2 --max-memory 20M -o s.csv)
 cablelash_e2e(promises.evaluate_duration_100000 EXIT 2
   STDERR "--max-memory: --duration and --rate ask for about 70 GB of memory \\(100000001 samples x 700 B\\)"
   NO_FILE r.csv COMMAND evaluate --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 100000 --max-memory 4G -o r.csv)

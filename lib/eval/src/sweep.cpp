@@ -778,9 +778,21 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
   if (write_error) std::rethrow_exception(write_error);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.ran = pending.size();
-  for (SweepRow& r : fresh) done.emplace(r.point.run, std::move(r));
-  report.rows.reserve(done.size());
-  for (auto& [run, row] : done) report.rows.push_back(std::move(row));
+  // The rows in run order, one copy: `fresh` is in run order already (pending is), the
+  // resumed ones are merged in (a grid's rows were held three times: 1.75 kB a row).
+  if (done.empty()) {
+    report.rows = std::move(fresh);
+  } else {
+    report.rows.reserve(done.size() + fresh.size());
+    auto f = fresh.begin();
+    for (auto& [run, row] : done) {
+      for (; f != fresh.end() && f->point.run < run; ++f) report.rows.push_back(std::move(*f));
+      report.rows.push_back(std::move(row));
+    }
+    for (; f != fresh.end(); ++f) report.rows.push_back(std::move(*f));
+    done.clear();
+  }
+  fresh = {};
 
   out.set(request.output, whole_table(report.settings, points.size(), shard, report.rows));
   return report;  // the caller's commit puts the table in place and removes the journal
