@@ -1,0 +1,68 @@
+// The comparison of cable_plant_check.hpp.
+#include "cablelash/eval/cable_plant_check.hpp"
+
+#include <cmath>
+
+#include "cablelash/core/format.hpp"
+#include "cablelash/plant/cable_backlash.hpp"
+
+namespace cablelash {
+
+namespace {
+
+std::string percent(double fraction) { return format_significant(100.0 * fraction, 3) + " %"; }
+
+nlohmann::json backlash_json(const BacklashParams& b, const std::string& iu, const std::string& ou) {
+  return {{"m", b.m}, {"c_r", b.c_r}, {"c_l", b.c_l}, {"width", b.width()},
+          {"units", {{"m", ou + "/" + iu}, {"c_r", iu}, {"c_l", iu}, {"width", iu}}}};
+}
+
+}  // namespace
+
+CablePlantCheck check_cable_plant(const ModelFile& params, double amplitude, const CablePlantParams& plant) {
+  CablePlantCheck c;
+  c.kind = std::string(params.kind());
+  c.input_unit = params.input_unit;
+  c.output_unit = params.output_unit;
+  if (const BacklashParams* b = params.backlash()) {
+    c.slope = b->m;
+    c.width = b->width();
+  } else {
+    const auto model = params.model();
+    c.slope = model->slope();
+    c.amplitude = amplitude;
+    c.width = model->width_at(amplitude);
+  }
+  c.cable = cable_backlash_deg(plant);
+  c.slope_difference = std::abs(c.slope - c.cable.m) / c.cable.m;
+  c.width_difference = std::abs(c.width - c.cable.width()) / c.cable.width();
+  return c;
+}
+
+std::string CablePlantCheck::describe() const {
+  const bool pi = kind != "backlash";
+  std::string s = "the cable's m " + format_significant(cable.m, 4) + " deg/deg, c_r - c_l " +
+                  format_significant(cable.width(), 4) + " deg; the params' " + (pi ? "slope " : "m ") +
+                  format_significant(slope, 4) + " " + output_unit + "/" + input_unit + ", " +
+                  (pi ? "loop width " : "c_r - c_l ") + format_significant(width, 4) + " " + input_unit +
+                  (pi ? " at +-" + format_significant(amplitude, 3) + " " + input_unit : "");
+  if (!units_match()) return s + " (not the cable's degrees)";
+  return s + ": m off by " + percent(slope_difference) + " (limit " + percent(kCableSlopeTolerance) +
+         "), the width by " + percent(width_difference) + " (limit " + percent(kCableWidthTolerance) + ")";
+}
+
+nlohmann::json to_json(const CablePlantCheck& c) {
+  nlohmann::json params = {{"kind", c.kind}, {c.kind == "backlash" ? "m" : "slope", c.slope}, {"width", c.width},
+                           {"units", {{"slope", c.output_unit + "/" + c.input_unit}, {"width", c.input_unit}}}};
+  if (c.kind != "backlash") params["amplitude"] = c.amplitude;
+  return {{"params", params},
+          {"cable", backlash_json(c.cable, "deg", "deg")},
+          {"cable_source", "closed form from the scenario's plant (docs/plant.md)"},
+          {"slope_difference", c.slope_difference},
+          {"width_difference", c.width_difference},
+          {"limits", {{"slope_difference", kCableSlopeTolerance}, {"width_difference", kCableWidthTolerance}}},
+          {"units_match", c.units_match()},
+          {"matches", c.matches()}};
+}
+
+}  // namespace cablelash
