@@ -280,7 +280,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
                      ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +
                      message_number(s.load.coulomb_torque) + " N m across (" +
                      (a.coulomb_torque ? std::string("--coulomb-torque") : "--load " + a.load) +
-                     "): give --load none or --coulomb-torque 0 (the inertia only), or --plant cable");
+                     "): give --load none or --coulomb-torque 0 (the inertia only)");
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
     // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.
