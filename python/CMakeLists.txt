@@ -13,7 +13,11 @@ find_package(nanobind CONFIG REQUIRED PATHS "${_nanobind_dir}" NO_DEFAULT_PATH)
 
 set(_package_dir ${PROJECT_BINARY_DIR}/python/cablelash)
 nanobind_add_module(_cablelash NB_STATIC src/module.cpp)
-target_link_libraries(_cablelash PRIVATE cablelash_cli cablelash::eval)
+if(TARGET cablelash_figures_cli)  # plot, report and demo in-process too
+  target_link_libraries(_cablelash PRIVATE cablelash_figures_cli cablelash::eval)
+else()
+  target_link_libraries(_cablelash PRIVATE cablelash_cli cablelash::eval)
+endif()
 target_compile_definitions(_cablelash PRIVATE CABLELASH_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(_cablelash PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
 
