@@ -99,12 +99,12 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--servo", a.servo, "backlash plant: a position servo in the params' input unit in place of the "
                                       "scenario's motor: ideal | bandwidth=HZ[,zeta=Z,rate=R,accel=A]");
   cmd->add_option("--set", a.overrides, "override a scenario key, e.g. --set plant.tau_max=0.4");
-  auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [deg]");
+  auto* traj = cmd->add_option("--trajectory", a.trajectory, "desired output as a trajectory spec [the params' output unit]");
   auto* file = cmd->add_option("--desired", a.desired_file, "CSV with the desired output");
   traj->excludes(file);
   file->excludes(traj);
   cmd->add_option("--time-col", a.time_col, "time column of --desired [s]")->capture_default_str();
-  cmd->add_option("--value-col", a.value_col, "desired-output column of --desired [deg]")->capture_default_str();
+  cmd->add_option("--value-col", a.value_col, "desired-output column of --desired [the params' output unit]")->capture_default_str();
   cmd->add_option("--duration", a.duration_s, "--trajectory: run length [s] (default: the scenario's)")
       ->check(positive());
   cmd->add_option("--rate", a.rate_hz, "--trajectory: command sample rate [Hz]")->check(positive())
@@ -280,7 +280,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
                      ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +
                      message_number(s.load.coulomb_torque) + " N m across (" +
                      (a.coulomb_torque ? std::string("--coulomb-torque") : "--load " + a.load) +
-                     "): give --load none or --coulomb-torque 0 (the inertia only), or --plant cable");
+                     "): give --load none or --coulomb-torque 0 (the inertia only)");
   if (!a.desired_file.empty()) {
     if (a.duration_s) throw UsageError("--duration is for --trajectory; --desired runs to the file's end");
     // CsvInput: "-" (stdin), FIFOs and /dev/stdin read once, as the README says.
