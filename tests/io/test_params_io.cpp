@@ -7,6 +7,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "put_file.hpp"
 using testing_files::put_file;
 static void put_json(const std::string& path, const nlohmann::json& doc) { put_file(path, cablelash::format_json(doc, path)); }
@@ -234,6 +235,11 @@ TEST(ParamsIo, RatePiFileReadsBackExactlyWithItsUnits) {
   EXPECT_EQ(back.variant(), "");
   EXPECT_EQ(back.pi()->weights, p.pi.weights);
   EXPECT_FALSE(model_to_json(classical).contains("variant"));
+  // Its hash (provenance) is its own: not the classical PI's of the same weights.
+  classical.input_unit = "mm";
+  classical.output_unit = "deg";
+  EXPECT_NE(params_hash(out), params_hash(classical));
+  EXPECT_EQ(params_hash(out), params_hash(read_model_file(path, PiVariants::rate)));
 }
 
 TEST(ParamsIo, BadRatePiFilesAreRefusedNamingTheKey) {

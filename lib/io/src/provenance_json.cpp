@@ -19,10 +19,17 @@ std::string params_hash(const ParamsFile& file) {
 
 std::string params_hash(const ModelFile& file) {
   if (const BacklashParams* b = file.backlash()) return params_hash(ParamsFile{*b, file.input_unit, file.output_unit});
-  const PiParams& p = *file.pi();
-  const nlohmann::json values = {{"model", "pi"},          {"thresholds", p.thresholds},  {"weights", p.weights},
-                                 {"linear_gain", p.linear_gain}, {"offset", p.offset},
-                                 {"input", file.input_unit}, {"output", file.output_unit}};
+  const RatePiParams* rate = file.rate_pi();
+  const PiParams& p = rate ? rate->pi : *file.pi();
+  nlohmann::json values = {{"model", "pi"},          {"thresholds", p.thresholds},  {"weights", p.weights},
+                           {"linear_gain", p.linear_gain}, {"offset", p.offset},
+                           {"input", file.input_unit}, {"output", file.output_unit}};
+  if (rate) {  // the classical PI's hash is unchanged; the variant's numbers are in its own
+    values["variant"] = "rate";
+    values["rate_gain"] = rate->rate_gain;
+    values["rate_scale"] = rate->rate_scale;
+    values["rate_window_s"] = rate->rate_window_s;
+  }
   return content_hash(values.dump());
 }
 
