@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <string>
 
@@ -109,7 +110,7 @@ TEST(Adaptive, WithoutAdaptationItIsEvaluatesFixedInverseBitForBit) {
   }
 }
 
-TEST(Adaptive, APlantModelIsTheLoopsPlantAndAPiIsRefused) {
+TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPi) {
   // --plant params:FILE of a backlash: the loop's plant is that B, the fixed inverse the
   // setup's, bit for bit as evaluate's.
   EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
@@ -125,14 +126,17 @@ TEST(Adaptive, APlantModelIsTheLoopsPlantAndAPiIsRefused) {
   EvaluationSetup plain = s;
   plain.plant_model.reset();
   EXPECT_NE(evaluate(plain, smooth()).u, e.u);  // the plant model mattered
-  // RLS estimates a backlash: a PI inverse or plant is refused, by name.
-  s.plant_model->params = PiParams::from_backlash(other);
+  // A PI plant (the scenario's motor, no friction load across a band, then the PI): the
+  // fixed backlash inverse's run is evaluate's.
+  s.plant_model->params = PiParams{{0.5, 2.0}, {0.6, 0.4}, 0.05, 0.2};
+  s.load.coulomb_torque = 0.0;
+  const AdaptiveReport pa = evaluate_adaptive(s, smooth(), fixed);
+  const EvaluationReport pe = evaluate(s, smooth());
+  ASSERT_EQ(pa.run.u.size(), pe.u.size());
+  for (std::size_t k = 0; k < pe.u.size(); ++k) ASSERT_NEAR(pa.run.u[k], pe.u[k], 1e-12) << k;
+  // An identified actuator with a PI plant is refused, by name.
+  s.actuator_model = ActuatorModel{};
   EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("is a PI"),
-            std::string::npos);
-  s.plant_model.reset();
-  s.inverse_pi = PiParams::from_backlash(s.backlash);
-  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
-                .find("the inverse is a PI model"),
             std::string::npos);
 }
 
@@ -395,6 +399,113 @@ TEST(Adaptive, OnTheCablePlantRlsFindsTheBacklashTheOfflineIdentificationFinds) 
   EXPECT_NEAR(a.stats.final_estimate.c_r, offline.c_r, 0.1);
   EXPECT_NEAR(a.stats.final_estimate.c_l, offline.c_l, 0.1);
   EXPECT_GT(a.stats.accepted, 50u);
+}
+
+// ---------------------------------------------------------------- a PI inverse
+
+/// The laprotek motor (no friction load: a PI plant has no band for it to act across)
+/// driving the PI `plant`, the inverse a PI of the same thresholds.
+EvaluationSetup pi_setup(const PiParams& plant, const PiParams& inverse, double duration) {
+  EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, BacklashParams{1.0, 0.0, 0.0}, "sine:amp=10,freq=0.1",
+                               duration);
+  s.load.coulomb_torque = 0.0;
+  s.inverse_pi = inverse;
+  s.plant_model = PlantModel{plant, "plant.json", "0"};
+  return s;
+}
+
+// The plant's PI and a wrong initial one (same thresholds, other weights, gain, offset).
+const PiParams kPiPlant{{1.0, 3.0, 6.0}, {0.40, 0.30, 0.25}, 0.10, 0.5};
+const PiParams kPiInitial{{1.0, 3.0, 6.0}, {0.20, 0.50, 0.10}, 0.25, 0.0};
+
+TEST(AdaptivePi, WithoutAdaptationTheOnlinePiInverseIsComputePiInverses) {
+  // The loop's sample-by-sample inverse PI against lib/core's over the whole series
+  // (evaluate's), on the PI plant: the same commands to rounding.
+  for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::smooth}) {
+    for (const PiParams& inverse : {kPiPlant, PiParams{{1.0, 3.0, 6.0}, {0.40, 0.30, 0.25}, 0.0, 0.5}}) {
+      const EvaluationSetup s = pi_setup(kPiPlant, inverse, 12.0);
+      InverseOptions inv = smooth();
+      inv.kind = kind;
+      AdaptiveOptions fixed;
+      fixed.rls = false;
+      const AdaptiveReport a = evaluate_adaptive(s, inv, fixed);
+      const EvaluationReport e = evaluate(s, inv);
+      ASSERT_EQ(a.run.v.size(), e.v.size());
+      double worst = 0.0;
+      for (std::size_t k = 0; k < e.v.size(); ++k) worst = std::max(worst, std::abs(a.run.v[k] - e.v[k]));
+      EXPECT_LT(worst, 1e-9) << to_string(kind) << " g = " << inverse.linear_gain;
+      EXPECT_NEAR(a.run.metrics.rms_error_deg, e.metrics.rms_error_deg, 1e-9);
+      ASSERT_TRUE(a.stats.final_pi);
+      EXPECT_EQ(a.stats.final_pi->weights, inverse.weights);
+    }
+  }
+}
+
+TEST(AdaptivePi, RlsFindsThePiPlantsWeightsAndTheErrorFallsFarBelowTheFixedInverses) {
+  const EvaluationSetup s = pi_setup(kPiPlant, kPiInitial, 30.0);
+  AdaptiveOptions o;
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), o);
+  ASSERT_TRUE(a.stats.final_pi);
+  const PiParams& p = *a.stats.final_pi;
+  // Encoders 0.18 deg (motor) and 0.025 deg (output) on a 10 deg sine: the weights to a
+  // few hundredths of deg/deg, the offset to a few tenths of a degree.
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(p.weights[i], kPiPlant.weights[i], 0.03) << "w_" << i + 1;
+  EXPECT_NEAR(p.linear_gain, kPiPlant.linear_gain, 0.03);
+  EXPECT_NEAR(p.offset, kPiPlant.offset, 0.2);
+  EXPECT_GT(a.stats.accepted, 50u);
+  EXPECT_EQ(a.stats.accepted + a.stats.held_warmup + a.stats.held_covariance + a.stats.held_invalid +
+                a.stats.held_change,
+            a.stats.offered);
+  // The last cycle: far below the fixed (initial) inverse's on the same run, near the true PI's.
+  AdaptiveOptions fixed;
+  fixed.rls = false;
+  const AdaptiveReport f = evaluate_adaptive(s, smooth(), fixed);
+  EvaluationSetup known_setup = s;
+  known_setup.inverse_pi = kPiPlant;
+  const AdaptiveReport k = evaluate_adaptive(known_setup, smooth(), fixed);
+  // (cycle 2 is t in [20, 30); the sample at t = 30 s alone makes a cycle 3)
+  const double adaptive_last = max_error_per_cycle(a.run.t, a.run.error, 10.0).at(2);
+  const double fixed_last = max_error_per_cycle(f.run.t, f.run.error, 10.0).at(2);
+  const double known_last = max_error_per_cycle(k.run.t, k.run.error, 10.0).at(2);
+  std::cout << "[ PI adaptive ] last cycle max |error|: adaptive " << adaptive_last << ", fixed initial " << fixed_last
+            << ", true PI " << known_last << " deg; final w " << p.weights[0] << " " << p.weights[1] << " "
+            << p.weights[2] << " g " << p.linear_gain << " d " << p.offset << "\n";
+  EXPECT_LT(adaptive_last, 0.2 * fixed_last);
+  EXPECT_LT(adaptive_last, known_last + 0.1);
+  // The estimates: a row per tick with θ = (w_1..w_3, g, d).
+  ASSERT_NEAR(static_cast<double>(a.estimates.size()), 30.0 * o.update_rate_hz, 1.0);
+  EXPECT_EQ(a.estimates.back().pi_used.size(), 5u);
+  const std::string csv = format_estimates_csv(a.estimates, {}, kPiPlant.thresholds);
+  EXPECT_NE(csv.find("t,w_1,w_2,w_3,g,d,w_1_2sigma"), std::string::npos) << csv.substr(0, 600);
+}
+
+TEST(AdaptivePi, NegativeWeightsAreProjectedAndAnInitialOfOtherThresholdsRefused) {
+  EvaluationSetup s = pi_setup(kPiPlant, kPiInitial, 12.0);
+  AdaptiveOptions o;
+  o.initial_pi = PiParams{{1.0, 2.0, 6.0}, {0.2, 0.5, 0.1}, 0.25, 0.0};
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), o); }).find("thresholds"),
+            std::string::npos);
+  // A plant whose middle weight is 0: RLS's estimates go below 0 (here during the first
+  // cycles), the inverse's never: an accepted estimate has its negative weights at 0.
+  // (It does not find w_2 = 0 within 30 s: in the closed loop the slow stretches after
+  // the reversals, where the plays differ, are short; its covariance is held as
+  // ill-conditioned from 12 s on. docs/models.md.)
+  PiParams zero = kPiPlant;
+  zero.weights[1] = 0.0;
+  s = pi_setup(zero, kPiInitial, 30.0);
+  const AdaptiveReport a = evaluate_adaptive(s, smooth(), AdaptiveOptions{});
+  double lowest = INFINITY;
+  for (const EstimateRow& r : a.estimates) {
+    lowest = std::min(lowest, *std::min_element(r.pi_rls.begin(), r.pi_rls.end() - 1));
+    for (std::size_t i = 0; i < 4; ++i) {
+      ASSERT_GE(r.pi_used[i], 0.0) << "t = " << r.t << " s, theta[" << i << "]";
+      if (r.event == "accepted") {
+        ASSERT_EQ(r.pi_used[i], std::max(0.0, r.pi_rls[i])) << "t = " << r.t << " s";
+      }
+    }
+  }
+  EXPECT_LT(lowest, 0.0);
+  EXPECT_GT(a.stats.accepted, 0u);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Dense>
+
 #include <gtest/gtest.h>
 
 #include "cablelash/core/error.hpp"
@@ -149,6 +151,76 @@ TEST(Rls, RejectsBadOptionsAndUnidentifiableData) {
     FAIL() << "expected a DataError";
   } catch (const DataError& e) {
     EXPECT_NE(std::string(e.what()).find("c_l cannot be identified"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cablelash
+
+namespace cablelash {
+namespace {
+
+TEST(RlsN, ConvergesToTheKnownParametersAndEqualsTheWeightedBatchLeastSquares) {
+  // y = phi^T theta + noise, phi of 5 components (the PI's shape: plays-like, v, 1).
+  // The reference: the weighted normal equations of the same data, solved in the test
+  // (lambda^n I / p0 + sum lambda^{n-k} phi phi^T) theta = lambda^n theta0 / p0 + sum lambda^{n-k} phi y.
+  const std::vector<double> truth = {0.8, 0.3, 1.5, 0.05, -2.0};
+  const std::vector<double> theta0 = {1.0, 1.0, 1.0, 1.0, 0.0};
+  const double p0 = 100.0, lambda = 0.995;
+  constexpr int N = 5, n = 2000;
+  RlsN rls(theta0, p0, lambda, 1e300);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> x(0.0, 3.0), noise(0.0, 0.01);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(N, N) / p0;
+  Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(theta0.data(), N) / p0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd phi(N);
+    for (int i = 0; i < N - 1; ++i) phi(i) = x(rng);
+    phi(N - 1) = 1.0;
+    double y = noise(rng);
+    for (int i = 0; i < N; ++i) y += phi(i) * truth[static_cast<std::size_t>(i)];
+    rls.update(phi, y);
+    A = lambda * A + phi * phi.transpose();
+    b = lambda * b + phi * y;
+  }
+  const Eigen::VectorXd batch = A.ldlt().solve(b);
+  EXPECT_EQ(rls.updates(), static_cast<std::size_t>(n));
+  EXPECT_EQ(rls.resets(), 0u);
+  EXPECT_TRUE(rls.positive_definite());
+  for (int i = 0; i < N; ++i) {
+    EXPECT_NEAR(rls.theta()(i), batch(i), 1e-9) << "theta[" << i << "] against the batch weighted least squares";
+    EXPECT_NEAR(rls.theta()(i), truth[static_cast<std::size_t>(i)], 5e-3) << "theta[" << i << "] against the truth";
+  }
+  // P is the inverse of the weighted information matrix.
+  const Eigen::MatrixXd P = A.inverse();
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) EXPECT_NEAR(rls.covariance()(i, j), P(i, j), 1e-9 * P.cwiseAbs().maxCoeff());
+}
+
+TEST(RlsN, TheTraceStaysBelowItsCeilingWhereTheDataDoesNotExcite) {
+  // The last component is never excited: with forgetting its variance would grow by
+  // 1/lambda per update without the ceiling.
+  RlsN rls({0.0, 0.0}, 1.0, 0.9, 2.0);
+  Eigen::VectorXd phi(2);
+  phi << 1.0, 0.0;
+  for (int k = 0; k < 10000; ++k) rls.update(phi, 3.0);
+  EXPECT_LE(rls.trace(), 2.0 * (1.0 + 1e-12));
+  EXPECT_TRUE(rls.positive_definite());
+  // The ceiling's scaling also shrinks the excited variance, to about 1/k: the error of
+  // the excited parameter then falls like 3/k (3e-4 at k = 1e4), not geometrically.
+  EXPECT_NEAR(rls.theta()(0), 3.0, 1e-3);
+  EXPECT_EQ(rls.theta()(1), 0.0);
+}
+
+TEST(RlsN, RefusesBadOptionsNamingThem) {
+  EXPECT_THROW(RlsN({}, 1.0, 1.0, 1.0), UsageError);
+  EXPECT_THROW(RlsN({1.0}, 0.0, 1.0, 1.0), UsageError);
+  EXPECT_THROW(RlsN({1.0}, 1.0, 1.5, 1.0), UsageError);
+  try {
+    RlsN({1.0}, 1.0, 0.0, 1.0);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("forgetting"), std::string::npos) << e.what();
   }
 }
 

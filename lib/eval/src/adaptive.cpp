@@ -16,6 +16,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/second_order_filter.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
 #include "cablelash/identify/rls.hpp"
@@ -227,6 +228,84 @@ class OnlineInverse {
   double last_u_s_ = 0.0;
 };
 
+/// compute_pi_inverse one sample at a time, with the PI of each sample: the inverse PI
+/// operator of lib/core (PiModel::inverse_operator, rebuilt with each accepted θ) applied
+/// to the forward plays' state z_i over the commands so far (the thresholds are fixed, so
+/// that state stays valid when the weights change). The direction of the first play's
+/// exact inverse is the desired output's (a new θ moves the model's output, not u_d's
+/// direction); smooth filters that play's offset u_s as compute_pi_inverse does.
+class OnlinePiInverse {
+ public:
+  OnlinePiInverse(const InverseOptions& o, const std::vector<double>& t, const std::vector<double>& u_d)
+      : o_(o), t_(t), u_d_(u_d) {
+    if (o.kind == InverseKind::zhou)
+      throw FieldError(Problem{"inverse", "\"zhou\"", "is a backlash inverse; a PI model takes none, exact or smooth"});
+  }
+
+  /// The command at sample k (k = 0, 1, ... in order) with the PI `model` [input unit].
+  double command(std::size_t k, const PiModel& model) {
+    const PiParams& p = model.params();
+    if (o_.kind == InverseKind::none) return (u_d_[k] - p.offset) / model.slope();
+    const PiModel::InverseOperator& inv = model.inverse_operator();
+    if (k == 0) {
+      state_ = pi_inverse_start(model, u_d_[0]);
+      before_ = p.linear_gain * state_.v + p.offset;
+      for (std::size_t i = 0; i < p.thresholds.size(); ++i) before_ += p.weights[i] * state_.memory[i];
+    }
+    const std::size_t m = inv.weights.size();
+    z_.resize(m);
+    zi_.resize(m);
+    for (std::size_t j = 0; j < m; ++j)
+      z_[j] = inv.operators[j] < p.thresholds.size() ? state_.memory[inv.operators[j]] : state_.v;
+    double tail = 0.0;  // z'_j = a_j z_j + sum_{i>j} c_i z_i, from the back (pi_model.hpp)
+    for (std::size_t j = m; j-- > 0;) {
+      zi_[j] = inv.slopes[j] * z_[j] + tail;
+      tail += (j == 0 ? inv.slopes[0] : inv.slopes[j] - inv.slopes[j - 1]) * z_[j];
+    }
+    const double target = u_d_[k] - p.offset;
+    double y = 0.0;
+    for (std::size_t j = 0; j < m; ++j)
+      y += inv.weights[j] * std::clamp(zi_[j], target - inv.thresholds[j], target + inv.thresholds[j]);
+    double v = y;
+    if (inv.play > 0.0) {
+      const double previous = k == 0 ? before_ : u_d_[k - 1];
+      if (u_d_[k] > previous) v = y + inv.play;
+      else if (u_d_[k] < previous) v = y - inv.play;
+      else v = std::clamp(state_.v, y - inv.play, y + inv.play);
+    }
+    (void)model.step(state_, v);
+    if (o_.kind != InverseKind::smooth || inv.play == 0.0) return v;
+    const double u_s = v - state_.memory[inv.operators.front()];  // the first play's offset, ±play moving
+    double filtered;
+    if (!filter_) {  // the first sample (or the first with a play: a θ made g = 0)
+      filter_.emplace(o_.zeta, o_.omega, u_s);
+      filtered = filter_->output();
+    } else {
+      filtered = filter_->advance(t_[k] - t_[k - 1], last_u_s_);
+    }
+    last_u_s_ = u_s;
+    return v - u_s + filtered;
+  }
+
+ private:
+  InverseOptions o_;
+  const std::vector<double>& t_;
+  const std::vector<double>& u_d_;
+  HysteresisState state_;
+  double before_ = 0.0;
+  std::vector<double> z_, zi_;
+  std::optional<SecondOrderFilter> filter_;
+  double last_u_s_ = 0.0;
+};
+
+/// θ = (w_1..w_K, g, d) of a PI.
+std::vector<double> theta_of_pi(const PiParams& p) {
+  std::vector<double> th = p.weights;
+  th.push_back(p.linear_gain);
+  th.push_back(p.offset);
+  return th;
+}
+
 /// The encoder model of simulate.cpp: noise, then the nearest step of the resolution [deg].
 class Encoders {
  public:
@@ -260,6 +339,13 @@ class Estimator {
       : o_(o), stats_(stats), used_(o.initial),
         rls_(theta_of(o.initial).data(), o.initial_covariance, o.forgetting, 3.0 * o.initial_covariance),
         window_s_(window(s)), detector_(window_s_, threshold(s, window_s_), 0.5 * window_s_) {
+    if (o.initial_pi) {
+      pi_used_.emplace(*o.initial_pi);
+      const std::vector<double> th0 = theta_of_pi(*o.initial_pi);
+      pi_rls_.emplace(th0, o.initial_covariance, o.forgetting, static_cast<double>(th0.size()) * o.initial_covariance);
+      pi_phi_.reserve(s.t.size() * th0.size());
+      pi_accepted_theta_ = th0;
+    }
     stats_.window_s = window_s_;
     stats_.threshold = threshold(s, window_s_);
     stats_.delay_s = detector_.delay();
@@ -272,11 +358,23 @@ class Estimator {
   void push(double t, double motor_deg, double output_deg) {
     motor_.push_back(motor_deg);
     output_.push_back(output_deg);
+    if (pi_used_) {
+      // The PI's regression holds at every sample (the plays carry the memory), and its
+      // weights show only where the plays differ: in the slow stretch after a reversal,
+      // which the moving detector calls still. So every sample updates; the labels only
+      // count the motion each way (the warm-up).
+      push_plays(motor_deg, output_deg);
+      update_pi(motor_.size() - 1);
+    }
     const std::size_t fresh = detector_.push(t, output_deg);
     const std::vector<Motion>& labels = detector_.labels();
     for (std::size_t j = labels.size() - fresh; j < labels.size(); ++j) {
       if (labels[j] == Motion::still) continue;
       const bool up = labels[j] == Motion::up;
+      if (pi_used_) {
+        ++(up ? stats_.moving_up : stats_.moving_down);
+        continue;
+      }
       const double phi[3] = {motor_[j], up ? 1.0 : 0.0, up ? 0.0 : 1.0};
       const double* th = rls_.theta();
       const double e = output_[j] - (th[0] * phi[0] + th[1] * phi[1] + th[2] * phi[2]);
@@ -291,6 +389,7 @@ class Estimator {
 
   /// Offers the RLS estimate to the inverse at time t; returns the row.
   EstimateRow offer(double t) {
+    if (pi_used_) return offer_pi(t);
     ++stats_.offered;
     EstimateRow row;
     row.t = t;
@@ -320,9 +419,110 @@ class Estimator {
   }
 
   [[nodiscard]] const BacklashParams& used() const noexcept { return used_; }
-  [[nodiscard]] std::size_t forced_resets() const noexcept { return rls_.resets(); }
+  [[nodiscard]] const PiModel& used_pi() const noexcept { return *pi_used_; }
+  [[nodiscard]] std::size_t forced_resets() const noexcept { return pi_rls_ ? pi_rls_->resets() : rls_.resets(); }
 
  private:
+  // ---- the PI's estimate (o_.initial_pi)
+
+  /// The plays F_{r_i} over the measured drive position, from the initial PI's state for
+  /// the first sample (PiModel::start), and this sample's regressor φ stored.
+  void push_plays(double motor_deg, double output_deg) {
+    const PiParams& p0 = *o_.initial_pi;
+    if (plays_.empty()) plays_ = PiModel(p0).start(motor_deg, output_deg).memory;
+    for (std::size_t i = 0; i < plays_.size(); ++i) {
+      const double r = p0.thresholds[i];
+      plays_[i] = std::clamp(plays_[i], motor_deg - r, motor_deg + r);
+      pi_phi_.push_back(plays_[i]);
+    }
+    pi_phi_.push_back(motor_deg);
+    pi_phi_.push_back(1.0);
+  }
+
+  void update_pi(std::size_t j) {
+    const auto n = static_cast<Eigen::Index>(pi_rls_->size());
+    const Eigen::Map<const Eigen::VectorXd> phi(pi_phi_.data() + j * static_cast<std::size_t>(n), n);
+    phi_now_ = phi;
+    const double e = output_[j] - pi_rls_->theta().dot(phi_now_);
+    pi_rls_->update(phi_now_, output_[j]);
+    weight_ = o_.forgetting * weight_ + (1.0 - o_.forgetting);
+    residual2_ = o_.forgetting * residual2_ + (1.0 - o_.forgetting) * e * e;
+    ++stats_.rls_updates;
+  }
+
+  /// θ with its weights and gain projected to >= 0 (the PI's constraints).
+  static PiParams projected(const PiParams& like, const Eigen::VectorXd& th) {
+    PiParams p = like;
+    const std::size_t k = like.thresholds.size();
+    for (std::size_t i = 0; i < k; ++i) p.weights[i] = std::max(0.0, th(static_cast<Eigen::Index>(i)));
+    p.linear_gain = std::max(0.0, th(static_cast<Eigen::Index>(k)));
+    p.offset = th(static_cast<Eigen::Index>(k + 1));
+    return p;
+  }
+
+  EstimateRow offer_pi(double t) {
+    ++stats_.offered;
+    EstimateRow row;
+    row.t = t;
+    const Eigen::VectorXd& th = pi_rls_->theta();
+    row.pi_rls.assign(th.data(), th.data() + th.size());
+    row.covariance_trace = pi_rls_->trace();
+    row.pi_2sigma.assign(row.pi_rls.size(), kNaN);
+    if (weight_ > 0.0) {
+      const double variance = residual2_ / weight_;
+      for (Eigen::Index i = 0; i < th.size(); ++i)
+        row.pi_2sigma[static_cast<std::size_t>(i)] = 2.0 * std::sqrt(variance * pi_rls_->covariance()(i, i));
+    }
+    const PiParams candidate = projected(*o_.initial_pi, th);
+    row.event = judge_pi(t, th, candidate);
+    if (row.event == "accepted") {
+      pi_used_.emplace(candidate);
+      pi_accepted_theta_ = theta_of_pi(candidate);
+      accepted_at_ = t;
+      ++stats_.accepted;
+    }
+    resets_seen_ = pi_rls_->resets();
+    row.pi_used = theta_of_pi(pi_used_->params());
+    row.used = used_;
+    row.rls = used_;
+    return row;
+  }
+
+  std::string judge_pi(double t, const Eigen::VectorXd& th, const PiParams& p) {
+    if (stats_.moving_up < o_.min_updates || stats_.moving_down < o_.min_updates) {
+      ++stats_.held_warmup;
+      return "warmup";
+    }
+    bool healthy = pi_rls_->positive_definite() && pi_rls_->resets() == resets_seen_;
+    if (healthy) {
+      const Eigen::VectorXd ev =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(pi_rls_->covariance(), Eigen::EigenvaluesOnly).eigenvalues();
+      healthy = ev(0) > 0.0 && ev(ev.size() - 1) / ev(0) <= o_.max_condition;
+    }
+    if (!healthy) {
+      ++stats_.held_covariance;
+      return "covariance";
+    }
+    if (!th.allFinite() || p.check()) {  // g + Σw <= 0 after the projection, or not finite
+      ++stats_.held_invalid;
+      return "invalid";
+    }
+    const double dt = t - accepted_at_;
+    double slope = p.linear_gain, used_slope = pi_used_->slope();
+    for (double w : p.weights) slope += w;
+    // The model's output at the plays now, under the new θ against the one in use.
+    const Eigen::Map<const Eigen::VectorXd> used_theta(pi_accepted_theta_.data(),
+                                                       static_cast<Eigen::Index>(pi_accepted_theta_.size()));
+    const std::vector<double> cand = theta_of_pi(p);
+    const Eigen::Map<const Eigen::VectorXd> cand_theta(cand.data(), static_cast<Eigen::Index>(cand.size()));
+    const double output_change = phi_now_.size() == cand_theta.size() ? std::abs((cand_theta - used_theta).dot(phi_now_)) : 0.0;
+    if (output_change > o_.max_offset_rate_deg_s * dt || std::abs(slope - used_slope) > o_.max_slope_rate_per_s * dt * used_slope) {
+      ++stats_.held_change;
+      return "change";
+    }
+    return "accepted";
+  }
+
   static std::array<double, 3> theta_of(const BacklashParams& p) { return {p.m, -p.m * p.c_r, -p.m * p.c_l}; }
 
   /// identify's default window (25 median intervals), or longer where the encoder is
@@ -400,6 +600,13 @@ class Estimator {
   double weight_ = 0.0, residual2_ = 0.0;
   double accepted_at_ = 0.0;
   std::size_t resets_seen_ = 0;
+  // A PI inverse's estimate.
+  std::optional<PiModel> pi_used_;
+  std::optional<RlsN> pi_rls_;
+  std::vector<double> plays_;              // [input unit] F_{r_i} over the measured position now
+  std::vector<double> pi_phi_;             // φ of every sample pushed, row after row
+  Eigen::VectorXd phi_now_;                // φ of the last update
+  std::vector<double> pi_accepted_theta_;  // θ in use
 };
 
 /// The plant a block of samples at a time, behind one interface for all kinds. The loop
@@ -531,6 +738,50 @@ class SteppedActuatorModelPlant final : public SteppedPlant {
   std::vector<double> c_, u_;  // [deg] the commands decided, B's output
 };
 
+/// The model plant with a PI: the scenario's motor under its inertia load (a B of no
+/// play, as evaluate's PI plant), then the PI on its angle [deg], from the state whose
+/// output is the desired output's first (evaluate's model_output).
+class SteppedPiPlant final : public SteppedPlant {
+ public:
+  SteppedPiPlant(const EvaluationSetup& s, const PiParams& pi)
+      : motor_setup_(motor_only(s)), motor_(motor_setup_, {}), model_(pi), u_d0_(s.u_d.front()) {}
+
+  void angles(std::size_t k, double& motor_rad, double& output_rad) override {
+    motor_.angles(k, motor_rad, output_rad);
+    output_rad = output_at(k, motor_rad);
+  }
+  void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
+    motor_.advance(a, b, v, out);
+    for (std::size_t k = a; k < b; ++k) out.output_rad[k] = output_at(k, out.motor_rad[k]);
+  }
+  void record_last(std::size_t k, const std::vector<double>& v, PlantSeries& out) override {
+    motor_.record_last(k, v, out);
+    out.output_rad[k] = output_at(k, out.motor_rad[k]);
+  }
+
+ private:
+  static EvaluationSetup motor_only(const EvaluationSetup& s) {
+    EvaluationSetup m = s;
+    m.backlash = BacklashParams{1.0, 0.0, 0.0};
+    return m;
+  }
+  /// The PI's output at sample k [rad], each sample stepped once, in order.
+  double output_at(std::size_t k, double motor_rad) {
+    if (k < u_rad_.size()) return u_rad_[k];
+    const double motor_deg = motor_rad * kDeg;
+    if (u_rad_.empty()) state_ = model_.start(motor_deg, u_d0_);
+    u_rad_.push_back(model_.step(state_, motor_deg) / kDeg);
+    return u_rad_.back();
+  }
+
+  EvaluationSetup motor_setup_;
+  SteppedBacklashPlant motor_;
+  PiModel model_;
+  double u_d0_;
+  HysteresisState state_;
+  std::vector<double> u_rad_;
+};
+
 /// The cable plant on CVODE. The command is the decided samples interpolated linearly
 /// (evaluate's MotorCommand::from_samples, the same arithmetic); CVODE may not step past
 /// the last decided sample, so it stops there (CVodeSetStopTime) and carries on from it
@@ -619,25 +870,38 @@ class SteppedCablePlant final : public SteppedPlant {
 
 AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOptions& inverse,
                                  const AdaptiveOptions& adaptive, const BacklashDrift& drift) {
-  // RLS estimates a backlash's (m, c_r, c_l), linear in them given the direction; a PI's
-  // weights would be linear given the plays' outputs, which is not built (docs/models.md).
-  if (setup.inverse_pi)
-    throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run it "
-                     "without --adaptive rls");
+  // RLS estimates a backlash's (m, c_r, c_l), linear in them given the direction, or a
+  // PI's θ = (w, g, d), linear given the plays' outputs (adaptive.hpp).
   if (setup.plant_model) {
-    const auto* b = std::get_if<BacklashParams>(&setup.plant_model->params);
-    if (b == nullptr)
-      throw UsageError("adaptive: the plant model " + setup.plant_model->file +
-                       " is a PI; the adaptive loop's plants are backlashes");
-    EvaluationSetup on = setup;  // the plant's B, the inverse's from adaptive.initial as always
-    on.backlash = *b;
-    on.plant_model.reset();
-    return evaluate_adaptive(on, inverse, adaptive, drift);
+    if (const auto* b = std::get_if<BacklashParams>(&setup.plant_model->params)) {
+      EvaluationSetup on = setup;  // the plant's B, the inverse's from adaptive.initial as always
+      on.backlash = *b;
+      on.plant_model.reset();
+      return evaluate_adaptive(on, inverse, adaptive, drift);
+    }
+  }
+  const bool pi_inverse = setup.inverse_pi.has_value();
+  std::optional<PiParams> pi_plant;  // the model plant's model when it is a PI
+  if (setup.plant == PlantKind::backlash)
+    if (const ModelParams model = plant_model_params(setup); const auto* p = std::get_if<PiParams>(&model)) pi_plant = *p;
+  if (pi_plant && setup.actuator_model)
+    throw UsageError("adaptive: the identified actuator drives a backlash in the adaptive loop; the plant model is a PI: "
+                     "run it without --actuator");
+  if (pi_plant && drift.kind != BacklashDrift::Kind::none)
+    throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
+  AdaptiveOptions options = adaptive;
+  if (pi_inverse && !options.initial_pi) options.initial_pi = *setup.inverse_pi;
+  if (!pi_inverse && options.initial_pi)
+    throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
+  if (options.initial_pi) {
+    options.initial_pi->validate("adaptive: initial PI estimate: ");
+    if (options.initial_pi->thresholds != setup.inverse_pi->thresholds)
+      throw UsageError("adaptive: the initial PI estimate's thresholds differ from the inverse's: RLS keeps them");
   }
   setup.validate();
   inverse.validate();
   require_filter_within_sampling(setup, inverse);
-  adaptive.validate();
+  options.validate();
   drift.validate();
   if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
     throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
@@ -645,17 +909,23 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   AdaptiveReport report;
   AdaptiveStats& stats = report.stats;
   std::optional<Estimator> estimator;
-  if (adaptive.rls) estimator.emplace(adaptive, setup, stats);
-  BacklashParams fixed = adaptive.initial;
+  if (options.rls) estimator.emplace(options, setup, stats);
+  BacklashParams fixed = options.initial;
   auto estimate = [&]() -> const BacklashParams& { return estimator ? estimator->used() : fixed; };
+  std::optional<PiModel> fixed_pi;
+  if (options.initial_pi) fixed_pi.emplace(*options.initial_pi);
+  auto estimate_pi = [&]() -> const PiModel& { return estimator ? estimator->used_pi() : *fixed_pi; };
 
   std::vector<double> v_deg(n), v_rad(n);
   std::unique_ptr<SteppedPlant> plant;
   if (setup.plant == PlantKind::cable) plant = std::make_unique<SteppedCablePlant>(setup, v_rad);
+  else if (pi_plant) plant = std::make_unique<SteppedPiPlant>(setup, *pi_plant);
   else if (setup.actuator_model) plant = std::make_unique<SteppedActuatorModelPlant>(setup, v_rad, drift);
   else plant = std::make_unique<SteppedBacklashPlant>(setup, drift);
   Encoders encoders(setup.scenario.sensors);
   OnlineInverse inv(inverse, setup.t, setup.u_d);
+  std::optional<OnlinePiInverse> pi_inv;
+  if (pi_inverse) pi_inv.emplace(inverse, setup.t, setup.u_d);
 
   PlantSeries series;
   for (auto* v : {&series.motor_rad, &series.rate, &series.torque, &series.output_rad}) v->resize(n);
@@ -664,7 +934,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   // the commands, change only there.
   std::vector<std::uint8_t> tick(n, 0);
   if (estimator) {
-    const double period = 1.0 / adaptive.update_rate_hz;
+    const double period = 1.0 / options.update_rate_hz;
     double next_tick = setup.t.front() + period;
     for (std::size_t k = 0; k < n; ++k)
       if (setup.t[k] >= next_tick) {
@@ -680,7 +950,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
     if (tick[k]) report.estimates.push_back(estimator->offer(setup.t[k]));
   };
   auto decide = [&](std::size_t k) {
-    v_deg[k] = inv.command(k, estimate());
+    v_deg[k] = pi_inv ? pi_inv->command(k, estimate_pi()) : inv.command(k, estimate());
     v_rad[k] = v_deg[k] / kDeg;
   };
   decide(0);
@@ -706,6 +976,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   plant->record_last(n - 1, v_rad, series);
   if (estimator) stats.covariance_resets = estimator->forced_resets();
   stats.final_estimate = estimate();
+  if (pi_inverse) stats.final_pi = estimate_pi().params();
   report.run = report_of(setup, v_deg, v_rad, series);
   return report;
 }
@@ -726,7 +997,7 @@ std::vector<double> max_error_per_cycle(const std::vector<double>& t, const std:
 }
 
 nlohmann::json to_json(const AdaptiveStats& s) {
-  return {{"rls_updates", s.rls_updates},
+  nlohmann::json j = {{"rls_updates", s.rls_updates},
           {"moving_up", s.moving_up},
           {"moving_down", s.moving_down},
           {"offered", s.offered},
@@ -738,9 +1009,62 @@ nlohmann::json to_json(const AdaptiveStats& s) {
           {"moving_window_s", s.window_s},
           {"detection_delay_s", s.delay_s},
           {"final_estimate_deg", {{"m", s.final_estimate.m}, {"c_r", s.final_estimate.c_r}, {"c_l", s.final_estimate.c_l}}}};
+  if (s.final_pi) {
+    j.erase("final_estimate_deg");  // the inverse is the PI: m, c_r, c_l were never estimated
+    j["final_pi"] = {{"thresholds", s.final_pi->thresholds},
+                     {"weights", s.final_pi->weights},
+                     {"linear_gain", s.final_pi->linear_gain},
+                     {"offset", s.final_pi->offset}};
+  }
+  return j;
 }
 
-std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments) {
+namespace {
+
+std::string format_pi_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
+                                    const std::vector<double>& thresholds) {
+  const std::size_t k = thresholds.size(), n = k + 2;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < k; ++i) names.push_back("w_" + std::to_string(i + 1));
+  names.push_back("g");
+  names.push_back("d");
+  std::vector<CsvColumn> c = {{"t", {}}};
+  for (const auto& nm : names) c.push_back({nm, {}});
+  for (const auto& nm : names) c.push_back({nm + "_2sigma", {}});
+  for (const auto& nm : names) c.push_back({"rls_" + nm, {}});
+  c.push_back({"covariance_trace", {}});
+  c.push_back({"accepted", {}});
+  for (auto& col : c) col.values.reserve(rows.size());
+  auto finite = [](double x) { return std::isfinite(x) ? x : 0.0; };
+  for (const EstimateRow& r : rows) {
+    if (r.pi_used.size() != n || r.pi_rls.size() != n || r.pi_2sigma.size() != n)
+      throw DataError("estimates: the rows' PI parameter counts differ");
+    std::size_t col = 0;
+    c[col++].values.push_back(r.t);
+    for (double x : r.pi_used) c[col++].values.push_back(x);
+    for (double x : r.pi_2sigma) c[col++].values.push_back(finite(x));
+    for (double x : r.pi_rls) c[col++].values.push_back(finite(x));
+    c[col++].values.push_back(finite(r.covariance_trace));
+    c[col++].values.push_back(r.event == "accepted" ? 1.0 : 0.0);
+  }
+  std::vector<std::string> lines = comments;
+  std::string r = "thresholds r_1..r_" + std::to_string(k) + " [deg] (kept):";
+  for (double x : thresholds) r += " " + format_number(x);
+  lines.push_back(r);
+  lines.push_back("units: t [s], w_i and g [deg/deg], d [deg] (the inverse PI's parameters after the tick, weights "
+                  "and g projected to >= 0), *_2sigma: two standard deviations of the RLS estimate (sigma^2 P, "
+                  "fading residual variance), rls_*: the RLS estimate offered (before the projection), accepted: 1 if "
+                  "it became the inverse's");
+  return format_csv(c, lines);
+}
+
+}  // namespace
+
+std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
+                                 const std::vector<double>& pi_thresholds) {
+  if (!pi_thresholds.empty()) return format_pi_estimates_csv(rows, comments, pi_thresholds);
+  if (!rows.empty() && !rows.front().pi_used.empty())
+    throw UsageError("estimates: the rows are a PI's: give its thresholds");
   std::vector<CsvColumn> c = {{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"m_2sigma", {}}, {"c_r_2sigma", {}},
                               {"c_l_2sigma", {}}, {"rls_m", {}}, {"rls_c_r", {}}, {"rls_c_l", {}},
                               {"covariance_trace", {}}, {"accepted", {}}};

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
@@ -84,6 +86,45 @@ void Rls3::update(const double phi[3], double y) noexcept {
     const double s = ceiling_ / tr;
     for (double& x : p_) x *= s;
   }
+  ++updates_;
+  if (!positive_definite()) {
+    reset();
+    ++resets_;
+  }
+}
+
+RlsN::RlsN(const std::vector<double>& theta0, double p0, double lambda, double ceiling)
+    : th_(Eigen::Map<const Eigen::VectorXd>(theta0.data(), static_cast<Eigen::Index>(theta0.size()))),
+      g_(static_cast<Eigen::Index>(theta0.size())), p0_(p0), lambda_(lambda), ceiling_(ceiling) {
+  if (theta0.empty()) throw UsageError("rls: the parameter vector is empty");
+  if (!(std::isfinite(p0) && p0 > 0.0)) throw UsageError("rls: initial_covariance: must be > 0, got " + message_number(p0));
+  if (!(std::isfinite(lambda) && lambda > 0.0 && lambda <= 1.0))
+    throw UsageError("rls: forgetting: must be in (0, 1], got " + message_number(lambda));
+  if (!(ceiling > 0.0)) throw UsageError("rls: trace_ceiling: must be > 0, got " + message_number(ceiling));
+  reset();
+}
+
+void RlsN::reset() noexcept { p_ = Eigen::MatrixXd::Identity(th_.size(), th_.size()) * p0_; }
+
+bool RlsN::positive_definite() const {
+  if (!p_.allFinite()) return false;
+  return Eigen::LLT<Eigen::MatrixXd>(p_).info() == Eigen::Success;
+}
+
+void RlsN::update(const Eigen::VectorXd& phi, double y) {
+  g_.noalias() = p_.selfadjointView<Eigen::Upper>() * phi;
+  const double k = 1.0 / (lambda_ + phi.dot(g_));
+  const double e = y - th_.dot(phi);
+  th_ += g_ * (k * e);
+  const double il = 1.0 / lambda_;
+  const Eigen::Index n = th_.size();
+  for (Eigen::Index j = 0; j < n; ++j)  // upper triangle, then mirrored: symmetric by construction
+    for (Eigen::Index i = 0; i <= j; ++i) {
+      p_(i, j) = (p_(i, j) - g_(i) * g_(j) * k) * il;
+      p_(j, i) = p_(i, j);
+    }
+  const double tr = p_.trace();
+  if (tr > ceiling_) p_ *= ceiling_ / tr;
   ++updates_;
   if (!positive_definite()) {
     reset();

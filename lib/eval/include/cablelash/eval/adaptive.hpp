@@ -18,6 +18,14 @@
 // With adaptation off (`rls = false`) the loop is the fixed inverse of evaluate(), to the
 // last bit on the backlash plant (tests/eval/test_adaptive.cpp).
 //
+// A PI inverse (a PI params file, setup.inverse_pi) is estimated the same way over its
+// parameters θ = (w_1..w_K, g, d), the thresholds r_i kept: the PI output is linear in θ
+// with the regressor φ = (F_{r_1}[v], ..., F_{r_K}[v], v, 1) of the plays run over the
+// drive's measured position v (RlsN, rls.hpp). An offered θ has its negative weights (and
+// gain) projected to 0, and the inverse PI is rebuilt from it when accepted; a θ with
+// g + Σw <= 0 after the projection is held (invalid). Its plant is the model plant's
+// (the scenario's motor, then the PI of --plant params: or of the inverse) or the cable.
+//
 // The backlash plant can drift (BacklashDrift): the polymer cable's pretension relaxes
 // (standard linear solid, cable-plant.md), and the band's half-width scales with it.
 #include <cstddef>
@@ -29,6 +37,7 @@
 
 #include "cablelash/core/backlash.hpp"
 #include "cablelash/core/inverse.hpp"
+#include "cablelash/core/pi_model.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/identify/moving.hpp"
 
@@ -101,6 +110,10 @@ struct AdaptiveOptions {
   double max_offset_rate_deg_s = 5.0;   //!< [deg/s] |Δc| allowed per second since the last accepted
   double max_slope_rate_per_s = 0.2;    //!< [1/s] |Δm| / m allowed per second since the last accepted
   double max_condition = 1e12;          //!< [-] a covariance more ill-conditioned than this is not healthy
+  /// A PI inverse: its thresholds (kept) and initial θ (default: the setup's inverse_pi).
+  /// Its change guard: |Δ(g + Σw)| / (g + Σw) per second as the slope's, and the change of
+  /// the model's output at the current plays |Δθ·φ| [output unit] per second as the offsets'.
+  std::optional<PiParams> initial_pi;
 
   void validate() const;  //!< UsageError naming the field and value
 };
@@ -120,7 +133,8 @@ struct AdaptiveStats {
   double threshold = 0.0;             //!< [deg/s] moving threshold used
   double window_s = 0.0;              //!< [s] moving window used
   double delay_s = 0.0;               //!< [s] the detector's delay
-  BacklashParams final_estimate;      //!< [deg] the estimate in use at the end
+  BacklashParams final_estimate;      //!< [deg] the estimate in use at the end (a backlash inverse)
+  std::optional<PiParams> final_pi;   //!< the PI in use at the end (a PI inverse)
 };
 
 /// One row of the estimates' history (at each update tick).
@@ -131,6 +145,9 @@ struct EstimateRow {
   double m_2sigma = 0.0, c_r_2sigma = 0.0, c_l_2sigma = 0.0;  //!< ±2σ of the RLS estimate (NaN: unknown)
   double covariance_trace = 0.0;        //!< trace of P
   std::string event;                    //!< accepted | warmup | covariance | invalid | change | fixed
+  /// A PI inverse: θ = (w_1..w_K, g, d) in use after the tick (projected), offered by RLS
+  /// (raw), and ±2σ of the RLS estimate (NaN: unknown). Empty for a backlash inverse.
+  std::vector<double> pi_used, pi_rls, pi_2sigma;
 };
 
 struct AdaptiveReport {
@@ -151,8 +168,11 @@ struct AdaptiveReport {
 [[nodiscard]] nlohmann::json to_json(const AdaptiveStats& stats);
 
 /// The estimates as CSV columns t, m, c_r, c_l (the estimate in use), their ±2σ,
-/// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0): the CSV text.
+/// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0): the CSV text. Rows of a PI
+/// inverse: t, w_1..w_K, g, d (in use), their _2sigma, rls_w_1.., rls_g, rls_d,
+/// covariance_trace, accepted, the thresholds `pi_thresholds` in a comment.
 [[nodiscard]] std::string format_estimates_csv(const std::vector<EstimateRow>& rows,
-                                               const std::vector<std::string>& comments = {});
+                                               const std::vector<std::string>& comments = {},
+                                               const std::vector<double>& pi_thresholds = {});
 
 }  // namespace cablelash

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "cablelash/identify/identify.hpp"
 
 namespace cablelash {
@@ -60,6 +62,39 @@ class Rls3 {
  private:
   double th_[3];
   double p_[6];  // upper triangle: 00 01 02 11 12 22
+  double p0_, lambda_, ceiling_;
+  std::size_t resets_ = 0, updates_ = 0;
+};
+
+/// RLS with exponential forgetting over an N-dimensional regressor (the adaptive loop's
+/// PI: theta = (w_1..w_K, g, d), phi = (F_{r_1}[v], ..., F_{r_K}[v], v, 1)), with Rls3's
+/// numerics: the symmetric update P <- (P - g g^T / (lambda + phi^T g)) / lambda (P
+/// mirrored from its upper triangle), trace(P) bounded by `ceiling`, and P reset to P0 if
+/// it ever stops being positive definite (Cholesky), counted. Without the ceiling acting,
+/// theta after n updates is the weighted least squares
+///   argmin lambda^n |theta - theta0|^2 / p0 + sum_k lambda^{n-k} (y_k - phi_k^T theta)^2.
+class RlsN {
+ public:
+  /// P = p0 I, theta = theta0 (N >= 1); `lambda` in (0, 1], `ceiling` > 0.
+  RlsN(const std::vector<double>& theta0, double p0, double lambda, double ceiling);
+
+  /// One update with regressor `phi` (size N) and measurement `y`.
+  void update(const Eigen::VectorXd& phi, double y);
+  /// P back to p0 I (theta kept).
+  void reset() noexcept;
+
+  [[nodiscard]] const Eigen::VectorXd& theta() const noexcept { return th_; }
+  [[nodiscard]] const Eigen::MatrixXd& covariance() const noexcept { return p_; }
+  [[nodiscard]] double trace() const noexcept { return p_.trace(); }
+  [[nodiscard]] std::size_t size() const noexcept { return static_cast<std::size_t>(th_.size()); }
+  /// Cholesky succeeds and every entry is finite.
+  [[nodiscard]] bool positive_definite() const;
+  [[nodiscard]] std::size_t resets() const noexcept { return resets_; }  //!< forced by lost definiteness
+  [[nodiscard]] std::size_t updates() const noexcept { return updates_; }
+
+ private:
+  Eigen::VectorXd th_, g_;
+  Eigen::MatrixXd p_;
   double p0_, lambda_, ceiling_;
   std::size_t resets_ = 0, updates_ = 0;
 };
