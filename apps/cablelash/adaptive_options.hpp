@@ -3,6 +3,7 @@
 // estimate, forgetting and update rate, the drifting backlash plant, the per-cycle errors.
 #include <charconv>
 #include <optional>
+#include <variant>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,10 @@ struct AdaptiveArgs {
 /// evaluate, the λ axis for sweep; each adds its own).
 inline void add_adaptive_loop_options(CLI::App* cmd, AdaptiveArgs& a) {
   cmd->add_option("--adaptive", a.mode, "none (the fixed inverse of --params) | rls (online RLS updates the "
-                                        "inverse's m, c_r, c_l from the quantized encoders)")
+                                        "inverse's m, c_r, c_l, or a PI's weights, g, d, from the quantized encoders)")
       ->check(CLI::IsMember({"none", "rls"}))->capture_default_str();
   auto* file = cmd->add_option("--initial-params", a.initial_params, "rls: initial estimate from a params JSON "
-                                                                     "(default: --params)");
+                                                                     "(default: --params; a PI: of the same thresholds)");
   auto* guess = cmd->add_option("--initial-guess", a.initial_guess, "rls: initial estimate m,c_r,c_l [-, deg, deg]");
   file->excludes(guess);
   guess->excludes(file);
@@ -97,11 +98,32 @@ inline BacklashDrift resolve_drift(const AdaptiveArgs& a, const Scenario& scenar
   return drift;
 }
 
-/// The options resolved against the loop's inputs (the default estimate is `params`).
-inline AdaptiveOptions resolve_adaptive(const AdaptiveArgs& a, const BacklashParams& params) {
+/// The options resolved against the loop's inputs (the default estimate is `params`, or
+/// the PI `inverse_pi` of a PI params file: RLS then estimates its weights, gain, offset).
+inline AdaptiveOptions resolve_adaptive(const AdaptiveArgs& a, const BacklashParams& params,
+                                        const std::optional<PiParams>& inverse_pi = std::nullopt) {
   AdaptiveOptions o = a.options;
   o.rls = a.mode == "rls";
   o.initial = params;
+  if (inverse_pi) {
+    if (!a.initial_guess.empty())
+      throw UsageError("--initial-guess: m,c_r,c_l is a backlash's; the inverse is a PI (--params): give "
+                       "--initial-params of a PI with its thresholds");
+    o.initial_pi = *inverse_pi;
+    if (!a.initial_params.empty()) {
+      const ModelFile f = read_model_file(a.initial_params);
+      if (f.input_unit != "deg" || f.output_unit != "deg")
+        throw DataError(a.initial_params + ": units: the closed loop works in degrees, the file is in " + f.input_unit +
+                        " / " + f.output_unit);
+      const auto* pi = std::get_if<PiParams>(&f.params);
+      if (pi == nullptr)
+        throw DataError(a.initial_params + ": model: a backlash; the inverse is a PI (--params): give a PI's file");
+      if (pi->thresholds != inverse_pi->thresholds)
+        throw DataError(a.initial_params + ": thresholds: differ from --params' (RLS keeps the inverse's thresholds)");
+      o.initial_pi = *pi;
+    }
+    return o;
+  }
   if (!a.initial_params.empty()) {
     const ParamsFile f = read_params_file(a.initial_params);
     if (f.input_unit != "deg" || f.output_unit != "deg")

@@ -65,7 +65,7 @@ void run_evaluate(const EvaluateArgs& a) {
   std::optional<AdaptiveReport> adaptive;
   if (a.adaptive.needed()) {
     const BacklashDrift drift = resolve_drift(a.adaptive, in.setup.scenario, in.setup.plant);
-    const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash);
+    const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash, in.setup.inverse_pi);
     adaptive = evaluate_adaptive(in.setup, inv, options, drift);
   }
   const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);
@@ -124,13 +124,17 @@ void run_evaluate(const EvaluateArgs& a) {
     meta["plant_model"]["params"] = to_json(pm.params);
   }
   if (adaptive) {
-    const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash);
+    const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash, in.setup.inverse_pi);
     meta["adaptive"] = {{"mode", a.adaptive.mode},
                         {"initial_deg", {{"m", o.initial.m}, {"c_r", o.initial.c_r}, {"c_l", o.initial.c_l}}},
                         {"forgetting", o.forgetting},
                         {"update_rate_hz", o.update_rate_hz},
                         {"drift", a.adaptive.drift},
                         {"stats", to_json(adaptive->stats)}};
+    if (o.initial_pi) {  // RLS estimated the PI's θ, not a backlash
+      meta["adaptive"].erase("initial_deg");
+      meta["adaptive"]["initial_pi"] = to_json(ModelParams{*o.initial_pi});
+    }
     if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
   }
   if (!in_degrees) {
@@ -173,7 +177,8 @@ void run_evaluate(const EvaluateArgs& a) {
   // The series, its estimates and its metrics are one result: one commit.
   if (!estimates_path.empty()) meta["estimates"] = estimates_path;
   out.set(a.output, format_csv(columns, comments));
-  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front(), comments.back()}));
+  if (!estimates_path.empty()) out.set(estimates_path, format_estimates_csv(adaptive->estimates, {comments.front(), comments.back()},
+                                                                          in.setup.inverse_pi ? in.setup.inverse_pi->thresholds : std::vector<double>{}));
   if (!metrics_path.empty()) out.set(metrics_path, format_json(meta, metrics_path));
   out.commit();
   if (!a.quiet) {
@@ -189,9 +194,16 @@ void run_evaluate(const EvaluateArgs& a) {
       const AdaptiveStats& st = adaptive->stats;
       std::cerr << "  rls: " << st.rls_updates << " updates, " << st.accepted << " of " << st.offered
                 << " estimates accepted (held: " << st.held_warmup << " warm-up, " << st.held_covariance
-                << " covariance, " << st.held_invalid << " invalid, " << st.held_change << " change); final m "
-                << message_number(st.final_estimate.m) << ", c_r " << message_number(st.final_estimate.c_r)
-                << " " << iu << ", c_l " << message_number(st.final_estimate.c_l) << " " << iu << "\n";
+                << " covariance, " << st.held_invalid << " invalid, " << st.held_change << " change); final ";
+      if (st.final_pi) {
+        std::cerr << "PI weights";
+        for (double w : st.final_pi->weights) std::cerr << " " << message_number(w);
+        std::cerr << " " << ou << "/" << iu << ", g " << message_number(st.final_pi->linear_gain) << " " << ou << "/"
+                  << iu << ", d " << message_number(st.final_pi->offset) << " " << ou << "\n";
+      } else {
+        std::cerr << "m " << message_number(st.final_estimate.m) << ", c_r " << message_number(st.final_estimate.c_r)
+                  << " " << iu << ", c_l " << message_number(st.final_estimate.c_l) << " " << iu << "\n";
+      }
     }
   }
 }

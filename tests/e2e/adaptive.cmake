@@ -40,6 +40,25 @@ cablelash_e2e(adaptive.unwritable_estimates_leaves_nothing EXIT 73 STDERR "/none
   COMMAND evaluate --params ${params} --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
           --estimates /nonexistent-dir/e.csv -o run.csv)
 
+# A PI inverse: RLS over its weights, gain and offset (its thresholds kept), on a PI plant
+# of other weights (--plant params:): the estimates CSV has a column per weight, g and d.
+set(_pi_initial ${CMAKE_CURRENT_BINARY_DIR}/e2e/adaptive-pi-initial.json)
+set(_pi_plant ${CMAKE_CURRENT_BINARY_DIR}/e2e/adaptive-pi-plant.json)
+file(WRITE ${_pi_initial} "{\"schema_version\": 1, \"model\": \"pi\", \"thresholds\": [1, 3, 6], \"weights\": [0.2, 0.5, 0.1], \"linear_gain\": 0.25, \"offset\": 0, \"units\": {\"input\": \"deg\", \"output\": \"deg\"}}\n")
+file(WRITE ${_pi_plant} "{\"schema_version\": 1, \"model\": \"pi\", \"thresholds\": [1, 3, 6], \"weights\": [0.4, 0.3, 0.25], \"linear_gain\": 0.1, \"offset\": 0.5, \"units\": {\"input\": \"deg\", \"output\": \"deg\"}}\n")
+cablelash_e2e(adaptive.rls_pi EXIT 0
+  STDERR "rls: [0-9]+ updates, [0-9]+ of 299 estimates accepted.*final PI weights 0\\.4[0-9]* 0\\.(29|30)[0-9]* 0\\.2[0-9]* deg/deg"
+  FILE run.csv run.csv.metrics.json run.csv.estimates.csv
+  COMMAND evaluate --params ${_pi_initial} --plant params:${_pi_plant} --load none --trajectory ${sine} --duration 30
+          --settle 20 --adaptive rls -o run.csv)
+cablelash_e2e(adaptive.rls_pi_estimates_columns EXIT 0
+  STDOUT "thresholds r_1..r_3 \\[deg\\] \\(kept\\): 1 3 6.*\nt,w_1,w_2,w_3,g,d,w_1_2sigma,.*,rls_w_1,rls_w_2,rls_w_3,rls_g,rls_d,covariance_trace,accepted\n"
+  COMMAND evaluate --params ${_pi_initial} --plant params:${_pi_plant} --load none --trajectory ${sine} --duration 6
+          --settle 2 --adaptive rls --estimates - -o run.csv -q)
+cablelash_e2e(adaptive.rls_pi_guess_refused EXIT 2 STDERR "--initial-guess: m,c_r,c_l is a backlash's" NO_FILE run.csv
+  COMMAND evaluate --params ${_pi_initial} --load none --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-guess 1,0,0 -o run.csv)
+
 # An identified actuator (identify-actuator's actuator.json) in the adaptive loop and in an
 # adaptive sweep (a PID servo: ω_n 60 rad/s, ζ 0.8, a friction load of a quarter of its torque limit, 2 ms dead time).
 set(_actuator_json ${CMAKE_CURRENT_BINARY_DIR}/e2e/adaptive-actuator.json)
