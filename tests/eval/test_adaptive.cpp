@@ -134,6 +134,11 @@ TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPi) {
   const EvaluationReport pe = evaluate(s, smooth());
   ASSERT_EQ(pa.run.u.size(), pe.u.size());
   for (std::size_t k = 0; k < pe.u.size(); ++k) ASSERT_NEAR(pa.run.u[k], pe.u[k], 1e-12) << k;
+  // A position servo is not in the loop: refused, not ignored.
+  s.servo = ServoParams::parse("ideal");
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("--servo"),
+            std::string::npos);
+  s.servo.reset();
   // An identified actuator with a PI plant is refused, by name.
   s.actuator_model = ActuatorModel{};
   EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("is a PI"),
