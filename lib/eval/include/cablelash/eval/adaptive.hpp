@@ -21,7 +21,9 @@
 // A PI inverse (a PI params file, setup.inverse_pi) is estimated the same way over its
 // parameters θ = (w_1..w_K, g, d), the thresholds r_i kept: the PI output is linear in θ
 // with the regressor φ = (F_{r_1}[v], ..., F_{r_K}[v], v, 1) of the plays run over the
-// drive's measured position v (RlsN, rls.hpp). An offered θ has its negative weights (and
+// drive's measured position v (RlsN, rls.hpp), updated on every sample (the plays carry
+// the memory; the weights show in the slow stretch after a reversal, which the moving
+// detector calls still), the labels counting only the warm-up's motion each way. An offered θ has its negative weights (and
 // gain) projected to 0, and the inverse PI is rebuilt from it when accepted; a θ with
 // g + Σw <= 0 after the projection is held (invalid). Its plant is the model plant's
 // (the scenario's motor, then the PI of --plant params: or of the inverse) or the cable.
