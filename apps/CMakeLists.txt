@@ -1,7 +1,12 @@
 # The `cablelash` command: argument parsing only; every computation is a library call.
-# The subcommands are one object library: the executable is main.cpp over it, and the
-# Python module (python/, CABLELASH_PYTHON) runs the same subcommands in-process.
-add_library(cablelash_cli OBJECT
+# Two programs from one set of command files, compiled once:
+#   cablelash          every command but plot, report and demo, which it hands on (exec)
+#                      to cablelash-figures beside it: start-up loads no OpenCV, FreeType,
+#                      X11 or cmark (30 shared libraries, not 50; issue 17, "Start-up");
+#   cablelash-figures  every command (the figures' modules linked in).
+# The Python module (python/, CABLELASH_PYTHON) runs the same subcommands in-process: it
+# links both libraries. A build without the report module has cablelash alone.
+add_library(cablelash_cli STATIC
   cablelash/cli_common.cpp
   cablelash/compensate.cpp
   cablelash/simulate.cpp
@@ -14,20 +19,29 @@ add_library(cablelash_cli OBJECT
 )
 target_include_directories(cablelash_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cablelash)
 target_link_libraries(cablelash_cli PUBLIC cablelash::eval CLI11::CLI11 PRIVATE cablelash_warnings)
-# report and plot: only in builds that have those modules.
-if(CABLELASH_MODULE_report)
-  target_sources(cablelash_cli PRIVATE cablelash/report.cpp cablelash/demo.cpp)
-  target_link_libraries(cablelash_cli PUBLIC cablelash::report)
-  target_compile_definitions(cablelash_cli PUBLIC CABLELASH_APP_REPORT=1)
-endif()
-if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
-  target_sources(cablelash_cli PRIVATE cablelash/plot.cpp)
-  target_link_libraries(cablelash_cli PUBLIC cablelash::plot)
-  target_compile_definitions(cablelash_cli PUBLIC CABLELASH_APP_PLOT=1)
-endif()
+
 add_executable(cablelash cablelash/main.cpp)
 target_link_libraries(cablelash PRIVATE cablelash_cli cablelash_warnings)
 set_target_properties(cablelash PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(CABLELASH_MODULE_report)
+  # The figure commands: report and demo, and plot where the plot module is built.
+  add_library(cablelash_figures_cli STATIC cablelash/report.cpp cablelash/demo.cpp)
+  target_link_libraries(cablelash_figures_cli PUBLIC cablelash_cli cablelash::report PRIVATE cablelash_warnings)
+  target_compile_definitions(cablelash_figures_cli PUBLIC CABLELASH_APP_REPORT=1)
+  if(CABLELASH_MODULE_plot)
+    target_sources(cablelash_figures_cli PRIVATE cablelash/plot.cpp)
+    target_link_libraries(cablelash_figures_cli PUBLIC cablelash::plot)
+    target_compile_definitions(cablelash_figures_cli PUBLIC CABLELASH_APP_PLOT=1)
+  endif()
+  add_executable(cablelash-figures cablelash/main.cpp)
+  target_link_libraries(cablelash-figures PRIVATE cablelash_figures_cli cablelash_warnings)
+  set_target_properties(cablelash-figures PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  # cablelash hands plot, report and demo on: building it builds both (the e2e tests run
+  # those commands through it).
+  target_compile_definitions(cablelash PRIVATE CABLELASH_FIGURES_PROGRAM="cablelash-figures"
+                             CABLELASH_FIGURES_PLOT=$<BOOL:${CABLELASH_MODULE_plot}>)
+  add_dependencies(cablelash cablelash-figures)
+endif()
 
 # docs/scenario-keys.md from the field tables: `cmake --build build --target
 # update-scenario-keys` rewrites it; the test ScenarioKeys.DocsMatchTheFieldTables fails
