@@ -90,7 +90,7 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
     if (cmd.count(flag) > 0 && request.method != "windowed")
       throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
   if (!a.thresholds.empty()) {
-    if (request.model.rfind("pi", 0) != 0 && request.model != "auto")
+    if (request.model.rfind("pi", 0) != 0 && request.model.rfind("auto", 0) != 0)
       throw UsageError("--thresholds: is used by --model pi or auto only, not " + request.model);
     std::size_t at = 0;
     while (at <= a.thresholds.size()) {
@@ -166,8 +166,8 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
   cmd->add_option("--model", r.model,
                   "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | pi:rate[,n=K][,window=S] "
-                  "(thresholds growing with |dv/dt| over the last S seconds, default 0.05) | auto (the lowest held-out "
-                  "rms of the three; --holdout 0.3 unless given)")
+                  "(thresholds growing with |dv/dt| over the last S seconds, default 0.05) | auto (backlash or pi, the "
+                  "lowest held-out rms; --holdout 0.3 unless given) | auto:rate (the rate pi a candidate too)")
       ->capture_default_str();
   cmd->add_option("--thresholds", args->thresholds,
                   "PI play thresholds a,b,... [input unit] (default: K evenly over half the input range)");

@@ -16,14 +16,14 @@ using namespace cablelash;
 
 namespace {
 nlohmann::json identify_auto(const std::string& log, const std::string& in, const std::string& out_col,
-                             const std::string& name) {
+                             const std::string& name, const std::string& model = "auto") {
   const fs::path dir = fs::temp_directory_path() / "cablelash_test_model_choice";
   fs::create_directories(dir);
   IdentifyRequest r;
   r.log = log;
   r.input_column = in;
   r.output_column = out_col;
-  r.model = "auto";
+  r.model = model;
   r.output = (dir / name).string();
   const IdentifyReport report = run_identify(r);
   EXPECT_NE(report.summary.find("<- chosen (lowest held-out rms)"), std::string::npos) << report.summary;
@@ -44,6 +44,11 @@ TEST(ModelSpec, ParsesTheKindsAndNamesTheFlagOtherwise) {
   EXPECT_EQ(rate.operators, 10u);
   EXPECT_EQ(rate.rate_window_s, 0.05);
   EXPECT_EQ(rate.describe(), "pi:rate");
+  const ModelSpec auto_rate = ModelSpec::parse("auto:rate");
+  EXPECT_EQ(auto_rate.kind, "auto");
+  EXPECT_TRUE(auto_rate.rate);
+  EXPECT_EQ(auto_rate.describe(), "auto:rate");
+  EXPECT_FALSE(ModelSpec::parse("auto").rate);
   const ModelSpec rate_n = ModelSpec::parse("pi:n=12,rate,window=0.1");
   EXPECT_TRUE(rate_n.rate);
   EXPECT_EQ(rate_n.operators, 12u);
@@ -65,7 +70,7 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   EXPECT_EQ(doc.at("model"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("chosen"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("holdout"), 0.3);
-  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 3u);  // backlash, pi, rate-dependent pi
+  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 2u);  // backlash, pi (auto:rate adds the rate pi)
   // Each candidate's numbers are recorded (the report draws them all): the chosen one's are the file's.
   const auto& chosen = doc.at("model_selection").at("candidates").at(0);
   EXPECT_EQ(chosen.at("model"), "backlash");
@@ -73,7 +78,11 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   const auto& pi = doc.at("model_selection").at("candidates").at(1).at("parameters");
   EXPECT_EQ(pi.at("model"), "pi");
   EXPECT_EQ(pi.at("weights").size(), pi.at("thresholds").size());
-  EXPECT_EQ(doc.at("model_selection").at("candidates").at(2).at("model"), "pi:rate");
+  const auto with_rate = identify_auto(std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv", "motor",
+                                       "output", "lap-rate.json", "auto:rate");
+  EXPECT_EQ(with_rate.at("model_selection").at("chosen"), "backlash");
+  ASSERT_EQ(with_rate.at("model_selection").at("candidates").size(), 3u);
+  EXPECT_EQ(with_rate.at("model_selection").at("candidates").at(2).at("model"), "pi:rate");
 }
 
 TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
@@ -84,13 +93,18 @@ TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
   const auto& c = doc.at("model_selection").at("candidates");
   EXPECT_LT(c.at(1).at("rms_held_out").get<double>(), c.at(0).at("rms_held_out").get<double>());
   EXPECT_EQ(doc.at("thresholds").size(), 10u);
-  // The rate-dependent PI beats the classical one held out (docs/models.md), so it is kept.
-  ASSERT_EQ(c.size(), 3u);
-  EXPECT_EQ(c.at(2).at("model"), "pi:rate");
-  EXPECT_LT(c.at(2).at("rms_held_out").get<double>(), c.at(1).at("rms_held_out").get<double>());
-  EXPECT_EQ(doc.at("model_selection").at("chosen"), "pi:rate");
-  EXPECT_EQ(doc.at("variant"), "rate");
-  EXPECT_GT(doc.at("rate_gain").get<double>(), 0.0);
+  // auto compares the models every command takes: the classical PI is kept.
+  EXPECT_EQ(c.size(), 2u);
+  EXPECT_EQ(doc.at("model_selection").at("chosen"), "pi");
+  // auto:rate adds the rate-dependent PI, which beats the classical one held out (docs/models.md).
+  const auto rate = identify_auto(path, "Tendon Disp.", "Angle x", "cath-rate.json", "auto:rate");
+  const auto& cr = rate.at("model_selection").at("candidates");
+  ASSERT_EQ(cr.size(), 3u);
+  EXPECT_EQ(cr.at(2).at("model"), "pi:rate");
+  EXPECT_LT(cr.at(2).at("rms_held_out").get<double>(), cr.at(1).at("rms_held_out").get<double>());
+  EXPECT_EQ(rate.at("model_selection").at("chosen"), "pi:rate");
+  EXPECT_EQ(rate.at("variant"), "rate");
+  EXPECT_GT(rate.at("rate_gain").get<double>(), 0.0);
 }
 
 TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {

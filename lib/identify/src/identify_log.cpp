@@ -269,7 +269,7 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
     scores.push_back(s);
   }
-  if ((spec.kind == "pi" && spec.rate) || spec.kind == "auto") {
+  if (spec.rate) {  // pi:rate, or auto:rate
     RatePiFitOptions o;
     o.pi.operators = spec.operators;
     o.pi.thresholds = a.thresholds;

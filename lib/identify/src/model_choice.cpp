@@ -15,7 +15,14 @@ ModelSpec ModelSpec::parse(const std::string& spec) {
     m.kind = spec;
     return m;
   }
-  const std::string usage = "must be backlash, pi, pi:n=K, pi:rate[,n=K][,window=S] or auto";
+  // auto compares the models every command takes; auto:rate adds the rate-dependent PI,
+  // which only compensate takes so far (docs/models.md).
+  if (spec == "auto:rate") {
+    m.kind = "auto";
+    m.rate = true;
+    return m;
+  }
+  const std::string usage = "must be backlash, pi, pi:n=K, pi:rate[,n=K][,window=S], auto or auto:rate";
   if (spec.rfind("pi:", 0) != 0) throw FieldError(Problem{"model", "\"" + spec + "\"", usage});
   m.kind = "pi";
   std::size_t at = 3;
@@ -61,6 +68,7 @@ ModelSpec ModelSpec::parse(const std::string& spec) {
 }
 
 std::string ModelSpec::describe() const {
+  if (kind == "auto") return rate ? "auto:rate" : "auto";
   if (kind != "pi" || (!operators_given && !rate)) return kind;
   std::string s = "pi:";
   if (rate) s += "rate";

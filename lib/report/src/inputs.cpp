@@ -419,7 +419,7 @@ std::string identify_command(const nlohmann::json& d, const std::string& output)
   if (method != "batch" && method != "nnls") c += flag("--method", method);  // nnls: the PI's, not a flag
   // --model pi / auto: the held-out part the choice was made on, when not auto's default.
   const std::string model = str_at(d, {"options", "model"});
-  if (const auto holdout = num_at(d, {"model_selection", "holdout"}); holdout && !(model == "auto" && *holdout == 0.3))
+  if (const auto holdout = num_at(d, {"model_selection", "holdout"}); holdout && !(model.rfind("auto", 0) == 0 && *holdout == 0.3))
     c += flag("--holdout", message_number(*holdout));
   if (d.contains("options") && d["options"].is_object())
     for (const auto& [key, value] : d["options"].items()) {

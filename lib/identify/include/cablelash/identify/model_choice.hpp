@@ -26,7 +26,7 @@ struct ModelSpec {
   std::string kind = "backlash";  //!< backlash | pi | auto
   std::size_t operators = 10;     //!< [-] K of a PI
   bool operators_given = false;
-  bool rate = false;              //!< the rate-dependent PI (kind "pi")
+  bool rate = false;              //!< the rate-dependent PI (kind "pi"; with "auto": a candidate too)
   double rate_window_s = 0.05;    //!< [s] its rate's window (24 samples of the catheter logs' 2.06 ms)
   bool window_given = false;
 
