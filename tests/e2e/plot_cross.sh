@@ -18,7 +18,7 @@ grep -Eq "plot cross: [0-9]+x[0-9]+ px -> csv\\.png" err.txt || fail "no size me
 cmp -s csv.png json.png || fail "the CSV and the JSON give different figures"
 "$bin" plot cross cross.csv -o cross.svg -q
 for name in laprotek polymer; do grep -q ">$name<" cross.svg || fail "cross.svg has no tick label $name"; done
-for v in $(awk -F, '!/^#/ && NR > 2 { for (i = 2; i <= NF; ++i) printf "%#.3g\n", $i }' cross.csv); do
+for v in $(awk -F, '!/^#/ && header++ { for (i = 2; i <= NF; ++i) printf "%#.3g\n", $i }' cross.csv); do
   grep -q ">$v<" cross.svg || fail "cross.svg has no cell text $v"
 done
 rc=0

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # provenance_files.sh CABLELASH SCRATCH PYTHON: the files of compensate, evaluate (series,
 # metrics, RLS estimates), identify (RLS trace, windowed table), identify-actuator and
-# merge (table, summary) each record their provenance, and its hashes are the right ones:
+# merge (table, summary), validate (scores, cycles, --cross matrix) each record their provenance, and its hashes are the right ones:
 # params_hash and scenario_hash recomputed here, FNV-1a 64 of the compact sorted JSON of
 # the params' values and of the scenario, by a few lines of Python of our own.
 set -euo pipefail
@@ -21,6 +21,10 @@ loop=(--params params.json --scenario laprotek --trajectory sine:amp=10,freq=0.1
 "$bin" sweep "${loop[@]}" --shard 0/2 -o s0.csv -q
 "$bin" sweep "${loop[@]}" --shard 1/2 -o s1.csv -q
 "$bin" merge s0.csv s1.csv -o merged.csv --summary merged.json -q
+"$bin" validate --params params.json log.csv --input-col motor --output-col output -o validation.json \
+  --table cycles.csv -q
+cp log.csv log2.csv
+"$bin" validate --cross log.csv log2.csv --input-col motor --output-col output -o cross.json --table cross.csv -q
 
 "$python" - <<'PY'
 import json, sys
@@ -77,6 +81,11 @@ expect("run.json", json_provenance("run.json"), made, laprotek, "evaluate")
 # The sweep table's head has the hashes only (shards and merge are the same bytes).
 expect("merged.csv", csv_provenance("merged.csv"), made, laprotek, None)
 expect("merged.json", json_provenance("merged.json"), made, laprotek, "merge")
+# validate scores a params file (its hash); --cross fits its own (none given).
+for f, prov in (("validation.json", json_provenance("validation.json")), ("cycles.csv", csv_provenance("cycles.csv"))):
+    expect(f, prov, made, "", "validate")
+for f, prov in (("cross.json", json_provenance("cross.json")), ("cross.csv", csv_provenance("cross.csv"))):
+    expect(f, prov, "", "", "validate")
 if failures:
     sys.exit("provenance_files:\n  " + "\n  ".join(failures))
 print("provenance_files: every file records its params and scenario")

@@ -36,5 +36,5 @@ grep -q '"tracking": "mm"' run.csv.metrics.json || fail "the metrics do not say 
 grep -q '"plant_params_hash"' run-other.csv.metrics.json || fail "run-other's metrics do not record the plant file's hash"
 python3 -c "import json; d = json.load(open('fits/robust.json')); assert len(d['best']['over_plants']['plants']) == 3" ||
   fail "fits/robust.json does not list the three plants' errors at the choice"
-[ "$(wc -l < fits/cross.csv)" -eq 7 ] || fail "cross.csv is not a comment, a header and 5 rows"
+[ "$(grep -vc '^#' fits/cross.csv)" -eq 6 ] || fail "cross.csv is not a header and 5 rows (after its comments)"
 exit $((failures > 0))

@@ -13,6 +13,7 @@
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/io/output_set.hpp"
+#include "cablelash/io/provenance_json.hpp"
 
 namespace cablelash {
 
@@ -120,11 +121,13 @@ ValidateReport run_validate(const ValidateRequest& q) {
          {"window", window_json(read)},
          {"start", "each log's own first output"},
          {"logs", logs}};
+  // What made the files (issue 18): the command and, scoring a params file, its hash.
+  doc["provenance"] = provenance_to_json({q.cross ? "" : params_hash(report.params), "", ""});
   std::string& csv = report.table_csv;
   if (!q.cross) {
     doc["params_file"] = q.params_file;
     doc["model"] = model_to_json(report.params);
-    csv = "# cablelash validate: " + csv_field(q.params_file) + " on each log from its first output, per cycle of "
+    csv = "# " + provenance_comment(doc["provenance"]) + "\n# cablelash validate: " + csv_field(q.params_file) + " on each log from its first output, per cycle of "
           "the input (minimum to minimum); t [s], rms and max of simulated - measured [" + ou + "]\n";
     csv += "log,cycle,t_start,t_end,samples,rms,max,whole\n";
     for (const LogValidation& l : report.logs)
@@ -141,7 +144,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
     for (const std::string& l : q.logs) names.push_back(stem(l));
     doc["cross"] = {{"fitted_on", names}, {"scored_on", names}, {"rms", report.cross}, {"unit", ou},
                     {"fits", fits}};
-    csv = "# cablelash validate --cross: rms [" + ou + "] of the " + read.method +
+    csv = "# " + provenance_comment(doc["provenance"]) + "\n# cablelash validate --cross: rms [" + ou + "] of the " + read.method +
           " fit of each row's log simulated on each column's log from its first output\n";
     csv += "fitted_on";
     for (const std::string& s : names) csv += "," + csv_field(s);
