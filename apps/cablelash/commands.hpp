@@ -28,4 +28,24 @@ void add_demo_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 #endif
 
+/// Every subcommand this build links, in --help's order: the executables and the Python
+/// module (which runs them in-process) register the same set.
+inline void add_commands(CLI::App& app) {
+  add_compensate_command(app);
+  add_simulate_command(app);
+  add_identify_command(app);
+  add_evaluate_command(app);
+  add_sweep_command(app);
+  add_merge_command(app);
+  add_identify_actuator_command(app);
+  add_validate_command(app);
+#if CABLELASH_APP_REPORT
+  add_report_command(app);
+  add_demo_command(app);
+#endif
+#if CABLELASH_APP_PLOT
+  add_plot_command(app);
+#endif
+}
+
 }  // namespace cablelash::cli

@@ -11,6 +11,7 @@
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/eval/sweep.hpp"
 #include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "adaptive_options.hpp"
@@ -71,7 +72,6 @@ void run_evaluate(const EvaluateArgs& a) {
   const EvaluationReport r = adaptive ? adaptive->run : evaluate(in.setup, inv);
 
   const std::string iu = in.params.input_unit, ou = in.params.output_unit;
-  const bool in_degrees = iu == "deg" && ou == "deg";
   const std::string plant = plant_description(in.setup);
   const std::vector<CsvColumn> columns = {{"t", r.t},       {"u_d", r.u_d},     {"v", r.v},
                                           {"theta_m", r.motor}, {"u", r.u},     {"error", r.error},
@@ -137,21 +137,8 @@ void run_evaluate(const EvaluateArgs& a) {
     }
     if (a.adaptive.drift != "none") meta["adaptive"]["drift_reference_s"] = a.adaptive.drift_reference_s;
   }
-  if (!in_degrees) {
-    // A "_deg" name must not label another unit: errors are in the output's unit, the
-    // drive's tracking and rate in the input's.
-    nlohmann::json& m = meta["metrics"];
-    const auto rename = [&](const char* from, const char* to, bool lies) {
-      if (!lies || !m.contains(from)) return;
-      m[to] = m[from];
-      m.erase(from);
-    };
-    rename("max_error_deg", "max_error", ou != "deg");
-    rename("rms_error_deg", "rms_error", ou != "deg");
-    rename("max_tracking_deg", "max_tracking", iu != "deg");
-    rename("peak_rate_deg_s", "peak_rate", iu != "deg");
-    m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
-  }
+  // A "_deg" name must not label another unit: errors in the output's, tracking and rate in the input's.
+  label_metric_units(meta["metrics"], iu, ou);
   if (!in.cable_check.is_null()) meta["cable_plant_check"] = in.cable_check;
   if (in.setup.servo) meta["servo"] = {{"spec", in.setup.servo->describe()}, {"unit", iu}};
   if (in.setup.actuator_model) {

@@ -77,21 +77,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
 
-  cablelash::cli::add_compensate_command(app);
-  cablelash::cli::add_simulate_command(app);
-  cablelash::cli::add_identify_command(app);
-  cablelash::cli::add_evaluate_command(app);
-  cablelash::cli::add_sweep_command(app);
-  cablelash::cli::add_merge_command(app);
-  cablelash::cli::add_identify_actuator_command(app);
-  cablelash::cli::add_validate_command(app);
-#if CABLELASH_APP_REPORT
-  cablelash::cli::add_report_command(app);
-  cablelash::cli::add_demo_command(app);
-#endif
-#if CABLELASH_APP_PLOT
-  cablelash::cli::add_plot_command(app);
-#endif
+  cablelash::cli::add_commands(app);
 #ifdef CABLELASH_FIGURES_PROGRAM
   // Listed in --help; run by the figures program before any parsing here.
   app.add_subcommand("report", cablelash::cli::kReportDescription);

@@ -207,21 +207,7 @@ nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
     app.name("cablelash");
     app.require_subcommand(1);
     app.fallthrough(false);
-    cablelash::cli::add_compensate_command(app);
-    cablelash::cli::add_simulate_command(app);
-    cablelash::cli::add_identify_command(app);
-    cablelash::cli::add_evaluate_command(app);
-    cablelash::cli::add_sweep_command(app);
-    cablelash::cli::add_merge_command(app);
-    cablelash::cli::add_identify_actuator_command(app);
-    cablelash::cli::add_validate_command(app);
-#if CABLELASH_APP_REPORT
-    cablelash::cli::add_report_command(app);
-    cablelash::cli::add_demo_command(app);
-#endif
-#if CABLELASH_APP_PLOT
-    cablelash::cli::add_plot_command(app);
-#endif
+    cablelash::cli::add_commands(app);
     // The files record the equivalent command line: `cablelash ARGS...` in this folder.
     cablelash::Invocation inv;
     inv.argv = {"cablelash"};
