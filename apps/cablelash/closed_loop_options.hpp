@@ -82,17 +82,17 @@ inline constexpr const char* kDefaultScenario = "laprotek";
 /// --plant's help: evaluate takes one plant, sweep a list of params: plants.
 inline constexpr const char* kPlantHelp =
     "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
-    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash or PI, the "
-    "same units as --params)";
+    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash, PI or rate "
+    "PI, the same units as --params)";
 inline constexpr const char* kSweepPlantHelp =
     "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
     "scenario's cable (CVODE) | params:A.json[,params:B.json,...]: every run on the actuator + each file's model "
-    "(backlash or PI, the same units as --params), chosen by --objective-over-plants";
+    "(backlash, PI or rate PI, the same units as --params), chosen by --objective-over-plants";
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant,
                                     const char* plant_help = kPlantHelp) {
   a.plant = default_plant;
-  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash or a PI): the "
+  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash, a PI or a rate PI): the "
                                              "inverse's model and the model plant's, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
                                             "for --plant cable); default laprotek (said on stderr)");
@@ -154,6 +154,7 @@ inline std::vector<std::string> plant_files(const std::string& plant) {
 /// params' own pi)" or "params:FILE (pi)".
 inline std::string plant_description(const EvaluationSetup& s) {
   if (s.plant_model) return "params:" + s.plant_model->file + " (" + model_kind(s.plant_model->params) + ")";
+  if (s.inverse_rate_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi:rate)";
   if (s.inverse_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi)";
   return to_string(s.plant);
 }
@@ -181,7 +182,7 @@ inline nlohmann::json require_cable_plant_match(const ModelFile& params, const S
   double amplitude = 0.0;  // [input unit]
   if (!u_d.empty()) {
     const auto [lo, hi] = std::minmax_element(u_d.begin(), u_d.end());
-    amplitude = 0.5 * (*hi - *lo) / params.model()->slope();
+    amplitude = 0.5 * (*hi - *lo) / params.model_at(1.0)->slope();  // the quasi-static slope: any period
   }
   const CablePlantCheck c = check_cable_plant(params, amplitude, scenario.plant);
   const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
@@ -220,7 +221,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (a.trajectory.empty() && a.desired_file.empty()) throw UsageError("give --trajectory SPEC or --desired FILE");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
-  in.params = read_model_file(a.params_file);
+  in.params = read_model_file(a.params_file, PiVariants::rate);
   const std::vector<std::string> model_plants = plant_files(a.plant);
   s.plant = model_plants.empty() ? parse_plant_kind(a.plant) : PlantKind::backlash;
   const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
@@ -238,16 +239,17 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
                      ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
                      "(identify-actuator)");
   if (const BacklashParams* b = in.params.backlash()) s.backlash = *b;
+  else if (const RatePiParams* r = in.params.rate_pi()) s.inverse_rate_pi = *r;
   else s.inverse_pi = *in.params.pi();
   s.input_unit = in.params.input_unit;
   s.output_unit = in.params.output_unit;
   for (const std::string& file : model_plants) {
-    const ModelFile f = read_model_file(file);
+    const ModelFile f = read_model_file(file, PiVariants::rate);
     // Nothing converted silently: the plant's model takes the inverse's command in its unit.
     if (f.input_unit != in.params.input_unit || f.output_unit != in.params.output_unit)
       throw DataError(file + ": units: the plant's model is in " + f.input_unit + " in, " + f.output_unit +
                       " out; --params " + a.params_file + " is in " + units + ": identify both in the same units");
-    in.plant_models.push_back({classical_params(f), file, params_hash(f)});
+    in.plant_models.push_back({f.params, file, params_hash(f)});
   }
   if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
@@ -274,7 +276,7 @@ inline ClosedLoopInputs load_closed_loop_inputs(const ClosedLoopArgs& a, const C
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
   // The load's friction reverses across the band (a Jenkins element): no band, no spring.
   if (s.plant == PlantKind::backlash && !s.servo && a.actuator_file.empty() && s.load.coulomb_torque > 0.0 &&
-      !(s.backlash.c_r > s.backlash.c_l))
+      in.params.backlash() != nullptr && !(s.backlash.c_r > s.backlash.c_l))
     throw UsageError("--params " + quote_for_message(a.params_file, 200) + ": a backlash of zero width (c_r = c_l = " +
                      message_number(s.backlash.c_r) + " " + in.params.input_unit +
                      ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +

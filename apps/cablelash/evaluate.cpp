@@ -60,7 +60,7 @@ void run_evaluate(const EvaluateArgs& a) {
   InverseOptions inv = a.options;
   inv.kind = parse_inverse_kind(a.inverse);
   inv.validate();
-  if (inv.kind == InverseKind::zhou && in.setup.inverse_pi)
+  if (inv.kind == InverseKind::zhou && inverse_is_pi(in.setup))
     throw UsageError("--inverse zhou: a backlash inverse; --params " + a.loop.params_file +
                      " is a PI model: give --inverse none, exact or smooth");
   std::optional<AdaptiveReport> adaptive;
@@ -117,7 +117,7 @@ void run_evaluate(const EvaluateArgs& a) {
     meta["backlash"] = {{"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l},
                         {"units", {{"m", ou + "/" + iu}, {"c_r", iu}, {"c_l", iu}}}};
   else
-    meta["pi"] = to_json(ModelParams{*in.params.pi()});
+    meta["pi"] = to_json(inverse_model_params(in.setup));
   if (in.setup.plant_model) {
     const PlantModel& pm = *in.setup.plant_model;
     meta["plant_model"] = {{"file", pm.file}, {"model", model_kind(pm.params)}, {"params_hash", pm.hash}};

@@ -166,8 +166,8 @@ void add_identify_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
   cmd->add_option("--model", r.model,
                   "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | pi:rate[,n=K][,window=S] "
-                  "(thresholds growing with |dv/dt| over the last S seconds, default 0.05) | auto (backlash or pi, the "
-                  "lowest held-out rms; --holdout 0.3 unless given) | auto:rate (the rate pi a candidate too)")
+                  "(thresholds growing with |dv/dt| over the last S seconds, default 0.05) | auto (backlash, pi or "
+                  "pi:rate, the lowest held-out rms; --holdout 0.3 unless given; auto:rate is the same)")
       ->capture_default_str();
   cmd->add_option("--thresholds", args->thresholds,
                   "PI play thresholds a,b,... [input unit] (default: K evenly over half the input range)");

@@ -114,7 +114,7 @@ void run_sweep_command(const SweepArgs& a) {
   s.zeta.validate("--zeta", s.spacing);  // the flag in the message; SweepSettings names the field
   s.omega.validate("--omega", s.spacing);
   s.zhou_k = parse_list(a.zhou_k);
-  if (s.setup.inverse_pi) {
+  if (inverse_is_pi(s.setup)) {
     // zhou is a backlash inverse: a PI file's sweep has none, exact and the grid.
     if (a.zhou_given && !s.zhou_k.empty())
       throw UsageError("--zhou-k: zhou is a backlash inverse; --params " + a.loop.params_file +

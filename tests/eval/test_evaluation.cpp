@@ -186,6 +186,144 @@ TEST(ModelPlant, ThePiInverseOnItsOwnPiPlantTracksExactly) {
   EXPECT_LT(smooth, 0.5);
 }
 
+/// A rate-dependent PI of the catheter's shape: thresholds grow by 0.3 x the input's speed
+/// over 1 mm/s, the speed over the last 20 ms.
+RatePiParams catheter_like_rate_pi(double linear_gain, std::vector<double> thresholds) {
+  RatePiParams p;
+  p.pi.thresholds = std::move(thresholds);
+  p.pi.weights = {1.0, 4.0, 2.0, 1.5};
+  p.pi.linear_gain = linear_gain;
+  p.pi.offset = 30.0;
+  p.rate_gain = 0.3;
+  p.rate_scale = 1.0;       // [mm/s]
+  p.rate_window_s = 0.02;   // [s]
+  return p;
+}
+
+/// The rate-dependent PI written out here: thresholds r_i (1 + beta |v_{k-1} - v_{k-1-W}| /
+/// (W dt) / s) with W = `window` samples (the inputs before the series at v[0]); any start,
+/// since the run's first cycle wipes it.
+std::vector<double> rate_pi_reference(const RatePiParams& p, const std::vector<double>& v, double dt, long window) {
+  auto at = [&](long j) { return v[static_cast<std::size_t>(std::max(0L, j))]; };
+  std::vector<double> z(p.pi.thresholds.size(), v.front()), u(v.size());
+  for (long k = 0; k < static_cast<long>(v.size()); ++k) {
+    const double rate = std::abs(at(k - 1) - at(k - 1 - window)) / (static_cast<double>(window) * dt);
+    const double f = 1.0 + p.rate_gain * rate / p.rate_scale;
+    double y = p.pi.linear_gain * at(k) + p.pi.offset;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      z[i] = std::min(std::max(z[i], at(k) - f * p.pi.thresholds[i]), at(k) + f * p.pi.thresholds[i]);
+      y += p.pi.weights[i] * z[i];
+    }
+    u[static_cast<std::size_t>(k)] = y;
+  }
+  return u;
+}
+
+/// servo_setup() at `rate_hz`.
+EvaluationSetup servo_setup_at(double rate_hz) {
+  EvaluationSetup s = servo_setup();
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=6,freq=0.5,offset=30"), rate_hz, 6.0);
+  s.t = d.t;
+  s.u_d = d.value;
+  return s;
+}
+
+TEST(RatePiPlant, ARatePiPlantIsItsRecursionWithTheWindowInSecondsAt100HzAnd1kHz) {
+  // The largest widened threshold (0.3 mm x at most 1 + 0.3 x 1.9) is below half the stroke
+  // (1.2 mm): the first cycle wipes the start, and the reference needs none of it.
+  const RatePiParams p = catheter_like_rate_pi(1.5, {0.0, 0.1, 0.2, 0.3});
+  for (const double rate_hz : {100.0, 1000.0}) {
+    EvaluationSetup s = servo_setup_at(rate_hz);
+    s.inverse_pi = catheter_like_pi();  // the inverse: another model; the plant: the rate PI
+    s.plant_model = PlantModel{p, "rate.json", "0"};
+    const EvaluationReport r = evaluate(s, inverse(InverseKind::none));
+    const double dt = 1.0 / rate_hz;
+    const long window = std::lround(0.02 * rate_hz);  // 2 and 20 samples
+    const std::vector<double> u = rate_pi_reference(p, r.v, dt, window);
+    const std::vector<double> other = rate_pi_reference(p, r.v, dt, window == 2 ? 20 : 2);
+    double worst = 0.0, off = 0.0;
+    for (std::size_t k = 0; k < r.t.size(); ++k)
+      if (r.t[k] >= s.settle_s) {
+        worst = std::max(worst, std::abs(r.u[k] - u[k]));
+        off = std::max(off, std::abs(r.u[k] - other[k]));
+      }
+    EXPECT_LT(worst, 1e-10) << rate_hz << " Hz";
+    EXPECT_GT(off, 1e-3) << rate_hz << " Hz: the window in samples would not matter";
+    // The params' own model as the plant is the same (--plant backlash of a rate-PI file).
+    s.plant_model.reset();
+    s.inverse_pi.reset();
+    s.inverse_rate_pi = p;
+    const EvaluationReport own = evaluate_motor_command(s, r.v);
+    for (std::size_t k = 0; k < r.t.size(); ++k)
+      if (r.t[k] >= s.settle_s) {
+        ASSERT_NEAR(own.u[k], u[k], 1e-10) << rate_hz << " Hz, t " << r.t[k];
+      }
+  }
+}
+
+TEST(RatePiPlant, TheExactRatePiInverseOnItsOwnPlantIsTheIdentityInTheLoop) {
+  // With a linear term and without one (g = 0, r_1 > 0: the command jumps at reversals),
+  // at 100 Hz and 1 kHz: the plant's output is u_d to 1e-12 from the first sample on (the
+  // plant starts where the inverse does).
+  for (const bool linear : {true, false}) {
+    RatePiParams p = linear ? catheter_like_rate_pi(1.5, {0.0, 0.1, 0.2, 0.3})
+                            : catheter_like_rate_pi(0.0, {0.05, 0.1, 0.2, 0.3});
+    if (!linear) p.rate_gain = 0.05;  // the jumps' own rate widens the next thresholds: kept small
+    for (const double rate_hz : {100.0, 1000.0}) {
+      EvaluationSetup s = servo_setup_at(rate_hz);
+      s.inverse_rate_pi = p;
+      const EvaluationReport r = evaluate(s, inverse(InverseKind::exact));
+      double worst = 0.0;
+      for (const double e : r.error) worst = std::max(worst, std::abs(e));
+      EXPECT_LT(worst, 1e-12) << (linear ? "linear term" : "no linear term") << ", " << rate_hz << " Hz";
+      EXPECT_LT(r.metrics.max_error_deg, 1e-12);
+      // none: the loop's centre line, (u_d - d) / (g + sum w).
+      const double slope = p.pi.linear_gain + 8.5;
+      const EvaluationReport none = evaluate(s, inverse(InverseKind::none));
+      for (std::size_t k = 0; k < none.t.size(); k += 37) EXPECT_NEAR(none.v[k], (none.u_d[k] - 30.0) / slope, 1e-12);
+      EXPECT_GT(none.metrics.rms_error_deg, 0.05);
+    }
+  }
+}
+
+TEST(RatePiPlant, SmoothTendsToTheExactInverseAsOmegaGrows) {
+  // No linear term: the exact command jumps by 2 f r_1 at each reversal and smooth ramps the
+  // first play's offset u_s = v - y over about 1/omega. As omega grows the zero-order-held
+  // filter's output becomes u_s one sample late, so the error on the rate PI's own plant
+  // falls towards that of v_exact - u_s[k] + u_s[k-1], computed here from the exact command
+  // (y the first play at f_k r_1, f_k from the command's last W = 20 inputs).
+  RatePiParams p = catheter_like_rate_pi(0.0, {0.05, 0.1, 0.2, 0.3});
+  p.rate_gain = 0.05;
+  EvaluationSetup s = servo_setup_at(1000.0);
+  s.inverse_rate_pi = p;
+  const std::vector<double> v = evaluate(s, inverse(InverseKind::exact)).v;
+  std::vector<double> late(v.size());
+  double y = v.front(), u_s_last = 0.0;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const double past = v[k >= 21 ? k - 21 : 0], last = v[k >= 1 ? k - 1 : 0];
+    const double f = 1.0 + p.rate_gain * std::abs(last - past) / (20 * 0.001) / p.rate_scale;
+    y = std::min(std::max(y, v[k] - f * 0.05), v[k] + f * 0.05);
+    const double u_s = v[k] - y;
+    late[k] = v[k] - u_s + (k > 0 ? u_s_last : u_s);
+    u_s_last = u_s;
+  }
+  const double limit = evaluate_motor_command(s, late).metrics.rms_error_deg;
+  EXPECT_GT(limit, 1e-6);
+  double last = INFINITY;
+  for (const double omega : {20.0, 200.0, 2000.0, 20000.0}) {
+    InverseOptions o = inverse(InverseKind::smooth);
+    o.omega = omega;
+    const double rms = evaluate_metrics(s, o).rms_error_deg;
+    EXPECT_LT(rms - limit, 0.5 * (last - limit)) << "omega " << omega;
+    last = rms;
+  }
+  EXPECT_NEAR(last, limit, 0.01 * limit);
+  s.inverse_rate_pi = catheter_like_rate_pi(1.5, {0.0, 0.1, 0.2, 0.3});
+  EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::smooth)).max_error_deg, 1e-12);
+  // zhou is a backlash's inverse.
+  EXPECT_THROW((void)evaluate_metrics(s, inverse(InverseKind::zhou)), FieldError);
+}
+
 TEST(ModelPlant, ABacklashShiftedByDeltaLeavesTheErrorMDelta) {
   // B'(v) = B(v - delta): under B's exact inverse the output is u_d - m delta once the
   // plant's start is wiped, so the max and the rms error are both m delta = 0.2 deg.

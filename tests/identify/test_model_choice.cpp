@@ -70,7 +70,7 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   EXPECT_EQ(doc.at("model"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("chosen"), "backlash");
   EXPECT_EQ(doc.at("model_selection").at("holdout"), 0.3);
-  EXPECT_EQ(doc.at("model_selection").at("candidates").size(), 2u);  // backlash, pi (auto:rate adds the rate pi)
+  ASSERT_EQ(doc.at("model_selection").at("candidates").size(), 3u);  // backlash, pi, pi:rate
   // Each candidate's numbers are recorded (the report draws them all): the chosen one's are the file's.
   const auto& chosen = doc.at("model_selection").at("candidates").at(0);
   EXPECT_EQ(chosen.at("model"), "backlash");
@@ -78,33 +78,36 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   const auto& pi = doc.at("model_selection").at("candidates").at(1).at("parameters");
   EXPECT_EQ(pi.at("model"), "pi");
   EXPECT_EQ(pi.at("weights").size(), pi.at("thresholds").size());
+  const auto& rate = doc.at("model_selection").at("candidates").at(2);
+  EXPECT_EQ(rate.at("model"), "pi:rate");
+  EXPECT_EQ(rate.at("parameters").at("variant"), "rate");
+  EXPECT_GE(rate.at("rms_held_out").get<double>(), doc.at("model_selection").at("candidates").at(0).at("rms_held_out").get<double>());
+  // auto:rate (its name while only compensate took the rate PI) is the same comparison.
   const auto with_rate = identify_auto(std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv", "motor",
                                        "output", "lap-rate.json", "auto:rate");
   EXPECT_EQ(with_rate.at("model_selection").at("chosen"), "backlash");
-  ASSERT_EQ(with_rate.at("model_selection").at("candidates").size(), 3u);
-  EXPECT_EQ(with_rate.at("model_selection").at("candidates").at(2).at("model"), "pi:rate");
+  EXPECT_EQ(with_rate.at("model_selection").at("candidates"), doc.at("model_selection").at("candidates"));
 }
 
 TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
   const std::string path = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
   CABLELASH_SKIP_WITHOUT(path);
+  // auto compares the backlash, the PI and the rate-dependent PI (every command takes each):
+  // both PIs beat the backlash held out, the rate PI the classical one (docs/models.md).
   const auto doc = identify_auto(path, "Tendon Disp.", "Angle x", "cath.json");
   EXPECT_EQ(doc.at("model"), "pi");
   const auto& c = doc.at("model_selection").at("candidates");
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.at(1).at("model"), "pi");
+  EXPECT_EQ(c.at(2).at("model"), "pi:rate");
   EXPECT_LT(c.at(1).at("rms_held_out").get<double>(), c.at(0).at("rms_held_out").get<double>());
+  EXPECT_LT(c.at(2).at("rms_held_out").get<double>(), c.at(1).at("rms_held_out").get<double>());
+  EXPECT_EQ(doc.at("model_selection").at("chosen"), "pi:rate");
+  EXPECT_EQ(doc.at("variant"), "rate");
   EXPECT_EQ(doc.at("thresholds").size(), 10u);
-  // auto compares the models every command takes: the classical PI is kept.
-  EXPECT_EQ(c.size(), 2u);
-  EXPECT_EQ(doc.at("model_selection").at("chosen"), "pi");
-  // auto:rate adds the rate-dependent PI, which beats the classical one held out (docs/models.md).
-  const auto rate = identify_auto(path, "Tendon Disp.", "Angle x", "cath-rate.json", "auto:rate");
-  const auto& cr = rate.at("model_selection").at("candidates");
-  ASSERT_EQ(cr.size(), 3u);
-  EXPECT_EQ(cr.at(2).at("model"), "pi:rate");
-  EXPECT_LT(cr.at(2).at("rms_held_out").get<double>(), cr.at(1).at("rms_held_out").get<double>());
-  EXPECT_EQ(rate.at("model_selection").at("chosen"), "pi:rate");
-  EXPECT_EQ(rate.at("variant"), "rate");
-  EXPECT_GT(rate.at("rate_gain").get<double>(), 0.0);
+  EXPECT_GT(doc.at("rate_gain").get<double>(), 0.0);
+  const auto alias = identify_auto(path, "Tendon Disp.", "Angle x", "cath-rate.json", "auto:rate");
+  EXPECT_EQ(alias.at("model_selection").at("candidates"), c);
 }
 
 TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {

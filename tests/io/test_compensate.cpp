@@ -74,7 +74,8 @@ TEST(Compensate, RequestProblemsNameTheField) {
 
 // A rate-dependent PI file: the exact command, fed to the recursion written out here from
 // the state the inverse starts in (every play at v0 = (u_d0 - d) / (g + sum w), the
-// window's inputs at v0), gives u_d back; none is the constant gain; smooth is refused.
+// window's inputs at v0), gives u_d back; none is the constant gain; smooth is exact
+// (a threshold-0 play); zhou is refused.
 TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
   const fs::path dir = fs::temp_directory_path() / "cablelash_test_compensate";
   fs::create_directories(dir);
@@ -119,10 +120,17 @@ TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
   q.inverse.kind = InverseKind::none;
   const CompensateReport none = run_compensate(q);
   for (std::size_t k = 0; k < v.size(); k += 250) EXPECT_NEAR(none.inverse.v[k], (u_d[k] - d) / slope, 1e-12);
+  // smooth: this PI has a threshold-0 play (no jumps), so smooth is exact; zhou is refused.
   q.inverse.kind = InverseKind::smooth;
+  q.inverse.zeta = 1.0;
+  q.inverse.omega = 30.0;
+  const CompensateReport smooth = run_compensate(q);
+  EXPECT_EQ(smooth.inverse.v, v);
+  EXPECT_EQ(smooth.settings, "inverse smooth of the rate-dependent PI, zeta 1, omega 30 rad/s");
+  q.inverse.kind = InverseKind::zhou;
   try {
     (void)run_compensate(q);
-    FAIL() << "smooth of a rate-dependent PI";
+    FAIL() << "zhou of a rate-dependent PI";
   } catch (const FieldError& e) {
     EXPECT_EQ(e.problem().field, "inverse");
   }

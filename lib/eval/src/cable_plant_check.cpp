@@ -28,7 +28,7 @@ CablePlantCheck check_cable_plant(const ModelFile& params, double amplitude, con
     c.slope = b->m;
     c.width = b->width();
   } else {
-    const auto model = params.model();
+    const auto model = params.model_at(1.0);  // slope and width at zero rate: any sample period
     c.slope = model->slope();
     c.amplitude = amplitude;
     c.width = model->width_at(amplitude);

@@ -61,21 +61,25 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
 /// value `u_d0`, as near as its plays allow (the state the PI inverse assumes): a play
 /// wider than the strokes keeps its start for ever, so a start at 0 would be an offset
 /// of the whole run.
-std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position, double u_d0) {
+/// A rate-dependent PI runs at the desired samples' mean period `dt` [s], from rest (its
+/// rate window filled with the first position).
+std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position, double u_d0,
+                                 double dt) {
   if (const auto* b = std::get_if<BacklashParams>(&model)) return apply_backlash(*b, position, 0.0);
+  if (const auto* r = std::get_if<RatePiParams>(&model)) return RatePiModel(*r, dt).apply_from(position, u_d0);
   return PiModel(std::get<PiParams>(model)).apply_from(position, u_d0);
 }
 
 PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ActuatorSimulation a = simulate_actuator(*s.actuator_model, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = model_output(plant_model_params(s), a.motor, s.u_d.front());
+  const std::vector<double> u = model_output(plant_model_params(s), a.motor, s.u_d.front(), sample_period_s(s));
   return {scaled(a.motor, 1.0 / kDeg), scaled(a.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), a.saturated, std::nullopt};
 }
 
 PlantSeries run_servo(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ServoRun r = simulate_servo(*s.servo, s.t, scaled(v_rad, kDeg));
-  const std::vector<double> u = model_output(plant_model_params(s), r.position, s.u_d.front());
+  const std::vector<double> u = model_output(plant_model_params(s), r.position, s.u_d.front(), sample_period_s(s));
   return {scaled(r.position, 1.0 / kDeg), scaled(r.rate, 1.0 / kDeg), std::vector<double>(s.t.size(), 0.0),
           scaled(u, 1.0 / kDeg), r.saturated, std::nullopt};
 }
@@ -94,7 +98,7 @@ PlantSeries run_backlash(const EvaluationSetup& s, const std::vector<double>& v_
   // A PI: the motor under its inertia load alone (validate() refuses a friction load, which
   // acts across a backlash's band), then the model on its angle.
   BacklashPlantRun r = run_backlash_plant(loaded_actuator(s), BacklashParams{1.0, 0.0, 0.0}, s.t, v_rad, s.integrator);
-  std::vector<double> u = scaled(model_output(model, scaled(r.motor_rad, kDeg), s.u_d.front()), 1.0 / kDeg);
+  std::vector<double> u = scaled(model_output(model, scaled(r.motor_rad, kDeg), s.u_d.front(), sample_period_s(s)), 1.0 / kDeg);
   return {std::move(r.motor_rad), std::move(r.motor_rate), std::move(r.torque), std::move(u), std::move(r.saturated),
           std::nullopt};
 }
@@ -109,20 +113,31 @@ PlantKind parse_plant_kind(const std::string& name) {
 
 std::string to_string(PlantKind kind) { return kind == PlantKind::backlash ? "backlash" : "cable"; }
 
-std::string model_kind(const ModelParams& params) { return params.index() == 0 ? "backlash" : "pi"; }
+std::string model_kind(const ModelParams& params) {
+  return params.index() == 0 ? "backlash" : params.index() == 1 ? "pi" : "pi:rate";
+}
+
+bool inverse_is_pi(const EvaluationSetup& s) noexcept { return s.inverse_pi || s.inverse_rate_pi; }
+
+double sample_period_s(const EvaluationSetup& s) {
+  if (s.t.size() < 2) throw DataError("desired output: needs at least 2 samples");
+  return (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
+}
 
 ModelParams plant_model_params(const EvaluationSetup& s) {
   if (s.plant_model) return s.plant_model->params;
-  if (s.inverse_pi) return *s.inverse_pi;
-  return s.backlash;
+  return inverse_model_params(s);
 }
 
 ModelParams inverse_model_params(const EvaluationSetup& s) {
+  if (s.inverse_rate_pi) return *s.inverse_rate_pi;
   if (s.inverse_pi) return *s.inverse_pi;
   return s.backlash;
 }
 
 std::vector<double> inverse_command(const EvaluationSetup& s, const InverseOptions& inverse) {
+  if (s.inverse_rate_pi)
+    return std::move(compute_pi_inverse(RatePiModel(*s.inverse_rate_pi, sample_period_s(s)), s.t, s.u_d, inverse).v);
   if (s.inverse_pi) return std::move(compute_pi_inverse(PiModel(*s.inverse_pi), s.t, s.u_d, inverse).v);
   return std::move(compute_inverse(s.backlash, s.t, s.u_d, inverse).v);
 }
@@ -131,14 +146,17 @@ void EvaluationSetup::validate() const {
   scenario.validate();
   backlash.validate("backlash: ");
   if (inverse_pi) inverse_pi->validate("inverse pi: ");
+  if (inverse_rate_pi) {
+    if (inverse_pi) throw UsageError("inverse: a classical PI and a rate-dependent PI: give one");
+    inverse_rate_pi->validate("inverse rate pi: ");
+  }
   if (plant_model) {
     if (plant != PlantKind::backlash)
       throw UsageError("plant model: " + plant_model->file + " is a model plant; the cable plant is the scenario's");
-    if (const auto* b = std::get_if<BacklashParams>(&plant_model->params)) b->validate(plant_model->file + ": ");
-    else std::get<PiParams>(plant_model->params).validate(plant_model->file + ": ");
+    std::visit([&](const auto& p) { p.validate(plant_model->file + ": "); }, plant_model->params);
   }
   if (plant == PlantKind::backlash && !servo && !actuator_model && load.coulomb_torque > 0.0 &&
-      std::holds_alternative<PiParams>(plant_model_params(*this)))
+      !std::holds_alternative<BacklashParams>(plant_model_params(*this)))
     throw UsageError("coulomb_torque: the cable's friction load acts across a backlash's band, and the plant is a PI "
                      "model: give --load none (or --coulomb-torque 0), --servo or --actuator");
   if (t.size() != u_d.size()) throw DataError("desired output: t and u_d differ in length");

@@ -193,7 +193,7 @@ void SweepSettings::validate() const {
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
   if (adaptive) {
     adaptive->validate();
-    if (setup.inverse_pi)
+    if (inverse_is_pi(setup))
       throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run "
                        "the sweep without --adaptive rls");
     if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
@@ -246,9 +246,9 @@ nlohmann::json settings_json(const SweepSettings& s) {
     doc["baselines"].erase("zhou_k_s_per_deg");
     doc["baselines"]["zhou_k_s_per_output_unit"] = s.zhou_k;
   }
-  if (e.inverse_pi) {
+  if (inverse_is_pi(e)) {
     doc["model"] = "pi";
-    doc["pi"] = to_json(ModelParams{*e.inverse_pi});
+    doc["pi"] = to_json(inverse_model_params(e));
   } else {
     doc[degrees ? "backlash_deg" : "backlash"] = {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}};
   }
@@ -986,6 +986,12 @@ nlohmann::json to_json(const EvaluationMetrics& m) {
 nlohmann::json to_json(const ModelParams& params) {
   if (const auto* b = std::get_if<BacklashParams>(&params))
     return {{"model", "backlash"}, {"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+  if (const auto* r = std::get_if<RatePiParams>(&params)) {
+    nlohmann::json j = to_json(ModelParams{r->pi});
+    j.update({{"variant", "rate"}, {"rate_gain", r->rate_gain}, {"rate_scale", r->rate_scale},
+              {"rate_window_s", r->rate_window_s}});
+    return j;
+  }
   const PiParams& p = std::get<PiParams>(params);
   return {{"model", "pi"}, {"thresholds", p.thresholds}, {"weights", p.weights}, {"linear_gain", p.linear_gain},
           {"offset", p.offset}};

@@ -269,7 +269,7 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
     scores.push_back(s);
   }
-  if (spec.rate) {  // pi:rate, or auto:rate
+  if (spec.rate || spec.kind == "auto") {  // pi:rate, or auto (auto:rate is its old name)
     RatePiFitOptions o;
     o.pi.operators = spec.operators;
     o.pi.thresholds = a.thresholds;
@@ -281,9 +281,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     ModelScore s{"pi:rate", "rate-dependent pi (" + std::to_string(q.thresholds.size()) + " operators, rate gain " +
                                 format_significant(f.params.rate_gain, 3) + ")",
                  simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
-                 // Not recorded among the candidates' numbers: the report reads those as
-                 // classical models (a rate file chosen is the file's own numbers).
-                 nullptr};
+                 {{"model", "pi"}, {"variant", "rate"}, {"thresholds", q.thresholds}, {"weights", q.weights},
+                  {"linear_gain", q.linear_gain}, {"offset", q.offset}, {"rate_gain", f.params.rate_gain},
+                  {"rate_scale", f.params.rate_scale}, {"rate_window_s", f.params.rate_window_s}}};
     nlohmann::json opt = src.options;
     opt["operators"] = q.thresholds.size();
     opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";

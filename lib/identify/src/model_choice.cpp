@@ -15,8 +15,8 @@ ModelSpec ModelSpec::parse(const std::string& spec) {
     m.kind = spec;
     return m;
   }
-  // auto compares the models every command takes; auto:rate adds the rate-dependent PI,
-  // which only compensate takes so far (docs/models.md).
+  // auto compares the backlash, the PI and the rate-dependent PI (every command takes each);
+  // auto:rate, its name while only compensate took the rate PI, is kept as the same.
   if (spec == "auto:rate") {
     m.kind = "auto";
     m.rate = true;

@@ -8,6 +8,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/io/file_io.hpp"
@@ -18,6 +19,12 @@
 namespace cablelash {
 
 namespace {
+
+/// The mean period of `t` [s] (the rate PI's model period; the logs are jittered).
+double mean_sample_period_s(const std::vector<double>& t) {
+  if (t.size() < 2) throw DataError("a rate-dependent PI needs at least two samples to know the sample period");
+  return (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+}
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
@@ -54,7 +61,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
   ValidateReport report;
   IdentifyRequest read = q.read;
   if (!q.cross) {
-    report.params = read_model_file(q.params_file);
+    report.params = read_model_file(q.params_file, PiVariants::rate);
     const nlohmann::json doc = parse_json_strict(read_file(q.params_file), q.params_file);
     // The columns the file was fitted on, unless given: a log of the same rig has them.
     const auto column = [&](const char* key) {
@@ -86,13 +93,18 @@ ValidateReport run_validate(const ValidateRequest& q) {
     series[i] = read_identify_log(one);
     if (q.cross) report.fits[i] = identify_series(one, series[i]).result.params;
   });
-  // The model interface: a params file of any kind (backlash, PI) scores the same way.
+  // The model interface: a params file of any kind (backlash, PI, rate PI) scores the same
+  // way. A rate PI runs at each log's mean sample period (as identify fitted it): one model
+  // per log.
+  const bool per_log = q.cross || report.params.rate_pi() != nullptr;
   std::vector<std::shared_ptr<const HysteresisModel>> models;
   if (q.cross)
     for (const BacklashParams& p : report.fits) models.push_back(ModelFile{p, read.input_unit, read.output_unit}.model());
+  else if (per_log)
+    for (const LoggedSeries& l : series) models.push_back(report.params.model_at(mean_sample_period_s(l.t)));
   else
     models.push_back(report.params.model());
-  const auto model = [&](std::size_t i) -> const HysteresisModel& { return *models[q.cross ? i : 0]; };
+  const auto model = [&](std::size_t i) -> const HysteresisModel& { return *models[per_log ? i : 0]; };
   if (q.cross) report.cross.assign(n, std::vector<double>(n, 0.0));
   for_each_log(n, q.threads, [&](std::size_t j) {
     report.logs[j].log = q.logs[j];
@@ -108,9 +120,15 @@ ValidateReport run_validate(const ValidateRequest& q) {
   const std::string& iu = report.input_unit;
   const std::string& ou = report.output_unit;
   nlohmann::json logs = nlohmann::json::array();
-  for (const LogValidation& l : report.logs) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const LogValidation& l = report.logs[j];
     nlohmann::json e = score_to_json(l.score, iu, ou);
     e["log"] = l.log;
+    if (!q.cross && report.params.rate_pi() != nullptr) {  // the period the rate's window counts
+      const auto& m = static_cast<const RatePiModel&>(*models[j]);
+      e["rate_window"] = {{"sample_period_s", m.sample_period_s()}, {"samples", m.window_samples()},
+                          {"window_s", m.params().rate_window_s}};
+    }
     logs.push_back(e);
   }
   nlohmann::json& doc = report.document;
@@ -168,8 +186,9 @@ std::string validate_summary(const ValidateReport& r) {
   const auto g = [](double x) { return format_significant(x, 4); };
   std::string o;
   if (r.cross.empty()) {
-    const std::shared_ptr<const HysteresisModel> m = r.params.model();
-    o = "validate: " + std::string(r.params.kind()) + " model, slope " + g(m->slope()) + " " + r.output_unit + "/" +
+    const std::shared_ptr<const HysteresisModel> m = r.params.model_at(1.0);  // the slope: at any period
+    const std::string kind = r.params.rate_pi() ? "rate-dependent pi" : std::string(r.params.kind());
+    o = "validate: " + kind + " model, slope " + g(m->slope()) + " " + r.output_unit + "/" +
         r.input_unit + " (rms, max, line in " + r.output_unit + ")\n";
     for (const LogValidation& l : r.logs)
       o += "  " + quote_for_message(l.log, 120) + ": rms " + g(l.score.rms) + ", max " + g(l.score.max) + ", line " +

@@ -137,30 +137,32 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
   return report;
 }
 
-/// compensate with a rate-dependent PI file: exact (RatePiModel::inverse, per sample) or
-/// none (the constant gain, as for the classical PI). The model runs at the desired
-/// samples' mean period (its rate window is that many samples of it).
+/// compensate with a rate-dependent PI file: its none, exact and smooth inverses
+/// (core/pi_inverse.hpp), the model at the desired samples' mean period (its rate window is
+/// that many samples of it).
 CompensateReport compensate_rate_pi(const CompensateRequest& request, const ModelFile& file, const Desired& d) {
   const InverseOptions& o = request.inverse;
-  if (o.kind != InverseKind::exact && o.kind != InverseKind::none)
-    throw FieldError(Problem{"inverse", to_string(o.kind),
-                             "the rate-dependent PI (\"variant\": \"rate\") has the exact and none inverses only"});
   const RatePiParams& p = *file.rate_pi();
   const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.t.size() - 1);  // [s]
   const RatePiModel model(p, dt);
-  const double gain = model.slope();
-  std::vector<double> v(d.u_d.size());
-  if (o.kind == InverseKind::none) {
-    for (std::size_t k = 0; k < v.size(); ++k) v[k] = (d.u_d[k] - p.pi.offset) / gain;
-  } else {
-    HysteresisState state = model.start((d.u_d.front() - p.pi.offset) / gain, d.u_d.front());
-    v = model.inverse(d.u_d, state);
-  }
+  if (d.t.size() >= 2)
+    if (auto problem = smooth_pole_problem(o, 1.0 / dt, "the desired samples")) throw FieldError(*problem);
+  const PiInverseResult r = compute_pi_inverse(model, d.t, d.u_d, o);
+  const std::vector<double>& v = r.v;
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k]))
       throw DataError("the command overflows at t = " + message_number(d.t[k]) + " s (desired " +
                       message_number(d.u_d[k]) + "): rescale the units, or the rate gain drives the thresholds away");
-  const std::string settings = "inverse " + to_string(o.kind) + " of the rate-dependent PI";
+  std::string settings = "inverse " + to_string(o.kind) + " of the rate-dependent PI";
+  if (o.kind == InverseKind::smooth)
+    settings += ", zeta " + format_number(o.zeta) + ", omega " + format_number(o.omega) + " rad/s";
+  std::vector<CsvColumn> columns{{"t", d.t}, {"u_d", d.u_d}, {"v", v}};
+  std::string units = "units: t [s], u_d [" + file.output_unit + "], v [" + file.input_unit + "]";
+  if (!r.u_s.empty()) {
+    columns.push_back({"u_s", r.u_s});
+    columns.push_back({"u_s_filtered", r.u_s_filtered});
+    units += ", u_s [" + file.input_unit + "], u_s_filtered [" + file.input_unit + "]";
+  }
   const std::vector<std::string> comments{
       std::string("cablelash ") + kVersion + " compensate",
       "desired: " + d.source,
@@ -170,11 +172,10 @@ CompensateReport compensate_rate_pi(const CompensateRequest& request, const Mode
           ", rate scale " + format_number(p.rate_scale) + " " + file.input_unit + "/s, window " +
           format_number(p.rate_window_s) + " s = " + std::to_string(model.window_samples()) +
           " samples of the desired series' mean period " + format_number(dt) + " s",
-      settings,
-      "units: t [s], u_d [" + file.output_unit + "], v [" + file.input_unit + "]",
+      settings, units,
       provenance_comment(provenance_to_json({content_hash(model_to_json(file).dump()), "", ""}))};
   OutputSet out;
-  out.add(request.output, format_csv({{"t", d.t}, {"u_d", d.u_d}, {"v", v}}, comments), "command");
+  out.add(request.output, format_csv(columns, comments), "command");
   out.commit();
   CompensateReport report;
   report.samples = d.t.size();

@@ -321,7 +321,7 @@ std::vector<std::pair<std::string, ModelFile>> recorded_models(const ParamsInput
       nlohmann::json doc = *numbers;
       doc["units"] = {{"input", p.model.input_unit}, {"output", p.model.output_unit}};
       const std::string label = detail::str_at(e, {"label"}, detail::str_at(e, {"model"}));
-      out.emplace_back(label, model_from_json(doc, p.path + ": model_selection: " + label));
+      out.emplace_back(label, model_from_json(doc, p.path + ": model_selection: " + label, PiVariants::rate));
     }
   if (out.empty()) out.emplace_back(std::string(p.model.kind()) + " (this file)", p.model);
   return out;
@@ -338,14 +338,17 @@ plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& p,
   d.output_unit = p.model.output_unit;
   d.title = "Models over the measured loop of " + std::filesystem::path(log.path).filename().string();
   const std::string chosen = detail::str_at(p.doc, {"model_selection", "chosen"});
+  // A rate PI runs at the log's mean sample period (as identify fitted it).
+  const double dt = log.t.size() >= 2 ? (log.t.back() - log.t.front()) / static_cast<double>(log.t.size() - 1) : 1.0;
   for (const auto& [label, file] : recorded_models(p)) {
-    const std::vector<double> u = file.model()->apply_from(log.v, log.u.front());
+    const std::vector<double> u = file.model_at(dt)->apply_from(log.v, log.u.front());
     double ss = 0.0;
     for (std::size_t i = 0; i < u.size(); ++i) ss += (u[i] - log.u[i]) * (u[i] - log.u[i]);
     const double r = std::sqrt(ss / static_cast<double>(u.size()));
     if (rms) rms->emplace_back(label, r);
     std::string name = label + ": rms " + format_significant(r, 3) + " " + d.output_unit;
-    if (!chosen.empty() && file.kind() == chosen) name += " (chosen)";
+    if (!chosen.empty() && (file.rate_pi() ? std::string("pi:rate") : std::string(file.kind())) == chosen)
+      name += " (chosen)";
     d.models.push_back({name, log.v, u});
   }
   // The chosen model first: drawn solid, the others dashed.
@@ -355,7 +358,7 @@ plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& p,
 }
 
 plot::Figure pi_weights_figure(const ParamsInput& p) {
-  const PiParams* pi = p.model.pi();
+  const PiParams* pi = p.pi_params();
   if (pi == nullptr) throw DataError(p.path + ": not a PI file (\"model\": \"pi\"): no weights to draw");
   plot::PiWeightsData d;
   d.thresholds = pi->thresholds;

@@ -67,7 +67,7 @@ ParamsInput read_params_input(const std::string& path) {
   in.path = path;
   in.doc = read_json_input(path);
   if (!in.doc.is_object()) throw DataError(path + ": not a parameter file (expected a JSON object)");
-  in.model = model_from_json(in.doc, path);
+  in.model = model_from_json(in.doc, path, PiVariants::rate);
   if (in.pi()) {
     in.params.input_unit = in.model.input_unit;
     in.params.output_unit = in.model.output_unit;

@@ -273,18 +273,27 @@ void model_comparison(Markdown& md, Figures& figs, const ParamsInput& p, const L
 /// A Prandtl–Ishlinskii file: its operators, fit, model comparison and figures.
 void pi_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInput* log) {
   const nlohmann::json& d = p.doc;
-  const PiParams& pi = *p.model.pi();
+  const PiParams& pi = *p.pi_params();
+  const RatePiParams* rate = p.model.rate_pi();
   const std::string iu = md_text(p.model.input_unit), ou = md_text(p.model.output_unit);
-  md.h2("Identified Prandtl–Ishlinskii model");
+  md.h2(rate ? "Identified rate-dependent Prandtl–Ishlinskii model" : "Identified Prandtl–Ishlinskii model");
   md.para("From " + code(p.path) + ", method " + md_text(str_at(d, {"method"}, "nnls")) +
           (str_at(d, {"inputs", "file"}).empty() ? "" : ", on the log " + code(str_at(d, {"inputs", "file"}))) +
-          ": u = g v + Σ w_i F_{r_i}[v] + d, " + std::to_string(pi.thresholds.size()) + " play operators.");
+          ": u = g v + Σ w_i F_{r_i}[v] + d, " + std::to_string(pi.thresholds.size()) + " play operators" +
+          (rate ? ", thresholds r_i (1 + β ρ / s) with ρ the input's speed over the last " +
+                      num(rate->rate_window_s) + " s (before the sample)."
+                : "."));
   const auto se = [&](const char* key) { return opt_num(num_at(d, {"standard_errors", key})); };
-  md.table({"parameter", "value", "standard error", "unit"},
-           {{"linear gain g", num(pi.linear_gain), se("linear_gain"), ou + "/" + iu},
-            {"offset d", num(pi.offset), se("offset"), ou},
-            {"slope on a long stroke g + Σ w_i", num(p.model.model()->slope()), "", ou + "/" + iu}},
-           {false, true, true, false});
+  std::vector<std::vector<std::string>> params = {
+      {"linear gain g", num(pi.linear_gain), se("linear_gain"), ou + "/" + iu},
+      {"offset d", num(pi.offset), se("offset"), ou},
+      {"slope on a long stroke g + Σ w_i", num(p.model.model_at(1.0)->slope()), "", ou + "/" + iu}};
+  if (rate) {
+    params.push_back({"rate gain β", num(rate->rate_gain), se("rate_gain"), "1"});
+    params.push_back({"rate scale s", num(rate->rate_scale), "", iu + "/s"});
+    params.push_back({"rate window", num(rate->rate_window_s), "", "s"});
+  }
+  md.table({"parameter", "value", "standard error", "unit"}, params, {false, true, true, false});
   std::vector<std::vector<std::string>> ops;
   const nlohmann::json* wse = node_at(d, {"standard_errors", "weights"});
   for (std::size_t i = 0; i < pi.thresholds.size(); ++i) {
@@ -798,7 +807,8 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     rows.push_back({"plant", a.plant.empty() ? "–" : md_text(a.plant)});
   }
   if (params && params->pi()) {
-    rows.push_back({"identified model", "Prandtl–Ishlinskii, " + std::to_string(params->model.pi()->thresholds.size()) +
+    rows.push_back({"identified model", std::string(params->model.rate_pi() ? "rate-dependent " : "") +
+                                            "Prandtl–Ishlinskii, " + std::to_string(params->pi_params()->thresholds.size()) +
                                             " operators (" + code(params->path) + ")"});
   } else if (params) {
     const ParamsFile& p = params->params;

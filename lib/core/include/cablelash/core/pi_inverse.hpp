@@ -14,6 +14,7 @@
 
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/core/pi_model.hpp"
+#include "cablelash/core/rate_pi_model.hpp"
 
 namespace cablelash {
 
@@ -31,5 +32,17 @@ struct PiInverseResult {
 /// The state compute_pi_inverse starts from: output u_d0 at the input the constant-gain
 /// inverse gives for it.
 [[nodiscard]] HysteresisState pi_inverse_start(const PiModel& model, double u_d0);
+
+/// The same kinds for the rate-dependent PI, at the model's sample period (its rate window
+/// counts samples of the desired series): none the constant gain (u_d - d)/(g + sum w_i);
+/// exact RatePiModel::inverse per sample; smooth the same decomposition as above with the
+/// first play of positive weight at its rate-widened threshold f_k r_1 (f_k the thresholds'
+/// factor along the exact command), exact where the PI has a linear term.
+[[nodiscard]] PiInverseResult compute_pi_inverse(const RatePiModel& model, const std::vector<double>& t,
+                                                 const std::vector<double>& u_d, const InverseOptions& options);
+
+/// The state the rate PI's inverse starts from: the classical start at the constant-gain
+/// input of u_d0, the rate window filled with it (at rest).
+[[nodiscard]] HysteresisState pi_inverse_start(const RatePiModel& model, double u_d0);
 
 }  // namespace cablelash

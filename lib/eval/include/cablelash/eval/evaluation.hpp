@@ -18,6 +18,7 @@
 
 #include "cablelash/core/backlash.hpp"
 #include "cablelash/core/pi_model.hpp"
+#include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
 #include "cablelash/eval/servo.hpp"
@@ -33,9 +34,10 @@ enum class PlantKind { backlash, cable };
 [[nodiscard]] PlantKind parse_plant_kind(const std::string& name);
 [[nodiscard]] std::string to_string(PlantKind kind);
 
-/// The numbers of a hysteresis model of either kind (a params file's "model").
-using ModelParams = std::variant<BacklashParams, PiParams>;
-[[nodiscard]] std::string model_kind(const ModelParams& params);  //!< "backlash" | "pi"
+/// The numbers of a hysteresis model of any kind (a params file's "model" and "variant").
+using ModelParams = std::variant<BacklashParams, PiParams, RatePiParams>;
+/// "backlash" | "pi" | "pi:rate" (identify's --model spelling of the rate-dependent PI).
+[[nodiscard]] std::string model_kind(const ModelParams& params);
 
 /// A model plant from a params file other than the inverse's (--plant params:FILE).
 struct PlantModel {
@@ -52,6 +54,10 @@ struct EvaluationSetup {
   /// The inverse is this PI (a PI params file) in place of `backlash`'s, and the model
   /// plant's model unless `plant_model`. The adaptive loop refuses it.
   std::optional<PiParams> inverse_pi;
+  /// The inverse is this rate-dependent PI (a "variant": "rate" file) instead, and the model
+  /// plant's model unless `plant_model`; both at the desired samples' mean period
+  /// (sample_period_s). Excludes inverse_pi; the adaptive loop refuses it.
+  std::optional<RatePiParams> inverse_rate_pi;
   /// The model plant's model when it is not the inverse's (backlash plant only).
   std::optional<PlantModel> plant_model;
   std::string input_unit = "deg";      //!< of v, the drive's position, c_r, c_l, thresholds (records only)
@@ -106,9 +112,14 @@ struct PlantSeries {
   std::optional<CvodeStats> stats;                           //!< cable plant only
 };
 
-/// The model plant's model: plant_model, else inverse_pi, else backlash.
+/// Whether the inverse is a PI of either variant (zhou and the backlash RLS do not apply).
+[[nodiscard]] bool inverse_is_pi(const EvaluationSetup& setup) noexcept;
+/// The desired samples' mean period [s]: the rate-dependent PI runs at it (inverse and plant).
+[[nodiscard]] double sample_period_s(const EvaluationSetup& setup);
+
+/// The model plant's model: plant_model, else inverse_rate_pi or inverse_pi, else backlash.
 [[nodiscard]] ModelParams plant_model_params(const EvaluationSetup& setup);
-/// The inverse's model: inverse_pi, else backlash.
+/// The inverse's model: inverse_rate_pi or inverse_pi, else backlash.
 [[nodiscard]] ModelParams inverse_model_params(const EvaluationSetup& setup);
 
 /// The command of `inverse` for setup's desired samples, with the inverse's model

@@ -32,7 +32,12 @@ struct ParamsInput {
   ParamsFile params;  //!< the backlash (of a PI file: its units only; see model)
   ModelFile model;    //!< the file's model, any kind
 
-  [[nodiscard]] bool pi() const noexcept { return model.pi() != nullptr; }
+  /// A PI of either variant (classical or rate-dependent).
+  [[nodiscard]] bool pi() const noexcept { return model.kind() == "pi"; }
+  /// The PI's operators (the rate variant's at zero rate); nullptr for a backlash.
+  [[nodiscard]] const PiParams* pi_params() const noexcept {
+    return model.rate_pi() != nullptr ? &model.rate_pi()->pi : model.pi();
+  }
 };
 [[nodiscard]] ParamsInput read_params_input(const std::string& path);
 
