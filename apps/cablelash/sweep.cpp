@@ -101,7 +101,7 @@ void run_sweep_command(const SweepArgs& a) {
   footprint.runs_at_once = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
   footprint.other_bytes = runs * kSweepRowBytes;
   footprint.other_what = message_number(runs) + " rows x " + message_number(kSweepRowBytes) + " B (--zeta x --omega)";
-  ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
+  ClosedLoopInputs in = build_closed_loop(a.loop, footprint);
   if (!a.quiet)
     for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
   SweepRequest request;
