@@ -11,7 +11,7 @@
 namespace cablelash {
 
 std::string samples_hash(std::initializer_list<std::span<const double>> series) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 1469598103934665603ull;  // not FNV-1a's basis: kept, files record it (series.hpp)
   for (const std::span<const double> s : series)
     for (const double x : s) {
       std::uint64_t bits = 0;

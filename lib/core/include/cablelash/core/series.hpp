@@ -26,6 +26,8 @@ struct SeriesRules {
 /// A 64-bit FNV-style hash (xor, multiply by the FNV prime) over the 64 bits of each
 /// sample of each series in turn, as 16 hex digits:
 /// the identity of what a file recorded (a params file's log), independent of its path.
+/// Its basis, 1469598103934665603, is one digit short of FNV-1a's; it is this hash's
+/// definition now, since every params file written records it (report compares them).
 [[nodiscard]] std::string samples_hash(std::initializer_list<std::span<const double>> series);
 
 /// The first problem with time `t` and the series `values` sampled at it, as a message
