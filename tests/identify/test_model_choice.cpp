@@ -106,6 +106,8 @@ TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
   EXPECT_EQ(doc.at("variant"), "rate");
   EXPECT_EQ(doc.at("thresholds").size(), 10u);
   EXPECT_GT(doc.at("rate_gain").get<double>(), 0.0);
+  // beta's standard error is recorded beside the others (rate_pi_fit.hpp: its curvature).
+  EXPECT_GT(doc.at("standard_errors").at("rate_gain").get<double>(), 0.0);
   const auto alias = identify_auto(path, "Tendon Disp.", "Angle x", "cath-rate.json", "auto:rate");
   EXPECT_EQ(alias.at("model_selection").at("candidates"), c);
 }

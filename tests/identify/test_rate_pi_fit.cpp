@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -135,4 +136,47 @@ TEST(RatePiFit, CatheterLogsSecondHalvesWithinTheBenchsFigures) {
               << fit.time_s << " s\n";
   }
   EXPECT_LE(sum / 5.0, bench_sum / 5.0 + 0.02);
+}
+
+// beta's standard error against its spread over 20 seeded noise realisations of one rate-PI
+// log (the recursion above, beta 0.3, white noise of 0.05 output units). The standard error
+// leaves out the noise of the weights fitted on the fit share (rate_pi_fit.hpp), so the
+// spread should come out above it, but not by much: the selection score's residuals carry
+// most of it. With 20 seeds the sample standard deviation is itself uncertain by about
+// 1/sqrt(2 x 19) = 16 %: the ratio spread / se must lie in [0.75, 2] (seen: 1.27).
+TEST(RatePiFit, TheRateGainsStandardErrorIsItsSpreadOverNoiseSeeds) {
+  const double dt = 0.002;
+  const long W = 25;
+  std::vector<double> t, v;
+  for (int k = 0; k < 8000; ++k) {
+    t.push_back(dt * k);
+    v.push_back(2.0 * std::sin(2.0 * std::numbers::pi * 0.3 * t.back()) +
+                0.8 * std::sin(2.0 * std::numbers::pi * 1.1 * t.back() + 0.5));
+  }
+  const std::vector<double> r{0.0, 0.3, 0.6, 0.9, 1.2}, w{0.5, 1.0, 0.0, 0.7, 0.3};
+  const double d = 2.0, beta = 0.3, s = median_rate(v, dt, W);
+  const std::vector<double> clean = rate_pi_reference(v, dt, W, r, w, d, beta, s);
+  std::vector<double> betas;
+  double se = 0.0;
+  const int seeds = 20;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<double> u = clean;
+    for (double& x : u) x += noise(rng);
+    RatePiFitOptions o;
+    o.pi.thresholds = r;
+    const RatePiFitResult f = fit_rate_pi(t, v, u, o);
+    ASSERT_TRUE(std::isfinite(f.rate_gain_error)) << "seed " << seed;
+    betas.push_back(f.params.rate_gain);
+    se += f.rate_gain_error / seeds;
+  }
+  double mean = 0.0, ss = 0.0;
+  for (double b : betas) mean += b / seeds;
+  for (double b : betas) ss += (b - mean) * (b - mean);
+  const double spread = std::sqrt(ss / (seeds - 1));
+  std::cout << "beta " << mean << ", spread " << spread << ", standard error " << se << "\n";
+  EXPECT_NEAR(mean, beta, 3.0 * spread / std::sqrt(static_cast<double>(seeds)) + 1e-4);
+  EXPECT_GE(spread / se, 0.75);
+  EXPECT_LE(spread / se, 2.0);
 }

@@ -146,6 +146,13 @@ nlohmann::json rate_pi_document(const RatePiFitResult& f, const IdentifySource& 
   file.output_unit = s.output_unit;
   const nlohmann::json base = model_to_json(file);
   for (const char* key : {"variant", "rate_gain", "rate_scale", "rate_window_s", "units"}) doc[key] = base.at(key);
+  doc["standard_errors"]["rate_gain"] =
+      std::isfinite(f.rate_gain_error) ? nlohmann::json(f.rate_gain_error) : nlohmann::json(nullptr);
+  doc["standard_errors"]["rate_gain_note"] =
+      "one sigma from the curvature of the selection score's sum of squares at rate_gain +- " +
+      message_number(f.rate_gain_error_step) +
+      " (the weights refitted at each), sigma^2 from the scored residuals; conditional on the fitted share's "
+      "weights and assuming independent residuals (null: the score is not convex there)";
   nlohmann::json search = nlohmann::json::array();
   for (const auto& [beta, rms] : f.search) search.push_back({{"rate_gain", beta}, {"rms", rms}});
   doc["rate_fit"] = {

@@ -136,6 +136,26 @@ RatePiFitResult fit_rate_pi(const std::vector<double>& t, const std::vector<doub
   PiFitOptions o = base;
   o.threshold_factors = factors(rate, n, beta, scale);
   out.fit = fit_pi(v, u, o);
+  // beta's standard error from the curvature of the criterion it minimises, the selection
+  // score's sum of squares Q(beta) (the weights refitted at each beta), at beta - h, beta,
+  // beta + h (one-sided from 0 where beta < h): se = sqrt(2 sigma^2 / Q''), sigma^2 = Q / m
+  // over the m scored samples. Conditional on the weights of the fitted share: their noise
+  // is left out, so it is somewhat optimistic (docs/models.md measures by how much).
+  {
+    const double h = std::max(0.02, 0.1 * beta);
+    const double b0 = beta >= h ? beta - h : 0.0;
+    const double m = static_cast<double>(n - cut.front());
+    const std::size_t tried = out.search.size();
+    double q[3];
+    for (int i = 0; i < 3; ++i) {
+      const double e_i = score(b0 + i * h);
+      q[i] = e_i * e_i * m;
+    }
+    out.search.resize(tried);  // the search lists beta's choice only
+    const double curvature = (q[0] - 2.0 * q[1] + q[2]) / (h * h);
+    out.rate_gain_error = curvature > 0.0 ? std::sqrt(2.0 * (q[1] / m) / curvature) : std::numeric_limits<double>::quiet_NaN();
+    out.rate_gain_error_step = h;
+  }
   p.pi = out.fit.params;
   p.rate_gain = beta;
   out.params = p;

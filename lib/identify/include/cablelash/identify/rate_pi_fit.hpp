@@ -9,7 +9,7 @@
 // scored (simulated) on the rest, over the grid `rate_gains`, then refined by golden
 // section between the best grid point's neighbours; the weights are then refitted on the
 // whole fit part at that beta. The weights' standard errors are fit_pi's at the chosen
-// beta (conditional on it).
+// beta (conditional on it); beta's from the score's curvature (RatePiFitResult).
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -40,6 +40,11 @@ struct RatePiFitResult {
   double selection_rms = 0.0;     //!< [output unit] the chosen beta's rms on the fit part's last share
   std::vector<std::pair<double, double>> search;  //!< (beta [-], that rms [output unit]) in the order tried
   double time_s = 0.0;            //!< [s] wall time
+  /// [-] one sigma of beta from the curvature of the selection score's sum of squares at
+  /// beta +- rate_gain_error_step, sigma^2 from the scored residuals (conditional on the
+  /// fitted share's weights; NaN where the score is not convex there)
+  double rate_gain_error = 0.0;
+  double rate_gain_error_step = 0.0;  //!< [-] h
 };
 
 /// rho_k = |v_{k-1} - v_{k-1-W}| / (W dt), inputs before the series at v_0 (the model's rate).
