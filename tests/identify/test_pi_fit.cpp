@@ -1,5 +1,6 @@
 #include "cablelash/identify/pi_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -161,25 +162,37 @@ TEST(FitPi, BadOptionsNameTheField) {
   EXPECT_THROW((void)fit_pi(std::vector<double>(20, 1.0), std::vector<double>(20, 0.0), PiFitOptions{}), DataError);
 }
 
-// The issue's done-when: fitted on the first half of each catheter log, scored on the
-// second (the model simulated over the whole log from its first output).
+// The issue's done-when: fitted on the first half of each catheter log (by time, as
+// `identify --model pi --holdout 0.5` splits it), scored on the second (the model
+// simulated over the whole log from its first output), with the default fit (ten plays
+// over half the fit half's input range, no robust loss): at most the independent
+// ten-operator figure + 0.05 deg (data_1_1: at most 0.75). The figures are
+// bench/pi_reference_fit.py's (numpy, its own NNLS; the issue's 0.70, 0.78, 0.89, 0.96,
+// 1.07): the same structure, so cablelash's fit is also that figure, to 2e-3.
 TEST(FitPi, CatheterLogsSecondHalvesWithinTheIssuesBounds) {
-  const double bound[] = {0.75, 0.78, 0.89, 0.96, 1.07};  // [deg]
+  const double reference[] = {0.7015, 0.7803, 0.8904, 0.9658, 1.0709};  // [deg] bench/pi_reference_fit.py
+  // With huber:0.5 the fit is below the issue's figures themselves (docs/models.md).
+  const double huber_below[] = {0.75, 0.78, 0.89, 0.96, 1.07};  // [deg]
   for (int f = 1; f <= 5; ++f) {
     const std::string path = cablelash::testing::shared_file("data/tendon-catheter/data_1_" + std::to_string(f) + ".csv");
     CABLELASH_SKIP_WITHOUT(path);
-    const CsvTable t = read_csv(path, {ColumnSelector::parse("Tendon Disp."), ColumnSelector::parse("Angle x")});
-    const std::vector<double>& v = t.columns[0];
-    const std::vector<double>& u = t.columns[1];
-    const std::size_t half = v.size() / 2;
+    const CsvTable t = read_csv(path, {ColumnSelector::parse("Time"), ColumnSelector::parse("Tendon Disp."),
+                                       ColumnSelector::parse("Angle x")});
+    const std::vector<double>& v = t.columns[1];
+    const std::vector<double>& u = t.columns[2];
+    const std::size_t half = fit_samples(t.columns[0], 0.5);
+    const std::vector<double> vf(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half));
+    const std::vector<double> uf(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(half));
+    const double held_out = simulated_rms(PiModel(fit_pi(vf, uf).params), v, u, half, v.size());
+    const double bound = std::min(reference[f - 1] + 0.05, f == 1 ? 0.75 : INFINITY);
+    EXPECT_LE(held_out, bound) << "data_1_" << f;
+    EXPECT_NEAR(held_out, reference[f - 1], 2e-3) << "data_1_" << f << ": the independent fit's figure";
     PiFitOptions o;
-    o.operators = 10;
     o.loss = RobustLoss::parse("huber:0.5");
-    const PiFitResult fit = fit_pi({v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half)},
-                                   {u.begin(), u.begin() + static_cast<std::ptrdiff_t>(half)}, o);
-    const double held_out = simulated_rms(PiModel(fit.params), v, u, half, v.size());
-    EXPECT_LE(held_out, bound[f - 1]) << "data_1_" << f;
-    std::cout << "data_1_" << f << ": held-out rms " << held_out << " deg (bound " << bound[f - 1] << ")\n";
+    const double huber = simulated_rms(PiModel(fit_pi(vf, uf, o).params), v, u, half, v.size());
+    EXPECT_LE(huber, huber_below[f - 1]) << "data_1_" << f;
+    std::cout << "data_1_" << f << ": held-out rms " << held_out << " deg (bound " << bound << "), huber:0.5 " << huber
+              << " deg\n";
   }
 }
 
