@@ -2,7 +2,8 @@
 # End-to-end: the closed loop with models of any kind (issues 15 and 16) on two logs of
 # one device, mm in, deg out: the PI inverse on the PI plant of log A with an ideal servo
 # tracks log B's output (rms <= 0.05 deg; the backlash inverse's error on the same run
-# is printed beside it), a sweep over the plants of both logs, the units of every file,
+# is printed beside it), a sweep over the plants of both logs, the rate PI in every
+# command, the units of every file,
 # and the plant file of other units refused (65).
 #   model_plants.sh CABLELASH SCRATCH shared SHARED_DIR   the catheter's data_1_1 and data_1_5 (skip 77 without)
 #   model_plants.sh CABLELASH SCRATCH generated GENERATOR  two logs of that shape (cablelash_catheter_shaped_log,
@@ -67,6 +68,30 @@ grep -q ',zhou,' p.csv && fail "a PI sweep ran a zhou baseline"
 "$bin" sweep --params pi_a.json --servo ideal "${desired[@]}" --zhou-k 1 -o z.csv -q 2> z.err
 [ $? -eq 2 ] && grep -q -- "--zhou-k: zhou is a backlash inverse; --params pi_a.json is a PI model" z.err ||
   fail "zhou of a PI: $(cat z.err)"
+# The rate-dependent PI of log A in every command: its exact and smooth inverses on its own
+# plant with an ideal servo (the identity: rms <= 1e-9 deg), zhou refused (2), a plant
+# of another command (params:), a sweep, validate and the report.
+run identify "$a" "${cols[@]}" --model pi:rate -o rate_a.json 2>/dev/null
+for inv in exact smooth; do
+  run evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse $inv --zeta 1 --omega 50 -o rate_$inv.csv -q
+  r=$(rms rate_$inv.csv.metrics.json)
+  python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) <= 1e-9 else 1)" "$r" ||
+    fail "the rate PI's $inv inverse on its own plant leaves $r deg"
+done
+grep -q '"variant": "rate"' rate_exact.csv.metrics.json || fail "the metrics do not record the rate PI's variant"
+"$bin" evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse zhou -o rz.csv -q 2> rz.err
+[ $? -eq 2 ] && grep -q -- "--inverse zhou: a backlash inverse; --params rate_a.json is a PI model" rz.err ||
+  fail "zhou of a rate PI: $(cat rz.err)"
+run evaluate --params pi_a.json --plant params:rate_a.json --servo ideal "${desired[@]}" -o on_rate.csv -q
+grep -q '"model": "pi:rate"' on_rate.csv.metrics.json || fail "the plant model is not recorded as pi:rate"
+run sweep --params rate_a.json --servo bandwidth=20 "${desired[@]}" --zeta 0.7:1.4:2 --omega 20:80:2 -o rs.csv -q
+grep -q '"variant":"rate"' rs.csv || fail "the rate PI sweep's settings do not record its variant"
+run validate --params rate_a.json "$b" -o rv.json -q
+grep -q '"rate_window"' rv.json || fail "validate does not record the rate window of the log it scored"
+if "$bin" report --help >/dev/null 2>&1; then
+  run report --params rate_a.json --log "$a" --evaluation rate_exact.csv -o rate_report -q
+  grep -q "rate gain β" rate_report/report.md || fail "the report has no rate gain row"
+fi
 # A plant file in other units: refused with both named.
 sed 's/"mm"/"cm"/g; s/deg\/mm/deg\/cm/g' pi_b.json > pi_cm.json
 "$bin" evaluate --params bl_a.json --plant params:pi_cm.json --servo ideal "${desired[@]}" -o x.csv -q 2> x.err
