@@ -102,14 +102,12 @@ TEST(RatePiFit, BadOptionsAndStillInputsAreRefused) {
 // Issue 16 item 2: fitted on the first half of each catheter log, scored on the second
 // (simulated over the whole log from its first output), against bench/pi_variants'
 // figures (docs/models.md): below the classical PI on every log (the issue's rule for
-// keeping a variant), at most the bench + 0.02 deg on data_1_1 .. data_1_4 and on average.
-// data_1_5 gets bench + 0.05: its beta chosen on the fit part (0.34 by golden section,
-// the bench's grid had 0.4) is below the one its second half wants (about 0.4-0.6 on every
-// log: beta chosen on earlier data comes out lower, docs/models.md), and the model's rate
-// stops one sample earlier than the bench's (causal for the inverse).
+// keeping a variant), at most the bench + 0.02 deg on every log and on average, with beta
+// chosen by the default rolling origin (60/70/80/90 %; data_1_5: 0.438 against the bench's
+// 0.423, where one split at 70 % left 0.472: docs/models.md lists the rules tried).
 TEST(RatePiFit, CatheterLogsSecondHalvesWithinTheBenchsFigures) {
   const double bench[] = {0.416, 0.435, 0.490, 0.575, 0.423};      // [deg] rate-dependent PI
-  const double margin[] = {0.02, 0.02, 0.02, 0.02, 0.05};          // [deg]
+  const double margin[] = {0.02, 0.02, 0.02, 0.02, 0.02};          // [deg]
   const double classical[] = {0.702, 0.780, 0.890, 0.966, 1.071};  // [deg] classical PI, same split
   double sum = 0.0, bench_sum = 0.0;
   for (int f = 1; f <= 5; ++f) {
@@ -166,6 +164,7 @@ TEST(RatePiFit, TheRateGainsStandardErrorIsItsSpreadOverNoiseSeeds) {
     for (double& x : u) x += noise(rng);
     RatePiFitOptions o;
     o.pi.thresholds = r;
+    o.selection_splits = {0.7};  // one split: the same standard error, a quarter of the default's time
     const RatePiFitResult f = fit_rate_pi(t, v, u, o);
     ASSERT_TRUE(std::isfinite(f.rate_gain_error)) << "seed " << seed;
     betas.push_back(f.params.rate_gain);

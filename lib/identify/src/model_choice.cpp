@@ -159,7 +159,8 @@ nlohmann::json rate_pi_document(const RatePiFitResult& f, const IdentifySource& 
       {"sample_period_s", f.sample_period_s},
       {"window_samples", rate_window_samples(f.params.rate_window_s, f.sample_period_s)},
       {"rate_scale_rule", "the median |dv/dt| > 0 of the fit part"},
-      {"rate_gain_rule", "fitted on the fit part's first share, the rms on its rest: a grid, then golden section"},
+      {"rate_gain_rule", "a rolling origin over the fit part: fitted before each split (60, 70, 80, 90 %), the "
+                         "rms up to the next; a grid, then golden section"},
       {"selection_rms", f.selection_rms},
       {"search", search},
       {"note", "the weights' standard errors are conditional on the chosen rate_gain"}};

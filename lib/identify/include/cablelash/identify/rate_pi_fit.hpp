@@ -5,8 +5,10 @@
 // a one-dimensional search around it. The rate scale s is the fit part's median |dv/dt|
 // (> 0) and the window is in seconds (W samples of the log's mean sample period).
 //
-// beta is chosen on the fit part alone: fitted on its first 70 % (`selection_splits`) and
-// scored (simulated) on the rest, over the grid `rate_gains`, then refined by golden
+// beta is chosen on the fit part alone, by a rolling origin (`selection_splits`, default
+// 60/70/80/90 %): fitted on the share before each split and scored (simulated) up to the
+// next one (the last: to the end), the rms over all scored samples, over the grid
+// `rate_gains`, then refined by golden
 // section between the best grid point's neighbours; the weights are then refitted on the
 // whole fit part at that beta. The weights' standard errors are fit_pi's at the chosen
 // beta (conditional on it); beta's from the score's curvature (RatePiFitResult).
@@ -26,7 +28,7 @@ struct RatePiFitOptions {
   std::vector<double> rate_gains = {0.0, 0.05, 0.1, 0.2, 0.4, 0.8, 1.6};  //!< [-] the grid, increasing, >= 0
   /// [-] increasing, in (0.1, 0.95): beta's candidates are fitted on the fit part's share
   /// before each split and scored up to the next (the last: to the end of the fit part).
-  std::vector<double> selection_splits = {0.7};
+  std::vector<double> selection_splits = {0.6, 0.7, 0.8, 0.9};
   int golden_iterations = 25;      //!< [-] >= 0 golden-section steps after the grid
 
   [[nodiscard]] CheckResult check() const;
