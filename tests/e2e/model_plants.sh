@@ -89,7 +89,8 @@ grep -q '"variant":"rate"' rs.csv || fail "the rate PI sweep's settings do not r
 run validate --params rate_a.json "$b" -o rv.json -q
 grep -q '"rate_window"' rv.json || fail "validate does not record the rate window of the log it scored"
 if "$bin" report --help >/dev/null 2>&1; then
-  run report --params rate_a.json --log "$a" --evaluation rate_exact.csv -o rate_report -q
+  # The sweep's settings and the run's metrics name the same params (one params_hash).
+  run report --params rate_a.json --log "$a" --sweep rs.csv --evaluation rate_exact.csv -o rate_report -q
   grep -q "rate gain β" rate_report/report.md || fail "the report has no rate gain row"
 fi
 # A plant file in other units: refused with both named.

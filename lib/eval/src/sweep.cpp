@@ -506,8 +506,14 @@ Provenance sweep_provenance(const nlohmann::json& settings) {
     }
     if (settings.contains("pi")) {
       const nlohmann::json& pi = settings.at("pi");
-      model.params = PiParams{pi.at("thresholds").get<std::vector<double>>(), pi.at("weights").get<std::vector<double>>(),
-                              pi.at("linear_gain").get<double>(), pi.at("offset").get<double>()};
+      const PiParams classical{pi.at("thresholds").get<std::vector<double>>(),
+                               pi.at("weights").get<std::vector<double>>(), pi.at("linear_gain").get<double>(),
+                               pi.at("offset").get<double>()};
+      if (pi.value("variant", "") == "rate")  // the rate PI hashes its rate's numbers too
+        model.params = RatePiParams{classical, pi.at("rate_gain").get<double>(), pi.at("rate_scale").get<double>(),
+                                    pi.at("rate_window_s").get<double>()};
+      else
+        model.params = classical;
     } else {
       const nlohmann::json& b = settings.contains("backlash") ? settings.at("backlash") : settings.at("backlash_deg");
       model.params = BacklashParams{b.at("m").get<double>(), b.at("c_r").get<double>(), b.at("c_l").get<double>()};
