@@ -304,6 +304,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     const auto& d = doc;
     o += "identify (rate-dependent pi, " + std::to_string(d.at("thresholds").size()) +
          " operators, NNLS at each rate gain): rate gain " + format_significant(d.at("rate_gain").get<double>(), 4) +
+         (d.at("standard_errors").at("rate_gain").is_number()
+              ? " +- " + format_significant(d.at("standard_errors").at("rate_gain").get<double>(), 2)
+              : std::string()) +
          ", rate scale " + format_significant(d.at("rate_scale").get<double>(), 4) + " " + src.input_unit +
          "/s, window " + message_number(d.at("rate_window_s").get<double>()) + " s (" +
          std::to_string(d.at("rate_fit").at("window_samples").get<std::size_t>()) + " samples), linear gain " +
