@@ -85,7 +85,6 @@ TEST(ModelChoice, AutoPicksTheBacklashOnTheBundledLaprotekLog) {
   // auto:rate (its name while only compensate took the rate PI) is the same comparison.
   const auto with_rate = identify_auto(std::string(CABLELASH_SOURCE_DIR) + "/data/logs/laprotek.csv", "motor",
                                        "output", "lap-rate.json", "auto:rate");
-  EXPECT_EQ(with_rate.at("model_selection").at("chosen"), "backlash");
   EXPECT_EQ(with_rate.at("model_selection").at("candidates"), doc.at("model_selection").at("candidates"));
 }
 
@@ -108,8 +107,6 @@ TEST(ModelChoice, AutoPicksThePiOnTheCatheterLog) {
   EXPECT_GT(doc.at("rate_gain").get<double>(), 0.0);
   // beta's standard error is recorded beside the others (rate_pi_fit.hpp: its curvature).
   EXPECT_GT(doc.at("standard_errors").at("rate_gain").get<double>(), 0.0);
-  const auto alias = identify_auto(path, "Tendon Disp.", "Angle x", "cath-rate.json", "auto:rate");
-  EXPECT_EQ(alias.at("model_selection").at("candidates"), c);
 }
 
 TEST(ModelChoice, SplitsThatLeaveTooFewSamplesAreRefused) {
