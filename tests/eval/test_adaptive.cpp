@@ -143,6 +143,19 @@ TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPi) {
   s.actuator_model = ActuatorModel{};
   EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("is a PI"),
             std::string::npos);
+  s.actuator_model.reset();
+  // A rate-dependent PI, as the plant or as the inverse, is refused by name (RLS estimates
+  // a backlash or a classical PI).
+  const RatePiParams rate{PiParams{{0.5, 2.0}, {0.6, 0.4}, 0.05, 0.2}, 0.3, 1.0, 0.02};
+  s.plant_model->params = rate;
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
+                .find("the plant model is a rate-dependent PI"),
+            std::string::npos);
+  s.plant_model.reset();
+  s.inverse_rate_pi = rate;
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
+                .find("the inverse is a rate-dependent PI"),
+            std::string::npos);
 }
 
 TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunBitForBit) {

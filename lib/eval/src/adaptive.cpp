@@ -880,17 +880,17 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
       return evaluate_adaptive(on, inverse, adaptive, drift);
     }
   }
-  // The loop steps the scenario's motor, an identified actuator or the cable plant; a
-  // position servo is not built into it (it was ignored before: say so instead).
-  if (setup.servo)
-    throw UsageError("adaptive: --servo is not built into the adaptive loop (its motor is the scenario's, --actuator "
-                     "or the cable plant): run it without --servo");
   if (setup.inverse_rate_pi)
     throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a rate-dependent "
                      "PI (\"variant\": \"rate\"): run it without --adaptive rls");
   if (setup.plant == PlantKind::backlash && std::holds_alternative<RatePiParams>(plant_model_params(setup)))
     throw UsageError("adaptive: the adaptive loop steps a backlash or a classical PI plant; the plant model is a "
                      "rate-dependent PI: run it without --adaptive rls");
+  // The loop steps the scenario's motor, an identified actuator or the cable plant; a
+  // position servo is not built into it (it was ignored before: say so instead).
+  if (setup.servo)
+    throw UsageError("adaptive: --servo is not built into the adaptive loop (its motor is the scenario's, --actuator "
+                     "or the cable plant): run it without --servo");
   const bool pi_inverse = setup.inverse_pi.has_value();
   std::optional<PiParams> pi_plant;  // the model plant's model when it is a PI
   if (setup.plant == PlantKind::backlash)
