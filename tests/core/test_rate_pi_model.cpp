@@ -132,6 +132,30 @@ TEST(RatePiModel, ExactInverseMakesTheModelOutputTheDesiredOne) {
   }
 }
 
+TEST(RatePiModel, AnInverseStepWithAGivenFactorMakesThatPisOutputTheDesiredOne) {
+  // Whatever factor f is given (here a fixed sequence, not the commands' rate), the step's
+  // command v and the plays it leaves give g v + sum w_i z_i + d = u_d, the plays being
+  // the recursion z_i = clamp(z_i, v - f r_i, v + f r_i) written out here.
+  const RatePiParams p = example(0.4, 0.3);
+  const RatePiModel model(p, 0.001);
+  HysteresisState s = model.start(0.0, rest_output(p, 0.0));
+  std::vector<double> z(p.pi.thresholds.size(), 0.0);
+  double worst = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double u_d = 30.0 + 3.0 * std::sin(0.004 * k) + 0.5 * std::sin(0.031 * k);
+    const double f = 1.0 + 0.5 * std::abs(std::sin(0.002 * k));
+    const double v = model.inverse_step(s, u_d, f);
+    double y = p.pi.linear_gain * v + p.pi.offset;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      z[i] = std::clamp(z[i], v - f * p.pi.thresholds[i], v + f * p.pi.thresholds[i]);
+      y += p.pi.weights[i] * z[i];
+    }
+    worst = std::max(worst, std::abs(y - u_d));
+    ASSERT_EQ(s.v, v);
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
 TEST(RatePiModel, BadParamsNameTheirField) {
   auto problem = [](RatePiParams p) { return p.check().value().field; };
   RatePiParams p = example(0.4, 0.5);

@@ -77,55 +77,47 @@ std::vector<double> RatePiModel::apply(const std::vector<double>& v, HysteresisS
   return u;
 }
 
-std::vector<double> RatePiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
+double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f) const {
   const std::vector<double>& r = p_.pi.thresholds;
   const std::vector<double>& w = p_.pi.weights;
   const double slope_outside = slope();  // every play dragged: g + sum w_i (> 0 by check())
+  auto output = [&](double x) {
+    double u = p_.pi.linear_gain * x + p_.pi.offset;
+    for (std::size_t i = 0; i < r.size(); ++i) u += w[i] * std::clamp(state.memory[i], x - f * r[i], x + f * r[i]);
+    return u;
+  };
   std::vector<double> b;
-  std::vector<double> ub;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (w[i] > 0.0) {
+      b.push_back(state.memory[i] - f * r[i]);
+      b.push_back(state.memory[i] + f * r[i]);
+    }
+  if (b.empty()) b.push_back(state.v);  // only the linear term
+  std::sort(b.begin(), b.end());
+  std::vector<double> ub(b.size());
+  for (std::size_t j = 0; j < b.size(); ++j) ub[j] = output(b[j]);
+  const std::size_t m = b.size();
+  // The input where u(v) = target on the piecewise-linear curve through (b, ub), extended
+  // outside with the slope of every play dragged; `index` the first breakpoint past it.
+  auto solve = [&](std::ptrdiff_t index) {
+    if (index == 0) return b[0] - (ub[0] - u_d) / slope_outside;
+    if (static_cast<std::size_t>(index) == m) return b[m - 1] + (u_d - ub[m - 1]) / slope_outside;
+    const auto j = static_cast<std::size_t>(index);
+    return b[j - 1] + (u_d - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
+  };
+  // lo: the least v with u(v) >= target; hi: the greatest v with u(v) <= target.
+  const double lo = solve(std::lower_bound(ub.begin(), ub.end(), u_d) - ub.begin());
+  const double hi = solve(std::upper_bound(ub.begin(), ub.end(), u_d) - ub.begin());
+  const double v = lo < hi ? std::clamp(state.v, lo, hi) : 0.5 * (lo + hi);
+  // step() with this factor (the thresholds the command was chosen for).
+  for (std::size_t i = 0; i < r.size(); ++i) state.memory[i] = std::clamp(state.memory[i], v - f * r[i], v + f * r[i]);
+  push_input(state, v);
+  return v;
+}
+
+std::vector<double> RatePiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
   std::vector<double> v(u_d.size());
-  for (std::size_t k = 0; k < u_d.size(); ++k) {
-    const double f = threshold_factor(state);
-    auto output = [&](double x) {
-      double u = p_.pi.linear_gain * x + p_.pi.offset;
-      for (std::size_t i = 0; i < r.size(); ++i) u += w[i] * std::clamp(state.memory[i], x - f * r[i], x + f * r[i]);
-      return u;
-    };
-    b.clear();
-    for (std::size_t i = 0; i < r.size(); ++i)
-      if (w[i] > 0.0) {
-        b.push_back(state.memory[i] - f * r[i]);
-        b.push_back(state.memory[i] + f * r[i]);
-      }
-    if (b.empty()) b.push_back(state.v);  // only the linear term
-    std::sort(b.begin(), b.end());
-    ub.resize(b.size());
-    for (std::size_t j = 0; j < b.size(); ++j) ub[j] = output(b[j]);
-    const double target = u_d[k];
-    const std::size_t m = b.size();
-    // lo: the least v with u(v) >= target; hi: the greatest v with u(v) <= target.
-    double lo, hi;
-    const auto first_ge = std::lower_bound(ub.begin(), ub.end(), target) - ub.begin();
-    if (first_ge == 0)
-      lo = b[0] - (ub[0] - target) / slope_outside;
-    else if (static_cast<std::size_t>(first_ge) == m)
-      lo = b[m - 1] + (target - ub[m - 1]) / slope_outside;
-    else {
-      const auto j = static_cast<std::size_t>(first_ge);
-      lo = b[j - 1] + (target - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
-    }
-    const auto after_le = std::upper_bound(ub.begin(), ub.end(), target) - ub.begin();  // first > target
-    if (after_le == 0)
-      hi = b[0] - (ub[0] - target) / slope_outside;
-    else if (static_cast<std::size_t>(after_le) == m)
-      hi = b[m - 1] + (target - ub[m - 1]) / slope_outside;
-    else {
-      const auto j = static_cast<std::size_t>(after_le);
-      hi = b[j - 1] + (target - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
-    }
-    v[k] = lo < hi ? std::clamp(state.v, lo, hi) : 0.5 * (lo + hi);
-    (void)step(state, v[k]);
-  }
+  for (std::size_t k = 0; k < u_d.size(); ++k) v[k] = inverse_step(state, u_d[k], threshold_factor(state));
   return v;
 }
 

@@ -60,6 +60,11 @@ class RatePiModel final : public HysteresisModel {
   [[nodiscard]] double sample_period_s() const noexcept { return dt_; }
   [[nodiscard]] std::size_t window_samples() const noexcept { return window_; }
 
+  /// One sample of the exact inverse with the thresholds' factor `factor` (inverse() passes
+  /// threshold_factor(state)): the input that makes the output u_d with thresholds
+  /// factor r_i, `state` advanced by it with those thresholds.
+  double inverse_step(HysteresisState& state, double u_d, double factor) const;
+
   /// The thresholds' factor 1 + beta rho / s for the inputs in `state` (the next sample's).
   [[nodiscard]] double threshold_factor(const HysteresisState& state) const;
 
