@@ -273,38 +273,108 @@ def compensate(params: Any, t: Any = None, u_d: Any = None, *, out: Optional[Pat
         return _read_table(flags["out"], as_frame)
 
 
-def simulate(scenario: str = "laprotek", *, out: Optional[PathLike] = None, as_frame: bool = False,
-             **options: Any):
-    """A simulated log of the cable-conduit plant (CVODE): ``cablelash simulate``.
-
-    scenario: bundled name (laprotek, polymer) or a scenario JSON. trajectory: the motor
-    command spec [deg] (default the scenario's), duration [s], rate [Hz], set={"plant.mu":
-    0.2}, truth=True, and the command's other flags. out: also write the log (and its
-    .meta.json) there. Returns the log's columns (t [s], command, motor, output [deg], ...)."""
-    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
-        flags = {"scenario": scenario, **options, "out": _output(out, folder, "log.csv"), "quiet": True}
-        _command("simulate", [], flags)
-        return _read_table(flags["out"], as_frame)
+def _set_words(options: Dict[str, Any]) -> Dict[str, Any]:
+    """``set={"plant.mu": 0.2}`` as the command's ``--set plant.mu=0.2`` words, once for both
+    the request and the equivalent command line."""
+    value = options.get("set")
+    if isinstance(value, Mapping):
+        options = {**options, "set": [f"{k}={_word(v)}" for k, v in value.items()]}
+    elif isinstance(value, str):
+        options = {**options, "set": [value]}
+    return {k: v for k, v in options.items() if v is not None and v is not False}
 
 
-def evaluate(params: Any, *, out: Optional[PathLike] = None, as_frame: bool = False,
-             **options: Any) -> Tuple[Any, Dict[str, Any]]:
-    """One closed-loop run of an inverse on a simulated plant: ``cablelash evaluate``.
+def _word(value: Any) -> str:
+    from ._flags import word
+    return word(value)
 
-    params: a parameter file, an IdentifyResult or its document. trajectory (desired output
-    [deg], e.g. "sine:amp=10,freq=0.1") or desired (a CSV); duration [s], rate [Hz] (1000),
-    settle [s] (10), inverse (smooth | exact | zhou | none), zeta [-], omega [rad/s], k,
-    plant (backlash | cable), scenario, servo, set, and the command's other flags.
-    out: also write the series CSV there (and its .metrics.json beside it).
-    Returns (series: t, u_d, v, theta_m, u, error, motor_rate, torque; the metrics JSON as a dict)."""
-    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
-        flags = {"params": _params_path(params, folder), **options, "out": _output(out, folder, "run.csv"),
-                 "quiet": True}
-        _command("evaluate", [], flags)
-        metrics_path = options.get("metrics") or flags["out"] + ".metrics.json"
-        with open(metrics_path) as f:
-            metrics = json.load(f)
-        return _read_table(flags["out"], as_frame), metrics
+
+def _memory_series(names: Sequence[str], arrays: Sequence[np.ndarray], as_frame: bool):
+    return _frame_or_columns(names, arrays, as_frame)
+
+
+def simulate(scenario: str = "laprotek", *, output: Optional[PathLike] = None, out: Optional[PathLike] = None,
+             as_frame: bool = False, return_metadata: bool = False, **options: Any):
+    """A simulated log of the cable-conduit plant (CVODE): ``cablelash simulate``, in memory.
+
+    scenario: bundled name (laprotek, polymer) or a scenario JSON (default laprotek).
+    trajectory: the motor command spec [deg] (default the scenario's), duration [s]
+    (default the scenario's), rate [Hz] (default the scenario's log rate), set={"plant.mu":
+    0.2} (scenario keys), truth=False (also the true states, rates [deg/s], tensions [N],
+    motor torque [N m]), angle_units "deg" (or "rad"), command= a CSV of the motor command
+    (time_col "t", command_col "command"), max_memory (bytes or "4G").
+    output (or out): also write the log CSV there and its metadata <output>.meta.json (or
+    meta=PATH), the command's files; without it no file is made.
+    Returns the log's columns (t [s], command, motor, output [angle unit], ...) as float64
+    arrays that own the library's buffers (no copy), or a DataFrame with as_frame=True;
+    with return_metadata=True, (columns, the metadata document as a dict).
+    Ctrl-C stops it between solver steps (KeyboardInterrupt, no file written)."""
+    global last_command
+    target = output if output is not None else out
+    opts = _set_words({"scenario": scenario, **options})
+    opts.pop("quiet", None)
+    argv = ["cablelash", "simulate", *to_flags(opts)]
+    if target is not None:
+        argv += ["-o", os.fspath(target)]
+    last_command = argv + ["--quiet"]
+    names, arrays, meta = _cablelash.simulate_arrays(opts, "" if target is None else os.fspath(target),
+                                                     last_command)
+    columns = _frame_or_columns(names, arrays, as_frame)
+    return (columns, json.loads(meta)) if return_metadata else columns
+
+
+def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[PathLike] = None,
+             out: Optional[PathLike] = None, as_frame: bool = False, **options: Any) -> Tuple[Any, Dict[str, Any]]:
+    """One closed-loop run of an inverse on a simulated plant: ``cablelash evaluate``, in memory.
+
+    params: a parameter file, an IdentifyResult or its document (dict).
+    The desired output [the params' output unit]: arrays t [s] (increasing) and u_d, or
+    trajectory="sine:amp=10,freq=0.1" with duration [s] (default the scenario's) and rate
+    [Hz] (default 1000), or desired= a CSV (time_col "t", value_col "u_d").
+    settle [s] (default 10: metrics count from then on); inverse none | exact | zhou |
+    smooth (default smooth), zeta [-] (default 1), omega [rad/s] (default 50), k [s/output
+    unit] (zhou); plant backlash (default) | cable | params:FILE; scenario (default
+    laprotek), servo "ideal" | "bandwidth=HZ[,zeta=Z,rate=R,accel=A]", actuator=FILE,
+    load cable | none, load_inertia [kg m^2], coulomb_torque [N m], integrator exponential |
+    rk4, switch_steps, set={...}, allow_mismatch; adaptive none | rls with forgetting,
+    update_rate [Hz], initial_params, initial_guess "m,c_r,c_l", estimates; drift none |
+    relaxation, drift_reference [s]; cycle [s]; max_memory.
+    output (or out): also write the series CSV there and its <output>.metrics.json (or
+    metrics=PATH), the command's files; without it no file is made.
+    Returns (series, metrics): the columns t [s], u_d, v [input unit], theta_m [input
+    unit], u, error [output unit], motor_rate [input unit/s], torque [N m] as float64
+    arrays that own the run's buffers (no copy), or a DataFrame with as_frame=True; the
+    metrics document (the command's .metrics.json) as a dict.
+    Ctrl-C stops it between steps (KeyboardInterrupt, no file written)."""
+    global last_command
+    target = output if output is not None else out
+    opts = _set_words(options)
+    opts.pop("quiet", None)
+    document = None
+    if isinstance(params, (str, os.PathLike)):
+        params_file = os.fspath(params)
+    elif isinstance(params, IdentifyResult):
+        params_file, document = "params.json", params.to_json()
+    elif isinstance(params, Mapping):
+        params_file, document = "params.json", json.dumps(params)
+    else:
+        raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
+    if (t is None) != (u_d is None):
+        raise UsageError("evaluate: give both t and u_d (or neither)")
+    arrays = (None, None) if t is None else (np.ascontiguousarray(t, dtype=np.float64),
+                                              np.ascontiguousarray(u_d, dtype=np.float64))
+    # The command line that makes the same files here: none where params or the desired
+    # output are in memory only.
+    argv: List[str] = []
+    if document is None and t is None:
+        argv = ["cablelash", "evaluate", "--params", params_file, *to_flags(opts)]
+        if target is not None:
+            argv += ["-o", os.fspath(target)]
+        argv.append("--quiet")
+        last_command = argv
+    names, columns, metrics, _notes = _cablelash.evaluate_arrays(
+        params_file, document, arrays[0], arrays[1], opts, "" if target is None else os.fspath(target), argv)
+    return _frame_or_columns(names, columns, as_frame), json.loads(metrics)
 
 
 def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, out: Optional[PathLike] = None,

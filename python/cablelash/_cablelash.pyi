@@ -34,6 +34,21 @@ def identify_arrays(t: Annotated[NDArray[numpy.float64], dict(shape=(None,), ord
     identify on arrays: (parameter document JSON bytes, warnings, summary, arrays copied).
     """
 
+def evaluate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).
+    """
+
+def simulate_arrays(options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).
+    """
+
+def is_library_buffer(a: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)]) -> bool:
+    """
+    True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, simulate's arrays: no copy was made).
+    """
+
 def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u0: float = 0.0) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:
     """
     The model of a parameter document (JSON text) over the input v [input unit] from output u0.

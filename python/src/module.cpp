@@ -7,6 +7,7 @@
 //    is released while it runs; Ctrl-C stops a sweep between runs (progress_hook).
 //  - the array calls (read_csv, identify_arrays, model_apply): numpy in and out, no file.
 // Errors are the cablelash error classes as Python exceptions (UsageError ... OutputError).
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -39,6 +40,10 @@
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
+#include "cablelash/core/budget.hpp"
+#include "cablelash/eval/evaluate_run.hpp"
+#include "cablelash/plant/simulate.hpp"
+#include "closed_loop_options.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -403,6 +408,234 @@ OwnedArray model_apply(const std::string& document, const Array& v, double u0) {
   return to_numpy(std::move(out));
 }
 
+// ---------------------------------------------------------------- requests in memory
+
+/// The files made next record `argv`, the command line that makes the same files in this
+/// folder (the Python wrapper's equivalent), or none where no command line would (arrays).
+void record_invocation(const std::vector<std::string>& argv) {
+  if (argv.empty()) {
+    cablelash::clear_invocation();
+    return;
+  }
+  cablelash::Invocation inv;
+  inv.argv = argv;
+  inv.cwd = std::filesystem::current_path().string();
+  cablelash::set_invocation(inv);
+}
+
+/// An unknown keyword, named as the flag it would be ("no_such" -> "--no-such").
+[[noreturn]] void unknown_keyword(const std::string& command, std::string key, const std::string& known) {
+  while (!key.empty() && key.back() == '_') key.pop_back();
+  std::replace(key.begin(), key.end(), '_', '-');
+  throw cablelash::UsageError("--" + key + ": not an option of " + command + " (its keywords: " + known + ")");
+}
+
+/// A keyword's value as text ("set": a list of KEY=VALUE).
+std::string text_of(nb::handle value) { return nb::cast<std::string>(nb::str(value)); }
+std::vector<std::string> texts_of(nb::handle value) {
+  if (nb::isinstance<nb::str>(value)) return {text_of(value)};
+  std::vector<std::string> out;
+  for (nb::handle item : value) out.push_back(text_of(item));
+  return out;
+}
+double memory_of(nb::handle value) {
+  return nb::isinstance<nb::str>(value) ? cablelash::parse_memory_size(text_of(value)) : nb::cast<double>(value);
+}
+
+/// One keyword of the closed loop (a flag of evaluate and sweep, Python-spelled) onto the
+/// request; false if it is not one.
+bool set_closed_loop_option(cablelash::ClosedLoopRequest& r, const std::string& key, nb::handle value) {
+  const auto num = [&] { return nb::cast<double>(value); };
+  if (key == "scenario") r.scenario = text_of(value);
+  else if (key == "servo") r.servo = text_of(value);
+  else if (key == "set") r.overrides = texts_of(value);
+  else if (key == "trajectory") r.trajectory = text_of(value);
+  else if (key == "desired") r.desired_file = text_of(value);
+  else if (key == "time_col") r.time_col = text_of(value);
+  else if (key == "value_col") r.value_col = text_of(value);
+  else if (key == "duration") r.duration_s = num();
+  else if (key == "rate") r.rate_hz = num();
+  else if (key == "settle") r.settle_s = num();
+  else if (key == "plant") r.plant = text_of(value);
+  else if (key == "load") r.load = text_of(value);
+  else if (key == "load_inertia") r.load_inertia = num();
+  else if (key == "coulomb_torque") r.coulomb_torque = num();
+  else if (key == "integrator") r.integrator = text_of(value);
+  else if (key == "switch_steps") r.switch_steps = nb::cast<int>(value);
+  else if (key == "actuator") r.actuator_file = text_of(value);
+  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
+  else if (key == "allow_mismatch") r.allow_mismatch = nb::cast<bool>(value);
+  else return false;
+  return true;
+}
+
+/// One keyword of evaluate onto its request; UsageError listing them for an unknown one.
+void set_evaluate_option(cablelash::EvaluateRequest& r, const std::string& key, nb::handle value) {
+  if (set_closed_loop_option(r.loop, key, value)) return;
+  const auto num = [&] { return nb::cast<double>(value); };
+  cablelash::AdaptiveRequest& ad = r.adaptive;
+  if (key == "inverse") r.inverse = text_of(value);
+  else if (key == "k") r.options.k = num();
+  else if (key == "zeta") r.options.zeta = num();
+  else if (key == "omega") r.options.omega = num();
+  else if (key == "metrics") r.metrics = text_of(value);
+  else if (key == "adaptive") ad.mode = text_of(value);
+  else if (key == "initial_params") ad.initial_params = text_of(value);
+  else if (key == "initial_guess") ad.initial_guess = text_of(value);
+  else if (key == "update_rate") ad.options.update_rate_hz = num();
+  else if (key == "forgetting") ad.options.forgetting = num();
+  else if (key == "estimates") ad.estimates = text_of(value);
+  else if (key == "drift") ad.drift = text_of(value);
+  else if (key == "drift_reference") ad.drift_reference_s = num();
+  else if (key == "cycle") ad.cycle_s = num();
+  else
+    unknown_keyword("evaluate", key,
+                    "scenario, servo, set, trajectory, desired, time_col, value_col, duration, rate, settle, plant, "
+                    "load, load_inertia, coulomb_torque, integrator, switch_steps, actuator, max_memory, "
+                    "allow_mismatch, inverse, k, zeta, omega, metrics, adaptive, initial_params, initial_guess, "
+                    "update_rate, forgetting, estimates, drift, drift_reference, cycle");
+}
+
+/// What the command's flag checks (CLI11) refuse before its callback, refused here in its words.
+void require_member(const std::string& flag, const std::string& value, std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (value == a) return;
+    list += (list.empty() ? "" : ",") + std::string(a);
+  }
+  throw cablelash::UsageError(flag + ": " + value + " not in {" + list + "}");
+}
+
+/// The columns of a report as (names, arrays owning the library's buffers).
+nb::tuple columns_to_numpy(std::vector<cablelash::CsvColumn>&& columns) {
+  std::vector<std::string> names;
+  nb::list arrays;
+  for (cablelash::CsvColumn& c : columns) {
+    names.push_back(c.name);
+    arrays.append(to_numpy(std::move(c.values)));
+  }
+  return nb::make_tuple(names, arrays);
+}
+
+/// evaluate in memory: the request from keywords, run_evaluate, the series as arrays that
+/// own the report's vectors (no copy) and the metrics document's text. `params_file`
+/// names the params (read unless `params_document` is given); t, u_d: the desired output
+/// as samples (or None); `output`: also write the command's files there ("" none).
+nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<std::string>& params_document,
+                          const std::optional<Array>& t, const std::optional<Array>& u_d, const nb::dict& options,
+                          const std::string& output, const std::vector<std::string>& argv) {
+  cablelash::EvaluateRequest request;
+  request.loop.params_file = params_file;
+  request.output = output;
+  for (auto [key, value] : options) set_evaluate_option(request, nb::cast<std::string>(key), value);
+  require_member("--inverse", request.inverse, {"none", "exact", "zhou", "smooth"});
+  require_member("--load", request.loop.load, {"cable", "none"});
+  require_member("--integrator", request.loop.integrator, {"exponential", "rk4"});
+  require_member("--adaptive", request.adaptive.mode, {"none", "rls"});
+  require_member("--drift", request.adaptive.drift, {"none", "relaxation"});
+  if (request.adaptive.mode != "rls")  // the estimator's options with no estimator, as the command
+    for (const char* key : {"forgetting", "estimates", "initial_params", "initial_guess", "update_rate"})
+      if (options.contains(key)) {
+        std::string flag = "--" + std::string(key);
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        throw cablelash::UsageError(flag + ": only with --adaptive rls");
+      }
+  if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("evaluate: give both t and u_d (or neither)");
+  std::vector<cablelash::CsvColumn> columns;
+  std::string metrics;
+  std::vector<std::string> notes;
+  {
+    nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
+    record_invocation(argv);
+    if (params_document)
+      request.loop.params = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file);
+    if (t) {
+      request.loop.desired_t = as_vector(*t);
+      request.loop.desired_u = as_vector(*u_d);
+    }
+    cablelash::cli::run_with_flags(cablelash::cli::kClosedLoopFlags, [&] {
+      cablelash::OutputSet out;
+      if (!output.empty()) cablelash::declare_evaluate_outputs(out, request);
+      cablelash::EvaluateReport report = cablelash::run_evaluate(request);
+      if (!output.empty()) {
+        cablelash::set_evaluate_outputs(out, request, report);
+        out.commit();
+      }
+      metrics = cablelash::format_json(report.metrics, "the metrics");
+      notes = report.inputs.notes;
+      cablelash::EvaluationReport& r = report.run;
+      const std::vector<std::string> names = cablelash::evaluate_column_names();
+      columns.push_back({names[0], std::move(r.t)});
+      columns.push_back({names[1], std::move(r.u_d)});
+      columns.push_back({names[2], std::move(r.v)});
+      columns.push_back({names[3], std::move(r.motor)});
+      columns.push_back({names[4], std::move(r.u)});
+      columns.push_back({names[5], std::move(r.error)});
+      columns.push_back({names[6], std::move(r.motor_rate)});
+      columns.push_back({names[7], std::move(r.torque)});
+    });
+  }
+  nb::tuple series = columns_to_numpy(std::move(columns));
+  return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes);
+}
+
+/// One keyword of simulate onto its request.
+void set_simulate_option(cablelash::SimulateRequest& r, const std::string& key, nb::handle value) {
+  if (key == "scenario") r.scenario = text_of(value);
+  else if (key == "set") r.overrides = texts_of(value);
+  else if (key == "command") r.command_file = text_of(value);
+  else if (key == "time_col") r.time_column = text_of(value);
+  else if (key == "command_col") r.command_column = text_of(value);
+  else if (key == "trajectory") r.trajectory = text_of(value);
+  else if (key == "duration") r.duration_s = nb::cast<double>(value);
+  else if (key == "rate") r.rate_hz = nb::cast<double>(value);
+  else if (key == "truth") r.truth = nb::cast<bool>(value);
+  else if (key == "angle_units") {
+    const std::string u = text_of(value);
+    require_member("--angle-units", u, {"deg", "rad"});
+    r.radians = u == "rad";
+  } else if (key == "meta") r.metadata = text_of(value);
+  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
+  else
+    unknown_keyword("simulate", key, "scenario, set, command, time_col, command_col, trajectory, duration, rate, "
+                                     "truth, angle_units, meta, max_memory");
+}
+
+/// simulate in memory: the log's columns as arrays owning the library's buffers and the
+/// metadata document's text; `output` also writes the command's files there ("" none).
+nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, const std::vector<std::string>& argv) {
+  cablelash::SimulateRequest request;
+  request.output = output;
+  for (auto [key, value] : options) set_simulate_option(request, nb::cast<std::string>(key), value);
+  std::vector<cablelash::CsvColumn> columns;
+  std::string metadata;
+  {
+    nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
+    record_invocation(argv);
+    static const cablelash::cli::FlagNames kSimulateFlags{
+        {"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
+        {"rate_hz", "--rate"}, {"overrides", "--set"}, {"max_memory_bytes", "--max-memory"}};
+    cablelash::cli::run_with_flags(kSimulateFlags, [&] {
+      if (!output.empty()) {
+        std::vector<cablelash::NamedPath> outputs{{output, "-o"}};
+        outputs.push_back(request.metadata.empty()
+                              ? cablelash::NamedPath{cablelash::beside(output, ".meta.json"), "the metadata (-o + .meta.json)"}
+                              : cablelash::NamedPath{request.metadata, "--meta"});
+        cablelash::require_separate_files({{request.scenario, "--scenario"}, {request.command_file, "--command"}},
+                                          outputs);
+      }
+      cablelash::SimulateReport report = cablelash::simulate_in_memory(request);
+      if (!output.empty()) cablelash::write_simulation(request, report);
+      metadata = cablelash::format_json(report.metadata, "the metadata");
+      columns = std::move(report.columns);
+    });
+  }
+  nb::tuple log = columns_to_numpy(std::move(columns));
+  return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()));
+}
+
 }  // namespace
 
 NB_MODULE(_cablelash, m) {
@@ -445,6 +678,18 @@ NB_MODULE(_cablelash, m) {
   m.def("identify_arrays", &identify_arrays, "t"_a, "v"_a, "u"_a, "options"_a, "input_column"_a = "v",
         "output_column"_a = "u", "time_column"_a = "t",
         "identify on arrays: (parameter document JSON bytes, warnings, summary, arrays copied).");
+  m.def("evaluate_arrays", &evaluate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
+        "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
+        "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).");
+  m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
+        "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).");
+  m.def("is_library_buffer", [](const Array& a) {
+        const std::lock_guard<std::mutex> lock(g_buffers_mutex);
+        const auto it = g_buffers.find(a.data());
+        return it != g_buffers.end() && it->second->values.size() == a.shape(0);
+      }, "a"_a,
+        "True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, "
+        "simulate's arrays: no copy was made).");
   m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0,
         "The model of a parameter document (JSON text) over the input v [input unit] from output u0.");
 }

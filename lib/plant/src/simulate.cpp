@@ -159,7 +159,7 @@ CheckResult SimulateRequest::check() const {
   return std::nullopt;
 }
 
-SimulateReport run_simulate(const SimulateRequest& request) {
+SimulateReport simulate_in_memory(const SimulateRequest& request) {
   Scenario scenario = load_scenario(request.scenario, request.overrides);
   throw_if(request.check());
   const double unit = request.radians ? 1.0 : kRadPerDeg;  // file angle unit -> rad
@@ -230,7 +230,8 @@ SimulateReport run_simulate(const SimulateRequest& request) {
     for (std::size_t k = 0; k < rad.size(); ++k) out[k] = rad[k] / unit;
     return out;
   };
-  std::vector<CsvColumn> columns = {{"t", log.t},
+  std::vector<CsvColumn>& columns = report.columns;
+  columns = {{"t", log.t},
                                     {"command", angles(log.command)},
                                     {"motor", angles(log.motor)},
                                     {"output", angles(log.output)}};
@@ -252,12 +253,12 @@ SimulateReport run_simulate(const SimulateRequest& request) {
   }
   std::string unit_line = "units:";
   for (const CsvColumn& c : columns) unit_line += " " + c.name + " [" + units[c.name].get<std::string>() + "]";
-  const std::vector<std::string> comments = {
+  report.comments = {
       "cablelash " + std::string(kVersion) + " simulate, scenario " +
           (scenario.name.empty() ? request.scenario : scenario.name),
       unit_line};
 
-  nlohmann::json meta = {
+  report.metadata = {
       {"schema_version", 1},
       {"tool", "cablelash simulate"},
       {"version", kVersion},
@@ -280,12 +281,22 @@ SimulateReport run_simulate(const SimulateRequest& request) {
       {"provenance", provenance_to_json({"", scenario_hash(scenario), bundled_scenario_of(scenario)})}};
 
   report.metadata_path = request.metadata;
-  if (report.metadata_path.empty()) report.metadata_path = beside(request.output, ".meta.json");
+  if (report.metadata_path.empty() && !request.output.empty()) report.metadata_path = beside(request.output, ".meta.json");
+  return report;
+}
+
+void write_simulation(const SimulateRequest& request, const SimulateReport& report) {
   // The log and its metadata are one result.
   OutputSet out;
-  out.add(request.output, format_csv(columns, comments), "log");
-  if (!report.metadata_path.empty()) out.add(report.metadata_path, format_json(meta, report.metadata_path), "metadata");
+  out.add(request.output, format_csv(report.columns, report.comments), "log");
+  if (!report.metadata_path.empty())
+    out.add(report.metadata_path, format_json(report.metadata, report.metadata_path), "metadata");
   out.commit();
+}
+
+SimulateReport run_simulate(const SimulateRequest& request) {
+  SimulateReport report = simulate_in_memory(request);
+  write_simulation(request, report);
   return report;
 }
 

@@ -13,6 +13,7 @@
 #include "cablelash/plant/cvode.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cablelash/core/trajectory.hpp"
+#include "cablelash/io/csv_writer.hpp"
 
 namespace cablelash {
 
@@ -92,11 +93,22 @@ struct SimulateRequest {
   [[nodiscard]] CheckResult check() const;
 };
 
-/// What a run produced, for the command's message.
+/// What a run produced: the log (radians), its columns as the file has them (the angle
+/// unit of the request), the file's comment lines and its metadata document.
 struct SimulateReport {
   SimulationLog log;
-  std::string metadata_path;  //!< "" if none was written
+  std::vector<CsvColumn> columns;     //!< t [s], command, motor, output [angle unit], (truth: ...)
+  std::vector<std::string> comments;  //!< the log CSV's comment lines
+  nlohmann::json metadata;            //!< the metadata JSON's document
+  std::string metadata_path;  //!< "" if none is written
 };
+
+/// The run of `request` without files (Python; output "" records no log path). Throws as
+/// run_simulate.
+[[nodiscard]] SimulateReport simulate_in_memory(const SimulateRequest& request);
+
+/// The report's log and metadata as one output set (all or nothing).
+void write_simulation(const SimulateRequest& request, const SimulateReport& report);
 
 /// Loads the scenario, builds the command, simulates, writes the log and its metadata JSON
 /// as one output set (all or nothing). Throws FieldError for a bad request field and the
