@@ -41,6 +41,7 @@
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
 #include "cablelash/core/budget.hpp"
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/eval/evaluate_run.hpp"
 #include "cablelash/plant/simulate.hpp"
 #include "closed_loop_options.hpp"
@@ -124,27 +125,34 @@ class VectorOf {
 std::atomic<bool> g_interrupted{false};
 pthread_t g_main_thread;
 
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+extern "C" void on_interrupt(int) {
+  g_interrupted.store(true);
+  cablelash::request_cancel();  // the library's loops stop at their next check (cancel.hpp)
+}
 
 struct Interrupted : std::exception {
   [[nodiscard]] const char* what() const noexcept override { return "interrupted (Ctrl-C)"; }
 };
 
-/// While a command runs on the main thread, SIGINT sets a flag (Python's handler cannot
-/// run without the GIL); the command's progress hook throws on it, and KeyboardInterrupt
-/// is raised when the call returns.
+/// While a call runs on the main thread, SIGINT sets a flag (Python's handler cannot run
+/// without the GIL) and asks the library to stop (request_cancel: its loops throw
+/// Cancelled at their next check; a sweep's progress hook throws too); whatever the call
+/// then throws, KeyboardInterrupt is raised when it returns (raise_if_interrupted).
 class InterruptScope {
  public:
   InterruptScope() : active_(pthread_equal(pthread_self(), g_main_thread) != 0) {
     if (!active_) return;
     g_interrupted.store(false);
+    cablelash::reset_cancel();
     struct sigaction sa {};
     sa.sa_handler = on_interrupt;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &previous_);
   }
   ~InterruptScope() {
-    if (active_) sigaction(SIGINT, &previous_, nullptr);
+    if (!active_) return;
+    sigaction(SIGINT, &previous_, nullptr);
+    cablelash::reset_cancel();
   }
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;
@@ -154,6 +162,26 @@ class InterruptScope {
   bool active_;
   struct sigaction previous_ {};
 };
+
+/// Runs `work` in an InterruptScope; true where Ctrl-C came (the work stopped, or ended).
+template <class Work>
+bool interruptible(Work&& work) {
+  InterruptScope scope;
+  try {
+    work();
+  } catch (...) {
+    if (!scope.interrupted()) throw;
+    return true;
+  }
+  return scope.interrupted();
+}
+
+/// KeyboardInterrupt, with the GIL held again.
+void raise_if_interrupted(bool interrupted) {
+  if (!interrupted) return;
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw nb::python_error();
+}
 
 // ---------------------------------------------------------------- stdout capture
 
@@ -230,7 +258,12 @@ nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
     std::optional<StdoutCapture> capture_scope;
     if (capture) capture_scope.emplace();
     try {
-      app.parse(reversed);
+      try {
+        app.parse(reversed);
+      } catch (...) {
+        if (scope.interrupted()) throw Interrupted{};  // whatever the stop made the command throw
+        throw;
+      }
     } catch (const Interrupted&) {
       interrupted = true;
     } catch (const CLI::CallForHelp&) {
@@ -333,6 +366,7 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
   std::string text, summary;
   std::vector<std::string> warnings;
   int copies = 0;
+  bool interrupted = false;
   {
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
@@ -374,7 +408,7 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
     log.source.output_unit = request.output_unit;
     cablelash::IdentifyReport report;
     try {
-      report = cablelash::identify_series(request, log);
+      interrupted = interruptible([&] { report = cablelash::identify_series(request, log); });
     } catch (const cablelash::FieldError& e) {
       throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
     } catch (const cablelash::Error& e) {
@@ -388,11 +422,14 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
         default: throw;
       }
     }
-    text = cablelash::format_json(report.document, "identify");
-    summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
-                                     : report.summary;
-    warnings = report.warnings;
+    if (!interrupted) {
+      text = cablelash::format_json(report.document, "identify");
+      summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
+                                       : report.summary;
+      warnings = report.warnings;
+    }
   }
+  raise_if_interrupted(interrupted);
   return nb::make_tuple(nb::bytes(text.data(), text.size()), warnings, summary, copies);
 }
 
@@ -542,6 +579,7 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
       }
   if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("evaluate: give both t and u_d (or neither)");
   std::vector<cablelash::CsvColumn> columns;
+  bool interrupted = false;
   std::string metrics;
   std::vector<std::string> notes;
   {
@@ -554,7 +592,7 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
       request.loop.desired_t = as_vector(*t);
       request.loop.desired_u = as_vector(*u_d);
     }
-    cablelash::cli::run_with_flags(cablelash::cli::kClosedLoopFlags, [&] {
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kClosedLoopFlags, [&] {
       cablelash::OutputSet out;
       if (!output.empty()) cablelash::declare_evaluate_outputs(out, request);
       cablelash::EvaluateReport report = cablelash::run_evaluate(request);
@@ -574,8 +612,9 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
       columns.push_back({names[5], std::move(r.error)});
       columns.push_back({names[6], std::move(r.motor_rate)});
       columns.push_back({names[7], std::move(r.torque)});
-    });
+    }); });
   }
+  raise_if_interrupted(interrupted);
   nb::tuple series = columns_to_numpy(std::move(columns));
   return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes);
 }
@@ -609,6 +648,7 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
   request.output = output;
   for (auto [key, value] : options) set_simulate_option(request, nb::cast<std::string>(key), value);
   std::vector<cablelash::CsvColumn> columns;
+  bool interrupted = false;
   std::string metadata;
   {
     nb::gil_scoped_release unlocked;
@@ -617,7 +657,7 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
     static const cablelash::cli::FlagNames kSimulateFlags{
         {"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
         {"rate_hz", "--rate"}, {"overrides", "--set"}, {"max_memory_bytes", "--max-memory"}};
-    cablelash::cli::run_with_flags(kSimulateFlags, [&] {
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(kSimulateFlags, [&] {
       if (!output.empty()) {
         std::vector<cablelash::NamedPath> outputs{{output, "-o"}};
         outputs.push_back(request.metadata.empty()
@@ -630,8 +670,9 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
       if (!output.empty()) cablelash::write_simulation(request, report);
       metadata = cablelash::format_json(report.metadata, "the metadata");
       columns = std::move(report.columns);
-    });
+    }); });
   }
+  raise_if_interrupted(interrupted);
   nb::tuple log = columns_to_numpy(std::move(columns));
   return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()));
 }

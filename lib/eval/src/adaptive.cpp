@@ -1,5 +1,6 @@
 // The adaptive closed loop: online RLS feeding the inverse (see adaptive.hpp).
 #include "cablelash/eval/adaptive.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <array>
@@ -638,6 +639,7 @@ class SteppedBacklashPlant final : public SteppedPlant {
 
   void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
     for (std::size_t k = a; k < b; ++k) {
+      throw_if_cancelled_every(k);
       const double span = s_.t[k + 1] - s_.t[k];
       const double rate = (v[k + 1] - v[k]) / span;
       record(k, plant_.sample(v[k], rate), out);
@@ -802,6 +804,7 @@ class SteppedCablePlant final : public SteppedPlant {
     // One block (no RLS): evaluate's integration, bit for bit.
     const bool whole = a == 0 && b + 1 == s_.t.size();
     for (std::size_t k = a; k < b; ++k) {
+      throw_if_cancelled_every(k, 64);
       record(k, out);
       if (k == a) {
         limit_ = b;
@@ -969,6 +972,7 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
     std::size_t b = a + 1;
     while (b + 1 < n && !tick[b]) ++b;
     for (std::size_t k = a + 1; k <= b; ++k) decide(k);
+    throw_if_cancelled();  // between the estimator's blocks
     plant->advance(a, b, v_rad, series);
     if (estimator) {
       for (std::size_t k = a + 1; k < b; ++k) observe(k, series.motor_rad[k], series.output_rad[k]);

@@ -1,5 +1,6 @@
 // The actuator + backlash plant and its fixed-step integrator (see backlash_plant.hpp).
 #include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -336,6 +337,7 @@ BacklashPlantRun run_backlash_plant(const ActuatorParams& actuator, const Backla
   run.saturated.resize(n);
   run.output_rad.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
+    throw_if_cancelled_every(k);
     const bool last = k + 1 == n;
     const double span = last ? 0.0 : t[k + 1] - t[k];
     if (!last && (!(span > 0.0) || !std::isfinite(span) || !std::isfinite(v_rad[k + 1])))

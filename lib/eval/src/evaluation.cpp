@@ -1,5 +1,6 @@
 // One closed-loop run on either plant (see evaluation.hpp).
 #include "cablelash/eval/evaluation.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +44,7 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
   out.saturated.resize(n);
   const double tau_max = s.scenario.plant.tau_max;
   for (std::size_t k = 0; k < n; ++k) {
+    throw_if_cancelled_every(k, 64);  // between CVODE's samples
     if (k > 0) integrator.advance_to(s.t[k]);
     const std::span<const double> y = integrator.state();
     out.motor_rad[k] = y[CablePlant::kMotorAngle];

@@ -1,4 +1,5 @@
 #include "identify_common.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,8 +13,23 @@ void check_lengths(const std::vector<double>& t, const std::vector<double>& v, c
   require_series("identification", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
 }
 
+namespace {
+
+/// Ends a solve between iterations when a stop is requested (cancel.hpp); the caller of
+/// the fit reports the stop, whatever the fit then makes of the aborted summary.
+class CancelCallback : public ceres::IterationCallback {
+ public:
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return cancel_requested() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+};
+
+}  // namespace
+
 ceres::Solver::Options solver_options(int max_iterations) {
+  static CancelCallback cancel;
   ceres::Solver::Options o;
+  o.callbacks.push_back(&cancel);
   o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   o.max_num_iterations = max_iterations;
   o.num_threads = 1;  // results identical whatever the machine

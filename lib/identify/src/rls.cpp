@@ -1,4 +1,5 @@
 #include "cablelash/identify/rls.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -177,6 +178,7 @@ IdentificationResult identify_rls(const std::vector<double>& t, const std::vecto
     cl = q.c_l;
   };
   for (std::size_t k = 0; k < t.size(); ++k) {
+    throw_if_cancelled_every(k, 65536);
     if (options.reset_period_s > 0.0 && t[k] - last_reset >= options.reset_period_s) {
       rls.reset();  // on the grid t_0 + n T, so the resets do not drift with the sampling
       while (t[k] - last_reset >= options.reset_period_s) last_reset += options.reset_period_s;

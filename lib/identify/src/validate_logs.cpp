@@ -1,4 +1,5 @@
 #include "cablelash/identify/validate_logs.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <exception>
 #include <filesystem>
@@ -81,6 +82,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
   report.logs.resize(n);
   if (q.cross) report.fits.resize(n);
   for_each_log(n, q.threads, [&](std::size_t i) {
+    throw_if_cancelled();  // between the logs (a fit stops between its solver's iterations)
     IdentifyRequest one = read;
     one.log = q.logs[i];
     series[i] = read_identify_log(one);
@@ -95,6 +97,7 @@ ValidateReport run_validate(const ValidateRequest& q) {
   const auto model = [&](std::size_t i) -> const HysteresisModel& { return *models[q.cross ? i : 0]; };
   if (q.cross) report.cross.assign(n, std::vector<double>(n, 0.0));
   for_each_log(n, q.threads, [&](std::size_t j) {
+    throw_if_cancelled();
     report.logs[j].log = q.logs[j];
     report.logs[j].score = score_model(model(j), series[j].t, series[j].v, series[j].u);
     if (q.cross)

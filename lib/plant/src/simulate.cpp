@@ -1,5 +1,6 @@
 // Simulating a scenario (see simulate.hpp).
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -108,6 +109,7 @@ SimulationLog simulate(const Scenario& scenario, const MotorCommand& command,
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < samples; ++k) {
     const double t = static_cast<double>(k) / options.rate_hz;
+    throw_if_cancelled_every(k, 64);  // between the solver's samples (a cable run: ~1 ms each)
     if (k > 0) integrator.advance_to(t);
     const std::span<const double> y = integrator.state();
     log.t.push_back(t);
