@@ -5,7 +5,8 @@ is always what the benchmarks measure here (scripts/bench calls this).
 
   python3 bench/readme_table.py --build build [--long] [--readme README.md] [--dry-run]
 
-Every row is measured in this run, its peer in the same run, but two: the 20 x 20
+Every row is measured in this run, its peer in the same run (the Python module's rows
+where the build has it: CABLELASH_PYTHON=ON), but two: the 20 x 20
 cable-plant sweep (~12 min on 2 cores) is measured with --long only, and the closed loop
 against python-control (minutes a run; `pip install control`) by bench/sweep_python.py
 alone. Rows not measured are kept from the README as they were, and the note under the
@@ -147,6 +148,30 @@ def adaptive_rows(build):
                 f"{ms['ActuatorRls/250'] / ms['ActuatorFixed/250']:.2f}× fixed")]
 
 
+def python_rows(build):
+    """The Python module against the C++ and the Python peers (bench/python_compare.py), run
+    by the build's own interpreter (the module's ABI); none where the module is not built
+    (CABLELASH_PYTHON=OFF): its rows are then kept from the README."""
+    package = os.path.join(build, "python", "cablelash")
+    interpreter = os.path.join(build, "python-venv", "bin", "python")
+    if not os.path.isdir(package) or not any(f.startswith("_cablelash") for f in os.listdir(package)):
+        return None
+    if not os.access(interpreter, os.X_OK):
+        interpreter = sys.executable
+    env = dict(os.environ, PYTHONPATH=os.path.join(build, "python"))
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "python.json")
+        subprocess.run([interpreter, os.path.join(here, "python_compare.py"), "--build", build, "--json", out],
+                       check=True, capture_output=True, text=True, env=env)
+        r = json.load(open(out))
+    sys.path.insert(0, here)
+    import python_compare
+    return python_compare.markdown_rows(r)
+
+
+PYTHON_ROWS = "Python: "  # the rows python_rows makes start so (kept as they were where it makes none)
+
+
 def first_cell(line):
     return line.split("|")[1].strip() if line.startswith("|") else ""
 
@@ -169,10 +194,14 @@ def main():
     steps = [("start-up", lambda: startup_rows(a.build)), ("plant", lambda: plant_rows(a.build)),
              ("identify", lambda: identify_rows(a.build)),
              ("identify many logs", lambda: identify_logs_rows(a.build)), ("sweep", lambda: sweep_rows(a.build, a.long)),
-             ("adaptive", lambda: adaptive_rows(a.build))]
+             ("adaptive", lambda: adaptive_rows(a.build)), ("python", lambda: python_rows(a.build))]
     for name, step in steps:
         print(f"readme_table: {name} ...", file=sys.stderr, flush=True)
         got = step()
+        if got is None:  # the Python module is not built here: its rows as they were
+            got = [l for w, l in old.items() if w.startswith(PYTHON_ROWS)]
+            if got:
+                kept.append("the Python rows (the module is not built in this build: scripts/setup --python)")
         rows += got
         for r in got:
             print(r, file=sys.stderr)

@@ -456,7 +456,8 @@ void record_invocation(const std::vector<std::string>& argv) {
   }
   cablelash::Invocation inv;
   inv.argv = argv;
-  inv.cwd = std::filesystem::current_path().string();
+  std::error_code ec;  // a folder removed under the caller: no cwd recorded
+  inv.cwd = std::filesystem::current_path(ec).string();
   cablelash::set_invocation(inv);
 }
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/io/params_io.hpp"
 
@@ -85,6 +86,18 @@ TEST(EvaluateRun, TheRequestsOwnChecksNameTheirFields) {
   r.loop.trajectory.clear();
   r.loop.duration_s.reset();
   EXPECT_THROW((void)run_evaluate(r), DataError);  // t not increasing
+}
+
+TEST(EvaluateRun, ARequestedStopEndsTheRunWithCancelledAndTheNextRunsWhole) {
+  // Both plants' loops ask; the flag is the process's, so it is reset for the next call.
+  for (const char* plant : {"backlash", "cable"}) {
+    EvaluateRequest r = sine_request();
+    r.loop.plant = plant;
+    request_cancel();
+    EXPECT_THROW((void)run_evaluate(r), Cancelled) << plant;
+    reset_cancel();
+    EXPECT_EQ(run_evaluate(r).run.t.size(), 4001u) << plant;
+  }
 }
 
 }  // namespace
