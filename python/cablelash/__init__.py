@@ -1,14 +1,16 @@
 """cablelash in Python: backlash identification and compensation for cable-conduit drives.
 
-Each function is the ``cablelash`` command of the same name, run in-process by the same
-code (so the same numbers and the same files, bit for bit), with numpy in and out::
+Each function is the ``cablelash`` command of the same name: the same library request and
+run (evaluate, simulate and identify on arrays build the request and keep the results in
+memory; the others run the command in-process), so the same numbers and the same files,
+bit for bit, with numpy in and out::
 
     import cablelash
     log = cablelash.read_log("data/logs/laprotek.csv")          # {"t": array, ...}
     fit = cablelash.identify(log["t"], log["motor"], log["output"])
     fit.params, fit.standard_errors, fit.fit["rms_simulation"]
     fit.to_json()                                                # the file `identify` writes
-    run = cablelash.evaluate(fit, trajectory="sine:amp=10,freq=0.1", duration=20)
+    series, metrics = cablelash.evaluate(fit, trajectory="sine:amp=10,freq=0.1", duration=20)
     sw = cablelash.sweep(fit, trajectory="sine:amp=10,freq=0.1", duration=5, zeta="0.5:2:4")
 
 Keywords are the command's flags (``moving_window=0.05`` is ``--moving-window 0.05``,
@@ -16,7 +18,8 @@ Keywords are the command's flags (``moving_window=0.05`` is ``--moving-window 0.
 the unit the command's ``--help`` and the README give it. Errors are ``cablelash.Error``
 subclasses named after the command's exit codes: UsageError (2), DataError (65),
 InputError (66), SolverError (70), OutputError (73), with the command's message. Long
-calls release the GIL; Ctrl-C stops a sweep between runs (KeyboardInterrupt).
+calls release the GIL; Ctrl-C stops any of them between its steps (KeyboardInterrupt, no
+file left; a sweep keeps its journal <out>.partial to resume).
 """
 from __future__ import annotations
 
@@ -178,7 +181,8 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
     max_iterations, holdout [-], from_ / to [s], thresholds [input unit], window /
     window_step [s] (windowed), forgetting, initial_covariance, reset_trace_floor,
     reset_period [s], trace_interval [s] (rls).
-    Returns an IdentifyResult."""
+    Returns an IdentifyResult. Ctrl-C stops the fit between solver iterations
+    (KeyboardInterrupt, no file written)."""
     if isinstance(data, (str, os.PathLike)):
         if v is not None or u is not None:
             raise UsageError("identify(path, ...): give the columns as input=, output= (and time=)")
@@ -289,10 +293,6 @@ def _word(value: Any) -> str:
     return word(value)
 
 
-def _memory_series(names: Sequence[str], arrays: Sequence[np.ndarray], as_frame: bool):
-    return _frame_or_columns(names, arrays, as_frame)
-
-
 def simulate(scenario: str = "laprotek", *, output: Optional[PathLike] = None, out: Optional[PathLike] = None,
              as_frame: bool = False, return_metadata: bool = False, **options: Any):
     """A simulated log of the cable-conduit plant (CVODE): ``cablelash simulate``, in memory.
@@ -385,7 +385,8 @@ def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, o
     (or cross=True: fit each log and score each fit on every log). input_col, output_col,
     time_col (default: the params file's), from_ / to [s], and the command's other flags.
     out / table: also write the JSON / the per-cycle CSV there.
-    Returns the validation JSON as a dict (rms and max [output unit] per log and cycle)."""
+    Returns the validation JSON as a dict (rms and max [output unit] per log and cycle).
+    Ctrl-C stops it between logs and fits (KeyboardInterrupt, no file written)."""
     log_list = [logs] if isinstance(logs, (str, os.PathLike)) else list(logs)
     with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
         flags: Dict[str, Any] = {}
