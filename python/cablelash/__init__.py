@@ -354,9 +354,9 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
     if isinstance(params, (str, os.PathLike)):
         params_file = os.fspath(params)
     elif isinstance(params, IdentifyResult):
-        params_file, document = "params.json", params.to_json()
+        params_file, document = "(an IdentifyResult)", params.to_json()
     elif isinstance(params, Mapping):
-        params_file, document = "params.json", json.dumps(params)
+        params_file, document = "(a dict)", json.dumps(params)
     else:
         raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
     if (t is None) != (u_d is None):

@@ -69,6 +69,7 @@ def test_evaluate_of_arrays_and_of_a_result_are_the_trajectorys_run():
         np.testing.assert_array_equal(again[name], series[name], strict=True)
     assert m2["metrics"] == metrics["metrics"]
     assert m2["desired"]["rows"] == len(series["t"])
+    assert m2["params_file"] == "(an IdentifyResult)"  # no file of that name
 
 
 def test_evaluate_as_frame_holds_the_same_columns():
