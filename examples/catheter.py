@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The measured tendon catheter in Python: identify data_1_1 from pandas, validate on
-data_1_5, sweep the smooth inverse on a servo-driven backlash plant, plot the loop.
+data_1_5, sweep the smooth inverse on a servo-driven backlash plant, run its best point
+in memory (numpy arrays, no file), plot the loop and the tracking.
 
     PYTHONPATH=build/python python3 examples/catheter.py      # from the repository
     python3 examples/catheter.py [FOLDER]                     # after `pip install .`
@@ -48,8 +49,8 @@ for entry in scores["logs"]:
     print(f"validate on {check_log.name}: rms {entry['rms']:.4g} deg, max {entry['max']:.4g} deg (a line: rms {entry['rms_linear']:.4g})")
 
 # 3. sweep zeta, omega of the smooth inverse on the backlash plant driven by a 20 Hz servo (mm).
-result = cablelash.sweep(out / "data_1_1.params.json", servo="bandwidth=20", trajectory="sine:amp=20,freq=0.2",
-                         duration=20, settle=5, zeta="0.2:2:5", omega="20:1000:6",
+loop = dict(servo="bandwidth=20", trajectory="sine:amp=20,freq=0.2", duration=20, settle=5)  # [mm servo; deg, s]
+result = cablelash.sweep(out / "data_1_1.params.json", **loop, zeta="0.2:2:5", omega="20:1000:6",
                          spacing="log", zhou_k="none",
                          out=out / "sweep.csv", summary=out / "sweep.json")
 best = result.summary["best"]
@@ -60,7 +61,15 @@ print(f"sweep: {len(result.table)} runs; best zeta {best['zeta']:.3g}, omega {be
 if result.summary.get("best_on_edge"):
     print("sweep: note: " + result.summary["best_on_edge"]["message"])
 
-# 4. a look: the command's loop figure, and matplotlib's where installed.
+# 4. the best point again, in memory: the run's series as numpy arrays, beside no compensation.
+series, metrics = cablelash.evaluate(fit, zeta=best["zeta"], omega=best["omega_rad_s"], **loop)
+plain, plain_metrics = cablelash.evaluate(fit, inverse="none", **loop)
+worst = metrics["metrics"]["max_error_deg"]  # [deg]
+same = "the sweep's" if worst == best["metrics"]["max_error_deg"] else "NOT the sweep's"
+print(f"evaluate at the best point: max error {worst:.4g} deg over {len(series['t'])} samples ({same}); "
+      f"no compensation {plain_metrics['metrics']['max_error_deg']:.4g} deg")
+
+# 5. a look: the command's loop figure, and matplotlib's where installed.
 cablelash.plot("loop", fit_log, out / "data_1_1.params.json", out=out / "loop.png")
 try:
     import matplotlib
@@ -77,4 +86,12 @@ else:
     ax.set(xlabel="tendon displacement [mm]", ylabel="angle x [deg]", title=fit_log.name)
     ax.legend()
     fig.savefig(out / "loop-matplotlib.png", dpi=120)
-    print(f"wrote {out}/ (loop.png, loop-matplotlib.png)")
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(plain["t"], plain["error"], lw=0.8, label="no compensation")
+    ax.plot(series["t"], series["error"], lw=0.8,
+            label=f"smooth inverse, zeta {best['zeta']:.3g}, omega {best['omega_rad_s']:.3g} rad/s")
+    ax.set(xlabel="t [s]", ylabel="u_d - u [deg]", title="tracking error, servo-driven backlash plant")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "tracking-matplotlib.png", dpi=120)
+    print(f"wrote {out}/ (loop.png, loop-matplotlib.png, tracking-matplotlib.png)")

@@ -17,6 +17,9 @@ for f in data_1_1.params.json sweep.csv sweep.json loop.png; do
   [ -s "catheter-out/$f" ] || { echo "example_catheter: catheter-out/$f missing" >&2; exit 1; }
 done
 grep -q "^validate on data_1_5.csv: rms" out.txt || { echo "example_catheter: no validate line" >&2; exit 1; }
+# The best point run in memory gives the sweep's own max error, to the bit.
+grep -q "^evaluate at the best point: max error .* (the sweep's)" out.txt ||
+  { echo "example_catheter: evaluate in memory is not the sweep's best run" >&2; exit 1; }
 "$bin" identify "$shared/data/tendon-catheter/data_1_1.csv" --input-col "Tendon Disp." --output-col "Angle x" \
   --time-col Time --input-units mm -o by_command.json -q || exit 1
 "$python" - catheter-out/data_1_1.params.json by_command.json <<'PY' || exit 1
