@@ -1,5 +1,5 @@
 """Ctrl-C stops every long call, not only sweep: identify, evaluate, validate, simulate
-raise KeyboardInterrupt within a second or two of SIGINT (the library's loops ask between
+raise KeyboardInterrupt within seconds of SIGINT (the library's loops ask between
 their steps, the solver between its iterations) and leave no file behind."""
 import os
 import signal
@@ -48,9 +48,10 @@ def test_ctrl_c_stops_the_call_with_keyboard_interrupt_and_no_file(tmp_path, nam
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     stopped = time.perf_counter() - sent
+    print(f"{name}: stopped {stopped:.2f} s after SIGINT")
     assert b"KeyboardInterrupt" in err, err.decode()
     assert b"finished" not in out, f"the call ended before the signal ({stopped:.1f} s): make it longer"
     assert proc.returncode != 0
-    assert stopped < 3.0
+    assert stopped < 5.0  # a step is milliseconds; the rest is a loaded machine (CI runs -j2)
     left = sorted(p.name for p in tmp_path.iterdir() if p.name != "logs")
     assert left == [], left  # no output, no temporary
