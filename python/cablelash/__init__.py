@@ -361,6 +361,9 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
         raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
     if (t is None) != (u_d is None):
         raise UsageError("evaluate: give both t and u_d (or neither)")
+    if t is None and not opts.get("trajectory") and not opts.get("desired"):
+        raise UsageError("evaluate: give the desired output: arrays t, u_d, trajectory=\"sine:amp=10,freq=0.1\" "
+                         "(with duration=) or desired=\"file.csv\"")
     arrays = (None, None) if t is None else (np.ascontiguousarray(t, dtype=np.float64),
                                               np.ascontiguousarray(u_d, dtype=np.float64))
     # The command line that makes the same files here: none where params or the desired

@@ -90,6 +90,12 @@ def test_evaluate_in_memory_refuses_as_the_command():
         cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=5, inverse="foo")
     with pytest.raises(cablelash.UsageError, match=r"^--forgetting: only with --adaptive rls$"):
         cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=5, forgetting=0.99)
+    with pytest.raises(cablelash.UsageError, match=r"^evaluate: give the desired output: arrays t, u_d, trajectory="):
+        cablelash.evaluate(str(PARAMS))
+    with pytest.raises(cablelash.UsageError, match=r"^--bogus: not an option of evaluate \(its keywords: scenario, "):
+        cablelash.evaluate(str(PARAMS), trajectory=SINE, bogus=1)
+    with pytest.raises(cablelash.DataError, match=r"^desired: t is not increasing at index 2: 1 after 1$"):
+        cablelash.evaluate(str(PARAMS), [0.0, 1.0, 1.0, 2.0], [0.0, 0.1, 0.2, 0.3], settle=0)
     with pytest.raises(cablelash.InputError, match="missing.json"):
         cablelash.evaluate("missing.json", trajectory=SINE, duration=5)
 
