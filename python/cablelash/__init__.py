@@ -328,7 +328,8 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
     """One closed-loop run of an inverse on a simulated plant: ``cablelash evaluate``, in memory.
 
     params: a parameter file, an IdentifyResult or its document (dict).
-    The desired output [the params' output unit]: arrays t [s] (increasing) and u_d, or
+    The desired output [the params' output unit]: arrays t [s] (strictly increasing) and
+    u_d (copied once into the request, 16 bytes a sample; recorded by their hash), or
     trajectory="sine:amp=10,freq=0.1" with duration [s] (default the scenario's) and rate
     [Hz] (default 1000), or desired= a CSV (time_col "t", value_col "u_d").
     settle [s] (default 10: metrics count from then on); inverse none | exact | zhou |
