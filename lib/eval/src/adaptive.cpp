@@ -883,6 +883,12 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
       return evaluate_adaptive(on, inverse, adaptive, drift);
     }
   }
+  if (setup.inverse_rate_pi)
+    throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a rate-dependent "
+                     "PI (\"variant\": \"rate\"): run it without --adaptive rls");
+  if (setup.plant == PlantKind::backlash && std::holds_alternative<RatePiParams>(plant_model_params(setup)))
+    throw UsageError("adaptive: the adaptive loop steps a backlash or a classical PI plant; the plant model is a "
+                     "rate-dependent PI: run it without --adaptive rls");
   // The loop steps the scenario's motor, an identified actuator or the cable plant; a
   // position servo is not built into it (it was ignored before: say so instead).
   if (setup.servo)

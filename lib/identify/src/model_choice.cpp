@@ -15,8 +15,8 @@ ModelSpec ModelSpec::parse(const std::string& spec) {
     m.kind = spec;
     return m;
   }
-  // auto compares the models every command takes; auto:rate adds the rate-dependent PI,
-  // which only compensate takes so far (docs/models.md).
+  // auto compares the backlash, the PI and the rate-dependent PI (every command takes each);
+  // auto:rate, its name while only compensate took the rate PI, is kept as the same.
   if (spec == "auto:rate") {
     m.kind = "auto";
     m.rate = true;
@@ -146,13 +146,21 @@ nlohmann::json rate_pi_document(const RatePiFitResult& f, const IdentifySource& 
   file.output_unit = s.output_unit;
   const nlohmann::json base = model_to_json(file);
   for (const char* key : {"variant", "rate_gain", "rate_scale", "rate_window_s", "units"}) doc[key] = base.at(key);
+  doc["standard_errors"]["rate_gain"] =
+      std::isfinite(f.rate_gain_error) ? nlohmann::json(f.rate_gain_error) : nlohmann::json(nullptr);
+  doc["standard_errors"]["rate_gain_note"] =
+      "one sigma from the curvature of the selection score's sum of squares at rate_gain +- " +
+      message_number(f.rate_gain_error_step) +
+      " (the weights refitted at each), sigma^2 from the scored residuals; conditional on the fitted share's "
+      "weights and assuming independent residuals (null: the score is not convex there)";
   nlohmann::json search = nlohmann::json::array();
   for (const auto& [beta, rms] : f.search) search.push_back({{"rate_gain", beta}, {"rms", rms}});
   doc["rate_fit"] = {
       {"sample_period_s", f.sample_period_s},
       {"window_samples", rate_window_samples(f.params.rate_window_s, f.sample_period_s)},
       {"rate_scale_rule", "the median |dv/dt| > 0 of the fit part"},
-      {"rate_gain_rule", "fitted on the fit part's first share, the rms on its rest: a grid, then golden section"},
+      {"rate_gain_rule", "a rolling origin over the fit part: fitted before each split (60, 70, 80, 90 %), the "
+                         "rms up to the next; a grid, then golden section"},
       {"selection_rms", f.selection_rms},
       {"search", search},
       {"note", "the weights' standard errors are conditional on the chosen rate_gain"}};
