@@ -588,7 +588,8 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
     if (params_document)
-      request.loop.params = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file);
+      request.loop.params = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file,
+                                                       cablelash::PiVariants::rate);  // as --params reads its file
     if (t) {
       request.loop.desired_t = as_vector(*t);
       request.loop.desired_u = as_vector(*u_d);

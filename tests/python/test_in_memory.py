@@ -116,3 +116,16 @@ def test_simulate_in_memory_equals_the_commands_log(command, in_tmp):
         doc.pop("wall_time_s")
         doc["log"].pop("path")
     assert without_records(meta) == without_records(theirs)
+
+
+def test_evaluate_of_a_rate_pi_result_is_its_files_run(in_tmp):
+    # A rate-dependent PI in memory is read as --params reads its file (the rate variant taken).
+    fit = cablelash.identify(str(DATA / "logs" / "polymer.csv"), input="motor", output="output", model="pi:rate")
+    assert "rate" in json.dumps(fit.document)
+    fit.save(in_tmp / "rate.json")
+    loop = dict(trajectory=SINE, duration=4, settle=1, servo="ideal", inverse="exact")
+    from_file, m_file = cablelash.evaluate(in_tmp / "rate.json", **loop)
+    in_memory, m_memory = cablelash.evaluate(fit, **loop)
+    for name in from_file:
+        np.testing.assert_array_equal(in_memory[name], from_file[name], strict=True)
+    assert m_memory["metrics"] == m_file["metrics"]
