@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -342,6 +343,47 @@ TEST(Simulate, RunWritesTheLogAndItsMetadata) {
   EXPECT_EQ(meta["scenario"]["plant"]["N"], 4);
   EXPECT_GT(meta["solver"]["statistics"]["steps"].get<long>(), 0);
   EXPECT_EQ(meta["log"]["samples"], 21);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Simulate, InMemoryIsTheWrittenLogAndWritesNothing) {
+  // The Python module's path: the same columns as the file run_simulate writes (its text
+  // parsed back here), the metadata document the same but for the log's path and wall time.
+  const auto dir = std::filesystem::temp_directory_path() / "cablelash_test_simulate_in_memory";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  SimulateRequest r;
+  r.scenario = "laprotek";
+  r.overrides = {"plant.N=4"};
+  r.trajectory = "sine:amp=5,freq=1";
+  r.duration_s = 0.2;
+  r.rate_hz = 100.0;
+  r.output = "";
+  const SimulateReport mem = simulate_in_memory(r);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  EXPECT_EQ(mem.metadata_path, "");
+  r.output = (dir / "log.csv").string();
+  const SimulateReport written = run_simulate(r);
+  std::istringstream csv(read_file(r.output));
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  ASSERT_EQ(mem.columns.size(), 4u);
+  ASSERT_EQ(rows.size(), mem.columns[0].values.size());
+  for (std::size_t c = 0; c < mem.columns.size(); ++c)
+    for (std::size_t k = 0; k < rows.size(); ++k) ASSERT_EQ(mem.columns[c].values[k], rows[k][c]) << c << " " << k;
+  nlohmann::json a = mem.metadata, b = written.metadata;
+  for (nlohmann::json* d : {&a, &b}) {
+    d->erase("wall_time_s");
+    (*d)["log"].erase("path");
+  }
+  EXPECT_EQ(a, b);
   std::filesystem::remove_all(dir);
 }
 
