@@ -468,6 +468,25 @@ void record_invocation(const std::vector<std::string>& argv) {
   throw cablelash::UsageError("--" + key + ": not an option of " + command + " (its keywords: " + known + ")");
 }
 
+/// Sets each keyword of `options` by `set`; a value of the wrong type is a UsageError
+/// naming the keyword as its flag ("--switch-steps: expected int, got 4.5 (float)").
+template <class Set>
+void set_options(const nb::dict& options, Set&& set) {
+  for (auto [key, value] : options) {
+    const std::string name = nb::cast<std::string>(key);
+    try {
+      set(name, value);
+    } catch (const nb::cast_error&) {
+      std::string flag = name;
+      while (!flag.empty() && flag.back() == '_') flag.pop_back();
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      const std::string got = nb::cast<std::string>(nb::repr(value));
+      const std::string type = nb::cast<std::string>(nb::str(value.type().attr("__name__")));
+      throw cablelash::UsageError("--" + flag + ": cannot take " + got + " (" + type + ")");
+    }
+  }
+}
+
 /// A keyword's value as text ("set": a list of KEY=VALUE).
 std::string text_of(nb::handle value) { return nb::cast<std::string>(nb::str(value)); }
 std::vector<std::string> texts_of(nb::handle value) {
@@ -565,7 +584,7 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
   cablelash::EvaluateRequest request;
   request.loop.params_file = params_file;
   request.output = output;
-  for (auto [key, value] : options) set_evaluate_option(request, nb::cast<std::string>(key), value);
+  set_options(options, [&](const std::string& key, nb::handle value) { set_evaluate_option(request, key, value); });
   require_member("--inverse", request.inverse, {"none", "exact", "zhou", "smooth"});
   require_member("--load", request.loop.load, {"cable", "none"});
   require_member("--integrator", request.loop.integrator, {"exponential", "rk4"});
@@ -648,7 +667,7 @@ void set_simulate_option(cablelash::SimulateRequest& r, const std::string& key, 
 nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, const std::vector<std::string>& argv) {
   cablelash::SimulateRequest request;
   request.output = output;
-  for (auto [key, value] : options) set_simulate_option(request, nb::cast<std::string>(key), value);
+  set_options(options, [&](const std::string& key, nb::handle value) { set_simulate_option(request, key, value); });
   std::vector<cablelash::CsvColumn> columns;
   bool interrupted = false;
   std::string metadata;

@@ -96,6 +96,10 @@ def test_evaluate_in_memory_refuses_as_the_command():
         cablelash.evaluate(str(PARAMS), trajectory=SINE, bogus=1)
     with pytest.raises(cablelash.DataError, match=r"^desired: t is not increasing at index 2: 1 after 1$"):
         cablelash.evaluate(str(PARAMS), [0.0, 1.0, 1.0, 2.0], [0.0, 0.1, 0.2, 0.3], settle=0)
+    with pytest.raises(cablelash.UsageError, match=r"^--switch-steps: cannot take 4.5 \(float\)$"):
+        cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=5, switch_steps=4.5)
+    with pytest.raises(cablelash.UsageError, match=r"^--duration: cannot take 'ten' \(str\)$"):
+        cablelash.simulate("polymer", duration="ten")
     with pytest.raises(cablelash.InputError, match="missing.json"):
         cablelash.evaluate("missing.json", trajectory=SINE, duration=5)
 
