@@ -60,6 +60,10 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_option("--settle", a.settle_s, "metrics count from this time on [s]")->check(non_negative())
       ->capture_default_str();
   cmd->add_option("--plant", a.plant, plant_help)->capture_default_str();
+  cmd->add_option("--rate-from", a.rate_from, "rate-dependent PI only: its inverse takes the thresholds' rate from the "
+                                              "desired output (default: smooth, the better behind a real actuator) | "
+                                              "command (its own command's: exact on the model, steps behind a servo)")
+      ->check(CLI::IsMember({"desired", "command"}));
   cmd->add_option("--load", a.load, "backlash plant: what the cable puts on the motor: cable (inertia and "
                                     "friction torque estimated from the scenario's cable) | none")
       ->check(CLI::IsMember({"cable", "none"}))->capture_default_str();

@@ -29,7 +29,7 @@ const FlagNames kFlags{{"desired_file", "--desired"}, {"trajectory", "--trajecto
                        {"m", "--m"},                   {"c_r", "--c-r"},                {"c_l", "--c-l"},
                        {"inverse", "--inverse"},       {"k", "--k"},                    {"zeta", "--zeta"},
                        {"omega", "--omega"},           {"dead_band", "--dead-band"},
-                       {"max_memory_bytes", "--max-memory"}};
+                       {"max_memory_bytes", "--max-memory"}, {"rate_from", "--rate-from"}};
 
 void run(CompensateArgs& a, const CLI::App& cmd) {
   CompensateRequest request = a.request;
@@ -97,6 +97,10 @@ void add_compensate_command(CLI::App& app) {
   cmd->add_option("--dead-band", r.inverse.dead_band, "|change of u_d| at or below this counts as still")
       ->check(non_negative())
       ->capture_default_str();
+  cmd->add_option("--rate-from", r.rate_from, "rate-dependent PI only: its inverse takes the thresholds' rate from the "
+                                              "desired output (default: smooth, the better behind a real actuator) | "
+                                              "command (its own command's: exact on the model, steps behind a servo)")
+      ->check(CLI::IsMember({"desired", "command"}));
   add_output_option(*cmd, r.output, "output CSV (t, u_d, v, ...)");
   add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);

@@ -126,15 +126,15 @@ TEST(RatePiInverse, NoneAndExactAreTheConstantGainAndTheModelsPerStepInverse) {
     const auto u_d = random_desired(4000, t);
     InverseOptions o;
     o.kind = InverseKind::exact;
-    const PiInverseResult exact = compute_pi_inverse(model, t, u_d, o);
+    const PiInverseResult exact = compute_pi_inverse(model, t, u_d, o, RateSource::command);
     HysteresisState s = model.start((u_d.front() - 30.0) / model.slope(), u_d.front());
     const std::vector<double> u = model.apply(exact.v, s);
     for (std::size_t k = 0; k < u.size(); ++k) ASSERT_NEAR(u[k], u_d[k], 1e-12) << "gain " << gain << ", k " << k;
     o.kind = InverseKind::none;
-    const PiInverseResult none = compute_pi_inverse(model, t, u_d, o);
+    const PiInverseResult none = compute_pi_inverse(model, t, u_d, o, RateSource::command);
     for (std::size_t k = 0; k < u.size(); k += 101) EXPECT_NEAR(none.v[k], (u_d[k] - 30.0) / (gain + 1.65), 1e-12);
     o.kind = InverseKind::zhou;
-    EXPECT_THROW((void)compute_pi_inverse(model, t, u_d, o), FieldError);
+    EXPECT_THROW((void)compute_pi_inverse(model, t, u_d, o, RateSource::command), FieldError);
   }
 }
 
@@ -150,11 +150,11 @@ TEST(RatePiInverse, SmoothIsTheExactCommandWithTheFirstPlaysOffsetFiltered) {
   for (std::size_t k = 0; k < u_d.size(); ++k) u_d[k] = 30.0 + 2.0 * std::sin(2.0 * std::numbers::pi * t[k]);
   InverseOptions o;
   o.kind = InverseKind::exact;
-  const std::vector<double> v = compute_pi_inverse(model, t, u_d, o).v;
+  const std::vector<double> v = compute_pi_inverse(model, t, u_d, o, RateSource::command).v;
   o.kind = InverseKind::smooth;
   o.zeta = 1.0;
   o.omega = 50000.0;  // [rad/s] 50 per sample
-  const PiInverseResult smooth = compute_pi_inverse(model, t, u_d, o);
+  const PiInverseResult smooth = compute_pi_inverse(model, t, u_d, o, RateSource::command);
   const double v0 = (u_d.front() - 30.0) / 1.65;
   double y = v0;
   std::vector<double> history(11, v0);  // the last W + 1 inputs, oldest first
@@ -178,8 +178,70 @@ TEST(RatePiInverse, SmoothIsTheExactCommandWithTheFirstPlaysOffsetFiltered) {
   // With a linear term the exact command does not jump: smooth is exact.
   const RatePiModel linear(rate_example(0.4), 0.001);
   o.omega = 50.0;
-  const std::vector<double> a = compute_pi_inverse(linear, t, u_d, o).v;
+  const std::vector<double> a = compute_pi_inverse(linear, t, u_d, o, RateSource::command).v;
   o.kind = InverseKind::exact;
-  const std::vector<double> b = compute_pi_inverse(linear, t, u_d, o).v;
+  const std::vector<double> b = compute_pi_inverse(linear, t, u_d, o, RateSource::command).v;
   EXPECT_EQ(a, b);
+}
+
+TEST(RatePiInverse, WithoutARateTermTheDesiredAndTheCommandRateInversesAreEqual) {
+  // beta = 0: every factor is 1 whichever rate it is taken from.
+  for (double gain : {0.0, 0.4}) {
+    RatePiParams p = rate_example(gain);
+    p.rate_gain = 0.0;
+    const RatePiModel model(p, 0.001);
+    std::vector<double> t;
+    const auto u_d = random_desired(4000, t);
+    for (InverseKind kind : {InverseKind::exact, InverseKind::smooth}) {
+      InverseOptions o;
+      o.kind = kind;
+      const PiInverseResult c = compute_pi_inverse(model, t, u_d, o, RateSource::command);
+      const PiInverseResult d = compute_pi_inverse(model, t, u_d, o, RateSource::desired);
+      EXPECT_EQ(c.v, d.v) << to_string(kind) << ", gain " << gain;
+      EXPECT_EQ(c.u_s, d.u_s) << to_string(kind) << ", gain " << gain;
+    }
+  }
+}
+
+TEST(RatePiInverse, TheDesiredRateInversesErrorOnItsModelIsBoundedByTheFactorsDifference) {
+  // The desired-rate inverse solves each sample with the factor f^d_k = 1 + beta |u_d,k-1 -
+  // u_d,k-1-W| / (W dt (g + sum w)) / s; the model itself widens by f^c_k from the command.
+  // A play is 1-Lipschitz in its state and in its half-width, so the model's play i stays
+  // within r_i max_{j<=k} |f^c_j - f^d_j| of the inverse's and the output within
+  // sum_i w_i r_i max_{j<=k} |f^c_j - f^d_j| of u_d: the bound, from this test's factors.
+  for (double gain : {0.0, 0.4}) {
+    const RatePiParams p = rate_example(gain);
+    const RatePiModel model(p, 0.001);
+    const double slope = gain + 1.65;
+    std::vector<double> t;
+    auto u_d = random_desired(4000, t);
+    for (std::size_t k = 0; k < u_d.size(); ++k)
+      u_d[k] = 30.0 + 2.0 * std::sin(2.0 * std::numbers::pi * 1.5 * t[k]) + 0.5 * std::sin(2.0 * std::numbers::pi * 7.0 * t[k]);
+    InverseOptions o;
+    o.kind = InverseKind::exact;
+    const std::vector<double> v = compute_pi_inverse(model, t, u_d, o, RateSource::desired).v;
+    HysteresisState s = model.start((u_d.front() - 30.0) / slope, u_d.front());
+    const std::vector<double> u = model.apply(v, s);
+    double sum_wr = 0.0;
+    for (std::size_t i = 0; i < p.pi.thresholds.size(); ++i) sum_wr += p.pi.weights[i] * p.pi.thresholds[i];
+    auto at = [](const std::vector<double>& x, long j) { return x[static_cast<std::size_t>(std::max(0L, j))]; };
+    double worst_df = 0.0, worst_e = 0.0, v_start = (u_d.front() - 30.0) / slope;
+    for (long k = 0; k < static_cast<long>(u.size()); ++k) {
+      // The command's window before sample 0 is at the start's input (at rest).
+      auto cmd = [&](long j) { return j < 0 ? v_start : v[static_cast<std::size_t>(j)]; };
+      const double fc = 1.0 + p.rate_gain * std::abs(cmd(k - 1) - cmd(k - 11)) / (10 * 0.001) / p.rate_scale;
+      const double fd = 1.0 + p.rate_gain * std::abs(at(u_d, k - 1) - at(u_d, k - 11)) / (10 * 0.001 * slope) / p.rate_scale;
+      worst_df = std::max(worst_df, std::abs(fc - fd));
+      const double e = std::abs(u[static_cast<std::size_t>(k)] - u_d[static_cast<std::size_t>(k)]);
+      worst_e = std::max(worst_e, e);
+      ASSERT_LE(e, sum_wr * worst_df + 1e-9) << "gain " << gain << ", k " << k;
+    }
+    EXPECT_GT(worst_e, 1e-6) << "gain " << gain << ": not exact on the model (the rates differ)";
+    EXPECT_GT(worst_df, 1e-3) << "gain " << gain;
+    // The command-rate inverse is exact on the same model.
+    const std::vector<double> vc = compute_pi_inverse(model, t, u_d, o, RateSource::command).v;
+    HysteresisState sc = model.start((u_d.front() - 30.0) / slope, u_d.front());
+    const std::vector<double> uc = model.apply(vc, sc);
+    for (std::size_t k = 0; k < uc.size(); ++k) ASSERT_NEAR(uc[k], u_d[k], 1e-12) << k;
+  }
 }

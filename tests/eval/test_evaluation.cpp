@@ -272,6 +272,7 @@ TEST(RatePiPlant, TheExactRatePiInverseOnItsOwnPlantIsTheIdentityInTheLoop) {
     for (const double rate_hz : {100.0, 1000.0}) {
       EvaluationSetup s = servo_setup_at(rate_hz);
       s.inverse_rate_pi = p;
+      s.rate_from = RateSource::command;  // the exact inverse of the model itself
       const EvaluationReport r = evaluate(s, inverse(InverseKind::exact));
       double worst = 0.0;
       for (const double e : r.error) worst = std::max(worst, std::abs(e));
@@ -296,6 +297,7 @@ TEST(RatePiPlant, SmoothTendsToTheExactInverseAsOmegaGrows) {
   p.rate_gain = 0.05;
   EvaluationSetup s = servo_setup_at(1000.0);
   s.inverse_rate_pi = p;
+  s.rate_from = RateSource::command;  // the limit below is the command-rate inverse's
   const std::vector<double> v = evaluate(s, inverse(InverseKind::exact)).v;
   std::vector<double> late(v.size());
   double y = v.front(), u_s_last = 0.0;
@@ -322,6 +324,39 @@ TEST(RatePiPlant, SmoothTendsToTheExactInverseAsOmegaGrows) {
   EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::smooth)).max_error_deg, 1e-12);
   // zhou is a backlash's inverse.
   EXPECT_THROW((void)evaluate_metrics(s, inverse(InverseKind::zhou)), FieldError);
+}
+
+TEST(RatePiPlant, BehindA20HzServoTheDesiredRateInverseBeatsTheCommandRateOne) {
+  // A rate PI of the catheter's shape (beta 0.3 per mm/s over 20 ms, a linear term) tracking
+  // a 0.5 Hz sine with a 3 Hz ripple behind a 20 Hz servo: the command-rate inverse widens
+  // its thresholds by its own steps' speed, which the servo's position does not have; the
+  // desired-rate one takes it from u_d. Both on the same plant, the same run.
+  const RatePiParams p = catheter_like_rate_pi(1.5, {0.0, 0.1, 0.2, 0.3});
+  EvaluationSetup s = servo_setup_at(1000.0);
+  const SampledTrajectory d = sample_trajectory(
+      parse_trajectory("sine:amp=6,freq=0.5,offset=30+sine:amp=1,freq=3"), 1000.0, 6.0);
+  s.u_d = d.value;
+  s.inverse_rate_pi = p;
+  s.servo = ServoParams::parse("bandwidth=20");
+  s.rate_from = RateSource::command;
+  const EvaluationReport command = evaluate(s, inverse(InverseKind::exact));
+  s.rate_from = RateSource::desired;
+  const EvaluationReport desired = evaluate(s, inverse(InverseKind::exact));
+  // The steps: the largest one-sample change of each command (its speed's own feedback).
+  auto largest_step = [](const std::vector<double>& v) {
+    double worst = 0.0;
+    for (std::size_t k = 1; k < v.size(); ++k) worst = std::max(worst, std::abs(v[k] - v[k - 1]));
+    return worst;
+  };
+  // The desired output's largest one-sample change over the loop's slope (10 deg/mm), and a
+  // bound on the factor's: the desired-rate command moves about as smoothly as u_d does.
+  double du = 0.0;
+  for (std::size_t k = 1; k < s.u_d.size(); ++k) du = std::max(du, std::abs(s.u_d[k] - s.u_d[k - 1]));
+  EXPECT_LT(largest_step(desired.v), 3.0 * du / 10.0);
+  EXPECT_LT(desired.metrics.rms_error_deg, command.metrics.rms_error_deg);
+  // Ideal servo: the command-rate inverse is exact, the desired-rate one not (but close).
+  s.servo = ServoParams::parse("ideal");
+  EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::exact)).rms_error_deg, 0.5 * desired.metrics.rms_error_deg);
 }
 
 TEST(ModelPlant, ABacklashShiftedByDeltaLeavesTheErrorMDelta) {

@@ -45,7 +45,8 @@ HysteresisState pi_inverse_start(const RatePiModel& model, double u_d0) {
 }
 
 PiInverseResult compute_pi_inverse(const RatePiModel& model, const std::vector<double>& t,
-                                   const std::vector<double>& u_d, const InverseOptions& options) {
+                                   const std::vector<double>& u_d, const InverseOptions& options,
+                                   RateSource rate_from) {
   options.validate();
   require_desired_series(t, u_d);
   PiInverseResult r;
@@ -57,19 +58,24 @@ PiInverseResult compute_pi_inverse(const RatePiModel& model, const std::vector<d
   }
   HysteresisState s = pi_inverse_start(model, u_d.front());
   const HysteresisState s0 = s;
-  r.v = model.inverse(u_d, s);
+  std::vector<double> factor(u_d.size());  // [-] the thresholds' factor each command was chosen for
+  if (rate_from == RateSource::desired) {
+    r.v = model.inverse_from_desired_rate(u_d, s, &factor);
+  } else {
+    r.v.resize(u_d.size());
+    for (std::size_t k = 0; k < u_d.size(); ++k) {
+      factor[k] = model.threshold_factor(s);
+      r.v[k] = model.inverse_step(s, u_d[k], factor[k]);
+    }
+  }
   if (options.kind == InverseKind::exact) return r;
   // smooth: the first play of positive weight (the classical inverse operator's) at its
-  // thresholds along the exact command.
+  // thresholds along the command.
   const PiModel classical(model.params().pi);
   const auto& inv = classical.inverse_operator();
   if (inv.play == 0.0) return r;  // a linear term: no jumps to smooth
   std::vector<double> play(r.v.size());
-  HysteresisState replay = s0;
-  for (std::size_t k = 0; k < r.v.size(); ++k) {
-    play[k] = model.threshold_factor(replay) * inv.play;
-    (void)model.step(replay, r.v[k]);
-  }
+  for (std::size_t k = 0; k < r.v.size(); ++k) play[k] = factor[k] * inv.play;
   smooth_first_play(r, s0.memory[inv.operators.front()], play, t, options);
   return r;
 }

@@ -20,6 +20,14 @@ CheckResult RatePiParams::check() const {
 
 void RatePiParams::validate(const std::string& where) const { throw_if(check(), where); }
 
+RateSource parse_rate_source(const std::string& name) {
+  if (name == "command") return RateSource::command;
+  if (name == "desired") return RateSource::desired;
+  throw FieldError(Problem{"rate_from", "\"" + name + "\"", "expected desired or command"});
+}
+
+std::string to_string(RateSource source) { return source == RateSource::command ? "command" : "desired"; }
+
 std::size_t rate_window_samples(double window_s, double sample_period_s) {
   const double w = std::round(window_s / sample_period_s);
   return w >= 1.0 ? static_cast<std::size_t>(std::min(w, 1e7)) : 1;
@@ -118,6 +126,23 @@ double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f) c
 std::vector<double> RatePiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
   std::vector<double> v(u_d.size());
   for (std::size_t k = 0; k < u_d.size(); ++k) v[k] = inverse_step(state, u_d[k], threshold_factor(state));
+  return v;
+}
+
+std::vector<double> RatePiModel::inverse_from_desired_rate(const std::vector<double>& u_d, HysteresisState& state,
+                                                           std::vector<double>* factors) const {
+  std::vector<double> v(u_d.size());
+  if (factors) factors->resize(u_d.size());
+  if (u_d.empty()) return v;
+  const double rate_per_output = p_.rate_gain / (static_cast<double>(window_) * dt_ * slope() * p_.rate_scale);
+  const auto at = [&](std::ptrdiff_t j) { return u_d[static_cast<std::size_t>(std::max<std::ptrdiff_t>(j, 0))]; };
+  const auto w = static_cast<std::ptrdiff_t>(window_);
+  for (std::size_t k = 0; k < u_d.size(); ++k) {
+    const auto i = static_cast<std::ptrdiff_t>(k);
+    const double f = 1.0 + rate_per_output * std::abs(at(i - 1) - at(i - 1 - w));
+    if (factors) (*factors)[k] = f;
+    v[k] = inverse_step(state, u_d[k], f);
+  }
   return v;
 }
 

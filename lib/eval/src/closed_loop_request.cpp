@@ -156,6 +156,15 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
   if (const BacklashParams* b = in.params.backlash()) s.backlash = *b;
   else if (const RatePiParams* r = in.params.rate_pi()) s.inverse_rate_pi = *r;
   else s.inverse_pi = *in.params.pi();
+  if (!a.rate_from.empty()) {
+    if (!s.inverse_rate_pi)
+      throw UsageError("--rate-from " + a.rate_from + ": the rate's source of a rate-dependent PI's inverse; --params " +
+                       a.params_file + " is a " + (in.params.backlash() ? "backlash" : "classical PI") +
+                       " (no rate): leave it out");
+    if (a.rate_from != "desired" && a.rate_from != "command")
+      throw UsageError("--rate-from: expected desired or command, got \"" + a.rate_from + "\"");
+    s.rate_from = parse_rate_source(a.rate_from);
+  }
   s.input_unit = in.params.input_unit;
   s.output_unit = in.params.output_unit;
   for (const std::string& file : model_plants) {

@@ -79,6 +79,8 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
   report.plant = plant_description(in.setup);
   std::string& settings = report.settings;
   settings = "inverse " + to_string(inv.kind);
+  if (in.setup.inverse_rate_pi && inv.kind != InverseKind::none)
+    settings += ", rate from the " + to_string(in.setup.rate_from);
   if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
@@ -97,6 +99,7 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
   nlohmann::json inverse = {{"kind", to_string(inv.kind)}};
   if (inv.kind == InverseKind::zhou) inverse["k_s_per_deg"] = inv.k;
   if (inv.kind == InverseKind::smooth) inverse.update({{"zeta", inv.zeta}, {"omega_rad_s", inv.omega}});
+  if (in.setup.inverse_rate_pi) inverse["rate_from"] = to_string(in.setup.rate_from);
   nlohmann::json meta = {
       {"schema_version", 1},
       {"tool", "cablelash evaluate"},

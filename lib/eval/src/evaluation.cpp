@@ -139,7 +139,7 @@ ModelParams inverse_model_params(const EvaluationSetup& s) {
 
 std::vector<double> inverse_command(const EvaluationSetup& s, const InverseOptions& inverse) {
   if (s.inverse_rate_pi)
-    return std::move(compute_pi_inverse(RatePiModel(*s.inverse_rate_pi, sample_period_s(s)), s.t, s.u_d, inverse).v);
+    return std::move(compute_pi_inverse(RatePiModel(*s.inverse_rate_pi, sample_period_s(s)), s.t, s.u_d, inverse, s.rate_from).v);
   if (s.inverse_pi) return std::move(compute_pi_inverse(PiModel(*s.inverse_pi), s.t, s.u_d, inverse).v);
   return std::move(compute_inverse(s.backlash, s.t, s.u_d, inverse).v);
 }

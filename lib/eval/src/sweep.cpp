@@ -249,6 +249,7 @@ nlohmann::json settings_json(const SweepSettings& s) {
   if (inverse_is_pi(e)) {
     doc["model"] = "pi";
     doc["pi"] = to_json(inverse_model_params(e));
+    if (e.inverse_rate_pi) doc["rate_from"] = to_string(e.rate_from);  // the exact and smooth runs' inverse
   } else {
     doc[degrees ? "backlash_deg" : "backlash"] = {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}};
   }

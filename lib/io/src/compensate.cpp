@@ -147,13 +147,15 @@ CompensateReport compensate_rate_pi(const CompensateRequest& request, const Mode
   const RatePiModel model(p, dt);
   if (d.t.size() >= 2)
     if (auto problem = smooth_pole_problem(o, 1.0 / dt, "the desired samples")) throw FieldError(*problem);
-  const PiInverseResult r = compute_pi_inverse(model, d.t, d.u_d, o);
+  const RateSource rate_from = request.rate_from.empty() ? kDefaultRateSource : parse_rate_source(request.rate_from);
+  const PiInverseResult r = compute_pi_inverse(model, d.t, d.u_d, o, rate_from);
   const std::vector<double>& v = r.v;
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k]))
       throw DataError("the command overflows at t = " + message_number(d.t[k]) + " s (desired " +
                       message_number(d.u_d[k]) + "): rescale the units, or the rate gain drives the thresholds away");
   std::string settings = "inverse " + to_string(o.kind) + " of the rate-dependent PI";
+  if (o.kind != InverseKind::none) settings += ", rate from the " + to_string(rate_from);
   if (o.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(o.zeta) + ", omega " + format_number(o.omega) + " rad/s";
   std::vector<CsvColumn> columns{{"t", d.t}, {"u_d", d.u_d}, {"v", v}};
@@ -192,9 +194,13 @@ CompensateReport run_compensate(const CompensateRequest& request) {
   std::optional<ModelFile> file;
   if (!request.params_file.empty()) {
     file = read_model_file(request.params_file, PiVariants::rate);
-    if (file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
     if (file->rate_pi() != nullptr) return compensate_rate_pi(request, *file, load_desired(request));
   }
+  if (!request.rate_from.empty())  // only a rate PI's inverse has a rate to take
+    throw FieldError(Problem{"rate_from", request.rate_from,
+                             std::string("is the rate's source of a rate-dependent PI's inverse; the params are a ") +
+                                 (file && file->pi() ? "classical PI" : "backlash") + " (no rate): leave it out"});
+  if (file && file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
   CompensateReport report;
   report.params = load_params(request, file);
   const Desired d = load_desired(request);

@@ -35,11 +35,14 @@ struct PiInverseResult {
 
 /// The same kinds for the rate-dependent PI, at the model's sample period (its rate window
 /// counts samples of the desired series): none the constant gain (u_d - d)/(g + sum w_i);
-/// exact RatePiModel::inverse per sample; smooth the same decomposition as above with the
-/// first play of positive weight at its rate-widened threshold f_k r_1 (f_k the thresholds'
-/// factor along the exact command), exact where the PI has a linear term.
+/// exact the per-sample inverse with the thresholds' factor f_k from `rate_from`
+/// (RatePiModel::inverse for the command's rate, inverse_from_desired_rate for the desired
+/// output's); smooth the same decomposition as above with the first play of positive weight
+/// at its rate-widened threshold f_k r_1, exact where the PI has a linear term. none ignores
+/// rate_from.
 [[nodiscard]] PiInverseResult compute_pi_inverse(const RatePiModel& model, const std::vector<double>& t,
-                                                 const std::vector<double>& u_d, const InverseOptions& options);
+                                                 const std::vector<double>& u_d, const InverseOptions& options,
+                                                 RateSource rate_from);
 
 /// The state the rate PI's inverse starts from: the classical start at the constant-gain
 /// input of u_d0, the rate window filled with it (at rest).

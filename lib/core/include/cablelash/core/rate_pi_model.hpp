@@ -33,6 +33,20 @@ struct RatePiParams {
   void validate(const std::string& where = "") const;
 };
 
+/// Where an inverse of the rate PI takes the rate its thresholds grow with (docs/models.md,
+/// "the rate's source"): `command` the command's own last window (RatePiModel::inverse, exact
+/// on the model itself, but its command steps where the thresholds move: behind a servo the
+/// plant's rate is not the command's); `desired` the desired output's last window over the
+/// loop's slope, |u_d,k-1 - u_d,k-1-W| / (W dt (g + sum w_i)) (no feedback through the
+/// command: smooth, not exact on the model, better behind a servo of finite bandwidth).
+enum class RateSource { command, desired };
+/// The commands' default (--rate-from): desired, measured better behind every servo of
+/// finite bandwidth (docs/models.md); command is exact only behind an ideal one.
+inline constexpr RateSource kDefaultRateSource = RateSource::desired;
+/// "command", "desired" <-> RateSource; parsing throws FieldError (field "rate_from").
+[[nodiscard]] RateSource parse_rate_source(const std::string& name);
+[[nodiscard]] std::string to_string(RateSource source);
+
 /// Samples in the rate's window at sample period dt: max(1, round(window_s / dt)).
 [[nodiscard]] std::size_t rate_window_samples(double window_s, double sample_period_s);
 
@@ -64,6 +78,13 @@ class RatePiModel final : public HysteresisModel {
   /// threshold_factor(state)): the input that makes the output u_d with thresholds
   /// factor r_i, `state` advanced by it with those thresholds.
   double inverse_step(HysteresisState& state, double u_d, double factor) const;
+
+  /// The inverse with the thresholds' factor from the desired output's rate (RateSource::
+  /// desired): factor_k = 1 + beta |u_d,k-1 - u_d,k-1-W| / (W dt (g + sum w_i)) / s, the
+  /// samples before the first u_d[0] (at rest, as start() fills the window). `factors`, if
+  /// given, receives factor_k per sample.
+  [[nodiscard]] std::vector<double> inverse_from_desired_rate(const std::vector<double>& u_d, HysteresisState& state,
+                                                              std::vector<double>* factors = nullptr) const;
 
   /// The thresholds' factor 1 + beta rho / s for the inputs in `state` (the next sample's).
   [[nodiscard]] double threshold_factor(const HysteresisState& state) const;

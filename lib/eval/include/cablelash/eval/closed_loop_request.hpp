@@ -35,6 +35,9 @@ struct ClosedLoopRequest {
   std::optional<double> duration_s;     //!< [s] trajectory: run length (default: the scenario's)
   double rate_hz = 1000.0;              //!< [Hz] trajectory: command sample rate, > 0
   double settle_s = 10.0;               //!< [s] metrics count from this time on, >= 0
+  /// --rate-from: a rate PI's inverse takes its rate from the "desired" output or its own
+  /// "command"; "" = the default (kDefaultRateSource). Refused for a model without a rate.
+  std::string rate_from;
   std::string plant = "backlash";       //!< backlash | cable | params:A.json[,params:B.json,...]
   std::string load = "cable";           //!< backlash plant: cable | none
   std::optional<double> load_inertia;   //!< [kg m^2] overrides load's, >= 0

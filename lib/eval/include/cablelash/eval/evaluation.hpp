@@ -58,6 +58,8 @@ struct EvaluationSetup {
   /// plant's model unless `plant_model`; both at the desired samples' mean period
   /// (sample_period_s). Excludes inverse_pi; the adaptive loop refuses it.
   std::optional<RatePiParams> inverse_rate_pi;
+  /// Where inverse_rate_pi's inverse takes its thresholds' rate (--rate-from).
+  RateSource rate_from = kDefaultRateSource;
   /// The model plant's model when it is not the inverse's (backlash plant only).
   std::optional<PlantModel> plant_model;
   std::string input_unit = "deg";      //!< of v, the drive's position, c_r, c_l, thresholds (records only)

@@ -25,6 +25,9 @@ struct CompensateRequest {
   std::optional<BacklashParams> params;  //!< values given directly, in `angle_unit`
   AngleUnit angle_unit = AngleUnit::deg; //!< unit of `params`, recorded in the output
   InverseOptions inverse;
+  /// A rate PI's inverse takes its rate from the "desired" output or its own "command"
+  /// (--rate-from); "" = the default (kDefaultRateSource). Refused for a model without a rate.
+  std::string rate_from;
   std::string output = "-";          //!< command CSV, "-" = stdout
   double max_memory_bytes = 0.0;     //!< [bytes] refuse a run estimated to need more; 0 = half of RAM
 
