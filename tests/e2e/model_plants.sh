@@ -71,13 +71,30 @@ grep -q ',zhou,' p.csv && fail "a PI sweep ran a zhou baseline"
 # The rate-dependent PI of log A in every command: its exact and smooth inverses on its own
 # plant with an ideal servo (the identity: rms <= 1e-9 deg), zhou refused (2), a plant
 # of another command (params:), a sweep, validate and the report.
-run identify "$a" "${cols[@]}" --model pi:rate -o rate_a.json 2>/dev/null
+# The command-rate inverse is that identity; the desired-rate one (the default) is not
+# exact there but never steps; identify says which to take behind a real actuator.
+run identify "$a" "${cols[@]}" --model pi:rate -o rate_a.json 2> rate_a.err
+grep -q -- "inverse behind a real actuator: --rate-from desired" rate_a.err ||
+  fail "identify of a rate PI does not say which inverse to use: $(cat rate_a.err)"
+python3 -c "import json,sys; d=json.load(open('rate_a.json')); sys.exit(0 if d['fit']['inverse_behind_an_actuator']['rate_from'] == 'desired' else 1)" ||
+  fail "the rate PI's file does not record which inverse to use behind an actuator"
 for inv in exact smooth; do
-  run evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse $inv --zeta 1 --omega 50 -o rate_$inv.csv -q
+  run evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse $inv --zeta 1 --omega 50 --rate-from command \
+      -o rate_$inv.csv -q
   r=$(rms rate_$inv.csv.metrics.json)
   python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) <= 1e-9 else 1)" "$r" ||
     fail "the rate PI's $inv inverse on its own plant leaves $r deg"
 done
+grep -q '"rate_from": "command"' rate_exact.csv.metrics.json || fail "the metrics do not record the rate's source"
+run evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse exact -o rate_desired.csv -q
+grep -q '"rate_from": "desired"' rate_desired.csv.metrics.json || fail "the default rate's source is not desired"
+"$bin" evaluate --params pi_a.json --servo ideal "${desired[@]}" --rate-from desired -o rf.csv -q 2> rf.err
+[ $? -eq 2 ] && grep -q -- "--rate-from desired: the rate's source of a rate-dependent PI's inverse; --params pi_a.json is a classical PI" rf.err ||
+  fail "--rate-from of a classical PI: $(cat rf.err)"
+"$bin" compensate --params pi_a.json --trajectory 'sine:amp=5,freq=0.2,offset=35' --duration 2 --rate-from command \
+    -o rfc.csv -q 2> rfc.err
+[ $? -eq 2 ] && grep -q -- "--rate-from: only a rate-dependent PI's inverse has a rate to take; the params are a classical PI" rfc.err ||
+  fail "compensate --rate-from of a classical PI: $(cat rfc.err)"
 grep -q '"variant": "rate"' rate_exact.csv.metrics.json || fail "the metrics do not record the rate PI's variant"
 "$bin" evaluate --params rate_a.json --servo ideal "${desired[@]}" --inverse zhou -o rz.csv -q 2> rz.err
 [ $? -eq 2 ] && grep -q -- "--inverse zhou: a backlash inverse; --params rate_a.json is a PI model" rz.err ||

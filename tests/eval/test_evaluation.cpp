@@ -327,36 +327,45 @@ TEST(RatePiPlant, SmoothTendsToTheExactInverseAsOmegaGrows) {
 }
 
 TEST(RatePiPlant, BehindA20HzServoTheDesiredRateInverseBeatsTheCommandRateOne) {
-  // A rate PI of the catheter's shape (beta 0.3 per mm/s over 20 ms, a linear term) tracking
-  // a 0.5 Hz sine with a 3 Hz ripple behind a 20 Hz servo: the command-rate inverse widens
-  // its thresholds by its own steps' speed, which the servo's position does not have; the
-  // desired-rate one takes it from u_d. Both on the same plant, the same run.
-  const RatePiParams p = catheter_like_rate_pi(1.5, {0.0, 0.1, 0.2, 0.3});
-  EvaluationSetup s = servo_setup_at(1000.0);
-  const SampledTrajectory d = sample_trajectory(
-      parse_trajectory("sine:amp=6,freq=0.5,offset=30+sine:amp=1,freq=3"), 1000.0, 6.0);
+  // A rate PI of data_1_1's shape (thresholds to 2.6 mm, beta 0.27 per 0.48 mm/s over 50 ms,
+  // slope 11.3 deg/mm) on a slow stroke (0.1 Hz, +-30 deg at 500 Hz, as that log): the
+  // command-rate inverse's thresholds follow its own last 50 ms, so its command steps
+  // (counted here: changes over 0.2 mm in one sample); the desired-rate one's cannot (u_d
+  // moves at most 2 pi 0.1 x 30 / 500 = 0.038 deg a sample, 0.003 mm through the slope).
+  // Behind a 20 Hz servo the steps are smoothed and the plant's thresholds are not those
+  // inverted: the desired-rate inverse is the better, by more than 2x. (On faster logs
+  // the command's can be the better: docs/models.md.)
+  RatePiParams p;
+  p.pi.thresholds = {0.0, 0.3, 0.6, 2.6};
+  p.pi.weights = {2.3, 7.2, 0.5, 1.3};
+  p.pi.offset = 33.8;
+  p.rate_gain = 0.27;
+  p.rate_scale = 0.48;     // [mm/s]
+  p.rate_window_s = 0.05;  // [s]
+  EvaluationSetup s = servo_setup();
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=30,freq=0.1,offset=62"), 500.0, 25.0);
+  s.t = d.t;
   s.u_d = d.value;
+  s.settle_s = 5.0;
   s.inverse_rate_pi = p;
   s.servo = ServoParams::parse("bandwidth=20");
+  auto steps = [](const std::vector<double>& v) {
+    std::size_t n = 0;
+    for (std::size_t k = 1; k < v.size(); ++k) n += std::abs(v[k] - v[k - 1]) > 0.2 ? 1 : 0;
+    return n;
+  };
   s.rate_from = RateSource::command;
   const EvaluationReport command = evaluate(s, inverse(InverseKind::exact));
   s.rate_from = RateSource::desired;
   const EvaluationReport desired = evaluate(s, inverse(InverseKind::exact));
-  // The steps: the largest one-sample change of each command (its speed's own feedback).
-  auto largest_step = [](const std::vector<double>& v) {
-    double worst = 0.0;
-    for (std::size_t k = 1; k < v.size(); ++k) worst = std::max(worst, std::abs(v[k] - v[k - 1]));
-    return worst;
-  };
-  // The desired output's largest one-sample change over the loop's slope (10 deg/mm), and a
-  // bound on the factor's: the desired-rate command moves about as smoothly as u_d does.
-  double du = 0.0;
-  for (std::size_t k = 1; k < s.u_d.size(); ++k) du = std::max(du, std::abs(s.u_d[k] - s.u_d[k - 1]));
-  EXPECT_LT(largest_step(desired.v), 3.0 * du / 10.0);
-  EXPECT_LT(desired.metrics.rms_error_deg, command.metrics.rms_error_deg);
-  // Ideal servo: the command-rate inverse is exact, the desired-rate one not (but close).
+  EXPECT_GE(steps(command.v), 20u);
+  EXPECT_EQ(steps(desired.v), 0u);
+  EXPECT_LT(desired.metrics.rms_error_deg, 0.5 * command.metrics.rms_error_deg);
+  // With an ideal servo the command-rate inverse is exact, the desired-rate one is not.
   s.servo = ServoParams::parse("ideal");
-  EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::exact)).rms_error_deg, 0.5 * desired.metrics.rms_error_deg);
+  EXPECT_GT(evaluate_metrics(s, inverse(InverseKind::exact)).rms_error_deg, 1e-3);
+  s.rate_from = RateSource::command;
+  EXPECT_LT(evaluate_metrics(s, inverse(InverseKind::exact)).max_error_deg, 1e-12);
 }
 
 TEST(ModelPlant, ABacklashShiftedByDeltaLeavesTheErrorMDelta) {

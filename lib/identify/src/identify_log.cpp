@@ -333,8 +333,16 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
   } else {
     o += "  fit: rms simulation " + rms_text(scores[chosen].rms_fit, unit) + " over all samples\n";
   }
+  if (report.model == "pi:rate") {
+    // Which of its inverses to take behind a real actuator (docs/models.md, "the rate's source").
+    nlohmann::json advice = rate_pi_inverse_advice();
+    o += "  " + advice.at("message").get<std::string>() + "\n";
+    advice.erase("message");  // the file keeps the choice and its reason
+    doc["fit"]["inverse_behind_an_actuator"] = advice;
+  }
   if (nf < n || scores.size() > 1) {
     report.selection = selection_document(scores, chosen, holdout, nf, n - nf, t[nf - 1]);
+    if (report.model == "pi:rate") report.selection["inverse_behind_an_actuator"] = doc["fit"]["inverse_behind_an_actuator"];
     doc["model_selection"] = report.selection;
   }
   return doc;

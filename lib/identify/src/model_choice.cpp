@@ -168,6 +168,21 @@ nlohmann::json rate_pi_document(const RatePiFitResult& f, const IdentifySource& 
   return doc;
 }
 
+nlohmann::json rate_pi_inverse_advice() {
+  return {{"rate_from", "desired"},
+          {"why", "behind a servo of finite bandwidth the exact inverse (--rate-from command) is exact no more: it "
+                  "takes the rate from its own command, which steps (85 steps over 0.2 mm on data_1_1), and the "
+                  "servo's position has not that rate. On the catheter logs' own rate PIs behind 20 and 5 Hz servos "
+                  "(docs/models.md) the desired output's rate (--rate-from desired) was better than the classical "
+                  "PI's inverse in all 12 runs and its worst case 2.0x the better of the two, where the command's "
+                  "rate was worse than the classical PI on data_1_1 (1.03 against 0.59 deg rms at 20 Hz; 0.29 with "
+                  "the desired rate) and its worst case 3.6x; the command's rate was the better in 7 of the 12 "
+                  "runs (the 0.2-0.5 Hz logs, where it steps rarely): evaluate both behind your actuator"},
+          {"message", "inverse behind a real actuator: --rate-from desired (the default; never worse than the "
+                      "classical PI's inverse behind 20 and 5 Hz servos on the catheter logs); --rate-from command "
+                      "is exact only behind an ideal one and steps (docs/models.md): evaluate both behind yours"}};
+}
+
 nlohmann::json selection_document(const std::vector<ModelScore>& scores, std::size_t chosen, double holdout,
                                   std::size_t fit_n, std::size_t held_n, double split_time_s) {
   nlohmann::json c = nlohmann::json::array();

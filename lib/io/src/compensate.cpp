@@ -198,7 +198,7 @@ CompensateReport run_compensate(const CompensateRequest& request) {
   }
   if (!request.rate_from.empty())  // only a rate PI's inverse has a rate to take
     throw FieldError(Problem{"rate_from", request.rate_from,
-                             std::string("is the rate's source of a rate-dependent PI's inverse; the params are a ") +
+                             std::string("only a rate-dependent PI's inverse has a rate to take; the params are a ") +
                                  (file && file->pi() ? "classical PI" : "backlash") + " (no rate): leave it out"});
   if (file && file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
   CompensateReport report;

@@ -63,6 +63,10 @@ struct ModelScore {
 /// The same for the rate-dependent PI: "variant": "rate", its rate_gain, rate_scale,
 /// rate_window_s, and under "rate_fit" the sample period, the window in samples and the
 /// search over beta (the weights' standard errors are conditional on the chosen beta).
+/// What a rate PI's params file and identify's message say about its inverse behind a real
+/// actuator: {"rate_from": "desired", "why": ..., "message": ...} (docs/models.md, measured).
+[[nodiscard]] nlohmann::json rate_pi_inverse_advice();
+
 [[nodiscard]] nlohmann::json rate_pi_document(const RatePiFitResult& fit, const IdentifySource& source,
                                               const RobustLoss& loss, const ModelScore& score, std::size_t fit_n,
                                               std::size_t held_n);
