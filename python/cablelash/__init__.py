@@ -146,11 +146,13 @@ class IdentifyResult:
         with open(path, "wb") as f:
             f.write(self._text)
 
-    def simulate(self, v: Any, u0: float = 0.0) -> np.ndarray:
+    def simulate(self, v: Any, u0: float = 0.0, *, dt: Optional[float] = None, t: Any = None) -> np.ndarray:
         """The model's output u [output unit] for the input series v [input unit], from the
-        output u0 (the state nearest it)."""
+        output u0 (the state nearest it). A rate-dependent PI needs its sample period: dt
+        [s], or t, the sample times [s] (their mean period)."""
+        times = None if t is None else np.ascontiguousarray(t, dtype=np.float64)
         return _cablelash.model_apply(self._text.decode("utf-8"), np.ascontiguousarray(v, dtype=np.float64),
-                                      float(u0))
+                                      float(u0), dt=None if dt is None else float(dt), t=times)
 
     def __repr__(self) -> str:
         p = ", ".join(f"{k}={v!r}" for k, v in self.params.items() if not isinstance(v, (list, dict)))

@@ -49,7 +49,7 @@ def is_library_buffer(a: Annotated[NDArray[numpy.float64], dict(shape=(None,), o
     True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, simulate's arrays: no copy was made).
     """
 
-def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u0: float = 0.0) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:
+def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], u0: float = 0.0, dt: float | None = None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None = None) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:
     """
-    The model of a parameter document (JSON text) over the input v [input unit] from output u0.
+    The model of a parameter document (JSON text) over the input v [input unit] from output u0; a rate PI needs its sample period: dt [s], or t, the sample times [s] (their mean period, as the commands).
     """

@@ -433,14 +433,37 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
   return nb::make_tuple(nb::bytes(text.data(), text.size()), warnings, summary, copies);
 }
 
-/// The model of a parameter document over the input v from the output u0.
-OwnedArray model_apply(const std::string& document, const Array& v, double u0) {
+/// The model of a parameter document over the input v from the output u0. A rate PI's
+/// window counts samples: its sample period is `dt` [s] or the mean period of the times
+/// `t` [s] (one per sample, strictly increasing), as the commands take the desired
+/// samples'; a model without a rate takes either and ignores it.
+OwnedArray model_apply(const std::string& document, const Array& v, double u0, std::optional<double> dt,
+                       std::optional<Array> t) {
   std::vector<double> out;
   {
     nb::gil_scoped_release unlocked;
     const cablelash::ModelFile file =
         cablelash::model_from_json(nlohmann::json::parse(document), "the parameter document");
-    out = file.model()->apply_from(as_vector(v), u0);
+    if (dt && t) throw cablelash::UsageError("model_apply: dt and t exclude each other: give one");
+    std::optional<double> period = dt;  // [s]
+    if (t) {
+      const std::vector<double> times = as_vector(*t);
+      if (times.size() != v.shape(0))
+        throw cablelash::UsageError("model_apply: t has " + std::to_string(times.size()) + " samples, v " +
+                                    std::to_string(v.shape(0)) + ": one time per sample");
+      if (times.size() < 2) throw cablelash::UsageError("model_apply: t needs at least 2 samples for a period");
+      for (std::size_t k = 0; k < times.size(); ++k)
+        if (!std::isfinite(times[k]) || (k > 0 && !(times[k] > times[k - 1])))
+          throw cablelash::DataError("model_apply: t must be finite and increase strictly (sample " +
+                                     std::to_string(k + 1) + ")");
+      period = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
+    }
+    if (period && !(std::isfinite(*period) && *period > 0.0))
+      throw cablelash::UsageError("model_apply: dt must be finite and > 0 [s], got " + std::to_string(*period));
+    if (file.rate_pi() && !period)
+      throw cablelash::UsageError("model_apply: a rate-dependent PI (\"variant\": \"rate\") counts its window in "
+                                  "samples: give dt (the sample period [s]) or t (the sample times [s])");
+    out = (period ? file.model_at(*period) : file.model())->apply_from(as_vector(v), u0);
   }
   return to_numpy(std::move(out));
 }
@@ -752,6 +775,7 @@ NB_MODULE(_cablelash, m) {
       }, "a"_a,
         "True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, "
         "simulate's arrays: no copy was made).");
-  m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0,
-        "The model of a parameter document (JSON text) over the input v [input unit] from output u0.");
+  m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0, "dt"_a = nb::none(), "t"_a = nb::none(),
+        "The model of a parameter document (JSON text) over the input v [input unit] from output u0; a rate PI "
+        "needs its sample period: dt [s], or t, the sample times [s] (their mean period, as the commands).");
 }

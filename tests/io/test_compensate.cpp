@@ -93,9 +93,10 @@ TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
   q.duration_s = 3.0;
   q.params_file = params;
   q.inverse.kind = InverseKind::exact;
+  q.rate_from = "command";  // the model's own recursion: exact on it
   q.output = (dir / "rate_cmd.csv").string();
   const CompensateReport report = run_compensate(q);
-  EXPECT_EQ(report.settings, "inverse exact of the rate-dependent PI");
+  EXPECT_EQ(report.settings, "inverse exact of the rate-dependent PI, rate from the command");
   const std::vector<double>& v = report.inverse.v;
   ASSERT_EQ(v.size(), 3001u);
   const double slope = 0.3 + 1.2 + 0.6, dt = 0.001;
@@ -126,12 +127,33 @@ TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
   q.inverse.omega = 30.0;
   const CompensateReport smooth = run_compensate(q);
   EXPECT_EQ(smooth.inverse.v, v);
-  EXPECT_EQ(smooth.settings, "inverse smooth of the rate-dependent PI, zeta 1, omega 30 rad/s");
+  EXPECT_EQ(smooth.settings, "inverse smooth of the rate-dependent PI, rate from the command, zeta 1, omega 30 rad/s");
   q.inverse.kind = InverseKind::zhou;
   try {
     (void)run_compensate(q);
     FAIL() << "zhou of a rate-dependent PI";
   } catch (const FieldError& e) {
     EXPECT_EQ(e.problem().field, "inverse");
+  }
+  // The default takes the rate from the desired output: another command, said so.
+  q.inverse.kind = InverseKind::exact;
+  q.rate_from.clear();
+  const CompensateReport desired = run_compensate(q);
+  EXPECT_EQ(desired.settings, "inverse exact of the rate-dependent PI, rate from the desired");
+  EXPECT_NE(desired.inverse.v, v);
+  // A classical PI has no rate: --rate-from is refused by name.
+  nlohmann::json classical = doc;
+  classical.erase("variant");
+  for (const char* key : {"rate_gain", "rate_scale", "rate_window_s"}) classical.erase(key);
+  const std::string pi_params = (dir / "classical_pi.json").string();
+  { std::ofstream(pi_params) << classical.dump(); }
+  q.params_file = pi_params;
+  q.rate_from = "desired";
+  try {
+    (void)run_compensate(q);
+    FAIL() << "--rate-from of a classical PI";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.problem().field, "rate_from");
+    EXPECT_NE(std::string(e.what()).find("classical PI (no rate)"), std::string::npos) << e.what();
   }
 }

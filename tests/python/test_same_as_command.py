@@ -112,6 +112,28 @@ def test_identify_result_simulates_its_backlash():
     assert rms == pytest.approx(fit.fit["rms_simulation"], rel=1e-9)
 
 
+def test_a_rate_pi_document_applies_at_its_sample_period():
+    # The rate PI's window counts samples: model_apply takes the period as dt or as the
+    # times t (their mean period, as identify scored it), and refuses the document without.
+    log = cablelash.read_log(LOG)
+    fit = cablelash.identify(log["t"], log["motor"], log["output"], model="pi:rate")
+    text = fit.to_json()
+    t, v, u0 = log["t"], log["motor"], log["output"][0]
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    by_t = cablelash._cablelash.model_apply(text, v, u0, t=t)
+    np.testing.assert_array_equal(by_t, cablelash._cablelash.model_apply(text, v, u0, dt=dt))
+    np.testing.assert_array_equal(by_t, fit.simulate(v, u0, t=t))
+    # The library's own score of the same simulation, in the file's fit section.
+    rms = float(np.sqrt(np.mean((by_t - log["output"]) ** 2)))
+    assert rms == pytest.approx(fit.fit["rms_simulation"], rel=1e-9)
+    # The window is in seconds: another period is another model.
+    assert np.max(np.abs(cablelash._cablelash.model_apply(text, v, u0, dt=4 * dt) - by_t)) > 1e-6
+    with pytest.raises(cablelash.UsageError, match="give dt .* or t"):
+        cablelash._cablelash.model_apply(text, v, u0)
+    with pytest.raises(cablelash.UsageError, match="dt and t exclude each other"):
+        cablelash._cablelash.model_apply(text, v, u0, dt=dt, t=t)
+
+
 def test_compensate_writes_the_commands_csv(command, in_tmp):
     cols = cablelash.compensate(str(PARAMS), trajectory=SINE, duration=3, zeta=0.8, omega=60, out="c.csv")
     replay(command, in_tmp, "c.csv")
