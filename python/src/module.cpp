@@ -443,7 +443,8 @@ OwnedArray model_apply(const std::string& document, const Array& v, double u0, s
   {
     nb::gil_scoped_release unlocked;
     const cablelash::ModelFile file =
-        cablelash::model_from_json(nlohmann::json::parse(document), "the parameter document");
+        cablelash::model_from_json(nlohmann::json::parse(document), "the parameter document",
+                                   cablelash::PiVariants::rate);
     if (dt && t) throw cablelash::UsageError("model_apply: dt and t exclude each other: give one");
     std::optional<double> period = dt;  // [s]
     if (t) {

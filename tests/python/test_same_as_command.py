@@ -126,8 +126,12 @@ def test_a_rate_pi_document_applies_at_its_sample_period():
     # The library's own score of the same simulation, in the file's fit section.
     rms = float(np.sqrt(np.mean((by_t - log["output"]) ** 2)))
     assert rms == pytest.approx(fit.fit["rms_simulation"], rel=1e-9)
-    # The window is in seconds: another period is another model.
-    assert np.max(np.abs(cablelash._cablelash.model_apply(text, v, u0, dt=4 * dt) - by_t)) > 1e-6
+    # The window is in seconds: with a rate term, another period is another model.
+    doc = json.loads(text)
+    doc["rate_gain"] = 1.0
+    fast = json.dumps(doc)
+    assert np.max(np.abs(cablelash._cablelash.model_apply(fast, v, u0, dt=4 * dt) -
+                         cablelash._cablelash.model_apply(fast, v, u0, dt=dt))) > 1e-6
     with pytest.raises(cablelash.UsageError, match="give dt .* or t"):
         cablelash._cablelash.model_apply(text, v, u0)
     with pytest.raises(cablelash.UsageError, match="dt and t exclude each other"):
