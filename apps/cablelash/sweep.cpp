@@ -53,10 +53,12 @@ struct SweepArgs {
 /// One run of a sweep per sample: the command, the plant's five series and the command
 /// in rad (7 doubles = 56 B), with vectors' growth: 100 B.
 constexpr double kSweepRunBytesPerSample = 100.0;
-/// One row of the table kept until the end (its point twice, its SweepRow, the table's
-/// text): measured 0.93-0.94 kB a row (peak RSS of 150 x 150 and 300 x 300 grids of 0.2 s
-/// runs against a 2 x 2 one), so 1.2 kB (a failed row carries its message too).
+/// One row held: rows stream to the table in run order through a reorder window of 8 rows
+/// a thread, so only that window is held, and with many plants (--plant params:A,B) the
+/// summary holds every row (a SweepRow, its message): 1.2 kB a row (measured 0.93-0.94 kB
+/// when every row was held; a failed row carries its message too).
 constexpr double kSweepRowBytes = 1200.0;
+constexpr double kSweepWindowRowsPerThread = 8.0;
 
 std::string seconds(double s) {
   char b[32];
@@ -99,8 +101,16 @@ void run_sweep_command(const SweepArgs& a) {
   ClosedLoopFootprint footprint;
   footprint.bytes_per_sample = kSweepRunBytesPerSample;
   footprint.runs_at_once = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
-  footprint.other_bytes = runs * kSweepRowBytes;
-  footprint.other_what = message_number(runs) + " rows x " + message_number(kSweepRowBytes) + " B (--zeta x --omega)";
+  // The rows held: the reorder window, and with many plants every row (the summary's).
+  const bool many_plants = !plant_files(a.loop.plant).empty();
+  const double held_rows = many_plants ? runs : kSweepWindowRowsPerThread * footprint.runs_at_once +
+                                                    static_cast<double>(a.confirm);
+  footprint.other_bytes = held_rows * kSweepRowBytes;
+  footprint.other_what =
+      many_plants ? message_number(runs) + " rows x " + message_number(kSweepRowBytes) +
+                        " B (--zeta x --omega x plants: a point's objective needs its row on every plant)"
+                  : message_number(held_rows) + " rows x " + message_number(kSweepRowBytes) +
+                        " B (the reorder window" + std::string(a.confirm > 0 ? " and --confirm's best" : "") + ")";
   ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
   if (!a.quiet)
     for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
@@ -186,12 +196,14 @@ void run_sweep_command(const SweepArgs& a) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif
-  const SweepReport report = run_sweep(request, out);
-  std::size_t failed = 0;
-  for (const SweepRow& r : report.rows) failed += r.ok() ? 0 : 1;
-
-  // The summary's content is computed whether or not it is written: the edge warning needs it.
-  nlohmann::json doc = summarize_sweep(report.settings, report.rows, objective);
+  // The rows stream to the table; the summary comes from running reductions (its content
+  // is computed whether or not it is written: the edge warning needs it).
+  request.keep_rows = false;
+  request.summary = objective;
+  request.keep_best = a.confirm;
+  SweepReport report = run_sweep(request, out);
+  const std::size_t failed = report.failed;
+  nlohmann::json doc = std::move(report.summary);
   if (!a.quiet && doc["best_on_edge"].is_object() && request.shard.count <= 1)
     std::cerr << "cablelash sweep: warning: " << doc["best_on_edge"]["message"].get<std::string>() << "\n";
   if (!a.objective.summary.empty()) {
@@ -214,7 +226,7 @@ void run_sweep_command(const SweepArgs& a) {
       }
     }
     if (confirm) {
-      const ConfirmReport c = confirm_sweep(s, report.rows, objective, *confirm);
+      const ConfirmReport c = confirm_sweep(s, report.kept_rows, objective, *confirm);
       doc["confirmation"] = to_json(c, objective);
       // The recommendation: the best confirmed run (the screening best when none is feasible there).
       if (c.best) {
@@ -251,7 +263,7 @@ void run_sweep_command(const SweepArgs& a) {
   }
   out.commit();  // the table and the summary together; the journal goes after them
   if (!a.quiet) {
-    std::cerr << "cablelash sweep: " << report.rows.size() << " runs (" << report.ran << " now, " << report.resumed
+    std::cerr << "cablelash sweep: " << report.runs << " runs (" << report.ran << " now, " << report.resumed
               << " resumed), " << failed << " failed, " << seconds(report.wall_time_s) << " s on "
               << report.threads << " threads";
     if (a.output != "-") std::cerr << " -> " << quote_for_message(a.output, 200);

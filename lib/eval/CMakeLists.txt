@@ -1,5 +1,5 @@
 # cablelash::eval — identify + plant: closed-loop evaluation of an inverse.
 cablelash_module(eval
-  SOURCES src/closed_loop.cpp src/backlash_plant.cpp src/evaluation.cpp src/sweep.cpp src/sweep_confirm.cpp src/refine.cpp src/adaptive.cpp src/servo.cpp src/cable_plant_check.cpp
+  SOURCES src/closed_loop.cpp src/backlash_plant.cpp src/evaluation.cpp src/sweep.cpp src/sweep_summary.cpp src/sweep_confirm.cpp src/refine.cpp src/adaptive.cpp src/servo.cpp src/cable_plant_check.cpp
   DEPENDS cablelash::identify cablelash::plant
   PRIVATE_DEPENDS TBB::tbb NLopt::nlopt)

@@ -14,15 +14,22 @@ cablelash_e2e(promises.sweep_omega_past_the_bound_is_no_best EXIT 0 STDOUT "\"be
   FILE s.csv NO_FILE s.csv.partial
   COMMAND sweep ${_loop} --zeta 1:1:1 --omega 1e12:2e12:2 --zhou-k none --no-none --no-exact -o s.csv --summary - -q)
 # Bounds before work, with the estimate.
-cablelash_e2e(promises.sweep_grid_bounded_by_memory EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about 120 GB of memory \\(4001 samples x 100 B x 2 runs at once \\+ 100000003 rows x 1200 B \\(--zeta x --omega\\)\\)"
+# A sweep's rows stream to its table (docs/sweep.md): memory holds the runs in flight and
+# a reorder window, the grid's size is bounded by the disk the table needs.
+cablelash_e2e(promises.sweep_grid_bounded_by_disk EXIT 73
+  STDERR "-o s.csv: the table in .* needs about [0-9.]+ TB \\(10000000003 rows of up to [0-9]+ B, the journal and its copy at the end\\), and .* are free there: a smaller grid \\(--zeta, --omega\\) or --shard I/N"
   NO_FILE s.csv s.csv.partial
-  COMMAND sweep ${_loop} --zeta 0.5:2:10000 --omega 10:200:10000 --threads 2 --max-memory 4G -o s.csv)
-# The rows' share, at a size a user meets: 22,500 rows hold about 21 MB (measured).
-cablelash_e2e(promises.sweep_rows_count_against_max_memory EXIT 2
-  STDERR "--max-memory: --duration and --rate ask for about 27.8 MB of memory \\(.* \\+ 22502 rows x 1200 B"
+  COMMAND sweep ${_loop} --zeta 0.5:2:100000 --omega 10:200:100000 --threads 2 --max-memory 4G -o s.csv)
+# 22,502 rows that held 21 MB (and were refused at --max-memory 20M) now stream: accepted,
+# the estimate names the window, not the grid.
+cablelash_e2e(promises.sweep_rows_stream_within_max_memory EXIT 0
+  FILE s.csv s.json NO_FILE s.csv.partial
+  COMMAND sweep --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 0.3 --settle 0.1
+          --zeta 0.5:2:150 --omega 10:200:150 --zhou-k none --threads 2 --max-memory 20M -o s.csv --summary s.json -q)
+cablelash_e2e(promises.sweep_estimate_names_the_reorder_window EXIT 2
+  STDERR "--max-memory: --duration and --rate ask for about .* \\(4001 samples x 100 B x 2 runs at once \\+ 16 rows x 1200 B \\(the reorder window\\)\\)"
   NO_FILE s.csv s.csv.partial
-  COMMAND sweep ${_loop} --zeta 0.5:2:150 --omega 10:200:150 --zhou-k none --threads 2 --max-memory 20M -o s.csv)
+  COMMAND sweep ${_loop} --zeta 0.5:2:150 --omega 10:200:150 --threads 2 --max-memory 100k -o s.csv)
 cablelash_e2e(promises.evaluate_duration_100000 EXIT 2
   STDERR "--max-memory: --duration and --rate ask for about 70 GB of memory \\(100000001 samples x 700 B\\)"
   NO_FILE r.csv COMMAND evaluate --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 100000 --max-memory 4G -o r.csv)

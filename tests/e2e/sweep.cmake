@@ -37,6 +37,11 @@ add_test(NAME e2e.sweep.kill_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_kill_resume.sh $<TARGET_FILE:cablelash> ${params}
           ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_kill_resume)
 set_tests_properties(e2e.sweep.kill_and_resume PROPERTIES TIMEOUT 600)
+# Rows stream: the peak memory of a 150 x 150 grid is that of a 15 x 15 one.
+add_test(NAME e2e.sweep.memory_does_not_grow_with_the_grid
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_streams_rows.sh $<TARGET_FILE:cablelash> ${params}
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_streams_rows)
+set_tests_properties(e2e.sweep.memory_does_not_grow_with_the_grid PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # `sweep --adaptive rls`: λ a third axis; each row is `evaluate --adaptive rls` on its point,
 # threads and shards + merge give the same bytes (docs/sweep.md).

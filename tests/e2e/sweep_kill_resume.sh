@@ -3,7 +3,8 @@
 #   sweep_kill_resume.sh CABLELASH PARAMS SCRATCH
 # Runs a sweep of 1685 backlash-plant runs (10 s each) on one thread, kills it (-9) once its journal
 # holds 100 rows, tears the journal's last line as a crash mid-write would, resumes on two
-# threads, and compares the table with an uninterrupted run byte for byte.
+# threads, and compares the table with an uninterrupted run byte for byte; then resumes a
+# journal whose rows are out of run order (as versions before streamed rows wrote them).
 set -u
 cablelash=$1
 params=$2
@@ -25,6 +26,9 @@ wait "$pid" 2>/dev/null
 before=$(rows)
 [ "$before" -ge 100 ] || fail "only $before rows in the journal when killed"
 [ -e killed.csv ] && fail "a killed sweep left a table (it must only appear when complete)"
+# Rows go to the journal in run order: it holds runs 0 .. before-1, each once.
+[ "$(grep '^[0-9]' killed.csv.partial | cut -d, -f1 | tr '\n' ' ')" = "$(seq 0 $((before - 1)) | tr '\n' ' ')" ] ||
+  fail "the journal's rows are not the first $before runs in run order"
 # A torn last line, as a crash in the middle of a write leaves it.
 printf '1699,smooth,,2.9' >>killed.csv.partial
 "$cablelash" "${args[@]}" --threads 2 --resume -o killed.csv 2>resume.err || fail "resume exited with $?"
@@ -35,4 +39,11 @@ cmp -s killed.csv whole.csv || fail "the resumed table differs from an uninterru
 rows_total=$(grep -c '^[0-9]' whole.csv)
 [ "$rows_total" -eq 1685 ] || fail "$rows_total rows, expected 4 baselines + 41 x 41"
 [ "$(cut -d, -f1 whole.csv | grep '^[0-9]' | sort -n | uniq | wc -l)" -eq 1685 ] || fail "duplicate runs"
+# A journal of a version that wrote rows in completion order (every third row of the
+# table, last first) resumes to the same table: its rows are written again in their place.
+{ grep -v '^[0-9]' whole.csv; grep '^[0-9]' whole.csv | awk 'NR % 3 == 1' | tac; } >legacy.csv.partial
+legacy_rows=$(grep -c '^[0-9]' legacy.csv.partial)
+"$cablelash" "${args[@]}" --threads 2 --resume -o legacy.csv 2>legacy.err || fail "resume of an unordered journal exited with $?"
+grep -q "($((1685 - legacy_rows)) now, $legacy_rows resumed)" legacy.err || fail "legacy resume: $(cat legacy.err)"
+cmp -s legacy.csv whole.csv || fail "the table resumed from an unordered journal differs: $(diff legacy.csv whole.csv | head -5)"
 exit 0

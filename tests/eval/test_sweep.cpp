@@ -3,6 +3,7 @@
 // paper's first experiment.
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/eval/sweep_confirm.hpp"
+#include "cablelash/eval/sweep_summary.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -273,6 +274,76 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   SweepObjective rms;
   rms.rms = true;
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
+}
+
+TEST(Sweep, TheStreamedSummaryIsTheHeldRowsSummaryAndNoRowIsHeld) {
+  // The reference: summarize_sweep over every row held. The sweep streams its rows to the
+  // table and sums them up as they pass (SweepSummarizer): the same document, key for key.
+  const fs::path dir = scratch("streamed");
+  const SweepSettings s = small_sweep();
+  const SweepReport held = sweep_to(s, dir / "held.csv", 2);
+  const SweepRow& best_max = *std::min_element(held.rows.begin() + 4, held.rows.end(), [](const SweepRow& a, const SweepRow& b) {
+    return a.metrics.max_error_deg < b.metrics.max_error_deg;
+  });
+  SweepObjective plain, limited, rms;
+  limited.max_rate_deg_s = best_max.metrics.peak_rate_deg_s * 0.999;  // excludes the best
+  rms.rms = true;
+  rms.max_saturation_fraction = 0.0;
+  for (const SweepObjective& o : {plain, limited, rms}) {
+    SweepRequest r;
+    r.settings = s;
+    r.threads = 2;
+    r.output = (dir / "streamed.csv").string();
+    r.keep_rows = false;
+    r.summary = o;
+    r.keep_best = 3;
+    const SweepReport streamed = run_sweep(r);
+    EXPECT_TRUE(streamed.rows.empty());
+    EXPECT_EQ(streamed.runs, 13u);
+    EXPECT_EQ(read_file(r.output), read_file((dir / "held.csv").string()));
+    EXPECT_EQ(streamed.summary, summarize_sweep(held.settings, held.rows, o));
+    // --confirm's rows: the baselines and the 3 best feasible grid rows (ties to the lower run).
+    std::vector<const SweepRow*> ranked;
+    for (const SweepRow& row : held.rows)
+      if (row.point.kind == InverseKind::smooth && o.feasible(row.metrics)) ranked.push_back(&row);
+    std::stable_sort(ranked.begin(), ranked.end(), [&](const SweepRow* a, const SweepRow* b) {
+      return o.value(a->metrics) < o.value(b->metrics);
+    });
+    std::vector<std::size_t> want = {0, 1, 2, 3};
+    for (std::size_t i = 0; i < 3 && i < ranked.size(); ++i) want.push_back(ranked[i]->point.run);
+    std::sort(want.begin(), want.end());
+    std::vector<std::size_t> got;
+    for (const SweepRow& row : streamed.kept_rows) got.push_back(row.point.run);
+    EXPECT_EQ(got, want);
+  }
+  // Failed rows, a tie, and the λ axis's best per λ, fed by hand.
+  nlohmann::json settings = held.settings;
+  settings["adaptive"] = {{"mode", "rls"}};
+  settings["grid"]["lambda"] = {0.99, 0.999};
+  std::vector<SweepRow> rows(held.rows.begin(), held.rows.begin() + 4);
+  for (long l = 0; l < 2; ++l)
+    for (std::size_t i = 4; i < held.rows.size(); ++i) {
+      SweepRow row = held.rows[i];
+      row.point.run = rows.size();
+      row.point.forgetting = l == 0 ? 0.99 : 0.999;
+      row.point.forgetting_index = l;
+      if (l == 1) row.metrics.max_error_deg *= 0.5 + 0.1 * static_cast<double>(i % 3);
+      if (i == 6) {
+        row.status = "invalid";
+        row.message = "a point that makes no sense";
+      }
+      rows.push_back(row);
+    }
+  rows[1].status = "CV_TOO_MUCH_WORK";  // a failed baseline
+  rows.back().metrics.max_error_deg = rows[rows.size() - 2].metrics.max_error_deg;  // a tie: the lower run wins
+  for (const SweepObjective& o : {plain, limited}) {
+    SweepSummarizer streamed(settings, o);
+    for (const SweepRow& row : rows) streamed.add(row);
+    const nlohmann::json want = summarize_sweep(settings, rows, o);
+    EXPECT_EQ(streamed.summary(), want);
+    EXPECT_EQ(want["best_per_lambda"].size(), 2u);
+    EXPECT_EQ(streamed.failed(), 3u);
+  }
 }
 
 TEST(Sweep, ABestOnTheGridsEdgeSaysWhichFlagToWiden) {

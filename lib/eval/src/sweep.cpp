@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -17,12 +18,14 @@
 #include <tuple>
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include "cablelash/core/budget.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
 #include "cablelash/core/problem.hpp"
@@ -32,6 +35,8 @@
 #include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/eval/sweep_summary.hpp"
+#include "sweep_summary_parts.hpp"
 
 namespace cablelash {
 
@@ -303,34 +308,55 @@ nlohmann::json settings_json(const SweepSettings& s) {
 
 std::string settings_hash(const nlohmann::json& settings) { return content_hash(settings.dump()); }
 
-std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
-  std::vector<SweepPoint> points;
-  auto add = [&points](SweepPoint p) {
-    p.run = points.size();
-    points.push_back(p);
-  };
-  if (s.baseline_none) add({0, InverseKind::none, 0, 0, 0, -1, -1});
-  if (s.baseline_exact) add({0, InverseKind::exact, 0, 0, 0, -1, -1});
-  for (double k : s.zhou_k) add({0, InverseKind::zhou, k, 0, 0, -1, -1});
-  const std::vector<double> zs = s.zeta.values(s.spacing), ws = s.omega.values(s.spacing);
-  // λ outermost: each λ is a whole ζ × ω grid (a sweep without it: one pass, no λ).
-  const std::vector<double> lambdas = s.adaptive ? s.adaptive->forgetting : std::vector<double>{0.0};
-  for (std::size_t l = 0; l < lambdas.size(); ++l)
-    for (std::size_t i = 0; i < zs.size(); ++i)
-      for (std::size_t j = 0; j < ws.size(); ++j)
-        add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j), lambdas[l],
-             s.adaptive ? static_cast<long>(l) : -1});
-  if (s.plants.empty()) return points;
-  // Every run on every plant, the plant outermost: each plant a whole table.
-  std::vector<SweepPoint> all;
-  all.reserve(points.size() * s.plants.size());
-  for (std::size_t p = 0; p < s.plants.size(); ++p)
-    for (SweepPoint q : points) {
-      q.run = all.size();
-      q.plant_index = static_cast<long>(p);
-      all.push_back(q);
+namespace {
+
+/// The runs of a sweep, each made when asked for (a grid of any size holds its axes only).
+class SweepGrid {
+ public:
+  explicit SweepGrid(const SweepSettings& s)
+      : zs_(s.zeta.values(s.spacing)), ws_(s.omega.values(s.spacing)),
+        lambdas_(s.adaptive ? s.adaptive->forgetting : std::vector<double>{0.0}), adaptive_(s.adaptive.has_value()),
+        plants_(s.plants.size()) {
+    if (s.baseline_none) baselines_.push_back({0, InverseKind::none, 0, 0, 0, -1, -1});
+    if (s.baseline_exact) baselines_.push_back({0, InverseKind::exact, 0, 0, 0, -1, -1});
+    for (double k : s.zhou_k) baselines_.push_back({0, InverseKind::zhou, k, 0, 0, -1, -1});
+    per_plant_ = baselines_.size() + lambdas_.size() * zs_.size() * ws_.size();
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return per_plant_ * std::max<std::size_t>(1, plants_); }
+  /// Run `run`: the baselines, then λ outermost, each λ a whole ζ × ω grid (ζ-major); with
+  /// many plants every run on each, the plant outermost.
+  [[nodiscard]] SweepPoint point(std::size_t run) const {
+    const std::size_t q = run % per_plant_;
+    SweepPoint p;
+    if (q < baselines_.size()) {
+      p = baselines_[q];
+    } else {
+      const std::size_t g = q - baselines_.size(), cells = zs_.size() * ws_.size();
+      const std::size_t l = g / cells, i = g % cells / ws_.size(), j = g % ws_.size();
+      p = {0, InverseKind::smooth, 0, zs_[i], ws_[j], static_cast<long>(i), static_cast<long>(j), lambdas_[l],
+           adaptive_ ? static_cast<long>(l) : -1};
     }
-  return all;
+    p.run = run;
+    if (plants_ > 0) p.plant_index = static_cast<long>(run / per_plant_);
+    return p;
+  }
+
+ private:
+  std::vector<double> zs_, ws_, lambdas_;
+  bool adaptive_ = false;
+  std::size_t plants_ = 0;
+  std::vector<SweepPoint> baselines_;
+  std::size_t per_plant_ = 0;
+};
+
+}  // namespace
+
+std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
+  const SweepGrid grid(s);
+  std::vector<SweepPoint> points;
+  points.reserve(grid.size());
+  for (std::size_t run = 0; run < grid.size(); ++run) points.push_back(grid.point(run));
+  return points;
 }
 
 InverseOptions inverse_options(const SweepPoint& p) {
@@ -605,23 +631,93 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
   return line;
 }
 
+namespace {
+
+/// The lines of a file, read 64 KiB at a time (a table of any size is never held whole).
+class LineReader {
+ public:
+  explicit LineReader(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0 && S_ISDIR(st.st_mode)) {
+      ::close(fd_);
+      throw InputError(path + ": is a directory, not a file");
+    }
+  }
+  ~LineReader() { ::close(fd_); }
+  LineReader(const LineReader&) = delete;
+  LineReader& operator=(const LineReader&) = delete;
+
+  /// The next line without its '\n' into `line`; false at the end. `whole` is false for a
+  /// last line without a line end.
+  bool next(std::string& line, bool& whole) {
+    line.clear();
+    for (;;) {
+      if (pos_ == end_) {
+        if (!fill()) {
+          whole = false;
+          return !line.empty();
+        }
+      }
+      const char* nl = static_cast<const char*>(std::memchr(buffer_ + pos_, '\n', end_ - pos_));
+      if (nl != nullptr) {
+        const std::size_t n = static_cast<std::size_t>(nl - (buffer_ + pos_));
+        line.append(buffer_ + pos_, n);
+        pos_ += n + 1;
+        whole = true;
+        return true;
+      }
+      line.append(buffer_ + pos_, end_ - pos_);
+      pos_ = end_;
+    }
+  }
+
+ private:
+  bool fill() {
+    for (;;) {
+      const ssize_t n = ::read(fd_, buffer_, sizeof buffer_);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw InputError(path_ + ": read failed: " + std::strerror(errno));
+      pos_ = 0;
+      end_ = static_cast<std::size_t>(n);
+      return n > 0;
+    }
+  }
+  std::string path_;
+  int fd_ = -1;
+  char buffer_[1 << 16];
+  std::size_t pos_ = 0, end_ = 0;
+};
+
+}  // namespace
+
 SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
-  const std::string text = read_file(path);
+  std::vector<SweepRow> rows;
+  SweepFile f = read_sweep_file(path, allow_torn_tail, [&rows](SweepRow&& r) { rows.push_back(std::move(r)); });
+  f.rows = std::move(rows);
+  return f;
+}
+
+SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const std::function<void(SweepRow&&)>& each) {
+  auto reader = std::make_unique<LineReader>(path);
   SweepFile f;
   f.path = path;
   std::size_t pos = 0, line_no = 0;
   bool have_header = false, have_hash = false, have_runs = false;
   std::vector<std::string> names, fields;
   auto bad = [&](const std::string& what) { return DataError(path + ":" + std::to_string(line_no) + ": " + what); };
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
+  std::string text_line;
+  bool whole = true;
+  while (reader->next(text_line, whole)) {
     ++line_no;
-    if (nl == std::string::npos) {
+    if (!whole) {
       if (!allow_torn_tail) throw bad("the last line is incomplete (no line end): a sweep that was killed? (--resume)");
       f.torn_tail = true;
       break;
     }
-    std::string_view line(text.data() + pos, nl - pos);
+    std::string_view line(text_line);
+    const std::size_t nl = pos + text_line.size();
     if (line.ends_with('\r')) line.remove_suffix(1);  // a table that went through a CRLF editor or transfer
     pos = nl + 1;
     f.complete_bytes = pos;  // everything up to here is whole lines
@@ -731,8 +827,9 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       }
     }
     row.message = fields.back();
-    f.rows.push_back(std::move(row));
+    each(std::move(row));
   }
+  f.header = have_header;
   if (!have_header) {
     if (allow_torn_tail && !f.settings.is_null()) return f;  // killed while writing the head
     throw DataError(path + ": not a cablelash sweep table (no header row)");
@@ -775,122 +872,218 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
   SweepReport report;
   report.settings = settings_json(settings);
   report.hash = settings_hash(report.settings);
-  const std::vector<SweepPoint> points = sweep_points(settings);
+  const SweepGrid grid(settings);
+  const std::size_t total = grid.size();
   const TableLayout layout = TableLayout::of(report.settings);
-  const std::optional<Shard> shard =
-      request.shard.count > 1 ? std::optional<Shard>(request.shard) : std::nullopt;
+  const Shard& me = request.shard;
+  const std::optional<Shard> shard = me.count > 1 ? std::optional<Shard>(me) : std::nullopt;
   auto same_shard = [&](const std::optional<Shard>& s) {
-    const Shard a = s.value_or(Shard{}), b = shard.value_or(Shard{});
-    return a.index == b.index && a.count == b.count;
+    const Shard x = s.value_or(Shard{}), y = shard.value_or(Shard{});
+    return x.index == y.index && x.count == y.count;
+  };
+  const std::string head = sweep_file_head(report.settings, total, shard);
+  // This shard's runs, in run order: me.index, me.index + N, ...
+  const std::size_t mine = me.index < total ? (total - me.index + me.count - 1) / me.count : 0;
+
+  // Every row goes through here, in run order: the table (the journal, or the spool of an
+  // output that has none), the summary's running reductions, the rows kept for callers.
+  std::optional<SweepSummarizer> summary;
+  if (request.summary) summary.emplace(report.settings, *request.summary, request.keep_best);
+  std::function<void(std::string_view)> write_line;
+  auto take = [&](const SweepRow& r) {
+    if (summary) summary->add(r);
+    if (request.keep_rows) report.rows.push_back(r);
+    ++report.runs;
+    if (!r.ok()) ++report.failed;
   };
 
-  std::map<std::size_t, SweepRow> done;
+  // Bounds before work: the table is on disk (the journal, then its copy at the end; or
+  // the spool of stdout in the temporary folder), so the grid's size is bounded by the
+  // free space there, checked with rows of the longest numbers this layout writes.
+  {
+    SweepRow widest;
+    widest.point = {total, InverseKind::smooth, 0.0, 0.12345678901234567, 0.12345678901234567,
+                    1000000, 1000000, 0.12345678901234567, 1000000, 1000000};
+    for (double* x : {&widest.metrics.max_error_deg, &widest.metrics.rms_error_deg, &widest.metrics.max_tracking_deg,
+                      &widest.metrics.peak_rate_deg_s, &widest.metrics.peak_torque_Nm, &widest.metrics.saturation_fraction})
+      *x = 0.12345678901234567;
+    widest.metrics.window_samples = 100000000;
+    if (layout.adaptive) {
+      AdaptiveStats a;
+      a.rls_updates = a.offered = a.accepted = a.held_warmup = a.held_covariance = a.held_invalid = a.held_change =
+          a.covariance_resets = 100000000;
+      a.final_estimate = {0.12345678901234567, 0.12345678901234567, 0.12345678901234567};
+      widest.adaptive = a;
+    }
+    if (layout.plant == PlantKind::cable) widest.metrics.solver = CvodeStats{100000000, 100000000, 100000000, 100000000,
+                                                                            100000000, 100000000, 100000000};
+    const double row_bytes = static_cast<double>(format_sweep_row(widest, layout).size());
+    const std::string journal_at = beside(request.output, ".partial");
+    const std::string folder = journal_at.empty()
+                                   ? std::filesystem::temp_directory_path().string()
+                                   : std::filesystem::absolute(request.output).parent_path().string();
+    const double copies = journal_at.empty() ? 1.0 : 2.0;
+    const double need = (static_cast<double>(head.size()) + static_cast<double>(mine) * row_bytes) * copies;
+    struct statvfs fs {};
+    if (::statvfs(folder.c_str(), &fs) == 0) {
+      const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+      if (need > free_bytes)
+        throw OutputError(std::string(journal_at.empty() ? "-o " + quote_for_message(request.output, 200) + ": the table spooled in "
+                                                         : "-o " + quote_for_message(request.output, 200) + ": the table in ") +
+                          quote_for_message(folder, 200) + " needs about " + bytes_for_message(need) + " (" +
+                          std::to_string(mine) + " rows of up to " + message_number(row_bytes) + " B" +
+                          (journal_at.empty() ? "" : ", the journal and its copy at the end") + "), and " +
+                          bytes_for_message(free_bytes) + " are free there: a smaller grid (--zeta, --omega" +
+                          (layout.adaptive ? ", --forgetting" : "") + ") or --shard I/N");
+    }
+  }
+
+  // Rows already done: `in_order` of them (this shard's first runs, in run order, in the
+  // journal as the table has them) and `held` ones out of order (a journal of a version
+  // that wrote rows in completion order), each written again in its place.
+  std::size_t in_order = 0;
+  std::map<std::size_t, SweepRow> held;
   // A journal goes beside a file; stdout, devices and FIFOs get none (and cannot resume).
   const std::string journal_path = beside(request.output, ".partial");
-  const bool to_stdout = journal_path.empty();
   Journal* journal = nullptr;
-  if (to_stdout) {
+  if (journal_path.empty()) {
     if (request.resume) throw FieldError(Problem{"resume", "", "needs an output file, not stdout or a device"});
     out.check();
+    // The table goes to an unnamed temporary file and from there to the output at commit.
+    std::FILE* spool = std::tmpfile();
+    const int fd = spool != nullptr ? ::dup(::fileno(spool)) : -1;
+    if (spool != nullptr) std::fclose(spool);
+    if (fd < 0) throw OutputError(request.output + ": cannot make a temporary file for the table: " + std::strerror(errno));
+    out.set_from_fd(request.output, fd, true);
+    write_line = [fd, path = request.output](std::string_view text) {
+      while (!text.empty()) {
+        const ssize_t n = ::write(fd, text.data(), text.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw OutputError(path + ": cannot write the table's temporary file: " + std::strerror(errno));
+        text.remove_prefix(static_cast<std::size_t>(n));
+      }
+    };
+    write_line(head);
   } else {
     journal = &out.journal(journal_path, "the journal (-o + .partial)", kSweepTableMarker);
     out.check();  // the journal with the outputs and inputs, before any run
+    write_line = [journal](std::string_view text) { journal->append(text); };
     std::error_code ec;
     const bool have_journal = journal->exists();
     const bool have_output = std::filesystem::exists(request.output, ec);
-    auto adopt = [&](const SweepFile& f, const std::string& what) {
+    // A table or journal to continue from: read twice, rows never all held. First whether
+    // its rows are this shard's first runs in order, then the rows themselves.
+    auto adopt = [&](const std::string& path, const std::string& what, bool allow_torn, bool carry) -> SweepFile {
+      std::size_t expected = me.index;
+      bool ordered = true;
+      std::optional<std::size_t> foreign;
+      SweepFile f = read_sweep_file(path, allow_torn, [&](SweepRow&& r) {
+        if (!me.holds(r.point.run) && !foreign) foreign = r.point.run;
+        if (ordered && r.point.run == expected) expected += me.count;
+        else ordered = false;
+      });
+      if (!f.header) return f;
       if (f.hash != report.hash)
         throw UsageError(what + " is of a different sweep (settings hash " + f.hash + ", this sweep " + report.hash +
                          "): remove it or run without resuming");
       if (!same_shard(f.shard))
         throw UsageError(what + " is shard " + f.shard.value_or(Shard{}).to_string() + ", this run is shard " +
-                         request.shard.to_string());
-      for (const SweepRow& r : f.rows) {
-        if (!request.shard.holds(r.point.run))
-          throw DataError(what + ": run " + std::to_string(r.point.run) + " is not in shard " + request.shard.to_string());
-        done.emplace(r.point.run, r);  // a duplicate (same settings: same row) counts once
-      }
+                         me.to_string());
+      if (foreign)
+        throw DataError(what + ": run " + std::to_string(*foreign) + " is not in shard " + me.to_string());
+      (void)read_sweep_file(path, allow_torn, [&](SweepRow&& r) {
+        if (ordered) {
+          if (carry) journal->append(format_sweep_row(r, layout));
+          take(r);
+          ++in_order;
+        } else {
+          held.emplace(r.point.run, std::move(r));  // a duplicate (same settings: same row) counts once
+        }
+      });
+      report.resumed = ordered ? in_order : held.size();
+      return f;
     };
     if (request.resume && have_journal) {
       SweepFile f;
       try {
-        f = read_sweep_file(journal_path, true);
+        f = adopt(journal_path, journal_path, true, false);
       } catch (const DataError& e) {
         throw DataError(std::string(e.what()) + "; this journal cannot be resumed: delete " + journal_path +
                         " to start the sweep over");
       }
-      if (f.settings.is_null() || f.complete_bytes == 0) {
-        journal->start(sweep_file_head(report.settings, points.size(), shard));  // killed before its head
-      } else {
-        adopt(f, journal_path);
-        if (f.torn_tail) report.torn_dropped = 1;
-        journal->resume_at(f.complete_bytes);
-      }
+      if (f.header && f.torn_tail) report.torn_dropped = 1;
+      if (!f.header || in_order == 0) journal->start(head);  // killed in its head, or rows to write again in order
+      else journal->resume_at(f.complete_bytes);
     } else {
-      if (request.resume && have_output) adopt(read_sweep_file(request.output, false), request.output);
-      journal->start(sweep_file_head(report.settings, points.size(), shard));
+      journal->start(head);
       // Rows of a finished table being resumed: carried into the new journal.
-      for (const auto& [run, row] : done) journal->append(format_sweep_row(row, layout));
+      if (request.resume && have_output) (void)adopt(request.output, request.output, false, true);
     }
+    out.set_from_fd(request.output, journal->fd());
   }
-  report.resumed = done.size();
 
-  std::vector<SweepPoint> pending;
-  std::size_t mine = 0;
-  for (const SweepPoint& p : points) {
-    if (!request.shard.holds(p.run)) continue;
-    ++mine;
-    if (done.count(p.run) == 0) pending.push_back(p);
-  }
-  std::vector<SweepRow> fresh(pending.size());
-  std::mutex mutex;
-  std::size_t finished = done.size();
-  std::exception_ptr write_error;
+  // The held rows go in their place among the new ones.
+  auto flush_held_before = [&](std::size_t run) {
+    while (!held.empty() && held.begin()->first < run) {
+      write_line(format_sweep_row(held.begin()->second, layout));
+      take(held.begin()->second);
+      held.erase(held.begin());
+    }
+  };
+  std::size_t finished = report.resumed;
   const auto start = std::chrono::steady_clock::now();
   const int threads = request.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(request.threads);
   tbb::task_arena arena(threads);
   report.threads = static_cast<unsigned>(arena.max_concurrency());
   if (request.progress) request.progress(finished, mine);
+  // A pipeline: the runs in order, evaluated in parallel, written in order. At most
+  // `window` rows are in flight or finished and waiting for an earlier one: the reorder
+  // window, bounded whatever the grid's size (docs/sweep.md).
+  const std::size_t window = 8 * static_cast<std::size_t>(std::max(1u, report.threads));
+  std::size_t next = me.index + in_order * me.count;
+  struct Finished {
+    SweepRow row;
+    std::string line;
+  };
   arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, pending.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            fresh[i] = run_point(settings, pending[i]);
-            const std::string line = format_sweep_row(fresh[i], layout);
-            std::lock_guard<std::mutex> lock(mutex);
-            try {
-              if (journal && !write_error) journal->append(line);
-            } catch (...) {
-              write_error = std::current_exception();
-            }
-            ++finished;
-            if (request.progress) request.progress(finished, mine);
-          }
-        },
-        tbb::simple_partitioner());
+    tbb::parallel_pipeline(
+        window,
+        tbb::make_filter<void, SweepPoint>(tbb::filter_mode::serial_in_order,
+                                           [&](tbb::flow_control& fc) {
+                                             while (next < total && held.count(next) != 0) next += me.count;
+                                             if (next >= total) {
+                                               fc.stop();
+                                               return SweepPoint{};
+                                             }
+                                             const SweepPoint p = grid.point(next);
+                                             next += me.count;
+                                             return p;
+                                           }) &
+            tbb::make_filter<SweepPoint, std::shared_ptr<Finished>>(
+                tbb::filter_mode::parallel,
+                [&](const SweepPoint& p) {
+                  auto f = std::make_shared<Finished>();
+                  f->row = run_point(settings, p);
+                  f->line = format_sweep_row(f->row, layout);
+                  return f;
+                }) &
+            tbb::make_filter<std::shared_ptr<Finished>, void>(tbb::filter_mode::serial_in_order,
+                                                              [&](const std::shared_ptr<Finished>& f) {
+                                                                flush_held_before(f->row.point.run);
+                                                                write_line(f->line);
+                                                                take(f->row);
+                                                                ++report.ran;
+                                                                ++finished;
+                                                                if (request.progress) request.progress(finished, mine);
+                                                              }));
   });
-  if (write_error) std::rethrow_exception(write_error);
+  flush_held_before(total);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.ran = pending.size();
-  // The rows in run order, one copy: `fresh` is in run order already (pending is), the
-  // resumed ones are merged in (a grid's rows were held three times: 1.75 kB a row).
-  if (done.empty()) {
-    report.rows = std::move(fresh);
-  } else {
-    report.rows.reserve(done.size() + fresh.size());
-    auto f = fresh.begin();
-    for (auto& [run, row] : done) {
-      for (; f != fresh.end() && f->point.run < run; ++f) report.rows.push_back(std::move(*f));
-      report.rows.push_back(std::move(row));
-    }
-    for (; f != fresh.end(); ++f) report.rows.push_back(std::move(*f));
-    done.clear();
+  if (summary) {
+    report.summary = summary->summary();
+    if (request.keep_best > 0) report.kept_rows = summary->kept_rows();
   }
-  fresh = {};
-
-  out.set(request.output, whole_table(report.settings, points.size(), shard, report.rows));
-  return report;  // the caller's commit puts the table in place and removes the journal
+  return report;  // the caller's commit copies the table into place and removes the journal
 }
 
 // ---------------------------------------------------------------- merge
@@ -1059,23 +1252,73 @@ void label_metric_units(nlohmann::json& m, const std::string& iu, const std::str
   m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
 }
 
+nlohmann::json summary_row_json(const SweepRow& r, const TableLayout& layout) {
+  nlohmann::json j = to_json(r);
+  if (j.contains("metrics")) label_metric_units(j["metrics"], layout.input_unit, layout.output_unit);
+  if (layout.output_unit != "deg" && j.contains("zhou_k_s_per_deg")) {
+    j["zhou_k_s_per_output_unit"] = j["zhou_k_s_per_deg"];
+    j.erase("zhou_k_s_per_deg");
+  }
+  return j;
+}
+
+std::string summary_metric(const SweepObjective& objective, const TableLayout& layout) {
+  return std::string(objective.rms ? "rms_error" : "max_error") + (layout.output_unit == "deg" ? "_deg" : "");
+}
+
+nlohmann::json summary_frame(const nlohmann::json& settings, const SweepObjective& objective) {
+  const TableLayout layout = TableLayout::of(settings);
+  const std::string& iu = layout.input_unit;
+  const bool many = layout.plants;
+  auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
+  nlohmann::json objective_json = {{"metric", summary_metric(objective, layout)},
+                                   {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
+                                                    {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
+                                                    {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
+  if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
+  if (iu != "deg") {
+    // The drive's rate limit is in the input's unit per second (mm/s for a tendon).
+    nlohmann::json& c = objective_json["constraints"];
+    c["max_rate"] = c["max_rate_deg_s"];
+    c.erase("max_rate_deg_s");
+    c["units"] = {{"max_rate", iu + "/s"}};
+  }
+  nlohmann::json doc = {
+      {"schema_version", 1},
+      {"settings_hash", settings_hash(settings)},
+      {"settings", settings},
+      {"provenance", provenance_to_json(sweep_provenance(settings))},
+      {"objective", objective_json},
+      {"best", nullptr},
+      {"baselines", nlohmann::json::array()}};
+  if (many) {
+    doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
+    for (const nlohmann::json& p : settings.at("plants")) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
+  }
+  // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
+  try {
+    const nlohmann::json& g = settings.at("grid");
+    const Spacing spacing = parse_spacing(g.at("spacing").get<std::string>());
+    auto axis = [&](const char* key) {
+      const nlohmann::json& a = g.at(key);
+      return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
+    };
+    doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
+    if (g.contains("lambda")) doc["grid"]["lambda"] = g.at("lambda").get<std::vector<double>>();
+  } catch (const std::exception& e) {
+    throw DataError(std::string("sweep settings: grid: ") + e.what());
+  }
+  return doc;
+}
+
 nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
                                const SweepObjective& objective) {
   objective.validate();
   const TableLayout layout = TableLayout::of(settings);
   const std::string& iu = layout.input_unit;
   const std::string& ou = layout.output_unit;
-  const std::string metric = std::string(objective.rms ? "rms_error" : "max_error") + (ou == "deg" ? "_deg" : "");
-  auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
-  auto row_json = [&](const SweepRow& r) {
-    nlohmann::json j = to_json(r);
-    if (j.contains("metrics")) label_metric_units(j["metrics"], iu, ou);
-    if (ou != "deg" && j.contains("zhou_k_s_per_deg")) {
-      j["zhou_k_s_per_output_unit"] = j["zhou_k_s_per_deg"];
-      j.erase("zhou_k_s_per_deg");
-    }
-    return j;
-  };
+  const std::string metric = summary_metric(objective, layout);
+  auto row_json = [&](const SweepRow& r) { return summary_row_json(r, layout); };
   // A candidate is a run, or with many plants a point over all of them (feasible on
   // each, its value the worst plant's or the mean).
   const bool many = layout.plants;
@@ -1162,45 +1405,9 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
       best_outcome = o;
     }
   }
-  nlohmann::json objective_json = {{"metric", metric},
-                                   {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
-                                                    {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
-                                                    {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
-  if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
-  if (iu != "deg") {
-    // The drive's rate limit is in the input's unit per second (mm/s for a tendon).
-    nlohmann::json& c = objective_json["constraints"];
-    c["max_rate"] = c["max_rate_deg_s"];
-    c.erase("max_rate_deg_s");
-    c["units"] = {{"max_rate", iu + "/s"}};
-  }
-  nlohmann::json doc = {
-      {"schema_version", 1},
-      {"settings_hash", settings_hash(settings)},
-      {"settings", settings},
-      {"provenance", provenance_to_json(sweep_provenance(settings))},
-      {"objective", objective_json},
-      {"counts", {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
-                  {"feasible_grid_points", feasible}}},
-      {"best", nullptr},
-      {"baselines", nlohmann::json::array()}};
-  if (many) {
-    doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
-    for (const nlohmann::json& p : plants) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
-  }
-  // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
-  try {
-    const nlohmann::json& g = settings.at("grid");
-    const Spacing spacing = parse_spacing(g.at("spacing").get<std::string>());
-    auto axis = [&](const char* key) {
-      const nlohmann::json& a = g.at(key);
-      return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
-    };
-    doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
-    if (g.contains("lambda")) doc["grid"]["lambda"] = g.at("lambda").get<std::vector<double>>();
-  } catch (const std::exception& e) {
-    throw DataError(std::string("sweep settings: grid: ") + e.what());
-  }
+  nlohmann::json doc = summary_frame(settings, objective);
+  doc["counts"] = {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
+                   {"feasible_grid_points", feasible}};
   if (best != nullptr) {
     doc["best"] = row_json(*best_outcome.decisive);
     if (many) doc["best"]["over_plants"] = over_plants(*best, best_outcome);

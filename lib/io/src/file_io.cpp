@@ -210,8 +210,26 @@ void write_all(int fd, std::string_view contents, const std::string& name) {
   }
 }
 
-std::string write_temporary_beside(const std::string& path, std::string_view contents, PendingSlot slot,
-                                   unsigned mode) {
+void copy_all(int source_fd, int fd, const std::string& name) {
+  std::vector<char> buffer(std::size_t{1} << 20);  // 1 MiB: a table of any size, never held whole
+  off_t at = 0;
+  for (;;) {
+    const ssize_t n = ::pread(source_fd, buffer.data(), buffer.size(), at);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw OutputError(name + ": cannot read what it is made from: " + std::strerror(errno));
+    }
+    if (n == 0) return;
+    write_all(fd, std::string_view(buffer.data(), static_cast<std::size_t>(n)), name);
+    at += n;
+  }
+}
+
+namespace {
+
+/// A new temporary beside `path`, filled by `fill(fd)`, flushed; see write_temporary_beside.
+template <class Fill>
+std::string temporary_beside(const std::string& path, PendingSlot slot, unsigned mode, const Fill& fill) {
   const std::filesystem::path target(path);
   if (target.filename().empty()) throw OutputError(path + ": not a file name");
   const std::string tmp = temporary_name_beside(target, kTmpTag);
@@ -226,7 +244,7 @@ std::string write_temporary_beside(const std::string& path, std::string_view con
   };
   if (::fchmod(fd, static_cast<mode_t>(mode)) != 0) fail("cannot set permissions");
   try {
-    write_all(fd, contents, path);
+    fill(fd);
   } catch (const OutputError&) {
     ::close(fd);
     ::unlink(tmp.c_str());
@@ -239,6 +257,17 @@ std::string write_temporary_beside(const std::string& path, std::string_view con
     throw OutputError(path + ": write failed: " + why);
   }
   return tmp;
+}
+
+}  // namespace
+
+std::string write_temporary_beside(const std::string& path, std::string_view contents, PendingSlot slot,
+                                   unsigned mode) {
+  return temporary_beside(path, slot, mode, [&](int fd) { write_all(fd, contents, path); });
+}
+
+std::string write_temporary_beside(const std::string& path, int source_fd, PendingSlot slot, unsigned mode) {
+  return temporary_beside(path, slot, mode, [&](int fd) { copy_all(source_fd, fd, path); });
 }
 
 std::string backup_beside(const std::string& path) {

@@ -31,6 +31,15 @@ inline constexpr PendingSlot kNoSlot = -1;
 [[nodiscard]] std::string write_temporary_beside(const std::string& path, std::string_view contents,
                                                  PendingSlot slot, unsigned mode = 0644);
 
+/// The same with the contents of the open file `source_fd` from its start (pread, 1 MiB
+/// at a time).
+[[nodiscard]] std::string write_temporary_beside(const std::string& path, int source_fd, PendingSlot slot,
+                                                 unsigned mode = 0644);
+
+/// Copies the whole of the open file `source_fd` (from offset 0, pread) to `fd`; throws
+/// OutputError naming `name` on failure.
+void copy_all(int source_fd, int fd, const std::string& name);
+
 /// Writes all of `contents` to `fd` (retrying short writes and EINTR); throws OutputError
 /// naming `name` on failure.
 void write_all(int fd, std::string_view contents, const std::string& name);

@@ -190,17 +190,26 @@ void roll_back(std::vector<Staged>& staged, std::vector<MadeFolder>& made) noexc
   }
 }
 
-void write_stdout(const std::string& contents) {
+/// An output's contents to `fd`: its string, or the file it was set from.
+template <class Output>
+void write_contents(int fd, const Output& o, const std::string& name) {
+  if (o.source_fd >= 0) detail::copy_all(o.source_fd, fd, name);
+  else detail::write_all(fd, o.contents, name);
+}
+
+template <class Output>
+void write_stdout(const Output& o) {
   std::cout.flush();
-  detail::write_all(STDOUT_FILENO, contents, "stdout");
+  write_contents(STDOUT_FILENO, o, "stdout");
 }
 
 /// A device, FIFO or /dev path: opened as it is (no temporary, no rename) and written.
-void write_direct(const std::string& path, const std::string& contents) {
+template <class Output>
+void write_direct(const std::string& path, const Output& o) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) throw OutputError(path + ": cannot write: " + std::strerror(errno));
   try {
-    detail::write_all(fd, contents, path);
+    write_contents(fd, o, path);
   } catch (...) {
     ::close(fd);
     throw;
@@ -255,7 +264,8 @@ void Journal::refuse_if_foreign() const {
 void Journal::start(const std::string& head) {
   refuse_if_foreign();
   if (fd_ >= 0) ::close(fd_);
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+  // Read too: a finished journal is the table (OutputSet::set_from_fd).
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
   append(head);
 }
@@ -265,7 +275,7 @@ void Journal::resume_at(std::size_t bytes) {
   if (::truncate(path_.c_str(), static_cast<off_t>(bytes)) != 0)
     throw OutputError(path_ + ": cannot drop the torn last line: " + std::strerror(errno));
   if (fd_ >= 0) ::close(fd_);
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  fd_ = ::open(path_.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) throw OutputError(path_ + ": cannot write: " + std::strerror(errno));
 }
 
@@ -283,7 +293,9 @@ void Journal::remove() noexcept {
 // ---------------------------------------------------------------- the set
 
 OutputSet::OutputSet() = default;
-OutputSet::~OutputSet() = default;
+OutputSet::~OutputSet() {
+  for (int fd : owned_fds_) ::close(fd);
+}
 
 void OutputSet::add_input(std::string path, std::string flag) {
   if (path.empty() || path == "-") return;
@@ -317,6 +329,18 @@ void OutputSet::set(const std::string& path, std::string contents) {
       return;
     }
   throw std::logic_error("OutputSet::set: " + path + " was not declared");
+}
+
+void OutputSet::set_from_fd(const std::string& path, int fd, bool owned) {
+  if (fd < 0) throw std::logic_error("OutputSet::set_from_fd: " + path + ": no open file");
+  if (owned) owned_fds_.push_back(fd);
+  for (Output& o : outputs_)
+    if (o.path == path && !o.has_contents) {
+      o.source_fd = fd;
+      o.has_contents = true;
+      return;
+    }
+  throw std::logic_error("OutputSet::set_from_fd: " + path + " was not declared");
 }
 
 void OutputSet::add(std::string path, std::string contents, std::string role) {
@@ -416,7 +440,9 @@ void OutputSet::commit() {
       s.slot = detail::pending_claim(s.path);
       staged.push_back(s);
       detail::remove_stale_temporaries(s.path);
-      staged.back().tmp = detail::write_temporary_beside(s.path, outputs_[i].contents, s.slot, targets[i].mode);
+      staged.back().tmp = outputs_[i].source_fd >= 0
+                              ? detail::write_temporary_beside(s.path, outputs_[i].source_fd, s.slot, targets[i].mode)
+                              : detail::write_temporary_beside(s.path, outputs_[i].contents, s.slot, targets[i].mode);
     }
     for (Staged& s : staged) {
       std::error_code ec;
@@ -437,9 +463,9 @@ void OutputSet::commit() {
     }
     // What cannot be rolled back goes last: devices and FIFOs, then stdout.
     for (std::size_t i = 0; i < outputs_.size(); ++i)
-      if (targets[i].way == Way::direct) write_direct(targets[i].file, outputs_[i].contents);
+      if (targets[i].way == Way::direct) write_direct(targets[i].file, outputs_[i]);
     for (std::size_t i = 0; i < outputs_.size(); ++i)
-      if (targets[i].way == Way::to_stdout) write_stdout(outputs_[i].contents);
+      if (targets[i].way == Way::to_stdout) write_stdout(outputs_[i]);
   } catch (...) {
     roll_back(staged, made);
     throw;

@@ -16,9 +16,11 @@
 // the run count, the shard of a shard file, the units), a header row, one row per run in
 // run order. Nothing in it depends on timing, host or threads, so an unsharded sweep and
 // the merge of its shards are the same bytes. While a sweep runs its rows go to
-// `<output>.partial` (appended whole, one write each, in completion order); `--resume`
-// continues from it (a torn last line is dropped and redone); at the end the rows are
-// written in run order to `<output>` (temp + rename) and the journal is removed.
+// `<output>.partial` in run order as they finish (appended whole, one write each, through
+// a bounded reorder window: no row is held longer than the runs before it take), so the
+// journal is the table so far; `--resume` continues from it (a torn last line is dropped
+// and redone); at the end it is copied to `<output>` (temp + rename) and removed. Rows
+// are not held: the summary comes from running reductions (sweep_summary.hpp).
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -170,10 +172,28 @@ struct SweepFile {
   std::vector<SweepRow> rows;         //!< in file order
   std::size_t complete_bytes = 0;     //!< [byte] length up to the last whole line
   bool torn_tail = false;             //!< the last line had no '\n' (dropped)
+  bool header = false;                //!< the header row was read (a journal killed in its head has none)
 };
 /// Reads a table. DataError naming file:line for anything but a torn last line, which is
 /// dropped (torn_tail) when `allow_torn_tail`, an error otherwise.
 [[nodiscard]] SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail);
+/// The same, each row handed to `each` in file order instead of kept (rows stays empty):
+/// a table of any size read in bounded memory.
+SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const std::function<void(SweepRow&&)>& each);
+
+/// What "best" means: the objective, and the actuator limits a run must respect.
+struct SweepObjective {
+  bool rms = false;                              //!< false: max error, true: RMS error
+  bool mean_over_plants = false;                 //!< many plants: false the worst plant's, true their mean
+  std::optional<double> max_saturation_fraction; //!< [-]
+  std::optional<double> max_rate_deg_s;          //!< [deg/s]
+  std::optional<double> max_torque_Nm;           //!< [N m]
+  [[nodiscard]] double value(const EvaluationMetrics& m) const noexcept {
+    return rms ? m.rms_error_deg : m.max_error_deg;
+  }
+  [[nodiscard]] bool feasible(const EvaluationMetrics& m) const noexcept;
+  void validate() const;  //!< UsageError naming the limit
+};
 
 /// Progress: (rows done, rows of this shard). Called from worker threads, serialized.
 using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
@@ -186,12 +206,20 @@ struct SweepRequest {
   std::string output;           //!< the table; "-": stdout (no journal, no resume)
   bool resume = false;          //!< continue from <output>.partial
   SweepProgress progress;       //!< may be empty
+  bool keep_rows = true;        //!< hold every row in SweepReport::rows (false: rows streamed only)
+  /// Given: the summary by running reductions into SweepReport::summary (rows not held).
+  std::optional<SweepObjective> summary;
+  std::size_t keep_best = 0;    //!< with summary: keep the K best grid rows (--confirm K) in kept_rows
 };
 
 struct SweepReport {
   nlohmann::json settings;
   std::string hash;
-  std::vector<SweepRow> rows;   //!< this shard's rows, in run order
+  std::vector<SweepRow> rows;   //!< this shard's rows, in run order (request.keep_rows)
+  std::size_t runs = 0;         //!< rows in the table (this shard's)
+  std::size_t failed = 0;       //!< of them not ok
+  nlohmann::json summary;       //!< request.summary: summarize_sweep of the rows, key for key
+  std::vector<SweepRow> kept_rows;  //!< request.keep_best: the K best grid rows and the baselines
   std::size_t resumed = 0;      //!< rows taken from the journal
   std::size_t torn_dropped = 0; //!< torn last lines dropped from the journal
   std::size_t ran = 0;          //!< rows evaluated now
@@ -227,20 +255,6 @@ struct MergeReport {
 
 /// The whole table's text (head without shard + rows in run order).
 [[nodiscard]] std::string format_sweep_table(const nlohmann::json& settings, const std::vector<SweepRow>& rows);
-
-/// What "best" means: the objective, and the actuator limits a run must respect.
-struct SweepObjective {
-  bool rms = false;                              //!< false: max error, true: RMS error
-  bool mean_over_plants = false;                 //!< many plants: false the worst plant's, true their mean
-  std::optional<double> max_saturation_fraction; //!< [-]
-  std::optional<double> max_rate_deg_s;          //!< [deg/s]
-  std::optional<double> max_torque_Nm;           //!< [N m]
-  [[nodiscard]] double value(const EvaluationMetrics& m) const noexcept {
-    return rms ? m.rms_error_deg : m.max_error_deg;
-  }
-  [[nodiscard]] bool feasible(const EvaluationMetrics& m) const noexcept;
-  void validate() const;  //!< UsageError naming the limit
-};
 
 [[nodiscard]] nlohmann::json to_json(const EvaluationMetrics& metrics);
 /// {"model": "backlash", "m", "c_r", "c_l"} or {"model": "pi", "thresholds", "weights",

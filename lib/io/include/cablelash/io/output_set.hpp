@@ -70,6 +70,9 @@ class Journal {
   void resume_at(std::size_t bytes);
   /// Appends whole lines in one write.
   void append(std::string_view text);
+  /// The open journal (read and append), -1 before start() or resume_at(): what
+  /// OutputSet::set_from_fd copies when the journal is the finished output.
+  [[nodiscard]] int fd() const noexcept { return fd_; }
 
  private:
   friend class OutputSet;
@@ -111,6 +114,12 @@ class OutputSet {
   /// The contents of a declared output (the path as declared).
   void set(const std::string& path, std::string contents);
 
+  /// The contents of a declared output are what the open file `fd` holds from its start
+  /// (read with pread at commit, in chunks: a table of any size without holding it). The
+  /// caller keeps `fd` open until commit() returns; the journal's own fd may be it.
+  /// `owned`: the set closes `fd` when it is destroyed.
+  void set_from_fd(const std::string& path, int fd, bool owned = false);
+
   /// Declares an output and sets its contents in one step. `role` names it in messages.
   void add(std::string path, std::string contents, std::string role = "");
 
@@ -125,11 +134,13 @@ class OutputSet {
   struct Output {
     std::string path, role, contents;
     bool has_contents = false;
+    int source_fd = -1;  //!< the contents are this file's (set_from_fd), not `contents`
   };
   std::vector<NamedPath> inputs_;
   std::vector<Output> outputs_;
   std::vector<NamedPath> folders_;
   std::unique_ptr<Journal> journal_;
+  std::vector<int> owned_fds_;  // set_from_fd(..., true)
 };
 
 /// The default name of a file that goes beside `output` (`output` + `suffix`: "run.csv" ->
