@@ -111,7 +111,7 @@ void run_sweep_command(const SweepArgs& a) {
                         " B (--zeta x --omega x plants: a point's objective needs its row on every plant)"
                   : message_number(held_rows) + " rows x " + message_number(kSweepRowBytes) +
                         " B (the reorder window" + std::string(a.confirm > 0 ? " and --confirm's best" : "") + ")";
-  ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
+  ClosedLoopInputs in = build_closed_loop(a.loop, footprint);
   if (!a.quiet)
     for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
   SweepRequest request;
@@ -146,7 +146,7 @@ void run_sweep_command(const SweepArgs& a) {
     if (a.refine) throw UsageError("--refine: refines the fixed inverse's (zeta, omega); not with --adaptive rls");
     AdaptiveSweep adaptive;
     adaptive.drift = resolve_drift(a.adaptive, s.setup.scenario, s.setup.plant);
-    adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash);
+    adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash, s.setup.inverse_pi);
     adaptive.forgetting = parse_forgetting_axis(a.forgetting, "--forgetting", s.spacing);
     s.adaptive = adaptive;
   } else if (a.forgetting != "0.9999" || !a.adaptive.initial_params.empty() || !a.adaptive.initial_guess.empty() ||

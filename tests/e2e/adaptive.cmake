@@ -55,6 +55,14 @@ cablelash_e2e(adaptive.rls_pi_estimates_columns EXIT 0
   STDOUT "thresholds r_1..r_3 \\[deg\\] \\(kept\\): 1 3 6.*\nt,w_1,w_2,w_3,g,d,w_1_2sigma,.*,rls_w_1,rls_w_2,rls_w_3,rls_g,rls_d,covariance_trace,accepted\n"
   COMMAND evaluate --params ${_pi_initial} --plant params:${_pi_plant} --load none --trajectory ${sine} --duration 6
           --settle 2 --adaptive rls --estimates - -o run.csv -q)
+# `sweep --adaptive rls` of a PI params file: each row's final w_1..w_K, g, d is evaluate's.
+add_test(NAME e2e.sweep.adaptive_pi_final_estimates_are_evaluates
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_adaptive_pi.sh $<TARGET_FILE:cablelash> ${_pi_plant} ${_pi_initial}
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_adaptive_pi)
+set_tests_properties(e2e.sweep.adaptive_pi_final_estimates_are_evaluates PROPERTIES TIMEOUT 300)
+cablelash_e2e(sweep.adaptive_pi_guess_refused EXIT 2 STDERR "--initial-guess: m,c_r,c_l is a backlash's" NO_FILE s.csv
+  COMMAND sweep --params ${_pi_initial} --load none --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
+          --initial-guess 1,0,0 -o s.csv)
 cablelash_e2e(adaptive.rls_pi_guess_refused EXIT 2 STDERR "--initial-guess: m,c_r,c_l is a backlash's" NO_FILE run.csv
   COMMAND evaluate --params ${_pi_initial} --load none --trajectory ${sine} --duration 2 --settle 1 --adaptive rls
           --initial-guess 1,0,0 -o run.csv)

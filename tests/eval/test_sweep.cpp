@@ -553,6 +553,84 @@ TEST(AdaptiveSweep, LambdaIsTheOutermostAxisAndEachRowIsTheAdaptiveLoopOnItsPoin
   EXPECT_EQ(doc["grid"]["lambda"], (std::vector<double>{0.999, 0.9999}));
 }
 
+TEST(AdaptiveSweep, APiInversesRowsAreTheAdaptiveLoopOnTheirPointAndApproachThePlantsWeights) {
+  // A PI inverse of wrong weights (r = 1, 3, 6 deg) on a PI plant of the same thresholds:
+  // every grid row is evaluate_adaptive on its point, its final w_1..w_3, g, d those of
+  // evaluate's estimates to the bit, and near the plant's (docs/models.md: 0.03 on w, g).
+  const PiParams plant{{1.0, 3.0, 6.0}, {0.40, 0.30, 0.25}, 0.10, 0.5};
+  const PiParams initial{{1.0, 3.0, 6.0}, {0.20, 0.50, 0.10}, 0.25, 0.0};
+  SweepSettings s = small_sweep(30.0);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=10,freq=0.1"), 1000.0, 30.0);
+  s.setup.t = d.t;
+  s.setup.u_d = d.value;
+  s.desired_source = {{"trajectory", "sine:amp=10,freq=0.1"}};
+  s.setup.settle_s = 20.0;
+  s.setup.backlash = {1.0, 0.0, 0.0};
+  s.setup.load.coulomb_torque = 0.0;  // a PI plant has no band for the cable's friction to act across
+  s.setup.inverse_pi = initial;
+  s.setup.plant_model = PlantModel{plant, "plant.json", "0"};
+  s.zhou_k = {};
+  s.zeta = {1.0, 1.0, 1};
+  s.omega = {30.0, 50.0, 2};
+  AdaptiveSweep a;
+  a.forgetting = {0.9999};
+  s.adaptive = a;
+  const fs::path dir = scratch("adaptive-pi");
+  const SweepReport one = sweep_to(s, dir / "one.csv", 1);
+  ASSERT_EQ(one.rows.size(), 4u);
+  const std::string text = read_file((dir / "one.csv").string());
+  EXPECT_NE(text.find(",covariance_resets,final_w_1,final_w_2,final_w_3,final_g,final_d,message\n"), std::string::npos)
+      << text.substr(0, 2000);
+  for (const SweepRow& r : one.rows) {
+    ASSERT_TRUE(r.ok()) << r.message;
+    AdaptiveOptions o;
+    o.rls = r.point.kind == InverseKind::smooth;
+    if (!o.rls) {
+      // Baselines: the params' PI fixed, through the same loop.
+      EXPECT_FALSE(r.adaptive.has_value());
+      const AdaptiveReport ref = evaluate_adaptive(s.setup, inverse_options(r.point), o);
+      EXPECT_EQ(r.metrics.max_error_deg, ref.run.metrics.max_error_deg) << r.point.run;
+      continue;
+    }
+    o.forgetting = 0.9999;
+    InverseOptions inv;
+    inv.zeta = 1.0;
+    inv.omega = r.point.omega_index == 0 ? 30.0 : 50.0;
+    const AdaptiveReport ref = evaluate_adaptive(s.setup, inv, o);
+    EXPECT_EQ(r.metrics.max_error_deg, ref.run.metrics.max_error_deg) << r.point.run;
+    ASSERT_TRUE(r.adaptive && r.adaptive->final_pi && ref.stats.final_pi);
+    const PiParams& got = *r.adaptive->final_pi;
+    EXPECT_EQ(got.weights, ref.stats.final_pi->weights);
+    EXPECT_EQ(got.linear_gain, ref.stats.final_pi->linear_gain);
+    EXPECT_EQ(got.offset, ref.stats.final_pi->offset);
+    EXPECT_EQ(r.adaptive->accepted, ref.stats.accepted);
+    // The row's text: the estimates CSV's last row in use (w_1..w_3, g, d) as numbers.
+    std::string want;
+    for (double w : ref.estimates.back().pi_used) want += "," + format_number(w);
+    EXPECT_NE(text.find(want + ",\"\"\n"), std::string::npos) << want;
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(got.weights[i], plant.weights[i], 0.03) << "w_" << i + 1;
+    EXPECT_NEAR(got.linear_gain, plant.linear_gain, 0.03);
+    EXPECT_NEAR(got.offset, plant.offset, 0.2);
+  }
+  // Reads back as written; threads, shards + merge give the same bytes.
+  const SweepFile f = read_sweep_file((dir / "one.csv").string(), false);
+  ASSERT_TRUE(f.rows[2].adaptive && f.rows[2].adaptive->final_pi);
+  EXPECT_EQ(f.rows[2].adaptive->final_pi->weights, one.rows[2].adaptive->final_pi->weights);
+  EXPECT_EQ(format_sweep_table(f.settings, f.rows), format_sweep_table(one.settings, one.rows));
+  (void)sweep_to(s, dir / "two.csv", 2);
+  EXPECT_EQ(read_file((dir / "two.csv").string()), text);
+  (void)sweep_to(s, dir / "s0.csv", 1, Shard{0, 2});
+  (void)sweep_to(s, dir / "s1.csv", 2, Shard{1, 2});
+  (void)merge_sweep_files({(dir / "s1.csv").string(), (dir / "s0.csv").string()}, (dir / "m.csv").string());
+  EXPECT_EQ(read_file((dir / "m.csv").string()), text);
+  // The settings: the initial PI, not a backlash's initial m, c_r, c_l.
+  EXPECT_FALSE(one.settings["adaptive"].contains("initial_deg"));
+  EXPECT_EQ(one.settings["adaptive"]["initial_pi"]["weights"], nlohmann::json(initial.weights));
+  const nlohmann::json doc = summarize_sweep(one.settings, one.rows, {});
+  EXPECT_EQ(doc["best"]["adaptive"]["final_pi"]["thresholds"], nlohmann::json(plant.thresholds));
+  EXPECT_FALSE(doc["best"]["adaptive"].contains("final_estimate_deg"));
+}
+
 TEST(Sweep, ReproducesThePapersFirstExperiment) {
   // Paper, IV.A (laprotek, 10 deg at 0.1 Hz): about 2 deg without compensation, 1 deg with
   // the exact inverse, 0.2 deg with the smooth inverse at zeta = 1, omega = 50 rad/s. A sweep
@@ -721,8 +799,14 @@ TEST(Sweep, APiInverseSweepsWithoutZhouAndRecordsItsModel) {
   const std::vector<SweepPoint> points = sweep_points(s);
   ASSERT_EQ(points.size(), 2u + 4u);
   EXPECT_LT(run_point(s, points[1]).metrics.max_error_deg, 1e-9);
+  // Online RLS estimates the PI's weights, gain and offset (AdaptiveSweep.APiInverses...);
+  // the PI plant (its own params) does not drift by a model: refused before the grid.
   s.adaptive = AdaptiveSweep{};
-  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("the inverse is a PI model"),
+  EXPECT_NO_THROW(s.validate());
+  s.adaptive->drift.kind = BacklashDrift::Kind::relaxation;
+  s.adaptive->drift.alpha = 0.1;
+  s.adaptive->drift.tau_s = 10.0;
+  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("the plant model is a PI"),
             std::string::npos);
 }
 

@@ -198,9 +198,13 @@ void SweepSettings::validate() const {
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
   if (adaptive) {
     adaptive->validate();
-    if (setup.inverse_pi)
-      throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run "
-                       "the sweep without --adaptive rls");
+    // A PI inverse: RLS estimates its weights, gain and offset (its thresholds kept). What
+    // evaluate_adaptive refuses for every row is refused here once, before the grid.
+    if (setup.inverse_pi && adaptive->drift.kind != BacklashDrift::Kind::none &&
+        std::holds_alternative<PiParams>(plant_model_params(setup)))
+      throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
+    if (!setup.inverse_pi && adaptive->options.initial_pi)
+      throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
     if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
       throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
   }
@@ -302,6 +306,13 @@ nlohmann::json settings_json(const SweepSettings& s) {
                       : nlohmann::json{{"kind", "relaxation"}, {"alpha", d.alpha}, {"tau_s", d.tau_s},
                                        {"reference_s", d.reference_s}, {"step_s", d.step_s}}},
         {"baselines", "fixed inverse of backlash_deg, RLS off"}};
+    if (e.inverse_pi) {
+      // RLS over the PI's weights, gain and offset: its initial estimate is a PI (the
+      // params' own unless --initial-params); a backlash sweep keeps its settings and hash.
+      doc["adaptive"].erase("initial_deg");
+      doc["adaptive"]["initial_pi"] = to_json(ModelParams{o.initial_pi.value_or(*e.inverse_pi)});
+      doc["adaptive"]["baselines"] = "fixed inverse of pi, RLS off";
+    }
   }
   return doc;
 }
@@ -386,8 +397,12 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
       // drift); grid points: online RLS with the point's λ.
       AdaptiveOptions o = settings.adaptive->options;
       o.rls = point.forgetting_index >= 0;
-      if (o.rls) o.forgetting = point.forgetting;
-      else o.initial = settings.setup.backlash;
+      if (o.rls) {
+        o.forgetting = point.forgetting;
+      } else {
+        o.initial = settings.setup.backlash;
+        if (settings.setup.inverse_pi) o.initial_pi = settings.setup.inverse_pi;
+      }
       AdaptiveReport r = evaluate_adaptive(settings.setup, inverse_options(point), o, settings.adaptive->drift);
       row.metrics = r.run.metrics;
       if (o.rls) row.adaptive = r.stats;
@@ -424,10 +439,25 @@ const std::vector<std::string> kSolverColumns = {
 // The adaptive sweep's columns: λ after the ζ/ω indices, the RLS counts and the final
 // estimate after the metrics.
 const std::vector<std::string> kLambdaColumns = {"lambda", "lambda_index"};
-const std::vector<std::string> kAdaptiveColumns = {
+const std::vector<std::string> kAdaptiveCountColumns = {
     "rls_updates", "offered", "accepted", "held_warmup", "held_covariance", "held_invalid", "held_change",
-    "covariance_resets", "final_m", "final_c_r_deg", "final_c_l_deg"};
-constexpr std::size_t kAdaptiveCounts = 8;  // of kAdaptiveColumns, then the final estimate's 3
+    "covariance_resets"};
+constexpr std::size_t kAdaptiveCounts = 8;
+
+/// The estimate in use at the end: a backlash's m, c_r, c_l, or a PI's w_1..w_K, g, d
+/// (the names of evaluate's estimates CSV, "final_" before them).
+std::vector<std::string> final_estimate_columns(const TableLayout& layout) {
+  if (layout.pi_terms == 0) return {"final_m", "final_c_r_deg", "final_c_l_deg"};
+  std::vector<std::string> c;
+  for (std::size_t i = 0; i < layout.pi_terms; ++i) c.push_back("final_w_" + std::to_string(i + 1));
+  c.push_back("final_g");
+  c.push_back("final_d");
+  return c;
+}
+
+std::size_t adaptive_column_count(const TableLayout& layout) {
+  return kAdaptiveCounts + (layout.pi_terms == 0 ? 3 : layout.pi_terms + 2);
+}
 
 std::vector<std::string> columns(const TableLayout& layout) {
   // A "_deg" name only where the quantity is in degrees (mm in, deg out: a catheter).
@@ -439,7 +469,10 @@ std::vector<std::string> columns(const TableLayout& layout) {
   c.insert(c.end(), {"status", out_deg ? "max_error_deg" : "max_error", out_deg ? "rms_error_deg" : "rms_error",
                      in_deg ? "max_tracking_deg" : "max_tracking", in_deg ? "peak_rate_deg_s" : "peak_rate",
                      "peak_torque_Nm", "saturation_fraction", "window_samples"});
-  if (layout.adaptive) c.insert(c.end(), kAdaptiveColumns.begin(), kAdaptiveColumns.end());
+  if (layout.adaptive) {
+    c.insert(c.end(), kAdaptiveCountColumns.begin(), kAdaptiveCountColumns.end());
+    for (std::string& name : final_estimate_columns(layout)) c.push_back(std::move(name));
+  }
   if (layout.plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
   c.push_back("message");
   return c;
@@ -514,7 +547,16 @@ std::string units_line(const TableLayout& layout) {
          "settle_s; an empty cell is not applicable (or the run failed: status)\n";
 }
 
-std::string adaptive_units_line() {
+std::string adaptive_units_line(const TableLayout& layout) {
+  if (layout.pi_terms > 0) {
+    const std::string& iu = layout.input_unit;
+    const std::string& ou = layout.output_unit;
+    return "# adaptive: lambda [-] forgetting factor per RLS update; rls_updates .. covariance_resets [-] counts "
+           "(docs/adaptive.md); final_w_1 .. final_w_" + std::to_string(layout.pi_terms) + ", final_g [" + ou + "/" +
+           iu + "], final_d [" + ou + "]: the inverse PI's weights (thresholds r_i as in the settings' pi), linear "
+           "gain and offset in use at the end (as evaluate's estimates CSV: w_i, g, d); baselines: the fixed inverse "
+           "of pi, RLS off\n";
+  }
   return "# adaptive: lambda [-] forgetting factor per RLS update; rls_updates .. covariance_resets [-] counts "
          "(docs/adaptive.md); final_m [-], final_c_r_deg, final_c_l_deg [deg]: the inverse's estimate at the end; "
          "baselines: the fixed inverse of backlash_deg, RLS off\n";
@@ -559,7 +601,7 @@ std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, co
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
   const TableLayout layout = TableLayout::of(settings);
   head += units_line(layout);
-  if (layout.adaptive) head += adaptive_units_line();
+  if (layout.adaptive) head += adaptive_units_line(layout);
   head += header_row(layout);
   return head;
 }
@@ -572,6 +614,15 @@ TableLayout TableLayout::of(const nlohmann::json& settings) {
     throw DataError("settings: no valid \"plant\"");
   }
   layout.adaptive = settings.contains("adaptive");
+  if (layout.adaptive && settings.contains("pi")) {
+    try {
+      layout.pi_thresholds = settings.at("pi").at("thresholds").get<std::vector<double>>();
+    } catch (const std::exception&) {
+      throw DataError("settings: \"pi\" needs \"thresholds\"");
+    }
+    layout.pi_terms = layout.pi_thresholds.size();
+    if (layout.pi_terms == 0) throw DataError("settings: \"pi\" has no thresholds");
+  }
   layout.plants = settings.contains("plants");
   if (settings.contains("units")) {
     try {
@@ -611,9 +662,17 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
         for (std::size_t x : {a.rls_updates, a.offered, a.accepted, a.held_warmup, a.held_covariance, a.held_invalid,
                               a.held_change, a.covariance_resets})
           line += std::to_string(x) + ",";
-        for (double x : {a.final_estimate.m, a.final_estimate.c_r, a.final_estimate.c_l}) line += format_number(x) + ",";
+        if (layout.pi_terms > 0) {
+          if (!a.final_pi || a.final_pi->weights.size() != layout.pi_terms)
+            throw DataError("sweep row: run " + std::to_string(p.run) + ": no final PI estimate of " +
+                            std::to_string(layout.pi_terms) + " weights");
+          for (double x : a.final_pi->weights) line += format_number(x) + ",";
+          line += format_number(a.final_pi->linear_gain) + "," + format_number(a.final_pi->offset) + ",";
+        } else {
+          for (double x : {a.final_estimate.m, a.final_estimate.c_r, a.final_estimate.c_l}) line += format_number(x) + ",";
+        }
       } else {
-        line += std::string(kAdaptiveColumns.size(), ',');
+        line += std::string(adaptive_column_count(layout), ',');
       }
     }
     if (plant == PlantKind::cable) {
@@ -623,7 +682,7 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
         line += std::to_string(x) + ",";
     }
   } else {
-    line += std::string(7 + (layout.adaptive ? kAdaptiveColumns.size() : 0) +
+    line += std::string(7 + (layout.adaptive ? adaptive_column_count(layout) : 0) +
                             (plant == PlantKind::cable ? kSolverColumns.size() : 0),
                         ',');
   }
@@ -810,12 +869,22 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const s
         AdaptiveStats a;
         std::size_t* counts[] = {&a.rls_updates, &a.offered, &a.accepted, &a.held_warmup, &a.held_covariance,
                                  &a.held_invalid, &a.held_change, &a.covariance_resets};
-        double* estimate[] = {&a.final_estimate.m, &a.final_estimate.c_r, &a.final_estimate.c_l};
         std::size_t given = 0;
         for (std::size_t i = 0; i < kAdaptiveCounts; ++i) given += count(c++, *counts[i]) ? 1 : 0;
-        for (double* x : estimate) given += number(c++, *x) ? 1 : 0;
-        if (given != 0 && given != kAdaptiveColumns.size())
-          throw bad("the RLS columns (rls_updates .. final_c_l_deg) are partly empty");
+        if (f.layout.pi_terms > 0) {
+          PiParams pi;
+          pi.thresholds = f.layout.pi_thresholds;
+          pi.weights.resize(f.layout.pi_terms);
+          for (double& w : pi.weights) given += number(c++, w) ? 1 : 0;
+          given += number(c++, pi.linear_gain) ? 1 : 0;
+          given += number(c++, pi.offset) ? 1 : 0;
+          a.final_pi = std::move(pi);
+        } else {
+          double* estimate[] = {&a.final_estimate.m, &a.final_estimate.c_r, &a.final_estimate.c_l};
+          for (double* x : estimate) given += number(c++, *x) ? 1 : 0;
+        }
+        if (given != 0 && given != adaptive_column_count(f.layout))
+          throw bad("the RLS columns (rls_updates .. " + names[c - 1] + ") are partly empty");
         if (given != 0) row.adaptive = a;
       }
       if (f.layout.plant == PlantKind::cable) {
@@ -913,6 +982,9 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
       a.rls_updates = a.offered = a.accepted = a.held_warmup = a.held_covariance = a.held_invalid = a.held_change =
           a.covariance_resets = 100000000;
       a.final_estimate = {0.12345678901234567, 0.12345678901234567, 0.12345678901234567};
+      if (layout.pi_terms > 0)
+        a.final_pi = PiParams{layout.pi_thresholds, std::vector<double>(layout.pi_terms, 0.12345678901234567),
+                              0.12345678901234567, 0.12345678901234567};
       widest.adaptive = a;
     }
     if (layout.plant == PlantKind::cable) widest.metrics.solver = CvodeStats{100000000, 100000000, 100000000, 100000000,
@@ -1208,6 +1280,12 @@ nlohmann::json to_json(const SweepRow& row) {
                      {"covariance_resets", a.covariance_resets},
                      {"final_estimate_deg", {{"m", a.final_estimate.m}, {"c_r", a.final_estimate.c_r},
                                              {"c_l", a.final_estimate.c_l}}}};
+    if (a.final_pi) {
+      // The inverse is the PI: m, c_r, c_l were never estimated (as evaluate's stats say it).
+      j["adaptive"].erase("final_estimate_deg");
+      j["adaptive"]["final_pi"] = {{"thresholds", a.final_pi->thresholds}, {"weights", a.final_pi->weights},
+                                   {"linear_gain", a.final_pi->linear_gain}, {"offset", a.final_pi->offset}};
+    }
   }
   else j["message"] = row.message;
   return j;

@@ -156,6 +156,9 @@ struct TableLayout {
   bool plants = false;             //!< a "plant" column (settings "plants")
   std::string input_unit = "deg";  //!< settings "units" (absent: degrees); names the columns
   std::string output_unit = "deg";
+  /// An adaptive sweep of a PI inverse (settings "pi"): its final w_1..w_K, g, d columns.
+  std::size_t pi_terms = 0;
+  std::vector<double> pi_thresholds;  //!< [input unit] the settings' pi thresholds (kept by RLS)
   [[nodiscard]] static TableLayout of(const nlohmann::json& settings);  //!< DataError for bad settings
 };
 [[nodiscard]] std::string format_sweep_row(const SweepRow& row, const TableLayout& layout);
