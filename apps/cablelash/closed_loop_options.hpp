@@ -27,6 +27,15 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"coulomb_torque", "--coulomb-torque"}, {"integrator", "--integrator"},
                                         {"switch_steps", "--switch-steps"}};
 
+/// --allow-mismatch lets the cable plant run under params it does not match; without a
+/// cable plant it would do nothing, silently: refused (exit 2) instead.
+inline void require_cable_for_allow_mismatch(bool allow_mismatch, bool cable_plant) {
+  if (allow_mismatch && !cable_plant)
+    throw UsageError("--allow-mismatch: only with the cable plant (--plant cable, or sweep's --confirm-plant cable), "
+                     "whose check against --params it overrides; the backlash and params: plants run the params' own "
+                     "model and have nothing to mismatch");
+}
+
 /// --plant's help: evaluate takes one plant, sweep a list of params: plants.
 inline constexpr const char* kPlantHelp =
     "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "

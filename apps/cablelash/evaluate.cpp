@@ -20,6 +20,7 @@ struct EvaluateArgs {
 
 void run_evaluate_command(const EvaluateArgs& args) {
   const EvaluateRequest& a = args.request;
+  require_cable_for_allow_mismatch(a.loop.allow_mismatch, a.loop.plant == "cable");
   OutputSet out;
   declare_evaluate_outputs(out, a);
   const EvaluateReport report = run_evaluate(a);

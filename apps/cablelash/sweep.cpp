@@ -81,6 +81,8 @@ std::vector<double> parse_list(const std::string& text) {
 }
 
 void run_sweep_command(const SweepArgs& a) {
+  require_cable_for_allow_mismatch(a.loop.allow_mismatch,
+                                   a.loop.plant == "cable" || (a.confirm > 0 && a.confirm_plant == "cable"));
   // Every output declared and checked before any input is read (the journal joins them
   // in run_sweep, checked again before the first run).
   OutputSet out;

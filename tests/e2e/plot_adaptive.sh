@@ -46,4 +46,23 @@ mv moved.csv rls.csv.estimates.csv
 "$bin" report --evaluation none.csv rls.csv -o report -q
 test -s report/fig-adaptive.png || fail "report has no fig-adaptive.png"
 grep -q "(fig-adaptive.png)" report/report.md || fail "report.md does not show fig-adaptive.png"
-echo "plot adaptive: PNG, SVG, named estimates, 4 bad cases, report figure"
+# A PI inverse's estimates (w_1..w_3, g, d): its weights by threshold, g and d (it was
+# exit 65 'no column "m"'). The PI plant of other weights, the inverse from a wrong PI.
+cat >pi-plant.json <<'JSON'
+{"schema_version": 1, "model": "pi", "thresholds": [1, 3, 6], "weights": [0.4, 0.3, 0.25], "linear_gain": 0.1, "offset": 0.5, "units": {"input": "deg", "output": "deg"}}
+JSON
+cat >pi-initial.json <<'JSON'
+{"schema_version": 1, "model": "pi", "thresholds": [1, 3, 6], "weights": [0.2, 0.5, 0.1], "linear_gain": 0.25, "offset": 0, "units": {"input": "deg", "output": "deg"}}
+JSON
+"$bin" evaluate --params pi-plant.json --initial-params pi-initial.json --load none --trajectory 'sine:amp=10,freq=0.1' \
+  --duration 20 --settle 10 --adaptive rls -o pi.csv -q
+expect 0 "plot adaptive: 1100x1100 px -> pi\\.png" -- plot adaptive pi.csv -o pi.png
+[[ $(head -c 8 pi.png | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "pi.png is not a PNG"
+expect 0 "-> pi\\.svg" -- plot adaptive pi.csv -o pi.svg
+for label in "w_1 (r_1 1 deg)" "w_3 (r_3 6 deg)" "weight [deg/deg]" "linear gain g" "offset d"; do
+  grep -qF "$label" pi.svg || fail "pi.svg has no \"$label\""
+done
+# A PI's estimates without their thresholds line: the file and what is missing.
+grep -v '^# thresholds' pi.csv.estimates.csv >pi-bare.csv
+expect 65 "pi-bare\\.csv: a PI's estimates \\(w_1\\.\\.w_3\\) without their" -- plot adaptive none.csv --estimates pi-bare.csv -o bare.png
+echo "plot adaptive: PNG, SVG, named estimates, 4 bad cases, report figure, a PI's estimates"

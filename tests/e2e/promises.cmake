@@ -80,3 +80,10 @@ if(TARGET cablelash-figures)
   add_test(NAME e2e.promises.startup_libraries
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/startup_libraries.sh $<TARGET_FILE:cablelash>)
 endif()
+# --allow-mismatch overrides the cable plant's check; without a cable plant it did nothing.
+cablelash_e2e(promises.evaluate_allow_mismatch_needs_the_cable_plant EXIT 2
+  STDERR "^cablelash: error: --allow-mismatch: only with the cable plant \\(--plant cable"
+  NO_FILE r.csv COMMAND evaluate ${_loop} --allow-mismatch -o r.csv)
+cablelash_e2e(promises.sweep_allow_mismatch_needs_the_cable_plant EXIT 2
+  STDERR "^cablelash: error: --allow-mismatch: only with the cable plant"
+  NO_FILE s.csv COMMAND sweep ${_loop} --plant params:${_pp} --allow-mismatch -o s.csv)

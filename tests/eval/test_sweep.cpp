@@ -720,6 +720,50 @@ SweepSettings catheter_like_sweep() {
   return s;
 }
 
+TEST(Sweep, AServoSweepsSettingsHoldOnlyWhatItsRunsUse) {
+  // A position servo drives the plant: the scenario motor's load and integrator are in
+  // none of its runs, so neither in its settings nor its hash; a sweep of the motor keeps them.
+  SweepSettings s = catheter_like_sweep();
+  s.plants.clear();
+  const nlohmann::json base = settings_json(s);
+  EXPECT_FALSE(base.contains("backlash_plant"));
+  SweepSettings other = s;
+  other.setup.load = {0.002, 0.3};
+  other.setup.integrator.exponential = false;
+  other.setup.integrator.switch_steps = 8;
+  EXPECT_EQ(settings_hash(settings_json(other)), settings_hash(base));
+  SweepSettings motor = small_sweep();
+  const nlohmann::json m = settings_json(motor);
+  ASSERT_TRUE(m.contains("backlash_plant"));
+  motor.setup.load.coulomb_torque *= 2.0;
+  EXPECT_NE(settings_hash(settings_json(motor)), settings_hash(m));
+  // A journal written before, its settings still with the load: the same sweep, resumed to
+  // the same bytes (its rows written again under this head); another servo is another sweep.
+  const fs::path dir = scratch("servo-journal");
+  (void)sweep_to(s, dir / "whole.csv", 1);
+  const std::string whole = read_file((dir / "whole.csv").string());
+  nlohmann::json old = base;
+  old["backlash_plant"] = {{"load_inertia_kg_m2", 0.0}, {"coulomb_torque_Nm", 0.0}, {"integrator", "exponential"},
+                           {"switch_steps", 32}};
+  const std::size_t settings_at = whole.find("# settings: "), hash_end = whole.find('\n', whole.find("# settings_hash: "));
+  const std::size_t rows_at = whole.find("\n0,") + 1;
+  std::string journal = whole.substr(0, settings_at) + "# settings: " + old.dump() + "\n# settings_hash: " +
+                        settings_hash(old) + whole.substr(hash_end, rows_at - hash_end);
+  std::size_t at = rows_at;
+  for (int i = 0; i < 3; ++i) at = whole.find('\n', at) + 1;  // runs 0..2 done
+  journal += whole.substr(rows_at, at - rows_at);
+  put_file((dir / "r.csv.partial").string(), journal);
+  const SweepReport resumed = sweep_to(s, dir / "r.csv", 2, {}, true);
+  EXPECT_EQ(resumed.resumed, 3u);
+  EXPECT_EQ(read_file((dir / "r.csv").string()), whole);
+  SweepSettings bandwidth = s;
+  bandwidth.setup.servo = ServoParams::parse("bandwidth=5");
+  put_file((dir / "b.csv.partial").string(), journal);
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)sweep_to(bandwidth, dir / "b.csv", 1, {}, true); })
+                .find("is of a different sweep"),
+            std::string::npos);
+}
+
 TEST(Sweep, ManyPlantsRunEveryPointOnEachAndTheTableSurvivesShardsAndMerge) {
   const fs::path dir = scratch("plants");
   const SweepSettings s = catheter_like_sweep();

@@ -255,6 +255,65 @@ TEST(Figures, TheAdaptiveFigureWithoutEstimatesIsTheErrorPanel) {
   EXPECT_TRUE(adaptive_figure(no_bands).panels[1].bands.empty());
 }
 
+TEST(Figures, TheAdaptiveFigureOfAPiDrawsEachWeightByItsThresholdThenGAndD) {
+  // A PI inverse's estimates (evaluate --adaptive rls of a PI params file): r = 1, 3, 6 deg.
+  AdaptiveRunData d = adaptive_data();
+  AdaptiveEstimates e;
+  e.thresholds = {1.0, 3.0, 6.0};
+  e.w.assign(3, {});
+  e.w_2sigma.assign(3, {});
+  for (int i = 0; i <= 10; ++i) {
+    e.t.push_back(i);
+    for (std::size_t k = 0; k < 3; ++k) {
+      e.w[k].push_back(0.1 * static_cast<double>(k + 1) + 0.01 * i);
+      e.w_2sigma[k].push_back(0.02);
+    }
+    e.g.push_back(0.25 - 0.01 * i);
+    e.d.push_back(0.05 * i);
+    e.g_2sigma.push_back(i < 2 ? 10.0 : 0.01);
+    e.d_2sigma.push_back(i < 2 ? 10.0 : 0.02);
+    e.accepted.push_back(i < 2 ? 0 : 1);
+  }
+  d.estimates = e;
+  d.reference.reset();
+  const Figure f = adaptive_figure(d);
+  ASSERT_EQ(f.panels.size(), 4u);
+  const Panel &pw = f.panels[1], &pg = f.panels[2], &pd = f.panels[3];
+  ASSERT_EQ(pw.series.size(), 3u);
+  EXPECT_EQ(pw.series[0].label, "w_1 (r_1 1 deg)");
+  EXPECT_EQ(pw.series[2].label, "w_3 (r_3 6 deg)");
+  EXPECT_EQ(pw.series[1].y, e.w[1]);
+  EXPECT_NE(pw.series[0].colour, pw.series[1].colour);
+  EXPECT_EQ(pw.y.label, "weight [deg/deg]");
+  EXPECT_EQ(pg.series.at(0).y, e.g);
+  EXPECT_EQ(pg.y.label, "g [deg/deg]");
+  EXPECT_EQ(pd.series.at(0).y, e.d);
+  EXPECT_NE(pd.y.label.find("[deg]"), std::string::npos) << pd.y.label;
+  // Bands on g and d where RLS drove the inverse; the axes from the estimates, not the 2σ.
+  ASSERT_EQ(pg.bands.size(), 1u);
+  EXPECT_TRUE(std::isnan(pg.bands[0].lo[1]));
+  EXPECT_DOUBLE_EQ(pg.bands[0].hi[5], 0.20 + 0.01);
+  ASSERT_TRUE(pd.y.hi);
+  EXPECT_LT(*pd.y.hi, 1.0);
+  for (const Panel* p : {&pw, &pg, &pd}) {
+    ASSERT_TRUE(p->x.lo && p->x.hi);
+    EXPECT_DOUBLE_EQ(*p->x.hi, 10.0);
+  }
+  EXPECT_NO_THROW(f.validate());
+  // Weights for other thresholds, a short series: named.
+  AdaptiveRunData bad = d;
+  bad.estimates->thresholds.pop_back();
+  EXPECT_THROW((void)adaptive_figure(bad), DataError);
+  bad = d;
+  bad.estimates->w[2].pop_back();
+  try {
+    (void)adaptive_figure(bad);
+    ADD_FAILURE() << "a short w_3 was drawn";
+  } catch (const DataError& err) {
+    EXPECT_NE(std::string(err.what()).find("w_3 has 10 values for 11 times"), std::string::npos) << err.what();
+  }
+}
+
 TEST(Figures, TheAdaptiveFigureRefusesMismatchedLengthsNamingWhat) {
   auto message = [](const AdaptiveRunData& d) {
     try {

@@ -272,10 +272,14 @@ nlohmann::json settings_json(const SweepSettings& s) {
     for (const PlantModel& p : s.plants) doc["plants"].push_back(plant_json(p));
   }
   if (e.plant == PlantKind::backlash) {
-    doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
-                             {"coulomb_torque_Nm", e.load.coulomb_torque},
-                             {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
-                             {"switch_steps", e.integrator.switch_steps}};
+    // The scenario motor's load and its integrator, where the runs use them: a position
+    // servo (--servo) or an identified actuator (--actuator) drives the plant instead, so
+    // a sweep of either does not change (nor its hash) with --load or --integrator.
+    if (!e.servo && !e.actuator_model)
+      doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
+                               {"coulomb_torque_Nm", e.load.coulomb_torque},
+                               {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
+                               {"switch_steps", e.integrator.switch_steps}};
   if (e.actuator_model) {
     const ActuatorModel& m = *e.actuator_model;
     doc["actuator_model"] = {{"model", kActuatorModelName}, {"kp", m.kp},           {"ki", m.ki},
@@ -318,6 +322,20 @@ nlohmann::json settings_json(const SweepSettings& s) {
 }
 
 std::string settings_hash(const nlohmann::json& settings) { return content_hash(settings.dump()); }
+
+namespace {
+
+/// Settings written before a servo's or an identified actuator's sweep left out the
+/// scenario motor's load and integrator, which its runs never used: the same sweep.
+bool same_sweep_but_unused_load(const nlohmann::json& before, const nlohmann::json& now) {
+  if (now.contains("backlash_plant") || !before.contains("backlash_plant")) return false;
+  if (!now.contains("servo") && !now.contains("actuator_model")) return false;
+  nlohmann::json b = before;
+  b.erase("backlash_plant");
+  return b == now;
+}
+
+}  // namespace
 
 namespace {
 
@@ -1055,7 +1073,10 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
         else ordered = false;
       });
       if (!f.header) return f;
-      if (f.hash != report.hash)
+      // A journal of the same sweep whose settings still held the unused load: its rows
+      // are this sweep's, written again under this head (held, as out of order).
+      if (f.hash != report.hash && same_sweep_but_unused_load(f.settings, report.settings)) ordered = false;
+      else if (f.hash != report.hash)
         throw UsageError(what + " is of a different sweep (settings hash " + f.hash + ", this sweep " + report.hash +
                          "): remove it or run without resuming");
       if (!same_shard(f.shard))

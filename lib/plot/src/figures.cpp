@@ -301,7 +301,31 @@ Figure adaptive_figure(const AdaptiveRunData& d) {
                       std::to_string(e.y.size()) + " errors");
   const bool estimates = d.estimates.has_value();
   bool bands = false;
-  if (estimates) {
+  if (estimates && d.estimates->pi()) {
+    const AdaptiveEstimates& a = *d.estimates;
+    const std::size_t n = a.t.size();
+    if (a.thresholds.size() != a.w.size())
+      throw DataError("adaptive figure: estimates: " + std::to_string(a.w.size()) + " weights for " +
+                      std::to_string(a.thresholds.size()) + " thresholds");
+    auto check = [&](const std::vector<double>& v, const std::string& name, bool optional) {
+      if (v.size() != n && !(optional && v.empty()))
+        throw DataError("adaptive figure: estimates: " + name + " has " + std::to_string(v.size()) + " values for " +
+                        std::to_string(n) + " times");
+    };
+    for (std::size_t i = 0; i < a.w.size(); ++i) check(a.w[i], "w_" + std::to_string(i + 1), false);
+    check(a.g, "g", false);
+    check(a.d, "d", false);
+    if (!a.w_2sigma.empty() && a.w_2sigma.size() != a.w.size())
+      throw DataError("adaptive figure: estimates: " + std::to_string(a.w_2sigma.size()) + " weight 2σ series for " +
+                      std::to_string(a.w.size()) + " weights");
+    for (std::size_t i = 0; i < a.w_2sigma.size(); ++i) check(a.w_2sigma[i], "w_" + std::to_string(i + 1) + "_2sigma", false);
+    check(a.g_2sigma, "g_2sigma", true);
+    check(a.d_2sigma, "d_2sigma", true);
+    bands = n > 0 && !a.g_2sigma.empty() && !a.d_2sigma.empty();
+    if (!a.accepted.empty() && a.accepted.size() != n)
+      throw DataError("adaptive figure: estimates: " + std::to_string(a.accepted.size()) + " accepted flags for " +
+                      std::to_string(n) + " times");
+  } else if (estimates) {
     const AdaptiveEstimates& a = *d.estimates;
     const std::size_t n = a.t.size();
     if (a.m.size() != n || a.c_r.size() != n || a.c_l.size() != n)
@@ -374,6 +398,47 @@ Figure adaptive_figure(const AdaptiveRunData& d) {
   if (t0 < t1) {
     pe.x.lo = t0;
     pe.x.hi = t1;
+  }
+  if (a.pi()) {
+    // A PI inverse: its weights (one line each, by threshold), its linear gain, its offset.
+    const std::string slope_unit = a.output_unit + "/" + a.input_unit;
+    Panel& pw = f.panels.emplace_back();
+    pw.title = "the inverse PI's weights w_i (thresholds r_i kept)";
+    pw.x = pe.x;
+    pw.y.label = "weight [" + slope_unit + "]";
+    std::vector<double> all;
+    for (std::size_t i = 0; i < a.w.size(); ++i) {
+      pw.series.push_back({.x = a.t, .y = a.w[i],
+                           .label = "w_" + std::to_string(i + 1) + " (r_" + std::to_string(i + 1) + " " +
+                                    message_number(a.thresholds[i]) + " " + a.input_unit + ")",
+                           .colour = palette(i % 8),
+                           .style = i < 8 ? LineStyle::solid : LineStyle::dashed,
+                           .width_pt = 1.5});
+      all.insert(all.end(), a.w[i].begin(), a.w[i].end());
+    }
+    fit_y(pw.y, all);
+    Panel& pg = f.panels.emplace_back();
+    pg.title = "the inverse PI's linear gain g";
+    pg.x = pe.x;
+    pg.y.label = "g [" + slope_unit + "]";
+    if (bands) pg.bands.push_back(band(a.g, a.g_2sigma, palette(3), "±2σ (while RLS drives the inverse)"));
+    pg.series.push_back({.x = a.t, .y = a.g, .label = "g", .colour = palette(3), .width_pt = 1.6});
+    fit_y(pg.y, a.g);
+    Panel& pd = f.panels.emplace_back();
+    pd.title = "the inverse PI's offset d";
+    pd.x = pe.x;
+    pd.y.label = unit_label("d", a.output_unit);
+    if (bands) pd.bands.push_back(band(a.d, a.d_2sigma, palette(4), "±2σ (while RLS drives the inverse)"));
+    pd.series.push_back({.x = a.t, .y = a.d, .label = "d", .colour = palette(4), .width_pt = 1.6});
+    fit_y(pd.y, a.d);
+    pe.place = std::array<double, 4>{0.0, 0.0, 1.0, 0.40};
+    pw.place = std::array<double, 4>{0.0, 0.40, 1.0, 0.28};
+    pg.place = std::array<double, 4>{0.0, 0.68, 1.0, 0.16};
+    pd.place = std::array<double, 4>{0.0, 0.84, 1.0, 0.16};
+    pw.legend = LegendPlace::below;
+    pg.legend = LegendPlace::none;  // one line each: the panel's title names it
+    pd.legend = LegendPlace::none;
+    return f;
   }
   Panel& pc = f.panels.emplace_back();
   pc.title = "the inverse's offsets c_r, c_l";

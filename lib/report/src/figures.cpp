@@ -193,9 +193,52 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
   if (!est)
     throw DataError("adaptive figure: none of the runs has estimates (run `cablelash evaluate --adaptive rls`, "
                     "which writes RUN.csv.estimates.csv, or name the estimates file)");
-  d.estimates = plot::AdaptiveEstimates{est->t,          est->m,          est->c_r,        est->c_l,
-                                       est->m_2sigma,   est->c_r_2sigma, est->c_l_2sigma, est->accepted};
+  d.estimates.emplace();
+  {
+    plot::AdaptiveEstimates& a = *d.estimates;
+    a.t = est->t;
+    a.m = est->m;
+    a.c_r = est->c_r;
+    a.c_l = est->c_l;
+    a.m_2sigma = est->m_2sigma;
+    a.c_r_2sigma = est->c_r_2sigma;
+    a.c_l_2sigma = est->c_l_2sigma;
+    a.accepted = est->accepted;
+  }
   d.caption = "Estimates: " + std::filesystem::path(est->path).filename().string();
+  auto two_digits = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2g", v);
+    return std::string(buf);
+  };
+  if (est->pi()) {
+    // A PI inverse: its weights, gain and offset (thresholds kept by RLS).
+    plot::AdaptiveEstimates& a = *d.estimates;
+    a.thresholds = est->thresholds;
+    a.w = est->w;
+    a.g = est->g;
+    a.d = est->d;
+    a.w_2sigma = est->w_2sigma;
+    a.g_2sigma = est->g_2sigma;
+    a.d_2sigma = est->d_2sigma;
+    a.input_unit = est->input_unit;
+    a.output_unit = est->output_unit;
+    d.reference.reset();  // a backlash's B has no place among a PI's parameters
+    if (!est->g_2sigma.empty()) {
+      double slope = 0.0, offset = 0.0;
+      for (std::size_t i = 0; i < est->t.size(); ++i)
+        if (est->accepted.empty() || est->accepted[i]) {
+          slope = std::max(slope, est->g_2sigma[i]);
+          for (const auto& w : est->w_2sigma) slope = std::max(slope, w[i]);
+          offset = std::max(offset, est->d_2sigma[i]);
+        }
+      d.caption += "; ±2σ of the RLS estimate while it drives the inverse: at most " + two_digits(slope) + " " +
+                   est->output_unit + "/" + est->input_unit + " for the weights and g, " + two_digits(offset) + " " +
+                   est->output_unit + " for d (bands on g and d)";
+    }
+    d.caption += ".";
+    return plot::adaptive_figure(d);
+  }
   if (!est->m_2sigma.empty()) {
     // The bands can be thinner than the line: their widest, where they are drawn, in words.
     double offset = 0.0, slope = 0.0;
@@ -204,11 +247,6 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
         offset = std::max({offset, est->c_r_2sigma[i], est->c_l_2sigma[i]});
         slope = std::max(slope, est->m_2sigma[i]);
       }
-    auto two_digits = [](double v) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.2g", v);
-      return std::string(buf);
-    };
     d.caption += "; ±2σ of the RLS estimate while it drives the inverse: at most " + two_digits(offset) +
                  " deg for c_r, c_l and " + two_digits(slope) + " for m";
   }

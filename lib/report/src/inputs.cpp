@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
+#include <regex>
+#include <fstream>
 #include <string_view>
 
 #include "cablelash/core/error.hpp"
@@ -328,13 +332,98 @@ EvaluationInput read_evaluation_input(const std::string& path) {
   return run;
 }
 
+namespace {
+
+/// A PI inverse's estimates (evaluate's format_pi_estimates_csv): t, w_1..w_K, g, d, their
+/// _2sigma, the rls_ columns, accepted; the thresholds and units in the comment lines.
+EstimatesInput read_pi_estimates(const std::string& path, const std::vector<std::string>& header) {
+  EstimatesInput e;
+  e.path = path;
+  std::size_t k = 0;
+  while (has_column(header, "w_" + std::to_string(k + 1))) ++k;
+  // The comment lines before the header: "# thresholds r_1..r_K [UNIT] (kept): r_1 ... r_K"
+  // and "# units: ..., d [UNIT] ...".
+  std::ifstream in(path);
+  std::string line;
+  bool have_thresholds = false;
+  std::size_t line_no = 0;
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+    ++line_no;
+    static const std::regex thresholds_line(R"(^# thresholds r_1\.\.r_[0-9]+ \[([^\]]*)\] \(kept\):(.*)$)");
+    static const std::regex d_unit(R"(, d \[([^\]]*)\])");
+    std::smatch m;
+    if (std::regex_match(line, m, thresholds_line)) {
+      e.input_unit = m[1].str();
+      std::istringstream values(m[2].str());
+      std::string word;
+      while (values >> word) {
+        double x = 0.0;
+        const auto r = std::from_chars(word.data(), word.data() + word.size(), x);
+        if (r.ec != std::errc() || r.ptr != word.data() + word.size() || !std::isfinite(x))
+          throw DataError(path + ":" + std::to_string(line_no) + ": threshold '" + word + "' is not a number");
+        e.thresholds.push_back(x);
+      }
+      have_thresholds = true;
+    } else if (line.rfind("# units:", 0) == 0 && std::regex_search(line, m, d_unit)) {
+      e.output_unit = m[1].str();
+    }
+  }
+  if (!have_thresholds)
+    throw DataError(path + ": a PI's estimates (w_1..w_" + std::to_string(k) +
+                    ") without their \"# thresholds r_1..r_K [unit] (kept): ...\" line");
+  if (e.thresholds.size() != k)
+    throw DataError(path + ": " + std::to_string(e.thresholds.size()) + " thresholds for " + std::to_string(k) +
+                    " weights w_1..w_" + std::to_string(k));
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < k; ++i) names.push_back("w_" + std::to_string(i + 1));
+  names.push_back("g");
+  names.push_back("d");
+  bool sd = true;
+  for (const std::string& n : names) sd = sd && has_column(header, n + "_2sigma");
+  std::vector<ColumnSelector> cols = {ColumnSelector::by_name("t")};
+  for (const std::string& n : names) cols.push_back(ColumnSelector::by_name(n));
+  if (sd)
+    for (const std::string& n : names) cols.push_back(ColumnSelector::by_name(n + "_2sigma"));
+  const bool flags = has_column(header, "accepted");
+  if (flags) cols.push_back(ColumnSelector::by_name("accepted"));
+  const CsvTable table = read_csv(path, cols);
+  require_rows(table, 2, "estimates need at least two rows");
+  require_increasing(table, 0);
+  e.t = table.columns[0];
+  for (std::size_t i = 0; i < k; ++i) e.w.push_back(table.columns[1 + i]);
+  e.g = table.columns[1 + k];
+  e.d = table.columns[2 + k];
+  if (sd) {
+    const std::size_t base = 3 + k;
+    for (std::size_t i = 0; i < k; ++i) e.w_2sigma.push_back(table.columns[base + i]);
+    e.g_2sigma = table.columns[base + k];
+    e.d_2sigma = table.columns[base + k + 1];
+  }
+  if (flags) {
+    const std::size_t col = table.columns.size() - 1;
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+      const double a = table.columns[col][i];
+      if (a != 0.0 && a != 1.0)
+        throw DataError(table.where(i, col) + ": accepted is " + message_number(a) + ", expected 0 or 1");
+      e.accepted.push_back(a == 1.0 ? 1 : 0);
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
 EstimatesInput read_estimates_input(const std::string& path) {
   EstimatesInput e;
   e.path = path;
   const std::vector<std::string> header = read_csv_header(path);
+  if (!has_column(header, "m") && has_column(header, "t") && has_column(header, "w_1") && has_column(header, "g") &&
+      has_column(header, "d"))
+    return read_pi_estimates(path, header);
   for (const char* c : {"t", "m", "c_r", "c_l"})
     if (!has_column(header, c))
-      throw DataError(path + ": no column \"" + c + "\": not the estimates of `cablelash evaluate --adaptive rls`");
+      throw DataError(path + ": no column \"" + c + "\" (a backlash's m, c_r, c_l) nor w_1..w_K, g, d (a PI's): not "
+                      "the estimates of `cablelash evaluate --adaptive rls`");
   std::vector<ColumnSelector> cols;
   for (const char* c : {"t", "m", "c_r", "c_l"}) cols.push_back(ColumnSelector::by_name(c));
   const bool sd = has_column(header, "m_2sigma") && has_column(header, "c_r_2sigma") && has_column(header, "c_l_2sigma");

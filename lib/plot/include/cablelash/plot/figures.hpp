@@ -113,6 +113,16 @@ struct AdaptiveEstimates {
   /// Per time: 1 where the RLS estimate was the inverse's (bands drawn only there: a held
   /// estimate is not the one the 2σ belong to); empty: everywhere.
   std::vector<std::uint8_t> accepted;
+  /// A PI inverse's estimates instead of m, c_r, c_l (those then empty): one series per
+  /// weight w_i (of threshold r_i), the linear gain g and the offset d, their 2σ (empty: none).
+  std::vector<double> thresholds;               //!< [input unit] r_1..r_K
+  std::vector<std::vector<double>> w;           //!< [output unit / input unit] K series over t
+  std::vector<double> g;                        //!< [output unit / input unit]
+  std::vector<double> d;                        //!< [output unit]
+  std::vector<std::vector<double>> w_2sigma;
+  std::vector<double> g_2sigma, d_2sigma;
+  std::string input_unit = "deg", output_unit = "deg";
+  [[nodiscard]] bool pi() const noexcept { return !w.empty(); }
 };
 struct AdaptiveRunData {
   /// x = t [s], y = u_d − u [unit]; label "none…", "…RLS…" or an inverse (style_series_for_inverse).
@@ -124,7 +134,8 @@ struct AdaptiveRunData {
   std::string title = "Adaptive compensation: tracking error and the inverse's estimates";
   std::string caption;
 };
-/// Top: the error of each run; below: c_r, c_l (±2σ) and m of the estimates, on one time axis.
+/// Top: the error of each run; below: c_r, c_l (±2σ) and m of the estimates, on one time axis
+/// (a PI's: the weights w_i, one line each labelled by its threshold, then g, then d).
 /// DataError naming the series for mismatched lengths or no runs.
 [[nodiscard]] Figure adaptive_figure(const AdaptiveRunData& data);
 

@@ -87,12 +87,20 @@ struct EvaluationInput {
 /// tracking log (its meta names the compensate CSV with u_d).
 [[nodiscard]] EvaluationInput read_evaluation_input(const std::string& path);
 
-/// evaluate --adaptive rls's estimates: the inverse's m, c_r, c_l over time (+ 2σ columns).
+/// evaluate --adaptive rls's estimates: the inverse's m, c_r, c_l over time (+ 2σ columns),
+/// or a PI inverse's w_1..w_K, g, d.
 struct EstimatesInput {
   std::string path;
   std::vector<double> t, m, c_r, c_l;            //!< [s], [-], [deg], [deg]
   std::vector<double> m_2sigma, c_r_2sigma, c_l_2sigma;  //!< empty when the file has none
   std::vector<std::uint8_t> accepted;            //!< 1: the RLS estimate was the inverse's; empty when no column
+  /// A PI inverse's estimates (columns w_1..w_K, g, d; m, c_r, c_l then empty): the
+  /// thresholds from the file's "# thresholds r_1..r_K [unit] (kept): ..." line.
+  std::vector<double> thresholds;                //!< [input unit]
+  std::vector<std::vector<double>> w, w_2sigma;  //!< [output unit / input unit]
+  std::vector<double> g, d, g_2sigma, d_2sigma;  //!< [output / input unit], [output unit]
+  std::string input_unit = "deg", output_unit = "deg";
+  [[nodiscard]] bool pi() const noexcept { return !w.empty(); }
 };
 [[nodiscard]] EstimatesInput read_estimates_input(const std::string& path);
 
