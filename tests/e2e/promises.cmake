@@ -87,3 +87,7 @@ cablelash_e2e(promises.evaluate_allow_mismatch_needs_the_cable_plant EXIT 2
 cablelash_e2e(promises.sweep_allow_mismatch_needs_the_cable_plant EXIT 2
   STDERR "^cablelash: error: --allow-mismatch: only with the cable plant"
   NO_FILE s.csv COMMAND sweep ${_loop} --plant params:${_pp} --allow-mismatch -o s.csv)
+# Bundled data carries no machine's path (scripts/make-data: CABLELASH_PROVENANCE_CWD=.).
+add_test(NAME e2e.promises.bundled_data_records_no_machine_path
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/bundled_data_provenance.sh $<TARGET_FILE:cablelash> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/e2e/bundled_data_provenance)

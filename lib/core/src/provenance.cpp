@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace cablelash {
@@ -18,6 +19,9 @@ void set_invocation(int argc, const char* const* argv) {
   for (int i = 0; i < argc; ++i) inv.argv.emplace_back(argv[i] ? argv[i] : "");
   std::error_code ec;
   inv.cwd = std::filesystem::current_path(ec).string();
+  // Data made to be shipped (scripts/make-data) records where it was made from in words
+  // of the repository, not the folder of the machine that made it.
+  if (const char* cwd = std::getenv("CABLELASH_PROVENANCE_CWD"); cwd != nullptr && *cwd != '\0') inv.cwd = cwd;
   invocation_slot() = std::move(inv);
 }
 

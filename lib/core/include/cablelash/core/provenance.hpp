@@ -16,7 +16,9 @@ struct Invocation {
   std::string cwd;
 };
 
-/// Records argv and the current folder (main calls it once, before any command runs).
+/// Records argv and the current folder (main calls it once, before any command runs);
+/// CABLELASH_PROVENANCE_CWD, when set and not empty, is recorded as the folder instead
+/// (scripts/make-data: "." for the repository's root, no machine's path in shipped data).
 void set_invocation(int argc, const char* const* argv);
 /// Records `inv` in place of the process's (a program running a command in-process, as
 /// `demo` runs each step, records the step's own command line).
