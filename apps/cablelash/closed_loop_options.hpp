@@ -39,17 +39,17 @@ inline void require_cable_for_allow_mismatch(bool allow_mismatch, bool cable_pla
 /// --plant's help: evaluate takes one plant, sweep a list of params: plants.
 inline constexpr const char* kPlantHelp =
     "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
-    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash or PI, the "
-    "same units as --params)";
+    "scenario's cable (CVODE) | params:FILE: the actuator + the model of another params file (backlash, PI or rate "
+    "PI, the same units as --params)";
 inline constexpr const char* kSweepPlantHelp =
     "backlash: the actuator + the params' own model (a backlash B, or the PI of a PI file), fast | cable: the "
     "scenario's cable (CVODE) | params:A.json[,params:B.json,...]: every run on the actuator + each file's model "
-    "(backlash or PI, the same units as --params), chosen by --objective-over-plants";
+    "(backlash, PI or rate PI, the same units as --params), chosen by --objective-over-plants";
 
 inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std::string& default_plant,
                                     const char* plant_help = kPlantHelp) {
   a.plant = default_plant;
-  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash or a PI): the "
+  cmd->add_option("--params", a.params_file, "identified params JSON (from identify: a backlash, a PI or a rate PI): the "
                                              "inverse's model and the model plant's, in its own units")->required();
   cmd->add_option("--scenario", a.scenario, "bundled scenario name or scenario JSON: the actuator (and the cable "
                                             "for --plant cable); default laprotek (said on stderr)");

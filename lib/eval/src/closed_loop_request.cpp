@@ -63,6 +63,7 @@ std::vector<std::string> plant_files(const std::string& plant) {
 
 std::string plant_description(const EvaluationSetup& s) {
   if (s.plant_model) return "params:" + s.plant_model->file + " (" + model_kind(s.plant_model->params) + ")";
+  if (s.inverse_rate_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi:rate)";
   if (s.inverse_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi)";
   return to_string(s.plant);
 }
@@ -73,7 +74,7 @@ nlohmann::json require_cable_plant_match(const ModelFile& params, const Scenario
   double amplitude = 0.0;  // [input unit]
   if (!u_d.empty()) {
     const auto [lo, hi] = std::minmax_element(u_d.begin(), u_d.end());
-    amplitude = 0.5 * (*hi - *lo) / params.model()->slope();
+    amplitude = 0.5 * (*hi - *lo) / params.model_at(1.0)->slope();  // the quasi-static slope: any period
   }
   const CablePlantCheck c = check_cable_plant(params, amplitude, scenario.plant);
   const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
@@ -135,7 +136,7 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
   if (a.desired_t.has_value() != a.desired_u.has_value()) throw UsageError("desired: give both t and u_d");
   ClosedLoopInputs in;
   EvaluationSetup& s = in.setup;
-  in.params = a.params ? *a.params : read_model_file(a.params_file);
+  in.params = a.params ? *a.params : read_model_file(a.params_file, PiVariants::rate);
   const std::vector<std::string> model_plants = plant_files(a.plant);
   s.plant = model_plants.empty() ? parse_plant_kind(a.plant) : PlantKind::backlash;
   const bool in_degrees = in.params.input_unit == "deg" && in.params.output_unit == "deg";
@@ -153,16 +154,17 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
                      ": --servo bandwidth=HZ[,zeta=Z,rate=R,accel=A], --servo ideal, or --actuator actuator.json "
                      "(identify-actuator)");
   if (const BacklashParams* b = in.params.backlash()) s.backlash = *b;
+  else if (const RatePiParams* r = in.params.rate_pi()) s.inverse_rate_pi = *r;
   else s.inverse_pi = *in.params.pi();
   s.input_unit = in.params.input_unit;
   s.output_unit = in.params.output_unit;
   for (const std::string& file : model_plants) {
-    const ModelFile f = read_model_file(file);
+    const ModelFile f = read_model_file(file, PiVariants::rate);
     // Nothing converted silently: the plant's model takes the inverse's command in its unit.
     if (f.input_unit != in.params.input_unit || f.output_unit != in.params.output_unit)
       throw DataError(file + ": units: the plant's model is in " + f.input_unit + " in, " + f.output_unit +
                       " out; --params " + a.params_file + " is in " + units + ": identify both in the same units");
-    in.plant_models.push_back({classical_params(f), file, params_hash(f)});
+    in.plant_models.push_back({f.params, file, params_hash(f)});
   }
   if (in.plant_models.size() == 1) s.plant_model = in.plant_models.front();
   s.scenario = load_scenario(a.scenario.empty() ? kDefaultScenario : a.scenario, a.overrides);
@@ -189,7 +191,7 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
   if (a.coulomb_torque) s.load.coulomb_torque = *a.coulomb_torque;
   // The load's friction reverses across the band (a Jenkins element): no band, no spring.
   if (s.plant == PlantKind::backlash && !s.servo && a.actuator_file.empty() && s.load.coulomb_torque > 0.0 &&
-      !(s.backlash.c_r > s.backlash.c_l))
+      in.params.backlash() != nullptr && !(s.backlash.c_r > s.backlash.c_l))
     throw UsageError("--params " + quote_for_message(a.params_file, 200) + ": a backlash of zero width (c_r = c_l = " +
                      message_number(s.backlash.c_r) + " " + in.params.input_unit +
                      ") leaves the backlash plant's cable load no band to reverse its Coulomb torque " +

@@ -200,6 +200,9 @@ void SweepSettings::validate() const {
     adaptive->validate();
     // A PI inverse: RLS estimates its weights, gain and offset (its thresholds kept). What
     // evaluate_adaptive refuses for every row is refused here once, before the grid.
+    if (setup.inverse_rate_pi)
+      throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a "
+                       "rate-dependent PI: run the sweep without --adaptive rls");
     if (setup.inverse_pi && adaptive->drift.kind != BacklashDrift::Kind::none &&
         std::holds_alternative<PiParams>(plant_model_params(setup)))
       throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
@@ -255,9 +258,9 @@ nlohmann::json settings_json(const SweepSettings& s) {
     doc["baselines"].erase("zhou_k_s_per_deg");
     doc["baselines"]["zhou_k_s_per_output_unit"] = s.zhou_k;
   }
-  if (e.inverse_pi) {
+  if (inverse_is_pi(e)) {
     doc["model"] = "pi";
-    doc["pi"] = to_json(ModelParams{*e.inverse_pi});
+    doc["pi"] = to_json(inverse_model_params(e));
   } else {
     doc[degrees ? "backlash_deg" : "backlash"] = {{"m", e.backlash.m}, {"c_r", e.backlash.c_r}, {"c_l", e.backlash.c_l}};
   }
@@ -592,8 +595,14 @@ Provenance sweep_provenance(const nlohmann::json& settings) {
     }
     if (settings.contains("pi")) {
       const nlohmann::json& pi = settings.at("pi");
-      model.params = PiParams{pi.at("thresholds").get<std::vector<double>>(), pi.at("weights").get<std::vector<double>>(),
-                              pi.at("linear_gain").get<double>(), pi.at("offset").get<double>()};
+      const PiParams classical{pi.at("thresholds").get<std::vector<double>>(),
+                               pi.at("weights").get<std::vector<double>>(), pi.at("linear_gain").get<double>(),
+                               pi.at("offset").get<double>()};
+      if (pi.value("variant", "") == "rate")  // the rate PI hashes its rate's numbers too
+        model.params = RatePiParams{classical, pi.at("rate_gain").get<double>(), pi.at("rate_scale").get<double>(),
+                                    pi.at("rate_window_s").get<double>()};
+      else
+        model.params = classical;
     } else {
       const nlohmann::json& b = settings.contains("backlash") ? settings.at("backlash") : settings.at("backlash_deg");
       model.params = BacklashParams{b.at("m").get<double>(), b.at("c_r").get<double>(), b.at("c_l").get<double>()};
@@ -1272,6 +1281,12 @@ nlohmann::json to_json(const EvaluationMetrics& m) {
 nlohmann::json to_json(const ModelParams& params) {
   if (const auto* b = std::get_if<BacklashParams>(&params))
     return {{"model", "backlash"}, {"m", b->m}, {"c_r", b->c_r}, {"c_l", b->c_l}};
+  if (const auto* r = std::get_if<RatePiParams>(&params)) {
+    nlohmann::json j = to_json(ModelParams{r->pi});
+    j.update({{"variant", "rate"}, {"rate_gain", r->rate_gain}, {"rate_scale", r->rate_scale},
+              {"rate_window_s", r->rate_window_s}});
+    return j;
+  }
   const PiParams& p = std::get<PiParams>(params);
   return {{"model", "pi"}, {"thresholds", p.thresholds}, {"weights", p.weights}, {"linear_gain", p.linear_gain},
           {"offset", p.offset}};

@@ -1,5 +1,6 @@
 // Simulating a scenario (see simulate.hpp).
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -108,6 +109,7 @@ SimulationLog simulate(const Scenario& scenario, const MotorCommand& command,
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < samples; ++k) {
     const double t = static_cast<double>(k) / options.rate_hz;
+    throw_if_cancelled_every(k, 64);  // between the solver's samples (a cable run: ~1 ms each)
     if (k > 0) integrator.advance_to(t);
     const std::span<const double> y = integrator.state();
     log.t.push_back(t);
@@ -159,7 +161,7 @@ CheckResult SimulateRequest::check() const {
   return std::nullopt;
 }
 
-SimulateReport run_simulate(const SimulateRequest& request) {
+SimulateReport simulate_in_memory(const SimulateRequest& request) {
   Scenario scenario = load_scenario(request.scenario, request.overrides);
   throw_if(request.check());
   const double unit = request.radians ? 1.0 : kRadPerDeg;  // file angle unit -> rad
@@ -230,7 +232,8 @@ SimulateReport run_simulate(const SimulateRequest& request) {
     for (std::size_t k = 0; k < rad.size(); ++k) out[k] = rad[k] / unit;
     return out;
   };
-  std::vector<CsvColumn> columns = {{"t", log.t},
+  std::vector<CsvColumn>& columns = report.columns;
+  columns = {{"t", log.t},
                                     {"command", angles(log.command)},
                                     {"motor", angles(log.motor)},
                                     {"output", angles(log.output)}};
@@ -252,12 +255,12 @@ SimulateReport run_simulate(const SimulateRequest& request) {
   }
   std::string unit_line = "units:";
   for (const CsvColumn& c : columns) unit_line += " " + c.name + " [" + units[c.name].get<std::string>() + "]";
-  const std::vector<std::string> comments = {
+  report.comments = {
       "cablelash " + std::string(kVersion) + " simulate, scenario " +
           (scenario.name.empty() ? request.scenario : scenario.name),
       unit_line};
 
-  nlohmann::json meta = {
+  report.metadata = {
       {"schema_version", 1},
       {"tool", "cablelash simulate"},
       {"version", kVersion},
@@ -280,12 +283,22 @@ SimulateReport run_simulate(const SimulateRequest& request) {
       {"provenance", provenance_to_json({"", scenario_hash(scenario), bundled_scenario_of(scenario)})}};
 
   report.metadata_path = request.metadata;
-  if (report.metadata_path.empty()) report.metadata_path = beside(request.output, ".meta.json");
+  if (report.metadata_path.empty() && !request.output.empty()) report.metadata_path = beside(request.output, ".meta.json");
+  return report;
+}
+
+void write_simulation(const SimulateRequest& request, const SimulateReport& report) {
   // The log and its metadata are one result.
   OutputSet out;
-  out.add(request.output, format_csv(columns, comments), "log");
-  if (!report.metadata_path.empty()) out.add(report.metadata_path, format_json(meta, report.metadata_path), "metadata");
+  out.add(request.output, format_csv(report.columns, report.comments), "log");
+  if (!report.metadata_path.empty())
+    out.add(report.metadata_path, format_json(report.metadata, report.metadata_path), "metadata");
   out.commit();
+}
+
+SimulateReport run_simulate(const SimulateRequest& request) {
+  SimulateReport report = simulate_in_memory(request);
+  write_simulation(request, report);
   return report;
 }
 
