@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -344,6 +345,33 @@ TEST(Sweep, TheStreamedSummaryIsTheHeldRowsSummaryAndNoRowIsHeld) {
     EXPECT_EQ(want["best_per_lambda"].size(), 2u);
     EXPECT_EQ(streamed.failed(), 3u);
   }
+}
+
+TEST(Sweep, CtrlCStopsTheSweepWithOnlyWholeRunsInItsJournal) {
+  // Cancel (Ctrl-C in Python, cancel.hpp) after 3 rows: the runs in flight stop at their
+  // next check and are not rows (they were "error: cancelled" rows, kept by --resume).
+  const fs::path dir = scratch("cancel");
+  const SweepSettings s = small_sweep();
+  (void)sweep_to(s, dir / "whole.csv", 2);
+  SweepRequest r;
+  r.settings = s;
+  r.threads = 2;
+  r.output = (dir / "c.csv").string();
+  r.progress = [](std::size_t done, std::size_t) {
+    if (done == 3) request_cancel();
+  };
+  EXPECT_THROW((void)run_sweep(r), Cancelled);
+  reset_cancel();
+  const SweepFile journal = read_sweep_file((dir / "c.csv.partial").string(), true);
+  EXPECT_GE(journal.rows.size(), 3u);
+  EXPECT_LT(journal.rows.size(), 13u);
+  for (const SweepRow& row : journal.rows) EXPECT_TRUE(row.ok()) << row.point.run << ": " << row.message;
+  EXPECT_FALSE(fs::exists(dir / "c.csv"));
+  r.progress = {};
+  r.resume = true;
+  const SweepReport resumed = run_sweep(r);
+  EXPECT_EQ(resumed.resumed, journal.rows.size());
+  EXPECT_EQ(read_file(r.output), read_file((dir / "whole.csv").string()));
 }
 
 TEST(Sweep, ABestOnTheGridsEdgeSaysWhichFlagToWiden) {

@@ -26,6 +26,7 @@
 #include <tbb/task_arena.h>
 
 #include "cablelash/core/budget.hpp"
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
 #include "cablelash/core/problem.hpp"
@@ -434,6 +435,8 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
     } else {
       row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
     }
+  } catch (const Cancelled&) {
+    throw;  // Ctrl-C (cancel.hpp) stops the sweep: not a failed run's row in the journal
   } catch (const SolverError& e) {
     static const std::regex flag("CV_[A-Z_]+");
     std::smatch m;
