@@ -202,9 +202,9 @@ TEST(MovingDetection, RejectsBadOptionsAndData) {
   o = {};
   o.relative_threshold = 1.0;
   EXPECT_THROW(o.validate(), FieldError);
-  EXPECT_THROW((void)detect_moving({0.0, 1.0, 1.0}, {0.0, 1.0, 2.0}), DataError);  // time not increasing
-  EXPECT_THROW((void)detect_moving({0.0, 1.0}, {0.0, 1.0}), DataError);            // too short
-  EXPECT_THROW((void)detect_moving({0.0, 1.0, 2.0}, {0.0, 1.0}), DataError);       // lengths
+  EXPECT_THROW((void)detect_moving(std::vector<double>{0.0, 1.0, 1.0}, std::vector<double>{0.0, 1.0, 2.0}), DataError);  // time not increasing
+  EXPECT_THROW((void)detect_moving(std::vector<double>{0.0, 1.0}, std::vector<double>{0.0, 1.0}), DataError);            // too short
+  EXPECT_THROW((void)detect_moving(std::vector<double>{0.0, 1.0, 2.0}, std::vector<double>{0.0, 1.0}), DataError);       // lengths
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 namespace cablelash::detail {
 
-void check_lengths(const std::vector<double>& t, const std::vector<double>& v, const std::vector<double>& u) {
+void check_lengths(std::span<const double> t, std::span<const double> v, std::span<const double> u) {
   require_series("identification", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
 }
 

@@ -21,7 +21,7 @@ using Clock = std::chrono::steady_clock;
 }
 
 /// Equal lengths, finite values, time increasing (identification's series check).
-void check_lengths(const std::vector<double>& t, const std::vector<double>& v, const std::vector<double>& u);
+void check_lengths(std::span<const double> t, std::span<const double> v, std::span<const double> u);
 
 /// The settings every solve uses: one thread (results identical on any machine), tight
 /// tolerances, silent.

@@ -20,6 +20,8 @@
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/provenance_json.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 namespace cablelash {
 
 namespace {
@@ -124,10 +126,19 @@ LoggedSeries read_identify_log(const IdentifyRequest& a) {
   if (!time_col.empty()) sel.push_back(ColumnSelector::parse(time_col));
   ro.min_rows = 10;
   CsvTable table = input.read(sel, ro);
+  // The checks of the columns read, side by side (each one or two passes over its column):
+  // the gross outliers of each, and the hash of the whole input and output (before
+  // --from/--to, as report reads the log again). Refused below in the order named there.
+  GrossOutliers outliers_t, outliers_v, outliers_u;
+  std::string hash;
+  tbb::parallel_invoke([&] { if (!time_col.empty()) outliers_t = find_gross_outliers(table.columns[2]); },
+                       [&] { outliers_v = find_gross_outliers(table.columns[0]); },
+                       [&] { outliers_u = find_gross_outliers(table.columns[1]); },
+                       [&] { hash = samples_hash({table.columns[0], table.columns[1]}); });
   std::vector<double> t;
   if (!time_col.empty()) {
     // A corrupt time first: "not increasing" or the sampling would be blamed instead.
-    refuse_gross_outliers(table, 2);
+    refuse_gross_outliers(table, 2, outliers_t);
     require_increasing(table, 2);
     t = std::move(table.columns[2]);
   } else {
@@ -153,10 +164,8 @@ LoggedSeries read_identify_log(const IdentifyRequest& a) {
   };
   log.t = cut(t);
   check_against_sampling(a, log.t, table.source);
-  refuse_gross_outliers(table, 0);
-  refuse_gross_outliers(table, 1);
-  // The whole columns read (before --from/--to), as report reads the log again.
-  const std::string hash = samples_hash({table.columns[0], table.columns[1]});
+  refuse_gross_outliers(table, 0, outliers_v);
+  refuse_gross_outliers(table, 1, outliers_u);
   log.v = cut(table.columns[0]);
   log.u = cut(table.columns[1]);
 
@@ -174,8 +183,8 @@ LoggedSeries read_identify_log(const IdentifyRequest& a) {
 namespace {
 
 /// The chosen method on t, v, u (the whole window, or its fitted part).
-IdentificationResult fit_method(const IdentifyRequest& a, const std::vector<double>& t, const std::vector<double>& v,
-                                const std::vector<double>& u, nlohmann::json& opt) {
+IdentificationResult fit_method(const IdentifyRequest& a, std::span<const double> t, std::span<const double> v,
+                                std::span<const double> u, nlohmann::json& opt) {
   const RobustLoss loss = RobustLoss::parse(a.loss);
   BatchOptions batch;
   batch.moving = a.moving;
@@ -339,7 +348,11 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
 
 }  // namespace
 
-IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log) {
+namespace {
+
+/// identify_series on `log`; `owned`, where given, holds the same samples as vectors
+/// (the models other than backlash take them; copied from the view where not given).
+IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, const LoggedSeries* owned) {
   throw_if(a.check());
   IdentifyReport report;
   report.warnings = log.warnings;
@@ -359,8 +372,16 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
     src.options = opt;
     const BacklashFitter fit_backlash = [&](const std::vector<double>& ts, const std::vector<double>& vs,
                                             const std::vector<double>& us) { return fit_method(a, ts, vs, us, opt); };
+    std::optional<LoggedSeries> copy;
+    if (owned == nullptr) {
+      copy.emplace();
+      copy->t.assign(log.t.begin(), log.t.end());
+      copy->v.assign(log.v.begin(), log.v.end());
+      copy->u.assign(log.u.begin(), log.u.end());
+      owned = &*copy;
+    }
     try {
-      report.document = identify_models(a, log.t, log.v, log.u, loss, fit_backlash, report);
+      report.document = identify_models(a, owned->t, owned->v, owned->u, loss, fit_backlash, report);
     } catch (const FieldError&) {
       throw;
     } catch (const DataError& e) {
@@ -375,7 +396,7 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
   }
 
   // --holdout: the fit sees [t0, split), the score [split, end], split by time.
-  const std::vector<double>& t = log.t;
+  const std::span<const double> t = log.t;
   std::size_t fitted = t.size();
   double split = t.back();
   if (a.holdout > 0.0) {
@@ -387,12 +408,8 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
                                           std::to_string(t.size() - fitted) + " to score in " +
                                           quote_for_message(a.log, 200) + " (at least 10 and 2 are needed)"));
   }
-  auto head = [&](const std::vector<double>& x) {
-    return fitted == x.size() ? x : std::vector<double>(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(fitted));
-  };
   IdentificationResult& result = report.result;
-  if (fitted == t.size()) result = fit_method(a, log.t, log.v, log.u, opt);
-  else result = fit_method(a, head(log.t), head(log.v), head(log.u), opt);
+  result = fit_method(a, log.t.first(fitted), log.v.first(fitted), log.u.first(fitted), opt);
   report.fit_samples = fitted;
   src.options = opt;
   if (!std::isfinite(result.solver.final_cost) || !std::isfinite(result.solver.initial_cost))
@@ -427,7 +444,7 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
                                {"rows_in_log", log.rows}};
   }
   if (fitted < t.size()) {
-    const auto tail = [&](const std::vector<double>& x) {
+    const auto tail = [&](std::span<const double> x) {
       return std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(fitted), x.end());
     };
     const ParamsFile pf{result.params, src.input_unit, src.output_unit};
@@ -452,6 +469,18 @@ IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log
   doc["provenance"]["scenario_hash"] = from.scenario_hash;
   doc["provenance"]["bundled_scenario"] = from.bundled_scenario;
   return report;
+}
+
+}  // namespace
+
+LogView view_of(const LoggedSeries& log) { return LogView{log.t, log.v, log.u, log.source, log.rows, log.warnings}; }
+
+IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log) {
+  return identify_series_of(a, view_of(log), &log);
+}
+
+IdentifyReport identify_series(const IdentifyRequest& a, const LogView& log) {
+  return identify_series_of(a, log, nullptr);
 }
 
 IdentifyReport run_identify(const IdentifyRequest& a) {

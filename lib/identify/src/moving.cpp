@@ -6,6 +6,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "cablelash/io/csv_writer.hpp"
 #include "cablelash/core/error.hpp"
@@ -48,7 +49,7 @@ void MovingOptions::validate() const { throw_if(check()); }
 
 namespace {
 
-void check_series(const std::vector<double>& t, const std::vector<double>& u) {
+void check_series(std::span<const double> t, std::span<const double> u) {
   require_series("moving detection", t, {{"output", u}}, {.min_samples = 3, .finite = true});
 }
 
@@ -69,7 +70,7 @@ std::size_t stride_for(std::size_t n) { return std::max<std::size_t>(1, n >> 20)
 struct Span {
   std::size_t lo, hi;
 };
-inline Span window_of(const std::vector<double>& t, std::size_t k, double h) {
+inline Span window_of(std::span<const double> t, std::size_t k, double h) {
   return {static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t[k] - h) - t.begin()),
           static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t[k] + h) - t.begin())};
 }
@@ -77,98 +78,90 @@ inline Span window_of(const std::vector<double>& t, std::size_t k, double h) {
 /// Samples per block of the fast slope: fixed, so nothing depends on the thread count.
 constexpr std::size_t kSlopeBlock = 512;
 
-/// The fast slope: per block of kSlopeBlock samples, the window sums slide (one sample in,
-/// one out: O(1) per sample instead of O(window)) relative to the block's first sample.
-/// Sliding and the shifted origin cost accuracy, so each block also gets a bound on
-/// |fast - direct_slope| (rounding analysis below, with a factor 2 to spare): a sample whose
-/// fast rate is within that bound of a threshold is recomputed with direct_slope, so every
-/// classification is exactly that of the direct slope. `bound[b]` < 0: the block could not
-/// be bounded (extreme cancellation) and holds direct slopes already.
-/// Samples k with k % exact_stride == 0 get the direct slope as well.
-void fast_slopes(const std::vector<double>& t, const std::vector<double>& u, double h, std::size_t exact_stride,
-                 std::vector<double>& rate, std::vector<double>& bound) {
+/// The fast slope of block `blk` (samples [blk kSlopeBlock, ...) into rate[0..]): the
+/// window sums slide (one sample in, one out: O(1) per sample instead of O(window))
+/// relative to the block's first sample. Sliding and the shifted origin cost accuracy, so
+/// the block also gets a bound on |fast - direct_slope| (rounding analysis below, with a
+/// factor 2 to spare), returned: a sample whose fast rate is within that bound of a
+/// threshold is recomputed with direct_slope, so every classification is exactly that of
+/// the direct slope. A bound < 0: the block could not be bounded (extreme cancellation)
+/// and holds direct slopes already. Samples k with k % exact_stride == 0 get the direct
+/// slope as well. Blocks are fixed, so nothing depends on the thread count.
+double block_slopes(std::span<const double> t, std::span<const double> u, double h, std::size_t exact_stride,
+                    std::size_t blk, double* rate) {
   const std::size_t n = t.size();
-  const std::size_t blocks = (n + kSlopeBlock - 1) / kSlopeBlock;
-  rate.resize(n);
-  bound.assign(blocks, 0.0);
   constexpr double eps = 0.5 * std::numeric_limits<double>::epsilon();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 8), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
-      const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
-      Span w = window_of(t, b0, h);
-      if (exact_stride == 1) {  // every sample wanted exact (small logs): only the direct slope
-        for (std::size_t k = b0; k < b1; ++k) {
-          while (t[w.lo] < t[k] - h) ++w.lo;
-          while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
-          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
-        }
-        bound[blk] = -1.0;
-        continue;
-      }
-      const std::size_t first_lo = w.lo;
-      const double ta = t[b0], ua = u[b0];
-      double s1 = 0, s2 = 0, su = 0, stu = 0;
-      auto add = [&](std::size_t j, double sign) {
-        const double x = t[j] - ta, y = u[j] - ua;
-        s1 += sign * x;
-        s2 += sign * (x * x);
-        su += sign * y;
-        stu += sign * (x * y);
-      };
-      for (std::size_t j = w.lo; j < w.hi; ++j) add(j, 1.0);
-      double den_min = std::numeric_limits<double>::infinity(), rmax = 0.0;
-      std::size_t nmax = 0;
-      std::size_t next_exact = (b0 + exact_stride - 1) / exact_stride * exact_stride;
-      for (std::size_t k = b0; k < b1; ++k) {
-        while (t[w.lo] < t[k] - h) add(w.lo++, -1.0);
-        while (w.hi < n && t[w.hi] <= t[k] + h) add(w.hi++, 1.0);
-        if (k == next_exact) {
-          next_exact += exact_stride;
-          rate[k] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
-          continue;
-        }
-        const std::size_t cnt = w.hi - w.lo;
-        if (cnt < 2) {  // one sample: the direct slope is exactly 0 too
-          rate[k] = 0.0;
-          continue;
-        }
-        const double c = static_cast<double>(cnt);
-        const double den = c * s2 - s1 * s1;
-        const double x = den > 0.0 ? (c * stu - s1 * su) / den : 0.0;
-        rate[k] = x;
-        den_min = std::min(den_min, den);
-        rmax = std::max(rmax, std::abs(x));
-        nmax = std::max(nmax, cnt);
-      }
-      if (nmax == 0) continue;  // every window a single sample: all exact
-      // Bound. Over the samples the block touched, |x| <= X, |y| <= Y; each sum took m
-      // additions and removals, so its error is <= (m + 2) eps N max|term|, N the largest
-      // window. Then |d num| <= (3m + 10) eps N^2 X Y, |d den| <= (3m + 10) eps N^2 X^2, and
-      // |d rate| <= (d num + |rate| d den) / den + eps |rate|. The direct slope's own error
-      // is the same with m = N, X = h, Y = 2Y. Both against the exact slope, summed.
-      double ymax = 0.0;
-      for (std::size_t j = first_lo; j < w.hi; ++j) ymax = std::max(ymax, std::abs(u[j] - ua));
-      const double X = std::max(std::abs(t[first_lo] - ta), std::abs(t[w.hi - 1] - ta));
-      const double N = static_cast<double>(nmax), m = 2.0 * static_cast<double>(w.hi - first_lo);
-      const double gf = (3.0 * m + 10.0) * eps * N * N, gd = (3.0 * N + 10.0) * eps * N * N;
-      const double dden = gf * X * X + gd * h * h;
-      if (!(den_min > 4.0 * dden) || !std::isfinite(den_min)) {
-        for (std::size_t k = b0; k < b1; ++k) {
-          const Span s = window_of(t, k, h);
-          rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
-        }
-        bound[blk] = -1.0;
-        continue;
-      }
-      const double e = (gf * X * (ymax + rmax * X) + gd * h * (2.0 * ymax + rmax * h)) / (den_min - dden) + 2.0 * eps * rmax;
-      bound[blk] = 2.0 * e;
+  const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+  Span w = window_of(t, b0, h);
+  if (exact_stride == 1) {  // every sample wanted exact (small logs): only the direct slope
+    for (std::size_t k = b0; k < b1; ++k) {
+      while (t[w.lo] < t[k] - h) ++w.lo;
+      while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
+      rate[k - b0] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
     }
-  });
+    return -1.0;
+  }
+  const std::size_t first_lo = w.lo;
+  const double ta = t[b0], ua = u[b0];
+  double s1 = 0, s2 = 0, su = 0, stu = 0;
+  auto add = [&](std::size_t j, double sign) {
+    const double x = t[j] - ta, y = u[j] - ua;
+    s1 += sign * x;
+    s2 += sign * (x * x);
+    su += sign * y;
+    stu += sign * (x * y);
+  };
+  for (std::size_t j = w.lo; j < w.hi; ++j) add(j, 1.0);
+  double den_min = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  std::size_t nmax = 0;
+  std::size_t next_exact = (b0 + exact_stride - 1) / exact_stride * exact_stride;
+  for (std::size_t k = b0; k < b1; ++k) {
+    while (t[w.lo] < t[k] - h) add(w.lo++, -1.0);
+    while (w.hi < n && t[w.hi] <= t[k] + h) add(w.hi++, 1.0);
+    if (k == next_exact) {
+      next_exact += exact_stride;
+      rate[k - b0] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+      continue;
+    }
+    const std::size_t cnt = w.hi - w.lo;
+    if (cnt < 2) {  // one sample: the direct slope is exactly 0 too
+      rate[k - b0] = 0.0;
+      continue;
+    }
+    const double c = static_cast<double>(cnt);
+    const double den = c * s2 - s1 * s1;
+    const double x = den > 0.0 ? (c * stu - s1 * su) / den : 0.0;
+    rate[k - b0] = x;
+    den_min = std::min(den_min, den);
+    rmax = std::max(rmax, std::abs(x));
+    nmax = std::max(nmax, cnt);
+  }
+  if (nmax == 0) return 0.0;  // every window a single sample: all exact
+  // Bound. Over the samples the block touched, |x| <= X, |y| <= Y; each sum took m
+  // additions and removals, so its error is <= (m + 2) eps N max|term|, N the largest
+  // window. Then |d num| <= (3m + 10) eps N^2 X Y, |d den| <= (3m + 10) eps N^2 X^2, and
+  // |d rate| <= (d num + |rate| d den) / den + eps |rate|. The direct slope's own error
+  // is the same with m = N, X = h, Y = 2Y. Both against the exact slope, summed.
+  double ymax = 0.0;
+  for (std::size_t j = first_lo; j < w.hi; ++j) ymax = std::max(ymax, std::abs(u[j] - ua));
+  const double X = std::max(std::abs(t[first_lo] - ta), std::abs(t[w.hi - 1] - ta));
+  const double N = static_cast<double>(nmax), m = 2.0 * static_cast<double>(w.hi - first_lo);
+  const double gf = (3.0 * m + 10.0) * eps * N * N, gd = (3.0 * N + 10.0) * eps * N * N;
+  const double dden = gf * X * X + gd * h * h;
+  if (!(den_min > 4.0 * dden) || !std::isfinite(den_min)) {
+    for (std::size_t k = b0; k < b1; ++k) {
+      const Span s = window_of(t, k, h);
+      rate[k - b0] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+    }
+    return -1.0;
+  }
+  const double e = (gf * X * (ymax + rmax * X) + gd * h * (2.0 * ymax + rmax * h)) / (den_min - dden) + 2.0 * eps * rmax;
+  return 2.0 * e;
 }
 
 }  // namespace
 
-std::vector<double> local_slope(const std::vector<double>& t, const std::vector<double>& u, double window_s) {
+std::vector<double> local_slope(std::span<const double> t, std::span<const double> u, double window_s) {
   check_series(t, u);
   const std::size_t n = t.size();
   const double h = 0.5 * window_s;
@@ -186,52 +179,70 @@ std::vector<double> local_slope(const std::vector<double>& t, const std::vector<
   return rate;
 }
 
-MovingDetection detect_moving(const std::vector<double>& t, const std::vector<double>& u,
-                              const MovingOptions& options) {
+MovingDetection detect_moving(std::span<const double> t, std::span<const double> u, const MovingOptions& options,
+                              MovingRates rates) {
   options.validate();
   check_series(t, u);
   const std::size_t n = t.size();
   MovingDetection d;
   const std::size_t stride = stride_for(n);
 
-  std::vector<double> work;
-  work.reserve(n / stride + 1);
-  for (std::size_t i = 1; i < n; i += stride) work.push_back(t[i] - t[i - 1]);
-  d.median_dt = quantile(work, 0.5);
+  // The robust statistics of the strided samples, each from its own sample (independent:
+  // computed side by side). Median interval: the window; quantum: the 5th percentile of
+  // the non-zero steps (on a quantized output these are multiples of q; on a noisy one it
+  // is small and the noise term dominates); noise: MAD of second differences, which a
+  // smooth motion hardly touches (white noise sigma gives second differences of standard
+  // deviation sigma sqrt(6)).
+  tbb::parallel_invoke(
+      [&] {
+        std::vector<double> work;
+        work.reserve(n / stride + 1);
+        for (std::size_t i = 1; i < n; i += stride) work.push_back(t[i] - t[i - 1]);
+        d.median_dt = quantile(work, 0.5);
+      },
+      [&] {
+        std::vector<double> work;
+        work.reserve(n / stride + 1);
+        for (std::size_t i = 1; i < n; i += stride) {
+          const double du = std::abs(u[i] - u[i - 1]);
+          if (du > 0.0) work.push_back(du);
+        }
+        d.quantization = quantile(work, 0.05);
+      },
+      [&] {
+        std::vector<double> work;
+        work.reserve(n / stride + 1);
+        for (std::size_t i = 2; i < n; i += stride) work.push_back(u[i] - 2.0 * u[i - 1] + u[i - 2]);
+        const double med = quantile(work, 0.5);
+        for (double& x : work) x = std::abs(x - med);
+        d.noise_sigma = 1.4826 * quantile(work, 0.5) / std::sqrt(6.0);
+      });
   d.window_s = options.window_s > 0.0 ? options.window_s : 25.0 * d.median_dt;
   if (d.window_s < 2.0 * d.median_dt)
     throw DataError("moving detection: window " + message_number(d.window_s) + " s holds fewer than 3 samples (median interval " +
                     message_number(d.median_dt) + " s)");
 
-  // Quantum: the 5th percentile of the non-zero steps (on a quantized output these are
-  // multiples of q; on a noisy one it is small and the noise term dominates).
-  work.clear();
-  for (std::size_t i = 1; i < n; i += stride) {
-    const double du = std::abs(u[i] - u[i - 1]);
-    if (du > 0.0) work.push_back(du);
-  }
-  d.quantization = quantile(work, 0.05);
-  // Noise: MAD of second differences, which a smooth motion hardly touches; white noise
-  // sigma gives second differences of standard deviation sigma sqrt(6).
-  work.clear();
-  for (std::size_t i = 2; i < n; i += stride) work.push_back(u[i] - 2.0 * u[i - 1] + u[i - 2]);
-  const double med = quantile(work, 0.5);
-  for (double& x : work) x = std::abs(x - med);
-  d.noise_sigma = 1.4826 * quantile(work, 0.5) / std::sqrt(6.0);
-
-  // du/dt: fast slopes with error bounds; the strided samples the 95th percentile is
-  // taken from get the direct slope, so the threshold is exactly the direct one's.
+  // du/dt: the 95th percentile comes from the strided samples' direct slopes (which the
+  // fast slopes below give those samples too), so the threshold is exactly the direct one's.
   const double h = 0.5 * d.window_s;
-  std::vector<double> bound;
-  fast_slopes(t, u, h, stride, d.rate, bound);
   const double w = d.window_s;
   const double samples = std::max(3.0, w / d.median_dt + 1.0);
   const double quantum_term = 1.5 * d.quantization / w;
   const double noise_term = 3.0 * d.noise_sigma * std::sqrt(12.0 / samples) / w;
   d.still_bound = std::hypot(quantum_term, noise_term);
-  work.clear();
-  for (std::size_t i = 0; i < n; i += stride) work.push_back(std::abs(d.rate[i]));
-  d.speed_p95 = quantile(work, 0.95);
+  {
+    std::vector<double> speed((n + stride - 1) / stride);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, speed.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+      Span s = window_of(t, r.begin() * stride, h);
+      for (std::size_t j = r.begin(); j < r.end(); ++j) {
+        const std::size_t k = j * stride;
+        while (t[s.lo] < t[k] - h) ++s.lo;
+        while (s.hi < n && t[s.hi] <= t[k] + h) ++s.hi;
+        speed[j] = std::abs(direct_slope(t.data(), u.data(), k, s.lo, s.hi));
+      }
+    });
+    d.speed_p95 = quantile(speed, 0.95);
+  }
 
   if (options.threshold > 0.0) {
     d.threshold = options.threshold;
@@ -240,18 +251,24 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
     d.threshold = std::max(options.threshold_factor * d.still_bound, options.relative_threshold * d.speed_p95);
     d.auto_threshold = true;
   }
-  // Classify; a fast rate within its bound of +-threshold is replaced by the direct one.
+  // Fast slopes and classification in one pass, block by block; a fast rate within its
+  // block's bound of +-threshold is replaced by the direct one. The rates are kept only
+  // when asked for (80 MB at 10^7 samples that identification does not need).
   d.motion.resize(n);
+  if (rates == MovingRates::keep) d.rate.resize(n);
   const double thr = d.threshold;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bound.size(), 8), [&](const tbb::blocked_range<std::size_t>& br) {
+  const std::size_t blocks = (n + kSlopeBlock - 1) / kSlopeBlock;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 8), [&](const tbb::blocked_range<std::size_t>& br) {
+    double local[kSlopeBlock];
     for (std::size_t blk = br.begin(); blk < br.end(); ++blk) {
-      const double e = bound[blk];
       const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
+      double* const rate = rates == MovingRates::keep ? d.rate.data() + b0 : local;
+      const double e = block_slopes(t, u, h, stride, blk, rate);
       for (std::size_t k = b0; k < b1; ++k) {
-        double r = d.rate[k];
+        double r = rate[k - b0];
         if (e > 0.0 && (std::abs(r - thr) <= e || std::abs(r + thr) <= e)) {
           const Span s = window_of(t, k, h);
-          r = d.rate[k] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
+          r = rate[k - b0] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
         }
         d.motion[k] = r > thr ? Motion::up : (r < -thr ? Motion::down : Motion::still);
       }
@@ -280,7 +297,7 @@ MovingDetection detect_moving(const std::vector<double>& t, const std::vector<do
   return d;
 }
 
-std::vector<Motion> naive_motion(const std::vector<double>& u) {
+std::vector<Motion> naive_motion(std::span<const double> u) {
   std::vector<Motion> m(u.size(), Motion::still);
   for (std::size_t k = 1; k < u.size(); ++k)
     m[k] = u[k] > u[k - 1] ? Motion::up : (u[k] < u[k - 1] ? Motion::down : Motion::still);

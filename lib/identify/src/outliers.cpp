@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 
@@ -145,22 +149,51 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
       br[w].hi = d[b];
     }
   }
-  const std::size_t cap = n / 16 + 1024;
-  for (std::size_t i = 0; i < n; ++i) {
-    sample(i, values);
-    for (std::size_t w = 0; w < wanted.size(); ++w) {
-      Bracket& b = br[w];
-      const double x = values[wanted[w].series];
-      if (x < b.lo) {
-        ++b.below;
-      } else if (x == b.lo) {
-        ++b.at_lo;
-      } else if (x < b.hi) {
-        if (b.inside.size() < cap) b.inside.push_back(x);
-        else b.overflow = true;
-      } else if (x == b.hi) {
-        ++b.at_hi;
+  // The counting pass, in fixed blocks in parallel (each its own counts and values inside,
+  // merged in block order: the same counts and values whatever the thread count). A block
+  // keeps at most a sixteenth of its values inside a bracket (memory stays bounded when
+  // the sample was fooled); past that the bracket is given up to select_exact.
+  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<Bracket> part(blocks * wanted.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    double v[2];
+    for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
+      const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock), cap = (i1 - i0) / 16 + 64;
+      Bracket* const p = part.data() + blk * wanted.size();
+      for (std::size_t i = i0; i < i1; ++i) {
+        sample(i, v);
+        for (std::size_t w = 0; w < wanted.size(); ++w) {
+          const Bracket& b = br[w];
+          Bracket& q = p[w];
+          const double x = v[wanted[w].series];
+          if (x < b.lo) {
+            ++q.below;
+          } else if (x == b.lo) {
+            ++q.at_lo;
+          } else if (x < b.hi) {
+            if (q.inside.size() < cap) q.inside.push_back(x);
+            else q.overflow = true;
+          } else if (x == b.hi) {
+            ++q.at_hi;
+          }
+        }
       }
+    }
+  });
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    Bracket& b = br[w];
+    std::size_t inside = 0;
+    for (std::size_t blk = 0; blk < blocks; ++blk) inside += part[blk * wanted.size() + w].inside.size();
+    b.inside.reserve(inside);
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      Bracket& q = part[blk * wanted.size() + w];
+      b.below += q.below;
+      b.at_lo += q.at_lo;
+      b.at_hi += q.at_hi;
+      b.overflow = b.overflow || q.overflow;
+      b.inside.insert(b.inside.end(), q.inside.begin(), q.inside.end());
+      q.inside = {};
     }
   }
   for (std::size_t w = 0; w < wanted.size(); ++w) {
@@ -206,7 +239,17 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   const double lo = q10 - out.limit, hi = q90 + out.limit;
   auto far = [&](std::size_t k) { return x[k] < lo || x[k] > hi; };
   auto jumps = [&](std::size_t a, std::size_t b) { return std::abs(0.5 * x[a] - 0.5 * x[b]) > 0.5 * out.limit; };
-  std::size_t k = 0;
+  // The first sample far out, found in parallel (there is none in a clean log); the runs
+  // are then walked from there.
+  std::size_t k = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, std::size_t{1} << 16), n,
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t first) {
+        if (first < r.begin()) return first;
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+          if (far(i)) return std::min(first, i);
+        return first;
+      },
+      [](std::size_t a, std::size_t b) { return std::min(a, b); });
   while (k < n) {
     if (!far(k)) {
       ++k;
@@ -226,8 +269,11 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
 }
 
 void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
+  refuse_gross_outliers(table, selected, find_gross_outliers(table.columns[selected]));
+}
+
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected, const GrossOutliers& found) {
   const std::vector<double>& x = table.columns[selected];
-  const GrossOutliers found = find_gross_outliers(x);
   const std::vector<std::size_t>& rows = found.rows;
   if (rows.empty()) return;
   std::vector<std::string> lines;

@@ -16,12 +16,12 @@ using namespace detail;
 // Solved on the scaled log (ScaledLog, over all samples: all of them count), so the
 // result, its cost and its errors do not depend on the log's units or offsets and the
 // tolerances mean the same at every scale (issue 10, item 8).
-IdentificationResult identify_output_error(const std::vector<double>& t, const std::vector<double>& v,
-                                           const std::vector<double>& u, const OutputErrorOptions& options) {
+IdentificationResult identify_output_error(std::span<const double> t, std::span<const double> v,
+                                           std::span<const double> u, const OutputErrorOptions& options) {
   options.validate();
   check_lengths(t, v, u);
   // One moving detection: the batch start and the fit's regression both use it.
-  const MovingDetection d = detect_moving(t, u, options.batch.moving);
+  const MovingDetection d = detect_moving(t, u, options.batch.moving, MovingRates::drop);
   IdentificationResult res = fit_regression(v, u, d.motion, options.batch);
   copy_moving(d, res);
   const auto t0 = Clock::now();

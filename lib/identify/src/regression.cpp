@@ -402,7 +402,7 @@ ParamErrors param_errors_from_theta_covariance(const double theta[3], const doub
   return ParamErrors{std::sqrt(C(0, 0)), std::sqrt(gr.dot(C * gr)), std::sqrt(gl.dot(C * gl))};
 }
 
-FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>& u, const std::vector<Motion>& motion,
+FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u, std::span<const Motion> motion,
                         const BacklashParams& params) {
   FitQuality f;
   const std::size_t n = v.size();
@@ -446,8 +446,8 @@ FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>&
   return f;
 }
 
-IdentificationResult fit_regression(const std::vector<double>& v, const std::vector<double>& u,
-                                    const std::vector<Motion>& motion, const BatchOptions& options) {
+IdentificationResult fit_regression(std::span<const double> v, std::span<const double> u,
+                                    std::span<const Motion> motion, const BatchOptions& options) {
   options.validate();
   if (v.size() != u.size() || v.size() != motion.size())
     throw DataError("identification: input, output and motion differ in length");
@@ -468,11 +468,11 @@ IdentificationResult fit_regression(const std::vector<double>& v, const std::vec
   return res;
 }
 
-IdentificationResult identify_batch(const std::vector<double>& t, const std::vector<double>& v,
-                                    const std::vector<double>& u, const BatchOptions& options) {
+IdentificationResult identify_batch(std::span<const double> t, std::span<const double> v,
+                                    std::span<const double> u, const BatchOptions& options) {
   options.validate();
   check_lengths(t, v, u);
-  const MovingDetection d = detect_moving(t, u, options.moving);
+  const MovingDetection d = detect_moving(t, u, options.moving, MovingRates::drop);
   IdentificationResult res = fit_regression(v, u, d.motion, options);
   copy_moving(d, res);
   return res;

@@ -132,11 +132,11 @@ void RlsN::update(const Eigen::VectorXd& phi, double y) {
   }
 }
 
-IdentificationResult identify_rls(const std::vector<double>& t, const std::vector<double>& v,
-                                  const std::vector<double>& u, const RlsOptions& options) {
+IdentificationResult identify_rls(std::span<const double> t, std::span<const double> v,
+                                  std::span<const double> u, const RlsOptions& options) {
   options.validate();
   require_series("rls", t, {{"input", v}, {"output", u}}, {.min_samples = 0, .finite = true});
-  const MovingDetection d = detect_moving(t, u, options.moving);
+  const MovingDetection d = detect_moving(t, u, options.moving, MovingRates::drop);
   IdentificationResult res;
   res.method = "rls";
   res.samples = t.size();

@@ -14,11 +14,11 @@ namespace cablelash {
 
 using namespace detail;
 
-IdentificationResult identify_windowed(const std::vector<double>& t, const std::vector<double>& v,
-                                       const std::vector<double>& u, const WindowedOptions& options) {
+IdentificationResult identify_windowed(std::span<const double> t, std::span<const double> v,
+                                       std::span<const double> u, const WindowedOptions& options) {
   options.validate();
   check_lengths(t, v, u);
-  const MovingDetection d = detect_moving(t, u, options.batch.moving);
+  const MovingDetection d = detect_moving(t, u, options.batch.moving, MovingRates::drop);
   IdentificationResult res;
   res.method = "windowed";
   res.samples = t.size();
@@ -44,7 +44,7 @@ IdentificationResult identify_windowed(const std::vector<double>& t, const std::
       const double tr = std::isfinite(win.covariance_trace) ? win.covariance_trace : 0.0;
       res.trace.push_back(TracePoint{te, win.params.m, win.params.c_r, win.params.c_l, tr});
       // The window's own fit: B simulated from its first sample, the line, the regression.
-      auto slice = [&](const auto& x) { return std::vector<typename std::decay_t<decltype(x)>::value_type>(x.begin() + b, x.begin() + e); };
+      auto slice = [&](const auto& x) { return std::span(x).subspan(b, e - b); };
       WindowFit w;
       w.t_from = t[b];
       w.t_to = t[e - 1];

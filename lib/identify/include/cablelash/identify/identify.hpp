@@ -21,6 +21,7 @@
 // vary while it moves) is a DataError that names the parameter and why, never a number.
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -153,28 +154,28 @@ struct IdentificationResult {
 [[nodiscard]] ParamErrors param_errors_from_theta_covariance(const double theta[3], const double covariance[9]);
 
 /// Batch least squares of eq. (7). `t` [s] strictly increasing, `v`, `u` same length.
-[[nodiscard]] IdentificationResult identify_batch(const std::vector<double>& t, const std::vector<double>& v,
-                                                  const std::vector<double>& u, const BatchOptions& options = {});
+[[nodiscard]] IdentificationResult identify_batch(std::span<const double> t, std::span<const double> v,
+                                                  std::span<const double> u, const BatchOptions& options = {});
 
 /// Batch, then output-error refinement of m, c_r, c_l.
-[[nodiscard]] IdentificationResult identify_output_error(const std::vector<double>& t, const std::vector<double>& v,
-                                                         const std::vector<double>& u,
+[[nodiscard]] IdentificationResult identify_output_error(std::span<const double> t, std::span<const double> v,
+                                                         std::span<const double> u,
                                                          const OutputErrorOptions& options = {});
 
 /// Batch re-solved over sliding windows; `trace` holds each window's estimate at its end.
-[[nodiscard]] IdentificationResult identify_windowed(const std::vector<double>& t, const std::vector<double>& v,
-                                                     const std::vector<double>& u,
+[[nodiscard]] IdentificationResult identify_windowed(std::span<const double> t, std::span<const double> v,
+                                                     std::span<const double> u,
                                                      const WindowedOptions& options = {});
 
 /// The batch regression on samples already classified (no moving detection): `motion`
 /// per sample, only up/down samples used. For tests and for the other methods.
-[[nodiscard]] IdentificationResult fit_regression(const std::vector<double>& v, const std::vector<double>& u,
-                                                  const std::vector<Motion>& motion, const BatchOptions& options = {});
+[[nodiscard]] IdentificationResult fit_regression(std::span<const double> v, std::span<const double> u,
+                                                  std::span<const Motion> motion, const BatchOptions& options = {});
 
 /// rms_simulation, rms_linear (and the line) of `params` on the log; rms_regression over
 /// the samples `motion` marks moving.
-[[nodiscard]] FitQuality evaluate_fit(const std::vector<double>& v, const std::vector<double>& u,
-                                      const std::vector<Motion>& motion, const BacklashParams& params);
+[[nodiscard]] FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u,
+                                      std::span<const Motion> motion, const BacklashParams& params);
 
 /// Where the data came from, for the result file.
 struct IdentifySource {

@@ -2,6 +2,7 @@
 // `cablelash identify` as a library call: a logged CSV in, the parameter file (and for
 // rls / windowed an optional trace CSV) out, written as one output set.
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,21 @@ struct LoggedSeries {
   std::vector<std::string> warnings;
 };
 
+/// A log's samples as identify_series fits them, viewed, not owned: a LoggedSeries's
+/// (view_of), or arrays held elsewhere (the Python module's numpy arrays, read in place),
+/// which must outlive the call.
+struct LogView {
+  std::span<const double> t;  //!< [s] increasing
+  std::span<const double> v;  //!< [input unit]
+  std::span<const double> u;  //!< [output unit]
+  IdentifySource source;      //!< file, columns, units (options not yet set)
+  std::size_t rows = 0;       //!< [-] data rows of the log before the window
+  std::vector<std::string> warnings;
+};
+
+/// The view of a log read by read_identify_log (its vectors stay where they are).
+[[nodiscard]] LogView view_of(const LoggedSeries& log);
+
 /// Reads `request.log` as identify does (columns, time or rate, outliers, window). Throws
 /// FieldError for a bad request field (a window with fewer than 10 rows names from_s/to_s),
 /// the cablelash error that fits otherwise.
@@ -75,6 +91,11 @@ struct IdentifyReport {
 /// Fits a log read by read_identify_log and builds its parameter document (no file written;
 /// no solver messages taken). The same numbers as run_identify on that log.
 [[nodiscard]] IdentifyReport identify_series(const IdentifyRequest& request, const LoggedSeries& log);
+
+/// The same on samples held elsewhere, read in place: the backlash methods copy nothing
+/// of t, v, u; --model pi / auto copy them once (their fits take vectors). Bit for bit the
+/// numbers of the LoggedSeries call on the same values.
+[[nodiscard]] IdentifyReport identify_series(const IdentifyRequest& request, const LogView& log);
 
 /// Reads the log, identifies, writes the files (see the top). Throws FieldError for a
 /// bad request field, the cablelash error that fits otherwise.

@@ -28,6 +28,7 @@
 // trimmed by W/2 at both ends (trim_s): a few samples lost per reversal, and no bias.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,7 +57,7 @@ enum class Motion : std::int8_t { down = -1, still = 0, up = 1 };
 /// What moving detection found, per sample and overall.
 struct MovingDetection {
   std::vector<Motion> motion;  //!< per sample
-  std::vector<double> rate;    //!< [output unit/s] estimated du/dt per sample: local_slope's value
+  std::vector<double> rate;    //!< [output unit/s] estimated du/dt per sample (empty with MovingRates::drop): local_slope's value
                                //!< within ~1e-10, exactly it wherever it decides a classification
   double window_s = 0.0;       //!< [s] the window used
   double threshold = 0.0;      //!< [output unit/s] the threshold used
@@ -71,20 +72,26 @@ struct MovingDetection {
   std::size_t down = 0;        //!< samples moving down
 };
 
+/// Whether detect_moving keeps the per-sample rates (MovingDetection::rate).
+enum class MovingRates { keep, drop };
+
 /// Detects motion in u(t). `t` strictly increasing [s], same length as `u` (>= 3).
 /// Throws DataError if the lengths differ, t is not increasing or the window holds
-/// fewer than 3 samples. The result does not depend on the number of threads.
-[[nodiscard]] MovingDetection detect_moving(const std::vector<double>& t, const std::vector<double>& u,
-                                            const MovingOptions& options = {});
+/// fewer than 3 samples. The result does not depend on the number of threads. With
+/// MovingRates::drop, `rate` stays empty (8 bytes a sample less; the identification
+/// methods need only the motion); everything else is the same.
+[[nodiscard]] MovingDetection detect_moving(std::span<const double> t, std::span<const double> u,
+                                            const MovingOptions& options = {},
+                                            MovingRates rates = MovingRates::keep);
 
 /// The naive test the paper's eq. (6) suggests taken literally: the sign of u_k - u_{k-1}
 /// (the first sample is still). Kept to show, in tests and docs, why it fails on
 /// quantized logs.
-[[nodiscard]] std::vector<Motion> naive_motion(const std::vector<double>& u);
+[[nodiscard]] std::vector<Motion> naive_motion(std::span<const double> u);
 
 /// Local-line slope du/dt at every sample over +-window_s/2 [output unit/s] (the first
 /// stage of detect_moving, exposed for tests and plots).
-[[nodiscard]] std::vector<double> local_slope(const std::vector<double>& t, const std::vector<double>& u,
+[[nodiscard]] std::vector<double> local_slope(std::span<const double> t, std::span<const double> u,
                                               double window_s);
 
 /// The reference slope at sample k over the samples [lo, hi) [output unit/s]: the

@@ -33,4 +33,7 @@ struct GrossOutliers {
 /// the gross outliers in chosen column `selected` (0-based) of `table`, if it has any.
 void refuse_gross_outliers(const CsvTable& table, std::size_t selected);
 
+/// The same with the gross outliers of that column already found (find_gross_outliers).
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected, const GrossOutliers& found);
+
 }  // namespace cablelash

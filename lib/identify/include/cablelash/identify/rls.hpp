@@ -102,7 +102,7 @@ class RlsN {
 /// RLS over a log: moving detection, then an update per moving sample. The result's
 /// params are the final estimate, `trace` the estimate over time.
 /// Throws DataError if the output never moves both ways (as the batch method does).
-[[nodiscard]] IdentificationResult identify_rls(const std::vector<double>& t, const std::vector<double>& v,
-                                                const std::vector<double>& u, const RlsOptions& options = {});
+[[nodiscard]] IdentificationResult identify_rls(std::span<const double> t, std::span<const double> v,
+                                                std::span<const double> u, const RlsOptions& options = {});
 
 }  // namespace cablelash
