@@ -154,6 +154,12 @@ class IdentifyResult:
         return f"IdentifyResult({self.model}: {p})"
 
 
+def _float64_vector(x: Any) -> np.ndarray:
+    """x as a one-dimensional C-contiguous float64 array: x itself (its memory) where it is
+    one already, else converted once."""
+    return np.ascontiguousarray(x, dtype=np.float64)
+
+
 def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[str, int]] = None,
              output: Optional[Union[str, int]] = None, time: Optional[Union[str, int]] = None,
              out: Optional[PathLike] = None, method: str = "batch", model: str = "backlash",
@@ -162,9 +168,12 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
 
     Three ways to give the log:
       identify(t, v, u): arrays of time [s] (increasing), input [input unit] and output
-          [output unit], no CSV, no file. read_log's arrays are lent to the library as
-          they are (no copy); other float64 arrays are copied once into its vectors
-          (result.arrays_copied says how many).
+          [output unit], no CSV, no file. One-dimensional, C-contiguous float64 arrays
+          (numpy's, read_log's, a DataFrame's float64 columns) are read in place, not
+          copied; anything else (another dtype, a strided view, a list) is converted
+          once; model="pi..." or "auto" copy the three once (their fits take vectors).
+          result.arrays_copied says how many of t, v, u were copied. The arrays are read
+          while the GIL is released: do not change them from another thread meanwhile.
       identify(frame, input="Tendon Disp.", output="Angle x", time="t"): columns of a
           pandas DataFrame or a dict of arrays (time default: "t").
       identify("log.csv", input=..., output=..., time=None): the file, read by the command
@@ -199,20 +208,22 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
         if input is None or output is None:
             raise UsageError("identify(frame): input= and output= name the frame's columns")
         time_name = "t" if time is None else time
-        t_arr, v_arr, u_arr = (np.ascontiguousarray(frame[c], dtype=np.float64) for c in (time_name, input, output))
+        given = [frame[c] for c in (time_name, input, output)]
         names = (str(time_name), str(input), str(output))
     elif v is not None and u is not None:
-        t_arr, v_arr, u_arr = (np.ascontiguousarray(x, dtype=np.float64) for x in (data, v, u))
+        given = [data, v, u]
         names = (str(time) if time is not None else "t", str(input) if input is not None else "v",
                  str(output) if output is not None else "u")
     else:
         raise UsageError("identify: give t, v and u, or a frame with input= and output=")
     if out is not None or "sample_rate" in options:
         raise UsageError("identify on arrays: out= and sample_rate= are for a log file (save() writes the file)")
+    arrays = [_float64_vector(x) for x in given]
+    converted = sum(not np.shares_memory(a, np.asarray(x)) for a, x in zip(arrays, given))
     text, warnings, summary, copies = _cablelash.identify_arrays(
-        t_arr, v_arr, u_arr, {"method": method, "model": model, **options}, names[1], names[2], names[0])
+        arrays[0], arrays[1], arrays[2], {"method": method, "model": model, **options}, names[1], names[2], names[0])
     result = IdentifyResult(text, warnings, summary)
-    result.arrays_copied = copies
+    result.arrays_copied = max(converted, copies)
     return result
 
 

@@ -7,6 +7,7 @@
 //    is released while it runs; Ctrl-C stops a sweep between runs (progress_hook).
 //  - the array calls (read_csv, identify_arrays, model_apply): numpy in and out, no file.
 // Errors are the cablelash error classes as Python exceptions (UsageError ... OutputError).
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -15,7 +16,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -311,9 +314,26 @@ void set_identify_option(cablelash::IdentifyRequest& r, const std::string& key, 
                                       "to, holdout, max_memory, thresholds)");
 }
 
-/// identify's fit of t, v, u held in memory: the parameter document's JSON text (as the
-/// command formats it), the warnings, the summary lines and how many of the arrays were
-/// copied (0 for read_log's: their buffers are lent to the library, see VectorOf).
+/// The first index i where t[i] > t[i - 1] fails, or t.size(): blocks checked without a
+/// branch per sample, the failing one searched (10^7 samples in milliseconds).
+std::size_t first_not_increasing(std::span<const double> t) {
+  constexpr std::size_t kBlock = 4096;
+  for (std::size_t b = 1; b < t.size(); b += kBlock) {
+    const std::size_t e = std::min(t.size(), b + kBlock);
+    unsigned bad = 0;
+    for (std::size_t i = b; i < e; ++i) bad |= static_cast<unsigned>(!(t[i] > t[i - 1]));
+    if (bad != 0)
+      for (std::size_t i = b; i < e; ++i)
+        if (!(t[i] > t[i - 1])) return i;
+  }
+  return t.size();
+}
+
+/// identify's fit of t, v, u held in memory, read in place (a LogView of the arrays: no
+/// copy for the backlash methods; --model pi / auto copy them once): the parameter
+/// document's JSON text (as the command formats it), the warnings, the summary lines and
+/// how many of the arrays the library copied (0, or 3 for pi / auto). The arrays are read
+/// without the GIL: they must not change while the call runs.
 nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const nb::dict& options,
                           const std::string& input_column, const std::string& output_column,
                           const std::string& time_column) {
@@ -337,36 +357,33 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
     } catch (const cablelash::FieldError& e) {
       throw cablelash::UsageError(e.what());  // a keyword's value, as the command's flag (exit 2)
     }
-    VectorOf t_in(t), v_in(v), u_in(u);
-    copies = (t_in.copied() ? 1 : 0) + (v_in.copied() ? 1 : 0) + (u_in.copied() ? 1 : 0);
-    cablelash::LoggedSeries log;
-    log.t = std::move(t_in.values);
-    log.v = std::move(v_in.values);
-    log.u = std::move(u_in.values);
-    // The loans go back however the call ends (the library takes the series by const &).
-    struct GiveBack {
-      VectorOf &t, &v, &u;
-      cablelash::LoggedSeries& log;
-      ~GiveBack() {
-        t.give_back(log.t);
-        v.give_back(log.v);
-        u.give_back(log.u);
-      }
-    } give_back{t_in, v_in, u_in, log};
+    cablelash::LogView log;
+    log.t = std::span<const double>(t.data(), t.shape(0));
+    log.v = std::span<const double>(v.data(), v.shape(0));
+    log.u = std::span<const double>(u.data(), u.shape(0));
+    copies = request.model == "backlash" ? 0 : 3;
     if (log.t.size() < 10)
       throw cablelash::DataError("identify: " + std::to_string(log.t.size()) + " samples, at least 10 are needed");
-    for (std::size_t i = 1; i < log.t.size(); ++i)
-      if (!(log.t[i] > log.t[i - 1]))
-        throw cablelash::DataError("identify: t is not increasing at index " + std::to_string(i) + ": " +
-                                   cablelash::message_number(log.t[i]) + " after " +
-                                   cablelash::message_number(log.t[i - 1]));
+    if (const std::size_t i = first_not_increasing(log.t); i < log.t.size())
+      throw cablelash::DataError("identify: t is not increasing at index " + std::to_string(i) + ": " +
+                                 cablelash::message_number(log.t[i]) + " after " +
+                                 cablelash::message_number(log.t[i - 1]));
     log.rows = log.t.size();
-    log.source.samples_hash = cablelash::samples_hash({log.v, log.u});
     log.source.time_column = time_column;
     log.source.input_column = input_column;
     log.source.output_column = output_column;
     log.source.input_unit = request.input_unit;
     log.source.output_unit = request.output_unit;
+    // The hash of the samples (a serial pass) is only written into the document: taken
+    // beside the fit, on a thread of its own, and put in its place when both are done.
+    std::string hash;
+    std::thread hashing([&] { hash = cablelash::samples_hash({log.v, log.u}); });
+    struct Join {
+      std::thread& t;
+      ~Join() {
+        if (t.joinable()) t.join();
+      }
+    } join{hashing};
     cablelash::IdentifyReport report;
     try {
       report = cablelash::identify_series(request, log);
@@ -383,6 +400,9 @@ nb::tuple identify_arrays(const Array& t, const Array& v, const Array& u, const 
         default: throw;
       }
     }
+    hashing.join();
+    report.source.samples_hash = hash;
+    if (report.document.contains("inputs")) report.document["inputs"]["samples_hash"] = hash;
     text = cablelash::format_json(report.document, "identify");
     summary = report.summary.empty() ? cablelash::identification_summary(report.result, report.source)
                                      : report.summary;

@@ -208,21 +208,29 @@ def test_identify_on_arrays_records_no_command_line():
     assert "argv" not in fit.document["provenance"] and "cwd" not in fit.document["provenance"]
 
 
-def test_identify_borrows_read_logs_arrays_and_copies_others():
+def test_identify_reads_float64_arrays_in_place_and_converts_others_once():
     log = cablelash.read_log(LOG)
     before = {k: log[k].copy() for k in ("t", "motor", "output")}
     lent = cablelash.identify(log["t"], log["motor"], log["output"])
     assert lent.arrays_copied == 0
-    # Given back as they were, at the same address, and lent again.
     for k in before:
         np.testing.assert_array_equal(log[k], before[k])
-    again = cablelash.identify(log["t"], log["motor"], log["output"])
-    assert again.arrays_copied == 0 and again.params == lent.params
-    # Foreign arrays and slices: copied, the same numbers.
-    copied = cablelash.identify(before["t"], before["motor"], before["output"])
-    assert copied.arrays_copied == 3 and copied.params == lent.params
+    # numpy's own contiguous float64 arrays and contiguous slices: read in place too.
+    own = cablelash.identify(before["t"], before["motor"], before["output"])
+    assert own.arrays_copied == 0 and own.to_json() == lent.to_json()
     part = cablelash.identify(log["t"][:-5], log["motor"][:-5], log["output"][:-5])
-    assert part.arrays_copied == 3
+    assert part.arrays_copied == 0
+    cut = [before[k][:-5].copy() for k in ("t", "motor", "output")]
+    assert part.params == cablelash.identify(*cut).params
+    # A strided view and another dtype are converted once, the same numbers.
+    stack = np.stack([before["t"], before["motor"], before["output"]], axis=1)  # rows: columns strided
+    strided = cablelash.identify(stack[:, 0], stack[:, 1], stack[:, 2])
+    assert strided.arrays_copied == 3 and strided.to_json() == lent.to_json()
+    as32 = cablelash.identify(before["t"], before["motor"], before["output"].astype(np.float32))
+    assert as32.arrays_copied == 1
+    # pi and auto fit vectors: the library copies the three once.
+    pi = cablelash.identify(before["t"], before["motor"], before["output"], model="pi:n=4")
+    assert pi.arrays_copied == 3
     for k in before:
         np.testing.assert_array_equal(log[k], before[k])
 

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include <ceres/ceres.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <Eigen/Dense>
 
 #include "cablelash/core/error.hpp"
@@ -234,8 +236,9 @@ RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSe
 RegressionFit solve_regression(const RegressionProblem& rp) {
   const std::size_t n = rp.end - rp.begin;
   const std::span<const Motion> moving = rp.motion.subspan(rp.begin, n);
-  const Scaling sv = scaling_of(rp.v.subspan(rp.begin, n), moving);
-  const Scaling su = scaling_of(rp.u.subspan(rp.begin, n), moving);
+  Scaling sv, su;
+  tbb::parallel_invoke([&] { sv = scaling_of(rp.v.subspan(rp.begin, n), moving); },
+                       [&] { su = scaling_of(rp.u.subspan(rp.begin, n), moving); });
   const ScaledSeries v{rp.v.data() + rp.begin, sv}, u{rp.u.data() + rp.begin, su};
   const double g = su.scale / sv.scale;
   RegressionProblem scaled = rp;
@@ -281,7 +284,60 @@ RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSe
   const double* start = rp.start ? rp.start->data() : nullptr;
   RegressionFit res;
 
-  const ClosedForm cf = closed_form(v, u, motion, begin, end, where);
+  auto loss = make_loss(options.loss);
+  constexpr std::size_t kChunk = 8192;  // moving samples per residual block
+  // The chunks: [i, j) holding kChunk moving samples each (a scan of the motion alone).
+  struct ChunkRange {
+    std::size_t i, j;
+    int count;
+  };
+  std::vector<ChunkRange> ranges;
+  for (std::size_t i = begin; i < end;) {
+    std::size_t j = i;
+    int count = 0;
+    while (j < end && static_cast<std::size_t>(count) < kChunk) {
+      count += motion[j] != Motion::still;
+      ++j;
+    }
+    if (count > 0) ranges.push_back({i, j, count});
+    i = j;
+  }
+  // Without a loss each chunk is its sums (CompressedChunk). The closed form and every
+  // chunk's sums are independent passes, each summed in its own order: computed side by
+  // side, the same numbers as one after the other.
+  struct ChunkSums {
+    Eigen::Matrix3d M;
+    Eigen::Vector3d b;
+    double uu = 0.0;
+  };
+  std::vector<ChunkSums> sums(loss ? 0 : ranges.size());
+  ClosedForm cf;
+  tbb::parallel_invoke([&] { cf = closed_form(v, u, motion, begin, end, where); },
+                       [&] {
+                         tbb::parallel_for(std::size_t{0}, sums.size(), [&](std::size_t c) {
+                           double uu = 0.0, mvv = 0.0, mvu = 0.0;
+                           double n_up = 0.0, n_dn = 0.0, v_up = 0.0, v_dn = 0.0, u_up = 0.0, u_dn = 0.0;
+                           for (std::size_t k = ranges[c].i; k < ranges[c].j; ++k) {
+                             if (motion[k] == Motion::still) continue;
+                             const double vk = v[k], uk = u[k];
+                             mvv += vk * vk;
+                             mvu += vk * uk;
+                             uu += uk * uk;
+                             if (motion[k] == Motion::up) {
+                               n_up += 1.0;
+                               v_up += vk;
+                               u_up += uk;
+                             } else {
+                               n_dn += 1.0;
+                               v_dn += vk;
+                               u_dn += uk;
+                             }
+                           }
+                           sums[c].M << mvv, v_up, v_dn, v_up, n_up, 0.0, v_dn, 0.0, n_dn;
+                           sums[c].b << mvu, u_up, u_dn;
+                           sums[c].uu = uu;
+                         });
+                       });
   res.up = cf.up;
   res.down = cf.down;
   // Ceres starts from `start` (the previous window) or from the constant-gain line through
@@ -296,60 +352,24 @@ RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSe
     th[1] = th[2] = mean_u - cf.theta[0] * mean_v;
   }
 
-  auto loss = make_loss(options.loss);
-  constexpr std::size_t kChunk = 8192;  // moving samples per residual block
   std::vector<RegressionChunk*> chunks;
   Eigen::Matrix3d M_linear = Eigen::Matrix3d::Zero();
   double constant = 0.0;
   std::size_t residual_count = 0;
   ceres::Problem::Options po;
   ceres::Problem problem(po);
-  std::size_t i = begin;
-  while (i < end) {
-    std::size_t j = i;
-    int count = 0;
-    while (j < end && static_cast<std::size_t>(count) < kChunk) {
-      count += motion[j] != Motion::still;
-      ++j;
+  for (std::size_t c = 0; c < ranges.size(); ++c) {  // in order: the problem is the same
+    residual_count += static_cast<std::size_t>(ranges[c].count);
+    if (loss) {
+      auto* chunk = new RegressionChunk(v, u, motion.data(), ranges[c].i, ranges[c].j, ranges[c].count, loss.get());
+      chunks.push_back(chunk);
+      problem.AddResidualBlock(chunk, nullptr, th);
+    } else {
+      M_linear += sums[c].M;
+      auto* chunk = new CompressedChunk(sums[c].M, sums[c].b, sums[c].uu);
+      constant += chunk->constant();
+      problem.AddResidualBlock(chunk, nullptr, th);
     }
-    if (count > 0) {
-      residual_count += static_cast<std::size_t>(count);
-      if (loss) {
-        auto* c = new RegressionChunk(v, u, motion.data(), i, j, count, loss.get());
-        chunks.push_back(c);
-        problem.AddResidualBlock(c, nullptr, th);
-      } else {
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d b = Eigen::Vector3d::Zero();
-        double uu = 0.0, mvv = 0.0, mv = 0.0, mvu = 0.0;
-        double n_up = 0.0, n_dn = 0.0, v_up = 0.0, v_dn = 0.0, u_up = 0.0, u_dn = 0.0;
-        for (std::size_t k = i; k < j; ++k) {
-          if (motion[k] == Motion::still) continue;
-          const double vk = v[k], uk = u[k];
-          mvv += vk * vk;
-          mvu += vk * uk;
-          uu += uk * uk;
-          mv += vk;
-          if (motion[k] == Motion::up) {
-            n_up += 1.0;
-            v_up += vk;
-            u_up += uk;
-          } else {
-            n_dn += 1.0;
-            v_dn += vk;
-            u_dn += uk;
-          }
-        }
-        (void)mv;
-        M << mvv, v_up, v_dn, v_up, n_up, 0.0, v_dn, 0.0, n_dn;
-        b << mvu, u_up, u_dn;
-        M_linear += M;
-        auto* c = new CompressedChunk(M, b, uu);
-        constant += c->constant();
-        problem.AddResidualBlock(c, nullptr, th);
-      }
-    }
-    i = j;
   }
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(options.max_iterations), &problem, &summary);
@@ -409,32 +429,42 @@ FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u, st
   if (n == 0) return f;
   // Sums of squares in units of the data's own half ranges, so that data at 1e300 gives
   // finite rms values and a line (squares of 1e300 overflow), the same at every scale.
-  const Scaling sv = scaling_of(v), su = scaling_of(u);
+  Scaling sv, su;
+  tbb::parallel_invoke([&] { sv = scaling_of(v); }, [&] { su = scaling_of(u); });
+  // The simulation and the line are independent passes, each summed in its own order:
+  // side by side, the same numbers as in one loop.
   double sim = 0.0, reg = 0.0;
   std::size_t nreg = 0;
-  Backlash b(params, u[0]);
   double mv = 0, mu = 0;  // means of the scaled data
-  for (std::size_t k = 0; k < n; ++k) {
-    const double e = (b.step(v[k]) - u[k]) / su.scale;
-    sim += e * e;
-    if (k < motion.size() && motion[k] != Motion::still) {
-      const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
-      const double r = (params.m * (v[k] - c) - u[k]) / su.scale;
-      reg += r * r;
-      ++nreg;
-    }
-    mv += sv.to(v[k]);
-    mu += su.to(u[k]);
-  }
-  mv /= static_cast<double>(n);
-  mu /= static_cast<double>(n);
   double sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
-    sxx += dv * dv;
-    sxy += dv * du;
-    syy += du * du;
-  }
+  tbb::parallel_invoke(
+      [&] {
+        Backlash b(params, u[0]);
+        for (std::size_t k = 0; k < n; ++k) {
+          const double e = (b.step(v[k]) - u[k]) / su.scale;
+          sim += e * e;
+          if (k < motion.size() && motion[k] != Motion::still) {
+            const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
+            const double r = (params.m * (v[k] - c) - u[k]) / su.scale;
+            reg += r * r;
+            ++nreg;
+          }
+        }
+      },
+      [&] {
+        for (std::size_t k = 0; k < n; ++k) {
+          mv += sv.to(v[k]);
+          mu += su.to(u[k]);
+        }
+        mv /= static_cast<double>(n);
+        mu /= static_cast<double>(n);
+        for (std::size_t k = 0; k < n; ++k) {
+          const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
+          sxx += dv * dv;
+          sxy += dv * du;
+          syy += du * du;
+        }
+      });
   const double gain = sxx > 0.0 ? sxy / sxx : 0.0;  // of the scaled data
   f.linear_gain = gain * su.scale / sv.scale;
   // u = su (mu + gain (v' - mv)) + cu with v' = (v - cv) / sv.
