@@ -208,6 +208,11 @@ def test_identify_on_arrays_records_no_command_line():
     assert "argv" not in fit.document["provenance"] and "cwd" not in fit.document["provenance"]
 
 
+def same_bytes(a, b):
+    """Two identify results' parameter files, byte for byte but the solver's wall time."""
+    return without_solver_time(a.to_json().encode()) == without_solver_time(b.to_json().encode())
+
+
 def test_identify_reads_float64_arrays_in_place_and_converts_others_once():
     log = cablelash.read_log(LOG)
     before = {k: log[k].copy() for k in ("t", "motor", "output")}
@@ -217,7 +222,7 @@ def test_identify_reads_float64_arrays_in_place_and_converts_others_once():
         np.testing.assert_array_equal(log[k], before[k])
     # numpy's own contiguous float64 arrays and contiguous slices: read in place too.
     own = cablelash.identify(before["t"], before["motor"], before["output"])
-    assert own.arrays_copied == 0 and own.to_json() == lent.to_json()
+    assert own.arrays_copied == 0 and same_bytes(own, lent)
     part = cablelash.identify(log["t"][:-5], log["motor"][:-5], log["output"][:-5])
     assert part.arrays_copied == 0
     cut = [before[k][:-5].copy() for k in ("t", "motor", "output")]
@@ -225,7 +230,7 @@ def test_identify_reads_float64_arrays_in_place_and_converts_others_once():
     # A strided view and another dtype are converted once, the same numbers.
     stack = np.stack([before["t"], before["motor"], before["output"]], axis=1)  # rows: columns strided
     strided = cablelash.identify(stack[:, 0], stack[:, 1], stack[:, 2])
-    assert strided.arrays_copied == 3 and strided.to_json() == lent.to_json()
+    assert strided.arrays_copied == 3 and same_bytes(strided, lent)
     as32 = cablelash.identify(before["t"], before["motor"], before["output"].astype(np.float32))
     assert as32.arrays_copied == 1
     # pi and auto fit vectors: the library copies the three once.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -124,7 +125,7 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
   const std::size_t m = (n + stride - 1) / stride;
   struct Bracket {
     double lo = 0.0, hi = 0.0;
-    std::size_t below = 0, at_lo = 0, at_hi = 0;
+    std::size_t below = 0, at_lo = 0, at_hi = 0, count_inside = 0;
     bool overflow = false;
     std::vector<double> inside;
   };
@@ -150,17 +151,23 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
     }
   }
   // The counting pass, in fixed blocks in parallel (each its own counts and values inside,
-  // merged in block order: the same counts and values whatever the thread count). A block
-  // keeps at most a sixteenth of its values inside a bracket (memory stays bounded when
-  // the sample was fooled); past that the bracket is given up to select_exact.
+  // merged in block order: the same counts and values whatever the thread count). At most
+  // cap values inside a bracket are kept (memory stays bounded where the sample was
+  // fooled): a block collects only while the blocks done so far hold no more, and every
+  // block counts, so "more than cap inside" (select_exact's case) is decided by the total,
+  // whatever the order the blocks ran in.
+  const std::size_t cap = n / 16 + 1024;
   constexpr std::size_t kBlock = std::size_t{1} << 16;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<Bracket> part(blocks * wanted.size());
+  std::vector<std::atomic<std::size_t>> collected(wanted.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     double v[2];
     for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
-      const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock), cap = (i1 - i0) / 16 + 64;
+      const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock);
       Bracket* const p = part.data() + blk * wanted.size();
+      std::vector<char> keep(wanted.size());
+      for (std::size_t w = 0; w < wanted.size(); ++w) keep[w] = collected[w].load() <= cap;
       for (std::size_t i = i0; i < i1; ++i) {
         sample(i, v);
         for (std::size_t w = 0; w < wanted.size(); ++w) {
@@ -172,27 +179,29 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
           } else if (x == b.lo) {
             ++q.at_lo;
           } else if (x < b.hi) {
-            if (q.inside.size() < cap) q.inside.push_back(x);
-            else q.overflow = true;
+            ++q.count_inside;
+            if (keep[w]) q.inside.push_back(x);
           } else if (x == b.hi) {
             ++q.at_hi;
           }
         }
       }
+      for (std::size_t w = 0; w < wanted.size(); ++w)
+        if (collected[w].fetch_add(p[w].count_inside) + p[w].count_inside > cap) p[w].inside = {};
     }
   });
   for (std::size_t w = 0; w < wanted.size(); ++w) {
     Bracket& b = br[w];
     std::size_t inside = 0;
-    for (std::size_t blk = 0; blk < blocks; ++blk) inside += part[blk * wanted.size() + w].inside.size();
-    b.inside.reserve(inside);
+    for (std::size_t blk = 0; blk < blocks; ++blk) inside += part[blk * wanted.size() + w].count_inside;
+    b.overflow = inside > cap;
+    if (!b.overflow) b.inside.reserve(inside);
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       Bracket& q = part[blk * wanted.size() + w];
       b.below += q.below;
       b.at_lo += q.at_lo;
       b.at_hi += q.at_hi;
-      b.overflow = b.overflow || q.overflow;
-      b.inside.insert(b.inside.end(), q.inside.begin(), q.inside.end());
+      if (!b.overflow) b.inside.insert(b.inside.end(), q.inside.begin(), q.inside.end());
       q.inside = {};
     }
   }
