@@ -86,9 +86,10 @@ constexpr std::size_t kSlopeBlock = 512;
 /// threshold is recomputed with direct_slope, so every classification is exactly that of
 /// the direct slope. A bound < 0: the block could not be bounded (extreme cancellation)
 /// and holds direct slopes already. Samples k with k % exact_stride == 0 get the direct
-/// slope as well. Blocks are fixed, so nothing depends on the thread count.
+/// slope as well (`strided[k / exact_stride]`, computed before, where given); none with
+/// exact_stride 0. Blocks are fixed, so nothing depends on the thread count.
 double block_slopes(std::span<const double> t, std::span<const double> u, double h, std::size_t exact_stride,
-                    std::size_t blk, double* rate) {
+                    const double* strided, std::size_t blk, double* rate) {
   const std::size_t n = t.size();
   constexpr double eps = 0.5 * std::numeric_limits<double>::epsilon();
   const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
@@ -97,7 +98,7 @@ double block_slopes(std::span<const double> t, std::span<const double> u, double
     for (std::size_t k = b0; k < b1; ++k) {
       while (t[w.lo] < t[k] - h) ++w.lo;
       while (w.hi < n && t[w.hi] <= t[k] + h) ++w.hi;
-      rate[k - b0] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
+      rate[k - b0] = strided ? strided[k] : direct_slope(t.data(), u.data(), k, w.lo, w.hi);
     }
     return -1.0;
   }
@@ -114,13 +115,14 @@ double block_slopes(std::span<const double> t, std::span<const double> u, double
   for (std::size_t j = w.lo; j < w.hi; ++j) add(j, 1.0);
   double den_min = std::numeric_limits<double>::infinity(), rmax = 0.0;
   std::size_t nmax = 0;
-  std::size_t next_exact = (b0 + exact_stride - 1) / exact_stride * exact_stride;
+  std::size_t next_exact =
+      exact_stride == 0 ? n : (b0 + exact_stride - 1) / exact_stride * exact_stride;
   for (std::size_t k = b0; k < b1; ++k) {
     while (t[w.lo] < t[k] - h) add(w.lo++, -1.0);
     while (w.hi < n && t[w.hi] <= t[k] + h) add(w.hi++, 1.0);
     if (k == next_exact) {
+      rate[k - b0] = strided ? strided[k / exact_stride] : direct_slope(t.data(), u.data(), k, w.lo, w.hi);
       next_exact += exact_stride;
-      rate[k - b0] = direct_slope(t.data(), u.data(), k, w.lo, w.hi);
       continue;
     }
     const std::size_t cnt = w.hi - w.lo;
@@ -224,25 +226,35 @@ MovingDetection detect_moving(std::span<const double> t, std::span<const double>
 
   // du/dt: the 95th percentile comes from the strided samples' direct slopes (which the
   // fast slopes below give those samples too), so the threshold is exactly the direct one's.
+  // Not needed (and not computed: NaN) where the threshold is given and the rates dropped;
+  // then no sample needs its direct slope but those near the threshold (small logs, under
+  // 2^21 samples, take direct slopes throughout either way).
   const double h = 0.5 * d.window_s;
   const double w = d.window_s;
   const double samples = std::max(3.0, w / d.median_dt + 1.0);
   const double quantum_term = 1.5 * d.quantization / w;
   const double noise_term = 3.0 * d.noise_sigma * std::sqrt(12.0 / samples) / w;
   d.still_bound = std::hypot(quantum_term, noise_term);
-  {
-    std::vector<double> speed((n + stride - 1) / stride);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, speed.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+  const bool want_p95 = !(options.threshold > 0.0) || rates == MovingRates::keep;
+  std::vector<double> strided;  // the direct slope of every stride-th sample
+  if (want_p95) {
+    strided.resize((n + stride - 1) / stride);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, strided.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
       Span s = window_of(t, r.begin() * stride, h);
       for (std::size_t j = r.begin(); j < r.end(); ++j) {
         const std::size_t k = j * stride;
         while (t[s.lo] < t[k] - h) ++s.lo;
         while (s.hi < n && t[s.hi] <= t[k] + h) ++s.hi;
-        speed[j] = std::abs(direct_slope(t.data(), u.data(), k, s.lo, s.hi));
+        strided[j] = direct_slope(t.data(), u.data(), k, s.lo, s.hi);
       }
     });
+    std::vector<double> speed(strided.size());
+    for (std::size_t j = 0; j < strided.size(); ++j) speed[j] = std::abs(strided[j]);
     d.speed_p95 = quantile(speed, 0.95);
+  } else {
+    d.speed_p95 = std::numeric_limits<double>::quiet_NaN();
   }
+  const std::size_t exact_stride = stride == 1 ? 1 : (want_p95 ? stride : 0);
 
   if (options.threshold > 0.0) {
     d.threshold = options.threshold;
@@ -263,7 +275,7 @@ MovingDetection detect_moving(std::span<const double> t, std::span<const double>
     for (std::size_t blk = br.begin(); blk < br.end(); ++blk) {
       const std::size_t b0 = blk * kSlopeBlock, b1 = std::min(n, b0 + kSlopeBlock);
       double* const rate = rates == MovingRates::keep ? d.rate.data() + b0 : local;
-      const double e = block_slopes(t, u, h, stride, blk, rate);
+      const double e = block_slopes(t, u, h, exact_stride, strided.empty() ? nullptr : strided.data(), blk, rate);
       for (std::size_t k = b0; k < b1; ++k) {
         double r = rate[k - b0];
         if (e > 0.0 && (std::abs(r - thr) <= e || std::abs(r + thr) <= e)) {

@@ -118,8 +118,8 @@ void select_exact(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
 /// bracket, at each end, and collects the few inside it, where std::nth_element finds the
 /// value. Exact, like select_exact, which finishes a rank the bracket missed (data that
 /// fools the sample) or whose inside held too many values.
-template <class Sample>
-void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
+template <std::size_t W, class Sample>
+void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sample) {
   constexpr std::size_t kSample = 65536;
   const std::size_t stride = std::max<std::size_t>(1, n / kSample);
   const std::size_t m = (n + stride - 1) / stride;
@@ -166,26 +166,37 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
     for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
       const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock);
       Bracket* const p = part.data() + blk * wanted.size();
-      std::vector<char> keep(wanted.size());
-      for (std::size_t w = 0; w < wanted.size(); ++w) keep[w] = collected[w].load() <= cap;
+      // The brackets in registers; most values lie below or above theirs (two compares,
+      // no branch), the few at or inside one take the branch.
+      double lo[W], hi[W];
+      int series[W];
+      bool keep[W];
+      std::size_t below[W] = {};
+      for (std::size_t w = 0; w < W; ++w) {
+        lo[w] = br[w].lo;
+        hi[w] = br[w].hi;
+        series[w] = wanted[w].series;
+        keep[w] = collected[w].load() <= cap;
+      }
       for (std::size_t i = i0; i < i1; ++i) {
         sample(i, v);
-        for (std::size_t w = 0; w < wanted.size(); ++w) {
-          const Bracket& b = br[w];
-          Bracket& q = p[w];
-          const double x = v[wanted[w].series];
-          if (x < b.lo) {
-            ++q.below;
-          } else if (x == b.lo) {
-            ++q.at_lo;
-          } else if (x < b.hi) {
-            ++q.count_inside;
-            if (keep[w]) q.inside.push_back(x);
-          } else if (x == b.hi) {
-            ++q.at_hi;
+        for (std::size_t w = 0; w < W; ++w) {
+          const double x = v[series[w]];
+          below[w] += x < lo[w];
+          if (!(x < lo[w]) && !(x > hi[w])) [[unlikely]] {
+            Bracket& q = p[w];
+            if (x == lo[w]) {
+              ++q.at_lo;
+            } else if (x < hi[w]) {
+              ++q.count_inside;
+              if (keep[w]) q.inside.push_back(x);
+            } else {
+              ++q.at_hi;
+            }
           }
         }
       }
+      for (std::size_t w = 0; w < W; ++w) p[w].below = below[w];
       for (std::size_t w = 0; w < wanted.size(); ++w)
         if (collected[w].fetch_add(p[w].count_inside) + p[w].count_inside > cap) p[w].inside = {};
     }

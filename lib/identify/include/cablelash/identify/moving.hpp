@@ -65,7 +65,8 @@ struct MovingDetection {
   double quantization = 0.0;   //!< [output unit] estimated quantum q (0 if none found)
   double noise_sigma = 0.0;    //!< [output unit] estimated white-noise standard deviation
   double still_bound = 0.0;    //!< [output unit/s] r0, the largest |du/dt| noise and quantization explain
-  double speed_p95 = 0.0;      //!< [output unit/s] 95th percentile of |du/dt|
+  double speed_p95 = 0.0;      //!< [output unit/s] 95th percentile of |du/dt| (NaN where not needed:
+                               //!< a threshold given and the rates dropped)
   double median_dt = 0.0;      //!< [s] median sample interval
   double trim_s = 0.0;         //!< [s] trim used at both ends of each moving run
   std::size_t up = 0;          //!< samples moving up
