@@ -118,8 +118,8 @@ void select_exact(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
 /// bracket, at each end, and collects the few inside it, where std::nth_element finds the
 /// value. Exact, like select_exact, which finishes a rank the bracket missed (data that
 /// fools the sample) or whose inside held too many values.
-template <std::size_t W, class Sample>
-void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sample) {
+template <std::size_t W, class Sample, class Fill>
+void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sample, Fill&& fill) {
   constexpr std::size_t kSample = 65536;
   const std::size_t stride = std::max<std::size_t>(1, n / kSample);
   const std::size_t m = (n + stride - 1) / stride;
@@ -162,7 +162,6 @@ void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sam
   std::vector<Bracket> part(blocks * wanted.size());
   std::vector<std::atomic<std::size_t>> collected(wanted.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    double v[2];
     for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
       const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock);
       Bracket* const p = part.data() + blk * wanted.size();
@@ -178,22 +177,33 @@ void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sam
         series[w] = wanted[w].series;
         keep[w] = collected[w].load() <= cap;
       }
-      for (std::size_t i = i0; i < i1; ++i) {
-        sample(i, v);
+      // Sub-blocks of both series filled at once (`fill`, a loop the compiler vectorizes),
+      // then each bracket's pass over its series.
+      constexpr std::size_t kSub = 1024;
+      double filled[2][kSub];
+      for (std::size_t s0 = i0; s0 < i1; s0 += kSub) {
+        const std::size_t len = std::min(kSub, i1 - s0);
+        fill(s0, s0 + len, filled[0], filled[1]);
         for (std::size_t w = 0; w < W; ++w) {
-          const double x = v[series[w]];
-          below[w] += x < lo[w];
-          if (!(x < lo[w]) && !(x > hi[w])) [[unlikely]] {
-            Bracket& q = p[w];
-            if (x == lo[w]) {
-              ++q.at_lo;
-            } else if (x < hi[w]) {
-              ++q.count_inside;
-              if (keep[w]) q.inside.push_back(x);
-            } else {
-              ++q.at_hi;
+          const double* const xs = filled[series[w]];
+          const double l = lo[w], h = hi[w];
+          std::size_t count = 0;
+          for (std::size_t j = 0; j < len; ++j) {
+            const double x = xs[j];
+            count += x < l;
+            if (!(x < l) && !(x > h)) [[unlikely]] {
+              Bracket& q = p[w];
+              if (x == l) {
+                ++q.at_lo;
+              } else if (x < h) {
+                ++q.count_inside;
+                if (keep[w]) q.inside.push_back(x);
+              } else {
+                ++q.at_hi;
+              }
             }
           }
+          below[w] += count;
         }
       }
       for (std::size_t w = 0; w < W; ++w) p[w].below = below[w];
@@ -246,11 +256,25 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   // Series 0 is x; series 1 its step: the distance to the nearer neighbour (inside a run
   // of equal corrupt values it is 0, so the runs do not inflate this scale).
   std::array<Wanted, 3> wanted{Wanted{1, rank_of(0.99, n)}, Wanted{0, rank_of(0.10, n)}, Wanted{0, rank_of(0.90, n)}};
-  select_bracketed(n, wanted, [&](std::size_t k, double* values) {
+  auto step_at = [&](std::size_t k) {
     const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == n ? k - 1 : k + 1];
-    values[0] = x[k];
-    values[1] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
-  });
+    return std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
+  };
+  select_bracketed(
+      n, wanted,
+      [&](std::size_t k, double* values) {
+        values[0] = x[k];
+        values[1] = step_at(k);
+      },
+      [&](std::size_t from, std::size_t to, double* values, double* steps) {
+        // The same values, the first and last sample (one neighbour) apart.
+        const std::size_t a = std::max<std::size_t>(from, 1), b = std::min(to, n - 1);
+        for (std::size_t k = from; k < to; ++k) values[k - from] = x[k];
+        for (std::size_t k = a; k < b; ++k)
+          steps[k - from] = std::min(std::abs(x[k] - x[k - 1]), std::abs(x[k] - x[k + 1]));
+        if (from == 0) steps[0] = step_at(0);
+        if (to == n) steps[n - 1 - from] = step_at(n - 1);
+      });
   const double step = wanted[0].value, q10 = wanted[1].value, q90 = wanted[2].value;
   const double spread = 2.0 * (0.5 * q90 - 0.5 * q10);  // halves: no overflow
   out.limit = std::max(10.0 * spread, 1e3 * step);
