@@ -101,7 +101,7 @@ void run_sweep_command(const SweepArgs& a) {
   footprint.runs_at_once = a.threads > 0 ? a.threads : std::max(1u, std::thread::hardware_concurrency());
   footprint.other_bytes = runs * kSweepRowBytes;
   footprint.other_what = message_number(runs) + " rows x " + message_number(kSweepRowBytes) + " B (--zeta x --omega)";
-  ClosedLoopInputs in = load_closed_loop_inputs(a.loop, footprint);
+  ClosedLoopInputs in = build_closed_loop(a.loop, footprint);
   if (!a.quiet)
     for (const std::string& note : in.notes) std::cerr << "cablelash sweep: note: " << note << "\n";
   SweepRequest request;
@@ -114,7 +114,7 @@ void run_sweep_command(const SweepArgs& a) {
   s.zeta.validate("--zeta", s.spacing);  // the flag in the message; SweepSettings names the field
   s.omega.validate("--omega", s.spacing);
   s.zhou_k = parse_list(a.zhou_k);
-  if (s.setup.inverse_pi) {
+  if (inverse_is_pi(s.setup)) {
     // zhou is a backlash inverse: a PI file's sweep has none, exact and the grid.
     if (a.zhou_given && !s.zhou_k.empty())
       throw UsageError("--zhou-k: zhou is a backlash inverse; --params " + a.loop.params_file +

@@ -278,7 +278,7 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(pi_document(f, s_pi, loss, s, nf, n - nf));
     scores.push_back(s);
   }
-  if (spec.rate) {  // pi:rate, or auto:rate
+  if (spec.rate || spec.kind == "auto") {  // pi:rate, or auto (auto:rate is its old name)
     RatePiFitOptions o;
     o.pi.operators = spec.operators;
     o.pi.thresholds = a.thresholds;
@@ -290,9 +290,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     ModelScore s{"pi:rate", "rate-dependent pi (" + std::to_string(q.thresholds.size()) + " operators, rate gain " +
                                 format_significant(f.params.rate_gain, 3) + ")",
                  simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
-                 // Not recorded among the candidates' numbers: the report reads those as
-                 // classical models (a rate file chosen is the file's own numbers).
-                 nullptr};
+                 {{"model", "pi"}, {"variant", "rate"}, {"thresholds", q.thresholds}, {"weights", q.weights},
+                  {"linear_gain", q.linear_gain}, {"offset", q.offset}, {"rate_gain", f.params.rate_gain},
+                  {"rate_scale", f.params.rate_scale}, {"rate_window_s", f.params.rate_window_s}}};
     nlohmann::json opt = src.options;
     opt["operators"] = q.thresholds.size();
     opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
@@ -313,6 +313,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     const auto& d = doc;
     o += "identify (rate-dependent pi, " + std::to_string(d.at("thresholds").size()) +
          " operators, NNLS at each rate gain): rate gain " + format_significant(d.at("rate_gain").get<double>(), 4) +
+         (d.at("standard_errors").at("rate_gain").is_number()
+              ? " +- " + format_significant(d.at("standard_errors").at("rate_gain").get<double>(), 2)
+              : std::string()) +
          ", rate scale " + format_significant(d.at("rate_scale").get<double>(), 4) + " " + src.input_unit +
          "/s, window " + message_number(d.at("rate_window_s").get<double>()) + " s (" +
          std::to_string(d.at("rate_fit").at("window_samples").get<std::size_t>()) + " samples), linear gain " +

@@ -5,11 +5,13 @@
 // a one-dimensional search around it. The rate scale s is the fit part's median |dv/dt|
 // (> 0) and the window is in seconds (W samples of the log's mean sample period).
 //
-// beta is chosen on the fit part alone: fitted on its first 70 % (`selection_splits`) and
-// scored (simulated) on the rest, over the grid `rate_gains`, then refined by golden
+// beta is chosen on the fit part alone, by a rolling origin (`selection_splits`, default
+// 60/70/80/90 %): fitted on the share before each split and scored (simulated) up to the
+// next one (the last: to the end), the rms over all scored samples, over the grid
+// `rate_gains`, then refined by golden
 // section between the best grid point's neighbours; the weights are then refitted on the
 // whole fit part at that beta. The weights' standard errors are fit_pi's at the chosen
-// beta (conditional on it).
+// beta (conditional on it); beta's from the score's curvature (RatePiFitResult).
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -26,7 +28,7 @@ struct RatePiFitOptions {
   std::vector<double> rate_gains = {0.0, 0.05, 0.1, 0.2, 0.4, 0.8, 1.6};  //!< [-] the grid, increasing, >= 0
   /// [-] increasing, in (0.1, 0.95): beta's candidates are fitted on the fit part's share
   /// before each split and scored up to the next (the last: to the end of the fit part).
-  std::vector<double> selection_splits = {0.7};
+  std::vector<double> selection_splits = {0.6, 0.7, 0.8, 0.9};
   int golden_iterations = 25;      //!< [-] >= 0 golden-section steps after the grid
 
   [[nodiscard]] CheckResult check() const;
@@ -40,6 +42,11 @@ struct RatePiFitResult {
   double selection_rms = 0.0;     //!< [output unit] the chosen beta's rms on the fit part's last share
   std::vector<std::pair<double, double>> search;  //!< (beta [-], that rms [output unit]) in the order tried
   double time_s = 0.0;            //!< [s] wall time
+  /// [-] one sigma of beta from the curvature of the selection score's sum of squares at
+  /// beta +- rate_gain_error_step, sigma^2 from the scored residuals (conditional on the
+  /// fitted share's weights; NaN where the score is not convex there)
+  double rate_gain_error = 0.0;
+  double rate_gain_error_step = 0.0;  //!< [-] h
 };
 
 /// rho_k = |v_{k-1} - v_{k-1-W}| / (W dt), inputs before the series at v_0 (the model's rate).
