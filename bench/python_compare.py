@@ -5,9 +5,10 @@
 
 1. identify of an n-row log already in numpy (t, v, u float64): cablelash.identify(t, v, u)
    in one process vs the library call identify_series on the same arrays in another
-   (bench/identify_in_memory.cpp), twice: arrays from cablelash.read_log (the library's
-   buffers, lent to the call) vs read_csv in C++, on cablelash_log_make's log; and numpy's
-   own arrays (np.fromfile, copied once) vs the raw file read into vectors. Wall time of
+   (bench/identify_in_memory.cpp), twice: arrays from cablelash.read_log vs read_csv in C++,
+   on cablelash_log_make's log; and numpy's own arrays (np.fromfile) vs the raw file read
+   into vectors. Both kinds are read in place (identify_series on a LogView of the arrays,
+   no copy: `copied` says 0). Wall time of
    the call (median of --repeat) and each
    process's peak RSS (VmHWM: getrusage's ru_maxrss keeps the forked parent's across exec) (the arrays themselves are 24 n bytes in both).
    Beside them, on the numpy arrays in a process of its own: the same batch regression
@@ -248,7 +249,7 @@ def markdown_rows(result):
     """The README's rows of this benchmark (bench/readme_table.py's python_rows)."""
     rows = []
     n = f"{result['rows']:.0e}".replace("e+0", "e")
-    for name, what in (("read_log", "from `read_log`, lent"), ("numpy", "numpy's own, copied once")):
+    for name, what in (("read_log", "from `read_log`, read in place"), ("numpy", "numpy's own, read in place")):
         i = result["identify_" + name]
         peer = (f"identify_series in C++ {i['cpp_s']:.3f} s, {i['cpp_peak_mib']:.0f} MiB (arrays "
                 f"{result['arrays_mib']:.0f} MiB; Python's import {result['python_import_peak_mib']:.0f} MiB)")

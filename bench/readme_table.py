@@ -172,6 +172,48 @@ def python_rows(build):
 PYTHON_ROWS = "Python: "  # the rows python_rows makes start so (kept as they were where it makes none)
 
 
+def only_steps(a, text, old_rows, steps, load_at_start):
+    """--only: the chosen steps measured, each new row in place of the old row of the same
+    first cell (a new one after the step's last replaced row, else at the end); the rest
+    and the note as they were, the note told which rows are new and how loaded the machine was."""
+    wanted = [w.strip() for w in a.only.split(",") if w.strip()]
+    names = [n for n, _ in steps]
+    for w in wanted:
+        if w not in names:
+            sys.exit(f"readme_table: --only {w}: not a step ({', '.join(names)})")
+    rows = list(old_rows)
+    for name, step in steps:
+        if name not in wanted:
+            continue
+        print(f"readme_table: {name} ...", file=sys.stderr, flush=True)
+        got = step() or []
+        at = None
+        for r in got:
+            print(r, file=sys.stderr)
+            cells = [first_cell(l) for l in rows]
+            if first_cell(r) in cells:
+                at = cells.index(first_cell(r))
+                rows[at] = r
+            else:
+                at = len(rows) if at is None else at + 1
+                rows.insert(at, r)
+    block = text.split(BEGIN, 1)[1].split(END, 1)[0]
+    note = "\n".join(l for l in block.splitlines() if l.strip() and not l.startswith("|")).strip()
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    load = open("/proc/loadavg").read().split()[:3]
+    note += (f" The rows of {', '.join(wanted)} re-measured on {when} (`bench/readme_table.py --only`; load "
+             f"average {load_at_start:.2f} at the start, {' / '.join(load)} at the end).")
+    table = BEGIN + "\n" + HEADER + "\n".join(rows) + "\n\n" + note + "\n" + END
+    if a.dry_run:
+        print(table)
+        return
+    before, rest = text.split(BEGIN, 1)
+    after = rest.split(END, 1)[1]
+    with open(a.readme, "w") as f:
+        f.write(before + table + after)
+    print(f"readme_table: {len(rows)} rows written to {a.readme}", file=sys.stderr)
+
+
 def first_cell(line):
     return line.split("|")[1].strip() if line.startswith("|") else ""
 
@@ -182,6 +224,9 @@ def main():
     ap.add_argument("--readme", default=os.path.join(root, "README.md"))
     ap.add_argument("--long", action="store_true", help="also the 20 x 20 cable-plant sweep (~12 min)")
     ap.add_argument("--dry-run", action="store_true", help="print the table; leave the README alone")
+    ap.add_argument("--only", help="measure only these steps (comma-separated: start-up, plant, identify, "
+                                   "identify many logs, sweep, adaptive, python); the other rows and the note "
+                                   "are kept, and a sentence for the steps measured is added to the note")
     a = ap.parse_args()
     text = open(a.readme).read()
     if BEGIN not in text or END not in text:
@@ -195,6 +240,8 @@ def main():
              ("identify", lambda: identify_rows(a.build)),
              ("identify many logs", lambda: identify_logs_rows(a.build)), ("sweep", lambda: sweep_rows(a.build, a.long)),
              ("adaptive", lambda: adaptive_rows(a.build)), ("python", lambda: python_rows(a.build))]
+    if a.only:
+        return only_steps(a, text, old_rows, steps, load_at_start)
     for name, step in steps:
         print(f"readme_table: {name} ...", file=sys.stderr, flush=True)
         got = step()
