@@ -58,12 +58,11 @@ namespace {
 using Array = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using OwnedArray = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
 
-/// A library buffer handed to numpy: the vector, the address numpy sees (its key in the
-/// registry), and whether a call has it on loan (moved into the library's request).
+/// A library buffer handed to numpy: the vector and the address numpy sees (its key in
+/// the registry).
 struct Buffer {
   std::vector<double> values;
   const double* key = nullptr;
-  bool lent = false;
 };
 std::mutex g_buffers_mutex;
 std::unordered_map<const double*, Buffer*> g_buffers;  //!< the live buffers behind our arrays
@@ -86,41 +85,6 @@ OwnedArray to_numpy(std::vector<double>&& values) {
   });
   return OwnedArray(buffer->values.data(), {buffer->values.size()}, free_when_done);
 }
-
-/// The vector behind an array for a library call that takes vectors: the library's own
-/// buffer, whole (read_log's arrays), is lent by move and given back when this ends (the
-/// address numpy sees never changes; the caller's ndarray keeps the buffer alive); any
-/// other array is copied once.
-class VectorOf {
- public:
-  explicit VectorOf(const nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>& a) {
-    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
-    const auto it = g_buffers.find(a.data());
-    if (it != g_buffers.end() && !it->second->lent && it->second->values.size() == a.shape(0)) {
-      lent_ = it->second;
-      lent_->lent = true;
-      values = std::move(lent_->values);
-    } else {
-      values.assign(a.data(), a.data() + a.shape(0));
-    }
-  }
-  ~VectorOf() { give_back(values); }
-  VectorOf(const VectorOf&) = delete;
-  VectorOf& operator=(const VectorOf&) = delete;
-  [[nodiscard]] bool copied() const { return lent_ == nullptr; }
-  /// Returns the loan from `holder` (where `values` was moved to), once.
-  void give_back(std::vector<double>& holder) {
-    if (lent_ == nullptr || holder.data() != lent_->key) return;
-    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
-    lent_->values = std::move(holder);
-    lent_->lent = false;
-    lent_ = nullptr;
-  }
-  std::vector<double> values;
-
- private:
-  Buffer* lent_ = nullptr;
-};
 
 // ---------------------------------------------------------------- Ctrl-C
 
