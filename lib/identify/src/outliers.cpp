@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
@@ -113,14 +118,14 @@ void select_exact(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
 /// bracket, at each end, and collects the few inside it, where std::nth_element finds the
 /// value. Exact, like select_exact, which finishes a rank the bracket missed (data that
 /// fools the sample) or whose inside held too many values.
-template <class Sample>
-void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) {
+template <std::size_t W, class Sample, class Fill>
+void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sample, Fill&& fill) {
   constexpr std::size_t kSample = 65536;
   const std::size_t stride = std::max<std::size_t>(1, n / kSample);
   const std::size_t m = (n + stride - 1) / stride;
   struct Bracket {
     double lo = 0.0, hi = 0.0;
-    std::size_t below = 0, at_lo = 0, at_hi = 0;
+    std::size_t below = 0, at_lo = 0, at_hi = 0, count_inside = 0;
     bool overflow = false;
     std::vector<double> inside;
   };
@@ -145,22 +150,80 @@ void select_bracketed(std::size_t n, std::span<Wanted> wanted, Sample&& sample) 
       br[w].hi = d[b];
     }
   }
+  // The counting pass, in fixed blocks in parallel (each its own counts and values inside,
+  // merged in block order: the same counts and values whatever the thread count). At most
+  // cap values inside a bracket are kept (memory stays bounded where the sample was
+  // fooled): a block collects only while the blocks done so far hold no more, and every
+  // block counts, so "more than cap inside" (select_exact's case) is decided by the total,
+  // whatever the order the blocks ran in.
   const std::size_t cap = n / 16 + 1024;
-  for (std::size_t i = 0; i < n; ++i) {
-    sample(i, values);
-    for (std::size_t w = 0; w < wanted.size(); ++w) {
-      Bracket& b = br[w];
-      const double x = values[wanted[w].series];
-      if (x < b.lo) {
-        ++b.below;
-      } else if (x == b.lo) {
-        ++b.at_lo;
-      } else if (x < b.hi) {
-        if (b.inside.size() < cap) b.inside.push_back(x);
-        else b.overflow = true;
-      } else if (x == b.hi) {
-        ++b.at_hi;
+  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<Bracket> part(blocks * wanted.size());
+  std::vector<std::atomic<std::size_t>> collected(wanted.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
+      const std::size_t i0 = blk * kBlock, i1 = std::min(n, i0 + kBlock);
+      Bracket* const p = part.data() + blk * wanted.size();
+      // The brackets in registers; most values lie below or above theirs (two compares,
+      // no branch), the few at or inside one take the branch.
+      double lo[W], hi[W];
+      int series[W];
+      bool keep[W];
+      std::size_t below[W] = {};
+      for (std::size_t w = 0; w < W; ++w) {
+        lo[w] = br[w].lo;
+        hi[w] = br[w].hi;
+        series[w] = wanted[w].series;
+        keep[w] = collected[w].load() <= cap;
       }
+      // Sub-blocks of both series filled at once (`fill`, a loop the compiler vectorizes),
+      // then each bracket's pass over its series.
+      constexpr std::size_t kSub = 1024;
+      double filled[2][kSub];
+      for (std::size_t s0 = i0; s0 < i1; s0 += kSub) {
+        const std::size_t len = std::min(kSub, i1 - s0);
+        fill(s0, s0 + len, filled[0], filled[1]);
+        for (std::size_t w = 0; w < W; ++w) {
+          const double* const xs = filled[series[w]];
+          const double l = lo[w], h = hi[w];
+          std::size_t count = 0;
+          for (std::size_t j = 0; j < len; ++j) {
+            const double x = xs[j];
+            count += x < l;
+            if (!(x < l) && !(x > h)) [[unlikely]] {
+              Bracket& q = p[w];
+              if (x == l) {
+                ++q.at_lo;
+              } else if (x < h) {
+                ++q.count_inside;
+                if (keep[w]) q.inside.push_back(x);
+              } else {
+                ++q.at_hi;
+              }
+            }
+          }
+          below[w] += count;
+        }
+      }
+      for (std::size_t w = 0; w < W; ++w) p[w].below = below[w];
+      for (std::size_t w = 0; w < wanted.size(); ++w)
+        if (collected[w].fetch_add(p[w].count_inside) + p[w].count_inside > cap) p[w].inside = {};
+    }
+  });
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    Bracket& b = br[w];
+    std::size_t inside = 0;
+    for (std::size_t blk = 0; blk < blocks; ++blk) inside += part[blk * wanted.size() + w].count_inside;
+    b.overflow = inside > cap;
+    if (!b.overflow) b.inside.reserve(inside);
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      Bracket& q = part[blk * wanted.size() + w];
+      b.below += q.below;
+      b.at_lo += q.at_lo;
+      b.at_hi += q.at_hi;
+      if (!b.overflow) b.inside.insert(b.inside.end(), q.inside.begin(), q.inside.end());
+      q.inside = {};
     }
   }
   for (std::size_t w = 0; w < wanted.size(); ++w) {
@@ -193,11 +256,25 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   // Series 0 is x; series 1 its step: the distance to the nearer neighbour (inside a run
   // of equal corrupt values it is 0, so the runs do not inflate this scale).
   std::array<Wanted, 3> wanted{Wanted{1, rank_of(0.99, n)}, Wanted{0, rank_of(0.10, n)}, Wanted{0, rank_of(0.90, n)}};
-  select_bracketed(n, wanted, [&](std::size_t k, double* values) {
+  auto step_at = [&](std::size_t k) {
     const double prev = x[k == 0 ? 1 : k - 1], next = x[k + 1 == n ? k - 1 : k + 1];
-    values[0] = x[k];
-    values[1] = std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
-  });
+    return std::min(std::abs(x[k] - prev), std::abs(x[k] - next));
+  };
+  select_bracketed(
+      n, wanted,
+      [&](std::size_t k, double* values) {
+        values[0] = x[k];
+        values[1] = step_at(k);
+      },
+      [&](std::size_t from, std::size_t to, double* values, double* steps) {
+        // The same values, the first and last sample (one neighbour) apart.
+        const std::size_t a = std::max<std::size_t>(from, 1), b = std::min(to, n - 1);
+        for (std::size_t k = from; k < to; ++k) values[k - from] = x[k];
+        for (std::size_t k = a; k < b; ++k)
+          steps[k - from] = std::min(std::abs(x[k] - x[k - 1]), std::abs(x[k] - x[k + 1]));
+        if (from == 0) steps[0] = step_at(0);
+        if (to == n) steps[n - 1 - from] = step_at(n - 1);
+      });
   const double step = wanted[0].value, q10 = wanted[1].value, q90 = wanted[2].value;
   const double spread = 2.0 * (0.5 * q90 - 0.5 * q10);  // halves: no overflow
   out.limit = std::max(10.0 * spread, 1e3 * step);
@@ -206,7 +283,17 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
   const double lo = q10 - out.limit, hi = q90 + out.limit;
   auto far = [&](std::size_t k) { return x[k] < lo || x[k] > hi; };
   auto jumps = [&](std::size_t a, std::size_t b) { return std::abs(0.5 * x[a] - 0.5 * x[b]) > 0.5 * out.limit; };
-  std::size_t k = 0;
+  // The first sample far out, found in parallel (there is none in a clean log); the runs
+  // are then walked from there.
+  std::size_t k = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, std::size_t{1} << 16), n,
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t first) {
+        if (first < r.begin()) return first;
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+          if (far(i)) return std::min(first, i);
+        return first;
+      },
+      [](std::size_t a, std::size_t b) { return std::min(a, b); });
   while (k < n) {
     if (!far(k)) {
       ++k;
@@ -226,8 +313,11 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
 }
 
 void refuse_gross_outliers(const CsvTable& table, std::size_t selected) {
+  refuse_gross_outliers(table, selected, find_gross_outliers(table.columns[selected]));
+}
+
+void refuse_gross_outliers(const CsvTable& table, std::size_t selected, const GrossOutliers& found) {
   const std::vector<double>& x = table.columns[selected];
-  const GrossOutliers found = find_gross_outliers(x);
   const std::vector<std::size_t>& rows = found.rows;
   if (rows.empty()) return;
   std::vector<std::string> lines;
