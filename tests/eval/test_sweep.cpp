@@ -3,6 +3,7 @@
 // paper's first experiment.
 #include "cablelash/eval/sweep.hpp"
 #include "cablelash/eval/sweep_confirm.hpp"
+#include "cablelash/eval/sweep_summary.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -15,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -275,6 +277,103 @@ TEST(Sweep, TheSummaryNamesTheBestFeasiblePointAndTheBaselinesRatios) {
   EXPECT_EQ(summarize_sweep(r.settings, r.rows, rms)["objective"]["metric"], "rms_error_deg");
 }
 
+TEST(Sweep, TheStreamedSummaryIsTheHeldRowsSummaryAndNoRowIsHeld) {
+  // The reference: summarize_sweep over every row held. The sweep streams its rows to the
+  // table and sums them up as they pass (SweepSummarizer): the same document, key for key.
+  const fs::path dir = scratch("streamed");
+  const SweepSettings s = small_sweep();
+  const SweepReport held = sweep_to(s, dir / "held.csv", 2);
+  const SweepRow& best_max = *std::min_element(held.rows.begin() + 4, held.rows.end(), [](const SweepRow& a, const SweepRow& b) {
+    return a.metrics.max_error_deg < b.metrics.max_error_deg;
+  });
+  SweepObjective plain, limited, rms;
+  limited.max_rate_deg_s = best_max.metrics.peak_rate_deg_s * 0.999;  // excludes the best
+  rms.rms = true;
+  rms.max_saturation_fraction = 0.0;
+  for (const SweepObjective& o : {plain, limited, rms}) {
+    SweepRequest r;
+    r.settings = s;
+    r.threads = 2;
+    r.output = (dir / "streamed.csv").string();
+    r.keep_rows = false;
+    r.summary = o;
+    r.keep_best = 3;
+    const SweepReport streamed = run_sweep(r);
+    EXPECT_TRUE(streamed.rows.empty());
+    EXPECT_EQ(streamed.runs, 13u);
+    EXPECT_EQ(read_file(r.output), read_file((dir / "held.csv").string()));
+    EXPECT_EQ(streamed.summary, summarize_sweep(held.settings, held.rows, o));
+    // --confirm's rows: the baselines and the 3 best feasible grid rows (ties to the lower run).
+    std::vector<const SweepRow*> ranked;
+    for (const SweepRow& row : held.rows)
+      if (row.point.kind == InverseKind::smooth && o.feasible(row.metrics)) ranked.push_back(&row);
+    std::stable_sort(ranked.begin(), ranked.end(), [&](const SweepRow* a, const SweepRow* b) {
+      return o.value(a->metrics) < o.value(b->metrics);
+    });
+    std::vector<std::size_t> want = {0, 1, 2, 3};
+    for (std::size_t i = 0; i < 3 && i < ranked.size(); ++i) want.push_back(ranked[i]->point.run);
+    std::sort(want.begin(), want.end());
+    std::vector<std::size_t> got;
+    for (const SweepRow& row : streamed.kept_rows) got.push_back(row.point.run);
+    EXPECT_EQ(got, want);
+  }
+  // Failed rows, a tie, and the λ axis's best per λ, fed by hand.
+  nlohmann::json settings = held.settings;
+  settings["adaptive"] = {{"mode", "rls"}};
+  settings["grid"]["lambda"] = {0.99, 0.999};
+  std::vector<SweepRow> rows(held.rows.begin(), held.rows.begin() + 4);
+  for (long l = 0; l < 2; ++l)
+    for (std::size_t i = 4; i < held.rows.size(); ++i) {
+      SweepRow row = held.rows[i];
+      row.point.run = rows.size();
+      row.point.forgetting = l == 0 ? 0.99 : 0.999;
+      row.point.forgetting_index = l;
+      if (l == 1) row.metrics.max_error_deg *= 0.5 + 0.1 * static_cast<double>(i % 3);
+      if (i == 6) {
+        row.status = "invalid";
+        row.message = "a point that makes no sense";
+      }
+      rows.push_back(row);
+    }
+  rows[1].status = "CV_TOO_MUCH_WORK";  // a failed baseline
+  rows.back().metrics.max_error_deg = rows[rows.size() - 2].metrics.max_error_deg;  // a tie: the lower run wins
+  for (const SweepObjective& o : {plain, limited}) {
+    SweepSummarizer streamed(settings, o);
+    for (const SweepRow& row : rows) streamed.add(row);
+    const nlohmann::json want = summarize_sweep(settings, rows, o);
+    EXPECT_EQ(streamed.summary(), want);
+    EXPECT_EQ(want["best_per_lambda"].size(), 2u);
+    EXPECT_EQ(streamed.failed(), 3u);
+  }
+}
+
+TEST(Sweep, CtrlCStopsTheSweepWithOnlyWholeRunsInItsJournal) {
+  // Cancel (Ctrl-C in Python, cancel.hpp) after 3 rows: the runs in flight stop at their
+  // next check and are not rows (they were "error: cancelled" rows, kept by --resume).
+  const fs::path dir = scratch("cancel");
+  const SweepSettings s = small_sweep();
+  (void)sweep_to(s, dir / "whole.csv", 2);
+  SweepRequest r;
+  r.settings = s;
+  r.threads = 2;
+  r.output = (dir / "c.csv").string();
+  r.progress = [](std::size_t done, std::size_t) {
+    if (done == 3) request_cancel();
+  };
+  EXPECT_THROW((void)run_sweep(r), Cancelled);
+  reset_cancel();
+  const SweepFile journal = read_sweep_file((dir / "c.csv.partial").string(), true);
+  EXPECT_GE(journal.rows.size(), 3u);
+  EXPECT_LT(journal.rows.size(), 13u);
+  for (const SweepRow& row : journal.rows) EXPECT_TRUE(row.ok()) << row.point.run << ": " << row.message;
+  EXPECT_FALSE(fs::exists(dir / "c.csv"));
+  r.progress = {};
+  r.resume = true;
+  const SweepReport resumed = run_sweep(r);
+  EXPECT_EQ(resumed.resumed, journal.rows.size());
+  EXPECT_EQ(read_file(r.output), read_file((dir / "whole.csv").string()));
+}
+
 TEST(Sweep, ABestOnTheGridsEdgeSaysWhichFlagToWiden) {
   const nlohmann::json grid = {{"zeta", {{"lo", 0.5}, {"hi", 2.0}, {"n", 3}}},
                                {"omega_rad_s", {{"lo", 10.0}, {"hi", 160.0}, {"n", 3}}},
@@ -482,6 +581,84 @@ TEST(AdaptiveSweep, LambdaIsTheOutermostAxisAndEachRowIsTheAdaptiveLoopOnItsPoin
   EXPECT_EQ(doc["grid"]["lambda"], (std::vector<double>{0.999, 0.9999}));
 }
 
+TEST(AdaptiveSweep, APiInversesRowsAreTheAdaptiveLoopOnTheirPointAndApproachThePlantsWeights) {
+  // A PI inverse of wrong weights (r = 1, 3, 6 deg) on a PI plant of the same thresholds:
+  // every grid row is evaluate_adaptive on its point, its final w_1..w_3, g, d those of
+  // evaluate's estimates to the bit, and near the plant's (docs/models.md: 0.03 on w, g).
+  const PiParams plant{{1.0, 3.0, 6.0}, {0.40, 0.30, 0.25}, 0.10, 0.5};
+  const PiParams initial{{1.0, 3.0, 6.0}, {0.20, 0.50, 0.10}, 0.25, 0.0};
+  SweepSettings s = small_sweep(30.0);
+  const SampledTrajectory d = sample_trajectory(parse_trajectory("sine:amp=10,freq=0.1"), 1000.0, 30.0);
+  s.setup.t = d.t;
+  s.setup.u_d = d.value;
+  s.desired_source = {{"trajectory", "sine:amp=10,freq=0.1"}};
+  s.setup.settle_s = 20.0;
+  s.setup.backlash = {1.0, 0.0, 0.0};
+  s.setup.load.coulomb_torque = 0.0;  // a PI plant has no band for the cable's friction to act across
+  s.setup.inverse_pi = initial;
+  s.setup.plant_model = PlantModel{plant, "plant.json", "0"};
+  s.zhou_k = {};
+  s.zeta = {1.0, 1.0, 1};
+  s.omega = {30.0, 50.0, 2};
+  AdaptiveSweep a;
+  a.forgetting = {0.9999};
+  s.adaptive = a;
+  const fs::path dir = scratch("adaptive-pi");
+  const SweepReport one = sweep_to(s, dir / "one.csv", 1);
+  ASSERT_EQ(one.rows.size(), 4u);
+  const std::string text = read_file((dir / "one.csv").string());
+  EXPECT_NE(text.find(",covariance_resets,final_w_1,final_w_2,final_w_3,final_g,final_d,message\n"), std::string::npos)
+      << text.substr(0, 2000);
+  for (const SweepRow& r : one.rows) {
+    ASSERT_TRUE(r.ok()) << r.message;
+    AdaptiveOptions o;
+    o.rls = r.point.kind == InverseKind::smooth;
+    if (!o.rls) {
+      // Baselines: the params' PI fixed, through the same loop.
+      EXPECT_FALSE(r.adaptive.has_value());
+      const AdaptiveReport ref = evaluate_adaptive(s.setup, inverse_options(r.point), o);
+      EXPECT_EQ(r.metrics.max_error_deg, ref.run.metrics.max_error_deg) << r.point.run;
+      continue;
+    }
+    o.forgetting = 0.9999;
+    InverseOptions inv;
+    inv.zeta = 1.0;
+    inv.omega = r.point.omega_index == 0 ? 30.0 : 50.0;
+    const AdaptiveReport ref = evaluate_adaptive(s.setup, inv, o);
+    EXPECT_EQ(r.metrics.max_error_deg, ref.run.metrics.max_error_deg) << r.point.run;
+    ASSERT_TRUE(r.adaptive && r.adaptive->final_pi && ref.stats.final_pi);
+    const PiParams& got = *r.adaptive->final_pi;
+    EXPECT_EQ(got.weights, ref.stats.final_pi->weights);
+    EXPECT_EQ(got.linear_gain, ref.stats.final_pi->linear_gain);
+    EXPECT_EQ(got.offset, ref.stats.final_pi->offset);
+    EXPECT_EQ(r.adaptive->accepted, ref.stats.accepted);
+    // The row's text: the estimates CSV's last row in use (w_1..w_3, g, d) as numbers.
+    std::string want;
+    for (double w : ref.estimates.back().pi_used) want += "," + format_number(w);
+    EXPECT_NE(text.find(want + ",\"\"\n"), std::string::npos) << want;
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(got.weights[i], plant.weights[i], 0.03) << "w_" << i + 1;
+    EXPECT_NEAR(got.linear_gain, plant.linear_gain, 0.03);
+    EXPECT_NEAR(got.offset, plant.offset, 0.2);
+  }
+  // Reads back as written; threads, shards + merge give the same bytes.
+  const SweepFile f = read_sweep_file((dir / "one.csv").string(), false);
+  ASSERT_TRUE(f.rows[2].adaptive && f.rows[2].adaptive->final_pi);
+  EXPECT_EQ(f.rows[2].adaptive->final_pi->weights, one.rows[2].adaptive->final_pi->weights);
+  EXPECT_EQ(format_sweep_table(f.settings, f.rows), format_sweep_table(one.settings, one.rows));
+  (void)sweep_to(s, dir / "two.csv", 2);
+  EXPECT_EQ(read_file((dir / "two.csv").string()), text);
+  (void)sweep_to(s, dir / "s0.csv", 1, Shard{0, 2});
+  (void)sweep_to(s, dir / "s1.csv", 2, Shard{1, 2});
+  (void)merge_sweep_files({(dir / "s1.csv").string(), (dir / "s0.csv").string()}, (dir / "m.csv").string());
+  EXPECT_EQ(read_file((dir / "m.csv").string()), text);
+  // The settings: the initial PI, not a backlash's initial m, c_r, c_l.
+  EXPECT_FALSE(one.settings["adaptive"].contains("initial_deg"));
+  EXPECT_EQ(one.settings["adaptive"]["initial_pi"]["weights"], nlohmann::json(initial.weights));
+  const nlohmann::json doc = summarize_sweep(one.settings, one.rows, {});
+  EXPECT_EQ(doc["best"]["adaptive"]["final_pi"]["thresholds"], nlohmann::json(plant.thresholds));
+  EXPECT_FALSE(doc["best"]["adaptive"].contains("final_estimate_deg"));
+}
+
 TEST(Sweep, ReproducesThePapersFirstExperiment) {
   // Paper, IV.A (laprotek, 10 deg at 0.1 Hz): about 2 deg without compensation, 1 deg with
   // the exact inverse, 0.2 deg with the smooth inverse at zeta = 1, omega = 50 rad/s. A sweep
@@ -571,6 +748,50 @@ SweepSettings catheter_like_sweep() {
   return s;
 }
 
+TEST(Sweep, AServoSweepsSettingsHoldOnlyWhatItsRunsUse) {
+  // A position servo drives the plant: the scenario motor's load and integrator are in
+  // none of its runs, so neither in its settings nor its hash; a sweep of the motor keeps them.
+  SweepSettings s = catheter_like_sweep();
+  s.plants.clear();
+  const nlohmann::json base = settings_json(s);
+  EXPECT_FALSE(base.contains("backlash_plant"));
+  SweepSettings other = s;
+  other.setup.load = {0.002, 0.3};
+  other.setup.integrator.exponential = false;
+  other.setup.integrator.switch_steps = 8;
+  EXPECT_EQ(settings_hash(settings_json(other)), settings_hash(base));
+  SweepSettings motor = small_sweep();
+  const nlohmann::json m = settings_json(motor);
+  ASSERT_TRUE(m.contains("backlash_plant"));
+  motor.setup.load.coulomb_torque *= 2.0;
+  EXPECT_NE(settings_hash(settings_json(motor)), settings_hash(m));
+  // A journal written before, its settings still with the load: the same sweep, resumed to
+  // the same bytes (its rows written again under this head); another servo is another sweep.
+  const fs::path dir = scratch("servo-journal");
+  (void)sweep_to(s, dir / "whole.csv", 1);
+  const std::string whole = read_file((dir / "whole.csv").string());
+  nlohmann::json old = base;
+  old["backlash_plant"] = {{"load_inertia_kg_m2", 0.0}, {"coulomb_torque_Nm", 0.0}, {"integrator", "exponential"},
+                           {"switch_steps", 32}};
+  const std::size_t settings_at = whole.find("# settings: "), hash_end = whole.find('\n', whole.find("# settings_hash: "));
+  const std::size_t rows_at = whole.find("\n0,") + 1;
+  std::string journal = whole.substr(0, settings_at) + "# settings: " + old.dump() + "\n# settings_hash: " +
+                        settings_hash(old) + whole.substr(hash_end, rows_at - hash_end);
+  std::size_t at = rows_at;
+  for (int i = 0; i < 3; ++i) at = whole.find('\n', at) + 1;  // runs 0..2 done
+  journal += whole.substr(rows_at, at - rows_at);
+  put_file((dir / "r.csv.partial").string(), journal);
+  const SweepReport resumed = sweep_to(s, dir / "r.csv", 2, {}, true);
+  EXPECT_EQ(resumed.resumed, 3u);
+  EXPECT_EQ(read_file((dir / "r.csv").string()), whole);
+  SweepSettings bandwidth = s;
+  bandwidth.setup.servo = ServoParams::parse("bandwidth=5");
+  put_file((dir / "b.csv.partial").string(), journal);
+  EXPECT_NE(testing::error_message<UsageError>([&] { (void)sweep_to(bandwidth, dir / "b.csv", 1, {}, true); })
+                .find("is of a different sweep"),
+            std::string::npos);
+}
+
 TEST(Sweep, ManyPlantsRunEveryPointOnEachAndTheTableSurvivesShardsAndMerge) {
   const fs::path dir = scratch("plants");
   const SweepSettings s = catheter_like_sweep();
@@ -650,8 +871,14 @@ TEST(Sweep, APiInverseSweepsWithoutZhouAndRecordsItsModel) {
   const std::vector<SweepPoint> points = sweep_points(s);
   ASSERT_EQ(points.size(), 2u + 4u);
   EXPECT_LT(run_point(s, points[1]).metrics.max_error_deg, 1e-9);
+  // Online RLS estimates the PI's weights, gain and offset (AdaptiveSweep.APiInverses...);
+  // the PI plant (its own params) does not drift by a model: refused before the grid.
   s.adaptive = AdaptiveSweep{};
-  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("the inverse is a PI model"),
+  EXPECT_NO_THROW(s.validate());
+  s.adaptive->drift.kind = BacklashDrift::Kind::relaxation;
+  s.adaptive->drift.alpha = 0.1;
+  s.adaptive->drift.tau_s = 10.0;
+  EXPECT_NE(testing::error_message<UsageError>([&] { s.validate(); }).find("the plant model is a PI"),
             std::string::npos);
 }
 

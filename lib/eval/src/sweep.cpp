@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -17,12 +18,15 @@
 #include <tuple>
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include "cablelash/core/budget.hpp"
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
 #include "cablelash/core/problem.hpp"
@@ -32,6 +36,8 @@
 #include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/eval/sweep_summary.hpp"
+#include "sweep_summary_parts.hpp"
 
 namespace cablelash {
 
@@ -193,9 +199,16 @@ void SweepSettings::validate() const {
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
   if (adaptive) {
     adaptive->validate();
-    if (inverse_is_pi(setup))
-      throw UsageError("adaptive: the online RLS estimates a backlash's m, c_r, c_l; the inverse is a PI model: run "
-                       "the sweep without --adaptive rls");
+    // A PI inverse: RLS estimates its weights, gain and offset (its thresholds kept). What
+    // evaluate_adaptive refuses for every row is refused here once, before the grid.
+    if (setup.inverse_rate_pi)
+      throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a "
+                       "rate-dependent PI: run the sweep without --adaptive rls");
+    if (setup.inverse_pi && adaptive->drift.kind != BacklashDrift::Kind::none &&
+        std::holds_alternative<PiParams>(plant_model_params(setup)))
+      throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
+    if (!setup.inverse_pi && adaptive->options.initial_pi)
+      throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
     if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
       throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
   }
@@ -264,10 +277,14 @@ nlohmann::json settings_json(const SweepSettings& s) {
     for (const PlantModel& p : s.plants) doc["plants"].push_back(plant_json(p));
   }
   if (e.plant == PlantKind::backlash) {
-    doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
-                             {"coulomb_torque_Nm", e.load.coulomb_torque},
-                             {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
-                             {"switch_steps", e.integrator.switch_steps}};
+    // The scenario motor's load and its integrator, where the runs use them: a position
+    // servo (--servo) or an identified actuator (--actuator) drives the plant instead, so
+    // a sweep of either does not change (nor its hash) with --load or --integrator.
+    if (!e.servo && !e.actuator_model)
+      doc["backlash_plant"] = {{"load_inertia_kg_m2", e.load.inertia},
+                               {"coulomb_torque_Nm", e.load.coulomb_torque},
+                               {"integrator", e.integrator.exponential ? "exponential" : "rk4"},
+                               {"switch_steps", e.integrator.switch_steps}};
   if (e.actuator_model) {
     const ActuatorModel& m = *e.actuator_model;
     doc["actuator_model"] = {{"model", kActuatorModelName}, {"kp", m.kp},           {"ki", m.ki},
@@ -298,40 +315,82 @@ nlohmann::json settings_json(const SweepSettings& s) {
                       : nlohmann::json{{"kind", "relaxation"}, {"alpha", d.alpha}, {"tau_s", d.tau_s},
                                        {"reference_s", d.reference_s}, {"step_s", d.step_s}}},
         {"baselines", "fixed inverse of backlash_deg, RLS off"}};
+    if (e.inverse_pi) {
+      // RLS over the PI's weights, gain and offset: its initial estimate is a PI (the
+      // params' own unless --initial-params); a backlash sweep keeps its settings and hash.
+      doc["adaptive"].erase("initial_deg");
+      doc["adaptive"]["initial_pi"] = to_json(ModelParams{o.initial_pi.value_or(*e.inverse_pi)});
+      doc["adaptive"]["baselines"] = "fixed inverse of pi, RLS off";
+    }
   }
   return doc;
 }
 
 std::string settings_hash(const nlohmann::json& settings) { return content_hash(settings.dump()); }
 
-std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
-  std::vector<SweepPoint> points;
-  auto add = [&points](SweepPoint p) {
-    p.run = points.size();
-    points.push_back(p);
-  };
-  if (s.baseline_none) add({0, InverseKind::none, 0, 0, 0, -1, -1});
-  if (s.baseline_exact) add({0, InverseKind::exact, 0, 0, 0, -1, -1});
-  for (double k : s.zhou_k) add({0, InverseKind::zhou, k, 0, 0, -1, -1});
-  const std::vector<double> zs = s.zeta.values(s.spacing), ws = s.omega.values(s.spacing);
-  // λ outermost: each λ is a whole ζ × ω grid (a sweep without it: one pass, no λ).
-  const std::vector<double> lambdas = s.adaptive ? s.adaptive->forgetting : std::vector<double>{0.0};
-  for (std::size_t l = 0; l < lambdas.size(); ++l)
-    for (std::size_t i = 0; i < zs.size(); ++i)
-      for (std::size_t j = 0; j < ws.size(); ++j)
-        add({0, InverseKind::smooth, 0, zs[i], ws[j], static_cast<long>(i), static_cast<long>(j), lambdas[l],
-             s.adaptive ? static_cast<long>(l) : -1});
-  if (s.plants.empty()) return points;
-  // Every run on every plant, the plant outermost: each plant a whole table.
-  std::vector<SweepPoint> all;
-  all.reserve(points.size() * s.plants.size());
-  for (std::size_t p = 0; p < s.plants.size(); ++p)
-    for (SweepPoint q : points) {
-      q.run = all.size();
-      q.plant_index = static_cast<long>(p);
-      all.push_back(q);
+namespace {
+
+/// Settings written before a servo's or an identified actuator's sweep left out the
+/// scenario motor's load and integrator, which its runs never used: the same sweep.
+bool same_sweep_but_unused_load(const nlohmann::json& before, const nlohmann::json& now) {
+  if (now.contains("backlash_plant") || !before.contains("backlash_plant")) return false;
+  if (!now.contains("servo") && !now.contains("actuator_model")) return false;
+  nlohmann::json b = before;
+  b.erase("backlash_plant");
+  return b == now;
+}
+
+}  // namespace
+
+namespace {
+
+/// The runs of a sweep, each made when asked for (a grid of any size holds its axes only).
+class SweepGrid {
+ public:
+  explicit SweepGrid(const SweepSettings& s)
+      : zs_(s.zeta.values(s.spacing)), ws_(s.omega.values(s.spacing)),
+        lambdas_(s.adaptive ? s.adaptive->forgetting : std::vector<double>{0.0}), adaptive_(s.adaptive.has_value()),
+        plants_(s.plants.size()) {
+    if (s.baseline_none) baselines_.push_back({0, InverseKind::none, 0, 0, 0, -1, -1});
+    if (s.baseline_exact) baselines_.push_back({0, InverseKind::exact, 0, 0, 0, -1, -1});
+    for (double k : s.zhou_k) baselines_.push_back({0, InverseKind::zhou, k, 0, 0, -1, -1});
+    per_plant_ = baselines_.size() + lambdas_.size() * zs_.size() * ws_.size();
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return per_plant_ * std::max<std::size_t>(1, plants_); }
+  /// Run `run`: the baselines, then λ outermost, each λ a whole ζ × ω grid (ζ-major); with
+  /// many plants every run on each, the plant outermost.
+  [[nodiscard]] SweepPoint point(std::size_t run) const {
+    const std::size_t q = run % per_plant_;
+    SweepPoint p;
+    if (q < baselines_.size()) {
+      p = baselines_[q];
+    } else {
+      const std::size_t g = q - baselines_.size(), cells = zs_.size() * ws_.size();
+      const std::size_t l = g / cells, i = g % cells / ws_.size(), j = g % ws_.size();
+      p = {0, InverseKind::smooth, 0, zs_[i], ws_[j], static_cast<long>(i), static_cast<long>(j), lambdas_[l],
+           adaptive_ ? static_cast<long>(l) : -1};
     }
-  return all;
+    p.run = run;
+    if (plants_ > 0) p.plant_index = static_cast<long>(run / per_plant_);
+    return p;
+  }
+
+ private:
+  std::vector<double> zs_, ws_, lambdas_;
+  bool adaptive_ = false;
+  std::size_t plants_ = 0;
+  std::vector<SweepPoint> baselines_;
+  std::size_t per_plant_ = 0;
+};
+
+}  // namespace
+
+std::vector<SweepPoint> sweep_points(const SweepSettings& s) {
+  const SweepGrid grid(s);
+  std::vector<SweepPoint> points;
+  points.reserve(grid.size());
+  for (std::size_t run = 0; run < grid.size(); ++run) points.push_back(grid.point(run));
+  return points;
 }
 
 InverseOptions inverse_options(const SweepPoint& p) {
@@ -361,8 +420,12 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
       // drift); grid points: online RLS with the point's λ.
       AdaptiveOptions o = settings.adaptive->options;
       o.rls = point.forgetting_index >= 0;
-      if (o.rls) o.forgetting = point.forgetting;
-      else o.initial = settings.setup.backlash;
+      if (o.rls) {
+        o.forgetting = point.forgetting;
+      } else {
+        o.initial = settings.setup.backlash;
+        if (settings.setup.inverse_pi) o.initial_pi = settings.setup.inverse_pi;
+      }
       AdaptiveReport r = evaluate_adaptive(settings.setup, inverse_options(point), o, settings.adaptive->drift);
       row.metrics = r.run.metrics;
       if (o.rls) row.adaptive = r.stats;
@@ -373,6 +436,8 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
     } else {
       row.metrics = evaluate_metrics(settings.setup, inverse_options(point), true);
     }
+  } catch (const Cancelled&) {
+    throw;  // Ctrl-C (cancel.hpp) stops the sweep: not a failed run's row in the journal
   } catch (const SolverError& e) {
     static const std::regex flag("CV_[A-Z_]+");
     std::smatch m;
@@ -399,10 +464,25 @@ const std::vector<std::string> kSolverColumns = {
 // The adaptive sweep's columns: λ after the ζ/ω indices, the RLS counts and the final
 // estimate after the metrics.
 const std::vector<std::string> kLambdaColumns = {"lambda", "lambda_index"};
-const std::vector<std::string> kAdaptiveColumns = {
+const std::vector<std::string> kAdaptiveCountColumns = {
     "rls_updates", "offered", "accepted", "held_warmup", "held_covariance", "held_invalid", "held_change",
-    "covariance_resets", "final_m", "final_c_r_deg", "final_c_l_deg"};
-constexpr std::size_t kAdaptiveCounts = 8;  // of kAdaptiveColumns, then the final estimate's 3
+    "covariance_resets"};
+constexpr std::size_t kAdaptiveCounts = 8;
+
+/// The estimate in use at the end: a backlash's m, c_r, c_l, or a PI's w_1..w_K, g, d
+/// (the names of evaluate's estimates CSV, "final_" before them).
+std::vector<std::string> final_estimate_columns(const TableLayout& layout) {
+  if (layout.pi_terms == 0) return {"final_m", "final_c_r_deg", "final_c_l_deg"};
+  std::vector<std::string> c;
+  for (std::size_t i = 0; i < layout.pi_terms; ++i) c.push_back("final_w_" + std::to_string(i + 1));
+  c.push_back("final_g");
+  c.push_back("final_d");
+  return c;
+}
+
+std::size_t adaptive_column_count(const TableLayout& layout) {
+  return kAdaptiveCounts + (layout.pi_terms == 0 ? 3 : layout.pi_terms + 2);
+}
 
 std::vector<std::string> columns(const TableLayout& layout) {
   // A "_deg" name only where the quantity is in degrees (mm in, deg out: a catheter).
@@ -414,7 +494,10 @@ std::vector<std::string> columns(const TableLayout& layout) {
   c.insert(c.end(), {"status", out_deg ? "max_error_deg" : "max_error", out_deg ? "rms_error_deg" : "rms_error",
                      in_deg ? "max_tracking_deg" : "max_tracking", in_deg ? "peak_rate_deg_s" : "peak_rate",
                      "peak_torque_Nm", "saturation_fraction", "window_samples"});
-  if (layout.adaptive) c.insert(c.end(), kAdaptiveColumns.begin(), kAdaptiveColumns.end());
+  if (layout.adaptive) {
+    c.insert(c.end(), kAdaptiveCountColumns.begin(), kAdaptiveCountColumns.end());
+    for (std::string& name : final_estimate_columns(layout)) c.push_back(std::move(name));
+  }
   if (layout.plant == PlantKind::cable) c.insert(c.end(), kSolverColumns.begin(), kSolverColumns.end());
   c.push_back("message");
   return c;
@@ -489,7 +572,16 @@ std::string units_line(const TableLayout& layout) {
          "settle_s; an empty cell is not applicable (or the run failed: status)\n";
 }
 
-std::string adaptive_units_line() {
+std::string adaptive_units_line(const TableLayout& layout) {
+  if (layout.pi_terms > 0) {
+    const std::string& iu = layout.input_unit;
+    const std::string& ou = layout.output_unit;
+    return "# adaptive: lambda [-] forgetting factor per RLS update; rls_updates .. covariance_resets [-] counts "
+           "(docs/adaptive.md); final_w_1 .. final_w_" + std::to_string(layout.pi_terms) + ", final_g [" + ou + "/" +
+           iu + "], final_d [" + ou + "]: the inverse PI's weights (thresholds r_i as in the settings' pi), linear "
+           "gain and offset in use at the end (as evaluate's estimates CSV: w_i, g, d); baselines: the fixed inverse "
+           "of pi, RLS off\n";
+  }
   return "# adaptive: lambda [-] forgetting factor per RLS update; rls_updates .. covariance_resets [-] counts "
          "(docs/adaptive.md); final_m [-], final_c_r_deg, final_c_l_deg [deg]: the inverse's estimate at the end; "
          "baselines: the fixed inverse of backlash_deg, RLS off\n";
@@ -540,7 +632,7 @@ std::string sweep_file_head(const nlohmann::json& settings, std::size_t runs, co
   if (shard && shard->count > 1) head += "# shard: " + shard->to_string() + "\n";
   const TableLayout layout = TableLayout::of(settings);
   head += units_line(layout);
-  if (layout.adaptive) head += adaptive_units_line();
+  if (layout.adaptive) head += adaptive_units_line(layout);
   head += header_row(layout);
   return head;
 }
@@ -553,6 +645,15 @@ TableLayout TableLayout::of(const nlohmann::json& settings) {
     throw DataError("settings: no valid \"plant\"");
   }
   layout.adaptive = settings.contains("adaptive");
+  if (layout.adaptive && settings.contains("pi")) {
+    try {
+      layout.pi_thresholds = settings.at("pi").at("thresholds").get<std::vector<double>>();
+    } catch (const std::exception&) {
+      throw DataError("settings: \"pi\" needs \"thresholds\"");
+    }
+    layout.pi_terms = layout.pi_thresholds.size();
+    if (layout.pi_terms == 0) throw DataError("settings: \"pi\" has no thresholds");
+  }
   layout.plants = settings.contains("plants");
   if (settings.contains("units")) {
     try {
@@ -592,9 +693,17 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
         for (std::size_t x : {a.rls_updates, a.offered, a.accepted, a.held_warmup, a.held_covariance, a.held_invalid,
                               a.held_change, a.covariance_resets})
           line += std::to_string(x) + ",";
-        for (double x : {a.final_estimate.m, a.final_estimate.c_r, a.final_estimate.c_l}) line += format_number(x) + ",";
+        if (layout.pi_terms > 0) {
+          if (!a.final_pi || a.final_pi->weights.size() != layout.pi_terms)
+            throw DataError("sweep row: run " + std::to_string(p.run) + ": no final PI estimate of " +
+                            std::to_string(layout.pi_terms) + " weights");
+          for (double x : a.final_pi->weights) line += format_number(x) + ",";
+          line += format_number(a.final_pi->linear_gain) + "," + format_number(a.final_pi->offset) + ",";
+        } else {
+          for (double x : {a.final_estimate.m, a.final_estimate.c_r, a.final_estimate.c_l}) line += format_number(x) + ",";
+        }
       } else {
-        line += std::string(kAdaptiveColumns.size(), ',');
+        line += std::string(adaptive_column_count(layout), ',');
       }
     }
     if (plant == PlantKind::cable) {
@@ -604,7 +713,7 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
         line += std::to_string(x) + ",";
     }
   } else {
-    line += std::string(7 + (layout.adaptive ? kAdaptiveColumns.size() : 0) +
+    line += std::string(7 + (layout.adaptive ? adaptive_column_count(layout) : 0) +
                             (plant == PlantKind::cable ? kSolverColumns.size() : 0),
                         ',');
   }
@@ -612,23 +721,93 @@ std::string format_sweep_row(const SweepRow& row, const TableLayout& layout) {
   return line;
 }
 
+namespace {
+
+/// The lines of a file, read 64 KiB at a time (a table of any size is never held whole).
+class LineReader {
+ public:
+  explicit LineReader(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) == 0 && S_ISDIR(st.st_mode)) {
+      ::close(fd_);
+      throw InputError(path + ": is a directory, not a file");
+    }
+  }
+  ~LineReader() { ::close(fd_); }
+  LineReader(const LineReader&) = delete;
+  LineReader& operator=(const LineReader&) = delete;
+
+  /// The next line without its '\n' into `line`; false at the end. `whole` is false for a
+  /// last line without a line end.
+  bool next(std::string& line, bool& whole) {
+    line.clear();
+    for (;;) {
+      if (pos_ == end_) {
+        if (!fill()) {
+          whole = false;
+          return !line.empty();
+        }
+      }
+      const char* nl = static_cast<const char*>(std::memchr(buffer_ + pos_, '\n', end_ - pos_));
+      if (nl != nullptr) {
+        const std::size_t n = static_cast<std::size_t>(nl - (buffer_ + pos_));
+        line.append(buffer_ + pos_, n);
+        pos_ += n + 1;
+        whole = true;
+        return true;
+      }
+      line.append(buffer_ + pos_, end_ - pos_);
+      pos_ = end_;
+    }
+  }
+
+ private:
+  bool fill() {
+    for (;;) {
+      const ssize_t n = ::read(fd_, buffer_, sizeof buffer_);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw InputError(path_ + ": read failed: " + std::strerror(errno));
+      pos_ = 0;
+      end_ = static_cast<std::size_t>(n);
+      return n > 0;
+    }
+  }
+  std::string path_;
+  int fd_ = -1;
+  char buffer_[1 << 16];
+  std::size_t pos_ = 0, end_ = 0;
+};
+
+}  // namespace
+
 SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
-  const std::string text = read_file(path);
+  std::vector<SweepRow> rows;
+  SweepFile f = read_sweep_file(path, allow_torn_tail, [&rows](SweepRow&& r) { rows.push_back(std::move(r)); });
+  f.rows = std::move(rows);
+  return f;
+}
+
+SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const std::function<void(SweepRow&&)>& each) {
+  auto reader = std::make_unique<LineReader>(path);
   SweepFile f;
   f.path = path;
   std::size_t pos = 0, line_no = 0;
   bool have_header = false, have_hash = false, have_runs = false;
   std::vector<std::string> names, fields;
   auto bad = [&](const std::string& what) { return DataError(path + ":" + std::to_string(line_no) + ": " + what); };
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
+  std::string text_line;
+  bool whole = true;
+  while (reader->next(text_line, whole)) {
     ++line_no;
-    if (nl == std::string::npos) {
+    if (!whole) {
       if (!allow_torn_tail) throw bad("the last line is incomplete (no line end): a sweep that was killed? (--resume)");
       f.torn_tail = true;
       break;
     }
-    std::string_view line(text.data() + pos, nl - pos);
+    std::string_view line(text_line);
+    const std::size_t nl = pos + text_line.size();
     if (line.ends_with('\r')) line.remove_suffix(1);  // a table that went through a CRLF editor or transfer
     pos = nl + 1;
     f.complete_bytes = pos;  // everything up to here is whole lines
@@ -721,12 +900,22 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
         AdaptiveStats a;
         std::size_t* counts[] = {&a.rls_updates, &a.offered, &a.accepted, &a.held_warmup, &a.held_covariance,
                                  &a.held_invalid, &a.held_change, &a.covariance_resets};
-        double* estimate[] = {&a.final_estimate.m, &a.final_estimate.c_r, &a.final_estimate.c_l};
         std::size_t given = 0;
         for (std::size_t i = 0; i < kAdaptiveCounts; ++i) given += count(c++, *counts[i]) ? 1 : 0;
-        for (double* x : estimate) given += number(c++, *x) ? 1 : 0;
-        if (given != 0 && given != kAdaptiveColumns.size())
-          throw bad("the RLS columns (rls_updates .. final_c_l_deg) are partly empty");
+        if (f.layout.pi_terms > 0) {
+          PiParams pi;
+          pi.thresholds = f.layout.pi_thresholds;
+          pi.weights.resize(f.layout.pi_terms);
+          for (double& w : pi.weights) given += number(c++, w) ? 1 : 0;
+          given += number(c++, pi.linear_gain) ? 1 : 0;
+          given += number(c++, pi.offset) ? 1 : 0;
+          a.final_pi = std::move(pi);
+        } else {
+          double* estimate[] = {&a.final_estimate.m, &a.final_estimate.c_r, &a.final_estimate.c_l};
+          for (double* x : estimate) given += number(c++, *x) ? 1 : 0;
+        }
+        if (given != 0 && given != adaptive_column_count(f.layout))
+          throw bad("the RLS columns (rls_updates .. " + names[c - 1] + ") are partly empty");
         if (given != 0) row.adaptive = a;
       }
       if (f.layout.plant == PlantKind::cable) {
@@ -738,8 +927,9 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
       }
     }
     row.message = fields.back();
-    f.rows.push_back(std::move(row));
+    each(std::move(row));
   }
+  f.header = have_header;
   if (!have_header) {
     if (allow_torn_tail && !f.settings.is_null()) return f;  // killed while writing the head
     throw DataError(path + ": not a cablelash sweep table (no header row)");
@@ -782,122 +972,224 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
   SweepReport report;
   report.settings = settings_json(settings);
   report.hash = settings_hash(report.settings);
-  const std::vector<SweepPoint> points = sweep_points(settings);
+  const SweepGrid grid(settings);
+  const std::size_t total = grid.size();
   const TableLayout layout = TableLayout::of(report.settings);
-  const std::optional<Shard> shard =
-      request.shard.count > 1 ? std::optional<Shard>(request.shard) : std::nullopt;
+  const Shard& me = request.shard;
+  const std::optional<Shard> shard = me.count > 1 ? std::optional<Shard>(me) : std::nullopt;
   auto same_shard = [&](const std::optional<Shard>& s) {
-    const Shard a = s.value_or(Shard{}), b = shard.value_or(Shard{});
-    return a.index == b.index && a.count == b.count;
+    const Shard x = s.value_or(Shard{}), y = shard.value_or(Shard{});
+    return x.index == y.index && x.count == y.count;
+  };
+  const std::string head = sweep_file_head(report.settings, total, shard);
+  // This shard's runs, in run order: me.index, me.index + N, ...
+  const std::size_t mine = me.index < total ? (total - me.index + me.count - 1) / me.count : 0;
+
+  // Every row goes through here, in run order: the table (the journal, or the spool of an
+  // output that has none), the summary's running reductions, the rows kept for callers.
+  std::optional<SweepSummarizer> summary;
+  if (request.summary) summary.emplace(report.settings, *request.summary, request.keep_best);
+  std::function<void(std::string_view)> write_line;
+  auto take = [&](const SweepRow& r) {
+    if (summary) summary->add(r);
+    if (request.keep_rows) report.rows.push_back(r);
+    ++report.runs;
+    if (!r.ok()) ++report.failed;
   };
 
-  std::map<std::size_t, SweepRow> done;
+  // Bounds before work: the table is on disk (the journal, then its copy at the end; or
+  // the spool of stdout in the temporary folder), so the grid's size is bounded by the
+  // free space there, checked with rows of the longest numbers this layout writes.
+  {
+    SweepRow widest;
+    widest.point = {total, InverseKind::smooth, 0.0, 0.12345678901234567, 0.12345678901234567,
+                    1000000, 1000000, 0.12345678901234567, 1000000, 1000000};
+    for (double* x : {&widest.metrics.max_error_deg, &widest.metrics.rms_error_deg, &widest.metrics.max_tracking_deg,
+                      &widest.metrics.peak_rate_deg_s, &widest.metrics.peak_torque_Nm, &widest.metrics.saturation_fraction})
+      *x = 0.12345678901234567;
+    widest.metrics.window_samples = 100000000;
+    if (layout.adaptive) {
+      AdaptiveStats a;
+      a.rls_updates = a.offered = a.accepted = a.held_warmup = a.held_covariance = a.held_invalid = a.held_change =
+          a.covariance_resets = 100000000;
+      a.final_estimate = {0.12345678901234567, 0.12345678901234567, 0.12345678901234567};
+      if (layout.pi_terms > 0)
+        a.final_pi = PiParams{layout.pi_thresholds, std::vector<double>(layout.pi_terms, 0.12345678901234567),
+                              0.12345678901234567, 0.12345678901234567};
+      widest.adaptive = a;
+    }
+    if (layout.plant == PlantKind::cable) widest.metrics.solver = CvodeStats{100000000, 100000000, 100000000, 100000000,
+                                                                            100000000, 100000000, 100000000};
+    const double row_bytes = static_cast<double>(format_sweep_row(widest, layout).size());
+    const std::string journal_at = beside(request.output, ".partial");
+    const std::string folder = journal_at.empty()
+                                   ? std::filesystem::temp_directory_path().string()
+                                   : std::filesystem::absolute(request.output).parent_path().string();
+    const double copies = journal_at.empty() ? 1.0 : 2.0;
+    const double need = (static_cast<double>(head.size()) + static_cast<double>(mine) * row_bytes) * copies;
+    struct statvfs fs {};
+    if (::statvfs(folder.c_str(), &fs) == 0) {
+      const double free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+      if (need > free_bytes)
+        throw OutputError(std::string(journal_at.empty() ? "-o " + quote_for_message(request.output, 200) + ": the table spooled in "
+                                                         : "-o " + quote_for_message(request.output, 200) + ": the table in ") +
+                          quote_for_message(folder, 200) + " needs about " + bytes_for_message(need) + " (" +
+                          std::to_string(mine) + " rows of up to " + message_number(row_bytes) + " B" +
+                          (journal_at.empty() ? "" : ", the journal and its copy at the end") + "), and " +
+                          bytes_for_message(free_bytes) + " are free there: a smaller grid (--zeta, --omega" +
+                          (layout.adaptive ? ", --forgetting" : "") + ") or --shard I/N");
+    }
+  }
+
+  // Rows already done: `in_order` of them (this shard's first runs, in run order, in the
+  // journal as the table has them) and `held` ones out of order (a journal of a version
+  // that wrote rows in completion order), each written again in its place.
+  std::size_t in_order = 0;
+  std::map<std::size_t, SweepRow> held;
   // A journal goes beside a file; stdout, devices and FIFOs get none (and cannot resume).
   const std::string journal_path = beside(request.output, ".partial");
-  const bool to_stdout = journal_path.empty();
   Journal* journal = nullptr;
-  if (to_stdout) {
+  if (journal_path.empty()) {
     if (request.resume) throw FieldError(Problem{"resume", "", "needs an output file, not stdout or a device"});
     out.check();
+    // The table goes to an unnamed temporary file and from there to the output at commit.
+    std::FILE* spool = std::tmpfile();
+    const int fd = spool != nullptr ? ::dup(::fileno(spool)) : -1;
+    if (spool != nullptr) std::fclose(spool);
+    if (fd < 0) throw OutputError(request.output + ": cannot make a temporary file for the table: " + std::strerror(errno));
+    out.set_from_fd(request.output, fd, true);
+    write_line = [fd, path = request.output](std::string_view text) {
+      while (!text.empty()) {
+        const ssize_t n = ::write(fd, text.data(), text.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw OutputError(path + ": cannot write the table's temporary file: " + std::strerror(errno));
+        text.remove_prefix(static_cast<std::size_t>(n));
+      }
+    };
+    write_line(head);
   } else {
     journal = &out.journal(journal_path, "the journal (-o + .partial)", kSweepTableMarker);
     out.check();  // the journal with the outputs and inputs, before any run
+    write_line = [journal](std::string_view text) { journal->append(text); };
     std::error_code ec;
     const bool have_journal = journal->exists();
     const bool have_output = std::filesystem::exists(request.output, ec);
-    auto adopt = [&](const SweepFile& f, const std::string& what) {
-      if (f.hash != report.hash)
+    // A table or journal to continue from: read twice, rows never all held. First whether
+    // its rows are this shard's first runs in order, then the rows themselves.
+    auto adopt = [&](const std::string& path, const std::string& what, bool allow_torn, bool carry) -> SweepFile {
+      std::size_t expected = me.index;
+      bool ordered = true;
+      std::optional<std::size_t> foreign;
+      SweepFile f = read_sweep_file(path, allow_torn, [&](SweepRow&& r) {
+        if (!me.holds(r.point.run) && !foreign) foreign = r.point.run;
+        if (ordered && r.point.run == expected) expected += me.count;
+        else ordered = false;
+      });
+      if (!f.header) return f;
+      // A journal of the same sweep whose settings still held the unused load: its rows
+      // are this sweep's, written again under this head (held, as out of order).
+      if (f.hash != report.hash && same_sweep_but_unused_load(f.settings, report.settings)) ordered = false;
+      else if (f.hash != report.hash)
         throw UsageError(what + " is of a different sweep (settings hash " + f.hash + ", this sweep " + report.hash +
                          "): remove it or run without resuming");
       if (!same_shard(f.shard))
         throw UsageError(what + " is shard " + f.shard.value_or(Shard{}).to_string() + ", this run is shard " +
-                         request.shard.to_string());
-      for (const SweepRow& r : f.rows) {
-        if (!request.shard.holds(r.point.run))
-          throw DataError(what + ": run " + std::to_string(r.point.run) + " is not in shard " + request.shard.to_string());
-        done.emplace(r.point.run, r);  // a duplicate (same settings: same row) counts once
-      }
+                         me.to_string());
+      if (foreign)
+        throw DataError(what + ": run " + std::to_string(*foreign) + " is not in shard " + me.to_string());
+      (void)read_sweep_file(path, allow_torn, [&](SweepRow&& r) {
+        if (ordered) {
+          if (carry) journal->append(format_sweep_row(r, layout));
+          take(r);
+          ++in_order;
+        } else {
+          held.emplace(r.point.run, std::move(r));  // a duplicate (same settings: same row) counts once
+        }
+      });
+      report.resumed = ordered ? in_order : held.size();
+      return f;
     };
     if (request.resume && have_journal) {
       SweepFile f;
       try {
-        f = read_sweep_file(journal_path, true);
+        f = adopt(journal_path, journal_path, true, false);
       } catch (const DataError& e) {
         throw DataError(std::string(e.what()) + "; this journal cannot be resumed: delete " + journal_path +
                         " to start the sweep over");
       }
-      if (f.settings.is_null() || f.complete_bytes == 0) {
-        journal->start(sweep_file_head(report.settings, points.size(), shard));  // killed before its head
-      } else {
-        adopt(f, journal_path);
-        if (f.torn_tail) report.torn_dropped = 1;
-        journal->resume_at(f.complete_bytes);
-      }
+      if (f.header && f.torn_tail) report.torn_dropped = 1;
+      if (!f.header || in_order == 0) journal->start(head);  // killed in its head, or rows to write again in order
+      else journal->resume_at(f.complete_bytes);
     } else {
-      if (request.resume && have_output) adopt(read_sweep_file(request.output, false), request.output);
-      journal->start(sweep_file_head(report.settings, points.size(), shard));
+      journal->start(head);
       // Rows of a finished table being resumed: carried into the new journal.
-      for (const auto& [run, row] : done) journal->append(format_sweep_row(row, layout));
+      if (request.resume && have_output) (void)adopt(request.output, request.output, false, true);
     }
+    out.set_from_fd(request.output, journal->fd());
   }
-  report.resumed = done.size();
 
-  std::vector<SweepPoint> pending;
-  std::size_t mine = 0;
-  for (const SweepPoint& p : points) {
-    if (!request.shard.holds(p.run)) continue;
-    ++mine;
-    if (done.count(p.run) == 0) pending.push_back(p);
-  }
-  std::vector<SweepRow> fresh(pending.size());
-  std::mutex mutex;
-  std::size_t finished = done.size();
-  std::exception_ptr write_error;
+  // The held rows go in their place among the new ones.
+  auto flush_held_before = [&](std::size_t run) {
+    while (!held.empty() && held.begin()->first < run) {
+      write_line(format_sweep_row(held.begin()->second, layout));
+      take(held.begin()->second);
+      held.erase(held.begin());
+    }
+  };
+  std::size_t finished = report.resumed;
   const auto start = std::chrono::steady_clock::now();
   const int threads = request.threads == 0 ? tbb::task_arena::automatic : static_cast<int>(request.threads);
   tbb::task_arena arena(threads);
   report.threads = static_cast<unsigned>(arena.max_concurrency());
   if (request.progress) request.progress(finished, mine);
+  // A pipeline: the runs in order, evaluated in parallel, written in order. At most
+  // `window` rows are in flight or finished and waiting for an earlier one: the reorder
+  // window, bounded whatever the grid's size (docs/sweep.md).
+  const std::size_t window = 8 * static_cast<std::size_t>(std::max(1u, report.threads));
+  std::size_t next = me.index + in_order * me.count;
+  struct Finished {
+    SweepRow row;
+    std::string line;
+  };
   arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, pending.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            fresh[i] = run_point(settings, pending[i]);
-            const std::string line = format_sweep_row(fresh[i], layout);
-            std::lock_guard<std::mutex> lock(mutex);
-            try {
-              if (journal && !write_error) journal->append(line);
-            } catch (...) {
-              write_error = std::current_exception();
-            }
-            ++finished;
-            if (request.progress) request.progress(finished, mine);
-          }
-        },
-        tbb::simple_partitioner());
+    tbb::parallel_pipeline(
+        window,
+        tbb::make_filter<void, SweepPoint>(tbb::filter_mode::serial_in_order,
+                                           [&](tbb::flow_control& fc) {
+                                             while (next < total && held.count(next) != 0) next += me.count;
+                                             if (next >= total) {
+                                               fc.stop();
+                                               return SweepPoint{};
+                                             }
+                                             const SweepPoint p = grid.point(next);
+                                             next += me.count;
+                                             return p;
+                                           }) &
+            tbb::make_filter<SweepPoint, std::shared_ptr<Finished>>(
+                tbb::filter_mode::parallel,
+                [&](const SweepPoint& p) {
+                  auto f = std::make_shared<Finished>();
+                  f->row = run_point(settings, p);
+                  f->line = format_sweep_row(f->row, layout);
+                  return f;
+                }) &
+            tbb::make_filter<std::shared_ptr<Finished>, void>(tbb::filter_mode::serial_in_order,
+                                                              [&](const std::shared_ptr<Finished>& f) {
+                                                                flush_held_before(f->row.point.run);
+                                                                write_line(f->line);
+                                                                take(f->row);
+                                                                ++report.ran;
+                                                                ++finished;
+                                                                if (request.progress) request.progress(finished, mine);
+                                                              }));
   });
-  if (write_error) std::rethrow_exception(write_error);
+  flush_held_before(total);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.ran = pending.size();
-  // The rows in run order, one copy: `fresh` is in run order already (pending is), the
-  // resumed ones are merged in (a grid's rows were held three times: 1.75 kB a row).
-  if (done.empty()) {
-    report.rows = std::move(fresh);
-  } else {
-    report.rows.reserve(done.size() + fresh.size());
-    auto f = fresh.begin();
-    for (auto& [run, row] : done) {
-      for (; f != fresh.end() && f->point.run < run; ++f) report.rows.push_back(std::move(*f));
-      report.rows.push_back(std::move(row));
-    }
-    for (; f != fresh.end(); ++f) report.rows.push_back(std::move(*f));
-    done.clear();
+  if (summary) {
+    report.summary = summary->summary();
+    if (request.keep_best > 0) report.kept_rows = summary->kept_rows();
   }
-  fresh = {};
-
-  out.set(request.output, whole_table(report.settings, points.size(), shard, report.rows));
-  return report;  // the caller's commit puts the table in place and removes the journal
+  return report;  // the caller's commit copies the table into place and removes the journal
 }
 
 // ---------------------------------------------------------------- merge
@@ -1028,6 +1320,12 @@ nlohmann::json to_json(const SweepRow& row) {
                      {"covariance_resets", a.covariance_resets},
                      {"final_estimate_deg", {{"m", a.final_estimate.m}, {"c_r", a.final_estimate.c_r},
                                              {"c_l", a.final_estimate.c_l}}}};
+    if (a.final_pi) {
+      // The inverse is the PI: m, c_r, c_l were never estimated (as evaluate's stats say it).
+      j["adaptive"].erase("final_estimate_deg");
+      j["adaptive"]["final_pi"] = {{"thresholds", a.final_pi->thresholds}, {"weights", a.final_pi->weights},
+                                   {"linear_gain", a.final_pi->linear_gain}, {"offset", a.final_pi->offset}};
+    }
   }
   else j["message"] = row.message;
   return j;
@@ -1072,23 +1370,73 @@ void label_metric_units(nlohmann::json& m, const std::string& iu, const std::str
   m["units"] = {{"error", ou}, {"tracking", iu}, {"rate", iu + "/s"}};
 }
 
+nlohmann::json summary_row_json(const SweepRow& r, const TableLayout& layout) {
+  nlohmann::json j = to_json(r);
+  if (j.contains("metrics")) label_metric_units(j["metrics"], layout.input_unit, layout.output_unit);
+  if (layout.output_unit != "deg" && j.contains("zhou_k_s_per_deg")) {
+    j["zhou_k_s_per_output_unit"] = j["zhou_k_s_per_deg"];
+    j.erase("zhou_k_s_per_deg");
+  }
+  return j;
+}
+
+std::string summary_metric(const SweepObjective& objective, const TableLayout& layout) {
+  return std::string(objective.rms ? "rms_error" : "max_error") + (layout.output_unit == "deg" ? "_deg" : "");
+}
+
+nlohmann::json summary_frame(const nlohmann::json& settings, const SweepObjective& objective) {
+  const TableLayout layout = TableLayout::of(settings);
+  const std::string& iu = layout.input_unit;
+  const bool many = layout.plants;
+  auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
+  nlohmann::json objective_json = {{"metric", summary_metric(objective, layout)},
+                                   {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
+                                                    {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
+                                                    {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
+  if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
+  if (iu != "deg") {
+    // The drive's rate limit is in the input's unit per second (mm/s for a tendon).
+    nlohmann::json& c = objective_json["constraints"];
+    c["max_rate"] = c["max_rate_deg_s"];
+    c.erase("max_rate_deg_s");
+    c["units"] = {{"max_rate", iu + "/s"}};
+  }
+  nlohmann::json doc = {
+      {"schema_version", 1},
+      {"settings_hash", settings_hash(settings)},
+      {"settings", settings},
+      {"provenance", provenance_to_json(sweep_provenance(settings))},
+      {"objective", objective_json},
+      {"best", nullptr},
+      {"baselines", nlohmann::json::array()}};
+  if (many) {
+    doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
+    for (const nlohmann::json& p : settings.at("plants")) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
+  }
+  // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
+  try {
+    const nlohmann::json& g = settings.at("grid");
+    const Spacing spacing = parse_spacing(g.at("spacing").get<std::string>());
+    auto axis = [&](const char* key) {
+      const nlohmann::json& a = g.at(key);
+      return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
+    };
+    doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
+    if (g.contains("lambda")) doc["grid"]["lambda"] = g.at("lambda").get<std::vector<double>>();
+  } catch (const std::exception& e) {
+    throw DataError(std::string("sweep settings: grid: ") + e.what());
+  }
+  return doc;
+}
+
 nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector<SweepRow>& rows,
                                const SweepObjective& objective) {
   objective.validate();
   const TableLayout layout = TableLayout::of(settings);
   const std::string& iu = layout.input_unit;
   const std::string& ou = layout.output_unit;
-  const std::string metric = std::string(objective.rms ? "rms_error" : "max_error") + (ou == "deg" ? "_deg" : "");
-  auto limit = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(nullptr); };
-  auto row_json = [&](const SweepRow& r) {
-    nlohmann::json j = to_json(r);
-    if (j.contains("metrics")) label_metric_units(j["metrics"], iu, ou);
-    if (ou != "deg" && j.contains("zhou_k_s_per_deg")) {
-      j["zhou_k_s_per_output_unit"] = j["zhou_k_s_per_deg"];
-      j.erase("zhou_k_s_per_deg");
-    }
-    return j;
-  };
+  const std::string metric = summary_metric(objective, layout);
+  auto row_json = [&](const SweepRow& r) { return summary_row_json(r, layout); };
   // A candidate is a run, or with many plants a point over all of them (feasible on
   // each, its value the worst plant's or the mean).
   const bool many = layout.plants;
@@ -1175,45 +1523,9 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
       best_outcome = o;
     }
   }
-  nlohmann::json objective_json = {{"metric", metric},
-                                   {"constraints", {{"max_saturation_fraction", limit(objective.max_saturation_fraction)},
-                                                    {"max_rate_deg_s", limit(objective.max_rate_deg_s)},
-                                                    {"max_torque_Nm", limit(objective.max_torque_Nm)}}}};
-  if (many) objective_json["over_plants"] = objective.mean_over_plants ? "mean" : "worst";
-  if (iu != "deg") {
-    // The drive's rate limit is in the input's unit per second (mm/s for a tendon).
-    nlohmann::json& c = objective_json["constraints"];
-    c["max_rate"] = c["max_rate_deg_s"];
-    c.erase("max_rate_deg_s");
-    c["units"] = {{"max_rate", iu + "/s"}};
-  }
-  nlohmann::json doc = {
-      {"schema_version", 1},
-      {"settings_hash", settings_hash(settings)},
-      {"settings", settings},
-      {"provenance", provenance_to_json(sweep_provenance(settings))},
-      {"objective", objective_json},
-      {"counts", {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
-                  {"feasible_grid_points", feasible}}},
-      {"best", nullptr},
-      {"baselines", nlohmann::json::array()}};
-  if (many) {
-    doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
-    for (const nlohmann::json& p : plants) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
-  }
-  // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
-  try {
-    const nlohmann::json& g = settings.at("grid");
-    const Spacing spacing = parse_spacing(g.at("spacing").get<std::string>());
-    auto axis = [&](const char* key) {
-      const nlohmann::json& a = g.at(key);
-      return GridAxis{a.at("lo").get<double>(), a.at("hi").get<double>(), a.at("n").get<std::size_t>()}.values(spacing);
-    };
-    doc["grid"] = {{"zeta", axis("zeta")}, {"omega_rad_s", axis("omega_rad_s")}, {"spacing", to_string(spacing)}};
-    if (g.contains("lambda")) doc["grid"]["lambda"] = g.at("lambda").get<std::vector<double>>();
-  } catch (const std::exception& e) {
-    throw DataError(std::string("sweep settings: grid: ") + e.what());
-  }
+  nlohmann::json doc = summary_frame(settings, objective);
+  doc["counts"] = {{"runs", rows.size()}, {"ok", ok}, {"failed", rows.size() - ok}, {"failures", failures},
+                   {"feasible_grid_points", feasible}};
   if (best != nullptr) {
     doc["best"] = row_json(*best_outcome.decisive);
     if (many) doc["best"]["over_plants"] = over_plants(*best, best_outcome);
