@@ -17,6 +17,7 @@ struct MergeArgs {
   std::vector<std::string> inputs;
   std::string output;
   ObjectiveArgs objective;
+  double max_memory_bytes = 0.0;  //!< [bytes] --max-memory
   bool quiet = false;
 };
 
@@ -27,9 +28,13 @@ void run_merge(const MergeArgs& a) {
   out.declare(a.output, "-o");
   out.declare(a.objective.summary, "--summary");
   out.check();
-  const MergeReport r = merge_sweep_files(a.inputs, a.output, out);
-  if (!a.objective.summary.empty()) {
-    nlohmann::json doc = summarize_sweep(r.settings, r.rows, objective);
+  // Rows stream from the shards to the table and the summary's running reductions.
+  const bool summarize = !a.objective.summary.empty();
+  const MergeReport r = merge_sweep_files(a.inputs, a.output, out,
+                                          summarize ? std::optional<SweepObjective>(objective) : std::nullopt,
+                                          a.max_memory_bytes);
+  if (summarize) {
+    nlohmann::json doc = r.summary;
     doc["tool"] = "cablelash merge";
     doc["version"] = kVersion;
     doc["table"] = a.output;
@@ -38,7 +43,7 @@ void run_merge(const MergeArgs& a) {
   }
   out.commit();
   if (!a.quiet)
-    std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.rows.size() << " runs -> " << quote_for_message(a.output, 200)
+    std::cerr << "cablelash merge: " << r.shards << " shard files, " << r.runs << " runs -> " << quote_for_message(a.output, 200)
               << "\n";
 }
 
@@ -53,10 +58,11 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("shards", args->inputs, "shard tables (from sweep --shard I/N)")->required();
   cmd->add_option("-o,--output", args->output, "merged table CSV ('-' = stdout)")->required();
   add_objective_options(cmd, args->objective);
+  add_max_memory_option(*cmd, args->max_memory_bytes);
   cmd->add_flag("-q,--quiet", args->quiet, "no messages but errors");
   cmd->callback([args] {
     run_with_flags({{"max_saturation_fraction", "--max-saturation-fraction"}, {"max_rate_deg_s", "--max-rate"},
-                    {"max_torque_Nm", "--max-torque"}},
+                    {"max_torque_Nm", "--max-torque"}, {"max_memory_bytes", "--max-memory"}},
                    [&] { run_merge(*args); });
   });
 }

@@ -11,3 +11,8 @@ add_test(NAME e2e.merge.shards_equal_the_whole_sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/sweep_merge.sh $<TARGET_FILE:cablelash>
           ${PROJECT_SOURCE_DIR}/data/params/laprotek.json ${CMAKE_CURRENT_BINARY_DIR}/e2e/sweep_merge)
 set_tests_properties(e2e.merge.shards_equal_the_whole_sweep PROPERTIES TIMEOUT 600)
+# Rows stream: the peak memory of merging a 150 x 150 grid's shards is that of a 15 x 15 one.
+add_test(NAME e2e.merge.memory_does_not_grow_with_the_rows
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/merge_streams_rows.sh $<TARGET_FILE:cablelash>
+          ${PROJECT_SOURCE_DIR}/data/params/laprotek.json ${CMAKE_CURRENT_BINARY_DIR}/e2e/merge_streams_rows)
+set_tests_properties(e2e.merge.memory_does_not_grow_with_the_rows PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

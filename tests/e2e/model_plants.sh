@@ -61,6 +61,19 @@ assert [p["model"] for p in over["plants"]] == ["pi", "pi", "backlash"]
 assert d["best"]["metrics"]["units"] == {"error": "deg", "tracking": "mm", "rate": "mm/s"}
 assert len(d["provenance"]["plant_params_hashes"]) == 3
 PY
+# Its two shards merged: the same table and best; the summary over plants holds every row,
+# counted against --max-memory (refused before any output).
+for i in 0 1; do
+  run sweep --params bl_a.json --servo bandwidth=20 --plant params:pi_a.json,params:pi_b.json,params:bl_a.json \
+      "${desired[@]}" --zeta 0.7:1.4:2 --omega 20:80:2 --shard $i/2 -o s$i.csv -q
+done
+run merge s1.csv s0.csv -o sm.csv --summary sm.json -q
+cmp -s sm.csv s.csv || fail "the merged shards of the sweep over plants differ from its table"
+python3 -c "import json,sys; a,b=(json.load(open(f))['best'] for f in sys.argv[1:]); sys.exit(a != b)" s.json sm.json ||
+  fail "the merge's best over plants differs from the sweep's"
+"$bin" merge s0.csv s1.csv -o big.csv --summary big.json --max-memory 1k 2> big.err
+[ $? -eq 2 ] && grep -q -- "--max-memory" big.err && grep -q "rows x 1200 B" big.err && [ ! -e big.csv ] ||
+  fail "merge over plants past --max-memory: $(cat big.err)"
 # A PI inverse sweep: no zhou (refused when asked for), the model recorded.
 run sweep --params pi_a.json --servo ideal "${desired[@]}" --zeta 1:1:1 --omega 50:50:1 -o p.csv -q
 grep -q '"model":"pi"' p.csv || fail "the PI sweep's settings do not record its model"

@@ -144,8 +144,14 @@ TEST(Sweep, TheTableIsTheSameWhateverTheThreadsAndShards) {
   }
   EXPECT_NE(read_file(shards[1]).find("# shard: 1/3\n"), std::string::npos);
   const MergeReport m = merge_sweep_files({shards[2], shards[0], shards[1]}, (dir / "merged.csv").string());
-  EXPECT_EQ(m.rows.size(), 13u);
+  EXPECT_EQ(m.runs, 13u);
   EXPECT_EQ(read_file((dir / "merged.csv").string()), text);
+  // The merge's streamed summary is summarize_sweep over the whole sweep's rows held.
+  OutputSet merged;
+  for (const std::string& shard : shards) merged.add_input(shard, "the shard");
+  const SweepObjective objective;
+  const MergeReport ms = merge_sweep_files(shards, "", merged, objective);
+  EXPECT_EQ(ms.summary, summarize_sweep(one.settings, one.rows, objective));
   // The table reads back as it was written.
   const SweepFile f = read_sweep_file((dir / "one.csv").string(), false);
   ASSERT_EQ(f.rows.size(), 13u);
@@ -182,6 +188,10 @@ TEST(Sweep, MergeRefusesGapsDuplicatesAndShardsOfOtherSweeps) {
   const std::string tampered = (dir / "tampered.csv").string();
   put_file(tampered, text);
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("does not belong to shard 0/3"), std::string::npos);
+  // A row twice in its own shard's file.
+  text = read_file(shards[0]);
+  put_file(tampered, text + text.substr(text.rfind('\n', text.size() - 2) + 1));
+  EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("twice (duplicate grid point)"), std::string::npos);
   // Edited settings no longer match their hash.
   std::string edited = read_file(shards[0]);
   edited.replace(edited.find("\"settle_s\":1"), 12, "\"settle_s\":2");

@@ -788,17 +788,48 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail) {
   return f;
 }
 
-SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const std::function<void(SweepRow&&)>& each) {
-  auto reader = std::make_unique<LineReader>(path);
-  SweepFile f;
-  f.path = path;
+namespace {
+
+/// A sweep table read one row at a time (the parser of read_sweep_file): head() reads the
+/// `#` lines and the header row, next() each row in file order, so that merge reads its
+/// shards side by side, each in bounded memory.
+class SweepTableReader {
+ public:
+  SweepTableReader(const std::string& path, bool allow_torn_tail)
+      : reader_(std::make_unique<LineReader>(path)), path_(path), allow_torn_tail_(allow_torn_tail) {
+    f_.path = path;
+  }
+  /// Up to the header row (DataError as read_sweep_file).
+  const SweepFile& head() {
+    SweepRow unused;
+    if (!have_header && !ended_) (void)step(unused, true);
+    return f_;
+  }
+  /// The next row in file order; false at the end (the file checked whole there).
+  bool next(SweepRow& row) { return !ended_ && step(row, false); }
+  [[nodiscard]] SweepFile& file() noexcept { return f_; }
+
+ private:
+  bool step(SweepRow& row, bool head_only);
+
+  std::unique_ptr<LineReader> reader_;
+  std::string path_;
+  bool allow_torn_tail_ = false;
+  bool ended_ = false;
+  SweepFile f_;
   std::size_t pos = 0, line_no = 0;
   bool have_header = false, have_hash = false, have_runs = false;
   std::vector<std::string> names, fields;
-  auto bad = [&](const std::string& what) { return DataError(path + ":" + std::to_string(line_no) + ": " + what); };
   std::string text_line;
+};
+
+bool SweepTableReader::step(SweepRow& row, bool head_only) {
+  const std::string& path = path_;
+  const bool allow_torn_tail = allow_torn_tail_;
+  SweepFile& f = f_;
+  auto bad = [&](const std::string& what) { return DataError(path + ":" + std::to_string(line_no) + ": " + what); };
   bool whole = true;
-  while (reader->next(text_line, whole)) {
+  while (reader_->next(text_line, whole)) {
     ++line_no;
     if (!whole) {
       if (!allow_torn_tail) throw bad("the last line is incomplete (no line end): a sweep that was killed? (--resume)");
@@ -848,11 +879,13 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const s
       if (std::string(line) + "\n" != header_row(f.layout)) throw bad("unexpected header row (columns)");
       names = columns(f.layout);
       have_header = true;
+      f.header = true;
+      if (head_only) return true;
       continue;
     }
     if (!split_fields(line, fields) || fields.size() != names.size())
       throw bad("expected " + std::to_string(names.size()) + " fields, got a malformed row");
-    SweepRow row;
+    row = SweepRow{};
     SweepPoint& p = row.point;
     auto number = [&](std::size_t i, double& x) {
       if (fields[i].empty()) return false;
@@ -926,14 +959,24 @@ SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const s
       }
     }
     row.message = fields.back();
-    each(std::move(row));
+    return true;
   }
+  ended_ = true;
   f.header = have_header;
   if (!have_header) {
-    if (allow_torn_tail && !f.settings.is_null()) return f;  // killed while writing the head
+    if (allow_torn_tail && !f.settings.is_null()) return false;  // killed while writing the head
     throw DataError(path + ": not a cablelash sweep table (no header row)");
   }
-  return f;
+  return false;
+}
+
+}  // namespace
+
+SweepFile read_sweep_file(const std::string& path, bool allow_torn_tail, const std::function<void(SweepRow&&)>& each) {
+  SweepTableReader reader(path, allow_torn_tail);
+  SweepRow row;
+  while (reader.next(row)) each(std::move(row));
+  return std::move(reader.file());
 }
 
 std::string format_sweep_table(const nlohmann::json& settings, const std::vector<SweepRow>& rows) {
@@ -944,15 +987,6 @@ std::string format_sweep_table(const nlohmann::json& settings, const std::vector
 }
 
 // ---------------------------------------------------------------- running
-
-namespace {
-
-std::string whole_table(const nlohmann::json& settings, std::size_t runs, const std::optional<Shard>& shard,
-                        const std::vector<SweepRow>& rows) {
-  return sweep_file_head(settings, runs, shard) + format_sweep_table(settings, rows);
-}
-
-}  // namespace
 
 SweepReport run_sweep(const SweepRequest& request) {
   OutputSet out;
@@ -1203,53 +1237,146 @@ MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::
   return report;
 }
 
-MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output, OutputSet& out) {
+namespace {
+
+/// An unnamed file for a table being made: in `output`'s folder where it can be (the
+/// space is the output's), else in the temporary folder (stdout, devices).
+int unnamed_spool(const std::string& output) {
+  std::error_code ec;
+  const std::string folder =
+      output == "-" ? std::string() : std::filesystem::absolute(output, ec).parent_path().string();
+  int fd = folder.empty() ? -1 : ::open(folder.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    std::FILE* spool = std::tmpfile();
+    fd = spool != nullptr ? ::dup(::fileno(spool)) : -1;
+    if (spool != nullptr) std::fclose(spool);
+  }
+  if (fd < 0) throw OutputError(output + ": cannot make a temporary file for the table: " + std::strerror(errno));
+  return fd;
+}
+
+void write_whole(int fd, std::string_view text, const std::string& path) {
+  while (!text.empty()) {
+    const ssize_t n = ::write(fd, text.data(), text.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw OutputError(path + ": cannot write the table's temporary file: " + std::strerror(errno));
+    text.remove_prefix(static_cast<std::size_t>(n));
+  }
+}
+
+}  // namespace
+
+MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output, OutputSet& out,
+                              const std::optional<SweepObjective>& summary, double max_memory_bytes) {
   if (paths.empty()) throw UsageError("merge: no shard files given");
-  std::vector<SweepFile> files;
-  files.reserve(paths.size());
-  for (const std::string& p : paths) files.push_back(read_sweep_file(p, false));
-  const SweepFile& first = files.front();
-  const std::size_t count = first.shard.value_or(Shard{}).count;
+  // First pass: every shard's head and rows checked, one file at a time, no row held.
+  // Shard I holds runs I, I + N, ... (Shard::holds), in run order as sweep writes them.
+  MergeReport report;
+  std::string first_path;
+  std::size_t count = 1, runs = 0;
   std::map<std::size_t, std::string> shard_file;  // shard index -> file
-  std::map<std::size_t, std::pair<SweepRow, std::string>> rows;
-  for (const SweepFile& f : files) {
-    if (f.hash != first.hash)
-      throw DataError(f.path + ": a shard of a different sweep (settings hash " + f.hash + ", " + first.path +
-                      " has " + first.hash + ")");
+  std::size_t missing = 0;
+  std::vector<std::size_t> few_missing;  // the first few of each shard, for the message
+  auto note_missing = [&](std::size_t from, std::size_t below, std::size_t step, std::size_t& shown) {
+    for (std::size_t run = from; run < below; run += step, ++missing)
+      if (shown < 5) few_missing.push_back(run), ++shown;
+  };
+  for (const std::string& path : paths) {
+    SweepTableReader reader(path, false);
+    const SweepFile& f = reader.head();
     const Shard s = f.shard.value_or(Shard{});
+    if (first_path.empty()) {
+      first_path = f.path;
+      report.settings = f.settings;
+      report.hash = f.hash;
+      count = s.count;
+      runs = f.runs;
+      // Bounds before work: a reader's buffer a shard, and with many plants the
+      // summary's every row (a point's objective needs its row on every plant).
+      const bool held = summary && f.layout.plants;
+      const double bytes = static_cast<double>(paths.size()) * 70e3 + (held ? static_cast<double>(runs) * 1200.0 : 0.0);
+      require_memory({bytes,
+                      message_number(static_cast<double>(paths.size())) + " shards x 70 kB" +
+                          (held ? " + " + message_number(static_cast<double>(runs)) +
+                                      " rows x 1200 B (the summary over plants holds every row)"
+                                : std::string()),
+                      {}},
+                     max_memory_bytes);
+    } else if (f.hash != report.hash) {
+      throw DataError(f.path + ": a shard of a different sweep (settings hash " + f.hash + ", " + first_path +
+                      " has " + report.hash + ")");
+    }
     if (s.count != count)
       throw DataError(f.path + ": shard " + s.to_string() + " of " + std::to_string(s.count) + " shards, " +
-                      first.path + " is one of " + std::to_string(count));
+                      first_path + " is one of " + std::to_string(count));
     if (auto [it, fresh] = shard_file.emplace(s.index, f.path); !fresh)
       throw DataError(f.path + " and " + it->second + " are both shard " + s.to_string());
-    for (const SweepRow& r : f.rows) {
-      if (!s.holds(r.point.run))
-        throw DataError(f.path + ": run " + std::to_string(r.point.run) + " does not belong to shard " + s.to_string());
-      if (auto [it, fresh] = rows.emplace(r.point.run, std::make_pair(r, f.path)); !fresh)
-        throw DataError("run " + std::to_string(r.point.run) + " is in " + it->second.second + " and in " + f.path +
-                        " (duplicate grid point)");
+    std::size_t expected = s.index;  // the next run this shard holds
+    std::size_t shown = 0;
+    SweepRow row;
+    while (reader.next(row)) {
+      const std::size_t run = row.point.run;
+      if (!s.holds(run))
+        throw DataError(f.path + ": run " + std::to_string(run) + " does not belong to shard " + s.to_string());
+      if (run < expected)
+        throw DataError(run + s.count == expected
+                            ? "run " + std::to_string(run) + " is in " + f.path + " twice (duplicate grid point)"
+                            : f.path + ": run " + std::to_string(run) + " after run " +
+                                  std::to_string(expected - s.count) +
+                                  ": the rows are not in run order (sweep writes them so; an edited table?)");
+      note_missing(expected, run, s.count, shown);
+      expected = run + s.count;
     }
+    note_missing(expected, runs, s.count, shown);
   }
-  if (rows.size() != first.runs) {
-    std::vector<std::size_t> missing;
-    for (std::size_t r = 0; r < first.runs && missing.size() < 5; ++r)
-      if (rows.count(r) == 0) missing.push_back(r);
-    std::string msg = "merge: " + std::to_string(first.runs - rows.size()) + " of " + std::to_string(first.runs) +
-                      " runs are missing (runs";
-    for (std::size_t r : missing) msg += " " + std::to_string(r);
-    msg += first.runs - rows.size() > missing.size() ? " ...)" : ")";
-    std::string absent;
-    for (std::size_t i = 0; i < count; ++i)
-      if (shard_file.count(i) == 0) absent += (absent.empty() ? "" : ", ") + Shard{i, count}.to_string();
+  std::string absent;
+  for (std::size_t i = 0; i < count; ++i)
+    if (shard_file.count(i) == 0) {
+      absent += (absent.empty() ? "" : ", ") + Shard{i, count}.to_string();
+      std::size_t shown = 0;
+      note_missing(i, runs, count, shown);
+    }
+  if (missing > 0) {
+    std::sort(few_missing.begin(), few_missing.end());
+    const std::size_t shown = std::min<std::size_t>(5, few_missing.size());
+    std::string msg = "merge: " + std::to_string(missing) + " of " + std::to_string(runs) + " runs are missing (runs";
+    for (std::size_t k = 0; k < shown; ++k) msg += " " + std::to_string(few_missing[k]);
+    msg += missing > shown ? " ...)" : ")";
     msg += absent.empty() ? ": a shard file is incomplete" : "; shards not given: " + absent;
     throw DataError(msg);
   }
-  MergeReport report;
-  report.settings = first.settings;
-  report.hash = first.hash;
-  report.shards = files.size();
-  for (auto& [run, entry] : rows) report.rows.push_back(std::move(entry.first));
-  if (!output.empty()) out.set(output, whole_table(report.settings, first.runs, std::nullopt, report.rows));
+
+  // Second pass: the shards side by side, run r from shard r mod N, each row to the table
+  // and the summary as it is read: the table is on disk, the rows never held.
+  std::vector<std::unique_ptr<SweepTableReader>> readers;
+  for (const auto& [index, path] : shard_file) {
+    readers.push_back(std::make_unique<SweepTableReader>(path, false));
+    (void)readers.back()->head();
+  }
+  const TableLayout layout = TableLayout::of(report.settings);
+  std::optional<SweepSummarizer> summarizer;
+  if (summary) summarizer.emplace(report.settings, *summary);
+  int fd = -1;
+  if (!output.empty()) {
+    fd = unnamed_spool(output);
+    out.set_from_fd(output, fd, true);
+  }
+  std::string text = sweep_file_head(report.settings, runs, std::nullopt);
+  SweepRow row;
+  for (std::size_t run = 0; run < runs; ++run) {
+    SweepTableReader& reader = *readers[run % count];
+    if (!reader.next(row) || row.point.run != run)
+      throw DataError(reader.file().path + ": changed while being merged (run " + std::to_string(run) + ")");
+    if (fd >= 0) {
+      text += format_sweep_row(row, layout);
+      if (text.size() >= (std::size_t{1} << 16)) write_whole(fd, text, output), text.clear();
+    }
+    if (summarizer) summarizer->add(row);
+  }
+  if (fd >= 0) write_whole(fd, text, output);
+  report.runs = runs;
+  report.shards = paths.size();
+  if (summarizer) report.summary = summarizer->summary();
   return report;
 }
 

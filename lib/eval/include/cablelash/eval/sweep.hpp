@@ -243,16 +243,23 @@ struct SweepReport {
 inline constexpr const char* kSweepTableMarker = "# cablelash sweep table (docs/sweep.md)\n";
 
 /// Joins shard tables into the whole table: refuses tables of different sweeps (hash),
-/// duplicate or missing runs, a row in the wrong shard. Gives `out` the table as the
-/// contents of `output` (declared by the caller, who commits) unless `output` is "".
+/// duplicate or missing runs, a row in the wrong shard, rows out of run order. Gives `out`
+/// the table as the contents of `output` (declared by the caller, who commits) unless
+/// `output` is "". Streams: each shard is checked in a first pass, then the shards are
+/// read side by side (run r from shard r mod N) and each row goes to an unnamed file that
+/// is the output at commit, and to the summary's running reductions (`summary` given), so
+/// no row is held (many plants with a summary: every row, counted in the estimate against
+/// `max_memory_bytes`, 0 the default limit).
 struct MergeReport {
   nlohmann::json settings;
   std::string hash;
-  std::vector<SweepRow> rows;   //!< every run, in run order
+  std::size_t runs = 0;         //!< rows of the merged table (every run)
   std::size_t shards = 0;
+  nlohmann::json summary;       //!< `summary` given: summarize_sweep of every row, key for key
 };
 [[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output,
-                                            OutputSet& out);
+                                            OutputSet& out, const std::optional<SweepObjective>& summary = std::nullopt,
+                                            double max_memory_bytes = 0.0);
 /// The same in an output set of its own (the shards its inputs), committed.
 [[nodiscard]] MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output);
 
