@@ -192,6 +192,13 @@ TEST(Sweep, MergeRefusesGapsDuplicatesAndShardsOfOtherSweeps) {
   text = read_file(shards[0]);
   put_file(tampered, text + text.substr(text.rfind('\n', text.size() - 2) + 1));
   EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("twice (duplicate grid point)"), std::string::npos);
+  // Its last two rows swapped: merge reads shards side by side in run order, as sweep writes them.
+  {
+    const std::size_t last = text.rfind('\n', text.size() - 2) + 1;
+    const std::size_t before = text.rfind('\n', last - 2) + 1;
+    put_file(tampered, text.substr(0, before) + text.substr(last) + text.substr(before, last - before));
+  }
+  EXPECT_NE(merge_error({tampered, shards[1], shards[2]}).find("not in run order"), std::string::npos);
   // Edited settings no longer match their hash.
   std::string edited = read_file(shards[0]);
   edited.replace(edited.find("\"settle_s\":1"), 12, "\"settle_s\":2");
