@@ -54,7 +54,8 @@ void add_merge_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("merge", "Join the shard tables of one sweep (refuses gaps, duplicates, "
                                               "shards of other sweeps)");
   cmd->footer("Example:\n  cablelash merge shard-*.csv -o sweep.csv --summary sweep.json\n"
-              "The merged table is byte for byte the table the unsharded sweep writes.");
+              "The merged table is byte for byte the table the unsharded sweep writes. Rows stream\n"
+              "(the shards read side by side), so memory does not grow with them (docs/sweep.md).");
   cmd->add_option("shards", args->inputs, "shard tables (from sweep --shard I/N)")->required();
   cmd->add_option("-o,--output", args->output, "merged table CSV ('-' = stdout)")->required();
   add_objective_options(cmd, args->objective);
