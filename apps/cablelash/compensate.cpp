@@ -24,12 +24,6 @@ struct CompensateArgs {
   bool quiet = false;
 };
 
-const FlagNames kFlags{{"desired_file", "--desired"}, {"trajectory", "--trajectory"}, {"rate", "--rate"},
-                       {"duration", "--duration"},    {"duration_s", "--duration"},    {"params_file", "--params"},
-                       {"m", "--m"},                   {"c_r", "--c-r"},                {"c_l", "--c-l"},
-                       {"inverse", "--inverse"},       {"k", "--k"},                    {"zeta", "--zeta"},
-                       {"omega", "--omega"},           {"dead_band", "--dead-band"},
-                       {"max_memory_bytes", "--max-memory"}};
 
 void run(CompensateArgs& a, const CLI::App& cmd) {
   CompensateRequest request = a.request;
@@ -43,8 +37,6 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
     request.params = BacklashParams{*a.m, *a.c_r, *a.c_l};
   }
   request.inverse.kind = parse_inverse_kind(a.inverse);
-  require_separate_files({{request.desired_file, "--desired"}, {request.params_file, "--params"}},
-                         {{request.output, "-o"}});
   const CompensateReport report = run_compensate(request);
   if (!a.quiet && request.output != "-")
     std::cerr << "cablelash compensate: " << report.samples << " samples, " << report.settings << " -> "
@@ -52,6 +44,13 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
 }
 
 }  // namespace
+
+const FlagNames kCompensateFlags{{"desired_file", "--desired"}, {"trajectory", "--trajectory"}, {"rate", "--rate"},
+                       {"duration", "--duration"},    {"duration_s", "--duration"},    {"params_file", "--params"},
+                       {"m", "--m"},                   {"c_r", "--c-r"},                {"c_l", "--c-l"},
+                       {"inverse", "--inverse"},       {"k", "--k"},                    {"zeta", "--zeta"},
+                       {"omega", "--omega"},           {"dead_band", "--dead-band"},
+                       {"max_memory_bytes", "--max-memory"}};
 
 void add_compensate_command(CLI::App& app) {
   auto args = std::make_shared<CompensateArgs>();
@@ -101,7 +100,7 @@ void add_compensate_command(CLI::App& app) {
   add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);
 
-  cmd->callback([args, cmd] { run_with_flags(kFlags, [&] { run(*args, *cmd); }); });
+  cmd->callback([args, cmd] { run_with_flags(kCompensateFlags, [&] { run(*args, *cmd); }); });
 }
 
 }  // namespace cablelash::cli

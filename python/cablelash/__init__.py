@@ -237,44 +237,71 @@ def _params_path(params: Any, folder: str) -> str:
     return path
 
 
-def _write_desired(folder: str, t: Any, u_d: Any) -> str:
-    """t [s], u_d [output unit] as the CSV the command reads (17 significant digits: exact)."""
-    t_arr, u_arr = np.asarray(t, dtype=np.float64), np.asarray(u_d, dtype=np.float64)
-    if t_arr.shape != u_arr.shape or t_arr.ndim != 1:
-        raise UsageError(f"t and u_d must be 1-D of one length, got {t_arr.shape} and {u_arr.shape}")
-    path = os.path.join(folder, "desired.csv")
-    np.savetxt(path, np.column_stack([t_arr, u_arr]), delimiter=",", header="t,u_d", comments="", fmt="%.17g")
-    return path
-
-
-def _read_table(path: str, as_frame: bool):
-    names, arrays, _ = _cablelash.read_csv(path, None, "")
-    return _frame_or_columns(names, arrays, as_frame)
-
-
 def _output(out: Optional[PathLike], folder: str, name: str) -> str:
     return os.fspath(out) if out is not None else os.path.join(folder, name)
 
 
-def compensate(params: Any, t: Any = None, u_d: Any = None, *, out: Optional[PathLike] = None,
-               as_frame: bool = False, **options: Any):
-    """The motor command that makes the identified drive follow u_d: ``cablelash compensate``.
+def _params_argument(params: Any) -> Tuple[str, Optional[str]]:
+    """A params argument as (the name the command's messages give it, its document's text
+    in memory or None): a path is read by the library, an IdentifyResult or dict is not
+    written anywhere."""
+    if isinstance(params, (str, os.PathLike)):
+        return os.fspath(params), None
+    if isinstance(params, IdentifyResult):
+        return "(an IdentifyResult)", params.to_json()
+    if isinstance(params, Mapping):
+        return "(a dict)", json.dumps(params)
+    raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
 
-    params: a parameter file, an IdentifyResult or its document. t [s], u_d [output unit]:
-    the desired output as arrays (or give desired= a CSV, or trajectory="sine:amp=10,freq=0.1"
-    with duration [s] and rate [Hz], default 1000). inverse: smooth | exact | zhou | none
-    (default smooth), zeta [-] (default 1), omega [rad/s] (default 50), k [s/output unit]
-    (zhou), and the command's other flags. out: also write the CSV there.
-    Returns the CSV's columns (t, u_d, v [input unit], ...) as arrays or a DataFrame."""
-    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
-        flags: Dict[str, Any] = {"params": _params_path(params, folder)}
-        if t is not None or u_d is not None:
-            flags["desired"] = _write_desired(folder, t, u_d)
-        flags.update(options)
-        flags["out"] = _output(out, folder, "command.csv")
-        flags.setdefault("quiet", True)
-        _command("compensate", [], flags)
-        return _read_table(flags["out"], as_frame)
+
+def _desired_arrays(t: Any, u_d: Any, command: str):
+    if (t is None) != (u_d is None):
+        raise UsageError(f"{command}: give both t and u_d (or neither)")
+    if t is None:
+        return None, None
+    t_arr, u_arr = np.ascontiguousarray(t, dtype=np.float64), np.ascontiguousarray(u_d, dtype=np.float64)
+    if t_arr.ndim != 1 or t_arr.shape != u_arr.shape:
+        raise UsageError(f"{command}: t and u_d must be 1-D of one length, got {t_arr.shape} and {u_arr.shape}")
+    return t_arr, u_arr
+
+
+def compensate(params: Any = None, t: Any = None, u_d: Any = None, *, output: Optional[PathLike] = None,
+               out: Optional[PathLike] = None, as_frame: bool = False, return_comments: bool = False,
+               **options: Any):
+    """The motor command that makes the identified drive follow u_d: ``cablelash compensate``, in memory.
+
+    params: a parameter file, an IdentifyResult or its document (dict) of any model kind
+    (backlash, pi, rate-dependent pi); or None with m [output unit/input unit], c_r, c_l
+    [input unit] (and angle_units "deg" | "rad", default deg, recorded).
+    The desired output [output unit]: arrays t [s] (strictly increasing) and u_d (copied
+    once into the request, 16 bytes a sample; recorded by their hash), or
+    trajectory="sine:amp=10,freq=0.1" with duration [s] and rate [Hz] (default 1000), or
+    desired= a CSV (time_col "t", value_col "u_d").
+    inverse: smooth | exact | zhou | none (default smooth); zeta [-] (default 1), omega
+    [rad/s] (default 50) for smooth; k [s/output unit] (default 1) for zhou; dead_band
+    [output unit] (default 0); max_memory (bytes or "4G", default half of RAM).
+    output (or out): also write the command's CSV there; without it no file is made.
+    Returns the CSV's columns t [s], u_d [output unit], v [input unit] and the inverse's
+    parts (u_s, u_s_filtered [input unit], chi_r [-], where the inverse has them) as
+    float64 arrays that own the library's buffers (no copy), or a DataFrame with
+    as_frame=True; with return_comments=True, (columns, the CSV's '#' comment lines)."""
+    global last_command
+    target = output if output is not None else out
+    opts = {k: v for k, v in options.items() if v is not None and v is not False}
+    opts.pop("quiet", None)
+    params_file, document = ("", None) if params is None else _params_argument(params)
+    t_arr, u_arr = _desired_arrays(t, u_d, "compensate")
+    argv: List[str] = []
+    if document is None and t_arr is None:  # the command line that makes the same file here
+        argv = ["cablelash", "compensate", *(["--params", params_file] if params_file else []), *to_flags(opts)]
+        if target is not None:
+            argv += ["-o", os.fspath(target)]
+        argv.append("--quiet")
+        last_command = argv
+    names, columns, comments = _cablelash.compensate_arrays(params_file, document, t_arr, u_arr, opts,
+                                                           "" if target is None else os.fspath(target), argv)
+    result = _frame_or_columns(names, columns, as_frame)
+    return (result, list(comments)) if return_comments else result
 
 
 def _set_words(options: Dict[str, Any]) -> Dict[str, Any]:
@@ -351,15 +378,7 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
     target = output if output is not None else out
     opts = _set_words(options)
     opts.pop("quiet", None)
-    document = None
-    if isinstance(params, (str, os.PathLike)):
-        params_file = os.fspath(params)
-    elif isinstance(params, IdentifyResult):
-        params_file, document = "(an IdentifyResult)", params.to_json()
-    elif isinstance(params, Mapping):
-        params_file, document = "(a dict)", json.dumps(params)
-    else:
-        raise UsageError(f"params: a parameter file path, an IdentifyResult or a dict, got {type(params).__name__}")
+    params_file, document = _params_argument(params)
     if (t is None) != (u_d is None):
         raise UsageError("evaluate: give both t and u_d (or neither)")
     if t is None and not opts.get("trajectory") and not opts.get("desired"):
@@ -381,28 +400,57 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
     return _frame_or_columns(names, columns, as_frame), json.loads(metrics)
 
 
-def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, out: Optional[PathLike] = None,
-             table: Optional[PathLike] = None, **options: Any) -> Dict[str, Any]:
-    """Scores parameters on logs they were not fitted on: ``cablelash validate``.
+def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, output: Optional[PathLike] = None,
+             out: Optional[PathLike] = None, table: Optional[PathLike] = None, return_table: bool = False,
+             as_frame: bool = False, **options: Any):
+    """Scores parameters on logs they were not fitted on: ``cablelash validate``, in memory.
 
     logs: one CSV or several. params: a parameter file, an IdentifyResult or its document
-    (or cross=True: fit each log and score each fit on every log). input_col, output_col,
-    time_col (default: the params file's), from_ / to [s], and the command's other flags.
-    out / table: also write the JSON / the per-cycle CSV there.
-    Returns the validation JSON as a dict (rms and max [output unit] per log and cycle).
+    (dict), of any model kind; or cross=True: fit each log (method batch | output-error |
+    rls | windowed, default batch; loss) and score each fit on every log, with input_col and
+    output_col given and input_units / output_units recorded (default deg).
+    input_col, output_col, time_col (default: the params file's), sample_rate [Hz] (a log
+    without time), from_ / to [s] (the rows scored), threads (0: all cores; the numbers do
+    not depend on it).
+    output (or out) / table: also write the command's JSON / CSV there; without them no
+    file is made.
+    Returns the validation document (the command's JSON) as a dict: per log rms, max and
+    rms_linear [output unit] and its cycles; with cross, the matrix. With
+    return_table=True, (document, table): the table CSV's columns as numpy arrays (or a
+    DataFrame with as_frame=True): per cycle log (str), cycle, t_start [s], t_end [s],
+    samples (int64), rms, max [output unit], whole (bool); with cross, fitted_on (str) and
+    one rms column [output unit] per log scored on (its file name's stem).
     Ctrl-C stops it between logs and fits (KeyboardInterrupt, no file written)."""
-    log_list = [logs] if isinstance(logs, (str, os.PathLike)) else list(logs)
-    with tempfile.TemporaryDirectory(prefix="cablelash-") as folder:
-        flags: Dict[str, Any] = {}
-        if params is not None:
-            flags["params"] = _params_path(params, folder)
-        flags.update(options)
-        flags["table"] = table
-        flags["out"] = _output(out, folder, "validate.json")
-        flags.setdefault("quiet", True)
-        _command("validate", log_list, flags)
-        with open(flags["out"]) as f:
-            return json.load(f)
+    global last_command
+    log_list = [os.fspath(logs)] if isinstance(logs, (str, os.PathLike)) else [os.fspath(x) for x in logs]
+    target = output if output is not None else out
+    opts = {k: v for k, v in options.items() if v is not None and v is not False}
+    opts.pop("quiet", None)
+    params_file, document = ("", None) if params is None else _params_argument(params)
+    argv: List[str] = []
+    if document is None:  # the command line that makes the same files here
+        argv = ["cablelash", "validate", *log_list, *(["--params", params_file] if params_file else []),
+                *to_flags(opts)]
+        if target is not None:
+            argv += ["-o", os.fspath(target)]
+        if table is not None:
+            argv += ["--table", os.fspath(table)]
+        argv.append("--quiet")
+        last_command = argv
+    text, names, text_column, numbers, _warnings = _cablelash.validate_arrays(
+        log_list, params_file, document, opts, "" if target is None else os.fspath(target),
+        "" if table is None else os.fspath(table), argv)
+    doc = json.loads(text)
+    if not return_table:
+        return doc
+    columns: Dict[str, np.ndarray] = {names[0]: np.array(text_column, dtype=str)}
+    for name, values in zip(names[1:], numbers):
+        if name in ("cycle", "samples"):
+            values = values.astype(np.int64)
+        elif name == "whole":
+            values = values.astype(bool)
+        columns[name] = values
+    return doc, _frame_or_columns(list(columns), list(columns.values()), as_frame)
 
 
 class SweepResult:

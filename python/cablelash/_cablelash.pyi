@@ -44,6 +44,16 @@ def simulate_arrays(options: dict, output: str = '', argv: Sequence[str] = []) -
     simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).
     """
 
+def validate_arrays(logs: Sequence[str], params_file: str, params_document: str | None, options: dict, output: str = '', table: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, warnings).
+    """
+
+def compensate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).
+    """
+
 def is_library_buffer(a: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)]) -> bool:
     """
     True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, simulate's arrays: no copy was made).

@@ -37,6 +37,8 @@
 #include "cablelash/core/series.hpp"
 #include "cablelash/identify/identify_log.hpp"
 #include "cablelash/identify/solver_messages.hpp"
+#include "cablelash/identify/validate_logs.hpp"
+#include "cablelash/io/compensate.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -698,6 +700,173 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
   return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()));
 }
 
+
+// ---------------------------------------------------------------- validate, compensate
+
+/// One keyword of validate onto its request (its flags, Python-spelled).
+void set_validate_option(cablelash::ValidateRequest& r, const std::string& key, nb::handle value) {
+  cablelash::IdentifyRequest& read = r.read;
+  if (key == "cross") r.cross = nb::cast<bool>(value);
+  else if (key == "input_col") read.input_column = text_of(value);
+  else if (key == "output_col") read.output_column = text_of(value);
+  else if (key == "time_col") read.time_column = text_of(value);
+  else if (key == "sample_rate") read.sample_rate_hz = nb::cast<double>(value);
+  else if (key == "from_") read.from_s = nb::cast<double>(value);
+  else if (key == "to") read.to_s = nb::cast<double>(value);
+  else if (key == "method") read.method = text_of(value);
+  else if (key == "loss") read.loss = text_of(value);
+  else if (key == "input_units") r.input_unit = text_of(value);
+  else if (key == "output_units") r.output_unit = text_of(value);
+  else if (key == "threads") r.threads = nb::cast<unsigned>(value);
+  else
+    unknown_keyword("validate", key, "cross, input_col, output_col, time_col, sample_rate, from_, to, method, loss, "
+                                     "input_units, output_units, threads");
+}
+
+/// validate in memory: the request from keywords, run_validate, the validation document's
+/// text and the table's columns as the CSV has them (per cycle: log, cycle, t_start [s],
+/// t_end [s], samples, rms, max [output unit], whole; --cross: fitted_on and one rms column
+/// [output unit] per log scored on). `output`, `table`: also write the command's files.
+nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::string& params_file,
+                          const std::optional<std::string>& params_document, const nb::dict& options,
+                          const std::string& output, const std::string& table, const std::vector<std::string>& argv) {
+  cablelash::ValidateRequest request;
+  request.logs = logs;
+  request.params_file = params_file;
+  request.output = output;
+  request.table = table;
+  set_options(options, [&](const std::string& key, nb::handle value) { set_validate_option(request, key, value); });
+  require_member("--method", request.read.method, {"batch", "output-error", "rls", "windowed"});
+  if (request.read.sample_rate_hz < 0.0 || (options.contains("sample_rate") && !(request.read.sample_rate_hz > 0.0)))
+    throw cablelash::UsageError("--sample-rate: must be positive, got " +
+                                cablelash::message_number(request.read.sample_rate_hz));
+  std::string document;
+  std::vector<std::string> warnings, names, text_column;
+  std::vector<std::vector<double>> numbers;  // the numeric columns, in order after the text one
+  bool interrupted = false;
+  {
+    nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
+    record_invocation(argv);
+    if (params_document) request.params_document = nlohmann::json::parse(*params_document);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kValidateFlags, [&] {
+      cablelash::ValidateReport report = cablelash::run_validate(request);
+      document = cablelash::format_json(report.document, "the validation");
+      warnings = report.warnings;
+      if (!request.cross) {
+        names = {"log", "cycle", "t_start", "t_end", "samples", "rms", "max", "whole"};
+        numbers.resize(7);
+        for (const cablelash::LogValidation& l : report.logs)
+          for (const cablelash::CycleScore& c : l.score.cycles) {
+            text_column.push_back(l.log);
+            const double row[] = {static_cast<double>(c.index), c.t_start, c.t_end, static_cast<double>(c.samples),
+                                  c.rms, c.max, c.whole ? 1.0 : 0.0};
+            for (std::size_t k = 0; k < 7; ++k) numbers[k].push_back(row[k]);
+          }
+      } else {
+        names = {"fitted_on"};
+        for (const std::string& l : request.logs) {
+          text_column.push_back(std::filesystem::path(l).stem().string());
+          names.push_back(text_column.back());
+        }
+        numbers.assign(request.logs.size(), {});
+        for (std::size_t j = 0; j < request.logs.size(); ++j)
+          for (std::size_t i = 0; i < request.logs.size(); ++i) numbers[j].push_back(report.cross[i][j]);
+      }
+    }); });
+  }
+  raise_if_interrupted(interrupted);
+  nb::list arrays;
+  for (std::vector<double>& c : numbers) arrays.append(to_numpy(std::move(c)));
+  return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings);
+}
+
+/// One keyword of compensate onto its request; m, c_r, c_l into `values`.
+void set_compensate_option(cablelash::CompensateRequest& r, std::optional<double> (&values)[3], std::string& inverse,
+                           const std::string& key, nb::handle value) {
+  const auto num = [&] { return nb::cast<double>(value); };
+  if (key == "desired") r.desired_file = text_of(value);
+  else if (key == "time_col") r.time_column = text_of(value);
+  else if (key == "value_col") r.value_column = text_of(value);
+  else if (key == "trajectory") r.trajectory = text_of(value);
+  else if (key == "rate") r.rate_hz = num();
+  else if (key == "duration") r.duration_s = num();
+  else if (key == "m") values[0] = num();
+  else if (key == "c_r") values[1] = num();
+  else if (key == "c_l") values[2] = num();
+  else if (key == "angle_units") {
+    const std::string u = text_of(value);
+    require_member("--angle-units", u, {"deg", "rad"});
+    r.angle_unit = u == "rad" ? cablelash::AngleUnit::rad : cablelash::AngleUnit::deg;
+  } else if (key == "inverse") inverse = text_of(value);
+  else if (key == "k") r.inverse.k = num();
+  else if (key == "zeta") r.inverse.zeta = num();
+  else if (key == "omega") r.inverse.omega = num();
+  else if (key == "dead_band") r.inverse.dead_band = num();
+  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
+  else
+    unknown_keyword("compensate", key, "desired, time_col, value_col, trajectory, rate, duration, m, c_r, c_l, "
+                                       "angle_units, inverse, k, zeta, omega, dead_band, max_memory");
+}
+
+/// compensate in memory: the request from keywords (params as a file, its document, or
+/// m, c_r, c_l), run_compensate, the command's columns as arrays owning the report's
+/// vectors and the CSV's comment lines; `output` also writes the command's CSV there.
+nb::tuple compensate_arrays(const std::string& params_file, const std::optional<std::string>& params_document,
+                            const std::optional<Array>& t, const std::optional<Array>& u_d, const nb::dict& options,
+                            const std::string& output, const std::vector<std::string>& argv) {
+  cablelash::CompensateRequest request;
+  request.params_file = params_file;
+  request.output = output;
+  std::optional<double> values[3];
+  std::string inverse = "smooth";
+  set_options(options, [&](const std::string& key, nb::handle value) {
+    set_compensate_option(request, values, inverse, key, value);
+  });
+  // The command's own usage rules (apps/cablelash/compensate.cpp), in its words.
+  require_member("--inverse", inverse, {"none", "exact", "zhou", "smooth"});
+  if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("compensate: give both t and u_d (or neither)");
+  if (!t && request.desired_file.empty() && request.trajectory.empty())
+    throw cablelash::UsageError("give --desired FILE or --trajectory SPEC");
+  if (t && (!request.desired_file.empty() || !request.trajectory.empty()))
+    throw cablelash::UsageError("compensate: t, u_d and " + std::string(request.trajectory.empty() ? "--desired" : "--trajectory") +
+                                " exclude each other: give one");
+  if (!request.desired_file.empty() && !request.trajectory.empty())
+    throw cablelash::UsageError("--desired excludes --trajectory");
+  if (!request.trajectory.empty() && !request.duration_s)
+    throw cablelash::UsageError("--trajectory needs --duration (seconds)");
+  const bool any_value = values[0] || values[1] || values[2];
+  if (!params_file.empty() && any_value) throw cablelash::UsageError("--params excludes --m, --c-r, --c-l");
+  if (params_file.empty()) {
+    if (!values[0] || !values[1] || !values[2]) throw cablelash::UsageError("give --params FILE or all of --m, --c-r, --c-l");
+    request.params = cablelash::BacklashParams{*values[0], *values[1], *values[2]};
+  }
+  std::vector<cablelash::CsvColumn> columns;
+  std::vector<std::string> comments;
+  bool interrupted = false;
+  {
+    nb::gil_scoped_release unlocked;
+    const std::lock_guard<std::mutex> one_call(g_call);
+    record_invocation(argv);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kCompensateFlags, [&] {
+      request.inverse.kind = cablelash::parse_inverse_kind(inverse);
+      if (params_document)
+        request.params_model = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file,
+                                                          cablelash::PiVariants::rate);  // as --params reads its file
+      if (t) {
+        request.desired_t = as_vector(*t);
+        request.desired_u = as_vector(*u_d);
+      }
+      cablelash::CompensateReport report = cablelash::run_compensate(request);
+      columns = std::move(report.columns);
+      comments = std::move(report.comments);
+    }); });
+  }
+  raise_if_interrupted(interrupted);
+  nb::tuple command = columns_to_numpy(std::move(columns));
+  return nb::make_tuple(command[0], command[1], comments);
+}
+
 }  // namespace
 
 NB_MODULE(_cablelash, m) {
@@ -745,6 +914,13 @@ NB_MODULE(_cablelash, m) {
         "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).");
   m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
         "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).");
+  m.def("validate_arrays", &validate_arrays, "logs"_a, "params_file"_a, "params_document"_a.none(), "options"_a,
+        "output"_a = "", "table"_a = "", "argv"_a = std::vector<std::string>{},
+        "validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, "
+        "warnings).");
+  m.def("compensate_arrays", &compensate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
+        "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
+        "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).");
   m.def("is_library_buffer", [](const Array& a) {
         const std::lock_guard<std::mutex> lock(g_buffers_mutex);
         const auto it = g_buffers.find(a.data());

@@ -54,7 +54,29 @@ nlohmann::json window_json(const IdentifyRequest& r) {
 
 }  // namespace
 
-ValidateReport run_validate(const ValidateRequest& q) {
+ValidateReport run_validate(const ValidateRequest& request) {
+  // The command's usage rules (what goes with --params, what with --cross), then the
+  // outputs, all before the work.
+  ValidateRequest q = request;
+  if (q.cross && !q.params_file.empty()) throw UsageError("--params and --cross exclude each other: give one");
+  if (!q.cross && q.params_file.empty()) throw UsageError("give --params P.json (the model to score) or --cross");
+  if (q.cross) {
+    if (q.logs.size() < 2) throw UsageError("--cross: give at least two logs");
+    if (q.read.input_column.empty() || q.read.output_column.empty())
+      throw UsageError("--cross: give --input-col and --output-col (the logs are fitted here)");
+    q.read.input_unit = q.input_unit.empty() ? "deg" : q.input_unit;
+    q.read.output_unit = q.output_unit.empty() ? "deg" : q.output_unit;
+  } else if (!q.input_unit.empty() || !q.output_unit.empty()) {
+    throw UsageError("--input-units/--output-units: the params file's units are used; they are for --cross");
+  }
+  {
+    OutputSet declared;  // checked before the work; written at the end
+    for (const std::string& log : q.logs) declared.add_input(log, "the input");
+    if (!q.params_document) declared.add_input(q.params_file, "--params");
+    declared.declare(q.output, "-o");
+    declared.declare(q.table, "--table");
+    declared.check();
+  }
   if (q.logs.empty()) throw FieldError(Problem{"logs", "", "give at least one log"});
   if (q.cross == !q.params_file.empty())
     throw FieldError(Problem{"params_file", q.params_file, "give a params file or --cross, one of them"});
@@ -62,8 +84,10 @@ ValidateReport run_validate(const ValidateRequest& q) {
   ValidateReport report;
   IdentifyRequest read = q.read;
   if (!q.cross) {
-    report.params = read_model_file(q.params_file, PiVariants::rate);
-    const nlohmann::json doc = parse_json_strict(read_file(q.params_file), q.params_file);
+    report.params = q.params_document ? model_from_json(*q.params_document, q.params_file, PiVariants::rate)
+                                      : read_model_file(q.params_file, PiVariants::rate);
+    const nlohmann::json doc =
+        q.params_document ? *q.params_document : parse_json_strict(read_file(q.params_file), q.params_file);
     // The columns the file was fitted on, unless given: a log of the same rig has them.
     const auto column = [&](const char* key) {
       const nlohmann::json* c = &doc;
@@ -178,8 +202,8 @@ ValidateReport run_validate(const ValidateRequest& q) {
   }
   OutputSet out;
   for (const std::string& log : q.logs) out.add_input(log, "the input");
-  out.add_input(q.params_file, "--params");
-  out.add(q.output, format_json(doc, q.output), "validation");
+  if (!q.params_document) out.add_input(q.params_file, "--params");
+  if (!q.output.empty()) out.add(q.output, format_json(doc, q.output), "validation");
   if (!q.table.empty()) out.add(q.table, csv, q.cross ? "cross matrix" : "per-cycle table");
   out.commit();
   return report;

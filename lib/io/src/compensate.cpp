@@ -9,6 +9,7 @@
 #include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/core/provenance.hpp"
+#include "cablelash/core/series.hpp"
 #include "cablelash/core/trajectory.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/csv_input.hpp"
@@ -33,6 +34,27 @@ struct Desired {
 
 Desired load_desired(const CompensateRequest& r) {
   Desired d;
+  if (r.desired_t) {
+    const std::vector<double>& t = *r.desired_t;
+    const std::vector<double>& u = *r.desired_u;
+    if (t.size() != u.size())
+      throw FieldError(Problem{"desired_u", std::to_string(u.size()) + " samples",
+                               "must have the length of desired_t, " + std::to_string(t.size())});
+    if (t.size() < 2)
+      throw DataError("desired: " + std::to_string(t.size()) + " samples; an inverse needs at least two samples");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!std::isfinite(t[i]) || !std::isfinite(u[i]))
+        throw DataError("desired: sample " + std::to_string(i) + " is not finite (t " + message_number(t[i]) +
+                        ", u_d " + message_number(u[i]) + ")");
+      if (i > 0 && !(t[i] > t[i - 1]))
+        throw DataError("desired: t is not increasing at index " + std::to_string(i) + ": " +
+                        message_number(t[i]) + " after " + message_number(t[i - 1]));
+    }
+    d.t = t;
+    d.u_d = u;
+    d.source = "samples in memory (" + std::to_string(t.size()) + " rows, samples hash " + samples_hash({t, u}) + ")";
+    return d;
+  }
   if (!r.desired_file.empty()) {
     const CsvTable table =
         CsvInput(r.desired_file).read({ColumnSelector::parse(r.time_column), ColumnSelector::parse(r.value_column)});
@@ -89,7 +111,11 @@ std::string units_line(const std::vector<CsvColumn>& columns, const ParamsFile& 
 }  // namespace
 
 CheckResult CompensateRequest::check() const {
-  if (desired_file.empty() == trajectory.empty())
+  if (desired_t.has_value() != desired_u.has_value())
+    return Problem{desired_t ? "desired_u" : "desired_t", "", "is needed with the other desired samples"};
+  if (desired_t && (!desired_file.empty() || !trajectory.empty()))
+    return Problem{"desired_file", desired_file, "or trajectory: not with the desired samples in memory"};
+  if (!desired_t && desired_file.empty() == trajectory.empty())
     return Problem{"desired_file", "", "or trajectory: give exactly one of them"};
   if (!trajectory.empty() && !duration_s) return Problem{"duration_s", "", "is needed with a trajectory"};
   if (params_file.empty() == !params.has_value())
@@ -126,13 +152,12 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
       settings, units,
       // The PI's values as its file holds them: the same hash wherever the file lies.
       provenance_comment(provenance_to_json({content_hash(model_to_json(file).dump()), "", ""}))};
-  OutputSet out;
-  out.add(request.output, format_csv(columns, comments), "command");
-  out.commit();
   CompensateReport report;
   report.samples = d.t.size();
   report.settings = settings;
   report.model = "pi";
+  report.columns = std::move(columns);
+  report.comments = comments;
   report.inverse.v = r.v;
   return report;
 }
@@ -174,24 +199,23 @@ CompensateReport compensate_rate_pi(const CompensateRequest& request, const Mode
           " samples of the desired series' mean period " + format_number(dt) + " s",
       settings, units,
       provenance_comment(provenance_to_json({content_hash(model_to_json(file).dump()), "", ""}))};
-  OutputSet out;
-  out.add(request.output, format_csv(columns, comments), "command");
-  out.commit();
   CompensateReport report;
   report.samples = d.t.size();
   report.settings = settings;
   report.model = "pi";
+  report.columns = std::move(columns);
+  report.comments = comments;
   report.inverse.v = v;
   return report;
 }
 
 }  // namespace
 
-CompensateReport run_compensate(const CompensateRequest& request) {
+CompensateReport compensate_in_memory(const CompensateRequest& request) {
   throw_if(request.check());
   std::optional<ModelFile> file;
   if (!request.params_file.empty()) {
-    file = read_model_file(request.params_file, PiVariants::rate);
+    file = request.params_model ? *request.params_model : read_model_file(request.params_file, PiVariants::rate);
     if (file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
     if (file->rate_pi() != nullptr) return compensate_rate_pi(request, *file, load_desired(request));
   }
@@ -238,11 +262,24 @@ CompensateReport run_compensate(const CompensateRequest& request) {
       units_line(columns, params),
       provenance_comment(provenance_to_json({params_hash(params), "", ""})),
   };
-  OutputSet out;
-  out.add(request.output, format_csv(columns, comments), "command");
-  out.commit();
   report.samples = d.t.size();
   report.settings = settings;
+  report.columns = std::move(columns);
+  report.comments = comments;
+  return report;
+}
+
+CompensateReport run_compensate(const CompensateRequest& request) {
+  // No output onto an input, checked before anything is read.
+  require_separate_files({{request.desired_t ? std::string() : request.desired_file, "--desired"},
+                          {request.params_model ? std::string() : request.params_file, "--params"}},
+                         {{request.output, "-o"}});
+  CompensateReport report = compensate_in_memory(request);
+  if (!request.output.empty()) {
+    OutputSet out;
+    out.add(request.output, format_csv(report.columns, report.comments), "command");
+    out.commit();
+  }
   return report;
 }
 

@@ -7,6 +7,7 @@
 //                           every log: the matrix as CSV (rows: fitted on; columns: scored on)
 //                           and JSON, which `plot cross` draws.
 // Logs are read and scored in parallel (TBB); nothing depends on the thread count.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,12 +19,14 @@
 namespace cablelash {
 
 struct ValidateRequest {
-  std::string params_file;        //!< the model to score ("" with `cross`)
+  std::string params_file;        //!< the model to score ("" with `cross`); names `params_document` if given
+  std::optional<nlohmann::json> params_document;  //!< the params file's document in memory (not read from params_file)
   std::vector<std::string> logs;  //!< the logged CSVs
   IdentifyRequest read;           //!< columns, time, window, units; with `cross` also the fit's options.
                                   //!< Columns and units left empty come from the params file.
   bool cross = false;             //!< fit each log and score every fit on every log
-  std::string output = "-";       //!< the JSON document ("-" = stdout)
+  std::string input_unit, output_unit;  //!< cross: the logs' units, recorded ("" = deg); a params file has its own
+  std::string output = "-";       //!< the JSON document ("-" = stdout, "" = none: in memory only)
   std::string table;              //!< the CSV: per-cycle rows, or the cross matrix ("" = none)
   unsigned threads = 0;           //!< [-] 0 = all cores
 };
@@ -44,8 +47,10 @@ struct ValidateReport {
   std::vector<std::string> warnings;
 };
 
-/// Reads, fits (cross), scores and writes as one output set. FieldError for a bad request
-/// field, the cablelash error that fits otherwise.
+/// Checks the request and its outputs (UsageError in the command's words, before any
+/// input is read), reads, fits (cross), scores and writes the outputs named as one output
+/// set (none with output and table ""). FieldError for a bad request field, the cablelash
+/// error that fits otherwise.
 ValidateReport run_validate(const ValidateRequest& request);
 
 /// A few lines for stderr.
