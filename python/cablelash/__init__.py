@@ -1,9 +1,10 @@
 """cablelash in Python: backlash identification and compensation for cable-conduit drives.
 
 Each function is the ``cablelash`` command of the same name: the same library request and
-run (evaluate, simulate and identify on arrays build the request and keep the results in
-memory; the others run the command in-process), so the same numbers and the same files,
-bit for bit, with numpy in and out::
+run (evaluate, simulate, validate, compensate and identify on arrays build the request and
+keep the results in memory, writing files only with ``output=``; identify of a file,
+sweep and plot run the command in-process), so the same numbers and the same files, bit
+for bit, with numpy in and out::
 
     import cablelash
     log = cablelash.read_log("data/logs/laprotek.csv")          # {"t": array, ...}
@@ -11,6 +12,8 @@ bit for bit, with numpy in and out::
     fit.params, fit.standard_errors, fit.fit["rms_simulation"]
     fit.to_json()                                                # the file `identify` writes
     series, metrics = cablelash.evaluate(fit, trajectory="sine:amp=10,freq=0.1", duration=20)
+    doc, table = cablelash.validate("data/logs/polymer.csv", fit, return_table=True)
+    command = cablelash.compensate(fit, trajectory="sine:amp=10,freq=0.1", duration=20)
     sw = cablelash.sweep(fit, trajectory="sine:amp=10,freq=0.1", duration=5, zeta="0.5:2:4")
 
 Keywords are the command's flags (``moving_window=0.05`` is ``--moving-window 0.05``,
@@ -351,7 +354,8 @@ def simulate(scenario: str = "laprotek", *, output: Optional[PathLike] = None, o
 
 
 def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[PathLike] = None,
-             out: Optional[PathLike] = None, as_frame: bool = False, **options: Any) -> Tuple[Any, Dict[str, Any]]:
+             out: Optional[PathLike] = None, as_frame: bool = False, return_estimates: bool = False,
+             **options: Any) -> Tuple[Any, ...]:
     """One closed-loop run of an inverse on a simulated plant: ``cablelash evaluate``, in memory.
 
     params: a parameter file, an IdentifyResult or its document (dict).
@@ -373,6 +377,15 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
     unit], u, error [output unit], motor_rate [input unit/s], torque [N m] as float64
     arrays that own the run's buffers (no copy), or a DataFrame with as_frame=True; the
     metrics document (the command's .metrics.json) as a dict.
+    With adaptive="rls" and return_estimates=True, (series, metrics, estimates): the
+    estimates file's columns (one row per update tick) as arrays owning the library's
+    buffers (or a DataFrame): t [s]; a backlash inverse's m [output unit/input unit], c_r,
+    c_l [input unit] (the estimate in use after the tick), m_2sigma, c_r_2sigma,
+    c_l_2sigma (two standard deviations of the RLS estimate, 0: unknown), rls_m, rls_c_r,
+    rls_c_l (the estimate offered), covariance_trace [-], accepted (1: it became the
+    inverse's, else 0); a PI inverse's w_1..w_K, g [output unit/input unit], d [output
+    unit], their _2sigma and rls_ columns instead of m, c_r, c_l. No file is needed for
+    them (estimates=PATH still writes the CSV).
     Ctrl-C stops it between steps (KeyboardInterrupt, no file written)."""
     global last_command
     target = output if output is not None else out
@@ -395,9 +408,14 @@ def evaluate(params: Any, t: Any = None, u_d: Any = None, *, output: Optional[Pa
             argv += ["-o", os.fspath(target)]
         argv.append("--quiet")
         last_command = argv
-    names, columns, metrics, _notes = _cablelash.evaluate_arrays(
+    if return_estimates and opts.get("adaptive") != "rls":
+        raise UsageError("return_estimates: only with adaptive=\"rls\" (the online estimator's history)")
+    names, columns, metrics, _notes, est_names, est_columns = _cablelash.evaluate_arrays(
         params_file, document, arrays[0], arrays[1], opts, "" if target is None else os.fspath(target), argv)
-    return _frame_or_columns(names, columns, as_frame), json.loads(metrics)
+    result = (_frame_or_columns(names, columns, as_frame), json.loads(metrics))
+    if return_estimates:
+        result += (_frame_or_columns(est_names, est_columns, as_frame),)
+    return result
 
 
 def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, output: Optional[PathLike] = None,

@@ -600,7 +600,7 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
         throw cablelash::UsageError(flag + ": only with --adaptive rls");
       }
   if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("evaluate: give both t and u_d (or neither)");
-  std::vector<cablelash::CsvColumn> columns;
+  std::vector<cablelash::CsvColumn> columns, estimates;
   bool interrupted = false;
   std::string metrics;
   std::vector<std::string> notes;
@@ -625,6 +625,10 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
       }
       metrics = cablelash::format_json(report.metrics, "the metrics");
       notes = report.inputs.notes;
+      if (report.adaptive)  // rls: the estimates file's columns
+        estimates = cablelash::estimate_columns(report.adaptive->estimates,
+                                                report.inputs.setup.inverse_pi ? report.inputs.setup.inverse_pi->thresholds
+                                                                               : std::vector<double>{});
       cablelash::EvaluationReport& r = report.run;
       const std::vector<std::string> names = cablelash::evaluate_column_names();
       columns.push_back({names[0], std::move(r.t)});
@@ -639,7 +643,8 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
   }
   raise_if_interrupted(interrupted);
   nb::tuple series = columns_to_numpy(std::move(columns));
-  return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes);
+  nb::tuple rows = columns_to_numpy(std::move(estimates));
+  return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes, rows[0], rows[1]);
 }
 
 /// One keyword of simulate onto its request.
@@ -911,7 +916,8 @@ NB_MODULE(_cablelash, m) {
         "identify on arrays: (parameter document JSON bytes, warnings, summary, arrays copied).");
   m.def("evaluate_arrays", &evaluate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
         "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
-        "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).");
+        "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, "
+        "estimate column names, arrays owning the estimates' buffers (rls; else empty)).");
   m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
         "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).");
   m.def("validate_arrays", &validate_arrays, "logs"_a, "params_file"_a, "params_document"_a.none(), "options"_a,

@@ -133,3 +133,35 @@ def test_evaluate_of_a_rate_pi_result_is_its_files_run(in_tmp):
     for name in from_file:
         np.testing.assert_array_equal(in_memory[name], from_file[name], strict=True)
     assert m_memory["metrics"] == m_file["metrics"]
+
+
+@pytest.mark.parametrize("model", ["backlash", "pi"])
+def test_evaluate_rls_estimates_in_memory_equal_the_commands_estimates_csv(command, in_tmp, model):
+    params = PARAMS
+    if model == "pi":  # a PI inverse: its weights, gain and offset are estimated
+        fit = cablelash.identify(str(DATA / "logs" / "polymer.csv"), input="motor", output="output", model="pi")
+        fit.save(in_tmp / "pi.json")
+        params = in_tmp / "pi.json"
+    load = ["--load", "none"] if model == "pi" else []  # the cable's friction load needs a backlash's band
+    series, metrics, estimates = cablelash.evaluate(str(params), trajectory=SINE, duration=6, settle=1,
+                                                    adaptive="rls", forgetting=0.999, return_estimates=True,
+                                                    **({"load": "none"} if load else {}))
+    assert sorted(os.listdir(in_tmp)) == (["pi.json"] if model == "pi" else [])  # nothing written
+    command("evaluate", "--params", params, "--trajectory", SINE, "--duration", 6, "--settle", 1, "--adaptive", "rls",
+            "--forgetting", 0.999, *load, "-o", "run.csv")
+    ref = csv_columns(in_tmp / "run.csv.estimates.csv")
+    assert list(estimates) == list(ref)
+    assert len(ref["t"]) > 10
+    assert ("w_1" in ref) == (model == "pi")
+    for name, values in ref.items():
+        assert_owns_library_buffer(estimates[name])
+        np.testing.assert_array_equal(estimates[name], values, strict=True)
+    # One row per estimate offered; the accepted ones counted as the metrics count them.
+    stats = metrics["adaptive"]["stats"]
+    assert len(estimates["t"]) == stats["offered"]
+    assert int(estimates["accepted"].sum()) == stats["accepted"]
+
+
+def test_evaluate_return_estimates_needs_the_online_estimator():
+    with pytest.raises(cablelash.UsageError, match=r'^return_estimates: only with adaptive="rls"'):
+        cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=3, return_estimates=True)

@@ -1036,8 +1036,7 @@ nlohmann::json to_json(const AdaptiveStats& s) {
 
 namespace {
 
-std::string format_pi_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
-                                    const std::vector<double>& thresholds) {
+std::vector<CsvColumn> pi_estimate_columns(const std::vector<EstimateRow>& rows, const std::vector<double>& thresholds) {
   const std::size_t k = thresholds.size(), n = k + 2;
   std::vector<std::string> names;
   for (std::size_t i = 0; i < k; ++i) names.push_back("w_" + std::to_string(i + 1));
@@ -1062,6 +1061,13 @@ std::string format_pi_estimates_csv(const std::vector<EstimateRow>& rows, const 
     c[col++].values.push_back(finite(r.covariance_trace));
     c[col++].values.push_back(r.event == "accepted" ? 1.0 : 0.0);
   }
+  return c;
+}
+
+std::string format_pi_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
+                                    const std::vector<double>& thresholds) {
+  const std::size_t k = thresholds.size();
+  const std::vector<CsvColumn> c = pi_estimate_columns(rows, thresholds);
   std::vector<std::string> lines = comments;
   std::string r = "thresholds r_1..r_" + std::to_string(k) + " [deg] (kept):";
   for (double x : thresholds) r += " " + format_number(x);
@@ -1075,9 +1081,8 @@ std::string format_pi_estimates_csv(const std::vector<EstimateRow>& rows, const 
 
 }  // namespace
 
-std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
-                                 const std::vector<double>& pi_thresholds) {
-  if (!pi_thresholds.empty()) return format_pi_estimates_csv(rows, comments, pi_thresholds);
+std::vector<CsvColumn> estimate_columns(const std::vector<EstimateRow>& rows, const std::vector<double>& pi_thresholds) {
+  if (!pi_thresholds.empty()) return pi_estimate_columns(rows, pi_thresholds);
   if (!rows.empty() && !rows.front().pi_used.empty())
     throw UsageError("estimates: the rows are a PI's: give its thresholds");
   std::vector<CsvColumn> c = {{"t", {}}, {"m", {}}, {"c_r", {}}, {"c_l", {}}, {"m_2sigma", {}}, {"c_r_2sigma", {}},
@@ -1093,6 +1098,13 @@ std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std
                              finite(r.covariance_trace), r.event == "accepted" ? 1.0 : 0.0};
     for (std::size_t i = 0; i < c.size(); ++i) c[i].values.push_back(values[i]);
   }
+  return c;
+}
+
+std::string format_estimates_csv(const std::vector<EstimateRow>& rows, const std::vector<std::string>& comments,
+                                 const std::vector<double>& pi_thresholds) {
+  if (!pi_thresholds.empty()) return format_pi_estimates_csv(rows, comments, pi_thresholds);
+  const std::vector<CsvColumn> c = estimate_columns(rows);
   std::vector<std::string> lines = comments;
   lines.push_back("units: t [s], m [deg/deg], c_r [deg], c_l [deg] (the inverse's estimate after the tick), *_2sigma: "
                   "two standard deviations of the RLS estimate (sigma^2 P, fading residual variance), rls_*: the RLS "

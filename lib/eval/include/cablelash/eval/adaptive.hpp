@@ -42,6 +42,7 @@
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/eval/evaluation.hpp"
 #include "cablelash/identify/moving.hpp"
+#include "cablelash/io/csv_writer.hpp"
 
 namespace cablelash {
 
@@ -168,6 +169,12 @@ struct AdaptiveReport {
                                                       double period_s);
 
 [[nodiscard]] nlohmann::json to_json(const AdaptiveStats& stats);
+
+/// The columns format_estimates_csv writes, as numbers (the Python module's estimates):
+/// t [s], the estimate in use, its ±2σ, the RLS estimate, covariance_trace, accepted (1/0).
+/// UsageError for a PI's rows without its thresholds.
+[[nodiscard]] std::vector<CsvColumn> estimate_columns(const std::vector<EstimateRow>& rows,
+                                                      const std::vector<double>& pi_thresholds = {});
 
 /// The estimates as CSV columns t, m, c_r, c_l (the estimate in use), their ±2σ,
 /// rls_m, rls_c_r, rls_c_l, covariance_trace, accepted (1/0): the CSV text. Rows of a PI
