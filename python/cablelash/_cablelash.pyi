@@ -36,7 +36,7 @@ def identify_arrays(t: Annotated[NDArray[numpy.float64], dict(shape=(None,), ord
 
 def evaluate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
     """
-    evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).
+    evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, estimate column names, arrays owning the estimates' buffers (rls; else empty)).
     """
 
 def simulate_arrays(options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:

@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "cablelash/identify/identify_log.hpp"
+#include "cablelash/identify/validate_logs.hpp"
+#include "cablelash/io/file_io.hpp"
+#include "cablelash/core/error.hpp"
 #include "cablelash/io/csv_reader.hpp"
 
 #include "shared_data.hpp"
@@ -156,4 +159,38 @@ TEST(Validate, WindowAndHoldoutProblemsNameTheirField) {
   r.to_s.reset();
   r.holdout = 1.0;
   EXPECT_EQ(r.check().value().field, "holdout");
+}
+
+// run_validate on the params file's document in memory scores as on the file, and with
+// no output named writes nothing; the usage rules are the command's words.
+TEST(RunValidate, ADocumentInMemoryScoresAsItsFileAndWritesNothing) {
+  const std::string src = CABLELASH_SOURCE_DIR;
+  ValidateRequest q;
+  q.logs = {src + "/data/logs/polymer.csv"};
+  q.params_file = src + "/data/params/laprotek.json";
+  q.output = "";
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_run_validate";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  const ValidateReport from_file = run_validate(q);
+  q.params_document = nlohmann::json::parse(read_file(q.params_file));
+  q.params_file = "(a document)";
+  const ValidateReport from_memory = run_validate(q);
+  fs::current_path(before);
+  EXPECT_TRUE(fs::is_empty(dir));
+  ASSERT_EQ(from_memory.logs.size(), 1u);
+  EXPECT_EQ(from_memory.logs[0].score.rms, from_file.logs[0].score.rms);
+  EXPECT_EQ(from_memory.logs[0].score.cycles.size(), from_file.logs[0].score.cycles.size());
+  EXPECT_EQ(from_memory.table_csv.substr(from_memory.table_csv.find("\nlog,")),
+            from_file.table_csv.substr(from_file.table_csv.find("\nlog,")));
+  EXPECT_EQ(from_memory.document["params_file"], "(a document)");
+  q.cross = true;
+  try {
+    (void)run_validate(q);
+    ADD_FAILURE() << "--params with --cross ran";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--params and --cross exclude each other: give one");
+  }
 }

@@ -135,3 +135,31 @@ TEST(Compensate, RatePiFileExactCommandGivesTheDesiredOutputBack) {
     EXPECT_EQ(e.problem().field, "inverse");
   }
 }
+
+// Desired samples in memory: the exact inverse v = u_d / m + c_r on the rising part, the
+// columns in the report, and no file where `output` is "".
+TEST(Compensate, SamplesInMemoryGiveTheColumnsAndWriteNothing) {
+  const fs::path dir = fs::temp_directory_path() / "cablelash_test_compensate_memory";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  CompensateRequest r = sine_request("");
+  r.trajectory.clear();
+  r.duration_s.reset();
+  r.desired_t = std::vector<double>{0.0, 0.1, 0.2, 0.3};
+  r.desired_u = std::vector<double>{0.0, 1.0, 2.0, 3.0};
+  const CompensateReport report = run_compensate(r);
+  fs::current_path(before);
+  EXPECT_TRUE(fs::is_empty(dir));
+  ASSERT_GE(report.columns.size(), 3u);
+  EXPECT_EQ(report.columns[0].name, "t");
+  EXPECT_EQ(report.columns[0].values, *r.desired_t);
+  EXPECT_EQ(report.columns[2].name, "v");
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(report.columns[2].values[k], (*r.desired_u)[k] / 0.5 + 2.0, 1e-12);
+  EXPECT_EQ(report.comments[1].rfind("desired: samples in memory (4 rows, samples hash ", 0), 0u) << report.comments[1];
+  r.desired_t = std::vector<double>{0.0, 0.1, 0.1, 0.3};
+  EXPECT_THROW((void)run_compensate(r), DataError);
+  r.trajectory = "sine:amp=1,freq=1";
+  EXPECT_EQ(r.check().value().field, "desired_file");
+}
