@@ -8,6 +8,7 @@
 //  - the array calls (read_csv, identify_arrays, model_apply): numpy in and out, no file.
 // Errors are the cablelash error classes as Python exceptions (UsageError ... OutputError).
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -725,8 +726,9 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
   request.table = table;
   set_options(options, [&](const std::string& key, nb::handle value) { set_validate_option(request, key, value); });
   require_member("--method", request.read.method, {"batch", "output-error", "rls", "windowed"});
-  if (request.read.sample_rate_hz < 0.0 || (options.contains("sample_rate") && !(request.read.sample_rate_hz > 0.0)))
-    throw cablelash::UsageError("--sample-rate: must be positive, got " +
+  if (options.contains("sample_rate") &&
+      !(std::isfinite(request.read.sample_rate_hz) && request.read.sample_rate_hz > 0.0))  // the flag's check, its words
+    throw cablelash::UsageError("--sample-rate: must be a finite number > 0, got " +
                                 cablelash::message_number(request.read.sample_rate_hz));
   std::string document;
   std::vector<std::string> warnings, names, text_column;

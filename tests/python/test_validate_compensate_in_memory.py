@@ -101,6 +101,8 @@ def test_validate_in_memory_refuses_as_the_command():
         cablelash.validate([POLYMER, LAPROTEK], cross=True, input_col="motor", output_col="output", method="fast")
     with pytest.raises(cablelash.UsageError, match=r"^--bogus: not an option of validate \(its keywords: cross, "):
         cablelash.validate(POLYMER, PARAMS, bogus=1)
+    with pytest.raises(cablelash.UsageError, match=r"^--sample-rate: must be a finite number > 0, got 0$"):
+        cablelash.validate(POLYMER, PARAMS, sample_rate=0)
     with pytest.raises(cablelash.DataError, match=r'column "nope" not found'):
         cablelash.validate(POLYMER, PARAMS, input_col="nope")
     with pytest.raises(cablelash.InputError, match="missing.csv"):
