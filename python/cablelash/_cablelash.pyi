@@ -36,12 +36,22 @@ def identify_arrays(t: Annotated[NDArray[numpy.float64], dict(shape=(None,), ord
 
 def evaluate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
     """
-    evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes).
+    evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, estimate column names, arrays owning the estimates' buffers (rls; else empty)).
     """
 
 def simulate_arrays(options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
     """
     simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).
+    """
+
+def validate_arrays(logs: Sequence[str], params_file: str, params_document: str | None, options: dict, output: str = '', table: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, warnings).
+    """
+
+def compensate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+    """
+    compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).
     """
 
 def is_library_buffer(a: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)]) -> bool:
