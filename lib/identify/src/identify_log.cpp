@@ -19,6 +19,7 @@
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/provenance_json.hpp"
+#include "checked_series.hpp"
 
 #include <tbb/parallel_invoke.h>
 
@@ -182,9 +183,12 @@ LoggedSeries read_identify_log(const IdentifyRequest& a) {
 
 namespace {
 
-/// The chosen method on t, v, u (the whole window, or its fitted part).
+/// The chosen method on t, v, u (the whole window, or its fitted part). `series_checked`:
+/// they are (part of) a log read_identify_log read, whose rules are check_lengths' (the CSV
+/// reader refuses NaN and infinity, the time passed require_increasing), so batch does not
+/// check the 10^7 samples again.
 IdentificationResult fit_method(const IdentifyRequest& a, std::span<const double> t, std::span<const double> v,
-                                std::span<const double> u, nlohmann::json& opt) {
+                                std::span<const double> u, nlohmann::json& opt, bool series_checked) {
   const RobustLoss loss = RobustLoss::parse(a.loss);
   BatchOptions batch;
   batch.moving = a.moving;
@@ -192,7 +196,8 @@ IdentificationResult fit_method(const IdentifyRequest& a, std::span<const double
   if (a.max_iterations > 0) batch.max_iterations = a.max_iterations;
   // What the data cannot support is about this log: its name starts the message.
   try {
-    if (a.method == "batch") return identify_batch(t, v, u, batch);
+    if (a.method == "batch")
+      return series_checked ? detail::identify_batch_checked(t, v, u, batch) : identify_batch(t, v, u, batch);
     if (a.method == "output-error") {
       OutputErrorOptions o;
       o.batch = batch;
@@ -355,7 +360,9 @@ namespace {
 
 /// identify_series on `log`; `owned`, where given, holds the same samples as vectors
 /// (the models other than backlash take them; copied from the view where not given).
-IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, const LoggedSeries* owned) {
+/// `series_checked`: `log` is read_identify_log's (fit_method).
+IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, const LoggedSeries* owned,
+                                  bool series_checked) {
   throw_if(a.check());
   IdentifyReport report;
   report.warnings = log.warnings;
@@ -374,7 +381,9 @@ IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, 
     opt["holdout"] = a.holdout;
     src.options = opt;
     const BacklashFitter fit_backlash = [&](const std::vector<double>& ts, const std::vector<double>& vs,
-                                            const std::vector<double>& us) { return fit_method(a, ts, vs, us, opt); };
+                                            const std::vector<double>& us) {
+      return fit_method(a, ts, vs, us, opt, series_checked);
+    };
     std::optional<LoggedSeries> copy;
     if (owned == nullptr) {
       copy.emplace();
@@ -412,7 +421,7 @@ IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, 
                                           quote_for_message(a.log, 200) + " (at least 10 and 2 are needed)"));
   }
   IdentificationResult& result = report.result;
-  result = fit_method(a, log.t.first(fitted), log.v.first(fitted), log.u.first(fitted), opt);
+  result = fit_method(a, log.t.first(fitted), log.v.first(fitted), log.u.first(fitted), opt, series_checked);
   report.fit_samples = fitted;
   src.options = opt;
   if (!std::isfinite(result.solver.final_cost) || !std::isfinite(result.solver.initial_cost))
@@ -479,16 +488,16 @@ IdentifyReport identify_series_of(const IdentifyRequest& a, const LogView& log, 
 LogView view_of(const LoggedSeries& log) { return LogView{log.t, log.v, log.u, log.source, log.rows, log.warnings}; }
 
 IdentifyReport identify_series(const IdentifyRequest& a, const LoggedSeries& log) {
-  return identify_series_of(a, view_of(log), &log);
+  return identify_series_of(a, view_of(log), &log, false);
 }
 
 IdentifyReport identify_series(const IdentifyRequest& a, const LogView& log) {
-  return identify_series_of(a, log, nullptr);
+  return identify_series_of(a, log, nullptr, false);
 }
 
 IdentifyReport run_identify(const IdentifyRequest& a) {
   const LoggedSeries log = read_identify_log(a);
-  IdentifyReport report = identify_series(a, log);
+  IdentifyReport report = identify_series_of(a, view_of(log), &log, true);
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
   // The trace and the parameter file are one result.
   OutputSet out;

@@ -12,6 +12,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/series.hpp"
+#include "checked_series.hpp"
 
 namespace cablelash {
 
@@ -185,6 +186,13 @@ MovingDetection detect_moving(std::span<const double> t, std::span<const double>
                               MovingRates rates) {
   options.validate();
   check_series(t, u);
+  return detail::detect_moving_checked(t, u, options, rates);
+}
+
+MovingDetection detail::detect_moving_checked(std::span<const double> t, std::span<const double> u,
+                                              const MovingOptions& options, MovingRates rates) {
+  options.validate();
+  if (t.size() < 3) check_series(t, u);  // the count's message; the other rules hold (caller)
   const std::size_t n = t.size();
   MovingDetection d;
   const std::size_t stride = stride_for(n);

@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "cablelash/core/error.hpp"
+#include "checked_series.hpp"
 #include "identify_common.hpp"
 
 namespace cablelash {
@@ -502,7 +503,14 @@ IdentificationResult identify_batch(std::span<const double> t, std::span<const d
                                     std::span<const double> u, const BatchOptions& options) {
   options.validate();
   check_lengths(t, v, u);
-  const MovingDetection d = detect_moving(t, u, options.moving, MovingRates::drop);
+  return detail::identify_batch_checked(t, v, u, options);
+}
+
+IdentificationResult detail::identify_batch_checked(std::span<const double> t, std::span<const double> v,
+                                                    std::span<const double> u, const BatchOptions& options) {
+  options.validate();
+  // check_lengths' rules cover the moving detection's (t and u finite, t increasing).
+  const MovingDetection d = detect_moving_checked(t, u, options.moving, MovingRates::drop);
   IdentificationResult res = fit_regression(v, u, d.motion, options);
   copy_moving(d, res);
   return res;

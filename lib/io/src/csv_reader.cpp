@@ -92,7 +92,17 @@ void require_rows(const CsvTable& table, std::size_t min_rows, std::string_view 
 
 void require_increasing(const CsvTable& table, std::size_t selected) {
   const auto& x = table.columns.at(selected);
-  for (std::size_t i = 1; i < x.size(); ++i) {
+  // Blocks checked without a branch per row (vectorized); the first block that fails is
+  // searched row by row, so the message names the same first row as a plain loop.
+  constexpr std::size_t kBlock = 4096;
+  std::size_t from = 1;
+  for (; from < x.size(); from += kBlock) {
+    const std::size_t to = std::min(x.size(), from + kBlock);
+    unsigned bad = 0;
+    for (std::size_t i = from; i < to; ++i) bad |= static_cast<unsigned>(!(x[i] > x[i - 1]));
+    if (bad != 0) break;
+  }
+  for (std::size_t i = std::max<std::size_t>(from, 1); i < x.size(); ++i) {
     if (!(x[i] > x[i - 1])) {
       throw DataError(table.where(i, selected) + ": \"" + table.names[selected] +
                       "\" is not increasing: " + format_number(x[i]) + " after " + format_number(x[i - 1]) +
