@@ -172,6 +172,21 @@ def python_rows(build):
 PYTHON_ROWS = "Python: "  # the rows python_rows makes start so (kept as they were where it makes none)
 
 
+def write_table(a, text, table, n_rows):
+    """The table in place of the README's old one (printed with --dry-run), the README
+    replaced whole: a failed write leaves the old one."""
+    if a.dry_run:
+        print(table)
+        return
+    before, rest = text.split(BEGIN, 1)
+    after = rest.split(END, 1)[1]
+    tmp = a.readme + ".partial"
+    with open(tmp, "w") as f:
+        f.write(before + table + after)
+    os.replace(tmp, a.readme)
+    print(f"readme_table: {n_rows} rows written to {a.readme}", file=sys.stderr)
+
+
 def only_steps(a, text, old_rows, steps, load_at_start):
     """--only: the chosen steps measured, each new row in place of the old row of the same
     first cell (a new one after the step's last replaced row, else at the end); the rest
@@ -204,14 +219,7 @@ def only_steps(a, text, old_rows, steps, load_at_start):
     note += (f" The rows of {', '.join(wanted)} re-measured on {when} (`bench/readme_table.py --only`; load "
              f"average {load_at_start:.2f} at the start, {' / '.join(load)} at the end).")
     table = BEGIN + "\n" + HEADER + "\n".join(rows) + "\n\n" + note + "\n" + END
-    if a.dry_run:
-        print(table)
-        return
-    before, rest = text.split(BEGIN, 1)
-    after = rest.split(END, 1)[1]
-    with open(a.readme, "w") as f:
-        f.write(before + table + after)
-    print(f"readme_table: {len(rows)} rows written to {a.readme}", file=sys.stderr)
+    write_table(a, text, table, len(rows))
 
 
 def first_cell(line):
@@ -271,14 +279,7 @@ def main():
     if kept:
         note += (" Kept from an earlier run: " + "; ".join(kept) + ".")
     table = BEGIN + "\n" + HEADER + "\n".join(rows) + "\n" + note + "\n" + END
-    if a.dry_run:
-        print(table)
-        return
-    before, rest = text.split(BEGIN, 1)
-    after = rest.split(END, 1)[1]
-    with open(a.readme, "w") as f:
-        f.write(before + table + after)
-    print(f"readme_table: {len(rows)} rows written to {a.readme}", file=sys.stderr)
+    write_table(a, text, table, len(rows))
 
 
 if __name__ == "__main__":
