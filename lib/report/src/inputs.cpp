@@ -336,6 +336,20 @@ namespace {
 
 /// A PI inverse's estimates (evaluate's format_pi_estimates_csv): t, w_1..w_K, g, d, their
 /// _2sigma, the rls_ columns, accepted; the thresholds and units in the comment lines.
+/// The estimates' `accepted` column (column `col` of `table`) as 0/1 flags; any other value
+/// is refused where it stands.
+std::vector<std::uint8_t> accepted_flags(const CsvTable& table, std::size_t col) {
+  std::vector<std::uint8_t> flags;
+  flags.reserve(table.rows());
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    const double a = table.columns[col][i];
+    if (a != 0.0 && a != 1.0)
+      throw DataError(table.where(i, col) + ": accepted is " + message_number(a) + ", expected 0 or 1");
+    flags.push_back(a == 1.0 ? 1 : 0);
+  }
+  return flags;
+}
+
 EstimatesInput read_pi_estimates(const std::string& path, const std::vector<std::string>& header) {
   EstimatesInput e;
   e.path = path;
@@ -399,15 +413,7 @@ EstimatesInput read_pi_estimates(const std::string& path, const std::vector<std:
     e.g_2sigma = table.columns[base + k];
     e.d_2sigma = table.columns[base + k + 1];
   }
-  if (flags) {
-    const std::size_t col = table.columns.size() - 1;
-    for (std::size_t i = 0; i < table.rows(); ++i) {
-      const double a = table.columns[col][i];
-      if (a != 0.0 && a != 1.0)
-        throw DataError(table.where(i, col) + ": accepted is " + message_number(a) + ", expected 0 or 1");
-      e.accepted.push_back(a == 1.0 ? 1 : 0);
-    }
-  }
+  if (flags) e.accepted = accepted_flags(table, table.columns.size() - 1);
   return e;
 }
 
@@ -443,16 +449,7 @@ EstimatesInput read_estimates_input(const std::string& path) {
     e.c_r_2sigma = table.columns[5];
     e.c_l_2sigma = table.columns[6];
   }
-  if (flags) {
-    const std::size_t col = table.columns.size() - 1;
-    e.accepted.reserve(table.rows());
-    for (std::size_t i = 0; i < table.rows(); ++i) {
-      const double a = table.columns[col][i];
-      if (a != 0.0 && a != 1.0)
-        throw DataError(table.where(i, col) + ": accepted is " + message_number(a) + ", expected 0 or 1");
-      e.accepted.push_back(a == 1.0 ? 1 : 0);
-    }
-  }
+  if (flags) e.accepted = accepted_flags(table, table.columns.size() - 1);
   return e;
 }
 
