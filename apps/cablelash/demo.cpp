@@ -37,13 +37,7 @@ constexpr const char* kOmegaGrid = "5:500:14";
 void run_step(const std::vector<std::string>& args) {
   CLI::App app{"cablelash"};
   app.require_subcommand(1);
-  add_compensate_command(app);
-  add_simulate_command(app);
-  add_identify_command(app);
-  add_evaluate_command(app);
-  add_sweep_command(app);
-  add_merge_command(app);
-  add_report_command(app);
+  add_commands(app);  // the program's own set: a step parses as `cablelash ARGS...` does
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   // The step's files record the step's own command line (the same program, in the same folder).
   const std::optional<Invocation> demo = invocation();
