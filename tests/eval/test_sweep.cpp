@@ -367,6 +367,8 @@ TEST(Sweep, TheStreamedSummaryIsTheHeldRowsSummaryAndNoRowIsHeld) {
 TEST(Sweep, CtrlCStopsTheSweepWithOnlyWholeRunsInItsJournal) {
   // Cancel (Ctrl-C in Python, cancel.hpp) after 3 rows: the runs in flight stop at their
   // next check and are not rows (they were "error: cancelled" rows, kept by --resume).
+  // Exactly 3 rows, however the threads are scheduled (a loaded 2-core CI once finished
+  // every run in flight before the third row was written).
   const fs::path dir = scratch("cancel");
   const SweepSettings s = small_sweep();
   (void)sweep_to(s, dir / "whole.csv", 2);
@@ -380,8 +382,7 @@ TEST(Sweep, CtrlCStopsTheSweepWithOnlyWholeRunsInItsJournal) {
   EXPECT_THROW((void)run_sweep(r), Cancelled);
   reset_cancel();
   const SweepFile journal = read_sweep_file((dir / "c.csv.partial").string(), true);
-  EXPECT_GE(journal.rows.size(), 3u);
-  EXPECT_LT(journal.rows.size(), 13u);
+  EXPECT_EQ(journal.rows.size(), 3u);  // the stop is checked after each row is written
   for (const SweepRow& row : journal.rows) EXPECT_TRUE(row.ok()) << row.point.run << ": " << row.message;
   EXPECT_FALSE(fs::exists(dir / "c.csv"));
   r.progress = {};

@@ -1190,6 +1190,7 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
         window,
         tbb::make_filter<void, SweepPoint>(tbb::filter_mode::serial_in_order,
                                            [&](tbb::flow_control& fc) {
+                                             throw_if_cancelled();  // no new run after a stop
                                              while (next < total && held.count(next) != 0) next += me.count;
                                              if (next >= total) {
                                                fc.stop();
@@ -1215,6 +1216,9 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
                                                                 ++report.ran;
                                                                 ++finished;
                                                                 if (request.progress) request.progress(finished, mine);
+                                                                // A stop keeps the journal's rows so far, whatever
+                                                                // the runs in flight (which may all have finished).
+                                                                throw_if_cancelled();
                                                               }));
   });
   flush_held_before(total);
