@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -20,6 +21,11 @@
 namespace cablelash {
 
 namespace {
+
+/// Two doubles, and two 64-bit counts or compare results (-1 true, 0 false), as one SSE2
+/// register: GCC's and Clang's vector extension.
+using Pair = double __attribute__((vector_size(16)));
+using Lanes = std::int64_t __attribute__((vector_size(16)));
 
 /// Runs longer than this many samples (or 0.1 % of the log) are a segment, not corrupt
 /// rows: a pulse in a log may be genuine, a stretch of corrupt rows this long is not
@@ -138,11 +144,15 @@ void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sam
       drawn[0].push_back(values[0]);
       drawn[1].push_back(values[1]);
     }
-    const auto spread = static_cast<std::size_t>(4.0 * std::sqrt(static_cast<double>(m))) + 8;
     for (std::size_t w = 0; w < wanted.size(); ++w) {
       std::vector<double>& d = drawn[wanted[w].series];
-      const auto r = static_cast<std::size_t>(static_cast<double>(wanted[w].rank) / static_cast<double>(n - 1) *
-                                              static_cast<double>(m - 1));
+      // Six standard deviations of the sample's rank of the wanted quantile p (binomial,
+      // sqrt(m p (1 - p))) either side: the bracket is missed about once in 10^9 logs of
+      // random data, and holds about 12 sqrt(p (1 - p) / m) of the values (1.4 % at p = 0.1).
+      const double p = static_cast<double>(wanted[w].rank) / static_cast<double>(n - 1);
+      const auto spread =
+          static_cast<std::size_t>(6.0 * std::sqrt(static_cast<double>(m) * p * (1.0 - p))) + 16;
+      const auto r = static_cast<std::size_t>(p * static_cast<double>(m - 1));
       const std::size_t a = r > spread ? r - spread : 0, b = std::min(m - 1, r + spread);
       std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(a), d.end());
       br[w].lo = d[a];
@@ -177,22 +187,22 @@ void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sam
         series[w] = wanted[w].series;
         keep[w] = collected[w].load() <= cap;
       }
-      // Sub-blocks of both series filled at once (`fill`, a loop the compiler vectorizes),
-      // then each bracket's pass over its series.
+      // Sub-blocks of the series (`fill` points at them: series 0 in place, series 1
+      // computed into `scratch` by a loop the compiler vectorizes), then each bracket's pass
+      // over its series.
       constexpr std::size_t kSub = 1024;
-      double filled[2][kSub];
+      double scratch[kSub];
       for (std::size_t s0 = i0; s0 < i1; s0 += kSub) {
         const std::size_t len = std::min(kSub, i1 - s0);
-        fill(s0, s0 + len, filled[0], filled[1]);
+        const std::array<const double*, 2> filled = fill(s0, s0 + len, scratch);
         for (std::size_t w = 0; w < W; ++w) {
-          const double* const xs = filled[series[w]];
+          const double* const xs = filled[static_cast<std::size_t>(series[w])];
           const double l = lo[w], h = hi[w];
-          std::size_t count = 0;
-          for (std::size_t j = 0; j < len; ++j) {
-            const double x = xs[j];
-            count += x < l;
-            if (!(x < l) && !(x > h)) [[unlikely]] {
-              Bracket& q = p[w];
+          Bracket& q = p[w];
+          auto classify = [&](std::size_t from, std::size_t to) {
+            for (std::size_t j = from; j < to; ++j) {
+              const double x = xs[j];
+              if (x < l || x > h) continue;
               if (x == l) {
                 ++q.at_lo;
               } else if (x < h) {
@@ -202,7 +212,29 @@ void select_bracketed(std::size_t n, std::array<Wanted, W>& wanted, Sample&& sam
                 ++q.at_hi;
               }
             }
+          };
+          // Groups of 16 counted without a branch, two values at a time (GCC's and Clang's
+          // vector types: the compiler's own vectorizer sums the counts one lane after the
+          // other, or not at all without SSE4.1), the few groups holding a value in the
+          // bracket then classified one value at a time (a branch per value was
+          // mispredicted for a tenth of them at p = 0.1).
+          constexpr std::size_t kGroup = 16;
+          std::uint64_t count = 0;
+          std::size_t j = 0;
+          for (; j + kGroup <= len; j += kGroup) {
+            Lanes below_group{0, 0}, in_group{0, 0};
+            for (std::size_t i = 0; i < kGroup; i += 2) {
+              Pair x;
+              std::memcpy(&x, xs + j + i, sizeof x);
+              below_group -= x < l;  // a true compare is -1 in its lane
+              in_group -= (x >= l) & (x <= h);
+            }
+            count += static_cast<std::uint64_t>(below_group[0] + below_group[1]);
+            if ((in_group[0] | in_group[1]) != 0) [[unlikely]]
+              classify(j, j + kGroup);
           }
+          for (std::size_t i = j; i < len; ++i) count += xs[i] < l;
+          classify(j, len);
           below[w] += count;
         }
       }
@@ -266,14 +298,14 @@ GrossOutliers find_gross_outliers(std::span<const double> x) {
         values[0] = x[k];
         values[1] = step_at(k);
       },
-      [&](std::size_t from, std::size_t to, double* values, double* steps) {
+      [&](std::size_t from, std::size_t to, double* steps) {
         // The same values, the first and last sample (one neighbour) apart.
         const std::size_t a = std::max<std::size_t>(from, 1), b = std::min(to, n - 1);
-        for (std::size_t k = from; k < to; ++k) values[k - from] = x[k];
         for (std::size_t k = a; k < b; ++k)
           steps[k - from] = std::min(std::abs(x[k] - x[k - 1]), std::abs(x[k] - x[k + 1]));
         if (from == 0) steps[0] = step_at(0);
         if (to == n) steps[n - 1 - from] = step_at(n - 1);
+        return std::array<const double*, 2>{x.data() + from, steps};
       });
   const double step = wanted[0].value, q10 = wanted[1].value, q90 = wanted[2].value;
   const double spread = 2.0 * (0.5 * q90 - 0.5 * q10);  // halves: no overflow
