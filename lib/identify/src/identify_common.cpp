@@ -1,10 +1,14 @@
 #include "identify_common.hpp"
-#include "cablelash/core/cancel.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include "cablelash/core/cancel.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash::detail {
@@ -75,17 +79,31 @@ bool covariance_from_information(const Eigen::Matrix3d& M, Eigen::Matrix3d& C) {
 }
 
 Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!motion.empty() && motion[i] == Motion::still) continue;
-    lo = std::min(lo, x[i]);
-    hi = std::max(hi, x[i]);
-  }
+  // The least and greatest value, by blocks in parallel: a minimum does not depend on the
+  // order it is taken in, so this is the serial loop's answer to the bit.
+  using Range = std::pair<double, double>;
+  const Range whole = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, x.size(), std::size_t{1} << 16),
+      Range{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()},
+      [&](const tbb::blocked_range<std::size_t>& r, Range m) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          if (!motion.empty() && motion[i] == Motion::still) continue;
+          m.first = std::min(m.first, x[i]);
+          m.second = std::max(m.second, x[i]);
+        }
+        return m;
+      },
+      [](Range a, Range b) { return Range{std::min(a.first, b.first), std::max(a.second, b.second)}; });
+  const double lo = whole.first, hi = whole.second;
   Scaling s;
   if (!(lo <= hi)) return s;
   s.centre = 0.5 * lo + 0.5 * hi;
   const double half = 0.5 * hi - 0.5 * lo;
-  if (half > 0.0 && std::isfinite(half)) s.scale = half;
+  if (half > 0.0 && std::isfinite(half)) {
+    s.scale = half;
+    const double inv = 1.0 / half;
+    s.inverse = std::isfinite(inv) ? inv : 0.0;  // a subnormal half range is divided by
+  }
   return s;
 }
 

@@ -51,10 +51,16 @@ void copy_moving(const MovingDetection& d, IdentificationResult& r);
 /// offsets of the log, and their tolerances mean the same at every scale (issue 10, item 8).
 struct Scaling {
   double centre = 0.0, scale = 1.0;
-  [[nodiscard]] double to(double x) const noexcept { return (x - centre) / scale; }
+  double inverse = 1.0;  //!< 1 / scale (rounded); 0 where that is not a finite double (then divided)
+  /// (x - centre) / scale, by the inverse: a division costs several multiplications, and
+  /// 10^7-sample logs take this a dozen times a sample (the two differ by an ulp).
+  [[nodiscard]] double to(double x) const noexcept { return in_scale(x - centre); }
+  /// A difference d in units of the scale: d / scale, the same way.
+  [[nodiscard]] double in_scale(double d) const noexcept { return inverse != 0.0 ? d * inverse : d / scale; }
 };
 
-/// Scaling of x over all samples, or (when `motion` is given) over its moving ones only.
+/// Scaling of x over all samples, or (when `motion` is given) over its moving ones only:
+/// the centre of its range and half its range.
 [[nodiscard]] Scaling scaling_of(std::span<const double> x, std::span<const Motion> motion = {});
 
 /// A log on scaled data v' = v.to(v), u' = u.to(u), and its parameters both ways. B
