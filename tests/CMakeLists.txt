@@ -53,7 +53,7 @@ if(CABLELASH_MODULE_identify)
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_rate_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
-    identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp)
+    identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp identify/test_fit_quality.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)

@@ -160,17 +160,36 @@ struct ClosedForm {
   double mean_v[2] = {0.0, 0.0}, mean_u[2] = {0.0, 0.0};  // per direction (up, down)
 };
 
+/// Samples per block of the closed form's sums: fixed, summed in block order, so its
+/// numbers do not depend on the thread count.
+constexpr std::size_t kSumBlock = std::size_t{1} << 16;
+
 ClosedForm closed_form(ScaledSeries v, ScaledSeries u, std::span<const Motion> motion,
                        std::size_t begin, std::size_t end, const std::string& where) {
   ClosedForm cf;
+  const std::size_t blocks = (end - begin + kSumBlock - 1) / kSumBlock;
+  struct Means {
+    std::size_t n[2] = {0, 0};
+    double sv[2] = {0, 0}, su[2] = {0, 0};
+  };
+  std::vector<Means> means(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    Means& m = means[blk];
+    for (std::size_t i = begin + blk * kSumBlock, e = std::min(end, i + kSumBlock); i < e; ++i) {
+      if (motion[i] == Motion::still) continue;
+      const int c = motion[i] == Motion::up ? 0 : 1;
+      m.n[c] += 1;
+      m.sv[c] += v[i];
+      m.su[c] += u[i];
+    }
+  });
   double sv[2] = {0, 0}, su[2] = {0, 0};
-  for (std::size_t i = begin; i < end; ++i) {
-    if (motion[i] == Motion::still) continue;
-    const int c = motion[i] == Motion::up ? 0 : 1;
-    (c == 0 ? cf.up : cf.down) += 1;
-    sv[c] += v[i];
-    su[c] += u[i];
-  }
+  for (const Means& m : means)
+    for (int c = 0; c < 2; ++c) {
+      (c == 0 ? cf.up : cf.down) += m.n[c];
+      sv[c] += m.sv[c];
+      su[c] += m.su[c];
+    }
   const std::string at = where.empty() ? "" : where + ": ";
   if (cf.up == 0 && cf.down == 0)
     throw DataError(at + "m, c_r and c_l cannot be identified: the output never moves (no sample's |du/dt| exceeds "
@@ -184,15 +203,27 @@ ClosedForm closed_form(ScaledSeries v, ScaledSeries u, std::span<const Motion> m
   const double nv[2] = {static_cast<double>(cf.up), static_cast<double>(cf.down)};
   const double mv[2] = {sv[0] / nv[0], sv[1] / nv[1]};
   const double mu[2] = {su[0] / nv[0], su[1] / nv[1]};
+  struct Moments {
+    double sxx = 0, sxy = 0, scale = 0;
+  };
+  std::vector<Moments> moments(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    Moments& m = moments[blk];
+    for (std::size_t i = begin + blk * kSumBlock, e = std::min(end, i + kSumBlock); i < e; ++i) {
+      if (motion[i] == Motion::still) continue;
+      const int c = motion[i] == Motion::up ? 0 : 1;
+      const double vi = v[i];
+      const double dv = vi - mv[c];
+      m.sxx += dv * dv;
+      m.sxy += dv * (u[i] - mu[c]);
+      m.scale += vi * vi;
+    }
+  });
   double sxx = 0, sxy = 0, scale = 0;
-  for (std::size_t i = begin; i < end; ++i) {
-    if (motion[i] == Motion::still) continue;
-    const int c = motion[i] == Motion::up ? 0 : 1;
-    const double vi = v[i];
-    const double dv = vi - mv[c];
-    sxx += dv * dv;
-    sxy += dv * (u[i] - mu[c]);
-    scale += vi * vi;
+  for (const Moments& m : moments) {
+    sxx += m.sxx;
+    sxy += m.sxy;
+    scale += m.scale;
   }
   if (!(sxx > 1e-20 * scale) || !(sxx > 0.0))
     throw DataError(at + "m cannot be identified: the input does not vary while the output moves");
@@ -286,23 +317,25 @@ RegressionFit solve_scaled(const RegressionProblem& rp, ScaledSeries v, ScaledSe
   RegressionFit res;
 
   auto loss = make_loss(options.loss);
-  constexpr std::size_t kChunk = 8192;  // moving samples per residual block
-  // The chunks: [i, j) holding kChunk moving samples each (a scan of the motion alone).
+  // The chunks: fixed spans of kChunk samples (their moving samples the block's
+  // residuals), counted in parallel; those without a moving sample are left out.
+  constexpr std::size_t kChunk = 16384;
   struct ChunkRange {
     std::size_t i, j;
     int count;
   };
+  const std::size_t spans = (end - begin + kChunk - 1) / kChunk;
+  std::vector<ChunkRange> all(spans);
+  tbb::parallel_for(std::size_t{0}, spans, [&](std::size_t c) {
+    ChunkRange& r = all[c];
+    r.i = begin + c * kChunk;
+    r.j = std::min(end, r.i + kChunk);
+    r.count = 0;
+    for (std::size_t k = r.i; k < r.j; ++k) r.count += motion[k] != Motion::still;
+  });
   std::vector<ChunkRange> ranges;
-  for (std::size_t i = begin; i < end;) {
-    std::size_t j = i;
-    int count = 0;
-    while (j < end && static_cast<std::size_t>(count) < kChunk) {
-      count += motion[j] != Motion::still;
-      ++j;
-    }
-    if (count > 0) ranges.push_back({i, j, count});
-    i = j;
-  }
+  for (const ChunkRange& r : all)
+    if (r.count > 0) ranges.push_back(r);
   // Without a loss each chunk is its sums (CompressedChunk). The closed form and every
   // chunk's sums are independent passes, each summed in its own order: computed side by
   // side, the same numbers as one after the other.
@@ -432,40 +465,97 @@ FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u, st
   // finite rms values and a line (squares of 1e300 overflow), the same at every scale.
   Scaling sv, su;
   tbb::parallel_invoke([&] { sv = scaling_of(v); }, [&] { su = scaling_of(u); });
-  // The simulation and the line are independent passes, each summed in its own order:
-  // side by side, the same numbers as in one loop.
-  double sim = 0.0, reg = 0.0;
+  // Every sum by fixed blocks in parallel, the blocks' sums added in block order: the same
+  // numbers whatever the thread count.
+  //
+  // The simulation is a recursion, yet a block's outputs follow from the block alone
+  // once they no longer depend on the output before it. B is monotone in its state (a
+  // clamp), so every trajectory lies between the ones started at -inf and +inf; where
+  // those two meet (bit for bit), every start gives that output, and from there the block
+  // is simulated on its own. Only the samples before the meeting are simulated afterwards,
+  // in order, from the previous block's last output (a whole block, where they never meet).
+  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  struct Part {
+    std::size_t met = 0;  // the first sample whose output no longer depends on the start
+    double last = 0.0;    // the block's last output, where met < the block's end
+    double sim_after = 0.0, reg = 0.0, sum_v = 0.0, sum_u = 0.0;
+    std::size_t nreg = 0;
+  };
+  std::vector<Part> parts(blocks);
+  const double inf = std::numeric_limits<double>::infinity();
+  auto square_error = [&](double y, std::size_t k) {
+    const double e = su.in_scale(y - u[k]);
+    return e * e;
+  };
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    const std::size_t b0 = blk * kBlock, b1 = std::min(n, b0 + kBlock);
+    Part& p = parts[blk];
+    for (std::size_t k = b0; k < b1; ++k) {
+      p.sum_v += sv.to(v[k]);
+      p.sum_u += su.to(u[k]);
+      if (k < motion.size() && motion[k] != Motion::still) {
+        const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
+        const double r = su.in_scale(params.m * (v[k] - c) - u[k]);
+        p.reg += r * r;
+        ++p.nreg;
+      }
+    }
+    std::size_t k = b0;
+    Backlash b(params, u[0]);  // the first block starts from u[0], as the log does
+    if (blk > 0) {
+      Backlash low(params, -inf), high(params, inf);
+      while (k < b1 && low.step(v[k]) != high.step(v[k])) ++k;
+      if (k == b1) {
+        p.met = b1;
+        return;
+      }
+      p.sim_after = square_error(low.output(), k);
+      b = Backlash(params, low.output());
+      ++k;
+    }
+    p.met = blk > 0 ? k - 1 : b0;
+    for (; k < b1; ++k) p.sim_after += square_error(b.step(v[k]), k);
+    p.last = b.output();
+  });
+  double sim = 0.0, reg = 0.0, mv = 0.0, mu = 0.0;
   std::size_t nreg = 0;
-  double mv = 0, mu = 0;  // means of the scaled data
-  double sxx = 0, sxy = 0, syy = 0;
-  tbb::parallel_invoke(
-      [&] {
-        Backlash b(params, u[0]);
-        for (std::size_t k = 0; k < n; ++k) {
-          const double e = (b.step(v[k]) - u[k]) / su.scale;
-          sim += e * e;
-          if (k < motion.size() && motion[k] != Motion::still) {
-            const double c = motion[k] == Motion::up ? params.c_r : params.c_l;
-            const double r = (params.m * (v[k] - c) - u[k]) / su.scale;
-            reg += r * r;
-            ++nreg;
-          }
-        }
-      },
-      [&] {
-        for (std::size_t k = 0; k < n; ++k) {
-          mv += sv.to(v[k]);
-          mu += su.to(u[k]);
-        }
-        mv /= static_cast<double>(n);
-        mu /= static_cast<double>(n);
-        for (std::size_t k = 0; k < n; ++k) {
-          const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
-          sxx += dv * dv;
-          sxy += dv * du;
-          syy += du * du;
-        }
-      });
+  double y = u[0];  // the output before the block
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const std::size_t b0 = blk * kBlock, b1 = std::min(n, b0 + kBlock);
+    const Part& p = parts[blk];
+    Backlash b(params, y);
+    double before = 0.0;
+    for (std::size_t k = b0; k < p.met; ++k) before += square_error(b.step(v[k]), k);
+    sim += before + p.sim_after;
+    y = p.met < b1 ? p.last : b.output();
+    reg += p.reg;
+    nreg += p.nreg;
+    mv += p.sum_v;
+    mu += p.sum_u;
+  }
+  mv /= static_cast<double>(n);  // means of the scaled data
+  mu /= static_cast<double>(n);
+  struct Moments {
+    double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  };
+  std::vector<Moments> moments(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    const std::size_t b0 = blk * kBlock, b1 = std::min(n, b0 + kBlock);
+    Moments& m = moments[blk];
+    for (std::size_t k = b0; k < b1; ++k) {
+      const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
+      m.sxx += dv * dv;
+      m.sxy += dv * du;
+      m.syy += du * du;
+    }
+  });
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (const Moments& m : moments) {
+    sxx += m.sxx;
+    sxy += m.sxy;
+    syy += m.syy;
+  }
   const double gain = sxx > 0.0 ? sxy / sxx : 0.0;  // of the scaled data
   f.linear_gain = gain * su.scale / sv.scale;
   // u = su (mu + gain (v' - mv)) + cu with v' = (v - cv) / sv.
