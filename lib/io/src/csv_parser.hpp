@@ -130,6 +130,41 @@ class Parser {
         for (std::size_t i = r.begin(); i < r.end(); ++i) run(i);
       });
     }
+    if (std::all_of(chunks_.begin(), chunks_.begin() + static_cast<std::ptrdiff_t>(pieces),
+                    [](const ChunkOut& c) { return c.ok; })) {
+      append_fast_pieces(pieces);
+    } else {
+      append_pieces(pieces);
+    }
+    used = static_cast<std::size_t>(seg_end - data);
+    // The last line without a line end, at the end of the file.
+    if (eof && seg_end < end) used += consume(seg_end, static_cast<std::size_t>(end - seg_end), true);
+    return used;
+  }
+
+  /// Appends the window's pieces, all parsed by the fast path: each column filled by its
+  /// own task (the copies write the columns' fresh pages, whose faults, zeroing 2 MiB
+  /// pages, took a third of the reading time on one thread).
+  void append_fast_pieces(std::size_t pieces) {
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const ChunkOut& c = chunks_[i];
+      if (c.rows == 0) continue;
+      // Rows of a fast piece are consecutive lines; only its first may need a line mark.
+      if (line_ + 1 != expected_line()) table_.line_marks.emplace_back(rows_, line_ + 1);
+      rows_ += c.rows;
+      line_ += c.rows;
+    }
+    tbb::parallel_for(std::size_t{0}, table_.columns.size(), [&](std::size_t k) {
+      std::vector<double>& column = table_.columns[k];
+      for (std::size_t i = 0; i < pieces; ++i) {
+        const auto& src = chunks_[i].values[plan_.col_slot[k]];
+        column.insert(column.end(), src.begin(), src.end());
+      }
+    });
+  }
+
+  /// Appends the window's pieces in order, those the fast path gave up on parsed again.
+  void append_pieces(std::size_t pieces) {
     for (std::size_t i = 0; i < pieces; ++i) {
       const ChunkOut& c = chunks_[i];
       if (!c.ok) {
@@ -146,10 +181,6 @@ class Parser {
       rows_ += c.rows;
       line_ += c.rows;
     }
-    used = static_cast<std::size_t>(seg_end - data);
-    // The last line without a line end, at the end of the file.
-    if (eof && seg_end < end) used += consume(seg_end, static_cast<std::size_t>(end - seg_end), true);
-    return used;
   }
 
   void reserve_for(std::size_t total_bytes, std::size_t bytes_seen) {
