@@ -16,3 +16,9 @@ add_test(NAME e2e.merge.memory_does_not_grow_with_the_rows
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/merge_streams_rows.sh $<TARGET_FILE:cablelash>
           ${PROJECT_SOURCE_DIR}/data/params/laprotek.json ${CMAKE_CURRENT_BINARY_DIR}/e2e/merge_streams_rows)
 set_tests_properties(e2e.merge.memory_does_not_grow_with_the_rows PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# More shards than the soft open-file limit: merged (the limit raised within the hard one);
+# past the hard limit: refused with exit 2 before any work.
+add_test(NAME e2e.merge.more_shards_than_the_soft_open_file_limit
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/merge_many_shards.sh $<TARGET_FILE:cablelash>
+          ${PROJECT_SOURCE_DIR}/data/params/laprotek.json ${CMAKE_CURRENT_BINARY_DIR}/e2e/merge_many_shards)
+set_tests_properties(e2e.merge.more_shards_than_the_soft_open_file_limit PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -33,6 +33,7 @@
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "cablelash/io/open_files.hpp"
 #include "cablelash/io/provenance_json.hpp"
 #include "cablelash/plant/scenario.hpp"
 #include "cablelash/plant/simulate.hpp"
@@ -1274,6 +1275,9 @@ void write_whole(int fd, std::string_view text, const std::string& path) {
 MergeReport merge_sweep_files(const std::vector<std::string>& paths, const std::string& output, OutputSet& out,
                               const std::optional<SweepObjective>& summary, double max_memory_bytes) {
   if (paths.empty()) throw UsageError("merge: no shard files given");
+  // The second pass reads every shard side by side: one open file each, the output's
+  // and the program's own besides (a 1000-task Slurm array is at the usual soft limit).
+  (void)require_open_files(paths.size() + 32, "merge: " + std::to_string(paths.size()) + " shards read side by side");
   // First pass: every shard's head and rows checked, one file at a time, no row held.
   // Shard I holds runs I, I + N, ... (Shard::holds), in run order as sweep writes them.
   MergeReport report;
