@@ -20,7 +20,8 @@ Keywords are the command's flags (``moving_window=0.05`` is ``--moving-window 0.
 ``from_`` is ``--from``, ``out`` is ``-o``; True gives a flag alone); every quantity is in
 the unit the command's ``--help`` and the README give it. Errors are ``cablelash.Error``
 subclasses named after the command's exit codes: UsageError (2), DataError (65),
-InputError (66), SolverError (70), OutputError (73), with the command's message. Long
+InputError (66), SolverError (70), OutputError (73), with the command's message; what the
+command prints as a warning is a CablelashWarning (the ``warnings`` module's). Long
 calls release the GIL; Ctrl-C stops any of them between its steps (KeyboardInterrupt, no
 file left; a sweep keeps its journal <out>.partial to resume).
 """
@@ -29,6 +30,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import warnings
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -40,7 +42,7 @@ from ._flags import to_flags
 __version__: str = _cablelash.__version__
 __all__ = ["read_log", "identify", "IdentifyResult", "compensate", "simulate", "evaluate", "validate", "sweep",
            "SweepResult", "plot", "run", "Error", "UsageError", "DataError", "InputError", "SolverError",
-           "OutputError", "__version__"]
+           "OutputError", "CablelashWarning", "__version__"]
 
 for _cls, _code in ((Error, 1), (UsageError, 2), (DataError, 65), (InputError, 66), (SolverError, 70),
                     (OutputError, 73)):
@@ -48,6 +50,16 @@ for _cls, _code in ((Error, 1), (UsageError, 2), (DataError, 65), (InputError, 6
     _cls.__module__ = "cablelash"
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+
+class CablelashWarning(UserWarning):
+    """What the command prints as "cablelash CMD: warning: ..." (a sample rate that replaces
+    a log's times, a fit that explains the log no better than a line, a solver's message)."""
+
+
+def _warn(messages: Iterable[str]) -> None:
+    for message in messages:
+        warnings.warn(message, CablelashWarning, stacklevel=3)  # at the caller's line
 
 
 def run(*args: Any, capture_stdout: bool = False) -> bytes:
@@ -229,9 +241,10 @@ def identify(data: Any, v: Any = None, u: Any = None, *, input: Optional[Union[s
         raise UsageError("identify on arrays: out= and sample_rate= are for a log file (save() writes the file)")
     arrays = [_float64_vector(x) for x in given]
     converted = sum(not np.shares_memory(a, np.asarray(x)) for a, x in zip(arrays, given))
-    text, warnings, summary, copies = _cablelash.identify_arrays(
+    text, messages, summary, copies = _cablelash.identify_arrays(
         arrays[0], arrays[1], arrays[2], {"method": method, "model": model, **options}, names[1], names[2], names[0])
-    result = IdentifyResult(text, warnings, summary)
+    result = IdentifyResult(text, messages, summary)
+    _warn(messages)
     result.arrays_copied = max(converted, copies)
     return result
 
@@ -468,9 +481,10 @@ def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, o
             argv += ["--table", os.fspath(table)]
         argv.append("--quiet")
         last_command = argv
-    text, names, text_column, numbers, _warnings = _cablelash.validate_arrays(
+    text, names, text_column, numbers, messages = _cablelash.validate_arrays(
         log_list, params_file, document, opts, "" if target is None else os.fspath(target),
         "" if table is None else os.fspath(table), argv)
+    _warn(messages)
     doc = json.loads(text)
     if not return_table:
         return doc

@@ -88,6 +88,19 @@ def test_validate_writes_the_commands_files_with_output(command, in_tmp):
         assert (in_tmp / ("py-" + f)).read_bytes() == (in_tmp / f).read_bytes(), f
 
 
+def test_validate_warns_what_the_command_prints(command, in_tmp):
+    # A sample rate given for a log with a time column replaces its times: the command
+    # prints a warning (it dropped it before), Python warns the same text.
+    done = command("validate", "--params", PARAMS, LAPROTEK, "--sample-rate", 1000, "-o", "v.json")
+    printed = [ln.split("warning: ", 1)[1] for ln in done.stderr.decode().splitlines() if "warning: " in ln]
+    assert len(printed) == 1 and "the sample rate given (1000 Hz) replaces the times in column" in printed[0]
+    with pytest.warns(cablelash.CablelashWarning) as caught:
+        doc = cablelash.validate(LAPROTEK, PARAMS, sample_rate=1000)
+    assert [str(w.message) for w in caught] == printed
+    assert caught[0].filename == __file__  # at the caller's line
+    assert without_records(doc) == without_records(json.loads((in_tmp / "v.json").read_text()))
+
+
 def test_validate_in_memory_refuses_as_the_command():
     with pytest.raises(cablelash.UsageError, match=r"^--params and --cross exclude each other: give one$"):
         cablelash.validate([POLYMER, LAPROTEK], PARAMS, cross=True)

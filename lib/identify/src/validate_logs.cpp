@@ -141,6 +141,10 @@ ValidateReport run_validate(const ValidateRequest& request) {
         report.cross[i][j] = i == j ? report.logs[j].score.rms
                                     : score_model(model(i), series[j].t, series[j].v, series[j].u).rms;
   });
+  // Each log's reading warnings (a sample rate that replaces its times), in log order,
+  // then the solver's.
+  for (LoggedSeries& l : series)
+    for (std::string& w : l.warnings) report.warnings.push_back(std::move(w));
   for (std::string& m : take_solver_messages()) report.warnings.push_back(std::move(m));
 
   // The documents.
