@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -1186,14 +1187,27 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
     SweepRow row;
     std::string line;
   };
+  // Nothing is thrown through the pipeline: TBB does not destroy the rows waiting between
+  // its filters when a filter throws (LeakSanitizer found them). A stop (Ctrl-C,
+  // cancel.hpp) or an error is noted instead; no run starts after it, the rows after it
+  // are not written, and it is thrown once the pipeline has drained. A stop is looked at
+  // after each row is written, so the journal keeps exactly the rows before it, however
+  // the threads ran (on a loaded machine every run in flight may finish first).
+  std::atomic<bool> stopped{false};
+  std::exception_ptr failure;  // the first error of a run or of writing (serial filters only)
+  std::mutex failure_mutex;
+  auto fail_with = [&](std::exception_ptr e) {
+    const std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::move(e);
+    stopped = true;
+  };
   arena.execute([&] {
     tbb::parallel_pipeline(
         window,
         tbb::make_filter<void, SweepPoint>(tbb::filter_mode::serial_in_order,
                                            [&](tbb::flow_control& fc) {
-                                             throw_if_cancelled();  // no new run after a stop
                                              while (next < total && held.count(next) != 0) next += me.count;
-                                             if (next >= total) {
+                                             if (next >= total || stopped || cancel_requested()) {
                                                fc.stop();
                                                return SweepPoint{};
                                              }
@@ -1205,23 +1219,35 @@ SweepReport run_sweep(const SweepRequest& request, OutputSet& out) {
                 tbb::filter_mode::parallel,
                 [&](const SweepPoint& p) {
                   auto f = std::make_shared<Finished>();
-                  f->row = run_point(settings, p);
-                  f->line = format_sweep_row(f->row, layout);
+                  if (stopped) return f;  // not run: dropped below
+                  try {
+                    f->row = run_point(settings, p);
+                    f->line = format_sweep_row(f->row, layout);
+                  } catch (const Cancelled&) {
+                    stopped = true;
+                  } catch (...) {
+                    fail_with(std::current_exception());
+                  }
                   return f;
                 }) &
             tbb::make_filter<std::shared_ptr<Finished>, void>(tbb::filter_mode::serial_in_order,
                                                               [&](const std::shared_ptr<Finished>& f) {
-                                                                flush_held_before(f->row.point.run);
-                                                                write_line(f->line);
-                                                                take(f->row);
-                                                                ++report.ran;
-                                                                ++finished;
-                                                                if (request.progress) request.progress(finished, mine);
-                                                                // A stop keeps the journal's rows so far, whatever
-                                                                // the runs in flight (which may all have finished).
-                                                                throw_if_cancelled();
+                                                                if (stopped) return;  // nothing after a stop
+                                                                try {
+                                                                  flush_held_before(f->row.point.run);
+                                                                  write_line(f->line);
+                                                                  take(f->row);
+                                                                  ++report.ran;
+                                                                  ++finished;
+                                                                  if (request.progress) request.progress(finished, mine);
+                                                                } catch (...) {
+                                                                  fail_with(std::current_exception());
+                                                                }
+                                                                if (cancel_requested()) stopped = true;
                                                               }));
   });
+  if (failure) std::rethrow_exception(failure);
+  if (stopped) throw Cancelled();
   flush_held_before(total);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary) {
