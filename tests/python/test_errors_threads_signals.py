@@ -76,7 +76,7 @@ def test_a_sweep_releases_the_gil_for_other_threads():
     worker = threading.Thread(target=count)
     start = time.perf_counter()
     worker.start()
-    result = cablelash.sweep(str(PARAMS), **long_sweep_kwargs(40))
+    result = cablelash.sweep(str(PARAMS), **long_sweep_kwargs(120))  # ~1 s (0.29 s for 40 on an idle machine)
     end = time.perf_counter()
     stop.set()
     worker.join()
@@ -85,7 +85,7 @@ def test_a_sweep_releases_the_gil_for_other_threads():
     assert end - start > 0.3, "the sweep is too short to show anything"
     # The thread sleeps 1 ms a tick: at least a tenth of the ticks it could make.
     assert len(during) > 0.1 * (end - start - 0.1) / 0.0011
-    assert len(result.table) == 403
+    assert len(result.table) == 1203
 
 
 def test_ctrl_c_stops_a_sweep_with_keyboard_interrupt(tmp_path):
