@@ -160,36 +160,48 @@ struct ClosedForm {
   double mean_v[2] = {0.0, 0.0}, mean_u[2] = {0.0, 0.0};  // per direction (up, down)
 };
 
-/// Samples per block of the closed form's sums: fixed, summed in block order, so its
-/// numbers do not depend on the thread count.
+/// Samples per block of the sums below: fixed, so the numbers do not depend on the thread
+/// count.
 constexpr std::size_t kSumBlock = std::size_t{1} << 16;
+
+/// `add(sums, i)` for the samples i of [begin, end), by fixed blocks of kSumBlock in
+/// parallel (each block its own Sums, in sample order), the blocks then added in block
+/// order (`Sums::operator+=`): the same numbers whatever the thread count.
+template <class Sums, class Add>
+Sums sum_by_blocks(std::size_t begin, std::size_t end, Add&& add) {
+  const std::size_t blocks = (end - begin + kSumBlock - 1) / kSumBlock;
+  std::vector<Sums> part(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    Sums& s = part[blk];
+    for (std::size_t i = begin + blk * kSumBlock, e = std::min(end, i + kSumBlock); i < e; ++i) add(s, i);
+  });
+  Sums total{};
+  for (const Sums& s : part) total += s;
+  return total;
+}
 
 ClosedForm closed_form(ScaledSeries v, ScaledSeries u, std::span<const Motion> motion,
                        std::size_t begin, std::size_t end, const std::string& where) {
   ClosedForm cf;
-  const std::size_t blocks = (end - begin + kSumBlock - 1) / kSumBlock;
   struct Means {
     std::size_t n[2] = {0, 0};
     double sv[2] = {0, 0}, su[2] = {0, 0};
+    Means& operator+=(const Means& o) {
+      for (int c = 0; c < 2; ++c) n[c] += o.n[c], sv[c] += o.sv[c], su[c] += o.su[c];
+      return *this;
+    }
   };
-  std::vector<Means> means(blocks);
-  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
-    Means& m = means[blk];
-    for (std::size_t i = begin + blk * kSumBlock, e = std::min(end, i + kSumBlock); i < e; ++i) {
-      if (motion[i] == Motion::still) continue;
-      const int c = motion[i] == Motion::up ? 0 : 1;
-      m.n[c] += 1;
-      m.sv[c] += v[i];
-      m.su[c] += u[i];
-    }
+  const Means means = sum_by_blocks<Means>(begin, end, [&](Means& m, std::size_t i) {
+    if (motion[i] == Motion::still) return;
+    const int c = motion[i] == Motion::up ? 0 : 1;
+    m.n[c] += 1;
+    m.sv[c] += v[i];
+    m.su[c] += u[i];
   });
-  double sv[2] = {0, 0}, su[2] = {0, 0};
-  for (const Means& m : means)
-    for (int c = 0; c < 2; ++c) {
-      (c == 0 ? cf.up : cf.down) += m.n[c];
-      sv[c] += m.sv[c];
-      su[c] += m.su[c];
-    }
+  cf.up = means.n[0];
+  cf.down = means.n[1];
+  const double* const sv = means.sv;
+  const double* const su = means.su;
   const std::string at = where.empty() ? "" : where + ": ";
   if (cf.up == 0 && cf.down == 0)
     throw DataError(at + "m, c_r and c_l cannot be identified: the output never moves (no sample's |du/dt| exceeds "
@@ -205,26 +217,21 @@ ClosedForm closed_form(ScaledSeries v, ScaledSeries u, std::span<const Motion> m
   const double mu[2] = {su[0] / nv[0], su[1] / nv[1]};
   struct Moments {
     double sxx = 0, sxy = 0, scale = 0;
-  };
-  std::vector<Moments> moments(blocks);
-  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
-    Moments& m = moments[blk];
-    for (std::size_t i = begin + blk * kSumBlock, e = std::min(end, i + kSumBlock); i < e; ++i) {
-      if (motion[i] == Motion::still) continue;
-      const int c = motion[i] == Motion::up ? 0 : 1;
-      const double vi = v[i];
-      const double dv = vi - mv[c];
-      m.sxx += dv * dv;
-      m.sxy += dv * (u[i] - mu[c]);
-      m.scale += vi * vi;
+    Moments& operator+=(const Moments& o) {
+      sxx += o.sxx, sxy += o.sxy, scale += o.scale;
+      return *this;
     }
+  };
+  const Moments mo = sum_by_blocks<Moments>(begin, end, [&](Moments& m, std::size_t i) {
+    if (motion[i] == Motion::still) return;
+    const int c = motion[i] == Motion::up ? 0 : 1;
+    const double vi = v[i];
+    const double dv = vi - mv[c];
+    m.sxx += dv * dv;
+    m.sxy += dv * (u[i] - mu[c]);
+    m.scale += vi * vi;
   });
-  double sxx = 0, sxy = 0, scale = 0;
-  for (const Moments& m : moments) {
-    sxx += m.sxx;
-    sxy += m.sxy;
-    scale += m.scale;
-  }
+  const double sxx = mo.sxx, sxy = mo.sxy, scale = mo.scale;
   if (!(sxx > 1e-20 * scale) || !(sxx > 0.0))
     throw DataError(at + "m cannot be identified: the input does not vary while the output moves");
   const double m = sxy / sxx;
@@ -474,7 +481,7 @@ FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u, st
   // those two meet (bit for bit), every start gives that output, and from there the block
   // is simulated on its own. Only the samples before the meeting are simulated afterwards,
   // in order, from the previous block's last output (a whole block, where they never meet).
-  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  constexpr std::size_t kBlock = kSumBlock;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   struct Part {
     std::size_t met = 0;  // the first sample whose output no longer depends on the start
@@ -538,24 +545,18 @@ FitQuality evaluate_fit(std::span<const double> v, std::span<const double> u, st
   mu /= static_cast<double>(n);
   struct Moments {
     double sxx = 0.0, sxy = 0.0, syy = 0.0;
-  };
-  std::vector<Moments> moments(blocks);
-  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
-    const std::size_t b0 = blk * kBlock, b1 = std::min(n, b0 + kBlock);
-    Moments& m = moments[blk];
-    for (std::size_t k = b0; k < b1; ++k) {
-      const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
-      m.sxx += dv * dv;
-      m.sxy += dv * du;
-      m.syy += du * du;
+    Moments& operator+=(const Moments& o) {
+      sxx += o.sxx, sxy += o.sxy, syy += o.syy;
+      return *this;
     }
+  };
+  const Moments mo = sum_by_blocks<Moments>(0, n, [&](Moments& m, std::size_t k) {
+    const double dv = sv.to(v[k]) - mv, du = su.to(u[k]) - mu;
+    m.sxx += dv * dv;
+    m.sxy += dv * du;
+    m.syy += du * du;
   });
-  double sxx = 0.0, sxy = 0.0, syy = 0.0;
-  for (const Moments& m : moments) {
-    sxx += m.sxx;
-    sxy += m.sxy;
-    syy += m.syy;
-  }
+  const double sxx = mo.sxx, sxy = mo.sxy, syy = mo.syy;
   const double gain = sxx > 0.0 ? sxy / sxx : 0.0;  // of the scaled data
   f.linear_gain = gain * su.scale / sv.scale;
   // u = su (mu + gain (v' - mv)) + cu with v' = (v - cv) / sv.
