@@ -193,18 +193,15 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
   if (!est)
     throw DataError("adaptive figure: none of the runs has estimates (run `cablelash evaluate --adaptive rls`, "
                     "which writes RUN.csv.estimates.csv, or name the estimates file)");
-  d.estimates.emplace();
-  {
-    plot::AdaptiveEstimates& a = *d.estimates;
-    a.t = est->t;
-    a.m = est->m;
-    a.c_r = est->c_r;
-    a.c_l = est->c_l;
-    a.m_2sigma = est->m_2sigma;
-    a.c_r_2sigma = est->c_r_2sigma;
-    a.c_l_2sigma = est->c_l_2sigma;
-    a.accepted = est->accepted;
-  }
+  // The file's series as the figure takes them (plot's own struct: report builds without
+  // plot, so inputs.hpp cannot use it): a backlash's m, c_r, c_l or a PI's w, g, d.
+  d.estimates = plot::AdaptiveEstimates{.t = est->t, .m = est->m, .c_r = est->c_r, .c_l = est->c_l,
+                                        .m_2sigma = est->m_2sigma, .c_r_2sigma = est->c_r_2sigma,
+                                        .c_l_2sigma = est->c_l_2sigma, .accepted = est->accepted,
+                                        .thresholds = est->thresholds, .w = est->w, .g = est->g, .d = est->d,
+                                        .w_2sigma = est->w_2sigma, .g_2sigma = est->g_2sigma,
+                                        .d_2sigma = est->d_2sigma, .input_unit = est->input_unit,
+                                        .output_unit = est->output_unit};
   d.caption = "Estimates: " + std::filesystem::path(est->path).filename().string();
   auto two_digits = [](double v) {
     char buf[32];
@@ -213,16 +210,6 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
   };
   if (est->pi()) {
     // A PI inverse: its weights, gain and offset (thresholds kept by RLS).
-    plot::AdaptiveEstimates& a = *d.estimates;
-    a.thresholds = est->thresholds;
-    a.w = est->w;
-    a.g = est->g;
-    a.d = est->d;
-    a.w_2sigma = est->w_2sigma;
-    a.g_2sigma = est->g_2sigma;
-    a.d_2sigma = est->d_2sigma;
-    a.input_unit = est->input_unit;
-    a.output_unit = est->output_unit;
     d.reference.reset();  // a backlash's B has no place among a PI's parameters
     if (!est->g_2sigma.empty()) {
       double slope = 0.0, offset = 0.0;
