@@ -93,6 +93,15 @@ find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(CMARK QUIET IMPORTED_TARGET libcmark>=0.29)
 endif()
+# MATLAB logs (.mat v5, and v7.3 through HDF5; docs/matlab.md) with matio (Debian:
+# libmatio-dev), private to the io module. Without it io recognises .mat files and
+# refuses them, naming the package.
+if(PkgConfig_FOUND)
+  pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio>=1.5)
+endif()
+if(NOT MATIO_FOUND AND CABLELASH_REQUIRE_ALL AND CABLELASH_MODULE_io)
+  message(FATAL_ERROR "reading MATLAB logs needs matio (Debian: libmatio-dev)")
+endif()
 set(CABLELASH_MODULE_report OFF)
 if(CABLELASH_MODULE_identify AND CMARK_FOUND)
   set(CABLELASH_MODULE_report ON)
@@ -105,7 +114,7 @@ if(CABLELASH_MODULE_eval AND CLI11_FOUND)
 endif()
 message(STATUS "cablelash modules: core io=${CABLELASH_MODULE_io} identify=${CABLELASH_MODULE_identify} "
                "plant=${CABLELASH_MODULE_plant} eval=${CABLELASH_MODULE_eval} plot=${CABLELASH_MODULE_plot} "
-               "report=${CABLELASH_MODULE_report} "
+               "report=${CABLELASH_MODULE_report} matio=${MATIO_FOUND} "
                "app=${CABLELASH_APP}")
 
 # Warnings as errors on the project's own targets only (never on dependencies).

@@ -48,6 +48,11 @@ if(CABLELASH_MODULE_io)
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
+# MATLAB logs (docs/matlab.md): .mat files written with matio's own API in the test.
+if(CABLELASH_MODULE_io AND MATIO_FOUND)
+  target_sources(cablelash_io_tests PRIVATE io/test_mat_reader.cpp)
+  target_link_libraries(cablelash_io_tests PRIVATE PkgConfig::MATIO)
+endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures"
     LINKS cablelash::identify SOURCES
@@ -150,6 +155,9 @@ if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
 endif()
 include(e2e/adaptive.cmake)
 include(e2e/identify_actuator.cmake)
+if(MATIO_FOUND)
+  include(e2e/mat_logs.cmake)
+endif()
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
 include(e2e/promises.cmake)

@@ -357,7 +357,7 @@ void refuse_gross_outliers(const CsvTable& table, std::size_t selected, const Gr
   throw DataError(table.where(rows[0], selected) + ": " + message_number(x[rows[0]]) + " in column \"" +
                   quote_for_message(table.names[selected]) + "\" is a gross outlier (" + count_for_message(rows.size()) +
                   (rows.size() == 1 ? " sample" : " samples") + " more than " + message_number(found.limit) +
-                  " outside the column's 10..90 % range, reached and left by jumps as large; lines " +
+                  " outside the column's 10..90 % range, reached and left by jumps as large; " + table.line_word() + "s " +
                   list_for_message(lines) + (rows.size() > 20 ? " and " + count_for_message(rows.size() - 20) + " more" : "") +
                   "): fix or remove those rows");
 }

@@ -5,6 +5,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/file_io.hpp"
+#include "mat_reader.hpp"
 
 namespace cablelash {
 
@@ -12,6 +13,9 @@ CsvInput::CsvInput(std::string path) : path_(std::move(path)), name_(path_ == "-
   struct stat st {};
   const bool regular = path_ != "-" && ::stat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode);
   const bool exists = path_ == "-" || ::stat(path_.c_str(), &st) == 0;
+  // A MAT file is read from its path by matio (a pipe holding one is refused by
+  // read_csv_text, naming it).
+  if (path_ != "-" && mat_internal::is_mat_path(path_)) return;
   if (!regular && exists && !S_ISDIR(st.st_mode)) text_ = read_file(path_);
 }
 

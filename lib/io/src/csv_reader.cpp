@@ -15,6 +15,7 @@
 #include "cablelash/io/file_io.hpp"
 #include "csv_parser.hpp"
 #include "csv_source.hpp"
+#include "mat_reader.hpp"
 
 namespace cablelash {
 
@@ -61,6 +62,7 @@ const std::vector<double>& CsvTable::column(std::string_view wanted) const {
 }
 
 std::size_t CsvTable::line_of(std::size_t row) const {
+  if (format == LogFormat::mat) return row + 1;
   // line_marks is sorted by row; the last mark at or before `row` gives the offset.
   auto it = std::upper_bound(line_marks.begin(), line_marks.end(), row,
                              [](std::size_t r, const auto& mark) { return r < mark.first; });
@@ -70,10 +72,20 @@ std::size_t CsvTable::line_of(std::size_t row) const {
 }
 
 std::string CsvTable::where(std::size_t row) const {
+  if (format == LogFormat::mat) return source + ": sample " + std::to_string(row + 1);
   return source + ":" + std::to_string(line_of(row));
 }
 
 std::string CsvTable::where(std::size_t row, std::size_t selected) const {
+  if (format == LogFormat::mat) {
+    // MATLAB's own indexing: Stroke(57), or markers(57,2) for the column "markers[2]".
+    const std::string& name = names.at(selected);
+    const std::size_t open = name.rfind('[');
+    if (!name.empty() && name.back() == ']' && open != std::string::npos)
+      return source + ": " + name.substr(0, open) + "(" + std::to_string(row + 1) + "," +
+             name.substr(open + 1, name.size() - open - 2) + ")";
+    return source + ": " + name + "(" + std::to_string(row + 1) + ")";
+  }
   return where(row) + ":" + std::to_string(positions.at(selected));
 }
 
@@ -106,7 +118,7 @@ void require_increasing(const CsvTable& table, std::size_t selected) {
     if (!(x[i] > x[i - 1])) {
       throw DataError(table.where(i, selected) + ": \"" + table.names[selected] +
                       "\" is not increasing: " + format_number(x[i]) + " after " + format_number(x[i - 1]) +
-                      " (line " + std::to_string(table.line_of(i - 1)) + ")");
+                      " (" + table.line_word() + " " + std::to_string(table.line_of(i - 1)) + ")");
     }
   }
 }
@@ -159,6 +171,7 @@ class OnceOnlyTexts {
 
 CsvTable read_csv(const std::string& path, const std::vector<ColumnSelector>& columns,
                   const CsvReadOptions& options) {
+  if (mat_internal::is_mat_path(path)) return mat_internal::read_mat(path, columns, options);
   if (read_once_only(path))
     if (std::optional<std::string> text = OnceOnlyTexts::instance().take(path))
       return read_csv_text(*text, path, columns, options);
@@ -175,6 +188,9 @@ CsvTable read_csv(const std::string& path, const std::vector<ColumnSelector>& co
 
 CsvTable read_csv_text(std::string_view text, const std::string& source,
                        const std::vector<ColumnSelector>& columns, const CsvReadOptions& options) {
+  if (mat_internal::starts_like_mat(text))  // matio reads from a path only
+    throw DataError(source + ": a MAT file, read here from a pipe or stdin; MAT files are read from their "
+                             "path: give the file's name");
   Parser parser(source, columns, options);
   if (text.empty()) return parser.finish();
   feed_windows(parser, text.data(), text.size(), [](std::size_t) {});
@@ -182,6 +198,7 @@ CsvTable read_csv_text(std::string_view text, const std::string& source,
 }
 
 std::vector<std::string> read_csv_header(const std::string& path, const CsvReadOptions& options) {
+  if (mat_internal::is_mat_path(path)) return mat_internal::read_mat_header(path);
   if (read_once_only(path)) {
     // Read whole and kept for the read_csv of its columns: the same bytes, one open.
     const std::string text = OnceOnlyTexts::instance().peek_or_read(path);

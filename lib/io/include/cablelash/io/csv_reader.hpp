@@ -37,6 +37,11 @@
 // Memory: the file is mapped window by window and released behind, so the only large
 // allocations are the chosen columns (8 bytes per value, reserved from an estimate of
 // the row count). A file truncated while it is being read may end the process (SIGBUS).
+//
+// MATLAB logs: a path ending in ".mat", or a file starting with a MAT v5/v7.3 header, is
+// read by its variables instead (through matio): the same table, its header the columns
+// the file offers ("Stroke", "markers[1]" .. "markers[3]"), and messages naming
+// variable and sample ("log.mat: Stroke(57)"). See docs/matlab.md.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -76,9 +81,14 @@ struct CsvReadOptions {
   bool fast_path = true;
 };
 
-/// The chosen columns of one CSV file, as numbers.
+/// Where a table came from: a CSV's rows are lines of text; a MAT file's are samples of
+/// its variables (messages say "log.mat: Stroke(57)", not a line and field).
+enum class LogFormat { csv, mat };
+
+/// The chosen columns of one CSV file (or MAT file), as numbers.
 struct CsvTable {
   std::string source;                       //!< file name used in messages
+  LogFormat format = LogFormat::csv;        //!< what `source` is
   char delimiter = ',';                     //!< the delimiter that was used
   std::vector<std::string> header;          //!< every column name in file order
   std::vector<std::string> names;           //!< the chosen columns' names, in selection order
@@ -92,10 +102,15 @@ struct CsvTable {
   [[nodiscard]] const std::vector<double>& column(std::string_view name) const;
 
   /// The 1-based line in the file that holds data row `row` (0-based), counting the
-  /// header, comments, blank lines and newlines inside quoted fields.
+  /// header, comments, blank lines and newlines inside quoted fields. For a MAT file the
+  /// 1-based sample number.
   [[nodiscard]] std::size_t line_of(std::size_t row) const;
 
+  /// What line_of counts, for messages: "line", or "sample" for a MAT file.
+  [[nodiscard]] const char* line_word() const noexcept { return format == LogFormat::mat ? "sample" : "line"; }
+
   /// "log.csv:57" or, with the chosen column `selected` (0-based in `columns`), "log.csv:57:2".
+  /// A MAT file: "log.mat: sample 57" and "log.mat: Stroke(57)" or "log.mat: markers(57,2)".
   [[nodiscard]] std::string where(std::size_t row) const;
   [[nodiscard]] std::string where(std::size_t row, std::size_t selected) const;
 
