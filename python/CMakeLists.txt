@@ -60,6 +60,12 @@ if(CABLELASH_BUILD_TESTS)
             ${PROJECT_BINARY_DIR}/python-example ${CABLELASH_SHARED_DIR})
   set_tests_properties(python.example_catheter PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  # The README's Python block on the measured logs, against the command (skips without ../shared).
+  add_test(NAME python.readme_example
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/python/readme_example.sh ${Python_EXECUTABLE} $<TARGET_FILE:cablelash>
+            ${PROJECT_BINARY_DIR}/python-readme-example ${CABLELASH_SHARED_DIR})
+  set_tests_properties(python.readme_example PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   # The module and its stubs are built by `all` (ALL), so ctest finds them.
   add_custom_target(cablelash_python_all ALL DEPENDS _cablelash_stub)
 endif()

@@ -154,6 +154,9 @@ include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
 include(e2e/promises.cmake)
 add_test(NAME lint.one_writer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/one_writer.sh ${PROJECT_SOURCE_DIR})
+# Every relative link of README.md, CHANGELOG.md and docs/*.md resolves (file and #heading).
+find_program(CABLELASH_LINT_PYTHON NAMES python3)
+add_test(NAME lint.doc_links COMMAND ${CABLELASH_LINT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lint/doc_links.py ${PROJECT_SOURCE_DIR})
 # Every command through one table of output cases (docs/output-set.md).
 if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
   add_test(NAME e2e.output_set_table

@@ -1,4 +1,4 @@
-# Sizes and rates bounded before work starts (README, "Reliability"): sample counts in
+# Sizes and rates bounded before work starts (docs/reliability.md): sample counts in
 # floating point, memory estimated against --max-memory, periods and windows the data can
 # resolve, frequencies below Nyquist, parameters where the numerics mean something.
 set(_p --m 1 --c-r 1 --c-l -1)

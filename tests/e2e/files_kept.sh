@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end: no output path, link, FIFO or signal loses a file (README, "Reliability").
+# End-to-end: no output path, link, FIFO or signal loses a file (docs/reliability.md).
 #   files_kept.sh CABLELASH SCRATCH
 # Everything happens inside SCRATCH; the only device used is /dev/null.
 set -u

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# End-to-end: `identify` does not depend on the units or offsets of the log (README,
-# "Reliability"; issue 10, item 8). The same simulated log scaled by 1e-6, 1e6 and 1e300
+# End-to-end: `identify` does not depend on the units or offsets of the log (docs/reliability.md,
+# "Numbers"; issue 10, item 8). The same simulated log scaled by 1e-6, 1e6 and 1e300
 # or offset by 3600 and -1e6 gives, for every method, the slope m of the unscaled log
 # within 1e-9 relative and offsets c = k c_1 + d - d / m within 1e-9 of the size of those
 # terms (|k c_1| + |d| + |d / m|: c is a small difference of large terms when d is large);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end: inputs as users give them (README, "Reliability"): "-", /dev/stdin, a FIFO
+# End-to-end: inputs as users give them (docs/reliability.md): "-", /dev/stdin, a FIFO
 # and <(...) are read once, for CSV and JSON inputs of every command; silent choices
 # (a duplicate column name, --sample-rate over a time column, RLS options with batch)
 # are an error or a warning.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end: every command that writes files keeps the output set's promises
-# (docs/output-set.md, README "Reliability"), through one table of cases:
+# (docs/output-set.md, docs/reliability.md), through one table of cases:
 #   onto-input   each output onto each input: exit 2 naming both, the input unchanged
 #   same-file    two outputs on one file: exit 2, nothing written
 #   two-stdout   two outputs on stdout ('-'): exit 2 naming both flags

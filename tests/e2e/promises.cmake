@@ -1,5 +1,5 @@
 # Issue 17: one bound on the smooth filter for every command, bounds before work, and the
-# one-line flag-naming messages of the README's table (docs/output-set.md for the files).
+# one-line flag-naming messages of the exit-code table (docs/cli.md, "Exit codes") (docs/output-set.md for the files).
 set(_pp ${PROJECT_SOURCE_DIR}/data/params/laprotek.json)
 set(_loop --params ${_pp} --trajectory sine:amp=10,freq=0.1 --duration 4 --settle 1)
 # The filter's fastest pole against the samples' Nyquist rate (compensate's bound).
@@ -43,7 +43,7 @@ if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
   cablelash_e2e(promises.plot_jpg_refused EXIT 2 STDERR "-o x.jpg: cablelash draws PNG \\(.png\\) and SVG \\(.svg\\), not"
     NO_FILE x.jpg COMMAND plot inverses ${_pp} -o x.jpg)
 endif()
-# Messages: the flag, one line, the README's code.
+# Messages: the flag, one line, the documented code (docs/cli.md).
 cablelash_e2e(promises.evaluate_set_names_the_flag EXIT 2 STDERR "^cablelash: error: --set: must be KEY=VALUE"
   NO_FILE r.csv COMMAND evaluate ${_loop} --set nokey -o r.csv)
 cablelash_e2e(promises.sweep_set_names_the_flag EXIT 2 STDERR "^cablelash: error: --set: must be KEY=VALUE"

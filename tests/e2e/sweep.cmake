@@ -25,7 +25,7 @@ cablelash_e2e(sweep.refine_needs_summary EXIT 2 STDERR "--summary"
   COMMAND sweep --params ${params} --trajectory ${sine} --refine -o s.csv)
 cablelash_e2e(sweep.bad_limit EXIT 2 STDERR "max-saturation-fraction"
   COMMAND sweep --params ${params} --trajectory ${sine} --max-saturation-fraction 2 -o s.csv)
-# A device takes the table as the README documents (no journal beside it).
+# A device takes the table as docs/cli.md documents (no journal beside it).
 cablelash_e2e(sweep.device_output_written EXIT 0 NO_FILE /dev/null.partial
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 2 --settle 1 -o /dev/null -q)
 cablelash_e2e(sweep.resume_to_stdout EXIT 2 STDERR "--resume: needs an output file, not stdout or a device"
