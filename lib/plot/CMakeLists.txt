@@ -3,6 +3,7 @@
 # libpng, not OpenCV's imgcodecs (its Debian build loads ~120 libraries at start-up).
 cablelash_module(plot
   SOURCES src/figure.cpp src/ticks.cpp src/fonts.cpp src/raster_canvas.cpp src/svg_canvas.cpp src/render.cpp
-          src/figures.cpp src/png.cpp
+          src/figures_models.cpp src/figures_tracking.cpp src/figures_adaptive.cpp src/figures_heatmap.cpp
+          src/figures_residuals.cpp src/png.cpp
   DEPENDS cablelash::core
   PRIVATE_DEPENDS cablelash::io opencv_core opencv_imgproc opencv_freetype PNG::PNG)
