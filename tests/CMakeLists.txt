@@ -49,11 +49,12 @@ if(CABLELASH_MODULE_io)
     io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
-  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures"
+  cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures:JointCatheter.*"
     LINKS cablelash::identify SOURCES
     identify/test_moving.cpp identify/test_pi_fit.cpp identify/test_rate_pi_fit.cpp identify/test_model_choice.cpp identify/test_identify.cpp identify/test_rls.cpp
     identify/test_output_error_cost.cpp identify/test_solver_messages.cpp identify/test_identify_log.cpp
-    identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp identify/test_fit_quality.cpp)
+    identify/test_actuator.cpp identify/test_outliers.cpp identify/test_identify_logs.cpp identify/test_validate.cpp identify/test_fit_quality.cpp
+    identify/test_offset_score.cpp identify/test_joint_fit.cpp)
   # test_output_error_cost checks an internal header's Jacobian with Ceres' GradientChecker.
   target_include_directories(cablelash_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/identify/src)
   target_link_libraries(cablelash_identify_tests PRIVATE Ceres::ceres)

@@ -22,6 +22,12 @@ struct PiFitOptions {
   /// [-] per sample, the factor on every threshold (r_i f_k: the rate-dependent PI at a
   /// given rate gain, rate_pi_fit.hpp); empty = 1 (the classical PI). One per sample.
   std::vector<double> threshold_factors;
+  /// [-] where each log starts in the samples given, for a joint fit of several logs
+  /// concatenated: increasing, the first 0 (empty = one log). The plays restart at rest at
+  /// each log's first input (the logs are separate runs), and each log gets its own offset
+  /// d_j (the intercept eliminated by centring within each log) unless `shared_offset`.
+  std::vector<std::size_t> segments;
+  bool shared_offset = false;  //!< with segments: one offset d for all logs
 
   [[nodiscard]] CheckResult check() const;  //!< operators in [1, 1000], thresholds >= 0 increasing
   void validate() const;
@@ -31,7 +37,11 @@ struct PiFitResult {
   PiParams params;
   std::vector<double> weight_errors;  //!< [output unit / input unit] one sigma; 0 where w_i is held at 0
   double linear_gain_error = 0.0;     //!< [output unit / input unit] (0 where held at 0)
-  double offset_error = 0.0;          //!< [output unit]
+  double offset_error = 0.0;          //!< [output unit] of params.offset (with segments: of their mean)
+  /// [output unit] with segments: each log's offset d_j (params.offset is their mean; with
+  /// shared_offset all equal) and its one-sigma error; one entry without segments.
+  std::vector<double> offsets, offset_errors;
+  std::vector<double> segment_rms;    //!< [output unit] rms of the fit over each log (one entry without segments)
   std::size_t active = 0;             //!< [-] operators (and g) with a positive value
   double rms = 0.0;                   //!< [output unit] of the fit over all samples
   int nnls_iterations = 0;            //!< [-] summed over reweightings
@@ -47,7 +57,8 @@ struct PiFitResult {
 [[nodiscard]] std::vector<double> even_thresholds(const std::vector<double>& v, std::size_t operators);
 
 /// Fits g, w, d on (v, u) (same length, >= 10 samples, finite). The plays start at rest
-/// at v_0 (z_i = v_0), as PiModel::start does for an output near the fitted one.
+/// at v_0 (z_i = v_0), as PiModel::start does for an output near the fitted one; with
+/// `segments`, at each log's first input, and d per log (PiFitResult::offsets).
 [[nodiscard]] PiFitResult fit_pi(const std::vector<double>& v, const std::vector<double>& u,
                                  const PiFitOptions& options = {});
 
