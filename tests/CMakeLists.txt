@@ -140,6 +140,7 @@ set_tests_properties(e2e.make_catheter_shaped_log PROPERTIES FIXTURES_SETUP cath
 include(e2e/compensate.cmake)
 include(e2e/simulate.cmake)
 include(e2e/identify.cmake)
+include(e2e/joint.cmake)
 include(e2e/evaluate.cmake)
 include(e2e/sweep.cmake)
 include(e2e/merge.cmake)

@@ -28,6 +28,7 @@ struct IdentifyArgs {
   std::string thresholds;  // "a,b,..." of a PI
   std::vector<std::string> logs;
   bool joint = false;
+  std::string joint_offset = "per-log";
   unsigned threads = 0;
 };
 
@@ -64,6 +65,7 @@ const FlagNames kFlags{{"time_column", "--time-col"},
                        {"to_s", "--to"},
                        {"holdout", "--holdout"},
                        {"joint", "--joint"},
+                       {"joint_offset", "--joint-offset"},
                        {"trace_file", "--trace"},
                        {"logs", "LOG"}};
 
@@ -113,6 +115,7 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
     // "fits/" and "fits" are one folder (the set matches a file's folder by its path).
     while (many.output_dir.size() > 1 && many.output_dir.back() == '/') many.output_dir.pop_back();
     many.joint = a.joint;
+    many.joint_offset = a.joint_offset;
     many.threads = a.threads;
     OutputSet declared;  // checked before the work; run_identify_logs writes its own
     for (const std::string& log : a.logs) declared.add_input(log, "the input");
@@ -127,6 +130,7 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
     return;
   }
   if (a.joint) throw UsageError("--joint: fits several logs together: give them and -o DIR/");
+  if (cmd.count("--joint-offset") > 0) throw UsageError("--joint-offset: is for --joint with several logs and -o DIR/");
   request.log = a.logs.front();
   require_separate_files({{request.log, "the input"}}, {{request.trace_file, "--trace"}, {request.output, "-o"}});
   const IdentifyReport report = run_identify(request);
@@ -162,7 +166,13 @@ void add_identify_command(CLI::App& app) {
                   "Fit on the first 1 - F of the time, score on the rest (held-out rms in the file's fit section)")
       ->check(in_range(0.0, 0.95));
   cmd->add_flag("--joint", args->joint,
-                "Several logs: also one parameter set for all of them (DIR/joint.params.json; batch, output-error)");
+                "Several logs: also one parameter set for all of them (DIR/joint.params.json): a backlash (batch, "
+                "output-error), or with --model pi, pi:rate one shape and each log its own offset; auto: pi or "
+                "pi:rate by leave-one-log-out rms");
+  cmd->add_option("--joint-offset", args->joint_offset,
+                  "--joint with a pi: per-log (each log its own offset, their mean the file's) | shared (one offset)")
+      ->check(CLI::IsMember({"per-log", "shared"}))
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Several logs: worker threads (0: all cores); results do not depend on it");
   cmd->add_option("--model", r.model,
                   "backlash | pi[:n=K] (Prandtl-Ishlinskii, K plays, default 10) | pi:rate[,n=K][,window=S] "

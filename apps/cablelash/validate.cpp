@@ -34,7 +34,9 @@ const FlagNames kValidateFlags{{"params_file", "--params"},      {"logs", "LOG"}
                        {"time_column", "--time-col"},    {"sample_rate_hz", "--sample-rate"},
                        {"from_s", "--from"},             {"to_s", "--to"},
                        {"method", "--method"},           {"loss", "--loss"},
-                       {"moving.window_s", "--moving-window"}, {"moving.threshold", "--moving-threshold"}};
+                       {"moving.window_s", "--moving-window"}, {"moving.threshold", "--moving-threshold"},
+                       {"offset", "--offset"},           {"model", "--model"},
+                       {"operators", "--model"}};
 
 void add_validate_command(CLI::App& app) {
   auto args = std::make_shared<ValidateArgs>();
@@ -47,6 +49,18 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("logs", q.logs, "Logged CSV(s) to score on")->required();
   cmd->add_option("--params", q.params_file, "Parameter file to score (from identify)");
   cmd->add_flag("--cross", q.cross, "Fit each log and score each fit on every log (a matrix)");
+  cmd->add_flag("--leave-one-out", q.leave_one_out,
+                "Fit the joint --model (pi or pi:rate: one shape, each log its own offset) on all logs but one, "
+                "score that one, for every log (a table; mean and worst)");
+  cmd->add_option("--model", q.read.model,
+                  "--cross, --leave-one-out: the model fitted, backlash | pi[:n=K] | pi:rate[,n=K][,window=S] | auto "
+                  "(--leave-one-out: pi or pi:rate)")
+      ->capture_default_str();
+  cmd->add_option("--offset", q.offset,
+                  "fixed (the file's offset) | first:SECONDS (calibrated on the first SECONDS, scored after) | "
+                  "track[:SECONDS] (the causal mean of measured - model over the last SECONDS, default one input "
+                  "period, scored after the first)")
+      ->capture_default_str();
   cmd->add_option("--input-col", q.read.input_column, "Input column (default: the params file's)");
   cmd->add_option("--output-col", q.read.output_column, "Output column (default: the params file's)");
   cmd->add_option("--time-col", q.read.time_column, "Time column [s] (default: the params file's, or time/t)");

@@ -307,6 +307,9 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     docs.push_back(rate_pi_document(f, s_pi, loss, s, nf, n - nf));
     scores.push_back(s);
   }
+  // The samples every candidate was fitted on (identify LOG... reads its summary's samples
+  // and duration from here, whatever the model).
+  report.fit_samples = nf;
   std::size_t chosen = 0;
   for (std::size_t i = 1; i < scores.size(); ++i)
     if (scores[i].rms_held_out < scores[chosen].rms_held_out) chosen = i;

@@ -11,7 +11,9 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/identify/model_choice.hpp"
 #include "cablelash/identify/solver_messages.hpp"
+#include "cablelash/io/provenance_json.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "identify_common.hpp"
 #include "output_error_cost.hpp"
@@ -131,6 +133,165 @@ IdentificationResult fit_joint(const IdentifyRequest& a, const std::vector<Fitte
   return res;
 }
 
+
+/// A log's own fit's rms (simulated from its first output over the fitted part), whatever
+/// its model kind.
+double own_rms(const LogSummary& s) {
+  if (s.report.model == "backlash") return s.report.result.fit.rms_simulation;
+  return s.report.document.at("fit").at("rms_simulation").get<double>();
+}
+
+/// The joint backlash's file: what it is over all logs, no section that is one log's.
+nlohmann::json joint_backlash_document(const IdentificationResult& res, const IdentifySource& src) {
+  nlohmann::json doc = identification_to_json(res, src);
+  // One line per log (each log's own), so no single line is the joint fit's: the fit
+  // records the logs' rms about their own lines, not a gain and offset of one.
+  doc["fit"].erase("linear");
+  doc["fit"]["rms_linear_note"] = "the rms of each log's own constant-gain line, pooled over the logs";
+  // Each log's motion is detected on its own (its own window and threshold).
+  doc.erase("moving_detection");
+  doc["samples"]["moving_detection"] = "each log's own (identify_logs: detect_moving per log)";
+  doc["inputs"].erase("samples_hash");
+  return doc;
+}
+
+
+std::vector<JointLog> joint_logs(const std::vector<std::string>& names, const std::vector<FittedPart>& parts) {
+  std::vector<JointLog> logs;
+  for (std::size_t i = 0; i < parts.size(); ++i) logs.push_back({names[i], parts[i].t, parts[i].v, parts[i].u});
+  return logs;
+}
+
+/// The joint PI (pi, pi:rate; auto: the one of the two with the lower mean leave-one-log-out
+/// rms, the offset tracked) and its file.
+nlohmann::json joint_pi_fit(const IdentifyLogsRequest& r, const ModelSpec& spec, const std::vector<FittedPart>& parts,
+                            const IdentifySource& src, const std::vector<std::string>& hashes, JointSummary& j) {
+  const std::vector<JointLog> logs = joint_logs(r.logs, parts);
+  JointFitOptions o;
+  o.spec = spec;
+  o.thresholds = r.base.thresholds;
+  o.loss = RobustLoss::parse(r.base.loss);
+  o.shared_offset = r.joint_offset == "shared";
+  o.input_unit = src.input_unit;
+  o.output_unit = src.output_unit;
+  const std::string what = "the joint fit of " + std::to_string(logs.size()) + " logs";
+  if (spec.kind == "auto") {
+    if (logs.size() < 2) throw UsageError("--joint --model auto: chooses by leaving each log out: give at least two logs");
+    const OffsetMode track = OffsetMode::parse("track");
+    nlohmann::json candidates = nlohmann::json::array();
+    double best = 0.0;
+    ModelSpec chosen;
+    for (const bool rate : {false, true}) {
+      ModelSpec c = spec;
+      c.kind = "pi";
+      c.rate = rate;
+      o.spec = c;
+      std::vector<LeftOut> loo;
+      try {
+        loo = leave_one_out(logs, o, track, r.threads);
+      } catch (const DataError& e) {
+        throw DataError(what + " (" + c.describe() + ", leave-one-out): " + e.what());
+      }
+      const auto [mean, worst] = mean_and_worst(loo);
+      nlohmann::json per = nlohmann::json::array();
+      for (const LeftOut& l : loo) per.push_back({{"log", l.log}, {"rms", l.score.rms}});
+      candidates.push_back({{"model", c.describe()}, {"mean_rms", mean}, {"worst_rms", worst}, {"per_log", per}});
+      if (candidates.size() == 1 || mean < best) best = mean, chosen = c;
+    }
+    o.spec = chosen;
+    j.selection = {{"rule", "the lower mean rms of the logs left out one at a time (fitted on the others), the offset "
+                            "tracked causally over one input period (validate --offset track)"},
+                   {"candidates", candidates},
+                   {"chosen", chosen.describe()},
+                   {"unit", src.output_unit},
+                   {"note", "the backlash is no candidate: its joint fit has no per-log offset"}};
+  }
+  std::vector<const JointLog*> ptrs;
+  for (const JointLog& l : logs) ptrs.push_back(&l);
+  JointFit f;
+  try {
+    f = fit_joint_pi(ptrs, o);
+  } catch (const DataError& e) {
+    throw DataError(what + ": " + e.what());
+  }
+  j.model = f.model;
+  nlohmann::json doc = model_to_json(f.file);
+  const PiFitResult& fit = f.fit;
+  doc["standard_errors"] = {{"weights", fit.weight_errors},
+                            {"linear_gain", fit.linear_gain_error},
+                            {"offset", fit.offset_error},
+                            {"note", "one sigma, independent residuals assumed; 0 where a value is held at its bound "
+                                     "0; offset: of the logs' mean offset"}};
+  nlohmann::json per = nlohmann::json::array();
+  double lo = fit.offsets.front(), hi = lo;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    per.push_back({{"log", logs[i].name}, {"offset", fit.offsets[i]}, {"standard_error", fit.offset_errors[i]},
+                   {"samples_hash", hashes[i]}});
+    lo = std::min(lo, fit.offsets[i]);
+    hi = std::max(hi, fit.offsets[i]);
+  }
+  doc["offsets"] = {{"mode", r.joint_offset},
+                    {"file_offset", o.shared_offset ? "the one offset of all logs" : "the mean of the logs' offsets"},
+                    {"per_log", per},
+                    {"spread", hi - lo},
+                    {"unit", src.output_unit},
+                    {"note", "each log's rest angle: a log of a new session needs its own (validate --offset)"}};
+  std::size_t total = 0;
+  for (const JointLog& l : logs) total += l.t.size();
+  std::vector<std::size_t> at_bound;
+  for (std::size_t i = 0; i < fit.params.weights.size(); ++i)
+    if (fit.params.weights[i] == 0.0) at_bound.push_back(i);
+  doc["fit"] = {{"rms_simulation", f.rms},
+                {"samples", total},
+                {"active_operators", fit.active},
+                {"weights_at_bound", at_bound},
+                {"loss", o.loss.describe()},
+                {"unit", src.output_unit},
+                {"start", "each log simulated from its own first output at its own offset"}};
+  doc["inputs"] = {{"file", ""},
+                   {"columns", {{"time", src.time_column}, {"input", src.input_column}, {"output", src.output_column}}},
+                   {"units", {{"time", "s"}, {"input", src.input_unit}, {"output", src.output_unit}}}};
+  doc["method"] = "joint-nnls";
+  nlohmann::json opt = src.options;
+  opt["model"] = r.base.model;
+  opt["joint_offset"] = r.joint_offset;
+  opt["operators"] = fit.params.thresholds.size();
+  opt["thresholds"] = r.base.thresholds.empty() ? "evenly over half the logs' input range" : "given";
+  opt.erase("holdout");  // the joint fit takes each log's fitted part (its own holdout's rest is not seen)
+  doc["options"] = opt;
+  doc["solver"] = {{"solver", "nnls"},
+                   {"algorithm", "Lawson-Hanson active set on the normal equations, each log's intercept eliminated"},
+                   {"iterations", fit.nnls_iterations},
+                   {"reweightings", fit.reweightings},
+                   {"converged", fit.converged},
+                   {"time_s", fit.time_s}};
+  if (f.model == "pi:rate") {
+    nlohmann::json search = nlohmann::json::array();
+    for (const auto& [beta, rms] : f.search) search.push_back({{"rate_gain", beta}, {"rms", rms}});
+    nlohmann::json windows = nlohmann::json::array();
+    for (std::size_t i = 0; i < logs.size(); ++i)
+      windows.push_back({{"log", logs[i].name}, {"sample_period_s", f.sample_periods[i]},
+                         {"window_samples", rate_window_samples(o.spec.rate_window_s, f.sample_periods[i])}});
+    doc["rate_fit"] = {{"per_log", windows},
+                       {"rate_scale_rule", "the median |dv/dt| > 0 over every log's fit part"},
+                       {"rate_gain_rule", "a rolling origin within every log: fitted on every log's share before "
+                                          "each split (60, 70, 80, 90 %), the rms up to the next; a grid, then golden "
+                                          "section"},
+                       {"selection_rms", f.selection_rms},
+                       {"search", search},
+                       {"note", "the weights' standard errors are conditional on the chosen rate_gain"}};
+    doc["fit"]["inverse_behind_an_actuator"] = [] {
+      nlohmann::json a = rate_pi_inverse_advice();
+      a.erase("message");
+      return a;
+    }();
+  }
+  if (!j.selection.is_null()) doc["model_selection"] = j.selection;
+  doc["provenance"] = provenance_to_json({params_hash(f.file), "", ""});
+  j.pi = std::move(f);
+  return doc;
+}
+
 std::string number_or_empty(const std::optional<double>& x) { return x ? format_number(*x) : ""; }
 
 }  // namespace
@@ -147,8 +308,14 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
   if (r.logs.empty()) throw FieldError(Problem{"logs", "", "give at least one log"});
   if (!r.base.trace_file.empty())
     throw FieldError(Problem{"trace_file", r.base.trace_file, "is for one log at a time, not a folder of results"});
-  if (r.joint && r.base.method != "batch" && r.base.method != "output-error")
+  const ModelSpec spec = ModelSpec::parse(r.base.model);
+  if (r.joint && spec.kind == "backlash" && r.base.method != "batch" && r.base.method != "output-error")
     throw FieldError(Problem{"joint", r.base.method, "fits batch or output-error, not " + r.base.method});
+  if (r.joint_offset != "per-log" && r.joint_offset != "shared")
+    throw FieldError(Problem{"joint_offset", "\"" + r.joint_offset + "\"", "must be per-log or shared"});
+  if (r.joint_offset != "per-log" && (!r.joint || spec.kind == "backlash"))
+    throw FieldError(Problem{"joint_offset", "\"" + r.joint_offset + "\"",
+                             "is the offsets of a joint PI fit: give it with --joint and --model pi, pi:rate or auto"});
   IdentifyLogsReport report;
   std::map<std::string, std::string> by_file;  // params file -> the log writing it
   for (const std::string& log : r.logs) {
@@ -157,7 +324,7 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
     if (!fresh)
       throw UsageError("logs " + quote_for_message(it->second, 200) + " and " + quote_for_message(log, 200) +
                        " would both write " + quote_for_message(file, 200) + ": give logs with different file names");
-    report.logs.push_back({log, file, {}, {}, 0.0, std::nullopt});
+    report.logs.push_back({log, file, {}, {}, 0.0, 0.0, std::nullopt});
   }
   const std::string joint_file = (std::filesystem::path(dir) / "joint.params.json").string();
   if (r.joint && by_file.count(joint_file))
@@ -184,7 +351,14 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
         s.report = identify_series(one, series[i]);
         const std::size_t fitted = s.report.fit_samples;
         const std::vector<double>& t = series[i].t;
+        if (fitted < 2 || fitted > t.size())
+          throw std::logic_error("identify: " + std::to_string(fitted) + " fitted samples of " + std::to_string(t.size()));
         s.duration_s = t[fitted - 1] - t.front();
+        s.rms_linear = s.report.model == "backlash"
+                           ? s.report.result.fit.rms_linear
+                           : evaluate_fit(std::span<const double>(series[i].v).first(fitted),
+                                          std::span<const double>(series[i].u).first(fitted), {}, BacklashParams{})
+                                 .rms_linear;  // the line does not depend on B
         s.input = input_cycles(std::vector<double>(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(fitted)),
                                std::vector<double>(series[i].v.begin(),
                                                    series[i].v.begin() + static_cast<std::ptrdiff_t>(fitted)));
@@ -203,31 +377,48 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
     out.add(s.params_file, format_json(s.report.document, s.params_file), "parameter file");
   }
   if (r.joint) {
+    // Each log's fitted part (all of it but a held-out tail); auto's own split of each log
+    // (its implicit 30 %) is not the joint fit's, which chooses by leaving logs out.
+    const bool whole = spec.kind == "auto" && r.base.holdout == 0.0;
     std::vector<FittedPart> parts;
-    for (std::size_t i = 0; i < n; ++i) parts.push_back(fitted_part(series[i], report.logs[i].report.fit_samples));
+    for (std::size_t i = 0; i < n; ++i)
+      parts.push_back(fitted_part(series[i], whole ? series[i].t.size() : report.logs[i].report.fit_samples));
+    std::vector<std::string> hashes;
+    for (const LoggedSeries& l : series) hashes.push_back(l.source.samples_hash);
     JointSummary j;
-    try {
-      j.result = fit_joint(r.base, parts);
-    } catch (const DataError& e) {
-      throw DataError(std::string("the joint fit of ") + std::to_string(n) + " logs: " + e.what());
-    }
     j.params_file = joint_file;
     IdentifySource src = series.front().source;
     src.file = "";
     src.options = report.logs.front().report.source.options;
-    j.document = identification_to_json(j.result, src);
+    if (spec.kind == "backlash") {
+      try {
+        j.result = fit_joint(r.base, parts);
+      } catch (const DataError& e) {
+        throw DataError(std::string("the joint fit of ") + std::to_string(n) + " logs: " + e.what());
+      }
+      j.document = joint_backlash_document(j.result, src);
+    } else {
+      j.document = joint_pi_fit(r, spec, parts, src, hashes, j);
+    }
     j.document["inputs"]["files"] = r.logs;
+    j.document["inputs"]["samples_hashes"] = hashes;
     j.document["fit"]["per_log"] = nlohmann::json::array();
     for (std::size_t i = 0; i < n; ++i) {
       LogSummary& s = report.logs[i];
-      const ParamsFile pf{j.result.params, src.input_unit, src.output_unit};
-      // Each log from its own first output, as its own fit's rms_simulation is.
-      const double rms = score_params(pf, parts[i].t, parts[i].v, parts[i].u).rms;
+      double rms = 0.0;
+      if (j.pi) {
+        rms = j.pi->log_rms[i];  // at the log's own offset, from its own first output
+      } else {
+        const ParamsFile pf{j.result.params, src.input_unit, src.output_unit};
+        // Each log from its own first output, as its own fit's rms_simulation is.
+        rms = score_params(pf, parts[i].t, parts[i].v, parts[i].u).rms;
+      }
       s.joint_rms = rms;
-      const double own = s.report.result.fit.rms_simulation;
+      const double own = own_rms(s);
       j.document["fit"]["per_log"].push_back({{"log", s.log},
                                               {"rms_simulation", rms},
                                               {"own_fit_rms_simulation", own},
+                                              {"own_fit_model", s.report.model},
                                               {"excess", rms - own},
                                               {"ratio", own > 0.0 ? nlohmann::json(rms / own) : nlohmann::json(nullptr)}});
     }
@@ -245,42 +436,106 @@ IdentifyLogsReport run_identify_logs(const IdentifyLogsRequest& r) {
   return report;
 }
 
+namespace {
+
+/// A row of the summary, whatever the model kind: a backlash's m, c_r, c_l and their
+/// errors; a PI's none of them (its file has its thresholds and weights).
+struct SummaryRow {
+  std::string model, method;
+  const IdentificationResult* backlash = nullptr;  //!< the backlash's numbers (model backlash)
+  double rms_simulation = 0.0, rms_linear = 0.0;
+  std::optional<double> rms_linear_known;
+  std::size_t samples = 0;
+};
+
+SummaryRow row_of(const LogSummary& s) {
+  SummaryRow row;
+  row.model = s.report.model;
+  if (row.model == "backlash") {
+    const IdentificationResult& res = s.report.result;
+    row.method = res.method;
+    row.backlash = &res;
+    row.rms_simulation = res.fit.rms_simulation;
+    row.rms_linear = res.fit.rms_linear;
+    row.samples = res.samples;
+  } else {
+    const nlohmann::json& d = s.report.document;
+    row.method = d.at("method").get<std::string>();
+    row.rms_simulation = d.at("fit").at("rms_simulation").get<double>();
+    row.rms_linear = s.rms_linear;
+    row.samples = d.at("fit").at("samples").get<std::size_t>();
+  }
+  return row;
+}
+
+SummaryRow row_of(const JointSummary& j) {
+  SummaryRow row;
+  row.model = j.model;
+  if (j.pi) {
+    row.method = "joint-nnls";
+    row.rms_simulation = j.pi->rms;
+    row.samples = j.document.at("fit").at("samples").get<std::size_t>();
+    row.rms_linear = std::nan("");
+  } else {
+    row.method = j.result.method;
+    row.backlash = &j.result;
+    row.rms_simulation = j.result.fit.rms_simulation;
+    row.rms_linear = j.result.fit.rms_linear;
+    row.samples = j.result.samples;
+  }
+  return row;
+}
+
+}  // namespace
+
 std::string format_identify_summary_csv(const IdentifyLogsReport& r) {
   const IdentifySource& s0 = r.logs.front().report.source;
   const std::string& iu = s0.input_unit;
   const std::string& ou = s0.output_unit;
+  // A run of other kinds than the backlash says which model each row is (the backlash's
+  // columns are empty for a PI, whose numbers are in its file).
+  bool kinds = r.joint && r.joint->model != "backlash";
+  for (const LogSummary& s : r.logs) kinds = kinds || s.report.model != "backlash";
   std::string o = "# cablelash identify summary: m [" + ou + "/" + iu + "], c_r, c_l, width, input_amplitude [" + iu +
                   "], rms and se_m [" + ou + "], se_c_r, se_c_l [" + iu +
-                  "], duration [s], input_frequency [Hz]; joint_* are the joint fit's parameters on each log\n";
+                  "], duration [s], input_frequency [Hz]; joint_* are the joint fit's parameters on each log";
+  o += kinds ? "; m to se_c_l are a backlash's (empty for a pi: its numbers are in its params file)\n" : "\n";
   const bool holdout = r.logs.front().report.holdout_rms.has_value();
   o += "log,method,m,c_r,c_l,width,se_m,se_c_r,se_c_l,rms_simulation,rms_linear,samples,duration_s,"
        "input_frequency_hz,input_amplitude";
   if (holdout) o += ",holdout_rms";
   if (r.joint) o += ",joint_rms_simulation,joint_excess,joint_ratio";
+  if (kinds) o += ",model";
   o += "\n";
-  auto row = [&](const std::string& log, const IdentificationResult& res, double duration, const InputCycles* in) {
-    const auto se = [&](double x) { return res.has_errors ? format_number(x) : std::string(); };
-    o += csv_field(log) + "," + res.method + "," + format_number(res.params.m) + "," + format_number(res.params.c_r) +
-         "," + format_number(res.params.c_l) + "," + format_number(res.params.width()) + "," + se(res.errors.m) + "," +
-         se(res.errors.c_r) + "," + se(res.errors.c_l) + "," + format_number(res.fit.rms_simulation) + "," +
-         format_number(res.fit.rms_linear) + "," + std::to_string(res.samples) + "," +
+  auto row = [&](const std::string& log, const SummaryRow& x, double duration, const InputCycles* in) {
+    const IdentificationResult* b = x.backlash;
+    const auto num = [&](double v) { return b ? format_number(v) : std::string(); };
+    const auto se = [&](double v) { return b && b->has_errors ? format_number(v) : std::string(); };
+    o += csv_field(log) + "," + x.method + "," + num(b ? b->params.m : 0.0) + "," + num(b ? b->params.c_r : 0.0) + "," +
+         num(b ? b->params.c_l : 0.0) + "," + num(b ? b->params.width() : 0.0) + "," + se(b ? b->errors.m : 0.0) + "," +
+         se(b ? b->errors.c_r : 0.0) + "," + se(b ? b->errors.c_l : 0.0) + "," + format_number(x.rms_simulation) + "," +
+         (std::isfinite(x.rms_linear) ? format_number(x.rms_linear) : "") + "," + std::to_string(x.samples) + "," +
          (duration >= 0.0 ? format_number(duration) : "") + "," + (in ? format_number(in->frequency_hz) : "") + "," +
          (in ? format_number(in->amplitude) : "");
   };
   for (const LogSummary& s : r.logs) {
-    row(s.log, s.report.result, s.duration_s, &s.input);
+    row(s.log, row_of(s), s.duration_s, &s.input);
     if (holdout) o += "," + number_or_empty(s.report.holdout_rms);
     if (r.joint) {
-      const double own = s.report.result.fit.rms_simulation;
+      const double own = own_rms(s);
       o += "," + format_number(*s.joint_rms) + "," + format_number(*s.joint_rms - own) + "," +
            (own > 0.0 ? format_number(*s.joint_rms / own) : "");
     }
+    if (kinds) o += "," + s.report.model;
     o += "\n";
   }
   if (r.joint) {
-    row("joint", r.joint->result, -1.0, nullptr);
+    const SummaryRow j = row_of(*r.joint);
+    row("joint", j, -1.0, nullptr);
     if (holdout) o += ",";
-    o += "," + format_number(r.joint->result.fit.rms_simulation) + ",,\n";
+    o += "," + format_number(j.rms_simulation) + ",,";
+    if (kinds) o += "," + j.model;
+    o += "\n";
   }
   return o;
 }
@@ -289,30 +544,34 @@ nlohmann::json identify_summary_to_json(const IdentifyLogsReport& r) {
   const IdentifySource& s0 = r.logs.front().report.source;
   const std::string& iu = s0.input_unit;
   const std::string& ou = s0.output_unit;
-  auto entry = [&](const IdentificationResult& res) {
-    nlohmann::json e = {{"method", res.method},
-                        {"m", res.params.m},
-                        {"c_r", res.params.c_r},
-                        {"c_l", res.params.c_l},
-                        {"width", res.params.width()},
-                        {"rms_simulation", res.fit.rms_simulation},
-                        {"rms_linear", res.fit.rms_linear},
-                        {"samples", res.samples}};
-    e["standard_errors"] = res.has_errors ? nlohmann::json{{"m", res.errors.m}, {"c_r", res.errors.c_r},
-                                                           {"c_l", res.errors.c_l}}
-                                          : nlohmann::json(nullptr);
+  auto entry = [&](const SummaryRow& x) {
+    nlohmann::json e = {{"method", x.method}};
+    if (x.model != "backlash") e["model"] = x.model;  // a backlash run's summary keeps its bytes
+    if (const IdentificationResult* b = x.backlash) {
+      e["m"] = b->params.m;
+      e["c_r"] = b->params.c_r;
+      e["c_l"] = b->params.c_l;
+      e["width"] = b->params.width();
+    }
+    e["rms_simulation"] = x.rms_simulation;
+    e["rms_linear"] = std::isfinite(x.rms_linear) ? nlohmann::json(x.rms_linear) : nlohmann::json(nullptr);
+    e["samples"] = x.samples;
+    if (const IdentificationResult* b = x.backlash)
+      e["standard_errors"] = b->has_errors ? nlohmann::json{{"m", b->errors.m}, {"c_r", b->errors.c_r},
+                                                            {"c_l", b->errors.c_l}}
+                                           : nlohmann::json(nullptr);
     return e;
   };
   nlohmann::json logs = nlohmann::json::array();
   for (const LogSummary& s : r.logs) {
-    nlohmann::json e = entry(s.report.result);
+    nlohmann::json e = entry(row_of(s));
     e["log"] = s.log;
     e["params_file"] = std::filesystem::path(s.params_file).filename().string();  // beside the summary
     e["duration_s"] = s.duration_s;
     e["input"] = {{"dominant_frequency_hz", s.input.frequency_hz}, {"amplitude", s.input.amplitude}};
     if (s.report.holdout_rms) e["holdout_rms"] = *s.report.holdout_rms;
     if (s.joint_rms) {
-      const double own = s.report.result.fit.rms_simulation;
+      const double own = own_rms(s);
       e["joint"] = {{"rms_simulation", *s.joint_rms},
                     {"excess", *s.joint_rms - own},
                     {"ratio", own > 0.0 ? nlohmann::json(*s.joint_rms / own) : nlohmann::json(nullptr)}};
@@ -326,8 +585,14 @@ nlohmann::json identify_summary_to_json(const IdentifyLogsReport& r) {
                                    {"amplitude", iu}}},
                         {"logs", logs}};
   if (r.joint) {
-    nlohmann::json e = entry(r.joint->result);
+    nlohmann::json e = entry(row_of(*r.joint));
     e["params_file"] = std::filesystem::path(r.joint->params_file).filename().string();
+    if (r.joint->pi) {
+      nlohmann::json offsets = nlohmann::json::array();
+      for (std::size_t i = 0; i < r.logs.size(); ++i)
+        offsets.push_back({{"log", r.logs[i].log}, {"offset", r.joint->pi->fit.offsets[i]}});
+      e["offsets"] = offsets;
+    }
     doc["joint"] = e;
   }
   return doc;
@@ -340,18 +605,30 @@ std::string identify_logs_summary(const IdentifyLogsReport& r) {
                   " threads (m [" + s0.output_unit + "/" + s0.input_unit + "], width [" + s0.input_unit + "], rms [" +
                   s0.output_unit + "])\n";
   for (const LogSummary& s : r.logs) {
-    const IdentificationResult& res = s.report.result;
-    o += "  " + quote_for_message(s.log, 120) + ": m " + g(res.params.m) + ", width " + g(res.params.width()) +
-         ", rms " + g(res.fit.rms_simulation) + " (line " + g(res.fit.rms_linear) + "), " + g(s.input.frequency_hz) +
-         " Hz";
+    const SummaryRow x = row_of(s);
+    o += "  " + quote_for_message(s.log, 120) + ": ";
+    if (x.backlash)
+      o += "m " + g(x.backlash->params.m) + ", width " + g(x.backlash->params.width()) + ", ";
+    else
+      o += x.model + ", ";
+    o += "rms " + g(x.rms_simulation) + " (line " + g(x.rms_linear) + "), " + g(s.input.frequency_hz) + " Hz";
     if (s.report.holdout_rms) o += ", held out " + g(*s.report.holdout_rms);
     if (s.joint_rms) o += ", joint " + g(*s.joint_rms);
     o += " -> " + s.params_file + "\n";
   }
-  if (r.joint) {
+  if (r.joint && !r.joint->pi) {
     const IdentificationResult& res = r.joint->result;
     o += "  joint (" + res.method + "): m " + g(res.params.m) + ", width " + g(res.params.width()) + ", rms " +
          g(res.fit.rms_simulation) + " over all logs -> " + r.joint->params_file + "\n";
+  } else if (r.joint) {
+    const JointFit& f = *r.joint->pi;
+    double lo = f.fit.offsets.front(), hi = lo;
+    for (const double d : f.fit.offsets) lo = std::min(lo, d), hi = std::max(hi, d);
+    o += "  joint (" + f.model + ", one shape";
+    o += r.joint->document.at("offsets").at("mode") == "shared" ? ", one offset" : ", an offset per log";
+    o += "): rms " + g(f.rms) + " over all logs, offsets " + g(lo) + " to " + g(hi) + " " + s0.output_unit;
+    if (!r.joint->selection.is_null()) o += " (chosen by leave-one-log-out rms)";
+    o += " -> " + r.joint->params_file + "\n";
   }
   o += "  summary -> " + r.summary_csv + ", " + r.summary_json + "\n";
   return o;
