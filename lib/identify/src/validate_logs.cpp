@@ -147,7 +147,7 @@ ValidateReport run_validate(const ValidateRequest& request) {
                      " exclude each other: give one");
   if (q.cross && !q.params_file.empty()) throw UsageError("--params and --cross exclude each other: give one");
   if (!q.cross && !q.leave_one_out && q.params_file.empty())
-    throw UsageError("give --params P.json (the model to score), --cross or --leave-one-out");
+    throw UsageError("give --params P.json (the model to score) or --cross");  // (or --leave-one-out: its --help)
   if (!q.params_file.empty() && q.read.model != "backlash")
     throw UsageError("--model: the params file is the model scored; --model is for --cross and --leave-one-out");
   const ModelSpec spec = ModelSpec::parse(q.read.model);
