@@ -11,6 +11,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/io/output_set.hpp"
+#include "cablelash/report/leave_one_out_figure.hpp"
 #include "cablelash/plot/render.hpp"
 #include "cablelash/report/figures.hpp"
 #include "cablelash/report/inputs.hpp"
@@ -95,6 +96,10 @@ plot::Figure make_figure(const PlotArgs& a) {
     need(a, 1, 1, "PARAMS.json");
     return inverses_figure(read_params_input(a.files[0]), a.shape);
   }
+  if (a.kind == "leave-one-out") {
+    need(a, 1, 1, "LOO.json (validate --leave-one-out's JSON)");
+    return leave_one_out_figure(read_leave_one_out_input(a.files[0]));
+  }
   if (a.kind == "cross") {
     need(a, 1, 1, "CROSS (validate --cross's JSON or its --table CSV)");
     return cross_figure(read_cross_input(a.files[0]), a.colour_scale);
@@ -108,7 +113,8 @@ plot::Figure make_figure(const PlotArgs& a) {
 #endif
   }
   throw UsageError("plot: unknown kind '" + a.kind +
-                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, adaptive, inverses, heatmap, cross");
+                   "'; kinds are: loop, residuals, rls, tracking, motor, trajectory, adaptive, inverses, heatmap, cross, "
+                   "leave-one-out");
 }
 
 void run_plot(const PlotArgs& a) {
@@ -178,6 +184,7 @@ void add_plot_command(CLI::App& app) {
       "  inverses PARAMS.json             exact, Zhou-Wen, smooth inverse on one triangle cycle (Fig. 2)\n"
       "  heatmap SWEEP                    max and RMS error over zeta, omega (sweep.csv / sweep.json)\n"
       "  cross CROSS                      validate --cross's rms matrix, fitted on x scored on (cross.json / .csv)\n"
+      "  leave-one-out LOO.json           validate --leave-one-out's rms per log left out, its offset and shape\n"
       "RUN: `cablelash evaluate` output (CSV or its metrics JSON) or a `simulate --command` log.\n"
       "Example:\n  cablelash plot loop data/logs/laprotek.csv data/params/laprotek.json -o loop.png");
   cmd->add_option("kind", args->kind, "figure kind (see below)")->required();

@@ -57,3 +57,11 @@ add_test(NAME identify.joint_pi_reference
   COMMAND ${joint_python} ${CMAKE_CURRENT_SOURCE_DIR}/identify/joint_pi_reference.py $<TARGET_FILE:cablelash>
           ${CABLELASH_SHARED_DIR} ${CABLELASH_E2E_SCRATCH}/joint_pi_reference)
 set_tests_properties(identify.joint_pi_reference PROPERTIES TIMEOUT 600 LABELS shared-data SKIP_RETURN_CODE 77)
+
+# `plot leave-one-out` of validate --leave-one-out's JSON (e2e/plot_leave_one_out.sh).
+if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)
+  add_test(NAME e2e.plot.leave_one_out
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/plot_leave_one_out.sh $<TARGET_FILE:cablelash>
+            ${CABLELASH_E2E_SCRATCH}/plot.leave_one_out)
+  set_tests_properties(e2e.plot.leave_one_out PROPERTIES TIMEOUT 120 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
