@@ -16,6 +16,7 @@ add_library(cablelash_cli STATIC
   cablelash/merge.cpp
   cablelash/identify_actuator.cpp
   cablelash/validate.cpp
+  cablelash/export.cpp
 )
 target_include_directories(cablelash_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cablelash)
 target_link_libraries(cablelash_cli PUBLIC cablelash::eval CLI11::CLI11 PRIVATE cablelash_warnings)

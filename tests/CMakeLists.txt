@@ -53,6 +53,11 @@ if(CABLELASH_MODULE_io AND MATIO_FOUND)
   target_sources(cablelash_io_tests PRIVATE io/test_mat_reader.cpp)
   target_link_libraries(cablelash_io_tests PRIVATE PkgConfig::MATIO)
 endif()
+if(CABLELASH_MODULE_io)
+  # `cablelash export`'s C, compiled by the system's C compiler, against compensate (issue 27 item 4).
+  cablelash_unit_tests(export SHARED_DATA "ExportC.MeasuredLogAngleBitForBit" LINKS cablelash::io SOURCES
+    io/test_export_c.cpp io/test_export_c_float.cpp)
+endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures"
     LINKS cablelash::identify SOURCES
@@ -161,6 +166,7 @@ endif()
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
 include(e2e/promises.cmake)
+include(e2e/export.cmake)
 add_test(NAME lint.one_writer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/one_writer.sh ${PROJECT_SOURCE_DIR})
 # Every command through one table of output cases (docs/output-set.md).
 if(CABLELASH_MODULE_plot AND CABLELASH_MODULE_report)

@@ -16,6 +16,7 @@ void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_identify_actuator_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 /// The request fields of validate and compensate as their flags (run_with_flags): the
 /// Python module maps the library's errors with the same table.
 extern const FlagNames kValidateFlags;
@@ -45,6 +46,7 @@ inline void add_commands(CLI::App& app) {
   add_merge_command(app);
   add_identify_actuator_command(app);
   add_validate_command(app);
+  add_export_command(app);
 #if CABLELASH_APP_REPORT
   add_report_command(app);
   add_demo_command(app);

@@ -11,6 +11,7 @@
 #include "cablelash/io/output_set.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "inverse_options.hpp"
 
 namespace cablelash::cli {
 
@@ -83,19 +84,7 @@ void add_compensate_command(CLI::App& app) {
   pfile->excludes(m)->excludes(cr)->excludes(cl);
   add_angle_units_option(*cmd, r.angle_unit, "units of --m/--c-r/--c-l values, recorded in the output");
 
-  cmd->add_option("--inverse", args->inverse, "none | exact | zhou | smooth")
-      ->check(CLI::IsMember({"none", "exact", "zhou", "smooth"}))
-      ->capture_default_str();
-  cmd->add_option("--k", r.inverse.k, "zhou: gain on the desired rate [s / output unit]")
-      ->check(positive())
-      ->capture_default_str();
-  cmd->add_option("--zeta", r.inverse.zeta, "smooth: filter damping ratio [-]")->check(positive())->capture_default_str();
-  cmd->add_option("--omega", r.inverse.omega, "smooth: filter natural frequency [rad/s]")
-      ->check(positive())
-      ->capture_default_str();
-  cmd->add_option("--dead-band", r.inverse.dead_band, "|change of u_d| at or below this counts as still")
-      ->check(non_negative())
-      ->capture_default_str();
+  add_inverse_options(*cmd, args->inverse, r.inverse);
   cmd->add_option("--rate-from", r.rate_from, "rate-dependent PI only: its inverse takes the thresholds' rate from the "
                                               "desired output (default: smooth, the better behind a real actuator) | "
                                               "command (its own command's: exact on the model, steps behind a servo)")

@@ -1,0 +1,51 @@
+#pragma once
+// The pieces export_c.cpp assembles: C literals that round-trip, and the model-specific
+// state, reset and step bodies (export_c_models.cpp). Internal to lib/io.
+#include <string>
+#include <vector>
+
+#include "cablelash/io/export_c.hpp"
+
+namespace cablelash::export_c {
+
+/// What a model contributes to the generated pair.
+struct ModelCode {
+  std::string state_fields;  //!< the members of PREFIX_state (indented, one per line)
+  std::string constants;     //!< static const definitions of the source
+  std::string reset_body;    //!< the body of PREFIX_reset(s, u_d0, side)
+  std::string step_body;     //!< the body of PREFIX_step(s, u_d), returning the command
+  std::string description;   //!< "backlash m 1, c_r 2 deg, c_l -2 deg" for the comment
+  bool needs_libm = false;   //!< zhou's tanh
+};
+
+/// Formatting of numbers as the precision's C literals.
+class Literals {
+ public:
+  explicit Literals(ExportPrecision p) : p_(p) {}
+  /// A hex float literal that is x exactly (double), or x rounded to float with an `f`.
+  [[nodiscard]] std::string operator()(double x) const;
+  /// "{a, b, c}" of literals.
+  [[nodiscard]] std::string array(const std::vector<double>& xs) const;
+  [[nodiscard]] const char* real() const { return "real_t"; }
+  [[nodiscard]] bool single() const { return p_ == ExportPrecision::float32; }
+
+ private:
+  ExportPrecision p_;
+};
+
+/// The backlash's none, exact, zhou and smooth inverses at period `h` [s].
+[[nodiscard]] ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const InverseOptions& o, double h,
+                                      const Literals& lit);
+
+/// The classical PI's none, exact and smooth inverses at period `h` [s].
+[[nodiscard]] ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions& o, double h,
+                                const Literals& lit);
+
+/// The smooth filter's transition e^{A h} (second_order_filter.cpp's discretization, the
+/// same expression, so the same bits), row major.
+[[nodiscard]] std::vector<double> filter_transition(double zeta, double omega, double h);
+
+/// The state fields, reset and advance of the smooth filter (x0 = y, x1 = dy/dt).
+[[nodiscard]] std::string filter_advance(const std::string& input);
+
+}  // namespace cablelash::export_c
