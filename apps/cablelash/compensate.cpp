@@ -85,10 +85,7 @@ void add_compensate_command(CLI::App& app) {
   add_angle_units_option(*cmd, r.angle_unit, "units of --m/--c-r/--c-l values, recorded in the output");
 
   add_inverse_options(*cmd, args->inverse, r.inverse);
-  cmd->add_option("--rate-from", r.rate_from, "rate-dependent PI only: its inverse takes the thresholds' rate from the "
-                                              "desired output (default: smooth, the better behind a real actuator) | "
-                                              "command (its own command's: exact on the model, steps behind a servo)")
-      ->check(CLI::IsMember({"desired", "command"}));
+  add_rate_from_option(*cmd, r.rate_from);
   add_output_option(*cmd, r.output, "output CSV (t, u_d, v, ...)");
   add_max_memory_option(*cmd, r.max_memory_bytes);
   add_quiet_flag(*cmd, args->quiet);

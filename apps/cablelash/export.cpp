@@ -24,7 +24,7 @@ struct ExportArgs {
 const FlagNames kExportFlags{{"params_file", "--params"}, {"rate", "--rate"},      {"inverse", "--inverse"},
                              {"k", "--k"},                 {"zeta", "--zeta"},      {"omega", "--omega"},
                              {"dead_band", "--dead-band"}, {"prefix", "--prefix"}, {"output", "-o"},
-                             {"precision", "--float"}};
+                             {"precision", "--float"},     {"rate_from", "--rate-from"}};
 
 void run(ExportArgs& a) {
   ExportRequest request = a.request;
@@ -47,8 +47,9 @@ void add_export_command(CLI::App& app) {
       "  cablelash export --params params.json --inverse smooth --zeta 1 --omega 50 --rate 1000 -o compensator.c\n"
       "  cablelash export --params pi.json --inverse exact --rate 500 --prefix arm_comp -o arm_comp.c\n"
       "The double build equals `compensate` at the same rate bit for bit; see docs/export.md.");
-  cmd->add_option("--params", r.params_file, "parameter JSON (from identify): backlash or classical PI")->required();
+  cmd->add_option("--params", r.params_file, "parameter JSON (from identify): backlash, PI or rate-dependent PI")->required();
   add_inverse_options(*cmd, args->inverse, r.inverse);
+  add_rate_from_option(*cmd, r.rate_from);
   cmd->add_option("--rate", r.rate_hz, "the controller's fixed sample rate [Hz]")->check(positive())->required();
   cmd->add_flag("--float", args->single, "single precision (a backlash only; within docs/export.md's bound)");
   cmd->add_option("--prefix", r.prefix, "prefix of the C identifiers (PREFIX_state, PREFIX_step, ...)")

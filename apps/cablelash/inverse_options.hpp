@@ -1,6 +1,6 @@
 #pragma once
 // The inverse's flags as `compensate` defines them (--inverse, --k, --zeta, --omega,
-// --dead-band): one definition for compensate and export, so both refuse a bad setting
+// --dead-band, --rate-from): one definition for compensate and export, so both refuse a bad setting
 // with the same message and exit code.
 #include <string>
 
@@ -26,6 +26,14 @@ inline void add_inverse_options(CLI::App& cmd, std::string& kind, InverseOptions
   cmd.add_option("--dead-band", o.dead_band, "|change of u_d| at or below this counts as still")
       ->check(non_negative())
       ->capture_default_str();
+}
+
+/// --rate-from: where a rate-dependent PI's inverse takes its thresholds' rate.
+inline void add_rate_from_option(CLI::App& cmd, std::string& rate_from) {
+  cmd.add_option("--rate-from", rate_from, "rate-dependent PI only: its inverse takes the thresholds' rate from the "
+                                              "desired output (default: smooth, the better behind a real actuator) | "
+                                              "command (its own command's: exact on the model, steps behind a servo)")
+      ->check(CLI::IsMember({"desired", "command"}));
 }
 
 }  // namespace cablelash::cli

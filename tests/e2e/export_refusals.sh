@@ -29,6 +29,7 @@ check "$params" --inverse smooth --omega 1e9
 check "$params" --inverse smooth --zeta 40 --omega 1000
 check "$params" --inverse zhou --k -1
 check "$params" --inverse exact --dead-band -0.1
+check "$params" --inverse exact --rate-from command
 check "$params" --inverse fancy
 check bad_params.json --inverse exact
 # The header is the input: refused before anything is read or written.

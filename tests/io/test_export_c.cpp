@@ -52,8 +52,9 @@ struct Series {
 
 /// compensate on the trajectory (or the samples) with the model `file`.
 Series compensate_run(const ModelFile& file, const InverseOptions& o, const std::string& trajectory, double rate_hz,
-                   double duration_s, const std::vector<double>* samples = nullptr) {
+                   double duration_s, const std::vector<double>* samples = nullptr, const std::string& rate_from = "") {
   CompensateRequest r;
+  r.rate_from = rate_from;
   r.params_file = "params.json";
   r.params_model = file;
   r.inverse = o;
@@ -73,8 +74,9 @@ Series compensate_run(const ModelFile& file, const InverseOptions& o, const std:
 }
 
 GeneratedC generate(const ModelFile& file, const InverseOptions& o, double rate_hz,
-                    ExportPrecision precision = ExportPrecision::float64) {
+                    ExportPrecision precision = ExportPrecision::float64, const std::string& rate_from = "") {
   ExportRequest e;
+  e.rate_from = rate_from;
   e.params_file = "params.json";
   e.params_model = file;
   e.inverse = o;
@@ -188,6 +190,34 @@ TEST(ExportC, PiDoubleIsCompensateBitForBit) {
         }
 }
 
+// The rate-dependent PI: compensate builds its model at the desired samples' mean period
+// (t_n - t_0) / n, which is the period 1/rate exactly where 1/rate is a power of two (1024
+// and 128 Hz here): there bit for bit, both rate sources, exact, smooth and none. At 1 kHz
+// the mean period differs from 1/1000 in its last bit (the rate window's W dt with it).
+TEST(ExportC, RatePiDoubleIsCompensateBitForBit) {
+  for (double g : {0.0, 0.15}) {
+    RatePiParams rp;
+    rp.pi = *ten_play_pi(g).pi();
+    rp.rate_gain = 0.8;
+    rp.rate_scale = 5.0;
+    rp.rate_window_s = 0.05;
+    const ModelFile file{rp, "deg", "deg"};
+    for (double rate : {128.0, 1024.0})
+      for (const char* from : {"desired", "command"})
+        for (InverseKind kind : {InverseKind::exact, InverseKind::smooth, InverseKind::none})
+          for (const char* trajectory : {kSine, kPolymer}) {
+            const InverseOptions o = options(kind, 0.9, 40.0);
+            const Series ref =
+                compensate_run(file, o, trajectory, rate, trajectory == kSine ? 30.0 : 120.0, nullptr, from);
+            const std::vector<double> v =
+                run_generated(generate(file, o, rate, ExportPrecision::float64, from), ref.u_d, 0, "ratepi");
+            expect_bits_equal(v, ref.v, 0,
+                              std::string(trajectory) + " g " + std::to_string(g) + " at " + std::to_string(rate) +
+                                  " Hz, rate from " + from + ", inverse " + to_string(kind));
+          }
+  }
+}
+
 // A measured log's angle as the desired output (the catheter's Angle x, at its ~500 Hz).
 TEST(ExportC, MeasuredLogAngleBitForBit) {
   const std::string log = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
@@ -229,12 +259,21 @@ TEST(ExportC, RefusesWhatItCannotGenerate) {
   }
   RatePiParams rate_pi;
   rate_pi.pi = *ten_play_pi(0.0).pi();
+  rate_pi.rate_window_s = 100.0;
   try {
     (void)generate(ModelFile{rate_pi, "deg", "deg"}, options(InverseKind::exact), 1000.0);
-    FAIL() << "a rate PI";
+    FAIL() << "a window of 10^5 samples";
   } catch (const FieldError& e) {
-    EXPECT_EQ(e.problem().field, "params_file");
-    EXPECT_NE(std::string(e.what()).find("rate-dependent PI"), std::string::npos);
+    EXPECT_EQ(e.problem().field, "rate_window_s");
+  }
+  try {  // compensate's refusal of a rate source for a model without a rate
+    (void)generate(laprotek(), options(InverseKind::exact), 1000.0, ExportPrecision::float64, "command");
+    FAIL() << "rate_from on a backlash";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.problem().field, "rate_from");
+    EXPECT_NE(std::string(e.what()).find("only a rate-dependent PI's inverse has a rate to take; the params are a "
+                                         "backlash (no rate): leave it out"),
+              std::string::npos);
   }
   const InverseOptions fast = options(InverseKind::smooth, 1.0, 1e6);
   std::string compensate_message;

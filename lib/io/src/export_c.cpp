@@ -99,11 +99,24 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
   const bool single = request.precision == ExportPrecision::float32;
   export_c::ModelCode code;
   std::string hash, model_name;
-  if (file.rate_pi() != nullptr)
-    throw FieldError(Problem{"params_file", quote_for_message(request.params_file),
-                             "is a rate-dependent PI: export generates a backlash (none, exact, zhou, smooth) or a "
-                             "classical PI (none, exact, smooth); its rate window is not generated yet"});
-  if (const BacklashParams* b = file.backlash()) {
+  if (const RatePiParams* rp = file.rate_pi()) {
+    if (o.kind == InverseKind::zhou)  // pi_inverse.cpp's refusal, word for word
+      throw FieldError(Problem{"inverse", "\"zhou\"", "is a backlash inverse; a PI model takes none, exact or smooth"});
+    if (single)
+      throw FieldError(Problem{"precision", "float",
+                               "is generated for a backlash only: the PI inverse's float error has no bound derived "
+                               "(docs/export.md); export the PI in double"});
+    if (auto p = smooth_pole_problem(o, request.rate_hz, "the desired samples")) throw FieldError(*p);
+    const RateSource rate_from = request.rate_from.empty() ? kDefaultRateSource : parse_rate_source(request.rate_from);
+    code = export_c::rate_pi_code(*rp, file, o, h, rate_from, lit);
+    hash = content_hash(model_to_json(file).dump());  // compensate's PI hash
+    model_name = "rate-dependent pi";
+    if (o.kind != InverseKind::none) model_name += ", rate from the " + to_string(rate_from);
+  } else if (!request.rate_from.empty()) {  // compensate's refusal, word for word
+    throw FieldError(Problem{"rate_from", request.rate_from,
+                             std::string("only a rate-dependent PI's inverse has a rate to take; the params are a ") +
+                                 (file.pi() ? "classical PI" : "backlash") + " (no rate): leave it out"});
+  } else if (const BacklashParams* b = file.backlash()) {
     if (single && o.kind == InverseKind::zhou)
       throw FieldError(Problem{"precision", "float",
                                "is generated for a backlash's none, exact and smooth inverses: zhou's tanh has no "

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/io/export_c.hpp"
 
 namespace cablelash::export_c {
@@ -45,7 +46,24 @@ class Literals {
 /// same expression, so the same bits), row major.
 [[nodiscard]] std::vector<double> filter_transition(double zeta, double omega, double h);
 
-/// The state fields, reset and advance of the smooth filter (x0 = y, x1 = dy/dt).
+/// The advance of the smooth filter (x0 = y, x1 = dy/dt) over one period with `input` held.
 [[nodiscard]] std::string filter_advance(const std::string& input);
+
+/// The rate-dependent PI's none, exact and smooth inverses at period `h` [s], the thresholds'
+/// rate from `rate_from` (export_c_rate_pi.cpp).
+[[nodiscard]] ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const InverseOptions& o, double h,
+                                     RateSource rate_from, const Literals& lit);
+
+// Shared by the emitters.
+[[nodiscard]] std::string indented(std::string text);  //!< four more spaces on every line
+[[nodiscard]] std::string constant(const Literals& lit, const char* name, double x);  //!< static const real_t NAME = x;
+[[nodiscard]] std::string filter_constants(const InverseOptions& o, double h, const Literals& lit);  //!< PHI00..PHI11
+/// PREFIX_reset's body for a PI (pi_inverse_start); with the output before the first sample
+/// in s->prev (the classical PI's exact inverse compares u_d[0] with it).
+[[nodiscard]] std::string pi_start_reset(bool with_before);
+/// The smooth inverse's end of PREFIX_step for a PI whose first play is `first_play`.
+[[nodiscard]] std::string pi_smooth_tail(std::size_t first_play);
+extern const char* kPiSmoothFields;  //!< the state fields pi_smooth_tail uses
+extern const char* kPiSmoothReset;   //!< their reset
 
 }  // namespace cablelash::export_c

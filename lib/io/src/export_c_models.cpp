@@ -50,8 +50,6 @@ std::string filter_advance(const std::string& input) {
          "  }\n";
 }
 
-namespace {
-
 std::string indented(std::string text) {  // four more spaces on every line
   for (std::size_t at = 0; at < text.size(); at = text.find('\n', at) + 1) {
     text.insert(at, "    ");
@@ -73,7 +71,53 @@ std::string filter_constants(const InverseOptions& o, double h, const Literals& 
          constant(lit, "PHI11", phi[3]);
 }
 
-}  // namespace
+std::string pi_start_reset(bool with_before) {
+  // pi_inverse_start and PiModel::start: v0 the constant-gain input, the plays spread by one
+  // s in [-1, 1] so the output is u_d0 where it can be.
+  std::string r =
+      "  int i;\n"
+      "  const real_t v0 = (u_d0 - OFFSET) / SLOPE;\n"
+      "  const real_t target = u_d0 - LINEAR_GAIN * v0 - OFFSET;\n"
+      "  real_t sc = ZERO;\n"
+      "  (void)side;\n"
+      "  if (SUM_WR > ZERO) {\n"
+      "    sc = (target - SUM_W * v0) / SUM_WR;\n"
+      "    sc = clamp_r(sc, -ONE, ONE);\n"
+      "  }\n"
+      "  for (i = 0; i < NPLAYS; ++i) s->z[i] = v0 + sc * R[i];\n"
+      "  s->v = v0;\n";
+  if (with_before)  // PiModel::inverse: the output before the first sample
+    r += "  {\n"
+         "    real_t before = LINEAR_GAIN * s->v + OFFSET;\n"
+         "    for (i = 0; i < NPLAYS; ++i) before += W[i] * s->z[i];\n"
+         "    s->prev = before;\n"
+         "  }\n";
+  return r;
+}
+
+std::string pi_smooth_tail(std::size_t first_play) {
+  // pi_inverse.cpp smooth_first_play: u_s = v - y of the first play (the model's own play,
+  // the same recursion), filtered at rest at u_s[0]; v - u_s + F u_s.
+  return "  {\n"
+         "    const real_t u_s = v - s->z[" + std::to_string(first_play) + "];\n"
+         "    if (!s->started) {\n"
+         "      s->x0 = u_s;\n"
+         "      s->x1 = ZERO;\n"
+         "      s->started = 1;\n"
+         "    } else {\n" +
+         indented(filter_advance("s->last_u_s")) +
+         "    }\n"
+         "    s->last_u_s = u_s;\n"
+         "    return v - u_s + s->x0;\n"
+         "  }\n";
+}
+
+const char* kPiSmoothFields =
+    "  PREFIX_real x0;    /* [input unit] the filter's output F(s) u_s */\n"
+    "  PREFIX_real x1;    /* [input unit / s] its rate */\n"
+    "  PREFIX_real last_u_s; /* [input unit] the offset held over this period */\n"
+    "  int started;       /* 0 until the first sample set the filter at rest */\n";
+const char* kPiSmoothReset = "  s->x0 = ZERO;\n  s->x1 = ZERO;\n  s->last_u_s = ZERO;\n  s->started = 0;\n";
 
 ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const InverseOptions& o, double h,
                         const Literals& lit) {
@@ -183,22 +227,7 @@ ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions
                  "static real_t clamp_r(real_t x, real_t lo, real_t hi) { return x < lo ? lo : (hi < x ? hi : x); }\n";
   c.state_fields += "  PREFIX_real z[" + N + "];  /* [input unit] the model's plays */\n"
                     "  PREFIX_real v;     /* [input unit] the last command */\n";
-  // pi_inverse_start, PiModel::start and the output before the first sample (PiModel::inverse).
-  c.reset_body =
-      "  int i;\n"
-      "  const real_t v0 = (u_d0 - OFFSET) / SLOPE;\n"
-      "  const real_t target = u_d0 - LINEAR_GAIN * v0 - OFFSET;\n"
-      "  real_t sc = ZERO, before;\n"
-      "  (void)side;\n"
-      "  if (SUM_WR > ZERO) {\n"
-      "    sc = (target - SUM_W * v0) / SUM_WR;\n"
-      "    sc = clamp_r(sc, -ONE, ONE);\n"
-      "  }\n"
-      "  for (i = 0; i < NPLAYS; ++i) s->z[i] = v0 + sc * R[i];\n"
-      "  s->v = v0;\n"
-      "  before = LINEAR_GAIN * s->v + OFFSET;\n"
-      "  for (i = 0; i < NPLAYS; ++i) before += W[i] * s->z[i];\n"
-      "  s->prev = before;\n";
+  c.reset_body = pi_start_reset(true);
   // PiModel::inverse, one sample; then PiModel::step's plays (max, then min).
   std::string step =
       "  int i, j;\n"
@@ -227,27 +256,10 @@ ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions
       "  s->v = v;\n";
   (void)h;
   if (o.kind == InverseKind::smooth && inv.play != 0.0) {
-    // pi_inverse.cpp smooth_first_play: u_s = v - y of the first play (the model's own play
-    // inv.operators[0], the same recursion), filtered at rest at u_s[0]; v - u_s + F u_s.
     c.constants += filter_constants(o, h, lit);
-    c.state_fields +=
-        "  PREFIX_real x0;    /* [input unit] the filter's output F(s) u_s */\n"
-        "  PREFIX_real x1;    /* [input unit / s] its rate */\n"
-        "  PREFIX_real last_u_s; /* [input unit] the offset held over this period */\n"
-        "  int started;       /* 0 until the first sample set the filter at rest */\n";
-    c.reset_body += "  s->x0 = ZERO;\n  s->x1 = ZERO;\n  s->last_u_s = ZERO;\n  s->started = 0;\n";
-    step += "  {\n"
-            "    const real_t u_s = v - s->z[" + std::to_string(inv.operators.front()) + "];\n"
-            "    if (!s->started) {\n"
-            "      s->x0 = u_s;\n"
-            "      s->x1 = ZERO;\n"
-            "      s->started = 1;\n"
-            "    } else {\n" +
-            indented(filter_advance("s->last_u_s")) +
-            "    }\n"
-            "    s->last_u_s = u_s;\n"
-            "    return v - u_s + s->x0;\n"
-            "  }\n";
+    c.state_fields += kPiSmoothFields;
+    c.reset_body += kPiSmoothReset;
+    step += pi_smooth_tail(inv.operators.front());
   } else {
     step += "  return v;\n";
   }

@@ -24,6 +24,9 @@ struct ExportRequest {
   ExportPrecision precision = ExportPrecision::float64;
   std::string prefix = "compensator";     //!< the C identifiers' prefix: PREFIX_state, PREFIX_step, ...
   std::string output;                     //!< the source FILE.c; its header is FILE.h beside it
+  /// A rate PI's inverse takes its rate from the "desired" output or its own "command"
+  /// (compensate's --rate-from); "" = kDefaultRateSource. Refused for a model without a rate.
+  std::string rate_from;
 
   /// The first bad field: rate (finite, > 0), prefix (a C identifier), output (ends in .c,
   /// not stdout), the inverse's options; or nothing.
@@ -42,8 +45,9 @@ struct GeneratedC {
 [[nodiscard]] std::string export_header_path(const std::string& source_path);
 
 /// The C pair for the model of `file` (read from `params_label`, named in the provenance)
-/// and the request's inverse and rate. FieldError for what cannot be generated (a rate PI,
-/// zhou on a PI) or is refused as compensate refuses it (the smooth filter's pole).
+/// and the request's inverse and rate. FieldError for what cannot be generated (zhou on a
+/// PI, a float PI) or is refused as compensate refuses it (the smooth filter's pole,
+/// rate_from without a rate).
 [[nodiscard]] GeneratedC generate_c(const ModelFile& file, const ExportRequest& request);
 
 /// Checks outputs against inputs, reads the params, generates and writes FILE.c and FILE.h
