@@ -23,12 +23,15 @@ inline const char* kExportDriver = R"(#include <stdio.h>
 #include <stdlib.h>
 #include "gen.h"
 int main(int argc, char **argv) {
-  FILE *in = fopen(argv[1], "r"), *out = fopen(argv[2], "w");
+  FILE *in, *out;
   int side = 0;
   long n = 0, k;
   char line[128];
   gen_state s;
-  if (argc != 3 || !in || !out || fscanf(in, "%d %ld\n", &side, &n) != 2) return 2;
+  if (argc != 3) return 2;
+  in = fopen(argv[1], "r");
+  out = fopen(argv[2], "w");
+  if (!in || !out || fscanf(in, "%d %ld\n", &side, &n) != 2) return 2;
   for (k = 0; k < n; ++k) {
     double u_d;
     gen_real v;

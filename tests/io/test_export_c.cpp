@@ -330,3 +330,21 @@ TEST(ExportC, WritesBothFilesOrNone) {
   std::getline(old, line);
   EXPECT_EQ(line, "old");
 }
+
+// The provenance quotes what the user named (the params path): a path with a comment's end,
+// quotes, a backslash, a newline, "??=" and "PREFIX" still gives C that compiles and computes
+// the same command, and the provenance string keeps the path as given.
+TEST(ExportC, ProvenanceOfAnyPathIsValidC) {
+  const std::string odd = "odd PREFIX */ \"q\" \\ \n ?\?= ?\?/\xc3\xa9.json ?\?/";
+  ExportRequest e;
+  e.params_file = odd;
+  e.inverse = options(InverseKind::exact);
+  e.rate_hz = 100.0;
+  e.prefix = "gen";
+  e.output = "gen.c";
+  const ModelFile file = laprotek();
+  const GeneratedC g = generate_c(file, e);
+  EXPECT_NE(g.provenance.find(odd), std::string::npos);
+  const Series ref = compensate_run(file, e.inverse, kSine, 100.0, 5.0);
+  expect_bits_equal(run_generated(g, ref.u_d, first_motion(ref.u_d, 0.0), "odd"), ref.v, 0, "odd path");
+}

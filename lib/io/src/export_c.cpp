@@ -45,12 +45,13 @@ std::string c_string(const std::string& text) {
   return s;
 }
 
-/// Text inside a C block comment: no "*/", control bytes and non-ASCII as '?'.
+/// Text inside a C block comment: no "*/", no "??", control bytes and non-ASCII as '?'.
 std::string c_comment(const std::string& text) {
   std::string s;
   for (unsigned char ch : text) {
     const char c = (ch < 0x20 || ch >= 0x7f) ? '?' : static_cast<char>(ch);
     if (c == '/' && !s.empty() && s.back() == '*') s += ' ';
+    if (c == '?' && !s.empty() && s.back() == '?') s += ' ';  // no trigraph (ISO C reads "?" "?/" as a splice)
     s += c;
   }
   return s;
@@ -158,7 +159,9 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
                               " * Dependency-free C99" + (code.needs_libm ? " (libm: tanh)" : "") +
                               ", no allocation; see docs/export.md. */\n";
   const char* real = single ? "float" : "double";
-  g.header = comment + "#ifndef " + guard + "\n#define " + guard + "\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n" +
+  // The texts the user controls (paths, the command line) go in after the prefix is
+  // substituted, so that a "PREFIX" in them stays as it is.
+  g.header = std::string("@COMMENT@") + "#ifndef " + guard + "\n#define " + guard + "\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n" +
              "/* The sample type of every quantity: " + real +
              (single ? " (within docs/export.md's bound of compensate's double)"
                      : " (compensate's command bit for bit)") + ". */\n" +
@@ -178,15 +181,17 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
              "   out. No allocation, no lock, constant time. */\n" +
              "PREFIX_real PREFIX_step(PREFIX_state *s, PREFIX_real u_d);\n\n" +
              "#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
-  g.source = comment + "#include \"" + header_name + "\"\n" + (code.needs_libm ? "\n#include <math.h>\n" : "") +
+  g.source = std::string("@COMMENT@") + "#include \"" + header_name + "\"\n" + (code.needs_libm ? "\n#include <math.h>\n" : "") +
              "\n/* Contractions (a * b + c as one fused operation) would change the last bits: off. */\n"
              "#ifdef __clang__\n#pragma STDC FP_CONTRACT OFF\n#endif\n\n"
              "typedef PREFIX_real real_t;\n\n"
-             "const char *const PREFIX_provenance = \"" + c_string(g.provenance) + "\";\n\n" + code.constants + "\n" +
+             "const char *const PREFIX_provenance = \"@PROVENANCE@\";\n\n" + code.constants + "\n" +
              "void PREFIX_reset(PREFIX_state *s, PREFIX_real u_d0, int side) {\n" + code.reset_body + "}\n\n" +
              "PREFIX_real PREFIX_step(PREFIX_state *s, PREFIX_real u_d) {\n" + code.step_body + "}\n";
-  g.header = with_prefix(g.header, P);
-  g.source = with_prefix(g.source, P);
+  g.header = with_prefix(g.header, P).replace(0, 9, comment);
+  g.source = with_prefix(g.source, P).replace(0, 9, comment);
+  const std::size_t at = g.source.find("@PROVENANCE@");
+  g.source.replace(at, 12, c_string(g.provenance));
   return g;
 }
 
