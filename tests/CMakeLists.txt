@@ -42,7 +42,10 @@ endfunction()
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_pi_inverse.cpp core/test_rate_pi_model.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
-  core/test_provenance.cpp)
+  core/test_provenance.cpp core/test_compensator.cpp)
+# Compensator::step allocates nothing: its own executable, since it replaces operator new
+# and malloc for the whole process.
+cablelash_unit_tests(core_alloc LINKS cablelash::core SOURCES core/test_compensator_alloc.cpp)
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
@@ -208,3 +211,4 @@ set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRU
 add_test(NAME corpus.run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)
+

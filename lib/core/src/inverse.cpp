@@ -3,9 +3,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "cablelash/core/compensator.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/error.hpp"
-#include "cablelash/core/second_order_filter.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash {
@@ -67,41 +67,23 @@ void InverseOptions::validate() const { throw_if(check()); }
 
 namespace {
 
-/// Backward difference (forward at k = 0): the change that defines the direction.
-double difference_at(const std::vector<double>& x, std::size_t k) {
-  return k == 0 ? x[1] - x[0] : x[k] - x[k - 1];
-}
-
-double step_at(const std::vector<double>& t, std::size_t k) { return k == 0 ? t[1] - t[0] : t[k] - t[k - 1]; }
-
-std::vector<std::int8_t> directions(const std::vector<double>& u_d, double dead_band) {
-  std::vector<std::int8_t> dir(u_d.size());
+/// The side of the band the series' first motion goes to (+1 up, -1 down, 0 never moves):
+/// the batch's look-ahead, so the command does not jump at the first move. The direction
+/// at k is the backward difference (the forward one at k = 0) beyond the dead band.
+int first_motion(const std::vector<double>& u_d, double dead_band) {
   for (std::size_t k = 0; k < u_d.size(); ++k) {
-    const double d = difference_at(u_d, k);
-    dir[k] = d > dead_band ? std::int8_t{1} : (d < -dead_band ? std::int8_t{-1} : std::int8_t{0});
+    const double d = k == 0 ? u_d[1] - u_d[0] : u_d[k] - u_d[k - 1];
+    if (d > dead_band) return 1;
+    if (d < -dead_band) return -1;
   }
-  return dir;
-}
-
-/// u_s of eq. (5): c_r up, c_l down, held when still. Before any motion it takes the
-/// offset of the first motion to come (so the command does not jump at the first move).
-std::vector<double> offset_term(const BacklashParams& p, const std::vector<std::int8_t>& dir) {
-  double held = 0.5 * (p.c_r + p.c_l);
-  for (std::int8_t d : dir)
-    if (d != 0) {
-      held = d > 0 ? p.c_r : p.c_l;
-      break;
-    }
-  std::vector<double> u_s(dir.size());
-  for (std::size_t k = 0; k < dir.size(); ++k) {
-    if (dir[k] > 0) held = p.c_r;
-    if (dir[k] < 0) held = p.c_l;
-    u_s[k] = held;
-  }
-  return u_s;
+  return 0;
 }
 
 }  // namespace
+
+CompensatorStart batch_start(const std::vector<double>& u_d, double dead_band) {
+  return CompensatorStart{u_d[0], first_motion(u_d, dead_band), u_d[1] - u_d[0]};
+}
 
 InverseResult compute_inverse(const BacklashParams& params, const std::vector<double>& t,
                               const std::vector<double>& u_d, const InverseOptions& options) {
@@ -109,39 +91,25 @@ InverseResult compute_inverse(const BacklashParams& params, const std::vector<do
   options.validate();
   require_series("inverse", t, {{"desired output", u_d}});
 
+  // The stepping compensator over the series (one implementation), started with what the
+  // whole series tells: the first motion's side and the first forward difference; each
+  // step's dt the backward one (the forward one at k = 0, zhou's rate there).
+  Compensator c(params, options, 0.0);
+  c.reset(batch_start(u_d, options.dead_band));
   InverseResult r;
   const std::size_t n = u_d.size();
-  r.direction = directions(u_d, options.dead_band);
   r.v.resize(n);
-  for (std::size_t k = 0; k < n; ++k) r.v[k] = u_d[k] / params.m;
-
-  switch (options.kind) {
-    case InverseKind::none: {
-      // The band's centre: without it "no compensation" would be the offset of a device
-      // with a rest angle, not the backlash (a steady-state error of m (c_r - c_l) / 2).
-      const double centre = 0.5 * (params.c_r + params.c_l);
-      for (std::size_t k = 0; k < n; ++k) r.v[k] += centre;
-      break;
-    }
-    case InverseKind::exact:
-      r.u_s = offset_term(params, r.direction);
-      for (std::size_t k = 0; k < n; ++k) r.v[k] += r.u_s[k];
-      break;
-    case InverseKind::zhou:
-      r.chi_r.resize(n);
-      for (std::size_t k = 0; k < n; ++k) {
-        const double rate = difference_at(u_d, k) / step_at(t, k);
-        // e^{kr} / (e^{kr} + e^{-kr}) written as (1 + tanh(kr)) / 2: no overflow for large kr.
-        const double chi_r = 0.5 * (1.0 + std::tanh(options.k * rate));
-        r.chi_r[k] = chi_r;
-        r.v[k] += chi_r * params.c_r + (1.0 - chi_r) * params.c_l;
-      }
-      break;
-    case InverseKind::smooth:
-      r.u_s = offset_term(params, r.direction);
-      r.u_s_filtered = filter_zero_order_hold(options.zeta, options.omega, t, r.u_s);
-      for (std::size_t k = 0; k < n; ++k) r.v[k] += r.u_s_filtered[k];
-      break;
+  r.direction.resize(n);
+  const bool offset = options.kind == InverseKind::exact || options.kind == InverseKind::smooth;
+  if (offset) r.u_s.resize(n);
+  if (options.kind == InverseKind::smooth) r.u_s_filtered.resize(n);
+  if (options.kind == InverseKind::zhou) r.chi_r.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    r.v[k] = c.step(u_d[k], k == 0 ? t[1] - t[0] : t[k] - t[k - 1]);
+    r.direction[k] = static_cast<std::int8_t>(c.direction());
+    if (offset) r.u_s[k] = c.offset();
+    if (options.kind == InverseKind::smooth) r.u_s_filtered[k] = c.offset_filtered();
+    if (options.kind == InverseKind::zhou) r.chi_r[k] = c.chi_r();
   }
   return r;
 }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "cablelash/core/compensator.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
-#include "cablelash/core/second_order_filter.hpp"
 #include "cablelash/core/series.hpp"
 
 namespace cablelash {
@@ -21,18 +21,26 @@ void require_desired_series(const std::vector<double>& t, const std::vector<doub
     if (!(t[k] > t[k - 1])) throw DataError("time must increase strictly (sample " + std::to_string(k) + ")");
 }
 
-/// v - u_s + F(s) u_s for the offset u_s = v - y of a play y of threshold play_k (per
-/// sample) under the command v: the smooth inverse's decomposition.
-void smooth_first_play(PiInverseResult& r, double y0, const std::vector<double>& play, const std::vector<double>& t,
-                       const InverseOptions& options) {
-  double y = y0;
-  r.u_s.resize(r.v.size());
-  for (std::size_t k = 0; k < r.v.size(); ++k) {
-    y = std::min(std::max(y, r.v[k] - play[k]), r.v[k] + play[k]);
-    r.u_s[k] = r.v[k] - y;
+/// The Compensator over the series (one implementation): the start pi_inverse_start(u_d[0])
+/// (the compensator's reset), each step's dt the backward difference (forward at k = 0).
+PiInverseResult run(Compensator& c, const std::vector<double>& t, const std::vector<double>& u_d) {
+  c.reset(u_d.front());
+  PiInverseResult r;
+  const std::size_t n = u_d.size();
+  r.v.resize(n);
+  const bool parts = c.options().kind == InverseKind::smooth && c.filters_offset();
+  if (parts) {
+    r.u_s.resize(n);
+    r.u_s_filtered.resize(n);
   }
-  r.u_s_filtered = filter_zero_order_hold(options.zeta, options.omega, t, r.u_s);
-  for (std::size_t k = 0; k < r.v.size(); ++k) r.v[k] = r.v[k] - r.u_s[k] + r.u_s_filtered[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    r.v[k] = c.step(u_d[k], k == 0 ? t[1] - t[0] : t[k] - t[k - 1]);
+    if (parts) {
+      r.u_s[k] = c.offset();
+      r.u_s_filtered[k] = c.offset_filtered();
+    }
+  }
+  return r;
 }
 
 [[noreturn]] void refuse_zhou() {
@@ -49,64 +57,18 @@ PiInverseResult compute_pi_inverse(const RatePiModel& model, const std::vector<d
                                    RateSource rate_from) {
   options.validate();
   require_desired_series(t, u_d);
-  PiInverseResult r;
   if (options.kind == InverseKind::zhou) refuse_zhou();
-  if (options.kind == InverseKind::none) {
-    r.v.resize(u_d.size());
-    for (std::size_t k = 0; k < u_d.size(); ++k) r.v[k] = (u_d[k] - model.params().pi.offset) / model.slope();
-    return r;
-  }
-  HysteresisState s = pi_inverse_start(model, u_d.front());
-  const HysteresisState s0 = s;
-  std::vector<double> factor(u_d.size());  // [-] the thresholds' factor each command was chosen for
-  if (rate_from == RateSource::desired) {
-    r.v = model.inverse_from_desired_rate(u_d, s, &factor);
-  } else {
-    r.v.resize(u_d.size());
-    for (std::size_t k = 0; k < u_d.size(); ++k) {
-      factor[k] = model.threshold_factor(s);
-      r.v[k] = model.inverse_step(s, u_d[k], factor[k]);
-    }
-  }
-  if (options.kind == InverseKind::exact) return r;
-  // smooth: the first play of positive weight (the classical inverse operator's) at its
-  // thresholds along the command.
-  const PiModel classical(model.params().pi);
-  const auto& inv = classical.inverse_operator();
-  if (inv.play == 0.0) return r;  // a linear term: no jumps to smooth
-  std::vector<double> play(r.v.size());
-  for (std::size_t k = 0; k < r.v.size(); ++k) play[k] = factor[k] * inv.play;
-  smooth_first_play(r, s0.memory[inv.operators.front()], play, t, options);
-  return r;
+  Compensator c(model.params(), options, 0.0, rate_from, model.sample_period_s());
+  return run(c, t, u_d);
 }
 
 PiInverseResult compute_pi_inverse(const PiModel& model, const std::vector<double>& t, const std::vector<double>& u_d,
                                    const InverseOptions& options) {
   options.validate();
   require_desired_series(t, u_d);
-  PiInverseResult r;
-  switch (options.kind) {
-    case InverseKind::none:
-      r.v.resize(u_d.size());
-      for (std::size_t k = 0; k < u_d.size(); ++k) r.v[k] = (u_d[k] - model.params().offset) / model.slope();
-      return r;
-    case InverseKind::exact: {
-      HysteresisState s = pi_inverse_start(model, u_d.front());
-      r.v = model.inverse(u_d, s);
-      return r;
-    }
-    case InverseKind::smooth: {
-      HysteresisState s = pi_inverse_start(model, u_d.front());
-      const HysteresisState s0 = s;
-      r.v = model.inverse(u_d, s);
-      const auto& inv = model.inverse_operator();
-      if (inv.play == 0.0) return r;  // no jumps to smooth
-      smooth_first_play(r, s0.memory[inv.operators.front()], std::vector<double>(r.v.size(), inv.play), t, options);
-      return r;
-    }
-    case InverseKind::zhou: break;
-  }
-  refuse_zhou();
+  if (options.kind == InverseKind::zhou) refuse_zhou();
+  Compensator c(model.params(), options, 0.0);
+  return run(c, t, u_d);
 }
 
 }  // namespace cablelash

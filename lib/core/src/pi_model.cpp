@@ -159,6 +159,13 @@ PiModel::PiModel(PiParams params) : p_(std::move(params)) {
 }
 
 HysteresisState PiModel::start(double v0, double u0) const {
+  HysteresisState state;
+  state.memory.resize(p_.thresholds.size());
+  start_into(state, v0, u0);
+  return state;
+}
+
+void PiModel::start_into(HysteresisState& state, double v0, double u0) const noexcept {
   const std::size_t n = p_.thresholds.size();
   double sum_w = 0.0, sum_wr = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -167,11 +174,8 @@ HysteresisState PiModel::start(double v0, double u0) const {
   }
   const double target = u0 - p_.linear_gain * v0 - p_.offset;  // sum_i w_i z_i wanted
   const double s = sum_wr > 0.0 ? std::clamp((target - sum_w * v0) / sum_wr, -1.0, 1.0) : 0.0;
-  HysteresisState state;
-  state.memory.resize(n);
   for (std::size_t i = 0; i < n; ++i) state.memory[i] = v0 + s * p_.thresholds[i];
   state.v = v0;
-  return state;
 }
 
 double PiModel::step(HysteresisState& state, double v) const {
@@ -187,43 +191,53 @@ std::vector<double> PiModel::apply(const std::vector<double>& v, HysteresisState
   return u;
 }
 
-std::vector<double> PiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
+double PiModel::output_of(const HysteresisState& state) const noexcept {
+  double u = p_.linear_gain * state.v + p_.offset;
+  for (std::size_t i = 0; i < p_.thresholds.size(); ++i) u += p_.weights[i] * state.memory[i];
+  return u;
+}
+
+double PiModel::inverse_step(HysteresisState& state, double u_d, double before, double* z, double* zi) const noexcept {
   const std::size_t m = inv_.weights.size();
-  std::vector<double> z(m), zi(m);
+  // The model's plays in the inverse's order; the linear term's "play" is the last input.
+  for (std::size_t j = 0; j < m; ++j)
+    z[j] = inv_.operators[j] < p_.thresholds.size() ? state.memory[inv_.operators[j]] : state.v;
+  // z'_j = a_j z_j + sum_{i>j} c_i z_i, from the back.
+  double tail = 0.0;
+  for (std::size_t j = m; j-- > 0;) {
+    zi[j] = inv_.slopes[j] * z[j] + tail;
+    const double c = j == 0 ? inv_.slopes[0] : inv_.slopes[j] - inv_.slopes[j - 1];
+    tail += c * z[j];
+  }
+  const double target = u_d - p_.offset;
+  double y = 0.0;
+  for (std::size_t j = 0; j < m; ++j)
+    y += inv_.weights[j] * std::clamp(zi[j], target - inv_.thresholds[j], target + inv_.thresholds[j]);
+  double v = y;
+  if (inv_.play != 0.0) {
+    // The play's exact inverse; the direction from the desired series (y rises with it,
+    // and the model's state matches it only to rounding), held inside the band when still.
+    if (u_d > before)
+      v = y + inv_.play;
+    else if (u_d < before)
+      v = y - inv_.play;
+    else
+      v = std::clamp(state.v, y - inv_.play, y + inv_.play);
+  }
+  // step(state, v) without its output: the plays (as add_play moves them) and the input.
+  for (std::size_t i = 0; i < p_.thresholds.size(); ++i)
+    state.memory[i] = std::min(std::max(state.memory[i], v - p_.thresholds[i]), v + p_.thresholds[i]);
+  state.v = v;
+  return v;
+}
+
+std::vector<double> PiModel::inverse(const std::vector<double>& u_d, HysteresisState& state) const {
+  std::vector<double> z(inv_.weights.size()), zi(inv_.weights.size());
   std::vector<double> v(u_d.size());
   // The output before the first sample: the direction at k = 0 is taken against it.
-  double u_before = p_.linear_gain * state.v + p_.offset;
-  for (std::size_t i = 0; i < p_.thresholds.size(); ++i) u_before += p_.weights[i] * state.memory[i];
-  for (std::size_t k = 0; k < u_d.size(); ++k) {
-    // The model's plays in the inverse's order; the linear term's "play" is the last input.
-    for (std::size_t j = 0; j < m; ++j)
-      z[j] = inv_.operators[j] < p_.thresholds.size() ? state.memory[inv_.operators[j]] : state.v;
-    // z'_j = a_j z_j + sum_{i>j} c_i z_i, from the back.
-    double tail = 0.0;
-    for (std::size_t j = m; j-- > 0;) {
-      zi[j] = inv_.slopes[j] * z[j] + tail;
-      const double c = j == 0 ? inv_.slopes[0] : inv_.slopes[j] - inv_.slopes[j - 1];
-      tail += c * z[j];
-    }
-    const double target = u_d[k] - p_.offset;
-    double y = 0.0;
-    for (std::size_t j = 0; j < m; ++j)
-      y += inv_.weights[j] * std::clamp(zi[j], target - inv_.thresholds[j], target + inv_.thresholds[j]);
-    if (inv_.play == 0.0) {
-      v[k] = y;
-    } else {
-      // The play's exact inverse; the direction from the desired series (y rises with it,
-      // and the model's state matches it only to rounding), held inside the band when still.
-      const double before = k == 0 ? u_before : u_d[k - 1];
-      if (u_d[k] > before)
-        v[k] = y + inv_.play;
-      else if (u_d[k] < before)
-        v[k] = y - inv_.play;
-      else
-        v[k] = std::clamp(state.v, y - inv_.play, y + inv_.play);
-    }
-    (void)step(state, v[k]);
-  }
+  const double u_before = output_of(state);
+  for (std::size_t k = 0; k < u_d.size(); ++k)
+    v[k] = inverse_step(state, u_d[k], k == 0 ? u_before : u_d[k - 1], z.data(), zi.data());
   return v;
 }
 

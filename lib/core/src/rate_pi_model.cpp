@@ -48,9 +48,19 @@ RatePiModel::RatePiModel(RatePiParams params, double sample_period_s)
       window_(rate_window_samples(p_.rate_window_s, sample_period_s)) {}
 
 HysteresisState RatePiModel::start(double v0, double u0) const {
-  HysteresisState s = classical_.start(v0, u0);
-  s.memory.resize(p_.pi.thresholds.size() + window_ + 1, v0);
+  HysteresisState s;
+  s.memory.resize(p_.pi.thresholds.size() + window_ + 1);
+  start_into(s, v0, u0);
   return s;
+}
+
+void RatePiModel::start_into(HysteresisState& state, double v0, double u0) const noexcept {
+  classical_.start_into(state, v0, u0);
+  std::fill(state.memory.begin() + static_cast<std::ptrdiff_t>(p_.pi.thresholds.size()), state.memory.end(), v0);
+}
+
+double RatePiModel::desired_rate_gain() const noexcept {
+  return p_.rate_gain / (static_cast<double>(window_) * dt_ * slope() * p_.rate_scale);
 }
 
 double RatePiModel::threshold_factor(const HysteresisState& state) const {
@@ -86,6 +96,12 @@ std::vector<double> RatePiModel::apply(const std::vector<double>& v, HysteresisS
 }
 
 double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f) const {
+  std::vector<double> breaks(std::max<std::size_t>(1, 2 * p_.pi.thresholds.size()));
+  std::vector<double> outputs(breaks.size());
+  return inverse_step(state, u_d, f, breaks.data(), outputs.data());
+}
+
+double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f, double* b, double* ub) const noexcept {
   const std::vector<double>& r = p_.pi.thresholds;
   const std::vector<double>& w = p_.pi.weights;
   const double slope_outside = slope();  // every play dragged: g + sum w_i (> 0 by check())
@@ -94,17 +110,15 @@ double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f) c
     for (std::size_t i = 0; i < r.size(); ++i) u += w[i] * std::clamp(state.memory[i], x - f * r[i], x + f * r[i]);
     return u;
   };
-  std::vector<double> b;
+  std::size_t m = 0;
   for (std::size_t i = 0; i < r.size(); ++i)
     if (w[i] > 0.0) {
-      b.push_back(state.memory[i] - f * r[i]);
-      b.push_back(state.memory[i] + f * r[i]);
+      b[m++] = state.memory[i] - f * r[i];
+      b[m++] = state.memory[i] + f * r[i];
     }
-  if (b.empty()) b.push_back(state.v);  // only the linear term
-  std::sort(b.begin(), b.end());
-  std::vector<double> ub(b.size());
-  for (std::size_t j = 0; j < b.size(); ++j) ub[j] = output(b[j]);
-  const std::size_t m = b.size();
+  if (m == 0) b[m++] = state.v;  // only the linear term
+  std::sort(b, b + m);
+  for (std::size_t j = 0; j < m; ++j) ub[j] = output(b[j]);
   // The input where u(v) = target on the piecewise-linear curve through (b, ub), extended
   // outside with the slope of every play dragged; `index` the first breakpoint past it.
   auto solve = [&](std::ptrdiff_t index) {
@@ -114,8 +128,8 @@ double RatePiModel::inverse_step(HysteresisState& state, double u_d, double f) c
     return b[j - 1] + (u_d - ub[j - 1]) / (ub[j] - ub[j - 1]) * (b[j] - b[j - 1]);
   };
   // lo: the least v with u(v) >= target; hi: the greatest v with u(v) <= target.
-  const double lo = solve(std::lower_bound(ub.begin(), ub.end(), u_d) - ub.begin());
-  const double hi = solve(std::upper_bound(ub.begin(), ub.end(), u_d) - ub.begin());
+  const double lo = solve(std::lower_bound(ub, ub + m, u_d) - ub);
+  const double hi = solve(std::upper_bound(ub, ub + m, u_d) - ub);
   const double v = lo < hi ? std::clamp(state.v, lo, hi) : 0.5 * (lo + hi);
   // step() with this factor (the thresholds the command was chosen for).
   for (std::size_t i = 0; i < r.size(); ++i) state.memory[i] = std::clamp(state.memory[i], v - f * r[i], v + f * r[i]);
@@ -134,7 +148,7 @@ std::vector<double> RatePiModel::inverse_from_desired_rate(const std::vector<dou
   std::vector<double> v(u_d.size());
   if (factors) factors->resize(u_d.size());
   if (u_d.empty()) return v;
-  const double rate_per_output = p_.rate_gain / (static_cast<double>(window_) * dt_ * slope() * p_.rate_scale);
+  const double rate_per_output = desired_rate_gain();
   const auto at = [&](std::ptrdiff_t j) { return u_d[static_cast<std::size_t>(std::max<std::ptrdiff_t>(j, 0))]; };
   const auto w = static_cast<std::ptrdiff_t>(window_);
   for (std::size_t k = 0; k < u_d.size(); ++k) {

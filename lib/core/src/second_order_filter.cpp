@@ -21,7 +21,7 @@ SecondOrderFilter::SecondOrderFilter(double zeta, double omega, double initial_o
   if (!std::isfinite(initial_output)) throw DataError("filter initial output is not finite");
 }
 
-void SecondOrderFilter::discretize(double dt_s) {
+void SecondOrderFilter::discretize(double dt_s) noexcept {
   if (cached_dt_ > 0.0 && std::abs(dt_s - cached_dt_) <= 1e-9 * cached_dt_) return;
   Eigen::Matrix2d a;
   a << 0.0, 1.0, -omega_ * omega_, -2.0 * zeta_ * omega_;
@@ -32,6 +32,10 @@ void SecondOrderFilter::discretize(double dt_s) {
 double SecondOrderFilter::advance(double dt_s, double input) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s))
     throw DataError("filter step must be > 0 and finite, got " + message_number(dt_s) + " s");
+  return advance_unchecked(dt_s, input);
+}
+
+double SecondOrderFilter::advance_unchecked(double dt_s, double input) noexcept {
   discretize(dt_s);
   const Eigen::Vector2d equilibrium(input, 0.0);
   state_ = equilibrium + phi_ * (state_ - equilibrium);

@@ -64,7 +64,13 @@ struct InverseResult {
   std::vector<std::int8_t> direction;  //!< +1 up, -1 down, 0 still (per the convention above)
 };
 
-/// Computes the inverse over a sampled u_d. `t` strictly increasing [s], same length as
+struct CompensatorStart;  // compensator.hpp
+
+/// The start compute_inverse gives its Compensator for the series u_d (>= 2 samples): at
+/// rest at u_d[0] on the side of the first motion, the first difference u_d[1] - u_d[0].
+[[nodiscard]] CompensatorStart batch_start(const std::vector<double>& u_d, double dead_band);
+
+/// Computes the inverse over a sampled u_d (a loop over the Compensator, compensator.hpp). `t` strictly increasing [s], same length as
 /// `u_d`, at least 2 samples. Throws DataError otherwise.
 [[nodiscard]] InverseResult compute_inverse(const BacklashParams& params, const std::vector<double>& t,
                                             const std::vector<double>& u_d, const InverseOptions& options);

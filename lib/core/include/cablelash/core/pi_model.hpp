@@ -48,6 +48,16 @@ class PiModel final : public HysteresisModel {
   /// The inverse PI operator of the initial loading curve (thresholds r'_j, signed
   /// weights w'_j below), after the first play's exact inverse where g = 0 and r_1 > 0.
   [[nodiscard]] std::vector<double> inverse(const std::vector<double>& u_d, HysteresisState& state) const override;
+  /// One sample of inverse(): the command for u_d with `before` the desired output of the
+  /// sample before (the direction is taken against it), `state` advanced by it. `z`, `zi`
+  /// scratch of inverse_operator().weights.size() doubles each (nothing allocated, nothing
+  /// thrown: the Compensator's step).
+  double inverse_step(HysteresisState& state, double u_d, double before, double* z, double* zi) const noexcept;
+  /// The output of `state` (g v + sum w_i z_i + d): the inverse's "before" at its first sample.
+  [[nodiscard]] double output_of(const HysteresisState& state) const noexcept;
+  /// start() into an existing state whose memory has at least params().thresholds.size()
+  /// values (the first that many are written): no allocation.
+  void start_into(HysteresisState& state, double v0, double u0) const noexcept;
   [[nodiscard]] double width_at(double amplitude) const override;
   /// g + sum w_i.
   [[nodiscard]] double slope() const noexcept override;

@@ -78,6 +78,16 @@ class RatePiModel final : public HysteresisModel {
   /// threshold_factor(state)): the input that makes the output u_d with thresholds
   /// factor r_i, `state` advanced by it with those thresholds.
   double inverse_step(HysteresisState& state, double u_d, double factor) const;
+  /// The same with caller-owned scratch of 2 params().pi.thresholds.size() (at least 1)
+  /// doubles each: nothing allocated, nothing thrown (the Compensator's step).
+  double inverse_step(HysteresisState& state, double u_d, double factor, double* breaks,
+                      double* outputs) const noexcept;
+
+  /// beta / (W dt (g + sum w_i) s): the desired rate's factor is 1 + this |u_d,k-1 - u_d,k-1-W|.
+  [[nodiscard]] double desired_rate_gain() const noexcept;
+
+  /// start() into an existing state whose memory has its size (n + W + 1): no allocation.
+  void start_into(HysteresisState& state, double v0, double u0) const noexcept;
 
   /// The inverse with the thresholds' factor from the desired output's rate (RateSource::
   /// desired): factor_k = 1 + beta |u_d,k-1 - u_d,k-1-W| / (W dt (g + sum w_i)) / s, the

@@ -19,11 +19,22 @@ class SecondOrderFilter {
   /// Integrates over `dt_s` > 0 with `input` held constant and returns y at the end.
   double advance(double dt_s, double input);
 
+  /// advance() without its check, for a caller that checked `dt_s` (finite, > 0): the
+  /// Compensator's step (no throw, no allocation: fixed-size Eigen).
+  double advance_unchecked(double dt_s, double input) noexcept;
+
+  /// Computes the discretization for `dt_s` now (finite, > 0, unchecked), so that steps of
+  /// that length cost no matrix exponential later (a fixed sample period).
+  void prepare(double dt_s) noexcept { discretize(dt_s); }
+
+  /// At rest at `output` (dy/dt = 0); the discretization is kept.
+  void rest_at(double output) noexcept { state_ = Eigen::Vector2d(output, 0.0); }
+
   [[nodiscard]] double output() const noexcept { return state_(0); }  //!< y
   [[nodiscard]] double rate() const noexcept { return state_(1); }    //!< dy/dt [unit/s]
 
  private:
-  void discretize(double dt_s);
+  void discretize(double dt_s) noexcept;
 
   double zeta_;
   double omega_;
