@@ -36,6 +36,9 @@ foreach(module io identify plant eval plot report)
     add_subdirectory(${module})
   endif()
 endforeach()
+if(CABLELASH_MODULE_io)
+  add_subdirectory(capi)  # libcablelash_compensator, the C ABI (not a module: no umbrella header)
+endif()
 
 # The umbrella header includes every module this build has.
 get_property(_modules GLOBAL PROPERTY CABLELASH_MODULES)

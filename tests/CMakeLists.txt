@@ -47,9 +47,9 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
 # and malloc for the whole process.
 cablelash_unit_tests(core_alloc LINKS cablelash::core SOURCES core/test_compensator_alloc.cpp)
 if(CABLELASH_MODULE_io)
-  cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
+  cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog:LoadCompensator.StepsEqualCompensateBitForBitOnTheMeasuredLogsAngle" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
-    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
+    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp io/test_load_compensator.cpp)
 endif()
 if(CABLELASH_MODULE_identify)
   cablelash_unit_tests(identify SHARED_DATA "Catheter.*:GrossOutliers.NoColumnOfTheMeasuredCatheterLogsIsFlagged:Validate.ScoreOnAnotherLogIsThePlayRecursions:Validate.HoldoutIsTheFitOfTheFirstHalfScoredOnTheSecond:IdentifyLogs.EachFileIsTheSingleLogRunOnAnyThreadCount:IdentifyLogs.TimeWindowEqualsTheCsvCutByHand:IdentifyLog.WindowedOnTheMeasuredCatheterLogWritesEveryWindow:FitPi.CatheterLogsSecondHalvesWithinTheIssuesBounds:FitPi.PiInverseTracksAnotherLogOnThePiPlant:ModelChoice.AutoPicksThePiOnTheCatheterLog:RatePiFit.CatheterLogsSecondHalvesWithinTheBenchsFigures"
@@ -212,3 +212,14 @@ add_test(NAME corpus.run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)
 
+# The compensator's C ABI from a C program (C99, pedantic): only its header and
+# libcablelash_compensator, no C++ runtime of ours (issue 27).
+if(TARGET cablelash_compensator)
+  enable_language(C)
+  add_executable(cablelash_capi_test capi/test_compensator.c)
+  set_target_properties(cablelash_capi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(cablelash_capi_test PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_link_libraries(cablelash_capi_test PRIVATE cablelash_compensator m)
+  add_test(NAME capi.compensator COMMAND cablelash_capi_test)
+  set_tests_properties(capi.compensator PROPERTIES LABELS capi TIMEOUT 60)
+endif()

@@ -15,6 +15,7 @@
 #include "cablelash/io/csv_input.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/csv_writer.hpp"
+#include "cablelash/io/load_compensator.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/provenance_json.hpp"
 
@@ -220,10 +221,8 @@ CompensateReport compensate_in_memory(const CompensateRequest& request) {
     file = request.params_model ? *request.params_model : read_model_file(request.params_file, PiVariants::rate);
     if (file->rate_pi() != nullptr) return compensate_rate_pi(request, *file, load_desired(request));
   }
-  if (!request.rate_from.empty())  // only a rate PI's inverse has a rate to take
-    throw FieldError(Problem{"rate_from", request.rate_from,
-                             std::string("only a rate-dependent PI's inverse has a rate to take; the params are a ") +
-                                 (file && file->pi() ? "classical PI" : "backlash") + " (no rate): leave it out"});
+  // Only a rate PI's inverse has a rate to take (the compensator loader's check too).
+  if (auto p = rate_from_problem(request.rate_from, file ? &*file : nullptr)) throw FieldError(*p);
   if (file && file->pi() != nullptr) return compensate_pi(request, *file, load_desired(request));
   CompensateReport report;
   report.params = load_params(request, file);
