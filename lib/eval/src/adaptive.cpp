@@ -17,6 +17,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/compensator.hpp"
 #include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/second_order_filter.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
@@ -172,61 +173,25 @@ void AdaptiveOptions::validate() const {
 namespace {
 
 /// The inverse of compute_inverse, one sample at a time, with the estimate of each sample:
-/// the same conventions and arithmetic, so a constant estimate gives the same bits.
+/// the Compensator (core/compensator.hpp) compute_inverse loops over, started as it starts
+/// and given each sample's estimate (set_backlash), so a constant estimate gives the same bits.
 class OnlineInverse {
  public:
   OnlineInverse(const InverseOptions& o, const std::vector<double>& t, const std::vector<double>& u_d)
-      : o_(o), t_(t), u_d_(u_d) {
-    for (std::size_t k = 0; k < u_d.size(); ++k)
-      if (direction(k) != 0) {
-        side_ = direction(k);
-        break;
-      }
+      : t_(t), u_d_(u_d), compensator_(BacklashParams{1.0, 0.0, 0.0}, o, 0.0) {
+    compensator_.reset(batch_start(u_d, o.dead_band));
   }
 
   /// The command at sample k (k = 0, 1, ... in order) with the estimate `p`.
   double command(std::size_t k, const BacklashParams& p) {
-    const int dir = direction(k);
-    if (dir != 0) side_ = dir;
-    double v = u_d_[k] / p.m;
-    switch (o_.kind) {
-      case InverseKind::none: v += 0.5 * (p.c_r + p.c_l); break;
-      case InverseKind::exact: v += offset(p); break;
-      case InverseKind::zhou: {
-        const double step = k == 0 ? t_[1] - t_[0] : t_[k] - t_[k - 1];
-        const double rate = difference(k) / step;
-        const double chi_r = 0.5 * (1.0 + std::tanh(o_.k * rate));
-        v += chi_r * p.c_r + (1.0 - chi_r) * p.c_l;
-        break;
-      }
-      case InverseKind::smooth: {
-        const double u_s = offset(p);
-        if (k == 0) filter_.emplace(o_.zeta, o_.omega, u_s);
-        const double y = k == 0 ? filter_->output() : filter_->advance(t_[k] - t_[k - 1], last_u_s_);
-        last_u_s_ = u_s;
-        v += y;
-        break;
-      }
-    }
-    return v;
+    compensator_.set_backlash(p);
+    return compensator_.step(u_d_[k], k == 0 ? t_[1] - t_[0] : t_[k] - t_[k - 1]);
   }
 
  private:
-  [[nodiscard]] double difference(std::size_t k) const { return k == 0 ? u_d_[1] - u_d_[0] : u_d_[k] - u_d_[k - 1]; }
-  [[nodiscard]] int direction(std::size_t k) const {
-    const double d = difference(k);
-    return d > o_.dead_band ? 1 : (d < -o_.dead_band ? -1 : 0);
-  }
-  [[nodiscard]] double offset(const BacklashParams& p) const {
-    return side_ > 0 ? p.c_r : (side_ < 0 ? p.c_l : 0.5 * (p.c_r + p.c_l));
-  }
-
-  InverseOptions o_;
   const std::vector<double>& t_;
   const std::vector<double>& u_d_;
-  int side_ = 0;
-  std::optional<SecondOrderFilter> filter_;
-  double last_u_s_ = 0.0;
+  Compensator compensator_;
 };
 
 /// compute_pi_inverse one sample at a time, with the PI of each sample: the inverse PI
