@@ -36,12 +36,12 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _cablelash
-from ._cablelash import DataError, Error, InputError, OutputError, SolverError, UsageError
+from ._cablelash import Compensator, DataError, Error, InputError, OutputError, SolverError, UsageError
 from ._flags import to_flags
 
 __version__: str = _cablelash.__version__
 __all__ = ["read_log", "identify", "IdentifyResult", "compensate", "simulate", "evaluate", "validate", "sweep",
-           "SweepResult", "plot", "run", "Error", "UsageError", "DataError", "InputError", "SolverError",
+           "SweepResult", "plot", "run", "Compensator", "Error", "UsageError", "DataError", "InputError", "SolverError",
            "OutputError", "CablelashWarning", "__version__"]
 
 for _cls, _code in ((Error, 1), (UsageError, 2), (DataError, 65), (InputError, 66), (SolverError, 70),

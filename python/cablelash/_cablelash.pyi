@@ -63,3 +63,49 @@ def model_apply(document: str, v: Annotated[NDArray[numpy.float64], dict(shape=(
     """
     The model of a parameter document (JSON text) over the input v [input unit] from output u0; a rate PI needs its sample period: dt [s], or t, the sample times [s] (their mean period, as the commands).
     """
+
+class Compensator:
+    """
+    The compensator a controller steps: one desired output in, one motor command out (docs/deploy.md).
+
+    params: a params file's path or its JSON text (backlash, PI, rate PI); inverse none, exact, zhou or
+    smooth with zeta, omega [rad/s], zhou's k, dead_band; a fixed rate_hz [Hz] or sample_period [s]
+    (0: each step gives its dt); a rate PI's rate_from (desired, command) and model_period [s] (with
+    per-step dt). Its steps equal `compensate` bit for bit (reset at the series' start). Raises DataError
+    with compensate's messages.
+    """
+
+    def __init__(self, params: str, inverse: str = 'smooth', zeta: float = 1.0, omega: float = 50.0, k: float = 1.0, dead_band: float = 0.0, rate_hz: float | None = None, sample_period: float | None = None, rate_from: str = '', model_period: float = 0.0) -> None: ...
+
+    def step(self, u_d: float, dt: float | None = None) -> float:
+        """
+        The motor command for the desired output u_d, one sample (the fixed period, or dt [s] after the last). A sample it cannot use keeps the last command and counts in rejected_samples.
+        """
+
+    def run(self, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)], dt: float | None = None) -> Annotated[NDArray[numpy.float64], dict(shape=(None,))]:
+        """step() over every sample of u_d (a float64 array)."""
+
+    def reset(self, u_d0: float, direction: int = 0) -> None:
+        """
+        At rest at the desired output u_d0; direction: the backlash's side (+1 last moved up, -1 down, 0 unknown).
+        """
+
+    @property
+    def command(self) -> float:
+        """The last command [input unit]."""
+
+    @property
+    def offset(self) -> float:
+        """The last step's u_s [input unit]."""
+
+    @property
+    def offset_filtered(self) -> float:
+        """The last step's F(s) u_s [input unit] (smooth)."""
+
+    @property
+    def sample_period(self) -> float:
+        """[s] the fixed period, 0: per-step dt."""
+
+    @property
+    def rejected_samples(self) -> int:
+        """Samples step() could not use (not finite, or no period)."""

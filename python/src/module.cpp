@@ -946,4 +946,5 @@ NB_MODULE(_cablelash, m) {
   m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0, "dt"_a = nb::none(), "t"_a = nb::none(),
         "The model of a parameter document (JSON text) over the input v [input unit] from output u0; a rate PI "
         "needs its sample period: dt [s], or t, the sample times [s] (their mean period, as the commands).");
+  void register_compensator(nb::module_&); register_compensator(m);  // compensator.cpp
 }
