@@ -132,6 +132,7 @@ endif()
 add_subdirectory(lib)
 if(CABLELASH_APP)
   add_subdirectory(apps)
+  add_subdirectory(examples)  # realtime_loop (eval's backlash plant)
 endif()
 
 if(CABLELASH_PYTHON)
