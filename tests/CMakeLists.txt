@@ -42,11 +42,14 @@ endfunction()
 cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_error.cpp core/test_format.cpp core/test_backlash.cpp core/test_backlash_model.cpp core/test_pi_model.cpp core/test_pi_inverse.cpp core/test_rate_pi_model.cpp core/test_second_order_filter.cpp
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
-  core/test_provenance.cpp)
+  core/test_provenance.cpp core/test_compensator.cpp)
+# Compensator::step allocates nothing: its own executable, since it replaces operator new
+# and malloc for the whole process.
+cablelash_unit_tests(core_alloc LINKS cablelash::core SOURCES core/test_compensator_alloc.cpp)
 if(CABLELASH_MODULE_io)
-  cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog" LINKS cablelash::io SOURCES
+  cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog:LoadCompensator.StepsEqualCompensateBitForBitOnTheMeasuredLogsAngle" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
-    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp)
+    io/test_output_set.cpp io/test_compensate.cpp io/test_csv_messages.cpp io/test_load_compensator.cpp)
 endif()
 # MATLAB logs (docs/matlab.md): .mat files written with matio's own API in the test.
 if(CABLELASH_MODULE_io AND MATIO_FOUND)
@@ -227,3 +230,15 @@ set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRU
 add_test(NAME corpus.run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)
+
+# The compensator's C ABI from a C program (C99, pedantic): only its header and
+# libcablelash_compensator, no C++ runtime of ours (issue 27).
+if(TARGET cablelash_compensator)
+  enable_language(C)
+  add_executable(cablelash_capi_test capi/test_compensator.c)
+  set_target_properties(cablelash_capi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(cablelash_capi_test PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_link_libraries(cablelash_capi_test PRIVATE cablelash_compensator m)
+  add_test(NAME capi.compensator COMMAND cablelash_capi_test)
+  set_tests_properties(capi.compensator PROPERTIES LABELS capi TIMEOUT 60)
+endif()
