@@ -25,7 +25,8 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"max_memory_bytes", "--max-memory"}, {"servo", "--servo"},
                                         {"load", "--load"},       {"load_inertia", "--load-inertia"},
                                         {"coulomb_torque", "--coulomb-torque"}, {"integrator", "--integrator"},
-                                        {"switch_steps", "--switch-steps"}};
+                                        {"switch_steps", "--switch-steps"},
+                                        {"offset_observer", "--offset-observer"}};
 
 /// --allow-mismatch lets the cable plant run under params it does not match; without a
 /// cable plant it would do nothing, silently: refused (exit 2) instead.
@@ -89,6 +90,11 @@ inline void add_closed_loop_options(CLI::App* cmd, ClosedLoopArgs& a, const std:
   cmd->add_flag("--allow-mismatch", a.allow_mismatch, "cable plant: run even where the scenario's cable is not the "
                                                       "backlash of --params (m off by > 10 %, width by > 25 %); "
                                                       "the mismatch is recorded");
+  cmd->add_option("--offset-observer", a.offset_observer,
+                  "tau=SECONDS: subtract from the inverse's desired output a first-order low-pass (time constant "
+                  "tau) of the measured output less the model's output over the drive's position, so the loop "
+                  "cancels a constant offset between the model and the plant (docs/adaptive.md); not with "
+                  "--adaptive rls or --drift");
   cmd->add_option("--actuator", a.actuator_file, "backlash plant: an identified actuator (actuator.json from "
                                                  "identify-actuator) in place of the scenario's motor and load");
 }

@@ -81,6 +81,7 @@ std::vector<double> parse_list(const std::string& text) {
 }
 
 void run_sweep_command(const SweepArgs& a) {
+  require_offset_observer_alone(a.loop, a.adaptive.needed());
   require_cable_for_allow_mismatch(a.loop.allow_mismatch,
                                    a.loop.plant == "cable" || (a.confirm > 0 && a.confirm_plant == "cable"));
   // Every output declared and checked before any input is read (the journal joins them

@@ -53,6 +53,13 @@ add_test(NAME e2e.model_plants.generated
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_plants.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/model_plants_generated generated $<TARGET_FILE:cablelash_catheter_shaped_log>)
 set_tests_properties(e2e.model_plants.generated PROPERTIES TIMEOUT 300)
+# --offset-observer (issue 25 item 4, tests/e2e/offset_observer.sh): on the catheter's
+# data_1_1 PI shifted by 3 deg, the observer removes the fixed inverse's -3 deg mean error;
+# bad specs and the adaptive combination refused in evaluate and sweep (exit 2).
+add_test(NAME e2e.offset_observer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/offset_observer.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/offset_observer ${CABLELASH_SHARED_DIR} ${params})
+set_tests_properties(e2e.offset_observer PROPERTIES TIMEOUT 300 LABELS shared-data)
 # --plant params: one plant for evaluate, and the spelling of the list.
 cablelash_e2e(evaluate.one_params_plant EXIT 2 STDERR "--plant: evaluate runs one plant; a list of params: plants is for sweep"
   NO_FILE run.csv

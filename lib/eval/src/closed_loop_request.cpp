@@ -89,6 +89,12 @@ nlohmann::json require_cable_plant_match(const ModelFile& params, const Scenario
   return record;
 }
 
+void require_offset_observer_alone(const ClosedLoopRequest& r, bool adaptive) {
+  if (adaptive && r.offset_observer)
+    throw UsageError("--offset-observer: not with the adaptive loop (--adaptive rls or --drift), which estimates the "
+                     "offset itself and does not run the observer: give one of them");
+}
+
 void add_closed_loop_inputs(OutputSet& out, const ClosedLoopRequest& r) {
   if (!r.params) out.add_input(r.params_file, "--params");
   out.add_input(r.scenario, "--scenario");
@@ -189,6 +195,7 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
                          "'s motor (--scenario, --servo or --actuator to choose)");
   }
   s.settle_s = a.settle_s;
+  if (a.offset_observer) s.offset_observer = OffsetObserver::parse(*a.offset_observer);
   s.integrator.exponential = a.integrator == "exponential";
   s.integrator.switch_steps = a.switch_steps;
   if (a.load == "cable") s.load = cable_load_estimate(s.scenario.plant);

@@ -46,6 +46,7 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
   if (plant_files(a.loop.plant).size() > 1)
     throw UsageError("--plant: evaluate runs one plant; a list of params: plants is for sweep");
   throw_if(a.loop.check());
+  require_offset_observer_alone(a.loop, a.adaptive.needed());
   EvaluateReport report;
   report.inputs = build_closed_loop(a.loop);
   ClosedLoopInputs& in = report.inputs;
@@ -84,6 +85,7 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
   if (inv.kind == InverseKind::zhou) settings += ", k " + format_number(inv.k) + " s/" + ou;
   if (inv.kind == InverseKind::smooth)
     settings += ", zeta " + format_number(inv.zeta) + ", omega " + format_number(inv.omega) + " rad/s";
+  if (in.setup.offset_observer) settings += ", offset observer " + in.setup.offset_observer->describe() + " s";
   // Every file of the result records the params and scenario it used.
   nlohmann::json provenance = provenance_to_json(
       {params_hash(in.params), scenario_hash(in.setup.scenario), bundled_scenario_of(in.setup.scenario)});
@@ -116,6 +118,12 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
       {"series", a.output},
       {"metrics", to_json(r.metrics)},
       {"provenance", provenance}};
+  if (in.setup.offset_observer) {  // only with --offset-observer: other runs keep their bytes
+    const OffsetObserver& o = *in.setup.offset_observer;
+    meta["offset_observer"] = {{"tau_s", o.tau_s}, {"update_interval_s", o.update_interval_s()},
+                               {"final_estimate", r.offset_estimate.empty() ? 0.0 : r.offset_estimate.back()},
+                               {"unit", ou}};
+  }
   // The inverse's model in the params' units.
   if (const BacklashParams* b = in.params.backlash())
     // One key whatever the units (it was "backlash_deg" for degrees): its units inside.

@@ -57,6 +57,8 @@ PlantSeries run_cable(const EvaluationSetup& s, const std::vector<double>& v_rad
   return out;
 }
 
+}  // namespace
+
 /// The model's output over the drive's position series [input unit] from rest. A
 /// backlash starts at output 0 clamped into its band (apply_backlash's start, the cable
 /// plant's rest): its first stroke wipes that. A PI starts at the desired output's first
@@ -71,6 +73,8 @@ std::vector<double> model_output(const ModelParams& model, const std::vector<dou
   if (const auto* r = std::get_if<RatePiParams>(&model)) return RatePiModel(*r, dt).apply_from(position, u_d0);
   return PiModel(std::get<PiParams>(model)).apply_from(position, u_d0);
 }
+
+namespace {
 
 PlantSeries run_identified_actuator(const EvaluationSetup& s, const std::vector<double>& v_rad) {
   const ActuatorSimulation a = simulate_actuator(*s.actuator_model, s.t, scaled(v_rad, kDeg));
@@ -187,6 +191,7 @@ void EvaluationSetup::validate() const {
     if (actuator_model) throw UsageError("servo: and an identified actuator exclude each other: give one");
     servo->validate();
   }
+  if (offset_observer) offset_observer->validate();
   if (integrator.switch_steps < 1)
     throw DataError("switch_steps: must be >= 1, got " + std::to_string(integrator.switch_steps));
 }
@@ -258,13 +263,19 @@ void require_filter_within_sampling(const EvaluationSetup& setup, const InverseO
 EvaluationReport evaluate(const EvaluationSetup& setup, const InverseOptions& inverse) {
   setup.validate();
   require_filter_within_sampling(setup, inverse);
+  if (setup.offset_observer) {
+    ObservedCommand c = observed_command(setup, inverse);
+    EvaluationReport r = evaluate_motor_command(setup, c.v_deg);
+    r.offset_estimate = std::move(c.estimate);
+    return r;
+  }
   return evaluate_motor_command(setup, inverse_command(setup, inverse));
 }
 
 EvaluationMetrics evaluate_metrics(const EvaluationSetup& setup, const InverseOptions& inverse, bool validated) {
   if (!validated) setup.validate();
   require_filter_within_sampling(setup, inverse);
-  std::vector<double> v = inverse_command(setup, inverse);
+  std::vector<double> v = setup.offset_observer ? observed_command(setup, inverse).v_deg : inverse_command(setup, inverse);
   for (double& x : v) x /= kDeg;
   return metrics_of(setup, v, run_plant(setup, v));
 }

@@ -134,6 +134,9 @@ nlohmann::json settings_json(const SweepSettings& s) {
   // Only a servo run has it: other sweeps keep their settings (and hash).
   if (e.servo) doc["servo"] = e.servo->describe();
   }
+  // Only an observer's sweep has it: others keep their settings (and hash); shards with
+  // different observers differ in their hash and do not merge.
+  if (e.offset_observer) doc["offset_observer"] = {{"tau_s", e.offset_observer->tau_s}};
   if (s.adaptive) {
     // Only what an adaptive sweep has: a sweep without it keeps its settings (and hash).
     const AdaptiveOptions& o = s.adaptive->options;

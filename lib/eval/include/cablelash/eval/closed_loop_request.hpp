@@ -47,6 +47,9 @@ struct ClosedLoopRequest {
   std::string actuator_file;            //!< identified actuator (identify-actuator) in place of the motor
   double max_memory_bytes = 0.0;        //!< [bytes] --max-memory; 0: half the physical memory
   bool allow_mismatch = false;          //!< cable plant: run under params it does not match
+  /// --offset-observer "tau=S": the loop's offset observer (offset_observer.hpp); unset =
+  /// none (an empty spec is refused, not taken for none).
+  std::optional<std::string> offset_observer;
 
   /// What the command's flag checks refuse, for callers without them (Python): fields
   /// duration_s, rate_hz, settle_s, load, load_inertia, coulomb_torque, integrator, switch_steps.
@@ -100,6 +103,11 @@ struct ClosedLoopInputs {
                                                        const ClosedLoopRequest& r, const std::string& flag,
                                                        std::vector<std::string>* notes,
                                                        const std::vector<double>& u_d = {});
+
+/// --offset-observer and the adaptive loop (--adaptive rls, --drift) exclude each other
+/// (the adaptive loop estimates the PI's offset itself and does not run the observer):
+/// UsageError naming both. `adaptive`: the command's adaptive loop is on.
+void require_offset_observer_alone(const ClosedLoopRequest& r, bool adaptive);
 
 /// The files a closed loop reads, as inputs of the command's output set.
 void add_closed_loop_inputs(OutputSet& out, const ClosedLoopRequest& r);

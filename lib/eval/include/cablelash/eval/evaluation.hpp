@@ -21,6 +21,7 @@
 #include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/eval/backlash_plant.hpp"
+#include "cablelash/eval/offset_observer.hpp"
 #include "cablelash/eval/servo.hpp"
 #include "cablelash/identify/actuator.hpp"
 #include "cablelash/plant/cvode.hpp"
@@ -78,6 +79,9 @@ struct EvaluationSetup {
   /// input unit in place of the scenario's motor: its position, then B; torque unknown (0).
   /// With it the series are in the params' units, whatever the "deg" in their names.
   std::optional<ServoParams> servo;
+  /// --offset-observer: the inverse's desired output less a slow estimate of (measured
+  /// output − its model's output), offset_observer.hpp. Unset: the fixed inverse.
+  std::optional<OffsetObserver> offset_observer;
 
   void validate() const;  //!< DataError naming the field
 };
@@ -104,6 +108,7 @@ struct EvaluationReport {
   std::vector<double> torque;      //!< [N m] τ
   std::vector<double> u;           //!< [deg] output
   std::vector<double> error;       //!< [deg] u_d − u
+  std::vector<double> offset_estimate;  //!< [deg] --offset-observer: d̂ in use per sample (empty: none)
   EvaluationMetrics metrics;
 };
 
@@ -123,6 +128,12 @@ struct PlantSeries {
 [[nodiscard]] ModelParams plant_model_params(const EvaluationSetup& setup);
 /// The inverse's model: inverse_rate_pi or inverse_pi, else backlash.
 [[nodiscard]] ModelParams inverse_model_params(const EvaluationSetup& setup);
+
+/// The model's output over the drive's position series [input unit] from rest, as the model
+/// plant runs it: a backlash from output 0, a PI from the state whose output is `u_d0` (as
+/// near as its plays allow), a rate PI at the sample period `dt` [s].
+[[nodiscard]] std::vector<double> model_output(const ModelParams& model, const std::vector<double>& position,
+                                               double u_d0, double dt);
 
 /// The command of `inverse` for setup's desired samples, with the inverse's model
 /// (compute_inverse or compute_pi_inverse; zhou of a PI: FieldError on "inverse").
