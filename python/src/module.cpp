@@ -532,6 +532,7 @@ bool set_closed_loop_option(cablelash::ClosedLoopRequest& r, const std::string& 
   else if (key == "actuator") r.actuator_file = text_of(value);
   else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
   else if (key == "allow_mismatch") r.allow_mismatch = nb::cast<bool>(value);
+  else if (key == "offset_observer") r.offset_observer = text_of(value);
   else return false;
   return true;
 }
@@ -559,7 +560,7 @@ void set_evaluate_option(cablelash::EvaluateRequest& r, const std::string& key, 
     unknown_keyword("evaluate", key,
                     "scenario, servo, set, trajectory, desired, time_col, value_col, duration, rate, settle, plant, "
                     "load, load_inertia, coulomb_torque, integrator, switch_steps, actuator, max_memory, "
-                    "allow_mismatch, inverse, k, zeta, omega, metrics, adaptive, initial_params, initial_guess, "
+                    "allow_mismatch, offset_observer, inverse, k, zeta, omega, metrics, adaptive, initial_params, initial_guess, "
                     "update_rate, forgetting, estimates, drift, drift_reference, cycle");
 }
 

@@ -165,3 +165,17 @@ def test_evaluate_rls_estimates_in_memory_equal_the_commands_estimates_csv(comma
 def test_evaluate_return_estimates_needs_the_online_estimator():
     with pytest.raises(cablelash.UsageError, match=r'^return_estimates: only with adaptive="rls"'):
         cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=3, return_estimates=True)
+
+
+def test_the_offset_observer_is_a_keyword_of_evaluate_recorded_in_its_metrics():
+    """offset_observer='tau=S' as --offset-observer (docs/adaptive.md): recorded, its spec's
+    errors and the adaptive loop refused naming the flag."""
+    _, metrics = cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=4, settle=1, offset_observer="tau=1")
+    assert metrics["offset_observer"]["tau_s"] == 1.0
+    assert metrics["offset_observer"]["update_interval_s"] == 0.1
+    _, plain = cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=4, settle=1)
+    assert "offset_observer" not in plain
+    with pytest.raises(cablelash.UsageError, match=r"^--offset-observer tau=0: tau: must be a finite number"):
+        cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=4, offset_observer="tau=0")
+    with pytest.raises(cablelash.UsageError, match=r"^--offset-observer: not with the adaptive loop"):
+        cablelash.evaluate(str(PARAMS), trajectory=SINE, duration=4, offset_observer="tau=1", adaptive="rls")
