@@ -50,7 +50,8 @@ if(CABLELASH_BUILD_TESTS)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CABLELASH_CLI=$<TARGET_FILE:cablelash>"
     TIMEOUT 300)
   add_test(NAME python.fresh_clone COMMAND ${PROJECT_SOURCE_DIR}/tests/python/fresh_clone_install.sh)
-  set_tests_properties(python.fresh_clone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+  # A clone and its own build: the deep lane (.ci/run; tests/CMakeLists.txt, "Lanes").
+  set_tests_properties(python.fresh_clone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS "python;deep;slow")
   # examples/catheter.py on the measured logs (skips without ../shared).
   if(NOT DEFINED CABLELASH_SHARED_DIR)
     set(CABLELASH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")  # tests/ sets the cache value later

@@ -171,40 +171,31 @@ add_test(NAME install.find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 600)
 
-# Parts of the library built alone: core with Eigen only, and identify without SUNDIALS,
-# OpenCV or CLI11 (README, "Architecture"). Each configures and builds a fresh tree.
-function(cablelash_module_build name)
-  cmake_parse_arguments(B "" "" "MODULES;HIDE;FORBIDDEN" ${ARGN})
-  string(REPLACE ";" "\\;" modules "${B_MODULES}")
-  string(REPLACE ";" "\\;" hide "${B_HIDE}")
-  string(REPLACE ";" "\\;" forbidden "${B_FORBIDDEN}")
-  add_test(NAME modules.${name}
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/modules-${name}
-      -DMODULES=${modules} -DHIDE=${hide} -DFORBIDDEN=${forbidden} -DGENERATOR=Ninja
-      "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/modules/run.cmake)
-  set_tests_properties(modules.${name} PROPERTIES TIMEOUT 900 LABELS modules RUN_SERIAL TRUE)
-endfunction()
-cablelash_module_build(core_alone MODULES core
-  HIDE nlohmann_json TBB Ceres SUNDIALS OpenCV CLI11
-  FORBIDDEN /usr/include/nlohmann /usr/include/tbb /usr/include/oneapi /usr/include/ceres /usr/include/glog
-            /usr/include/sundials /usr/include/cvode /usr/include/opencv4 /usr/include/CLI)
-cablelash_module_build(identify_without_sundials MODULES core io identify report
-  HIDE SUNDIALS OpenCV CLI11
-  FORBIDDEN /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
+# The module boundaries, checked on this build (links, symbols, headers read, each core
+# header alone, the configure step with packages hidden), and the one from-scratch build
+# kept, in the deep lane: tests/modules/boundaries.cmake.
+include(modules/boundaries.cmake)
 
+# The fuzz targets replaying their seed corpus in this build: fuzz.replay.* (seconds).
+include(fuzz/replay.cmake)
 # libFuzzer targets, built with clang in their own tree and run for a fixed number of
-# executions each (README, "Reliability"); any crash found becomes a corpus case.
+# executions each (README, "Reliability"); any crash found becomes a corpus case. The long
+# budget: deep lane (.ci/run). Two cores for its build (PROCESSORS), not the whole run serial.
 add_test(NAME fuzz.run
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz
     "-DRUNS=csv_reader=200000\\;trajectory=200000\\;params=4000\\;scenario=2000"
     "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.cmake)
-set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "SKIP: ")
+set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS "fuzz;deep;slow" PROCESSORS 2
+  SKIP_REGULAR_EXPRESSION "SKIP: ")
 
 # The bad-input corpus (tests/corpus: bad CSVs, bad JSONs, bad flag values, big ones
 # generated) through every command that reads each kind of input; the command table is
 # at the top of tests/corpus/run.sh.
-add_test(NAME corpus.run
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
-set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)
+# Four shards (run.sh's I/N: every 4th table entry and flag line), run at once by ctest -j.
+foreach(_shard 0 1 2 3)
+  add_test(NAME corpus.run.${_shard}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash>
+            ${CMAKE_CURRENT_BINARY_DIR}/corpus-${_shard} ${_shard}/4)
+  set_tests_properties(corpus.run.${_shard} PROPERTIES TIMEOUT 600 LABELS corpus)
+endforeach()

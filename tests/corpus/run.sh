@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The bad-input corpus, run through every command that reads each kind of input
 # (README, "Reliability").
-#   run.sh CABLELASH SCRATCH
+#   run.sh CABLELASH SCRATCH [I/N]
+# With I/N (ctest runs N shards at once: tests/CMakeLists.txt), only every N-th command
+# table entry and flag line from the I-th (0-based): the N shards together run every case.
 # For each case and command: the exit code is the documented one (2 flag, 65 bad data,
 # 66 missing input; never 0, 70 or a signal), stderr is short (at most 400 characters a
 # line, 2000 in all, no control bytes) and names the file or flag, no output file
@@ -9,6 +11,10 @@
 set -u
 cablelash=$1
 scratch=$2
+shard=${3:-0/1}
+shard_i=${shard%/*} shard_n=${shard#*/} item=-1
+# in_shard: the next command entry or flag line is this shard's.
+in_shard() { item=$((item + 1)); [ $((item % shard_n)) -eq "$shard_i" ]; }
 corpus=$(cd "$(dirname "$0")" && pwd)
 
 # The commands and how each reads a kind of input: NAME|KIND|ARGUMENTS, with @IN@ the
@@ -116,6 +122,7 @@ files_of() {
 }
 for entry in "${COMMANDS[@]}"; do
   IFS='|' read -r command kind template <<<"$entry"
+  in_shard || continue
   while IFS= read -r file; do
     case "$file" in
       missing.*) want=66 ;;
@@ -139,6 +146,7 @@ done
 # Bad flag values.
 while IFS='|' read -r want flag line; do
   case "$want" in ''|'#'*) continue ;; esac
+  in_shard || continue
   line=${line//@LOG@/log.csv}
   line=${line//@DESIRED@/desired.csv}
   line=${line//@PARAMS@/params.json}
@@ -150,5 +158,6 @@ done <"$corpus/flags.txt"
 
 summary=""
 for c in "${!per_command[@]}"; do summary+=" $c ${per_command[$c]},"; done
-echo "corpus: $runs runs (${summary%,} ), $failures failures"
+echo "corpus: shard $shard: $runs runs (${summary%,} ), $failures failures"
+[ "$runs" -gt 0 ] || { echo "corpus: shard $shard ran no case" >&2; exit 1; }
 [ "$failures" = 0 ]

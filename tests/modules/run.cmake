@@ -4,7 +4,10 @@ cmake_policy(VERSION 3.22)
 # (CMAKE_DISABLE_FIND_PACKAGE_*), only the expected modules are built, their unit tests
 # pass, and no object file of the build read a header of a hidden package.
 # Arguments: SOURCE_DIR, WORK_DIR, MODULES (built, ';'-separated), HIDE (packages),
-# FORBIDDEN (header path fragments, e.g. /usr/include/ceres), GENERATOR.
+# FORBIDDEN (header path fragments, e.g. /usr/include/ceres), GENERATOR, LAUNCHER, and
+# CONFIGURE_ONLY (ON: stop after checking the configure step's module summary; the quick
+# lane's modules.configure.* run this, the deep lane's modules.identify_without_sundials
+# the whole build).
 file(REMOVE_RECURSE ${WORK_DIR})
 function(step)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -22,6 +25,25 @@ step(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -G ${GENERATOR} -DCMAKE_BU
      -DCABLELASH_REQUIRE_ALL=OFF -DCABLELASH_BUILD_BENCH=OFF "-DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER}" ${hide_args})
 string(REGEX MATCH "cablelash modules: [^\n]*" summary "${step_output}")
 message(STATUS "${summary}")
+# The configure step turned on exactly the expected modules, and not the command.
+foreach(m io identify plant eval plot report)
+  set(want "OFF|0|FALSE")
+  set(word off)
+  if(m IN_LIST MODULES)
+    set(want "ON|1|TRUE")
+    set(word on)
+  endif()
+  if(NOT summary MATCHES " ${m}=(${want})( |$)")
+    message(FATAL_ERROR "with ${HIDE} hidden, module ${m} should be ${word}: ${summary}")
+  endif()
+endforeach()
+if(NOT summary MATCHES " app=(OFF|0|FALSE)")
+  message(FATAL_ERROR "with ${HIDE} hidden, the cablelash command should not be configured: ${summary}")
+endif()
+if(CONFIGURE_ONLY)
+  file(REMOVE_RECURSE ${WORK_DIR})
+  return()
+endif()
 step(${CMAKE_COMMAND} --build ${WORK_DIR} -j2)
 
 # Exactly the expected module libraries exist.
