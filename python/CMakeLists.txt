@@ -44,11 +44,18 @@ install(TARGETS _cablelash LIBRARY DESTINATION cablelash COMPONENT python)
 # clone's `pip install .`; both in scripts/test (not in the sanitizer pass: not built there).
 if(CABLELASH_BUILD_TESTS)
   enable_testing()  # this folder is added before the top level's tests/
-  add_test(NAME python.pytest
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CABLELASH_CLI=$<TARGET_FILE:cablelash>"
-    TIMEOUT 300)
+  # One ctest test per pytest file (python.pytest.<file>), so ctest -j runs them at once
+  # (the whole folder in one pytest was 74 s on the loaded 2-core machine).
+  file(GLOB _pytest_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(_pytest_file IN LISTS _pytest_files)
+    get_filename_component(_pytest_name ${_pytest_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" _pytest_name ${_pytest_name})
+    add_test(NAME python.pytest.${_pytest_name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_pytest_file})
+    set_tests_properties(python.pytest.${_pytest_name} PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CABLELASH_CLI=$<TARGET_FILE:cablelash>"
+      TIMEOUT 300)
+  endforeach()
   add_test(NAME python.fresh_clone COMMAND ${PROJECT_SOURCE_DIR}/tests/python/fresh_clone_install.sh)
   # A clone and its own build: the deep lane (.ci/run; tests/CMakeLists.txt, "Lanes").
   set_tests_properties(python.fresh_clone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS "python;deep;slow")

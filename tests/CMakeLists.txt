@@ -167,7 +167,7 @@ add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-test
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-test "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 600)
 
@@ -192,10 +192,48 @@ set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS "fuzz;deep;slow" PR
 # The bad-input corpus (tests/corpus: bad CSVs, bad JSONs, bad flag values, big ones
 # generated) through every command that reads each kind of input; the command table is
 # at the top of tests/corpus/run.sh.
-# Four shards (run.sh's I/N: every 4th table entry and flag line), run at once by ctest -j.
-foreach(_shard 0 1 2 3)
+# Eight shards (run.sh's I/N: every 8th table entry and flag line), run at once by ctest -j
+# (one run of the whole corpus was 81 s; four shards 65-110 s each on the loaded machine).
+foreach(_shard 0 1 2 3 4 5 6 7)
   add_test(NAME corpus.run.${_shard}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash>
-            ${CMAKE_CURRENT_BINARY_DIR}/corpus-${_shard} ${_shard}/4)
+            ${CMAKE_CURRENT_BINARY_DIR}/corpus-${_shard} ${_shard}/8)
   set_tests_properties(corpus.run.${_shard} PROPERTIES TIMEOUT 600 LABELS corpus)
 endforeach()
+
+# --- Lanes (docs/testing.md) ---------------------------------------------------------------
+# main lane: everything not labelled `deep` (scripts/test: ctest -LE deep);
+# deep lane: label `deep` (.ci/run: fuzz.run, python.fresh_clone, modules.identify_without_sundials);
+# quick loop: ctest -LE slow (the deep lane is labelled slow too).
+# `slow`: the main lane's tests over 15 s in the measured run on the loaded 2-core machine
+# (build/Testing/Temporary/CTestCostData.txt). A new slow test: add its name here.
+set(CABLELASH_SLOW_TESTS
+  e2e.demo.inside install.find_package e2e.report.answer e2e.model_plants.generated e2e.output_set_table
+  e2e.identify_units e2e.sweep.kill_and_resume e2e.report.browser)
+foreach(_shard 0 1 2 3 4 5 6 7)
+  list(APPEND CABLELASH_SLOW_TESTS corpus.run.${_shard})
+endforeach()
+foreach(_t IN LISTS CABLELASH_SLOW_TESTS)
+  if(TEST ${_t})
+    set_property(TEST ${_t} APPEND PROPERTY LABELS slow)
+  endif()
+endforeach()
+# The unit tests over 15 s (discovered at build time: labelled by a file CTest includes).
+set(CABLELASH_SLOW_UNIT_TESTS
+  eval:Adaptive.MeetsThePapersFig7OnThePolymerCablePlantThroughThePulsesRise
+  eval:Adaptive.OnTheCablePlantWithRlsTheRunIsTheCablePlantUnderItsOwnCommand
+  eval:Sweep.ReproducesThePapersFirstExperiment
+  eval:Sweep.ConfirmReEvaluatesTheBestPointsOnTheCablePlantAndRanksThem
+  eval:IdentifyActuator.ASweepWithTheIdentifiedActuatorPicksAPointAsGoodOnTheCablePlant
+  eval:Evaluation.TheBacklashPlantsMaximumErrorIsTheCablePlantsOnLaprotek
+  eval:BacklashPlant.IsRightAtEveryCommandRateAgainstAFixedStepIntegrationAndTheCablePlant)
+set(_slow_file ${CMAKE_CURRENT_BINARY_DIR}/slow_unit_test_labels.cmake)
+set(_slow_text "")
+foreach(_entry IN LISTS CABLELASH_SLOW_UNIT_TESTS)
+  string(REPLACE ":" ";" _parts ${_entry})
+  list(GET _parts 0 _module)
+  list(GET _parts 1 _name)
+  string(APPEND _slow_text "set_tests_properties(${_name} PROPERTIES LABELS \"${_module};slow\")\n")
+endforeach()
+file(WRITE ${_slow_file} "${_slow_text}")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_slow_file})
