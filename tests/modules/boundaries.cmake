@@ -137,10 +137,16 @@ list(FILTER _mod_tests INCLUDE REGEX "^modules\\.")
 set_tests_properties(${_mod_tests} PROPERTIES LABELS modules TIMEOUT 120)
 
 # The one from-scratch build, deep lane only (labels deep, slow; .ci/run).
+# (Lists passed as the old cablelash_module_build did: ';' escaped, the argument unquoted.)
+set(_deep_modules core io identify report)
+set(_deep_hide SUNDIALS OpenCV CLI11)
+set(_deep_forbidden /usr/include/sundials /usr/include/cvode /usr/include/nvector /usr/include/opencv4 /usr/include/CLI)
+string(REPLACE ";" "\\;" _deep_modules "${_deep_modules}")
+string(REPLACE ";" "\\;" _deep_hide "${_deep_hide}")
+string(REPLACE ";" "\\;" _deep_forbidden "${_deep_forbidden}")
 add_test(NAME modules.identify_without_sundials
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${_mod_work}/build-identify_without_sundials
-    "-DMODULES=core\\;io\\;identify\\;report" "-DHIDE=SUNDIALS\\;OpenCV\\;CLI11"
-    "-DFORBIDDEN=/usr/include/sundials\\;/usr/include/cvode\\;/usr/include/nvector\\;/usr/include/opencv4\\;/usr/include/CLI"
+    -DMODULES=${_deep_modules} -DHIDE=${_deep_hide} -DFORBIDDEN=${_deep_forbidden}
     -DGENERATOR=Ninja "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${_mod_dir}/run.cmake)
 set_tests_properties(modules.identify_without_sundials PROPERTIES TIMEOUT 1500 LABELS "modules;deep;slow")
