@@ -208,3 +208,8 @@ set_tests_properties(fuzz.run PROPERTIES TIMEOUT 1200 LABELS fuzz RUN_SERIAL TRU
 add_test(NAME corpus.run
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 set_tests_properties(corpus.run PROPERTIES TIMEOUT 600 LABELS corpus)
+# The model x command matrix (issue 28, tests/corpus/models.sh): every model kind through
+# every command that reads params, with the hostile cases in general form.
+add_test(NAME corpus.models
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/models.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus-models)
+set_tests_properties(corpus.models PROPERTIES TIMEOUT 120 LABELS corpus)

@@ -107,8 +107,13 @@ void run_with_flags(const FlagNames& flags, const std::function<void()>& work) {
         if (f == field) return &flag;
       return nullptr;
     };
-    if (const std::string* flag = flag_of(e.problem().field)) {
-      Problem p = e.problem().renamed(*flag);
+    // "thresholds[1]" is the flag's second value: "--thresholds[1]" (it named no flag).
+    const std::string& field = e.problem().field;
+    const std::size_t bracket = field.find('[');
+    const std::string base = bracket == std::string::npos ? field : field.substr(0, bracket);
+    const std::string index = bracket == std::string::npos ? "" : field.substr(bracket);
+    if (const std::string* flag = flag_of(base)) {
+      Problem p = e.problem().renamed(*flag + index);
       for (std::string& r : p.related)
         if (const std::string* other = flag_of(r)) r = *other;
       throw UsageError(p.message());

@@ -32,6 +32,11 @@ void run(CompensateArgs& a, const CLI::App& cmd) {
   if (cmd.count("--trajectory") > 0 && cmd.count("--duration") == 0)
     throw UsageError("--trajectory needs --duration (seconds)");
   if (cmd.count("--duration") > 0) request.duration_s = a.duration_s;
+  // --angle-units labels --m, --c-r, --c-l; a params file carries its own units (it was
+  // taken and ignored).
+  if (!request.params_file.empty() && cmd.count("--angle-units") > 0)
+    throw UsageError("--angle-units: is the unit of --m, --c-r, --c-l; --params " +
+                     quote_for_message(request.params_file, 200) + " records its own units");
   if (request.params_file.empty()) {
     if (!a.m || !a.c_r || !a.c_l) throw UsageError("give --params FILE or all of --m, --c-r, --c-l");
     request.params = BacklashParams{*a.m, *a.c_r, *a.c_l};

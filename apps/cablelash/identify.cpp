@@ -43,6 +43,7 @@ const FlagNames kFlags{{"time_column", "--time-col"},
                        {"method", "--method"},
                        {"model", "--model"},
                        {"operators", "--model"},
+                       {"rate_window_s", "--model window"},  // pi:rate,window=S
                        {"thresholds", "--thresholds"},
                        {"loss", "--loss"},
                        {"trace_file", "--trace"},
@@ -89,9 +90,15 @@ void run(IdentifyArgs& a, const CLI::App& cmd) {
   for (const char* flag : {"--window", "--window-step"})
     if (cmd.count(flag) > 0 && request.method != "windowed")
       throw UsageError(std::string(flag) + ": is used by --method windowed only, not " + request.method);
+  if (cmd.count("--thresholds") > 0 && a.thresholds.empty())
+    throw UsageError("--thresholds: is empty; give the play thresholds a,b,... or leave it out");
   if (!a.thresholds.empty()) {
     if (request.model.rfind("pi", 0) != 0 && request.model.rfind("auto", 0) != 0)
       throw UsageError("--thresholds: is used by --model pi or auto only, not " + request.model);
+    // pi:n=K and the thresholds both say how many operators: n was ignored.
+    if (request.model.find("n=") != std::string::npos)
+      throw UsageError("--thresholds: gives the operators itself; --model " + request.model +
+                       " gives their number: give one of them");
     std::size_t at = 0;
     while (at <= a.thresholds.size()) {
       const std::size_t comma = std::min(a.thresholds.find(',', at), a.thresholds.size());

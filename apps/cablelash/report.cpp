@@ -62,6 +62,7 @@ void run_report_command(const ReportArgs& a) {
   OutputSet set;
   const report::ReportResult out = report::run_report(r, set);
   set.commit();
+  report::remove_stale_figures(out);
   if (!a.quiet) {
     std::cerr << "cablelash report: " << out.sections.size() << " sections, " << out.figure_paths.size()
               << " figures -> " << quote_for_message(out.markdown_path, 200) << "\n";

@@ -133,6 +133,9 @@ void run_sweep_command(const SweepArgs& a) {
                        " is a PI model: give --zhou-k none (or leave it out)");
     s.zhou_k.clear();
   }
+  if (in.plant_models.empty() && !a.objective.over_plants.empty())
+    throw UsageError("--objective-over-plants: chooses over a list of plants (--plant params:A.json,params:B.json); "
+                     "this sweep runs on one plant");
   if (!in.plant_models.empty()) {
     // Every run on each plant (one plant too: the table says which in its plant column).
     s.plants = std::move(in.plant_models);
@@ -208,6 +211,8 @@ void run_sweep_command(const SweepArgs& a) {
   nlohmann::json doc = std::move(report.summary);
   if (!a.quiet && doc["best_on_edge"].is_object() && request.shard.count <= 1)
     std::cerr << "cablelash sweep: warning: " << doc["best_on_edge"]["message"].get<std::string>() << "\n";
+  if (!a.quiet && doc.contains("grid_without_effect") && request.shard.count <= 1)
+    std::cerr << "cablelash sweep: warning: " << doc["grid_without_effect"]["message"].get<std::string>() << "\n";
   if (!a.objective.summary.empty()) {
     doc["tool"] = "cablelash sweep";
     doc["version"] = kVersion;

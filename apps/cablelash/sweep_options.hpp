@@ -13,7 +13,7 @@ namespace cablelash::cli {
 struct ObjectiveArgs {
   std::string summary;
   std::string objective = "max";
-  std::string over_plants = "worst";
+  std::string over_plants;  //!< "" (not given): worst
   std::optional<double> max_saturation_fraction, max_rate, max_torque;
 
   [[nodiscard]] SweepObjective objective_value() const {
@@ -34,7 +34,7 @@ inline void add_objective_options(CLI::App* cmd, ObjectiveArgs& a) {
       ->check(CLI::IsMember({"max", "rms"}))->capture_default_str();
   cmd->add_option("--objective-over-plants", a.over_plants, "--plant params:A.json,params:B.json,...: a grid point's "
                   "objective is the worst plant's or the mean over them: worst | mean")
-      ->check(CLI::IsMember({"worst", "mean"}))->capture_default_str();
+      ->check(CLI::IsMember({"worst", "mean"}))->default_str("worst");
   cmd->add_option("--max-saturation-fraction", a.max_saturation_fraction,
                   "best must saturate the motor on at most this share of the window [-]")->check(in_range(0.0, 1.0));
   cmd->add_option("--max-rate", a.max_rate, "best must keep the drive's rate below this [input unit/s: deg/s, mm/s]")->check(non_negative());

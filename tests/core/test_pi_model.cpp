@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cablelash/core/format.hpp"
+
 #include "random_walk.hpp"
 
 #include "cablelash/core/backlash.hpp"
@@ -208,4 +210,27 @@ TEST(PiParams, EachBadValueIsRefusedNamingIt) {
   p = good;
   p.offset = std::nan("");
   EXPECT_NE(message(p).find("offset: must be finite"), std::string::npos);
+}
+
+// The backlash's bound on m for every slope of a PI (issue 28: a weight of 1e308 made
+// evaluate 0 throughout, validate "cannot write inf" and report a 33 s bad_alloc).
+TEST(PiParams, SlopesAreBoundedAsTheBacklashsM) {
+  const auto message = [](const PiParams& p) { return p.check() ? p.check()->message() : std::string("(none)"); };
+  PiParams good;
+  good.thresholds = {0.0, 1.0, 2.0};
+  good.weights = {1.0, 0.5, 0.2};
+  for (const double w : {1e13, 1e15, 1e308}) {  // 10x, 1000x past the bound, the largest double
+    PiParams p = good;
+    p.weights[0] = w;
+    EXPECT_EQ(message(p), "weights[0]: must be <= 1e12, got " + message_number(w));
+    p = good;
+    p.linear_gain = w;
+    EXPECT_EQ(message(p), "linear_gain: must be <= 1e12, got " + message_number(w));
+  }
+  PiParams p = good;
+  p.weights = {0.4e12, 0.4e12, 0.4e12};  // each within, the slope 1.2e12 not
+  EXPECT_NE(message(p).find("weights: linear_gain + sum of weights must be in [1e-12, 1e12]"), std::string::npos)
+      << message(p);
+  p.weights = {1e-13, 0.0, 0.0};
+  EXPECT_NE(message(p).find("must be in [1e-12, 1e12]"), std::string::npos) << message(p);
 }

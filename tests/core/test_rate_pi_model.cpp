@@ -1,12 +1,15 @@
 #include "cablelash/core/rate_pi_model.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "../random_walk.hpp"
+#include "cablelash/core/error.hpp"
+#include "cablelash/core/problem.hpp"
 
 using namespace cablelash;
 
@@ -172,4 +175,81 @@ TEST(RatePiModel, BadParamsNameTheirField) {
   p.pi.weights[2] = -1.0;
   EXPECT_EQ(problem(p), "weights[2]");
   EXPECT_THROW(RatePiModel(example(0.4, 0.5), 0.0), FieldError);
+}
+
+// The window is a ring: a window of 1000 samples gives the hand-written recursion's output
+// (the shift of W + 1 inputs per sample made a 1e7-sample window hang, issue 28).
+TEST(RatePiModel, ALongWindowIsTheRecursion) {
+  const double dt = 0.001;
+  RatePiParams p = example(0.4, 0.5);
+  p.rate_window_s = 1.0;  // 1000 samples
+  const std::vector<double> v = cablelash::testing::random_walk(4000, 17, 0.05, 0.3);
+  const RatePiModel model(p, dt);
+  ASSERT_EQ(model.window_samples(), 1000u);
+  const std::vector<double> u = model.apply_from(v, rest_output(p, v[0]));
+  const std::vector<double> ref = reference(p, v, dt);
+  for (std::size_t k = 0; k < v.size(); ++k) ASSERT_NEAR(u[k], ref[k], 1e-12) << "sample " << k;
+}
+
+// The window against the sample period, before any work: below half a period it rounds to
+// no sample (it was taken as one, silently); past kMaxRateWindowSamples it is refused, 10x
+// and 1000x past, within a second.
+TEST(RatePiModel, WindowIsCheckedAgainstThePeriod) {
+  RatePiParams p = example(0.4, 0.5);
+  for (const double w : {1e-9, 0.0004}) {  // at 1 ms: 1e-6 and 0.4 samples
+    p.rate_window_s = w;
+    try {
+      (void)RatePiModel(p, 0.001);
+      ADD_FAILURE() << "window " << w << " s taken";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.problem().field, "rate_window_s");
+      EXPECT_NE(std::string(e.what()).find("below half the sample period"), std::string::npos) << e.what();
+    }
+  }
+  p.rate_window_s = 0.0005;  // half a sample rounds to one
+  EXPECT_EQ(RatePiModel(p, 0.001).window_samples(), 1u);
+  for (const double factor : {10.0, 1000.0}) {
+    p.rate_window_s = 0.001 * static_cast<double>(kMaxRateWindowSamples) * factor;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_THROW((void)RatePiModel(p, 0.001), FieldError);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  }
+}
+
+// One period for uniform samples; a time gap that holds most of the span is refused (one
+// gap made the mean period 145 s and the window one sample, issue 28).
+TEST(RatePiModel, SamplePeriodNeedsUniformSamples) {
+  std::vector<double> t;
+  for (int k = 0; k < 1000; ++k) t.push_back(0.002 * k);
+  EXPECT_NEAR(rate_sample_period_s(t, "log"), 0.002, 1e-15);
+  for (std::size_t k = 500; k < t.size(); ++k) t[k] += 5.0;  // a 5 s gap in 2 s of samples
+  try {
+    (void)rate_sample_period_s(t, "log.csv");
+    ADD_FAILURE() << "a gap taken";
+  } catch (const DataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("log.csv: the samples are not uniform"), std::string::npos) << m;
+    EXPECT_NE(m.find("a gap of 5.002 s after t = 0.998 s"), std::string::npos) << m;
+  }
+  // The window against the samples' span: longer than the samples is never a measured rate.
+  std::vector<double> u;
+  for (int k = 0; k < 1000; ++k) u.push_back(0.002 * k);
+  RatePiParams p = example(0.4, 0.5);
+  p.rate_window_s = 1.998;
+  EXPECT_NEAR(rate_period_over(p, u, "d"), 0.002, 1e-15);
+  for (const double factor : {10.0, 1000.0}) {
+    p.rate_window_s = 1.998 * factor;
+    try {
+      (void)rate_period_over(p, u, "d");
+      ADD_FAILURE() << "window " << p.rate_window_s;
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find("d: rate_window_s"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(RatePiModel, RateGainIsBounded) {
+  RatePiParams p = example(0.4, 1e13);
+  ASSERT_TRUE(p.check().has_value());
+  EXPECT_EQ(p.check()->field, "rate_gain");
 }

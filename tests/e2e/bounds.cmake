@@ -72,3 +72,19 @@ cablelash_e2e(bounds.rls_initial_covariance EXIT 2
   STDERR "--initial-covariance: must be at most 1e12, got 1e\\+308"
   NO_FILE p.json
   COMMAND identify ${_log} --input-col motor --output-col output --method rls --initial-covariance 1e308 -o p.json)
+# Issue 28: every model kind's bounds before the work (the matrix is tests/corpus/models.sh).
+cablelash_e2e(bounds.identify_rate_window_below_the_period EXIT 2
+  STDERR "--model window: is below half the sample period \\(0\\.002 s\\)"
+  NO_FILE p.json
+  COMMAND identify ${_log} --input-col motor --output-col output --model pi:rate,window=1e-9 -o p.json)
+cablelash_e2e(bounds.identify_rate_window_1e9 EXIT 2
+  STDERR "--model window: is longer than the log.s span"
+  NO_FILE p.json
+  COMMAND identify ${_log} --input-col motor --output-col output --model pi:rate,window=1e9 -o p.json)
+cablelash_e2e(bounds.servo_zeta_100_runs EXIT 0 FILE run.csv
+  COMMAND evaluate --params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json --servo bandwidth=5,zeta=100
+          --trajectory sine:amp=5,freq=0.5 --duration 2 --settle 0 -o run.csv -q)
+cablelash_e2e(bounds.servo_repeated_key EXIT 2 STDERR "--servo: .*gives zeta twice"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${PROJECT_SOURCE_DIR}/data/params/laprotek.json --servo bandwidth=5,zeta=0.7,zeta=0.8
+          --trajectory sine:amp=5,freq=0.5 --duration 2 --settle 0 -o run.csv)

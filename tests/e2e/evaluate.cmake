@@ -107,3 +107,20 @@ cablelash_e2e(evaluate.cable_pi_mismatch_refused EXIT 65
   STDERR "the params' slope 1 deg/deg, loop width 2\\.28 deg at \\+-4\\.76 deg: m off by 0 % \\(limit 10 %\\), the width by 40\\.5 %"
   NO_FILE run.csv
   COMMAND evaluate --params ${_pi_deg} --trajectory ${sine} --duration 2 --settle 1 --plant cable -o run.csv)
+# The polymer cable relaxes (issue 28): its band is 39.02 deg at the start and 19.51 deg
+# with the pretension relaxed (8 to 4 N); the bundled log's 240 s identify to 23.76 deg,
+# between (docs/plant.md). Params at that width match; a width past the start's is refused
+# naming both ends.
+set(_polymer_fit ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/polymer-fit.params.json)
+file(WRITE ${_polymer_fit} "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 0.9807, \"c_r\": 12.4478, \"c_l\": -11.3124}\n")
+cablelash_e2e(evaluate.cable_polymer_bundled_log_matches EXIT 0
+  STDOUT "\"cable_relaxed\": \\{.*\"width\": 19\\.5.*\"matches\": true,.*\"width_difference\": 0\\.0,"
+  COMMAND evaluate --params ${_polymer_fit} --scenario polymer --trajectory sine:amp=20,freq=0.5 --duration 0.2
+          --settle 0 --plant cable --set plant.N=4 -o run.csv --metrics - -q)
+set(_polymer_wide ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/polymer-wide.params.json)
+file(WRITE ${_polymer_wide} "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 1, \"c_r\": 26, \"c_l\": -26}\n")
+cablelash_e2e(evaluate.cable_polymer_wider_than_its_start_refused EXIT 65
+  STDERR "the cable's m 1 deg/deg, c_r - c_l 39\\.02 deg at the start, 19\\.51 relaxed; the params' m 1 deg/deg, c_r - c_l 52 deg: m off by 0 % \\(limit 10 %\\), the width by 33\\.3 %"
+  NO_FILE run.csv
+  COMMAND evaluate --params ${_polymer_wide} --scenario polymer --trajectory sine:amp=20,freq=0.5 --duration 1
+          --settle 0 --plant cable -o run.csv)

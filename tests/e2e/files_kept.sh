@@ -47,7 +47,7 @@ expect_refused "simulate --meta onto --command" "--meta desired.csv is the input
   simulate --command desired.csv --command-col v --duration 0.05 -o log.csv --meta desired.csv
 expect_refused "simulate -o and --meta" "-o a.csv and --meta a.csv are the same file" \
   simulate --duration 0.05 -o a.csv --meta a.csv
-expect_refused "identify -o onto the input" "-o desired.csv is the input the input desired.csv" \
+expect_refused "identify -o onto the input" "-o desired.csv is the input desired.csv" \
   identify desired.csv --input-col v --output-col u_d -o desired.csv
 expect_refused "identify --trace onto the input" "--trace link.csv is the input" \
   identify desired.csv --input-col v --output-col u_d --method rls --trace link.csv -o p2.json

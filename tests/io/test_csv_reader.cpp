@@ -54,6 +54,22 @@ TEST(CsvReader, ReadsCommaSeparatedColumnsByName) {
   EXPECT_EQ(t.header, (std::vector<std::string>{"t", "v", "u"}));
 }
 
+// A comment line ends at its newline whatever quotes it holds: the provenance line of a
+// command run with -o 'r"q.csv' holds one escaped '"' (issue 28: "a quoted field is not
+// closed" on the tool's own file). Quoted fields in rows are still quoted fields.
+TEST(CsvReader, ACommentLineWithAnOddQuoteEndsAtItsNewline) {
+  const std::string text =
+      "# provenance: {\"argv\":[\"cablelash\",\"-o\",\"r\\\"q.csv\"]}\n"
+      "t,v\n0,1\n  # a \" odd quote\n0.1,\"2\"\n";
+  const auto t = read_csv_text(text, "r\"q.csv", cols({"t", "v"}));
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.column("v"), (std::vector<double>{1.0, 2.0}));
+  // Through a file (the windowed reader) as well.
+  const std::string path = ::testing::TempDir() + "/quote_comment.csv";
+  put_file(path, text);
+  EXPECT_EQ(read_csv(path, cols({"t", "v"})).column("t"), (std::vector<double>{0.0, 0.1}));
+}
+
 TEST(CsvReader, NamesWithSpacesAndDotsAsInTheCatheterLog) {
   const auto t = read_csv_text("Time,Tendon Disp.,Angle x\n0,0.25,30\n", "c.csv",
                                cols({"Tendon Disp.", "Angle x"}));

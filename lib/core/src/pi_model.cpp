@@ -86,6 +86,12 @@ void add_all_plays(const std::vector<double>& r, const std::vector<double>& w, d
 
 }  // namespace
 
+namespace {
+// [output unit / input unit] the slopes a model may have: the backlash's m range
+// (BacklashParams::check), for every kind.
+constexpr double kMinSlope = 1e-12, kMaxSlope = 1e12;
+}  // namespace
+
 CheckResult PiParams::check() const {
   if (thresholds.empty()) return Problem{"thresholds", "[]", "must have at least one operator"};
   if (weights.size() != thresholds.size())
@@ -105,13 +111,19 @@ CheckResult PiParams::check() const {
     const double w = weights[i];
     if (!std::isfinite(w)) return number_problem(indexed("weights", i), w, "must be finite");
     if (!(w >= 0.0)) return number_problem(indexed("weights", i), w, "must be >= 0");
+    // The backlash's bound on m: beyond it w v, or the inverse's 1/w, leaves the range where
+    // double precision means anything (a weight of 1e308 made every command 0, inf or a hang).
+    if (w > kMaxSlope) return number_problem(indexed("weights", i), w, "must be <= 1e12");
     total += w;
   }
   if (!std::isfinite(linear_gain)) return number_problem("linear_gain", linear_gain, "must be finite");
   if (!(linear_gain >= 0.0)) return number_problem("linear_gain", linear_gain, "must be >= 0");
+  if (linear_gain > kMaxSlope) return number_problem("linear_gain", linear_gain, "must be <= 1e12");
   if (!std::isfinite(offset)) return number_problem("offset", offset, "must be finite");
   if (!(total > 0.0))
     return number_problem("weights", total, "linear_gain + sum of weights must be > 0 (the output never moves)");
+  if (total < kMinSlope || total > kMaxSlope)
+    return number_problem("weights", total, "linear_gain + sum of weights must be in [1e-12, 1e12]");
   return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 
 namespace cablelash {
@@ -11,6 +12,8 @@ CheckResult RatePiParams::check() const {
   if (auto p = pi.check()) return p;
   if (!std::isfinite(rate_gain)) return number_problem("rate_gain", rate_gain, "must be finite");
   if (!(rate_gain >= 0.0)) return number_problem("rate_gain", rate_gain, "must be >= 0");
+  // Beyond it the thresholds' factor 1 + beta rho / s overflows at any rate.
+  if (rate_gain > 1e12) return number_problem("rate_gain", rate_gain, "must be <= 1e12");
   if (!std::isfinite(rate_scale)) return number_problem("rate_scale", rate_scale, "must be finite");
   if (!(rate_scale > 0.0)) return number_problem("rate_scale", rate_scale, "must be > 0");
   if (!std::isfinite(rate_window_s)) return number_problem("rate_window_s", rate_window_s, "must be finite");
@@ -30,13 +33,64 @@ std::string to_string(RateSource source) { return source == RateSource::command 
 
 std::size_t rate_window_samples(double window_s, double sample_period_s) {
   const double w = std::round(window_s / sample_period_s);
-  return w >= 1.0 ? static_cast<std::size_t>(std::min(w, 1e7)) : 1;
+  return w >= 1.0 ? static_cast<std::size_t>(std::min(w, static_cast<double>(kMaxRateWindowSamples))) : 1;
+}
+
+CheckResult check_rate_window(double window_s, double sample_period_s) {
+  if (!std::isfinite(sample_period_s) || !(sample_period_s > 0.0))
+    return number_problem("sample_period_s", sample_period_s, "must be finite and > 0");
+  const double w = std::round(window_s / sample_period_s);
+  // Below half a sample the window would round to none (it used to be taken as one
+  // sample, silently); beyond the cap the window's memory (8 B a sample per state) is
+  // more than any log this reads holds.
+  if (!(w >= 1.0))
+    return number_problem("rate_window_s", window_s,
+                          "is below half the sample period (" + message_number(sample_period_s) +
+                              " s): the rate's window needs at least one sample");
+  if (w > static_cast<double>(kMaxRateWindowSamples))
+    return number_problem("rate_window_s", window_s,
+                          "is " + message_number(w) + " samples of " + message_number(sample_period_s) +
+                              " s, above the " + std::to_string(kMaxRateWindowSamples) + " the rate's window may hold");
+  return std::nullopt;
+}
+
+double rate_sample_period_s(std::span<const double> t, std::string_view what) {
+  const std::string where(what);
+  if (t.size() < 2) throw DataError(where + ": a rate-dependent PI needs at least two samples to know the sample period");
+  const double mean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  std::vector<double> d(t.size() - 1);
+  std::size_t widest = 0;
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    d[k] = t[k + 1] - t[k];
+    if (d[k] > d[widest]) widest = k;
+  }
+  const double gap = d[widest], gap_at = t[widest];
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  const double median = d[d.size() / 2];
+  // The catheter logs' mean interval is within 3 % of their median (largest gap 9x).
+  if (!(mean <= 2.0 * median))
+    throw DataError(where + ": the samples are not uniform: their mean interval " + message_number(mean) +
+                    " s is over twice the median " + message_number(median) + " s (a gap of " + message_number(gap) +
+                    " s after t = " + message_number(gap_at) +
+                    " s); a rate-dependent PI's window is a number of samples of one period: split the log at the gap");
+  return mean;
+}
+
+double rate_period_over(const RatePiParams& p, std::span<const double> t, std::string_view what) {
+  const double dt = rate_sample_period_s(t, what);
+  const double span = t.back() - t.front();
+  if (!(p.rate_window_s <= span))
+    throw DataError(std::string(what) + ": rate_window_s " + message_number(p.rate_window_s) +
+                    " s is longer than the samples' span (" + message_number(span) +
+                    " s): the rate would never be measured over it");
+  if (auto problem = check_rate_window(p.rate_window_s, dt)) throw DataError(std::string(what) + ": " + problem->message());
+  return dt;
 }
 
 namespace {
 const RatePiParams& validated(const RatePiParams& p, double dt) {
   p.validate();
-  if (!std::isfinite(dt) || !(dt > 0.0)) throw FieldError(number_problem("sample_period_s", dt, "must be finite and > 0"));
+  throw_if(check_rate_window(p.rate_window_s, dt));
   return p;
 }
 }  // namespace
@@ -50,19 +104,27 @@ RatePiModel::RatePiModel(RatePiParams params, double sample_period_s)
 HysteresisState RatePiModel::start(double v0, double u0) const {
   HysteresisState s = classical_.start(v0, u0);
   s.memory.resize(p_.pi.thresholds.size() + window_ + 1, v0);
+  s.memory.push_back(0.0);  // the ring's oldest slot
   return s;
 }
 
+// The window is a ring (memory[h .. h + W], its oldest at memory.back()): one sample's
+// work is O(1) whatever W (a shift of the W + 1 inputs made a 1e7-sample window hang).
 double RatePiModel::threshold_factor(const HysteresisState& state) const {
-  const std::size_t h = p_.pi.thresholds.size();  // the window: memory[h] (oldest) .. memory[h + W] (last)
-  const double rate = std::abs(state.memory[h + window_] - state.memory[h]) / (static_cast<double>(window_) * dt_);
+  const std::size_t h = p_.pi.thresholds.size();
+  const auto oldest = static_cast<std::size_t>(state.memory.back());
+  const std::size_t last = oldest == 0 ? window_ : oldest - 1;
+  const double rate =
+      std::abs(state.memory[h + last] - state.memory[h + oldest]) / (static_cast<double>(window_) * dt_);
   return 1.0 + p_.rate_gain * rate / p_.rate_scale;
 }
 
 void RatePiModel::push_input(HysteresisState& state, double v) const {
-  const auto h = static_cast<std::ptrdiff_t>(p_.pi.thresholds.size());
-  std::rotate(state.memory.begin() + h, state.memory.begin() + h + 1, state.memory.end());
-  state.memory.back() = v;
+  const std::size_t h = p_.pi.thresholds.size();
+  auto oldest = static_cast<std::size_t>(state.memory.back());
+  state.memory[h + oldest] = v;  // the oldest input leaves, v is the last
+  oldest = oldest == window_ ? 0 : oldest + 1;
+  state.memory.back() = static_cast<double>(oldest);
   state.v = v;
 }
 

@@ -28,21 +28,31 @@ CablePlantCheck check_cable_plant(const ModelFile& params, double amplitude, con
     c.slope = b->m;
     c.width = b->width();
   } else {
-    const auto model = params.model_at(1.0);  // slope and width at zero rate: any sample period
+    const auto model = params.at_zero_rate();  // slope and width at zero rate: any sample period
     c.slope = model->slope();
     c.amplitude = amplitude;
     c.width = model->width_at(amplitude);
   }
   c.cable = cable_backlash_deg(plant);
+  c.cable_relaxed = cable_backlash_relaxed_deg(plant);
+  c.viscoelastic = plant.viscoelastic();
   c.slope_difference = std::abs(c.slope - c.cable.m) / c.cable.m;
   c.width_difference = std::abs(c.width - c.cable.width()) / c.cable.width();
+  // A relaxing cable's band is every width from the start's to the relaxed one's (the
+  // polymer log's identified 23.8 deg against 39.0 at its start: measured in docs/plant.md).
+  if (c.viscoelastic) {
+    const double lo = c.cable_relaxed.width(), hi = c.cable.width();
+    c.width_difference = c.width < lo ? (lo - c.width) / lo : c.width > hi ? (c.width - hi) / hi : 0.0;
+  }
   return c;
 }
 
 std::string CablePlantCheck::describe() const {
   const bool pi = kind != "backlash";
   std::string s = "the cable's m " + format_significant(cable.m, 4) + " deg/deg, c_r - c_l " +
-                  format_significant(cable.width(), 4) + " deg; the params' " + (pi ? "slope " : "m ") +
+                  format_significant(cable.width(), 4) + " deg" +
+                  (viscoelastic ? " at the start, " + format_significant(cable_relaxed.width(), 4) + " relaxed" : "") +
+                  "; the params' " + (pi ? "slope " : "m ") +
                   format_significant(slope, 4) + " " + output_unit + "/" + input_unit + ", " +
                   (pi ? "loop width " : "c_r - c_l ") + format_significant(width, 4) + " " + input_unit +
                   (pi ? " at +-" + format_significant(amplitude, 3) + " " + input_unit : "");
@@ -55,7 +65,7 @@ nlohmann::json to_json(const CablePlantCheck& c) {
   nlohmann::json params = {{"kind", c.kind}, {c.kind == "backlash" ? "m" : "slope", c.slope}, {"width", c.width},
                            {"units", {{"slope", c.output_unit + "/" + c.input_unit}, {"width", c.input_unit}}}};
   if (c.kind != "backlash") params["amplitude"] = c.amplitude;
-  return {{"params", params},
+  nlohmann::json doc = {{"params", params},
           {"cable", backlash_json(c.cable, "deg", "deg")},
           {"cable_source", "closed form from the scenario's plant (docs/plant.md)"},
           {"slope_difference", c.slope_difference},
@@ -63,6 +73,8 @@ nlohmann::json to_json(const CablePlantCheck& c) {
           {"limits", {{"slope_difference", kCableSlopeTolerance}, {"width_difference", kCableWidthTolerance}}},
           {"units_match", c.units_match()},
           {"matches", c.matches()}};
+  if (c.viscoelastic) doc["cable_relaxed"] = backlash_json(c.cable_relaxed, "deg", "deg");
+  return doc;
 }
 
 }  // namespace cablelash

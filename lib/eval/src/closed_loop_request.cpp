@@ -63,8 +63,9 @@ std::vector<std::string> plant_files(const std::string& plant) {
 
 std::string plant_description(const EvaluationSetup& s) {
   if (s.plant_model) return "params:" + s.plant_model->file + " (" + model_kind(s.plant_model->params) + ")";
-  if (s.inverse_rate_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi:rate)";
-  if (s.inverse_pi && s.plant == PlantKind::backlash) return "backlash (the params' own pi)";
+  // The model plant runs the params' own model, of its kind (a PI's was named "backlash").
+  if (s.inverse_rate_pi && s.plant == PlantKind::backlash) return "pi:rate (the params' own model)";
+  if (s.inverse_pi && s.plant == PlantKind::backlash) return "pi (the params' own model)";
   return to_string(s.plant);
 }
 
@@ -74,7 +75,7 @@ nlohmann::json require_cable_plant_match(const ModelFile& params, const Scenario
   double amplitude = 0.0;  // [input unit]
   if (!u_d.empty()) {
     const auto [lo, hi] = std::minmax_element(u_d.begin(), u_d.end());
-    amplitude = 0.5 * (*hi - *lo) / params.model_at(1.0)->slope();  // the quasi-static slope: any period
+    amplitude = 0.5 * (*hi - *lo) / params.at_zero_rate()->slope();  // the quasi-static slope: any period
   }
   const CablePlantCheck c = check_cable_plant(params, amplitude, scenario.plant);
   const std::string what = flag + ": scenario " + scenario.name + " is not the device of --params " +
@@ -243,6 +244,12 @@ ClosedLoopInputs build_closed_loop(const ClosedLoopRequest& a, const ClosedLoopF
                      message_number(s.settle_s));
   if (s.plant == PlantKind::cable)  // a PI's loop width at this run's amplitude
     in.cable_check = require_cable_plant_match(in.params, s.scenario, a, "--plant cable", &in.notes, s.u_d);
+  // Every model's bounds against these samples, before any run: a rate PI's period and
+  // window (the inverse's and each plant model's), the servo's steps over the time gaps.
+  if (s.inverse_rate_pi) (void)rate_period_over(*s.inverse_rate_pi, s.t, "desired output");
+  for (const PlantModel& pm : in.plant_models)
+    if (const auto* r = std::get_if<RatePiParams>(&pm.params)) (void)rate_period_over(*r, s.t, "desired output: " + pm.file);
+  if (s.servo) require_servo_work(*s.servo, s.t);
   return in;
 }
 

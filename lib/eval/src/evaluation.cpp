@@ -123,6 +123,11 @@ bool inverse_is_pi(const EvaluationSetup& s) noexcept { return s.inverse_pi || s
 
 double sample_period_s(const EvaluationSetup& s) {
   if (s.t.size() < 2) throw DataError("desired output: needs at least 2 samples");
+  // A rate PI (inverse or plant) takes one period for its window: uniform samples only.
+  if (s.inverse_rate_pi) (void)rate_period_over(*s.inverse_rate_pi, s.t, "desired output");
+  const ModelParams plant = plant_model_params(s);
+  if (const auto* r = std::get_if<RatePiParams>(&plant)) return rate_period_over(*r, s.t, "desired output");
+  if (s.inverse_rate_pi) return rate_sample_period_s(s.t, "desired output");
   return (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
 }
 

@@ -41,6 +41,9 @@ ServoParams ServoParams::parse(const std::string& spec) {
       throw FieldError(Problem{"servo", "\"" + spec + "\"",
                                "must be ideal or bandwidth=HZ[,zeta=Z,rate=R,accel=A], got the part \"" + part + "\""});
     const std::string key = part.substr(0, eq), value = part.substr(eq + 1);
+    // A key given twice was the last one's, silently ("zeta=0.7,zeta=0.8").
+    if (spec.find("," + key + "=", end) != std::string::npos)
+      throw FieldError(Problem{"servo", "\"" + spec + "\"", "gives " + key + " twice"});
     const double x = parse_value(spec, key, value);
     if (key == "bandwidth") s.bandwidth_hz = x, has_bandwidth = true;
     else if (key == "zeta") s.zeta = x;
@@ -75,6 +78,37 @@ void ServoParams::validate() const {
     throw FieldError(number_problem("servo", accel_limit, "accel must be >= 0 (0: none) [input unit/s^2]"));
 }
 
+double servo_step_s(const ServoParams& s) {
+  // 40 steps per 1/|fastest pole|: an overdamped servo's fast pole is wn (zeta + sqrt(zeta^2 - 1))
+  // (zeta 100 at 1/(40 wn) steps made RK4 diverge, "the run diverged").
+  const double wn = 2.0 * std::numbers::pi * s.bandwidth_hz;  // [rad/s]
+  const double fastest = wn * (s.zeta > 1.0 ? s.zeta + std::sqrt(s.zeta * s.zeta - 1.0) : 1.0);  // [rad/s]
+  return 1.0 / (40.0 * fastest);
+}
+
+void require_servo_work(const ServoParams& s, const std::vector<double>& t) {
+  if (s.ideal || t.size() < 2) return;
+  const std::size_t n = t.size();
+  const double h_max = servo_step_s(s);
+  // The work is bounded before it starts: sum_k ceil(dt_k / h_max) steps, from the
+  // bandwidth, zeta and the commands' time gaps (1e6 Hz, or a gap of 1e12 s, hung).
+  double total_steps = 0.0;
+  std::size_t widest = 1;
+  for (std::size_t k = 1; k < n; ++k) {
+    total_steps += std::ceil((t[k] - t[k - 1]) / h_max);
+    if (t[k] - t[k - 1] > t[widest] - t[widest - 1]) widest = k;
+  }
+  if (!(total_steps <= kMaxServoSteps))
+    throw FieldError(Problem{"servo", "\"" + s.describe() + "\"",
+                             "needs " + message_number(total_steps) + " integration steps of " + message_number(h_max) +
+                                 " s (40 per time constant of its fastest pole) over the commands' " +
+                                 message_number(t[n - 1] - t[0]) + " s (largest interval " +
+                                 message_number(t[widest] - t[widest - 1]) + " s after t = " +
+                                 message_number(t[widest - 1]) + " s), above the " + message_number(kMaxServoSteps) +
+                                 " allowed: lower the bandwidth or zeta (a servo far faster than the samples is "
+                                 "--servo ideal), or remove the time gap"});
+}
+
 ServoRun simulate_servo(const ServoParams& s, const std::vector<double>& t, const std::vector<double>& command) {
   s.validate();
   if (t.size() != command.size()) throw DataError("servo: time and command differ in length");
@@ -102,7 +136,8 @@ ServoRun simulate_servo(const ServoParams& s, const std::vector<double>& t, cons
     return a;
   };
   run.position[0] = x;
-  const double h_max = 1.0 / (40.0 * wn);  // [s]
+  const double h_max = servo_step_s(s);  // [s]
+  require_servo_work(s, t);
   for (std::size_t k = 1; k < n; ++k) {
     const double dt = t[k] - t[k - 1];
     const double c = command[k - 1];  // held over the interval

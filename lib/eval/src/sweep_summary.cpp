@@ -25,6 +25,14 @@ void SweepSummarizer::add(const SweepRow& r) {
     baselines_.push_back(r);
     return;
   }
+  if (r.ok()) {
+    const auto same = [](const EvaluationMetrics& a, const EvaluationMetrics& b) {
+      return a.max_error_deg == b.max_error_deg && a.rms_error_deg == b.rms_error_deg &&
+             a.max_tracking_deg == b.max_tracking_deg && a.peak_rate_deg_s == b.peak_rate_deg_s;
+    };
+    if (!first_smooth_) first_smooth_ = r.metrics;
+    else if (!same(*first_smooth_, r.metrics)) smooth_all_same_ = false;
+  }
   if (!r.ok() || !objective_.feasible(r.metrics)) return;
   ++feasible_;
   const double v = objective_.value(r.metrics);
@@ -44,6 +52,17 @@ void SweepSummarizer::add(const SweepRow& r) {
   }
 }
 
+namespace {
+/// More than one grid point: a grid of one point is the user's choice, not a search.
+bool runs_with_smooth_grid(const nlohmann::json& settings) {
+  const nlohmann::json& g = settings.at("grid");
+  long points = 1;
+  for (const char* axis : {"zeta", "omega_rad_s"})
+    if (g.contains(axis) && g.at(axis).contains("n")) points *= g.at(axis).at("n").get<long>();
+  return points > 1;
+}
+}  // namespace
+
 nlohmann::json SweepSummarizer::summary() const {
   if (many_) return summarize_sweep(settings_, held_, objective_);
   nlohmann::json doc = summary_frame(settings_, objective_);
@@ -51,6 +70,15 @@ nlohmann::json SweepSummarizer::summary() const {
                    {"feasible_grid_points", feasible_}};
   if (best_) doc["best"] = summary_row_json(*best_, layout_);
   doc["best_on_edge"] = best_ ? best_on_edge(settings_.at("grid"), best_->point) : nlohmann::json(nullptr);
+  // A grid whose points all ran the same is not a choice: no edge to widen (a PI sweep's
+  // every point was the exact inverse, and the summary advised widening ζ and ω).
+  if (first_smooth_ && smooth_all_same_ && runs_with_smooth_grid(settings_)) {
+    doc["best_on_edge"] = nullptr;
+    doc["grid_without_effect"] = {
+        {"message", "every grid point ran the same metrics, bit for bit: ζ and ω change nothing for this model "
+                    "(its inverse has no play to smooth, e.g. a PI with a linear term), so the sweep cannot choose "
+                    "them; use the exact inverse"}};
+  }
   if (settings_.contains("adaptive")) {
     doc["best_per_lambda"] = nlohmann::json::array();
     for (const auto& [index, row] : best_per_lambda_) doc["best_per_lambda"].push_back(summary_row_json(row, layout_));

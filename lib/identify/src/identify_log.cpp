@@ -85,7 +85,7 @@ CheckResult IdentifyRequest::check() const {
   if (from_s && !std::isfinite(*from_s)) return number_problem("from_s", *from_s, "must be finite");
   if (to_s && !std::isfinite(*to_s)) return number_problem("to_s", *to_s, "must be finite");
   if (from_s && to_s && !(*from_s < *to_s))
-    return number_problem("to_s", *to_s, "must be above from_s (" + message_number(*from_s) + " s)");
+    return Problem{"to_s", message_number(*to_s), "must be above {1} (" + message_number(*from_s) + " s)", {"from_s"}};
   if (!(std::isfinite(holdout) && holdout >= 0.0 && holdout < 1.0))
     return number_problem("holdout", holdout, "must be in [0, 1): the fraction of the time held out");
   return std::nullopt;
@@ -249,8 +249,20 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
   const IdentifySource& src = report.source;
   std::vector<ModelScore> scores;
   std::vector<nlohmann::json> docs;
-  if (spec.kind == "backlash" || spec.kind == "auto") {
-    IdentificationResult r = fit_backlash(tf, vf, uf);
+  // --model auto: a candidate the fit part cannot identify (a backlash whose c_l no
+  // stroke reaches, after --holdout 0.95) is dropped and said, not the run's end.
+  std::optional<IdentificationResult> backlash_fit;
+  if (spec.kind == "backlash") backlash_fit = fit_backlash(tf, vf, uf);
+  if (spec.kind == "auto") try {
+      backlash_fit = fit_backlash(tf, vf, uf);
+    } catch (const FieldError&) {
+      throw;
+    } catch (const DataError& e) {
+      report.warnings.push_back("--model auto: the backlash candidate is dropped: its fit on the first " +
+                                std::to_string(nf) + " samples failed: " + e.what());
+    }
+  if (backlash_fit) {
+    IdentificationResult r = *backlash_fit;
     const BacklashModel model(r.params);
     ModelScore s{"backlash", "backlash (" + r.method + ")", simulated_rms(model, v, u, 0, nf),
                  simulated_rms(model, v, u, nf, n),

@@ -124,6 +124,7 @@ nlohmann::json pi_document(const PiFitResult& f, const IdentifySource& s, const 
     doc["fit"]["held_out_samples"] = held_n;
   }
   doc["inputs"] = {{"file", s.file},
+                   {"samples_hash", s.samples_hash},  // report's log identity, as a backlash's
                    {"columns", {{"time", s.time_column}, {"input", s.input_column}, {"output", s.output_column}}},
                    {"units", {{"time", "s"}, {"input", s.input_unit}, {"output", s.output_unit}}}};
   doc["method"] = "nnls";

@@ -58,8 +58,12 @@ RatePiFitResult fit_rate_pi(const std::vector<double>& t, const std::vector<doub
   const std::size_t n = v.size();
   if (t.size() != n || u.size() != n) throw DataError("time, input and output have different lengths");
   if (n < 20) throw DataError("at least 20 samples are needed to fit a rate-dependent PI, got " + std::to_string(n));
-  const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+  const double dt = rate_sample_period_s(t, "time");
   if (!std::isfinite(dt) || !(dt > 0.0)) throw DataError("the time column does not increase: no sample period");
+  if (!(options.window_s <= t.back() - t.front()))
+    throw FieldError(number_problem("rate_window_s", options.window_s,
+                                    "is longer than the log's span (" + message_number(t.back() - t.front()) + " s)"));
+  if (auto problem = check_rate_window(options.window_s, dt)) throw FieldError(*problem);
   const std::size_t window = rate_window_samples(options.window_s, dt);
   const std::vector<double> rate = causal_rates(v, dt, window);
   std::vector<double> moving;

@@ -21,12 +21,6 @@ namespace cablelash {
 
 namespace {
 
-/// The mean period of `t` [s] (the rate PI's model period; the logs are jittered).
-double mean_sample_period_s(const std::vector<double>& t) {
-  if (t.size() < 2) throw DataError("a rate-dependent PI needs at least two samples to know the sample period");
-  return (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-}
-
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 /// Runs body(i) for i in [0, n) on `threads`; rethrows the first failure in index order.
@@ -127,7 +121,7 @@ ValidateReport run_validate(const ValidateRequest& request) {
   if (q.cross)
     for (const BacklashParams& p : report.fits) models.push_back(ModelFile{p, read.input_unit, read.output_unit}.model());
   else if (per_log)
-    for (const LoggedSeries& l : series) models.push_back(report.params.model_at(mean_sample_period_s(l.t)));
+    for (const LoggedSeries& l : series) models.push_back(report.params.model_over(l.t, l.source.file));
   else
     models.push_back(report.params.model());
   const auto model = [&](std::size_t i) -> const HysteresisModel& { return *models[per_log ? i : 0]; };
@@ -217,7 +211,7 @@ std::string validate_summary(const ValidateReport& r) {
   const auto g = [](double x) { return format_significant(x, 4); };
   std::string o;
   if (r.cross.empty()) {
-    const std::shared_ptr<const HysteresisModel> m = r.params.model_at(1.0);  // the slope: at any period
+    const std::shared_ptr<const HysteresisModel> m = r.params.at_zero_rate();  // the slope: at any period
     const std::string kind = r.params.rate_pi() ? "rate-dependent pi" : std::string(r.params.kind());
     o = "validate: " + kind + " model, slope " + g(m->slope()) + " " + r.output_unit + "/" +
         r.input_unit + " (rms, max, line in " + r.output_unit + ")\n";

@@ -168,7 +168,7 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
 CompensateReport compensate_rate_pi(const CompensateRequest& request, const ModelFile& file, const Desired& d) {
   const InverseOptions& o = request.inverse;
   const RatePiParams& p = *file.rate_pi();
-  const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.t.size() - 1);  // [s]
+  const double dt = rate_period_over(p, d.t, "the desired samples");  // [s]
   const RatePiModel model(p, dt);
   if (d.t.size() >= 2)
     if (auto problem = smooth_pole_problem(o, 1.0 / dt, "the desired samples")) throw FieldError(*problem);

@@ -65,6 +65,9 @@ class Parser {
       if (!nl && !eof) break;
       std::size_t extra_lines = 0;
       bool quoted = std::memchr(p, '"', static_cast<std::size_t>(rec_end - p)) != nullptr;
+      // A comment line ends at its newline, quotes or not: the provenance line's JSON holds
+      // an argument's '"' escaped as \", an odd count that opened a "quoted field".
+      if (quoted && is_comment_line(p, rec_end)) quoted = false;
       if (quoted) {
         // A newline inside quotes does not end the record: find the true end.
         bool in_q = false;
@@ -210,6 +213,12 @@ class Parser {
   std::vector<std::string> header() const { return table_.header; }
 
  private:
+  bool is_comment_line(const char* b, const char* e) const {
+    if (options_.comment == '\0') return false;
+    while (b < e && (*b == ' ' || *b == '\t' || *b == '\r')) ++b;
+    return b < e && *b == options_.comment;
+  }
+
   void handle_record(const char* b, const char* e, bool quoted, std::size_t line) {
     if (line == 1 && e - b >= 3 && static_cast<unsigned char>(b[0]) == 0xEF &&
         static_cast<unsigned char>(b[1]) == 0xBB && static_cast<unsigned char>(b[2]) == 0xBF)

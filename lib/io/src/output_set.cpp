@@ -388,7 +388,9 @@ void OutputSet::check() const {
       const bool same = targets[i].id ? (targets[i].id->first == st.st_dev && targets[i].id->second == st.st_ino)
                                       : (targets[i].way == Way::replace && targets[i].key == in_key);
       if (same)
-        throw UsageError(label(named[i].path, named[i].name) + " is the input " + label(in.path, in.name) +
+        // An input named "the input" (a log) is not "the input the input X".
+        throw UsageError(label(named[i].path, named[i].name) + " is " +
+                         (in.name == "the input" ? "" : "the input ") + label(in.path, in.name) +
                          ": writing it would destroy the input; give another output name");
     }
   }

@@ -5,6 +5,7 @@
 #include "cablelash/core/backlash_model.hpp"
 
 #include "cablelash/core/error.hpp"
+#include "cablelash/core/format.hpp"
 #include "cablelash/io/file_io.hpp"
 #include "cablelash/io/json_reader.hpp"
 #include "cablelash/core/version.hpp"
@@ -114,6 +115,17 @@ std::shared_ptr<const HysteresisModel> ModelFile::model() const {
 std::shared_ptr<const HysteresisModel> ModelFile::model_at(double sample_period_s) const {
   if (const auto* r = rate_pi()) return std::make_shared<RatePiModel>(*r, sample_period_s);
   return model();
+}
+
+std::shared_ptr<const HysteresisModel> ModelFile::at_zero_rate() const {
+  if (const auto* r = rate_pi()) return std::make_shared<PiModel>(r->pi);
+  return model();
+}
+
+std::shared_ptr<const HysteresisModel> ModelFile::model_over(std::span<const double> t, std::string_view what) const {
+  const RatePiParams* r = rate_pi();
+  if (!r) return model();
+  return std::make_shared<RatePiModel>(*r, rate_period_over(*r, t, what));
 }
 
 std::variant<BacklashParams, PiParams> classical_params(const ModelFile& file) {

@@ -17,4 +17,10 @@ BacklashParams cable_backlash_deg(const CablePlantParams& p) {
   return b;
 }
 
+BacklashParams cable_backlash_relaxed_deg(const CablePlantParams& p) {
+  CablePlantParams relaxed = p;
+  if (p.viscoelastic()) relaxed.T0 = p.T0 / (1.0 + p.visco_alpha);  // the band is linear in T0
+  return cable_backlash_deg(relaxed);
+}
+
 }  // namespace cablelash

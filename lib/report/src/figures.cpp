@@ -364,9 +364,8 @@ plot::Figure model_loops_figure(const LogInput& log, const ParamsInput& p,
   d.title = "Models over the measured loop of " + std::filesystem::path(log.path).filename().string();
   const std::string chosen = detail::str_at(p.doc, {"model_selection", "chosen"});
   // A rate PI runs at the log's mean sample period (as identify fitted it).
-  const double dt = log.t.size() >= 2 ? (log.t.back() - log.t.front()) / static_cast<double>(log.t.size() - 1) : 1.0;
   for (const auto& [label, file] : recorded_models(p)) {
-    const std::vector<double> u = file.model_at(dt)->apply_from(log.v, log.u.front());
+    const std::vector<double> u = file.model_over(log.t, log.path)->apply_from(log.v, log.u.front());
     double ss = 0.0;
     for (std::size_t i = 0; i < u.size(); ++i) ss += (u[i] - log.u[i]) * (u[i] - log.u[i]);
     const double r = std::sqrt(ss / static_cast<double>(u.size()));

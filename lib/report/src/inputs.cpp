@@ -173,6 +173,34 @@ std::string between(const std::string& s, const std::string& open, const std::st
 
 }  // namespace
 
+namespace {
+
+/// The matrix as validate writes it, checked before a figure is drawn: every rms finite and
+/// >= 0 (or not scored, NaN), every name and the unit at most kMaxCrossLabel characters (a
+/// 100,000-character label failed an OpenCV assertion, exit 70), at most kMaxCrossLogs logs.
+void check_cross(const CrossInput& c) {
+  constexpr std::size_t kMaxCrossLabel = 256, kMaxCrossLogs = 1000;
+  for (const auto* names : {&c.fitted_on, &c.scored_on})
+    if (names->size() > kMaxCrossLogs)
+      throw DataError(c.path + ": cross." + (names == &c.fitted_on ? "fitted_on" : "scored_on") + ": " +
+                      std::to_string(names->size()) + " logs, at most " + std::to_string(kMaxCrossLogs) + " are drawn");
+  auto label = [&](const std::string& field, const std::string& text) {
+    if (text.size() > kMaxCrossLabel)
+      throw DataError(c.path + ": " + field + ": " + std::to_string(text.size()) + " characters, at most " +
+                      std::to_string(kMaxCrossLabel) + ": " + quote_for_message(text, 40));
+  };
+  for (std::size_t i = 0; i < c.fitted_on.size(); ++i) label("cross.fitted_on[" + std::to_string(i) + "]", c.fitted_on[i]);
+  for (std::size_t j = 0; j < c.scored_on.size(); ++j) label("cross.scored_on[" + std::to_string(j) + "]", c.scored_on[j]);
+  label("cross.unit", c.unit);
+  for (std::size_t k = 0; k < c.rms.size(); ++k)
+    if (!std::isnan(c.rms[k]) && !(c.rms[k] >= 0.0 && std::isfinite(c.rms[k])))
+      throw DataError(c.path + ": cross.rms[" + std::to_string(k / std::max<std::size_t>(1, c.scored_on.size())) + "][" +
+                      std::to_string(k % std::max<std::size_t>(1, c.scored_on.size())) +
+                      "]: must be a finite number >= 0, got " + message_number(c.rms[k]));
+}
+
+}  // namespace
+
 CrossInput read_cross_input(const std::string& path) {
   CrossInput c;
   c.path = path;
@@ -187,7 +215,15 @@ CrossInput read_cross_input(const std::string& path) {
       for (const auto& row : m->at("rms")) {
         if (!row.is_array() || row.size() != c.scored_on.size())
           throw DataError(path + ": cross.rms: each row needs " + std::to_string(c.scored_on.size()) + " values");
-        for (const auto& v : row) c.rms.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+        for (const auto& v : row) {
+          // null: not scored; anything else is an rms, a number >= 0 (a hand-edited -1 or
+          // "x" was drawn as if validate had written it).
+          if (!v.is_null() && !v.is_number())
+            throw DataError(path + ": cross.rms[" + std::to_string(c.rms.size() / c.scored_on.size()) + "][" +
+                            std::to_string(c.rms.size() % c.scored_on.size()) + "]: must be a number >= 0 or null, got " +
+                            quote_for_message(v.dump(), 40));
+          c.rms.push_back(v.is_number() ? v.get<double>() : std::nan(""));
+        }
       }
     } catch (const nlohmann::json::exception& e) {
       throw DataError(path + ": cross: " + e.what());
@@ -196,6 +232,7 @@ CrossInput read_cross_input(const std::string& path) {
       throw DataError(path + ": cross.rms: " + std::to_string(c.rms.size() / std::max<std::size_t>(1, c.scored_on.size())) +
                       " rows for " + std::to_string(c.fitted_on.size()) + " fitted_on names");
     c.unit = str_at(*m, {"unit"}, c.unit);
+    check_cross(c);
     if (const nlohmann::json* fits = detail::node_at(*m, {"fits"}); fits && fits->is_array() && !fits->empty())
       c.method = str_at(fits->front(), {"method"});
     return c;
@@ -237,6 +274,7 @@ CrossInput read_cross_input(const std::string& path) {
   if (c.fitted_on.size() != table.rows())
     throw DataError(path + ": " + std::to_string(c.fitted_on.size()) + " row names for " +
                     std::to_string(table.rows()) + " rows of numbers");
+  check_cross(c);
   return c;
 }
 

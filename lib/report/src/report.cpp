@@ -287,7 +287,7 @@ void pi_section(Markdown& md, Figures& figs, const ParamsInput& p, const LogInpu
   std::vector<std::vector<std::string>> params = {
       {"linear gain g", num(pi.linear_gain), se("linear_gain"), ou + "/" + iu},
       {"offset d", num(pi.offset), se("offset"), ou},
-      {"slope on a long stroke g + Σ w_i", num(p.model.model_at(1.0)->slope()), "", ou + "/" + iu}};
+      {"slope on a long stroke g + Σ w_i", num(p.model.at_zero_rate()->slope()), "", ou + "/" + iu}};
   if (rate) {
     params.push_back({"rate gain β", num(rate->rate_gain), se("rate_gain"), "1"});
     params.push_back({"rate scale s", num(rate->rate_scale), "", iu + "/s"});
@@ -467,9 +467,13 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
   for (const auto& r : runs) {
     RunRow row{&r, 0, 0, 0, std::nullopt, std::nullopt};
     if (r.metrics) {
-      row.max_error = num_at(*r.metrics, {"max_error_deg"}).value_or(NAN);
-      row.rms_error = num_at(*r.metrics, {"rms_error_deg"}).value_or(NAN);
-      row.max_tracking = num_at(*r.metrics, {"max_tracking_deg"}).value_or(NAN);
+      // A metric's key names its unit: "_deg" only in degrees ("max_tracking" in mm).
+      auto metric = [&](const char* deg, const char* other) {
+        return num_at(*r.metrics, {deg}).value_or(num_at(*r.metrics, {other}).value_or(NAN));
+      };
+      row.max_error = metric("max_error_deg", "max_error");
+      row.rms_error = metric("rms_error_deg", "rms_error");
+      row.max_tracking = metric("max_tracking_deg", "max_tracking");
       row.peak_torque = num_at(*r.metrics, {"peak_torque_Nm"});
       row.saturation = num_at(*r.metrics, {"saturation_fraction"});
     } else {
@@ -484,16 +488,27 @@ void evaluation_section(Markdown& md, Figures& figs, const std::vector<Evaluatio
   // The paper's numbers only beside runs on its bundled Laprotek scenario, unmodified.
   bool papers = false;
   for (const auto& row : rows) papers = papers || !paper_max_error(*row.run).empty();
+  // The columns' units: the runs' own (evaluate's metrics record them); a run in other
+  // units than the first one's carries its unit in its cells.
+  auto unit_of = [](const EvaluationInput& r, const char* key) {
+    const std::string u = r.meta ? str_at(*r.meta, {"units", key}) : "";
+    return u.empty() ? std::string("deg") : u;
+  };
+  const std::string out_unit = rows.empty() ? "deg" : unit_of(*rows.front().run, "output");
+  const std::string in_unit = rows.empty() ? "deg" : unit_of(*rows.front().run, "input");
   std::vector<std::vector<std::string>> table;
   for (const auto& row : rows) {
-    std::vector<std::string> cells = {md_text(row.run->label), md_text(row.run->settings), num(row.max_error),
-                                      num(row.rms_error), num(row.max_tracking), opt_num(row.peak_torque),
-                                      opt_num(row.saturation, 100.0)};
+    const std::string ou = unit_of(*row.run, "output"), iu = unit_of(*row.run, "input");
+    const std::string out_suffix = ou == out_unit ? "" : " " + md_text(ou), in_suffix = iu == in_unit ? "" : " " + md_text(iu);
+    std::vector<std::string> cells = {md_text(row.run->label), md_text(row.run->settings), num(row.max_error) + out_suffix,
+                                      num(row.rms_error) + out_suffix, num(row.max_tracking) + in_suffix,
+                                      opt_num(row.peak_torque), opt_num(row.saturation, 100.0)};
     if (papers) cells.push_back(paper_max_error(*row.run));
     if (mixed) cells.push_back(md_text(source_label(row.run->meta ? &*row.run->meta : nullptr)));
     table.push_back(cells);
   }
-  std::vector<std::string> columns = {"inverse", "settings", "max error [deg]", "RMS error [deg]", "max \\|v − θm\\| [deg]",
+  std::vector<std::string> columns = {"inverse", "settings", "max error [" + md_text(out_unit) + "]",
+                                      "RMS error [" + md_text(out_unit) + "]", "max \\|v − θm\\| [" + md_text(in_unit) + "]",
                                       "peak torque [N m]", "saturated [%]"};
   std::vector<bool> right = {false, false, true, true, true, true, true};
   if (papers) {
@@ -692,10 +707,31 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
 }
 #endif
 
+/// The model a run's model plant ran, from its metrics: "backlash", "pi", "pi:rate"; or
+/// "" (no metrics, or another plant). A PI file's "backlash" plant is its own PI.
+std::string plant_model_of(const nlohmann::json& meta) {
+  if (str_at(meta, {"plant"}) != "backlash") return "";
+  if (const nlohmann::json* pm = node_at(meta, {"plant_model"}); pm && pm->is_object())
+    return str_at(*pm, {"model"}) == "pi" && str_at(*pm, {"params", "variant"}) == "rate" ? "pi:rate"
+                                                                                         : str_at(*pm, {"model"});
+  if (str_at(meta, {"model"}) == "pi") return str_at(meta, {"pi", "variant"}) == "rate" ? "pi:rate" : "pi";
+  return "backlash";
+}
+
+/// The plant as the report names it: a PI's model plant by its model, not "backlash".
+std::string plant_label(const std::string& plant, const nlohmann::json* meta) {
+  if (!meta || plant != "backlash") return plant;
+  const std::string model = plant_model_of(*meta);
+  if (node_at(*meta, {"plant_model"})) return "params:" + str_at(*meta, {"plant_model", "file"}) + " (" + model + ")";
+  return model == "backlash" || model.empty() ? plant : model + " (the params' own model)";
+}
+
 /// The answer first: which inverse to use, how well it tracks, against what, within which
 /// limits, on which plant; the parameters it rests on; what this report does not know.
 struct Answer {
   std::string inverse, settings, plant, from;     // from: "sweep (confirmed on cable)", "run FILE"
+  std::string plant_model;                        // what the model plant ran (plant_model_of), "" if unknown
+  std::string plant_shown;                        // the plant as shown (plant_label), "" for `plant`
   std::optional<double> zeta, omega, max_error, rms_error, saturation, peak_torque;
   std::optional<double> none_max, exact_max;      // the baselines' max error on the same plant
   std::string limits;                             // the sweep's objective constraints
@@ -753,6 +789,10 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     a.zeta = best_run->zeta;
     a.omega = best_run->omega;
     a.plant = best_run->meta ? str_at(*best_run->meta, {"plant"}) : "";
+    if (best_run->meta) {
+      a.plant_model = plant_model_of(*best_run->meta);
+      a.plant_shown = plant_label(a.plant, &*best_run->meta);
+    }
     a.from = "the best of the runs given (" + best_run->path + ")";
     a.max_error = num_at(*best_run->metrics, {"max_error_deg"});
     a.rms_error = num_at(*best_run->metrics, {"rms_error_deg"});
@@ -804,7 +844,7 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
                     (a.limits.empty() ? std::string("none imposed") : md_text(a.limits)) +
                         (a.saturation ? "; at the torque limit " + num(100.0 * *a.saturation) + " % of the samples" : "") +
                         (a.peak_torque ? ", peak torque " + num(*a.peak_torque) + " N m" : "")});
-    rows.push_back({"plant", a.plant.empty() ? "–" : md_text(a.plant)});
+    rows.push_back({"plant", a.plant.empty() ? "–" : md_text(a.plant_shown.empty() ? a.plant : a.plant_shown)});
   }
   if (params && params->pi()) {
     rows.push_back({"identified model", std::string(params->model.rate_pi() ? "rate-dependent " : "") +
@@ -824,15 +864,32 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
   md.table({"", ""}, rows);
   // What the numbers above do not rest on.
   std::vector<std::string> unknown;
-  bool identified_actuator = false;
-  for (const auto& r : runs) identified_actuator = identified_actuator || (r.meta && r.meta->contains("actuator_model"));
+  // The actuators the runs had, from their metrics: an identified one, an ideal servo
+  // (--servo), or the scenario's motor model.
+  bool identified_actuator = false, servo = false, scenario_motor = runs.empty();
+  for (const auto& r : runs) {
+    const bool identified = r.meta && r.meta->contains("actuator_model");
+    const bool servoed = r.meta && r.meta->contains("servo");
+    identified_actuator = identified_actuator || identified;
+    servo = servo || (servoed && !identified);
+    scenario_motor = scenario_motor || (!identified && !servoed);
+  }
   if (sweep_settings && sweep_settings->contains("actuator_model")) identified_actuator = true;
-  if (!identified_actuator)
+  if (!identified_actuator && scenario_motor)
     unknown.push_back("The actuator is the scenario's motor model, not identified from your drive "
                       "(identify-actuator, then --actuator).");
-  if (!a.inverse.empty() && a.plant == "backlash")
-    unknown.push_back("The errors are on the backlash plant (the identified B behind the actuator), not on the cable "
-                      "plant's physics (sweep --confirm K --confirm-plant cable, or evaluate --plant cable).");
+  if (servo)
+    unknown.push_back("The actuator is an ideal servo (--servo), not identified from your drive "
+                      "(identify-actuator, then --actuator).");
+  if (!a.inverse.empty() && a.plant == "backlash") {
+    const std::string model = a.plant_model.empty() ? "backlash" : a.plant_model;
+    if (model == "backlash")
+      unknown.push_back("The errors are on the backlash plant (the identified B behind the actuator), not on the cable "
+                        "plant's physics (sweep --confirm K --confirm-plant cable, or evaluate --plant cable).");
+    else
+      unknown.push_back("The errors are on the model plant (the identified " + model +
+                        " behind the actuator), not on the device: every error is the model's own.");
+  }
   if (!a.inverse.empty())
     unknown.push_back("Every error is simulated; no closed-loop run on the real device is among the inputs.");
   if (params && !params->doc.contains("standard_errors"))
@@ -862,8 +919,46 @@ ReportResult run_report(const ReportRequest& r) {
   OutputSet out;
   ReportResult result = run_report(r, out);
   out.commit();
+  remove_stale_figures(result);
   return result;
 }
+
+void remove_stale_figures(const ReportResult& result) noexcept {
+  for (const std::string& path : result.stale_figures) {
+    std::error_code ec;
+    fs::remove(path, ec);
+  }
+}
+
+namespace {
+
+/// The figures the report.md already in `dir` links ("(fig-NAME.png)"), present beside it,
+/// that `written` does not hold: an earlier report's, left unlinked by the new one.
+std::vector<std::string> stale_figures_in(const std::string& dir, const std::vector<std::string>& written) {
+  std::vector<std::string> stale;
+  const fs::path md = fs::path(dir) / "report.md";
+  std::error_code ec;
+  if (!fs::is_regular_file(md, ec)) return stale;
+  std::string text;
+  try {
+    text = read_file(md.string());
+  } catch (const Error&) {
+    return stale;
+  }
+  for (std::size_t at = text.find("(fig-"); at != std::string::npos; at = text.find("(fig-", at + 1)) {
+    const std::size_t end = text.find(".png)", at);
+    if (end == std::string::npos) break;
+    const std::string name = text.substr(at + 1, end + 4 - at - 1);
+    if (name.find_first_of("/\\()\n") != std::string::npos) continue;  // a plain name in the folder only
+    const std::string path = (fs::path(dir) / name).string();
+    if (std::find(written.begin(), written.end(), path) != written.end()) continue;
+    if (std::find(stale.begin(), stale.end(), path) != stale.end()) continue;
+    if (fs::is_regular_file(path, ec)) stale.push_back(path);
+  }
+  return stale;
+}
+
+}  // namespace
 
 ReportResult run_report(const ReportRequest& r, OutputSet& out) {
   r.validate();
@@ -928,8 +1023,9 @@ ReportResult run_report(const ReportRequest& r, OutputSet& out) {
   std::vector<Source> sources;
   if (params) {
     // A parameter file is its values: hashed here, whether or not it recorded its hash.
+    // Every kind the same way: a run made from another file (of any kind) is refused.
     Provenance p = provenance_from_json(params->doc);
-    if (!params->pi()) p.params_hash = params_hash(params->params);  // a PI: the hash it recorded
+    p.params_hash = params_hash(params->model);
     sources.push_back({params->path, p});
   }
   if (log && log->meta) sources.push_back({log->path, provenance_from_json(*log->meta)});
@@ -998,6 +1094,7 @@ ReportResult run_report(const ReportRequest& r, OutputSet& out) {
     out.add(path, std::string(reinterpret_cast<const char*>(f.png.data()), f.png.size()), "-o");
     result.figure_paths.push_back(path);
   }
+  result.stale_figures = stale_figures_in(r.output_dir, result.figure_paths);
   out.set(result.markdown_path, result.markdown);
   out.set(result.html_path, html);
   return result;

@@ -25,7 +25,8 @@ struct PiParams {
 
   /// The first bad field ("thresholds", "weights", "linear_gain", "offset", indexed as
   /// "weights[3]"): all finite, at least one operator, same lengths, r_i >= 0 strictly
-  /// increasing, w_i >= 0, g >= 0, g + sum w_i > 0; or nothing.
+  /// increasing, 0 <= w_i <= 1e12, 0 <= g <= 1e12, g + sum w_i in [1e-12, 1e12] (the backlash's
+  /// bound on m); or nothing.
   [[nodiscard]] CheckResult check() const;
   void validate(const std::string& where = "") const;  //!< throws check()'s problem
 

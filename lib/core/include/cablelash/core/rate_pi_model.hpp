@@ -12,6 +12,8 @@
 //
 // Units: r_i, v in the input's unit; beta [-]; s [input unit/s]; window_s, dt [s].
 #include <cstddef>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -47,17 +49,42 @@ inline constexpr RateSource kDefaultRateSource = RateSource::desired;
 [[nodiscard]] RateSource parse_rate_source(const std::string& name);
 [[nodiscard]] std::string to_string(RateSource source);
 
-/// Samples in the rate's window at sample period dt: max(1, round(window_s / dt)).
+/// The most samples a rate window may hold (80 MB of inputs a state).
+inline constexpr std::size_t kMaxRateWindowSamples = 10'000'000;
+
+/// Samples in the rate's window at sample period dt: max(1, round(window_s / dt)), at most
+/// kMaxRateWindowSamples.
 [[nodiscard]] std::size_t rate_window_samples(double window_s, double sample_period_s);
+
+/// The window against the sample period, before any work: "sample_period_s" (finite,
+/// > 0), "rate_window_s" (at least half a sample period: round(window_s / dt) >= 1; at most
+/// kMaxRateWindowSamples samples); or nothing.
+[[nodiscard]] CheckResult check_rate_window(double window_s, double sample_period_s);
+
+/// The one sample period a rate PI runs at over the times `t` [s]: their mean interval,
+/// after checking that the samples are uniform enough for one period to stand for them
+/// (the window is a count of samples). DataError "<what>: ..." when there are fewer than
+/// two samples, or when the mean interval is over twice the median one (a time gap holds
+/// most of the span: one gap of 5000 s in a 2 ms log made the period 145 s and every
+/// window one sample), naming the largest gap and where it is.
+[[nodiscard]] double rate_sample_period_s(std::span<const double> t, std::string_view what);
+
+/// The checks every command makes before it runs the rate PI `p` over samples at times `t`
+/// [s], in one place: rate_sample_period_s (uniform samples), then the window against the
+/// samples' span (a window longer than `t` spans never measures a rate) and against the
+/// period (check_rate_window). Returns the period [s]; DataError "<what>: rate_window_s ...".
+[[nodiscard]] double rate_period_over(const RatePiParams& p, std::span<const double> t, std::string_view what);
 
 class RatePiModel final : public HysteresisModel {
  public:
-  /// Validates `params` and `sample_period_s` (finite, > 0) (FieldError naming the field).
+  /// Validates `params`, `sample_period_s` (finite, > 0) and the window against it
+  /// (check_rate_window) (FieldError naming the field).
   RatePiModel(RatePiParams params, double sample_period_s);
 
   [[nodiscard]] std::string_view kind() const noexcept override { return "pi"; }
   /// The classical PI's start at zero rate (PiModel::start); the window filled with v0.
-  /// memory = z_0 .. z_{n-1}, then the last W + 1 inputs, oldest first.
+  /// memory = z_0 .. z_{n-1}, then the last W + 1 inputs as a ring, then the index in the
+  /// ring of the oldest of them.
   [[nodiscard]] HysteresisState start(double v0, double u0) const override;
   double step(HysteresisState& state, double v) const override;
   [[nodiscard]] std::vector<double> apply(const std::vector<double>& v, HysteresisState& state) const override;

@@ -27,8 +27,14 @@ struct CablePlantCheck {
   std::string input_unit = "deg";    //!< the params' input unit
   std::string output_unit = "deg";   //!< the params' output unit
   BacklashParams cable;              //!< the cable's B [deg/deg, deg]
+  /// The cable's B with its pretension relaxed (cable_backlash_relaxed_deg): a
+  /// viscoelastic cable's band moves from `cable` to this one along a run.
+  BacklashParams cable_relaxed;
+  bool viscoelastic = false;         //!< the scenario's cable relaxes (its band is a range)
   double slope_difference = 0.0;     //!< [-] |slope - m_cable| / m_cable
-  double width_difference = 0.0;     //!< [-] |width - width_cable| / width_cable
+  /// [-] |width - width_cable| / width_cable; for a viscoelastic cable, 0 inside the range
+  /// [relaxed width, start width], else the distance to its nearer end over that end.
+  double width_difference = 0.0;
 
   /// The cable works in degrees of motor and output angle: params in other units are not
   /// its backlash whatever their numbers.

@@ -32,8 +32,19 @@ struct ServoRun {
   std::vector<std::uint8_t> saturated;  //!< 1 where the rate or acceleration limit held it back
 };
 
+/// The most RK4 steps one servo run may take (about 2 s of work): checked before it starts.
+inline constexpr double kMaxServoSteps = 1e8;
+
+/// [s] the RK4 step the servo takes at most: 1/(40 p), p its fastest pole.
+[[nodiscard]] double servo_step_s(const ServoParams& servo);
+/// Before any work: FieldError "servo" naming the steps, the span and the largest interval
+/// when sum_k ceil(dt_k / servo_step_s) over `t` exceeds kMaxServoSteps.
+void require_servo_work(const ServoParams& servo, const std::vector<double>& t);
+
 /// The servo over `command` at times `t` (strictly increasing), from rest at command[0];
-/// each interval in RK4 steps of at most 1/(40 wn) (a hundredth of the period and less).
+/// each interval in RK4 steps of at most 1/(40 p), p the fastest pole (wn, or
+/// wn (zeta + sqrt(zeta^2 - 1)) overdamped). FieldError "servo" when the steps over all
+/// intervals would exceed kMaxServoSteps.
 [[nodiscard]] ServoRun simulate_servo(const ServoParams& servo, const std::vector<double>& t,
                                       const std::vector<double>& command);
 

@@ -51,6 +51,10 @@ class SweepSummarizer {
   std::map<long, SweepRow> best_per_lambda_;
   std::vector<SweepRow> baselines_;  // in run order
   std::map<std::pair<double, std::size_t>, SweepRow> ranked_;  // (objective, run): the keep_best best
+  // Whether every ok smooth grid point ran the same metrics, bit for bit (the first one's):
+  // then ζ and ω changed nothing (a PI with a linear term has no first play to smooth).
+  std::optional<EvaluationMetrics> first_smooth_;
+  bool smooth_all_same_ = true;
 };
 
 }  // namespace cablelash

@@ -14,6 +14,7 @@
 // "variant" is the classical one. A reader refuses a variant it does not take by name.
 #include <memory>
 #include <string>
+#include <span>
 #include <string_view>
 #include <variant>
 
@@ -72,6 +73,15 @@ struct ModelFile {
   /// The model for samples `sample_period_s` [s] apart (any kind; the rate variant's
   /// window is that many samples of this period).
   [[nodiscard]] std::shared_ptr<const HysteresisModel> model_at(double sample_period_s) const;
+  /// The model at zero rate (any kind; the rate variant's classical PI, whose slope and
+  /// loop width at zero rate are the rate model's): for slopes and widths, which need no
+  /// sample period (model_at(1.0) did, and refused a 0.05 s window as below half of 1 s).
+  [[nodiscard]] std::shared_ptr<const HysteresisModel> at_zero_rate() const;
+  /// The model run over samples at times `t` [s], the one way every command builds it from
+  /// a series: the rate variant at rate_sample_period_s(t, what) (uniform samples, else
+  /// DataError naming the gap), its window checked against that period and against the
+  /// samples' span ("rate_window_s" longer than `t` spans is never a measured rate).
+  [[nodiscard]] std::shared_ptr<const HysteresisModel> model_over(std::span<const double> t, std::string_view what) const;
 };
 
 /// The backlash or classical PI of `file` (the two kinds every model consumer takes);

@@ -22,4 +22,10 @@ namespace cablelash {
 /// band's centre with the output angle; it is not modelled here.
 [[nodiscard]] BacklashParams cable_backlash_deg(const CablePlantParams& plant);
 
+/// The same band with the pretension fully relaxed, T0 / (1 + visco_alpha) (the cable
+/// plant's T0_inf), reversals still at the instantaneous stiffness: where a viscoelastic
+/// cable's band ends up (polymer: 19.5 deg against 39.0 at the start; its bundled log's
+/// 240 s identify to 23.8, between). The start's band for an elastic cable.
+[[nodiscard]] BacklashParams cable_backlash_relaxed_deg(const CablePlantParams& plant);
+
 }  // namespace cablelash

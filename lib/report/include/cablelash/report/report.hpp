@@ -51,7 +51,14 @@ struct ReportResult {
   std::vector<std::string> figure_paths;
   std::vector<std::string> sections;     //!< the section titles written, in order
   std::string markdown;                  //!< what report.md holds
+  /// Figures an earlier report in the folder wrote (its report.md links them) that this one
+  /// does not: remove_stale_figures() takes them away after the commit.
+  std::vector<std::string> stale_figures;
 };
+
+/// After a successful commit: removes `result.stale_figures` (an earlier report's figures,
+/// which the new report.md no longer links). A file that cannot be removed is left.
+void remove_stale_figures(const ReportResult& result) noexcept;
 
 /// Declares the inputs, the folder and its files in `out` and checks them (before any
 /// work), reads the inputs (a bad input is an error naming the file), draws the figures
