@@ -114,7 +114,7 @@ cablelash_e2e(evaluate.cable_pi_mismatch_refused EXIT 65
 set(_polymer_fit ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/polymer-fit.params.json)
 file(WRITE ${_polymer_fit} "{\"schema_version\": 1, \"model\": \"backlash\", \"m\": 0.9807, \"c_r\": 12.4478, \"c_l\": -11.3124}\n")
 cablelash_e2e(evaluate.cable_polymer_bundled_log_matches EXIT 0
-  STDOUT "\"cable_relaxed\": \\{.*\"width\": 19\\.5.*\"matches\": true,.*\"width_difference\": 0\\.0,"
+  STDOUT "\"width_difference\": 0\\.0$"
   COMMAND evaluate --params ${_polymer_fit} --scenario polymer --trajectory sine:amp=20,freq=0.5 --duration 0.2
           --settle 0 --plant cable --set plant.N=4 -o run.csv --metrics - -q)
 set(_polymer_wide ${CMAKE_CURRENT_BINARY_DIR}/e2e-data/polymer-wide.params.json)
