@@ -33,3 +33,16 @@ add_test(NAME e2e.plot.cross_from_validate
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/plot_cross.sh $<TARGET_FILE:cablelash>
           ${CABLELASH_E2E_SCRATCH}/plot.cross_from_validate)
 set_tests_properties(e2e.plot.cross_from_validate PROPERTIES TIMEOUT 120 ENVIRONMENT "CABLELASH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Hand-edited cross matrices (issue 28): an rms below 0 or a string, a label past 256
+# characters (100,000 failed an OpenCV assertion, exit 70): refused naming the entry.
+set(_cross_dir ${CMAKE_CURRENT_BINARY_DIR}/e2e-data)
+file(WRITE ${_cross_dir}/cross-negative.json "{\"cross\": {\"fitted_on\": [\"a\", \"b\"], \"scored_on\": [\"a\", \"b\"], \"rms\": [[0.5, -1], [0.7, 0.4]], \"unit\": \"deg\"}}\n")
+file(WRITE ${_cross_dir}/cross-string.json "{\"cross\": {\"fitted_on\": [\"a\"], \"scored_on\": [\"a\"], \"rms\": [[\"x\"]], \"unit\": \"deg\"}}\n")
+string(REPEAT "a" 100000 _long_label)
+file(WRITE ${_cross_dir}/cross-long-label.json "{\"cross\": {\"fitted_on\": [\"${_long_label}\"], \"scored_on\": [\"a\"], \"rms\": [[0.5]], \"unit\": \"deg\"}}\n")
+cablelash_e2e(plot.cross_negative_rms_refused EXIT 65 STDERR "cross-negative.json: cross.rms\\[0\\]\\[1\\]: must be a finite number >= 0, got -1"
+  NO_FILE c.png COMMAND plot cross ${_cross_dir}/cross-negative.json -o c.png)
+cablelash_e2e(plot.cross_string_rms_refused EXIT 65 STDERR "cross-string.json: cross.rms\\[0\\]\\[0\\]: must be a number >= 0 or null"
+  NO_FILE c.png COMMAND plot cross ${_cross_dir}/cross-string.json -o c.png)
+cablelash_e2e(plot.cross_long_label_refused EXIT 65 STDERR "cross.fitted_on\\[0\\]: 100000 characters, at most 256"
+  NO_FILE c.png COMMAND plot cross ${_cross_dir}/cross-long-label.json -o c.png)
