@@ -223,6 +223,12 @@ foreach(_shard 0 1 2 3 4 5 6 7)
   set_tests_properties(corpus.run.${_shard} PROPERTIES TIMEOUT 600 LABELS corpus)
 endforeach()
 
+# The model x command matrix (issue 28, tests/corpus/models.sh): every model kind through
+# every command that reads params, with the hostile cases in general form.
+add_test(NAME corpus.models
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/models.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus-models)
+set_tests_properties(corpus.models PROPERTIES TIMEOUT 120 LABELS corpus)
+
 # The compensator's C ABI from a C program (C99, pedantic): only its header and
 # libcablelash_compensator, no C++ runtime of ours (issue 27).
 if(TARGET cablelash_compensator)
@@ -243,7 +249,7 @@ endif()
 # (build/Testing/Temporary/CTestCostData.txt). A new slow test: add its name here.
 set(CABLELASH_SLOW_TESTS
   e2e.demo.inside install.find_package e2e.report.answer e2e.model_plants.generated e2e.output_set_table
-  e2e.identify_units e2e.sweep.kill_and_resume e2e.report.browser)
+  e2e.identify_units e2e.sweep.kill_and_resume e2e.report.browser corpus.models)
 foreach(_shard 0 1 2 3 4 5 6 7)
   list(APPEND CABLELASH_SLOW_TESTS corpus.run.${_shard})
 endforeach()

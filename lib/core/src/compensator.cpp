@@ -68,7 +68,7 @@ Compensator::Compensator(const RatePiParams& params, const InverseOptions& optio
   pi_.emplace(params.pi);
   init_filter(period_);
   filtered_ = options_.kind == InverseKind::smooth && pi_->inverse_operator().play != 0.0;
-  state_.memory.resize(params.pi.thresholds.size() + rate_pi_->window_samples() + 1);
+  state_.memory.resize(rate_pi_->memory_size());
   scratch_a_.resize(std::max<std::size_t>(1, 2 * params.pi.thresholds.size()));
   scratch_b_.resize(scratch_a_.size());
   desired_.resize(rate_pi_->window_samples() + 1);
