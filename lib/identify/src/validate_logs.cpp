@@ -225,7 +225,7 @@ ValidateReport run_validate(const ValidateRequest& request) {
   const bool per_log = q.cross || report.params.rate_pi() != nullptr;
   std::vector<std::shared_ptr<const HysteresisModel>> models;
   if (q.cross)
-    for (std::size_t i = 0; i < n; ++i) models.push_back(report.fitted_models[i].model_at(mean_sample_period_s(series[i].t)));
+    for (std::size_t i = 0; i < n; ++i) models.push_back(report.fitted_models[i].model_over(series[i].t, series[i].source.file));
   else if (per_log)
     for (const LoggedSeries& l : series) models.push_back(report.params.model_over(l.t, l.source.file));
   else
@@ -246,7 +246,7 @@ ValidateReport run_validate(const ValidateRequest& request) {
           report.cross[i][j] = fixed ? report.logs[j].score.rms : report.logs[j].offset.rms;
           continue;
         }
-        const auto mi = report.fitted_models[i].model_at(mean_sample_period_s(series[j].t));
+        const auto mi = report.fitted_models[i].model_over(series[j].t, series[j].source.file);
         report.cross[i][j] = fixed ? score_model(*mi, series[j].t, series[j].v, series[j].u).rms
                                    : score_in_mode(*mi, series[j], offset_mode, report.logs[j].score.input.frequency_hz).rms;
       }
