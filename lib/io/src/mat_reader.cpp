@@ -25,6 +25,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "mat_reader.hpp"
+#include "matio_library.hpp"
 
 namespace cablelash::mat_internal {
 
@@ -73,10 +74,10 @@ std::string first_logged() {
 }
 
 struct MatCloser {
-  void operator()(mat_t* m) const noexcept { Mat_Close(m); }
+  void operator()(mat_t* m) const noexcept { matio_library("").close(m); }
 };
 struct VarFreer {
-  void operator()(matvar_t* v) const noexcept { Mat_VarFree(v); }
+  void operator()(matvar_t* v) const noexcept { matio_library("").var_free(v); }
 };
 using MatFile = std::unique_ptr<mat_t, MatCloser>;
 using MatVar = std::unique_ptr<matvar_t, VarFreer>;
@@ -127,8 +128,8 @@ struct VarInfo {
 /// An open MAT file with its variables listed, under matio_mutex.
 class MatReader {
  public:
-  explicit MatReader(const std::string& path) : path_(path), lock_(matio_mutex()) {
-    static const bool log_installed = (Mat_LogInitFunc("cablelash", &on_matio_log), true);
+  explicit MatReader(const std::string& path) : path_(path), lock_(matio_mutex()), matio_(matio_library(path)) {
+    static const bool log_installed = (matio_.log_init_func("cablelash", &on_matio_log), true);
     (void)log_installed;
     logged().clear();
     std::error_code ec;
@@ -143,11 +144,11 @@ class MatReader {
     if (got < 0 || !starts_like_mat(std::string_view(head, static_cast<std::size_t>(got))))
       throw DataError(path + ": not a MAT file (v5 or v7.3): its first 128 bytes are not a MAT header (save it "
                              "from MATLAB with save -v7 or -v7.3)");
-    file_.reset(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+    file_.reset(matio_.open(path.c_str(), MAT_ACC_RDONLY));
     if (!file_)
       throw DataError(path + ": malformed or truncated MAT file (its header is a MAT file's)" +
                       (logged().empty() ? std::string() : ": " + first_logged()));
-    while (MatVar v{Mat_VarReadNextInfo(file_.get())}) {
+    while (MatVar v{matio_.var_read_next_info(file_.get())}) {
       VarInfo info;
       info.name = v->name != nullptr ? v->name : "";
       info.cls = class_name(*v);
@@ -216,14 +217,14 @@ class MatReader {
 
   /// All values of numeric variable `var`, in MATLAB's column-major order, as doubles.
   std::vector<double> values(const VarInfo& var) {
-    MatVar v{Mat_VarRead(file_.get(), var.name.c_str())};
+    MatVar v{matio_.var_read(file_.get(), var.name.c_str())};
     fail_if_logged(var.name);
     if (!v || v->data == nullptr)
       throw DataError(path_ + ": variable \"" + quote_for_message(var.name) + "\" cannot be read (malformed file)");
     std::size_t n = 1;
     for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
     const auto value_bytes = static_cast<std::size_t>(v->data_size);
-    if (v->data_size <= 0 || value_bytes != Mat_SizeOfClass(v->class_type) || v->nbytes < n * value_bytes)
+    if (v->data_size <= 0 || value_bytes != matio_.size_of_class(v->class_type) || v->nbytes < n * value_bytes)
       throw DataError(path_ + ": variable \"" + quote_for_message(var.name) + "\" holds " +
                       std::to_string(v->nbytes) + " bytes, not the " + std::to_string(n) + " " + var.cls +
                       " values of its shape " + var.shape() + " (malformed file)");
@@ -305,6 +306,7 @@ class MatReader {
 
   std::string path_;
   std::lock_guard<std::mutex> lock_;
+  const MatioLibrary& matio_;
   MatFile file_;
   std::vector<VarInfo> vars_;
   std::vector<std::string> columns_;
