@@ -56,10 +56,14 @@ set_tests_properties(e2e.model_plants.generated PROPERTIES TIMEOUT 300)
 # --offset-observer (issue 25 item 4, tests/e2e/offset_observer.sh): on the catheter's
 # data_1_1 PI shifted by 3 deg, the observer removes the fixed inverse's -3 deg mean error;
 # bad specs and the adaptive combination refused in evaluate and sweep (exit 2).
-add_test(NAME e2e.offset_observer
+add_test(NAME e2e.offset_observer.catheter
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/offset_observer.sh $<TARGET_FILE:cablelash>
-          ${CABLELASH_E2E_SCRATCH}/offset_observer ${CABLELASH_SHARED_DIR} ${params})
-set_tests_properties(e2e.offset_observer PROPERTIES TIMEOUT 300 LABELS shared-data)
+          ${CABLELASH_E2E_SCRATCH}/offset_observer_catheter ${CABLELASH_SHARED_DIR} ${params} loop)
+set_tests_properties(e2e.offset_observer.catheter PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS shared-data)
+add_test(NAME e2e.offset_observer.refusals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/offset_observer.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/offset_observer_refusals ${CABLELASH_SHARED_DIR} ${params} checks)
+set_tests_properties(e2e.offset_observer.refusals PROPERTIES TIMEOUT 300)
 # --plant params: one plant for evaluate, and the spelling of the list.
 cablelash_e2e(evaluate.one_params_plant EXIT 2 STDERR "--plant: evaluate runs one plant; a list of params: plants is for sweep"
   NO_FILE run.csv

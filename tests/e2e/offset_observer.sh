@@ -6,19 +6,26 @@
 # (4 tau after the first 2 s, the plays' start wiped) is the unshifted plant's own, within
 # 3 exp(-3.9) = 0.06 deg (the filter's step response, update interval tau/10). Then the
 # spec's errors and the adaptive loop refused in both commands by one rule (exit 2).
-#   offset_observer.sh CABLELASH SCRATCH SHARED_DIR PARAMS   (the loop part skips without the data)
+#   offset_observer.sh CABLELASH SCRATCH SHARED_DIR PARAMS PART
+# PART: loop (the catheter loop; exit 77, a skip, without the data: ctest label shared-data)
+# or checks (the refusals and the sweep's settings: no data needed).
 set -u
 bin=$1
 scratch=$2
 shared=${CABLELASH_SHARED_DIR:-$3}
 params=$4
+part=$5
 rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 2
 failures=0
 fail() { echo "offset_observer: $*" >&2; failures=$((failures + 1)); }
 run() { "$bin" "$@" || { echo "offset_observer: exit $? from: cablelash $*" >&2; exit 1; }; }
 a="$shared/data/tendon-catheter/data_1_1.csv"
 b="$shared/data/tendon-catheter/data_1_5.csv"
-if [ -f "$a" ] && [ -f "$b" ]; then
+if [ "$part" = loop ]; then
+  if ! [ -f "$a" ] || ! [ -f "$b" ]; then
+    echo "offset_observer: skip: $a or $b not present"
+    exit 77
+  fi
   run identify "$a" --input-col "Tendon Disp." --output-col "Angle x" --input-units mm --model pi -o pi.json 2>/dev/null
   python3 -c "import json; d = json.load(open('pi.json')); d['offset'] += 3.0; json.dump(d, open('pi_shift3.json', 'w'))"
   loop=(--params pi.json --servo bandwidth=20 --desired "$b" --time-col Time --value-col "Angle x" --settle 6
@@ -42,8 +49,9 @@ assert abs(obs - own) <= 3.0 * math.exp(-3.9), "the observer's mean error is not
 assert m["offset_observer"]["tau_s"] == 1.0 and abs(m["offset_observer"]["final_estimate"] - 3.0) < 0.06
 assert "offset_observer" not in json.load(open("fixed.csv.metrics.json"))
 PY
-else
-  echo "skip the loop: $a or $b not present"
+  [ $failures -eq 0 ] || { echo "offset_observer: $failures failure(s)" >&2; exit 1; }
+  echo "offset_observer: the loop ok"
+  exit 0
 fi
 # The spec's errors, both commands, exit 2 naming the flag.
 quick=(--params "$params" --trajectory sine:amp=10,freq=0.5 --duration 3 --settle 1 -q)
