@@ -44,8 +44,11 @@ cablelash_unit_tests(core LINKS cablelash::core SOURCES
   core/test_inverse.cpp core/test_trajectory.cpp core/test_series.cpp core/test_fields.cpp
   core/test_provenance.cpp core/test_compensator.cpp)
 # Compensator::step allocates nothing: its own executable, since it replaces operator new
-# and malloc for the whole process.
-cablelash_unit_tests(core_alloc LINKS cablelash::core SOURCES core/test_compensator_alloc.cpp)
+# and malloc for the whole process. Not in the sanitizer build: ASan brings its own
+# allocator, which a replaced malloc bypasses (its free would then see foreign memory).
+if(NOT CABLELASH_SANITIZE)
+  cablelash_unit_tests(core_alloc LINKS cablelash::core SOURCES core/test_compensator_alloc.cpp)
+endif()
 if(CABLELASH_MODULE_io)
   cablelash_unit_tests(io SHARED_DATA "CsvReader.ReadsTheMeasuredCatheterLog:LoadCompensator.StepsEqualCompensateBitForBitOnTheMeasuredLogsAngle" LINKS cablelash::io SOURCES
     io/test_file_io.cpp io/test_csv_writer.cpp io/test_json_reader.cpp io/test_params_io.cpp io/test_csv_reader.cpp
