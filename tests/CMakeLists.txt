@@ -239,7 +239,9 @@ if(TARGET cablelash_compensator)
   add_executable(cablelash_capi_test capi/test_compensator.c)
   set_target_properties(cablelash_capi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(cablelash_capi_test PRIVATE -Wall -Wextra -pedantic -Werror)
-  target_link_libraries(cablelash_capi_test PRIVATE cablelash_compensator m)
+  # cablelash_sanitizers: empty but in the sanitizer build, where the library needs the ASan
+  # runtime loaded first (it is linked into the program then).
+  target_link_libraries(cablelash_capi_test PRIVATE cablelash_compensator cablelash_sanitizers m)
   add_test(NAME capi.compensator COMMAND cablelash_capi_test)
   set_tests_properties(capi.compensator PROPERTIES LABELS capi TIMEOUT 60)
 endif()

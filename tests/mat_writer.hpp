@@ -77,7 +77,8 @@ class MatWriter {
   /// sparse v7.3).
   void sparse(const std::string& name, std::size_t n) {
     std::size_t dims[2] = {n, 1};
-    // Mat_VarFree frees ir, jc and data of the shallow copy Mat_VarCreate makes: malloc'd.
+    // Mat_VarCreate copies ir, jc and data (LeakSanitizer: Mat_VarFree never freed these),
+    // so they are freed here after the write.
     mat_sparse_t sp{};
     sp.nzmax = 1;
     sp.nir = 1;
@@ -91,7 +92,11 @@ class MatWriter {
     sp.jc[1] = 1;
     *value = 1.0;
     sp.data = value;
-    write(Mat_VarCreate(name.c_str(), MAT_C_SPARSE, MAT_T_DOUBLE, 2, dims, &sp, 0));
+    matvar_t* v = Mat_VarCreate(name.c_str(), MAT_C_SPARSE, MAT_T_DOUBLE, 2, dims, &sp, 0);
+    std::free(sp.ir);
+    std::free(sp.jc);
+    std::free(value);
+    write(v);
   }
 
  private:
