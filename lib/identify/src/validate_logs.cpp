@@ -49,6 +49,16 @@ nlohmann::json window_json(const IdentifyRequest& r) {
           {"to_s", r.to_s ? nlohmann::json(*r.to_s) : nlohmann::json(nullptr)}};
 }
 
+/// What every validate document starts with (scores of a params file, --cross, --leave-one-out).
+nlohmann::json validate_document(const std::string& iu, const std::string& ou, const IdentifyRequest& read) {
+  return {{"schema_version", 1},
+          {"tool", "cablelash validate"},
+          {"version", kVersion},
+          {"units", {{"input", iu}, {"output", ou}, {"rms", ou}, {"max", ou}, {"time", "s"}}},
+          {"window", window_json(read)},
+          {"start", "each log's own first output"}};
+}
+
 
 /// The model's score in an offset mode (simulated from the log's first output, as today).
 OffsetScore score_in_mode(const HysteresisModel& model, const LoggedSeries& l, const OffsetMode& mode,
@@ -92,13 +102,8 @@ ValidateReport& leave_one_out_validation(const ValidateRequest& q, const Identif
     rows.push_back(e);
   }
   nlohmann::json& doc = report.document;
-  doc = {{"schema_version", 1},
-         {"tool", "cablelash validate"},
-         {"version", kVersion},
-         {"units", {{"input", iu}, {"output", ou}, {"rms", ou}, {"max", ou}, {"time", "s"}}},
-         {"window", window_json(read)},
-         {"start", "each log's own first output"},
-         {"leave_one_out", {{"model", spec.describe()},
+  doc = validate_document(iu, ou, read);
+  doc["leave_one_out"] = nlohmann::json{{"model", spec.describe()},
                             {"fit", "one shape for the other logs, each its own offset (identify --joint --model " +
                                         spec.describe() + "); scored at their mean offset"},
                             {"offset", mode.describe()},
@@ -106,7 +111,7 @@ ValidateReport& leave_one_out_validation(const ValidateRequest& q, const Identif
                             {"mean_rms", report.mean_rms},
                             {"worst_rms", report.worst_rms},
                             {"worst_log", q.logs[worst]},
-                            {"unit", ou}}}};
+                            {"unit", ou}};
   doc["provenance"] = provenance_to_json({"", "", ""});
   std::string& csv = report.table_csv;
   csv = "# " + provenance_comment(doc["provenance"]) + "\n# cablelash validate --leave-one-out: the joint " +
@@ -275,13 +280,8 @@ ValidateReport run_validate(const ValidateRequest& request) {
     logs.push_back(e);
   }
   nlohmann::json& doc = report.document;
-  doc = {{"schema_version", 1},
-         {"tool", "cablelash validate"},
-         {"version", kVersion},
-         {"units", {{"input", iu}, {"output", ou}, {"rms", ou}, {"max", ou}, {"time", "s"}}},
-         {"window", window_json(read)},
-         {"start", "each log's own first output"},
-         {"logs", logs}};
+  doc = validate_document(iu, ou, read);
+  doc["logs"] = logs;
   // What made the files (issue 18): the command and, scoring a params file, its hash.
   doc["provenance"] = provenance_to_json({q.cross ? "" : params_hash(report.params), "", ""});
   std::string& csv = report.table_csv;
