@@ -127,8 +127,14 @@ target_compile_options(cablelash_warnings INTERFACE
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 add_library(cablelash_sanitizers INTERFACE)
+# The sanitizer build's optimisation, after the build type's flags (the last -O and -g win):
+# GCC's instrumentation of inlined Eigen/Ceres code is most of that build's time, and -Og
+# compiled lib/eval/src/adaptive.cpp in 35 s where RelWithDebInfo's -O2 -g took 81 s (idle,
+# one TU); -g1 keeps the line tables the sanitizers' reports print. Empty: the build type's.
+set(CABLELASH_SANITIZE_OPT "-Og;-g1" CACHE STRING "Optimisation flags of the sanitizer build")
 if(CABLELASH_SANITIZE)
   target_compile_options(cablelash_sanitizers INTERFACE
+    $<BUILD_INTERFACE:${CABLELASH_SANITIZE_OPT}>
     $<BUILD_INTERFACE:-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer>
     $<$<BOOL:${CABLELASH_FUZZ}>:$<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>>
     # GCC's -Wmaybe-uninitialized gives false positives under -fsanitize (inside

@@ -144,9 +144,15 @@ set(_deep_forbidden /usr/include/sundials /usr/include/cvode /usr/include/nvecto
 string(REPLACE ";" "\\;" _deep_modules "${_deep_modules}")
 string(REPLACE ";" "\\;" _deep_hide "${_deep_hide}")
 string(REPLACE ";" "\\;" _deep_forbidden "${_deep_forbidden}")
+# Its tree is a sibling of this build folder (build/ -> build-identify_without_sundials/), so
+# every compile line, relative to the repository as ccache's CCACHE_BASEDIR makes it, is the
+# main build's: the objects both builds share come from ccache (the partial configure's own
+# compile lines are the same; a header of a hidden package read would still show in
+# `ninja -t deps`, which ccache reproduces). Measured idle: 344 s cold, about a minute warm.
 add_test(NAME modules.identify_without_sundials
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${_mod_work}/build-identify_without_sundials
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}-identify_without_sundials
     -DMODULES=${_deep_modules} -DHIDE=${_deep_hide} -DFORBIDDEN=${_deep_forbidden}
     -DGENERATOR=Ninja "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
     -P ${_mod_dir}/run.cmake)
-set_tests_properties(modules.identify_without_sundials PROPERTIES TIMEOUT 1500 LABELS "modules;deep;slow")
+set_tests_properties(modules.identify_without_sundials PROPERTIES TIMEOUT 1500 LABELS "modules;deep;slow"
+  ENVIRONMENT "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}")

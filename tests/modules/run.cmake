@@ -72,3 +72,5 @@ endforeach()
 step(ctest --test-dir ${WORK_DIR} -j2 --output-on-failure)
 string(REGEX MATCH "[0-9]+% tests passed[^\n]*" passed "${step_output}")
 message(STATUS "${MODULES} built alone: ${passed}")
+# A passing tree is not kept (it is a sibling of the build folder, not inside it).
+file(REMOVE_RECURSE ${WORK_DIR})
