@@ -91,12 +91,18 @@ TEST(Compensator, FixedPeriodStepsEqualTheBatchBitForBitForEveryModelAndInverse)
   // against the batch's per-step one, cached from t_1 - t_0: t_k = k / rate makes
   // t_1 - t_0 = 1 / rate exactly, and later steps within 1e-9 of it reuse it, so the two
   // are the same numbers. zhou divides by each step's t_k - t_{k-1}, which differs from
-  // 1 / rate in its last bits: it is checked with per-step dt below.
-  for (const double rate : {100.0, 1000.0})
+  // 1 / rate in its last bits: the fixed-period compensator forms the same differences of
+  // k / rate. 99 Hz: 1 / (1 / 99) is not 99 in double, the rate is still found.
+  for (const double rate : {99.0, 100.0, 1000.0})
     for (const Case& c : kTrajectories) {
       const SampledTrajectory s = sample_trajectory(parse_trajectory(c.spec), rate, c.duration_s);
       const double h = 1.0 / rate;
       const std::string where = std::string(c.spec) + " at " + std::to_string(rate) + " Hz, ";
+      {
+        const InverseOptions o = options(InverseKind::zhou);
+        expect_same_bits(stepped(Compensator(kBacklash, o, h), s.value, batch_start(s.value, o.dead_band)),
+                         compute_inverse(kBacklash, s.t, s.value, o).v, where + "zhou backlash");
+      }
       for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::smooth}) {
         const InverseOptions o = options(kind);
         const std::string w = where + to_string(kind);
@@ -188,6 +194,27 @@ TEST(Compensator, ASampleItCannotUseKeepsTheLastCommandAndIsCounted) {
   // Per-step dt without a dt: the fixed-period step has no period to use.
   EXPECT_EQ(c.step(3.0), c.command());
   EXPECT_EQ(c.rejected_samples(), 5u);
+}
+
+TEST(Compensator, ZhouAtAFixedPeriodDividesByTheTimeSinceTheLastAppliedSample) {
+  // The k-th step since reset is the sample at k / rate; a rejected sample's period still
+  // passes, so the next rate is its difference over two periods (the hand-written weight).
+  const InverseOptions o = options(InverseKind::zhou);
+  Compensator c(kBacklash, o, 1.0 / 1000.0);
+  c.reset(0.0);
+  const auto expected = [&](double d, double dt, double u) {
+    const double chi = 0.5 * (1.0 + std::tanh(o.k * (d / dt)));
+    return u / kBacklash.m + (chi * kBacklash.c_r + (1.0 - chi) * kBacklash.c_l);  // the step's order
+  };
+  EXPECT_EQ(c.step(0.01), expected(0.01, 1.0 / 1000.0, 0.01));                 // t_0 - t_{-1} = 1 / rate
+  EXPECT_EQ(c.step(0.03), expected(0.03 - 0.01, 1.0 / 1000.0 - 0.0, 0.03));    // t_1 - t_0
+  EXPECT_EQ(c.step(std::nan("")), c.command());                                // t_2: not applied
+  EXPECT_EQ(c.step(0.02), expected(0.02 - 0.03, 3.0 / 1000.0 - 1.0 / 1000.0, 0.02));  // t_3 - t_1
+  EXPECT_EQ(c.step(0.05), expected(0.05 - 0.02, 4.0 / 1000.0 - 3.0 / 1000.0, 0.05));  // t_4 - t_3
+  EXPECT_EQ(c.rejected_samples(), 1u);
+  // reset starts the sample times again at 0.
+  c.reset(0.0);
+  EXPECT_EQ(c.step(0.01), expected(0.01, 1.0 / 1000.0, 0.01));
 }
 
 TEST(Compensator, ResetStartsAgainBitForBit) {

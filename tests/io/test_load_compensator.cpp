@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -62,16 +64,16 @@ InverseOptions inverse(InverseKind kind) {
 }
 
 /// compensate's v for `request` against the loaded compensator stepped by a controller
-/// loop over the same samples: fixed period `h` (0: each sample's dt, the forward one first).
-void expect_compensate_bits(CompensateRequest request, double h, const std::string& what) {
+/// loop over the same samples: fixed period `h` (0: each sample's dt, the forward one first;
+/// a rate PI's window then counts samples of `model_period_s`).
+void expect_compensate_bits(CompensateRequest request, double h, double model_period_s, const std::string& what) {
   const CompensateReport report = compensate_in_memory(request);
   const std::vector<double>& t = report.columns[0].values;
   const std::vector<double>& u = report.columns[1].values;
   CompensatorSettings s;
   s.inverse = request.inverse;
   s.sample_period_s = h;
-  // compensate builds a rate PI at the desired samples' mean period.
-  s.model_period_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  s.model_period_s = model_period_s;
   Compensator c = load_compensator(request.params_file, s);
   if (c.model() == CompensatorModel::backlash)
     c.reset(batch_start(u, request.inverse.dead_band));  // compensate's look-ahead at its first sample
@@ -85,6 +87,31 @@ void expect_compensate_bits(CompensateRequest request, double h, const std::stri
   }
 }
 
+/// Every model (the three files) x every inverse it takes (zhou is the backlash's), at the
+/// fixed period 1 / rate and with each sample's dt: compensate's bits. `rate` 0: the
+/// samples' own (uneven) times, with dt only (a rate PI at their mean period, compensate's).
+void expect_matrix(const std::vector<std::string>& files, double rate, const std::function<void(CompensateRequest&)>& desired,
+                   const std::string& what) {
+  for (const std::string& file : files)
+    for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::zhou, InverseKind::smooth}) {
+      if (kind == InverseKind::zhou && file.find("pi") != std::string::npos) continue;
+      CompensateRequest r;
+      desired(r);
+      r.params_file = file;
+      r.inverse = inverse(kind);
+      r.output = "";
+      const std::string w = what + " " + file + " " + to_string(kind);
+      if (rate > 0.0) {
+        // A series sampled at k / rate: compensate's rate PI is at 1 / rate exactly.
+        expect_compensate_bits(r, 1.0 / rate, 0.0, w + " fixed period");
+        expect_compensate_bits(r, 0.0, 1.0 / rate, w + " per-step dt");
+      } else {
+        const std::vector<double>& t = *r.desired_t;
+        expect_compensate_bits(r, 0.0, (t.back() - t.front()) / static_cast<double>(t.size() - 1), w + " per-step dt");
+      }
+    }
+}
+
 }  // namespace
 
 TEST(LoadCompensator, StepsEqualCompensateBitForBitOnTheReadmesTrajectories) {
@@ -92,41 +119,45 @@ TEST(LoadCompensator, StepsEqualCompensateBitForBitOnTheReadmesTrajectories) {
   for (const double rate : {100.0, 1000.0})
     for (const char* spec : {"sine:amp=10,freq=0.1", "sine:amp=20,freq=0.1,offset=60",
                              "sine:amp=45,freq=0.05+trapezoid:amp=135,start=4,end=9,ramp=2"})
-      for (const std::string& file : files)
-        for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::zhou, InverseKind::smooth}) {
-          if (kind == InverseKind::zhou && file.find("pi") != std::string::npos) continue;
-          CompensateRequest r;
+      // 8.04 s: the mean of the rounded differences of k / rate, t_{n-1} / (n - 1), is not
+      // 1 / rate at either rate (the rate PI's period must still be 1 / rate).
+      for (const double duration : {12.0, 8.04}) {
+        if (duration == 8.04) {
+          const SampledTrajectory s = sample_trajectory(parse_trajectory(spec), rate, duration);
+          ASSERT_NE(s.t.back() / static_cast<double>(s.t.size() - 1), 1.0 / rate);
+        }
+        expect_matrix(files, rate, [&](CompensateRequest& r) {
           r.trajectory = spec;
           r.rate_hz = rate;
-          r.duration_s = 12.0;
-          r.params_file = file;
-          r.inverse = inverse(kind);
-          r.output = "";
-          const std::string what = std::string(spec) + " " + std::to_string(rate) + " Hz " + file + " " + to_string(kind);
-          // zhou's rate divides by each step: its fixed-period twin differs in the last bits
-          // (compensator.hpp), so zhou is checked with the samples' own dt.
-          if (kind != InverseKind::zhou) expect_compensate_bits(r, 1.0 / rate, what + " fixed period");
-          expect_compensate_bits(r, 0.0, what + " per-step dt");
-        }
+          r.duration_s = duration;
+        }, std::string(spec) + " " + std::to_string(rate) + " Hz " + std::to_string(duration) + " s");
+      }
 }
 
 TEST(LoadCompensator, StepsEqualCompensateBitForBitOnTheMeasuredLogsAngle) {
   const std::string log = cablelash::testing::shared_file("data/tendon-catheter/data_1_1.csv");
   CABLELASH_SKIP_WITHOUT(log);
-  // The measured angle as the desired output, at the log's own (uneven) times.
   const CsvTable table = CsvInput(log).read({ColumnSelector::parse("Time"), ColumnSelector::parse("Angle x")});
   const std::vector<std::string> files = params_files();
-  for (const std::string& file : files)
-    for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::zhou, InverseKind::smooth}) {
-      if (kind == InverseKind::zhou && file.find("pi") != std::string::npos) continue;
-      CompensateRequest r;
-      r.desired_t = table.columns[0];
-      r.desired_u = table.columns[1];
-      r.params_file = file;
-      r.inverse = inverse(kind);
-      r.output = "";
-      expect_compensate_bits(r, 0.0, file + " " + to_string(kind) + " on data_1_1.csv");
-    }
+  // The measured angle as the desired output at the log's own (uneven) times.
+  expect_matrix(files, 0.0, [&](CompensateRequest& r) {
+    r.desired_t = table.columns[0];
+    r.desired_u = table.columns[1];
+  }, "data_1_1.csv Angle x at its own times");
+  // The same samples as a controller at 100 Hz and 1 kHz gets them: at t_k = k / rate,
+  // the log's first n, n the longest for which t_{n-1} / (n - 1) is not 1 / rate (34060
+  // at 100 Hz, 34045 at 1 kHz of its 34061: the rate PI's period must be 1 / rate).
+  for (const auto& [rate, n] : {std::pair{100.0, std::size_t{34060}}, std::pair{1000.0, std::size_t{34045}}}) {
+    ASSERT_GE(table.columns[1].size(), n);
+    std::vector<double> t(n);
+    for (std::size_t k = 0; k < n; ++k) t[k] = static_cast<double>(k) / rate;
+    ASSERT_NE(t.back() / static_cast<double>(n - 1), 1.0 / rate);
+    const std::vector<double> u(table.columns[1].begin(), table.columns[1].begin() + static_cast<std::ptrdiff_t>(n));
+    expect_matrix(files, rate, [&](CompensateRequest& r) {
+      r.desired_t = t;
+      r.desired_u = u;
+    }, "data_1_1.csv Angle x at " + std::to_string(rate) + " Hz");
+  }
 }
 
 TEST(LoadCompensator, RefusesWhatCompensateRefusesWithItsMessages) {

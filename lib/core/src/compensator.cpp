@@ -24,6 +24,21 @@ double checked_period(double sample_period_s) {
 
 }  // namespace
 
+double sample_times_rate(double sample_period_s) noexcept {
+  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s)) return 0.0;
+  const double r = std::nearbyint(1.0 / sample_period_s);
+  return r >= 1.0 && 1.0 / r == sample_period_s ? r : 1.0 / sample_period_s;
+}
+
+double uniform_rate_hz(const std::vector<double>& t) noexcept {
+  if (t.size() < 2 || t.front() != 0.0 || !(t.back() > 0.0)) return 0.0;
+  const double r = std::nearbyint(static_cast<double>(t.size() - 1) / t.back());
+  if (!(r >= 1.0) || !std::isfinite(r)) return 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] != static_cast<double>(k) / r) return 0.0;
+  return r;
+}
+
 void Compensator::init_filter(double sample_period_s) {
   if (options_.kind != InverseKind::smooth) return;
   if (sample_period_s > 0.0)
@@ -34,7 +49,8 @@ void Compensator::init_filter(double sample_period_s) {
 }
 
 Compensator::Compensator(const BacklashParams& params, const InverseOptions& options, double sample_period_s)
-    : model_(CompensatorModel::backlash), options_(options), period_(checked_period(sample_period_s)), backlash_(params) {
+    : model_(CompensatorModel::backlash), options_(options), period_(checked_period(sample_period_s)),
+      rate_(cablelash::sample_times_rate(period_)), backlash_(params) {
   params.validate("inverse parameters");
   options.validate();
   init_filter(period_);
@@ -43,7 +59,8 @@ Compensator::Compensator(const BacklashParams& params, const InverseOptions& opt
 }
 
 Compensator::Compensator(const PiParams& params, const InverseOptions& options, double sample_period_s)
-    : model_(CompensatorModel::pi), options_(options), period_(checked_period(sample_period_s)) {
+    : model_(CompensatorModel::pi), options_(options), period_(checked_period(sample_period_s)),
+      rate_(cablelash::sample_times_rate(period_)) {
   options.validate();
   if (options.kind == InverseKind::zhou) refuse_zhou();
   pi_.emplace(params);
@@ -57,7 +74,8 @@ Compensator::Compensator(const PiParams& params, const InverseOptions& options, 
 
 Compensator::Compensator(const RatePiParams& params, const InverseOptions& options, double sample_period_s,
                          RateSource rate_from, double model_period_s)
-    : model_(CompensatorModel::rate_pi), options_(options), period_(checked_period(sample_period_s)), rate_from_(rate_from) {
+    : model_(CompensatorModel::rate_pi), options_(options), period_(checked_period(sample_period_s)),
+      rate_(cablelash::sample_times_rate(period_)), rate_from_(rate_from) {
   options.validate();
   if (options.kind == InverseKind::zhou) refuse_zhou();
   const double model_period = model_period_s > 0.0 ? model_period_s : period_;
@@ -78,6 +96,8 @@ Compensator::Compensator(const RatePiParams& params, const InverseOptions& optio
 void Compensator::reset(const CompensatorStart& start) noexcept {
   first_ = true;
   first_difference_ = start.first_difference;
+  ticks_ = 0;
+  t_applied_ = rate_ > 0.0 ? -(1.0 / rate_) : 0.0;  // t_{-1}: the first step's dt is t_0 - t_{-1} = 1 / rate
   before_ = start.u_d;
   u_s_ = u_s_f_ = 0.0;
   chi_r_ = 0.5;
@@ -108,6 +128,16 @@ void Compensator::reset(const CompensatorStart& start) noexcept {
       break;
     }
   }
+}
+
+double Compensator::step(double u_d) noexcept {
+  // Only zhou divides by the step; the filter keeps the period's matrix exponential.
+  if (options_.kind != InverseKind::zhou || !(period_ > 0.0)) return step(u_d, period_);
+  const double t = static_cast<double>(ticks_++) / rate_;  // [s] exact in the count up to 2^53 samples
+  const std::size_t rejected = rejected_;
+  const double v = step(u_d, t - t_applied_);
+  if (rejected_ == rejected) t_applied_ = t;  // a rejected sample's time passes; the next divides by both periods
+  return v;
 }
 
 double Compensator::step(double u_d, double dt_s) noexcept {

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "cablelash/core/budget.hpp"
+#include "cablelash/core/compensator.hpp"
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/pi_inverse.hpp"
 #include "cablelash/core/rate_pi_model.hpp"
@@ -31,6 +32,7 @@ struct Desired {
   std::vector<double> t;  // [s]
   std::vector<double> u_d;
   std::string source;
+  double rate_hz = 0.0;  //!< [Hz] a trajectory's rate: its times are exactly k / rate_hz
 };
 
 Desired load_desired(const CompensateRequest& r) {
@@ -82,6 +84,7 @@ Desired load_desired(const CompensateRequest& r) {
   d.t = std::move(s.t);
   d.u_d = std::move(s.value);
   d.source = "trajectory " + r.trajectory;
+  d.rate_hz = r.rate_hz;
   return d;
 }
 
@@ -169,7 +172,12 @@ CompensateReport compensate_pi(const CompensateRequest& request, const ModelFile
 CompensateReport compensate_rate_pi(const CompensateRequest& request, const ModelFile& file, const Desired& d) {
   const InverseOptions& o = request.inverse;
   const RatePiParams& p = *file.rate_pi();
-  const double dt = rate_period_over(p, d.t, "the desired samples");  // [s]
+  // A series sampled at k / R (a trajectory at --rate, a log written with those times) has
+  // the period 1 / R exactly: the mean of its rounded differences can be off in the last
+  // bit, and then the model would depend on the series' length. The fixed-period
+  // Compensator builds its model at 1 / R too, so the two are one by construction.
+  double dt = rate_period_over(p, d.t, "the desired samples");  // [s] the checks; the mean period
+  if (const double rate = d.rate_hz > 0.0 ? d.rate_hz : uniform_rate_hz(d.t); rate > 0.0) dt = 1.0 / rate;
   const RatePiModel model(p, dt);
   if (d.t.size() >= 2)
     if (auto problem = smooth_pole_problem(o, 1.0 / dt, "the desired samples")) throw FieldError(*problem);

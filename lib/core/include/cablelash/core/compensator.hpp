@@ -22,7 +22,9 @@
 // - backlash: the direction at a sample is the sign of u_d - the previous u_d (dead band
 //   counts as still); the offset u_s holds the last side (c_r up, c_l down) and starts on
 //   the side CompensatorStart::direction names (the band's centre when 0). zhou's rate is
-//   that difference over the step's dt. The smooth filter starts at rest at the first
+//   that difference over the step's dt; at a fixed period that dt is the difference of the
+//   sample times t_k = k / rate since the reset (sample_times_rate), as compensate divides by
+//   the differences of its times, so a uniform series gives its bits. The smooth filter starts at rest at the first
 //   step's u_s and thereafter advances over each dt with the previous u_s held.
 // - PI: the inverse PI operator from pi_inverse_start(u_d0), its direction taken against
 //   the start state's output at the first step; smooth as in pi_inverse.hpp.
@@ -71,7 +73,11 @@ class Compensator {
               RateSource rate_from = kDefaultRateSource, double model_period_s = 0.0);
 
   /// One sample at the fixed period: the motor command [input unit] for u_d [output unit].
-  [[nodiscard]] double step(double u_d) noexcept { return step(u_d, period_); }
+  /// The k-th call since reset is the sample at t_k = k / rate (a rejected one too): zhou's
+  /// rate divides by t_k - t_j, j the last applied sample (t_{-1} = -1 / rate), which is
+  /// compensate's t_k - t_{k-1} on a series sampled at k / rate (the smooth filter keeps the
+  /// period's one matrix exponential, as compensate's cache does).
+  [[nodiscard]] double step(double u_d) noexcept;
   /// One sample `dt_s` [s] after the previous one (the first step's dt is only zhou's).
   [[nodiscard]] double step(double u_d, double dt_s) noexcept;
 
@@ -87,6 +93,8 @@ class Compensator {
   [[nodiscard]] CompensatorModel model() const noexcept { return model_; }
   [[nodiscard]] const InverseOptions& options() const noexcept { return options_; }
   [[nodiscard]] double sample_period_s() const noexcept { return period_; }  //!< [s], 0 = per-step dt
+  /// [Hz] the rate of the fixed period's sample times t_k = k / rate (0 with per-step dt).
+  [[nodiscard]] double sample_times_rate() const noexcept { return rate_; }
 
   // The last applied step's parts (compensate's columns).
   [[nodiscard]] double command() const noexcept { return v_; }              //!< [input unit] v
@@ -113,6 +121,9 @@ class Compensator {
   CompensatorModel model_;
   InverseOptions options_;
   double period_ = 0.0;  //!< [s] fixed sample period, 0 = per-step dt
+  double rate_ = 0.0;    //!< [Hz] sample_times_rate()
+  std::uint64_t ticks_ = 0;  // fixed-period step() calls since reset: the next sample is t = ticks_ / rate_
+  double t_applied_ = 0.0;   // [s] the last applied fixed-period sample's time (-1 / rate_ after reset)
   RateSource rate_from_ = kDefaultRateSource;
 
   BacklashParams backlash_{};
@@ -138,5 +149,15 @@ class Compensator {
   int direction_ = 0;
   std::size_t rejected_ = 0;
 };
+
+/// [Hz] The rate whose sample times k / rate a fixed period `sample_period_s` stands for:
+/// the integer R with 1.0 / R == sample_period_s when there is one (1 / (1 / R) is not R in
+/// double for many integers, e.g. 49 and 99), else 1 / sample_period_s; 0 for 0.
+[[nodiscard]] double sample_times_rate(double sample_period_s) noexcept;
+
+/// [Hz] R when every t_k == k / R exactly (t_0 == 0) for R the integer nearest
+/// (n - 1) / t_{n-1}: a series sampled uniformly at an integer rate, as a trajectory at
+/// --rate or a log written with its times k / R; 0 otherwise (fewer than two samples too).
+[[nodiscard]] double uniform_rate_hz(const std::vector<double>& t) noexcept;
 
 }  // namespace cablelash
