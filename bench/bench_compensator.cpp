@@ -1,7 +1,9 @@
 // Compensator::step per sample beside the batch compensate (compute_inverse /
-// compute_pi_inverse, per sample) and a plain loop of the same arithmetic written here
-// with no object (the floor): backlash smooth (target <= 30 ns a step) and a ten-play PI
-// exact inverse (target <= 150 ns), at 1 kHz on 2^16 samples of a sine with noise.
+// compute_pi_inverse, per sample), a plain loop of the same arithmetic written here with
+// no object (the floor) and `cablelash export`'s generated C (written at build time from
+// compensator_params/, compiled in as C99: the bound is within 1.5x of step):
+// backlash smooth (target <= 30 ns a step) and a ten-play PI exact inverse (target
+// <= 150 ns), at 1 kHz on 2^16 samples of a sine with noise.
 // The counter ns_per_step is per sample. docs/deploy.md records a run.
 #include <algorithm>
 #include <cmath>
@@ -14,6 +16,8 @@
 #include "cablelash/core/compensator.hpp"
 #include "cablelash/core/inverse.hpp"
 #include "cablelash/core/pi_inverse.hpp"
+#include "bench_bl.h"    // cablelash export: compensator_params/backlash.json, smooth, zeta 1, omega 50, 1 kHz
+#include "bench_pi10.h"  // cablelash export: compensator_params/pi10.json (ten_plays()), exact, 1 kHz
 
 namespace {
 
@@ -170,12 +174,57 @@ void BM_PlainLoopPiExact10(benchmark::State& state) {
   per_step(state);
 }
 
+// The generated C's step over the same samples (the params files are kBacklash and
+// ten_plays(); the side +1 and the PI's start are reset's, as a controller calls it).
+/// Whether `step_c` gives the Compensator's commands bit for bit over the series (the same
+/// arithmetic, or the comparison means nothing).
+template <class StepC>
+bool same_as_compensator(Compensator c, StepC step_c) {
+  const std::vector<double>& u = series().u;
+  c.reset(u[0]);
+  for (double x : u)
+    if (c.step(x) != step_c(x)) return false;
+  return true;
+}
+
+void BM_GeneratedCBacklashSmooth(benchmark::State& state) {
+  const std::vector<double>& u = series().u;
+  bench_bl_state s;
+  bench_bl_reset(&s, u[0], 0);
+  if (!same_as_compensator(Compensator(kBacklash, smooth(), kPeriod), [&](double x) { return bench_bl_step(&s, x); }))
+    state.SkipWithError("the generated C is not the Compensator's arithmetic");
+  for (auto _ : state) {
+    bench_bl_reset(&s, u[0], 0);
+    double sum = 0.0;
+    for (double x : u) sum += bench_bl_step(&s, x);
+    benchmark::DoNotOptimize(sum);
+  }
+  per_step(state);
+}
+
+void BM_GeneratedCPiExact10(benchmark::State& state) {
+  const std::vector<double>& u = series().u;
+  bench_pi10_state s;
+  bench_pi10_reset(&s, u[0], 0);
+  if (!same_as_compensator(Compensator(ten_plays(), exact(), kPeriod), [&](double x) { return bench_pi10_step(&s, x); }))
+    state.SkipWithError("the generated C is not the Compensator's arithmetic");
+  for (auto _ : state) {
+    bench_pi10_reset(&s, u[0], 0);
+    double sum = 0.0;
+    for (double x : u) sum += bench_pi10_step(&s, x);
+    benchmark::DoNotOptimize(sum);
+  }
+  per_step(state);
+}
+
 }  // namespace
 
 BENCHMARK(BM_StepBacklashSmooth);
 BENCHMARK(BM_BatchBacklashSmooth);
 BENCHMARK(BM_PlainLoopBacklashSmooth);
+BENCHMARK(BM_GeneratedCBacklashSmooth);
 BENCHMARK(BM_StepPiExact10);
 BENCHMARK(BM_BatchPiExact10);
 BENCHMARK(BM_PlainLoopPiExact10);
+BENCHMARK(BM_GeneratedCPiExact10);
 BENCHMARK_MAIN();
