@@ -4,6 +4,7 @@
 // rate window as a ring of the last W + 1 inputs (command) or desired outputs (desired).
 #include <string>
 
+#include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/core/rate_pi_model.hpp"
@@ -13,6 +14,9 @@ namespace cablelash::export_c {
 
 ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const InverseOptions& o, double h,
                        RateSource rate_from, const Literals& lit) {
+  // compensate's refusal of a window shorter than half a sample, its words (rate_period_over
+  // on "the desired samples": here the samples the controller gets at --rate).
+  if (auto problem = check_rate_window(p.rate_window_s, h)) throw DataError("the desired samples: " + problem->message());
   const RatePiModel model(p, h);
   const PiModel classical(p.pi);
   const PiModel::InverseOperator& inv = classical.inverse_operator();
