@@ -202,13 +202,15 @@ TEST(ExportC, RatePiDoubleIsCompensateBitForBit) {
     rp.rate_scale = 5.0;
     rp.rate_window_s = 0.05;
     const ModelFile file{rp, "deg", "deg"};
-    for (double rate : {128.0, 1024.0})
+    // 1 kHz: compensate builds the rate PI at 1 / rate for its trajectory's times k / rate,
+    // also where their mean difference is not 1 / 1000 (the sine's 8.04 s).
+    for (double rate : {128.0, 1024.0, 1000.0})
       for (const char* from : {"desired", "command"})
         for (InverseKind kind : {InverseKind::exact, InverseKind::smooth, InverseKind::none})
           for (const char* trajectory : {kSine, kPolymer}) {
             const InverseOptions o = options(kind, 0.9, 40.0);
-            const Series ref =
-                compensate_run(file, o, trajectory, rate, trajectory == kSine ? 30.0 : 120.0, nullptr, from);
+            const double duration = trajectory == kSine ? (rate == 1000.0 ? 8.04 : 30.0) : 120.0;
+            const Series ref = compensate_run(file, o, trajectory, rate, duration, nullptr, from);
             const std::vector<double> v =
                 run_generated(generate(file, o, rate, ExportPrecision::float64, from), ref.u_d, 0, "ratepi");
             expect_bits_equal(v, ref.v, 0,
