@@ -9,7 +9,7 @@ add_custom_command(
   OUTPUT ${gen_dir}/bench_bl.c ${gen_dir}/bench_bl.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND $<TARGET_FILE:cablelash> export --params ${params_dir}/backlash.json --inverse smooth
-          --zeta 1 --omega 50 --rate 1000 --prefix bench_bl -o ${gen_dir}/bench_bl.c
+          --zeta 1 --omega 50 --rate 1000 --prefix bench_bl -q -o ${gen_dir}/bench_bl.c
   DEPENDS cablelash ${params_dir}/backlash.json
   COMMENT "cablelash export: the bench's backlash smooth inverse as C"
   VERBATIM)
@@ -17,7 +17,7 @@ add_custom_command(
   OUTPUT ${gen_dir}/bench_pi10.c ${gen_dir}/bench_pi10.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
   COMMAND $<TARGET_FILE:cablelash> export --params ${params_dir}/pi10.json --inverse exact
-          --rate 1000 --prefix bench_pi10 -o ${gen_dir}/bench_pi10.c
+          --rate 1000 --prefix bench_pi10 -q -o ${gen_dir}/bench_pi10.c
   DEPENDS cablelash ${params_dir}/pi10.json
   COMMENT "cablelash export: the bench's ten-play PI exact inverse as C"
   VERBATIM)

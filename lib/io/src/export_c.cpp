@@ -12,6 +12,7 @@
 #include "cablelash/core/version.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/provenance_json.hpp"
+#include "cablelash/io/load_compensator.hpp"
 #include "export_c_emit.hpp"
 
 namespace cablelash {
@@ -92,6 +93,20 @@ std::string export_header_path(const std::string& source_path) {
   return source_path.substr(0, source_path.size() - 2) + ".h";
 }
 
+namespace {
+
+/// The Compensator of the request at the period `h`, built after export's own checks (so
+/// the refusals keep compensate's words): its coefficients are the generated C's.
+Compensator compensator_at(const ModelFile& file, const ExportRequest& request, double h) {
+  CompensatorSettings s;
+  s.inverse = request.inverse;
+  s.rate_from = request.rate_from;
+  s.sample_period_s = h;
+  return make_compensator(file, s);
+}
+
+}  // namespace
+
 GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
   throw_if(request.check());
   const InverseOptions& o = request.inverse;
@@ -109,7 +124,10 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
                                "(docs/export.md); export the PI in double"});
     if (auto p = smooth_pole_problem(o, request.rate_hz, "the desired samples")) throw FieldError(*p);
     const RateSource rate_from = request.rate_from.empty() ? kDefaultRateSource : parse_rate_source(request.rate_from);
-    code = export_c::rate_pi_code(*rp, file, o, h, rate_from, lit);
+    // compensate's refusal of a window shorter than half a sample, its words (rate_period_over
+    // on "the desired samples": here the samples the controller gets at --rate).
+    if (auto problem = check_rate_window(rp->rate_window_s, h)) throw DataError("the desired samples: " + problem->message());
+    code = export_c::rate_pi_code(*rp, file, o, h, rate_from, compensator_at(file, request, h), lit);
     hash = content_hash(model_to_json(file).dump());  // compensate's PI hash
     model_name = "rate-dependent pi";
     if (o.kind != InverseKind::none) model_name += ", rate from the " + to_string(rate_from);
@@ -124,7 +142,7 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
                                "float bound derived (docs/export.md); export zhou in double"});
     // compensate's one bound on the filter against the sampling, at the export's rate.
     if (auto p = smooth_pole_problem(o, request.rate_hz, "the desired samples")) throw FieldError(*p);
-    code = export_c::backlash_code(*b, file, o, h, lit);
+    code = export_c::backlash_code(*b, file, o, h, compensator_at(file, request, h), lit);
     hash = params_hash(ParamsFile{*b, file.input_unit, file.output_unit});
     model_name = "backlash";
   } else {
@@ -134,7 +152,7 @@ GeneratedC generate_c(const ModelFile& file, const ExportRequest& request) {
       throw FieldError(Problem{"precision", "float",
                                "is generated for a backlash only: the PI inverse's float error has no bound derived "
                                "(docs/export.md); export the PI in double"});
-    code = export_c::pi_code(*file.pi(), file, o, h, lit);
+    code = export_c::pi_code(*file.pi(), file, o, h, compensator_at(file, request, h), lit);
     hash = content_hash(model_to_json(file).dump());  // compensate's PI hash
     model_name = "pi";
   }

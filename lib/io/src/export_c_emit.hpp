@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cablelash/core/compensator.hpp"
 #include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/io/export_c.hpp"
 
@@ -34,17 +35,17 @@ class Literals {
   ExportPrecision p_;
 };
 
+// `comp` is the Compensator of the same model and settings at the period `h`: the
+// coefficients it computed at construction (the filter's transition, the PI's inverse
+// operator, the rate PI's window) are the ones baked in, one computation for both.
+
 /// The backlash's none, exact, zhou and smooth inverses at period `h` [s].
 [[nodiscard]] ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const InverseOptions& o, double h,
-                                      const Literals& lit);
+                                      const Compensator& comp, const Literals& lit);
 
 /// The classical PI's none, exact and smooth inverses at period `h` [s].
 [[nodiscard]] ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions& o, double h,
-                                const Literals& lit);
-
-/// The smooth filter's transition e^{A h} (second_order_filter.cpp's discretization, the
-/// same expression, so the same bits), row major.
-[[nodiscard]] std::vector<double> filter_transition(double zeta, double omega, double h);
+                                const Compensator& comp, const Literals& lit);
 
 /// The advance of the smooth filter (x0 = y, x1 = dy/dt) over one period with `input` held.
 [[nodiscard]] std::string filter_advance(const std::string& input);
@@ -52,12 +53,13 @@ class Literals {
 /// The rate-dependent PI's none, exact and smooth inverses at period `h` [s], the thresholds'
 /// rate from `rate_from` (export_c_rate_pi.cpp).
 [[nodiscard]] ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const InverseOptions& o, double h,
-                                     RateSource rate_from, const Literals& lit);
+                                     RateSource rate_from, const Compensator& comp, const Literals& lit);
 
 // Shared by the emitters.
 [[nodiscard]] std::string indented(std::string text);  //!< four more spaces on every line
 [[nodiscard]] std::string constant(const Literals& lit, const char* name, double x);  //!< static const real_t NAME = x;
-[[nodiscard]] std::string filter_constants(const InverseOptions& o, double h, const Literals& lit);  //!< PHI00..PHI11
+/// PHI00..PHI11: the Compensator's transition e^{A h} for its fixed period.
+[[nodiscard]] std::string filter_constants(const InverseOptions& o, const Compensator& comp, const Literals& lit);
 /// PREFIX_reset's body for a PI (pi_inverse_start); with the output before the first sample
 /// in s->prev (the classical PI's exact inverse compares u_d[0] with it).
 [[nodiscard]] std::string pi_start_reset(bool with_before);

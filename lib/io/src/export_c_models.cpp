@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <limits>
 
-#include <unsupported/Eigen/MatrixFunctions>
+#include <Eigen/Core>
 
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/pi_model.hpp"
@@ -29,14 +29,6 @@ std::string Literals::array(const std::vector<double>& xs) const {
   std::string s = "{";
   for (std::size_t i = 0; i < xs.size(); ++i) s += (i ? ", " : "") + (*this)(xs[i]);
   return s + "}";
-}
-
-std::vector<double> filter_transition(double zeta, double omega, double h) {
-  // SecondOrderFilter::discretize, line for line (the same Eigen expression: the same bits).
-  Eigen::Matrix2d a;
-  a << 0.0, 1.0, -omega * omega, -2.0 * zeta * omega;
-  const Eigen::Matrix2d phi = (a * h).exp();
-  return {phi(0, 0), phi(0, 1), phi(1, 0), phi(1, 1)};
 }
 
 std::string filter_advance(const std::string& input) {
@@ -62,8 +54,9 @@ std::string constant(const Literals& lit, const char* name, double x) {
   return std::string("static const real_t ") + name + " = " + lit(x) + ";\n";
 }
 
-std::string filter_constants(const InverseOptions& o, double h, const Literals& lit) {
-  const std::vector<double> phi = filter_transition(o.zeta, o.omega, h);
+std::string filter_constants(const InverseOptions& o, const Compensator& comp, const Literals& lit) {
+  const Eigen::Matrix2d& t = comp.filter().transition();  // computed by its construction at the period
+  const std::vector<double> phi{t(0, 0), t(0, 1), t(1, 0), t(1, 1)};
   return "/* The smooth filter w^2 / (s^2 + 2 zeta w s + w^2), zeta " + format_number(o.zeta) + ", omega " +
          format_number(o.omega) + " rad/s, discretized exactly for a zero-order-held input over the period:\n"
          "   x+ = [u, 0] + PHI (x - [u, 0]), x = [y, dy/dt], PHI = e^{A h}. */\n" +
@@ -120,7 +113,7 @@ const char* kPiSmoothFields =
 const char* kPiSmoothReset = "  s->x0 = ZERO;\n  s->x1 = ZERO;\n  s->last_u_s = ZERO;\n  s->started = 0;\n";
 
 ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const InverseOptions& o, double h,
-                        const Literals& lit) {
+                        const Compensator& comp, const Literals& lit) {
   ModelCode c;
   c.description = "backlash m " + format_number(b.m) + " " + file.output_unit + "/" + file.input_unit + ", c_r " +
                   format_number(b.c_r) + " " + file.input_unit + ", c_l " + format_number(b.c_l) + " " +
@@ -164,7 +157,7 @@ ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const In
       break;
     }
     case InverseKind::smooth:
-      c.constants += constant(lit, "ZERO", 0.0) + filter_constants(o, h, lit);
+      c.constants += constant(lit, "ZERO", 0.0) + filter_constants(o, comp, lit);
       c.state_fields +=
           "  PREFIX_real x0;    /* [input unit] the filter's output F(s) u_s */\n"
           "  PREFIX_real x1;    /* [input unit / s] its rate */\n";
@@ -178,8 +171,9 @@ ModelCode backlash_code(const BacklashParams& b, const ModelFile& file, const In
   return c;
 }
 
-ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions& o, double h, const Literals& lit) {
-  const PiModel model(p);
+ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions& o, double h, const Compensator& comp,
+                  const Literals& lit) {
+  const PiModel& model = *comp.pi_model();
   const PiModel::InverseOperator& inv = model.inverse_operator();
   ModelCode c;
   const std::size_t n = p.thresholds.size(), m = inv.weights.size();
@@ -256,7 +250,7 @@ ModelCode pi_code(const PiParams& p, const ModelFile& file, const InverseOptions
       "  s->v = v;\n";
   (void)h;
   if (o.kind == InverseKind::smooth && inv.play != 0.0) {
-    c.constants += filter_constants(o, h, lit);
+    c.constants += filter_constants(o, comp, lit);
     c.state_fields += kPiSmoothFields;
     c.reset_body += kPiSmoothReset;
     step += pi_smooth_tail(inv.operators.front());

@@ -4,7 +4,6 @@
 // rate window as a ring of the last W + 1 inputs (command) or desired outputs (desired).
 #include <string>
 
-#include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/core/rate_pi_model.hpp"
@@ -13,12 +12,9 @@
 namespace cablelash::export_c {
 
 ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const InverseOptions& o, double h,
-                       RateSource rate_from, const Literals& lit) {
-  // compensate's refusal of a window shorter than half a sample, its words (rate_period_over
-  // on "the desired samples": here the samples the controller gets at --rate).
-  if (auto problem = check_rate_window(p.rate_window_s, h)) throw DataError("the desired samples: " + problem->message());
-  const RatePiModel model(p, h);
-  const PiModel classical(p.pi);
+                       RateSource rate_from, const Compensator& comp, const Literals& lit) {
+  const RatePiModel& model = *comp.rate_pi_model();  // at h, the Compensator's fixed period
+  const PiModel& classical = *comp.pi_model();
   const PiModel::InverseOperator& inv = classical.inverse_operator();
   const std::size_t n = p.pi.thresholds.size(), window = model.window_samples();
   ModelCode c;
@@ -160,7 +156,7 @@ ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const Inver
   if (o.kind == InverseKind::smooth && inv.play != 0.0) {
     // pi_inverse.cpp: the first play at its widened threshold f r_1 along the command is the
     // model's own play inv.operators[0] (the same clamp, the same f * r).
-    c.constants += filter_constants(o, h, lit);
+    c.constants += filter_constants(o, comp, lit);
     c.state_fields += kPiSmoothFields;
     c.reset_body += kPiSmoothReset;
     step += pi_smooth_tail(inv.operators.front());

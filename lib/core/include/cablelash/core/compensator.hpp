@@ -107,6 +107,15 @@ class Compensator {
   [[nodiscard]] bool filters_offset() const noexcept { return filtered_; }
   [[nodiscard]] std::size_t rejected_samples() const noexcept { return rejected_; }
 
+  // The coefficients computed at construction, for `cablelash export` to bake into the
+  // generated C (one computation of them, not two).
+  /// The smooth filter's transition for the fixed period (the identity without one).
+  [[nodiscard]] const SecondOrderFilter& filter() const noexcept { return filter_; }
+  /// The PI (a rate PI's classical PI: its inverse operator), nullptr for a backlash.
+  [[nodiscard]] const PiModel* pi_model() const noexcept { return pi_ ? &*pi_ : nullptr; }
+  /// The rate PI at its model period, nullptr for the others.
+  [[nodiscard]] const RatePiModel* rate_pi_model() const noexcept { return rate_pi_ ? &*rate_pi_ : nullptr; }
+
  private:
   void init_filter(double sample_period_s);
   double step_backlash(double u_d, double dt_s) noexcept;

@@ -32,6 +32,9 @@ class SecondOrderFilter {
 
   [[nodiscard]] double output() const noexcept { return state_(0); }  //!< y
   [[nodiscard]] double rate() const noexcept { return state_(1); }    //!< dy/dt [unit/s]
+  /// The last discretization's transition Phi = e^{A h} (identity before any): the numbers
+  /// `cablelash export` bakes into the generated C.
+  [[nodiscard]] const Eigen::Matrix2d& transition() const noexcept { return phi_; }
 
  private:
   void discretize(double dt_s) noexcept;
