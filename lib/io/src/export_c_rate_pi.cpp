@@ -12,9 +12,9 @@
 namespace cablelash::export_c {
 
 ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const InverseOptions& o, double h,
-                       RateSource rate_from, const Literals& lit) {
-  const RatePiModel model(p, h);
-  const PiModel classical(p.pi);
+                       RateSource rate_from, const Compensator& comp, const Literals& lit) {
+  const RatePiModel& model = *comp.rate_pi_model();  // at h, the Compensator's fixed period
+  const PiModel& classical = *comp.pi_model();
   const PiModel::InverseOperator& inv = classical.inverse_operator();
   const std::size_t n = p.pi.thresholds.size(), window = model.window_samples();
   ModelCode c;
@@ -156,7 +156,7 @@ ModelCode rate_pi_code(const RatePiParams& p, const ModelFile& file, const Inver
   if (o.kind == InverseKind::smooth && inv.play != 0.0) {
     // pi_inverse.cpp: the first play at its widened threshold f r_1 along the command is the
     // model's own play inv.operators[0] (the same clamp, the same f * r).
-    c.constants += filter_constants(o, h, lit);
+    c.constants += filter_constants(o, comp, lit);
     c.state_fields += kPiSmoothFields;
     c.reset_body += kPiSmoothReset;
     step += pi_smooth_tail(inv.operators.front());
