@@ -1,0 +1,24 @@
+# The richer-model study's reference on the catheter logs (issue 25; docs/models.md "What the
+# LSTM captures that the PI misses"): numpy/scipy, independent of the tool, checking the joint
+# PI's and rate PI's leave-one-log-out figures against `validate --leave-one-out` and the PI
+# with input creep against its documented figures. Skipped (77) without numpy/scipy or the
+# shared logs.
+set(reference_python "")
+foreach(candidate ${Python3_EXECUTABLE} python3 /usr/bin/python3)
+  find_program(reference_python_path NAMES ${candidate} NO_CACHE)
+  if(reference_python_path AND NOT reference_python)
+    execute_process(COMMAND ${reference_python_path} -c "import numpy, scipy" RESULT_VARIABLE reference_rc
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(reference_rc EQUAL 0)
+      set(reference_python ${reference_python_path})
+    endif()
+  endif()
+  unset(reference_python_path)
+endforeach()
+if(NOT reference_python)
+  set(reference_python python3)  # the test then skips, naming what is missing
+endif()
+add_test(NAME reference.richer_pi
+  COMMAND ${reference_python} ${CMAKE_CURRENT_SOURCE_DIR}/reference/richer_pi_reference.py $<TARGET_FILE:cablelash>
+          ${CABLELASH_SHARED_DIR} ${CABLELASH_E2E_SCRATCH}/richer_pi_reference)
+set_tests_properties(reference.richer_pi PROPERTIES TIMEOUT 600 LABELS shared-data SKIP_RETURN_CODE 77)

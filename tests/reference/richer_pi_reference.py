@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Reference check of docs/models.md "What the LSTM captures that the PI misses" (issue 25):
+the leave-one-log-out figures of the joint PI, of the joint rate PI and of the PI with input
+creep (lags) on the catheter logs, computed in numpy/scipy independently of cablelash, and
+the conclusion drawn from them.
+
+Independent of the tool: the plays are built row by row, the joint fit is scipy's BVLS on the
+per-log centred design matrix (not Lawson-Hanson on normal equations), the input period and
+the causal tracked offset are this folder's own code (catheter_common.py). Conventions taken
+over, because they define the numbers: ten thresholds r_i = i R / 20 over the fitted logs'
+input range, the plays at rest at each log's first input for the fit, the held-out log
+simulated from its first output at the fitted logs' mean offset (PiModel::start), the input
+period from its minima, the window [t_k - W, t_k) of past samples, scored from t_0 + W.
+
+Checks (each failure printed, exit 1):
+1. this code's joint PI against `validate --leave-one-out --model pi --offset track`, per log;
+2. the PI with input creep (u = PI[v] + sum_j c_j LP_tau_j[v], tau 0.3, 1, 3, 10 s) against
+   the figures documented, and the conclusion: a mean >= 15 % below the tool's joint PI, no
+   log worse than the tool's PI or rate PI, an instantaneous slope > 0 on every log (its
+   exact inverse);
+3. this code's rate PI at the tool's rate gain against the tool's data_1_5 fold, and the
+   rate PI with its gain chosen by an inner leave-one-log-out against the documented figures.
+
+Usage: richer_pi_reference.py CABLELASH SHARED_DIR SCRATCH_DIR [--quick]  (--quick: 1 and 2)
+Exit 0 pass, 1 fail, 77 (skip) when numpy/scipy or the shared logs are missing.
+"""
+import json
+import os
+import subprocess
+import sys
+
+try:
+    import importlib
+    import numpy as np
+    importlib.import_module("scipy.optimize")  # catheter_common's lsq_linear
+except ImportError as e:
+    print(f"skipped: {e} (the reference needs numpy and scipy)")
+    sys.exit(77)
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from catheter_common import LOGS, read_logs  # noqa: E402
+from richer_study import ClassicalPI, CreepPI, Fold, RatePI, run_loo  # noqa: E402
+
+# [deg] The tool and this code solve the same strictly convex least squares (normal equations
+# and Lawson-Hanson there, BVLS on the design here), each with its own period finder, window
+# and start: measured within 1e-12 deg on every log; 1e-6 leaves room for the two solvers'
+# stopping rules and still fails a threshold, an offset or a window one sample off (each
+# moves the rms by > 1e-4 deg).
+TOL_TOOL = 1e-6
+# [deg] The documented figures (docs/models.md), rounded there to 1e-3.
+CREEP = [0.339, 0.267, 0.239, 0.316, 0.425]
+RATE_LOO = [0.384, 0.362, 0.360, 0.374, 0.408]
+TOL_DOC = 1.5e-3
+# [deg] This code's rate PI at the tool's own rate gain on the data_1_5 fold: the rate's
+# slope window is in samples of each log's mean period here too, but this code's slope uses
+# the log's own (jittered) times: measured 0.0031 deg apart.
+TOL_RATE_TOOL = 0.006
+
+
+def tool_loo(tool, paths, model, out):
+    cols = ["--input-col", "Tendon Disp.", "--output-col", "Angle x", "--input-units", "mm"]
+    subprocess.run([tool, "validate", "--leave-one-out", *paths, *cols, "--model", model, "--offset", "track",
+                    "-o", out, "--quiet"], check=True)
+    return [e["rms"] for e in json.load(open(out))["leave_one_out"]["logs"]]
+
+
+def main():
+    tool, shared, scratch = sys.argv[1:4]
+    quick = "--quick" in sys.argv
+    shared = os.environ.get("CABLELASH_SHARED_DIR") or shared  # the run-time setting first (tests/shared_data.hpp)
+    logs, missing = read_logs(shared)
+    if logs is None:
+        print("skipped: not present: " + ", ".join(missing) + " (the shared data folder)")
+        sys.exit(77)
+    paths = [os.path.join(shared, "data", "tendon-catheter", n + ".csv") for n in LOGS]
+    os.makedirs(scratch, exist_ok=True)
+    ok = True
+
+    def fail(msg):
+        nonlocal ok
+        print("FAIL " + msg)
+        ok = False
+
+    pi_tool = tool_loo(tool, paths, "pi", os.path.join(scratch, "loo_pi.json"))
+    rate_tool = tool_loo(tool, paths, "pi:rate", os.path.join(scratch, "loo_rate.json"))
+    cache = {}
+    pi = run_loo(logs, ClassicalPI(), cache)
+    creep = run_loo(logs, CreepPI((0.3, 1.0, 3.0, 10.0)), cache)
+    print("log        pi tool   pi numpy  |diff|    rate pi tool  pi+input creep  min slope [deg/mm]")
+    for i, n in enumerate(LOGS):
+        a, b, c = pi_tool[i], pi[i]["rms"], creep[i]["rms"]
+        print(f"{n}  {a:.6f}  {b:.6f}  {abs(a - b):.1e}   {rate_tool[i]:.6f}      {c:.6f}        "
+              f"{creep[i]['slope_min']:.3f}")
+        if abs(a - b) > TOL_TOOL:
+            fail(f"{n}: the tool's joint PI {a} and this code's {b} differ by more than {TOL_TOOL} deg")
+        if abs(c - CREEP[i]) > TOL_DOC:
+            fail(f"{n}: the PI with input creep leaves {c:.4f} deg, documented {CREEP[i]}")
+        if c >= pi_tool[i] or c >= rate_tool[i]:
+            fail(f"{n}: the PI with input creep ({c:.4f}) is not below the PI ({pi_tool[i]:.4f}) "
+                 f"and the rate PI ({rate_tool[i]:.4f})")
+        if creep[i]["slope_min"] <= 0:
+            fail(f"{n}: the PI with input creep has a slope {creep[i]['slope_min']} <= 0: no exact inverse")
+    m_pi, m_creep = float(np.mean(pi_tool)), float(np.mean([c["rms"] for c in creep]))
+    print(f"mean: pi {m_pi:.4f}, rate pi {np.mean(rate_tool):.4f}, pi + input creep {m_creep:.4f} "
+          f"({100 * (1 - m_creep / m_pi):.0f} % below the pi)")
+    if m_creep > 0.85 * m_pi:
+        fail(f"the PI with input creep's mean {m_creep:.4f} is not 15 % below the PI's {m_pi:.4f}")
+
+    if not quick:
+        # The rate PI: this code's at the tool's own gain reproduces the tool's fold; the
+        # gain chosen by leave-one-log-out within the four logs generalises better.
+        out = os.path.join(scratch, "fits5") + "/"
+        subprocess.run([tool, "identify", *paths[:4], "--input-col", "Tendon Disp.", "--output-col", "Angle x",
+                        "--input-units", "mm", "--model", "pi:rate", "--joint", "-o", out, "--quiet"], check=True)
+        doc = json.load(open(os.path.join(out, "joint.params.json")))
+        h = doc["rate_gain"] / doc["rate_scale"] * RatePI.SCALE
+        fold = Fold(logs, cache)
+        m = RatePI()
+        r, th, d, npl = fold.fit(m, [0, 1, 2, 3], h)
+        got = fold.score(m, 4, h, r, th, d, npl)[0]
+        print(f"rate pi at the tool's gain ({doc['rate_gain']:.4f} / {doc['rate_scale']:.4f} mm/s), "
+              f"data_1_5 held out: {got:.4f}, the tool {rate_tool[4]:.4f}")
+        if abs(got - rate_tool[4]) > TOL_RATE_TOOL:
+            fail(f"this code's rate PI {got} and the tool's {rate_tool[4]} differ by more than {TOL_RATE_TOOL}")
+        rate = run_loo(logs, RatePI(), cache)
+        print("rate pi, gain by inner leave-one-log-out: " + " ".join(f"{x['rms']:.4f}" for x in rate) +
+              f", beta/s {[x['h'] / RatePI.SCALE for x in rate]} per mm/s")
+        for i, n in enumerate(LOGS):
+            if abs(rate[i]["rms"] - RATE_LOO[i]) > TOL_DOC:
+                fail(f"{n}: the rate PI with its gain by leave-one-log-out leaves {rate[i]['rms']:.4f}, "
+                     f"documented {RATE_LOO[i]}")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
