@@ -18,7 +18,10 @@ Checks (each failure printed, exit 1):
    the figures documented, and the conclusion: a mean >= 15 % below the tool's joint PI, no
    log worse than the tool's PI or rate PI, an instantaneous slope > 0 on every log (its
    exact inverse);
-3. this code's rate PI at the tool's rate gain against the tool's data_1_5 fold, and the
+3. the PI with input creep as a recursion (creep_pi.py) equals the study's regression path,
+   and its inverse is exact: on the data_1_3 fold it recovers the logged input from the
+   model's output, and the model after the inverse of data_1_3's measured angle is that angle;
+4. this code's rate PI at the tool's rate gain against the tool's data_1_5 fold, and the
    rate PI with its gain chosen by an inner leave-one-log-out against the documented figures.
 
 Usage: richer_pi_reference.py CABLELASH SHARED_DIR SCRATCH_DIR [--quick]  (--quick: 1 and 2)
@@ -39,7 +42,8 @@ except ImportError as e:
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from catheter_common import LOGS, read_logs  # noqa: E402
-from richer_study import ClassicalPI, CreepPI, Fold, RatePI, run_loo  # noqa: E402
+import creep_pi  # noqa: E402
+from richer_study import ClassicalPI, CreepPI, Fold, RatePI, model_start, run_loo  # noqa: E402
 
 # [deg] The tool and this code solve the same strictly convex least squares (normal equations
 # and Lawson-Hanson there, BVLS on the design here), each with its own period finder, window
@@ -105,6 +109,28 @@ def main():
           f"({100 * (1 - m_creep / m_pi):.0f} % below the pi)")
     if m_creep > 0.85 * m_pi:
         fail(f"the PI with input creep's mean {m_creep:.4f} is not 15 % below the PI's {m_pi:.4f}")
+
+    # The kept model as a compensator runs it: the recursion and its exact inverse.
+    taus = (0.3, 1.0, 3.0, 10.0)
+    fold = Fold(logs, cache)
+    cm = CreepPI(taus)
+    r, th, d, npl = fold.fit(cm, [0, 1, 3, 4], None)
+    t, v, u = logs[2]
+    w, c = th[:npl], th[npl:]
+    y_study = fold.score(cm, 2, None, r, th, d, npl)[2]
+    z0 = model_start(v[0], u[0], w, r, d + c.sum() * v[0])  # the study's start: lags at rest at v_0
+    x0 = np.full(len(taus), v[0])
+    y = creep_pi.forward(t, v, r, w, taus, c, d, z0, x0)
+    back = creep_pi.inverse(t, y, r, w, taus, c, d, z0, x0)
+    ud = u - u.mean() + y.mean()
+    y2 = creep_pi.forward(t, creep_pi.inverse(t, ud, r, w, taus, c, d, z0, x0), r, w, taus, c, d, z0, x0)
+    e1, e2, e3 = np.max(np.abs(y - y_study)), np.max(np.abs(back - v)), np.max(np.abs(y2 - ud))
+    print(f"PI with input creep, data_1_3 fold: recursion - regression path {e1:.1e} deg, "
+          f"inverse of its output - the logged input {e2:.1e} mm, model(inverse(measured)) - measured {e3:.1e} deg")
+    # 1e-9: both paths and the inverse are exact arithmetic on the same numbers (rounding
+    # ~1e-13 over 11,604 samples); a lag or a play one sample off is > 1e-3.
+    if max(e1, e3) > 1e-9 or e2 > 1e-9:
+        fail("the PI with input creep's recursion or its inverse is not exact (above, > 1e-9)")
 
     if not quick:
         # The rate PI: this code's at the tool's own gain reproduces the tool's fold; the

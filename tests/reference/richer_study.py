@@ -97,6 +97,8 @@ class Fold:
         return self.cache[key]
 
     def fit(self, m, fit_ids, h, ridge=0.0):
+        if hasattr(m, "fit_floor"):
+            return m.fit_floor(self, fit_ids)
         r = thresholds([self.logs[i] for i in fit_ids], m.K(h))
         blocks, us = [], []
         for i in fit_ids:
@@ -228,6 +230,78 @@ class CreepPI(Model):
     def inst_slope(self, log, h):
         dt = np.diff(log[0]).min()
         return np.array([[1 - np.exp(-dt / tau) for tau in self.taus]])
+
+
+class UniformCreepPI(CreepPI):
+    """The same lags at each log's mean period instead of each step's own (jittered) time
+    step: what a model built at one uniform dt, as cablelash's rate PI is, would compute."""
+
+    def __init__(self, taus):
+        super().__init__(taus)
+        self.name += " at the mean period"
+
+    def extras(self, log, h):
+        t, v, _ = log
+        tu = t[0] + np.arange(len(t)) * float(np.mean(np.diff(t)))
+        return np.hstack([lowpass(tu, v, tau) for tau in self.taus])
+
+    def inst_slope(self, log, h):
+        dt = float(np.mean(np.diff(log[0])))
+        return np.array([[1 - np.exp(-dt / tau) for tau in self.taus]])
+
+
+class CreepSetPI(CreepPI):
+    """PI + input creep with the set of time constants chosen by the inner leave-one-log-out
+    among sets a factor 1.5-3 apart (the fixed set's sensitivity)."""
+
+    def __init__(self, sets=((0.2, 0.6, 2.0, 6.0), (0.3, 1.0, 3.0, 10.0), (0.5, 1.5, 5.0, 15.0))):
+        self.grid = list(sets)
+        self.name = "pi + input creep (tau set chosen inside)"
+        self.cost = "10 plays + 4 lags"
+
+    def extras(self, log, h):
+        t, v, _ = log
+        return np.hstack([lowpass(t, v, tau) for tau in h])
+
+    def inst_slope(self, log, h):
+        dt = np.diff(log[0]).min()
+        return np.array([[1 - np.exp(-dt / tau) for tau in h]])
+
+
+class FloorCreepPI(CreepPI):
+    """PI + input creep fitted with a floor on the instantaneous slope,
+    q = w_0 + sum_j c_j (1 - a_j) >= floor at a 2 ms step (the fast lags otherwise take the
+    threshold-0 play's weight and the inverse jumps at every reversal). One bounded least
+    squares still: q replaces w_0 as the threshold-0 play's coefficient (the lags' columns
+    become L_j - (1 - a_j) F_0), and q - floor >= 0. w_0 itself may then be < 0: it is the
+    linear term, the slope stays >= the floor."""
+    DT = 0.002  # [s] the logs' mean step
+
+    def __init__(self, taus, floor):
+        super().__init__(taus)
+        self.floor = floor
+        self.name = f"pi + input creep (tau {','.join(f'{x:g}' for x in taus)} s, slope >= {floor:g})"
+
+    def fit_floor(self, fold, fit_ids):
+        r = thresholds([fold.logs[i] for i in fit_ids], 10)
+        b = np.array([1 - np.exp(-self.DT / tau) for tau in self.taus])
+        blocks, us, raw = [], [], []
+        for i in fit_ids:
+            t, v, u = fold.logs[i]
+            P = play_bank(v, r, r, np.full(len(r), v[0]))
+            L = self.extras(fold.logs[i], None)
+            raw.append(np.hstack([P, L]))
+            blocks.append(np.hstack([P, L - P[:, :1] * b[None, :]]))
+            us.append(u - self.floor * P[:, 0])
+        th, _ = joint_lsq(blocks, us, np.arange(blocks[0].shape[1]) < len(r))
+        c = th[len(r):]
+        w = th[:len(r)].copy()
+        w[0] = th[0] + self.floor - c @ b
+        full = np.concatenate([w, c])
+        # each log's offset of the model in its own coefficients (the shifted fit's offsets
+        # carry floor * mean F_0)
+        offs = [float(fold.logs[i][2].mean() - A.mean(axis=0) @ full) for i, A in zip(fit_ids, raw)]
+        return r, full, float(np.mean(offs)), len(r)
 
 
 class PlayCreepPI(Model):
@@ -444,6 +518,11 @@ def models():
         MonotoneStaticPI(extra=creep),
         PlayCreepPI(extra=creep),
         Combined([static, creep], "pi + static envelope + input creep"),
+        UniformCreepPI((0.3, 1.0, 3.0, 10.0)),
+        CreepSetPI(),
+        FloorCreepPI((0.2, 0.6, 2.0, 6.0), 0.3),
+        CreepPI((0.2, 0.6, 2.0, 6.0)),
+        CreepPI((0.5, 1.5, 5.0, 15.0)),
         CreepPI((0.3, 1.0)),
         CreepPI((3.0, 10.0)),
         CreepPI((10.0,)),
