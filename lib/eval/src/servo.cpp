@@ -109,6 +109,41 @@ void require_servo_work(const ServoParams& s, const std::vector<double>& t) {
                                  "--servo ideal), or remove the time gap"});
 }
 
+ServoStepper::ServoStepper(const ServoParams& s, double command0)
+    : s_(s), wn_(2.0 * std::numbers::pi * s.bandwidth_hz), rate_(s.rate_limit > 0.0 ? s.rate_limit : INFINITY),
+      accel_(s.accel_limit > 0.0 ? s.accel_limit : INFINITY), h_max_(s.ideal ? 0.0 : servo_step_s(s)), x_(command0) {
+  s.validate();
+  if (s.ideal) throw FieldError(Problem{"servo", "\"ideal\"", "has no dynamics to step (its position is the command)"});
+}
+
+void ServoStepper::advance(double dt, double c) noexcept {
+  // The acceleration with both limits: clamped, and none that drives |x'| past the rate.
+  const auto acceleration = [this](double cmd, double pos, double vel) {
+    double a = wn_ * wn_ * (cmd - pos) - 2.0 * s_.zeta * wn_ * vel;
+    if (std::abs(a) > accel_) a = std::copysign(accel_, a), limited_ = true;
+    if ((vel >= rate_ && a > 0.0) || (vel <= -rate_ && a < 0.0)) a = 0.0, limited_ = true;
+    return a;
+  };
+  const auto steps = static_cast<std::size_t>(std::ceil(dt / h_max_));
+  const double h = dt / static_cast<double>(steps);
+  limited_ = false;
+  double x = x_, xd = xd_;
+  for (std::size_t j = 0; j < steps; ++j) {
+    const double a1 = acceleration(c, x, xd);
+    const double v2 = xd + 0.5 * h * a1;
+    const double a2 = acceleration(c, x + 0.5 * h * xd, v2);
+    const double v3 = xd + 0.5 * h * a2;
+    const double a3 = acceleration(c, x + 0.5 * h * v2, v3);
+    const double v4 = xd + h * a3;
+    const double a4 = acceleration(c, x + h * v3, v4);
+    x += h / 6.0 * (xd + 2.0 * v2 + 2.0 * v3 + v4);
+    xd += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    if (std::abs(xd) > rate_) xd = std::copysign(rate_, xd), limited_ = true;
+  }
+  x_ = x;
+  xd_ = xd;
+}
+
 ServoRun simulate_servo(const ServoParams& s, const std::vector<double>& t, const std::vector<double>& command) {
   s.validate();
   if (t.size() != command.size()) throw DataError("servo: time and command differ in length");
@@ -123,42 +158,14 @@ ServoRun simulate_servo(const ServoParams& s, const std::vector<double>& t, cons
     for (std::size_t k = 1; k < n; ++k) run.rate[k] = (command[k] - command[k - 1]) / (t[k] - t[k - 1]);
     return run;
   }
-  const double wn = 2.0 * std::numbers::pi * s.bandwidth_hz;  // [rad/s]
-  const double rate = s.rate_limit > 0.0 ? s.rate_limit : INFINITY;
-  const double accel = s.accel_limit > 0.0 ? s.accel_limit : INFINITY;
-  double x = command[0], xd = 0.0;  // from rest at the first command
-  bool limited = false;
-  // The acceleration with both limits: clamped, and none that drives |x'| past the rate.
-  const auto acceleration = [&](double c, double pos, double vel) {
-    double a = wn * wn * (c - pos) - 2.0 * s.zeta * wn * vel;
-    if (std::abs(a) > accel) a = std::copysign(accel, a), limited = true;
-    if ((vel >= rate && a > 0.0) || (vel <= -rate && a < 0.0)) a = 0.0, limited = true;
-    return a;
-  };
-  run.position[0] = x;
-  const double h_max = servo_step_s(s);  // [s]
   require_servo_work(s, t);
+  ServoStepper servo(s, command[0]);  // from rest at the first command
+  run.position[0] = servo.position();
   for (std::size_t k = 1; k < n; ++k) {
-    const double dt = t[k] - t[k - 1];
-    const double c = command[k - 1];  // held over the interval
-    const auto steps = static_cast<std::size_t>(std::ceil(dt / h_max));
-    const double h = dt / static_cast<double>(steps);
-    limited = false;
-    for (std::size_t j = 0; j < steps; ++j) {
-      const double a1 = acceleration(c, x, xd);
-      const double v2 = xd + 0.5 * h * a1;
-      const double a2 = acceleration(c, x + 0.5 * h * xd, v2);
-      const double v3 = xd + 0.5 * h * a2;
-      const double a3 = acceleration(c, x + 0.5 * h * v2, v3);
-      const double v4 = xd + h * a3;
-      const double a4 = acceleration(c, x + h * v3, v4);
-      x += h / 6.0 * (xd + 2.0 * v2 + 2.0 * v3 + v4);
-      xd += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-      if (std::abs(xd) > rate) xd = std::copysign(rate, xd), limited = true;
-    }
-    run.position[k] = x;
-    run.rate[k] = xd;
-    run.saturated[k] = limited ? 1 : 0;
+    servo.advance(t[k] - t[k - 1], command[k - 1]);  // held over the interval
+    run.position[k] = servo.position();
+    run.rate[k] = servo.rate();
+    run.saturated[k] = servo.saturated() ? 1 : 0;
   }
   return run;
 }

@@ -41,6 +41,25 @@ inline constexpr double kMaxServoSteps = 1e8;
 /// when sum_k ceil(dt_k / servo_step_s) over `t` exceeds kMaxServoSteps.
 void require_servo_work(const ServoParams& servo, const std::vector<double>& t);
 
+/// The second-order servo one interval at a time (simulate_servo is a loop over it, so a
+/// stepped run is its run to the bit): from rest at `command0`, each advance(dt, c) holds
+/// the command c over dt [s] in RK4 steps of at most servo_step_s. Not for the ideal servo
+/// (FieldError "servo": its position is the command).
+class ServoStepper {
+ public:
+  ServoStepper(const ServoParams& servo, double command0);
+  void advance(double dt_s, double command) noexcept;
+  [[nodiscard]] double position() const noexcept { return x_; }      //!< [input unit]
+  [[nodiscard]] double rate() const noexcept { return xd_; }         //!< [input unit/s]
+  [[nodiscard]] bool saturated() const noexcept { return limited_; }  //!< a limit held the last interval back
+
+ private:
+  ServoParams s_;
+  double wn_, rate_, accel_, h_max_;  // [rad/s], [input unit/s], [input unit/s^2], [s]
+  double x_ = 0.0, xd_ = 0.0;
+  bool limited_ = false;
+};
+
 /// The servo over `command` at times `t` (strictly increasing), from rest at command[0];
 /// each interval in RK4 steps of at most 1/(40 p), p the fastest pole (wn, or
 /// wn (zeta + sqrt(zeta^2 - 1)) overdamped). FieldError "servo" when the steps over all
