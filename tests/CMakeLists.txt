@@ -83,7 +83,7 @@ endif()
 if(CABLELASH_MODULE_eval)
   cablelash_unit_tests(eval LINKS cablelash::eval SOURCES eval/test_closed_loop.cpp
     eval/test_backlash_plant.cpp eval/test_evaluation.cpp eval/test_sweep.cpp eval/test_refine.cpp eval/test_adaptive.cpp eval/test_identified_actuator.cpp eval/test_servo.cpp
-    eval/test_evaluate_run.cpp eval/test_offset_observer.cpp)
+    eval/test_evaluate_run.cpp eval/test_offset_observer.cpp eval/test_adaptive_drives.cpp)
 endif()
 if(CABLELASH_MODULE_plot)
   # test_render decodes the PNG bytes with libpng's reader.

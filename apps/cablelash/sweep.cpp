@@ -152,7 +152,7 @@ void run_sweep_command(const SweepArgs& a) {
     if (a.refine) throw UsageError("--refine: refines the fixed inverse's (zeta, omega); not with --adaptive rls");
     AdaptiveSweep adaptive;
     adaptive.drift = resolve_drift(a.adaptive, s.setup.scenario, s.setup.plant);
-    adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash, s.setup.inverse_pi);
+    adaptive.options = resolve_adaptive(a.adaptive, s.setup.backlash, adaptive_pi(s.setup));
     adaptive.forgetting = parse_forgetting_axis(a.forgetting, "--forgetting", s.spacing);
     s.adaptive = adaptive;
   } else if (a.forgetting != "0.9999" || !a.adaptive.initial_params.empty() || !a.adaptive.initial_guess.empty() ||

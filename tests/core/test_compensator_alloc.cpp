@@ -126,3 +126,29 @@ TEST(CompensatorAllocations, StepAllocatesNothingForAnyModelOrInverse) {
       }
     }
 }
+
+TEST(CompensatorAllocations, TheOnlinePisStepsAllocateNothingAfterSetPi) {
+  // The online variant (evaluate --adaptive rls): set_pi rebuilds the inverse operator (it
+  // may allocate, at an accepted estimate); the steps after it allocate nothing. The new
+  // weights move the first positive-weight play (w_1 = 0) and give g > 0.
+  PiParams next = ten_plays();
+  next.weights[0] = 0.0;
+  next.linear_gain = 0.05;
+  next.offset = 0.4;
+  RatePiParams rate;
+  rate.pi = ten_plays();
+  rate.rate_gain = 0.8;
+  rate.rate_scale = 20.0;
+  for (InverseKind kind : {InverseKind::none, InverseKind::exact, InverseKind::smooth}) {
+    InverseOptions o;
+    o.kind = kind;
+    Compensator pi(ten_plays(), o, 0.001);
+    (void)allocations_in_steps(pi, false);
+    pi.set_pi(next);
+    EXPECT_EQ(allocations_in_steps(pi, false), 0) << "PI " << to_string(kind);
+    Compensator r(rate, o, 0.0, RateSource::desired, 0.001);
+    (void)allocations_in_steps(r, true);
+    r.set_pi(next);
+    EXPECT_EQ(allocations_in_steps(r, true), 0) << "rate PI " << to_string(kind);
+  }
+}

@@ -84,3 +84,14 @@ cablelash_e2e(adaptive.cable_sweep_columns EXIT 0
   STDOUT "lambda,lambda_index,status,.*,final_c_l_deg,cvode_steps,.*\n3,smooth,,1,50,0,0,0\\.999,0,ok,"
   COMMAND sweep --params ${params} --trajectory ${sine} --duration 1 --settle 0.5 --zeta 1:1:1 --omega 50:50:1
           --plant cable --set plant.N=6 --zhou-k none --adaptive rls --forgetting 0.999 -q -o -)
+# --adaptive rls behind --servo for the PI, the rate PI and the backlash (tests/e2e/adaptive_servo.sh):
+# the catheter's PI behind a 20 Hz servo against its plant shifted by 3 deg (shared data),
+# and evaluate and sweep taking and refusing the same pairs.
+add_test(NAME e2e.adaptive.servo_catheter_offset
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/adaptive_servo.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/adaptive_servo_catheter ${CABLELASH_SHARED_DIR} ${params} loop)
+set_tests_properties(e2e.adaptive.servo_catheter_offset PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS shared-data)
+add_test(NAME e2e.adaptive.servo_pairs_evaluate_and_sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/adaptive_servo.sh $<TARGET_FILE:cablelash>
+          ${CABLELASH_E2E_SCRATCH}/adaptive_servo_pairs ${CABLELASH_SHARED_DIR} ${params} pairs)
+set_tests_properties(e2e.adaptive.servo_pairs_evaluate_and_sweep PROPERTIES TIMEOUT 300)

@@ -110,7 +110,7 @@ TEST(Adaptive, WithoutAdaptationItIsEvaluatesFixedInverseBitForBit) {
   }
 }
 
-TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPi) {
+TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPiBehindEveryDrive) {
   // --plant params:FILE of a backlash: the loop's plant is that B, the fixed inverse the
   // setup's, bit for bit as evaluate's.
   EvaluationSetup s = setup_of("laprotek", PlantKind::backlash, laprotek_params(), "sine:amp=10,freq=0.1", 6.0);
@@ -134,28 +134,13 @@ TEST(Adaptive, APlantModelIsTheLoopsPlantABacklashOrAPi) {
   const EvaluationReport pe = evaluate(s, smooth());
   ASSERT_EQ(pa.run.u.size(), pe.u.size());
   for (std::size_t k = 0; k < pe.u.size(); ++k) ASSERT_NEAR(pa.run.u[k], pe.u[k], 1e-12) << k;
-  // A position servo is not in the loop: refused, not ignored.
+  // Behind a position servo, an identified actuator, and with a rate PI: the loop runs them
+  // too, evaluate's fixed inverse without adaptation (tests/eval/test_adaptive_drives.cpp).
   s.servo = ServoParams::parse("ideal");
-  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("--servo"),
-            std::string::npos);
-  s.servo.reset();
-  // An identified actuator with a PI plant is refused, by name.
-  s.actuator_model = ActuatorModel{};
-  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); }).find("is a PI"),
-            std::string::npos);
-  s.actuator_model.reset();
-  // A rate-dependent PI, as the plant or as the inverse, is refused by name (RLS estimates
-  // a backlash or a classical PI).
-  const RatePiParams rate{PiParams{{0.5, 2.0}, {0.6, 0.4}, 0.05, 0.2}, 0.3, 1.0, 0.02};
-  s.plant_model->params = rate;
-  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
-                .find("the plant model is a rate-dependent PI"),
-            std::string::npos);
-  s.plant_model.reset();
-  s.inverse_rate_pi = rate;
-  EXPECT_NE(testing::error_message<UsageError>([&] { (void)evaluate_adaptive(s, smooth(), fixed); })
-                .find("the inverse is a rate-dependent PI"),
-            std::string::npos);
+  const AdaptiveReport sa = evaluate_adaptive(s, smooth(), fixed);
+  const EvaluationReport se = evaluate(s, smooth());
+  ASSERT_EQ(sa.run.v, se.v);
+  ASSERT_EQ(sa.run.u, se.u);
 }
 
 TEST(Adaptive, OnTheCablePlantWithoutAdaptationItIsEvaluatesRunBitForBit) {

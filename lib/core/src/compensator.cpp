@@ -77,6 +77,7 @@ Compensator::Compensator(const RatePiParams& params, const InverseOptions& optio
 
 void Compensator::reset(const CompensatorStart& start) noexcept {
   first_ = true;
+  filter_started_ = false;
   first_difference_ = start.first_difference;
   before_ = start.u_d;
   u_s_ = u_s_f_ = 0.0;
@@ -129,7 +130,8 @@ double Compensator::filtered(double u_s, double dt_s) noexcept {
   // y_k: the output at this sample with the previous u_s held over dt (at rest at the
   // first u_s), before u_s is applied.
   double y;
-  if (first_) {
+  if (first_ || !filter_started_) {
+    filter_started_ = true;
     filter_.rest_at(u_s);
     y = u_s;
   } else {
@@ -145,6 +147,29 @@ double Compensator::side_offset() const noexcept {
 }
 
 void Compensator::set_backlash(const BacklashParams& params) noexcept { backlash_ = params; }
+
+void Compensator::set_pi(const PiParams& params) {
+  if (model_ == CompensatorModel::backlash)
+    throw FieldError(Problem{"model", "\"backlash\"", "has no PI parameters to set (set_backlash)"});
+  if (params.thresholds != pi_->params().thresholds)
+    throw FieldError(Problem{"thresholds", std::to_string(params.thresholds.size()) + " values",
+                             "differ from the compensator's: they are kept online"});
+  if (rate_pi_) {
+    RatePiParams r = rate_pi_->params();
+    r.pi = params;
+    rate_pi_.emplace(r, rate_pi_->sample_period_s());
+  }
+  pi_.emplace(params);
+  const PiModel::InverseOperator& inv = pi_->inverse_operator();
+  if (!rate_pi_) {  // the classical PI's scratch is one per inverse play
+    scratch_a_.resize(inv.weights.size());
+    scratch_b_.resize(inv.weights.size());
+  }
+  filtered_ = options_.kind == InverseKind::smooth && inv.play != 0.0;
+  // The smooth part's play is the forward state of the first positive-weight play (the
+  // same clamp as the state's, so unchanged when that play is).
+  if (inv.play != 0.0) play_y_ = state_.memory[inv.operators.front()];
+}
 
 double Compensator::step_backlash(double u_d, double dt_s) noexcept {
   const BacklashParams& p = backlash_;

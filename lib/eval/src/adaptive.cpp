@@ -57,6 +57,27 @@ void AdaptiveOptions::validate() const {
   if (!(std::isfinite(max_condition) && max_condition > 1.0)) bad("max_condition", max_condition, "must be > 1");
 }
 
+// ---------------------------------------------------------------- what the loop runs
+
+std::optional<PiParams> adaptive_pi(const EvaluationSetup& s) {
+  if (s.inverse_pi) return s.inverse_pi;
+  if (s.inverse_rate_pi) return s.inverse_rate_pi->pi;
+  return std::nullopt;
+}
+
+void require_adaptive_loop(const EvaluationSetup& setup, const AdaptiveOptions& options, const BacklashDrift& drift) {
+  const std::optional<PiParams> pi = adaptive_pi(setup);
+  if (!pi && options.initial_pi)
+    throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
+  if (pi && options.initial_pi && options.initial_pi->thresholds != pi->thresholds)
+    throw UsageError("adaptive: the initial PI estimate's thresholds differ from the inverse's: RLS keeps them");
+  if (drift.kind == BacklashDrift::Kind::none) return;
+  if (setup.plant != PlantKind::backlash)
+    throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+  if (!std::holds_alternative<BacklashParams>(plant_model_params(setup)))
+    throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
+}
+
 // ---------------------------------------------------------------- the loop
 
 AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOptions& inverse,
@@ -71,42 +92,17 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
       return evaluate_adaptive(on, inverse, adaptive, drift);
     }
   }
-  if (setup.inverse_rate_pi)
-    throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a rate-dependent "
-                     "PI (\"variant\": \"rate\"): run it without --adaptive rls");
-  if (setup.plant == PlantKind::backlash && std::holds_alternative<RatePiParams>(plant_model_params(setup)))
-    throw UsageError("adaptive: the adaptive loop steps a backlash or a classical PI plant; the plant model is a "
-                     "rate-dependent PI: run it without --adaptive rls");
-  // The loop steps the scenario's motor, an identified actuator or the cable plant; a
-  // position servo is not built into it (it was ignored before: say so instead).
-  if (setup.servo)
-    throw UsageError("adaptive: --servo is not built into the adaptive loop (its motor is the scenario's, --actuator "
-                     "or the cable plant): run it without --servo");
-  const bool pi_inverse = setup.inverse_pi.has_value();
-  std::optional<PiParams> pi_plant;  // the model plant's model when it is a PI
-  if (setup.plant == PlantKind::backlash)
-    if (const ModelParams model = plant_model_params(setup); const auto* p = std::get_if<PiParams>(&model)) pi_plant = *p;
-  if (pi_plant && setup.actuator_model)
-    throw UsageError("adaptive: the identified actuator drives a backlash in the adaptive loop; the plant model is a PI: "
-                     "run it without --actuator");
-  if (pi_plant && drift.kind != BacklashDrift::Kind::none)
-    throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
+  require_adaptive_loop(setup, adaptive, drift);
+  const std::optional<PiParams> inverse_pi = adaptive_pi(setup);
+  const bool pi_inverse = inverse_pi.has_value();
   AdaptiveOptions options = adaptive;
-  if (pi_inverse && !options.initial_pi) options.initial_pi = *setup.inverse_pi;
-  if (!pi_inverse && options.initial_pi)
-    throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
-  if (options.initial_pi) {
-    options.initial_pi->validate("adaptive: initial PI estimate: ");
-    if (options.initial_pi->thresholds != setup.inverse_pi->thresholds)
-      throw UsageError("adaptive: the initial PI estimate's thresholds differ from the inverse's: RLS keeps them");
-  }
+  if (pi_inverse && !options.initial_pi) options.initial_pi = inverse_pi;
+  if (options.initial_pi) options.initial_pi->validate("adaptive: initial PI estimate: ");
   setup.validate();
   inverse.validate();
   require_filter_within_sampling(setup, inverse);
   options.validate();
   drift.validate();
-  if (drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
-    throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
   const std::size_t n = setup.t.size();
   AdaptiveReport report;
   AdaptiveStats& stats = report.stats;
@@ -119,15 +115,20 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
   auto estimate_pi = [&]() -> const PiModel& { return estimator ? estimator->used_pi() : *fixed_pi; };
 
   std::vector<double> v_deg(n), v_rad(n);
+  // The drive (the cable plant's motor, a servo, an identified actuator, the scenario's
+  // motor) and the model on its position (a backlash, a PI, a rate PI).
   std::unique_ptr<SteppedPlant> plant;
+  const bool pi_plant = !std::holds_alternative<BacklashParams>(plant_model_params(setup));
   if (setup.plant == PlantKind::cable) plant = std::make_unique<SteppedCablePlant>(setup, v_rad);
-  else if (pi_plant) plant = std::make_unique<SteppedPiPlant>(setup, *pi_plant);
+  else if (setup.servo) plant = std::make_unique<SteppedServoPlant>(setup, v_rad, drift);
   else if (setup.actuator_model) plant = std::make_unique<SteppedActuatorModelPlant>(setup, v_rad, drift);
+  else if (pi_plant) plant = std::make_unique<SteppedPiPlant>(setup);
   else plant = std::make_unique<SteppedBacklashPlant>(setup, drift);
   Encoders encoders(setup.scenario.sensors);
   OnlineInverse inv(inverse, setup.t, setup.u_d);
   std::optional<OnlinePiInverse> pi_inv;
-  if (pi_inverse) pi_inv.emplace(inverse, setup.t, setup.u_d);
+  if (pi_inverse) pi_inv.emplace(setup, inverse, *options.initial_pi);
+  std::size_t pi_accepted = 0;  // the accepted estimates the PI inverse has been given
 
   PlantSeries series;
   for (auto* v : {&series.motor_rad, &series.rate, &series.torque, &series.output_rad}) v->resize(n);
@@ -145,14 +146,26 @@ AdaptiveReport evaluate_adaptive(const EvaluationSetup& setup, const InverseOpti
       }
   }
   // Sample k read by the encoders, fed to RLS, and the estimate offered at a tick.
+  // Behind a servo the drive's position is the servo's own (in the params' input unit, a
+  // linear drive's mm say), not the scenario's motor angle: its encoder step does not apply.
+  const double motor_resolution = setup.servo ? 0.0 : setup.scenario.sensors.motor_resolution_deg;
   auto observe = [&](std::size_t k, double motor, double output) {
-    const double motor_deg = encoders.read(motor, setup.scenario.sensors.motor_resolution_deg);
+    const double motor_deg = encoders.read(motor, motor_resolution);
     const double output_deg = encoders.read(output, setup.scenario.sensors.output_resolution_deg);
     estimator->push(setup.t[k], motor_deg, output_deg);
     if (tick[k]) report.estimates.push_back(estimator->offer(setup.t[k]));
   };
   auto decide = [&](std::size_t k) {
-    v_deg[k] = pi_inv ? pi_inv->command(k, estimate_pi()) : inv.command(k, estimate());
+    if (pi_inv) {
+      const PiParams* changed = nullptr;  // set_pi only when the estimate changed (it rebuilds the tables)
+      if (estimator && stats.accepted != pi_accepted) {
+        pi_accepted = stats.accepted;
+        changed = &estimator->used_pi().params();
+      }
+      v_deg[k] = pi_inv->command(k, changed);
+    } else {
+      v_deg[k] = inv.command(k, estimate());
+    }
     v_rad[k] = v_deg[k] / kDeg;
   };
   decide(0);

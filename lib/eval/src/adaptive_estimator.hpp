@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "cablelash/eval/adaptive.hpp"
+#include "cablelash/core/rate_pi_model.hpp"
 #include "cablelash/identify/rls.hpp"
 #include "adaptive_parts.hpp"
 
@@ -65,6 +66,13 @@ class Estimator {
       pi_rls_.emplace(th0, o.initial_covariance, o.forgetting, static_cast<double>(th0.size()) * o.initial_covariance);
       pi_phi_.reserve(s.t.size() * th0.size());
       pi_accepted_theta_ = th0;
+      // A rate PI: its plays' thresholds grow with the measured position's rate (its rate
+      // numbers kept); the output stays linear in (w, g, d) given the plays.
+      if (s.inverse_rate_pi) {
+        RatePiParams r = *s.inverse_rate_pi;
+        r.pi = *o.initial_pi;
+        rate_plays_.emplace(r, sample_period_s(s));
+      }
     }
     stats_.window_s = window_s_;
     stats_.threshold = threshold(s, window_s_);
@@ -149,6 +157,14 @@ class Estimator {
   /// the first sample (PiModel::start), and this sample's regressor φ stored.
   void push_plays(double motor_deg, double output_deg) {
     const PiParams& p0 = *o_.initial_pi;
+    if (rate_plays_) {
+      if (!rate_started_) rate_state_ = rate_plays_->start(motor_deg, output_deg), rate_started_ = true;
+      (void)rate_plays_->step(rate_state_, motor_deg);  // the plays z_i: memory[0..K)
+      for (std::size_t i = 0; i < p0.thresholds.size(); ++i) pi_phi_.push_back(rate_state_.memory[i]);
+      pi_phi_.push_back(motor_deg);
+      pi_phi_.push_back(1.0);
+      return;
+    }
     if (plays_.empty()) plays_ = PiModel(p0).start(motor_deg, output_deg).memory;
     for (std::size_t i = 0; i < plays_.size(); ++i) {
       const double r = p0.thresholds[i];
@@ -170,13 +186,26 @@ class Estimator {
     ++stats_.rls_updates;
   }
 
-  /// θ with its weights and gain projected to >= 0 (the PI's constraints).
-  static PiParams projected(const PiParams& like, const Eigen::VectorXd& th) {
+  /// θ with its weights and gain projected to >= 0 (the PI's constraints), the offset then
+  /// taking what the clamped terms gave at the current regressor φ (the plays and the
+  /// position now), so the model's output there is RLS's: a play that barely moves is
+  /// nearly collinear with the offset, and RLS may put part of an offset change into its
+  /// weight, below 0 (the catheter's ten-play PI behind a servo: w_9 = -0.51 at a play of
+  /// about 2.3 mm; clamped alone, the model's output moved by about 1.2 deg).
+  static PiParams projected(const PiParams& like, const Eigen::VectorXd& th, const Eigen::VectorXd& phi) {
     PiParams p = like;
     const std::size_t k = like.thresholds.size();
-    for (std::size_t i = 0; i < k; ++i) p.weights[i] = std::max(0.0, th(static_cast<Eigen::Index>(i)));
-    p.linear_gain = std::max(0.0, th(static_cast<Eigen::Index>(k)));
-    p.offset = th(static_cast<Eigen::Index>(k + 1));
+    const bool have_phi = phi.size() == th.size();
+    double kept = 0.0;  // [output unit] what the clamped terms contributed at φ
+    auto clamp = [&](std::size_t i) {
+      const auto j = static_cast<Eigen::Index>(i);
+      if (th(j) >= 0.0) return th(j);
+      if (have_phi) kept += th(j) * phi(j);
+      return 0.0;
+    };
+    for (std::size_t i = 0; i < k; ++i) p.weights[i] = clamp(i);
+    p.linear_gain = clamp(k);
+    p.offset = th(static_cast<Eigen::Index>(k + 1)) + kept;
     return p;
   }
 
@@ -193,7 +222,7 @@ class Estimator {
       for (Eigen::Index i = 0; i < th.size(); ++i)
         row.pi_2sigma[static_cast<std::size_t>(i)] = 2.0 * std::sqrt(variance * pi_rls_->covariance()(i, i));
     }
-    const PiParams candidate = projected(*o_.initial_pi, th);
+    const PiParams candidate = projected(*o_.initial_pi, th, phi_now_);
     row.event = judge_pi(t, th, candidate);
     if (row.event == "accepted") {
       pi_used_.emplace(candidate);
@@ -323,6 +352,9 @@ class Estimator {
   // A PI inverse's estimate.
   std::optional<PiModel> pi_used_;
   std::optional<RlsN> pi_rls_;
+  std::optional<RatePiModel> rate_plays_;  // a rate PI: its plays over the measured position
+  HysteresisState rate_state_;
+  bool rate_started_ = false;
   std::vector<double> plays_;              // [input unit] F_{r_i} over the measured position now
   std::vector<double> pi_phi_;             // φ of every sample pushed, row after row
   Eigen::VectorXd phi_now_;                // φ of the last update

@@ -66,6 +66,7 @@ AdaptiveOptions resolve_adaptive(const AdaptiveRequest& a, const BacklashParams&
         throw DataError(a.initial_params + ": units: the closed loop works in degrees, the file is in " + f.input_unit +
                         " / " + f.output_unit);
       const auto* pi = std::get_if<PiParams>(&f.params);
+      if (const auto* rate = std::get_if<RatePiParams>(&f.params)) pi = &rate->pi;  // its weights; the inverse's rate kept
       if (pi == nullptr)
         throw DataError(a.initial_params + ": model: a backlash; the inverse is a PI (--params): give a PI's file");
       if (pi->thresholds != inverse_pi->thresholds)

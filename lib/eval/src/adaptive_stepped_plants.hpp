@@ -1,7 +1,7 @@
 #pragma once
 // The adaptive loop's stepped plants (internal to lib/eval): each plant a block of samples
-// at a time (the scenario's motor + backlash, an identified actuator + backlash, the
-// motor + PI, the cable plant on CVODE).
+// at a time (the scenario's motor + backlash, the motor + PI or rate PI, an identified
+// actuator or a position servo + any of the three, the cable plant on CVODE).
 #include <algorithm>
 #include <cmath>
 #include <span>
@@ -15,7 +15,9 @@
 #include "cablelash/eval/backlash_plant.hpp"
 #include "cablelash/plant/cable_plant.hpp"
 #include "cablelash/plant/cvode.hpp"
+#include "cablelash/eval/servo.hpp"
 #include "adaptive_parts.hpp"
+#include "adaptive_stepped_model.hpp"
 
 namespace cablelash::adaptive_detail {
 
@@ -79,15 +81,14 @@ class SteppedBacklashPlant final : public SteppedPlant {
   double next_drift_;
 };
 
-/// An identified actuator (actuator.hpp) followed by B, as evaluate's backlash plant with
+/// An identified actuator (actuator.hpp) followed by B (or a PI, a rate PI), as evaluate's backlash plant with
 /// --actuator. The model steps from where the last block left it (ActuatorStepper: causal,
 /// the same arithmetic as simulate_actuator), so the loop's run is evaluate's of its own
 /// command to the bit; with one block (no RLS) it is evaluate's run exactly.
 class SteppedActuatorModelPlant final : public SteppedPlant {
  public:
   SteppedActuatorModelPlant(const EvaluationSetup& s, const std::vector<double>& v_rad, const BacklashDrift& drift)
-      : s_(s), v_(v_rad), drift_(drift), backlash_(drift.at(s.backlash, s.t.front()), 0.0),
-        next_drift_(s.t.front() + drift.step_s), model_(*s.actuator_model, s.t) {}
+      : s_(s), v_(v_rad), hysteresis_(s, drift), model_(*s.actuator_model, s.t) {}
 
   void angles(std::size_t k, double& motor_rad, double& output_rad) override {
     reach(k, v_);
@@ -110,14 +111,8 @@ class SteppedActuatorModelPlant final : public SteppedPlant {
   void reach(std::size_t b, const std::vector<double>& v_rad) {
     for (std::size_t k = c_.size(); k <= b; ++k) c_.push_back(v_rad[k] * kDeg);  // as evaluate's (v_rad → deg)
     model_.advance_to(b, c_);
-    // B sample by sample from where the last block left it (apply_backlash's steps).
-    for (std::size_t k = u_.size(); k <= b; ++k) {
-      if (drift_.kind != BacklashDrift::Kind::none && s_.t[k] >= next_drift_) {
-        backlash_ = Backlash(drift_.at(s_.backlash, s_.t[k]), backlash_.output());
-        while (next_drift_ <= s_.t[k]) next_drift_ += drift_.step_s;
-      }
-      u_.push_back(backlash_.step(motor_deg(k)));
-    }
+    // B (or the PI) sample by sample from where the last block left it (model_output's steps).
+    for (std::size_t k = u_.size(); k <= b; ++k) u_.push_back(hysteresis_.step(k, motor_deg(k)));
   }
   /// [deg] at sample k (one passed or the current one).
   double motor_deg(std::size_t k) const {
@@ -139,20 +134,18 @@ class SteppedActuatorModelPlant final : public SteppedPlant {
 
   const EvaluationSetup& s_;
   const std::vector<double>& v_;
-  BacklashDrift drift_;
-  Backlash backlash_;
-  double next_drift_;
+  SteppedModel hysteresis_;
   ActuatorStepper model_;
-  std::vector<double> c_, u_;  // [deg] the commands decided, B's output
+  std::vector<double> c_, u_;  // [deg] the commands decided, B's (the PI's) output
 };
 
-/// The model plant with a PI: the scenario's motor under its inertia load (a B of no
-/// play, as evaluate's PI plant), then the PI on its angle [deg], from the state whose
-/// output is the desired output's first (evaluate's model_output).
+/// The model plant with a PI or a rate PI: the scenario's motor under its inertia load (a
+/// B of no play, as evaluate's PI plant), then the PI on its angle [deg], from the state
+/// whose output is the desired output's first (evaluate's model_output).
 class SteppedPiPlant final : public SteppedPlant {
  public:
-  SteppedPiPlant(const EvaluationSetup& s, const PiParams& pi)
-      : motor_setup_(motor_only(s)), motor_(motor_setup_, {}), model_(pi), u_d0_(s.u_d.front()) {}
+  explicit SteppedPiPlant(const EvaluationSetup& s)
+      : motor_setup_(motor_only(s)), motor_(motor_setup_, {}), model_(s, {}) {}
 
   void angles(std::size_t k, double& motor_rad, double& output_rad) override {
     motor_.angles(k, motor_rad, output_rad);
@@ -176,17 +169,13 @@ class SteppedPiPlant final : public SteppedPlant {
   /// The PI's output at sample k [rad], each sample stepped once, in order.
   double output_at(std::size_t k, double motor_rad) {
     if (k < u_rad_.size()) return u_rad_[k];
-    const double motor_deg = motor_rad * kDeg;
-    if (u_rad_.empty()) state_ = model_.start(motor_deg, u_d0_);
-    u_rad_.push_back(model_.step(state_, motor_deg) / kDeg);
+    u_rad_.push_back(model_.step(k, motor_rad * kDeg) / kDeg);
     return u_rad_.back();
   }
 
   EvaluationSetup motor_setup_;
   SteppedBacklashPlant motor_;
-  PiModel model_;
-  double u_d0_;
-  HysteresisState state_;
+  SteppedModel model_;
   std::vector<double> u_rad_;
 };
 
@@ -271,6 +260,81 @@ class SteppedCablePlant final : public SteppedPlant {
   std::size_t limit_ = 0;
   CablePlant plant_;
   CvodeIntegrator integrator_;
+};
+
+/// A position servo (servo.hpp, in the params' input unit) followed by the model plant's
+/// hysteresis, as evaluate's backlash plant with --servo: the servo steps from where the
+/// last block left it (ServoStepper, simulate_servo's arithmetic; the ideal one is the
+/// command), the command v_{k-1} held over [t_{k-1}, t_k]. Torque not modelled (0).
+class SteppedServoPlant final : public SteppedPlant {
+ public:
+  SteppedServoPlant(const EvaluationSetup& s, const std::vector<double>& v_rad, const BacklashDrift& drift)
+      : s_(s), v_(v_rad), model_(s, drift) {
+    s.servo->validate();
+    require_servo_work(*s.servo, s.t);
+    const std::size_t n = s.t.size();
+    for (auto* x : {&c_, &x_, &rate_, &u_}) x->reserve(n);
+    saturated_.reserve(n);
+  }
+
+  void angles(std::size_t k, double& motor_rad, double& output_rad) override {
+    reach(k, v_);
+    motor_rad = x_[k] * kRad;
+    output_rad = u_[k] * kRad;
+  }
+  void advance(std::size_t a, std::size_t b, const std::vector<double>& v, PlantSeries& out) override {
+    reach(b, v);
+    for (std::size_t k = a; k < b; ++k) record(k, out);
+  }
+  void record_last(std::size_t k, const std::vector<double>& v, PlantSeries& out) override {
+    reach(k, v);
+    record(k, out);
+  }
+
+ private:
+  /// Samples 0..b under the commands decided (v_rad[0..b]).
+  void reach(std::size_t b, const std::vector<double>& v_rad) {
+    for (std::size_t k = x_.size(); k <= b; ++k) {
+      c_.push_back(v_rad[k] * kDeg);  // as evaluate's (v_rad → the input unit)
+      double x = c_[k], rate = 0.0;
+      bool limited = false;
+      if (k > 0) {
+        const double dt = s_.t[k] - s_.t[k - 1];
+        if (s_.servo->ideal) {
+          rate = (c_[k] - c_[k - 1]) / dt;
+        } else {
+          servo_->advance(dt, c_[k - 1]);
+          x = servo_->position();
+          rate = servo_->rate();
+          limited = servo_->saturated();
+        }
+      } else if (!s_.servo->ideal) {
+        servo_.emplace(*s_.servo, c_[0]);  // from rest at the first command
+      }
+      x_.push_back(x);
+      rate_.push_back(rate);
+      saturated_.push_back(limited ? 1 : 0);
+      u_.push_back(model_.step(k, x));
+      if (!std::isfinite(x) || !std::isfinite(u_.back()))
+        throw SolverError("servo: the state diverged (not finite at t = " + message_number(s_.t[k]) + " s)");
+    }
+  }
+  void record(std::size_t k, PlantSeries& out) const {
+    out.motor_rad[k] = x_[k] * kRad;
+    out.rate[k] = rate_[k] * kRad;
+    out.torque[k] = 0.0;  // not modelled (evaluation.hpp)
+    out.output_rad[k] = u_[k] * kRad;
+    out.saturated[k] = saturated_[k];
+  }
+
+  static constexpr double kRad = 1.0 / kDeg;  // [rad/deg] as evaluate's conversion, to the bit
+
+  const EvaluationSetup& s_;
+  const std::vector<double>& v_;
+  SteppedModel model_;
+  std::optional<ServoStepper> servo_;
+  std::vector<double> c_, x_, rate_, u_;  // [input unit] commands, position, [/s] rate, [output unit] output
+  std::vector<std::uint8_t> saturated_;
 };
 
 }  // namespace cablelash::adaptive_detail

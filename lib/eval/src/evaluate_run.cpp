@@ -67,7 +67,7 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
   report.inverse = inv;
   if (a.adaptive.needed()) {
     const BacklashDrift drift = resolve_drift(a.adaptive, in.setup.scenario, in.setup.plant);
-    const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash, in.setup.inverse_pi);
+    const AdaptiveOptions options = resolve_adaptive(a.adaptive, in.setup.backlash, adaptive_pi(in.setup));
     report.adaptive = evaluate_adaptive(in.setup, inv, options, drift);
     report.run = std::move(report.adaptive->run);
     report.adaptive->run = {};
@@ -137,7 +137,7 @@ EvaluateReport run_evaluate(const EvaluateRequest& a) {
     meta["plant_model"]["params"] = to_json(pm.params);
   }
   if (report.adaptive) {
-    const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash, in.setup.inverse_pi);
+    const AdaptiveOptions o = resolve_adaptive(a.adaptive, in.setup.backlash, adaptive_pi(in.setup));
     meta["adaptive"] = {{"mode", a.adaptive.mode},
                         {"initial_deg", {{"m", o.initial.m}, {"c_r", o.initial.c_r}, {"c_l", o.initial.c_l}}},
                         {"forgetting", o.forgetting},
@@ -194,8 +194,7 @@ void set_evaluate_outputs(OutputSet& out, const EvaluateRequest& r, const Evalua
   if (!f.estimates.empty())
     out.set(f.estimates,
             format_estimates_csv(report.adaptive->estimates, {report.comments.front(), report.comments.back()},
-                                 report.inputs.setup.inverse_pi ? report.inputs.setup.inverse_pi->thresholds
-                                                                : std::vector<double>{}));
+                                 adaptive_pi(report.inputs.setup).value_or(PiParams{}).thresholds));
   if (!f.metrics.empty()) out.set(f.metrics, format_json(report.metrics, f.metrics));
 }
 

@@ -62,7 +62,7 @@ SweepRow run_point(const SweepSettings& settings, const SweepPoint& point) {
         o.forgetting = point.forgetting;
       } else {
         o.initial = settings.setup.backlash;
-        if (settings.setup.inverse_pi) o.initial_pi = settings.setup.inverse_pi;
+        if (const auto pi = adaptive_pi(settings.setup)) o.initial_pi = pi;
       }
       AdaptiveReport r = evaluate_adaptive(settings.setup, inverse_options(point), o, settings.adaptive->drift);
       row.metrics = r.run.metrics;

@@ -38,18 +38,8 @@ void SweepSettings::validate() const {
     if (!(std::isfinite(k) && k > 0.0)) throw UsageError("zhou k: must be a finite number > 0, got " + message_number(k));
   if (adaptive) {
     adaptive->validate();
-    // A PI inverse: RLS estimates its weights, gain and offset (its thresholds kept). What
-    // evaluate_adaptive refuses for every row is refused here once, before the grid.
-    if (setup.inverse_rate_pi)
-      throw UsageError("adaptive: the online RLS estimates a backlash or a classical PI; the inverse is a "
-                       "rate-dependent PI: run the sweep without --adaptive rls");
-    if (setup.inverse_pi && adaptive->drift.kind != BacklashDrift::Kind::none &&
-        std::holds_alternative<PiParams>(plant_model_params(setup)))
-      throw UsageError("drift: only a backlash plant drifts by a model; the plant model is a PI");
-    if (!setup.inverse_pi && adaptive->options.initial_pi)
-      throw UsageError("adaptive: an initial PI estimate needs a PI inverse (--params of a PI model)");
-    if (adaptive->drift.kind != BacklashDrift::Kind::none && setup.plant != PlantKind::backlash)
-      throw UsageError("drift: only the backlash plant drifts by a model; the cable plant relaxes by its own physics");
+    // What the adaptive loop runs: evaluate's rule (require_adaptive_loop), once, before the grid.
+    require_adaptive_loop(setup, adaptive->options, adaptive->drift);
   }
   if (!plants.empty()) {
     if (adaptive) throw UsageError("plants: a sweep over many plants runs the fixed inverse; not with --adaptive rls");
@@ -157,11 +147,11 @@ nlohmann::json settings_json(const SweepSettings& s) {
                       : nlohmann::json{{"kind", "relaxation"}, {"alpha", d.alpha}, {"tau_s", d.tau_s},
                                        {"reference_s", d.reference_s}, {"step_s", d.step_s}}},
         {"baselines", "fixed inverse of backlash_deg, RLS off"}};
-    if (e.inverse_pi) {
-      // RLS over the PI's weights, gain and offset: its initial estimate is a PI (the
+    if (const std::optional<PiParams> pi = adaptive_pi(e)) {
+      // RLS over the PI's (or the rate PI's) weights, gain and offset: its initial estimate is a PI (the
       // params' own unless --initial-params); a backlash sweep keeps its settings and hash.
       doc["adaptive"].erase("initial_deg");
-      doc["adaptive"]["initial_pi"] = to_json(ModelParams{o.initial_pi.value_or(*e.inverse_pi)});
+      doc["adaptive"]["initial_pi"] = to_json(ModelParams{o.initial_pi.value_or(*pi)});
       doc["adaptive"]["baselines"] = "fixed inverse of pi, RLS off";
     }
   }

@@ -83,6 +83,15 @@ class Compensator {
   /// step on, the state (the side of the band, the filter) kept; u_s is the new estimate's
   /// c_r or c_l on the side the state is on. `params` valid (m > 0, c_l <= c_r): not checked.
   void set_backlash(const BacklashParams& params) noexcept;
+  /// The online variant of a PI or rate PI (evaluate --adaptive rls): the weights, linear
+  /// gain and offset of `params` from the next step on; the thresholds (and a rate PI's
+  /// rate) are the compensator's, kept, and so is the state: the plays, the rate window,
+  /// the smooth filter. The smooth inverse's play follows the new first positive-weight
+  /// play (its forward state); a filter that had nothing to filter starts at rest at its
+  /// first offset. It rebuilds the inverse operator's tables and so allocates: call it
+  /// when an estimate changes, not every step. FieldError for a backlash compensator,
+  /// other thresholds, or parameters the PI refuses.
+  void set_pi(const PiParams& params);
 
   [[nodiscard]] CompensatorModel model() const noexcept { return model_; }
   [[nodiscard]] const InverseOptions& options() const noexcept { return options_; }
@@ -132,6 +141,7 @@ class Compensator {
   double prev_u_s_ = 0.0;            // [input unit] u_s of the previous step (the filter's held input)
   std::optional<double> first_difference_;
   bool first_ = true;                // no step since reset (the filter starts at rest there)
+  bool filter_started_ = false;      // the smooth filter has had an input since reset (set_pi may start it later)
 
   // The last step's parts.
   double v_ = 0.0, u_s_ = 0.0, u_s_f_ = 0.0, chi_r_ = 0.5;

@@ -18,15 +18,18 @@
 // With adaptation off (`rls = false`) the loop is the fixed inverse of evaluate(), to the
 // last bit on the backlash plant (tests/eval/test_adaptive.cpp).
 //
-// A PI inverse (a PI params file, setup.inverse_pi) is estimated the same way over its
-// parameters θ = (w_1..w_K, g, d), the thresholds r_i kept: the PI output is linear in θ
+// A PI inverse (a PI params file, setup.inverse_pi, or a rate PI's, setup.inverse_rate_pi)
+// is estimated the same way over its parameters θ = (w_1..w_K, g, d), the thresholds r_i
+// (and a rate PI's rate gain, scale and window) kept: the PI output is linear in θ
 // with the regressor φ = (F_{r_1}[v], ..., F_{r_K}[v], v, 1) of the plays run over the
 // drive's measured position v (RlsN, rls.hpp), updated on every sample (the plays carry
 // the memory; the weights show in the slow stretch after a reversal, which the moving
 // detector calls still), the labels counting only the warm-up's motion each way. An offered θ has its negative weights (and
 // gain) projected to 0, and the inverse PI is rebuilt from it when accepted; a θ with
-// g + Σw <= 0 after the projection is held (invalid). Its plant is the model plant's
-// (the scenario's motor, then the PI of --plant params: or of the inverse) or the cable.
+// g + Σw <= 0 after the projection is held (invalid). A rate PI's plays are its own, their
+// thresholds grown with the measured position's rate. The plant is the model plant's (the
+// scenario's motor, an identified actuator or a position servo, then the backlash, PI or
+// rate PI of --plant params: or of the inverse) or the cable plant.
 //
 // The backlash plant can drift (BacklashDrift): the polymer cable's pretension relaxes
 // (standard linear solid, cable-plant.md), and the band's half-width scales with it.
@@ -158,6 +161,18 @@ struct AdaptiveReport {
   std::vector<EstimateRow> estimates;
   AdaptiveStats stats;
 };
+
+/// The PI whose weights, linear gain and offset RLS estimates: the inverse's PI, or the
+/// classical part of its rate PI (its rate's numbers kept); none for a backlash inverse.
+[[nodiscard]] std::optional<PiParams> adaptive_pi(const EvaluationSetup& setup);
+
+/// The one rule of what the adaptive loop runs, for `evaluate --adaptive rls` (through
+/// evaluate_adaptive) and `sweep --adaptive rls` (SweepSettings::validate) alike. Every
+/// drive (the scenario's motor, --servo, --actuator, the cable plant) with every model (a
+/// backlash, a PI, a rate PI, as the inverse or the plant) runs; refused (UsageError):
+/// an initial PI without a PI inverse, or of other thresholds; --drift on the cable plant
+/// or with a PI plant model (only a backlash drifts by a model).
+void require_adaptive_loop(const EvaluationSetup& setup, const AdaptiveOptions& options, const BacklashDrift& drift);
 
 /// The loop described at the top. `setup.backlash` is the backlash plant's B (at
 /// drift.reference_s); the inverse starts from `adaptive.initial`. Throws as evaluate().

@@ -53,11 +53,12 @@ struct EvaluationSetup {
   Scenario scenario;                   //!< actuator (both plants) and cable (cable plant)
   BacklashParams backlash;             //!< identified B: the inverse's and the model plant's (unless below)
   /// The inverse is this PI (a PI params file) in place of `backlash`'s, and the model
-  /// plant's model unless `plant_model`. The adaptive loop refuses it.
+  /// plant's model unless `plant_model`. The adaptive loop estimates its weights, gain, offset.
   std::optional<PiParams> inverse_pi;
   /// The inverse is this rate-dependent PI (a "variant": "rate" file) instead, and the model
   /// plant's model unless `plant_model`; both at the desired samples' mean period
-  /// (sample_period_s). Excludes inverse_pi; the adaptive loop refuses it.
+  /// (sample_period_s). Excludes inverse_pi; the adaptive loop estimates its weights, gain,
+  /// offset (its thresholds and rate kept).
   std::optional<RatePiParams> inverse_rate_pi;
   /// Where inverse_rate_pi's inverse takes its thresholds' rate (--rate-from).
   RateSource rate_from = kDefaultRateSource;
