@@ -109,7 +109,11 @@ void RlsN::reset() noexcept { p_ = Eigen::MatrixXd::Identity(th_.size(), th_.siz
 
 bool RlsN::positive_definite() const {
   if (!p_.allFinite()) return false;
-  return Eigen::LLT<Eigen::MatrixXd>(p_).info() == Eigen::Success;
+  // The same Cholesky test every update, on storage kept per thread (a new LLT allocated its
+  // n x n matrix on each of the online PI's per-sample updates: bench_adaptive PiRls).
+  static thread_local Eigen::LLT<Eigen::MatrixXd> llt;
+  llt.compute(p_);
+  return llt.info() == Eigen::Success;
 }
 
 void RlsN::update(const Eigen::VectorXd& phi, double y) {
