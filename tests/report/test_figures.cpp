@@ -70,6 +70,39 @@ EvaluationInput run_of(const std::string& label, const nlohmann::json& meta, dou
   return r;
 }
 
+TEST(AdaptiveFigure, LabelsNameTheModelAndTheDriveARunRanBehindFromItsMetrics) {
+  // evaluate's metrics: "servo" {spec} behind --servo, "actuator_model" behind --actuator,
+  // "pi" (with "variant": "rate" for a rate PI) for a PI inverse. The scenario's motor with
+  // a backlash or a classical PI keeps its label as before.
+  const nlohmann::json smooth = {{"kind", "smooth"}, {"zeta", 1}, {"omega_rad_s", 50}};
+  const nlohmann::json servo_pi = {{"inverse", smooth}, {"adaptive", {{"mode", "rls"}, {"forgetting", 0.9999}}},
+                                   {"servo", {{"spec", "bandwidth=20,zeta=1"}, {"unit", "mm"}}},
+                                   {"pi", {{"thresholds", {1, 3}}, {"weights", {0.5, 0.5}}}}};
+  const nlohmann::json actuator = {{"inverse", smooth}, {"adaptive", {{"mode", "none"}, {"initial_deg", {{"m", 1}, {"c_r", 1}, {"c_l", -1}}}}},
+                                   {"actuator_model", {{"file", "a.json"}}}};
+  const nlohmann::json rate = {{"inverse", smooth}, {"adaptive", {{"mode", "rls"}, {"forgetting", 0.999}}},
+                               {"pi", {{"variant", "rate"}, {"thresholds", {1, 3}}}}};
+  const nlohmann::json motor_pi = {{"inverse", smooth}, {"adaptive", {{"mode", "rls"}, {"forgetting", 0.999}}},
+                                   {"pi", {{"thresholds", {1, 3}}}}};
+  EstimatesInput e;
+  e.path = "rls.csv.estimates.csv";
+  e.t = {0.5, 1.5};
+  e.m = {1.0, 0.9};
+  e.c_r = {0.0, 1.0};
+  e.c_l = {0.0, -1.0};
+  e.m_2sigma = e.c_r_2sigma = e.c_l_2sigma = {0.1, 0.1};
+  e.accepted = {0, 1};
+  const std::vector<EvaluationInput> runs = {run_of("a", servo_pi, 1), run_of("b", actuator, 2), run_of("c", rate, 3),
+                                             run_of("d", motor_pi, 4)};
+  const plot::Figure f = adaptive_figure(runs, e);
+  ASSERT_EQ(f.panels.at(0).series.size(), 4u);
+  EXPECT_EQ(f.panels[0].series[0].label,
+            "online RLS, smooth (ζ 1, ω 50 rad/s), λ 0.9999, PI behind servo bandwidth=20,zeta=1");
+  EXPECT_EQ(f.panels[0].series[1].label, "fixed smooth (ζ 1, ω 50 rad/s), backlash behind identified actuator");
+  EXPECT_EQ(f.panels[0].series[2].label, "online RLS, smooth (ζ 1, ω 50 rad/s), λ 0.999, rate PI");
+  EXPECT_EQ(f.panels[0].series[3].label, "online RLS, smooth (ζ 1, ω 50 rad/s), λ 0.999");
+}
+
 TEST(AdaptiveFigure, LabelsEachRunAndDrawsTheRlsRunsEstimatesWithTheFixedInverseAsReference) {
   const nlohmann::json none = {{"inverse", {{"kind", "none"}}}, {"adaptive", {{"mode", "none"}}}};
   const nlohmann::json fixed = {{"inverse", {{"kind", "smooth"}, {"zeta", 1}, {"omega_rad_s", 50}}},

@@ -157,6 +157,28 @@ plot::Figure tracking_figure(const std::vector<EvaluationInput>& runs, std::opti
   return f;
 }
 
+namespace {
+
+/// What an adaptive run ran behind, from its metrics, for its label: the model and the
+/// drive (", PI behind servo bandwidth=20,zeta=1"), when it is not the scenario's motor or
+/// the model a rate PI; nothing for the others (their labels as before).
+std::string adaptive_drive_of(const EvaluationInput& r) {
+  if (!r.meta || !r.meta->is_object()) return {};
+  const nlohmann::json& m = *r.meta;
+  std::string drive;
+  if (m.contains("servo") && m["servo"].is_object() && m["servo"].contains("spec") && m["servo"]["spec"].is_string())
+    drive = "servo " + m["servo"]["spec"].get<std::string>();
+  else if (m.contains("actuator_model"))
+    drive = "identified actuator";
+  std::string model = "backlash";
+  if (m.contains("pi") && m["pi"].is_object())
+    model = m["pi"].contains("variant") && m["pi"]["variant"] == "rate" ? "rate PI" : "PI";
+  if (drive.empty()) return model == "rate PI" ? ", " + model : std::string();
+  return ", " + model + " behind " + drive;
+}
+
+}  // namespace
+
 plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std::optional<EstimatesInput>& estimates) {
   if (runs.empty()) throw DataError("adaptive figure: no runs");
   plot::AdaptiveRunData d;
@@ -167,12 +189,13 @@ plot::Figure adaptive_figure(const std::vector<EvaluationInput>& runs, const std
     if (mode == "rls") {
       label = "online RLS, " + run_label(*r);
       if (auto lam = detail::num_at(*r->meta, {"adaptive", "forgetting"})) label += ", λ " + message_number(*lam);
+      label += adaptive_drive_of(*r);
       if (!est)
         if (const std::string p = estimates_path_of(*r); !p.empty()) est = read_estimates_input(p);
     } else if (r->label == "none") {
       label = "none";
     } else {
-      label = "fixed " + run_label(*r);
+      label = "fixed " + run_label(*r) + adaptive_drive_of(*r);
       if (!d.reference) {
         // The fixed inverse's B: the adaptive loop's initial estimate, else the backlash of --params.
         auto at = [&](const char* name) -> std::optional<double> {
