@@ -173,6 +173,7 @@ if(MATIO_FOUND)
 endif()
 include(slurm/slurm.cmake)
 include(e2e/bounds.cmake)
+include(e2e/model_checks.cmake)
 include(e2e/promises.cmake)
 include(e2e/export.cmake)
 add_test(NAME lint.one_writer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lint/one_writer.sh ${PROJECT_SOURCE_DIR})
@@ -231,6 +232,11 @@ endforeach()
 add_test(NAME corpus.models
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/models.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus-models)
 set_tests_properties(corpus.models PROPERTIES TIMEOUT 120 LABELS corpus)
+# Every bound on work a typed value decides, 10x and 1000x past its limit: refused within
+# 1 s each, naming the flag or field, nothing changed (issue 28's done-when; ~15 s in all).
+add_test(NAME corpus.bounds
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/bounds.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus-bounds)
+set_tests_properties(corpus.bounds PROPERTIES TIMEOUT 120 LABELS corpus)
 
 # The compensator's C ABI from a C program (C99, pedantic): only its header and
 # libcablelash_compensator, no C++ runtime of ours (issue 27).

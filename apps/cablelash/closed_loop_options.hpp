@@ -26,7 +26,7 @@ inline const FlagNames kClosedLoopFlags{{"inverse", "--inverse"}, {"k", "--k"}, 
                                         {"load", "--load"},       {"load_inertia", "--load-inertia"},
                                         {"coulomb_torque", "--coulomb-torque"}, {"integrator", "--integrator"},
                                         {"switch_steps", "--switch-steps"},
-                                        {"offset_observer", "--offset-observer"}};
+                                        {"offset_observer", "--offset-observer"}, {"trajectory", "--trajectory"}};
 
 /// --allow-mismatch lets the cable plant run under params it does not match; without a
 /// cable plant it would do nothing, silently: refused (exit 2) instead.

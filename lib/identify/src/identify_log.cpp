@@ -301,23 +301,35 @@ nlohmann::json identify_models(const IdentifyRequest& a, const std::vector<doubl
     o.pi.thresholds = a.thresholds;
     o.pi.loss = loss;
     o.window_s = spec.rate_window_s;
-    const RatePiFitResult f = fit_rate_pi(tf, vf, uf, o);
-    const RatePiModel model(f.params, f.sample_period_s);
-    const PiParams& q = f.params.pi;
-    ModelScore s{"pi:rate", "rate-dependent pi (" + std::to_string(q.thresholds.size()) + " operators, rate gain " +
-                                format_significant(f.params.rate_gain, 3) + ")",
-                 simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
-                 {{"model", "pi"}, {"variant", "rate"}, {"thresholds", q.thresholds}, {"weights", q.weights},
-                  {"linear_gain", q.linear_gain}, {"offset", q.offset}, {"rate_gain", f.params.rate_gain},
-                  {"rate_scale", f.params.rate_scale}, {"rate_window_s", f.params.rate_window_s}}};
-    nlohmann::json opt = src.options;
-    opt["operators"] = q.thresholds.size();
-    opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
-    opt["rate_window_s"] = f.params.rate_window_s;
-    IdentifySource s_pi = src;
-    s_pi.options = opt;
-    docs.push_back(rate_pi_document(f, s_pi, loss, s, nf, n - nf));
-    scores.push_back(s);
+    std::optional<RatePiFitResult> fitted;
+    if (spec.kind != "auto") fitted = fit_rate_pi(tf, vf, uf, o);
+    else try {  // as the backlash: a candidate the fit part cannot identify is dropped and said
+        fitted = fit_rate_pi(tf, vf, uf, o);
+      } catch (const FieldError&) {
+        throw;
+      } catch (const DataError& e) {
+        report.warnings.push_back("--model auto: the rate-dependent pi candidate is dropped: its fit on the first " +
+                                  std::to_string(nf) + " samples failed: " + e.what());
+      }
+    if (fitted) {
+      const RatePiFitResult& f = *fitted;
+      const RatePiModel model(f.params, f.sample_period_s);
+      const PiParams& q = f.params.pi;
+      ModelScore s{"pi:rate", "rate-dependent pi (" + std::to_string(q.thresholds.size()) + " operators, rate gain " +
+                                  format_significant(f.params.rate_gain, 3) + ")",
+                   simulated_rms(model, v, u, 0, nf), simulated_rms(model, v, u, nf, n),
+                   {{"model", "pi"}, {"variant", "rate"}, {"thresholds", q.thresholds}, {"weights", q.weights},
+                    {"linear_gain", q.linear_gain}, {"offset", q.offset}, {"rate_gain", f.params.rate_gain},
+                    {"rate_scale", f.params.rate_scale}, {"rate_window_s", f.params.rate_window_s}}};
+      nlohmann::json opt = src.options;
+      opt["operators"] = q.thresholds.size();
+      opt["thresholds"] = a.thresholds.empty() ? "evenly over half the input range" : "given";
+      opt["rate_window_s"] = f.params.rate_window_s;
+      IdentifySource s_pi = src;
+      s_pi.options = opt;
+      docs.push_back(rate_pi_document(f, s_pi, loss, s, nf, n - nf));
+      scores.push_back(s);
+    }
   }
   // The samples every candidate was fitted on (identify LOG... reads its summary's samples
   // and duration from here, whatever the model).

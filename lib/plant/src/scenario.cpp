@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/provenance.hpp"
@@ -229,7 +231,34 @@ void apply_scenario_override(nlohmann::json& doc, const std::string& assignment)
   }
 }
 
+namespace {
+/// A key set twice (`--set plant.mu=0.2 --set plant.mu=0.3`), or a key and one inside it
+/// (`plant=...` and `plant.mu=...`), is refused before any is applied: the later one won
+/// silently (issue 28). Malformed assignments are left to apply_scenario_override.
+void require_distinct_override_keys(const std::vector<std::string>& overrides) {
+  std::vector<std::pair<std::string, const std::string*>> seen;  // key, its assignment
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) continue;
+    const std::string key = o.substr(0, eq);
+    for (const auto& [k, first] : seen) {
+      const auto within = [](const std::string& outer, const std::string& inner) {
+        return inner.size() > outer.size() && inner.compare(0, outer.size() + 1, outer + ".") == 0;
+      };
+      if (k == key)
+        throw FieldError(Problem{"overrides", "\"" + o + "\"",
+                                 "sets " + key + " twice (also \"" + *first + "\"); give each key once"});
+      if (within(k, key) || within(key, k))
+        throw FieldError(Problem{"overrides", "\"" + o + "\"",
+                                 "sets " + key + ", which overlaps \"" + *first + "\" (one key inside the other); give each key once"});
+    }
+    seen.emplace_back(key, &o);
+  }
+}
+}  // namespace
+
 Scenario load_scenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+  require_distinct_override_keys(overrides);
   std::string text = bundled_scenario_text(name_or_path);
   std::string where = name_or_path;
   if (text.empty()) {
