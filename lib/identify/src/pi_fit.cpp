@@ -45,6 +45,11 @@ double robust_weight(const RobustLoss& loss, double residual) {
 CheckResult PiFitOptions::check() const {
   if (thresholds.empty() && (operators < 1 || operators > 1000))
     return Problem{"operators", std::to_string(operators), "must be in [1, 1000]"};
+  // Given thresholds are operators too: the fit's work grows with their count (10,000 ran
+  // over 60 s on an 800-sample log), so the same bound as pi:n=K, before any work.
+  if (thresholds.size() > 1000)
+    return Problem{"thresholds", std::to_string(thresholds.size()) + " values",
+                   "must be at most 1000 values (the operators pi:n=K allows)"};
   PiParams probe;
   probe.thresholds = thresholds;
   probe.weights.assign(thresholds.size(), 1.0);

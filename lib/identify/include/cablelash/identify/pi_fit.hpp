@@ -29,7 +29,7 @@ struct PiFitOptions {
   std::vector<std::size_t> segments;
   bool shared_offset = false;  //!< with segments: one offset d for all logs
 
-  [[nodiscard]] CheckResult check() const;  //!< operators in [1, 1000], thresholds >= 0 increasing
+  [[nodiscard]] CheckResult check() const;  //!< operators in [1, 1000], at most 1000 thresholds >= 0 increasing
   void validate() const;
 };
 
