@@ -142,6 +142,16 @@ check "identify pi:rate over a gap" 65 "not uniform" 5 \
 check "validate pi:rate over a gap" 65 "not uniform" 5 validate gaplog.csv --params pi_rate.json -o out.json
 rm -f gaplog.csv
 
+# --- options given empty, and auto's candidates on a fit part too short for them ---
+check "identify --thresholds ''" 2 "--thresholds: is empty" 1 \
+  identify log.csv --input-col motor --output-col output --model pi --thresholds '' -o out.json
+# --holdout 0.95 leaves 41 samples: the backlash never moves down in them, the rate PI cannot
+# choose its gain; both are dropped and said, the PI kept (auto ended the run).
+check "identify --model auto --holdout 0.95" 0 "the rate-dependent pi candidate is dropped" 5 \
+  identify log.csv --input-col motor --output-col output --model auto --holdout 0.95 -o out.json
+grep -q "the backlash candidate is dropped" stderr.txt || fail "auto --holdout 0.95: the backlash candidate not said dropped"
+rm -f out.json
+
 # --- quotes in paths: every command reads back what another wrote under a name with '"' ---
 for kind in "${KINDS[@]}"; do
   p=$(file_of "$kind")
@@ -177,6 +187,64 @@ for kind in "${KINDS[@]}"; do
   rm -rf rep run.mm.csv run.mm.csv.metrics.json "$mm"
 done
 rm -f mm.csv
+
+# --- the answer in the output's own unit: a drive whose output is in mm has its errors ---
+# (the answer section read only "max_error_deg": a run in mm had no max error, no ratio to
+# none, and the paper's Laprotek column in degrees beside it)
+for kind in "${KINDS[@]}"; do
+  mo=mo.$(file_of "$kind")
+  "$cablelash" identify log.csv --input-col motor --output-col output --model "$kind" --output-units mm -o "$mo" -q ||
+    fail "identify $kind with the output in mm exited with $?"
+  for inv in exact none; do
+    "$cablelash" evaluate --params "$mo" --desired desired.csv --time-col t --value-col u_d --servo bandwidth=20 \
+      --inverse "$inv" --settle 0 -o "run.$inv.csv" -q || fail "evaluate $kind --inverse $inv in mm exited with $?"
+  done
+  rm -rf rep && "$cablelash" report --params "$mo" --evaluation run.exact.csv --evaluation run.none.csv -o rep -q >/dev/null ||
+    fail "report $kind with the output in mm exited with $?"
+  want=$(python3 -c "import json; print(json.load(open('run.exact.csv.metrics.json'))['metrics']['max_error'])")
+  grep -qE "^\| max error \| [0-9.e+-]+ mm \|" rep/report.md || fail "$kind: the answer's max error is not in mm"
+  python3 - "$want" <<'EOF' || fail "$kind: the answer's max error is not the metrics' max_error"
+import re, sys
+m = re.search(r"^\| max error \| ([0-9.e+-]+) mm \|", open("rep/report.md").read(), re.M)
+sys.exit(0 if m and abs(float(m.group(1)) - float(sys.argv[1])) <= 1e-5 * abs(float(sys.argv[1])) else 1)
+EOF
+  grep -qE "^\| against no compensation \(none\) \| [0-9.e+-]+× smaller" rep/report.md ||
+    fail "$kind: the answer has no ratio to the none run in mm"
+  grep -q "paper max error" rep/report.md && fail "$kind: the paper's column (deg, the backlash) beside a $kind run in mm"
+  rm -rf rep run.exact.csv* run.none.csv* "$mo"
+done
+
+# --- the sweep says what it can choose for each model: where every grid point is the same
+# run (a PI with a linear term: g > 0 or a play of threshold 0 with weight > 0, whose exact
+# inverse has no jumps), it says so, advises no widening, and the report recommends the
+# exact inverse, not the grid's first point; where ζ and ω smooth jumps, none of that.
+with_value pi.json pi_nolin.json weights.0 0
+for p in backlash.json pi.json pi_rate.json pi_nolin.json; do
+  rm -f sw.csv sw.json
+  "$cablelash" sweep --params "$p" --desired desired.csv --time-col t --value-col u_d --settle 0 --zeta 0.5:2:3 \
+    --omega 1:50:3 --load none -o sw.csv --summary sw.json -q || { fail "sweep --params $p exited with $?"; continue; }
+  python3 - "$p" <<'EOF' || fail "sweep --params $p: the summary does not say what the grid can choose"
+import csv, json, sys
+p = json.load(open(sys.argv[1]))
+s = json.load(open("sw.json"))
+linear = p.get("model") == "pi" and (p["linear_gain"] > 0 or (p["thresholds"][0] == 0 and p["weights"][0] > 0))
+rows = [r for r in csv.DictReader(l for l in open("sw.csv") if not l.startswith("#")) if r["inverse"] == "smooth"]
+cols = [c for c in rows[0] if c.startswith("max_error") or c.startswith("rms_error")]
+same = len({tuple(r[c] for c in cols) for r in rows}) == 1
+bad = []
+if linear != same: bad.append("linear term %s, every grid point the same %s" % (linear, same))
+if linear != ("grid_without_effect" in s): bad.append("grid_without_effect %s" % ("grid_without_effect" in s))
+if linear and s["best_on_edge"] is not None: bad.append("advises widening: %s" % s["best_on_edge"])
+for b in bad: print("  " + b, file=sys.stderr)
+sys.exit(1 if bad else 0)
+EOF
+  if grep -q grid_without_effect sw.json; then
+    rm -rf rep && "$cablelash" report --sweep sw.json -o rep -q >/dev/null || fail "report --sweep of $p exited with $?"
+    grep -q '^| recommended inverse | \*\*exact\*\* |' rep/report.md || fail "report --sweep of $p recommends a grid point"
+    grep -q "cannot choose ζ or ω" rep/report.md || fail "report --sweep of $p does not say the sweep cannot choose"
+  fi
+done
+rm -rf rep sw.csv sw.json pi_nolin.json
 
 # --- a later report into the same folder takes the earlier report's figures away ---
 if "$cablelash" report --params backlash.json --log log.csv -o rep -q >/dev/null && ls rep/fig-loop.png >/dev/null 2>&1; then

@@ -72,9 +72,12 @@ nlohmann::json SweepSummarizer::summary() const {
   doc["best_on_edge"] = best_ ? best_on_edge(settings_.at("grid"), best_->point) : nlohmann::json(nullptr);
   // A grid whose points all ran the same is not a choice: no edge to widen (a PI sweep's
   // every point was the exact inverse, and the summary advised widening ζ and ω).
-  if (first_smooth_ && smooth_all_same_ && runs_with_smooth_grid(settings_)) {
+  if (doc.contains("grid_without_effect")) {
+    doc["best_on_edge"] = nullptr;  // the model says so (summary_frame): no edge to widen
+  } else if (first_smooth_ && smooth_all_same_ && runs_with_smooth_grid(settings_)) {
     doc["best_on_edge"] = nullptr;
     doc["grid_without_effect"] = {
+        {"cause", "metrics"},
         {"message", "every grid point ran the same metrics, bit for bit: ζ and ω change nothing for this model "
                     "(its inverse has no play to smooth, e.g. a PI with a linear term), so the sweep cannot choose "
                     "them; use the exact inverse"}};

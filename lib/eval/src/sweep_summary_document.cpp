@@ -7,6 +7,7 @@
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/format.hpp"
+#include "cablelash/core/pi_model.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/core/provenance.hpp"
 #include "cablelash/io/provenance_json.hpp"
@@ -145,6 +146,26 @@ std::string summary_metric(const SweepObjective& objective, const TableLayout& l
   return std::string(objective.rms ? "rms_error" : "max_error") + (layout.output_unit == "deg" ? "_deg" : "");
 }
 
+nlohmann::json grid_without_effect_of(const nlohmann::json& settings) {
+  if (!settings.contains("pi") || settings.contains("adaptive")) return nullptr;
+  double play = 1.0;
+  try {
+    const nlohmann::json& pi = settings.at("pi");
+    const PiModel model(PiParams{pi.at("thresholds").get<std::vector<double>>(), pi.at("weights").get<std::vector<double>>(),
+                                 pi.at("linear_gain").get<double>(), pi.at("offset").get<double>()});
+    play = model.inverse_operator().play;  // the first play of the inverse: 0 where it has a linear term
+  } catch (const std::exception&) {
+    return nullptr;  // settings that are not a PI are the table reader's to refuse
+  }
+  if (play != 0.0) return nullptr;
+  const bool rate = settings.at("pi").value("variant", "") == "rate";
+  return {{"cause", "model"},
+          {"message", std::string("ζ and ω change nothing for this model: its ") + (rate ? "rate-dependent " : "") +
+                          "PI has a linear term (a linear gain g > 0 or a play of threshold 0 with weight > 0), so "
+                          "its exact inverse has no jumps and the smooth inverse is the exact one at every grid point; "
+                          "the sweep cannot choose ζ or ω, only compare the exact inverse (its baseline row) with none"}};
+}
+
 nlohmann::json summary_frame(const nlohmann::json& settings, const SweepObjective& objective) {
   const TableLayout layout = TableLayout::of(settings);
   const std::string& iu = layout.input_unit;
@@ -174,6 +195,7 @@ nlohmann::json summary_frame(const nlohmann::json& settings, const SweepObjectiv
     doc["provenance"]["plant_params_hashes"] = nlohmann::json::array();
     for (const nlohmann::json& p : settings.at("plants")) doc["provenance"]["plant_params_hashes"].push_back(p.at("params_hash"));
   }
+  if (nlohmann::json g = grid_without_effect_of(settings); !g.is_null()) doc["grid_without_effect"] = std::move(g);
   // The grid's values, for heatmaps (row zeta_index, column omega_index of the table).
   try {
     const nlohmann::json& g = settings.at("grid");
@@ -251,7 +273,11 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
   auto over_plants = [&](const std::vector<const SweepRow*>& g, const Outcome& o) {
     nlohmann::json each = nlohmann::json::array();
     for (std::size_t i = 0; i < g.size(); ++i) {
-      nlohmann::json e = {{"plant", i}, {"file", plants.at(i).at("file")}, {"model", plants.at(i).at("params").at("model")}};
+      // The model as every command names it: a rate PI is "pi:rate", not "pi".
+      const nlohmann::json& params = plants.at(i).at("params");
+      const bool rate = params.value("variant", "") == "rate";
+      nlohmann::json e = {{"plant", i}, {"file", plants.at(i).at("file")},
+                          {"model", rate ? nlohmann::json("pi:rate") : params.at("model")}};
       if (g[i] == nullptr) {
         e["status"] = "missing";
       } else {
@@ -291,8 +317,10 @@ nlohmann::json summarize_sweep(const nlohmann::json& settings, const std::vector
     doc["best"] = row_json(*best_outcome.decisive);
     if (many) doc["best"]["over_plants"] = over_plants(*best, best_outcome);
   }
-  doc["best_on_edge"] =
-      best != nullptr ? best_on_edge(settings.at("grid"), best_outcome.decisive->point) : nlohmann::json(nullptr);
+  // A grid without effect has no edge to widen (every point is the exact inverse).
+  doc["best_on_edge"] = best != nullptr && !doc.contains("grid_without_effect")
+                            ? best_on_edge(settings.at("grid"), best_outcome.decisive->point)
+                            : nlohmann::json(nullptr);
   if (settings.contains("adaptive")) {
     // The best of each λ's ζ × ω grid: how much the forgetting factor matters.
     std::map<long, const SweepRow*> per_lambda;

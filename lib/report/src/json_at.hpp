@@ -38,4 +38,19 @@ inline std::string str_at(const nlohmann::json& doc, std::initializer_list<const
   return fallback;
 }
 
+/// A run's metric by its name without a unit: "max_error_deg" where it is in degrees, else
+/// "max_error" (evaluate's metrics and the sweep summary's rows name a unit that is not
+/// deg in "units": label_metric_units). Reading only the "_deg" key gave a run in mm no
+/// error at all (issue 28).
+inline std::optional<double> metric_at(const nlohmann::json& metrics, const std::string& name) {
+  if (auto v = num_at(metrics, {(name + "_deg").c_str()})) return v;
+  return num_at(metrics, {name.c_str()});
+}
+
+/// The unit of a metrics object's errors: deg for "max_error_deg", else its "units.error".
+inline std::string error_unit_at(const nlohmann::json& metrics) {
+  if (num_at(metrics, {"max_error_deg"})) return "deg";
+  return str_at(metrics, {"units", "error"}, "deg");
+}
+
 }  // namespace cablelash::report::detail

@@ -54,6 +54,8 @@ void ReportRequest::validate() const {
 
 namespace {
 
+using detail::error_unit_at;
+using detail::metric_at;
 using detail::node_at;
 using detail::num_at;
 using detail::str_at;
@@ -167,10 +169,19 @@ class Figures {
   int width_, height_;
 };
 
+std::string plant_model_of(const nlohmann::json& meta);
+
 std::string paper_max_error(const EvaluationInput& run) {
   // The paper's Laprotek experiment, Section III.A (Fig. 5): about 2°, 1° and 0.2°
   // (smooth at ζ 1, ω 50 rad/s), only for a run on the bundled scenario as bundled.
   if (!run.meta || provenance_from_json(*run.meta).bundled_scenario != "laprotek") return "";
+  // The paper's experiment is the backlash behind the scenario's motor, in degrees: not a
+  // PI's model plant, an ideal servo (--servo) or an identified actuator (issue 28).
+  const nlohmann::json& m = *run.meta;
+  const std::string model = plant_model_of(m);
+  if ((!model.empty() && model != "backlash") || m.contains("servo") || m.contains("actuator_model") ||
+      str_at(m, {"units", "output"}, "deg") != "deg")
+    return "";
   if (run.label == "none") return "≈ 2";
   if (run.label == "exact") return "≈ 1";
   if (is_papers_smooth(run)) return "≈ 0.2";
@@ -638,6 +649,12 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
                             : "; every run on " + std::to_string(s.plants.size()) +
                                   " plants, each cell and baseline showing its worst plant") +
           ".");
+  // The errors' unit: the settings' output unit (a sweep of a drive in mm), else deg.
+  const std::string eu = "[" + md_text(str_at(s.settings, {"units", "output"}, "deg")) + "]";
+  const auto metric = [](const nlohmann::json& row, const char* name) -> std::optional<double> {
+    const nlohmann::json* m = node_at(row, {"metrics"});
+    return m ? metric_at(*m, name) : std::nullopt;
+  };
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const std::string& what, const SweepRunValue& v) {
     rows.push_back({md_text(what), md_text(v.name), v.zeta > 0 ? num(v.zeta) : "", v.omega > 0 ? num(v.omega) : "",
@@ -646,7 +663,7 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
   if (s.best) add("best on the grid", *s.best);
   if (s.refined) add("refined", *s.refined);
   for (const auto& b : s.baselines) add("baseline", b);
-  md.table({"", "run", "ζ [-]", "ω [rad/s]", "max error [deg]", "RMS error [deg]", "saturated [%]", "status"}, rows,
+  md.table({"", "run", "ζ [-]", "ω [rad/s]", "max error " + eu, "RMS error " + eu, "saturated [%]", "status"}, rows,
            {false, false, true, true, true, true, true, false});
   if (const nlohmann::json* over = s.summary ? node_at(*s.summary, {"best", "over_plants", "plants"}) : nullptr;
       over && over->is_array()) {
@@ -654,15 +671,17 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
     std::vector<std::vector<std::string>> t;
     for (const auto& p : *over)
       t.push_back({md_text(str_at(p, {"file"})), md_text(str_at(p, {"model"})),
-                   opt_num(num_at(p, {"metrics", "max_error_deg"})), opt_num(num_at(p, {"metrics", "rms_error_deg"})),
+                   opt_num(metric(p, "max_error")), opt_num(metric(p, "rms_error")),
                    md_text(str_at(p, {"status"}))});
     md.para("The best point on each plant (chosen by the " + md_text(str_at(*s.summary, {"best", "over_plants", "objective"})) +
             " over them):");
-    md.table({"plant", "model", "max error [deg]", "RMS error [deg]", "status"}, t, {false, false, true, true, false});
+    md.table({"plant", "model", "max error " + eu, "RMS error " + eu, "status"}, t, {false, false, true, true, false});
   }
   if (s.summary) {
     if (const nlohmann::json* edge = node_at(*s.summary, {"best_on_edge", "message"}); edge && edge->is_string())
       md.para("**The best grid point lies on an edge of the grid:** " + md_text(edge->get<std::string>()) + ".");
+    if (const nlohmann::json* g = node_at(*s.summary, {"grid_without_effect", "message"}); g && g->is_string())
+      md.para("**The sweep cannot choose ζ or ω for this model:** " + md_text(g->get<std::string>()) + ".");
   }
   if (const nlohmann::json* c = s.summary ? node_at(*s.summary, {"confirmation"}) : nullptr; c && c->is_object()) {
     // Both rankings: the screening plant's and the confirming plant's.
@@ -672,22 +691,22 @@ void sweep_section(Markdown& md, Figures& figs, const SweepInput& s, bool mixed,
     for (const auto& p : (*c)["points"]) {
       const nlohmann::json* cr = node_at(p, {"confirmed_rank"});
       t.push_back({num(p.value("zeta", 0.0)), num(p.value("omega_rad_s", 0.0)), str_at(p, {"screening_rank"}),
-                   opt_num(num_at(p, {"screening", "metrics", "max_error_deg"})),
+                   opt_num(node_at(p, {"screening"}) ? metric(p["screening"], "max_error") : std::nullopt),
                    cr && cr->is_number() ? str_at(p, {"confirmed_rank"}) : "not feasible",
-                   opt_num(num_at(p, {"confirmed", "metrics", "max_error_deg"})),
-                   opt_num(num_at(p, {"confirmed", "metrics", "rms_error_deg"})),
+                   opt_num(node_at(p, {"confirmed"}) ? metric(p["confirmed"], "max_error") : std::nullopt),
+                   opt_num(node_at(p, {"confirmed"}) ? metric(p["confirmed"], "rms_error") : std::nullopt),
                    opt_num(num_at(p, {"confirmed", "metrics", "saturation_fraction"}), 100.0)});
     }
-    md.table({"ζ [-]", "ω [rad/s]", "rank on " + md_text(sp), "max error on " + md_text(sp) + " [deg]",
-              "rank on " + md_text(cp), "max error on " + md_text(cp) + " [deg]", "RMS on " + md_text(cp) + " [deg]",
+    md.table({"ζ [-]", "ω [rad/s]", "rank on " + md_text(sp), "max error on " + md_text(sp) + " " + eu,
+              "rank on " + md_text(cp), "max error on " + md_text(cp) + " " + eu, "RMS on " + md_text(cp) + " " + eu,
               "saturated on " + md_text(cp) + " [%]"},
              t, {true, true, true, true, true, true, true, true});
     std::vector<std::vector<std::string>> b;
     for (const auto& x : (*c)["baselines"])
-      b.push_back({md_text(str_at(x, {"inverse"})), opt_num(num_at(x, {"metrics", "max_error_deg"})),
-                   opt_num(num_at(x, {"metrics", "rms_error_deg"})), opt_num(num_at(x, {"ratio_to_best"}))});
+      b.push_back({md_text(str_at(x, {"inverse"})), opt_num(metric(x, "max_error")),
+                   opt_num(metric(x, "rms_error")), opt_num(num_at(x, {"ratio_to_best"}))});
     if (!b.empty())
-      md.table({"baseline on " + md_text(cp), "max error [deg]", "RMS error [deg]", "ratio to the confirmed best"}, b,
+      md.table({"baseline on " + md_text(cp), "max error " + eu, "RMS error " + eu, "ratio to the confirmed best"}, b,
                {false, true, true, true});
     md.para("The recommendation is the best confirmed run (rank 1 on " + md_text(cp) + "), whatever its rank on " +
             md_text(sp) + ".");
@@ -726,6 +745,36 @@ std::string plant_label(const std::string& plant, const nlohmann::json* meta) {
   return model == "backlash" || model.empty() ? plant : model + " (the params' own model)";
 }
 
+/// What a sweep's model plant ran, from its settings (as plant_model_of for a run):
+/// "backlash", "pi", "pi:rate", a plant file's model; "" for another plant or many plants.
+std::string params_model_of(const nlohmann::json& p) {
+  return str_at(p, {"model"}) == "pi" && str_at(p, {"variant"}) == "rate" ? std::string("pi:rate")
+                                                                         : str_at(p, {"model"}, "backlash");
+}
+
+std::string sweep_plant_model(const nlohmann::json& settings) {
+  if (str_at(settings, {"plant"}) != "backlash" || settings.contains("plants")) return "";
+  const auto model_of = params_model_of;
+  if (const nlohmann::json* pm = node_at(settings, {"plant_model", "params"}); pm && pm->is_object()) return model_of(*pm);
+  if (const nlohmann::json* pi = node_at(settings, {"pi"}); pi && pi->is_object()) return model_of(*pi);
+  return "backlash";
+}
+
+/// A sweep's plant as the report names it (plant_label for a run): a PI's model plant by
+/// its model, a plant file by its name, many plants by theirs; "" for the settings' plant.
+std::string sweep_plant_label(const nlohmann::json& settings) {
+  if (const nlohmann::json* ps = node_at(settings, {"plants"}); ps && ps->is_array()) {
+    std::string list;
+    for (const auto& p : *ps)
+      list += (list.empty() ? "" : ", ") + ("params:" + str_at(p, {"file"})) + " " +
+              (node_at(p, {"params"}) ? params_model_of(p["params"]) : std::string("–"));
+    return std::to_string(ps->size()) + " model plants (" + list + ")";
+  }
+  const std::string model = sweep_plant_model(settings);
+  if (node_at(settings, {"plant_model"})) return "params:" + str_at(settings, {"plant_model", "file"}) + " (" + model + ")";
+  return model == "backlash" || model.empty() ? "" : model + " (the params' own model)";
+}
+
 /// The answer first: which inverse to use, how well it tracks, against what, within which
 /// limits, on which plant; the parameters it rests on; what this report does not know.
 struct Answer {
@@ -735,16 +784,26 @@ struct Answer {
   std::optional<double> zeta, omega, max_error, rms_error, saturation, peak_torque;
   std::optional<double> none_max, exact_max;      // the baselines' max error on the same plant
   std::string limits;                             // the sweep's objective constraints
+  std::string unit = "deg";                       // the errors' unit (the output's)
 };
 
 void answer_section(Markdown& md, const std::optional<ParamsInput>& params, const std::vector<EvaluationInput>& runs,
                     const nlohmann::json* summary, const nlohmann::json* sweep_settings) {
   Answer a;
+  // A row's metric in its own unit (a summary row or a confirmed run: {"metrics": ...}).
+  const auto row_metric = [](const nlohmann::json& row, const char* name) -> std::optional<double> {
+    const nlohmann::json* m = node_at(row, {"metrics"});
+    return m ? metric_at(*m, name) : std::nullopt;
+  };
+  const auto row_unit = [](const nlohmann::json& row) {
+    const nlohmann::json* m = node_at(row, {"metrics"});
+    return m ? error_unit_at(*m) : std::string("deg");
+  };
   const EvaluationInput* best_run = nullptr;
   for (const auto& r : runs) {
     if (!r.metrics || r.label == "none") continue;
-    const double e = num_at(*r.metrics, {"max_error_deg"}).value_or(INFINITY);
-    if (!best_run || e < num_at(*best_run->metrics, {"max_error_deg"}).value_or(INFINITY)) best_run = &r;
+    const double e = metric_at(*r.metrics, "max_error").value_or(INFINITY);
+    if (!best_run || e < metric_at(*best_run->metrics, "max_error").value_or(INFINITY)) best_run = &r;
   }
   if (summary && summary->contains("recommended") && (*summary)["recommended"].contains("run") &&
       (*summary)["recommended"]["run"].is_object()) {
@@ -756,16 +815,17 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     a.plant = str_at(rec, {"plant"});
     a.from = str_at(rec, {"from"}) == "confirmed" ? "the sweep's best, confirmed on the " + a.plant + " plant"
                                                   : "the sweep's best on the " + a.plant + " plant (not confirmed on another plant)";
-    a.max_error = num_at(run, {"metrics", "max_error_deg"});
-    a.rms_error = num_at(run, {"metrics", "rms_error_deg"});
+    a.max_error = row_metric(run, "max_error");
+    a.unit = row_unit(run);
+    a.rms_error = row_metric(run, "rms_error");
     a.saturation = num_at(run, {"metrics", "saturation_fraction"});
     a.peak_torque = num_at(run, {"metrics", "peak_torque_Nm"});
     const nlohmann::json* base = node_at(*summary, {"confirmation", "baselines"});
     if (str_at(rec, {"from"}) != "confirmed") base = node_at(*summary, {"baselines"});
     if (base && base->is_array())
       for (const auto& b : *base) {
-        if (str_at(b, {"inverse"}) == "none") a.none_max = num_at(b, {"metrics", "max_error_deg"});
-        if (str_at(b, {"inverse"}) == "exact") a.exact_max = num_at(b, {"metrics", "max_error_deg"});
+        if (str_at(b, {"inverse"}) == "none") a.none_max = row_metric(b, "max_error");
+        if (str_at(b, {"inverse"}) == "exact") a.exact_max = row_metric(b, "max_error");
       }
   } else if (summary && summary->contains("best") && (*summary)["best"].is_object()) {
     const nlohmann::json& run = (*summary)["best"];
@@ -774,14 +834,15 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     a.omega = num_at(run, {"omega_rad_s"});
     a.plant = sweep_settings ? str_at(*sweep_settings, {"plant"}) : "";
     a.from = "the sweep's best on the " + a.plant + " plant (not confirmed on another plant)";
-    a.max_error = num_at(run, {"metrics", "max_error_deg"});
-    a.rms_error = num_at(run, {"metrics", "rms_error_deg"});
+    a.max_error = row_metric(run, "max_error");
+    a.unit = row_unit(run);
+    a.rms_error = row_metric(run, "rms_error");
     a.saturation = num_at(run, {"metrics", "saturation_fraction"});
     a.peak_torque = num_at(run, {"metrics", "peak_torque_Nm"});
     if (const nlohmann::json* base = node_at(*summary, {"baselines"}); base && base->is_array())
       for (const auto& b : *base) {
-        if (str_at(b, {"inverse"}) == "none") a.none_max = num_at(b, {"metrics", "max_error_deg"});
-        if (str_at(b, {"inverse"}) == "exact") a.exact_max = num_at(b, {"metrics", "max_error_deg"});
+        if (str_at(b, {"inverse"}) == "none") a.none_max = row_metric(b, "max_error");
+        if (str_at(b, {"inverse"}) == "exact") a.exact_max = row_metric(b, "max_error");
       }
   } else if (best_run) {
     a.inverse = best_run->label;
@@ -794,16 +855,42 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
       a.plant_shown = plant_label(a.plant, &*best_run->meta);
     }
     a.from = "the best of the runs given (" + best_run->path + ")";
-    a.max_error = num_at(*best_run->metrics, {"max_error_deg"});
-    a.rms_error = num_at(*best_run->metrics, {"rms_error_deg"});
+    a.max_error = metric_at(*best_run->metrics, "max_error");
+    a.unit = error_unit_at(*best_run->metrics);
+    a.rms_error = metric_at(*best_run->metrics, "rms_error");
     a.saturation = num_at(*best_run->metrics, {"saturation_fraction"});
     a.peak_torque = num_at(*best_run->metrics, {"peak_torque_Nm"});
+  }
+  // A sweep's answer on its own plant: the plant named from its settings (a PI's model plant
+  // is not "backlash"); where the model leaves ζ and ω no choice (every point is the exact
+  // inverse), the exact inverse, not the grid's first point as if it had been chosen.
+  if (summary && a.inverse == "smooth" && sweep_settings && a.plant == str_at(*sweep_settings, {"plant"})) {
+    a.plant_model = sweep_plant_model(*sweep_settings);
+    a.plant_shown = sweep_plant_label(*sweep_settings);
+    const bool many = sweep_settings->contains("plants");
+    const std::string shown = (a.plant_shown.empty() ? a.plant : a.plant_shown) + (many ? "" : " plant");
+    if (const std::string was = "on the " + a.plant + " plant"; !a.plant_shown.empty())
+      if (const std::size_t at = a.from.find(was); at != std::string::npos) a.from.replace(at, was.size(), "on the " + shown);
+    const nlohmann::json* exact = nullptr;
+    if (const nlohmann::json* base = node_at(*summary, {"baselines"}); base && base->is_array())
+      for (const auto& b : *base)
+        if (str_at(b, {"inverse"}) == "exact" && row_metric(b, "max_error")) exact = &b;
+    if (const nlohmann::json* g = node_at(*summary, {"grid_without_effect", "message"}); g && g->is_string() && exact) {
+      a.inverse = "exact";
+      a.zeta = a.omega = std::nullopt;
+      a.from = "the sweep's exact baseline on the " + shown + ": " + g->get<std::string>();
+      a.max_error = row_metric(*exact, "max_error");
+      a.unit = row_unit(*exact);
+      a.rms_error = row_metric(*exact, "rms_error");
+      a.saturation = num_at(*exact, {"metrics", "saturation_fraction"});
+      a.peak_torque = num_at(*exact, {"metrics", "peak_torque_Nm"});
+    }
   }
   // The runs given, on the recommendation's plant, are the baselines where they exist.
   for (const auto& r : runs) {
     if (!r.metrics || !r.meta || str_at(*r.meta, {"plant"}) != a.plant) continue;
-    if (r.label == "none") a.none_max = num_at(*r.metrics, {"max_error_deg"});
-    if (r.label == "exact") a.exact_max = num_at(*r.metrics, {"max_error_deg"});
+    if (r.label == "none") a.none_max = metric_at(*r.metrics, "max_error");
+    if (r.label == "exact") a.exact_max = metric_at(*r.metrics, "max_error");
   }
   if (summary) {
     std::string lim;
@@ -832,14 +919,16 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
       if (const nlohmann::json* edge = node_at(*summary, {"best_on_edge", "message"}); edge && edge->is_string())
         chosen += "; **the sweep's best lies on an edge of its grid**: " + md_text(edge->get<std::string>());
     rows.push_back({"chosen as", chosen});
-    rows.push_back({"max error", a.max_error ? num(*a.max_error) + " deg" : "–"});
-    rows.push_back({"RMS error", a.rms_error ? num(*a.rms_error) + " deg" : "–"});
+    rows.push_back({"max error", a.max_error ? num(*a.max_error) + " " + md_text(a.unit) : "–"});
+    rows.push_back({"RMS error", a.rms_error ? num(*a.rms_error) + " " + md_text(a.unit) : "–"});
     auto ratio = [&](const std::optional<double>& base) -> std::string {
-      if (!base || !a.max_error || !(*a.max_error > 0)) return "– (no such run on the " + md_text(a.plant) + " plant)";
-      return num(*base / *a.max_error) + "× smaller than its max error " + num(*base) + " deg";
+      if (!base || !a.max_error || !(*a.max_error > 0)) return "– (no such run on the " + md_text(a.plant_shown.empty() ? a.plant : a.plant_shown) + " plant)";
+      return num(*base / *a.max_error) + "× smaller than its max error " + num(*base) + " " + md_text(a.unit);
     };
     rows.push_back({"against no compensation (none)", ratio(a.none_max)});
-    rows.push_back({"against the exact inverse", ratio(a.exact_max)});
+    // The exact inverse recommended is no improvement over itself ("1× smaller").
+    rows.push_back({"against the exact inverse",
+                    a.inverse == "exact" ? "– (the recommended inverse is the exact inverse)" : ratio(a.exact_max)});
     rows.push_back({"actuator limits respected",
                     (a.limits.empty() ? std::string("none imposed") : md_text(a.limits)) +
                         (a.saturation ? "; at the torque limit " + num(100.0 * *a.saturation) + " % of the samples" : "") +
@@ -875,6 +964,10 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
     scenario_motor = scenario_motor || (!identified && !servoed);
   }
   if (sweep_settings && sweep_settings->contains("actuator_model")) identified_actuator = true;
+  if (sweep_settings && sweep_settings->contains("servo") && !sweep_settings->contains("actuator_model")) {
+    servo = true;  // the sweep's runs had a servo: not the scenario's motor
+    if (runs.empty()) scenario_motor = false;
+  }
   if (!identified_actuator && scenario_motor)
     unknown.push_back("The actuator is the scenario's motor model, not identified from your drive "
                       "(identify-actuator, then --actuator).");
@@ -883,7 +976,10 @@ void answer_section(Markdown& md, const std::optional<ParamsInput>& params, cons
                       "(identify-actuator, then --actuator).");
   if (!a.inverse.empty() && a.plant == "backlash") {
     const std::string model = a.plant_model.empty() ? "backlash" : a.plant_model;
-    if (model == "backlash")
+    if (a.plant_model.empty() && !a.plant_shown.empty())  // a sweep over many model plants
+      unknown.push_back("The errors are on the " + md_text(a.plant_shown) +
+                        " behind the actuator, not on the device: every error is a model's own.");
+    else if (model == "backlash")
       unknown.push_back("The errors are on the backlash plant (the identified B behind the actuator), not on the cable "
                         "plant's physics (sweep --confirm K --confirm-plant cable, or evaluate --plant cable).");
     else
