@@ -1,6 +1,7 @@
 # cablelash::report — report.md and index.html (CommonMark via libcmark) from the files the
 # commands write; figures through cablelash::plot when that is built.
-set(_report_sources src/inputs.cpp src/html.cpp src/report.cpp)
+set(_report_sources src/inputs.cpp src/html.cpp src/report.cpp src/report_markdown.cpp src/report_sources.cpp
+  src/model_sections.cpp src/evaluation_section.cpp src/sweep_section.cpp src/answer_section.cpp)
 set(_report_deps cablelash::identify)
 set(_report_figures 0)
 if(CABLELASH_MODULE_plot)
