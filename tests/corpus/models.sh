@@ -142,6 +142,14 @@ check "identify pi:rate over a gap" 65 "not uniform" 5 \
 check "validate pi:rate over a gap" 65 "not uniform" 5 validate gaplog.csv --params pi_rate.json -o out.json
 rm -f gaplog.csv
 
+# --- a log at 1e300: its errors' squares overflow; refused naming the log and the column
+# (the writer's "cannot write a non-finite number (inf)" named neither) ---
+awk -F, -v OFS=, '/^[0-9]/ { $4 = $4 * 1e300 } { print }' log.csv >big.csv
+for kind in "${KINDS[@]}"; do
+  check "$kind validate a log at 1e300" 65 "big.csv: cycle rms is inf" 1 validate big.csv --params "$(file_of "$kind")" -o out.json
+done
+rm -f big.csv
+
 # --- options given empty, and auto's candidates on a fit part too short for them ---
 check "identify --thresholds ''" 2 "--thresholds: is empty" 1 \
   identify log.csv --input-col motor --output-col output --model pi --thresholds '' -o out.json

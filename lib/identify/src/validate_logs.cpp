@@ -1,6 +1,7 @@
 #include "cablelash/identify/validate_logs.hpp"
 #include "cablelash/core/cancel.hpp"
 
+#include <cmath>
 #include <exception>
 #include <tuple>
 #include <filesystem>
@@ -23,6 +24,16 @@
 namespace cablelash {
 
 namespace {
+
+/// A number of a validate table: a non-finite one (the errors of a log near 1e300 overflow
+/// their squares) refused naming the log and the column; the writer's "cannot write a
+/// non-finite number (inf)" named neither (issue 28).
+std::string table_number(double x, const std::string& log, const char* column) {
+  if (!std::isfinite(x))
+    throw DataError(log + ": " + column + " is " + message_number(x) +
+                    ", not a finite number: the log's errors overflow a double (values near 1e300?); scale the log");
+  return format_number(x);
+}
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
@@ -122,9 +133,10 @@ ValidateReport& leave_one_out_validation(const ValidateRequest& q, const Identif
   csv += "log,rms,mean,rms_about_mean,max,samples,scored_from_s,window_s,fit_offset\n";
   for (const LogValidation& l : report.logs) {
     const OffsetScore& x = l.offset;
-    csv += csv_field(l.log) + "," + format_number(x.rms) + "," + format_number(x.mean) + "," +
-           format_number(x.rms_about_mean) + "," + format_number(x.max) + "," + std::to_string(x.samples) + "," +
-           format_number(x.scored_from_s) + "," + format_number(x.window_s) + "," + format_number(l.fit_offset) + "\n";
+    csv += csv_field(l.log) + "," + table_number(x.rms, l.log, "rms") + "," + table_number(x.mean, l.log, "mean") + "," +
+           table_number(x.rms_about_mean, l.log, "rms_about_mean") + "," + table_number(x.max, l.log, "max") + "," +
+           std::to_string(x.samples) + "," + format_number(x.scored_from_s) + "," + format_number(x.window_s) + "," +
+           table_number(l.fit_offset, l.log, "fit_offset") + "\n";
   }
   OutputSet out;
   for (const std::string& log : q.logs) out.add_input(log, "the input");
@@ -294,8 +306,9 @@ ValidateReport run_validate(const ValidateRequest& request) {
     for (const LogValidation& l : report.logs)
       for (const CycleScore& c : l.score.cycles)
         csv += csv_field(l.log) + "," + std::to_string(c.index) + "," + format_number(c.t_start) + "," +
-               format_number(c.t_end) + "," + std::to_string(c.samples) + "," + format_number(c.rms) + "," +
-               format_number(c.max) + "," + (c.whole ? "1" : "0") + "\n";
+               format_number(c.t_end) + "," + std::to_string(c.samples) + "," +
+               table_number(c.rms, l.log, "cycle rms") + "," + table_number(c.max, l.log, "cycle max") + "," +
+               (c.whole ? "1" : "0") + "\n";
   } else {
     nlohmann::json fits = nlohmann::json::array();
     for (std::size_t i = 0; i < n; ++i)
