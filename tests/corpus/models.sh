@@ -87,6 +87,7 @@ COMMANDS=(
   "sweep|65|sweep --params @P@ --desired desired.csv --time-col t --value-col u_d --settle 0 --zeta 1:2:2 --omega 10:20:2 --load none -q -o out.csv"
   "validate|65|validate log.csv --params @P@ -o out.json"
   "report|65|report --params @P@ --log log.csv -o out"
+  "plot|65|plot residuals @P@ log.csv -o out.png"
 )
 
 for kind in "${KINDS[@]}"; do

@@ -61,7 +61,10 @@ plot::Figure loop_figure(const LogInput& log, const ParamsInput* params) {
   const MovingDetection moving = moving_for(log, params);
   d.motion.resize(moving.motion.size());
   for (std::size_t i = 0; i < moving.motion.size(); ++i) d.motion[i] = static_cast<std::int8_t>(moving.motion[i]);
-  if (params) d.params = params->params.params;
+  // A PI file has no B to draw (its backlash fields are empty, not m 1, c 0); its window is
+  // checked against the log as every command checks it (issue 28).
+  if (params && !params->pi()) d.params = params->params.params;
+  if (params && params->pi()) (void)params->model.model_over(log.t, log.path);
   d.input_unit = unit_of(params, true);
   d.output_unit = unit_of(params, false);
   d.title = "Backlash loop of " + std::filesystem::path(log.path).filename().string();
@@ -71,7 +74,9 @@ plot::Figure loop_figure(const LogInput& log, const ParamsInput* params) {
 plot::Figure residuals_figure(const LogInput& log, const ParamsInput& params, double* rms) {
   plot::ResidualData d;
   d.t = log.t;
-  const std::vector<double> b = apply_backlash(params.params.params, log.v, log.u.front());
+  // The file's own model: a PI's residuals were those of an empty backlash (issue 28).
+  const std::vector<double> b = params.pi() ? params.model.model_over(log.t, log.path)->apply_from(log.v, log.u.front())
+                                            : apply_backlash(params.params.params, log.v, log.u.front());
   d.residual.resize(b.size());
   double sum = 0.0;
   for (std::size_t i = 0; i < b.size(); ++i) {
@@ -80,7 +85,8 @@ plot::Figure residuals_figure(const LogInput& log, const ParamsInput& params, do
   }
   if (rms) *rms = std::sqrt(sum / static_cast<double>(b.size()));
   d.unit = params.params.output_unit;
-  d.title = "Residuals u − B(v): RMS " + message_number(std::sqrt(sum / static_cast<double>(b.size()))) + " " + d.unit;
+  d.title = std::string(params.pi() ? "Residuals u − PI(v): RMS " : "Residuals u − B(v): RMS ") +
+            message_number(std::sqrt(sum / static_cast<double>(b.size()))) + " " + d.unit;
   return plot::residuals_figure(d);
 }
 
