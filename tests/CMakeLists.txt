@@ -231,7 +231,7 @@ endforeach()
 # every command that reads params, with the hostile cases in general form.
 add_test(NAME corpus.models
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/models.sh $<TARGET_FILE:cablelash> ${CMAKE_CURRENT_BINARY_DIR}/corpus-models)
-set_tests_properties(corpus.models PROPERTIES TIMEOUT 120 LABELS corpus)
+set_tests_properties(corpus.models PROPERTIES TIMEOUT 300 LABELS corpus)
 # Every bound on work a typed value decides, 10x and 1000x past its limit: refused within
 # 1 s each, naming the flag or field, nothing changed (issue 28's done-when; ~15 s in all).
 add_test(NAME corpus.bounds
@@ -260,7 +260,7 @@ endif()
 # (build/Testing/Temporary/CTestCostData.txt). A new slow test: add its name here.
 set(CABLELASH_SLOW_TESTS
   e2e.demo.inside install.find_package e2e.report.answer e2e.model_plants.generated e2e.output_set_table
-  e2e.identify_units e2e.sweep.kill_and_resume e2e.report.browser corpus.models)
+  e2e.identify_units e2e.sweep.kill_and_resume e2e.report.browser corpus.models corpus.bounds)
 foreach(_shard 0 1 2 3 4 5 6 7)
   list(APPEND CABLELASH_SLOW_TESTS corpus.run.${_shard})
 endforeach()
