@@ -282,3 +282,7 @@ foreach(_entry IN LISTS CABLELASH_SLOW_UNIT_TESTS)
 endforeach()
 file(WRITE ${_slow_file} "${_slow_text}")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_slow_file})
+
+# Each option declared once (issue 26 item 1): the option tables against the command line,
+# docs/cli.md and the messages' flag names (opts).
+cablelash_unit_tests(apps LINKS cablelash_cli SOURCES apps/test_option_tables.cpp)

@@ -308,7 +308,10 @@ def compensate(params: Any = None, t: Any = None, u_d: Any = None, *, output: Op
     desired= a CSV (time_col "t", value_col "u_d").
     inverse: smooth | exact | zhou | none (default smooth); zeta [-] (default 1), omega
     [rad/s] (default 50) for smooth; k [s/output unit] (default 1) for zhou; dead_band
-    [output unit] (default 0); max_memory (bytes or "4G", default half of RAM).
+    [output unit] (default 0); rate_from "desired" | "command" (a rate-dependent PI's
+    inverse); max_memory (bytes or "4G", default half of RAM). The keywords are the
+    command's option table (``_cablelash.option_table("compensate")``, docs/cli.md), checked
+    in the command's words; angle_units only with m, c_r, c_l, as the command.
     output (or out): also write the command's CSV there; without it no file is made.
     Returns the CSV's columns t [s], u_d [output unit], v [input unit] and the inverse's
     parts (u_s, u_s_filtered [input unit], chi_r [-], where the inverse has them) as
@@ -317,18 +320,15 @@ def compensate(params: Any = None, t: Any = None, u_d: Any = None, *, output: Op
     global last_command
     target = output if output is not None else out
     opts = {k: v for k, v in options.items() if v is not None and v is not False}
-    opts.pop("quiet", None)
     params_file, document = ("", None) if params is None else _params_argument(params)
     t_arr, u_arr = _desired_arrays(t, u_d, "compensate")
-    argv: List[str] = []
-    if document is None and t_arr is None:  # the command line that makes the same file here
-        argv = ["cablelash", "compensate", *(["--params", params_file] if params_file else []), *to_flags(opts)]
-        if target is not None:
-            argv += ["-o", os.fspath(target)]
-        argv.append("--quiet")
-        last_command = argv
-    names, columns, comments = _cablelash.compensate_arrays(params_file, document, t_arr, u_arr, opts,
-                                                           "" if target is None else os.fspath(target), argv)
+    # The command line that makes the same file here (rebuilt from the request and the
+    # option table): none where the params or the desired output are in memory only.
+    record = document is None and t_arr is None
+    names, columns, comments, argv = _cablelash.compensate_arrays(
+        params_file, document, t_arr, u_arr, opts, "" if target is None else os.fspath(target), record)
+    if record:
+        last_command = list(argv)
     result = _frame_or_columns(names, columns, as_frame)
     return (result, list(comments)) if return_comments else result
 

@@ -49,9 +49,14 @@ def validate_arrays(logs: Sequence[str], params_file: str, params_document: str 
     validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, warnings).
     """
 
-def compensate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+def compensate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', record: bool = False) -> tuple:
     """
-    compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).
+    compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines, the command line recorded (record: rebuilt from the request and compensate's option table; else [])).
+    """
+
+def option_table(command: str) -> list:
+    """
+    A command's options as its table declares them (the command line, these keywords and docs/cli.md are made from it): a list of dicts with flags, keyword, type, unit, default, help, recorded, check, choices, excludes.
     """
 
 def is_library_buffer(a: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)]) -> bool:

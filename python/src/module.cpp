@@ -42,6 +42,7 @@
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/identify/validate_logs.hpp"
 #include "cablelash/io/compensate.hpp"
+#include "cablelash/io/compensate_options.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -51,6 +52,7 @@
 #include "cablelash/plant/simulate.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
+#include "option_keywords.hpp"
 #include "progress.hpp"
 
 namespace nb = nanobind;
@@ -796,65 +798,37 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
   return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings);
 }
 
-/// One keyword of compensate onto its request; m, c_r, c_l into `values`.
-void set_compensate_option(cablelash::CompensateRequest& r, std::optional<double> (&values)[3], std::string& inverse,
-                           const std::string& key, nb::handle value) {
-  const auto num = [&] { return nb::cast<double>(value); };
-  if (key == "desired") r.desired_file = text_of(value);
-  else if (key == "time_col") r.time_column = text_of(value);
-  else if (key == "value_col") r.value_column = text_of(value);
-  else if (key == "trajectory") r.trajectory = text_of(value);
-  else if (key == "rate") r.rate_hz = num();
-  else if (key == "duration") r.duration_s = num();
-  else if (key == "m") values[0] = num();
-  else if (key == "c_r") values[1] = num();
-  else if (key == "c_l") values[2] = num();
-  else if (key == "angle_units") {
-    const std::string u = text_of(value);
-    require_member("--angle-units", u, {"deg", "rad"});
-    r.angle_unit = u == "rad" ? cablelash::AngleUnit::rad : cablelash::AngleUnit::deg;
-  } else if (key == "inverse") inverse = text_of(value);
-  else if (key == "k") r.inverse.k = num();
-  else if (key == "zeta") r.inverse.zeta = num();
-  else if (key == "omega") r.inverse.omega = num();
-  else if (key == "dead_band") r.inverse.dead_band = num();
-  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
-  else
-    unknown_keyword("compensate", key, "desired, time_col, value_col, trajectory, rate, duration, m, c_r, c_l, "
-                                       "angle_units, inverse, k, zeta, omega, dead_band, max_memory");
-}
-
-/// compensate in memory: the request from keywords (params as a file, its document, or
-/// m, c_r, c_l), run_compensate, the command's columns as arrays owning the report's
-/// vectors and the CSV's comment lines; `output` also writes the command's CSV there.
+/// compensate in memory: the request from keywords through compensate's option table
+/// (params as a file, its document, or m, c_r, c_l), run_compensate, the command's columns
+/// as arrays owning the report's vectors, the CSV's comment lines and, with `record`, the
+/// command line rebuilt from the request and the table (recorded in the files; else none
+/// is). `output` also writes the command's CSV there.
 nb::tuple compensate_arrays(const std::string& params_file, const std::optional<std::string>& params_document,
                             const std::optional<Array>& t, const std::optional<Array>& u_d, const nb::dict& options,
-                            const std::string& output, const std::vector<std::string>& argv) {
+                            const std::string& output, bool record) {
+  const cablelash::OptionTable<cablelash::CompensateRequest>& table = cablelash::compensate_options();
   cablelash::CompensateRequest request;
+  std::set<std::string> given = cablelash::py::set_from_keywords(table, request, options, "compensate");
   request.params_file = params_file;
   request.output = output;
-  std::optional<double> values[3];
-  std::string inverse = "smooth";
-  set_options(options, [&](const std::string& key, nb::handle value) {
-    set_compensate_option(request, values, inverse, key, value);
-  });
-  // The command's own usage rules (apps/cablelash/compensate.cpp), in its words.
-  require_member("--inverse", inverse, {"none", "exact", "zhou", "smooth"});
+  if (!params_file.empty()) {
+    given.insert("--params");
+    for (const char* value : {"--m", "--c-r", "--c-l"})  // the table's exclusion, as the flags would meet it
+      if (given.count(value) > 0) throw cablelash::UsageError("--params excludes " + std::string(value));
+  }
   if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("compensate: give both t and u_d (or neither)");
-  if (!t && request.desired_file.empty() && request.trajectory.empty())
-    throw cablelash::UsageError("give --desired FILE or --trajectory SPEC");
-  if (t && (!request.desired_file.empty() || !request.trajectory.empty()))
-    throw cablelash::UsageError("compensate: t, u_d and " + std::string(request.trajectory.empty() ? "--desired" : "--trajectory") +
+  if (t && (given.count("--desired") > 0 || given.count("--trajectory") > 0))
+    throw cablelash::UsageError("compensate: t, u_d and " + std::string(given.count("--trajectory") > 0 ? "--trajectory" : "--desired") +
                                 " exclude each other: give one");
-  if (!request.desired_file.empty() && !request.trajectory.empty())
-    throw cablelash::UsageError("--desired excludes --trajectory");
-  if (!request.trajectory.empty() && !request.duration_s)
-    throw cablelash::UsageError("--trajectory needs --duration (seconds)");
-  const bool any_value = values[0] || values[1] || values[2];
-  if (!params_file.empty() && any_value) throw cablelash::UsageError("--params excludes --m, --c-r, --c-l");
-  if (params_file.empty()) {
-    if (!values[0] || !values[1] || !values[2]) throw cablelash::UsageError("give --params FILE or all of --m, --c-r, --c-l");
-    request.params = cablelash::BacklashParams{*values[0], *values[1], *values[2]};
+  if (t) {
+    request.desired_t = as_vector(*t);
+    request.desired_u = as_vector(*u_d);
+  }
+  cablelash::check_compensate_usage(request, [&](const std::string& flag) { return given.count(flag) > 0; });
+  std::vector<std::string> argv;
+  if (record) {
+    argv = cablelash::option_command_line(table, request, {"cablelash", "compensate"});
+    argv.push_back("--quiet");  // a Python call prints nothing
   }
   std::vector<cablelash::CsvColumn> columns;
   std::vector<std::string> comments;
@@ -863,15 +837,11 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kCompensateFlags, [&] {
-      request.inverse.kind = cablelash::parse_inverse_kind(inverse);
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(table);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       if (params_document)
         request.params_model = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file,
                                                           cablelash::PiVariants::rate);  // as --params reads its file
-      if (t) {
-        request.desired_t = as_vector(*t);
-        request.desired_u = as_vector(*u_d);
-      }
       cablelash::CompensateReport report = cablelash::run_compensate(request);
       columns = std::move(report.columns);
       comments = std::move(report.comments);
@@ -879,7 +849,13 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
   }
   raise_if_interrupted(interrupted);
   nb::tuple command = columns_to_numpy(std::move(columns));
-  return nb::make_tuple(command[0], command[1], comments);
+  return nb::make_tuple(command[0], command[1], comments, argv);
+}
+
+/// The option table of `command` (its rows: option_keywords.hpp table_rows).
+nb::list option_table(const std::string& command) {
+  if (command == "compensate") return cablelash::py::table_rows(cablelash::compensate_options());
+  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate)");
 }
 
 }  // namespace
@@ -935,8 +911,12 @@ NB_MODULE(_cablelash, m) {
         "validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, "
         "warnings).");
   m.def("compensate_arrays", &compensate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
-        "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
-        "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).");
+        "u_d"_a.none(), "options"_a, "output"_a = "", "record"_a = false,
+        "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines, the "
+        "command line recorded (record: rebuilt from the request and compensate's option table; else [])).");
+  m.def("option_table", &option_table, "command"_a,
+        "A command's options as its table declares them (the command line, these keywords and docs/cli.md are "
+        "made from it): a list of dicts with flags, keyword, type, unit, default, help, recorded, check, choices, excludes.");
   m.def("is_library_buffer", [](const Array& a) {
         const std::lock_guard<std::mutex> lock(g_buffers_mutex);
         const auto it = g_buffers.find(a.data());
