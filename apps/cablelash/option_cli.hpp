@@ -3,6 +3,7 @@
 // option bound to its request field, with the row's check as the validator whose message
 // every numeric flag has ("--rate: must be a finite number > 0, got -5"), its choices,
 // default and exclusions. The field -> flag names of run_with_flags come from the same rows.
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,10 @@ void add_table_options(CLI::App& cmd, const OptionTable<R>& table, R& request,
             return cmd.add_flag(row.flags, *it->second, row.help);
           } else if constexpr (std::is_same_v<F, FieldRef<R, bool>>) {
             return cmd.add_flag(row.flags, f(request), row.help);
+          } else if constexpr (std::is_same_v<F, FieldFns<R, bool>>) {
+            auto set = f.set;
+            return cmd.add_flag_function(
+                row.flags, [set, &request](std::int64_t count) { set(request, count > 0); }, row.help);
           } else if constexpr (std::is_same_v<F, FieldRef<R, AngleUnit>>) {
             return add_angle_units_option(cmd, f(request), row.help);
           } else if constexpr (std::is_same_v<F, FieldRef<R, double>>) {
@@ -66,8 +71,9 @@ void add_table_options(CLI::App& cmd, const OptionTable<R>& table, R& request,
     const bool angle = std::holds_alternative<FieldRef<R, AngleUnit>>(row.field);
     if (!row.choices.empty() && !angle) opt->check(CLI::IsMember(row.choices));
     const bool bound = !std::holds_alternative<FieldFns<R, std::string>>(row.field) &&
-                       !std::holds_alternative<FieldFns<R, double>>(row.field);
+                       !std::holds_alternative<FieldFns<R, double>>(row.field) && !option_is_switch(row);
     if (row.show_default && bound && !angle && !row.memory_size) opt->capture_default_str();
+    if (row.required) opt->required();
     declared[flag] = opt;
   }
   for (const OptionRow<R>& row : table)

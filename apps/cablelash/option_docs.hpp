@@ -7,19 +7,21 @@
 
 #include "cablelash/core/option_table.hpp"
 #include "cablelash/io/compensate_options.hpp"
+#include "cablelash/io/export_options.hpp"
 
 namespace cablelash::cli {
 
 /// The commands whose options come from a table.
 inline const std::vector<std::string>& table_commands() {
-  static const std::vector<std::string> commands{"compensate"};
+  static const std::vector<std::string> commands{"compensate", "export"};
   return commands;
 }
 
 /// The markdown of `command`'s options (the text between its markers).
 inline std::string option_section(const std::string& command) {
   if (command == "compensate") return options_markdown(command, compensate_options());
-  throw std::invalid_argument(command + " has no option table (tables: compensate)");
+  if (command == "export") return options_markdown(command, export_options());
+  throw std::invalid_argument(command + " has no option table (tables: compensate, export)");
 }
 
 inline std::string section_start(const std::string& command) { return "<!-- options: " + command + " -->\n"; }

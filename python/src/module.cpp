@@ -43,6 +43,7 @@
 #include "cablelash/identify/validate_logs.hpp"
 #include "cablelash/io/compensate.hpp"
 #include "cablelash/io/compensate_options.hpp"
+#include "cablelash/io/export_options.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -855,7 +856,8 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
 /// The option table of `command` (its rows: option_keywords.hpp table_rows).
 nb::list option_table(const std::string& command) {
   if (command == "compensate") return cablelash::py::table_rows(cablelash::compensate_options());
-  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate)");
+  if (command == "export") return cablelash::py::table_rows(cablelash::export_options());
+  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, export)");
 }
 
 }  // namespace

@@ -89,6 +89,8 @@ std::set<std::string> set_from_keywords(const OptionTable<R>& table, R& request,
               // the command's own (--quiet): a Python call prints nothing anyway
             } else if constexpr (std::is_same_v<F, FieldRef<R, bool>>) {
               f(request) = nb::cast<bool>(value);
+            } else if constexpr (std::is_same_v<F, FieldFns<R, bool>>) {
+              f.set(request, nb::cast<bool>(value));
             } else if constexpr (std::is_same_v<F, FieldRef<R, int>>) {
               f(request) = nb::cast<int>(value);
             } else if constexpr (std::is_same_v<F, FieldRef<R, double>> ||

@@ -13,6 +13,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/io/compensate_options.hpp"
+#include "cablelash/io/export_options.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "option_cli.hpp"
@@ -62,6 +63,7 @@ void expect_cli_is_the_table(const std::string& command, const OptionTable<R>& t
 
 TEST(OptionTables, TheCommandLineDeclaresEachRowOfTheTableAndNothingElse) {
   expect_cli_is_the_table("compensate", compensate_options());
+  expect_cli_is_the_table("export", export_options());
 }
 
 TEST(OptionTables, DocsMatchTheTables) {
@@ -130,6 +132,26 @@ TEST(OptionTables, EveryFieldCompensatesChecksNameIsAFlagOfItsTable) {
   EXPECT_EQ(flag_named(table, r.params->check()), "--m");
   r.params = BacklashParams{1.0, -1.0, 1.0};
   EXPECT_EQ(flag_named(table, r.params->check()), "--c-l");
+}
+
+TEST(OptionTables, EveryFieldExportsChecksNameIsAFlagOfItsTable) {
+  const OptionTable<ExportRequest>& table = export_options();
+  ExportRequest base;
+  base.params_file = "p.json";
+  base.output = "comp.c";
+  ASSERT_FALSE(base.check().has_value());
+  ExportRequest r = base;
+  r.rate_hz = -1.0;
+  EXPECT_EQ(flag_named(table, r.check()), "--rate");
+  r = base;
+  r.prefix = "9lives";
+  EXPECT_EQ(flag_named(table, r.check()), "--prefix");
+  r = base;
+  r.output = "comp.txt";
+  EXPECT_EQ(flag_named(table, r.check()), "-o");  // as the command has named it
+  r = base;
+  r.inverse.omega = -1.0;
+  EXPECT_EQ(flag_named(table, r.check()), "--omega");
 }
 
 TEST(OptionTables, TheRecordedCommandLineParsesBackToTheSameRequest) {

@@ -45,7 +45,7 @@ template <class R>
 using OptionField =
     std::variant<AppFlag, FieldRef<R, std::string>, FieldRef<R, double>, FieldRef<R, int>, FieldRef<R, bool>,
                  FieldRef<R, std::optional<double>>, FieldRef<R, AngleUnit>, FieldFns<R, std::string>,
-                 FieldFns<R, double>>;
+                 FieldFns<R, double>, FieldFns<R, bool>>;
 
 template <class R>
 struct OptionRow {
@@ -60,9 +60,11 @@ struct OptionRow {
   std::vector<std::string> choices{};  //!< the values a text (or the angle unit) takes; {} = any
   std::vector<std::string> excludes{}; //!< flags (long names) this one cannot be given with
   bool memory_size = false;          //!< a double given as a size ("4G", "500M", bytes)
+  bool required = false;             //!< the command refuses to run without it
   bool show_default = true;          //!< --help shows the default
   bool recorded = true;              //!< in the recorded command line (provenance argv, last_command)
   std::string default_text{};        //!< "" = the default-constructed request's value
+  std::string message_flag{};        //!< how messages name it ("-o"); "" = its long flag
 };
 
 template <class R>
@@ -129,6 +131,8 @@ std::optional<std::string> option_value_word(const OptionRow<R>& row, const R& r
           return std::nullopt;
         } else if constexpr (std::is_same_v<F, FieldRef<R, bool>>) {
           return f(m) ? std::optional<std::string>("") : std::nullopt;
+        } else if constexpr (std::is_same_v<F, FieldFns<R, bool>>) {
+          return f.get(r).value_or(false) ? std::optional<std::string>("") : std::nullopt;
         } else if constexpr (std::is_same_v<F, FieldRef<R, std::optional<double>>>) {
           const std::optional<double>& v = f(m);
           return v ? std::optional<std::string>(option_word(*v)) : std::nullopt;
@@ -153,6 +157,13 @@ std::string option_default(const OptionRow<R>& row) {
   return option_value_word(row, fresh).value_or("");
 }
 
+/// A switch: given alone, no value.
+template <class R>
+bool option_is_switch(const OptionRow<R>& row) {
+  return std::holds_alternative<AppFlag>(row.field) || std::holds_alternative<FieldRef<R, bool>>(row.field) ||
+         std::holds_alternative<FieldFns<R, bool>>(row.field);
+}
+
 /// The command line that makes `r` again: `command` and, in the table's order, each
 /// recorded option whose value is set and differs from the default, by its first spelling
 /// ("-o"; a switch alone, a positional's value without its name).
@@ -171,7 +182,7 @@ std::vector<std::string> option_command_line(const OptionTable<R>& table, const 
       continue;
     }
     argv.push_back(flag);
-    if (!std::holds_alternative<FieldRef<R, bool>>(row.field)) argv.push_back(*word);
+    if (!option_is_switch(row)) argv.push_back(*word);
   }
   return argv;
 }
@@ -181,7 +192,8 @@ template <class R>
 std::vector<std::pair<std::string, std::string>> option_flag_names(const OptionTable<R>& table) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const OptionRow<R>& row : table)
-    for (const std::string& f : row.fields) out.emplace_back(f, long_flag(row.flags));
+    for (const std::string& f : row.fields)
+      out.emplace_back(f, row.message_flag.empty() ? long_flag(row.flags) : row.message_flag);
   return out;
 }
 
@@ -212,7 +224,9 @@ std::string option_type_name(const OptionRow<R>& row) {
   return std::visit(
       [](const auto& f) -> std::string {
         using F = std::decay_t<decltype(f)>;
-        if constexpr (std::is_same_v<F, AppFlag> || std::is_same_v<F, FieldRef<R, bool>>) return "switch";
+        if constexpr (std::is_same_v<F, AppFlag> || std::is_same_v<F, FieldRef<R, bool>> ||
+                      std::is_same_v<F, FieldFns<R, bool>>)
+          return "switch";
         else if constexpr (std::is_same_v<F, FieldRef<R, std::string>> || std::is_same_v<F, FieldFns<R, std::string>>)
           return "text";
         else if constexpr (std::is_same_v<F, FieldRef<R, int>>) return "integer";
@@ -240,6 +254,7 @@ std::string options_markdown(const std::string& command, const OptionTable<R>& t
     if (row.check != OptionCheck::none) value += ", " + check_rule(row.check, row.lo, row.hi);
     std::string help{};
     for (const char c : row.help) help += c == '|' ? std::string("\\|") : std::string(1, c);  // a table cell
+    if (row.required) help = "required; " + help;
     for (std::size_t i = 0; i < row.excludes.size(); ++i)
       help += (i == 0 ? "; not with `" : ", `") + row.excludes[i] + "`";
     const std::string def = option_default(row);
