@@ -78,11 +78,13 @@ CLI::Option* add_max_memory_option(CLI::App& cmd, double& bytes) {
       ->type_name("SIZE");
 }
 
+const std::map<std::string, AngleUnit>& angle_unit_names() {
+  static const std::map<std::string, AngleUnit> names{{"deg", AngleUnit::deg}, {"rad", AngleUnit::rad}};
+  return names;
+}
+
 CLI::Option* add_angle_units_option(CLI::App& cmd, AngleUnit& unit, const std::string& what) {
-  return cmd.add_option("--angle-units", unit, what)
-      ->transform(CLI::CheckedTransformer(std::map<std::string, AngleUnit>{{"deg", AngleUnit::deg},
-                                                                          {"rad", AngleUnit::rad}}))
-      ->default_str("deg");
+  return cmd.add_option("--angle-units", unit, what)->transform(CLI::CheckedTransformer(angle_unit_names()))->default_str("deg");
 }
 
 CLI::Option* add_deprecated_option(CLI::App& cmd, const std::string& old_name, const std::string& new_name,

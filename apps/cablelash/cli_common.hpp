@@ -5,6 +5,7 @@
 // for one version with a note on stderr, and the mapping of the library's field problems
 // to the flags that set those fields (exit 2 naming the flag).
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,9 @@ CLI::Option* add_quiet_flag(CLI::App& cmd, bool& quiet);
 /// `--max-memory SIZE` ("4G", "500M", "2GiB", "1e9" bytes): refuse a run estimated to need
 /// more (default: half of physical memory). Sets `bytes`.
 CLI::Option* add_max_memory_option(CLI::App& cmd, double& bytes);
+
+/// deg and rad by name, as --angle-units takes them.
+const std::map<std::string, AngleUnit>& angle_unit_names();
 
 /// `--angle-units deg|rad` (default deg).
 CLI::Option* add_angle_units_option(CLI::App& cmd, AngleUnit& unit, const std::string& what);

@@ -50,6 +50,12 @@ void add_table_options(CLI::App& cmd, const OptionTable<R>& table, R& request,
                 row.flags, [set, &request](std::int64_t count) { set(request, count > 0); }, row.help);
           } else if constexpr (std::is_same_v<F, FieldRef<R, AngleUnit>>) {
             return add_angle_units_option(cmd, f(request), row.help);
+          } else if constexpr (std::is_same_v<F, FieldFns<R, AngleUnit>>) {
+            auto set = f.set;
+            return cmd.add_option_function<AngleUnit>(
+                       row.flags, [set, &request](const AngleUnit& unit) { set(request, unit); }, row.help)
+                ->transform(CLI::CheckedTransformer(angle_unit_names()))
+                ->default_str("deg");
           } else if constexpr (std::is_same_v<F, FieldRef<R, double>>) {
             if (row.memory_size) return add_max_memory_option(cmd, f(request));
             return cmd.add_option(row.flags, f(request), row.help);
@@ -68,10 +74,12 @@ void add_table_options(CLI::App& cmd, const OptionTable<R>& table, R& request,
         },
         row.field);
     if (row.check != OptionCheck::none) opt->check(check_validator(row.check, row.lo, row.hi));
-    const bool angle = std::holds_alternative<FieldRef<R, AngleUnit>>(row.field);
+    const bool angle = std::holds_alternative<FieldRef<R, AngleUnit>>(row.field) ||
+                       std::holds_alternative<FieldFns<R, AngleUnit>>(row.field);
     if (!row.choices.empty() && !angle) opt->check(CLI::IsMember(row.choices));
-    const bool bound = !std::holds_alternative<FieldFns<R, std::string>>(row.field) &&
-                       !std::holds_alternative<FieldFns<R, double>>(row.field) && !option_is_switch(row);
+    const bool bound = std::visit([](const auto& f) { return !is_field_fns<std::decay_t<decltype(f)>>::value; },
+                                  row.field) &&
+                       !option_is_switch(row);
     if (row.show_default && bound && !angle && !row.memory_size) opt->capture_default_str();
     if (row.required) opt->required();
     declared[flag] = opt;

@@ -1,7 +1,7 @@
 # cablelash::plant — io + SUNDIALS: the CVODE wrapper, the cable-conduit plant, sensors,
 # scenarios, simulation.
 cablelash_module(plant
-  SOURCES src/cvode.cpp src/band_lu.cpp src/fast_vector.cpp src/cable_plant.cpp src/scenario.cpp src/simulate.cpp src/cable_backlash.cpp
+  SOURCES src/cvode.cpp src/band_lu.cpp src/fast_vector.cpp src/cable_plant.cpp src/scenario.cpp src/simulate.cpp src/simulate_options.cpp src/cable_backlash.cpp
   DEPENDS cablelash::io
   PRIVATE_DEPENDS SUNDIALS::cvode_shared SUNDIALS::sunlinsolband_shared
                   SUNDIALS::sunmatrixband_shared SUNDIALS::nvecserial_shared)

@@ -368,13 +368,10 @@ def simulate(scenario: str = "laprotek", *, output: Optional[PathLike] = None, o
     global last_command
     target = output if output is not None else out
     opts = _set_words({"scenario": scenario, **options})
-    opts.pop("quiet", None)
-    argv = ["cablelash", "simulate", *to_flags(opts)]
-    if target is not None:
-        argv += ["-o", os.fspath(target)]
-    last_command = argv + ["--quiet"]
-    names, arrays, meta = _cablelash.simulate_arrays(opts, "" if target is None else os.fspath(target),
-                                                     last_command)
+    # The command line that makes the same files here: rebuilt from the request and the
+    # option table (its order, defaults left out).
+    names, arrays, meta, argv = _cablelash.simulate_arrays(opts, "" if target is None else os.fspath(target))
+    last_command = list(argv)
     columns = _frame_or_columns(names, arrays, as_frame)
     return (columns, json.loads(meta)) if return_metadata else columns
 

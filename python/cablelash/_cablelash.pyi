@@ -39,9 +39,9 @@ def evaluate_arrays(params_file: str, params_document: str | None, t: Annotated[
     evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, estimate column names, arrays owning the estimates' buffers (rls; else empty)).
     """
 
-def simulate_arrays(options: dict, output: str = '', argv: Sequence[str] = []) -> tuple:
+def simulate_arrays(options: dict, output: str = '') -> tuple:
     """
-    simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).
+    simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes, the command line recorded: rebuilt from the request and simulate's option table).
     """
 
 def validate_arrays(logs: Sequence[str], params_file: str, params_document: str | None, options: dict, output: str = '', table: str = '', argv: Sequence[str] = []) -> tuple:

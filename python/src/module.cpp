@@ -51,6 +51,7 @@
 #include "cablelash/core/cancel.hpp"
 #include "cablelash/eval/evaluate_run.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/plant/simulate_options.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
 #include "option_keywords.hpp"
@@ -659,34 +660,17 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
   return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes, rows[0], rows[1]);
 }
 
-/// One keyword of simulate onto its request.
-void set_simulate_option(cablelash::SimulateRequest& r, const std::string& key, nb::handle value) {
-  if (key == "scenario") r.scenario = text_of(value);
-  else if (key == "set") r.overrides = texts_of(value);
-  else if (key == "command") r.command_file = text_of(value);
-  else if (key == "time_col") r.time_column = text_of(value);
-  else if (key == "command_col") r.command_column = text_of(value);
-  else if (key == "trajectory") r.trajectory = text_of(value);
-  else if (key == "duration") r.duration_s = nb::cast<double>(value);
-  else if (key == "rate") r.rate_hz = nb::cast<double>(value);
-  else if (key == "truth") r.truth = nb::cast<bool>(value);
-  else if (key == "angle_units") {
-    const std::string u = text_of(value);
-    require_member("--angle-units", u, {"deg", "rad"});
-    r.radians = u == "rad";
-  } else if (key == "meta") r.metadata = text_of(value);
-  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
-  else
-    unknown_keyword("simulate", key, "scenario, set, command, time_col, command_col, trajectory, duration, rate, "
-                                     "truth, angle_units, meta, max_memory");
-}
-
-/// simulate in memory: the log's columns as arrays owning the library's buffers and the
-/// metadata document's text; `output` also writes the command's files there ("" none).
-nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, const std::vector<std::string>& argv) {
+/// simulate in memory: the request from keywords through simulate's option table; the
+/// log's columns as arrays owning the library's buffers, the metadata document's text and
+/// the command line recorded (rebuilt from the request and the table); `output` also
+/// writes the command's files there ("" none).
+nb::tuple simulate_arrays(const nb::dict& options, const std::string& output) {
+  const cablelash::OptionTable<cablelash::SimulateRequest>& table = cablelash::simulate_options();
   cablelash::SimulateRequest request;
+  cablelash::py::set_from_keywords(table, request, options, "simulate");
   request.output = output;
-  set_options(options, [&](const std::string& key, nb::handle value) { set_simulate_option(request, key, value); });
+  std::vector<std::string> argv = cablelash::option_command_line(table, request, {"cablelash", "simulate"});
+  argv.push_back("--quiet");  // a Python call prints nothing
   std::vector<cablelash::CsvColumn> columns;
   bool interrupted = false;
   std::string metadata;
@@ -694,10 +678,8 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
-    static const cablelash::cli::FlagNames kSimulateFlags{
-        {"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
-        {"rate_hz", "--rate"}, {"overrides", "--set"}, {"max_memory_bytes", "--max-memory"}};
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(kSimulateFlags, [&] {
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(table);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       if (!output.empty()) {
         std::vector<cablelash::NamedPath> outputs{{output, "-o"}};
         outputs.push_back(request.metadata.empty()
@@ -714,7 +696,7 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
   }
   raise_if_interrupted(interrupted);
   nb::tuple log = columns_to_numpy(std::move(columns));
-  return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()));
+  return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()), argv);
 }
 
 
@@ -856,8 +838,9 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
 /// The option table of `command` (its rows: option_keywords.hpp table_rows).
 nb::list option_table(const std::string& command) {
   if (command == "compensate") return cablelash::py::table_rows(cablelash::compensate_options());
+  if (command == "simulate") return cablelash::py::table_rows(cablelash::simulate_options());
   if (command == "export") return cablelash::py::table_rows(cablelash::export_options());
-  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, export)");
+  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, simulate, export)");
 }
 
 }  // namespace
@@ -906,8 +889,9 @@ NB_MODULE(_cablelash, m) {
         "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
         "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, "
         "estimate column names, arrays owning the estimates' buffers (rls; else empty)).");
-  m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
-        "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).");
+  m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "",
+        "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes, the command line "
+        "recorded: rebuilt from the request and simulate's option table).");
   m.def("validate_arrays", &validate_arrays, "logs"_a, "params_file"_a, "params_document"_a.none(), "options"_a,
         "output"_a = "", "table"_a = "", "argv"_a = std::vector<std::string>{},
         "validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, "

@@ -100,6 +100,14 @@ std::set<std::string> set_from_keywords(const OptionTable<R>& table, R& request,
               f.set(request, number());
             } else if constexpr (std::is_same_v<F, FieldRef<R, AngleUnit>>) {
               f(request) = choice() == "rad" ? AngleUnit::rad : AngleUnit::deg;
+            } else if constexpr (std::is_same_v<F, FieldFns<R, AngleUnit>>) {
+              f.set(request, choice() == "rad" ? AngleUnit::rad : AngleUnit::deg);
+            } else if constexpr (std::is_same_v<F, FieldRef<R, std::vector<std::string>>>) {
+              std::vector<std::string>& values = f(request);  // one text, or a list of them
+              values.clear();
+              if (nb::isinstance<nb::str>(value)) values.push_back(text());
+              else
+                for (nb::handle item : value) values.push_back(nb::cast<std::string>(nb::str(item)));
             } else if constexpr (std::is_same_v<F, FieldFns<R, std::string>>) {
               f.set(request, choice());
             } else {

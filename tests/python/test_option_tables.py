@@ -78,3 +78,35 @@ def test_exclusions_are_the_tables():
         cablelash.compensate(PARAMS, desired="d.csv", trajectory=SINE, duration=1)
     with pytest.raises(cablelash.UsageError, match=r"^--params excludes --m$"):
         cablelash.compensate(PARAMS, trajectory=SINE, duration=1, m=1.0)
+
+
+def test_simulates_keywords_are_its_rows():
+    table = rows("simulate")
+    for row in table:
+        assert flag_name(row["keyword"]) in row["flags"].split(","), row
+    signature = inspect.signature(cablelash.simulate)
+    assert {name for name in signature.parameters if name in {r["keyword"] for r in table}} == {"scenario", "output"}
+    with pytest.raises(cablelash.UsageError) as refused:
+        cablelash.simulate("polymer", bogus=1)
+    listed = re.search(r"its keywords: (.*)\)$", str(refused.value)).group(1).split(", ")
+    assert listed == [r["keyword"] for r in table]
+
+
+@pytest.mark.parametrize("keyword", [r["keyword"] for r in rows("simulate") if r["check"]])
+def test_simulate_refuses_a_bad_value_in_the_command_lines_words(command, keyword):
+    with pytest.raises(cablelash.UsageError) as refused:
+        cablelash.simulate("polymer", **{keyword: -5.0})
+    done = command("simulate", "--scenario", "polymer", flag_name(keyword), "-5", check=False)
+    assert done.returncode == 2
+    assert str(refused.value) in done.stderr.decode(), (str(refused.value), done.stderr.decode())
+
+
+def test_simulates_recorded_command_line_remakes_its_files(command, in_tmp):
+    cablelash.simulate("polymer", set={"plant.mu": 0.2, "sensors.seed": 3}, rate=100, duration=1.5, truth=True,
+                       output="s.csv")
+    assert cablelash.last_command == ["cablelash", "simulate", "--scenario", "polymer", "--duration", "1.5",
+                                      "--rate", "100", "--set", "plant.mu=0.2", "--set", "sensors.seed=3", "--truth",
+                                      "-o", "s.csv", "--quiet"]
+    (in_tmp / "s.csv").rename(in_tmp / "py.csv")
+    command(*cablelash.last_command[1:])
+    assert (in_tmp / "py.csv").read_bytes() == (in_tmp / "s.csv").read_bytes()

@@ -37,6 +37,12 @@ struct FieldFns {
   std::function<std::optional<T>(const R&)> get;  //!< nullopt: not set (not recorded)
 };
 
+/// Whether F is a FieldFns (set and get functions).
+template <class F>
+struct is_field_fns : std::false_type {};
+template <class R, class T>
+struct is_field_fns<FieldFns<R, T>> : std::true_type {};
+
 /// The command's own switch, not the request's (`-q,--quiet`: what the command prints):
 /// the app binds it, Python accepts and ignores it (a Python call prints nothing).
 struct AppFlag {};
@@ -45,7 +51,8 @@ template <class R>
 using OptionField =
     std::variant<AppFlag, FieldRef<R, std::string>, FieldRef<R, double>, FieldRef<R, int>, FieldRef<R, bool>,
                  FieldRef<R, std::optional<double>>, FieldRef<R, AngleUnit>, FieldFns<R, std::string>,
-                 FieldFns<R, double>, FieldFns<R, bool>>;
+                 FieldFns<R, double>, FieldFns<R, bool>, FieldFns<R, AngleUnit>,
+                 FieldRef<R, std::vector<std::string>>>;
 
 template <class R>
 struct OptionRow {
@@ -138,7 +145,11 @@ std::optional<std::string> option_value_word(const OptionRow<R>& row, const R& r
           return v ? std::optional<std::string>(option_word(*v)) : std::nullopt;
         } else if constexpr (std::is_same_v<F, FieldRef<R, std::string>>) {
           return f(m).empty() ? std::nullopt : std::optional<std::string>(f(m));
-        } else if constexpr (std::is_same_v<F, FieldFns<R, std::string>> || std::is_same_v<F, FieldFns<R, double>>) {
+        } else if constexpr (std::is_same_v<F, FieldRef<R, std::vector<std::string>>>) {
+          std::string joined;  // a repeated option's values (the docs' and the comparison's word)
+          for (const std::string& v : f(m)) joined += (joined.empty() ? "" : " ") + v;
+          return f(m).empty() ? std::nullopt : std::optional<std::string>(joined);
+        } else if constexpr (is_field_fns<F>::value) {
           const auto v = f.get(r);
           return v ? std::optional<std::string>(option_word(*v)) : std::nullopt;
         } else {
@@ -179,6 +190,13 @@ std::vector<std::string> option_command_line(const OptionTable<R>& table, const 
     const std::string flag = row.flags.substr(0, row.flags.find(','));  // the first spelling: "-o"
     if (flag.rfind("-", 0) != 0) {
       argv.push_back(*word);  // a positional
+      continue;
+    }
+    if (const auto* many = std::get_if<FieldRef<R, std::vector<std::string>>>(&row.field)) {
+      for (const std::string& v : (*many)(const_cast<R&>(r))) {  // read only: once per value
+        argv.push_back(flag);
+        argv.push_back(v);
+      }
       continue;
     }
     argv.push_back(flag);
@@ -229,6 +247,8 @@ std::string option_type_name(const OptionRow<R>& row) {
           return "switch";
         else if constexpr (std::is_same_v<F, FieldRef<R, std::string>> || std::is_same_v<F, FieldFns<R, std::string>>)
           return "text";
+        else if constexpr (std::is_same_v<F, FieldRef<R, std::vector<std::string>>>)
+          return "text, repeated";
         else if constexpr (std::is_same_v<F, FieldRef<R, int>>) return "integer";
         else return "number";
       },
