@@ -57,7 +57,7 @@ add_custom_target(update-scenario-keys
 # update-cli-options` rewrites them; OptionTables.DocsMatchTheTables fails when they differ.
 add_executable(cablelash_option_docs tools/option_docs.cpp)
 target_include_directories(cablelash_option_docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cablelash)
-target_link_libraries(cablelash_option_docs PRIVATE cablelash::plant cablelash_warnings)
+target_link_libraries(cablelash_option_docs PRIVATE cablelash::plant cablelash::identify cablelash_warnings)
 add_custom_target(update-cli-options
   COMMAND cablelash_option_docs --write ${PROJECT_SOURCE_DIR}/docs/cli.md
   COMMENT "Writing docs/cli.md's options sections from the option tables")

@@ -17,9 +17,6 @@ void add_merge_command(CLI::App& app);
 void add_identify_actuator_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_export_command(CLI::App& app);
-/// The request fields of validate as its flags (run_with_flags): the Python module maps
-/// the library's errors with the same table. (compensate's come from its option table.)
-extern const FlagNames kValidateFlags;
 /// What --help says of the commands cablelash-figures runs (listed by both programs).
 inline constexpr const char* kReportDescription = "Write DIR/report.md and DIR/index.html (figures beside them)";
 inline constexpr const char* kDemoDescription = "The main job: simulate laprotek, identify, sweep, evaluate, report";

@@ -7,6 +7,7 @@
 
 #include "cablelash/core/option_table.hpp"
 #include "cablelash/io/compensate_options.hpp"
+#include "cablelash/identify/validate_options.hpp"
 #include "cablelash/io/export_options.hpp"
 #include "cablelash/plant/simulate_options.hpp"
 
@@ -14,7 +15,7 @@ namespace cablelash::cli {
 
 /// The commands whose options come from a table.
 inline const std::vector<std::string>& table_commands() {
-  static const std::vector<std::string> commands{"compensate", "simulate", "export"};
+  static const std::vector<std::string> commands{"compensate", "simulate", "validate", "export"};
   return commands;
 }
 
@@ -22,8 +23,9 @@ inline const std::vector<std::string>& table_commands() {
 inline std::string option_section(const std::string& command) {
   if (command == "compensate") return options_markdown(command, compensate_options());
   if (command == "simulate") return options_markdown(command, simulate_options());
+  if (command == "validate") return options_markdown(command, validate_options());
   if (command == "export") return options_markdown(command, export_options());
-  throw std::invalid_argument(command + " has no option table (tables: compensate, simulate, export)");
+  throw std::invalid_argument(command + " has no option table (tables: compensate, simulate, validate, export)");
 }
 
 inline std::string section_start(const std::string& command) { return "<!-- options: " + command + " -->\n"; }

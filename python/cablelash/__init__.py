@@ -466,21 +466,15 @@ def validate(logs: Union[PathLike, Iterable[PathLike]], params: Any = None, *, o
     log_list = [os.fspath(logs)] if isinstance(logs, (str, os.PathLike)) else [os.fspath(x) for x in logs]
     target = output if output is not None else out
     opts = {k: v for k, v in options.items() if v is not None and v is not False}
-    opts.pop("quiet", None)
     params_file, document = ("", None) if params is None else _params_argument(params)
-    argv: List[str] = []
-    if document is None:  # the command line that makes the same files here
-        argv = ["cablelash", "validate", *log_list, *(["--params", params_file] if params_file else []),
-                *to_flags(opts)]
-        if target is not None:
-            argv += ["-o", os.fspath(target)]
-        if table is not None:
-            argv += ["--table", os.fspath(table)]
-        argv.append("--quiet")
-        last_command = argv
-    text, names, text_column, numbers, messages = _cablelash.validate_arrays(
+    # The command line that makes the same files here (rebuilt from the request and the
+    # option table): none where the params are in memory only.
+    record = document is None
+    text, names, text_column, numbers, messages, argv = _cablelash.validate_arrays(
         log_list, params_file, document, opts, "" if target is None else os.fspath(target),
-        "" if table is None else os.fspath(table), argv)
+        "" if table is None else os.fspath(table), record)
+    if record:
+        last_command = list(argv)
     _warn(messages)
     doc = json.loads(text)
     if not return_table:

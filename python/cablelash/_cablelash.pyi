@@ -44,9 +44,9 @@ def simulate_arrays(options: dict, output: str = '') -> tuple:
     simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes, the command line recorded: rebuilt from the request and simulate's option table).
     """
 
-def validate_arrays(logs: Sequence[str], params_file: str, params_document: str | None, options: dict, output: str = '', table: str = '', argv: Sequence[str] = []) -> tuple:
+def validate_arrays(logs: Sequence[str], params_file: str, params_document: str | None, options: dict, output: str = '', table: str = '', record: bool = False) -> tuple:
     """
-    validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, warnings).
+    validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, warnings, the command line recorded (record: rebuilt from the request and validate's option table; else [])).
     """
 
 def compensate_arrays(params_file: str, params_document: str | None, t: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, u_d: Annotated[NDArray[numpy.float64], dict(shape=(None,), order='C', device='cpu', writable=False)] | None, options: dict, output: str = '', record: bool = False) -> tuple:

@@ -41,6 +41,7 @@
 #include "cablelash/identify/identify_log.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/identify/validate_logs.hpp"
+#include "cablelash/identify/validate_options.hpp"
 #include "cablelash/io/compensate.hpp"
 #include "cablelash/io/compensate_options.hpp"
 #include "cablelash/io/export_options.hpp"
@@ -702,44 +703,25 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output) {
 
 // ---------------------------------------------------------------- validate, compensate
 
-/// One keyword of validate onto its request (its flags, Python-spelled).
-void set_validate_option(cablelash::ValidateRequest& r, const std::string& key, nb::handle value) {
-  cablelash::IdentifyRequest& read = r.read;
-  if (key == "cross") r.cross = nb::cast<bool>(value);
-  else if (key == "input_col") read.input_column = text_of(value);
-  else if (key == "output_col") read.output_column = text_of(value);
-  else if (key == "time_col") read.time_column = text_of(value);
-  else if (key == "sample_rate") read.sample_rate_hz = nb::cast<double>(value);
-  else if (key == "from_") read.from_s = nb::cast<double>(value);
-  else if (key == "to") read.to_s = nb::cast<double>(value);
-  else if (key == "method") read.method = text_of(value);
-  else if (key == "loss") read.loss = text_of(value);
-  else if (key == "input_units") r.input_unit = text_of(value);
-  else if (key == "output_units") r.output_unit = text_of(value);
-  else if (key == "threads") r.threads = nb::cast<unsigned>(value);
-  else
-    unknown_keyword("validate", key, "cross, input_col, output_col, time_col, sample_rate, from_, to, method, loss, "
-                                     "input_units, output_units, threads");
-}
-
 /// validate in memory: the request from keywords, run_validate, the validation document's
 /// text and the table's columns as the CSV has them (per cycle: log, cycle, t_start [s],
 /// t_end [s], samples, rms, max [output unit], whole; --cross: fitted_on and one rms column
 /// [output unit] per log scored on). `output`, `table`: also write the command's files.
 nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::string& params_file,
                           const std::optional<std::string>& params_document, const nb::dict& options,
-                          const std::string& output, const std::string& table, const std::vector<std::string>& argv) {
+                          const std::string& output, const std::string& table, bool record) {
+  const cablelash::OptionTable<cablelash::ValidateRequest>& rows = cablelash::validate_options();
   cablelash::ValidateRequest request;
+  cablelash::py::set_from_keywords(rows, request, options, "validate");
   request.logs = logs;
   request.params_file = params_file;
   request.output = output;
   request.table = table;
-  set_options(options, [&](const std::string& key, nb::handle value) { set_validate_option(request, key, value); });
-  require_member("--method", request.read.method, {"batch", "output-error", "rls", "windowed"});
-  if (options.contains("sample_rate") &&
-      !(std::isfinite(request.read.sample_rate_hz) && request.read.sample_rate_hz > 0.0))  // the flag's check, its words
-    throw cablelash::UsageError("--sample-rate: must be a finite number > 0, got " +
-                                cablelash::message_number(request.read.sample_rate_hz));
+  std::vector<std::string> argv;
+  if (record) {
+    argv = cablelash::option_command_line(rows, request, {"cablelash", "validate"});
+    argv.push_back("--quiet");  // a Python call prints nothing
+  }
   std::string document;
   std::vector<std::string> warnings, names, text_column;
   std::vector<std::vector<double>> numbers;  // the numeric columns, in order after the text one
@@ -749,7 +731,8 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
     if (params_document) request.params_document = nlohmann::json::parse(*params_document);
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kValidateFlags, [&] {
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(rows);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       cablelash::ValidateReport report = cablelash::run_validate(request);
       document = cablelash::format_json(report.document, "the validation");
       warnings = report.warnings;
@@ -778,7 +761,7 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
   raise_if_interrupted(interrupted);
   nb::list arrays;
   for (std::vector<double>& c : numbers) arrays.append(to_numpy(std::move(c)));
-  return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings);
+  return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings, argv);
 }
 
 /// compensate in memory: the request from keywords through compensate's option table
@@ -838,9 +821,10 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
 /// The option table of `command` (its rows: option_keywords.hpp table_rows).
 nb::list option_table(const std::string& command) {
   if (command == "compensate") return cablelash::py::table_rows(cablelash::compensate_options());
+  if (command == "validate") return cablelash::py::table_rows(cablelash::validate_options());
   if (command == "simulate") return cablelash::py::table_rows(cablelash::simulate_options());
   if (command == "export") return cablelash::py::table_rows(cablelash::export_options());
-  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, simulate, export)");
+  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, simulate, validate, export)");
 }
 
 }  // namespace
@@ -893,9 +877,10 @@ NB_MODULE(_cablelash, m) {
         "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes, the command line "
         "recorded: rebuilt from the request and simulate's option table).");
   m.def("validate_arrays", &validate_arrays, "logs"_a, "params_file"_a, "params_document"_a.none(), "options"_a,
-        "output"_a = "", "table"_a = "", "argv"_a = std::vector<std::string>{},
+        "output"_a = "", "table"_a = "", "record"_a = false,
         "validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, "
-        "warnings).");
+        "warnings, the command line recorded (record: rebuilt from the request and validate's option table; else "
+        "[])).");
   m.def("compensate_arrays", &compensate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
         "u_d"_a.none(), "options"_a, "output"_a = "", "record"_a = false,
         "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines, the "

@@ -33,12 +33,12 @@ inline void require_choice(const std::string& flag, const std::string& value, co
   throw UsageError(flag + ": " + value + " not in {" + list + "}");
 }
 
-/// The keywords of `table`, in its order ("desired, time_col, ...").
+/// The keywords of `table` the function takes as **options, in its order ("desired, time_col, ...").
 template <class R>
 std::string table_keywords(const OptionTable<R>& table) {
   std::string out;
   for (const OptionRow<R>& row : table)
-    if (!row.keyword.empty()) out += (out.empty() ? "" : ", ") + row.keyword;
+    if (!row.keyword.empty() && !row.python_argument) out += (out.empty() ? "" : ", ") + row.keyword;
   return out;
 }
 
@@ -93,6 +93,8 @@ std::set<std::string> set_from_keywords(const OptionTable<R>& table, R& request,
               f.set(request, nb::cast<bool>(value));
             } else if constexpr (std::is_same_v<F, FieldRef<R, int>>) {
               f(request) = nb::cast<int>(value);
+            } else if constexpr (std::is_same_v<F, FieldRef<R, unsigned>>) {
+              f(request) = nb::cast<unsigned>(value);
             } else if constexpr (std::is_same_v<F, FieldRef<R, double>> ||
                                  std::is_same_v<F, FieldRef<R, std::optional<double>>>) {
               f(request) = number();
@@ -146,6 +148,7 @@ nb::list table_rows(const OptionTable<R>& table) {
     d["check"] = check_rule(row.check, row.lo, row.hi);  // "" = none
     d["choices"] = row.choices;
     d["excludes"] = row.excludes;
+    d["python_argument"] = row.python_argument;
     rows.append(d);
   }
   return rows;

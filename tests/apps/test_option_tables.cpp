@@ -13,6 +13,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
 #include "cablelash/io/compensate_options.hpp"
+#include "cablelash/identify/validate_options.hpp"
 #include "cablelash/io/export_options.hpp"
 #include "cablelash/plant/simulate_options.hpp"
 #include "cli_common.hpp"
@@ -65,6 +66,7 @@ void expect_cli_is_the_table(const std::string& command, const OptionTable<R>& t
 TEST(OptionTables, TheCommandLineDeclaresEachRowOfTheTableAndNothingElse) {
   expect_cli_is_the_table("compensate", compensate_options());
   expect_cli_is_the_table("simulate", simulate_options());
+  expect_cli_is_the_table("validate", validate_options());
   expect_cli_is_the_table("export", export_options());
 }
 

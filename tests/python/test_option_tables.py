@@ -31,11 +31,11 @@ def test_every_keyword_is_a_row_spelled_as_its_flag():
     signature = inspect.signature(cablelash.compensate)
     assert any(p.kind is inspect.Parameter.VAR_KEYWORD for p in signature.parameters.values())
     named = {name for name in signature.parameters if name in {r["keyword"] for r in table}}
-    assert named == {"params", "output"}
+    assert named == {r["keyword"] for r in table if r["python_argument"]} == {"params", "output"}
     with pytest.raises(cablelash.UsageError) as refused:
         cablelash.compensate(PARAMS, trajectory=SINE, duration=1, bogus=1)
     listed = re.search(r"its keywords: (.*)\)$", str(refused.value)).group(1).split(", ")
-    assert listed == [r["keyword"] for r in table]
+    assert listed == [r["keyword"] for r in table if not r["python_argument"]]
 
 
 def bad_value(row):
@@ -85,11 +85,12 @@ def test_simulates_keywords_are_its_rows():
     for row in table:
         assert flag_name(row["keyword"]) in row["flags"].split(","), row
     signature = inspect.signature(cablelash.simulate)
-    assert {name for name in signature.parameters if name in {r["keyword"] for r in table}} == {"scenario", "output"}
+    assert {name for name in signature.parameters if name in {r["keyword"] for r in table}} == \
+        {r["keyword"] for r in table if r["python_argument"]} == {"scenario", "output"}
     with pytest.raises(cablelash.UsageError) as refused:
         cablelash.simulate("polymer", bogus=1)
     listed = re.search(r"its keywords: (.*)\)$", str(refused.value)).group(1).split(", ")
-    assert listed == [r["keyword"] for r in table]
+    assert listed == [r["keyword"] for r in table if not r["python_argument"]]
 
 
 @pytest.mark.parametrize("keyword", [r["keyword"] for r in rows("simulate") if r["check"]])
@@ -110,3 +111,21 @@ def test_simulates_recorded_command_line_remakes_its_files(command, in_tmp):
     (in_tmp / "s.csv").rename(in_tmp / "py.csv")
     command(*cablelash.last_command[1:])
     assert (in_tmp / "py.csv").read_bytes() == (in_tmp / "s.csv").read_bytes()
+
+
+def test_validates_keywords_are_its_rows(in_tmp):
+    table = rows("validate")
+    for row in table:
+        if row["flags"] != "logs":  # the positional: the wrapper's first argument
+            assert flag_name(row["keyword"]) in row["flags"].split(","), row
+    signature = inspect.signature(cablelash.validate)
+    assert {name for name in signature.parameters if name in {r["keyword"] for r in table}} == \
+        {r["keyword"] for r in table if r["python_argument"]} == {"logs", "params", "output", "table"}
+    with pytest.raises(cablelash.UsageError) as refused:
+        cablelash.validate("x.csv", PARAMS, bogus=1)
+    listed = re.search(r"its keywords: (.*)\)$", str(refused.value)).group(1).split(", ")
+    assert listed == [r["keyword"] for r in table if not r["python_argument"]]
+    with pytest.raises(cablelash.UsageError, match=r"^--sample-rate: must be a finite number > 0, got -5$"):
+        cablelash.validate("x.csv", PARAMS, sample_rate=-5)
+    with pytest.raises(cablelash.UsageError, match=r"^--method: lsq not in \{batch,output-error,rls,windowed\}$"):
+        cablelash.validate("x.csv", PARAMS, method="lsq")

@@ -55,7 +55,7 @@ OptionTable<CompensateRequest> make_table() {
   t.push_back({.flags = "--params", .keyword = "params", .fields = {"params_file"},
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.params_file; }),
                .help = "backlash parameter JSON (from identify)", .excludes = {"--m", "--c-r", "--c-l"},
-               .show_default = false});
+               .show_default = false, .python_argument = true});
   t.push_back(backlash_value_row("--m", "m", &BacklashParams::m, "output unit/input unit",
                                  "backlash slope [output unit / input unit]"));
   t.push_back(backlash_value_row("--c-r", "c_r", &BacklashParams::c_r, "input unit", "right offset [input unit]"));
@@ -67,7 +67,7 @@ OptionTable<CompensateRequest> make_table() {
   t.push_back(rate_from_option_row<R>([](R& r) -> std::string& { return r.rate_from; }));
   t.push_back({.flags = "-o,--output", .keyword = "output",
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.output; }),
-               .help = "output CSV (t, u_d, v, ...) ('-' = stdout)"});
+               .help = "output CSV (t, u_d, v, ...) ('-' = stdout)", .python_argument = true});
   t.push_back({.flags = "--max-memory", .keyword = "max_memory", .fields = {"max_memory_bytes"},
                .field = FieldRef<R, double>([](R& r) -> double& { return r.max_memory_bytes; }), .unit = "bytes",
                .help = "refuse runs estimated to need more memory than this (4G, 500M, 1e9 bytes; default: half of "

@@ -9,7 +9,7 @@ OptionTable<SimulateRequest> make_table() {
   OptionTable<R> t;
   t.push_back({.flags = "--scenario", .keyword = "scenario",
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.scenario; }),
-               .help = "Bundled scenario (laprotek, polymer) or a scenario JSON file"});
+               .help = "Bundled scenario (laprotek, polymer) or a scenario JSON file", .python_argument = true});
   t.push_back({.flags = "--command", .keyword = "command", .fields = {"command_file"},
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.command_file; }),
                .help = "CSV with the motor command (columns --time-col, --command-col)", .excludes = {"--trajectory"},
@@ -48,7 +48,7 @@ OptionTable<SimulateRequest> make_table() {
                .help = "Angle unit of the files and --trajectory", .choices = {"deg", "rad"}});
   t.push_back({.flags = "-o,--output", .keyword = "output",
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.output; }),
-               .help = "Log CSV ('-' = stdout)"});
+               .help = "Log CSV ('-' = stdout)", .python_argument = true});
   t.push_back({.flags = "--meta", .keyword = "meta",
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.metadata; }),
                .help = "Metadata JSON (default: <output>.meta.json; none for stdout or a device)",

@@ -52,7 +52,7 @@ using OptionField =
     std::variant<AppFlag, FieldRef<R, std::string>, FieldRef<R, double>, FieldRef<R, int>, FieldRef<R, bool>,
                  FieldRef<R, std::optional<double>>, FieldRef<R, AngleUnit>, FieldFns<R, std::string>,
                  FieldFns<R, double>, FieldFns<R, bool>, FieldFns<R, AngleUnit>,
-                 FieldRef<R, std::vector<std::string>>>;
+                 FieldRef<R, std::vector<std::string>>, FieldRef<R, unsigned>>;
 
 template <class R>
 struct OptionRow {
@@ -72,6 +72,7 @@ struct OptionRow {
   bool recorded = true;              //!< in the recorded command line (provenance argv, last_command)
   std::string default_text{};        //!< "" = the default-constructed request's value
   std::string message_flag{};        //!< how messages name it ("-o"); "" = its long flag
+  bool python_argument = false;      //!< a named parameter of the Python function (params, output), not **options
 };
 
 template <class R>
@@ -124,6 +125,7 @@ inline std::string option_word(double x) {
 }
 inline std::string option_word(const std::string& s) { return s; }
 inline std::string option_word(int x) { return std::to_string(x); }
+inline std::string option_word(unsigned x) { return std::to_string(x); }
 inline std::string option_word(AngleUnit u) { return u == AngleUnit::rad ? "rad" : "deg"; }
 
 /// The row's value in `r` as its command-line word; nullopt where it is not set (an empty
@@ -188,15 +190,16 @@ std::vector<std::string> option_command_line(const OptionTable<R>& table, const 
     const std::optional<std::string> word = option_value_word(row, r);
     if (!word || word == option_value_word(row, fresh)) continue;
     const std::string flag = row.flags.substr(0, row.flags.find(','));  // the first spelling: "-o"
-    if (flag.rfind("-", 0) != 0) {
-      argv.push_back(*word);  // a positional
-      continue;
-    }
+    const bool positional = flag.rfind("-", 0) != 0;
     if (const auto* many = std::get_if<FieldRef<R, std::vector<std::string>>>(&row.field)) {
       for (const std::string& v : (*many)(const_cast<R&>(r))) {  // read only: once per value
-        argv.push_back(flag);
+        if (!positional) argv.push_back(flag);
         argv.push_back(v);
       }
+      continue;
+    }
+    if (positional) {
+      argv.push_back(*word);
       continue;
     }
     argv.push_back(flag);
@@ -249,7 +252,8 @@ std::string option_type_name(const OptionRow<R>& row) {
           return "text";
         else if constexpr (std::is_same_v<F, FieldRef<R, std::vector<std::string>>>)
           return "text, repeated";
-        else if constexpr (std::is_same_v<F, FieldRef<R, int>>) return "integer";
+        else if constexpr (std::is_same_v<F, FieldRef<R, int>> || std::is_same_v<F, FieldRef<R, unsigned>>)
+          return "integer";
         else return "number";
       },
       row.field);
