@@ -1,5 +1,5 @@
 #pragma once
-// One declaration per option of a command (docs/options.md): a row gives the flag(s), the
+// One declaration per option of a command (docs/cli.md, "Options of"): a row gives the flag(s), the
 // request field it sets, its Python keyword, type and unit, default (the request's own, as
 // default-constructed), help, check and whether provenance records it. The command line
 // (apps/: CLI11 options), the messages (a library field named as its flag), the Python
