@@ -41,7 +41,10 @@
 #include "cablelash/identify/identify_log.hpp"
 #include "cablelash/identify/solver_messages.hpp"
 #include "cablelash/identify/validate_logs.hpp"
+#include "cablelash/identify/validate_options.hpp"
 #include "cablelash/io/compensate.hpp"
+#include "cablelash/io/compensate_options.hpp"
+#include "cablelash/io/export_options.hpp"
 #include "cablelash/io/csv_reader.hpp"
 #include "cablelash/io/output_set.hpp"
 #include "cablelash/io/params_io.hpp"
@@ -49,8 +52,10 @@
 #include "cablelash/core/cancel.hpp"
 #include "cablelash/eval/evaluate_run.hpp"
 #include "cablelash/plant/simulate.hpp"
+#include "cablelash/plant/simulate_options.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
+#include "option_keywords.hpp"
 #include "progress.hpp"
 
 namespace nb = nanobind;
@@ -656,34 +661,17 @@ nb::tuple evaluate_arrays(const std::string& params_file, const std::optional<st
   return nb::make_tuple(series[0], series[1], nb::bytes(metrics.data(), metrics.size()), notes, rows[0], rows[1]);
 }
 
-/// One keyword of simulate onto its request.
-void set_simulate_option(cablelash::SimulateRequest& r, const std::string& key, nb::handle value) {
-  if (key == "scenario") r.scenario = text_of(value);
-  else if (key == "set") r.overrides = texts_of(value);
-  else if (key == "command") r.command_file = text_of(value);
-  else if (key == "time_col") r.time_column = text_of(value);
-  else if (key == "command_col") r.command_column = text_of(value);
-  else if (key == "trajectory") r.trajectory = text_of(value);
-  else if (key == "duration") r.duration_s = nb::cast<double>(value);
-  else if (key == "rate") r.rate_hz = nb::cast<double>(value);
-  else if (key == "truth") r.truth = nb::cast<bool>(value);
-  else if (key == "angle_units") {
-    const std::string u = text_of(value);
-    require_member("--angle-units", u, {"deg", "rad"});
-    r.radians = u == "rad";
-  } else if (key == "meta") r.metadata = text_of(value);
-  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
-  else
-    unknown_keyword("simulate", key, "scenario, set, command, time_col, command_col, trajectory, duration, rate, "
-                                     "truth, angle_units, meta, max_memory");
-}
-
-/// simulate in memory: the log's columns as arrays owning the library's buffers and the
-/// metadata document's text; `output` also writes the command's files there ("" none).
-nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, const std::vector<std::string>& argv) {
+/// simulate in memory: the request from keywords through simulate's option table; the
+/// log's columns as arrays owning the library's buffers, the metadata document's text and
+/// the command line recorded (rebuilt from the request and the table); `output` also
+/// writes the command's files there ("" none).
+nb::tuple simulate_arrays(const nb::dict& options, const std::string& output) {
+  const cablelash::OptionTable<cablelash::SimulateRequest>& table = cablelash::simulate_options();
   cablelash::SimulateRequest request;
+  cablelash::py::set_from_keywords(table, request, options, "simulate");
   request.output = output;
-  set_options(options, [&](const std::string& key, nb::handle value) { set_simulate_option(request, key, value); });
+  std::vector<std::string> argv = cablelash::option_command_line(table, request, {"cablelash", "simulate"});
+  argv.push_back("--quiet");  // a Python call prints nothing
   std::vector<cablelash::CsvColumn> columns;
   bool interrupted = false;
   std::string metadata;
@@ -691,10 +679,8 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
-    static const cablelash::cli::FlagNames kSimulateFlags{
-        {"command_file", "--command"}, {"trajectory", "--trajectory"}, {"duration_s", "--duration"},
-        {"rate_hz", "--rate"}, {"overrides", "--set"}, {"max_memory_bytes", "--max-memory"}};
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(kSimulateFlags, [&] {
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(table);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       if (!output.empty()) {
         std::vector<cablelash::NamedPath> outputs{{output, "-o"}};
         outputs.push_back(request.metadata.empty()
@@ -711,31 +697,11 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output, co
   }
   raise_if_interrupted(interrupted);
   nb::tuple log = columns_to_numpy(std::move(columns));
-  return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()));
+  return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()), argv);
 }
 
 
 // ---------------------------------------------------------------- validate, compensate
-
-/// One keyword of validate onto its request (its flags, Python-spelled).
-void set_validate_option(cablelash::ValidateRequest& r, const std::string& key, nb::handle value) {
-  cablelash::IdentifyRequest& read = r.read;
-  if (key == "cross") r.cross = nb::cast<bool>(value);
-  else if (key == "input_col") read.input_column = text_of(value);
-  else if (key == "output_col") read.output_column = text_of(value);
-  else if (key == "time_col") read.time_column = text_of(value);
-  else if (key == "sample_rate") read.sample_rate_hz = nb::cast<double>(value);
-  else if (key == "from_") read.from_s = nb::cast<double>(value);
-  else if (key == "to") read.to_s = nb::cast<double>(value);
-  else if (key == "method") read.method = text_of(value);
-  else if (key == "loss") read.loss = text_of(value);
-  else if (key == "input_units") r.input_unit = text_of(value);
-  else if (key == "output_units") r.output_unit = text_of(value);
-  else if (key == "threads") r.threads = nb::cast<unsigned>(value);
-  else
-    unknown_keyword("validate", key, "cross, input_col, output_col, time_col, sample_rate, from_, to, method, loss, "
-                                     "input_units, output_units, threads");
-}
 
 /// validate in memory: the request from keywords, run_validate, the validation document's
 /// text and the table's columns as the CSV has them (per cycle: log, cycle, t_start [s],
@@ -743,18 +709,19 @@ void set_validate_option(cablelash::ValidateRequest& r, const std::string& key, 
 /// [output unit] per log scored on). `output`, `table`: also write the command's files.
 nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::string& params_file,
                           const std::optional<std::string>& params_document, const nb::dict& options,
-                          const std::string& output, const std::string& table, const std::vector<std::string>& argv) {
+                          const std::string& output, const std::string& table, bool record) {
+  const cablelash::OptionTable<cablelash::ValidateRequest>& rows = cablelash::validate_options();
   cablelash::ValidateRequest request;
+  cablelash::py::set_from_keywords(rows, request, options, "validate");
   request.logs = logs;
   request.params_file = params_file;
   request.output = output;
   request.table = table;
-  set_options(options, [&](const std::string& key, nb::handle value) { set_validate_option(request, key, value); });
-  require_member("--method", request.read.method, {"batch", "output-error", "rls", "windowed"});
-  if (options.contains("sample_rate") &&
-      !(std::isfinite(request.read.sample_rate_hz) && request.read.sample_rate_hz > 0.0))  // the flag's check, its words
-    throw cablelash::UsageError("--sample-rate: must be a finite number > 0, got " +
-                                cablelash::message_number(request.read.sample_rate_hz));
+  std::vector<std::string> argv;
+  if (record) {
+    argv = cablelash::option_command_line(rows, request, {"cablelash", "validate"});
+    argv.push_back("--quiet");  // a Python call prints nothing
+  }
   std::string document;
   std::vector<std::string> warnings, names, text_column;
   std::vector<std::vector<double>> numbers;  // the numeric columns, in order after the text one
@@ -764,7 +731,8 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
     if (params_document) request.params_document = nlohmann::json::parse(*params_document);
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kValidateFlags, [&] {
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(rows);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       cablelash::ValidateReport report = cablelash::run_validate(request);
       document = cablelash::format_json(report.document, "the validation");
       warnings = report.warnings;
@@ -793,68 +761,40 @@ nb::tuple validate_arrays(const std::vector<std::string>& logs, const std::strin
   raise_if_interrupted(interrupted);
   nb::list arrays;
   for (std::vector<double>& c : numbers) arrays.append(to_numpy(std::move(c)));
-  return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings);
+  return nb::make_tuple(nb::bytes(document.data(), document.size()), names, text_column, arrays, warnings, argv);
 }
 
-/// One keyword of compensate onto its request; m, c_r, c_l into `values`.
-void set_compensate_option(cablelash::CompensateRequest& r, std::optional<double> (&values)[3], std::string& inverse,
-                           const std::string& key, nb::handle value) {
-  const auto num = [&] { return nb::cast<double>(value); };
-  if (key == "desired") r.desired_file = text_of(value);
-  else if (key == "time_col") r.time_column = text_of(value);
-  else if (key == "value_col") r.value_column = text_of(value);
-  else if (key == "trajectory") r.trajectory = text_of(value);
-  else if (key == "rate") r.rate_hz = num();
-  else if (key == "duration") r.duration_s = num();
-  else if (key == "m") values[0] = num();
-  else if (key == "c_r") values[1] = num();
-  else if (key == "c_l") values[2] = num();
-  else if (key == "angle_units") {
-    const std::string u = text_of(value);
-    require_member("--angle-units", u, {"deg", "rad"});
-    r.angle_unit = u == "rad" ? cablelash::AngleUnit::rad : cablelash::AngleUnit::deg;
-  } else if (key == "inverse") inverse = text_of(value);
-  else if (key == "k") r.inverse.k = num();
-  else if (key == "zeta") r.inverse.zeta = num();
-  else if (key == "omega") r.inverse.omega = num();
-  else if (key == "dead_band") r.inverse.dead_band = num();
-  else if (key == "max_memory") r.max_memory_bytes = memory_of(value);
-  else
-    unknown_keyword("compensate", key, "desired, time_col, value_col, trajectory, rate, duration, m, c_r, c_l, "
-                                       "angle_units, inverse, k, zeta, omega, dead_band, max_memory");
-}
-
-/// compensate in memory: the request from keywords (params as a file, its document, or
-/// m, c_r, c_l), run_compensate, the command's columns as arrays owning the report's
-/// vectors and the CSV's comment lines; `output` also writes the command's CSV there.
+/// compensate in memory: the request from keywords through compensate's option table
+/// (params as a file, its document, or m, c_r, c_l), run_compensate, the command's columns
+/// as arrays owning the report's vectors, the CSV's comment lines and, with `record`, the
+/// command line rebuilt from the request and the table (recorded in the files; else none
+/// is). `output` also writes the command's CSV there.
 nb::tuple compensate_arrays(const std::string& params_file, const std::optional<std::string>& params_document,
                             const std::optional<Array>& t, const std::optional<Array>& u_d, const nb::dict& options,
-                            const std::string& output, const std::vector<std::string>& argv) {
+                            const std::string& output, bool record) {
+  const cablelash::OptionTable<cablelash::CompensateRequest>& table = cablelash::compensate_options();
   cablelash::CompensateRequest request;
+  std::set<std::string> given = cablelash::py::set_from_keywords(table, request, options, "compensate");
   request.params_file = params_file;
   request.output = output;
-  std::optional<double> values[3];
-  std::string inverse = "smooth";
-  set_options(options, [&](const std::string& key, nb::handle value) {
-    set_compensate_option(request, values, inverse, key, value);
-  });
-  // The command's own usage rules (apps/cablelash/compensate.cpp), in its words.
-  require_member("--inverse", inverse, {"none", "exact", "zhou", "smooth"});
+  if (!params_file.empty()) {
+    given.insert("--params");
+    for (const char* value : {"--m", "--c-r", "--c-l"})  // the table's exclusion, as the flags would meet it
+      if (given.count(value) > 0) throw cablelash::UsageError("--params excludes " + std::string(value));
+  }
   if (t.has_value() != u_d.has_value()) throw cablelash::UsageError("compensate: give both t and u_d (or neither)");
-  if (!t && request.desired_file.empty() && request.trajectory.empty())
-    throw cablelash::UsageError("give --desired FILE or --trajectory SPEC");
-  if (t && (!request.desired_file.empty() || !request.trajectory.empty()))
-    throw cablelash::UsageError("compensate: t, u_d and " + std::string(request.trajectory.empty() ? "--desired" : "--trajectory") +
+  if (t && (given.count("--desired") > 0 || given.count("--trajectory") > 0))
+    throw cablelash::UsageError("compensate: t, u_d and " + std::string(given.count("--trajectory") > 0 ? "--trajectory" : "--desired") +
                                 " exclude each other: give one");
-  if (!request.desired_file.empty() && !request.trajectory.empty())
-    throw cablelash::UsageError("--desired excludes --trajectory");
-  if (!request.trajectory.empty() && !request.duration_s)
-    throw cablelash::UsageError("--trajectory needs --duration (seconds)");
-  const bool any_value = values[0] || values[1] || values[2];
-  if (!params_file.empty() && any_value) throw cablelash::UsageError("--params excludes --m, --c-r, --c-l");
-  if (params_file.empty()) {
-    if (!values[0] || !values[1] || !values[2]) throw cablelash::UsageError("give --params FILE or all of --m, --c-r, --c-l");
-    request.params = cablelash::BacklashParams{*values[0], *values[1], *values[2]};
+  if (t) {
+    request.desired_t = as_vector(*t);
+    request.desired_u = as_vector(*u_d);
+  }
+  cablelash::check_compensate_usage(request, [&](const std::string& flag) { return given.count(flag) > 0; });
+  std::vector<std::string> argv;
+  if (record) {
+    argv = cablelash::option_command_line(table, request, {"cablelash", "compensate"});
+    argv.push_back("--quiet");  // a Python call prints nothing
   }
   std::vector<cablelash::CsvColumn> columns;
   std::vector<std::string> comments;
@@ -863,15 +803,11 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
     nb::gil_scoped_release unlocked;
     const std::lock_guard<std::mutex> one_call(g_call);
     record_invocation(argv);
-    interrupted = interruptible([&] { cablelash::cli::run_with_flags(cablelash::cli::kCompensateFlags, [&] {
-      request.inverse.kind = cablelash::parse_inverse_kind(inverse);
+    static const cablelash::cli::FlagNames flags = cablelash::option_flag_names(table);
+    interrupted = interruptible([&] { cablelash::cli::run_with_flags(flags, [&] {
       if (params_document)
         request.params_model = cablelash::model_from_json(nlohmann::json::parse(*params_document), params_file,
                                                           cablelash::PiVariants::rate);  // as --params reads its file
-      if (t) {
-        request.desired_t = as_vector(*t);
-        request.desired_u = as_vector(*u_d);
-      }
       cablelash::CompensateReport report = cablelash::run_compensate(request);
       columns = std::move(report.columns);
       comments = std::move(report.comments);
@@ -879,7 +815,16 @@ nb::tuple compensate_arrays(const std::string& params_file, const std::optional<
   }
   raise_if_interrupted(interrupted);
   nb::tuple command = columns_to_numpy(std::move(columns));
-  return nb::make_tuple(command[0], command[1], comments);
+  return nb::make_tuple(command[0], command[1], comments, argv);
+}
+
+/// The option table of `command` (its rows: option_keywords.hpp table_rows).
+nb::list option_table(const std::string& command) {
+  if (command == "compensate") return cablelash::py::table_rows(cablelash::compensate_options());
+  if (command == "validate") return cablelash::py::table_rows(cablelash::validate_options());
+  if (command == "simulate") return cablelash::py::table_rows(cablelash::simulate_options());
+  if (command == "export") return cablelash::py::table_rows(cablelash::export_options());
+  throw cablelash::UsageError("option_table: " + command + " has no option table yet (compensate, simulate, validate, export)");
 }
 
 }  // namespace
@@ -928,15 +873,21 @@ NB_MODULE(_cablelash, m) {
         "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
         "evaluate in memory: (column names, arrays owning the run's buffers, metrics JSON bytes, notes, "
         "estimate column names, arrays owning the estimates' buffers (rls; else empty)).");
-  m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
-        "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes).");
+  m.def("simulate_arrays", &simulate_arrays, "options"_a, "output"_a = "",
+        "simulate in memory: (column names, arrays owning the log's buffers, metadata JSON bytes, the command line "
+        "recorded: rebuilt from the request and simulate's option table).");
   m.def("validate_arrays", &validate_arrays, "logs"_a, "params_file"_a, "params_document"_a.none(), "options"_a,
-        "output"_a = "", "table"_a = "", "argv"_a = std::vector<std::string>{},
+        "output"_a = "", "table"_a = "", "record"_a = false,
         "validate in memory: (validation JSON bytes, table column names, the text column, the numeric columns, "
-        "warnings).");
+        "warnings, the command line recorded (record: rebuilt from the request and validate's option table; else "
+        "[])).");
   m.def("compensate_arrays", &compensate_arrays, "params_file"_a, "params_document"_a.none(), "t"_a.none(),
-        "u_d"_a.none(), "options"_a, "output"_a = "", "argv"_a = std::vector<std::string>{},
-        "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines).");
+        "u_d"_a.none(), "options"_a, "output"_a = "", "record"_a = false,
+        "compensate in memory: (column names, arrays owning the command's buffers, the CSV's comment lines, the "
+        "command line recorded (record: rebuilt from the request and compensate's option table; else [])).");
+  m.def("option_table", &option_table, "command"_a,
+        "A command's options as its table declares them (the command line, these keywords and docs/cli.md are "
+        "made from it): a list of dicts with flags, keyword, type, unit, default, help, recorded, check, choices, excludes.");
   m.def("is_library_buffer", [](const Array& a) {
         const std::lock_guard<std::mutex> lock(g_buffers_mutex);
         const auto it = g_buffers.find(a.data());
