@@ -1,5 +1,6 @@
 #include "cablelash/identify/joint_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/pi_model.hpp"
 #include "cablelash/identify/identify_log.hpp"
+#include "cablelash/identify/rate_pi_fit.hpp"  // RatePiFitOptions: the grid
 #include "shared_data.hpp"
 
 using namespace cablelash;
@@ -108,12 +110,70 @@ TEST(JointFit, LeaveOneOutReproducesSessionsOfOnePiAndTrackRemovesTheirDrift) {
   EXPECT_LE(mean, worst);
 }
 
+namespace {
+
+/// A session of one rate PI written out here (not RatePiModel): thresholds
+/// r_i (1 + (beta/s) rho_k), rho_k = |v_{k-1} - v_{k-1-W}| / (W dt) with the inputs before
+/// the series at v_0, the plays at rest at the first input; input A sin(2 pi f t) at 500 Hz.
+JointLog rate_pi_log(const std::string& name, double gain_per_rate, double amplitude, double f, int periods) {
+  const double dt = 0.002;
+  const std::size_t W = 25;  // 0.05 s, the default window
+  JointLog l{name, {}, {}, {}};
+  for (int k = 0; k * dt * f < periods; ++k) {
+    l.t.push_back(dt * k);
+    l.v.push_back(amplitude * std::sin(2.0 * std::numbers::pi * f * l.t.back()));
+  }
+  std::vector<double> z(kTruth.thresholds.size(), l.v.front());
+  for (std::size_t k = 0; k < l.v.size(); ++k) {
+    const double older = k >= W + 1 ? l.v[k - 1 - W] : l.v.front(), newer = k >= 1 ? l.v[k - 1] : l.v.front();
+    const double rho = std::abs(newer - older) / (static_cast<double>(W) * dt);
+    double u = 2.0;  // the offset [output unit]
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const double r = kTruth.thresholds[i] * (1.0 + gain_per_rate * rho);
+      z[i] = std::clamp(z[i], l.v[k] - r, l.v[k] + r);
+      u += kTruth.weights[i] * z[i];
+    }
+    l.u.push_back(u);
+  }
+  return l;
+}
+
+}  // namespace
+
+// With two or more logs the joint rate PI chooses its gain by a leave-one-log-out within
+// them: on three sessions of one rate PI at 0.3, 0.5 and 0.8 Hz every log is the truth's
+// at the truth's gain, so that is where the mean left-out rms is least. With one log it is
+// the rolling origin within it (as fit_rate_pi), which finds the same gain here.
+TEST(JointFit, RateGainIsChosenByLeavingEachLogOutAndWithOneLogByTheRollingOrigin) {
+  const double gain_per_rate = 0.15;  // [1 / (input unit / s)] beta / s
+  const std::vector<JointLog> logs{rate_pi_log("a", gain_per_rate, 2.0, 0.3, 5),
+                                   rate_pi_log("b", gain_per_rate, 1.5, 0.5, 6),
+                                   rate_pi_log("c", gain_per_rate, 2.5, 0.8, 8)};
+  JointFitOptions o = given_thresholds();
+  o.spec = ModelSpec::parse("pi:rate");
+  const JointFit f = fit_joint_pi({&logs[0], &logs[1], &logs[2]}, o);
+  EXPECT_EQ(f.rate_gain_rule, "leave-one-log-out");
+  const RatePiParams* p = f.file.rate_pi();
+  ASSERT_NE(p, nullptr);
+  EXPECT_NEAR(p->rate_gain / p->rate_scale, gain_per_rate, 1e-3 * gain_per_rate);
+  for (std::size_t i = 0; i < kTruth.weights.size(); ++i) EXPECT_NEAR(p->pi.weights[i], kTruth.weights[i], 1e-3) << i;
+  EXPECT_LT(f.selection_rms, 1e-3);  // the mean left-out rms [output unit] at the chosen gain
+  EXPECT_GT(f.search.size(), RatePiFitOptions{}.rate_gains.size());  // the grid, then golden section
+
+  const JointFit one = fit_joint_pi({&logs[1]}, o);
+  EXPECT_EQ(one.rate_gain_rule, "rolling-origin");
+  const RatePiParams* q = one.file.rate_pi();
+  ASSERT_NE(q, nullptr);
+  EXPECT_NEAR(q->rate_gain / q->rate_scale, gain_per_rate, 1e-3 * gain_per_rate);
+}
+
 // Issue 25's done-when: the joint ten-play PI left out one catheter log at a time, its
 // offset tracked over one input period, is within the issue's bounds (each log <= 0.65 deg,
 // mean <= 0.57); the independent figures (0.51, 0.49, 0.52, 0.57, 0.64) are met by the
 // numpy/scipy reference (tests/identify/joint_pi_reference.py, test
 // identify.joint_pi_reference), which also checks the tool's numbers to 1e-6 deg. The joint
-// rate PI is measured beside it and beats it on every log (docs/models.md).
+// rate PI, its gain chosen by leave-one-log-out within the fitted logs, is checked against
+// the numpy reference of tests/reference/ and beats the PI on every log (docs/models.md).
 TEST(JointCatheter, PiLeftOutWithTrackedOffsetIsWithinTheIssuesBounds) {
   const std::string dir = cablelash::testing::shared_file("data/tendon-catheter/");
   CABLELASH_SKIP_WITHOUT(dir + "data_1_1.csv");
@@ -139,13 +199,20 @@ TEST(JointCatheter, PiLeftOutWithTrackedOffsetIsWithinTheIssuesBounds) {
   o.spec = ModelSpec::parse("pi:rate");
   const std::vector<LeftOut> rate = leave_one_out(logs, o, OffsetMode::parse("track"));
   const auto [rate_mean, rate_worst] = mean_and_worst(rate);
+  // The rate PI's gain chosen by a leave-one-log-out within the four fitted logs: the
+  // numpy/scipy reference's figures (tests/reference/richer_pi_reference.py, its gain
+  // refined between the grid's points by scipy's Brent search; the study's coarse grid
+  // alone gives 0.384, 0.362, 0.360, 0.374, 0.408). 0.003 deg: the two searches stop at
+  // slightly different gains of a flat criterion and the tool's slope is over the log's
+  // mean period (measured within 0.001 deg of the reference on every log).
+  const double reference[] = {0.3691, 0.3483, 0.3451, 0.3705, 0.3994};
   for (std::size_t i = 0; i < logs.size(); ++i) {
     std::cout << "  " << logs[i].name << ": pi " << pi[i].score.rms << ", pi:rate " << rate[i].score.rms << " deg\n";
-    // Measured: the joint rate PI beats the PI on every log left out (0.45, 0.36, 0.36,
-    // 0.48, 0.60 against 0.52, 0.49, 0.52, 0.57, 0.63 deg), by 0.025 deg on data_1_5.
-    EXPECT_LT(rate[i].score.rms, pi[i].score.rms) << logs[i].name;
+    EXPECT_NEAR(rate[i].score.rms, reference[i], 0.003) << logs[i].name;
+    // The joint rate PI beats the PI on every log left out (by 0.15-0.23 deg).
+    EXPECT_LT(rate[i].score.rms, pi[i].score.rms - 0.1) << logs[i].name;
   }
-  EXPECT_LT(rate_mean, mean - 0.05);  // measured 0.451 against 0.545 deg
+  EXPECT_LT(rate_mean, mean - 0.15);  // the reference's 0.366 against 0.545 deg
   std::cout << "  mean pi " << mean << ", pi:rate " << rate_mean << "; worst " << worst << ", " << rate_worst << "\n";
   ::testing::Test::RecordProperty("pi_mean_rms", std::to_string(mean));
   ::testing::Test::RecordProperty("rate_pi_mean_rms", std::to_string(rate_mean));

@@ -16,13 +16,14 @@ Checks (each failure printed, exit 1):
 1. this code's joint PI against `validate --leave-one-out --model pi --offset track`, per log;
 2. the PI with input creep (u = PI[v] + sum_j c_j LP_tau_j[v], tau 0.3, 1, 3, 10 s) against
    the figures documented, and the conclusion: a mean >= 15 % below the tool's joint PI, no
-   log worse than the tool's PI or rate PI, an instantaneous slope > 0 on every log (its
-   exact inverse);
+   log worse than the tool's PI, a mean below the tool's rate PI, an instantaneous slope > 0
+   on every log (its exact inverse);
 3. the PI with input creep as a recursion (creep_pi.py) equals the study's regression path,
    and its inverse is exact: on the data_1_3 fold it recovers the logged input from the
    model's output, and the model after the inverse of data_1_3's measured angle is that angle;
 4. this code's rate PI at the tool's rate gain against the tool's data_1_5 fold, and the
-   rate PI with its gain chosen by an inner leave-one-log-out against the documented figures.
+   rate PI with its gain chosen by an inner leave-one-log-out against the documented figures
+   and against the tool's `validate --leave-one-out --model pi:rate` (which chooses it so).
 
 Usage: richer_pi_reference.py CABLELASH SHARED_DIR SCRATCH_DIR [--quick]  (--quick: 1 and 2)
 Exit 0 pass, 1 fail, 77 (skip) when numpy/scipy or the shared logs are missing.
@@ -55,10 +56,48 @@ TOL_TOOL = 1e-6
 CREEP = [0.339, 0.267, 0.239, 0.316, 0.425]
 RATE_LOO = [0.384, 0.362, 0.360, 0.374, 0.408]
 TOL_DOC = 1.5e-3
+# [deg] The same with the gain refined between the grid's points (refined_rate_loo), and the
+# tool's joint rate PI left out one log at a time (its gain chosen by a leave-one-log-out
+# within the other logs, a grid then golden section) against them: the two searches stop at
+# slightly different gains of a flat criterion, and the tool's slope is over the log's mean
+# period (at the tool's own gains this code is within 0.001 deg of it on every fold).
+RATE_REFINED = [0.369, 0.348, 0.345, 0.371, 0.399]
+TOL_RATE_LOO = 0.003
 # [deg] This code's rate PI at the tool's own rate gain on the data_1_5 fold: the rate's
 # slope window is in samples of each log's mean period here too, but this code's slope uses
 # the log's own (jittered) times: measured 0.0031 deg apart.
 TOL_RATE_TOOL = 0.006
+
+
+def inner_mean(logs, m, fit_ids, h):
+    """The mean inner leave-one-log-out rms of the rate PI at gain h over the logs fit_ids
+    (each fitted on the others, scored as the outer fold is)."""
+    fold = Fold(logs, {})  # a cache per gain: the refined gains are each used once
+    s = []
+    for j in fit_ids:
+        r, th, d, npl = fold.fit(m, [i for i in fit_ids if i != j], h)
+        s.append(fold.score(m, j, h, r, th, d, npl)[0])
+    return float(np.mean(s))
+
+
+def refined_rate_loo(logs, coarse):
+    """The rate PI with its gain chosen by the inner leave-one-log-out on a continuum: the
+    study's grid choice (coarse, run_loo's) refined by scipy's bounded Brent search between
+    the best grid point's neighbours, as the tool refines its grid's (by golden section)."""
+    from scipy.optimize import minimize_scalar
+    m = RatePI()
+    out = []
+    for held, c in enumerate(coarse):
+        fit_ids = [i for i in range(len(logs)) if i != held]
+        k = m.grid.index(c["h"])
+        lo, hi = m.grid[max(k - 1, 0)], m.grid[min(k + 1, len(m.grid) - 1)]
+        res = minimize_scalar(lambda h: inner_mean(logs, m, fit_ids, h), bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-3})
+        h = float(res.x)
+        fold = Fold(logs, {})
+        r, th, d, npl = fold.fit(m, fit_ids, h)
+        out.append(dict(log=LOGS[held], rms=fold.score(m, held, h, r, th, d, npl)[0], h=h, inner=float(res.fun)))
+    return out
 
 
 def tool_loo(tool, paths, model, out):
@@ -99,9 +138,8 @@ def main():
             fail(f"{n}: the tool's joint PI {a} and this code's {b} differ by more than {TOL_TOOL} deg")
         if abs(c - CREEP[i]) > TOL_DOC:
             fail(f"{n}: the PI with input creep leaves {c:.4f} deg, documented {CREEP[i]}")
-        if c >= pi_tool[i] or c >= rate_tool[i]:
-            fail(f"{n}: the PI with input creep ({c:.4f}) is not below the PI ({pi_tool[i]:.4f}) "
-                 f"and the rate PI ({rate_tool[i]:.4f})")
+        if c >= pi_tool[i]:
+            fail(f"{n}: the PI with input creep ({c:.4f}) is not below the PI ({pi_tool[i]:.4f})")
         if creep[i]["slope_min"] <= 0:
             fail(f"{n}: the PI with input creep has a slope {creep[i]['slope_min']} <= 0: no exact inverse")
     m_pi, m_creep = float(np.mean(pi_tool)), float(np.mean([c["rms"] for c in creep]))
@@ -109,6 +147,10 @@ def main():
           f"({100 * (1 - m_creep / m_pi):.0f} % below the pi)")
     if m_creep > 0.85 * m_pi:
         fail(f"the PI with input creep's mean {m_creep:.4f} is not 15 % below the PI's {m_pi:.4f}")
+    # Against the rate PI with its gain by leave-one-log-out: below in the mean (on data_1_5,
+    # the fastest log, the rate PI is the better, docs/models.md).
+    if m_creep >= float(np.mean(rate_tool)):
+        fail(f"the PI with input creep's mean {m_creep:.4f} is not below the rate PI's {np.mean(rate_tool):.4f}")
 
     # The kept model as a compensator runs it: the recursion and its exact inverse.
     taus = (0.3, 1.0, 3.0, 10.0)
@@ -155,6 +197,18 @@ def main():
             if abs(rate[i]["rms"] - RATE_LOO[i]) > TOL_DOC:
                 fail(f"{n}: the rate PI with its gain by leave-one-log-out leaves {rate[i]['rms']:.4f}, "
                      f"documented {RATE_LOO[i]}")
+        fine = refined_rate_loo(logs, rate)
+        print("rate pi, gain by inner leave-one-log-out refined: " + " ".join(f"{x['rms']:.4f}" for x in fine) +
+              f" (mean {np.mean([x['rms'] for x in fine]):.4f}), beta/s "
+              f"{[round(x['h'] / RatePI.SCALE, 4) for x in fine]} per mm/s; the tool: "
+              + " ".join(f"{x:.4f}" for x in rate_tool) + f" (mean {np.mean(rate_tool):.4f})")
+        for i, n in enumerate(LOGS):
+            if abs(fine[i]["rms"] - RATE_REFINED[i]) > TOL_DOC:
+                fail(f"{n}: the rate PI with its gain refined leaves {fine[i]['rms']:.4f}, "
+                     f"documented {RATE_REFINED[i]}")
+            if abs(rate_tool[i] - fine[i]["rms"]) > TOL_RATE_LOO:
+                fail(f"{n}: the tool's joint rate PI leaves {rate_tool[i]:.4f}, this code's (gain by "
+                     f"leave-one-log-out, refined) {fine[i]['rms']:.4f}: more than {TOL_RATE_LOO} apart")
     sys.exit(0 if ok else 1)
 
 

@@ -123,9 +123,13 @@ nlohmann::json joint_pi_fit(const IdentifyLogsRequest& r, const ModelSpec& spec,
                          {"window_samples", rate_window_samples(o.spec.rate_window_s, f.sample_periods[i])}});
     doc["rate_fit"] = {{"per_log", windows},
                        {"rate_scale_rule", "the median |dv/dt| > 0 over every log's fit part"},
-                       {"rate_gain_rule", "a rolling origin within every log: fitted on every log's share before "
-                                          "each split (60, 70, 80, 90 %), the rms up to the next; a grid, then golden "
-                                          "section"},
+                       {"rate_gain_rule",
+                        f.rate_gain_rule == "leave-one-log-out"
+                            ? "a leave-one-log-out within the logs: each fitted on the others, simulated from its own "
+                              "first output at their mean offset, the offset tracked over one input period (validate "
+                              "--offset track); the mean of the logs' rms; a grid, then golden section"
+                            : "a rolling origin within every log: fitted on every log's share before each split (60, "
+                              "70, 80, 90 %), the rms up to the next; a grid, then golden section"},
                        {"selection_rms", f.selection_rms},
                        {"search", search},
                        {"note", "the weights' standard errors are conditional on the chosen rate_gain"}};

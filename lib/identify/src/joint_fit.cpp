@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -98,38 +99,90 @@ JointFit fit_joint_pi(const std::vector<const JointLog*>& logs, const JointFitOp
     rp.rate_scale = scale;
     rp.rate_window_s = o.spec.rate_window_s;
     const RatePiFitOptions defaults;
-    // beta's score: for each split of every log, fitted on every log's share before it and
-    // simulated (each log at its own offset) and scored up to the next split.
-    const std::vector<double>& splits = defaults.selection_splits;
-    auto score = [&](double beta) {
-      double ss = 0.0, m = 0.0;
-      for (std::size_t si = 0; si < splits.size(); ++si) {
-        std::vector<std::size_t> cut, next;
-        for (const JointLog* l : logs) {
-          const auto n = static_cast<double>(l->t.size());
-          cut.push_back(static_cast<std::size_t>(splits[si] * n));
-          next.push_back(si + 1 < splits.size() ? static_cast<std::size_t>(splits[si + 1] * n) : l->t.size());
-        }
-        Stacked s = stack(logs, cut, &rates, beta, scale);
-        PiFitOptions f = base;
-        f.segments = s.segments;
-        f.threshold_factors = std::move(s.factors);
-        const PiFitResult r = fit_pi(s.v, s.u, f);
-        for (std::size_t j = 0; j < logs.size(); ++j) {
-          RatePiParams q = rp;
-          q.pi = r.params;
-          q.pi.offset = r.offsets[j];
-          q.rate_gain = beta;
-          const std::vector<double> vj(logs[j]->v.begin(), logs[j]->v.begin() + static_cast<std::ptrdiff_t>(next[j]));
-          const std::vector<double> y = RatePiModel(q, out.sample_periods[j]).apply_from(vj, logs[j]->u.front());
-          for (std::size_t k = cut[j]; k < next[j]; ++k) ss += (y[k] - logs[j]->u[k]) * (y[k] - logs[j]->u[k]);
-          m += static_cast<double>(next[j] - cut[j]);
-        }
-      }
-      const double e = std::sqrt(ss / m);
-      out.search.emplace_back(beta, e);
-      return e;
+    // The weights at a rate gain, fitted on the first `counts[j]` samples of each of the logs
+    // `ids` (the thresholds evenly over those logs' range unless given; the rate scale held
+    // at all the logs' one, so a gain means the same in every fit).
+    auto fit_at = [&](const std::vector<std::size_t>& ids, const std::vector<std::size_t>& counts, double beta) {
+      std::vector<const JointLog*> sub;
+      std::vector<std::vector<double>> sub_rates;
+      for (std::size_t j : ids) sub.push_back(logs[j]), sub_rates.push_back(rates[j]);
+      Stacked s = stack(sub, counts, &sub_rates, beta, scale);
+      PiFitOptions f = base;
+      if (o.thresholds.empty() && ids.size() != logs.size()) f.thresholds = even_thresholds(s.v, o.spec.operators);
+      f.segments = s.segments;
+      f.threshold_factors = std::move(s.factors);
+      return fit_pi(s.v, s.u, f);
     };
+    auto simulate = [&](const PiParams& pi, double offset, double beta, std::size_t j, std::size_t count) {
+      RatePiParams q = rp;
+      q.pi = pi;
+      q.pi.offset = offset;
+      q.rate_gain = beta;
+      const std::vector<double> vj(logs[j]->v.begin(), logs[j]->v.begin() + static_cast<std::ptrdiff_t>(count));
+      return RatePiModel(q, out.sample_periods[j]).apply_from(vj, logs[j]->u.front());
+    };
+    // The leave-one-log-out's tracked offset needs each log's input period (two cycles or
+    // more, shorter than the log); logs without one keep the rolling origin.
+    std::vector<double> frequency;
+    bool periodic = logs.size() >= 2;
+    for (const JointLog* l : logs) {
+      frequency.push_back(periodic ? input_cycles(l->t, l->v).frequency_hz : 0.0);
+      periodic = periodic && frequency.back() > 0.0 && 1.0 / frequency.back() < l->t.back() - l->t.front();
+    }
+    std::function<double(double)> score;
+    if (periodic) {
+      // beta's score: a leave-one-log-out within the logs given, as validate --leave-one-out
+      // scores (each log fitted on the others, simulated from its own first output at their
+      // mean offset, the offset tracked over one input period); the mean of the logs' rms.
+      // A rolling origin within each log rewards the gain that follows the log's own later
+      // cycles; across the catheter's 0.1-0.5 Hz logs a smaller gain generalises
+      // (docs/models.md: the leave-one-log-out mean 0.378 against 0.451 deg).
+      out.rate_gain_rule = "leave-one-log-out";
+      const OffsetMode track = OffsetMode::parse("track");
+      score = [&, track](double beta) {
+        std::vector<double> e(logs.size());
+        tbb::parallel_for(std::size_t{0}, logs.size(), [&](std::size_t i) {
+          std::vector<std::size_t> ids, counts;
+          for (std::size_t j = 0; j < logs.size(); ++j)
+            if (j != i) ids.push_back(j), counts.push_back(logs[j]->t.size());
+          const PiFitResult r = fit_at(ids, counts, beta);
+          const std::vector<double> y = simulate(r.params, r.params.offset, beta, i, logs[i]->t.size());
+          e[i] = score_offset(logs[i]->t, y, logs[i]->u, track, frequency[i]).rms;
+        });
+        double sum = 0.0;
+        for (double x : e) sum += x;  // in the logs' order: the same on any thread count
+        const double mean = sum / static_cast<double>(e.size());
+        out.search.emplace_back(beta, mean);
+        return mean;
+      };
+    } else {
+      // One log (or one without an input period): beta's score by a rolling origin within
+      // each log, for each split fitted on every log's share before it and simulated (each
+      // at its own offset) and scored up to the next split.
+      out.rate_gain_rule = "rolling-origin";
+      const std::vector<double>& splits = defaults.selection_splits;
+      score = [&](double beta) {
+        double ss = 0.0, m = 0.0;
+        for (std::size_t si = 0; si < splits.size(); ++si) {
+          std::vector<std::size_t> ids, cut, next;
+          for (std::size_t j = 0; j < logs.size(); ++j) {
+            const auto n = static_cast<double>(logs[j]->t.size());
+            ids.push_back(j);
+            cut.push_back(static_cast<std::size_t>(splits[si] * n));
+            next.push_back(si + 1 < splits.size() ? static_cast<std::size_t>(splits[si + 1] * n) : logs[j]->t.size());
+          }
+          const PiFitResult r = fit_at(ids, cut, beta);
+          for (std::size_t j = 0; j < logs.size(); ++j) {
+            const std::vector<double> y = simulate(r.params, r.offsets[j], beta, j, next[j]);
+            for (std::size_t k = cut[j]; k < next[j]; ++k) ss += (y[k] - logs[j]->u[k]) * (y[k] - logs[j]->u[k]);
+            m += static_cast<double>(next[j] - cut[j]);
+          }
+        }
+        const double e = std::sqrt(ss / m);
+        out.search.emplace_back(beta, e);
+        return e;
+      };
+    }
     const std::vector<double>& grid = defaults.rate_gains;
     std::size_t best = 0;
     std::vector<double> e(grid.size());

@@ -41,8 +41,13 @@ struct JointFit {
   std::vector<double> sample_periods;   //!< [s] each log's mean period (the rate PI's model period)
   double rms = 0.0;                     //!< [output unit] over all logs, each simulated from its own first output at its own offset
   std::vector<double> log_rms;          //!< [output unit] the same per log
-  // The rate PI's choice of its rate gain (a rolling origin within each log, as fit_rate_pi).
-  double selection_rms = 0.0;
+  // The rate PI's choice of its rate gain: with two or more logs by a leave-one-log-out
+  // within them (each log fitted on the others and scored as validate --leave-one-out
+  // --offset track scores it, the mean of their rms), with one log (or a log without
+  // two input cycles) by a rolling origin within each log (as fit_rate_pi). The same grid,
+  // then golden section, for both.
+  std::string rate_gain_rule;  //!< "leave-one-log-out" or "rolling-origin" (empty: no rate PI)
+  double selection_rms = 0.0;  //!< [output unit] the chosen gain's score
   std::vector<std::pair<double, double>> search;  //!< (rate gain [-], rms [output unit])
 
   /// The model for samples `sample_period_s` apart with the offset `offset`.
