@@ -12,7 +12,7 @@ endif()
 find_package(nanobind CONFIG REQUIRED PATHS "${_nanobind_dir}" NO_DEFAULT_PATH)
 
 set(_package_dir ${PROJECT_BINARY_DIR}/python/cablelash)
-nanobind_add_module(_cablelash NB_STATIC src/module.cpp src/compensator.cpp)
+nanobind_add_module(_cablelash NB_STATIC src/module.cpp src/native_support.cpp src/compensator.cpp)
 if(TARGET cablelash_figures_cli)  # plot, report and demo in-process too
   target_link_libraries(_cablelash PRIVATE cablelash_figures_cli cablelash::eval)
 else()

@@ -1,38 +1,29 @@
 // cablelash._cablelash: the native part of the Python package (python/cablelash/ wraps it).
 //
 // Two kinds of calls:
-//  - run_command(args): a subcommand of `cablelash` run in-process, with the command's own
-//    parser, request, run_* and report code (apps/, cablelash_cli), so its files are the
-//    command's bytes and every flag the command gains is bound with no code here. The GIL
-//    is released while it runs; Ctrl-C stops a sweep between runs (progress_hook).
-//  - the array calls (read_csv, identify_arrays, model_apply): numpy in and out, no file.
+//  - run_command(args) (native_support.cpp): a subcommand of `cablelash` run in-process,
+//    with the command's own parser, request, run_* and report code (apps/, cablelash_cli).
+//    The GIL is released while it runs; Ctrl-C stops a sweep between runs (progress_hook).
+//  - the array calls (read_csv, identify_arrays, model_apply, evaluate/simulate/validate/
+//    compensate_arrays): numpy in and out, files only when asked.
 // Errors are the cablelash error classes as Python exceptions (UsageError ... OutputError).
 #include <algorithm>
 #include <cmath>
-#include <atomic>
-#include <csignal>
-#include <cstdio>
 #include <filesystem>
-#include <iostream>
-#include <memory>
 #include <mutex>
 #include <optional>
 #include <span>
 #include <string>
 #include <thread>
-#include <unordered_map>
 #include <vector>
 
 #include <pthread.h>
-#include <unistd.h>
 
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
-
-#include <CLI/CLI.hpp>
 
 #include "cablelash/core/error.hpp"
 #include "cablelash/core/problem.hpp"
@@ -55,6 +46,7 @@
 #include "cablelash/plant/simulate_options.hpp"
 #include "closed_loop_options.hpp"
 #include "commands.hpp"
+#include "native_support.hpp"
 #include "option_keywords.hpp"
 #include "progress.hpp"
 
@@ -63,197 +55,7 @@ using namespace nb::literals;
 
 namespace {
 
-using Array = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-using OwnedArray = nb::ndarray<nb::numpy, double, nb::ndim<1>>;
-
-/// A library buffer handed to numpy: the vector and the address numpy sees (its key in
-/// the registry).
-struct Buffer {
-  std::vector<double> values;
-  const double* key = nullptr;
-};
-std::mutex g_buffers_mutex;
-std::unordered_map<const double*, Buffer*> g_buffers;  //!< the live buffers behind our arrays
-
-/// A numpy array owning `values` (moved into the array's capsule: no copy).
-OwnedArray to_numpy(std::vector<double>&& values) {
-  auto* buffer = new Buffer{std::move(values)};
-  buffer->key = buffer->values.data();
-  if (buffer->key != nullptr) {
-    const std::lock_guard<std::mutex> lock(g_buffers_mutex);
-    g_buffers[buffer->key] = buffer;
-  }
-  nb::capsule free_when_done(buffer, [](void* p) noexcept {
-    auto* b = static_cast<Buffer*>(p);
-    {
-      const std::lock_guard<std::mutex> lock(g_buffers_mutex);
-      g_buffers.erase(b->key);
-    }
-    delete b;
-  });
-  return OwnedArray(buffer->values.data(), {buffer->values.size()}, free_when_done);
-}
-
-// ---------------------------------------------------------------- Ctrl-C
-
-std::atomic<bool> g_interrupted{false};
-pthread_t g_main_thread;
-
-extern "C" void on_interrupt(int) {
-  g_interrupted.store(true);
-  cablelash::request_cancel();  // the library's loops stop at their next check (cancel.hpp)
-}
-
-struct Interrupted : std::exception {
-  [[nodiscard]] const char* what() const noexcept override { return "interrupted (Ctrl-C)"; }
-};
-
-/// While a call runs on the main thread, SIGINT sets a flag (Python's handler cannot run
-/// without the GIL) and asks the library to stop (request_cancel: its loops throw
-/// Cancelled at their next check; a sweep's progress hook throws too); whatever the call
-/// then throws, KeyboardInterrupt is raised when it returns (raise_if_interrupted).
-class InterruptScope {
- public:
-  InterruptScope() : active_(pthread_equal(pthread_self(), g_main_thread) != 0) {
-    if (!active_) return;
-    g_interrupted.store(false);
-    cablelash::reset_cancel();
-    struct sigaction sa {};
-    sa.sa_handler = on_interrupt;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &previous_);
-  }
-  ~InterruptScope() {
-    if (!active_) return;
-    sigaction(SIGINT, &previous_, nullptr);
-    cablelash::reset_cancel();
-  }
-  InterruptScope(const InterruptScope&) = delete;
-  InterruptScope& operator=(const InterruptScope&) = delete;
-  [[nodiscard]] bool interrupted() const { return active_ && g_interrupted.load(); }
-
- private:
-  bool active_;
-  struct sigaction previous_ {};
-};
-
-/// Runs `work` in an InterruptScope; true where Ctrl-C came (the work stopped, or ended).
-template <class Work>
-bool interruptible(Work&& work) {
-  InterruptScope scope;
-  try {
-    work();
-  } catch (...) {
-    if (!scope.interrupted()) throw;
-    return true;
-  }
-  return scope.interrupted();
-}
-
-/// KeyboardInterrupt, with the GIL held again.
-void raise_if_interrupted(bool interrupted) {
-  if (!interrupted) return;
-  PyErr_SetNone(PyExc_KeyboardInterrupt);
-  throw nb::python_error();
-}
-
-// ---------------------------------------------------------------- stdout capture
-
-/// fd 1 into a temporary file while alive (a command's `-o -` output as bytes).
-class StdoutCapture {
- public:
-  StdoutCapture() {
-    std::cout.flush();
-    std::fflush(stdout);
-    file_ = std::tmpfile();
-    if (file_ == nullptr) throw cablelash::OutputError("cannot create a temporary file for the command's stdout");
-    saved_ = ::dup(1);
-    ::dup2(::fileno(file_), 1);
-  }
-  ~StdoutCapture() { restore(); if (file_) std::fclose(file_); }
-  StdoutCapture(const StdoutCapture&) = delete;
-  StdoutCapture& operator=(const StdoutCapture&) = delete;
-  std::string take() {
-    restore();
-    std::string bytes;
-    std::rewind(file_);
-    char buffer[65536];
-    std::size_t n = 0;
-    while ((n = std::fread(buffer, 1, sizeof buffer, file_)) > 0) bytes.append(buffer, n);
-    return bytes;
-  }
-
- private:
-  void restore() {
-    if (saved_ < 0) return;
-    std::cout.flush();
-    std::fflush(stdout);
-    ::dup2(saved_, 1);
-    ::close(saved_);
-    saved_ = -1;
-  }
-  std::FILE* file_ = nullptr;
-  int saved_ = -1;
-};
-
-// ---------------------------------------------------------------- commands
-
-/// One call at a time touches the process's command line record and the progress hook
-/// (globals of the command's code); other Python threads run meanwhile (no GIL held).
-std::mutex g_call;
-
-/// Runs `cablelash ARGS...` in-process; returns what it wrote to stdout when `capture`.
-nb::bytes run_command(const std::vector<std::string>& args, bool capture) {
-  if (args.empty()) throw cablelash::UsageError("run_command: give the subcommand and its arguments");
-  std::string captured;
-  bool interrupted = false;
-  {
-    nb::gil_scoped_release unlocked;
-    const std::lock_guard<std::mutex> one_call(g_call);
-    CLI::App app{"cablelash"};
-    app.name("cablelash");
-    app.require_subcommand(1);
-    app.fallthrough(false);
-    cablelash::cli::add_commands(app);
-    // The files record the equivalent command line: `cablelash ARGS...` in this folder.
-    cablelash::Invocation inv;
-    inv.argv = {"cablelash"};
-    inv.argv.insert(inv.argv.end(), args.begin(), args.end());
-    inv.cwd = std::filesystem::current_path().string();
-    cablelash::set_invocation(inv);
-    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
-    InterruptScope scope;
-    cablelash::cli::progress_hook = [&scope] {
-      if (scope.interrupted()) throw Interrupted{};
-    };
-    struct ClearHook {
-      ~ClearHook() { cablelash::cli::progress_hook = nullptr; }
-    } clear;
-    std::optional<StdoutCapture> capture_scope;
-    if (capture) capture_scope.emplace();
-    try {
-      try {
-        app.parse(reversed);
-      } catch (...) {
-        if (scope.interrupted()) throw Interrupted{};  // whatever the stop made the command throw
-        throw;
-      }
-    } catch (const Interrupted&) {
-      interrupted = true;
-    } catch (const CLI::CallForHelp&) {
-      throw cablelash::UsageError("--help: see help(cablelash) or `cablelash " + args.front() + " --help`");
-    } catch (const CLI::ParseError& e) {
-      throw cablelash::UsageError(std::string(e.what()) + " (see --help)");  // the command's words
-    }
-    if (capture_scope) captured = capture_scope->take();
-    interrupted = interrupted || scope.interrupted();
-  }
-  if (interrupted) {
-    PyErr_SetNone(PyExc_KeyboardInterrupt);
-    throw nb::python_error();
-  }
-  return nb::bytes(captured.data(), captured.size());
-}
+using namespace cablelash_python;  // native_support.hpp: arrays, Ctrl-C, stdout, run_command
 
 // ---------------------------------------------------------------- read_log
 
@@ -700,7 +502,6 @@ nb::tuple simulate_arrays(const nb::dict& options, const std::string& output) {
   return nb::make_tuple(log[0], log[1], nb::bytes(metadata.data(), metadata.size()), argv);
 }
 
-
 // ---------------------------------------------------------------- validate, compensate
 
 /// validate in memory: the request from keywords, run_validate, the validation document's
@@ -888,11 +689,7 @@ NB_MODULE(_cablelash, m) {
   m.def("option_table", &option_table, "command"_a,
         "A command's options as its table declares them (the command line, these keywords and docs/cli.md are "
         "made from it): a list of dicts with flags, keyword, type, unit, default, help, recorded, check, choices, excludes.");
-  m.def("is_library_buffer", [](const Array& a) {
-        const std::lock_guard<std::mutex> lock(g_buffers_mutex);
-        const auto it = g_buffers.find(a.data());
-        return it != g_buffers.end() && it->second->values.size() == a.shape(0);
-      }, "a"_a,
+  m.def("is_library_buffer", [](const Array& a) { return is_library_buffer(a.data(), a.shape(0)); }, "a"_a,
         "True where the array's memory is a library vector handed to numpy whole (read_log's, evaluate's, "
         "simulate's arrays: no copy was made).");
   m.def("model_apply", &model_apply, "document"_a, "v"_a, "u0"_a = 0.0, "dt"_a = nb::none(), "t"_a = nb::none(),
