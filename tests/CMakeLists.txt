@@ -255,7 +255,8 @@ endif()
 
 # --- Lanes (docs/testing.md) ---------------------------------------------------------------
 # main lane: everything not labelled `deep` (scripts/test: ctest -LE deep);
-# deep lane: label `deep` (.ci/run: fuzz.run, python.fresh_clone, modules.identify_without_sundials);
+# deep lane: label `deep` (.ci/run: fuzz.run, python.fresh_clone, modules.identify_without_sundials,
+#   reference.richer_pi);
 # quick loop: ctest -LE slow (the deep lane is labelled slow too).
 # `slow`: the main lane's tests over 15 s in the measured run on the loaded 2-core machine
 # (build/Testing/Temporary/CTestCostData.txt). A new slow test: add its name here.

@@ -21,4 +21,6 @@ endif()
 add_test(NAME reference.richer_pi
   COMMAND ${reference_python} ${CMAKE_CURRENT_SOURCE_DIR}/reference/richer_pi_reference.py $<TARGET_FILE:cablelash>
           ${CABLELASH_SHARED_DIR} ${CABLELASH_E2E_SCRATCH}/richer_pi_reference)
-set_tests_properties(reference.richer_pi PROPERTIES TIMEOUT 600 LABELS shared-data SKIP_RETURN_CODE 77)
+# 81 s in the main lane of the lead's .ci/run (145 s under the sanitizers), over the 60 s a
+# main-lane test may take: in the deep lane (.ci/run, Release build only).
+set_tests_properties(reference.richer_pi PROPERTIES TIMEOUT 600 LABELS "shared-data;deep;slow" SKIP_RETURN_CODE 77)
