@@ -3,21 +3,8 @@
 # PI's and rate PI's leave-one-log-out figures against `validate --leave-one-out` and the PI
 # with input creep against its documented figures. Skipped (77) without numpy/scipy or the
 # shared logs.
-set(reference_python "")
-foreach(candidate ${Python3_EXECUTABLE} python3 /usr/bin/python3)
-  find_program(reference_python_path NAMES ${candidate} NO_CACHE)
-  if(reference_python_path AND NOT reference_python)
-    execute_process(COMMAND ${reference_python_path} -c "import numpy, scipy" RESULT_VARIABLE reference_rc
-                    OUTPUT_QUIET ERROR_QUIET)
-    if(reference_rc EQUAL 0)
-      set(reference_python ${reference_python_path})
-    endif()
-  endif()
-  unset(reference_python_path)
-endforeach()
-if(NOT reference_python)
-  set(reference_python python3)  # the test then skips, naming what is missing
-endif()
+# The Python with numpy and scipy that tests/e2e/joint.cmake found (included before this).
+set(reference_python ${joint_python})
 add_test(NAME reference.richer_pi
   COMMAND ${reference_python} ${CMAKE_CURRENT_SOURCE_DIR}/reference/richer_pi_reference.py $<TARGET_FILE:cablelash>
           ${CABLELASH_SHARED_DIR} ${CABLELASH_E2E_SCRATCH}/richer_pi_reference)

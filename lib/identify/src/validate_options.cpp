@@ -80,8 +80,7 @@ OptionTable<R> make_table() {
   t.push_back({.flags = "--threads", .keyword = "threads",
                .field = Ref<unsigned>([](R& r) -> unsigned& { return r.threads; }),
                .help = "Worker threads (0: all cores); results do not depend on it", .show_default = false});
-  t.push_back({.flags = "-q,--quiet", .keyword = "quiet", .field = AppFlag{}, .help = "No messages but errors",
-               .show_default = false});
+  t.push_back(quiet_option_row<R>());
   return t;
 }
 

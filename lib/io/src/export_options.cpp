@@ -34,8 +34,7 @@ OptionTable<ExportRequest> make_table() {
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.output; }),
                .help = "the C source FILE.c (its header FILE.h is written beside it)", .required = true,
                .show_default = false, .message_flag = "-o"});
-  t.push_back({.flags = "-q,--quiet", .keyword = "quiet", .field = AppFlag{}, .help = "No messages but errors",
-               .show_default = false});
+  t.push_back(quiet_option_row<R>());
   return t;
 }
 

@@ -53,13 +53,8 @@ OptionTable<SimulateRequest> make_table() {
                .field = FieldRef<R, std::string>([](R& r) -> std::string& { return r.metadata; }),
                .help = "Metadata JSON (default: <output>.meta.json; none for stdout or a device)",
                .show_default = false});
-  t.push_back({.flags = "--max-memory", .keyword = "max_memory", .fields = {"max_memory_bytes"},
-               .field = FieldRef<R, double>([](R& r) -> double& { return r.max_memory_bytes; }), .unit = "bytes",
-               .help = "refuse runs estimated to need more memory than this (4G, 500M, 1e9 bytes; default: half of "
-                       "RAM)",
-               .memory_size = true, .show_default = false, .default_text = "half of RAM"});
-  t.push_back({.flags = "-q,--quiet", .keyword = "quiet", .field = AppFlag{}, .help = "No messages but errors",
-               .show_default = false});
+  t.push_back(max_memory_option_row<R>());
+  t.push_back(quiet_option_row<R>());
   return t;
 }
 

@@ -78,6 +78,23 @@ struct OptionRow {
 template <class R>
 using OptionTable = std::vector<OptionRow<R>>;
 
+/// `--max-memory SIZE` onto the request's max_memory_bytes: the same row in every command that
+/// estimates its memory before the work.
+template <class R>
+OptionRow<R> max_memory_option_row() {
+  return {.flags = "--max-memory", .keyword = "max_memory", .fields = {"max_memory_bytes"},
+          .field = FieldRef<R, double>([](R& r) -> double& { return r.max_memory_bytes; }), .unit = "bytes",
+          .help = "refuse runs estimated to need more memory than this (4G, 500M, 1e9 bytes; default: half of RAM)",
+          .memory_size = true, .show_default = false, .default_text = "half of RAM"};
+}
+
+/// `-q,--quiet`: the command's own switch (no messages but errors), the same in every command.
+template <class R>
+OptionRow<R> quiet_option_row() {
+  return {.flags = "-q,--quiet", .keyword = "quiet", .field = AppFlag{}, .help = "No messages but errors",
+          .show_default = false};
+}
+
 /// "--output" of "-o,--output"; the positional's name as it is.
 inline std::string long_flag(const std::string& flags) {
   std::string best;
